@@ -1,0 +1,39 @@
+# Compile settings shared by the project's own targets (never applied to dependencies).
+
+set(UTTO_ARCH_FLAGS "")
+if(UTTO_HOST_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  if(EXISTS /proc/cpuinfo)
+    file(READ /proc/cpuinfo _utto_cpuinfo)
+    if(_utto_cpuinfo MATCHES " avx2 " AND _utto_cpuinfo MATCHES " fma ")
+      set(UTTO_ARCH_FLAGS -march=x86-64-v3)
+    endif()
+  endif()
+endif()
+message(STATUS "utto: architecture flags '${UTTO_ARCH_FLAGS}'")
+
+set(UTTO_SANITIZER_FLAGS "")
+if(UTTO_SANITIZE)
+  set(UTTO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+endif()
+
+# utto_configure_target(<target>): warnings as errors, architecture and sanitizer flags.
+function(utto_configure_target target)
+  # GCC 12 reports -Wrestrict / -Wstringop-overflow false positives inside libstdc++ at -O3
+  # (GCC bugs 105329, 106199); they stay warnings, everything else is an error.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor
+                                           -Wno-error=restrict -Wno-restrict -Wno-stringop-overflow
+                                           ${UTTO_ARCH_FLAGS} ${UTTO_SANITIZER_FLAGS})
+  if(UTTO_SANITIZE)
+    target_link_options(${target} PRIVATE ${UTTO_SANITIZER_FLAGS})
+  endif()
+endfunction()
+
+# utto_add_test(<name> SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
+function(utto_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  utto_configure_target(${name})
+  target_compile_definitions(${name} PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

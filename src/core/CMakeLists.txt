@@ -1,0 +1,8 @@
+# utto_core: the computations. No file I/O, no logging, never exits.
+add_library(utto_core STATIC
+  src/augmentation.cpp
+)
+target_include_directories(utto_core PUBLIC include)
+target_include_directories(utto_core SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(utto_core PUBLIC Eigen3::Eigen TBB::tbb)
+utto_configure_target(utto_core)

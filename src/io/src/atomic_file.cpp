@@ -1,0 +1,89 @@
+#include "utto/io/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+
+#include "utto/core/error.hpp"
+
+namespace utto::io {
+namespace fs = std::filesystem;
+
+namespace {
+std::string UniqueSuffix() {
+    static std::atomic<int> counter{0};
+    return std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
+}
+}  // namespace
+
+void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+    const fs::path target(path);
+    if (target.has_parent_path() && !fs::exists(target.parent_path())) {
+        throw FileError(path, "path", "parent folder does not exist");
+    }
+    const std::string tmp = path + ".tmp-" + UniqueSuffix();
+    try {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw FileError(path, "open", "cannot create temporary file " + tmp);
+        write(out);
+        out.flush();
+        if (!out) throw FileError(path, "write", "write failed (disk full?)");
+        out.close();
+        fs::rename(tmp, target);
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+    }
+}
+
+void WriteTextAtomic(const std::string& path, const std::string& text) {
+    WriteFileAtomic(path, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+}
+
+StagedOutputDir::StagedOutputDir(fs::path destination) : destination_(std::move(destination)) {
+    if (destination_.empty()) throw Error("--out: expected a folder path, got an empty string");
+    if (fs::exists(destination_) && !fs::is_directory(destination_)) {
+        throw FileError(destination_.string(), "--out", "exists and is not a folder");
+    }
+    fs::path parent = fs::absolute(destination_).parent_path();
+    if (!fs::exists(parent)) fs::create_directories(parent);
+    staging_ = parent / ("." + fs::absolute(destination_).filename().string() + ".staging-" + UniqueSuffix());
+    fs::create_directories(staging_);
+}
+
+StagedOutputDir::~StagedOutputDir() {
+    if (!committed_) {
+        std::error_code ec;
+        fs::remove_all(staging_, ec);
+    }
+}
+
+std::string StagedOutputDir::Path(const std::string& name) const {
+    const fs::path p = staging_ / name;
+    if (p.has_parent_path()) fs::create_directories(p.parent_path());
+    return p.string();
+}
+
+std::string StagedOutputDir::FinalPath(const std::string& name) const { return (destination_ / name).string(); }
+
+void StagedOutputDir::Commit() {
+    if (!fs::exists(destination_)) {
+        fs::rename(staging_, destination_);
+        committed_ = true;
+        return;
+    }
+    for (const auto& entry : fs::recursive_directory_iterator(staging_)) {
+        if (!entry.is_regular_file()) continue;
+        const fs::path rel = fs::relative(entry.path(), staging_);
+        const fs::path dst = destination_ / rel;
+        if (dst.has_parent_path()) fs::create_directories(dst.parent_path());
+        fs::rename(entry.path(), dst);
+    }
+    std::error_code ec;
+    fs::remove_all(staging_, ec);
+    committed_ = true;
+}
+
+}  // namespace utto::io

@@ -1,0 +1,72 @@
+#include "utto/io/provenance.hpp"
+
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "utto/core/error.hpp"
+#include "utto/core/version.hpp"
+#include "utto/io/atomic_file.hpp"
+
+namespace utto::io {
+
+std::string FileCrc32(const std::string& path) {
+    std::error_code ec;
+    const auto size = static_cast<size_t>(std::filesystem::file_size(path, ec));
+    if (ec) throw FileError(path, "open", "cannot read file size");
+    constexpr size_t kChunk = size_t{16} << 20;
+    const size_t chunks = (size + kChunk - 1) / kChunk;
+    std::vector<uLong> crcs(chunks, 0);
+    std::vector<size_t> lens(chunks, 0);
+    tbb::parallel_for(size_t{0}, chunks, [&](size_t c) {
+        std::ifstream in(path, std::ios::binary);
+        in.seekg(static_cast<std::streamoff>(c * kChunk));
+        std::vector<char> buf(std::min(kChunk, size - c * kChunk));
+        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+        crcs[c] = crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(buf.data()), buf.size());
+        lens[c] = buf.size();
+    });
+    uLong crc = crc32_z(0L, Z_NULL, 0);
+    for (size_t c = 0; c < chunks; ++c) crc = crc32_combine(crc, crcs[c], static_cast<z_off_t>(lens[c]));
+    char hex[9];
+    std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
+    return hex;
+}
+
+nlohmann::json DescribeInput(const std::string& path) {
+    return {{"path", std::filesystem::absolute(path).string()},
+            {"bytes", std::filesystem::file_size(path)},
+            {"crc32", FileCrc32(path)}};
+}
+
+nlohmann::json RunRecordHeader(const std::string& command, bool non_private) {
+    const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&now, &tm);
+    char when[32];
+    std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return {{"tool", "utto"},
+            {"version", kVersion},
+            {"command", command},
+            {"setting", non_private ? "non-private" : "private"},
+            {"created_utc", when}};
+}
+
+void WriteJson(const std::string& path, const nlohmann::json& doc) { WriteTextAtomic(path, doc.dump(2) + "\n"); }
+
+nlohmann::json ReadJson(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw FileError(path, "open", "cannot open JSON file for reading");
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw FileError(path, "json", std::string("parse error: ") + e.what());
+    }
+}
+
+}  // namespace utto::io

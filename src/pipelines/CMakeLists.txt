@@ -1,0 +1,1 @@
+# utto_pipelines: each pipeline composes the core and io from one config struct.

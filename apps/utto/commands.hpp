@@ -1,0 +1,16 @@
+#pragma once
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself on the root app here.
+
+#include <CLI/CLI.hpp>
+
+namespace utto::app {
+
+/// Options shared by every subcommand.
+struct GlobalOptions {
+    bool quiet = false;  ///< no progress or summaries on the terminal
+    int threads = 0;     ///< worker threads; 0 = all cores
+};
+
+// One declaration per subcommand: void Register<Name>(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace utto::app

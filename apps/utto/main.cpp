@@ -1,0 +1,33 @@
+// utto: depth-only open-vocabulary 3D segmentation. One binary, one file per subcommand.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "utto/core/error.hpp"
+#include "utto/core/version.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
+    app.set_version_flag("--version", utto::kVersion);
+    app.require_subcommand(1);
+    utto::app::GlobalOptions global;
+    app.add_flag("-q,--quiet", global.quiet, "No progress or summaries on the terminal");
+    app.add_option("--threads", global.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+
+    // One line per subcommand (apps/utto/cmd_<name>.cpp).
+
+    spdlog::set_pattern("%^[%l]%$ %v");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const utto::Error& e) {
+        spdlog::error("{}", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        spdlog::error("unexpected failure: {}", e.what());
+        return 3;
+    }
+    return 0;
+}

@@ -1,6 +1,14 @@
 # utto_core: the computations. No file I/O, no logging, never exits.
 add_library(utto_core STATIC
   src/augmentation.cpp
+  src/cg.cpp
+  src/consistency_system.cpp
+  src/graph.cpp
+  src/knn.cpp
+  src/prototypes.cpp
+  src/refine.cpp
+  src/reliability.cpp
+  src/tta.cpp
 )
 target_include_directories(utto_core PUBLIC include)
 target_include_directories(utto_core SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR})

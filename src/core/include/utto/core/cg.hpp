@@ -1,0 +1,61 @@
+#pragma once
+// Preconditioned conjugate gradients for SPD systems with many right-hand sides (METHOD §2.3).
+// All columns of the V x C block are iterated together, each with its own step sizes, sharing one
+// operator application per iteration. The caller owns the workspace, so the loop never allocates.
+
+#include <string>
+
+#include "utto/core/types.hpp"
+
+namespace utto {
+
+/// A symmetric positive definite operator on row-major V x C blocks.
+class BlockOperator {
+public:
+    virtual ~BlockOperator() = default;
+    [[nodiscard]] virtual int64_t Rows() const = 0;
+    /// y = A x.
+    virtual void Apply(const MatrixXdR& x, MatrixXdR& y) const = 0;
+    /// z = M^{-1} r for a symmetric positive definite preconditioner M.
+    virtual void Precondition(const MatrixXdR& r, MatrixXdR& z) const = 0;
+};
+
+struct CgOptions {
+    double relative_tolerance = 1e-6;  ///< stop a column when |b - A x| <= tol * |b|
+    int max_iterations = 1000;
+    int residual_refresh = 50;  ///< recompute the true residual b - A x every this many iterations
+    void Validate() const;
+};
+
+enum class CgTermination { kConverged, kMaxIterations, kBreakdown, kNonFinite };
+
+/// What happened in a solve. `relative_residual` is the largest true relative residual over
+/// columns, recomputed from b - A x at the end.
+struct CgSummary {
+    CgTermination termination = CgTermination::kMaxIterations;
+    int iterations = 0;
+    double relative_residual = 0.0;
+    double initial_relative_residual = 0.0;
+    int columns = 0;
+    int columns_converged = 0;
+    std::string message;
+    [[nodiscard]] std::string BriefReport() const;
+    [[nodiscard]] bool IsUsable() const { return termination == CgTermination::kConverged || termination == CgTermination::kMaxIterations; }
+};
+
+/// Scratch blocks for BlockCg, sized V x C by Resize().
+struct CgWorkspace {
+    MatrixXdR r, z, p, q;
+    void Resize(int64_t rows, int64_t cols);
+};
+
+/// Solves A X = B column by column from the initial guess in `x` (warm start).
+CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWorkspace& work, const CgOptions& options);
+
+/// Column sums of a .* b in fixed-size row blocks reduced in index order (bit-reproducible for
+/// any thread count).
+Eigen::VectorXd ColumnDots(const MatrixXdR& a, const MatrixXdR& b);
+
+const char* ToString(CgTermination t);
+
+}  // namespace utto

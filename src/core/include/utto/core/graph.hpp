@@ -1,0 +1,66 @@
+#pragma once
+// Symmetric affinity graphs for the consistency terms E_geo and E_sem (METHOD §2.3).
+
+#include <cstdint>
+#include <vector>
+
+#include "utto/core/knn.hpp"
+#include "utto/core/types.hpp"
+
+namespace utto {
+
+/// A symmetric weighted graph without self loops in CSR form: the neighbours of vertex i are
+/// col[row_ptr[i] .. row_ptr[i+1]) in increasing order, with affinities weight[...] (S_ij = S_ji).
+struct SparseGraph {
+    int64_t num_vertices = 0;
+    std::vector<int64_t> row_ptr{0};
+    std::vector<int32_t> col;
+    std::vector<float> weight;
+    double sigma = 0.0;  ///< the bandwidth used for the affinities
+
+    [[nodiscard]] int64_t NumEdges() const { return static_cast<int64_t>(col.size()) / 2; }
+};
+
+/// The union of the directed k-NN relations made symmetric: (i, j) is an edge when j is among
+/// the neighbours of i or i among those of j. Rows are sorted and duplicate-free; weights 0.
+SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices);
+
+/// Median of the (non-squared) neighbour distances of the k-NN lists; 0 when there are none.
+double MedianNeighbourDistance(const KnnLists& knn);
+
+enum class GeometricGraphSource { kKnn, kMeshEdges };
+
+struct GeometricGraphOptions {
+    GeometricGraphSource source = GeometricGraphSource::kKnn;
+    int k = 10;           ///< neighbours per vertex for the k-NN graph
+    double sigma = 0.0;   ///< sigma_g in metres; 0 = the median neighbour distance
+    /// Normals whose sign is arbitrary (estimated by PCA) use |n_i . n_j| instead of max(0, n_i . n_j).
+    bool oriented_normals = true;
+    void Validate() const;
+};
+
+/// E_g with S^g_ij = exp(-|p_i - p_j|^2 / sigma_g^2) * max(0, n_i . n_j) (METHOD §2.3). With no
+/// normals (0 rows) the normal factor is 1. Mesh-edge graphs use the faces' edges.
+SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals, const Faces3i& faces,
+                                const GeometricGraphOptions& options);
+
+struct FeatureGraphOptions {
+    int k = 10;             ///< neighbours per vertex in phi space
+    double sigma = 0.0;     ///< sigma_s; 0 = the median neighbour distance in phi space
+    double radius = 0.0;    ///< > 0: neighbours only within this spatial radius (metres)
+    int search_dims = 8;    ///< k-d tree on this many principal components, then exact re-ranking
+    int candidates = 4;     ///< candidates per neighbour taken from the k-d tree before re-ranking
+    void Validate() const;
+};
+
+/// E_s with S^s_ij = exp(-|phi_i - phi_j|^2 / sigma_s^2) over a symmetric k-NN graph in phi space.
+/// Rows of phi that are all zero (vertices seen in no rendering) get no edges. When phi has more
+/// than `search_dims` columns, neighbours are found approximately: candidates from a k-d tree on
+/// the leading principal components, re-ranked by the exact distance.
+SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, const FeatureGraphOptions& options);
+
+/// Unit vertex normals: area-weighted face normals when faces exist, else PCA of the k nearest
+/// neighbours (sign arbitrary; `*oriented` tells which case applied).
+Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented);
+
+}  // namespace utto

@@ -1,0 +1,62 @@
+#pragma once
+// UTTO, the whole test-time optimisation from per-view embeddings (paper §3, METHOD §2).
+
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "utto/core/cg.hpp"
+#include "utto/core/graph.hpp"
+#include "utto/core/reliability.hpp"
+#include "utto/core/tta.hpp"
+
+namespace utto {
+
+struct RefineOptions {
+    TtaOptions tta;                 ///< tau and the reliability mode
+    WeightOptions weight;           ///< W(rho)
+    double eta = 0.3;               ///< share of scene evidence in the adapted prototypes
+    GeometricGraphOptions geo;      ///< E_geo graph
+    FeatureGraphOptions sem;        ///< E_sem graph (used when phi is given)
+    double lambda_g = 1.0;          ///< weight of E_geo
+    double lambda_s = 0.5;          ///< weight of E_sem
+    CgOptions cg;                   ///< the sparse solve
+    void Validate() const;
+};
+
+/// Everything the refinement reads. Pointers stay owned by the caller.
+struct RefineInputs {
+    const Points3f* positions = nullptr;
+    const Points3f* normals = nullptr;  ///< optional (nullptr or 0 rows: estimated)
+    const Faces3i* faces = nullptr;     ///< optional
+    std::span<const FeatureView> views;  ///< H^(1..M), identity first
+    const MatrixXfR* prototypes = nullptr;  ///< T, C x d unit rows (prompt ensemble already applied)
+    const MatrixXfR* phi = nullptr;     ///< optional V x e image-encoder features
+};
+
+struct RefineTimings {
+    double tta_s = 0.0;         ///< aggregation of the views, reliability
+    double prototypes_s = 0.0;  ///< scene-adaptive prototypes and Y~
+    double graphs_s = 0.0;      ///< normals, both graphs, system assembly
+    double solve_s = 0.0;       ///< CG
+};
+
+struct RefineResult {
+    MatrixXfR probs;            ///< X*, V x C, rows on the simplex
+    MatrixXfR unary;            ///< Y (backbone-only prediction from the mean embedding)
+    MatrixXfR adapted_unary;    ///< Y~ (with the scene-adaptive prototypes)
+    std::vector<float> reliability, weights;
+    std::vector<int32_t> labels;     ///< argmax X* (class index 0..C-1)
+    std::vector<float> confidence;   ///< max X*
+    CgSummary solve;
+    RefineTimings timings;
+    int64_t geo_edges = 0, sem_edges = 0;
+    double geo_sigma = 0.0, sem_sigma = 0.0;
+    double simplex_deviation = 0.0;  ///< max |sum_c X*_vc - 1| before the final clean-up
+    std::vector<int64_t> prototype_support;
+};
+
+/// Runs METHOD §2 end to end. Throws Error/ConfigError on bad shapes or options.
+RefineResult Refine(const RefineInputs& inputs, const RefineOptions& options);
+
+}  // namespace utto

@@ -1,0 +1,147 @@
+#include "utto/core/cg.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "utto/core/error.hpp"
+
+namespace utto {
+namespace {
+constexpr int64_t kBlock = 2048;
+
+int64_t NumBlocks(int64_t rows) { return (rows + kBlock - 1) / kBlock; }
+
+/// Applies f(row_begin, row_end) over fixed row blocks in parallel.
+template <typename F>
+void ForRowBlocks(int64_t rows, F&& f) {
+    tbb::parallel_for(int64_t{0}, NumBlocks(rows), [&](int64_t blk) { f(blk * kBlock, std::min(rows, (blk + 1) * kBlock)); });
+}
+}  // namespace
+
+const char* ToString(CgTermination t) {
+    switch (t) {
+        case CgTermination::kConverged: return "converged";
+        case CgTermination::kMaxIterations: return "max_iterations";
+        case CgTermination::kBreakdown: return "breakdown";
+        case CgTermination::kNonFinite: return "non_finite";
+    }
+    return "unknown";
+}
+
+void CgOptions::Validate() const {
+    if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0)) {
+        throw ConfigError("cg.relative_tolerance = " + std::to_string(relative_tolerance) + ": must be in (0, 1)");
+    }
+    if (max_iterations < 1) throw ConfigError("cg.max_iterations = " + std::to_string(max_iterations) + ": must be >= 1");
+    if (residual_refresh < 1) throw ConfigError("cg.residual_refresh = " + std::to_string(residual_refresh) + ": must be >= 1");
+}
+
+std::string CgSummary::BriefReport() const {
+    std::ostringstream s;
+    s << "CG " << ToString(termination) << " after " << iterations << " iterations, relative residual "
+      << relative_residual << " (from " << initial_relative_residual << "), " << columns_converged << "/" << columns
+      << " columns converged";
+    if (!message.empty()) s << ": " << message;
+    return s.str();
+}
+
+void CgWorkspace::Resize(int64_t rows, int64_t cols) {
+    for (MatrixXdR* m : {&r, &z, &p, &q}) {
+        if (m->rows() != rows || m->cols() != cols) m->resize(rows, cols);
+    }
+}
+
+Eigen::VectorXd ColumnDots(const MatrixXdR& a, const MatrixXdR& b) {
+    const int64_t rows = a.rows(), cols = a.cols();
+    MatrixXdR partial = MatrixXdR::Zero(NumBlocks(rows), cols);
+    ForRowBlocks(rows, [&](int64_t r0, int64_t r1) {
+        auto acc = partial.row(r0 / kBlock);
+        for (int64_t i = r0; i < r1; ++i) acc += a.row(i).cwiseProduct(b.row(i));
+    });
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(cols);
+    for (int64_t blk = 0; blk < partial.rows(); ++blk) out += partial.row(blk).transpose();
+    return out;
+}
+
+CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWorkspace& w, const CgOptions& options) {
+    options.Validate();
+    const int64_t n = a.Rows(), c = b.cols();
+    if (b.rows() != n || x.rows() != n || x.cols() != c) throw Error("BlockCg: shapes of A, B and X disagree");
+    w.Resize(n, c);
+    CgSummary s;
+    s.columns = static_cast<int>(c);
+
+    const Eigen::VectorXd b_norm = ColumnDots(b, b).cwiseSqrt();
+    auto true_residual = [&]() {
+        a.Apply(x, w.q);
+        ForRowBlocks(n, [&](int64_t r0, int64_t r1) { w.r.middleRows(r0, r1 - r0) = b.middleRows(r0, r1 - r0) - w.q.middleRows(r0, r1 - r0); });
+    };
+    auto relative = [&](const Eigen::VectorXd& rr) {
+        Eigen::VectorXd rel(c);
+        for (int64_t j = 0; j < c; ++j) rel[j] = b_norm[j] > 0 ? std::sqrt(rr[j]) / b_norm[j] : std::sqrt(rr[j]);
+        return rel;
+    };
+
+    true_residual();
+    Eigen::VectorXd rel = relative(ColumnDots(w.r, w.r));
+    s.initial_relative_residual = rel.maxCoeff();
+    Eigen::Array<bool, Eigen::Dynamic, 1> active = rel.array() > options.relative_tolerance;
+    a.Precondition(w.r, w.z);
+    w.p = w.z;
+    Eigen::VectorXd rz = ColumnDots(w.r, w.z);
+    Eigen::VectorXd alpha(c), beta(c);
+
+    s.termination = CgTermination::kMaxIterations;
+    int it = 0;
+    while (active.any()) {
+        if (it >= options.max_iterations) break;
+        ++it;
+        a.Apply(w.p, w.q);
+        const Eigen::VectorXd pq = ColumnDots(w.p, w.q);
+        for (int64_t j = 0; j < c; ++j) {
+            alpha[j] = 0.0;
+            if (!active[j]) continue;
+            if (!std::isfinite(pq[j])) {
+                s.termination = CgTermination::kNonFinite;
+                s.message = "p^T A p is not finite in column " + std::to_string(j);
+            } else if (pq[j] <= 0.0) {
+                s.termination = CgTermination::kBreakdown;
+                s.message = "p^T A p <= 0 in column " + std::to_string(j) + " (operator not positive definite)";
+            } else {
+                alpha[j] = rz[j] / pq[j];
+            }
+        }
+        if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
+        ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+            for (int64_t i = r0; i < r1; ++i) {
+                x.row(i) += w.p.row(i).cwiseProduct(alpha.transpose());
+                w.r.row(i) -= w.q.row(i).cwiseProduct(alpha.transpose());
+            }
+        });
+        if (it % options.residual_refresh == 0) true_residual();
+        rel = relative(ColumnDots(w.r, w.r));
+        for (int64_t j = 0; j < c; ++j) active[j] = active[j] && rel[j] > options.relative_tolerance;
+        if (!active.any()) break;
+        a.Precondition(w.r, w.z);
+        const Eigen::VectorXd rz_new = ColumnDots(w.r, w.z);
+        for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz[j] != 0.0 ? rz_new[j] / rz[j] : 0.0;
+        rz = rz_new;
+        ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+            for (int64_t i = r0; i < r1; ++i) w.p.row(i) = w.z.row(i) + w.p.row(i).cwiseProduct(beta.transpose());
+        });
+    }
+    s.iterations = it;
+    true_residual();
+    rel = relative(ColumnDots(w.r, w.r));
+    s.relative_residual = rel.maxCoeff();
+    s.columns_converged = static_cast<int>((rel.array() <= options.relative_tolerance * 1.0001).count());
+    if (s.termination == CgTermination::kMaxIterations && s.columns_converged == s.columns) {
+        s.termination = CgTermination::kConverged;
+    }
+    if (!std::isfinite(s.relative_residual)) s.termination = CgTermination::kNonFinite;
+    return s;
+}
+
+}  // namespace utto

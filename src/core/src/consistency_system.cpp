@@ -1,0 +1,111 @@
+#include "utto/core/consistency_system.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include "utto/core/error.hpp"
+
+namespace utto {
+
+ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const SparseGraph& geo, double lambda_g,
+                                     const SparseGraph& sem, double lambda_s) {
+    const auto n = static_cast<int64_t>(weights.size());
+    auto check = [&](const SparseGraph& g, const char* name) {
+        if (g.col.empty()) return;
+        if (g.num_vertices != n) throw Error(std::string("consistency system: the ") + name + " graph has the wrong size");
+    };
+    check(geo, "geometric");
+    check(sem, "feature");
+    const bool use_g = !geo.col.empty() && lambda_g > 0.0;
+    const bool use_s = !sem.col.empty() && lambda_s > 0.0;
+    diag_.assign(static_cast<size_t>(n), 0.0);
+    weights_.assign(weights.begin(), weights.end());
+    row_ptr_.assign(static_cast<size_t>(n) + 1, 0);
+    // Pass 1: size of each merged row; pass 2: merge the two sorted rows.
+    std::vector<int64_t> len(static_cast<size_t>(n), 0);
+    auto merge_row = [&](int64_t i, int32_t* out_col, double* out_val, double* diag_sum) {
+        int64_t a = use_g ? geo.row_ptr[static_cast<size_t>(i)] : 0, ae = use_g ? geo.row_ptr[static_cast<size_t>(i) + 1] : 0;
+        int64_t b = use_s ? sem.row_ptr[static_cast<size_t>(i)] : 0, be = use_s ? sem.row_ptr[static_cast<size_t>(i) + 1] : 0;
+        int64_t count = 0;
+        double sum = 0.0;
+        while (a < ae || b < be) {
+            int32_t j;
+            double v = 0.0;
+            if (b >= be || (a < ae && geo.col[static_cast<size_t>(a)] < sem.col[static_cast<size_t>(b)])) {
+                j = geo.col[static_cast<size_t>(a)];
+                v = lambda_g * geo.weight[static_cast<size_t>(a++)];
+            } else if (a >= ae || sem.col[static_cast<size_t>(b)] < geo.col[static_cast<size_t>(a)]) {
+                j = sem.col[static_cast<size_t>(b)];
+                v = lambda_s * sem.weight[static_cast<size_t>(b++)];
+            } else {
+                j = geo.col[static_cast<size_t>(a)];
+                v = lambda_g * geo.weight[static_cast<size_t>(a++)] + lambda_s * sem.weight[static_cast<size_t>(b++)];
+            }
+            if (out_col) {
+                out_col[count] = j;
+                out_val[count] = -v;
+            }
+            sum += v;
+            ++count;
+        }
+        if (diag_sum) *diag_sum = sum;
+        return count;
+    };
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { len[static_cast<size_t>(i)] = merge_row(i, nullptr, nullptr, nullptr); });
+    for (int64_t i = 0; i < n; ++i) row_ptr_[static_cast<size_t>(i) + 1] = row_ptr_[static_cast<size_t>(i)] + len[static_cast<size_t>(i)];
+    col_.resize(static_cast<size_t>(row_ptr_.back()));
+    val_.resize(col_.size());
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
+        double sum = 0.0;
+        const auto off = static_cast<size_t>(row_ptr_[static_cast<size_t>(i)]);
+        merge_row(i, col_.data() + off, val_.data() + off, &sum);
+        diag_[static_cast<size_t>(i)] = weights_[static_cast<size_t>(i)] + sum;
+    });
+}
+
+void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const {
+    const int64_t n = Rows();
+    const int64_t c = x.cols();
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            double* yi = y.data() + i * c;
+            const double* xi = x.data() + i * c;
+            const double d = diag_[static_cast<size_t>(i)];
+            for (int64_t k = 0; k < c; ++k) yi[k] = d * xi[k];
+            for (int64_t e = row_ptr_[static_cast<size_t>(i)]; e < row_ptr_[static_cast<size_t>(i) + 1]; ++e) {
+                const double v = val_[static_cast<size_t>(e)];
+                const double* xj = x.data() + static_cast<int64_t>(col_[static_cast<size_t>(e)]) * c;
+                for (int64_t k = 0; k < c; ++k) yi[k] += v * xj[k];
+            }
+        }
+    });
+}
+
+void ConsistencySystem::Precondition(const MatrixXdR& r, MatrixXdR& z) const {
+    const int64_t n = Rows(), c = r.cols();
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const double inv = 1.0 / diag_[static_cast<size_t>(i)];
+            for (int64_t k = 0; k < c; ++k) z(i, k) = r(i, k) * inv;
+        }
+    });
+}
+
+MatrixXdR ConsistencySystem::RightHandSide(const MatrixXfR& y) const {
+    MatrixXdR b(y.rows(), y.cols());
+    tbb::parallel_for(int64_t{0}, y.rows(), [&](int64_t i) { b.row(i) = weights_[static_cast<size_t>(i)] * y.row(i).cast<double>(); });
+    return b;
+}
+
+Eigen::MatrixXd ConsistencySystem::Dense() const {
+    const int64_t n = Rows();
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    for (int64_t i = 0; i < n; ++i) {
+        a(i, i) = diag_[static_cast<size_t>(i)];
+        for (int64_t e = row_ptr_[static_cast<size_t>(i)]; e < row_ptr_[static_cast<size_t>(i) + 1]; ++e) {
+            a(i, col_[static_cast<size_t>(e)]) = val_[static_cast<size_t>(e)];
+        }
+    }
+    return a;
+}
+
+}  // namespace utto

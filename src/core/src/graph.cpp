@@ -1,0 +1,310 @@
+#include "utto/core/graph.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "utto/core/error.hpp"
+
+namespace utto {
+namespace {
+
+/// Builds the CSR structure of the symmetric union of directed pairs (src[e], dst[e]).
+SparseGraph SymmetricUnion(const std::vector<int32_t>& src, const std::vector<int32_t>& dst, int64_t n) {
+    SparseGraph g;
+    g.num_vertices = n;
+    std::vector<int64_t> count(static_cast<size_t>(n) + 1, 0);
+    for (size_t e = 0; e < src.size(); ++e) {
+        if (src[e] == dst[e]) continue;
+        ++count[static_cast<size_t>(src[e]) + 1];
+        ++count[static_cast<size_t>(dst[e]) + 1];
+    }
+    std::partial_sum(count.begin(), count.end(), count.begin());
+    std::vector<int32_t> raw(static_cast<size_t>(count.back()));
+    std::vector<int64_t> fill(count.begin(), count.end() - 1);
+    for (size_t e = 0; e < src.size(); ++e) {
+        if (src[e] == dst[e]) continue;
+        raw[static_cast<size_t>(fill[static_cast<size_t>(src[e])]++)] = dst[e];
+        raw[static_cast<size_t>(fill[static_cast<size_t>(dst[e])]++)] = src[e];
+    }
+    std::vector<int64_t> unique_count(static_cast<size_t>(n), 0);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            auto b = raw.begin() + count[static_cast<size_t>(i)], e = raw.begin() + count[static_cast<size_t>(i) + 1];
+            std::sort(b, e);
+            unique_count[static_cast<size_t>(i)] = std::unique(b, e) - b;
+        }
+    });
+    g.row_ptr.assign(static_cast<size_t>(n) + 1, 0);
+    for (int64_t i = 0; i < n; ++i) g.row_ptr[static_cast<size_t>(i) + 1] = g.row_ptr[static_cast<size_t>(i)] + unique_count[static_cast<size_t>(i)];
+    g.col.resize(static_cast<size_t>(g.row_ptr.back()));
+    g.weight.assign(g.col.size(), 0.0f);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            std::copy_n(raw.begin() + count[static_cast<size_t>(i)], unique_count[static_cast<size_t>(i)],
+                        g.col.begin() + g.row_ptr[static_cast<size_t>(i)]);
+        }
+    });
+    return g;
+}
+
+/// Fills g.weight[e] = f(i, j) for every stored entry; f must be symmetric.
+template <typename F>
+void FillWeights(SparseGraph* g, F&& f) {
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, g->num_vertices, 2048), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            for (int64_t e = g->row_ptr[static_cast<size_t>(i)]; e < g->row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+                g->weight[static_cast<size_t>(e)] = f(i, g->col[static_cast<size_t>(e)]);
+            }
+        }
+    });
+}
+
+double Median(std::vector<float> v) {
+    if (v.empty()) return 0.0;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return std::sqrt(static_cast<double>(*mid));
+}
+
+}  // namespace
+
+SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices) {
+    std::vector<int32_t> src, dst;
+    src.reserve(knn.index.size());
+    dst.reserve(knn.index.size());
+    for (int64_t i = 0; i < knn.num_queries; ++i) {
+        for (int j = 0; j < knn.k; ++j) {
+            const int32_t nb = knn.index[static_cast<size_t>(i * knn.k + j)];
+            if (nb < 0) continue;
+            src.push_back(static_cast<int32_t>(i));
+            dst.push_back(nb);
+        }
+    }
+    return SymmetricUnion(src, dst, num_vertices);
+}
+
+double MedianNeighbourDistance(const KnnLists& knn) {
+    std::vector<float> d2;
+    d2.reserve(knn.sqdist.size());
+    for (size_t e = 0; e < knn.index.size(); ++e) {
+        if (knn.index[e] >= 0) d2.push_back(knn.sqdist[e]);
+    }
+    return Median(std::move(d2));
+}
+
+void GeometricGraphOptions::Validate() const {
+    if (k < 1) throw ConfigError("geo.k = " + std::to_string(k) + ": must be >= 1");
+    if (!(sigma >= 0.0)) throw ConfigError("geo.sigma = " + std::to_string(sigma) + ": must be >= 0 (0 = median)");
+}
+
+void FeatureGraphOptions::Validate() const {
+    if (k < 1) throw ConfigError("sem.k = " + std::to_string(k) + ": must be >= 1");
+    if (!(sigma >= 0.0)) throw ConfigError("sem.sigma = " + std::to_string(sigma) + ": must be >= 0 (0 = median)");
+    if (!(radius >= 0.0)) throw ConfigError("sem.radius = " + std::to_string(radius) + ": must be >= 0 (0 = unrestricted)");
+    if (search_dims < 1) throw ConfigError("sem.search_dims = " + std::to_string(search_dims) + ": must be >= 1");
+    if (candidates < 1) throw ConfigError("sem.candidates = " + std::to_string(candidates) + ": must be >= 1");
+}
+
+SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals, const Faces3i& faces,
+                                const GeometricGraphOptions& options) {
+    options.Validate();
+    const int64_t n = positions.rows();
+    SparseGraph g;
+    double sigma = options.sigma;
+    if (options.source == GeometricGraphSource::kMeshEdges) {
+        if (faces.rows() == 0) throw Error("geo.source = mesh: the scene has no faces");
+        std::vector<int32_t> src, dst;
+        for (int64_t f = 0; f < faces.rows(); ++f) {
+            for (int c = 0; c < 3; ++c) {
+                src.push_back(faces(f, c));
+                dst.push_back(faces(f, (c + 1) % 3));
+            }
+        }
+        g = SymmetricUnion(src, dst, n);
+        if (sigma == 0.0) {
+            std::vector<float> d2(g.col.size());
+            FillWeights(&g, [&](int64_t i, int32_t j) { return (positions.row(i) - positions.row(j)).squaredNorm(); });
+            d2.assign(g.weight.begin(), g.weight.end());
+            sigma = Median(std::move(d2));
+        }
+    } else {
+        const KnnLists knn = KnnSelf(positions.data(), n, 3, options.k);
+        g = SymmetrizeKnn(knn, n);
+        if (sigma == 0.0) sigma = MedianNeighbourDistance(knn);
+    }
+    if (sigma <= 0.0) sigma = 1e-3;  // every neighbour coincides: any positive bandwidth gives weight 1
+    g.sigma = sigma;
+    const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
+    const bool have_normals = normals.rows() == n && n > 0;
+    const bool oriented = options.oriented_normals;
+    FillWeights(&g, [&](int64_t i, int32_t j) {
+        const float d2 = (positions.row(i) - positions.row(j)).squaredNorm();
+        float s = std::exp(-d2 * inv_s2);
+        if (have_normals) {
+            const float dot = normals.row(i).dot(normals.row(j));
+            s *= oriented ? std::max(0.0f, dot) : std::abs(dot);
+        }
+        return s;
+    });
+    return g;
+}
+
+SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, const FeatureGraphOptions& options) {
+    options.Validate();
+    const int64_t n = phi.rows();
+    const int e = static_cast<int>(phi.cols());
+    if (positions.rows() != n) {
+        throw Error("feature graph: phi has " + std::to_string(n) + " rows for " + std::to_string(positions.rows()) + " vertices");
+    }
+    std::vector<int32_t> valid;  // compact index -> vertex
+    for (int64_t i = 0; i < n; ++i) {
+        if (phi.row(i).squaredNorm() > 0.0f) valid.push_back(static_cast<int32_t>(i));
+    }
+    const auto m = static_cast<int64_t>(valid.size());
+    const int k = static_cast<int>(std::min<int64_t>(options.k, std::max<int64_t>(m - 1, 0)));
+    KnnLists knn;
+    knn.num_queries = m;
+    knn.k = std::max(k, 1);
+    knn.index.assign(static_cast<size_t>(m) * static_cast<size_t>(knn.k), -1);
+    knn.sqdist.assign(knn.index.size(), 0.0f);
+    auto exact_d2 = [&](int32_t a, int32_t b) { return (phi.row(valid[static_cast<size_t>(a)]) - phi.row(valid[static_cast<size_t>(b)])).squaredNorm(); };
+
+    if (k > 0 && options.radius > 0.0) {
+        Points3f pts(m, 3);
+        for (int64_t a = 0; a < m; ++a) pts.row(a) = positions.row(valid[static_cast<size_t>(a)]);
+        const KdTree tree(pts.data(), m, 3);
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 256), [&](const tbb::blocked_range<int64_t>& r) {
+            std::vector<int32_t> idx;
+            std::vector<float> d2;
+            std::vector<std::pair<float, int32_t>> cand;
+            for (int64_t a = r.begin(); a != r.end(); ++a) {
+                tree.Radius(pts.data() + a * 3, static_cast<float>(options.radius), &idx, &d2);
+                cand.clear();
+                for (int32_t b : idx) {
+                    if (b != a) cand.emplace_back(exact_d2(static_cast<int32_t>(a), b), b);
+                }
+                const size_t take = std::min(cand.size(), static_cast<size_t>(k));
+                std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(take), cand.end());
+                for (size_t t = 0; t < take; ++t) {
+                    knn.index[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].second;
+                    knn.sqdist[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].first;
+                }
+            }
+        });
+    } else if (k > 0) {
+        // Search space: phi itself when small, else its leading principal components.
+        const int p = std::min(e, options.search_dims);
+        MatrixXfR search(m, p);
+        if (p == e) {
+            for (int64_t a = 0; a < m; ++a) search.row(a) = phi.row(valid[static_cast<size_t>(a)]);
+        } else {
+            Eigen::VectorXd mean = Eigen::VectorXd::Zero(e);
+            for (int64_t a = 0; a < m; ++a) mean += phi.row(valid[static_cast<size_t>(a)]).cast<double>().transpose();
+            mean /= static_cast<double>(m);
+            Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(e, e);
+            for (int64_t a = 0; a < m; ++a) {
+                const Eigen::VectorXd x = phi.row(valid[static_cast<size_t>(a)]).cast<double>().transpose() - mean;
+                cov.selfadjointView<Eigen::Lower>().rankUpdate(x);
+            }
+            cov = cov.selfadjointView<Eigen::Lower>();
+            const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+            const Eigen::MatrixXf basis = eig.eigenvectors().rightCols(p).cast<float>();
+            const Eigen::RowVectorXf mu = mean.cast<float>().transpose();
+            tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 4096), [&](const tbb::blocked_range<int64_t>& r) {
+                for (int64_t a = r.begin(); a != r.end(); ++a) search.row(a) = (phi.row(valid[static_cast<size_t>(a)]) - mu) * basis;
+            });
+        }
+        const KdTree tree(search.data(), m, p);
+        const int want = (p == e ? k : k * options.candidates) + 1;
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& r) {
+            std::vector<int32_t> idx(static_cast<size_t>(want));
+            std::vector<float> d2(static_cast<size_t>(want));
+            std::vector<std::pair<float, int32_t>> cand;
+            for (int64_t a = r.begin(); a != r.end(); ++a) {
+                const int found = tree.Knn(search.data() + a * p, want, idx.data(), d2.data());
+                cand.clear();
+                for (int t = 0; t < found; ++t) {
+                    const int32_t b = idx[static_cast<size_t>(t)];
+                    if (b != a) cand.emplace_back(p == e ? d2[static_cast<size_t>(t)] : exact_d2(static_cast<int32_t>(a), b), b);
+                }
+                const size_t take = std::min(cand.size(), static_cast<size_t>(k));
+                std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(take), cand.end());
+                for (size_t t = 0; t < take; ++t) {
+                    knn.index[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].second;
+                    knn.sqdist[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].first;
+                }
+            }
+        });
+    }
+    // Back to vertex indices.
+    for (int32_t& idx : knn.index) {
+        if (idx >= 0) idx = valid[static_cast<size_t>(idx)];
+    }
+    KnnLists global;
+    global.num_queries = n;
+    global.k = knn.k;
+    global.index.assign(static_cast<size_t>(n) * static_cast<size_t>(knn.k), -1);
+    global.sqdist.assign(global.index.size(), 0.0f);
+    for (int64_t a = 0; a < m; ++a) {
+        const size_t src = static_cast<size_t>(a) * static_cast<size_t>(knn.k);
+        const size_t dst = static_cast<size_t>(valid[static_cast<size_t>(a)]) * static_cast<size_t>(knn.k);
+        std::copy_n(knn.index.begin() + static_cast<std::ptrdiff_t>(src), knn.k, global.index.begin() + static_cast<std::ptrdiff_t>(dst));
+        std::copy_n(knn.sqdist.begin() + static_cast<std::ptrdiff_t>(src), knn.k, global.sqdist.begin() + static_cast<std::ptrdiff_t>(dst));
+    }
+    SparseGraph g = SymmetrizeKnn(global, n);
+    double sigma = options.sigma > 0.0 ? options.sigma : MedianNeighbourDistance(global);
+    if (sigma <= 0.0) sigma = 1e-6;
+    g.sigma = sigma;
+    const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
+    FillWeights(&g, [&](int64_t i, int32_t j) { return std::exp(-(phi.row(i) - phi.row(j)).squaredNorm() * inv_s2); });
+    return g;
+}
+
+Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented) {
+    const int64_t n = positions.rows();
+    Points3f normals = Points3f::Zero(n, 3);
+    if (faces.rows() > 0) {
+        for (int64_t f = 0; f < faces.rows(); ++f) {
+            const Eigen::Vector3f a = positions.row(faces(f, 0)), b = positions.row(faces(f, 1)), c = positions.row(faces(f, 2));
+            const Eigen::RowVector3f area_normal = (b - a).cross(c - a).transpose();  // |.| = 2 * area
+            for (int j = 0; j < 3; ++j) normals.row(faces(f, j)) += area_normal;
+        }
+        *oriented = true;
+    } else {
+        const KnnLists knn = KnnSelf(positions.data(), n, 3, std::max(k, 3));
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& r) {
+            for (int64_t i = r.begin(); i != r.end(); ++i) {
+                Eigen::Vector3d mean = positions.row(i).cast<double>().transpose();
+                int cnt = 1;
+                for (int j = 0; j < knn.k; ++j) {
+                    const int32_t nb = knn.index[static_cast<size_t>(i * knn.k + j)];
+                    if (nb >= 0) { mean += positions.row(nb).cast<double>().transpose(); ++cnt; }
+                }
+                mean /= cnt;
+                Eigen::Matrix3d cov = (positions.row(i).cast<double>().transpose() - mean) *
+                                      (positions.row(i).cast<double>().transpose() - mean).transpose();
+                for (int j = 0; j < knn.k; ++j) {
+                    const int32_t nb = knn.index[static_cast<size_t>(i * knn.k + j)];
+                    if (nb < 0) continue;
+                    const Eigen::Vector3d d = positions.row(nb).cast<double>().transpose() - mean;
+                    cov += d * d.transpose();
+                }
+                const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+                normals.row(i) = eig.eigenvectors().col(0).cast<float>().transpose();
+            }
+        });
+        *oriented = false;
+    }
+    for (int64_t i = 0; i < n; ++i) {
+        const float len = normals.row(i).norm();
+        if (len > 0.0f) normals.row(i) /= len; else normals.row(i) << 0.0f, 0.0f, 1.0f;
+    }
+    return normals;
+}
+
+}  // namespace utto

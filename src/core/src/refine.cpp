@@ -1,0 +1,117 @@
+#include "utto/core/refine.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "utto/core/consistency_system.hpp"
+#include "utto/core/error.hpp"
+#include "utto/core/prototypes.hpp"
+
+namespace utto {
+namespace {
+double Seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+}  // namespace
+
+void RefineOptions::Validate() const {
+    tta.Validate();
+    weight.Validate();
+    geo.Validate();
+    sem.Validate();
+    cg.Validate();
+    if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+    if (!(lambda_g >= 0.0)) throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
+    if (!(lambda_s >= 0.0)) throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
+}
+
+RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
+    opt.Validate();
+    if (!in.positions || !in.prototypes) throw Error("Refine: positions and prototypes are required");
+    const int64_t n = in.positions->rows();
+    if (n == 0) throw Error("Refine: the scene has no vertices");
+    for (const FeatureView& v : in.views) {
+        if (v.rows != n) throw Error("Refine: a view has " + std::to_string(v.rows) + " rows for " + std::to_string(n) + " vertices");
+    }
+    if (in.phi && in.phi->rows() > 0 && in.phi->rows() != n) {
+        throw Error("Refine: phi has " + std::to_string(in.phi->rows()) + " rows for " + std::to_string(n) + " vertices");
+    }
+    RefineResult r;
+
+    // §2.1 aggregation, reliability and weights.
+    auto t0 = std::chrono::steady_clock::now();
+    TtaResult tta = AggregateViews(in.views, *in.prototypes, opt.tta);
+    r.reliability = std::move(tta.reliability);
+    r.weights.resize(static_cast<size_t>(n));
+    for (int64_t v = 0; v < n; ++v) r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
+    r.unary = std::move(tta.unary);
+    r.timings.tta_s = Seconds(t0);
+
+    // §2.2 scene-adaptive prototypes and Y~.
+    t0 = std::chrono::steady_clock::now();
+    if (opt.eta > 0.0) {
+        SceneAdaptiveResult adapted = SceneAdaptivePrototypes(tta.mean_embedding, r.unary, r.weights, *in.prototypes, opt.eta);
+        r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
+        r.prototype_support = std::move(adapted.support);
+    } else {
+        r.adapted_unary = r.unary;
+    }
+    tta.mean_embedding.resize(0, 0);
+    r.timings.prototypes_s = Seconds(t0);
+
+    // §2.3 graphs and the system.
+    t0 = std::chrono::steady_clock::now();
+    const Faces3i no_faces;
+    const Faces3i& faces = in.faces ? *in.faces : no_faces;
+    Points3f estimated;
+    GeometricGraphOptions geo = opt.geo;
+    const Points3f* normals = in.normals;
+    if (!normals || normals->rows() != n) {
+        bool oriented = true;
+        estimated = EstimateNormals(*in.positions, faces, geo.k, &oriented);
+        geo.oriented_normals = oriented;
+        normals = &estimated;
+    }
+    SparseGraph g_geo, g_sem;
+    if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(*in.positions, *normals, faces, geo);
+    if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) g_sem = BuildFeatureGraph(*in.phi, *in.positions, opt.sem);
+    r.geo_edges = g_geo.NumEdges();
+    r.sem_edges = g_sem.NumEdges();
+    r.geo_sigma = g_geo.sigma;
+    r.sem_sigma = g_sem.sigma;
+    const ConsistencySystem system(r.weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
+    r.timings.graphs_s = Seconds(t0);
+
+    // Solve from the warm start Y~.
+    t0 = std::chrono::steady_clock::now();
+    const MatrixXdR b = system.RightHandSide(r.adapted_unary);
+    MatrixXdR x = r.adapted_unary.cast<double>();
+    CgWorkspace work;
+    r.solve = BlockCg(system, b, x, work, opt.cg);
+    if (!r.solve.IsUsable()) throw Error("UTTO solve failed: " + r.solve.BriefReport());
+    r.timings.solve_s = Seconds(t0);
+
+    // The exact solution lies on the simplex (A 1 = w); remove the solver's round-off so outputs do.
+    const int64_t c = x.cols();
+    r.probs.resize(n, c);
+    r.labels.resize(static_cast<size_t>(n));
+    r.confidence.resize(static_cast<size_t>(n));
+    std::vector<double> deviation(static_cast<size_t>(n));
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
+        auto row = x.row(v);
+        deviation[static_cast<size_t>(v)] = std::abs(row.sum() - 1.0);
+        row = row.cwiseMax(0.0);
+        const double s = row.sum();
+        if (s > 0.0) row /= s; else row.setConstant(1.0 / static_cast<double>(c));
+        r.probs.row(v) = row.cast<float>();
+        Eigen::Index best = 0;
+        r.confidence[static_cast<size_t>(v)] = r.probs.row(v).maxCoeff(&best);
+        r.labels[static_cast<size_t>(v)] = static_cast<int32_t>(best);
+    });
+    for (double dv : deviation) r.simplex_deviation = std::max(r.simplex_deviation, dv);
+    return r;
+}
+
+}  // namespace utto

@@ -1,0 +1,138 @@
+#include "utto/core/cg.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+
+#include "utto/core/consistency_system.hpp"
+#include "utto/core/graph.hpp"
+
+namespace utto {
+namespace {
+
+struct Problem {
+    std::vector<float> w;
+    SparseGraph geo, sem;
+    Points3f positions;
+};
+
+Problem RandomProblem(int64_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Problem p;
+    p.positions.resize(n, 3);
+    for (int64_t i = 0; i < n; ++i) p.positions.row(i) << u(rng), u(rng), u(rng);
+    p.w.resize(static_cast<size_t>(n));
+    for (float& x : p.w) x = 0.05f + 0.95f * u(rng) * u(rng);
+    GeometricGraphOptions go;
+    go.k = 5;
+    p.geo = BuildGeometricGraph(p.positions, Points3f(), Faces3i(), go);
+    FeatureGraphOptions so;
+    so.k = 4;
+    p.sem = BuildFeatureGraph(MatrixXfR::Random(n, 5), p.positions, so);
+    return p;
+}
+
+TEST(ConsistencySystem, DenseFormIsWPlusLaplacians) {
+    const Problem p = RandomProblem(60, 1);
+    const ConsistencySystem sys(p.w, p.geo, 1.3, p.sem, 0.7);
+    const Eigen::MatrixXd a = sys.Dense();
+    Eigen::MatrixXd want = Eigen::MatrixXd::Zero(60, 60);
+    for (int i = 0; i < 60; ++i) want(i, i) = p.w[static_cast<size_t>(i)];
+    for (const auto& [g, lambda] : {std::pair{&p.geo, 1.3}, std::pair{&p.sem, 0.7}}) {
+        for (int i = 0; i < 60; ++i) {
+            for (int64_t e = g->row_ptr[static_cast<size_t>(i)]; e < g->row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+                const int j = g->col[static_cast<size_t>(e)];
+                const double s = lambda * g->weight[static_cast<size_t>(e)];
+                want(i, j) -= s;
+                want(i, i) += s;
+            }
+        }
+    }
+    EXPECT_LT((a - want).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((a - a.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+    // A 1 = w: the Laplacians vanish on constants (this is why X* rows sum to one).
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(60);
+    for (int i = 0; i < 60; ++i) EXPECT_NEAR((a * ones)[i], p.w[static_cast<size_t>(i)], 1e-12);
+}
+
+TEST(BlockCg, MatchesDenseLdltOnRandomGraphs) {
+    for (uint32_t seed : {2u, 3u, 4u}) {
+        const int64_t n = 150;
+        const Problem p = RandomProblem(n, seed);
+        const ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
+        // Right-hand sides W Y with random rows of Y on the simplex.
+        MatrixXfR y = MatrixXfR::Random(n, 7).cwiseAbs();
+        for (int64_t i = 0; i < n; ++i) y.row(i) /= y.row(i).sum();
+        const MatrixXdR b = sys.RightHandSide(y);
+        MatrixXdR x = y.cast<double>();
+        CgWorkspace work;
+        CgOptions opt;
+        opt.relative_tolerance = 1e-12;
+        const CgSummary s = BlockCg(sys, b, x, work, opt);
+        EXPECT_EQ(s.termination, CgTermination::kConverged) << s.BriefReport();
+        EXPECT_LE(s.relative_residual, 1e-12);
+        const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
+        EXPECT_LT((Eigen::MatrixXd(x) - dense).cwiseAbs().maxCoeff(), 1e-9);
+        for (int64_t i = 0; i < n; ++i) {
+            EXPECT_NEAR(x.row(i).sum(), 1.0, 1e-6);  // rows on the simplex (Y itself is float)
+            EXPECT_GE(x.row(i).minCoeff(), -1e-12);
+        }
+    }
+}
+
+TEST(BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
+    const Problem p = RandomProblem(400, 5);
+    const ConsistencySystem sys(p.w, p.geo, 5.0, p.sem, 5.0);
+    MatrixXfR y = MatrixXfR::Random(400, 3).cwiseAbs();
+    const MatrixXdR b = sys.RightHandSide(y);
+    CgWorkspace work;
+    CgOptions opt;
+    opt.max_iterations = 2;
+    MatrixXdR x = MatrixXdR::Zero(400, 3);
+    CgSummary s = BlockCg(sys, b, x, work, opt);
+    EXPECT_EQ(s.termination, CgTermination::kMaxIterations);
+    EXPECT_EQ(s.iterations, 2);
+    EXPECT_GT(s.relative_residual, opt.relative_tolerance);
+    opt.max_iterations = 1000;
+    MatrixXdR cold = MatrixXdR::Zero(400, 3);
+    const CgSummary cs = BlockCg(sys, b, cold, work, opt);
+    MatrixXdR warm = cold;  // start at the solution: no iterations needed
+    const CgSummary ws = BlockCg(sys, b, warm, work, opt);
+    EXPECT_EQ(cs.termination, CgTermination::kConverged);
+    EXPECT_EQ(ws.iterations, 0);
+    EXPECT_GT(cs.iterations, 3);
+}
+
+/// An indefinite operator: CG must name the breakdown instead of returning garbage as converged.
+class Indefinite final : public BlockOperator {
+public:
+    [[nodiscard]] int64_t Rows() const override { return 2; }
+    void Apply(const MatrixXdR& x, MatrixXdR& y) const override {
+        y.row(0) = x.row(0);
+        y.row(1) = -x.row(1);
+    }
+    void Precondition(const MatrixXdR& r, MatrixXdR& z) const override { z = r; }
+};
+
+TEST(BlockCg, DetectsBreakdown) {
+    MatrixXdR b(2, 1);
+    b << 1.0, 1.0;
+    MatrixXdR x = MatrixXdR::Zero(2, 1);
+    CgWorkspace work;
+    const CgSummary s = BlockCg(Indefinite(), b, x, work, CgOptions());
+    EXPECT_EQ(s.termination, CgTermination::kBreakdown);
+    EXPECT_FALSE(s.IsUsable());
+    EXPECT_NE(s.BriefReport().find("breakdown"), std::string::npos);
+}
+
+TEST(BlockCg, ColumnDotsAreReproducible) {
+    MatrixXdR a = MatrixXdR::Random(10000, 5), b = MatrixXdR::Random(10000, 5);
+    const Eigen::VectorXd d1 = ColumnDots(a, b), d2 = ColumnDots(a, b);
+    EXPECT_EQ(d1, d2);
+    for (int c = 0; c < 5; ++c) EXPECT_NEAR(d1[c], a.col(c).dot(b.col(c)), 1e-9);
+}
+
+}  // namespace
+}  // namespace utto

@@ -1,0 +1,164 @@
+#include "utto/core/graph.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+namespace utto {
+namespace {
+
+Points3f RandomPositions(int64_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Points3f p(n, 3);
+    for (int64_t i = 0; i < n; ++i) p.row(i) << u(rng), u(rng), u(rng);
+    return p;
+}
+
+float Weight(const SparseGraph& g, int64_t i, int32_t j) {
+    for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+        if (g.col[static_cast<size_t>(e)] == j) return g.weight[static_cast<size_t>(e)];
+    }
+    return -1.0f;
+}
+
+TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
+    const int64_t n = 400;
+    const Points3f p = RandomPositions(n, 3);
+    Points3f normals(n, 3);
+    std::mt19937 rng(9);
+    std::normal_distribution<float> g01;
+    for (int64_t i = 0; i < n; ++i) {
+        normals.row(i) << g01(rng), g01(rng), std::abs(g01(rng)) + 1.0f;
+        normals.row(i).normalize();
+    }
+    GeometricGraphOptions opt;
+    opt.k = 6;
+    const SparseGraph g = BuildGeometricGraph(p, normals, Faces3i(), opt);
+    const KnnLists knn = KnnSelf(p.data(), n, 3, 6);
+    EXPECT_NEAR(g.sigma, MedianNeighbourDistance(knn), 1e-12);
+    std::set<std::pair<int, int>> expected;
+    for (int64_t i = 0; i < n; ++i) {
+        for (int j = 0; j < 6; ++j) {
+            const int nb = knn.index[static_cast<size_t>(i * 6 + j)];
+            expected.insert({static_cast<int>(i), nb});
+            expected.insert({nb, static_cast<int>(i)});
+        }
+    }
+    EXPECT_EQ(static_cast<size_t>(g.col.size()), expected.size());
+    for (const auto& [i, j] : expected) {
+        const float w = Weight(g, i, j);
+        ASSERT_GE(w, 0.0f) << i << "-" << j << " missing";
+        const double d2 = (p.row(i) - p.row(j)).squaredNorm();
+        const double want = std::exp(-d2 / (g.sigma * g.sigma)) * std::max(0.0f, normals.row(i).dot(normals.row(j)));
+        EXPECT_NEAR(w, want, 1e-6);
+        EXPECT_EQ(w, Weight(g, j, i));
+    }
+}
+
+TEST(Graph, MeshEdgeGraph) {
+    Points3f p(4, 3);
+    p << 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0;
+    Faces3i f(2, 3);
+    f << 0, 1, 2, 1, 3, 2;
+    GeometricGraphOptions opt;
+    opt.source = GeometricGraphSource::kMeshEdges;
+    const SparseGraph g = BuildGeometricGraph(p, Points3f(), f, opt);
+    EXPECT_EQ(g.NumEdges(), 5);  // 6 half-edges, the diagonal 1-2 shared
+    EXPECT_LT(Weight(g, 0, 3), 0.0f);
+    EXPECT_NEAR(g.sigma, 1.0, 1e-9);  // median edge length (four of length 1, one sqrt 2)
+}
+
+TEST(Graph, FeatureGraphExactInLowDimensionsAndSkipsUnseenVertices) {
+    const int64_t n = 300;
+    const Points3f p = RandomPositions(n, 4);
+    MatrixXfR phi = MatrixXfR::Random(n, 6);
+    for (int64_t i = 0; i < n; i += 10) phi.row(i).setZero();  // unseen
+    FeatureGraphOptions opt;
+    opt.k = 5;
+    const SparseGraph g = BuildFeatureGraph(phi, p, opt);
+    for (int64_t i = 0; i < n; i += 10) EXPECT_EQ(g.row_ptr[static_cast<size_t>(i) + 1], g.row_ptr[static_cast<size_t>(i)]);
+    // Vertex 1's brute-force 5 nearest seen vertices are all neighbours.
+    std::vector<std::pair<float, int32_t>> all;
+    for (int64_t j = 0; j < n; ++j) {
+        if (j != 1 && j % 10 != 0) all.emplace_back((phi.row(1) - phi.row(j)).squaredNorm(), static_cast<int32_t>(j));
+    }
+    std::sort(all.begin(), all.end());
+    for (int t = 0; t < 5; ++t) {
+        const float w = Weight(g, 1, all[static_cast<size_t>(t)].second);
+        EXPECT_NEAR(w, std::exp(-all[static_cast<size_t>(t)].first / (g.sigma * g.sigma)), 1e-6);
+    }
+}
+
+TEST(Graph, ApproximateFeatureKnnRecallOnClusteredData) {
+    // 64-D features on a few clusters: the PCA search with re-ranking must find most true neighbours.
+    const int64_t n = 3000;
+    const int e = 64;
+    std::mt19937 rng(2);
+    std::normal_distribution<float> g01;
+    MatrixXfR centers(12, e);
+    for (int64_t i = 0; i < centers.size(); ++i) centers.data()[i] = 3.0f * g01(rng);
+    MatrixXfR phi(n, e);
+    for (int64_t i = 0; i < n; ++i) {
+        phi.row(i) = centers.row(i % 12);
+        for (int d = 0; d < e; ++d) phi(i, d) += 0.3f * g01(rng);
+    }
+    FeatureGraphOptions opt;
+    opt.k = 10;
+    const SparseGraph g = BuildFeatureGraph(phi, RandomPositions(n, 1), opt);
+    // Found neighbours must be as close as the exact ones (within 15% on average) and from the same cluster.
+    double found_d = 0, exact_d = 0;
+    int same = 0, found = 0;
+    for (int64_t i = 0; i < n; i += 97) {
+        std::vector<float> all;
+        for (int64_t j = 0; j < n; ++j) if (j != i) all.push_back((phi.row(i) - phi.row(j)).norm());
+        std::sort(all.begin(), all.end());
+        for (int t = 0; t < 10; ++t) exact_d += all[static_cast<size_t>(t)];
+        int row_found = 0;
+        for (int64_t q = g.row_ptr[static_cast<size_t>(i)]; q < g.row_ptr[static_cast<size_t>(i) + 1]; ++q) {
+            const int32_t j = g.col[static_cast<size_t>(q)];
+            const float dist = (phi.row(i) - phi.row(j)).norm();
+            same += (j % 12 == i % 12) ? 1 : 0;
+            ++found;
+            if (row_found < 10) { found_d += dist; ++row_found; }
+        }
+    }
+    EXPECT_GT(static_cast<double>(same) / found, 0.99);
+    EXPECT_LT(found_d / exact_d, 1.15) << "approximate neighbours are too far";
+}
+
+TEST(Graph, FeatureGraphRadiusRestriction) {
+    const int64_t n = 500;
+    const Points3f p = RandomPositions(n, 8);
+    const MatrixXfR phi = MatrixXfR::Random(n, 4);
+    FeatureGraphOptions opt;
+    opt.k = 5;
+    opt.radius = 0.2;
+    const SparseGraph g = BuildFeatureGraph(phi, p, opt);
+    ASSERT_GT(g.NumEdges(), 0);
+    for (int64_t i = 0; i < n; ++i) {
+        for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+            EXPECT_LE((p.row(i) - p.row(g.col[static_cast<size_t>(e)])).norm(), 0.2f + 1e-6f);
+        }
+    }
+}
+
+TEST(Graph, EstimatedNormalsOfAPlane) {
+    const int64_t n = 500;
+    Points3f p = RandomPositions(n, 6);
+    p.col(2).setConstant(0.5f);
+    bool oriented = true;
+    const Points3f nrm = EstimateNormals(p, Faces3i(), 8, &oriented);
+    EXPECT_FALSE(oriented);
+    for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(std::abs(nrm(i, 2)), 1.0f, 1e-4f);
+    Faces3i f(1, 3);
+    f << 0, 1, 2;
+    const Points3f fn = EstimateNormals(p, f, 8, &oriented);
+    EXPECT_TRUE(oriented);
+    EXPECT_NEAR(std::abs(fn(0, 2)), 1.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace utto

@@ -1,0 +1,73 @@
+#include "utto/core/knn.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace utto {
+namespace {
+
+std::vector<float> RandomPoints(int64_t n, int dim, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<float> p(static_cast<size_t>(n * dim));
+    for (float& x : p) x = u(rng);
+    return p;
+}
+
+float Dist2(const float* a, const float* b, int dim) {
+    float s = 0;
+    for (int d = 0; d < dim; ++d) s += (a[d] - b[d]) * (a[d] - b[d]);
+    return s;
+}
+
+TEST(Knn, SelfKnnMatchesBruteForce) {
+    for (int dim : {3, 8}) {
+        const int64_t n = 700;
+        const int k = 10;
+        const auto pts = RandomPoints(n, dim, 11u + static_cast<uint32_t>(dim));
+        const KnnLists knn = KnnSelf(pts.data(), n, dim, k);
+        for (int64_t i = 0; i < n; ++i) {
+            std::vector<std::pair<float, int32_t>> all;
+            for (int64_t j = 0; j < n; ++j) {
+                if (j != i) all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)], &pts[static_cast<size_t>(j * dim)], dim), static_cast<int32_t>(j));
+            }
+            std::sort(all.begin(), all.end());
+            for (int j = 0; j < k; ++j) {
+                EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].second) << "query " << i;
+                EXPECT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-5f);
+            }
+        }
+    }
+}
+
+TEST(Knn, RadiusMatchesBruteForce) {
+    const int64_t n = 2000;
+    const auto pts = RandomPoints(n, 3, 5);
+    const KdTree tree(pts.data(), n, 3);
+    const float q[3] = {0.1f, -0.2f, 0.3f};
+    std::vector<int32_t> idx;
+    std::vector<float> d2;
+    tree.Radius(q, 0.3f, &idx, &d2);
+    std::vector<int32_t> brute;
+    for (int64_t j = 0; j < n; ++j) {
+        if (Dist2(q, &pts[static_cast<size_t>(j * 3)], 3) <= 0.09f) brute.push_back(static_cast<int32_t>(j));
+    }
+    std::sort(idx.begin(), idx.end());
+    EXPECT_EQ(idx, brute);
+    EXPECT_GT(brute.size(), 10u);
+}
+
+TEST(Knn, FewerPointsThanK) {
+    const auto pts = RandomPoints(3, 3, 1);
+    const KnnLists knn = KnnSelf(pts.data(), 3, 3, 5);
+    for (int64_t i = 0; i < 3; ++i) {
+        EXPECT_GE(knn.index[static_cast<size_t>(i * 5)], 0);
+        EXPECT_GE(knn.index[static_cast<size_t>(i * 5 + 1)], 0);
+        EXPECT_EQ(knn.index[static_cast<size_t>(i * 5 + 2)], -1);
+    }
+}
+
+}  // namespace
+}  // namespace utto

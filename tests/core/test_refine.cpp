@@ -1,0 +1,139 @@
+#include "utto/core/refine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "utto/core/error.hpp"
+
+namespace utto {
+namespace {
+
+/// A planted problem: points on a plane strip in four piecewise-constant label regions; every view
+/// embeds a vertex as its class prototype plus noise that is partly shared across views (the
+/// backbone's systematic error) and partly per view.
+struct Planted {
+    Points3f positions;
+    std::vector<int> truth;
+    MatrixXfR prototypes;
+    std::vector<MatrixXfR> views;
+    MatrixXfR phi;
+};
+
+Planted MakePlanted(uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g;
+    const int nx = 80, ny = 30, c = 4, d = 16, m = 6;
+    Planted p;
+    p.positions.resize(nx * ny, 3);
+    for (int i = 0; i < nx; ++i) {
+        for (int j = 0; j < ny; ++j) {
+            p.positions.row(i * ny + j) << 0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f;
+            p.truth.push_back(i * c / nx);
+        }
+    }
+    p.prototypes.resize(c, d);
+    for (int64_t i = 0; i < p.prototypes.size(); ++i) p.prototypes.data()[i] = g(rng);
+    p.prototypes.rowwise().normalize();
+    const int64_t n = p.positions.rows();
+    MatrixXfR shared(n, d);
+    for (int64_t i = 0; i < shared.size(); ++i) shared.data()[i] = 0.5f * g(rng);
+    for (int v = 0; v < m; ++v) {
+        MatrixXfR h(n, d);
+        for (int64_t i = 0; i < n; ++i) {
+            h.row(i) = p.prototypes.row(p.truth[static_cast<size_t>(i)]) + shared.row(i);
+            for (int k = 0; k < d; ++k) h(i, k) += 0.4f * g(rng);
+        }
+        p.views.push_back(std::move(h));
+    }
+    // phi: a noisy one-hot of the region, like an image encoder that sees object boundaries.
+    p.phi = MatrixXfR::Zero(n, c);
+    for (int64_t i = 0; i < n; ++i) {
+        p.phi(i, p.truth[static_cast<size_t>(i)]) = 1.0f;
+        for (int k = 0; k < c; ++k) p.phi(i, k) += 0.3f * g(rng);
+    }
+    return p;
+}
+
+double Accuracy(const MatrixXfR& probs, const std::vector<int>& truth) {
+    int ok = 0;
+    for (int64_t i = 0; i < probs.rows(); ++i) {
+        Eigen::Index best = 0;
+        probs.row(i).maxCoeff(&best);
+        ok += best == truth[static_cast<size_t>(i)] ? 1 : 0;
+    }
+    return static_cast<double>(ok) / static_cast<double>(probs.rows());
+}
+
+TEST(Refine, PlantedProblemIsMeasurablyImproved) {
+    const Planted p = MakePlanted(42);
+    std::vector<FeatureView> fv;
+    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
+    RefineInputs in;
+    in.positions = &p.positions;
+    in.views = fv;
+    in.prototypes = &p.prototypes;
+    in.phi = &p.phi;
+    RefineOptions opt;
+    opt.tta.tau = 10.0;
+    const RefineResult r = Refine(in, opt);
+    const double unary = Accuracy(r.unary, p.truth), refined = Accuracy(r.probs, p.truth);
+    EXPECT_LT(unary, 0.9) << "the planted problem must be hard for the unary";
+    EXPECT_GT(refined, unary + 0.05) << "unary " << unary << " refined " << refined;
+    EXPECT_EQ(r.solve.termination, CgTermination::kConverged) << r.solve.BriefReport();
+    EXPECT_GT(r.geo_edges, 0);
+    EXPECT_GT(r.sem_edges, 0);
+    for (int64_t i = 0; i < r.probs.rows(); ++i) {
+        EXPECT_NEAR(r.probs.row(i).cast<double>().sum(), 1.0, 1e-6);
+        EXPECT_GE(r.probs.row(i).minCoeff(), -1e-9);
+    }
+    EXPECT_LT(r.simplex_deviation, 1e-4);  // the raw CG solution is already (nearly) on the simplex
+    // Uncertainty is structured: unary mistakes have lower reliability on average.
+    double rho_ok = 0, rho_bad = 0;
+    int n_ok = 0, n_bad = 0;
+    for (int64_t i = 0; i < r.unary.rows(); ++i) {
+        Eigen::Index best = 0;
+        r.unary.row(i).maxCoeff(&best);
+        if (best == p.truth[static_cast<size_t>(i)]) { rho_ok += r.reliability[static_cast<size_t>(i)]; ++n_ok; }
+        else { rho_bad += r.reliability[static_cast<size_t>(i)]; ++n_bad; }
+    }
+    EXPECT_GT(rho_ok / n_ok, rho_bad / n_bad);
+}
+
+TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
+    const Planted p = MakePlanted(3);
+    std::vector<FeatureView> fv;
+    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
+    RefineInputs in;
+    in.positions = &p.positions;
+    in.views = fv;
+    in.prototypes = &p.prototypes;
+    RefineOptions opt;
+    opt.lambda_g = 0.0;
+    opt.lambda_s = 0.0;
+    opt.eta = 0.0;
+    const RefineResult r = Refine(in, opt);
+    EXPECT_LT((r.probs - r.unary).cwiseAbs().maxCoeff(), 1e-5f);  // W X = W Y has X = Y
+}
+
+TEST(Refine, RejectsBadShapesAndOptions) {
+    const Planted p = MakePlanted(1);
+    std::vector<FeatureView> fv = {{p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
+    RefineInputs in;
+    in.positions = &p.positions;
+    in.views = fv;
+    in.prototypes = &p.prototypes;
+    EXPECT_THROW(Refine(in, RefineOptions()), Error);
+    fv[0].rows = p.views[0].rows();
+    RefineOptions bad;
+    bad.lambda_g = -1;
+    try {
+        Refine(in, bad);
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("lambda_g = -1"), std::string::npos);
+    }
+}
+
+}  // namespace
+}  // namespace utto

@@ -1,0 +1,162 @@
+#include "utto/core/tta.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "utto/core/error.hpp"
+#include "utto/core/prototypes.hpp"
+
+namespace utto {
+namespace {
+
+/// Straightforward per-vertex implementation of METHOD §2.1, used as the oracle.
+struct Naive {
+    std::vector<std::vector<double>> unary, pbar;
+    std::vector<double> rho_agree, rho_entropy, rho_mi;
+};
+
+std::vector<double> Softmax(const std::vector<double>& z) {
+    double mx = z[0];
+    for (double v : z) mx = std::max(mx, v);
+    std::vector<double> p(z.size());
+    double s = 0;
+    for (size_t i = 0; i < z.size(); ++i) s += (p[i] = std::exp(z[i] - mx));
+    for (double& v : p) v /= s;
+    return p;
+}
+
+std::vector<double> CosLogits(const float* h, const MatrixXfR& t, double tau) {
+    const int64_t d = t.cols();
+    double hn = 0;
+    for (int64_t k = 0; k < d; ++k) hn += double{h[k]} * h[k];
+    hn = std::sqrt(hn);
+    std::vector<double> z(static_cast<size_t>(t.rows()));
+    for (int64_t c = 0; c < t.rows(); ++c) {
+        double dot = 0;
+        for (int64_t k = 0; k < d; ++k) dot += double{h[k]} * t(c, k);
+        z[static_cast<size_t>(c)] = tau * dot / hn;
+    }
+    return z;
+}
+
+double H(const std::vector<double>& p) {
+    double h = 0;
+    for (double v : p) if (v > 0) h -= v * std::log(v);
+    return h;
+}
+
+Naive NaiveTta(const std::vector<MatrixXfR>& views, const MatrixXfR& t, double tau) {
+    Naive out;
+    const int64_t n = views[0].rows(), c = t.rows();
+    const double m = static_cast<double>(views.size());
+    for (int64_t v = 0; v < n; ++v) {
+        std::vector<double> pbar(static_cast<size_t>(c), 0.0), mean(static_cast<size_t>(t.cols()), 0.0);
+        std::vector<int> amax;
+        double hsum = 0;
+        for (const MatrixXfR& view : views) {
+            const auto p = Softmax(CosLogits(view.row(v).data(), t, tau));
+            amax.push_back(static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin()));
+            for (int64_t k = 0; k < c; ++k) pbar[static_cast<size_t>(k)] += p[static_cast<size_t>(k)] / m;
+            for (int64_t k = 0; k < t.cols(); ++k) mean[static_cast<size_t>(k)] += view(v, k) / m;
+            hsum += H(p);
+        }
+        std::vector<float> meanf(mean.begin(), mean.end());
+        out.unary.push_back(Softmax(CosLogits(meanf.data(), t, tau)));
+        const int best = static_cast<int>(std::max_element(pbar.begin(), pbar.end()) - pbar.begin());
+        const double agree = static_cast<double>(std::count(amax.begin(), amax.end(), best)) / m;
+        out.rho_agree.push_back(agree * pbar[static_cast<size_t>(best)]);
+        out.rho_entropy.push_back(1.0 - H(pbar) / std::log(static_cast<double>(c)));
+        out.rho_mi.push_back(1.0 - (H(pbar) - hsum / m) / std::log(static_cast<double>(c)));
+        out.pbar.push_back(pbar);
+    }
+    return out;
+}
+
+TEST(Tta, MatchesTheNaiveDefinitionForEveryReliabilityMode) {
+    std::mt19937 rng(7);
+    std::normal_distribution<float> g;
+    const int64_t n = 100, d = 12, c = 5;
+    MatrixXfR t(c, d);
+    for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+    t.rowwise().normalize();
+    std::vector<MatrixXfR> views(4, MatrixXfR(n, d));
+    for (auto& v : views) for (int64_t i = 0; i < v.size(); ++i) v.data()[i] = g(rng);
+    std::vector<FeatureView> fv;
+    for (const auto& v : views) fv.push_back({v.data(), n, d});
+    const Naive want = NaiveTta(views, t, 10.0);
+    for (auto mode : {ReliabilityMode::kAgreement, ReliabilityMode::kEntropy, ReliabilityMode::kMutualInformation}) {
+        TtaOptions opt;
+        opt.tau = 10.0;
+        opt.reliability = mode;
+        const TtaResult got = AggregateViews(fv, t, opt);
+        for (int64_t v = 0; v < n; ++v) {
+            for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(got.unary(v, k), want.unary[static_cast<size_t>(v)][static_cast<size_t>(k)], 2e-5);
+            const double rho = mode == ReliabilityMode::kAgreement ? want.rho_agree[static_cast<size_t>(v)]
+                             : mode == ReliabilityMode::kEntropy   ? want.rho_entropy[static_cast<size_t>(v)]
+                                                                   : want.rho_mi[static_cast<size_t>(v)];
+            EXPECT_NEAR(got.reliability[static_cast<size_t>(v)], std::clamp(rho, 0.0, 1.0), 2e-5);
+            for (int64_t k = 0; k < d; ++k) {
+                const double mean = (views[0](v, k) + views[1](v, k) + views[2](v, k) + views[3](v, k)) / 4.0;
+                EXPECT_NEAR(got.mean_embedding(v, k), mean, 1e-5);
+            }
+        }
+    }
+}
+
+TEST(Tta, HandComputedAgreement) {
+    // T = e1, e2. Vertex 0: three views say class 0, one says class 1.
+    MatrixXfR t(2, 2);
+    t << 1, 0, 0, 1;
+    const std::vector<std::array<float, 2>> h = {{1, 0}, {1, 0}, {1, 0}, {0, 1}};
+    std::vector<MatrixXfR> views;
+    std::vector<FeatureView> fv;
+    for (const auto& x : h) views.emplace_back(MatrixXfR{{x[0], x[1]}});
+    for (const auto& v : views) fv.push_back({v.data(), 1, 2});
+    TtaOptions opt;
+    opt.tau = 1.0;
+    const TtaResult r = AggregateViews(fv, t, opt);
+    const double p1 = std::exp(1.0) / (std::exp(1.0) + 1.0);  // softmax(1, 0)[0]
+    const double pbar0 = (3 * p1 + (1 - p1)) / 4;
+    EXPECT_NEAR(r.reliability[0], 0.75 * pbar0, 1e-6);
+    EXPECT_NEAR(r.view_agreement[0], 0.75f, 1e-7);
+    // Mean embedding (0.75, 0.25): cos = (0.9487, 0.3162).
+    const double c0 = 0.75 / std::sqrt(0.625), c1 = 0.25 / std::sqrt(0.625);
+    EXPECT_NEAR(r.unary(0, 0), std::exp(c0) / (std::exp(c0) + std::exp(c1)), 1e-6);
+}
+
+TEST(Prototypes, PromptEnsembleAveragesNormalisedEmbeddings) {
+    // Class 0: templates (3, 0) and (0, 1) -> norm((1,0)+(0,1)) = (1,1)/sqrt2.
+    const std::vector<float> e = {3, 0, 0, 1, /*class 1*/ 0, 2, 0, 5};
+    const MatrixXfR t = PromptEnsemble(e.data(), 2, 2, 2);
+    EXPECT_NEAR(t(0, 0), 1 / std::sqrt(2.0), 1e-7);
+    EXPECT_NEAR(t(0, 1), 1 / std::sqrt(2.0), 1e-7);
+    EXPECT_NEAR(t(1, 1), 1.0, 1e-7);
+    const std::vector<float> zero = {0, 0};
+    EXPECT_THROW(PromptEnsemble(zero.data(), 1, 1, 2), Error);
+}
+
+TEST(Prototypes, SceneAdaptiveHandCase) {
+    MatrixXfR t(3, 2);
+    t << 1, 0, 0, 1, -1, 0;
+    // Two vertices predicted class 0 with weights 1 and 3; none of class 2.
+    MatrixXfR h(3, 2), y(3, 3);
+    h << 1, 1, 1, -1, 0, 2;
+    y << 0.8f, 0.1f, 0.1f, 0.6f, 0.3f, 0.1f, 0.1f, 0.8f, 0.1f;
+    const std::vector<float> w = {1.0f, 3.0f, 0.5f};
+    const SceneAdaptiveResult r = SceneAdaptivePrototypes(h, y, w, t, 0.5);
+    // mu_0 = norm(1*(1,1) + 3*(1,-1)) = norm(4, -2); t~_0 = norm(0.5 (1,0) + 0.5 mu_0).
+    const Eigen::Vector2d mu0 = Eigen::Vector2d(4, -2).normalized();
+    const Eigen::Vector2d t0 = (0.5 * Eigen::Vector2d(1, 0) + 0.5 * mu0).normalized();
+    EXPECT_NEAR(r.prototypes(0, 0), t0.x(), 1e-6);
+    EXPECT_NEAR(r.prototypes(0, 1), t0.y(), 1e-6);
+    EXPECT_NEAR(r.prototypes(1, 1), 1.0, 1e-6);  // mu_1 = (0, 1) = t_1
+    EXPECT_NEAR(r.prototypes(2, 0), -1.0, 1e-6);  // empty class keeps its text prototype
+    EXPECT_EQ(r.support, (std::vector<int64_t>{2, 1, 0}));
+    const SceneAdaptiveResult all = SceneAdaptivePrototypes(h, y, w, t, 1.0);
+    EXPECT_NEAR(all.prototypes(0, 0), mu0.x(), 1e-6);
+}
+
+}  // namespace
+}  // namespace utto

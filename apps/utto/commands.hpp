@@ -12,5 +12,7 @@ struct GlobalOptions {
 };
 
 // One declaration per subcommand: void Register<Name>(CLI::App& app, const GlobalOptions& global);
+void RegisterTtaPlan(CLI::App& app, const GlobalOptions& global);
+void RegisterRefine(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

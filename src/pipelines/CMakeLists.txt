@@ -1,6 +1,8 @@
 # utto_pipelines: each pipeline composes the core and io from one config struct.
 add_library(utto_pipelines STATIC
+  src/refine.cpp
   src/threading.cpp
+  src/tta_plan.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)

@@ -1,0 +1,1 @@
+utto_add_test(test_refine_pipeline SOURCES test_refine_pipeline.cpp LIBS utto_pipelines)

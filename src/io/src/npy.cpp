@@ -276,13 +276,19 @@ std::vector<int64_t> ReadNpyAsInt(const std::string& path, std::vector<int64_t>*
 }
 
 MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field) {
-    std::vector<int64_t> shape;
-    std::vector<float> data = ReadNpyAsFloat(path, &shape);
-    if (shape.size() != 2) {
-        throw FileError(path, field, "expected a 2-D array, got " + std::to_string(shape.size()) + " dimensions");
+    const NpyHeader h = ReadNpyHeader(path);
+    if (h.shape.size() != 2) {
+        throw FileError(path, field, "expected a 2-D array, got " + std::to_string(h.shape.size()) + " dimensions");
     }
-    MatrixXfR m(shape[0], shape[1]);
-    if (!data.empty()) std::memcpy(m.data(), data.data(), data.size() * sizeof(float));
+    MatrixXfR m(h.shape[0], h.shape[1]);
+    if (h.type == NpyType::kFloat32 && !h.big_endian) {  // the common case: straight into the matrix
+        std::ifstream in(path, std::ios::binary);
+        in.seekg(static_cast<std::streamoff>(h.data_offset));
+        in.read(reinterpret_cast<char*>(m.data()), static_cast<std::streamsize>(m.size() * static_cast<Eigen::Index>(sizeof(float))));
+        if (!in) throw FileError(path, "data", "read failed");
+    } else {
+        ForEachValue(path, h, [&](int64_t i, double v) { m.data()[i] = static_cast<float>(v); });
+    }
     return m;
 }
 

@@ -1,0 +1,227 @@
+#include "utto/pipelines/refine.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "utto/core/error.hpp"
+#include "utto/core/prototypes.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/io/class_list.hpp"
+#include "utto/io/npy.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/pipelines/threading.hpp"
+
+namespace utto::pipelines {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Throws FileError at the first non-finite value of a float array.
+void CheckFinite(const std::string& path, const float* data, int64_t rows, int64_t cols) {
+    std::atomic<int64_t> bad_row{-1};
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 4096), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            for (int64_t k = 0; k < cols; ++k) {
+                if (!std::isfinite(data[i * cols + k])) {
+                    int64_t expected = -1;
+                    bad_row.compare_exchange_strong(expected, i);
+                    return;
+                }
+            }
+        }
+    });
+    if (bad_row.load() >= 0) throw FileError(path, "row " + std::to_string(bad_row.load()), "contains NaN or Inf (expected finite values)");
+}
+
+struct PlanInfo {
+    int views = 0;
+    int64_t vertices = 0;
+    std::string scene_crc;
+};
+
+PlanInfo ReadPlanInfo(const std::string& path) {
+    const nlohmann::json doc = io::ReadJson(path);
+    PlanInfo p;
+    if (!doc.contains("augmentations") || !doc["augmentations"].is_array() || doc["augmentations"].empty()) {
+        throw FileError(path, "augmentations", "expected a non-empty array (write it with `utto tta-plan`)");
+    }
+    p.views = static_cast<int>(doc["augmentations"].size());
+    for (size_t m = 0; m < doc["augmentations"].size(); ++m) {
+        const auto& a = doc["augmentations"][m];
+        if (!a.contains("matrix") || !a["matrix"].is_array() || a["matrix"].size() != 4) {
+            throw FileError(path, "augmentations[" + std::to_string(m) + "].matrix", "expected a 4x4 array");
+        }
+    }
+    if (doc.contains("vertices") && doc["vertices"].is_number_integer()) p.vertices = doc["vertices"].get<int64_t>();
+    if (doc.contains("scene") && doc["scene"].contains("crc32")) p.scene_crc = doc["scene"]["crc32"].get<std::string>();
+    return p;
+}
+
+}  // namespace
+
+std::string ViewPath(const std::string& pattern, int m, int views) {
+    const auto pos = pattern.find("{m}");
+    if (pos == std::string::npos) {
+        if (views > 1) throw Error("--features " + pattern + ": expected a pattern with {m} for " + std::to_string(views) + " views");
+        return pattern;
+    }
+    std::string out = pattern;
+    out.replace(pos, 3, std::to_string(m));
+    return out;
+}
+
+RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
+    cfg.refine.Validate();
+    RefinePipelineReport rep;
+    auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
+    const auto t_load = std::chrono::steady_clock::now();
+
+    // 1. Read and check every input before anything is written.
+    const Scene scene = io::ReadPly(cfg.scene);
+    const int64_t n = scene.NumVertices();
+    if (n == 0) throw FileError(cfg.scene, "element vertex", "the scene has no vertices");
+    const PlanInfo plan = ReadPlanInfo(cfg.plan);
+    if (plan.vertices != 0 && plan.vertices != n) {
+        throw FileError(cfg.plan, "vertices", "the plan was made for " + std::to_string(plan.vertices) +
+                                                  " vertices but " + cfg.scene + " has " + std::to_string(n));
+    }
+    const io::ClassList classes = io::ReadClassList(cfg.classes);
+    const auto c = static_cast<int64_t>(classes.names.size());
+    std::vector<int64_t> tshape;
+    const std::vector<float> text = io::ReadNpyAsFloat(cfg.text, &tshape);
+    if (tshape.size() != 2 && tshape.size() != 3) throw FileError(cfg.text, "shape", "expected C x d or C x K x d text embeddings");
+    if (tshape[0] != c) {
+        throw FileError(cfg.text, "shape[0]", "has " + std::to_string(tshape[0]) + " classes but " + cfg.classes +
+                                                  " lists " + std::to_string(c));
+    }
+    const int64_t k = tshape.size() == 3 ? tshape[1] : 1, d = tshape.back();
+    if (k < 1 || d < 1) throw FileError(cfg.text, "shape", "empty template or embedding dimension");
+    CheckFinite(cfg.text, text.data(), c * k, d);
+
+    std::vector<MatrixXfR> views(static_cast<size_t>(plan.views));
+    std::vector<std::string> view_paths;
+    for (int m = 0; m < plan.views; ++m) {
+        const std::string path = ViewPath(cfg.features_pattern, m, plan.views);
+        view_paths.push_back(path);
+        const io::NpyHeader h = io::ReadNpyHeader(path);
+        if (h.shape.size() != 2) throw FileError(path, "shape", "expected a 2-D V x d array");
+        if (h.shape[0] != n) {
+            throw FileError(path, "shape[0]", "has " + std::to_string(h.shape[0]) + " rows but the scene " + cfg.scene +
+                                                  " has " + std::to_string(n) + " vertices");
+        }
+        if (h.shape[1] != d) {
+            throw FileError(path, "shape[1]", "embedding dimension " + std::to_string(h.shape[1]) +
+                                                  " differs from the text embeddings' " + std::to_string(d));
+        }
+        say("reading " + path);
+        views[static_cast<size_t>(m)] = io::ReadNpyMatrix(path, "features");
+        CheckFinite(path, views[static_cast<size_t>(m)].data(), n, d);
+    }
+    MatrixXfR phi;
+    if (!cfg.phi.empty()) {
+        phi = io::ReadNpyMatrix(cfg.phi, "phi");
+        if (phi.rows() != n) {
+            throw FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+        }
+        CheckFinite(cfg.phi, phi.data(), phi.rows(), phi.cols());
+    }
+    rep.load_s = Since(t_load);
+
+    // 2. UTTO.
+    RefineResult r;
+    RunInArena(cfg.threads, [&] {
+        const MatrixXfR prototypes = PromptEnsemble(text.data(), c, k, d);
+        std::vector<FeatureView> fv;
+        for (const MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
+        RefineInputs in;
+        in.positions = &scene.positions;
+        in.normals = scene.HasNormals() ? &scene.normals : nullptr;
+        in.faces = scene.HasFaces() ? &scene.faces : nullptr;
+        in.views = fv;
+        in.prototypes = &prototypes;
+        in.phi = phi.rows() > 0 ? &phi : nullptr;
+        say("refining " + std::to_string(n) + " vertices, " + std::to_string(c) + " classes, " + std::to_string(plan.views) + " views");
+        r = Refine(in, cfg.refine);
+    });
+    views.clear();
+
+    // 3. Outputs, staged and moved into place at the end.
+    const auto t_write = std::chrono::steady_clock::now();
+    io::StagedOutputDir out(cfg.out_dir);
+    Scene labelled;
+    labelled.positions = scene.positions;
+    labelled.normals = scene.normals;
+    labelled.faces = scene.faces;
+    auto& label = labelled.scalars["label"];
+    auto& confidence = labelled.scalars["confidence"];
+    auto& uncertainty = labelled.scalars["uncertainty"];
+    label.resize(static_cast<size_t>(n));
+    confidence.resize(static_cast<size_t>(n));
+    uncertainty.resize(static_cast<size_t>(n));
+    int64_t changed = 0;
+    double u_sum = 0.0;
+    for (int64_t v = 0; v < n; ++v) {
+        const auto i = static_cast<size_t>(v);
+        label[i] = classes.ids[static_cast<size_t>(r.labels[i])];
+        confidence[i] = r.confidence[i];
+        uncertainty[i] = 1.0 - r.reliability[i];
+        u_sum += uncertainty[i];
+        Eigen::Index best = 0;
+        r.unary.row(v).maxCoeff(&best);
+        changed += best != r.labels[i] ? 1 : 0;
+    }
+    io::WritePly(out.Path("labels.ply"), labelled);
+    io::WriteNpy(out.Path("probs.npy"), r.probs);
+    io::WriteNpy(out.Path("unary.npy"), r.unary);
+
+    nlohmann::json doc = io::RunRecordHeader(cfg.command_line, false);
+    nlohmann::json inputs = {{"scene", io::DescribeInput(cfg.scene)}, {"plan", io::DescribeInput(cfg.plan)},
+                             {"text", io::DescribeInput(cfg.text)}, {"classes", io::DescribeInput(cfg.classes)}};
+    for (const std::string& p : view_paths) inputs["features"].push_back(io::DescribeInput(p));
+    if (!cfg.phi.empty()) inputs["phi"] = io::DescribeInput(cfg.phi);
+    doc["inputs"] = inputs;
+    doc["streams_read"] = {"geometry", "backbone embeddings", "text embeddings"};
+    doc["plan_scene_matches"] = plan.scene_crc.empty() || plan.scene_crc == inputs["scene"]["crc32"];
+    const RefineOptions& o = cfg.refine;
+    doc["parameters"] = {{"tau", o.tta.tau}, {"reliability", ToString(o.tta.reliability)}, {"w_min", o.weight.w_min},
+                         {"gamma", o.weight.gamma}, {"eta", o.eta}, {"templates", k},
+                         {"geo_graph", o.geo.source == GeometricGraphSource::kKnn ? "knn" : "mesh"}, {"geo_k", o.geo.k},
+                         {"geo_sigma", r.geo_sigma}, {"sem_k", o.sem.k}, {"sem_sigma", r.sem_sigma},
+                         {"sem_radius", o.sem.radius}, {"lambda_g", o.lambda_g}, {"lambda_s", o.lambda_s},
+                         {"cg_tol", o.cg.relative_tolerance}, {"cg_max_iters", o.cg.max_iterations}, {"threads", cfg.threads}};
+    doc["shapes"] = {{"vertices", n}, {"classes", c}, {"views", plan.views}, {"dim", d}, {"phi_dim", phi.cols()}};
+    doc["classes"] = classes.names;
+    doc["class_ids"] = classes.ids;
+    doc["graphs"] = {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}};
+    doc["solver"] = {{"iterations", r.solve.iterations}, {"relative_residual", r.solve.relative_residual},
+                     {"initial_relative_residual", r.solve.initial_relative_residual},
+                     {"termination", ToString(r.solve.termination)}, {"report", r.solve.BriefReport()},
+                     {"simplex_deviation", r.simplex_deviation}};
+    rep.write_s = Since(t_write);
+    doc["time_s"] = {{"load", rep.load_s}, {"tta_aggregation", r.timings.tta_s}, {"text_prototypes", r.timings.prototypes_s},
+                     {"graphs", r.timings.graphs_s}, {"solve", r.timings.solve_s},
+                     {"refinement_total", r.timings.tta_s + r.timings.prototypes_s + r.timings.graphs_s + r.timings.solve_s}};
+    doc["summary"] = {{"mean_uncertainty", u_sum / static_cast<double>(n)},
+                      {"changed_fraction", static_cast<double>(changed) / static_cast<double>(n)}};
+    doc["outputs"] = {"labels.ply", "probs.npy", "unary.npy", "run.json"};
+    io::WriteJson(out.Path("run.json"), doc);
+    out.Commit();
+
+    rep.vertices = n;
+    rep.classes = static_cast<int>(c);
+    rep.views = plan.views;
+    rep.solve = r.solve;
+    rep.timings = r.timings;
+    rep.mean_uncertainty = u_sum / static_cast<double>(n);
+    rep.changed_fraction = static_cast<double>(changed) / static_cast<double>(n);
+    rep.out_dir = cfg.out_dir;
+    return rep;
+}
+
+}  // namespace utto::pipelines

@@ -4,6 +4,8 @@ set(UTTO_ARCH_FLAGS "")
 if(UTTO_HOST_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   if(EXISTS /proc/cpuinfo)
     file(READ /proc/cpuinfo _utto_cpuinfo)
+    # x86-64-v3 (AVX2 + FMA) when the build machine has it: scripts/test.sh builds in place, on the
+    # machine that runs utto. (AVX-512 via -march=native trips GCC 12 false warnings in Eigen.)
     if(_utto_cpuinfo MATCHES " avx2 " AND _utto_cpuinfo MATCHES " fma ")
       set(UTTO_ARCH_FLAGS -march=x86-64-v3)
     endif()

@@ -5,8 +5,10 @@ add_library(utto_core STATIC
   src/consistency_system.cpp
   src/graph.cpp
   src/knn.cpp
+  src/memory.cpp
   src/prototypes.cpp
   src/refine.cpp
+  src/spatial_order.cpp
   src/reliability.cpp
   src/tta.cpp
 )

@@ -8,6 +8,7 @@
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"
+#include "utto/core/spatial_order.hpp"
 
 namespace utto {
 namespace {
@@ -61,36 +62,48 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     tta.mean_embedding.resize(0, 0);
     r.timings.prototypes_s = Seconds(t0);
 
-    // §2.3 graphs and the system.
+    // §2.3 graphs and the system, in a spatially coherent vertex order (results are mapped back).
     t0 = std::chrono::steady_clock::now();
-    const Faces3i no_faces;
-    const Faces3i& faces = in.faces ? *in.faces : no_faces;
-    Points3f estimated;
+    const std::vector<int32_t> order = MortonOrder(*in.positions);
+    const std::vector<int32_t> inverse = InvertOrder(order);
+    const Points3f positions = GatherRows(*in.positions, order);
+    Faces3i faces;
+    if (in.faces && in.faces->rows() > 0) {
+        faces.resize(in.faces->rows(), 3);
+        for (int64_t f = 0; f < faces.rows(); ++f) {
+            for (int j = 0; j < 3; ++j) faces(f, j) = inverse[static_cast<size_t>((*in.faces)(f, j))];
+        }
+    }
     GeometricGraphOptions geo = opt.geo;
-    const Points3f* normals = in.normals;
-    if (!normals || normals->rows() != n) {
+    Points3f normals;
+    if (in.normals && in.normals->rows() == n) {
+        normals = GatherRows(*in.normals, order);
+    } else {
         bool oriented = true;
-        estimated = EstimateNormals(*in.positions, faces, geo.k, &oriented);
+        normals = EstimateNormals(positions, faces, geo.k, &oriented);
         geo.oriented_normals = oriented;
-        normals = &estimated;
     }
     SparseGraph g_geo, g_sem;
-    if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(*in.positions, *normals, faces, geo);
-    if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) g_sem = BuildFeatureGraph(*in.phi, *in.positions, opt.sem);
+    if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(positions, normals, faces, geo);
+    if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) g_sem = BuildFeatureGraph(GatherRows(*in.phi, order), positions, opt.sem);
     r.geo_edges = g_geo.NumEdges();
     r.sem_edges = g_sem.NumEdges();
     r.geo_sigma = g_geo.sigma;
     r.sem_sigma = g_sem.sigma;
-    const ConsistencySystem system(r.weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
+    std::vector<float> weights(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) weights[static_cast<size_t>(i)] = r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])];
+    const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
     r.timings.graphs_s = Seconds(t0);
 
     // Solve from the warm start Y~.
     t0 = std::chrono::steady_clock::now();
-    const MatrixXdR b = system.RightHandSide(r.adapted_unary);
-    MatrixXdR x = r.adapted_unary.cast<double>();
+    const MatrixXfR y_tilde = GatherRows(r.adapted_unary, order);
+    const MatrixXdR b = system.RightHandSide(y_tilde);
+    MatrixXdR x = y_tilde.cast<double>();
     CgWorkspace work;
     r.solve = BlockCg(system, b, x, work, opt.cg);
     if (!r.solve.IsUsable()) throw Error("UTTO solve failed: " + r.solve.BriefReport());
+    x = GatherRows(x, inverse);
     r.timings.solve_s = Seconds(t0);
 
     // The exact solution lies on the simplex (A 1 = w); remove the solver's round-off so outputs do.

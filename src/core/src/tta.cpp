@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "utto/core/error.hpp"
+#include "utto/core/memory.hpp"
+#include "row_dots.hpp"
 
 namespace utto {
 namespace {
@@ -46,12 +48,13 @@ void TtaOptions::Validate() const {
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau) {
     if (h.cols() != prototypes.cols()) throw Error("CosineSoftmax: embedding and prototype dimensions differ");
     const int64_t n = h.rows(), c = prototypes.rows();
-    const Eigen::MatrixXf tt = prototypes.transpose();
+    const detail::PackedPrototypes packed(prototypes);
     MatrixXfR out(n, c);
     tbb::parallel_for(int64_t{0}, (n + kRows - 1) / kRows, [&](int64_t blk) {
         const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
         const auto hb = h.middleRows(r0, rows);
-        MatrixXfR z = hb * tt;
+        MatrixXfR z(rows, c);
+        detail::RowDots(h.data() + r0 * h.cols(), rows, h.cols(), packed, z.data());
         ToLogits(z, hb.rowwise().norm(), static_cast<float>(tau));
         for (int64_t i = 0; i < rows; ++i) SoftmaxInPlace(z.row(i));
         out.middleRows(r0, rows) = z;
@@ -73,10 +76,12 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
     }
     const float tau = static_cast<float>(options.tau);
     const double log_c = c > 1 ? std::log(static_cast<double>(c)) : 1.0;
-    const Eigen::MatrixXf tt = prototypes.transpose();
+    const detail::PackedPrototypes packed(prototypes);
+    const bool need_entropy = options.reliability == ReliabilityMode::kMutualInformation;
 
     TtaResult out;
     out.mean_embedding.resize(n, d);
+    AdviseHugePages(out.mean_embedding);
     out.unary.resize(n, c);
     out.reliability.assign(static_cast<size_t>(n), 0.0f);
     out.view_agreement.assign(static_cast<size_t>(n), 0.0f);
@@ -89,8 +94,9 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
         Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> argmax(rows, m);
         Eigen::VectorXf view_entropy = Eigen::VectorXf::Zero(rows);
         for (int64_t v = 0; v < m; ++v) {
-            const Eigen::Map<const MatrixXfR> hb(views[static_cast<size_t>(v)].data + r0 * d, rows, d);
-            z.noalias() = hb * tt;
+            const float* hp = views[static_cast<size_t>(v)].data + r0 * d;
+            const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
+            detail::RowDots(hp, rows, d, packed, z.data());
             dsum += z;
             hsum += hb;
             ToLogits(z, hb.rowwise().norm(), tau);
@@ -99,7 +105,7 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
                 Eigen::Index best = 0;
                 z.row(i).maxCoeff(&best);
                 argmax(i, v) = static_cast<int32_t>(best);
-                view_entropy[i] += Entropy(z.row(i).data(), c);
+                if (need_entropy) view_entropy[i] += Entropy(z.row(i).data(), c);
             }
             pbar += z;
         }

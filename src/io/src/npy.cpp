@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "utto/core/error.hpp"
+#include "utto/core/memory.hpp"
 #include "utto/io/atomic_file.hpp"
 
 namespace utto::io {
@@ -281,6 +282,7 @@ MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field) {
         throw FileError(path, field, "expected a 2-D array, got " + std::to_string(h.shape.size()) + " dimensions");
     }
     MatrixXfR m(h.shape[0], h.shape[1]);
+    AdviseHugePages(m);
     if (h.type == NpyType::kFloat32 && !h.big_endian) {  // the common case: straight into the matrix
         std::ifstream in(path, std::ios::binary);
         in.seekg(static_cast<std::streamoff>(h.data_offset));

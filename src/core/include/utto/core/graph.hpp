@@ -48,8 +48,8 @@ struct FeatureGraphOptions {
     int k = 10;             ///< neighbours per vertex in phi space
     double sigma = 0.0;     ///< sigma_s; 0 = the median neighbour distance in phi space
     double radius = 0.0;    ///< > 0: neighbours only within this spatial radius (metres)
-    int search_dims = 8;    ///< k-d tree on this many principal components, then exact re-ranking
-    int candidates = 4;     ///< candidates per neighbour taken from the k-d tree before re-ranking
+    int search_dims = 4;    ///< k-d tree on this many principal components, then exact re-ranking
+    int candidates = 3;     ///< candidates per neighbour taken from the k-d tree before re-ranking
     void Validate() const;
 };
 

@@ -1,0 +1,100 @@
+#pragma once
+// Internal: dot products of embedding rows with class prototypes, D = H T^T, for small C and
+// large d. A register-blocked kernel (4 rows x 24 classes per step) that allocates nothing: the
+// per-block Eigen GEMM it replaces packed and heap-allocated its panels on every call.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
+
+#include "utto/core/types.hpp"
+
+namespace utto::detail {
+
+constexpr int kClassTile = 24;  ///< classes per tile: 3 AVX2 registers per row
+
+/// Prototypes transposed into tiles: tile j holds classes [24 j, 24 j + 24) as d rows of 24 floats.
+class PackedPrototypes {
+public:
+    explicit PackedPrototypes(const MatrixXfR& t) : classes_(t.rows()), dim_(t.cols()) {
+        tiles_ = (classes_ + kClassTile - 1) / kClassTile;
+        data_.assign(static_cast<size_t>(tiles_ * dim_ * kClassTile), 0.0f);
+        for (int64_t c = 0; c < classes_; ++c) {
+            float* tile = data_.data() + (c / kClassTile) * dim_ * kClassTile;
+            for (int64_t k = 0; k < dim_; ++k) tile[k * kClassTile + c % kClassTile] = t(c, k);
+        }
+    }
+    [[nodiscard]] int64_t classes() const { return classes_; }
+    [[nodiscard]] int64_t dim() const { return dim_; }
+    [[nodiscard]] int64_t tiles() const { return tiles_; }
+    [[nodiscard]] const float* Tile(int64_t j) const { return data_.data() + j * dim_ * kClassTile; }
+
+private:
+    int64_t classes_, dim_, tiles_ = 0;
+    std::vector<float> data_;
+};
+
+#if defined(__AVX2__) && defined(__FMA__)
+/// AVX2 + FMA: R rows x 24 classes held in 3R registers for the whole pass over d.
+template <int R>
+inline void DotsTile(const float* h, int64_t ld, const float* tile, int64_t d, float (&acc)[R][kClassTile]) {
+    __m256 a[R][3];
+    for (int r = 0; r < R; ++r) a[r][0] = a[r][1] = a[r][2] = _mm256_setzero_ps();
+    for (int64_t k = 0; k < d; ++k) {
+        const float* t = tile + k * kClassTile;
+        const __m256 t0 = _mm256_loadu_ps(t), t1 = _mm256_loadu_ps(t + 8), t2 = _mm256_loadu_ps(t + 16);
+        for (int r = 0; r < R; ++r) {
+            const __m256 hv = _mm256_broadcast_ss(h + r * ld + k);
+            a[r][0] = _mm256_fmadd_ps(hv, t0, a[r][0]);
+            a[r][1] = _mm256_fmadd_ps(hv, t1, a[r][1]);
+            a[r][2] = _mm256_fmadd_ps(hv, t2, a[r][2]);
+        }
+    }
+    for (int r = 0; r < R; ++r) {
+        _mm256_storeu_ps(acc[r], a[r][0]);
+        _mm256_storeu_ps(acc[r] + 8, a[r][1]);
+        _mm256_storeu_ps(acc[r] + 16, a[r][2]);
+    }
+}
+#else
+/// Portable version of the same kernel.
+template <int R>
+inline void DotsTile(const float* h, int64_t ld, const float* tile, int64_t d, float (&acc)[R][kClassTile]) {
+    for (int r = 0; r < R; ++r) {
+        for (int c = 0; c < kClassTile; ++c) acc[r][c] = 0.0f;
+    }
+    for (int64_t k = 0; k < d; ++k) {
+        const float* t = tile + k * kClassTile;
+#pragma GCC unroll 4
+        for (int r = 0; r < R; ++r) {
+            const float hv = h[r * ld + k];
+#pragma GCC unroll 24
+            for (int c = 0; c < kClassTile; ++c) acc[r][c] += hv * t[c];
+        }
+    }
+}
+#endif
+
+/// out (rows x C, row-major, leading dimension C) = H[rows x d] (leading dimension ld) T^T.
+inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out) {
+    const int64_t c = t.classes(), d = t.dim();
+    for (int64_t j = 0; j < t.tiles(); ++j) {
+        const int64_t c0 = j * kClassTile, width = std::min<int64_t>(kClassTile, c - c0);
+        int64_t r = 0;
+        for (; r + 4 <= rows; r += 4) {
+            float acc[4][kClassTile];
+            DotsTile<4>(h + r * ld, ld, t.Tile(j), d, acc);
+            for (int i = 0; i < 4; ++i) std::copy_n(acc[i], width, out + (r + i) * c + c0);
+        }
+        for (; r < rows; ++r) {
+            float acc[1][kClassTile];
+            DotsTile<1>(h + r * ld, ld, t.Tile(j), d, acc);
+            std::copy_n(acc[0], width, out + r * c + c0);
+        }
+    }
+}
+
+}  // namespace utto::detail

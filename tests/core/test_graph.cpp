@@ -78,6 +78,7 @@ TEST(Graph, FeatureGraphExactInLowDimensionsAndSkipsUnseenVertices) {
     for (int64_t i = 0; i < n; i += 10) phi.row(i).setZero();  // unseen
     FeatureGraphOptions opt;
     opt.k = 5;
+    opt.search_dims = 6;  // e <= search_dims: the search is exact
     const SparseGraph g = BuildFeatureGraph(phi, p, opt);
     for (int64_t i = 0; i < n; i += 10) EXPECT_EQ(g.row_ptr[static_cast<size_t>(i) + 1], g.row_ptr[static_cast<size_t>(i)]);
     // Vertex 1's brute-force 5 nearest seen vertices are all neighbours.

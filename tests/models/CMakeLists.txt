@@ -1,0 +1,1 @@
+utto_add_test(test_clip_tokenizer SOURCES test_clip_tokenizer.cpp LIBS utto_models nlohmann_json::nlohmann_json)

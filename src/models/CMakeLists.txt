@@ -5,6 +5,10 @@ find_package(Torch REQUIRED)
 add_library(utto_models STATIC
   src/unicode_text.cpp
   src/clip_tokenizer.cpp
+  src/prompt_templates.cpp
+  src/text_encoder.cpp
+  src/wordnet.cpp
+  src/wordnet_text_encoder.cpp
 )
 target_include_directories(utto_models PUBLIC include)
 target_link_libraries(utto_models PUBLIC utto_io utto_core PRIVATE ZLIB::ZLIB TBB::tbb)

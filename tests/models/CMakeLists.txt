@@ -1,1 +1,3 @@
 utto_add_test(test_clip_tokenizer SOURCES test_clip_tokenizer.cpp LIBS utto_models nlohmann_json::nlohmann_json)
+utto_add_test(test_wordnet_text_encoder SOURCES test_wordnet_text_encoder.cpp LIBS utto_models)
+utto_add_test(test_prompt_templates SOURCES test_prompt_templates.cpp LIBS utto_models)

@@ -1,0 +1,142 @@
+#include "utto/models/wordnet_text_encoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include "utto/core/error.hpp"
+#include "utto/models/deterministic_random.hpp"
+#include "utto/models/prompt_templates.hpp"
+
+namespace utto::models {
+namespace {
+
+const WordNetTextEncoder& Encoder() {
+    static const WordNetTextEncoder encoder;
+    return encoder;
+}
+
+float Cos(const std::string& a, const std::string& b) {
+    return Encoder().Resolve(a).content.dot(Encoder().Resolve(b).content);
+}
+
+const std::vector<std::string> kScanNet20 = {
+    "wall", "floor", "cabinet", "bed", "chair", "sofa", "table", "door", "window", "bookshelf",
+    "picture", "counter", "desk", "curtain", "refrigerator", "shower curtain", "toilet", "sink", "bathtub",
+    "otherfurniture"};
+
+TEST(WordNet, MorphyHandlesPluralsAndExceptions) {
+    const WordNet& wn = Encoder().wordnet();
+    EXPECT_EQ(wn.Morphy("chairs"), (std::vector<std::string>{"chair"}));
+    EXPECT_EQ(wn.Morphy("boxes").front(), "box");
+    EXPECT_EQ(wn.Morphy("shelves").front(), "shelf");  // noun.exc
+    const std::vector<std::string> men = wn.Morphy("men");  // "men" is itself a noun lemma too
+    EXPECT_NE(std::find(men.begin(), men.end(), "man"), men.end());
+    EXPECT_EQ(wn.Morphy("glass"), (std::vector<std::string>{"glass"}));
+    EXPECT_TRUE(wn.Morphy("qwzx").empty());
+}
+
+TEST(WordNet, SynsetsAndClosure) {
+    const WordNet& wn = Encoder().wordnet();
+    ASSERT_EQ(wn.Senses("sofa").size(), 1u);
+    EXPECT_EQ(wn.Senses("sofa")[0], wn.Senses("couch")[0]);
+    const NounSynset sofa = wn.Synset(wn.Senses("sofa")[0]);
+    EXPECT_NE(std::find(sofa.words.begin(), sofa.words.end(), "lounge"), sofa.words.end());
+    bool has_furniture = false;
+    for (const auto& [a, d] : wn.HypernymClosure(sofa.offset)) {
+        if (a == wn.Senses("furniture")[0]) has_furniture = d >= 2;
+    }
+    EXPECT_TRUE(has_furniture);
+    EXPECT_THROW((void)wn.Synset(sofa.offset + 1), FileError);
+    EXPECT_THROW(WordNet("/nonexistent/wordnet"), FileError);
+}
+
+TEST(WordNetTextEncoder, SynonymsAreIdentical) {
+    const ResolvedName couch = Encoder().Resolve("couch");
+    const ResolvedName sofa = Encoder().Resolve("sofa");
+    EXPECT_TRUE(couch.note.empty());
+    EXPECT_EQ(couch.content, sofa.content);
+    const TextEmbeddings e = Encoder().Encode({"couch", "sofa"}, ClipImageNetTemplates());
+    EXPECT_EQ(e.rows.row(e.Index(0, 5)), e.rows.row(e.Index(1, 5)));
+}
+
+TEST(WordNetTextEncoder, HierarchyNeighboursAreClose) {
+    EXPECT_GT(Cos("armchair", "chair"), Cos("armchair", "bathtub"));
+    EXPECT_GT(Cos("nightstand", "table"), Cos("nightstand", "toilet"));
+    EXPECT_GT(Cos("chair", "stool"), Cos("chair", "wall"));
+    EXPECT_GT(Cos("sink", "bathtub"), Cos("sink", "bed"));
+    std::cout << "cos(armchair, chair) = " << Cos("armchair", "chair")
+              << "  cos(armchair, bathtub) = " << Cos("armchair", "bathtub") << "\n"
+              << "cos(nightstand, table) = " << Cos("nightstand", "table")
+              << "  cos(nightstand, toilet) = " << Cos("nightstand", "toilet") << "\n";
+}
+
+TEST(WordNetTextEncoder, CollocationsMorphologyAndFallbacks) {
+    const ResolvedName sc = Encoder().Resolve("Shower Curtain");
+    EXPECT_EQ(sc.lemma, "shower_curtain");
+    EXPECT_TRUE(sc.note.empty());
+    EXPECT_EQ(Encoder().Resolve("shower curtains").content, sc.content);
+    EXPECT_NE(sc.content, Encoder().Resolve("curtain").content);
+    EXPECT_EQ(Encoder().Resolve("chairs").content, Encoder().Resolve("chair").content);
+    const ResolvedName other = Encoder().Resolve("otherfurniture");
+    EXPECT_EQ(other.lemma, "furniture");
+    EXPECT_FALSE(other.note.empty());
+    const ResolvedName kc = Encoder().Resolve("kitchen cabinet");  // WordNet: only the advisers
+    EXPECT_EQ(kc.lemma, "cabinet");
+    EXPECT_NE(kc.note.find("non-physical"), std::string::npos) << kc.note;
+    const ResolvedName tv = Encoder().Resolve("tv stand");
+    EXPECT_EQ(tv.lemma, "stand");
+    EXPECT_GT(kc.content.dot(Encoder().Resolve("cabinet").content), 0.8f);
+    const ResolvedName junk = Encoder().Resolve("zqxjv");
+    EXPECT_TRUE(junk.lemma.empty());
+    EXPECT_NE(junk.note.find("hashed"), std::string::npos);
+    EXPECT_NEAR(junk.content.norm(), 1.0f, 1e-5f);
+    const TextEmbeddings e = Encoder().Encode({"chair", "zqxjv"}, SingleSceneTemplate());
+    ASSERT_EQ(e.notes.size(), 1u);
+}
+
+TEST(WordNetTextEncoder, DeterministicAcrossInstances) {
+    const WordNetTextEncoder second;
+    const TextEmbeddings a = Encoder().Encode(kScanNet20, ClipSevenTemplates());
+    const TextEmbeddings b = second.Encode(kScanNet20, ClipSevenTemplates());
+    EXPECT_EQ(a.rows, b.rows);
+    // Pinned values: platform-independent generator, so these must not drift.
+    EXPECT_EQ(SplitMix64(1).Next(), 0x910A2DEC89025CC1ULL);
+    EXPECT_EQ(a.rows.rows(), 20 * 7);
+    EXPECT_EQ(a.Dim(), 256);
+    for (Eigen::Index r = 0; r < a.rows.rows(); ++r) EXPECT_NEAR(a.rows.row(r).norm(), 1.0f, 1e-5f);
+}
+
+TEST(WordNetTextEncoder, TemplatesDoNotChangeTheWinningClass) {
+    const auto single = Encoder().Encode(kScanNet20, SingleSceneTemplate()).Prototypes();
+    const auto ensemble = Encoder().Encode(kScanNet20, ClipImageNetTemplates()).Prototypes();
+    const auto bare = Encoder().Encode(kScanNet20, {"{}"}).Prototypes();
+    SplitMix64 rng(7);
+    int differ = 0;
+    std::vector<int> wins(kScanNet20.size(), 0);
+    for (int trial = 0; trial < 2000; ++trial) {
+        Eigen::RowVectorXf h = Eigen::RowVectorXf::Zero(256);
+        for (int k = 0; k < 224; ++k) h[k] = static_cast<float>(rng.Gaussian());
+        Eigen::Index a = 0, b = 0, c = 0;
+        (single * h.transpose()).maxCoeff(&a);
+        (ensemble * h.transpose()).maxCoeff(&b);
+        (bare * h.transpose()).maxCoeff(&c);
+        differ += (a != b || a != c) ? 1 : 0;
+        ++wins[static_cast<size_t>(a)];
+    }
+    EXPECT_EQ(differ, 0);
+    int classes_won = 0;
+    for (int w : wins) classes_won += w > 0 ? 1 : 0;
+    EXPECT_GT(classes_won, 10);  // the features are not all won by one class
+    // The style part does change the embedding: templates are not ignored altogether.
+    EXPECT_GT((single - bare).norm(), 1e-3f);
+}
+
+TEST(WordNetTextEncoder, BadInputs) {
+    EXPECT_THROW((void)Encoder().Encode({"chair"}, {"no placeholder"}), ConfigError);
+    EXPECT_THROW((void)Encoder().Encode({}, SingleSceneTemplate()), ConfigError);
+    WordNetEncoderConfig bad;
+    bad.hypernym_decay = 1.5;
+    EXPECT_THROW(bad.Validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace utto::models

@@ -9,7 +9,15 @@ add_library(utto_models STATIC
   src/text_encoder.cpp
   src/wordnet.cpp
   src/wordnet_text_encoder.cpp
+  src/table_text_encoder.cpp
+  src/subprocess.cpp
+  src/backbone.cpp
+  src/command_backbone.cpp
+  src/colormap.cpp
+  src/model_factories.cpp
+  src/torch_models.cpp
 )
 target_include_directories(utto_models PUBLIC include)
-target_link_libraries(utto_models PUBLIC utto_io utto_core PRIVATE ZLIB::ZLIB TBB::tbb)
+target_link_libraries(utto_models PUBLIC utto_io utto_core PRIVATE ZLIB::ZLIB TBB::tbb ${TORCH_LIBRARIES})
+target_include_directories(utto_models SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 utto_configure_target(utto_models)

@@ -1,3 +1,7 @@
 utto_add_test(test_clip_tokenizer SOURCES test_clip_tokenizer.cpp LIBS utto_models nlohmann_json::nlohmann_json)
 utto_add_test(test_wordnet_text_encoder SOURCES test_wordnet_text_encoder.cpp LIBS utto_models)
 utto_add_test(test_prompt_templates SOURCES test_prompt_templates.cpp LIBS utto_models)
+utto_add_test(test_table_text_encoder SOURCES test_table_text_encoder.cpp LIBS utto_models)
+utto_add_test(test_command_backbone SOURCES test_command_backbone.cpp LIBS utto_models)
+utto_add_test(test_colormap SOURCES test_colormap.cpp LIBS utto_models)
+utto_add_test(test_torch_models SOURCES test_torch_models.cpp LIBS utto_models)

@@ -1,0 +1,204 @@
+#include "utto/models/torch_models.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "../common/temp_dir.hpp"
+#include "data_dir.hpp"
+#include "python_helper.hpp"
+#include "utto/core/error.hpp"
+#include "utto/models/clip_tokenizer.hpp"
+#include "utto/models/prompt_templates.hpp"
+
+namespace utto::models {
+namespace {
+
+// Tiny real TorchScript modules, scripted by Debian's python3-torch during the test.
+constexpr const char* kMakeModels = R"PY(
+import sys, torch
+d = sys.argv[1]
+
+class Backbone(torch.nn.Module):
+    def __init__(self):
+        super().__init__()
+        self.lin = torch.nn.Linear(6, 4)
+        with torch.no_grad():
+            self.lin.weight.copy_(torch.arange(24, dtype=torch.float32).reshape(4, 6) / 10)
+            self.lin.bias.copy_(torch.tensor([0.5, -0.5, 1.0, 0.0]))
+    def forward(self, positions: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        return self.lin(torch.cat([positions, normals], dim=1))
+
+class ShortBackbone(torch.nn.Module):
+    def forward(self, positions: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        return positions[1:]
+
+class NanBackbone(torch.nn.Module):
+    def forward(self, positions: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        return positions / 0.0 * 0.0
+
+class IntBackbone(torch.nn.Module):
+    def forward(self, positions: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        return positions.long()
+
+class Clip(torch.nn.Module):
+    # Like CLIP's encode_text it reads token ids [N, 77]; it returns the first 8 ids as floats
+    # so the test can check exactly what the tokenizer fed it.
+    @torch.jit.export
+    def encode_text(self, text: torch.Tensor) -> torch.Tensor:
+        assert text.dtype == torch.int64 and text.shape[1] == 77
+        return text[:, :8].float()
+    def forward(self, text: torch.Tensor) -> torch.Tensor:
+        return self.encode_text(text)
+
+class FeatureMap(torch.nn.Module):
+    # [1, 3, H, W] -> [1, 3, H/14, W/14]: the mean of each 14 x 14 patch
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.nn.functional.avg_pool2d(x, 14)
+
+class Tokens(torch.nn.Module):
+    # DINOv2-style [1, 1 + h*w, e] with a CLS token first; e = 3 patch means + 1 constant
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        f = torch.nn.functional.avg_pool2d(x, 14).flatten(2).transpose(1, 2)
+        f = torch.cat([f, torch.ones(1, f.shape[1], 1)], dim=2)
+        cls = torch.full((1, 1, 4), 99.0)
+        return torch.cat([cls, f], dim=1)
+
+class BadTokens(torch.nn.Module):
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.zeros(1, 11, 5)  # no grid of a 56 x 84 image
+
+for name, m in [("backbone", Backbone()), ("short", ShortBackbone()), ("nan", NanBackbone()),
+                ("int", IntBackbone()), ("clip", Clip()), ("fmap", FeatureMap()),
+                ("tokens", Tokens()), ("badtokens", BadTokens())]:
+    torch.jit.script(m).save(d + "/" + name + ".pt")
+)PY";
+
+class TorchModels : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir_ = std::make_unique<testing::TempDir>();
+        ASSERT_EQ(testing::RunPython(*dir_, "make_models.py", kMakeModels, dir_->path().string()), 0);
+    }
+    static void TearDownTestSuite() { dir_.reset(); }
+    static std::string Model(const std::string& name) { return dir_->File(name + ".pt"); }
+    static std::string Vocab() { return testing::DataDir() + "/clip/bpe_simple_vocab_16e6.txt.gz"; }
+
+    static std::unique_ptr<testing::TempDir> dir_;
+};
+std::unique_ptr<testing::TempDir> TorchModels::dir_;
+
+Points3f Grid(int n, float scale) {
+    Points3f p(n, 3);
+    for (int i = 0; i < n; ++i) p.row(i) << scale * static_cast<float>(i), 1.0f - static_cast<float>(i % 7), 0.25f;
+    return p;
+}
+
+TEST_F(TorchModels, BackboneComputesForwardOfPositionsAndNormals) {
+    const auto backbone = MakeBackbone("torchscript:" + Model("backbone"), {});
+    const Points3f p = Grid(40, 0.1f), n = Grid(40, -0.3f);
+    const MatrixXfR e = backbone->Embed(p, n);
+    ASSERT_EQ(e.rows(), 40);
+    ASSERT_EQ(e.cols(), 4);
+    Eigen::Matrix<float, 4, 6> w;
+    for (int k = 0; k < 24; ++k) w(k / 6, k % 6) = static_cast<float>(k) / 10.0f;
+    const Eigen::Vector4f b(0.5f, -0.5f, 1.0f, 0.0f);
+    for (int v = 0; v < 40; ++v) {
+        Eigen::Matrix<float, 6, 1> x;
+        x << p.row(v).transpose(), n.row(v).transpose();
+        EXPECT_TRUE(e.row(v).transpose().isApprox(w * x + b, 1e-5f)) << v;
+    }
+}
+
+TEST_F(TorchModels, BackboneOutputIsValidated) {
+    const Points3f p = Grid(10, 0.1f);
+    auto error_of = [&](const std::string& name) -> std::string {
+        try {
+            (void)MakeTorchScriptBackbone(Model(name), 1)->Embed(p, p);
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(error_of("short").find("9 rows for 10 vertices"), std::string::npos) << error_of("short");
+    EXPECT_NE(error_of("nan").find("non-finite"), std::string::npos) << error_of("nan");
+    EXPECT_NE(error_of("int").find("expected float32"), std::string::npos) << error_of("int");
+    EXPECT_THROW((void)MakeTorchScriptBackbone(dir_->File("make_models.py"), 1), FileError);
+}
+
+TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
+    const auto enc = MakeTextEncoder("clip:" + Model("clip") + "," + Vocab());
+    const ClipTokenizer tok(Vocab());
+    const std::vector<std::string> classes = {"sofa", "shower curtain", "chair"};
+    const TextEmbeddings e = enc->Encode(classes, ClipImageNetTemplates());  // 240 prompts, 4 batches
+    ASSERT_EQ(e.num_classes, 3);
+    ASSERT_EQ(e.num_templates, 80);
+    ASSERT_EQ(e.Dim(), 8);
+    for (int64_t c = 0; c < 3; ++c) {
+        for (int64_t k = 0; k < 80; k += 13) {
+            std::vector<int64_t> ids = tok.EncodeWithSpecial(FillTemplate(ClipImageNetTemplates()[static_cast<size_t>(k)],
+                                                                          classes[static_cast<size_t>(c)]));
+            ids.resize(8, 0);
+            Eigen::RowVectorXf expected(8);
+            for (int j = 0; j < 8; ++j) expected[j] = static_cast<float>(ids[static_cast<size_t>(j)]);
+            EXPECT_TRUE(e.rows.row(e.Index(c, k)).isApprox(expected.normalized(), 1e-6f)) << c << " " << k;
+        }
+    }
+}
+
+TEST_F(TorchModels, ClipEncoderNeedsEncodeTextAndAVocabulary) {
+    EXPECT_THROW((void)MakeClipTextEncoder(Model("backbone"), Vocab(), 1), FileError);
+    EXPECT_THROW((void)MakeTextEncoder("clip:" + Model("clip")), FileError);  // no vocabulary beside it
+    TextEncoderOptions o;
+    o.clip_vocab = Vocab();
+    EXPECT_NO_THROW((void)MakeTextEncoder("clip:" + Model("clip"), o));
+}
+
+RgbImage TestImage(int h, int w) {
+    RgbImage img;
+    img.height = h;
+    img.width = w;
+    img.rgb.resize(static_cast<size_t>(h * w * 3));
+    for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+            float* px = img.Pixel(r, c);
+            px[0] = static_cast<float>(r) / static_cast<float>(h);
+            px[1] = static_cast<float>(c) / static_cast<float>(w);
+            px[2] = 0.5f;
+        }
+    }
+    return img;
+}
+
+/// The mean of the ImageNet-normalised channel `ch` over the 14 x 14 patch (i, j).
+float PatchMean(const RgbImage& img, int i, int j, int ch) {
+    double s = 0.0;
+    for (int r = 14 * i; r < 14 * i + 14; ++r) {
+        for (int c = 14 * j; c < 14 * j + 14; ++c) s += (img.Pixel(r, c)[ch] - kImageNetMean[ch]) / kImageNetStd[ch];
+    }
+    return static_cast<float>(s / 196.0);
+}
+
+TEST_F(TorchModels, ImageEncoderAcceptsFeatureMapsAndTokens) {
+    const RgbImage img = TestImage(56, 84);  // 4 x 6 patches of 14 px
+    for (const std::string name : {"fmap", "tokens"}) {
+        const PatchFeatures f = MakeImageEncoder("torchscript:" + Model(name))->Encode(img);
+        ASSERT_EQ(f.grid_h, 4) << name;
+        ASSERT_EQ(f.grid_w, 6) << name;
+        ASSERT_EQ(f.features.rows(), 24) << name;
+        ASSERT_EQ(f.features.cols(), name == "fmap" ? 3 : 4) << name;
+        for (int i = 0; i < 4; ++i) {
+            for (int j = 0; j < 6; ++j) {
+                for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(f.features(i * 6 + j, ch), PatchMean(img, i, j, ch), 1e-4f) << name;
+            }
+        }
+        EXPECT_EQ(f.PatchOf(0, 0), 0);
+        EXPECT_EQ(f.PatchOf(55, 83), 23);
+        EXPECT_EQ(f.PatchOf(14, 13), 6);
+    }
+    EXPECT_THROW((void)MakeImageEncoder("torchscript:" + Model("badtokens"))->Encode(img), Error);
+    EXPECT_THROW((void)MakeImageEncoder("builtin-later"), ConfigError);
+}
+
+}  // namespace
+}  // namespace utto::models

@@ -11,6 +11,7 @@ packages=(
   libembree-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev python3-torch python3-numpy wordnet-base
 )
 
 missing=()

@@ -1,5 +1,3 @@
-#include "utto/models/clip_tokenizer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +7,7 @@
 #include "../common/temp_dir.hpp"
 #include "data_dir.hpp"
 #include "utto/core/error.hpp"
+#include "utto/models/clip_tokenizer.hpp"
 
 namespace utto::models {
 namespace {
@@ -74,7 +73,8 @@ TEST(ClipTokenizer, CleanAndPreTokenize) {
 TEST(ClipTokenizer, TokenizePadsAndTruncates) {
     const std::vector<int64_t> t = Tokenizer().Tokenize({"a dog", ""});
     ASSERT_EQ(t.size(), 2u * 77u);
-    EXPECT_EQ(std::vector<int64_t>(t.begin(), t.begin() + 5), (std::vector<int64_t>{49406, 320, 1929, 49407, 0}));
+    EXPECT_EQ(std::vector<int64_t>(t.begin(), t.begin() + 5),
+              (std::vector<int64_t>{49406, 320, 1929, 49407, 0}));
     EXPECT_EQ(t[77], 49406);
     EXPECT_EQ(t[78], 49407);
     EXPECT_EQ(t[79], 0);

@@ -1,10 +1,9 @@
-#include "utto/models/colormap.hpp"
-
 #include <gtest/gtest.h>
 
 #include <limits>
 
 #include "utto/core/error.hpp"
+#include "utto/models/colormap.hpp"
 
 namespace utto::models {
 namespace {
@@ -14,7 +13,8 @@ TEST(Colormap, TurboRunsFromBlueThroughGreenToRed) {
         const Eigen::Vector3f c = Turbo(static_cast<float>(i) / 1000.0f);
         EXPECT_TRUE((c.array() >= 0.0f).all() && (c.array() <= 1.0f).all());
         if (i > 0) {
-            EXPECT_LT((c - Turbo(static_cast<float>(i - 1) / 1000.0f)).cwiseAbs().maxCoeff(), 0.02f) << i;
+            EXPECT_LT((c - Turbo(static_cast<float>(i - 1) / 1000.0f)).cwiseAbs().maxCoeff(), 0.02f)
+                << i;
         }
     }
     const Eigen::Vector3f blue = Turbo(0.15f), green = Turbo(0.5f), red = Turbo(0.9f);

@@ -1,5 +1,3 @@
-#include "utto/models/command_backbone.hpp"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,13 +5,15 @@
 #include "../common/temp_dir.hpp"
 #include "python_helper.hpp"
 #include "utto/core/error.hpp"
+#include "utto/models/command_backbone.hpp"
 #include "utto/models/subprocess.hpp"
 
 namespace utto::models {
 namespace {
 
 // A real external backbone: parses the binary PLY header, reads the vertices with numpy and writes
-// [x, y, z, nx + ny + nz, V] per vertex; refuses input that carries colour. argv[3] selects a fault.
+// [x, y, z, nx + ny + nz, V] per vertex; refuses input that carries colour. argv[3] selects a
+// fault.
 constexpr const char* kProgram = R"PY(
 import sys, numpy as np
 src, dst = sys.argv[1], sys.argv[2]
@@ -47,7 +47,7 @@ np.save(dst, out.astype(np.float32))
 )PY";
 
 class CommandBackboneTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         program_ = dir_.File("backbone.py");
         testing::WriteBytes(program_, kProgram);
@@ -112,7 +112,8 @@ TEST_F(CommandBackboneTest, NonZeroExitQuotesTheOutputTail) {
 TEST_F(CommandBackboneTest, TimeoutKillsTheProgram) {
     const auto start = std::chrono::steady_clock::now();
     const std::string err = ErrorOf("sleep 30 # {in} {out}", 0.5);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_NE(err.find("timed out after 1 s"), std::string::npos) << err;
     EXPECT_LT(s, 10.0);  // killed, not waited for
 }

@@ -1,5 +1,3 @@
-#include "utto/models/prompt_templates.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,13 +5,15 @@
 #include "../common/temp_dir.hpp"
 #include "data_dir.hpp"
 #include "utto/core/error.hpp"
+#include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
 
 namespace utto::models {
 namespace {
 
 TEST(PromptTemplates, EightyMatchTheSharedList) {
-    const std::vector<std::string> from_file = ReadTemplateFile(testing::DataDir() + "/clip/imagenet_templates_80.txt");
+    const std::vector<std::string> from_file =
+        ReadTemplateFile(testing::DataDir() + "/clip/imagenet_templates_80.txt");
     EXPECT_EQ(from_file, ClipImageNetTemplates());
     EXPECT_EQ(ClipImageNetTemplates().size(), 80u);
 }
@@ -22,7 +22,8 @@ TEST(PromptTemplates, SevenAreASubsetOfTheEighty) {
     ASSERT_EQ(ClipSevenTemplates().size(), 7u);
     for (const std::string& t : ClipSevenTemplates()) {
         EXPECT_NE(std::find(ClipImageNetTemplates().begin(), ClipImageNetTemplates().end(), t),
-                  ClipImageNetTemplates().end()) << t;
+                  ClipImageNetTemplates().end())
+            << t;
     }
     EXPECT_EQ(ResolveTemplates("single"), (std::vector<std::string>{"a {} in a scene"}));
     EXPECT_EQ(FillTemplate("a {} in a scene", "sofa"), "a sofa in a scene");

@@ -1,10 +1,9 @@
-#include "utto/models/table_text_encoder.hpp"
-
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/io/npy.hpp"
+#include "utto/models/table_text_encoder.hpp"
 
 namespace utto::models {
 namespace {
@@ -44,7 +43,8 @@ TEST(TableTextEncoder, ThreeDimensionalTablesAndNoNames) {
     const TextEmbeddings e = enc.Encode({"a", "b"}, {"{}"});
     EXPECT_EQ(e.num_templates, 3);
     EXPECT_EQ(e.Dim(), 4);
-    EXPECT_TRUE(e.rows.row(e.Index(1, 2)).isApprox(Eigen::RowVector4f(21, 22, 23, 24).normalized()));
+    EXPECT_TRUE(
+        e.rows.row(e.Index(1, 2)).isApprox(Eigen::RowVector4f(21, 22, 23, 24).normalized()));
     EXPECT_THROW((void)enc.Encode({"a", "b", "c"}, {"{}"}), FileError);
 }
 

@@ -1,7 +1,6 @@
-#include "utto/models/torch_models.hpp"
-
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "../common/temp_dir.hpp"
@@ -9,7 +8,9 @@
 #include "python_helper.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
+#include "utto/models/deterministic_random.hpp"
 #include "utto/models/prompt_templates.hpp"
+#include "utto/models/torch_models.hpp"
 
 namespace utto::models {
 namespace {
@@ -74,23 +75,32 @@ for name, m in [("backbone", Backbone()), ("short", ShortBackbone()), ("nan", Na
     torch.jit.script(m).save(d + "/" + name + ".pt")
 )PY";
 
+// CTest runs each test in its own process, so the scripted models are made once per build into
+// a folder keyed by the script's hash (made in a temporary folder, then renamed into place).
 class TorchModels : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        dir_ = std::make_unique<testing::TempDir>();
-        ASSERT_EQ(testing::RunPython(*dir_, "make_models.py", kMakeModels, dir_->path().string()), 0);
+        const std::string key = std::to_string(Fnv1a64(kMakeModels));
+        models_ = std::filesystem::path(UTTO_TEST_CACHE_DIR) / ("torch_models_" + key);
+        if (std::filesystem::exists(models_ / "done")) return;
+        testing::TempDir scratch;
+        ASSERT_EQ(testing::RunPython(scratch, "make_models.py", kMakeModels, scratch.path().string()), 0);
+        testing::WriteBytes(scratch.File("done"), "");
+        std::error_code ec;
+        std::filesystem::rename(scratch.path(), models_, ec);  // fails harmlessly if another won
+        ASSERT_TRUE(std::filesystem::exists(models_ / "done")) << ec.message();
     }
-    static void TearDownTestSuite() { dir_.reset(); }
-    static std::string Model(const std::string& name) { return dir_->File(name + ".pt"); }
+    static std::string Model(const std::string& name) { return (models_ / (name + ".pt")).string(); }
     static std::string Vocab() { return testing::DataDir() + "/clip/bpe_simple_vocab_16e6.txt.gz"; }
 
-    static std::unique_ptr<testing::TempDir> dir_;
+    static std::filesystem::path models_;
 };
-std::unique_ptr<testing::TempDir> TorchModels::dir_;
+std::filesystem::path TorchModels::models_;
 
 Points3f Grid(int n, float scale) {
     Points3f p(n, 3);
-    for (int i = 0; i < n; ++i) p.row(i) << scale * static_cast<float>(i), 1.0f - static_cast<float>(i % 7), 0.25f;
+    for (int i = 0; i < n; ++i)
+        p.row(i) << scale * static_cast<float>(i), 1.0f - static_cast<float>(i % 7), 0.25f;
     return p;
 }
 
@@ -120,35 +130,40 @@ TEST_F(TorchModels, BackboneOutputIsValidated) {
         }
         return "";
     };
-    EXPECT_NE(error_of("short").find("9 rows for 10 vertices"), std::string::npos) << error_of("short");
+    EXPECT_NE(error_of("short").find("9 rows for 10 vertices"), std::string::npos)
+        << error_of("short");
     EXPECT_NE(error_of("nan").find("non-finite"), std::string::npos) << error_of("nan");
     EXPECT_NE(error_of("int").find("expected float32"), std::string::npos) << error_of("int");
-    EXPECT_THROW((void)MakeTorchScriptBackbone(dir_->File("make_models.py"), 1), FileError);
+    EXPECT_THROW((void)MakeTorchScriptBackbone(Vocab(), 1), FileError);
 }
 
 TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
     const auto enc = MakeTextEncoder("clip:" + Model("clip") + "," + Vocab());
     const ClipTokenizer tok(Vocab());
     const std::vector<std::string> classes = {"sofa", "shower curtain", "chair"};
-    const TextEmbeddings e = enc->Encode(classes, ClipImageNetTemplates());  // 240 prompts, 4 batches
+    const TextEmbeddings e =
+        enc->Encode(classes, ClipImageNetTemplates());  // 240 prompts, 4 batches
     ASSERT_EQ(e.num_classes, 3);
     ASSERT_EQ(e.num_templates, 80);
     ASSERT_EQ(e.Dim(), 8);
     for (int64_t c = 0; c < 3; ++c) {
         for (int64_t k = 0; k < 80; k += 13) {
-            std::vector<int64_t> ids = tok.EncodeWithSpecial(FillTemplate(ClipImageNetTemplates()[static_cast<size_t>(k)],
-                                                                          classes[static_cast<size_t>(c)]));
+            std::vector<int64_t> ids = tok.EncodeWithSpecial(FillTemplate(
+                ClipImageNetTemplates()[static_cast<size_t>(k)], classes[static_cast<size_t>(c)]));
             ids.resize(8, 0);
             Eigen::RowVectorXf expected(8);
-            for (int j = 0; j < 8; ++j) expected[j] = static_cast<float>(ids[static_cast<size_t>(j)]);
-            EXPECT_TRUE(e.rows.row(e.Index(c, k)).isApprox(expected.normalized(), 1e-6f)) << c << " " << k;
+            for (int j = 0; j < 8; ++j)
+                expected[j] = static_cast<float>(ids[static_cast<size_t>(j)]);
+            EXPECT_TRUE(e.rows.row(e.Index(c, k)).isApprox(expected.normalized(), 1e-6f))
+                << c << " " << k;
         }
     }
 }
 
 TEST_F(TorchModels, ClipEncoderNeedsEncodeTextAndAVocabulary) {
     EXPECT_THROW((void)MakeClipTextEncoder(Model("backbone"), Vocab(), 1), FileError);
-    EXPECT_THROW((void)MakeTextEncoder("clip:" + Model("clip")), FileError);  // no vocabulary beside it
+    EXPECT_THROW((void)MakeTextEncoder("clip:" + Model("clip")),
+                 FileError);  // no vocabulary beside it
     TextEncoderOptions o;
     o.clip_vocab = Vocab();
     EXPECT_NO_THROW((void)MakeTextEncoder("clip:" + Model("clip"), o));
@@ -174,7 +189,8 @@ RgbImage TestImage(int h, int w) {
 float PatchMean(const RgbImage& img, int i, int j, int ch) {
     double s = 0.0;
     for (int r = 14 * i; r < 14 * i + 14; ++r) {
-        for (int c = 14 * j; c < 14 * j + 14; ++c) s += (img.Pixel(r, c)[ch] - kImageNetMean[ch]) / kImageNetStd[ch];
+        for (int c = 14 * j; c < 14 * j + 14; ++c)
+            s += (img.Pixel(r, c)[ch] - kImageNetMean[ch]) / kImageNetStd[ch];
     }
     return static_cast<float>(s / 196.0);
 }
@@ -189,7 +205,8 @@ TEST_F(TorchModels, ImageEncoderAcceptsFeatureMapsAndTokens) {
         ASSERT_EQ(f.features.cols(), name == "fmap" ? 3 : 4) << name;
         for (int i = 0; i < 4; ++i) {
             for (int j = 0; j < 6; ++j) {
-                for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(f.features(i * 6 + j, ch), PatchMean(img, i, j, ch), 1e-4f) << name;
+                for (int ch = 0; ch < 3; ++ch)
+                    EXPECT_NEAR(f.features(i * 6 + j, ch), PatchMean(img, i, j, ch), 1e-4f) << name;
             }
         }
         EXPECT_EQ(f.PatchOf(0, 0), 0);

@@ -1,10 +1,9 @@
-#include "utto/models/wordnet_text_encoder.hpp"
-
 #include <gtest/gtest.h>
 
 #include "utto/core/error.hpp"
 #include "utto/models/deterministic_random.hpp"
 #include "utto/models/prompt_templates.hpp"
+#include "utto/models/wordnet_text_encoder.hpp"
 
 namespace utto::models {
 namespace {
@@ -19,15 +18,15 @@ float Cos(const std::string& a, const std::string& b) {
 }
 
 const std::vector<std::string> kScanNet20 = {
-    "wall", "floor", "cabinet", "bed", "chair", "sofa", "table", "door", "window", "bookshelf",
-    "picture", "counter", "desk", "curtain", "refrigerator", "shower curtain", "toilet", "sink", "bathtub",
-    "otherfurniture"};
+    "wall",         "floor",          "cabinet",   "bed",     "chair",   "sofa",          "table",
+    "door",         "window",         "bookshelf", "picture", "counter", "desk",          "curtain",
+    "refrigerator", "shower curtain", "toilet",    "sink",    "bathtub", "otherfurniture"};
 
 TEST(WordNet, MorphyHandlesPluralsAndExceptions) {
     const WordNet& wn = Encoder().wordnet();
     EXPECT_EQ(wn.Morphy("chairs"), (std::vector<std::string>{"chair"}));
     EXPECT_EQ(wn.Morphy("boxes").front(), "box");
-    EXPECT_EQ(wn.Morphy("shelves").front(), "shelf");  // noun.exc
+    EXPECT_EQ(wn.Morphy("shelves").front(), "shelf");       // noun.exc
     const std::vector<std::string> men = wn.Morphy("men");  // "men" is itself a noun lemma too
     EXPECT_NE(std::find(men.begin(), men.end(), "man"), men.end());
     EXPECT_EQ(wn.Morphy("glass"), (std::vector<std::string>{"glass"}));

@@ -7,7 +7,8 @@
 namespace utto::models {
 
 void BackboneOptions::Validate() const {
-    if (!(timeout_s > 0.0)) throw ConfigError("backbone timeout_s = " + std::to_string(timeout_s) + ": must be > 0");
+    if (!(timeout_s > 0.0))
+        throw ConfigError("backbone timeout_s = " + std::to_string(timeout_s) + ": must be > 0");
     if (threads < 0) throw ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
 }
 
@@ -16,33 +17,39 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec, const BackboneOp
     const size_t colon = spec.find(':');
     const std::string scheme = spec.substr(0, colon);
     std::string arg = colon == std::string::npos ? "" : spec.substr(colon + 1);
-    if (arg.size() >= 2 && (arg.front() == '\'' || arg.front() == '"') && arg.back() == arg.front()) {
+    if (arg.size() >= 2 && (arg.front() == '\'' || arg.front() == '"') &&
+        arg.back() == arg.front()) {
         arg = arg.substr(1, arg.size() - 2);
     }
-    if (scheme == "torchscript" && !arg.empty()) return MakeTorchScriptBackbone(arg, options.threads);
-    if (scheme == "cmd" && !arg.empty()) return std::make_unique<CommandBackbone>(arg, options.timeout_s);
+    if (scheme == "torchscript" && !arg.empty())
+        return MakeTorchScriptBackbone(arg, options.threads);
+    if (scheme == "cmd" && !arg.empty())
+        return std::make_unique<CommandBackbone>(arg, options.timeout_s);
     // "builtin": the geometric backbone joins here together with its training code.
-    throw ConfigError("backbone = '" + spec + "': expected torchscript:MODEL.pt or cmd:'PROGRAM {in} {out}'");
+    throw ConfigError("backbone = '" + spec +
+                      "': expected torchscript:MODEL.pt or cmd:'PROGRAM {in} {out}'");
 }
 
 void ValidateGeometry(const Points3f& positions, const Points3f& normals, const std::string& who) {
     if (positions.rows() == 0) throw Error(who + ": the scene has no vertices");
     if (normals.rows() != positions.rows()) {
-        throw Error(who + ": " + std::to_string(positions.rows()) + " positions but " + std::to_string(normals.rows()) +
-                    " normals (estimate normals first)");
+        throw Error(who + ": " + std::to_string(positions.rows()) + " positions but " +
+                    std::to_string(normals.rows()) + " normals (estimate normals first)");
     }
-    if (!positions.allFinite() || !normals.allFinite()) throw Error(who + ": non-finite positions or normals");
+    if (!positions.allFinite() || !normals.allFinite())
+        throw Error(who + ": non-finite positions or normals");
 }
 
 void ValidateEmbeddings(const MatrixXfR& embeddings, int64_t rows, const std::string& who) {
     if (embeddings.rows() != rows) {
-        throw Error(who + " returned " + std::to_string(embeddings.rows()) + " rows for " + std::to_string(rows) +
-                    " vertices (expected one embedding per vertex, V x d)");
+        throw Error(who + " returned " + std::to_string(embeddings.rows()) + " rows for " +
+                    std::to_string(rows) + " vertices (expected one embedding per vertex, V x d)");
     }
     if (embeddings.cols() < 1) throw Error(who + " returned embeddings of dimension 0");
     for (Eigen::Index r = 0; r < embeddings.rows(); ++r) {
         if (!embeddings.row(r).allFinite()) {
-            throw Error(who + " returned a non-finite value (NaN or inf) in row " + std::to_string(r));
+            throw Error(who + " returned a non-finite value (NaN or inf) in row " +
+                        std::to_string(r));
         }
     }
 }

@@ -37,7 +37,8 @@ std::vector<char32_t> ByteCodePoints() {
     for (int b = 0xAE; b <= 0xFF; ++b) printable[static_cast<size_t>(b)] = true;
     char32_t next = 256;
     for (int b = 0; b < 256; ++b) {
-        cp[static_cast<size_t>(b)] = printable[static_cast<size_t>(b)] ? static_cast<char32_t>(b) : next++;
+        cp[static_cast<size_t>(b)] =
+            printable[static_cast<size_t>(b)] ? static_cast<char32_t>(b) : next++;
     }
     return cp;
 }
@@ -45,7 +46,9 @@ std::vector<char32_t> ByteCodePoints() {
 /// Vocabulary order of the byte symbols: the printable bytes in increasing order, then the rest.
 std::vector<int> ByteOrder() {
     std::vector<int> order;
-    auto printable = [](int b) { return (b >= '!' && b <= '~') || (b >= 0xA1 && b <= 0xAC) || b >= 0xAE; };
+    auto printable = [](int b) {
+        return (b >= '!' && b <= '~') || (b >= 0xA1 && b <= 0xAC) || b >= 0xAE;
+    };
     for (int b = 0; b < 256; ++b) {
         if (printable(b)) order.push_back(b);
     }
@@ -57,7 +60,9 @@ std::vector<int> ByteOrder() {
 
 bool StartsWith(const std::vector<char32_t>& s, size_t i, const char* lit) {
     for (size_t k = 0; lit[k] != '\0'; ++k) {
-        if (i + k >= s.size() || s[i + k] != static_cast<char32_t>(static_cast<unsigned char>(lit[k]))) return false;
+        if (i + k >= s.size() ||
+            s[i + k] != static_cast<char32_t>(static_cast<unsigned char>(lit[k])))
+            return false;
     }
     return true;
 }
@@ -112,8 +117,9 @@ std::vector<std::string> ClipPreTokenize(const std::string& text) {
             ++i;
             continue;
         }
-        pieces.push_back(EncodeUtf8(std::vector<char32_t>(s.begin() + static_cast<std::ptrdiff_t>(i),
-                                                          s.begin() + static_cast<std::ptrdiff_t>(end))));
+        pieces.push_back(
+            EncodeUtf8(std::vector<char32_t>(s.begin() + static_cast<std::ptrdiff_t>(i),
+                                             s.begin() + static_cast<std::ptrdiff_t>(end))));
         i = end;
     }
     return pieces;
@@ -135,16 +141,19 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
     int line_no = 1;
     while (line_no <= kNumMerges) {
         if (pos == std::string::npos) {
-            throw FileError(vocab_gz_path, "merges", "expected " + std::to_string(kNumMerges) +
-                                                         " merge lines, the file ends at line " + std::to_string(line_no));
+            throw FileError(vocab_gz_path, "merges",
+                            "expected " + std::to_string(kNumMerges) +
+                                " merge lines, the file ends at line " + std::to_string(line_no));
         }
         const size_t start = pos + 1;
         pos = text.find('\n', start);
-        const std::string line = text.substr(start, pos == std::string::npos ? std::string::npos : pos - start);
+        const std::string line =
+            text.substr(start, pos == std::string::npos ? std::string::npos : pos - start);
         const size_t space = line.find(' ');
         if (space == std::string::npos || space == 0 || space + 1 >= line.size() ||
             line.find(' ', space + 1) != std::string::npos) {
-            throw FileError(vocab_gz_path, "line " + std::to_string(line_no + 1), "expected two symbols: '" + line + "'");
+            throw FileError(vocab_gz_path, "line " + std::to_string(line_no + 1),
+                            "expected two symbols: '" + line + "'");
         }
         ranks_.emplace(line, line_no - 1);
         vocab_.push_back(line.substr(0, space) + line.substr(space + 1));
@@ -152,7 +161,8 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
     }
     vocab_.emplace_back("<|startoftext|>");
     vocab_.emplace_back("<|endoftext|>");
-    for (size_t id = 0; id < vocab_.size(); ++id) encoder_.emplace(vocab_[id], static_cast<int64_t>(id));
+    for (size_t id = 0; id < vocab_.size(); ++id)
+        encoder_.emplace(vocab_[id], static_cast<int64_t>(id));
 }
 
 std::vector<std::string> ClipTokenizer::Bpe(const std::string& piece) const {
@@ -190,7 +200,8 @@ std::vector<int64_t> ClipTokenizer::Encode(const std::string& text) const {
     for (const std::string& piece : ClipPreTokenize(ClipCleanText(text))) {
         for (const std::string& symbol : Bpe(piece)) {
             const auto it = encoder_.find(symbol);
-            if (it == encoder_.end()) throw Error("CLIP tokenizer: symbol '" + symbol + "' is not in the vocabulary");
+            if (it == encoder_.end())
+                throw Error("CLIP tokenizer: symbol '" + symbol + "' is not in the vocabulary");
             ids.push_back(it->second);
         }
     }
@@ -214,12 +225,14 @@ std::vector<int64_t> ClipTokenizer::EncodeWithSpecial(const std::string& text, i
     return ids;
 }
 
-std::vector<int64_t> ClipTokenizer::Tokenize(const std::vector<std::string>& texts, int context_length,
-                                             bool truncate) const {
+std::vector<int64_t> ClipTokenizer::Tokenize(const std::vector<std::string>& texts,
+                                             int context_length, bool truncate) const {
     std::vector<int64_t> out(texts.size() * static_cast<size_t>(context_length), 0);
     for (size_t n = 0; n < texts.size(); ++n) {
         const std::vector<int64_t> ids = EncodeWithSpecial(texts[n], context_length, truncate);
-        std::copy(ids.begin(), ids.end(), out.begin() + static_cast<std::ptrdiff_t>(n * static_cast<size_t>(context_length)));
+        std::copy(
+            ids.begin(), ids.end(),
+            out.begin() + static_cast<std::ptrdiff_t>(n * static_cast<size_t>(context_length)));
     }
     return out;
 }

@@ -9,9 +9,12 @@ namespace utto::models {
 
 Eigen::Vector3f Turbo(float x) {
     // Coefficients of the polynomial fit, constant term first (published constants).
-    static constexpr double kR[6] = {0.13572138, 4.61539260, -42.66032258, 132.13108234, -152.94239396, 59.28637943};
-    static constexpr double kG[6] = {0.09140261, 2.19418839, 4.84296658, -14.18503333, 4.27729857, 2.82956604};
-    static constexpr double kB[6] = {0.10667330, 12.64194608, -60.58204836, 110.36276771, -89.90310912, 27.34824973};
+    static constexpr double kR[6] = {0.13572138,   4.61539260,    -42.66032258,
+                                     132.13108234, -152.94239396, 59.28637943};
+    static constexpr double kG[6] = {0.09140261,   2.19418839, 4.84296658,
+                                     -14.18503333, 4.27729857, 2.82956604};
+    static constexpr double kB[6] = {0.10667330,   12.64194608,  -60.58204836,
+                                     110.36276771, -89.90310912, 27.34824973};
     const double t = std::isfinite(x) ? std::clamp(static_cast<double>(x), 0.0, 1.0) : 0.0;
     auto poly = [t](const double* c) {
         double v = c[5];
@@ -30,7 +33,8 @@ Eigen::Matrix<uint8_t, 3, 1> TurboRgb8(float x) {
 
 RgbImage ColorizeDepth(const float* depth, int height, int width, float near_m, float far_m) {
     if (!(far_m > near_m)) {
-        throw ConfigError("depth colormap range: far = " + std::to_string(far_m) + " must be > near = " + std::to_string(near_m));
+        throw ConfigError("depth colormap range: far = " + std::to_string(far_m) +
+                          " must be > near = " + std::to_string(near_m));
     }
     RgbImage img;
     img.height = height;
@@ -39,7 +43,8 @@ RgbImage ColorizeDepth(const float* depth, int height, int width, float near_m, 
     const float inv = 1.0f / (far_m - near_m);
     for (int r = 0; r < height; ++r) {
         for (int c = 0; c < width; ++c) {
-            const float d = depth[static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(c)];
+            const float d =
+                depth[static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(c)];
             if (!(d > 0.0f) || !std::isfinite(d)) continue;
             const Eigen::Vector3f rgb = Turbo((d - near_m) * inv);
             std::copy(rgb.data(), rgb.data() + 3, img.Pixel(r, c));

@@ -13,10 +13,11 @@ namespace {
 
 /// A fresh private folder under the system temporary directory, removed on destruction.
 class ScratchDir {
-public:
+  public:
     ScratchDir() {
         std::string templ = (std::filesystem::temp_directory_path() / "utto-cmd-XXXXXX").string();
-        if (mkdtemp(templ.data()) == nullptr) throw Error("cannot create a temporary folder " + templ);
+        if (mkdtemp(templ.data()) == nullptr)
+            throw Error("cannot create a temporary folder " + templ);
         path_ = templ;
     }
     ~ScratchDir() {
@@ -25,28 +26,35 @@ public:
     }
     ScratchDir(const ScratchDir&) = delete;
     ScratchDir& operator=(const ScratchDir&) = delete;
-    [[nodiscard]] std::string File(const std::string& name) const { return (path_ / name).string(); }
+    [[nodiscard]] std::string File(const std::string& name) const {
+        return (path_ / name).string();
+    }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 
 std::string ReplaceAll(std::string s, const std::string& key, const std::string& value) {
-    for (size_t at = s.find(key); at != std::string::npos; at = s.find(key, at + value.size())) s.replace(at, key.size(), value);
+    for (size_t at = s.find(key); at != std::string::npos; at = s.find(key, at + value.size()))
+        s.replace(at, key.size(), value);
     return s;
 }
 
 }  // namespace
 
-std::string SubstituteCommand(const std::string& command, const std::string& in, const std::string& out) {
+std::string SubstituteCommand(const std::string& command, const std::string& in,
+                              const std::string& out) {
     return ReplaceAll(ReplaceAll(command, "{in}", ShellQuote(in)), "{out}", ShellQuote(out));
 }
 
-CommandBackbone::CommandBackbone(std::string command, double timeout_s) : command_(std::move(command)), timeout_s_(timeout_s) {
+CommandBackbone::CommandBackbone(std::string command, double timeout_s)
+    : command_(std::move(command)), timeout_s_(timeout_s) {
     if (command_.find("{in}") == std::string::npos || command_.find("{out}") == std::string::npos) {
-        throw ConfigError("backbone = 'cmd:" + command_ + "': the command needs both {in} and {out}");
+        throw ConfigError("backbone = 'cmd:" + command_ +
+                          "': the command needs both {in} and {out}");
     }
-    if (!(timeout_s_ > 0.0)) throw ConfigError("backbone timeout = " + std::to_string(timeout_s_) + ": must be > 0");
+    if (!(timeout_s_ > 0.0))
+        throw ConfigError("backbone timeout = " + std::to_string(timeout_s_) + ": must be > 0");
 }
 
 MatrixXfR CommandBackbone::Embed(const Points3f& positions, const Points3f& normals) const {
@@ -60,9 +68,11 @@ MatrixXfR CommandBackbone::Embed(const Points3f& positions, const Points3f& norm
     geometry.normals = normals;
     io::WritePly(in, geometry);
     const CommandResult run = RunShellCommand(SubstituteCommand(command_, in, out), timeout_s_);
-    const std::string tail = run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
+    const std::string tail =
+        run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
     if (!run.Ok()) throw Error(who + " " + run.Describe(timeout_s_) + tail);
-    if (!std::filesystem::exists(out)) throw Error(who + " exited with status 0 but wrote no {out} file (.npy)" + tail);
+    if (!std::filesystem::exists(out))
+        throw Error(who + " exited with status 0 but wrote no {out} file (.npy)" + tail);
     std::vector<int64_t> shape;
     std::vector<float> data;
     try {
@@ -71,8 +81,8 @@ MatrixXfR CommandBackbone::Embed(const Points3f& positions, const Points3f& norm
         throw Error(who + " wrote a bad {out} file: " + e.what());
     }
     if (shape.size() != 2) {
-        throw Error(who + " wrote an array of " + std::to_string(shape.size()) + " dimensions; expected V x d = " +
-                    std::to_string(positions.rows()) + " x d");
+        throw Error(who + " wrote an array of " + std::to_string(shape.size()) +
+                    " dimensions; expected V x d = " + std::to_string(positions.rows()) + " x d");
     }
     MatrixXfR e(shape[0], shape[1]);
     std::copy(data.begin(), data.end(), e.data());

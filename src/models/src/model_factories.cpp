@@ -31,28 +31,38 @@ Spec ParseSpec(const std::string& spec) {
 
 }  // namespace
 
-std::unique_ptr<TextEncoder> MakeTextEncoder(const std::string& spec, const TextEncoderOptions& options) {
+std::unique_ptr<TextEncoder> MakeTextEncoder(const std::string& spec,
+                                             const TextEncoderOptions& options) {
     const Spec s = ParseSpec(spec);
     if (s.scheme == "builtin" && s.first.empty()) {
         WordNetEncoderConfig config;
         config.wordnet_dir = options.wordnet_dir;
         return std::make_unique<WordNetTextEncoder>(config);
     }
-    if (s.scheme == "table" && !s.first.empty()) return std::make_unique<TableTextEncoder>(s.first, s.second);
+    if (s.scheme == "table" && !s.first.empty())
+        return std::make_unique<TableTextEncoder>(s.first, s.second);
     if (s.scheme == "clip" && !s.first.empty()) {
+        if (!std::filesystem::exists(s.first)) throw FileError(s.first, "CLIP model", "not found");
         std::string vocab = !s.second.empty() ? s.second : options.clip_vocab;
-        if (vocab.empty()) vocab = (std::filesystem::path(s.first).parent_path() / "bpe_simple_vocab_16e6.txt.gz").string();
+        if (vocab.empty())
+            vocab = (std::filesystem::path(s.first).parent_path() / "bpe_simple_vocab_16e6.txt.gz")
+                        .string();
         if (!std::filesystem::exists(vocab)) {
-            throw FileError(vocab, "CLIP vocabulary", "not found; give it as clip:MODEL.pt,VOCAB.txt.gz");
+            throw FileError(vocab, "CLIP vocabulary",
+                            "not found; give it as clip:MODEL.pt,VOCAB.txt.gz");
         }
         return MakeClipTextEncoder(s.first, vocab, options.threads);
     }
-    throw ConfigError("text encoder = '" + spec + "': expected builtin, clip:MODEL.pt[,VOCAB.txt.gz] or table:T.npy[,NAMES.txt]");
+    throw ConfigError(
+        "text encoder = '" + spec +
+        "': expected builtin, clip:MODEL.pt[,VOCAB.txt.gz] or table:T.npy[,NAMES.txt]");
 }
 
-std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec, const ImageEncoderOptions& options) {
+std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec,
+                                               const ImageEncoderOptions& options) {
     const Spec s = ParseSpec(spec);
-    if (s.scheme == "torchscript" && !s.first.empty() && s.second.empty()) return MakeTorchScriptImageEncoder(s.first, options.threads);
+    if (s.scheme == "torchscript" && !s.first.empty() && s.second.empty())
+        return MakeTorchScriptImageEncoder(s.first, options.threads);
     // "builtin": the built-in dense descriptor joins here together with the rendering code.
     throw ConfigError("image encoder = '" + spec + "': expected torchscript:MODEL.pt");
 }

@@ -123,7 +123,8 @@ std::vector<std::string> ReadTemplateFile(const std::string& path) {
         if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
         const size_t at = line.find("{}");
         if (at == std::string::npos || line.find("{}", at + 2) != std::string::npos) {
-            throw FileError(path, "line " + std::to_string(line_no), "a template needs exactly one \"{}\": '" + line + "'");
+            throw FileError(path, "line " + std::to_string(line_no),
+                            "a template needs exactly one \"{}\": '" + line + "'");
         }
         templates.push_back(line);
     }
@@ -137,7 +138,8 @@ std::vector<std::string> ResolveTemplates(const std::string& spec) {
     if (spec == "clip80") return ClipImageNetTemplates();
     if (spec == "bare") return {"{}"};
     if (!std::filesystem::exists(spec)) {
-        throw ConfigError("templates = '" + spec + "': expected single, clip7, clip80, bare or an existing file");
+        throw ConfigError("templates = '" + spec +
+                          "': expected single, clip7, clip80, bare or an existing file");
     }
     return ReadTemplateFile(spec);
 }

@@ -20,19 +20,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double Seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+}
 
 }  // namespace
 
 std::string CommandResult::Describe(double timeout_s) const {
-    if (timed_out) return "timed out after " + std::to_string(static_cast<long long>(std::ceil(timeout_s))) + " s";
+    if (timed_out)
+        return "timed out after " + std::to_string(static_cast<long long>(std::ceil(timeout_s))) +
+               " s";
     if (signal != 0) return "was killed by signal " + std::to_string(signal);
     return "exited with status " + std::to_string(exit_code);
 }
 
 std::string ShellQuote(const std::string& s) {
-    const bool safe = !s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                                        "0123456789/._-+=:,@%") == std::string::npos;
+    const bool safe = !s.empty() && s.find_first_not_of(
+                                        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                        "0123456789/._-+=:,@%") == std::string::npos;
     if (safe) return s;
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -41,7 +46,8 @@ std::string ShellQuote(const std::string& s) {
 
 CommandResult RunShellCommand(const std::string& command, double timeout_s, size_t tail_bytes) {
     std::array<int, 2> fds{};
-    if (pipe2(fds.data(), O_CLOEXEC) != 0) throw Error("cannot create a pipe for '" + command + "': " + std::strerror(errno));
+    if (pipe2(fds.data(), O_CLOEXEC) != 0)
+        throw Error("cannot create a pipe for '" + command + "': " + std::strerror(errno));
     const auto start = Clock::now();
     const pid_t pid = fork();
     if (pid < 0) {
@@ -77,7 +83,8 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
                 const ssize_t n = read(fds[0], buffer.data(), buffer.size());
                 if (n > 0) {
                     result.output_tail.append(buffer.data(), static_cast<size_t>(n));
-                    if (result.output_tail.size() > 2 * tail_bytes) result.output_tail.erase(0, result.output_tail.size() - tail_bytes);
+                    if (result.output_tail.size() > 2 * tail_bytes)
+                        result.output_tail.erase(0, result.output_tail.size() - tail_bytes);
                 } else if (n == 0 || errno != EINTR) {
                     open_pipe = false;
                 }
@@ -104,7 +111,8 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
         waitpid(pid, &status, 0);
     }
     close(fds[0]);
-    if (result.output_tail.size() > tail_bytes) result.output_tail.erase(0, result.output_tail.size() - tail_bytes);
+    if (result.output_tail.size() > tail_bytes)
+        result.output_tail.erase(0, result.output_tail.size() - tail_bytes);
     result.wall_s = Seconds(start, Clock::now());
     if (!result.timed_out) {
         if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);

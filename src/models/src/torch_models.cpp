@@ -17,7 +17,8 @@ namespace {
 constexpr int64_t kTextBatch = 64;
 
 void SetThreads(int threads) {
-    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int n =
+        threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     at::set_num_threads(n);
 }
 
@@ -27,7 +28,8 @@ torch::jit::Module Load(const std::string& path) {
         m.eval();
         return m;
     } catch (const c10::Error& e) {
-        throw FileError(path, "TorchScript", std::string("cannot load the module: ") + e.what_without_backtrace());
+        throw FileError(path, "TorchScript",
+                        std::string("cannot load the module: ") + e.what_without_backtrace());
     }
 }
 
@@ -39,10 +41,12 @@ std::string ShapeOf(const at::Tensor& t) {
 
 /// Converts a floating tensor to a contiguous CPU float32 tensor; throws Error otherwise.
 at::Tensor AsFloat(const c10::IValue& value, const std::string& who) {
-    if (!value.isTensor()) throw Error(who + " returned a " + value.tagKind() + ", expected a tensor");
+    if (!value.isTensor())
+        throw Error(who + " returned a " + value.tagKind() + ", expected a tensor");
     const at::Tensor t = value.toTensor();
     if (!at::isFloatingType(t.scalar_type())) {
-        throw Error(who + " returned a tensor of type " + std::string(c10::toString(t.scalar_type())) + ", expected float32");
+        throw Error(who + " returned a tensor of type " +
+                    std::string(c10::toString(t.scalar_type())) + ", expected float32");
     }
     return t.to(torch::kCPU, torch::kFloat32).contiguous();
 }
@@ -54,16 +58,22 @@ MatrixXfR ToMatrix(const at::Tensor& t) {
 }
 
 class TorchScriptBackbone : public Backbone {
-public:
-    TorchScriptBackbone(std::string path, int threads) : path_(std::move(path)), module_(Load(path_)) { SetThreads(threads); }
+  public:
+    TorchScriptBackbone(std::string path, int threads)
+        : path_(std::move(path)), module_(Load(path_)) {
+        SetThreads(threads);
+    }
     [[nodiscard]] std::string Describe() const override { return "torchscript:" + path_; }
 
-    [[nodiscard]] MatrixXfR Embed(const Points3f& positions, const Points3f& normals) const override {
+    [[nodiscard]] MatrixXfR Embed(const Points3f& positions,
+                                  const Points3f& normals) const override {
         const std::string who = "backbone " + path_;
         ValidateGeometry(positions, normals, who);
         const int64_t v = positions.rows();
-        const at::Tensor p = torch::from_blob(const_cast<float*>(positions.data()), {v, 3}, torch::kFloat32).clone();
-        const at::Tensor n = torch::from_blob(const_cast<float*>(normals.data()), {v, 3}, torch::kFloat32).clone();
+        const at::Tensor p =
+            torch::from_blob(const_cast<float*>(positions.data()), {v, 3}, torch::kFloat32).clone();
+        const at::Tensor n =
+            torch::from_blob(const_cast<float*>(normals.data()), {v, 3}, torch::kFloat32).clone();
         c10::IValue out;
         {
             std::lock_guard<std::mutex> lock(mutex_);
@@ -71,29 +81,33 @@ public:
             try {
                 out = module_.forward({p, n});
             } catch (const c10::Error& e) {
-                throw Error(who + ": forward(positions [V,3], normals [V,3]) failed: " + e.what_without_backtrace());
+                throw Error(who + ": forward(positions [V,3], normals [V,3]) failed: " +
+                            e.what_without_backtrace());
             }
         }
         const at::Tensor t = AsFloat(out, who);
-        if (t.dim() != 2) throw Error(who + " returned a tensor of shape " + ShapeOf(t) + ", expected [V, d] with V = " + std::to_string(v));
+        if (t.dim() != 2)
+            throw Error(who + " returned a tensor of shape " + ShapeOf(t) +
+                        ", expected [V, d] with V = " + std::to_string(v));
         const MatrixXfR e = ToMatrix(t);
         ValidateEmbeddings(e, v, who);
         return e;
     }
 
-private:
+  private:
     std::string path_;
     mutable torch::jit::Module module_;
     mutable std::mutex mutex_;
 };
 
 class ClipTextEncoder : public TextEncoder {
-public:
+  public:
     ClipTextEncoder(std::string path, const std::string& vocab, int threads)
         : path_(std::move(path)), module_(Load(path_)), tokenizer_(vocab) {
         SetThreads(threads);
         if (!module_.find_method("encode_text")) {
-            throw FileError(path_, "encode_text", "the TorchScript module has no encode_text method (not a CLIP model?)");
+            throw FileError(path_, "encode_text",
+                            "the TorchScript module has no encode_text method (not a CLIP model?)");
         }
     }
     [[nodiscard]] std::string Describe() const override { return "clip:" + path_; }
@@ -114,8 +128,11 @@ public:
         for (int64_t begin = 0; begin < total; begin += kTextBatch) {
             const int64_t count = std::min(kTextBatch, total - begin);
             std::vector<int64_t> ids = tokenizer_.Tokenize(
-                std::vector<std::string>(prompts.begin() + begin, prompts.begin() + begin + count), ClipTokenizer::kContextLength, true);
-            const at::Tensor tokens = torch::from_blob(ids.data(), {count, ClipTokenizer::kContextLength}, torch::kInt64).clone();
+                std::vector<std::string>(prompts.begin() + begin, prompts.begin() + begin + count),
+                ClipTokenizer::kContextLength, true);
+            const at::Tensor tokens =
+                torch::from_blob(ids.data(), {count, ClipTokenizer::kContextLength}, torch::kInt64)
+                    .clone();
             c10::IValue value;
             {
                 std::lock_guard<std::mutex> lock(mutex_);
@@ -123,25 +140,30 @@ public:
                 try {
                     value = module_.get_method("encode_text")({tokens});
                 } catch (const c10::Error& e) {
-                    throw Error(who + ": encode_text(tokens [N,77] int64) failed: " + e.what_without_backtrace());
+                    throw Error(who + ": encode_text(tokens [N,77] int64) failed: " +
+                                e.what_without_backtrace());
                 }
             }
             const at::Tensor t = AsFloat(value, who);
             if (t.dim() != 2 || t.size(0) != count) {
-                throw Error(who + ": encode_text returned shape " + ShapeOf(t) + " for " + std::to_string(count) + " prompts, expected [N, d]");
+                throw Error(who + ": encode_text returned shape " + ShapeOf(t) + " for " +
+                            std::to_string(count) + " prompts, expected [N, d]");
             }
             if (begin == 0) out.rows.resize(total, t.size(1));
-            if (t.size(1) != out.rows.cols()) throw Error(who + ": encode_text changed its output dimension between batches");
+            if (t.size(1) != out.rows.cols())
+                throw Error(who + ": encode_text changed its output dimension between batches");
             out.rows.middleRows(begin, count) = ToMatrix(t);
         }
         for (Eigen::Index r = 0; r < out.rows.rows(); ++r) {
-            if (!out.rows.row(r).allFinite()) throw Error(who + ": non-finite embedding for '" + prompts[static_cast<size_t>(r)] + "'");
+            if (!out.rows.row(r).allFinite())
+                throw Error(who + ": non-finite embedding for '" + prompts[static_cast<size_t>(r)] +
+                            "'");
         }
         NormalizeRows(&out.rows);
         return out;
     }
 
-private:
+  private:
     std::string path_;
     mutable torch::jit::Module module_;
     ClipTokenizer tokenizer_;
@@ -149,21 +171,26 @@ private:
 };
 
 class TorchScriptImageEncoder : public ImageEncoder {
-public:
-    TorchScriptImageEncoder(std::string path, int threads) : path_(std::move(path)), module_(Load(path_)) { SetThreads(threads); }
+  public:
+    TorchScriptImageEncoder(std::string path, int threads)
+        : path_(std::move(path)), module_(Load(path_)) {
+        SetThreads(threads);
+    }
     [[nodiscard]] std::string Describe() const override { return "torchscript:" + path_; }
 
     [[nodiscard]] PatchFeatures Encode(const RgbImage& image) const override {
         const std::string who = "image encoder " + path_;
         const int h = image.height, w = image.width;
-        if (h <= 0 || w <= 0 || image.rgb.size() != static_cast<size_t>(h) * static_cast<size_t>(w) * 3) {
+        if (h <= 0 || w <= 0 ||
+            image.rgb.size() != static_cast<size_t>(h) * static_cast<size_t>(w) * 3) {
             throw Error(who + ": the image buffer does not hold H x W x 3 values");
         }
         at::Tensor x = torch::empty({1, 3, h, w}, torch::kFloat32);
         float* dst = x.data_ptr<float>();
         const size_t plane = static_cast<size_t>(h) * static_cast<size_t>(w);
         for (size_t i = 0; i < plane; ++i) {
-            for (size_t c = 0; c < 3; ++c) dst[c * plane + i] = (image.rgb[i * 3 + c] - kImageNetMean[c]) / kImageNetStd[c];
+            for (size_t c = 0; c < 3; ++c)
+                dst[c * plane + i] = (image.rgb[i * 3 + c] - kImageNetMean[c]) / kImageNetStd[c];
         }
         c10::IValue value;
         {
@@ -172,7 +199,8 @@ public:
             try {
                 value = module_.forward({x});
             } catch (const c10::Error& e) {
-                throw Error(who + ": forward(image [1,3,H,W]) failed: " + e.what_without_backtrace());
+                throw Error(who +
+                            ": forward(image [1,3,H,W]) failed: " + e.what_without_backtrace());
             }
         }
         at::Tensor t = AsFloat(value, who);
@@ -189,23 +217,26 @@ public:
                 t = t.slice(1, 1, n);
                 --n;
             } else if (f.grid_h == 0) {
-                throw Error(who + " returned " + std::to_string(n) + " tokens, which is no patch grid of a " +
-                            std::to_string(h) + " x " + std::to_string(w) + " image");
+                throw Error(who + " returned " + std::to_string(n) +
+                            " tokens, which is no patch grid of a " + std::to_string(h) + " x " +
+                            std::to_string(w) + " image");
             }
             t = t[0].contiguous();
         } else {
-            throw Error(who + " returned shape " + ShapeOf(t) + ", expected [1, e, h, w] or [1, h*w(+1), e]");
+            throw Error(who + " returned shape " + ShapeOf(t) +
+                        ", expected [1, e, h, w] or [1, h*w(+1), e]");
         }
         if (f.grid_h > h || f.grid_w > w || f.grid_h < 1 || f.grid_w < 1) {
-            throw Error(who + " returned a " + std::to_string(f.grid_h) + " x " + std::to_string(f.grid_w) + " grid for a " +
-                        std::to_string(h) + " x " + std::to_string(w) + " image");
+            throw Error(who + " returned a " + std::to_string(f.grid_h) + " x " +
+                        std::to_string(f.grid_w) + " grid for a " + std::to_string(h) + " x " +
+                        std::to_string(w) + " image");
         }
         f.features = ToMatrix(t);
         if (!f.features.allFinite()) throw Error(who + " returned non-finite features");
         return f;
     }
 
-private:
+  private:
     /// Finds the patch size p dividing H and W with (H / p) * (W / p) == n.
     static bool GridFor(int64_t n, int h, int w, PatchFeatures* f) {
         for (int p = 1; p <= std::min(h, w); ++p) {
@@ -229,11 +260,13 @@ std::unique_ptr<Backbone> MakeTorchScriptBackbone(const std::string& model_path,
     return std::make_unique<TorchScriptBackbone>(model_path, threads);
 }
 
-std::unique_ptr<TextEncoder> MakeClipTextEncoder(const std::string& model_path, const std::string& vocab_path, int threads) {
+std::unique_ptr<TextEncoder> MakeClipTextEncoder(const std::string& model_path,
+                                                 const std::string& vocab_path, int threads) {
     return std::make_unique<ClipTextEncoder>(model_path, vocab_path, threads);
 }
 
-std::unique_ptr<ImageEncoder> MakeTorchScriptImageEncoder(const std::string& model_path, int threads) {
+std::unique_ptr<ImageEncoder> MakeTorchScriptImageEncoder(const std::string& model_path,
+                                                          int threads) {
     return std::make_unique<TorchScriptImageEncoder>(model_path, threads);
 }
 

@@ -14,7 +14,9 @@ namespace {
 
 std::string ReadFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "file", "cannot open the WordNet database file (install wordnet-base)");
+    if (!in)
+        throw FileError(path, "file",
+                        "cannot open the WordNet database file (install wordnet-base)");
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -44,7 +46,8 @@ std::vector<std::string_view> Split(std::string_view line) {
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -61,16 +64,20 @@ WordNet::WordNet(const std::string& dir) : dir_(dir) {
         if (line.empty() || line[0] == ' ') return;  // licence header lines start with spaces
         const auto f = Split(line);
         // lemma pos synset_cnt p_cnt [ptr_symbol...] sense_cnt tagsense_cnt synset_offset...
-        if (f.size() < 6) throw FileError(index_path, "line '" + std::string(line.substr(0, 40)) + "'", "too few fields");
+        if (f.size() < 6)
+            throw FileError(index_path, "line '" + std::string(line.substr(0, 40)) + "'",
+                            "too few fields");
         const int synsets = std::atoi(std::string(f[2]).c_str());
         const int pointers = std::atoi(std::string(f[3]).c_str());
         const size_t first = 4 + static_cast<size_t>(pointers) + 2;
         if (synsets <= 0 || first + static_cast<size_t>(synsets) > f.size()) {
-            throw FileError(index_path, "lemma '" + std::string(f[0]) + "'", "synset count does not match the offsets");
+            throw FileError(index_path, "lemma '" + std::string(f[0]) + "'",
+                            "synset count does not match the offsets");
         }
         std::vector<uint32_t> offsets;
         for (int s = 0; s < synsets; ++s) {
-            offsets.push_back(static_cast<uint32_t>(std::strtoul(std::string(f[first + static_cast<size_t>(s)]).c_str(), nullptr, 10)));
+            offsets.push_back(static_cast<uint32_t>(
+                std::strtoul(std::string(f[first + static_cast<size_t>(s)]).c_str(), nullptr, 10)));
         }
         index_.emplace(std::string(f[0]), std::move(offsets));
     });
@@ -88,7 +95,8 @@ WordNet::WordNet(const std::string& dir) : dir_(dir) {
         const int sense = std::atoi(std::string(f[1]).c_str());
         if (sense <= 0 || sense > 1000) return;
         auto& counts = counts_[std::string(f[0].substr(0, pct))];
-        if (counts.size() < static_cast<size_t>(sense)) counts.resize(static_cast<size_t>(sense), 0);
+        if (counts.size() < static_cast<size_t>(sense))
+            counts.resize(static_cast<size_t>(sense), 0);
         counts[static_cast<size_t>(sense) - 1] += std::atoi(std::string(f[2]).c_str());
     });
 }
@@ -103,7 +111,8 @@ std::vector<int> WordNet::SenseCounts(const std::string& lemma) const {
     std::vector<int> counts(Senses(lemma).size(), 0);
     const auto it = counts_.find(lemma);
     if (it != counts_.end()) {
-        for (size_t k = 0; k < counts.size() && k < it->second.size(); ++k) counts[k] = it->second[k];
+        for (size_t k = 0; k < counts.size() && k < it->second.size(); ++k)
+            counts[k] = it->second[k];
     }
     return counts;
 }
@@ -111,11 +120,19 @@ std::vector<int> WordNet::SenseCounts(const std::string& lemma) const {
 std::vector<std::string> WordNet::Morphy(const std::string& word) const {
     // Noun detachment rules of WordNet's morph.c: suffix -> ending.
     static const std::array<std::pair<const char*, const char*>, 8> kRules = {{
-        {"s", ""}, {"ses", "s"}, {"xes", "x"}, {"zes", "z"}, {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"},
+        {"s", ""},
+        {"ses", "s"},
+        {"xes", "x"},
+        {"zes", "z"},
+        {"ches", "ch"},
+        {"shes", "sh"},
+        {"men", "man"},
+        {"ies", "y"},
     }};
     std::vector<std::string> found;
     auto add = [&](const std::string& lemma) {
-        if (index_.count(lemma) != 0 && std::find(found.begin(), found.end(), lemma) == found.end()) found.push_back(lemma);
+        if (index_.count(lemma) != 0 && std::find(found.begin(), found.end(), lemma) == found.end())
+            found.push_back(lemma);
     };
     add(word);
     if (const auto it = exceptions_.find(word); it != exceptions_.end()) {
@@ -126,7 +143,8 @@ std::vector<std::string> WordNet::Morphy(const std::string& word) const {
     }
     if (!EndsWith(word, "ss") && word.size() > 2) {
         for (const auto& [suffix, ending] : kRules) {
-            if (EndsWith(word, suffix)) add(word.substr(0, word.size() - std::char_traits<char>::length(suffix)) + ending);
+            if (EndsWith(word, suffix))
+                add(word.substr(0, word.size() - std::char_traits<char>::length(suffix)) + ending);
         }
     }
     return found;
@@ -149,15 +167,18 @@ NounSynset WordNet::Synset(uint32_t offset) const {
     size_t k = 4;
     for (size_t w = 0; w < words && k + 1 < f.size(); ++w, k += 2) {
         std::string lemma(f[k]);
-        std::transform(lemma.begin(), lemma.end(), lemma.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        std::transform(lemma.begin(), lemma.end(), lemma.begin(),
+                       [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
         s.words.push_back(lemma);
     }
-    if (k >= f.size()) throw FileError(path, "synset " + std::to_string(offset), "missing pointer count");
+    if (k >= f.size())
+        throw FileError(path, "synset " + std::to_string(offset), "missing pointer count");
     const auto pointers = static_cast<size_t>(std::atoi(std::string(f[k]).c_str()));
     ++k;
     for (size_t p = 0; p < pointers && k + 3 < f.size(); ++p, k += 4) {
         if ((f[k] == "@" || f[k] == "@i") && f[k + 2] == "n") {
-            s.hypernyms.push_back(static_cast<uint32_t>(std::strtoul(std::string(f[k + 1]).c_str(), nullptr, 10)));
+            s.hypernyms.push_back(
+                static_cast<uint32_t>(std::strtoul(std::string(f[k + 1]).c_str(), nullptr, 10)));
         }
     }
     return s;

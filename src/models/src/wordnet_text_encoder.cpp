@@ -16,7 +16,9 @@ constexpr uint32_t kPhysicalEntity = 1930;  // synset 00001930 physical_entity
 std::vector<std::string> NormalizedWords(const std::string& name) {
     std::string s;
     for (unsigned char c : name) {
-        s.push_back((c == '_' || c == '-' || std::isspace(c) != 0) ? ' ' : static_cast<char>(std::tolower(c)));
+        s.push_back((c == '_' || c == '-' || std::isspace(c) != 0)
+                        ? ' '
+                        : static_cast<char>(std::tolower(c)));
     }
     std::istringstream in(s);
     std::vector<std::string> words;
@@ -50,9 +52,12 @@ void WordNetEncoderConfig::Validate() const {
     auto fail = [](const std::string& what) { throw ConfigError("builtin text encoder: " + what); };
     if (content_dim < 8) fail("content_dim = " + std::to_string(content_dim) + ": must be >= 8");
     if (style_dim < 1) fail("style_dim = " + std::to_string(style_dim) + ": must be >= 1");
-    if (!(hypernym_decay > 0.0 && hypernym_decay < 1.0)) fail("hypernym_decay = " + std::to_string(hypernym_decay) + ": must be in (0, 1)");
-    if (!(physical_prior >= 1.0)) fail("physical_prior = " + std::to_string(physical_prior) + ": must be >= 1");
-    if (!(modifier_weight >= 0.0 && modifier_weight <= 1.0)) fail("modifier_weight = " + std::to_string(modifier_weight) + ": must be in [0, 1]");
+    if (!(hypernym_decay > 0.0 && hypernym_decay < 1.0))
+        fail("hypernym_decay = " + std::to_string(hypernym_decay) + ": must be in (0, 1)");
+    if (!(physical_prior >= 1.0))
+        fail("physical_prior = " + std::to_string(physical_prior) + ": must be >= 1");
+    if (!(modifier_weight >= 0.0 && modifier_weight <= 1.0))
+        fail("modifier_weight = " + std::to_string(modifier_weight) + ": must be in [0, 1]");
     if (!(style_norm >= 0.0)) fail("style_norm = " + std::to_string(style_norm) + ": must be >= 0");
 }
 
@@ -63,15 +68,18 @@ WordNetTextEncoder::WordNetTextEncoder(const WordNetEncoderConfig& config) : con
 }
 
 std::string WordNetTextEncoder::Describe() const {
-    return "builtin (WordNet lexical encoder, " + std::to_string(config_.content_dim + config_.style_dim) +
-           "-d, database " + config_.wordnet_dir + ")";
+    return "builtin (WordNet lexical encoder, " +
+           std::to_string(config_.content_dim + config_.style_dim) + "-d, database " +
+           config_.wordnet_dir + ")";
 }
 
 Eigen::VectorXf WordNetTextEncoder::SynsetEmbedding(uint32_t offset) const {
     Eigen::VectorXf e = Eigen::VectorXf::Zero(config_.content_dim);
     for (const auto& [ancestor, dist] : wordnet_->HypernymClosure(offset)) {
-        const uint64_t seed = config_.seed ^ (0x9E3779B97F4A7C15ULL * (static_cast<uint64_t>(ancestor) + 1));
-        e += static_cast<float>(std::pow(config_.hypernym_decay, dist)) * GaussianVector(seed, config_.content_dim);
+        const uint64_t seed =
+            config_.seed ^ (0x9E3779B97F4A7C15ULL * (static_cast<uint64_t>(ancestor) + 1));
+        e += static_cast<float>(std::pow(config_.hypernym_decay, dist)) *
+             GaussianVector(seed, config_.content_dim);
     }
     return Normalized(e);
 }
@@ -108,7 +116,8 @@ bool WordNetTextEncoder::HasPhysicalSense(const std::string& lemma) const {
 
 bool WordNetTextEncoder::HasPhysicalHead(const std::vector<std::string>& words) const {
     for (size_t begin = 1; begin < words.size(); ++begin) {
-        const std::string lemma = FindLemma(std::vector<std::string>(words.begin() + static_cast<std::ptrdiff_t>(begin), words.end()));
+        const std::string lemma = FindLemma(std::vector<std::string>(
+            words.begin() + static_cast<std::ptrdiff_t>(begin), words.end()));
         if (!lemma.empty()) return HasPhysicalSense(lemma);
     }
     return false;
@@ -132,7 +141,8 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
     const std::vector<std::string> words = NormalizedWords(name);
     ResolvedName r;
     const std::string whole = FindLemma(words);
-    if (!whole.empty() && (words.size() == 1 || HasPhysicalSense(whole) || !HasPhysicalHead(words))) {
+    if (!whole.empty() &&
+        (words.size() == 1 || HasPhysicalSense(whole) || !HasPhysicalHead(words))) {
         r.lemma = whole;
         r.content = LemmaEmbedding(whole);
         return r;
@@ -140,8 +150,10 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
     // Head noun: the longest suffix collocation, or the longest known suffix of a single word.
     std::vector<std::string> modifiers;
     for (size_t begin = 1; begin < words.size() && r.lemma.empty(); ++begin) {
-        r.lemma = FindLemma(std::vector<std::string>(words.begin() + static_cast<std::ptrdiff_t>(begin), words.end()));
-        if (!r.lemma.empty()) modifiers.assign(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(begin));
+        r.lemma = FindLemma(std::vector<std::string>(
+            words.begin() + static_cast<std::ptrdiff_t>(begin), words.end()));
+        if (!r.lemma.empty())
+            modifiers.assign(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(begin));
     }
     if (r.lemma.empty() && words.size() == 1) {
         const std::string& w = words[0];
@@ -151,9 +163,12 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
         }
     }
     if (r.lemma.empty()) {
-        const uint64_t seed = Fnv1a64(Join(words, 0, words.size(), " "), config_.seed ^ 0xA5A5A5A5ULL);
+        const uint64_t seed =
+            Fnv1a64(Join(words, 0, words.size(), " "), config_.seed ^ 0xA5A5A5A5ULL);
         r.content = Normalized(GaussianVector(seed, config_.content_dim));
-        r.note = "'" + name + "': not in WordNet; used a vector hashed from the name (no similarity to other names)";
+        r.note =
+            "'" + name +
+            "': not in WordNet; used a vector hashed from the name (no similarity to other names)";
         return r;
     }
     Eigen::VectorXf e = LemmaEmbedding(r.lemma);
@@ -174,7 +189,8 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
 
 Eigen::VectorXf WordNetTextEncoder::StyleVector(const std::string& templ) const {
     const uint64_t seed = Fnv1a64(templ, config_.seed ^ 0x5717E5ULL);
-    return static_cast<float>(config_.style_norm) * Normalized(GaussianVector(seed, config_.style_dim));
+    return static_cast<float>(config_.style_norm) *
+           Normalized(GaussianVector(seed, config_.style_dim));
 }
 
 TextEmbeddings WordNetTextEncoder::Encode(const std::vector<std::string>& class_names,

@@ -13,10 +13,11 @@
 namespace utto::models {
 
 class Backbone {
-public:
+  public:
     virtual ~Backbone() = default;
     /// V x d embeddings of the vertices; throws Error naming the model on bad output.
-    [[nodiscard]] virtual MatrixXfR Embed(const Points3f& positions, const Points3f& normals) const = 0;
+    [[nodiscard]] virtual MatrixXfR Embed(const Points3f& positions,
+                                          const Points3f& normals) const = 0;
     /// A short description for run records.
     [[nodiscard]] virtual std::string Describe() const = 0;
 };
@@ -28,7 +29,8 @@ struct BackboneOptions {
 };
 
 /// Builds a backbone from a spec (see the header comment); throws ConfigError on a bad spec.
-std::unique_ptr<Backbone> MakeBackbone(const std::string& spec, const BackboneOptions& options = {});
+std::unique_ptr<Backbone> MakeBackbone(const std::string& spec,
+                                       const BackboneOptions& options = {});
 
 /// Checks a backbone's output: `rows` rows, at least one column, finite values. Throws Error
 /// starting with `who`.

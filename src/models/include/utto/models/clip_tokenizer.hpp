@@ -23,7 +23,7 @@
 namespace utto::models {
 
 class ClipTokenizer {
-public:
+  public:
     static constexpr int64_t kStartToken = 49406;
     static constexpr int64_t kEndToken = 49407;
     static constexpr int kContextLength = 77;
@@ -36,17 +36,21 @@ public:
 
     /// [start] + Encode(text) + [end]; throws Error when longer than `context_length` unless
     /// `truncate`, which keeps the first context_length - 1 ids and ends with the end token.
-    [[nodiscard]] std::vector<int64_t> EncodeWithSpecial(const std::string& text, int context_length = kContextLength,
+    [[nodiscard]] std::vector<int64_t> EncodeWithSpecial(const std::string& text,
+                                                         int context_length = kContextLength,
                                                          bool truncate = false) const;
 
     /// N x context_length ids (row-major), zero-padded, as clip.tokenize returns them.
     [[nodiscard]] std::vector<int64_t> Tokenize(const std::vector<std::string>& texts,
-                                                int context_length = kContextLength, bool truncate = false) const;
+                                                int context_length = kContextLength,
+                                                bool truncate = false) const;
 
     /// The vocabulary entry of an id (for diagnostics).
-    [[nodiscard]] const std::string& Symbol(int64_t id) const { return vocab_[static_cast<size_t>(id)]; }
+    [[nodiscard]] const std::string& Symbol(int64_t id) const {
+        return vocab_[static_cast<size_t>(id)];
+    }
 
-private:
+  private:
     std::vector<std::string> Bpe(const std::string& piece) const;
 
     std::vector<std::string> byte_symbol_;  ///< 256 entries: byte -> UTF-8 of its code point

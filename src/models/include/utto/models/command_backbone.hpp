@@ -14,18 +14,20 @@
 namespace utto::models {
 
 class CommandBackbone : public Backbone {
-public:
+  public:
     /// `command` must contain {in} and {out}; throws ConfigError otherwise.
     CommandBackbone(std::string command, double timeout_s);
-    [[nodiscard]] MatrixXfR Embed(const Points3f& positions, const Points3f& normals) const override;
+    [[nodiscard]] MatrixXfR Embed(const Points3f& positions,
+                                  const Points3f& normals) const override;
     [[nodiscard]] std::string Describe() const override { return "cmd:" + command_; }
 
-private:
+  private:
     std::string command_;
     double timeout_s_;
 };
 
 /// Replaces every "{in}" and "{out}" in `command` with the shell-quoted paths.
-std::string SubstituteCommand(const std::string& command, const std::string& in, const std::string& out);
+std::string SubstituteCommand(const std::string& command, const std::string& in,
+                              const std::string& out);
 
 }  // namespace utto::models

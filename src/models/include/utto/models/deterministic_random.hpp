@@ -11,7 +11,7 @@ namespace utto::models {
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit counter-based generator.
 class SplitMix64 {
-public:
+  public:
     explicit SplitMix64(uint64_t seed) : state_(seed) {}
     /// The next 64 random bits.
     uint64_t Next() {
@@ -28,7 +28,7 @@ public:
         return r * std::cos(6.283185307179586 * Uniform());
     }
 
-private:
+  private:
     uint64_t state_;
 };
 

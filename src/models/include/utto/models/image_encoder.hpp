@@ -17,8 +17,12 @@ struct RgbImage {
     int height = 0;
     int width = 0;
     std::vector<float> rgb;  ///< size height * width * 3
-    [[nodiscard]] float* Pixel(int row, int col) { return rgb.data() + (static_cast<size_t>(row) * width + col) * 3; }
-    [[nodiscard]] const float* Pixel(int row, int col) const { return rgb.data() + (static_cast<size_t>(row) * width + col) * 3; }
+    [[nodiscard]] float* Pixel(int row, int col) {
+        return rgb.data() + (static_cast<size_t>(row) * width + col) * 3;
+    }
+    [[nodiscard]] const float* Pixel(int row, int col) const {
+        return rgb.data() + (static_cast<size_t>(row) * width + col) * 3;
+    }
 };
 
 /// Dense features on a grid_h x grid_w patch grid covering the whole image: patch (i, j) covers
@@ -38,7 +42,7 @@ struct PatchFeatures {
 };
 
 class ImageEncoder {
-public:
+  public:
     virtual ~ImageEncoder() = default;
     /// Dense patch features of one image; throws Error naming the model on bad output.
     [[nodiscard]] virtual PatchFeatures Encode(const RgbImage& image) const = 0;
@@ -51,7 +55,8 @@ struct ImageEncoderOptions {
 };
 
 /// Builds an image encoder from a spec; throws ConfigError on a bad spec.
-std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec, const ImageEncoderOptions& options = {});
+std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec,
+                                               const ImageEncoderOptions& options = {});
 
 /// ImageNet channel statistics used to normalise images for DINO/DINOv2 (and CLIP-style) models.
 inline constexpr float kImageNetMean[3] = {0.485f, 0.456f, 0.406f};

@@ -18,7 +18,8 @@ struct CommandResult {
 
 /// Runs `/bin/sh -c command` in its own process group; stdin is /dev/null. Throws Error when the
 /// process cannot be started.
-CommandResult RunShellCommand(const std::string& command, double timeout_s, size_t tail_bytes = 4000);
+CommandResult RunShellCommand(const std::string& command, double timeout_s,
+                              size_t tail_bytes = 4000);
 
 /// Quotes `s` for /bin/sh unless it holds only characters that need no quoting.
 std::string ShellQuote(const std::string& s);

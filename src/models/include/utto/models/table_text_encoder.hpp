@@ -14,14 +14,14 @@
 namespace utto::models {
 
 class TableTextEncoder : public TextEncoder {
-public:
+  public:
     /// Loads the table (and the names, when `names_path` is not empty); throws FileError.
     TableTextEncoder(std::string npy_path, std::string names_path);
     [[nodiscard]] TextEmbeddings Encode(const std::vector<std::string>& class_names,
                                         const std::vector<std::string>& templates) const override;
     [[nodiscard]] std::string Describe() const override;
 
-private:
+  private:
     std::string npy_path_;
     std::string names_path_;
     std::vector<std::string> names_;  ///< empty when no names file was given

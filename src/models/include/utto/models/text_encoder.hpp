@@ -18,8 +18,9 @@ namespace utto::models {
 struct TextEmbeddings {
     int64_t num_classes = 0;
     int64_t num_templates = 0;
-    MatrixXfR rows;                  ///< (C * K) x d
-    std::vector<std::string> notes;  ///< remarks on how names were resolved (fallbacks, ignored input)
+    MatrixXfR rows;  ///< (C * K) x d
+    std::vector<std::string>
+        notes;  ///< remarks on how names were resolved (fallbacks, ignored input)
 
     [[nodiscard]] int64_t Dim() const { return rows.cols(); }
     /// Row index of class c in template k.
@@ -29,25 +30,29 @@ struct TextEmbeddings {
 };
 
 class TextEncoder {
-public:
+  public:
     virtual ~TextEncoder() = default;
     /// Encodes every class name in every template ("{}" marks where the name goes).
-    [[nodiscard]] virtual TextEmbeddings Encode(const std::vector<std::string>& class_names,
-                                                const std::vector<std::string>& templates) const = 0;
+    [[nodiscard]] virtual TextEmbeddings Encode(
+        const std::vector<std::string>& class_names,
+        const std::vector<std::string>& templates) const = 0;
     /// A short description for run records ("builtin wordnet 256-d", "clip:/path.pt").
     [[nodiscard]] virtual std::string Describe() const = 0;
 };
 
 struct TextEncoderOptions {
-    std::string clip_vocab;   ///< CLIP vocabulary (.txt.gz); default: beside the model, if not in the spec
+    std::string
+        clip_vocab;  ///< CLIP vocabulary (.txt.gz); default: beside the model, if not in the spec
     std::string wordnet_dir;  ///< WordNet database folder; empty = WordNet::DefaultDir()
     int threads = 0;          ///< LibTorch intra-op threads; 0 = all cores
 };
 
 /// Builds a text encoder from a spec (see the header comment); throws ConfigError on a bad spec.
-std::unique_ptr<TextEncoder> MakeTextEncoder(const std::string& spec, const TextEncoderOptions& options = {});
+std::unique_ptr<TextEncoder> MakeTextEncoder(const std::string& spec,
+                                             const TextEncoderOptions& options = {});
 
-/// Substitutes `name` for the single "{}" of `templ`; throws ConfigError unless there is exactly one.
+/// Substitutes `name` for the single "{}" of `templ`; throws ConfigError unless there is exactly
+/// one.
 std::string FillTemplate(const std::string& templ, const std::string& name);
 
 /// Checks every template has exactly one "{}"; throws ConfigError naming the first bad one.

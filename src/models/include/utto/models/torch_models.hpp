@@ -34,9 +34,11 @@ namespace utto::models {
 std::unique_ptr<Backbone> MakeTorchScriptBackbone(const std::string& model_path, int threads);
 
 /// Loads a CLIP TorchScript text tower and its tokenizer; throws FileError on either file.
-std::unique_ptr<TextEncoder> MakeClipTextEncoder(const std::string& model_path, const std::string& vocab_path, int threads);
+std::unique_ptr<TextEncoder> MakeClipTextEncoder(const std::string& model_path,
+                                                 const std::string& vocab_path, int threads);
 
 /// Loads a TorchScript dense image encoder; throws FileError when the file is not loadable.
-std::unique_ptr<ImageEncoder> MakeTorchScriptImageEncoder(const std::string& model_path, int threads);
+std::unique_ptr<ImageEncoder> MakeTorchScriptImageEncoder(const std::string& model_path,
+                                                          int threads);
 
 }  // namespace utto::models

@@ -12,12 +12,12 @@ namespace utto::models {
 
 struct NounSynset {
     uint32_t offset = 0;
-    std::vector<std::string> words;      ///< lemmas of the synset, lower case, '_' between words
-    std::vector<uint32_t> hypernyms;     ///< "@" and "@i" pointers (class and instance hypernyms)
+    std::vector<std::string> words;   ///< lemmas of the synset, lower case, '_' between words
+    std::vector<uint32_t> hypernyms;  ///< "@" and "@i" pointers (class and instance hypernyms)
 };
 
 class WordNet {
-public:
+  public:
     /// Loads `dir`/{index.noun,data.noun,noun.exc,cntlist.rev}; throws FileError when missing.
     explicit WordNet(const std::string& dir);
 
@@ -38,7 +38,7 @@ public:
 
     [[nodiscard]] size_t NumLemmas() const { return index_.size(); }
 
-private:
+  private:
     std::string dir_;
     std::string data_;  ///< the whole of data.noun
     std::unordered_map<std::string, std::vector<uint32_t>> index_;

@@ -12,13 +12,13 @@
 // Name resolution: lower case, '_' / '-' / spaces unified; the whole name as a collocation
 // ("shower curtain" -> shower_curtain), then with '-' and concatenated, each through morphy
 // (plurals, noun.exc) -- unless the collocation has no physical sense while its head noun has one
-// ("kitchen cabinet" the advisers vs "cabinet" the furniture); else the longest suffix collocation is the head, plus modifier_weight times
-// each modifier found; a single unknown word is split into a known head suffix (and modifier);
-// else a vector hashed from the name. Each fallback adds a note to TextEmbeddings::notes.
-// Style (last style_dim dims). The template text outside "{}" adds a hashed vector of norm
-// style_norm there and nothing to the content, so every template adds a same-norm vector
-// orthogonal to the content space: a template cannot change which class a content-space feature
-// is closest to. Rows are normalised to unit length.
+// ("kitchen cabinet" the advisers vs "cabinet" the furniture); else the longest suffix collocation
+// is the head, plus modifier_weight times each modifier found; a single unknown word is split into
+// a known head suffix (and modifier); else a vector hashed from the name. Each fallback adds a note
+// to TextEmbeddings::notes. Style (last style_dim dims). The template text outside "{}" adds a
+// hashed vector of norm style_norm there and nothing to the content, so every template adds a
+// same-norm vector orthogonal to the content space: a template cannot change which class a
+// content-space feature is closest to. Rows are normalised to unit length.
 
 #include <Eigen/Core>
 #include <memory>
@@ -49,7 +49,7 @@ struct ResolvedName {
 };
 
 class WordNetTextEncoder : public TextEncoder {
-public:
+  public:
     explicit WordNetTextEncoder(const WordNetEncoderConfig& config = {});
     [[nodiscard]] TextEmbeddings Encode(const std::vector<std::string>& class_names,
                                         const std::vector<std::string>& templates) const override;
@@ -67,7 +67,7 @@ public:
     [[nodiscard]] const WordNet& wordnet() const { return *wordnet_; }
     [[nodiscard]] const WordNetEncoderConfig& config() const { return config_; }
 
-private:
+  private:
     [[nodiscard]] std::string FindLemma(const std::vector<std::string>& words) const;
     [[nodiscard]] bool IsPhysical(uint32_t offset) const;
     [[nodiscard]] bool HasPhysicalSense(const std::string& lemma) const;

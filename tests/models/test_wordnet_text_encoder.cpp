@@ -81,6 +81,8 @@ TEST(WordNetTextEncoder, CollocationsMorphologyAndFallbacks) {
     const ResolvedName kc = Encoder().Resolve("kitchen cabinet");  // WordNet: only the advisers
     EXPECT_EQ(kc.lemma, "cabinet");
     EXPECT_NE(kc.note.find("non-physical"), std::string::npos) << kc.note;
+    EXPECT_EQ(Encoder().Resolve("case of water bottles").lemma, "case");
+    EXPECT_EQ(Encoder().Resolve("coat of arms").lemma, "coat_of_arms");
     const ResolvedName tv = Encoder().Resolve("tv stand");
     EXPECT_EQ(tv.lemma, "stand");
     EXPECT_GT(kc.content.dot(Encoder().Resolve("cabinet").content), 0.8f);

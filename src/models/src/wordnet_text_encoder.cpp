@@ -138,7 +138,7 @@ std::string WordNetTextEncoder::FindLemma(const std::vector<std::string>& words)
 }
 
 ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
-    const std::vector<std::string> words = NormalizedWords(name);
+    std::vector<std::string> words = NormalizedWords(name);
     ResolvedName r;
     const std::string whole = FindLemma(words);
     if (!whole.empty() &&
@@ -146,6 +146,13 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
         r.lemma = whole;
         r.content = LemmaEmbedding(whole);
         return r;
+    }
+    // "case of water bottles": the head comes before "of", so look at it as "water bottles case".
+    const auto of = std::find(words.begin(), words.end(), "of");
+    if (whole.empty() && of != words.begin() && of != words.end() && of + 1 != words.end()) {
+        std::vector<std::string> reordered(of + 1, words.end());
+        reordered.insert(reordered.end(), words.begin(), of);
+        words = std::move(reordered);
     }
     // Head noun: the longest suffix collocation, or the longest known suffix of a single word.
     std::vector<std::string> modifiers;

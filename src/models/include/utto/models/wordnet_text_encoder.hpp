@@ -12,13 +12,15 @@
 // Name resolution: lower case, '_' / '-' / spaces unified; the whole name as a collocation
 // ("shower curtain" -> shower_curtain), then with '-' and concatenated, each through morphy
 // (plurals, noun.exc) -- unless the collocation has no physical sense while its head noun has one
-// ("kitchen cabinet" the advisers vs "cabinet" the furniture); else the longest suffix collocation
-// is the head, plus modifier_weight times each modifier found; a single unknown word is split into
-// a known head suffix (and modifier); else a vector hashed from the name. Each fallback adds a note
-// to TextEmbeddings::notes. Style (last style_dim dims). The template text outside "{}" adds a
-// hashed vector of norm style_norm there and nothing to the content, so every template adds a
-// same-norm vector orthogonal to the content space: a template cannot change which class a
-// content-space feature is closest to. Rows are normalised to unit length.
+// ("kitchen cabinet" the advisers vs "cabinet" the furniture); else the longest suffix
+// collocation is the head, plus modifier_weight times each modifier found (in "X of Y" the head
+// is in X); a single unknown word is split into a known head suffix (and modifier); else a vector
+// hashed from the name. Each fallback adds a note to TextEmbeddings::notes.
+//
+// Style (last style_dim dims). The template text outside "{}" adds a hashed vector of norm
+// style_norm there and nothing to the content, so every template adds a same-norm vector
+// orthogonal to the content space: a template cannot change which class a content-space feature
+// is closest to. Rows are normalised to unit length.
 
 #include <Eigen/Core>
 #include <memory>

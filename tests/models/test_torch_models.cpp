@@ -69,6 +69,38 @@ class BadTokens(torch.nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return torch.zeros(1, 11, 5)  # no grid of a 56 x 84 image
 
+class CudaHalfClip(torch.nn.Module):
+    # Traced in float32, then edited into what OpenAI's archives hold: a float16 cast, a CUDA
+    # device constant and float16 weights. It cannot run on a CPU unless patched.
+    def __init__(self):
+        super().__init__()
+        self.w = torch.nn.Parameter(torch.eye(8))
+    def encode_text(self, text):
+        x = text[:, :8].to(torch.float32)
+        z = torch.zeros(x.shape[0], 8, device=text.device, dtype=torch.float32)
+        return x @ self.w + z
+    def forward(self, text):
+        return self.encode_text(text)
+
+tokens = torch.zeros(2, 77, dtype=torch.long)
+t = torch.jit.trace_module(CudaHalfClip(), {"encode_text": tokens, "forward": tokens}, check_trace=False)
+for meth in [t.encode_text, t.forward]:
+    for n in meth.graph.findAllNodes("prim::Constant"):
+        if n.output().type().kind() == "DeviceObjType":
+            n.s_("value", "cuda")
+    for n in meth.graph.findAllNodes("aten::to"):
+        for i in list(n.inputs())[1:3]:
+            p = i.node()
+            if p.kind() == "prim::Constant" and i.type().kind() == "IntType" and p.i("value") == 6:
+                p.i_("value", 5)
+t.half()
+t.save(d + "/cudahalf.pt")
+try:
+    torch.jit.load(d + "/cudahalf.pt").encode_text(tokens)
+    sys.exit("the CUDA/half module unexpectedly runs on the CPU unpatched")
+except RuntimeError:
+    pass
+
 for name, m in [("backbone", Backbone()), ("short", ShortBackbone()), ("nan", NanBackbone()),
                 ("int", IntBackbone()), ("clip", Clip()), ("fmap", FeatureMap()),
                 ("tokens", Tokens()), ("badtokens", BadTokens())]:
@@ -78,19 +110,22 @@ for name, m in [("backbone", Backbone()), ("short", ShortBackbone()), ("nan", Na
 // CTest runs each test in its own process, so the scripted models are made once per build into
 // a folder keyed by the script's hash (made in a temporary folder, then renamed into place).
 class TorchModels : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         const std::string key = std::to_string(Fnv1a64(kMakeModels));
         models_ = std::filesystem::path(UTTO_TEST_CACHE_DIR) / ("torch_models_" + key);
         if (std::filesystem::exists(models_ / "done")) return;
         testing::TempDir scratch;
-        ASSERT_EQ(testing::RunPython(scratch, "make_models.py", kMakeModels, scratch.path().string()), 0);
+        ASSERT_EQ(
+            testing::RunPython(scratch, "make_models.py", kMakeModels, scratch.path().string()), 0);
         testing::WriteBytes(scratch.File("done"), "");
         std::error_code ec;
         std::filesystem::rename(scratch.path(), models_, ec);  // fails harmlessly if another won
         ASSERT_TRUE(std::filesystem::exists(models_ / "done")) << ec.message();
     }
-    static std::string Model(const std::string& name) { return (models_ / (name + ".pt")).string(); }
+    static std::string Model(const std::string& name) {
+        return (models_ / (name + ".pt")).string();
+    }
     static std::string Vocab() { return testing::DataDir() + "/clip/bpe_simple_vocab_16e6.txt.gz"; }
 
     static std::filesystem::path models_;
@@ -158,6 +193,16 @@ TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
                 << c << " " << k;
         }
     }
+}
+
+TEST_F(TorchModels, ClipArchiveTracedForCudaInHalfRunsOnTheCpu) {
+    const std::vector<std::string> classes = {"sofa", "chair"};
+    const TextEmbeddings want = MakeTextEncoder("clip:" + Model("clip") + "," + Vocab())
+                                    ->Encode(classes, ClipSevenTemplates());
+    const TextEmbeddings got = MakeTextEncoder("clip:" + Model("cudahalf") + "," + Vocab())
+                                   ->Encode(classes, ClipSevenTemplates());
+    EXPECT_TRUE(
+        got.rows.isApprox(want.rows, 1e-6f));  // float32 after patching: ids up to 49407 exact
 }
 
 TEST_F(TorchModels, ClipEncoderNeedsEncodeTextAndAVocabulary) {

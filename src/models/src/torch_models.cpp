@@ -1,6 +1,7 @@
 #include "utto/models/torch_models.hpp"
 
 #include <ATen/Parallel.h>
+#include <torch/csrc/jit/ir/ir.h>
 #include <torch/script.h>
 
 #include <algorithm>
@@ -22,10 +23,52 @@ void SetThreads(int threads) {
     at::set_num_threads(n);
 }
 
+/// Makes a module traced for CUDA in half precision (as OpenAI's CLIP archives are) run on the
+/// CPU, the way clip.load(device="cpu") does: device constants "cuda..." become "cpu", casts to
+/// float16 (dtype 5) in aten::to become float32 (dtype 6), parameters become float32.
+void PatchForCpu(torch::jit::Module* module) {
+    module->to(torch::kFloat32);
+    for (const torch::jit::Module& sub : module->modules()) {
+        for (const torch::jit::Method& method : sub.get_methods()) {
+            torch::jit::Graph& graph = *method.graph();
+            std::vector<torch::jit::Block*> blocks{graph.block()};
+            while (!blocks.empty()) {
+                torch::jit::Block* block = blocks.back();
+                blocks.pop_back();
+                for (torch::jit::Node* node : block->nodes()) {
+                    for (torch::jit::Block* b : node->blocks()) blocks.push_back(b);
+                    if (node->kind() == c10::prim::Constant &&
+                        node->hasAttribute(c10::attr::value) &&
+                        node->output()->type()->kind() == c10::TypeKind::DeviceObjType &&
+                        node->kindOf(c10::attr::value) == torch::jit::AttributeKind::s &&
+                        node->s(c10::attr::value).rfind("cuda", 0) == 0) {
+                        node->s_(c10::attr::value, "cpu");
+                    }
+                    if (node->kind() != c10::aten::to) continue;
+                    for (size_t i = 1; i <= 2 && i < node->inputs().size(); ++i) {
+                        const torch::jit::Node* in = node->inputs()[i]->node();
+                        const bool half =
+                            in->kind() == c10::prim::Constant &&
+                            in->hasAttribute(c10::attr::value) &&
+                            in->kindOf(c10::attr::value) == torch::jit::AttributeKind::i &&
+                            in->i(c10::attr::value) == 5 &&
+                            node->inputs()[i]->type()->kind() == c10::TypeKind::IntType;
+                        if (!half) continue;
+                        torch::jit::WithInsertPoint guard(
+                            node);  // a new constant: pooled ones are shared
+                        node->replaceInput(i, graph.insertConstant(static_cast<int64_t>(6)));
+                    }
+                }
+            }
+        }
+    }
+}
+
 torch::jit::Module Load(const std::string& path) {
     try {
         torch::jit::Module m = torch::jit::load(path, torch::kCPU);
         m.eval();
+        PatchForCpu(&m);
         return m;
     } catch (const c10::Error& e) {
         throw FileError(path, "TorchScript",

@@ -1,5 +1,7 @@
 #pragma once
-// TorchScript adapters (LibTorch, CPU). All of LibTorch stays in torch_models.cpp.
+// TorchScript adapters (LibTorch, CPU). All of LibTorch stays in torch_models.cpp. Every module
+// is loaded onto the CPU and patched as clip.load(device="cpu") patches OpenAI's archives: device
+// constants "cuda" become "cpu", float16 casts (aten::to) become float32, parameters float32.
 //
 // Backbone ("torchscript:MODEL.pt"): the module's forward(positions, normals) takes two float32
 // tensors of shape [V, 3] (metres, unit normals; no colour) and returns a [V, d] floating tensor
@@ -9,9 +11,7 @@
 // taking an int64 tensor [N, 77] of CLIP BPE ids (start token, ids, end token, zero padding) and
 // returning [N, d]; OpenAI's released CLIP archives have it. Prompts are encoded in batches of
 // 64; rows are L2-normalised. The vocabulary is the spec's second part, else
-// TextEncoderOptions::clip_vocab, else bpe_simple_vocab_16e6.txt.gz beside the model. Archives
-// traced for CUDA only must be re-exported for CPU (clip.load(name, device="cpu", jit=False),
-// then torch.jit.script or trace of a wrapper with encode_text).
+// TextEncoderOptions::clip_vocab, else bpe_simple_vocab_16e6.txt.gz beside the model.
 //
 // Image encoder ("torchscript:MODEL.pt"): forward(image) takes a float32 [1, 3, H, W] tensor,
 // RGB normalised with the ImageNet mean/std (kImageNetMean/kImageNetStd), and returns patch

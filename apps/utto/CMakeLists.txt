@@ -3,6 +3,7 @@ add_executable(utto
   main.cpp
   cmd_refine.cpp
   cmd_tta_plan.cpp
+  cmd_encode_text.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

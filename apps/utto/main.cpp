@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     // One line per subcommand (apps/utto/cmd_<name>.cpp).
     utto::app::RegisterTtaPlan(app, global);
     utto::app::RegisterRefine(app, global);
+    utto::app::RegisterEncodeText(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -3,7 +3,8 @@ add_library(utto_pipelines STATIC
   src/refine.cpp
   src/threading.cpp
   src/tta_plan.cpp
+  src/encode_text.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
-target_link_libraries(utto_pipelines PUBLIC utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
+target_link_libraries(utto_pipelines PUBLIC utto_models utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
 utto_configure_target(utto_pipelines)

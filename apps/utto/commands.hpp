@@ -12,5 +12,6 @@ struct GlobalOptions {
 };
 
 // One declaration per subcommand: void Register<Name>(CLI::App& app, const GlobalOptions& global);
+void RegisterSynth(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

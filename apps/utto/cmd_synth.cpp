@@ -1,0 +1,63 @@
+// utto synth: labelled synthetic rooms seen by a simulated structured-light depth camera,
+// written in the ScanNet export layout.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <memory>
+
+#include "commands.hpp"
+#include "utto/core/error.hpp"
+#include "utto/pipelines/synth.hpp"
+
+namespace utto::app {
+
+void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
+    auto cfg = std::make_shared<pipelines::SynthConfig>();
+    auto seed = std::make_shared<uint64_t>(0);
+    auto first_seed = std::make_shared<uint64_t>(0);
+    auto count = std::make_shared<int>(0);
+    auto no_noise = std::make_shared<bool>(false);
+    auto type = std::make_shared<std::string>();
+    CLI::App* cmd = app.add_subcommand(
+        "synth",
+        "Generate labelled synthetic rooms and depth sequences in the ScanNet export layout "
+        "(OUT/synth_NNNNNN/{depth,pose,intrinsic,SCENE_gt.ply,scene.json}). Splits: validation seeds 0-9999, "
+        "train seeds 100000-199999.");
+    cmd->add_option("--out", cfg->out_dir, "Output folder")->required();
+    auto* seed_opt = cmd->add_option("--seed", *seed, "Seed of one scene");
+    auto* count_opt = cmd->add_option("--count", *count, "Number of scenes of a split (with --first-seed)")->check(CLI::Range(1, 100000));
+    auto* first_opt = cmd->add_option("--first-seed", *first_seed, "First seed of a split (validation 0-9999, train 100000-199999)");
+    seed_opt->excludes(count_opt)->excludes(first_opt);
+    first_opt->needs(count_opt);
+    count_opt->needs(first_opt);
+    cmd->add_option("--frames", cfg->trajectory.frames, "Depth frames per scene")->capture_default_str()->check(CLI::Range(1, 100000));
+    cmd->add_option("--width", cfg->camera.width, "Image width (intrinsics scale with it)")->capture_default_str();
+    cmd->add_option("--height", cfg->camera.height, "Image height (intrinsics scale with it)")->capture_default_str();
+    cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
+    cmd->add_option("--room-type", *type, "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
+    cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {
+        pipelines::SynthConfig c = *cfg;
+        const synth::PinholeIntrinsics defaults;
+        c.camera = defaults.Resized(cfg->camera.width, cfg->camera.height);
+        c.camera.Validate();
+        c.first_seed = *count > 0 ? *first_seed : *seed;
+        c.count = *count > 0 ? *count : 1;
+        c.noise.enabled = !*no_noise;
+        c.threads = global.threads;
+        if (!type->empty()) {
+            c.room.type = synth::ParseRoomType(*type);
+            if (!c.room.type) throw ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
+        }
+        c.command_line = "utto synth";
+        const bool show = !global.quiet && ::isatty(STDERR_FILENO) != 0;
+        const pipelines::SynthSummary s = pipelines::RunSynth(c, [show](int i, int n) {
+            if (show) spdlog::info("synth: scene {}/{} written", i, n);
+        });
+        if (!global.quiet) {
+            spdlog::info("{}", s.BriefReport());
+            spdlog::info("synth: outputs under {} ({})", c.out_dir, s.scene_dirs.size() == 1 ? s.scene_dirs.front() : "one folder per seed");
+        }
+    });
+}
+
+}  // namespace utto::app

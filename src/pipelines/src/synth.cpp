@@ -1,0 +1,112 @@
+#include "utto/pipelines/synth.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+
+#include "utto/core/error.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/pipelines/threading.hpp"
+#include "utto/synth/depth_png.hpp"
+#include "utto/synth/depth_renderer.hpp"
+#include "utto/synth/scannet_export.hpp"
+
+namespace utto::pipelines {
+
+void SynthConfig::Validate() const {
+    if (out_dir.empty()) throw ConfigError("synth.out_dir = '': an output folder is required");
+    if (count < 1 || count > 100000) throw ConfigError("synth.count = " + std::to_string(count) + ": must be in [1, 100000]");
+    if (threads < 0) throw ConfigError("synth.threads = " + std::to_string(threads) + ": must be >= 0");
+    room.Validate();
+    trajectory.Validate();
+    camera.Validate();
+    noise.Validate();
+}
+
+const char* SynthSplit(uint64_t seed) {
+    if (seed <= kSynthValidationLast) return "validation";
+    if (seed >= kSynthTrainFirst && seed <= kSynthTrainLast) return "train";
+    return "other";
+}
+
+std::string SynthSummary::BriefReport() const {
+    return fmt::format("synth: {} scene(s), {} depth frames in {:.1f} s ({:.1f} frames/s), {:.1f}% valid pixels", scenes,
+                       frames, seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0,
+                       100.0 * valid_pixel_fraction);
+}
+
+namespace {
+
+// One scene into `dir` (inside the staging folder); returns the number of valid pixels.
+int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir) {
+    synth::RoomOptions ro = cfg.room;
+    ro.seed = seed;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, cfg.trajectory, seed);
+    const synth::DepthRenderer renderer(room.mesh);
+    const std::string name = synth::SceneName(seed);
+    std::filesystem::create_directories(dir + "/depth");
+    std::filesystem::create_directories(dir + "/pose");
+    std::filesystem::create_directories(dir + "/intrinsic");
+    io::WriteTextAtomic(dir + "/intrinsic/intrinsic_depth.txt", synth::FormatIntrinsic(cfg.camera));
+    io::PlyWriteOptions ply;
+    io::WritePly(dir + "/" + name + "_gt.ply", room.mesh, ply);
+    io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
+    std::atomic<int64_t> valid{0};
+    tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {
+        const synth::DepthFrame ideal = renderer.Render(traj.poses[f], cfg.camera);
+        const std::vector<float> depth = synth::ApplySensorNoise(ideal, cfg.camera, cfg.noise, seed, f);
+        const synth::DepthImage16 img = synth::QuantiseDepth(depth, ideal.width, ideal.height);
+        int64_t n = 0;
+        for (uint16_t p : img.pixels) n += p != 0 ? 1 : 0;
+        valid += n;
+        synth::WriteDepthPng(dir + "/depth/" + std::to_string(f) + ".png", img);
+        io::WriteTextAtomic(dir + "/pose/" + std::to_string(f) + ".txt", synth::FormatPose(traj.poses[f]));
+    });
+    return valid.load();
+}
+
+}  // namespace
+
+SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)>& progress) {
+    cfg.Validate();
+    const auto t0 = std::chrono::steady_clock::now();
+    SynthSummary summary;
+    io::StagedOutputDir out(cfg.out_dir);
+    int64_t valid = 0;
+    RunInArena(cfg.threads, [&] {
+        for (int i = 0; i < cfg.count; ++i) {
+            const uint64_t seed = cfg.first_seed + static_cast<uint64_t>(i);
+            const std::string name = synth::SceneName(seed);
+            valid += WriteScene(cfg, seed, out.Path(name));
+            summary.scene_dirs.push_back(out.FinalPath(name));
+            summary.frames += cfg.trajectory.frames;
+            ++summary.scenes;
+            if (progress) progress(i + 1, cfg.count);
+        }
+    });
+    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary.valid_pixel_fraction = static_cast<double>(valid) /
+                                   (static_cast<double>(summary.frames) * cfg.camera.width * cfg.camera.height);
+    nlohmann::json record = io::RunRecordHeader(cfg.command_line.empty() ? "utto synth" : cfg.command_line, false);
+    record["streams_read"] = nlohmann::json::array();
+    record["inputs"] = nlohmann::json::array();
+    record["parameters"] = {{"first_seed", cfg.first_seed}, {"count", cfg.count}, {"frames", cfg.trajectory.frames},
+                            {"width", cfg.camera.width}, {"height", cfg.camera.height}, {"noise", cfg.noise.enabled},
+                            {"split", SynthSplit(cfg.first_seed)}};
+    nlohmann::json scenes = nlohmann::json::array();
+    for (int i = 0; i < cfg.count; ++i) scenes.push_back(synth::SceneName(cfg.first_seed + static_cast<uint64_t>(i)));
+    record["scenes"] = scenes;
+    record["summary"] = {{"frames", summary.frames}, {"seconds", summary.seconds},
+                         {"valid_pixel_fraction", summary.valid_pixel_fraction}};
+    io::WriteJson(out.Path("synth_run.json"), record);
+    out.Commit();
+    return summary;
+}
+
+}  // namespace utto::pipelines

@@ -1,0 +1,64 @@
+#pragma once
+// Procedural indoor rooms: a floor outline (rectangle or L), walls with doors and windows cut in,
+// an optional ceiling and furniture of the ScanNet20 categories at real-world sizes, placed
+// without interpenetration. The same options give the same room, byte for byte.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "utto/core/types.hpp"
+
+namespace utto::synth {
+
+enum class RoomType { kBedroom, kOffice, kLivingRoom, kKitchen, kBathroom };
+
+/// Lower-case name ("bedroom", "office", "living_room", "kitchen", "bathroom").
+std::string_view RoomTypeName(RoomType type);
+/// Inverse of RoomTypeName; empty when `name` is none of them.
+std::optional<RoomType> ParseRoomType(std::string_view name);
+
+struct RoomOptions {
+    uint64_t seed = 0;
+    std::optional<RoomType> type;      ///< empty: drawn from the seed
+    double max_edge_m = 0.1;           ///< faces are subdivided so no grid edge is longer
+    double ceiling_probability = 0.5;  ///< chance that the room has a ceiling (NYU40 22)
+    double l_shape_probability = 0.3;  ///< chance of an L-shaped outline (not for bathrooms)
+    int min_other_classes = 5;         ///< ScanNet20 classes besides wall and floor to guarantee
+    /// Throws ConfigError naming the field and the bound.
+    void Validate() const;
+};
+
+/// One instance of the room: furniture, a wall, the floor, a door... with its oriented box.
+struct RoomObject {
+    int instance = 0;          ///< unique in the room, >= 1; the mesh's "instance" scalar
+    int label = 0;             ///< NYU40 id; the mesh's "label" scalar
+    std::string category;      ///< a ScanNet raw category of that NYU40 id ("office chair")
+    Eigen::Vector3d center{0, 0, 0};  ///< box centre, world frame
+    Eigen::Vector3d size{0, 0, 0};    ///< extents along the box's local x, y (front), z
+    double yaw = 0.0;          ///< rotation of the local frame about +Z (radians)
+    bool structural = false;   ///< floor, wall, ceiling, door or window
+};
+
+struct Room {
+    uint64_t seed = 0;
+    RoomType type = RoomType::kBedroom;
+    bool l_shaped = false;
+    bool has_ceiling = false;
+    double height = 0.0;                   ///< floor to ceiling, metres
+    std::vector<Eigen::Vector2d> outline;  ///< floor polygon, counter-clockwise, z = 0
+    Scene mesh;                            ///< triangles with "label"/"instance" per vertex and face
+    std::vector<RoomObject> objects;       ///< ordered by instance id
+    int attempts = 1;                      ///< layouts drawn until the class guarantee held
+};
+
+/// Generates the room for `options` (deterministic in options.seed).
+Room GenerateRoom(const RoomOptions& options);
+
+/// True when (x, y) lies inside the polygon (even-odd rule).
+bool InsidePolygon(const std::vector<Eigen::Vector2d>& polygon, double x, double y);
+
+}  // namespace utto::synth

@@ -1,0 +1,43 @@
+#pragma once
+// A hand-held scan of a room: a smooth closed walk through the free floor space (clear of walls
+// and furniture) at 1.2-1.7 m height, looking around with realistic angular speed. Frames are
+// a 30 Hz stream subsampled so that the requested number of frames covers one walk round.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "utto/synth/room.hpp"
+
+namespace utto::synth {
+
+struct TrajectoryOptions {
+    int frames = 300;               ///< frames to return
+    double fps = 30.0;              ///< sensor frame rate of the underlying stream
+    double speed_mps = 0.3;         ///< walking speed along the path
+    double min_height_m = 1.2;      ///< camera height band
+    double max_height_m = 1.7;
+    double wall_clearance_m = 0.6;  ///< path distance to walls, at least
+    double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
+    double yaw_sweep_deg = 70.0;    ///< amplitude of the look-around about the walking direction
+    double pitch_deg = -20.0;       ///< mean pitch (negative: looking down)
+    double pitch_sweep_deg = 12.0;
+    double roll_deg = 3.0;
+    /// Throws ConfigError naming the field and the bound.
+    void Validate() const;
+};
+
+struct Trajectory {
+    std::vector<Eigen::Isometry3d> poses;  ///< camera-to-world, OpenCV axes
+    std::vector<double> timestamps;        ///< seconds
+    int frame_skip = 1;                    ///< sensor frames between two returned frames
+    double path_length_m = 0.0;            ///< length of one walk round
+};
+
+/// The scan of `room` (deterministic in `seed`). Throws Error when no free walk exists.
+Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& options, uint64_t seed);
+
+/// Camera-to-world rotation (OpenCV axes) looking along yaw/pitch (rad, Z up) with roll.
+Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll);
+
+}  // namespace utto::synth

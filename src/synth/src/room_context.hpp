@@ -1,0 +1,44 @@
+#pragma once
+// Private to the room generator: the state shared by the shell and the furnishing steps.
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "furniture.hpp"
+#include "layout.hpp"
+#include "utto/synth/mesh_builder.hpp"
+#include "utto/synth/room.hpp"
+
+namespace utto::synth::detail {
+
+struct WindowRef {
+    int wall = 0;
+    Opening opening;
+};
+
+struct RoomContext {
+    Rng& rng;
+    MeshBuilder& mb;
+    Layout& layout;
+    Room& room;
+    int next_instance = 1;
+    std::vector<WindowRef> windows;
+
+    /// Draws `kind` at footprint pose `pose`, base height z0, and records the object.
+    int Add(Kind kind, const Pose2& pose, double z0, const Eigen::Vector3d& size);
+    /// Places `kind` against a wall (occupying its box) and draws it; false when it does not fit.
+    bool AddAgainstWall(Kind kind, double clearance = 0.05, double z0 = 0.0, double gap = 0.01,
+                        Pose2* placed = nullptr, Eigen::Vector3d* size_out = nullptr);
+    /// Places `kind` in free space with a yaw multiple of 90 degrees; false when it does not fit.
+    bool AddFree(Kind kind, double clearance, Pose2* placed = nullptr, Eigen::Vector3d* size_out = nullptr);
+    /// Draws a kind at an explicit box if it fits (occupying it); false otherwise.
+    bool AddIfFits(Kind kind, const Obb& box, double clearance);
+};
+
+/// Draws the outline and height for a room type into ctx.room.
+std::vector<Eigen::Vector2d> DrawOutline(Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped);
+/// Cuts doors and windows into the walls, draws floor, walls, openings and (optionally) the
+/// ceiling, places curtains beside windows and reserves the space in front of the openings.
+void BuildShell(RoomContext& ctx, bool ceiling, double curtain_probability);
+
+}  // namespace utto::synth::detail

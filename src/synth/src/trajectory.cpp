@@ -1,0 +1,252 @@
+#include "utto/synth/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "utto/core/error.hpp"
+#include "utto/synth/random.hpp"
+
+namespace utto::synth {
+namespace {
+
+constexpr double kCell = 0.05;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Grid {
+    Eigen::Vector2d origin{0, 0};
+    int nx = 0, ny = 0;
+    std::vector<uint8_t> free;
+    [[nodiscard]] Eigen::Vector2d Centre(int i, int j) const { return origin + kCell * Eigen::Vector2d(i + 0.5, j + 0.5); }
+    [[nodiscard]] bool Free(const Eigen::Vector2d& p) const {
+        const int i = static_cast<int>(std::floor((p.x() - origin.x()) / kCell));
+        const int j = static_cast<int>(std::floor((p.y() - origin.y()) / kCell));
+        return i >= 0 && j >= 0 && i < nx && j < ny && free[static_cast<size_t>(j * nx + i)] != 0;
+    }
+};
+
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (a + t * ab - p).norm();
+}
+
+Grid FreeSpace(const Room& room, const TrajectoryOptions& o) {
+    Grid g;
+    Eigen::Vector2d lo = room.outline[0], hi = room.outline[0];
+    for (const auto& p : room.outline) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    g.origin = lo;
+    g.nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / kCell));
+    g.ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / kCell));
+    g.free.assign(static_cast<size_t>(g.nx * g.ny), 0);
+    for (int j = 0; j < g.ny; ++j) {
+        for (int i = 0; i < g.nx; ++i) {
+            const Eigen::Vector2d c = g.Centre(i, j);
+            if (!InsidePolygon(room.outline, c.x(), c.y())) continue;
+            bool ok = true;
+            for (size_t k = 0; k < room.outline.size() && ok; ++k) {
+                ok = SegmentDistance(c, room.outline[k], room.outline[(k + 1) % room.outline.size()]) >= o.wall_clearance_m;
+            }
+            for (const RoomObject& obj : room.objects) {
+                if (!ok) break;
+                if (obj.structural || obj.center.z() - 0.5 * obj.size.z() > o.max_height_m + 0.3) continue;
+                const Eigen::Vector2d d = c - obj.center.head<2>();
+                const double lx = std::abs(std::cos(obj.yaw) * d.x() + std::sin(obj.yaw) * d.y()) - 0.5 * obj.size.x();
+                const double ly = std::abs(-std::sin(obj.yaw) * d.x() + std::cos(obj.yaw) * d.y()) - 0.5 * obj.size.y();
+                ok = Eigen::Vector2d(std::max(lx, 0.0), std::max(ly, 0.0)).norm() >= o.object_clearance_m;
+            }
+            g.free[static_cast<size_t>(j * g.nx + i)] = ok ? 1 : 0;
+        }
+    }
+    return g;
+}
+
+// Breadth-first path between cells (8-connected); empty when unreachable.
+std::vector<int> CellPath(const Grid& g, int from, int to) {
+    std::vector<int> prev(g.free.size(), -1);
+    std::deque<int> queue{from};
+    prev[static_cast<size_t>(from)] = from;
+    while (!queue.empty() && prev[static_cast<size_t>(to)] < 0) {
+        const int c = queue.front();
+        queue.pop_front();
+        const int ci = c % g.nx, cj = c / g.nx;
+        for (int dj = -1; dj <= 1; ++dj) {
+            for (int di = -1; di <= 1; ++di) {
+                const int i = ci + di, j = cj + dj;
+                if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= g.nx || j >= g.ny) continue;
+                const int n = j * g.nx + i;
+                if (!g.free[static_cast<size_t>(n)] || prev[static_cast<size_t>(n)] >= 0) continue;
+                if (di != 0 && dj != 0 && (!g.free[static_cast<size_t>(cj * g.nx + i)] || !g.free[static_cast<size_t>(j * g.nx + ci)])) continue;
+                prev[static_cast<size_t>(n)] = c;
+                queue.push_back(n);
+            }
+        }
+    }
+    if (prev[static_cast<size_t>(to)] < 0) return {};
+    std::vector<int> path{to};
+    while (path.back() != from) path.push_back(prev[static_cast<size_t>(path.back())]);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
+bool SegmentFree(const Grid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * kCell))));
+    for (int k = 0; k <= n; ++k) {
+        if (!g.Free(a + (b - a) * (static_cast<double>(k) / n))) return false;
+    }
+    return true;
+}
+
+// The closed walk: the outline inset towards the interior, snapped to free cells and joined by
+// grid paths, then shortcut where the straight line is free and smoothed (Chaikin).
+std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, Rng& rng) {
+    const auto& poly = room.outline;
+    const size_t n = poly.size();
+    Eigen::Vector2d lo = poly[0], hi = poly[0];
+    for (const auto& p : poly) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const double inset = std::clamp(0.3 * std::min(hi.x() - lo.x(), hi.y() - lo.y()), 0.8, 1.6) * rng.Uniform(0.85, 1.1);
+    std::vector<Eigen::Vector2d> ring;
+    for (size_t k = 0; k < n; ++k) {
+        const Eigen::Vector2d& a = poly[k];
+        const Eigen::Vector2d& p = poly[(k + n - 1) % n];
+        const Eigen::Vector2d& b = poly[(k + 1) % n];
+        const Eigen::Vector2d u0 = (a - p).normalized(), u1 = (b - a).normalized();
+        ring.push_back(a + inset * (Eigen::Vector2d(-u0.y(), u0.x()) + Eigen::Vector2d(-u1.y(), u1.x())));
+    }
+    std::vector<int> targets;
+    for (size_t k = 0; k < ring.size(); ++k) {
+        const Eigen::Vector2d a = ring[k], b = ring[(k + 1) % ring.size()];
+        const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.5));
+        for (int s = 0; s < steps; ++s) {
+            const Eigen::Vector2d t = a + (b - a) * (static_cast<double>(s) / steps);
+            int best = -1;
+            double best_d = std::numeric_limits<double>::max();
+            for (int c = 0; c < static_cast<int>(g.free.size()); ++c) {
+                if (!g.free[static_cast<size_t>(c)]) continue;
+                const double d = (g.Centre(c % g.nx, c / g.nx) - t).squaredNorm();
+                if (d < best_d) {
+                    best_d = d;
+                    best = c;
+                }
+            }
+            if (best >= 0 && (targets.empty() || targets.back() != best)) targets.push_back(best);
+        }
+    }
+    if (targets.empty()) throw Error("synth: seed " + std::to_string(room.seed) + ": no free floor space for the camera path");
+    // Keep the targets reachable from the first one (the largest free region holds most of them).
+    std::vector<Eigen::Vector2d> path;
+    const int start = targets.front();
+    int current = start;
+    targets.push_back(start);
+    for (size_t k = 1; k < targets.size(); ++k) {
+        const std::vector<int> cells = CellPath(g, current, targets[k]);
+        if (cells.empty()) continue;
+        for (size_t c = (path.empty() ? 0 : 1); c < cells.size(); ++c) path.push_back(g.Centre(cells[c] % g.nx, cells[c] / g.nx));
+        current = targets[k];
+    }
+    if (path.size() < 4) throw Error("synth: seed " + std::to_string(room.seed) + ": the free floor space is too small for a camera path");
+    std::vector<Eigen::Vector2d> simple{path.front()};
+    for (size_t k = 1; k < path.size(); ++k) {
+        if (k + 1 < path.size() && SegmentFree(g, simple.back(), path[k + 1]) && (path[k + 1] - simple.back()).norm() < 1.5) continue;
+        simple.push_back(path[k]);
+    }
+    for (int it = 0; it < 4; ++it) {
+        std::vector<Eigen::Vector2d> s{simple.front()};
+        for (size_t k = 0; k + 1 < simple.size(); ++k) {
+            const Eigen::Vector2d q = 0.75 * simple[k] + 0.25 * simple[k + 1], r = 0.25 * simple[k] + 0.75 * simple[k + 1];
+            s.push_back(g.Free(q) ? q : simple[k]);
+            s.push_back(g.Free(r) ? r : simple[k + 1]);
+        }
+        s.push_back(simple.back());
+        bool ok = true;
+        for (size_t k = 0; k + 1 < s.size() && ok; ++k) ok = SegmentFree(g, s[k], s[k + 1]);
+        if (!ok) break;
+        simple = std::move(s);
+    }
+    return simple;
+}
+
+}  // namespace
+
+void TrajectoryOptions::Validate() const {
+    auto fail = [](const char* f, double v, const char* b) {
+        throw ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " + b);
+    };
+    if (frames < 1) fail("frames", frames, "must be >= 1");
+    if (!(fps > 0.0)) fail("fps", fps, "must be > 0");
+    if (!(speed_mps > 0.0 && speed_mps <= 3.0)) fail("speed_mps", speed_mps, "must be in (0, 3]");
+    if (!(min_height_m > 0.0)) fail("min_height_m", min_height_m, "must be > 0");
+    if (!(max_height_m >= min_height_m)) fail("max_height_m", max_height_m, "must be >= min_height_m");
+    if (!(wall_clearance_m >= 0.1)) fail("wall_clearance_m", wall_clearance_m, "must be >= 0.1");
+    if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
+}
+
+Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
+    const Eigen::Vector3d f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    const Eigen::Vector3d right = f.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const Eigen::Vector3d down = f.cross(right);
+    Eigen::Matrix3d R;
+    R.col(0) = right;
+    R.col(1) = down;
+    R.col(2) = f;
+    return Eigen::AngleAxisd(roll, f).toRotationMatrix() * R;
+}
+
+Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t seed) {
+    o.Validate();
+    Rng rng(HashCombine(seed, 0x7472616A65637479ULL));
+    const Grid grid = FreeSpace(room, o);
+    const std::vector<Eigen::Vector2d> walk = Walk(room, grid, rng);
+    std::vector<double> arc{0.0};
+    for (size_t k = 1; k < walk.size(); ++k) arc.push_back(arc.back() + (walk[k] - walk[k - 1]).norm());
+    const double L = arc.back();
+    auto at = [&](double s) {
+        s = std::fmod(s, L);
+        if (s < 0) s += L;
+        const size_t k = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
+        const size_t i = std::clamp<size_t>(k, 1, walk.size() - 1);
+        const double t = (s - arc[i - 1]) / std::max(1e-9, arc[i] - arc[i - 1]);
+        return Eigen::Vector2d(walk[i - 1] + t * (walk[i] - walk[i - 1]));
+    };
+    Trajectory traj;
+    traj.path_length_m = L;
+    const double duration = L / o.speed_mps;
+    traj.frame_skip = std::max(1, static_cast<int>(std::floor(duration * o.fps / o.frames)));
+    // Slow look-around: sinusoids with periods and phases drawn per seed.
+    const double yaw_period = rng.Uniform(8.0, 12.0), pitch_period = rng.Uniform(5.0, 8.0);
+    const double height_period = rng.Uniform(10.0, 16.0), roll_period = rng.Uniform(4.0, 7.0);
+    const double p1 = rng.Uniform(0, 2 * std::numbers::pi), p2 = rng.Uniform(0, 2 * std::numbers::pi);
+    const double p3 = rng.Uniform(0, 2 * std::numbers::pi), p4 = rng.Uniform(0, 2 * std::numbers::pi);
+    const double s0 = rng.Uniform(0.0, L);
+    const double mid_h = 0.5 * (o.min_height_m + o.max_height_m), amp_h = 0.5 * (o.max_height_m - o.min_height_m);
+    const double two_pi = 2.0 * std::numbers::pi;
+    for (int f = 0; f < o.frames; ++f) {
+        const double t = f * traj.frame_skip / o.fps;
+        const double s = s0 + o.speed_mps * t + 0.05 * std::sin(two_pi * t / 9.0);
+        const Eigen::Vector2d p = at(s);
+        const Eigen::Vector2d ahead = at(s + 0.6) - at(s - 0.6);
+        const double heading = std::atan2(ahead.y(), ahead.x());
+        // The walk runs counter-clockwise, so the room's interior lies to the left.
+        const double yaw = heading + 25.0 * kDeg + o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1);
+        const double pitch = (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg;
+        const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
+        const double h = mid_h + amp_h * std::sin(two_pi * t / height_period + p3);
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = LookRotation(yaw, pitch, roll);
+        pose.translation() = Eigen::Vector3d(p.x(), p.y(), h);
+        traj.poses.push_back(pose);
+        traj.timestamps.push_back(t);
+    }
+    return traj;
+}
+
+}  // namespace utto::synth

@@ -84,7 +84,7 @@ void MeshBuilder::AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u, 
 
 void MeshBuilder::AddQuad(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
                           const Eigen::Vector3d& normal) {
-    AddRegion(o, u, v, {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {}, normal);
+    AddRegion(o, u.normalized(), v.normalized(), {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {}, normal);
 }
 
 void MeshBuilder::AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool bottom) {

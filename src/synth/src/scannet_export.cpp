@@ -116,7 +116,7 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const 
         {"noise", {{"enabled", noise.enabled}, {"model", "structured_light"}, {"min_depth_m", noise.min_depth_m},
                    {"max_depth_m", noise.max_depth_m}, {"axial_a_m", noise.axial_a_m}, {"axial_b_per_m", noise.axial_b_per_m},
                    {"axial_c_m", noise.axial_c_m}, {"axial_angle_m", noise.axial_angle_m},
-                   {"lateral_sigma_px", noise.lateral_sigma_px}, {"baseline_m", noise.baseline_m},
+                   {"lateral_sigma_px", noise.lateral_sigma_px}, {"baseline_m", noise.baseline_m}, {"focal_px", noise.focal_px},
                    {"disparity_step_px", noise.disparity_step_px}, {"grazing_start_deg", noise.grazing_start_deg},
                    {"grazing_end_deg", noise.grazing_end_deg}, {"edge_jump_rel", noise.edge_jump_rel},
                    {"edge_dropout", noise.edge_dropout}, {"dropout", noise.dropout}}},

@@ -30,6 +30,7 @@ void SensorNoise::Validate() const {
     Check(axial_angle_m >= 0.0, "axial_angle_m", axial_angle_m, "must be >= 0");
     Check(lateral_sigma_px >= 0.0 && lateral_sigma_px <= 5.0, "lateral_sigma_px", lateral_sigma_px, "must be in [0, 5]");
     Check(baseline_m > 0.0, "baseline_m", baseline_m, "must be > 0");
+    Check(focal_px > 0.0, "focal_px", focal_px, "must be > 0");
     Check(disparity_step_px >= 0.0, "disparity_step_px", disparity_step_px, "must be >= 0");
     Check(grazing_start_deg >= 0.0 && grazing_start_deg < grazing_end_deg, "grazing_start_deg", grazing_start_deg,
           "must be in [0, grazing_end_deg)");
@@ -45,15 +46,15 @@ double SensorNoise::AxialSigma(double z, double theta) const {
     return axial_a_m + axial_b_per_m * (z - axial_c_m) * (z - axial_c_m) + axial_angle_m / std::sqrt(z) * t * t / (g * g);
 }
 
-double SensorNoise::Quantise(double z, double fx) const {
+double SensorNoise::Quantise(double z) const {
     if (disparity_step_px <= 0.0 || z <= 0.0) return z;
-    const double fb = fx * baseline_m;
+    const double fb = focal_px * baseline_m;
     const double d = std::round(fb / z / disparity_step_px) * disparity_step_px;
     return d > 0.0 ? fb / d : 0.0;
 }
 
-std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const PinholeIntrinsics& k, const SensorNoise& noise,
-                                    uint64_t seed, uint64_t frame_index) {
+std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
+                                    uint64_t frame_index) {
     if (!noise.enabled) return ideal.depth;
     noise.Validate();
     const int W = ideal.width, H = ideal.height;
@@ -99,7 +100,7 @@ std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const PinholeIntrin
                 }
                 if (unit(kDropout) < noise.dropout) continue;
                 const double noisy = z + noise.AxialSigma(z, theta) * NormalFromKey(HashCombine(key, kAxial));
-                out[i] = static_cast<float>(noise.Quantise(noisy, k.fx));
+                out[i] = static_cast<float>(noise.Quantise(noisy));
             }
         }
     });

@@ -222,19 +222,33 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const double duration = L / o.speed_mps;
     traj.frame_skip = std::max(1, static_cast<int>(std::floor(duration * o.fps / o.frames)));
     // Slow look-around: sinusoids with periods and phases drawn per seed.
-    const double yaw_period = rng.Uniform(8.0, 12.0), pitch_period = rng.Uniform(5.0, 8.0);
+    const double yaw_period = rng.Uniform(10.0, 14.0), pitch_period = rng.Uniform(6.0, 9.0);
     const double height_period = rng.Uniform(10.0, 16.0), roll_period = rng.Uniform(4.0, 7.0);
     const double p1 = rng.Uniform(0, 2 * std::numbers::pi), p2 = rng.Uniform(0, 2 * std::numbers::pi);
     const double p3 = rng.Uniform(0, 2 * std::numbers::pi), p4 = rng.Uniform(0, 2 * std::numbers::pi);
     const double s0 = rng.Uniform(0.0, L);
     const double mid_h = 0.5 * (o.min_height_m + o.max_height_m), amp_h = 0.5 * (o.max_height_m - o.min_height_m);
     const double two_pi = 2.0 * std::numbers::pi;
-    for (int f = 0; f < o.frames; ++f) {
-        const double t = f * traj.frame_skip / o.fps;
-        const double s = s0 + o.speed_mps * t + 0.05 * std::sin(two_pi * t / 9.0);
-        const Eigen::Vector2d p = at(s);
-        const Eigen::Vector2d ahead = at(s + 0.6) - at(s - 0.6);
-        const double heading = std::atan2(ahead.y(), ahead.x());
+    // The walking direction is low-passed and rate-limited at the sensor rate (a person turns
+    // smoothly even where the planned path has a kink), starting a few seconds before frame 0.
+    const double dt = 1.0 / o.fps, tau = 0.8, max_rate = 40.0 * kDeg;
+    auto tangent = [&](double s) {
+        const Eigen::Vector2d d = at(s + 0.5) - at(s - 0.5);
+        return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
+    };
+    auto arc_at = [&](double t) { return s0 + o.speed_mps * t + 0.05 * std::sin(two_pi * t / 9.0); };
+    const int warmup = static_cast<int>(4.0 * o.fps);
+    Eigen::Vector2d dir = tangent(arc_at(-warmup * dt));
+    double heading = std::atan2(dir.y(), dir.x());
+    const int64_t last = static_cast<int64_t>(o.frames - 1) * traj.frame_skip;
+    for (int64_t step = -warmup; step <= last; ++step) {
+        const double t = static_cast<double>(step) * dt;
+        const Eigen::Vector2d target = tangent(arc_at(t));
+        double delta = std::remainder(std::atan2(target.y(), target.x()) - heading, two_pi);
+        delta = std::clamp(delta * std::min(1.0, dt / tau), -max_rate * dt, max_rate * dt);
+        heading += delta;
+        if (step < 0 || step % traj.frame_skip != 0) continue;
+        const Eigen::Vector2d p = at(arc_at(t));
         // The walk runs counter-clockwise, so the room's interior lies to the left.
         const double yaw = heading + 25.0 * kDeg + o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1);
         const double pitch = (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg;

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "utto/synth/camera.hpp"
 #include "utto/synth/depth_renderer.hpp"
 
 namespace utto::synth {
@@ -22,6 +21,7 @@ struct SensorNoise {
     double axial_angle_m = 0.0001;       ///< angle term: k / sqrt(z) * theta^2 / (pi/2 - theta)^2
     double lateral_sigma_px = 0.5;       ///< std of the per-pixel sampling shift (pixels)
     double baseline_m = 0.075;           ///< projector-camera baseline for disparity
+    double focal_px = 577.6;             ///< the IR camera's native focal length (disparity units)
     double disparity_step_px = 0.125;    ///< disparity resolution (1/8 pixel); 0 = no quantisation
     double grazing_start_deg = 70.0;     ///< dropout probability rises linearly from here ...
     double grazing_end_deg = 85.0;       ///< ... to 1 here
@@ -32,12 +32,12 @@ struct SensorNoise {
     void Validate() const;
     /// Axial standard deviation (m) at depth z (m) and incidence angle theta (rad).
     [[nodiscard]] double AxialSigma(double z, double theta) const;
-    /// Depth after disparity quantisation with focal length `fx` (px).
-    [[nodiscard]] double Quantise(double z, double fx) const;
+    /// Depth after disparity quantisation: d = f b / z rounded to disparity_step_px.
+    [[nodiscard]] double Quantise(double z) const;
 };
 
 /// Noisy depth (metres, 0 = missing) from an ideal frame; `seed` and `frame_index` pick the noise.
-std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const PinholeIntrinsics& intrinsics,
-                                    const SensorNoise& noise, uint64_t seed, uint64_t frame_index);
+std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
+                                    uint64_t frame_index);
 
 }  // namespace utto::synth

@@ -1,0 +1,205 @@
+#include "utto/synth/room.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "utto/core/error.hpp"
+#include "utto/synth/depth_renderer.hpp"
+#include "utto/synth/labels.hpp"
+#include "utto/synth/trajectory.hpp"
+
+namespace {
+
+using namespace utto::synth;
+
+constexpr int kSeeds = 20;
+
+const Room& CachedRoom(uint64_t seed) {
+    static std::map<uint64_t, Room> cache;
+    auto it = cache.find(seed);
+    if (it == cache.end()) {
+        RoomOptions o;
+        o.seed = seed;
+        it = cache.emplace(seed, GenerateRoom(o)).first;
+    }
+    return it->second;
+}
+
+// Point in the object's local box frame.
+Eigen::Vector3d Local(const RoomObject& o, const Eigen::Vector3f& p) {
+    const Eigen::Vector3d d = p.cast<double>() - o.center;
+    const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};
+}
+
+bool StrictlyInside(const RoomObject& o, const Eigen::Vector3f& p, double shrink) {
+    const Eigen::Vector3d l = Local(o, p);
+    return std::abs(l.x()) < 0.5 * o.size.x() - shrink && std::abs(l.y()) < 0.5 * o.size.y() - shrink &&
+           std::abs(l.z()) < 0.5 * o.size.z() - shrink;
+}
+
+TEST(RoomGenerator, SameSeedSameRoomOtherSeedOtherRoom) {
+    RoomOptions o;
+    o.seed = 12345;
+    const Room a = GenerateRoom(o), b = GenerateRoom(o);
+    ASSERT_EQ(a.mesh.positions.rows(), b.mesh.positions.rows());
+    EXPECT_TRUE(a.mesh.positions == b.mesh.positions);
+    EXPECT_TRUE(a.mesh.faces == b.mesh.faces);
+    EXPECT_EQ(a.mesh.scalars.at("label"), b.mesh.scalars.at("label"));
+    o.seed = 12346;
+    const Room c = GenerateRoom(o);
+    EXPECT_FALSE(a.mesh.positions.rows() == c.mesh.positions.rows() && a.mesh.positions == c.mesh.positions);
+}
+
+TEST(RoomGenerator, EveryRoomHasFloorWallsAndFiveOtherScanNet20Classes) {
+    std::set<RoomType> types;
+    for (uint64_t seed = 0; seed < kSeeds; ++seed) {
+        const Room& room = CachedRoom(seed);
+        types.insert(room.type);
+        std::set<int> labels;
+        for (double l : room.mesh.face_scalars.at("label")) labels.insert(static_cast<int>(l));
+        EXPECT_TRUE(labels.count(nyu40::kFloor)) << "seed " << seed;
+        EXPECT_TRUE(labels.count(nyu40::kWall)) << "seed " << seed;
+        int others = 0;
+        for (int l : labels) {
+            EXPECT_TRUE(nyu40::IsScanNet20(l) || l == nyu40::kCeiling) << "seed " << seed << " label " << l;
+            others += nyu40::IsScanNet20(l) && l != nyu40::kFloor && l != nyu40::kWall ? 1 : 0;
+        }
+        EXPECT_GE(others, 5) << "seed " << seed << " (" << RoomTypeName(room.type) << ")";
+        // Real sizes: 3-8 m sides, 2.5-3 m high.
+        EXPECT_GE(room.height, 2.5);
+        EXPECT_LE(room.height, 3.0);
+    }
+    EXPECT_EQ(types.size(), 5U) << "all five room types within " << kSeeds << " seeds";
+}
+
+TEST(RoomGenerator, VertexAndFaceLabelsAgreeAndInstancesAreObjects) {
+    const Room& room = CachedRoom(3);
+    const auto& vl = room.mesh.scalars.at("label");
+    const auto& vi = room.mesh.scalars.at("instance");
+    const auto& fl = room.mesh.face_scalars.at("label");
+    const auto& fi = room.mesh.face_scalars.at("instance");
+    std::map<int, int> instance_label;
+    for (const RoomObject& o : room.objects) instance_label[o.instance] = o.label;
+    for (Eigen::Index f = 0; f < room.mesh.faces.rows(); ++f) {
+        for (int k = 0; k < 3; ++k) {
+            const auto v = static_cast<size_t>(room.mesh.faces(f, k));
+            ASSERT_EQ(vl[v], fl[static_cast<size_t>(f)]);
+            ASSERT_EQ(vi[v], fi[static_cast<size_t>(f)]);
+        }
+        ASSERT_EQ(instance_label.at(static_cast<int>(fi[static_cast<size_t>(f)])), static_cast<int>(fl[static_cast<size_t>(f)]));
+    }
+}
+
+TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) {
+    for (uint64_t seed = 0; seed < kSeeds; ++seed) {
+        const Room& room = CachedRoom(seed);
+        std::map<int, std::vector<Eigen::Vector3f>> verts;
+        const auto& vi = room.mesh.scalars.at("instance");
+        for (Eigen::Index v = 0; v < room.mesh.positions.rows(); ++v) {
+            verts[static_cast<int>(vi[static_cast<size_t>(v)])].push_back(room.mesh.positions.row(v));
+        }
+        std::vector<const RoomObject*> furniture;
+        for (const RoomObject& o : room.objects) {
+            if (!o.structural) furniture.push_back(&o);
+        }
+        for (const RoomObject* a : furniture) {
+            for (const Eigen::Vector3f& p : verts[a->instance]) {
+                const Eigen::Vector3d l = Local(*a, p);
+                ASSERT_LE(std::abs(l.x()), 0.5 * a->size.x() + 1e-3) << "seed " << seed << " " << a->category;
+                ASSERT_LE(std::abs(l.y()), 0.5 * a->size.y() + 1e-3) << "seed " << seed << " " << a->category;
+                ASSERT_LE(std::abs(l.z()), 0.5 * a->size.z() + 1e-3) << "seed " << seed << " " << a->category;
+                ASSERT_TRUE(InsidePolygon(room.outline, p.x(), p.y())) << "seed " << seed << " " << a->category;
+                ASSERT_GE(p.z(), -1e-4F);
+                ASSERT_LE(p.z(), room.height);
+            }
+            for (const RoomObject* b : furniture) {
+                if (a == b) continue;
+                for (const Eigen::Vector3f& p : verts[a->instance]) {
+                    ASSERT_FALSE(StrictlyInside(*b, p, 2e-3))
+                        << "seed " << seed << ": " << a->category << " " << a->instance << " inside " << b->category << " " << b->instance;
+                }
+            }
+        }
+    }
+}
+
+// Looking at the centre of every door and window from inside the room sees that door or window,
+// not wall: the openings are cut into the walls.
+TEST(RoomGenerator, DoorsAndWindowsAreCutIntoWalls) {
+    int openings = 0;
+    for (uint64_t seed = 0; seed < 10; ++seed) {
+        const Room& room = CachedRoom(seed);
+        const DepthRenderer renderer(room.mesh);
+        for (const RoomObject& o : room.objects) {
+            if (o.label != nyu40::kDoor && o.label != nyu40::kWindow) continue;
+            const Eigen::Vector2d front(-std::sin(o.yaw), std::cos(o.yaw));  // into the room
+            const Eigen::Vector2d eye = o.center.head<2>() + 1.0 * front;
+            const double z = o.label == nyu40::kDoor ? 1.5 : o.center.z();
+            Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+            pose.linear() = LookRotation(std::atan2(-front.y(), -front.x()), 0.0, 0.0);
+            pose.translation() = Eigen::Vector3d(eye.x(), eye.y(), z);
+            PinholeIntrinsics k;
+            k.width = k.height = 9;
+            k.fx = k.fy = 20.0;
+            k.cx = k.cy = 4.0;
+            const DepthFrame f = renderer.Render(pose, k);
+            // The centre pixel may see a closer object (furniture may stand in front of a window
+            // below its sill, a curtain); it must never be the wall.
+            EXPECT_NE(f.label[4 * 9 + 4], nyu40::kWall) << "seed " << seed << " instance " << o.instance;
+            EXPECT_GT(f.depth[4 * 9 + 4], 0.0F) << "seed " << seed << " " << o.category << " " << o.instance << " yaw " << o.yaw << " c " << o.center.transpose();
+            openings += f.label[4 * 9 + 4] == o.label ? 1 : 0;
+        }
+    }
+    EXPECT_GE(openings, 15);
+}
+
+// The object categories are ScanNet raw categories whose nyu40id (scannetv2-labels.combined.tsv)
+// is the label the generator gave.
+TEST(RoomGenerator, CategoriesMapToTheirNyu40IdInScanNetLabels) {
+    const char* env = std::getenv("UTTO_DATA_DIR");
+    const std::string dir = env ? env : std::string(UTTO_SOURCE_DIR) + "/../shared/data";
+    std::ifstream in(dir + "/labels/openscene/scannetv2-labels.combined.tsv");
+    ASSERT_TRUE(in) << "ScanNet label table under " << dir << " (set UTTO_DATA_DIR)";
+    std::map<std::string, int> nyu40_of;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        std::vector<std::string> cols;
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, '\t')) cols.push_back(c);
+        if (cols.size() > 4 && !cols[4].empty()) nyu40_of.emplace(cols[2], std::stoi(cols[4]));
+    }
+    ASSERT_GT(nyu40_of.size(), 500U);
+    std::set<std::string> seen;
+    for (uint64_t seed = 0; seed < kSeeds; ++seed) {
+        for (const RoomObject& o : CachedRoom(seed).objects) {
+            ASSERT_TRUE(nyu40_of.count(o.category)) << o.category;
+            EXPECT_EQ(nyu40_of.at(o.category), o.label) << o.category;
+            seen.insert(o.category);
+        }
+    }
+    EXPECT_GE(seen.size(), 20U);
+}
+
+TEST(RoomGenerator, OptionsAreValidated) {
+    RoomOptions o;
+    o.max_edge_m = 0.0;
+    EXPECT_THROW(GenerateRoom(o), utto::ConfigError);
+    o = RoomOptions{};
+    o.ceiling_probability = 1.5;
+    EXPECT_THROW(o.Validate(), utto::ConfigError);
+    o = RoomOptions{};
+    o.type = RoomType::kBathroom;
+    o.seed = 99;
+    EXPECT_EQ(GenerateRoom(o).type, RoomType::kBathroom);
+}
+
+}  // namespace

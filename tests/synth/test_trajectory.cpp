@@ -1,0 +1,94 @@
+#include "utto/synth/trajectory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "utto/core/error.hpp"
+
+namespace {
+
+using namespace utto::synth;
+
+double DistanceToOutline(const Room& room, const Eigen::Vector2d& p) {
+    double best = 1e9;
+    const auto& o = room.outline;
+    for (size_t k = 0; k < o.size(); ++k) {
+        const Eigen::Vector2d a = o[k], b = o[(k + 1) % o.size()];
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (a + t * (b - a) - p).norm());
+    }
+    return best;
+}
+
+TEST(Trajectory, LookRotationUsesOpenCvAxes) {
+    const Eigen::Matrix3d R = LookRotation(0.0, 0.0, 0.0);
+    EXPECT_TRUE(R.col(2).isApprox(Eigen::Vector3d(1, 0, 0)));   // z forward
+    EXPECT_TRUE(R.col(1).isApprox(Eigen::Vector3d(0, 0, -1)));  // y down
+    EXPECT_TRUE(R.col(0).isApprox(Eigen::Vector3d(0, -1, 0)));  // x right
+    const Eigen::Matrix3d Q = LookRotation(1.0, -0.4, 0.2);
+    EXPECT_NEAR(Q.determinant(), 1.0, 1e-12);
+    EXPECT_TRUE((Q.transpose() * Q).isIdentity(1e-12));
+    EXPECT_NEAR(Q.col(2).z(), std::sin(-0.4), 1e-12);
+}
+
+// Over several rooms: the camera stays in the height band, inside the room, clear of walls and
+// furniture, and moves and turns like a hand-held scan.
+TEST(Trajectory, SmoothFreeWalkInsideTheRoom) {
+    TrajectoryOptions opt;
+    opt.frames = 120;
+    for (uint64_t seed = 0; seed < 10; ++seed) {
+        RoomOptions ro;
+        ro.seed = seed;
+        const Room room = GenerateRoom(ro);
+        const Trajectory t = MakeTrajectory(room, opt, seed);
+        ASSERT_EQ(t.poses.size(), 120U);
+        ASSERT_GE(t.frame_skip, 1);
+        const double dt = t.frame_skip / opt.fps;
+        double max_speed = 0.0, max_turn = 0.0, sum_turn = 0.0;
+        for (size_t f = 0; f < t.poses.size(); ++f) {
+            const Eigen::Isometry3d& p = t.poses[f];
+            const Eigen::Vector3d c = p.translation();
+            EXPECT_GE(c.z(), opt.min_height_m - 1e-9);
+            EXPECT_LE(c.z(), opt.max_height_m + 1e-9);
+            ASSERT_TRUE(InsidePolygon(room.outline, c.x(), c.y())) << "seed " << seed;
+            EXPECT_GE(DistanceToOutline(room, c.head<2>()), opt.wall_clearance_m - 0.05) << "seed " << seed;
+            for (const RoomObject& o : room.objects) {
+                if (o.structural) continue;
+                const Eigen::Vector2d d = c.head<2>() - o.center.head<2>();
+                const double lx = std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
+                const double ly = std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
+                ASSERT_GE(Eigen::Vector2d(std::max(lx, 0.0), std::max(ly, 0.0)).norm(), opt.object_clearance_m - 0.05)
+                    << "seed " << seed << " frame " << f << " near " << o.category;
+            }
+            EXPECT_NEAR(p.linear().determinant(), 1.0, 1e-9);
+            EXPECT_GT(p.linear().col(2).z(), std::sin(-50.0 * std::numbers::pi / 180.0));  // not looking at the floor only
+            if (f == 0) continue;
+            const Eigen::Isometry3d rel = t.poses[f - 1].inverse() * p;
+            max_speed = std::max(max_speed, rel.translation().norm() / dt);
+            const double turn = Eigen::AngleAxisd(rel.linear()).angle() / dt;
+            max_turn = std::max(max_turn, turn);
+            sum_turn += turn;
+            EXPECT_NEAR(t.timestamps[f] - t.timestamps[f - 1], dt, 1e-9);
+        }
+        EXPECT_LT(max_speed, 0.6) << "seed " << seed;                                     // m/s, walking
+        EXPECT_LT(max_turn, 110.0 * std::numbers::pi / 180.0) << "seed " << seed;  // rad/s, hand-held
+        EXPECT_LT(sum_turn / 119.0, 45.0 * std::numbers::pi / 180.0) << "seed " << seed;
+        EXPECT_GT(t.path_length_m, 3.0);
+    }
+}
+
+TEST(Trajectory, DeterministicAndValidated) {
+    RoomOptions ro;
+    ro.seed = 4;
+    const Room room = GenerateRoom(ro);
+    TrajectoryOptions opt;
+    opt.frames = 10;
+    const Trajectory a = MakeTrajectory(room, opt, 4), b = MakeTrajectory(room, opt, 4);
+    for (size_t f = 0; f < a.poses.size(); ++f) EXPECT_TRUE(a.poses[f].matrix() == b.poses[f].matrix());
+    opt.frames = 0;
+    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::ConfigError);
+}
+
+}  // namespace

@@ -1,1 +1,3 @@
-
+add_executable(bench_synth_render bench_synth_render.cpp)
+target_link_libraries(bench_synth_render PRIVATE utto_synth_io utto_synth TBB::tbb benchmark::benchmark)
+utto_configure_target(bench_synth_render)

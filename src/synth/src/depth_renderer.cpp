@@ -101,24 +101,52 @@ DepthFrame DepthRenderer::Render(const Eigen::Isometry3d& camera_to_world, const
     const auto cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy), tfar = static_cast<float>(max_depth);
     RTCScene scene = impl_->scene;
     const Impl& impl = *impl_;
-    tbb::parallel_for(tbb::blocked_range<int>(0, k.height, 4), [&](const tbb::blocked_range<int>& rows) {
+    // Coherent packets of 8 rays (4 x 2 pixel tiles), the native AVX2 width of Embree.
+    constexpr int kTileW = 4, kTileH = 2;
+    const int tiles_y = (k.height + kTileH - 1) / kTileH;
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_y, 2), [&](const tbb::blocked_range<int>& rows) {
         RTCIntersectContext ctx;
-        RTCRayHit rh;
-        for (int v = rows.begin(); v < rows.end(); ++v) {
-            const float yc = (static_cast<float>(v) - cy) * inv_fy;
-            for (int u = 0; u < k.width; ++u) {
-                // Unnormalised direction with camera z = 1, so Embree's t is the z-depth.
-                const Eigen::Vector3f d = R * Eigen::Vector3f((static_cast<float>(u) - cx) * inv_fx, yc, 1.0F);
-                InitRay(rh, origin, d, tfar);
+        alignas(32) RTCRayHit8 rh;
+        alignas(32) int valid[8];
+        int pix[8];
+        for (int ty = rows.begin(); ty < rows.end(); ++ty) {
+            for (int u0 = 0; u0 < k.width; u0 += kTileW) {
+                for (int j = 0; j < 8; ++j) {
+                    const int u = u0 + j % kTileW, v = ty * kTileH + j / kTileW;
+                    valid[j] = (u < k.width && v < k.height) ? -1 : 0;
+                    pix[j] = valid[j] ? v * k.width + u : -1;
+                    // Unnormalised direction with camera z = 1, so Embree's t is the z-depth.
+                    const Eigen::Vector3f d = R * Eigen::Vector3f((static_cast<float>(u) - cx) * inv_fx,
+                                                                  (static_cast<float>(v) - cy) * inv_fy, 1.0F);
+                    rh.ray.org_x[j] = origin.x();
+                    rh.ray.org_y[j] = origin.y();
+                    rh.ray.org_z[j] = origin.z();
+                    rh.ray.dir_x[j] = d.x();
+                    rh.ray.dir_y[j] = d.y();
+                    rh.ray.dir_z[j] = d.z();
+                    rh.ray.tnear[j] = 0.0F;
+                    rh.ray.tfar[j] = tfar;
+                    rh.ray.time[j] = 0.0F;
+                    rh.ray.mask[j] = 0xFFFFFFFFU;  // Debian's Embree is built with ray masks
+                    rh.ray.id[j] = static_cast<unsigned>(j);
+                    rh.ray.flags[j] = 0;
+                    rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+                }
                 rtcInitIntersectContext(&ctx);
-                rtcIntersect1(scene, &ctx, &rh);
-                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-                const size_t i = static_cast<size_t>(v) * static_cast<size_t>(k.width) + static_cast<size_t>(u);
-                const Eigen::Vector3f ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-                frame.depth[i] = rh.ray.tfar;
-                frame.cos_incidence[i] = std::abs(ng.dot(d)) / (ng.norm() * d.norm() + 1e-20F);
-                frame.label[i] = impl.face_label[rh.hit.primID];
-                frame.instance[i] = impl.face_instance[rh.hit.primID];
+                ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+                rtcIntersect8(valid, scene, &ctx, &rh);
+                for (int j = 0; j < 8; ++j) {
+                    if (!valid[j] || rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+                    const auto i = static_cast<size_t>(pix[j]);
+                    const Eigen::Vector3f ng(rh.hit.Ng_x[j], rh.hit.Ng_y[j], rh.hit.Ng_z[j]);
+                    const Eigen::Vector3f d(rh.ray.dir_x[j], rh.ray.dir_y[j], rh.ray.dir_z[j]);
+                    frame.depth[i] = rh.ray.tfar[j];
+                    frame.cos_incidence[i] = std::abs(ng.dot(d)) / (ng.norm() * d.norm() + 1e-20F);
+                    frame.label[i] = impl.face_label[rh.hit.primID[j]];
+                    frame.instance[i] = impl.face_instance[rh.hit.primID[j]];
+                }
             }
         }
     });

@@ -63,6 +63,18 @@ std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& 
     const double cos_start = std::cos(noise.grazing_start_deg * std::numbers::pi / 180.0);
     const double g0 = noise.grazing_start_deg * std::numbers::pi / 180.0, g1 = noise.grazing_end_deg * std::numbers::pi / 180.0;
     const float* depth = ideal.depth.data();
+    // Lateral shift: round(sigma * N(0, 1)) drawn from its cumulative table with one uniform.
+    constexpr int kMaxShift = 6;
+    double shift_cdf[2 * kMaxShift + 1];
+    for (int s = -kMaxShift; s <= kMaxShift; ++s) {
+        const double x = noise.lateral_sigma_px > 0.0 ? (s + 0.5) / noise.lateral_sigma_px : (s >= 0 ? 1e9 : -1e9);
+        shift_cdf[s + kMaxShift] = 0.5 * std::erfc(-x / std::sqrt(2.0));
+    }
+    auto shift = [&shift_cdf](double uniform) {
+        int s = -kMaxShift;
+        while (s < kMaxShift && uniform >= shift_cdf[s + kMaxShift]) ++s;
+        return s;
+    };
     auto edge = [&](int u, int v, float z) {
         const float jump = static_cast<float>(noise.edge_jump_rel) * z;
         const int nu[4] = {u - 1, u + 1, u, u};
@@ -83,8 +95,8 @@ std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& 
                 // Lateral noise: the pixel reports the depth of a jittered sample position.
                 int su = u, sv = v;
                 if (noise.lateral_sigma_px > 0.0) {
-                    su = std::clamp(u + static_cast<int>(std::lround(noise.lateral_sigma_px * NormalFromKey(HashCombine(key, kShiftU)))), 0, W - 1);
-                    sv = std::clamp(v + static_cast<int>(std::lround(noise.lateral_sigma_px * NormalFromKey(HashCombine(key, kShiftV)))), 0, H - 1);
+                    su = std::clamp(u + shift(unit(kShiftU)), 0, W - 1);
+                    sv = std::clamp(v + shift(unit(kShiftV)), 0, H - 1);
                 }
                 const size_t s = static_cast<size_t>(sv) * static_cast<size_t>(W) + static_cast<size_t>(su);
                 const float z = depth[s];

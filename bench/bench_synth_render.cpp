@@ -96,7 +96,12 @@ int main(int argc, char** argv) {
                                                " hardware threads shared with other jobs (load varies)");
     benchmark::AddCustomContext("scene", "synth seed 7 (" + std::string(RoomTypeName(f.room.type)) + "), " +
                                              std::to_string(f.room.mesh.faces.rows()) + " triangles, 640x480, fx 577.6");
-    benchmark::AddCustomContext("embree", "libembree-dev 3.13 (Debian), robust scene flag, rtcIntersect1 per pixel");
+    std::ifstream load("/proc/loadavg");
+    std::string loadavg;
+    std::getline(load, loadavg);
+    benchmark::AddCustomContext("loadavg_at_start", loadavg);
+    benchmark::AddCustomContext("note", "real_time is wall clock on a shared machine; cpu_time is the calling thread's CPU");
+    benchmark::AddCustomContext("embree", "libembree-dev 3.13 (Debian), robust scene flag, coherent rtcIntersect8 packets (4x2 pixels)");
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

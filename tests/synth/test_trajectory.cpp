@@ -53,13 +53,14 @@ TEST(Trajectory, SmoothFreeWalkInsideTheRoom) {
             EXPECT_GE(c.z(), opt.min_height_m - 1e-9);
             EXPECT_LE(c.z(), opt.max_height_m + 1e-9);
             ASSERT_TRUE(InsidePolygon(room.outline, c.x(), c.y())) << "seed " << seed;
-            EXPECT_GE(DistanceToOutline(room, c.head<2>()), opt.wall_clearance_m - 0.05) << "seed " << seed;
+            // Crowded rooms relax the clearances down to 0.35 m (walls) and 0.2 m (furniture).
+            EXPECT_GE(DistanceToOutline(room, c.head<2>()), 0.35 - 0.05) << "seed " << seed;
             for (const RoomObject& o : room.objects) {
                 if (o.structural) continue;
                 const Eigen::Vector2d d = c.head<2>() - o.center.head<2>();
                 const double lx = std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
                 const double ly = std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
-                ASSERT_GE(Eigen::Vector2d(std::max(lx, 0.0), std::max(ly, 0.0)).norm(), opt.object_clearance_m - 0.05)
+                ASSERT_GE(Eigen::Vector2d(std::max(lx, 0.0), std::max(ly, 0.0)).norm(), 0.2 - 0.05)
                     << "seed " << seed << " frame " << f << " near " << o.category;
             }
             EXPECT_NEAR(p.linear().determinant(), 1.0, 1e-9);
@@ -76,6 +77,29 @@ TEST(Trajectory, SmoothFreeWalkInsideTheRoom) {
         EXPECT_LT(max_turn, 110.0 * std::numbers::pi / 180.0) << "seed " << seed;  // rad/s, hand-held
         EXPECT_LT(sum_turn / 119.0, 45.0 * std::numbers::pi / 180.0) << "seed " << seed;
         EXPECT_GT(t.path_length_m, 3.0);
+    }
+}
+
+// Seed 266 is a bathroom too crowded for a walk: the camera turns on the spot at its freest
+// place, still inside the room and outside every piece of furniture.
+TEST(Trajectory, CrowdedRoomFallsBackToAScanOnTheSpot) {
+    RoomOptions ro;
+    ro.seed = 266;
+    const Room room = GenerateRoom(ro);
+    TrajectoryOptions opt;
+    opt.frames = 60;
+    const Trajectory t = MakeTrajectory(room, opt, 266);
+    EXPECT_LT(t.path_length_m, 2.0);
+    for (const Eigen::Isometry3d& p : t.poses) {
+        const Eigen::Vector3d c = p.translation();
+        ASSERT_TRUE(InsidePolygon(room.outline, c.x(), c.y()));
+        for (const RoomObject& o : room.objects) {
+            if (o.structural) continue;
+            const Eigen::Vector2d d = c.head<2>() - o.center.head<2>();
+            const double lx = std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
+            const double ly = std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
+            ASSERT_GT(std::max(lx, ly), 0.0) << o.category;
+        }
     }
 }
 

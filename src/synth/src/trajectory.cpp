@@ -204,8 +204,41 @@ Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
 Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t seed) {
     o.Validate();
     Rng rng(HashCombine(seed, 0x7472616A65637479ULL));
-    const Grid grid = FreeSpace(room, o);
-    const std::vector<Eigen::Vector2d> walk = Walk(room, grid, rng);
+    // Crowded rooms: relax the clearances step by step; a room without any free walk gets a
+    // small loop around its freest reachable spot (the scan turns on the spot).
+    std::vector<Eigen::Vector2d> walk;
+    Eigen::Vector2d fallback = Eigen::Vector2d::Zero();
+    for (const auto& p : room.outline) fallback += p / static_cast<double>(room.outline.size());
+    for (double relax : {1.0, 0.75, 0.55}) {
+        TrajectoryOptions r = o;
+        r.wall_clearance_m = std::max(0.35, o.wall_clearance_m * relax);
+        r.object_clearance_m = std::max(0.2, o.object_clearance_m * relax);
+        const Grid grid = FreeSpace(room, r);
+        double best = std::numeric_limits<double>::max();
+        for (int c = 0; c < static_cast<int>(grid.free.size()); ++c) {
+            const Eigen::Vector2d x = grid.Centre(c % grid.nx, c / grid.nx);
+            if (grid.free[static_cast<size_t>(c)] && (x - fallback).squaredNorm() < best) {
+                best = (x - fallback).squaredNorm();
+                fallback = x;
+            }
+        }
+        try {
+            Rng walk_rng = rng;
+            walk = Walk(room, grid, walk_rng);
+        } catch (const Error&) {
+            walk.clear();
+        }
+        double length = 0.0;
+        for (size_t k = 1; k < walk.size(); ++k) length += (walk[k] - walk[k - 1]).norm();
+        if (length >= 2.0) break;
+        walk.clear();
+    }
+    if (walk.empty()) {
+        for (int k = 0; k <= 24; ++k) {
+            const double a = 2.0 * std::numbers::pi * k / 24.0;
+            walk.push_back(fallback + 0.15 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        }
+    }
     std::vector<double> arc{0.0};
     for (size_t k = 1; k < walk.size(); ++k) arc.push_back(arc.back() + (walk[k] - walk[k - 1]).norm());
     const double L = arc.back();

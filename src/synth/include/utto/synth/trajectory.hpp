@@ -19,9 +19,9 @@ struct TrajectoryOptions {
     double max_height_m = 1.7;
     double wall_clearance_m = 0.6;  ///< path distance to walls, at least
     double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
-    double yaw_sweep_deg = 60.0;    ///< amplitude of the look-around about the walking direction
+    double yaw_sweep_deg = 45.0;    ///< amplitude of the look-around about the walking direction
     double pitch_deg = -20.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 12.0;
+    double pitch_sweep_deg = 10.0;
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

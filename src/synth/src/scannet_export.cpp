@@ -113,7 +113,7 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const 
         {"camera", {{"model", "pinhole"}, {"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
                     {"cx", k.cx}, {"cy", k.cy}, {"depth_scale", 1000.0}, {"depth_kind", "z"},
                     {"pose", "camera_to_world, OpenCV axes (x right, y down, z forward), world Z up"}}},
-        {"noise", {{"enabled", noise.enabled}, {"model", "structured_light"}, {"min_depth_m", noise.min_depth_m},
+        {"noise", {{"enabled", noise.enabled}, {"model", "structured_light"}, {"keyed_by", "scene seed, frame index, pixel"}, {"min_depth_m", noise.min_depth_m},
                    {"max_depth_m", noise.max_depth_m}, {"axial_a_m", noise.axial_a_m}, {"axial_b_per_m", noise.axial_b_per_m},
                    {"axial_c_m", noise.axial_c_m}, {"axial_angle_m", noise.axial_angle_m},
                    {"lateral_sigma_px", noise.lateral_sigma_px}, {"baseline_m", noise.baseline_m}, {"focal_px", noise.focal_px},

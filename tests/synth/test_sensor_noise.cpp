@@ -69,6 +69,7 @@ TEST(SensorNoise, AxialNoiseAndQuantisationMatchTheModel) {
         const double sd = std::sqrt(s2 / static_cast<double>(valid) - mean * mean);
         const auto [mean_expected, sd_expected] = QuantisedGaussianMoments(noise, z, noise.AxialSigma(z, 0.0));
         EXPECT_NEAR(sd, sd_expected, 0.03 * sd_expected) << "z " << z;
+        RecordProperty("sd_mm_at_" + std::to_string(z), std::to_string(1000 * sd) + " (model " + std::to_string(1000 * sd_expected) + ")");
         EXPECT_NEAR(mean, mean_expected, 4.0 * sd_expected / std::sqrt(static_cast<double>(valid)) + 1e-5) << "z " << z;
         // The model itself: sigma grows with the square of depth (Nguyen et al. 2012).
         EXPECT_NEAR(noise.AxialSigma(z, 0.0), 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4), 1e-12);

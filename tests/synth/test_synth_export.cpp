@@ -149,6 +149,10 @@ TEST(SynthExport, BackProjectedDepthLandsOnTheReferenceMesh) {
     pipelines::RunSynth(Config(tmp.File("noisy"), 5, 4, true, 320, 240));
     const auto noisy = BackProjectionDistances(tmp.path() / "noisy" / "synth_000005", 4, 320, 240, 16);
     EXPECT_LT(Quantile(noisy, 0.5), 0.02);
+    RecordProperty("ideal_median_mm", std::to_string(1000.0 * Quantile(ideal, 0.5)));
+    RecordProperty("ideal_p99_mm", std::to_string(1000.0 * Quantile(ideal, 0.99)));
+    RecordProperty("noisy_median_mm", std::to_string(1000.0 * Quantile(noisy, 0.5)));
+    RecordProperty("samples", std::to_string(ideal.size()));
     EXPECT_GT(Quantile(noisy, 0.5), Quantile(ideal, 0.5));
 }
 

@@ -110,6 +110,20 @@ TEST(DepthRenderer, SubdividedSurfacesAreWatertight) {
     k.cy = 60.0;
     const DepthFrame f = r.Render(Eigen::Isometry3d::Identity(), k);
     for (size_t i = 0; i < f.depth.size(); ++i) ASSERT_NEAR(f.depth[i], 1.0, 1e-6) << "pixel " << i;
+    // A wall seen head on by a camera built with LookRotation (rotation entries of 1e-17): the
+    // central column runs along a shared vertical edge (this once came back empty).
+    MeshBuilder wall(0.1);
+    wall.AddRegion({1.0, -1.0, 0.0}, {0, 1, 0}, {0, 0, 1}, {0.0, 2.0}, {0.0, 3.0}, nullptr, {}, {-1, 0, 0});
+    const DepthRenderer rw(wall.Build());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = LookRotation(std::atan2(-1.2246467991473532e-16, 1.0), 0.0, 0.0);
+    pose.translation() = Eigen::Vector3d(0.0, 0.0, 1.5);
+    PinholeIntrinsics kw;
+    kw.width = kw.height = 9;
+    kw.fx = kw.fy = 20.0;
+    kw.cx = kw.cy = 4.0;
+    const DepthFrame fw = rw.Render(pose, kw);
+    for (size_t i = 0; i < fw.depth.size(); ++i) ASSERT_NEAR(fw.depth[i], 1.0, 1e-5) << "pixel " << i;
 }
 
 TEST(DepthRenderer, RejectsEmptyMesh) { EXPECT_THROW(DepthRenderer(utto::Scene{}), utto::Error); }

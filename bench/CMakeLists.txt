@@ -7,3 +7,4 @@ function(utto_add_bench name)
 endfunction()
 
 utto_add_bench(bench_refine SOURCES bench_refine.cpp LIBS utto_core)
+utto_add_bench(bench_synth_render SOURCES bench_synth_render.cpp LIBS utto_synth_io utto_synth)

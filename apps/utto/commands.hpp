@@ -15,5 +15,6 @@ struct GlobalOptions {
 void RegisterTtaPlan(CLI::App& app, const GlobalOptions& global);
 void RegisterRefine(CLI::App& app, const GlobalOptions& global);
 void RegisterEncodeText(CLI::App& app, const GlobalOptions& global);
+void RegisterSynth(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

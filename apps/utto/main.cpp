@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterTtaPlan(app, global);
     utto::app::RegisterRefine(app, global);
     utto::app::RegisterEncodeText(app, global);
+    utto::app::RegisterSynth(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

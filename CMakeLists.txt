@@ -27,6 +27,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/io)
+add_subdirectory(src/eval)
 add_subdirectory(src/pipelines)
 add_subdirectory(apps/utto)
 

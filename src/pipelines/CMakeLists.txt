@@ -1,7 +1,14 @@
 # utto_pipelines: each pipeline composes the core and io from one config struct.
 add_library(utto_pipelines STATIC
+  src/datasets.cpp
+  src/evaluate.cpp
+  src/methods.cpp
+  src/metrics_json.cpp
+  src/run_split.cpp
+  src/split_results.cpp
+  src/table.cpp
   src/threading.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
-target_link_libraries(utto_pipelines PUBLIC utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
+target_link_libraries(utto_pipelines PUBLIC utto_eval_io utto_eval utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
 utto_configure_target(utto_pipelines)

@@ -1,0 +1,149 @@
+#include "utto/pipelines/evaluate.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "utto/core/error.hpp"
+#include "utto/eval/io/ground_truth.hpp"
+#include "utto/io/provenance.hpp"
+
+namespace utto::pipelines {
+namespace fs = std::filesystem;
+namespace {
+
+/// The header of a PLY (up to end_header), to pick a ground-truth reader without reading twice.
+std::string PlyHeader(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    std::string header, line;
+    while (std::getline(in, line) && header.size() < (1u << 20)) {
+        header += line + "\n";
+        if (line.rfind("end_header", 0) == 0) break;
+    }
+    return header;
+}
+
+std::string DetectGtFormat(const std::string& gt) {
+    if (fs::path(gt).extension() == ".txt") return "labels";
+    const std::string h = PlyHeader(gt);
+    const auto face = h.find("element face");
+    const auto label = h.find(" label\n");
+    if (label != std::string::npos && (face == std::string::npos || label < face)) return "labels";
+    if (face != std::string::npos && h.find(" category_id\n", face) != std::string::npos) return "matterport";
+    throw FileError(gt, "format", "cannot tell the ground-truth format (no vertex 'label', no face 'category_id'); "
+                                  "pass --gt-format");
+}
+
+bool SamePositions(const Points3f& a, const Points3f& b) {
+    return a.rows() == b.rows() && a.rows() > 0 && a == b;
+}
+
+std::string CommandLine(const std::string& pred, const std::string& gt, const EvalOptions& o, const std::string& out) {
+    std::string cmd = "utto eval --pred " + pred + " --gt " + gt + " --labelset " + o.label_set +
+                      " --convention " + o.convention + " --max-dist " + std::to_string(o.transfer.max_distance) +
+                      " --gt-format " + o.gt_format;
+    if (!o.mapping.empty()) cmd += " --mapping " + o.mapping;
+    return cmd + " --out " + out;
+}
+
+}  // namespace
+
+void EvalOptions::Validate() const {
+    eval::ParseConvention(convention, "eval.convention");
+    transfer.Validate();
+    if (gt_format != "auto" && gt_format != "labels" && gt_format != "scannet-aggregation" &&
+        gt_format != "matterport") {
+        throw ConfigError("eval.gt_format = '" + gt_format +
+                          "': expected auto, labels, scannet-aggregation or matterport");
+    }
+    if ((gt_format == "scannet-aggregation" || gt_format == "matterport") && mapping.empty()) {
+        throw ConfigError("eval.mapping = '': --gt-format " + gt_format +
+                          " needs --mapping (scannetv2-labels.combined.tsv or category_mapping.tsv)");
+    }
+}
+
+eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::LabelSet& set,
+                                           const EvalOptions& options) {
+    const std::string format = options.gt_format == "auto" ? DetectGtFormat(gt) : options.gt_format;
+    eval::io::LabelledVertices out;
+    if (format == "labels") {
+        out = eval::io::ReadLabels(gt);
+    } else if (format == "scannet-aggregation") {
+        const std::string column = set.space == eval::IdSpace::kScanNet200 ? "id" : "nyu40id";
+        out = eval::io::ReadScanNetAggregation(gt, options.mapping, column);
+    } else {
+        if (options.mapping.empty()) {
+            throw ConfigError("--mapping = '': a Matterport mesh needs --mapping category_mapping.tsv");
+        }
+        eval::io::MatterportVoteOptions vote;
+        if (set.space == eval::IdSpace::kNyu40) vote.evaluated_ids = set.ids;
+        out = eval::io::ReadMatterportMesh(gt, options.mapping, vote);
+    }
+    eval::io::CheckIds(out, set);
+    return out;
+}
+
+eval::io::LabelledVertices LoadPrediction(const std::string& pred, const eval::LabelSet& set) {
+    eval::io::LabelledVertices out = eval::io::ReadLabels(pred);
+    eval::io::CheckIds(out, set);
+    return out;
+}
+
+EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred, const eval::io::LabelledVertices& gt,
+                          const eval::LabelSet& set, const EvalOptions& options) {
+    options.Validate();
+    EvalResult r;
+    r.label_set = set;
+    r.gt_points = static_cast<int64_t>(gt.labels.size());
+    r.pred_points = static_cast<int64_t>(pred.labels.size());
+    if (gt.labels.empty()) throw FileError(gt.source, "labels", "the ground truth has no vertices");
+    if (pred.labels.empty()) throw FileError(pred.source, "labels", "the prediction has no vertices");
+    const bool positions = pred.positions.rows() > 0 && gt.positions.rows() > 0;
+    std::vector<int32_t> transferred;
+    const std::vector<int32_t>* labels = &pred.labels;
+    if (positions && !SamePositions(pred.positions, gt.positions)) {
+        r.transfer_mode = "nearest";
+        transferred = eval::TransferLabels(gt.positions, pred.positions, pred.labels, options.transfer, &r.transfer);
+        labels = &transferred;
+    } else {
+        if (pred.labels.size() != gt.labels.size()) {
+            throw FileError(pred.source, "labels",
+                            std::to_string(pred.labels.size()) + " ids but the ground truth " + gt.source + " has " +
+                                std::to_string(gt.labels.size()) + " vertices (the files must share a vertex order)");
+        }
+        r.transfer_mode = "identity";
+        r.transfer.queries = r.gt_points;
+    }
+    r.confusion = eval::Accumulate(gt.labels, *labels, set);
+    r.metrics = eval::ComputeMetrics(r.confusion, set, eval::ParseConvention(options.convention));
+    return r;
+}
+
+EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOptions& options,
+                   const std::string& out) {
+    options.Validate();
+    if (out.empty()) throw ConfigError("--out = '': expected a path for metrics.json");
+    const eval::LabelSet set = eval::io::ResolveLabelSet(options.label_set);
+    const auto gt_labels = LoadGroundTruth(gt, set, options);
+    const auto pred_labels = LoadPrediction(pred, set);
+    EvalResult r = EvaluateLabels(pred_labels, gt_labels, set, options);
+    if (r.confusion.Evaluated() == 0) {
+        throw FileError(gt, "labels", "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
+    }
+    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(pred, gt, options, out), false);
+    doc["inputs"] = {{"pred", utto::io::DescribeInput(pred)}, {"gt", utto::io::DescribeInput(gt)}};
+    if (!options.mapping.empty()) doc["inputs"]["mapping"] = utto::io::DescribeInput(options.mapping);
+    if (!eval::IsBuiltinLabelSet(options.label_set)) doc["inputs"]["label_set"] = utto::io::DescribeInput(options.label_set);
+    doc["streams_read"] = {"per-vertex labels", "vertex positions"};
+    doc["parameters"] = {{"labelset", options.label_set},
+                         {"convention", options.convention},
+                         {"max_dist", options.transfer.max_distance},
+                         {"gt_format", options.gt_format}};
+    doc.update(MetricsJson(r));
+    const fs::path parent = fs::absolute(out).parent_path();
+    if (!fs::exists(parent)) fs::create_directories(parent);
+    utto::io::WriteJson(out, doc);
+    return r;
+}
+
+}  // namespace utto::pipelines

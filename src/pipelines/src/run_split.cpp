@@ -1,0 +1,225 @@
+#include "utto/pipelines/run_split.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <optional>
+#include <set>
+
+#include "utto/core/error.hpp"
+#include "utto/eval/io/label_files.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/pipelines/split_results.hpp"
+
+namespace utto::pipelines {
+namespace fs = std::filesystem;
+namespace {
+
+struct LabelSetArg {
+    std::string arg, dir;
+    eval::LabelSet set;
+};
+
+std::string Join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+    return s;
+}
+
+std::string CommandLine(const RunOptions& o) {
+    std::string cmd = "utto run --dataset " + o.data.dataset + " --root " + o.data.root + " --split " + o.data.split +
+                      " --methods " + Join(o.methods) + " --out " + o.out + " --shard " +
+                      std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    if (!o.label_sets.empty()) cmd += " --labelsets " + Join(o.label_sets);
+    if (!o.data.split_file.empty()) cmd += " --split-file " + o.data.split_file;
+    if (!o.data.mapping.empty()) cmd += " --mapping " + o.data.mapping;
+    cmd += " --convention " + o.eval.convention + " --max-dist " + std::to_string(o.eval.transfer.max_distance);
+    return o.resume ? cmd + " --resume" : cmd;
+}
+
+/// The geometry-only copy of the reference mesh that methods read (no labels, no colour).
+std::string PrepareGeometry(const DatasetScene& scene, const fs::path& work_dir) {
+    const fs::path path = work_dir / "geometry.ply";
+    if (fs::is_regular_file(path)) return path.string();
+    fs::create_directories(work_dir);
+    Scene mesh = utto::io::ReadPly(scene.reference);
+    mesh.scalars.clear();
+    mesh.face_scalars.clear();
+    mesh.colors.resize(0, 3);
+    utto::io::WritePly(path.string(), mesh);
+    return path.string();
+}
+
+nlohmann::json SplitDocument(const SplitAggregate& agg, const RunOptions& o, size_t split_scenes) {
+    EvalResult r;
+    r.label_set = agg.label_set;
+    r.confusion = agg.confusion;
+    r.metrics = eval::ComputeMetrics(agg.confusion, agg.label_set, eval::ParseConvention(o.eval.convention));
+    r.gt_points = agg.confusion.Evaluated() + agg.confusion.ignored;
+    r.transfer_mode = "per scene";
+    nlohmann::json doc = {{"dataset", agg.dataset},
+                          {"method", agg.method},
+                          {"split", o.data.split},
+                          {"scenes_in_split", split_scenes},
+                          {"scenes_finished", agg.scenes.size()},
+                          {"complete", agg.scenes.size() == split_scenes},
+                          {"scenes", agg.scenes}};
+    doc.update(MetricsJson(r));
+    return doc;
+}
+
+}  // namespace
+
+void RunOptions::Validate() const {
+    data.Validate();
+    eval.Validate();
+    if (methods.empty()) throw ConfigError("--methods = '': expected a comma-separated list of methods");
+    if (out.empty()) throw ConfigError("--out = '': expected a results folder");
+    ShardScenes(0, shard_index, shard_count);
+}
+
+std::string RunSummary::BriefReport() const {
+    return std::to_string(done) + " done, " + std::to_string(skipped) + " skipped, " + std::to_string(failed) +
+           " failed (" + std::to_string(shard_scenes) + " of " + std::to_string(split_scenes) + " scenes in this shard)";
+}
+
+void ParseShard(const std::string& text, int* index, int* count) {
+    const auto slash = text.find('/');
+    auto parse = [&](std::string_view s, int* v) {
+        const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
+        return ec == std::errc() && p == s.data() + s.size() && !s.empty();
+    };
+    if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), index) ||
+        !parse(std::string_view(text).substr(slash + 1), count)) {
+        throw ConfigError("--shard = '" + text + "': expected i/n, e.g. 0/8");
+    }
+    ShardScenes(0, *index, *count);
+}
+
+RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const ProgressFunction& progress) {
+    o.Validate();
+    std::vector<const Method*> methods;
+    std::set<std::string> names;
+    for (const auto& name : o.methods) {
+        if (!names.insert(name).second) throw ConfigError("--methods: '" + name + "' is listed twice");
+        methods.push_back(&registry.Find(name));
+    }
+    std::vector<LabelSetArg> sets;
+    std::set<std::string> set_dirs;
+    for (const auto& arg : o.label_sets.empty() ? DefaultLabelSets(o.data.dataset) : o.label_sets) {
+        LabelSetArg a{arg, LabelSetDirName(arg), eval::io::ResolveLabelSet(arg)};
+        if (!set_dirs.insert(a.dir).second) throw ConfigError("--labelsets: '" + a.dir + "' is listed twice");
+        sets.push_back(std::move(a));
+    }
+    const std::vector<DatasetScene> scenes = ListScenes(o.data);
+    const std::vector<size_t> shard = ShardScenes(scenes.size(), o.shard_index, o.shard_count);
+    for (const auto& s : sets) GroundTruthSource(o.data, scenes.front(), s.set, o.eval);  // needs --mapping?
+
+    const fs::path out(o.out);
+    auto job_dir = [&](const Method* m, const LabelSetArg& s, const DatasetScene& scene) {
+        return out / m->name / s.dir / scene.id;
+    };
+    if (!o.resume) {
+        for (const size_t k : shard) {
+            for (const auto& s : sets) {
+                for (const Method* m : methods) {
+                    const fs::path d = job_dir(m, s, scenes[k]);
+                    if (fs::exists(d / kDoneMarker)) {
+                        throw ConfigError("--out = " + o.out + ": already holds finished scenes (" + d.string() +
+                                          "); pass --resume to continue that run, or choose another --out");
+                    }
+                }
+            }
+        }
+    }
+    RunSummary summary;
+    summary.split_scenes = scenes.size();
+    summary.shard_scenes = shard.size();
+    fs::create_directories(out / "_runs");
+    const std::string record_path =
+        (out / "_runs" / ("run-shard-" + std::to_string(o.shard_index) + "-of-" + std::to_string(o.shard_count) + ".json"))
+            .string();
+    nlohmann::json record = utto::io::RunRecordHeader(CommandLine(o), false);
+    record["status"] = "running";
+    record["parameters"] = {{"dataset", o.data.dataset}, {"split", o.data.split}, {"methods", o.methods},
+                            {"convention", o.eval.convention}, {"max_dist", o.eval.transfer.max_distance}};
+    utto::io::WriteJson(record_path, record);
+
+    size_t position = 0;
+    for (const size_t k : shard) {
+        const DatasetScene& scene = scenes[k];
+        ++position;
+        std::string geometry;
+        std::string scene_error;
+        try {
+            geometry = PrepareGeometry(scene, out / "_work" / scene.id);
+        } catch (const std::exception& e) {
+            scene_error = e.what();
+        }
+        for (const auto& s : sets) {
+            std::optional<eval::io::LabelledVertices> gt;
+            std::string gt_path;
+            EvalOptions eval_options;
+            for (const Method* m : methods) {
+                const fs::path dir = job_dir(m, s, scene);
+                const std::string job = m->name + "/" + s.dir + "/" + scene.id;
+                const std::string where = "[" + std::to_string(position) + "/" + std::to_string(shard.size()) + "] " + job;
+                if (fs::exists(dir / kDoneMarker)) {
+                    ++summary.skipped;
+                    if (progress) progress(where + ": finished before, skipped");
+                    continue;
+                }
+                try {
+                    if (!scene_error.empty()) throw Error(scene_error);
+                    if (fs::exists(dir)) fs::remove_all(dir);  // a job that was killed before DONE
+                    if (!gt) {
+                        std::tie(gt_path, eval_options) = GroundTruthSource(o.data, scene, s.set, o.eval);
+                        gt = LoadGroundTruth(gt_path, s.set, eval_options);
+                    }
+                    utto::io::StagedOutputDir staged(dir);
+                    const std::string metrics_path = staged.Path("metrics.json");
+                    const SceneInput input{o.data.dataset, scene.id, geometry, scene.depth, s.set,
+                                           (out / "_work" / scene.id).string(), o.threads};
+                    const std::string pred = m->run(input, fs::path(metrics_path).parent_path().string());
+                    const EvalResult r = EvaluateLabels(LoadPrediction(pred, s.set), *gt, s.set, eval_options);
+                    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(o), false);
+                    doc["dataset"] = o.data.dataset;
+                    doc["method"] = m->name;
+                    doc["scene"] = scene.id;
+                    doc["inputs"] = {{"gt", utto::io::DescribeInput(gt_path)}, {"prediction", utto::io::DescribeInput(pred)}};
+                    doc["parameters"] = {{"labelset", s.arg}, {"convention", o.eval.convention},
+                                         {"max_dist", o.eval.transfer.max_distance}, {"gt_format", eval_options.gt_format}};
+                    doc.update(MetricsJson(r));
+                    utto::io::WriteJson(metrics_path, doc);
+                    staged.Commit();
+                    utto::io::WriteJson((dir / kDoneMarker).string(),
+                                        {{"scene", scene.id}, {"method", m->name}, {"label_set", s.dir},
+                                         {"metrics_crc32", utto::io::FileCrc32((dir / "metrics.json").string())}});
+                    ++summary.done;
+                    if (progress) progress(where + ": " + r.metrics.BriefReport());
+                } catch (const std::exception& e) {
+                    ++summary.failed;
+                    summary.failures.push_back(job + ": " + e.what());
+                    if (progress) progress(where + ": FAILED: " + e.what());
+                }
+            }
+        }
+    }
+    const auto aggregates = CollectFinished({o.out});
+    for (const Method* m : methods) {
+        for (const auto& s : sets) {
+            const auto it = aggregates.find({o.data.dataset, m->name, s.dir});
+            if (it == aggregates.end()) continue;
+            utto::io::WriteJson((out / m->name / s.dir / "split.json").string(), SplitDocument(it->second, o, scenes.size()));
+        }
+    }
+    record["status"] = "finished";
+    record["summary"] = {{"done", summary.done}, {"skipped", summary.skipped}, {"failed", summary.failed},
+                         {"failures", summary.failures}, {"shard_scenes", summary.shard_scenes},
+                         {"split_scenes", summary.split_scenes}};
+    utto::io::WriteJson(record_path, record);
+    return summary;
+}
+
+}  // namespace utto::pipelines

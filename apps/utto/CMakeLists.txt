@@ -1,5 +1,8 @@
 # The utto command-line tool: main.cpp plus one cmd_<name>.cpp per subcommand.
 add_executable(utto
+  cmd_eval.cpp
+  cmd_run.cpp
+  cmd_table.cpp
   main.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

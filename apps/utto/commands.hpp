@@ -12,5 +12,8 @@ struct GlobalOptions {
 };
 
 // One declaration per subcommand: void Register<Name>(CLI::App& app, const GlobalOptions& global);
+void RegisterEval(CLI::App& app, const GlobalOptions& global);
+void RegisterRun(CLI::App& app, const GlobalOptions& global);
+void RegisterTable(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
     app.add_option("--threads", global.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 
     // One line per subcommand (apps/utto/cmd_<name>.cpp).
+    utto::app::RegisterEval(app, global);
+    utto::app::RegisterRun(app, global);
+    utto::app::RegisterTable(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

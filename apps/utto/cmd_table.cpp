@@ -1,0 +1,34 @@
+// utto table: the paper's Table 1 from `utto run` folders.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/pipelines/table.hpp"
+
+namespace utto::app {
+
+void RegisterTable(CLI::App& app, const GlobalOptions& global) {
+    struct Options {
+        std::vector<std::string> runs;
+        std::string markdown, csv;
+        pipelines::TableOptions table;
+    };
+    auto opt = std::make_shared<Options>();
+    auto* cmd = app.add_subcommand("table", "Table 1 (method x dataset, mIoU and mAcc in percent) from run folders");
+    cmd->add_option("runs", opt->runs, "Folders written by utto run (shards may be given together)")->required();
+    cmd->add_option("--convention", opt->table.convention, "scannet | openscene")->capture_default_str();
+    cmd->add_option("--markdown", opt->markdown, "Write the Markdown table to this file");
+    cmd->add_option("--csv", opt->csv, "Write the CSV table to this file");
+    cmd->callback([opt, &global]() {
+        const pipelines::Table t = pipelines::BuildTable(opt->runs, opt->table);
+        const std::string md = pipelines::TableMarkdown(t);
+        if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
+        if (!opt->csv.empty()) io::WriteTextAtomic(opt->csv, pipelines::TableCsv(t));
+        if (!global.quiet) std::cout << md;
+    });
+}
+
+}  // namespace utto::app

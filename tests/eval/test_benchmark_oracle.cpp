@@ -4,6 +4,7 @@
 // column, FN = row sum - TP, FP = column sum over the other valid rows. Random label files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -77,17 +78,32 @@ std::vector<int32_t> RandomIds(std::mt19937& rng, size_t n, const std::vector<in
     return ids;
 }
 
-void Check(const std::string& label_set, uint32_t seed, size_t n) {
+// Ground truth drawn from the first `gt_classes` evaluated ids (the others are absent from it) and
+// predictions from the first `pred_classes` (the rest are never predicted), plus random ids of the
+// whole id space (ignored ground truth, predictions outside the label set).
+void Check(const std::string& label_set, uint32_t seed, size_t n, size_t gt_classes = 0, size_t pred_classes = 0) {
     const eval::LabelSet set = eval::BuiltinLabelSet(label_set);
     std::mt19937 rng(seed);
     testing::TempDir dir;
+    const auto first = [&](size_t k) {
+        return std::vector<int>(set.ids.begin(), set.ids.begin() + static_cast<std::ptrdiff_t>(k ? k : set.ids.size()));
+    };
     // A skewed prediction: right with probability 0.4, otherwise random, to get varied IoUs.
-    std::vector<int32_t> gt = RandomIds(rng, n, set.ids, set.max_id, 0.85);
-    std::vector<int32_t> pred = RandomIds(rng, n, set.ids, set.max_id, 0.9);
+    std::vector<int32_t> gt = RandomIds(rng, n, first(gt_classes), set.max_id, 0.85);
+    std::vector<int32_t> pred = RandomIds(rng, n, first(pred_classes), set.max_id, 0.9);
+    const auto drop_beyond = [&](std::vector<int32_t>& ids, size_t k) {  // the random part must not
+        if (k == 0) return;                                               // bring the classes back
+        const std::vector<int> excluded(set.ids.begin() + static_cast<std::ptrdiff_t>(k), set.ids.end());
+        for (auto& id : ids) {
+            if (std::find(excluded.begin(), excluded.end(), id) != excluded.end()) id = 0;
+        }
+    };
+    drop_beyond(gt, gt_classes);
     std::uniform_real_distribution<double> u(0, 1);
     for (size_t i = 0; i < n; ++i) {
         if (u(rng) < 0.4) pred[i] = gt[i];
     }
+    drop_beyond(pred, pred_classes);
     eval::io::WriteLabelText(dir.File("gt.txt"), gt);
     eval::io::WriteLabelText(dir.File("pred.txt"), pred);
     for (const char* convention : {"scannet", "openscene"}) {
@@ -114,6 +130,9 @@ void Check(const std::string& label_set, uint32_t seed, size_t n) {
             }
         }
         EXPECT_EQ(doc["num_points"].get<size_t>(), n);
+        if (gt_classes > 0) {
+            EXPECT_NE(oracle.miou_scannet, oracle.miou_openscene);  // the case tells the conventions apart
+        }
     }
 }
 
@@ -123,7 +142,10 @@ TEST(BenchmarkOracle, ScanNet20RandomFiles) {
 
 TEST(BenchmarkOracle, ScanNet40And200AndMatterport21RandomFiles) {
     Check("scannet40", 11, 30000);
-    Check("scannet200", 12, 60000);  // some of the 200 classes are absent: NaN handling
+    // 50 classes absent from the ground truth but predicted (the conventions differ), 10 of them
+    // never predicted either (undefined IoU, left out of both means)
+    Check("scannet200", 12, 60000, 150, 190);
+    Check("scannet20", 14, 5000, 15, 18);
     Check("matterport21", 13, 20000);
 }
 

@@ -2,8 +2,10 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <nanoflann.hpp>
 
@@ -28,6 +30,67 @@ struct PointsAdaptor {
 
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
                                                    PointsAdaptor, 3, uint32_t>;
+
+/// nanoflann result set for the single nearest point within a squared radius: the radius prunes
+/// the search from the start, and equal distances go to the smaller index (deterministic).
+class NearestWithin {
+public:
+    explicit NearestWithin(float max_dist2) : best_dist2_(max_dist2) {}
+    [[nodiscard]] size_t size() const { return found() ? 1 : 0; }
+    [[nodiscard]] bool full() const { return found(); }
+    bool addPoint(float dist2, uint32_t index) {
+        if (dist2 < best_dist2_ || (dist2 == best_dist2_ && index < best_index_)) {
+            best_dist2_ = dist2;
+            best_index_ = index;
+        }
+        return true;
+    }
+    [[nodiscard]] float worstDist() const { return best_dist2_; }
+    [[nodiscard]] bool found() const { return best_index_ != UINT32_MAX; }
+    [[nodiscard]] uint32_t index() const { return best_index_; }
+
+private:
+    float best_dist2_;
+    uint32_t best_index_ = UINT32_MAX;
+};
+
+/// Spreads the low 21 bits of x so that two zero bits follow each bit.
+uint64_t Spread3(uint64_t x) {
+    x &= 0x1FFFFF;
+    x = (x | x << 32) & 0x1F00000000FFFFull;
+    x = (x | x << 16) & 0x1F0000FF0000FFull;
+    x = (x | x << 8) & 0x100F00F00F00F00Full;
+    x = (x | x << 4) & 0x10C30C30C30C30C3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+}
+
+/// Vertex indices sorted along a Morton (Z-order) curve over the bounding box of `p`, so that
+/// consecutive indices are near in space (cache locality for the tree and the queries). Ties keep
+/// index order, so the permutation is deterministic.
+std::vector<uint32_t> MortonOrder(const Points3f& p) {
+    const auto n = static_cast<size_t>(p.rows());
+    std::vector<uint32_t> order(n);
+    if (n == 0) return order;
+    const Eigen::RowVector3f lo = p.colwise().minCoeff();
+    const Eigen::RowVector3f extent = (p.colwise().maxCoeff() - lo).cwiseMax(1e-12f);
+    const float scale = 2097151.0f / extent.maxCoeff();
+    std::vector<std::pair<uint64_t, uint32_t>> keys(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const auto row = static_cast<Eigen::Index>(i);
+            uint64_t code = 0;
+            for (int c = 0; c < 3; ++c) {
+                const auto q = static_cast<uint64_t>((p(row, c) - lo[c]) * scale);
+                code |= Spread3(q) << c;
+            }
+            keys[i] = {code, static_cast<uint32_t>(i)};
+        }
+    });
+    tbb::parallel_sort(keys.begin(), keys.end());
+    for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
+    return order;
+}
 
 }  // namespace
 
@@ -56,23 +119,40 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
     }
     if (source.rows() == 0) throw Error("TransferLabels: the source has no vertices");
     if (source.rows() > static_cast<int64_t>(UINT32_MAX)) throw Error("TransferLabels: too many source vertices");
-    const PointsAdaptor adaptor{source};
+    // The source is copied in Morton order (with its labels) so that tree leaves are contiguous in
+    // memory, and the queries run in Morton order so that consecutive queries share tree paths.
+    const std::vector<uint32_t> source_order = MortonOrder(source);
+    Points3f sorted(source.rows(), 3);
+    std::vector<int32_t> sorted_labels(source_order.size());
+    for (size_t i = 0; i < source_order.size(); ++i) {
+        sorted.row(static_cast<Eigen::Index>(i)) = source.row(source_order[i]);
+        sorted_labels[i] = source_labels[source_order[i]];
+    }
+    const PointsAdaptor adaptor{sorted};
     const KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(options.leaf_size)));
 
     const auto n = static_cast<size_t>(reference.rows());
+    const std::vector<uint32_t> query_order = MortonOrder(reference);
     std::vector<int32_t> labels(n, kMissLabel);
     std::vector<float> dist2(n, 0.0f);
-    const double cap2 = options.max_distance * options.max_distance;
-    const bool capped = options.max_distance > 0.0;
+    // The squared cap in float; NearestWithin keeps a vertex exactly at the cap (equal distance).
+    const float bound = options.max_distance > 0.0
+                            ? static_cast<float>(options.max_distance * options.max_distance)
+                            : std::numeric_limits<float>::max();
+    const nanoflann::SearchParams params;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            const float q[3] = {reference(static_cast<Eigen::Index>(i), 0), reference(static_cast<Eigen::Index>(i), 1),
-                                reference(static_cast<Eigen::Index>(i), 2)};
-            uint32_t idx = 0;
-            float d2 = 0.0f;
-            tree.knnSearch(q, 1, &idx, &d2);
-            dist2[i] = d2;
-            if (!capped || static_cast<double>(d2) <= cap2) labels[i] = source_labels[idx];
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+            const uint32_t i = query_order[k];
+            const auto row = static_cast<Eigen::Index>(i);
+            const float q[3] = {reference(row, 0), reference(row, 1), reference(row, 2)};
+            NearestWithin nearest(bound);
+            tree.findNeighbors(nearest, q, params);
+            if (nearest.found()) {
+                dist2[i] = nearest.worstDist();
+                labels[i] = sorted_labels[nearest.index()];
+            } else {
+                dist2[i] = std::numeric_limits<float>::infinity();  // a miss: nothing within the cap
+            }
         }
     });
     if (summary != nullptr) {
@@ -80,7 +160,7 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
         s.queries = static_cast<int64_t>(n);
         double sum = 0.0;
         for (size_t i = 0; i < n; ++i) {
-            if (capped && static_cast<double>(dist2[i]) > cap2) {
+            if (!std::isfinite(dist2[i])) {
                 ++s.missed;
                 continue;
             }

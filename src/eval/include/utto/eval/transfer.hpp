@@ -14,7 +14,7 @@ namespace utto::eval {
 
 struct TransferOptions {
     double max_distance = 0.05;  ///< metres; 0 disables the cap
-    int leaf_size = 10;          ///< kd-tree leaf size
+    int leaf_size = 32;          ///< kd-tree leaf size (larger leaves measured faster here)
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;

@@ -7,3 +7,4 @@ utto_add_test(test_eval_pipeline SOURCES test_eval_pipeline.cpp LIBS utto_pipeli
 target_compile_definitions(test_eval_pipeline PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(test_eval_pipeline utto)
 utto_add_test(test_eval_run_split SOURCES test_run_split.cpp LIBS utto_pipelines)
+utto_add_test(test_eval_datasets SOURCES test_datasets.cpp LIBS utto_pipelines)

@@ -24,8 +24,10 @@ constexpr int kVertices = 1000000;
 // A point on the surface of a 6 x 5 x 3 m room, sampled by area; its NYU40 label depends on the
 // surface and on a 0.5 m grid cell (walls carry pictures, doors, windows; the floor furniture).
 int LabelAt(float x, float y, float z) {
-    static const int kObjects[] = {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 16, 24, 28, 33, 34, 36, 39, 13, 0};
-    const int cell = static_cast<int>(x * 2) * 131 + static_cast<int>(y * 2) * 31 + static_cast<int>(z * 2) * 7;
+    static const int kObjects[] = {3,  4,  5,  6,  7,  8,  9,  10, 11, 12,
+                                   14, 16, 24, 28, 33, 34, 36, 39, 13, 0};
+    const int cell =
+        static_cast<int>(x * 2) * 131 + static_cast<int>(y * 2) * 31 + static_cast<int>(z * 2) * 7;
     if (z < 0.01f) return cell % 5 == 0 ? kObjects[cell % 20] : 2;
     if (z > 2.99f) return 22;
     return cell % 4 == 0 ? kObjects[(cell / 4) % 20] : 1;
@@ -44,12 +46,24 @@ Points3f SampleRoom(uint32_t seed, std::vector<int32_t>* labels, double noise) {
         const float s = u(rng), t = u(rng);
         float x = 0, y = 0, z = 0;
         switch (f) {
-            case 0: x = 6 * s, y = 5 * t, z = 0; break;
-            case 1: x = 6 * s, y = 5 * t, z = 3; break;
-            case 2: x = 6 * s, y = 0, z = 3 * t; break;
-            case 3: x = 6 * s, y = 5, z = 3 * t; break;
-            case 4: x = 0, y = 5 * s, z = 3 * t; break;
-            default: x = 6, y = 5 * s, z = 3 * t; break;
+            case 0:
+                x = 6 * s, y = 5 * t, z = 0;
+                break;
+            case 1:
+                x = 6 * s, y = 5 * t, z = 3;
+                break;
+            case 2:
+                x = 6 * s, y = 0, z = 3 * t;
+                break;
+            case 3:
+                x = 6 * s, y = 5, z = 3 * t;
+                break;
+            case 4:
+                x = 0, y = 5 * s, z = 3 * t;
+                break;
+            default:
+                x = 6, y = 5 * s, z = 3 * t;
+                break;
         }
         p.row(i) << x, y, z;
         int label = LabelAt(x, y, z);
@@ -66,7 +80,8 @@ struct Data {
     Data() {
         gt_points = SampleRoom(1, &gt_labels, 0.0);
         pred_points = SampleRoom(2, &pred_labels, 0.1);  // another vertex set, 10% label noise
-        dir = (fs::temp_directory_path() / ("utto-bench-eval-" + std::to_string(::getpid()))).string();
+        dir = (fs::temp_directory_path() / ("utto-bench-eval-" + std::to_string(::getpid())))
+                  .string();
         fs::create_directories(dir);
         gt_ply = dir + "/gt.ply";
         pred_ply = dir + "/pred.ply";
@@ -96,9 +111,11 @@ void BM_EvalInMemory1M(benchmark::State& state) {
     int64_t missed = 0;
     for (auto _ : state) {
         utto::pipelines::RunInArena(threads, [&]() {
-            const auto labels = utto::eval::TransferLabels(d.gt_points, d.pred_points, d.pred_labels, {});
-            const auto m = utto::eval::ComputeMetrics(utto::eval::Accumulate(d.gt_labels, labels, set), set,
-                                                      utto::eval::Convention::kScanNet);
+            const auto labels =
+                utto::eval::TransferLabels(d.gt_points, d.pred_points, d.pred_labels, {});
+            const auto m =
+                utto::eval::ComputeMetrics(utto::eval::Accumulate(d.gt_labels, labels, set), set,
+                                           utto::eval::Convention::kScanNet);
             miou = m.mean_iou;
             missed = m.missed;
         });
@@ -116,7 +133,8 @@ void BM_EvalFiles1M(benchmark::State& state) {
     double miou = 0;
     for (auto _ : state) {
         utto::pipelines::RunInArena(threads, [&]() {
-            miou = utto::pipelines::RunEval(d.pred_ply, d.gt_ply, options, d.dir + "/metrics.json").metrics.mean_iou;
+            miou = utto::pipelines::RunEval(d.pred_ply, d.gt_ply, options, d.dir + "/metrics.json")
+                       .metrics.mean_iou;
         });
     }
     state.counters["miou"] = miou;
@@ -124,8 +142,18 @@ void BM_EvalFiles1M(benchmark::State& state) {
     state.counters["ply_bytes"] = static_cast<double>(fs::file_size(d.gt_ply));
 }
 
-BENCHMARK(BM_EvalInMemory1M)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_EvalFiles1M)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_EvalInMemory1M)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK(BM_EvalFiles1M)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 std::string CpuModel() {
     std::ifstream in("/proc/cpuinfo");
@@ -140,8 +168,10 @@ std::string CpuModel() {
 
 int main(int argc, char** argv) {
     benchmark::AddCustomContext("cpu_model", CpuModel());
-    benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));
-    benchmark::AddCustomContext("note", "Arg = TBB worker threads; the machine's 2 cores are shared with other jobs");
+    benchmark::AddCustomContext("hardware_threads",
+                                std::to_string(std::thread::hardware_concurrency()));
+    benchmark::AddCustomContext(
+        "note", "Arg = TBB worker threads; the machine's 2 cores are shared with other jobs");
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -17,23 +17,34 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
     };
     auto opt = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("run", "Run methods over a dataset split and score every scene");
-    cmd->add_option("--dataset", opt->run.data.dataset, "synthrooms | scannet | matterport")->required();
+    cmd->add_option("--dataset", opt->run.data.dataset, "synthrooms | scannet | matterport")
+        ->required();
     cmd->add_option("--root", opt->run.data.root, "Dataset root folder")->required();
-    cmd->add_option("--split", opt->run.data.split, "Split name (finds the split list under --root)")->capture_default_str();
-    cmd->add_option("--split-file", opt->run.data.split_file, "A split list (one scene or house per line)");
-    cmd->add_option("--methods", opt->run.methods, "Comma-separated registered methods")->required()->delimiter(',');
+    cmd->add_option("--split", opt->run.data.split,
+                    "Split name (finds the split list under --root)")
+        ->capture_default_str();
+    cmd->add_option("--split-file", opt->run.data.split_file,
+                    "A split list (one scene or house per line)");
+    cmd->add_option("--methods", opt->run.methods, "Comma-separated registered methods")
+        ->required()
+        ->delimiter(',');
     cmd->add_option("--labelsets", opt->run.label_sets,
                     "Comma-separated label sets (default: the dataset's Table 1 columns)")
         ->delimiter(',');
-    cmd->add_option("--mapping", opt->run.data.mapping,
-                    "scannetv2-labels.combined.tsv (ScanNet200) or category_mapping.tsv (Matterport)");
-    cmd->add_option("--convention", opt->run.eval.convention, "scannet | openscene")->capture_default_str();
-    cmd->add_option("--max-dist", opt->run.eval.transfer.max_distance, "Transfer distance cap in metres (0 = none)")
+    cmd->add_option(
+        "--mapping", opt->run.data.mapping,
+        "scannetv2-labels.combined.tsv (ScanNet200) or category_mapping.tsv (Matterport)");
+    cmd->add_option("--convention", opt->run.eval.convention, "scannet | openscene")
+        ->capture_default_str();
+    cmd->add_option("--max-dist", opt->run.eval.transfer.max_distance,
+                    "Transfer distance cap in metres (0 = none)")
         ->capture_default_str();
     cmd->add_option("--out", opt->run.out, "Results folder")->required();
-    cmd->add_option("--shard", opt->shard, "This shard i/n (0 <= i < n); scene k goes to shard k mod n")
+    cmd->add_option("--shard", opt->shard,
+                    "This shard i/n (0 <= i < n); scene k goes to shard k mod n")
         ->capture_default_str();
-    cmd->add_flag("--resume", opt->run.resume, "Continue a run: skip scenes whose DONE marker exists");
+    cmd->add_flag("--resume", opt->run.resume,
+                  "Continue a run: skip scenes whose DONE marker exists");
     cmd->callback([opt, &global]() {
         pipelines::ParseShard(opt->shard, &opt->run.shard_index, &opt->run.shard_count);
         opt->run.threads = global.threads;
@@ -41,11 +52,12 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         const auto registry = pipelines::BuiltinMethods();
         pipelines::ProgressFunction progress;
         if (!global.quiet) progress = [](const std::string& line) { spdlog::info("{}", line); };
-        pipelines::RunInArena(global.threads, [&]() { summary = pipelines::RunSplit(opt->run, registry, progress); });
+        pipelines::RunInArena(
+            global.threads, [&]() { summary = pipelines::RunSplit(opt->run, registry, progress); });
         if (!global.quiet) spdlog::info("{}", summary.BriefReport());
         if (summary.failed > 0) {
-            throw Error(std::to_string(summary.failed) + " job(s) failed (first: " + summary.failures.front() +
-                        "); fix and rerun with --resume");
+            throw Error(std::to_string(summary.failed) + " job(s) failed (first: " +
+                        summary.failures.front() + "); fix and rerun with --resume");
         }
     });
 }

@@ -17,9 +17,12 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         pipelines::TableOptions table;
     };
     auto opt = std::make_shared<Options>();
-    auto* cmd = app.add_subcommand("table", "Table 1 (method x dataset, mIoU and mAcc in percent) from run folders");
-    cmd->add_option("runs", opt->runs, "Folders written by utto run (shards may be given together)")->required();
-    cmd->add_option("--convention", opt->table.convention, "scannet | openscene")->capture_default_str();
+    auto* cmd = app.add_subcommand(
+        "table", "Table 1 (method x dataset, mIoU and mAcc in percent) from run folders");
+    cmd->add_option("runs", opt->runs, "Folders written by utto run (shards may be given together)")
+        ->required();
+    cmd->add_option("--convention", opt->table.convention, "scannet | openscene")
+        ->capture_default_str();
     cmd->add_option("--markdown", opt->markdown, "Write the Markdown table to this file");
     cmd->add_option("--csv", opt->csv, "Write the CSV table to this file");
     cmd->callback([opt, &global]() {

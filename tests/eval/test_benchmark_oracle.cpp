@@ -21,8 +21,9 @@ struct OracleResult {
     double miou_scannet = 0, macc = 0, miou_openscene = 0, macc_openscene = 0;
 };
 
-OracleResult Oracle(const std::vector<std::vector<int32_t>>& gts, const std::vector<std::vector<int32_t>>& preds,
-                    const std::vector<int>& valid, int max_id) {
+OracleResult Oracle(const std::vector<std::vector<int32_t>>& gts,
+                    const std::vector<std::vector<int32_t>>& preds, const std::vector<int>& valid,
+                    int max_id) {
     const int unknown = max_id + 1;
     const size_t side = static_cast<size_t>(unknown) + 1;
     std::vector<std::vector<long long>> conf(side, std::vector<long long>(side, 0));
@@ -55,8 +56,10 @@ OracleResult Oracle(const std::vector<std::vector<int32_t>>& gts, const std::vec
             if (o != l) fp += conf[static_cast<size_t>(o)][L];
         }
         const long long denom = tp + fp + fn;
-        const double iou = denom == 0 ? std::nan("") : static_cast<double>(tp) / static_cast<double>(denom);
-        const double acc = row == 0 ? std::nan("") : static_cast<double>(tp) / static_cast<double>(row);
+        const double iou =
+            denom == 0 ? std::nan("") : static_cast<double>(tp) / static_cast<double>(denom);
+        const double acc =
+            row == 0 ? std::nan("") : static_cast<double>(tp) / static_cast<double>(row);
         r.iou.push_back(iou);
         r.acc.push_back(acc);
         if (!std::isnan(iou)) sum_iou += iou, ++n_iou;
@@ -69,7 +72,8 @@ OracleResult Oracle(const std::vector<std::vector<int32_t>>& gts, const std::vec
     return r;
 }
 
-std::vector<int32_t> RandomIds(std::mt19937& rng, size_t n, const std::vector<int>& valid, int max_id, double p_valid) {
+std::vector<int32_t> RandomIds(std::mt19937& rng, size_t n, const std::vector<int>& valid,
+                               int max_id, double p_valid) {
     std::uniform_real_distribution<double> u(0, 1);
     std::uniform_int_distribution<size_t> pick(0, valid.size() - 1);
     std::uniform_int_distribution<int> any(0, max_id);
@@ -81,19 +85,22 @@ std::vector<int32_t> RandomIds(std::mt19937& rng, size_t n, const std::vector<in
 // Ground truth drawn from the first `gt_classes` evaluated ids (the others are absent from it) and
 // predictions from the first `pred_classes` (the rest are never predicted), plus random ids of the
 // whole id space (ignored ground truth, predictions outside the label set).
-void Check(const std::string& label_set, uint32_t seed, size_t n, size_t gt_classes = 0, size_t pred_classes = 0) {
+void Check(const std::string& label_set, uint32_t seed, size_t n, size_t gt_classes = 0,
+           size_t pred_classes = 0) {
     const eval::LabelSet set = eval::BuiltinLabelSet(label_set);
     std::mt19937 rng(seed);
     testing::TempDir dir;
     const auto first = [&](size_t k) {
-        return std::vector<int>(set.ids.begin(), set.ids.begin() + static_cast<std::ptrdiff_t>(k ? k : set.ids.size()));
+        return std::vector<int>(
+            set.ids.begin(), set.ids.begin() + static_cast<std::ptrdiff_t>(k ? k : set.ids.size()));
     };
     // A skewed prediction: right with probability 0.4, otherwise random, to get varied IoUs.
     std::vector<int32_t> gt = RandomIds(rng, n, first(gt_classes), set.max_id, 0.85);
     std::vector<int32_t> pred = RandomIds(rng, n, first(pred_classes), set.max_id, 0.9);
     const auto drop_beyond = [&](std::vector<int32_t>& ids, size_t k) {  // the random part must not
-        if (k == 0) return;                                               // bring the classes back
-        const std::vector<int> excluded(set.ids.begin() + static_cast<std::ptrdiff_t>(k), set.ids.end());
+        if (k == 0) return;                                              // bring the classes back
+        const std::vector<int> excluded(set.ids.begin() + static_cast<std::ptrdiff_t>(k),
+                                        set.ids.end());
         for (auto& id : ids) {
             if (std::find(excluded.begin(), excluded.end(), id) != excluded.end()) id = 0;
         }
@@ -115,7 +122,8 @@ void Check(const std::string& label_set, uint32_t seed, size_t n, size_t gt_clas
         const nlohmann::json doc = io::ReadJson(out);
         const OracleResult oracle = Oracle({gt}, {pred}, set.ids, set.max_id);
         const bool scannet = std::string(convention) == "scannet";
-        EXPECT_NEAR(doc["miou"].get<double>(), scannet ? oracle.miou_scannet : oracle.miou_openscene, 1e-9);
+        EXPECT_NEAR(doc["miou"].get<double>(),
+                    scannet ? oracle.miou_scannet : oracle.miou_openscene, 1e-9);
         EXPECT_NEAR(doc["macc"].get<double>(), oracle.macc, 1e-9);
         ASSERT_EQ(doc["classes"].size(), set.ids.size());
         for (size_t k = 0; k < set.ids.size(); ++k) {
@@ -131,7 +139,8 @@ void Check(const std::string& label_set, uint32_t seed, size_t n, size_t gt_clas
         }
         EXPECT_EQ(doc["num_points"].get<size_t>(), n);
         if (gt_classes > 0) {
-            EXPECT_NE(oracle.miou_scannet, oracle.miou_openscene);  // the case tells the conventions apart
+            EXPECT_NE(oracle.miou_scannet,
+                      oracle.miou_openscene);  // the case tells the conventions apart
         }
     }
 }
@@ -155,7 +164,8 @@ TEST(BenchmarkOracle, SplitConfusionIsTheSumOverScenes) {
     std::vector<std::vector<int32_t>> gts, preds;
     eval::ConfusionMatrix total = eval::ConfusionMatrix::Zero(set.NumClasses());
     for (int s = 0; s < 5; ++s) {
-        gts.push_back(RandomIds(rng, 3000 + 1000 * static_cast<size_t>(s), set.ids, set.max_id, 0.8));
+        gts.push_back(
+            RandomIds(rng, 3000 + 1000 * static_cast<size_t>(s), set.ids, set.max_id, 0.8));
         preds.push_back(RandomIds(rng, gts.back().size(), set.ids, set.max_id, 0.8));
         total.Add(eval::Accumulate(gts.back(), preds.back(), set));
     }

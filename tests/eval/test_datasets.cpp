@@ -1,8 +1,6 @@
 // `utto run` on hand-made ScanNet and Matterport3D layouts: scene listing, ground-truth sources
 // (labels.ply, the raw aggregation through the real ScanNet TSV, Matterport face categories through
 // the real category_mapping.tsv) and Table 1's column titles.
-#include "utto/pipelines/datasets.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +10,7 @@
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/datasets.hpp"
 #include "utto/pipelines/run_split.hpp"
 #include "utto/pipelines/table.hpp"
 
@@ -52,7 +51,8 @@ TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
         Scene labelled = Strip(6);
         labelled.scalars["label"] = {1, 1, 5, 5, 0, 13};  // wall, wall, chair, chair, none, blinds
         io::WritePly(d + id + "_vh_clean_2.labels.ply", labelled);
-        testing::WriteBytes(d + id + "_vh_clean_2.0.010000.segs.json", R"({"segIndices": [0, 0, 1, 1, 2, 3]})");
+        testing::WriteBytes(d + id + "_vh_clean_2.0.010000.segs.json",
+                            R"({"segIndices": [0, 0, 1, 1, 2, 3]})");
         testing::WriteBytes(d + id + ".aggregation.json", R"({"segGroups": [
             {"label": "wall", "segments": [0]}, {"label": "chair", "segments": [1]},
             {"label": "blinds", "segments": [3]}]})");
@@ -77,7 +77,8 @@ TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
     EXPECT_EQ(s.failed, 0) << (s.failures.empty() ? "" : s.failures.front());
     // ScanNet20: wall TP 2 per scene, chair FN 2; blinds (13) ignored. ScanNet40: blinds evaluated.
     const auto s20 = io::ReadJson(o.out + "/wall/scannet20/split.json");
-    EXPECT_DOUBLE_EQ(s20["miou"].get<double>(), (2.0 / 4.0 + 0.0) / 2.0);  // wall: TP 4, FP 4; chair 0
+    EXPECT_DOUBLE_EQ(s20["miou"].get<double>(),
+                     (2.0 / 4.0 + 0.0) / 2.0);  // wall: TP 4, FP 4; chair 0
     EXPECT_EQ(s20["num_ignored"], 4);
     const auto s40 = io::ReadJson(o.out + "/wall/scannet40/split.json");
     EXPECT_EQ(s40["num_ignored"], 2);
@@ -94,10 +95,11 @@ TEST(Datasets, MatterportRegionsVoteFaceCategories) {
     const std::string root = dir.File("mp");
     const std::string house = "2t7WUuJeko7";
     // The download's nested layout: <house>/region_segmentations/<house>/region_segmentations/
-    const std::string seg = root + "/" + house + "/region_segmentations/" + house + "/region_segmentations/";
+    const std::string seg =
+        root + "/" + house + "/region_segmentations/" + house + "/region_segmentations/";
     fs::create_directories(seg);
     for (int r : {0, 1, 10}) {
-        Scene s = Strip(5);  // faces (0,1,2) (1,2,3) (2,3,4)
+        Scene s = Strip(5);                         // faces (0,1,2) (1,2,3) (2,3,4)
         s.face_scalars["category_id"] = {1, 1, 2};  // wall, wall, door (nyu40 1, 1, 8)
         io::WritePly(seg + "region" + std::to_string(r) + ".ply", s);
     }

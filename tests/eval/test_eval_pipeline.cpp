@@ -1,8 +1,5 @@
 // `utto eval` end to end: PLY transfer, formats, and bad input (clear error, nothing written).
-#include "utto/pipelines/evaluate.hpp"
-
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -13,6 +10,7 @@
 #include "utto/eval/io/label_files.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/evaluate.hpp"
 
 namespace utto::pipelines {
 namespace {
@@ -24,7 +22,8 @@ Scene Grid(float dx) {
     s.positions.resize(100, 3);
     std::vector<double> labels(100);
     for (int i = 0; i < 100; ++i) {
-        s.positions.row(i) << 0.1f * static_cast<float>(i % 10) + dx, 0.1f * static_cast<float>(i / 10), 0.0f;
+        s.positions.row(i) << 0.1f * static_cast<float>(i % 10) + dx,
+            0.1f * static_cast<float>(i / 10), 0.0f;
         labels[static_cast<size_t>(i)] = i % 10 < 5 ? 1 : 2;
     }
     s.scalars["label"] = labels;
@@ -34,11 +33,12 @@ Scene Grid(float dx) {
 TEST(EvalPipeline, TransfersPlyPredictionsAndWritesTheDocument) {
     testing::TempDir dir;
     io::WritePly(dir.File("gt.ply"), Grid(0.0f));
-    Scene pred = Grid(0.02f);  // 2 cm shift: every vertex keeps its nearest partner
-    pred.scalars["label"][0] = 13;   // outside scannet20 -> false negative of wall
+    Scene pred = Grid(0.02f);       // 2 cm shift: every vertex keeps its nearest partner
+    pred.scalars["label"][0] = 13;  // outside scannet20 -> false negative of wall
     io::WritePly(dir.File("pred.ply"), pred);
     EvalOptions o;
-    const EvalResult r = RunEval(dir.File("pred.ply"), dir.File("gt.ply"), o, dir.File("out/metrics.json"));
+    const EvalResult r =
+        RunEval(dir.File("pred.ply"), dir.File("gt.ply"), o, dir.File("out/metrics.json"));
     EXPECT_EQ(r.transfer_mode, "nearest");
     EXPECT_EQ(r.metrics.outside, 1);
     EXPECT_EQ(r.metrics.missed, 0);
@@ -56,10 +56,13 @@ TEST(EvalPipeline, TransfersPlyPredictionsAndWritesTheDocument) {
     // A 6 cm shift: the columns x = 0.0 of the reference have no prediction within 5 cm.
     io::WritePly(dir.File("far.ply"), Grid(0.06f));
     o.convention = "openscene";
-    const EvalResult far = RunEval(dir.File("far.ply"), dir.File("gt.ply"), o, dir.File("far.json"));
+    const EvalResult far =
+        RunEval(dir.File("far.ply"), dir.File("gt.ply"), o, dir.File("far.json"));
     EXPECT_EQ(far.metrics.missed, 10);
     o.transfer.max_distance = 0.0;  // no cap: nothing is missed
-    EXPECT_EQ(RunEval(dir.File("far.ply"), dir.File("gt.ply"), o, dir.File("far2.json")).metrics.missed, 0);
+    EXPECT_EQ(
+        RunEval(dir.File("far.ply"), dir.File("gt.ply"), o, dir.File("far2.json")).metrics.missed,
+        0);
 }
 
 TEST(EvalPipeline, TextFilesAndIdenticalVertexSets) {
@@ -71,7 +74,9 @@ TEST(EvalPipeline, TextFilesAndIdenticalVertexSets) {
     EXPECT_EQ(r.transfer_mode, "identity");
     EXPECT_NEAR(r.metrics.mean_iou, (0.0 + 0.5) / 2.0, 1e-12);
     io::WritePly(dir.File("same.ply"), Grid(0.0f));
-    EXPECT_EQ(RunEval(dir.File("same.ply"), dir.File("gt.ply"), {}, dir.File("s.json")).transfer_mode, "identity");
+    EXPECT_EQ(
+        RunEval(dir.File("same.ply"), dir.File("gt.ply"), {}, dir.File("s.json")).transfer_mode,
+        "identity");
 }
 
 // Every bad input throws an error naming the problem, and writes nothing.
@@ -132,14 +137,16 @@ TEST(EvalCommand, ExitCodesAndOutputs) {
     eval::io::WriteLabelText(dir.File("gt.txt"), std::vector<int32_t>{1, 2, 3, 4});
     eval::io::WriteLabelText(dir.File("short.txt"), std::vector<int32_t>{1, 2, 3});
     const std::string bin = UTTO_BINARY;
-    const std::string bad = bin + " -q eval --pred " + dir.File("short.txt") + " --gt " + dir.File("gt.txt") +
-                            " --out " + dir.File("bad.json") + " > " + dir.File("err.txt") + " 2>&1";
+    const std::string bad = bin + " -q eval --pred " + dir.File("short.txt") + " --gt " +
+                            dir.File("gt.txt") + " --out " + dir.File("bad.json") + " > " +
+                            dir.File("err.txt") + " 2>&1";
     const int rc = std::system(bad.c_str());
     EXPECT_EQ(WEXITSTATUS(rc), 2);
     EXPECT_FALSE(fs::exists(dir.File("bad.json")));
     EXPECT_NE(testing::ReadBytes(dir.File("err.txt")).find("short.txt"), std::string::npos);
-    const std::string good = bin + " -q eval --pred " + dir.File("gt.txt") + " --gt " + dir.File("gt.txt") +
-                             " --labelset scannet40 --convention openscene --max-dist 0.05 --out " + dir.File("ok.json");
+    const std::string good =
+        bin + " -q eval --pred " + dir.File("gt.txt") + " --gt " + dir.File("gt.txt") +
+        " --labelset scannet40 --convention openscene --max-dist 0.05 --out " + dir.File("ok.json");
     EXPECT_EQ(WEXITSTATUS(std::system(good.c_str())), 0);
     const nlohmann::json doc = io::ReadJson(dir.File("ok.json"));
     EXPECT_DOUBLE_EQ(doc["miou"].get<double>(), 1.0);

@@ -1,11 +1,10 @@
 // Ground-truth readers on hand-made ScanNet and Matterport files (and the real mapping tables).
-#include "utto/eval/io/ground_truth.hpp"
-
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
 #include "data_dir.hpp"
 #include "utto/core/error.hpp"
+#include "utto/eval/io/ground_truth.hpp"
 #include "utto/eval/io/mappings.hpp"
 #include "utto/io/ply.hpp"
 
@@ -25,8 +24,8 @@ TEST(MatterportCategoryMap, ReadsTheRealTable) {
     const auto map = ReadMatterportCategoryMap(LabelsDir() + "/matterport/category_mapping.tsv");
     ASSERT_EQ(map.size(), 1660u);  // 1659 categories + entry 0
     EXPECT_EQ(map[0], 0);
-    EXPECT_EQ(map[1], 1);   // wall
-    EXPECT_EQ(map[2], 8);   // door
+    EXPECT_EQ(map[1], 1);     // wall
+    EXPECT_EQ(map[2], 8);     // door
     EXPECT_EQ(map[1240], 0);  // 'storage' has no nyu40id
 }
 
@@ -74,7 +73,8 @@ TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
     testing::TempDir dir;
     const std::string id = "scene0999_00";
     utto::io::WritePly(dir.File(id + "_vh_clean_2.ply"), Strip(6));
-    testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"), R"({"segIndices": [10, 10, 11, 12, 13, 14]})");
+    testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"),
+                        R"({"segIndices": [10, 10, 11, 12, 13, 14]})");
     // chair -> nyu40 5 / ScanNet200 2; wall -> 1 / 1; 'not a category' -> 0;
     // segment 12 is listed by two groups: the later one wins.
     testing::WriteBytes(dir.File(id + ".aggregation.json"), R"({"segGroups": [
@@ -89,7 +89,8 @@ TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
     EXPECT_EQ(s200.labels, (std::vector<int32_t>{2, 2, 1, 1, 0, 0}));
     EXPECT_EQ(s200.positions.rows(), 6);
 
-    testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"), R"({"segIndices": [10, 10]})");
+    testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"),
+                        R"({"segIndices": [10, 10]})");
     EXPECT_THROW(ReadScanNetAggregation(dir.File(id + "_vh_clean_2.ply"), tsv, "id"), FileError);
     EXPECT_THROW(ReadScanNetAggregation(dir.File("other.ply"), tsv, "id"), FileError);
 }
@@ -101,9 +102,11 @@ TEST(ScanNetLabels, ReadsLabelsPlyAndChecksTheMesh) {
     utto::io::WritePly(dir.File("s_vh_clean_2.labels.ply"), s);
     utto::io::WritePly(dir.File("s_vh_clean_2.ply"), Strip(4));
     utto::io::WritePly(dir.File("short.ply"), Strip(3));
-    const auto gt = ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("s_vh_clean_2.ply"));
+    const auto gt =
+        ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("s_vh_clean_2.ply"));
     EXPECT_EQ(gt.labels, (std::vector<int32_t>{1, 5, 0, 39}));
-    EXPECT_THROW(ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("short.ply")), FileError);
+    EXPECT_THROW(ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("short.ply")),
+                 FileError);
     EXPECT_THROW(ReadScanNetLabels(dir.File("short.ply")), FileError);  // no label property
     s.scalars["label"] = {1, 5.5, 0, 39};
     s.scalars["instance"] = {0, 0, 0, 0};

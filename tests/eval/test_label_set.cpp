@@ -1,6 +1,4 @@
 // Built-in label sets against the dataset tables in ../shared/data/labels; label-set files.
-#include "utto/eval/label_set.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,12 +9,14 @@
 #include "utto/core/error.hpp"
 #include "utto/eval/io/label_files.hpp"
 #include "utto/eval/io/mappings.hpp"
+#include "utto/eval/label_set.hpp"
 
 namespace utto::eval {
 namespace {
 
 // Rows of a tab-separated file with a header: the columns `id_col`, `name_col`.
-std::vector<std::pair<int, std::string>> ReadPairs(const std::string& path, int id_col, int name_col) {
+std::vector<std::pair<int, std::string>> ReadPairs(const std::string& path, int id_col,
+                                                   int name_col) {
     std::ifstream in(path);
     EXPECT_TRUE(in.good()) << path;
     std::vector<std::pair<int, std::string>> out;
@@ -33,7 +33,8 @@ std::vector<std::pair<int, std::string>> ReadPairs(const std::string& path, int 
         std::stringstream ss(line);
         std::string c;
         while (std::getline(ss, c, '\t')) cols.push_back(c);
-        out.emplace_back(std::stoi(cols[static_cast<size_t>(id_col)]), cols[static_cast<size_t>(name_col)]);
+        out.emplace_back(std::stoi(cols[static_cast<size_t>(id_col)]),
+                         cols[static_cast<size_t>(name_col)]);
     }
     return out;
 }
@@ -48,20 +49,27 @@ void ExpectSame(const LabelSet& set, const std::vector<std::pair<int, std::strin
 
 TEST(LabelSet, BuiltinsMatchTheDatasetTables) {
     const std::string labels = testing::DataDir() + "/labels";
-    ExpectSame(BuiltinLabelSet("scannet20"), ReadPairs(labels + "/scannet/scannet20_classes.tsv", 1, 2));
-    ExpectSame(BuiltinLabelSet("scannet200"), ReadPairs(labels + "/scannet/scannet200_classes.tsv", 1, 2));
-    ExpectSame(BuiltinLabelSet("matterport21"), ReadPairs(labels + "/openscene/matterport21_classes.tsv", 1, 2));
+    ExpectSame(BuiltinLabelSet("scannet20"),
+               ReadPairs(labels + "/scannet/scannet20_classes.tsv", 1, 2));
+    ExpectSame(BuiltinLabelSet("scannet200"),
+               ReadPairs(labels + "/scannet/scannet200_classes.tsv", 1, 2));
+    ExpectSame(BuiltinLabelSet("matterport21"),
+               ReadPairs(labels + "/openscene/matterport21_classes.tsv", 1, 2));
     auto nyu = ReadPairs(labels + "/openscene/nyu40_classes.tsv", 0, 1);
     for (auto& [id, name] : nyu) {
-        if (name == "refridgerator") name = "refrigerator";  // the TSV's spelling, corrected for prompts
+        if (name == "refridgerator")
+            name = "refrigerator";  // the TSV's spelling, corrected for prompts
     }
     ExpectSame(BuiltinLabelSet("scannet40"), nyu);
-    for (const auto& name : BuiltinLabelSetNames()) EXPECT_NO_THROW(BuiltinLabelSet(name).Validate());
+    for (const auto& name : BuiltinLabelSetNames())
+        EXPECT_NO_THROW(BuiltinLabelSet(name).Validate());
 }
 
 TEST(LabelSet, ScanNet200IdsResolveInTheLabelTsv) {
-    const auto map = io::ReadScanNetLabelMap(testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv", "id");
-    const auto nyu = io::ReadScanNetLabelMap(testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv", "nyu40id");
+    const auto map = io::ReadScanNetLabelMap(
+        testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv", "id");
+    const auto nyu = io::ReadScanNetLabelMap(
+        testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv", "nyu40id");
     EXPECT_EQ(map.at("chair"), 2);
     EXPECT_EQ(nyu.at("chair"), 5);
     EXPECT_EQ(nyu.at("wall"), 1);
@@ -84,7 +92,9 @@ TEST(LabelSet, UnknownNameIsAClearError) {
 
 TEST(LabelSetFile, ReadsHeaderedAndPlainFiles) {
     testing::TempDir dir;
-    testing::WriteBytes(dir.File("a.tsv"), "# my classes\n# space: nyu40\nid\tname\tr\tg\tb\n1\twall\t1\t2\t3\n5\tchair\t4\t5\t6\n");
+    testing::WriteBytes(
+        dir.File("a.tsv"),
+        "# my classes\n# space: nyu40\nid\tname\tr\tg\tb\n1\twall\t1\t2\t3\n5\tchair\t4\t5\t6\n");
     const LabelSet a = io::ReadLabelSetFile(dir.File("a.tsv"));
     EXPECT_EQ(a.ids, (std::vector<int>{1, 5}));
     EXPECT_EQ(a.names[1], "chair");

@@ -1,12 +1,11 @@
 // Metrics against hand-made confusion matrices, for both conventions of METHOD.md §3.
-#include "utto/eval/metrics.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "utto/core/error.hpp"
 #include "utto/eval/confusion.hpp"
+#include "utto/eval/metrics.hpp"
 
 namespace utto::eval {
 namespace {
@@ -112,7 +111,8 @@ TEST(Metrics, PerfectPredictionAndAllIgnored) {
     EXPECT_DOUBLE_EQ(m.mean_iou, 1.0);
     EXPECT_DOUBLE_EQ(m.mean_accuracy, 1.0);
     const std::vector<int32_t> ignored = {0, 5, 9};
-    const Metrics e = ComputeMetrics(Accumulate(ignored, ignored, set), set, Convention::kOpenScene);
+    const Metrics e =
+        ComputeMetrics(Accumulate(ignored, ignored, set), set, Convention::kOpenScene);
     EXPECT_TRUE(std::isnan(e.mean_iou));
     EXPECT_EQ(e.ignored, 3);
 }

@@ -1,7 +1,5 @@
 // `utto run` and `utto table` with methods registered by the test itself, on a small
 // SynthRooms-layout dataset: per-scene outputs, one confusion per split, shards, resume.
-#include "utto/pipelines/run_split.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/run_split.hpp"
 #include "utto/pipelines/split_results.hpp"
 #include "utto/pipelines/table.hpp"
 
@@ -32,8 +31,10 @@ Scene MakeScene(int k) {
     const double ids[4] = {1, 2, 5, 7};
     for (int i = 0; i < n * n; ++i) {
         const int x = i % n, y = i / n;
-        s.positions.row(i) << 0.1f * static_cast<float>(x), 0.1f * static_cast<float>(y), 0.01f * static_cast<float>(k);
-        label[static_cast<size_t>(i)] = y == k ? 13 : ids[(x < n / 2 ? 0 : 1) + (y < n / 2 ? 0 : 2)];
+        s.positions.row(i) << 0.1f * static_cast<float>(x), 0.1f * static_cast<float>(y),
+            0.01f * static_cast<float>(k);
+        label[static_cast<size_t>(i)] =
+            y == k ? 13 : ids[(x < n / 2 ? 0 : 1) + (y < n / 2 ? 0 : 2)];
     }
     s.scalars["label"] = label;
     s.scalars["instance"] = instance;
@@ -55,31 +56,33 @@ struct Fixture {
         }
         // Reads the geometry it is given (which must carry no labels) and predicts from the
         // dataset's ground truth with scene-dependent errors, on a shifted vertex set.
-        registry.Register({"noisy", "test method", [this](const SceneInput& in, const std::string& out) {
-                               ++calls["noisy/" + in.scene_id + "/" + in.label_set.name];
-                               if (in.scene_id == fail_scene) throw Error("noisy: failing on purpose");
-                               const Scene geometry = io::ReadPly(in.geometry);
-                               EXPECT_TRUE(geometry.scalars.empty());
-                               Scene gt = io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
-                               auto& label = gt.scalars["label"];
-                               const int k = in.scene_id.back() - '0';
-                               for (size_t i = 0; i < label.size(); ++i) {
-                                   if (i % static_cast<size_t>(k + 3) == 0) label[i] = 2;
-                               }
-                               gt.positions.array() += 0.01f;
-                               gt.scalars.erase("instance");
-                               const std::string path = out + "/pred.ply";
-                               io::WritePly(path, gt);
-                               return path;
-                           }});
-        registry.Register({"wall", "everything is wall", [this](const SceneInput& in, const std::string& out) {
-                               ++calls["wall/" + in.scene_id + "/" + in.label_set.name];
-                               Scene g = io::ReadPly(in.geometry);
-                               g.scalars["label"].assign(static_cast<size_t>(g.NumVertices()), 1.0);
-                               const std::string path = out + "/pred.ply";
-                               io::WritePly(path, g);
-                               return path;
-                           }});
+        registry.Register(
+            {"noisy", "test method", [this](const SceneInput& in, const std::string& out) {
+                 ++calls["noisy/" + in.scene_id + "/" + in.label_set.name];
+                 if (in.scene_id == fail_scene) throw Error("noisy: failing on purpose");
+                 const Scene geometry = io::ReadPly(in.geometry);
+                 EXPECT_TRUE(geometry.scalars.empty());
+                 Scene gt = io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
+                 auto& label = gt.scalars["label"];
+                 const int k = in.scene_id.back() - '0';
+                 for (size_t i = 0; i < label.size(); ++i) {
+                     if (i % static_cast<size_t>(k + 3) == 0) label[i] = 2;
+                 }
+                 gt.positions.array() += 0.01f;
+                 gt.scalars.erase("instance");
+                 const std::string path = out + "/pred.ply";
+                 io::WritePly(path, gt);
+                 return path;
+             }});
+        registry.Register(
+            {"wall", "everything is wall", [this](const SceneInput& in, const std::string& out) {
+                 ++calls["wall/" + in.scene_id + "/" + in.label_set.name];
+                 Scene g = io::ReadPly(in.geometry);
+                 g.scalars["label"].assign(static_cast<size_t>(g.NumVertices()), 1.0);
+                 const std::string path = out + "/pred.ply";
+                 io::WritePly(path, g);
+                 return path;
+             }});
     }
 
     RunOptions Options(const std::string& out) const {
@@ -117,7 +120,8 @@ TEST(RunSplit, WritesPerSceneOutputsAndOneConfusionPerSplit) {
         const auto agg = ReadStoredConfusion(split, "split.json");
         EXPECT_EQ(agg.confusion.counts, sum.counts);
         EXPECT_EQ(agg.confusion.ignored, sum.ignored);
-        const auto m = eval::ComputeMetrics(sum, eval::BuiltinLabelSet(set), eval::Convention::kScanNet);
+        const auto m =
+            eval::ComputeMetrics(sum, eval::BuiltinLabelSet(set), eval::Convention::kScanNet);
         EXPECT_DOUBLE_EQ(split["miou"].get<double>(), m.mean_iou);
     }
     // blinds (13) is ignored under ScanNet20 but evaluated under ScanNet40
@@ -129,15 +133,20 @@ TEST(RunSplit, WritesPerSceneOutputsAndOneConfusionPerSplit) {
 
     const Table t = BuildTable({out}, {});
     EXPECT_EQ(t.methods, (std::vector<std::string>{"noisy", "wall"}));
-    EXPECT_EQ(t.columns, (std::vector<std::string>{"SynthRooms/scannet20", "SynthRooms/scannet40"}));
-    EXPECT_NEAR(t.cells.at({"noisy", "SynthRooms/scannet20"}).miou, 100.0 * s20["miou"].get<double>(), 1e-9);
+    EXPECT_EQ(t.columns,
+              (std::vector<std::string>{"SynthRooms/scannet20", "SynthRooms/scannet40"}));
+    EXPECT_NEAR(t.cells.at({"noisy", "SynthRooms/scannet20"}).miou,
+                100.0 * s20["miou"].get<double>(), 1e-9);
     EXPECT_EQ(t.cells.at({"wall", "SynthRooms/scannet40"}).scenes, static_cast<size_t>(kScenes));
     const std::string md = TableMarkdown(t);
-    EXPECT_NE(md.find("| Method | SynthRooms/scannet20 mIoU | SynthRooms/scannet20 mAcc |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| Method | SynthRooms/scannet20 mIoU | SynthRooms/scannet20 mAcc |"),
+              std::string::npos)
+        << md;
     const std::string csv = TableCsv(t);
-    EXPECT_EQ(csv.substr(0, csv.find('\n')),
-              "method,SynthRooms/scannet20 mIoU,SynthRooms/scannet20 mAcc,SynthRooms/scannet40 mIoU,"
-              "SynthRooms/scannet40 mAcc,SynthRooms/scannet20 scenes,SynthRooms/scannet40 scenes");
+    EXPECT_EQ(
+        csv.substr(0, csv.find('\n')),
+        "method,SynthRooms/scannet20 mIoU,SynthRooms/scannet20 mAcc,SynthRooms/scannet40 mIoU,"
+        "SynthRooms/scannet40 mAcc,SynthRooms/scannet20 scenes,SynthRooms/scannet40 scenes");
 }
 
 TEST(RunSplit, ShardsPartitionTheSplitAndAggregateToTheSameTable) {
@@ -158,9 +167,11 @@ TEST(RunSplit, ShardsPartitionTheSplitAndAggregateToTheSameTable) {
         RunSplit(p, f.registry);
         separate.push_back(p.out);
     }
-    for (const auto& [job, n] : f.calls) EXPECT_EQ(n, 2) << job;  // once per shard run into each folder
+    for (const auto& [job, n] : f.calls)
+        EXPECT_EQ(n, 2) << job;  // once per shard run into each folder
     EXPECT_EQ(f.calls.size(), static_cast<size_t>(kScenes * 2 * 2));
-    const Table a = BuildTable({full}, {}), b = BuildTable({sharded}, {}), c = BuildTable(separate, {});
+    const Table a = BuildTable({full}, {}), b = BuildTable({sharded}, {}),
+                c = BuildTable(separate, {});
     for (const auto& [key, cell] : a.cells) {
         EXPECT_DOUBLE_EQ(b.cells.at(key).miou, cell.miou);
         EXPECT_DOUBLE_EQ(c.cells.at(key).macc, cell.macc);
@@ -168,7 +179,8 @@ TEST(RunSplit, ShardsPartitionTheSplitAndAggregateToTheSameTable) {
     }
     // the same folder twice counts once; openscene recomputes from the same matrices
     const Table twice = BuildTable({full, full}, {});
-    EXPECT_EQ(twice.cells.at({"noisy", "SynthRooms/scannet20"}).scenes, static_cast<size_t>(kScenes));
+    EXPECT_EQ(twice.cells.at({"noisy", "SynthRooms/scannet20"}).scenes,
+              static_cast<size_t>(kScenes));
     TableOptions os;
     os.convention = "openscene";
     EXPECT_NO_THROW(BuildTable({full}, os));
@@ -210,7 +222,8 @@ TEST(RunSplit, BadOptionsFailBeforeWritingAnything) {
         RunSplit(o, f.registry);
         FAIL();
     } catch (const ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("unknown method 'refine-but-not-registered'"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("unknown method 'refine-but-not-registered'"),
+                  std::string::npos);
         EXPECT_NE(std::string(e.what()).find("noisy, wall"), std::string::npos) << e.what();
     }
     o = f.Options(out);
@@ -241,7 +254,9 @@ TEST(Shards, DeterministicRoundRobin) {
     EXPECT_THROW(ParseShard("1-4", &i, &n), ConfigError);
     EXPECT_THROW(ParseShard("-1/4", &i, &n), ConfigError);
     MethodRegistry r;
-    EXPECT_THROW(r.Register({"a/b", "", [](const SceneInput&, const std::string&) { return std::string(); }}), Error);
+    EXPECT_THROW(r.Register({"a/b", "",
+                             [](const SceneInput&, const std::string&) { return std::string(); }}),
+                 Error);
     EXPECT_THROW(r.Register({"x", "", nullptr}), Error);
 }
 

@@ -1,12 +1,11 @@
 // Nearest-vertex transfer against brute force.
-#include "utto/eval/transfer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "utto/core/error.hpp"
 #include "utto/eval/confusion.hpp"
+#include "utto/eval/transfer.hpp"
 
 namespace utto::eval {
 namespace {
@@ -25,7 +24,8 @@ TEST(Transfer, MatchesBruteForceNearestNeighbour) {
     const Points3f source = RandomPoints(rng, 3000, 2.0f);
     const Points3f reference = RandomPoints(rng, 2000, 2.2f);  // some references lie outside
     std::vector<int32_t> labels(3000);
-    for (int i = 0; i < 3000; ++i) labels[static_cast<size_t>(i)] = i;  // label = index: reveals the match
+    for (int i = 0; i < 3000; ++i)
+        labels[static_cast<size_t>(i)] = i;  // label = index: reveals the match
     TransferOptions options;
     options.max_distance = 0.0;  // no cap
     TransferSummary summary;
@@ -38,7 +38,8 @@ TEST(Transfer, MatchesBruteForceNearestNeighbour) {
             const float d2 = (reference.row(q) - source.row(s)).squaredNorm();
             if (best < 0 || d2 < best_d2) best = s, best_d2 = d2;
         }
-        const float got_d2 = (reference.row(q) - source.row(out[static_cast<size_t>(q)])).squaredNorm();
+        const float got_d2 =
+            (reference.row(q) - source.row(out[static_cast<size_t>(q)])).squaredNorm();
         // the brute-force nearest vertex, or another one exactly as near (a tie)
         EXPECT_TRUE(out[static_cast<size_t>(q)] == best || got_d2 == best_d2) << q;
         sum += std::sqrt(static_cast<double>(best_d2));
@@ -60,7 +61,8 @@ TEST(Transfer, DistanceCapGivesMisses) {
     int64_t expected_missed = 0;
     for (int q = 0; q < reference.rows(); ++q) {
         float best = 1e30f;
-        for (int s = 0; s < source.rows(); ++s) best = std::min(best, (reference.row(q) - source.row(s)).squaredNorm());
+        for (int s = 0; s < source.rows(); ++s)
+            best = std::min(best, (reference.row(q) - source.row(s)).squaredNorm());
         const bool miss = std::sqrt(best) > 0.05f;
         expected_missed += miss;
         EXPECT_EQ(out[static_cast<size_t>(q)], miss ? kMissLabel : 7) << q;

@@ -25,7 +25,9 @@ void ConfusionMatrix::Add(const ConfusionMatrix& other) {
     ignored += other.ignored;
 }
 
-int64_t ConfusionMatrix::Evaluated() const { return std::accumulate(counts.begin(), counts.end(), int64_t{0}); }
+int64_t ConfusionMatrix::Evaluated() const {
+    return std::accumulate(counts.begin(), counts.end(), int64_t{0});
+}
 
 int64_t FindInvalidId(std::span<const int32_t> ids, const LabelSet& set, bool allow_miss) {
     for (size_t i = 0; i < ids.size(); ++i) {
@@ -37,7 +39,8 @@ int64_t FindInvalidId(std::span<const int32_t> ids, const LabelSet& set, bool al
     return -1;
 }
 
-ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t> pred, const LabelSet& set) {
+ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t> pred,
+                           const LabelSet& set) {
     if (gt.size() != pred.size()) {
         throw Error("Accumulate: " + std::to_string(gt.size()) + " ground-truth labels but " +
                     std::to_string(pred.size()) + " predictions");
@@ -70,7 +73,8 @@ ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t>
                 const int pi = index[static_cast<size_t>(p)];
                 col = pi >= 0 ? pi : m.OutsideCol();
             }
-            ++m.counts[static_cast<size_t>(g) * static_cast<size_t>(cols) + static_cast<size_t>(col)];
+            ++m.counts[static_cast<size_t>(g) * static_cast<size_t>(cols) +
+                       static_cast<size_t>(col)];
         }
     });
     ConfusionMatrix total = ConfusionMatrix::Zero(c);

@@ -31,7 +31,8 @@ LabelSet FromRows(const std::string& name, IdSpace space, int max_id, const tabl
 
 std::vector<int> LabelSet::IndexTable() const {
     std::vector<int> table(static_cast<size_t>(max_id) + 1, -1);
-    for (size_t i = 0; i < ids.size(); ++i) table[static_cast<size_t>(ids[i])] = static_cast<int>(i);
+    for (size_t i = 0; i < ids.size(); ++i)
+        table[static_cast<size_t>(ids[i])] = static_cast<int>(i);
     return table;
 }
 
@@ -66,7 +67,8 @@ LabelSet BuiltinLabelSet(const std::string& name) {
     if (name == "scannet20") {
         return FromRows(name, IdSpace::kNyu40, kNyu40MaxId, kScanNet20, kScanNet20Size);
     }
-    if (name == "scannet40") return FromRows(name, IdSpace::kNyu40, kNyu40MaxId, kNyu40, kNyu40Size);
+    if (name == "scannet40")
+        return FromRows(name, IdSpace::kNyu40, kNyu40MaxId, kNyu40, kNyu40Size);
     if (name == "scannet200") {
         return FromRows(name, IdSpace::kScanNet200, kScanNetRawMaxId, kScanNet200, kScanNet200Size);
     }
@@ -81,9 +83,12 @@ LabelSet BuiltinLabelSet(const std::string& name) {
 
 std::string IdSpaceName(IdSpace space) {
     switch (space) {
-        case IdSpace::kNyu40: return "nyu40";
-        case IdSpace::kScanNet200: return "scannet200";
-        case IdSpace::kCustom: return "custom";
+        case IdSpace::kNyu40:
+            return "nyu40";
+        case IdSpace::kScanNet200:
+            return "scannet200";
+        case IdSpace::kCustom:
+            return "custom";
     }
     return "custom";
 }

@@ -8,7 +8,9 @@
 
 namespace utto::eval {
 
-std::string ConventionName(Convention c) { return c == Convention::kScanNet ? "scannet" : "openscene"; }
+std::string ConventionName(Convention c) {
+    return c == Convention::kScanNet ? "scannet" : "openscene";
+}
 
 Convention ParseConvention(const std::string& name, const std::string& field) {
     if (name == "scannet") return Convention::kScanNet;
@@ -18,17 +20,17 @@ Convention ParseConvention(const std::string& name, const std::string& field) {
 
 std::string Metrics::BriefReport() const {
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "mIoU %.2f mAcc %.2f (%s, %zu classes, %lld points)", 100.0 * mean_iou,
-                  100.0 * mean_accuracy, ConventionName(convention).c_str(), classes.size(),
-                  static_cast<long long>(evaluated));
+    std::snprintf(buf, sizeof(buf), "mIoU %.2f mAcc %.2f (%s, %zu classes, %lld points)",
+                  100.0 * mean_iou, 100.0 * mean_accuracy, ConventionName(convention).c_str(),
+                  classes.size(), static_cast<long long>(evaluated));
     return buf;
 }
 
 Metrics ComputeMetrics(const ConfusionMatrix& m, const LabelSet& set, Convention convention) {
     const int c = m.num_classes;
     if (c != set.NumClasses()) {
-        throw Error("confusion matrix of " + std::to_string(c) + " classes for label set " + set.name + " of " +
-                    std::to_string(set.NumClasses()));
+        throw Error("confusion matrix of " + std::to_string(c) + " classes for label set " +
+                    set.name + " of " + std::to_string(set.NumClasses()));
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Metrics out;
@@ -53,7 +55,8 @@ Metrics ComputeMetrics(const ConfusionMatrix& m, const LabelSet& set, Convention
         cm.fp = predicted[static_cast<size_t>(k)] - cm.tp;
         const int64_t denom = cm.tp + cm.fp + cm.fn;
         cm.iou = denom > 0 ? static_cast<double>(cm.tp) / static_cast<double>(denom) : nan;
-        cm.accuracy = cm.gt_points > 0 ? static_cast<double>(cm.tp) / static_cast<double>(cm.gt_points) : nan;
+        cm.accuracy =
+            cm.gt_points > 0 ? static_cast<double>(cm.tp) / static_cast<double>(cm.gt_points) : nan;
         if (convention == Convention::kScanNet) {
             cm.in_mean_iou = denom > 0;
         } else {
@@ -74,7 +77,8 @@ Metrics ComputeMetrics(const ConfusionMatrix& m, const LabelSet& set, Convention
     }
     out.mean_iou = n_iou > 0 ? sum_iou / n_iou : nan;
     out.mean_accuracy = n_acc > 0 ? sum_acc / n_acc : nan;
-    out.overall_accuracy = out.evaluated > 0 ? static_cast<double>(sum_tp) / static_cast<double>(out.evaluated) : nan;
+    out.overall_accuracy =
+        out.evaluated > 0 ? static_cast<double>(sum_tp) / static_cast<double>(out.evaluated) : nan;
     return out;
 }
 

@@ -5,8 +5,8 @@
 #include <tbb/parallel_sort.h>
 
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <nanoflann.hpp>
 
 #include "utto/core/error.hpp"
@@ -18,7 +18,9 @@ namespace {
 /// nanoflann dataset adaptor over a row-major V x 3 float matrix.
 struct PointsAdaptor {
     const Points3f& points;
-    [[nodiscard]] size_t kdtree_get_point_count() const { return static_cast<size_t>(points.rows()); }
+    [[nodiscard]] size_t kdtree_get_point_count() const {
+        return static_cast<size_t>(points.rows());
+    }
     [[nodiscard]] float kdtree_get_pt(size_t i, size_t dim) const {
         return points(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(dim));
     }
@@ -28,13 +30,14 @@ struct PointsAdaptor {
     }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
-                                                   PointsAdaptor, 3, uint32_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
+                                        PointsAdaptor, 3, uint32_t>;
 
 /// nanoflann result set for the single nearest point within a squared radius: the radius prunes
 /// the search from the start, and equal distances go to the smaller index (deterministic).
 class NearestWithin {
-public:
+  public:
     explicit NearestWithin(float max_dist2) : best_dist2_(max_dist2) {}
     [[nodiscard]] size_t size() const { return found() ? 1 : 0; }
     [[nodiscard]] bool full() const { return found(); }
@@ -49,7 +52,7 @@ public:
     [[nodiscard]] bool found() const { return best_index_ != UINT32_MAX; }
     [[nodiscard]] uint32_t index() const { return best_index_; }
 
-private:
+  private:
     float best_dist2_;
     uint32_t best_index_ = UINT32_MAX;
 };
@@ -76,17 +79,18 @@ std::vector<uint32_t> MortonOrder(const Points3f& p) {
     const Eigen::RowVector3f extent = (p.colwise().maxCoeff() - lo).cwiseMax(1e-12f);
     const float scale = 2097151.0f / extent.maxCoeff();
     std::vector<std::pair<uint64_t, uint32_t>> keys(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-            const auto row = static_cast<Eigen::Index>(i);
-            uint64_t code = 0;
-            for (int c = 0; c < 3; ++c) {
-                const auto q = static_cast<uint64_t>((p(row, c) - lo[c]) * scale);
-                code |= Spread3(q) << c;
-            }
-            keys[i] = {code, static_cast<uint32_t>(i)};
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                              const auto row = static_cast<Eigen::Index>(i);
+                              uint64_t code = 0;
+                              for (int c = 0; c < 3; ++c) {
+                                  const auto q = static_cast<uint64_t>((p(row, c) - lo[c]) * scale);
+                                  code |= Spread3(q) << c;
+                              }
+                              keys[i] = {code, static_cast<uint32_t>(i)};
+                          }
+                      });
     tbb::parallel_sort(keys.begin(), keys.end());
     for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
     return order;
@@ -99,26 +103,29 @@ void TransferOptions::Validate() const {
         throw ConfigError("transfer.max_distance = " + std::to_string(max_distance) +
                           ": must be finite and >= 0 (0 disables the cap)");
     }
-    if (leaf_size < 1) throw ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) + ": must be >= 1");
+    if (leaf_size < 1)
+        throw ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) + ": must be >= 1");
 }
 
 std::string TransferSummary::BriefReport() const {
     char buf[160];
     std::snprintf(buf, sizeof(buf), "%lld vertices, %lld missed, mean %.4f m, max %.4f m",
-                  static_cast<long long>(queries), static_cast<long long>(missed), mean_distance, max_distance);
+                  static_cast<long long>(queries), static_cast<long long>(missed), mean_distance,
+                  max_distance);
     return buf;
 }
 
 std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& source,
-                                    std::span<const int32_t> source_labels, const TransferOptions& options,
-                                    TransferSummary* summary) {
+                                    std::span<const int32_t> source_labels,
+                                    const TransferOptions& options, TransferSummary* summary) {
     options.Validate();
     if (static_cast<int64_t>(source_labels.size()) != source.rows()) {
         throw Error("TransferLabels: " + std::to_string(source_labels.size()) + " labels for " +
                     std::to_string(source.rows()) + " source vertices");
     }
     if (source.rows() == 0) throw Error("TransferLabels: the source has no vertices");
-    if (source.rows() > static_cast<int64_t>(UINT32_MAX)) throw Error("TransferLabels: too many source vertices");
+    if (source.rows() > static_cast<int64_t>(UINT32_MAX))
+        throw Error("TransferLabels: too many source vertices");
     // The source is copied in Morton order (with its labels) so that tree leaves are contiguous in
     // memory, and the queries run in Morton order so that consecutive queries share tree paths.
     const std::vector<uint32_t> source_order = MortonOrder(source);
@@ -129,7 +136,9 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
         sorted_labels[i] = source_labels[source_order[i]];
     }
     const PointsAdaptor adaptor{sorted};
-    const KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(options.leaf_size)));
+    const KdTree tree(
+        3, adaptor,
+        nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(options.leaf_size)));
 
     const auto n = static_cast<size_t>(reference.rows());
     const std::vector<uint32_t> query_order = MortonOrder(reference);
@@ -140,21 +149,23 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
                             ? static_cast<float>(options.max_distance * options.max_distance)
                             : std::numeric_limits<float>::max();
     const nanoflann::SearchParams params;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t k = r.begin(); k != r.end(); ++k) {
-            const uint32_t i = query_order[k];
-            const auto row = static_cast<Eigen::Index>(i);
-            const float q[3] = {reference(row, 0), reference(row, 1), reference(row, 2)};
-            NearestWithin nearest(bound);
-            tree.findNeighbors(nearest, q, params);
-            if (nearest.found()) {
-                dist2[i] = nearest.worstDist();
-                labels[i] = sorted_labels[nearest.index()];
-            } else {
-                dist2[i] = std::numeric_limits<float>::infinity();  // a miss: nothing within the cap
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t k = r.begin(); k != r.end(); ++k) {
+                const uint32_t i = query_order[k];
+                const auto row = static_cast<Eigen::Index>(i);
+                const float q[3] = {reference(row, 0), reference(row, 1), reference(row, 2)};
+                NearestWithin nearest(bound);
+                tree.findNeighbors(nearest, q, params);
+                if (nearest.found()) {
+                    dist2[i] = nearest.worstDist();
+                    labels[i] = sorted_labels[nearest.index()];
+                } else {
+                    dist2[i] =
+                        std::numeric_limits<float>::infinity();  // a miss: nothing within the cap
+                }
             }
-        }
-    });
+        });
     if (summary != nullptr) {
         TransferSummary s;
         s.queries = static_cast<int64_t>(n);

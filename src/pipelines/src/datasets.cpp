@@ -16,7 +16,8 @@ std::vector<std::string> ReadSplitList(const std::string& path) {
     std::vector<std::string> ids;
     std::string line;
     while (std::getline(in, line)) {
-        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t'))
+            line.pop_back();
         const auto b = line.find_first_not_of(" \t");
         if (b == std::string::npos || line[b] == '#') continue;
         ids.push_back(line.substr(b));
@@ -36,9 +37,9 @@ std::string SplitList(const DatasetOptions& o, const std::vector<fs::path>& cand
     if (!o.split_file.empty()) return o.split_file;
     const std::string found = FirstExisting(candidates);
     if (found.empty()) {
-        throw FileError(candidates.front().string(), "split", "no split list for '" + o.split +
-                                                               "' (also tried " + candidates.back().string() +
-                                                               "); pass --split-file");
+        throw FileError(candidates.front().string(), "split",
+                        "no split list for '" + o.split + "' (also tried " +
+                            candidates.back().string() + "); pass --split-file");
     }
     return found;
 }
@@ -49,7 +50,8 @@ void RequireFile(const std::string& path, const std::string& what) {
 
 std::vector<DatasetScene> ScanNetScenes(const DatasetOptions& o) {
     const fs::path root(o.root);
-    const auto ids = ReadSplitList(SplitList(o, {root / ("scannetv2_" + o.split + ".txt"), root / (o.split + ".txt")}));
+    const auto ids = ReadSplitList(
+        SplitList(o, {root / ("scannetv2_" + o.split + ".txt"), root / (o.split + ".txt")}));
     const fs::path scans = fs::is_directory(root / "scans") ? root / "scans" : root;
     std::vector<DatasetScene> scenes;
     for (const auto& id : ids) {
@@ -76,15 +78,18 @@ int RegionNumber(const fs::path& p) {
 
 std::vector<DatasetScene> MatterportScenes(const DatasetOptions& o) {
     const fs::path root(o.root);
-    const auto houses = ReadSplitList(SplitList(o, {root / ("scenes_" + o.split + ".txt"), root / (o.split + ".txt")}));
+    const auto houses = ReadSplitList(
+        SplitList(o, {root / ("scenes_" + o.split + ".txt"), root / (o.split + ".txt")}));
     std::vector<DatasetScene> scenes;
     for (const auto& house : houses) {
         const fs::path seg = root / house / "region_segmentations";
-        if (!fs::is_directory(seg)) throw FileError(seg.string(), "region_segmentations", "missing folder");
+        if (!fs::is_directory(seg))
+            throw FileError(seg.string(), "region_segmentations", "missing folder");
         std::vector<fs::path> regions;
         for (const auto& e : fs::recursive_directory_iterator(seg)) {
             const auto name = e.path().filename().string();
-            if (e.is_regular_file() && name.rfind("region", 0) == 0 && e.path().extension() == ".ply") {
+            if (e.is_regular_file() && name.rfind("region", 0) == 0 &&
+                e.path().extension() == ".ply") {
                 regions.push_back(e.path());
             }
         }
@@ -92,7 +97,8 @@ std::vector<DatasetScene> MatterportScenes(const DatasetOptions& o) {
         std::sort(regions.begin(), regions.end(), [](const fs::path& a, const fs::path& b) {
             return RegionNumber(a) != RegionNumber(b) ? RegionNumber(a) < RegionNumber(b) : a < b;
         });
-        for (const auto& r : regions) scenes.push_back({house + "_" + r.stem().string(), r.string(), ""});
+        for (const auto& r : regions)
+            scenes.push_back({house + "_" + r.stem().string(), r.string(), ""});
     }
     return scenes;
 }
@@ -101,7 +107,8 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
     const fs::path root(o.root);
     std::vector<std::string> ids;
     fs::path base = root;
-    const std::string list = o.split_file.empty() ? FirstExisting({root / (o.split + ".txt")}) : o.split_file;
+    const std::string list =
+        o.split_file.empty() ? FirstExisting({root / (o.split + ".txt")}) : o.split_file;
     if (!list.empty()) {
         ids = ReadSplitList(list);
     } else {
@@ -109,10 +116,12 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
         if (!fs::is_directory(base)) throw FileError(base.string(), "root", "not a folder");
         for (const auto& e : fs::directory_iterator(base)) {
             const std::string id = e.path().filename().string();
-            if (e.is_directory() && fs::is_regular_file(e.path() / (id + "_gt.ply"))) ids.push_back(id);
+            if (e.is_directory() && fs::is_regular_file(e.path() / (id + "_gt.ply")))
+                ids.push_back(id);
         }
         std::sort(ids.begin(), ids.end());
-        if (ids.empty()) throw FileError(base.string(), "scenes", "no SCENE/SCENE_gt.ply folders inside");
+        if (ids.empty())
+            throw FileError(base.string(), "scenes", "no SCENE/SCENE_gt.ply folders inside");
     }
     std::vector<DatasetScene> scenes;
     for (const auto& id : ids) {
@@ -128,11 +137,13 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
 
 void DatasetOptions::Validate() const {
     if (dataset != "synthrooms" && dataset != "scannet" && dataset != "matterport") {
-        throw ConfigError("--dataset = '" + dataset + "': expected synthrooms, scannet or matterport");
+        throw ConfigError("--dataset = '" + dataset +
+                          "': expected synthrooms, scannet or matterport");
     }
     if (root.empty()) throw ConfigError("--root = '': expected the dataset folder");
     if (!fs::is_directory(root)) throw FileError(root, "--root", "not a folder");
-    if (split.empty() && split_file.empty()) throw ConfigError("--split = '': expected a split name such as val");
+    if (split.empty() && split_file.empty())
+        throw ConfigError("--split = '': expected a split name such as val");
 }
 
 std::vector<DatasetScene> ListScenes(const DatasetOptions& o) {
@@ -148,7 +159,8 @@ std::vector<std::string> DefaultLabelSets(const std::string& dataset) {
     return {"scannet20", "scannet40"};
 }
 
-std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o, const DatasetScene& scene,
+std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
+                                                      const DatasetScene& scene,
                                                       const eval::LabelSet& set, EvalOptions base) {
     base.mapping = o.mapping;
     if (o.dataset == "scannet") {
@@ -181,7 +193,8 @@ std::vector<size_t> ShardScenes(size_t num_scenes, int index, int count) {
                           ": expected i/n with 0 <= i < n");
     }
     std::vector<size_t> out;
-    for (size_t k = static_cast<size_t>(index); k < num_scenes; k += static_cast<size_t>(count)) out.push_back(k);
+    for (size_t k = static_cast<size_t>(index); k < num_scenes; k += static_cast<size_t>(count))
+        out.push_back(k);
     return out;
 }
 

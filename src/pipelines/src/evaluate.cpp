@@ -29,19 +29,23 @@ std::string DetectGtFormat(const std::string& gt) {
     const auto face = h.find("element face");
     const auto label = h.find(" label\n");
     if (label != std::string::npos && (face == std::string::npos || label < face)) return "labels";
-    if (face != std::string::npos && h.find(" category_id\n", face) != std::string::npos) return "matterport";
-    throw FileError(gt, "format", "cannot tell the ground-truth format (no vertex 'label', no face 'category_id'); "
-                                  "pass --gt-format");
+    if (face != std::string::npos && h.find(" category_id\n", face) != std::string::npos)
+        return "matterport";
+    throw FileError(
+        gt, "format",
+        "cannot tell the ground-truth format (no vertex 'label', no face 'category_id'); "
+        "pass --gt-format");
 }
 
 bool SamePositions(const Points3f& a, const Points3f& b) {
     return a.rows() == b.rows() && a.rows() > 0 && a == b;
 }
 
-std::string CommandLine(const std::string& pred, const std::string& gt, const EvalOptions& o, const std::string& out) {
+std::string CommandLine(const std::string& pred, const std::string& gt, const EvalOptions& o,
+                        const std::string& out) {
     std::string cmd = "utto eval --pred " + pred + " --gt " + gt + " --labelset " + o.label_set +
-                      " --convention " + o.convention + " --max-dist " + std::to_string(o.transfer.max_distance) +
-                      " --gt-format " + o.gt_format;
+                      " --convention " + o.convention + " --max-dist " +
+                      std::to_string(o.transfer.max_distance) + " --gt-format " + o.gt_format;
     if (!o.mapping.empty()) cmd += " --mapping " + o.mapping;
     return cmd + " --out " + out;
 }
@@ -57,8 +61,9 @@ void EvalOptions::Validate() const {
                           "': expected auto, labels, scannet-aggregation or matterport");
     }
     if ((gt_format == "scannet-aggregation" || gt_format == "matterport") && mapping.empty()) {
-        throw ConfigError("eval.mapping = '': --gt-format " + gt_format +
-                          " needs --mapping (scannetv2-labels.combined.tsv or category_mapping.tsv)");
+        throw ConfigError(
+            "eval.mapping = '': --gt-format " + gt_format +
+            " needs --mapping (scannetv2-labels.combined.tsv or category_mapping.tsv)");
     }
 }
 
@@ -73,7 +78,8 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
         out = eval::io::ReadScanNetAggregation(gt, options.mapping, column);
     } else {
         if (options.mapping.empty()) {
-            throw ConfigError("--mapping = '': a Matterport mesh needs --mapping category_mapping.tsv");
+            throw ConfigError(
+                "--mapping = '': a Matterport mesh needs --mapping category_mapping.tsv");
         }
         eval::io::MatterportVoteOptions vote;
         if (set.space == eval::IdSpace::kNyu40) vote.evaluated_ids = set.ids;
@@ -89,27 +95,31 @@ eval::io::LabelledVertices LoadPrediction(const std::string& pred, const eval::L
     return out;
 }
 
-EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred, const eval::io::LabelledVertices& gt,
-                          const eval::LabelSet& set, const EvalOptions& options) {
+EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
+                          const eval::io::LabelledVertices& gt, const eval::LabelSet& set,
+                          const EvalOptions& options) {
     options.Validate();
     EvalResult r;
     r.label_set = set;
     r.gt_points = static_cast<int64_t>(gt.labels.size());
     r.pred_points = static_cast<int64_t>(pred.labels.size());
     if (gt.labels.empty()) throw FileError(gt.source, "labels", "the ground truth has no vertices");
-    if (pred.labels.empty()) throw FileError(pred.source, "labels", "the prediction has no vertices");
+    if (pred.labels.empty())
+        throw FileError(pred.source, "labels", "the prediction has no vertices");
     const bool positions = pred.positions.rows() > 0 && gt.positions.rows() > 0;
     std::vector<int32_t> transferred;
     const std::vector<int32_t>* labels = &pred.labels;
     if (positions && !SamePositions(pred.positions, gt.positions)) {
         r.transfer_mode = "nearest";
-        transferred = eval::TransferLabels(gt.positions, pred.positions, pred.labels, options.transfer, &r.transfer);
+        transferred = eval::TransferLabels(gt.positions, pred.positions, pred.labels,
+                                           options.transfer, &r.transfer);
         labels = &transferred;
     } else {
         if (pred.labels.size() != gt.labels.size()) {
             throw FileError(pred.source, "labels",
-                            std::to_string(pred.labels.size()) + " ids but the ground truth " + gt.source + " has " +
-                                std::to_string(gt.labels.size()) + " vertices (the files must share a vertex order)");
+                            std::to_string(pred.labels.size()) + " ids but the ground truth " +
+                                gt.source + " has " + std::to_string(gt.labels.size()) +
+                                " vertices (the files must share a vertex order)");
         }
         r.transfer_mode = "identity";
         r.transfer.queries = r.gt_points;
@@ -128,12 +138,16 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
     const auto pred_labels = LoadPrediction(pred, set);
     EvalResult r = EvaluateLabels(pred_labels, gt_labels, set, options);
     if (r.confusion.Evaluated() == 0) {
-        throw FileError(gt, "labels", "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
+        throw FileError(
+            gt, "labels",
+            "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
     }
     nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(pred, gt, options, out), false);
     doc["inputs"] = {{"pred", utto::io::DescribeInput(pred)}, {"gt", utto::io::DescribeInput(gt)}};
-    if (!options.mapping.empty()) doc["inputs"]["mapping"] = utto::io::DescribeInput(options.mapping);
-    if (!eval::IsBuiltinLabelSet(options.label_set)) doc["inputs"]["label_set"] = utto::io::DescribeInput(options.label_set);
+    if (!options.mapping.empty())
+        doc["inputs"]["mapping"] = utto::io::DescribeInput(options.mapping);
+    if (!eval::IsBuiltinLabelSet(options.label_set))
+        doc["inputs"]["label_set"] = utto::io::DescribeInput(options.label_set);
     doc["streams_read"] = {"per-vertex labels", "vertex positions"};
     doc["parameters"] = {{"labelset", options.label_set},
                          {"convention", options.convention},

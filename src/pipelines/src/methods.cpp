@@ -5,9 +5,10 @@
 namespace utto::pipelines {
 
 void MethodRegistry::Register(Method method) {
-    if (method.name.empty() || method.name.find_first_of("/ \t,") != std::string::npos || method.name[0] == '.' ||
-        method.name[0] == '_') {
-        throw Error("method name '" + method.name + "': must be non-empty, without '/', ',' or spaces, "
+    if (method.name.empty() || method.name.find_first_of("/ \t,") != std::string::npos ||
+        method.name[0] == '.' || method.name[0] == '_') {
+        throw Error("method name '" + method.name +
+                    "': must be non-empty, without '/', ',' or spaces, "
                     "and not start with '.' or '_'");
     }
     if (!method.run) throw Error("method " + method.name + ": no function");
@@ -23,7 +24,8 @@ const Method& MethodRegistry::Find(const std::string& name) const {
     }
     std::string known;
     for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m.name;
-    throw ConfigError("--methods: unknown method '" + name + "' (registered: " + (known.empty() ? "none" : known) + ")");
+    throw ConfigError("--methods: unknown method '" + name +
+                      "' (registered: " + (known.empty() ? "none" : known) + ")");
 }
 
 std::vector<std::string> MethodRegistry::Names() const {

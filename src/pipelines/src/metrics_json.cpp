@@ -7,7 +7,9 @@
 namespace utto::pipelines {
 namespace {
 
-nlohmann::json Fraction(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Fraction(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -39,8 +41,12 @@ nlohmann::json MetricsJson(const EvalResult& r) {
     nlohmann::json palette = nlohmann::json::array();
     for (const auto& c : set.colors) palette.push_back({c[0], c[1], c[2]});
     return {{"label_set",
-             {{"name", set.name}, {"space", eval::IdSpaceName(set.space)}, {"max_id", set.max_id}, {"ids", set.ids},
-              {"names", set.names}, {"colors", palette}}},
+             {{"name", set.name},
+              {"space", eval::IdSpaceName(set.space)},
+              {"max_id", set.max_id},
+              {"ids", set.ids},
+              {"names", set.names},
+              {"colors", palette}}},
             {"convention", eval::ConventionName(m.convention)},
             {"miou", Fraction(m.mean_iou)},
             {"macc", Fraction(m.mean_accuracy)},
@@ -52,10 +58,16 @@ nlohmann::json MetricsJson(const EvalResult& r) {
             {"num_outside", m.outside},
             {"num_missed", m.missed},
             {"transfer",
-             {{"mode", r.transfer_mode}, {"missed", r.transfer.missed}, {"mean_distance", r.transfer.mean_distance},
+             {{"mode", r.transfer_mode},
+              {"missed", r.transfer.missed},
+              {"mean_distance", r.transfer.mean_distance},
               {"max_distance", r.transfer.max_distance}}},
             {"classes", classes},
-            {"confusion", {{"rows", "ground truth, label-set order"}, {"cols", cols}, {"counts", counts}, {"ignored", r.confusion.ignored}}}};
+            {"confusion",
+             {{"rows", "ground truth, label-set order"},
+              {"cols", cols},
+              {"counts", counts},
+              {"ignored", r.confusion.ignored}}}};
 }
 
 StoredConfusion ReadStoredConfusion(const nlohmann::json& doc, const std::string& source) {
@@ -68,7 +80,7 @@ StoredConfusion ReadStoredConfusion(const nlohmann::json& doc, const std::string
         s.label_set.names = ls.at("names").get<std::vector<std::string>>();
         s.label_set.colors.assign(s.label_set.ids.size(), {0, 0, 0});
         const std::string space = ls.value("space", "custom");
-        s.label_set.space = space == "nyu40" ? eval::IdSpace::kNyu40
+        s.label_set.space = space == "nyu40"        ? eval::IdSpace::kNyu40
                             : space == "scannet200" ? eval::IdSpace::kScanNet200
                                                     : eval::IdSpace::kCustom;
         const auto& conf = doc.at("confusion");
@@ -76,18 +88,22 @@ StoredConfusion ReadStoredConfusion(const nlohmann::json& doc, const std::string
         const int c = s.label_set.NumClasses();
         s.confusion = eval::ConfusionMatrix::Zero(c);
         s.confusion.ignored = conf.at("ignored").get<int64_t>();
-        if (static_cast<int>(rows.size()) != c) throw std::runtime_error("confusion rows != classes");
+        if (static_cast<int>(rows.size()) != c)
+            throw std::runtime_error("confusion rows != classes");
         for (int g = 0; g < c; ++g) {
             if (static_cast<int>(rows[static_cast<size_t>(g)].size()) != c + 2) {
-                throw std::runtime_error("confusion row " + std::to_string(g) + " needs " + std::to_string(c + 2) + " columns");
+                throw std::runtime_error("confusion row " + std::to_string(g) + " needs " +
+                                         std::to_string(c + 2) + " columns");
             }
             for (int k = 0; k < c + 2; ++k) {
-                s.confusion.counts[static_cast<size_t>(g) * static_cast<size_t>(c + 2) + static_cast<size_t>(k)] =
+                s.confusion.counts[static_cast<size_t>(g) * static_cast<size_t>(c + 2) +
+                                   static_cast<size_t>(k)] =
                     rows[static_cast<size_t>(g)][static_cast<size_t>(k)];
             }
         }
     } catch (const std::exception& e) {
-        throw FileError(source, "confusion", std::string("not a utto metrics document: ") + e.what());
+        throw FileError(source, "confusion",
+                        std::string("not a utto metrics document: ") + e.what());
     }
     return s;
 }

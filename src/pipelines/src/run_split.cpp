@@ -28,13 +28,15 @@ std::string Join(const std::vector<std::string>& v) {
 }
 
 std::string CommandLine(const RunOptions& o) {
-    std::string cmd = "utto run --dataset " + o.data.dataset + " --root " + o.data.root + " --split " + o.data.split +
-                      " --methods " + Join(o.methods) + " --out " + o.out + " --shard " +
-                      std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    std::string cmd = "utto run --dataset " + o.data.dataset + " --root " + o.data.root +
+                      " --split " + o.data.split + " --methods " + Join(o.methods) + " --out " +
+                      o.out + " --shard " + std::to_string(o.shard_index) + "/" +
+                      std::to_string(o.shard_count);
     if (!o.label_sets.empty()) cmd += " --labelsets " + Join(o.label_sets);
     if (!o.data.split_file.empty()) cmd += " --split-file " + o.data.split_file;
     if (!o.data.mapping.empty()) cmd += " --mapping " + o.data.mapping;
-    cmd += " --convention " + o.eval.convention + " --max-dist " + std::to_string(o.eval.transfer.max_distance);
+    cmd += " --convention " + o.eval.convention + " --max-dist " +
+           std::to_string(o.eval.transfer.max_distance);
     return o.resume ? cmd + " --resume" : cmd;
 }
 
@@ -55,7 +57,8 @@ nlohmann::json SplitDocument(const SplitAggregate& agg, const RunOptions& o, siz
     EvalResult r;
     r.label_set = agg.label_set;
     r.confusion = agg.confusion;
-    r.metrics = eval::ComputeMetrics(agg.confusion, agg.label_set, eval::ParseConvention(o.eval.convention));
+    r.metrics = eval::ComputeMetrics(agg.confusion, agg.label_set,
+                                     eval::ParseConvention(o.eval.convention));
     r.gt_points = agg.confusion.Evaluated() + agg.confusion.ignored;
     r.transfer_mode = "per scene";
     nlohmann::json doc = {{"dataset", agg.dataset},
@@ -74,14 +77,16 @@ nlohmann::json SplitDocument(const SplitAggregate& agg, const RunOptions& o, siz
 void RunOptions::Validate() const {
     data.Validate();
     eval.Validate();
-    if (methods.empty()) throw ConfigError("--methods = '': expected a comma-separated list of methods");
+    if (methods.empty())
+        throw ConfigError("--methods = '': expected a comma-separated list of methods");
     if (out.empty()) throw ConfigError("--out = '': expected a results folder");
     ShardScenes(0, shard_index, shard_count);
 }
 
 std::string RunSummary::BriefReport() const {
-    return std::to_string(done) + " done, " + std::to_string(skipped) + " skipped, " + std::to_string(failed) +
-           " failed (" + std::to_string(shard_scenes) + " of " + std::to_string(split_scenes) + " scenes in this shard)";
+    return std::to_string(done) + " done, " + std::to_string(skipped) + " skipped, " +
+           std::to_string(failed) + " failed (" + std::to_string(shard_scenes) + " of " +
+           std::to_string(split_scenes) + " scenes in this shard)";
 }
 
 void ParseShard(const std::string& text, int* index, int* count) {
@@ -97,24 +102,28 @@ void ParseShard(const std::string& text, int* index, int* count) {
     ShardScenes(0, *index, *count);
 }
 
-RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const ProgressFunction& progress) {
+RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
+                    const ProgressFunction& progress) {
     o.Validate();
     std::vector<const Method*> methods;
     std::set<std::string> names;
     for (const auto& name : o.methods) {
-        if (!names.insert(name).second) throw ConfigError("--methods: '" + name + "' is listed twice");
+        if (!names.insert(name).second)
+            throw ConfigError("--methods: '" + name + "' is listed twice");
         methods.push_back(&registry.Find(name));
     }
     std::vector<LabelSetArg> sets;
     std::set<std::string> set_dirs;
     for (const auto& arg : o.label_sets.empty() ? DefaultLabelSets(o.data.dataset) : o.label_sets) {
         LabelSetArg a{arg, LabelSetDirName(arg), eval::io::ResolveLabelSet(arg)};
-        if (!set_dirs.insert(a.dir).second) throw ConfigError("--labelsets: '" + a.dir + "' is listed twice");
+        if (!set_dirs.insert(a.dir).second)
+            throw ConfigError("--labelsets: '" + a.dir + "' is listed twice");
         sets.push_back(std::move(a));
     }
     const std::vector<DatasetScene> scenes = ListScenes(o.data);
     const std::vector<size_t> shard = ShardScenes(scenes.size(), o.shard_index, o.shard_count);
-    for (const auto& s : sets) GroundTruthSource(o.data, scenes.front(), s.set, o.eval);  // needs --mapping?
+    for (const auto& s : sets)
+        GroundTruthSource(o.data, scenes.front(), s.set, o.eval);  // needs --mapping?
 
     const fs::path out(o.out);
     auto job_dir = [&](const Method* m, const LabelSetArg& s, const DatasetScene& scene) {
@@ -126,8 +135,9 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const P
                 for (const Method* m : methods) {
                     const fs::path d = job_dir(m, s, scenes[k]);
                     if (fs::exists(d / kDoneMarker)) {
-                        throw ConfigError("--out = " + o.out + ": already holds finished scenes (" + d.string() +
-                                          "); pass --resume to continue that run, or choose another --out");
+                        throw ConfigError(
+                            "--out = " + o.out + ": already holds finished scenes (" + d.string() +
+                            "); pass --resume to continue that run, or choose another --out");
                     }
                 }
             }
@@ -137,13 +147,17 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const P
     summary.split_scenes = scenes.size();
     summary.shard_scenes = shard.size();
     fs::create_directories(out / "_runs");
-    const std::string record_path =
-        (out / "_runs" / ("run-shard-" + std::to_string(o.shard_index) + "-of-" + std::to_string(o.shard_count) + ".json"))
-            .string();
+    const std::string record_path = (out / "_runs" /
+                                     ("run-shard-" + std::to_string(o.shard_index) + "-of-" +
+                                      std::to_string(o.shard_count) + ".json"))
+                                        .string();
     nlohmann::json record = utto::io::RunRecordHeader(CommandLine(o), false);
     record["status"] = "running";
-    record["parameters"] = {{"dataset", o.data.dataset}, {"split", o.data.split}, {"methods", o.methods},
-                            {"convention", o.eval.convention}, {"max_dist", o.eval.transfer.max_distance}};
+    record["parameters"] = {{"dataset", o.data.dataset},
+                            {"split", o.data.split},
+                            {"methods", o.methods},
+                            {"convention", o.eval.convention},
+                            {"max_dist", o.eval.transfer.max_distance}};
     utto::io::WriteJson(record_path, record);
 
     size_t position = 0;
@@ -164,7 +178,8 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const P
             for (const Method* m : methods) {
                 const fs::path dir = job_dir(m, s, scene);
                 const std::string job = m->name + "/" + s.dir + "/" + scene.id;
-                const std::string where = "[" + std::to_string(position) + "/" + std::to_string(shard.size()) + "] " + job;
+                const std::string where = "[" + std::to_string(position) + "/" +
+                                          std::to_string(shard.size()) + "] " + job;
                 if (fs::exists(dir / kDoneMarker)) {
                     ++summary.skipped;
                     if (progress) progress(where + ": finished before, skipped");
@@ -174,28 +189,39 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const P
                     if (!scene_error.empty()) throw Error(scene_error);
                     if (fs::exists(dir)) fs::remove_all(dir);  // a job that was killed before DONE
                     if (!gt) {
-                        std::tie(gt_path, eval_options) = GroundTruthSource(o.data, scene, s.set, o.eval);
+                        std::tie(gt_path, eval_options) =
+                            GroundTruthSource(o.data, scene, s.set, o.eval);
                         gt = LoadGroundTruth(gt_path, s.set, eval_options);
                     }
                     utto::io::StagedOutputDir staged(dir);
                     const std::string metrics_path = staged.Path("metrics.json");
-                    const SceneInput input{o.data.dataset, scene.id, geometry, scene.depth, s.set,
-                                           (out / "_work" / scene.id).string(), o.threads};
-                    const std::string pred = m->run(input, fs::path(metrics_path).parent_path().string());
-                    const EvalResult r = EvaluateLabels(LoadPrediction(pred, s.set), *gt, s.set, eval_options);
+                    const SceneInput input{o.data.dataset, scene.id,
+                                           geometry,       scene.depth,
+                                           s.set,          (out / "_work" / scene.id).string(),
+                                           o.threads};
+                    const std::string pred =
+                        m->run(input, fs::path(metrics_path).parent_path().string());
+                    const EvalResult r =
+                        EvaluateLabels(LoadPrediction(pred, s.set), *gt, s.set, eval_options);
                     nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(o), false);
                     doc["dataset"] = o.data.dataset;
                     doc["method"] = m->name;
                     doc["scene"] = scene.id;
-                    doc["inputs"] = {{"gt", utto::io::DescribeInput(gt_path)}, {"prediction", utto::io::DescribeInput(pred)}};
-                    doc["parameters"] = {{"labelset", s.arg}, {"convention", o.eval.convention},
-                                         {"max_dist", o.eval.transfer.max_distance}, {"gt_format", eval_options.gt_format}};
+                    doc["inputs"] = {{"gt", utto::io::DescribeInput(gt_path)},
+                                     {"prediction", utto::io::DescribeInput(pred)}};
+                    doc["parameters"] = {{"labelset", s.arg},
+                                         {"convention", o.eval.convention},
+                                         {"max_dist", o.eval.transfer.max_distance},
+                                         {"gt_format", eval_options.gt_format}};
                     doc.update(MetricsJson(r));
                     utto::io::WriteJson(metrics_path, doc);
                     staged.Commit();
-                    utto::io::WriteJson((dir / kDoneMarker).string(),
-                                        {{"scene", scene.id}, {"method", m->name}, {"label_set", s.dir},
-                                         {"metrics_crc32", utto::io::FileCrc32((dir / "metrics.json").string())}});
+                    utto::io::WriteJson(
+                        (dir / kDoneMarker).string(),
+                        {{"scene", scene.id},
+                         {"method", m->name},
+                         {"label_set", s.dir},
+                         {"metrics_crc32", utto::io::FileCrc32((dir / "metrics.json").string())}});
                     ++summary.done;
                     if (progress) progress(where + ": " + r.metrics.BriefReport());
                 } catch (const std::exception& e) {
@@ -211,12 +237,16 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry, const P
         for (const auto& s : sets) {
             const auto it = aggregates.find({o.data.dataset, m->name, s.dir});
             if (it == aggregates.end()) continue;
-            utto::io::WriteJson((out / m->name / s.dir / "split.json").string(), SplitDocument(it->second, o, scenes.size()));
+            utto::io::WriteJson((out / m->name / s.dir / "split.json").string(),
+                                SplitDocument(it->second, o, scenes.size()));
         }
     }
     record["status"] = "finished";
-    record["summary"] = {{"done", summary.done}, {"skipped", summary.skipped}, {"failed", summary.failed},
-                         {"failures", summary.failures}, {"shard_scenes", summary.shard_scenes},
+    record["summary"] = {{"done", summary.done},
+                         {"skipped", summary.skipped},
+                         {"failed", summary.failed},
+                         {"failures", summary.failures},
+                         {"shard_scenes", summary.shard_scenes},
                          {"split_scenes", summary.split_scenes}};
     utto::io::WriteJson(record_path, record);
     return summary;

@@ -21,7 +21,8 @@ std::vector<fs::path> SortedSubdirs(const fs::path& dir) {
     std::vector<fs::path> out;
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (e.is_directory() && !name.empty() && name[0] != '_' && name[0] != '.') out.push_back(e.path());
+        if (e.is_directory() && !name.empty() && name[0] != '_' && name[0] != '.')
+            out.push_back(e.path());
     }
     std::sort(out.begin(), out.end());
     return out;
@@ -32,7 +33,8 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
     std::map<SplitKey, SplitAggregate> into;
     std::map<std::pair<SplitKey, std::string>, std::vector<int64_t>> seen;  // scene -> its counts
     for (const auto& out_dir : out_dirs) {
-        if (!fs::is_directory(out_dir)) throw FileError(out_dir, "folder", "not a folder of `utto run` results");
+        if (!fs::is_directory(out_dir))
+            throw FileError(out_dir, "folder", "not a folder of `utto run` results");
         for (const auto& method_dir : SortedSubdirs(out_dir)) {
             for (const auto& set_dir : SortedSubdirs(method_dir)) {
                 for (const auto& scene_dir : SortedSubdirs(set_dir)) {
@@ -47,8 +49,10 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                     const auto prev = seen.find({key, scene});
                     if (prev != seen.end()) {
                         if (prev->second == stored.confusion.counts) continue;
-                        throw FileError(path, "scene", "scene " + scene + " of " + method + "/" + std::get<2>(key) +
-                                                           " appears twice with different results");
+                        throw FileError(path, "scene",
+                                        "scene " + scene + " of " + method + "/" +
+                                            std::get<2>(key) +
+                                            " appears twice with different results");
                     }
                     auto [it, inserted] = into.try_emplace(key);
                     SplitAggregate& agg = it->second;
@@ -58,8 +62,9 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                         agg.label_set = stored.label_set;
                         agg.confusion = eval::ConfusionMatrix::Zero(stored.label_set.NumClasses());
                     } else if (agg.label_set.ids != stored.label_set.ids) {
-                        throw FileError(path, "label_set", "differs from other scenes of " + method + "/" +
-                                                               std::get<2>(key) + " (ids do not match)");
+                        throw FileError(path, "label_set",
+                                        "differs from other scenes of " + method + "/" +
+                                            std::get<2>(key) + " (ids do not match)");
                     }
                     seen[{key, scene}] = stored.confusion.counts;
                     agg.confusion.Add(stored.confusion);

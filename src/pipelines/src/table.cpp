@@ -43,9 +43,10 @@ std::string ColumnTitle(const std::string& dataset, const std::string& label_set
     if (dataset == "scannet" && label_set == "scannet40") return "ScanNet40";
     if (dataset == "scannet" && label_set == "scannet200") return "ScanNet200";
     if (dataset == "matterport" && label_set == "matterport21") return "Matterport3D";
-    const std::string d = dataset == "synthrooms" ? "SynthRooms" : dataset == "scannet" ? "ScanNet"
-                          : dataset == "matterport"                  ? "Matterport3D"
-                                                                     : dataset;
+    const std::string d = dataset == "synthrooms"   ? "SynthRooms"
+                          : dataset == "scannet"    ? "ScanNet"
+                          : dataset == "matterport" ? "Matterport3D"
+                                                    : dataset;
     return d + "/" + label_set;
 }
 
@@ -54,22 +55,27 @@ Table BuildTable(const std::vector<std::string>& out_dirs, const TableOptions& o
     if (out_dirs.empty()) throw ConfigError("utto table: expected at least one run folder");
     const auto aggregates = CollectFinished(out_dirs);
     if (aggregates.empty()) {
-        throw FileError(out_dirs.front(), "scenes", "no finished scene (no <method>/<label set>/<scene>/DONE)");
+        throw FileError(out_dirs.front(), "scenes",
+                        "no finished scene (no <method>/<label set>/<scene>/DONE)");
     }
     const eval::Convention convention = eval::ParseConvention(options.convention);
     Table t;
     t.convention = options.convention;
     for (const auto& [key, agg] : aggregates) {
         const std::string column = ColumnTitle(agg.dataset, std::get<2>(key));
-        if (std::find(t.methods.begin(), t.methods.end(), agg.method) == t.methods.end()) t.methods.push_back(agg.method);
-        if (std::find(t.columns.begin(), t.columns.end(), column) == t.columns.end()) t.columns.push_back(column);
+        if (std::find(t.methods.begin(), t.methods.end(), agg.method) == t.methods.end())
+            t.methods.push_back(agg.method);
+        if (std::find(t.columns.begin(), t.columns.end(), column) == t.columns.end())
+            t.columns.push_back(column);
         const eval::Metrics m = eval::ComputeMetrics(agg.confusion, agg.label_set, convention);
-        t.cells[{agg.method, column}] = {100.0 * m.mean_iou, 100.0 * m.mean_accuracy, agg.scenes.size()};
+        t.cells[{agg.method, column}] = {100.0 * m.mean_iou, 100.0 * m.mean_accuracy,
+                                         agg.scenes.size()};
     }
     std::sort(t.methods.begin(), t.methods.end());
-    std::stable_sort(t.columns.begin(), t.columns.end(), [](const std::string& a, const std::string& b) {
-        return ColumnRank(a) != ColumnRank(b) ? ColumnRank(a) < ColumnRank(b) : a < b;
-    });
+    std::stable_sort(
+        t.columns.begin(), t.columns.end(), [](const std::string& a, const std::string& b) {
+            return ColumnRank(a) != ColumnRank(b) ? ColumnRank(a) < ColumnRank(b) : a < b;
+        });
     return t;
 }
 
@@ -97,7 +103,8 @@ std::string TableMarkdown(const Table& t) {
     for (const auto& m : t.methods) {
         for (const auto& c : t.columns) {
             const auto it = t.cells.find({m, c});
-            if (it != t.cells.end()) md += " " + m + "/" + c + " " + std::to_string(it->second.scenes) + ";";
+            if (it != t.cells.end())
+                md += " " + m + "/" + c + " " + std::to_string(it->second.scenes) + ";";
         }
     }
     md.back() = '.';
@@ -106,14 +113,17 @@ std::string TableMarkdown(const Table& t) {
 
 std::string TableCsv(const Table& t) {
     std::string csv = "method";
-    for (const auto& c : t.columns) csv += "," + CsvField(c + " mIoU") + "," + CsvField(c + " mAcc");
+    for (const auto& c : t.columns)
+        csv += "," + CsvField(c + " mIoU") + "," + CsvField(c + " mAcc");
     for (const auto& c : t.columns) csv += "," + CsvField(c + " scenes");
     csv += "\n";
     for (const auto& m : t.methods) {
         csv += CsvField(m);
         for (const auto& c : t.columns) {
             const auto it = t.cells.find({m, c});
-            csv += it == t.cells.end() ? ",," : "," + Number(it->second.miou, 4) + "," + Number(it->second.macc, 4);
+            csv += it == t.cells.end()
+                       ? ",,"
+                       : "," + Number(it->second.miou, 4) + "," + Number(it->second.macc, 4);
         }
         for (const auto& c : t.columns) {
             const auto it = t.cells.find({m, c});

@@ -29,7 +29,8 @@ std::string ScanNetSceneId(const std::string& mesh_path) {
     const std::string stem = fs::path(mesh_path).filename().string();
     const auto pos = stem.find("_vh_clean");
     if (pos == std::string::npos) {
-        throw FileError(mesh_path, "file name", "expected <scene>_vh_clean_2.ply to find the annotation beside it");
+        throw FileError(mesh_path, "file name",
+                        "expected <scene>_vh_clean_2.ply to find the annotation beside it");
     }
     return stem.substr(0, pos);
 }
@@ -42,8 +43,8 @@ LabelledVertices ReadScanNetLabels(const std::string& labels_ply, const std::str
         const Scene mesh = utto::io::ReadPly(mesh_path);
         if (mesh.NumVertices() != static_cast<int64_t>(gt.labels.size())) {
             throw FileError(labels_ply, "element vertex",
-                            std::to_string(gt.labels.size()) + " labelled vertices but the mesh " + mesh_path +
-                                " has " + std::to_string(mesh.NumVertices()));
+                            std::to_string(gt.labels.size()) + " labelled vertices but the mesh " +
+                                mesh_path + " has " + std::to_string(mesh.NumVertices()));
         }
     }
     return gt;
@@ -57,8 +58,9 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     std::string agg_path = (dir / (scene + ".aggregation.json")).string();
     if (!fs::exists(agg_path)) agg_path = (dir / (scene + "_vh_clean.aggregation.json")).string();
     if (!fs::exists(agg_path)) {
-        throw FileError((dir / (scene + ".aggregation.json")).string(), "open",
-                        "the scene's aggregation file is missing (also tried _vh_clean.aggregation.json)");
+        throw FileError(
+            (dir / (scene + ".aggregation.json")).string(), "open",
+            "the scene's aggregation file is missing (also tried _vh_clean.aggregation.json)");
     }
     const auto map = ReadScanNetLabelMap(tsv_path, column);
     Scene mesh = utto::io::ReadPly(mesh_path);
@@ -69,8 +71,9 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     }
     const auto& seg_indices = segs["segIndices"];
     if (static_cast<int64_t>(seg_indices.size()) != mesh.NumVertices()) {
-        throw FileError(segs_path, "segIndices", std::to_string(seg_indices.size()) + " entries for " +
-                                                     std::to_string(mesh.NumVertices()) + " vertices of " + mesh_path);
+        throw FileError(segs_path, "segIndices",
+                        std::to_string(seg_indices.size()) + " entries for " +
+                            std::to_string(mesh.NumVertices()) + " vertices of " + mesh_path);
     }
     if (!agg.contains("segGroups") || !agg["segGroups"].is_array()) {
         throw FileError(agg_path, "segGroups", "missing or not an array");
@@ -80,7 +83,8 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     size_t g = 0;
     for (const auto& group : agg["segGroups"]) {
         const std::string where = "segGroups[" + std::to_string(g++) + "]";
-        if (!group.contains("label") || !group["label"].is_string() || !group.contains("segments")) {
+        if (!group.contains("label") || !group["label"].is_string() ||
+            !group.contains("segments")) {
             throw FileError(agg_path, where, "needs a string 'label' and a 'segments' array");
         }
         const auto it = map.find(group["label"].get<std::string>());
@@ -102,14 +106,17 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
                                     const MatterportVoteOptions& options) {
     const std::vector<int> category_to_nyu = ReadMatterportCategoryMap(category_tsv);
     Scene mesh = utto::io::ReadPly(ply_path);
-    if (mesh.NumVertices() == 0) throw FileError(ply_path, "element vertex", "the mesh has no vertices");
+    if (mesh.NumVertices() == 0)
+        throw FileError(ply_path, "element vertex", "the mesh has no vertices");
     const auto it = mesh.face_scalars.find("category_id");
     if (!mesh.HasFaces() || it == mesh.face_scalars.end()) {
-        throw FileError(ply_path, "face property category_id", "missing (expected a Matterport segmentation mesh)");
+        throw FileError(ply_path, "face property category_id",
+                        "missing (expected a Matterport segmentation mesh)");
     }
     const std::vector<double>& category = it->second;
     // Rank of each nyu40 id in the tie-break order; ids outside the evaluated list become 0.
-    const int max_nyu = std::max(40, *std::max_element(category_to_nyu.begin(), category_to_nyu.end()));
+    const int max_nyu =
+        std::max(40, *std::max_element(category_to_nyu.begin(), category_to_nyu.end()));
     std::vector<int> rank(static_cast<size_t>(max_nyu) + 1, -1);
     if (options.evaluated_ids.empty()) {
         for (int id = 0; id <= max_nyu; ++id) rank[static_cast<size_t>(id)] = id;
@@ -132,14 +139,15 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
         int k = static_cast<int>(c);
         if (std::floor(c) != c || c < -1 || c >= static_cast<double>(category_to_nyu.size())) {
             throw FileError(ply_path, "face " + std::to_string(f) + " category_id",
-                            "expected -1..." + std::to_string(category_to_nyu.size() - 1) + " (rows of " +
-                                category_tsv + "), got " + std::to_string(c));
+                            "expected -1..." + std::to_string(category_to_nyu.size() - 1) +
+                                " (rows of " + category_tsv + "), got " + std::to_string(c));
         }
         if (k < 0) k = 0;
         const int nyu = category_to_nyu[static_cast<size_t>(k)];
         const int r = rank[static_cast<size_t>(nyu)] >= 0 ? rank[static_cast<size_t>(nyu)] : 0;
         for (int j = 0; j < 3; ++j) {
-            keys.push_back((static_cast<uint64_t>(mesh.faces(f, j)) << 16) | static_cast<uint64_t>(r));
+            keys.push_back((static_cast<uint64_t>(mesh.faces(f, j)) << 16) |
+                           static_cast<uint64_t>(r));
         }
     }
     std::sort(keys.begin(), keys.end());
@@ -166,6 +174,8 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     return out;
 }
 
-LabelledVertices ReadSynthRoomsGroundTruth(const std::string& gt_ply) { return ReadLabelPly(gt_ply, "label"); }
+LabelledVertices ReadSynthRoomsGroundTruth(const std::string& gt_ply) {
+    return ReadLabelPly(gt_ply, "label");
+}
 
 }  // namespace utto::eval::io

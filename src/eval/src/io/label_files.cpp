@@ -36,7 +36,8 @@ std::vector<std::string> SplitTabs(const std::string& line) {
     size_t start = 0;
     while (true) {
         const size_t tab = line.find('\t', start);
-        out.push_back(Trim(std::string_view(line).substr(start, tab == std::string::npos ? std::string::npos : tab - start)));
+        out.push_back(Trim(std::string_view(line).substr(
+            start, tab == std::string::npos ? std::string::npos : tab - start)));
         if (tab == std::string::npos) break;
         start = tab + 1;
     }
@@ -76,7 +77,8 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
         pos = end + 1;
         if (b == e) {
             if (end == text.size()) break;
-            throw FileError(path, "line " + std::to_string(line), "empty line (expected one integer id per line)");
+            throw FileError(path, "line " + std::to_string(line),
+                            "empty line (expected one integer id per line)");
         }
         int32_t v = 0;
         const auto [p, ec] = std::from_chars(text.data() + b, text.data() + e, v);
@@ -86,7 +88,8 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
         }
         labels.push_back(v);
     }
-    if (labels.empty()) throw FileError(path, "labels", "the file is empty (expected one integer id per line)");
+    if (labels.empty())
+        throw FileError(path, "labels", "the file is empty (expected one integer id per line)");
     return labels;
 }
 
@@ -104,10 +107,12 @@ void WriteLabelText(const std::string& path, std::span<const int32_t> labels) {
 
 LabelledVertices ReadLabelPly(const std::string& path, const std::string& property) {
     Scene scene = utto::io::ReadPly(path);
-    if (scene.NumVertices() == 0) throw FileError(path, "element vertex", "the PLY has no vertices");
+    if (scene.NumVertices() == 0)
+        throw FileError(path, "element vertex", "the PLY has no vertices");
     const auto it = scene.scalars.find(property);
     if (it == scene.scalars.end()) {
-        throw FileError(path, "vertex property " + property, "missing (expected one integer id per vertex)");
+        throw FileError(path, "vertex property " + property,
+                        "missing (expected one integer id per vertex)");
     }
     LabelledVertices out;
     out.source = path;
@@ -138,10 +143,12 @@ LabelledVertices ReadLabels(const std::string& path) {
 void CheckIds(const LabelledVertices& v, const LabelSet& set) {
     const int64_t bad = FindInvalidId(v.labels, set, false);
     if (bad < 0) return;
-    const std::string where = v.text ? "line " + std::to_string(bad + 1) : "vertex " + std::to_string(bad) + " label";
+    const std::string where =
+        v.text ? "line " + std::to_string(bad + 1) : "vertex " + std::to_string(bad) + " label";
     throw FileError(v.source, where,
-                    "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) + " is outside the id space of " +
-                        set.name + " (0.." + std::to_string(set.max_id) + ")");
+                    "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) +
+                        " is outside the id space of " + set.name + " (0.." +
+                        std::to_string(set.max_id) + ")");
 }
 
 LabelSet ReadLabelSetFile(const std::string& path) {
@@ -164,10 +171,15 @@ LabelSet ReadLabelSetFile(const std::string& path) {
             const std::string body = Trim(std::string_view(t).substr(1));
             if (body.rfind("space:", 0) == 0) {
                 const std::string s = Trim(std::string_view(body).substr(6));
-                if (s == "nyu40") set.space = IdSpace::kNyu40;
-                else if (s == "scannet200") set.space = IdSpace::kScanNet200;
-                else if (s == "custom") set.space = IdSpace::kCustom;
-                else throw FileError(path, where + " space", "expected nyu40, scannet200 or custom, got '" + s + "'");
+                if (s == "nyu40")
+                    set.space = IdSpace::kNyu40;
+                else if (s == "scannet200")
+                    set.space = IdSpace::kScanNet200;
+                else if (s == "custom")
+                    set.space = IdSpace::kCustom;
+                else
+                    throw FileError(path, where + " space",
+                                    "expected nyu40, scannet200 or custom, got '" + s + "'");
             } else if (body.rfind("max_id:", 0) == 0) {
                 if (!ParseInt(Trim(std::string_view(body).substr(7)), &max_id) || max_id < 1) {
                     throw FileError(path, where + " max_id", "expected a positive integer");
@@ -188,24 +200,29 @@ LabelSet ReadLabelSetFile(const std::string& path) {
                         }
                     }
                 }
-                if (required) throw FileError(path, where + " header", "needs an 'id' and a 'name' column");
+                if (required)
+                    throw FileError(path, where + " header", "needs an 'id' and a 'name' column");
                 return false;
             };
             find({"id", "nyu40id"}, &c_id, true);
             find({"name", "category"}, &c_name, true);
-            have_colors = find({"r"}, &c_r, false) && find({"g"}, &c_g, false) && find({"b"}, &c_b, false);
+            have_colors =
+                find({"r"}, &c_r, false) && find({"g"}, &c_g, false) && find({"b"}, &c_b, false);
             header_done = true;
             continue;
         }
         header_done = true;
         if (c_id >= cols.size() || !ParseInt(cols[c_id], &id)) {
-            throw FileError(path, where + " id", "expected an integer id in column " + std::to_string(c_id + 1));
+            throw FileError(path, where + " id",
+                            "expected an integer id in column " + std::to_string(c_id + 1));
         }
-        if (c_name >= cols.size() || cols[c_name].empty()) throw FileError(path, where + " name", "missing class name");
+        if (c_name >= cols.size() || cols[c_name].empty())
+            throw FileError(path, where + " name", "missing class name");
         set.ids.push_back(id);
         set.names.push_back(cols[c_name]);
         std::array<uint8_t, 3> rgb = HashColor(id);
-        const bool has = have_colors && std::max({c_r, c_g, c_b}) < cols.size() && !cols[c_r].empty();
+        const bool has =
+            have_colors && std::max({c_r, c_g, c_b}) < cols.size() && !cols[c_r].empty();
         if (has) {
             const size_t idx[3] = {c_r, c_g, c_b};
             for (int k = 0; k < 3; ++k) {

@@ -14,14 +14,16 @@ std::vector<std::string> SplitTabs(const std::string& line) {
     size_t start = 0;
     while (true) {
         const size_t tab = line.find('\t', start);
-        out.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+        out.push_back(
+            line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
         if (tab == std::string::npos) break;
         start = tab + 1;
     }
     return out;
 }
 
-int ParseIdCell(const std::string& cell, const std::string& path, int line, const std::string& column) {
+int ParseIdCell(const std::string& cell, const std::string& path, int line,
+                const std::string& column) {
     if (cell.empty()) return 0;
     int v = 0;
     const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
@@ -59,7 +61,8 @@ TsvTable ReadTsv(const std::string& path) {
     return t;
 }
 
-std::unordered_map<std::string, int> ReadScanNetLabelMap(const std::string& path, const std::string& column) {
+std::unordered_map<std::string, int> ReadScanNetLabelMap(const std::string& path,
+                                                         const std::string& column) {
     const TsvTable t = ReadTsv(path);
     const size_t raw = t.Column("raw_category", path);
     const size_t col = t.Column(column, path);
@@ -67,7 +70,8 @@ std::unordered_map<std::string, int> ReadScanNetLabelMap(const std::string& path
     for (size_t r = 0; r < t.rows.size(); ++r) {
         const auto& row = t.rows[r];
         if (raw >= row.size()) continue;
-        const int id = col < row.size() ? ParseIdCell(row[col], path, static_cast<int>(r) + 2, column) : 0;
+        const int id =
+            col < row.size() ? ParseIdCell(row[col], path, static_cast<int>(r) + 2, column) : 0;
         map.emplace(row[raw], id);
     }
     return map;
@@ -82,9 +86,12 @@ std::vector<int> ReadMatterportCategoryMap(const std::string& path) {
         const auto& row = t.rows[r];
         const int line = static_cast<int>(r) + 2;
         const int k = index < row.size() ? ParseIdCell(row[index], path, line, "index") : 0;
-        if (k < 1) throw FileError(path, "line " + std::to_string(line) + " index", "expected an index >= 1");
+        if (k < 1)
+            throw FileError(path, "line " + std::to_string(line) + " index",
+                            "expected an index >= 1");
         if (static_cast<size_t>(k) >= map.size()) map.resize(static_cast<size_t>(k) + 1, 0);
-        map[static_cast<size_t>(k)] = nyu < row.size() ? ParseIdCell(row[nyu], path, line, "nyu40id") : 0;
+        map[static_cast<size_t>(k)] =
+            nyu < row.size() ? ParseIdCell(row[nyu], path, line, "nyu40id") : 0;
     }
     return map;
 }

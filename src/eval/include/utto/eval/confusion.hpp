@@ -27,7 +27,8 @@ struct ConfusionMatrix {
     [[nodiscard]] int OutsideCol() const { return num_classes; }
     [[nodiscard]] int MissCol() const { return num_classes + 1; }
     [[nodiscard]] int64_t At(int gt_class, int col) const {
-        return counts[static_cast<size_t>(gt_class) * static_cast<size_t>(Cols()) + static_cast<size_t>(col)];
+        return counts[static_cast<size_t>(gt_class) * static_cast<size_t>(Cols()) +
+                      static_cast<size_t>(col)];
     }
     /// Adds another matrix of the same size (split aggregation); throws Error on a size mismatch.
     void Add(const ConfusionMatrix& other);
@@ -41,6 +42,7 @@ int64_t FindInvalidId(std::span<const int32_t> ids, const LabelSet& set, bool al
 
 /// Counts ground truth against predictions, vertex by vertex (same length, ids validated with
 /// FindInvalidId; throws Error otherwise). Parallel over fixed blocks, summed in block order.
-ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t> pred, const LabelSet& set);
+ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t> pred,
+                           const LabelSet& set);
 
 }  // namespace utto::eval

@@ -15,12 +15,12 @@ namespace utto::eval {
 enum class IdSpace { kNyu40, kScanNet200, kCustom };
 
 struct LabelSet {
-    std::string name;                             ///< "scannet20", ... or the file it came from
-    IdSpace space = IdSpace::kCustom;             ///< where ground-truth ids come from
-    int max_id = 0;                               ///< valid ids are 0..max_id (0 = unannotated)
-    std::vector<int> ids;                         ///< evaluated ids, in reporting order
-    std::vector<std::string> names;               ///< one per id
-    std::vector<std::array<uint8_t, 3>> colors;   ///< palette, one per id
+    std::string name;                            ///< "scannet20", ... or the file it came from
+    IdSpace space = IdSpace::kCustom;            ///< where ground-truth ids come from
+    int max_id = 0;                              ///< valid ids are 0..max_id (0 = unannotated)
+    std::vector<int> ids;                        ///< evaluated ids, in reporting order
+    std::vector<std::string> names;              ///< one per id
+    std::vector<std::array<uint8_t, 3>> colors;  ///< palette, one per id
 
     [[nodiscard]] int NumClasses() const { return static_cast<int>(ids.size()); }
     /// Dense table id -> class index (-1 when not evaluated), size max_id + 1.

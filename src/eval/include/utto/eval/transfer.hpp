@@ -21,10 +21,10 @@ struct TransferOptions {
 };
 
 struct TransferSummary {
-    int64_t queries = 0;          ///< reference vertices
-    int64_t missed = 0;           ///< beyond max_distance
-    double mean_distance = 0.0;   ///< over transferred (non-missed) vertices, metres
-    double max_distance = 0.0;    ///< largest transferred distance, metres
+    int64_t queries = 0;         ///< reference vertices
+    int64_t missed = 0;          ///< beyond max_distance
+    double mean_distance = 0.0;  ///< over transferred (non-missed) vertices, metres
+    double max_distance = 0.0;   ///< largest transferred distance, metres
 
     /// "1000000 vertices, 12 missed, mean 0.004 m, max 0.049 m".
     [[nodiscard]] std::string BriefReport() const;
@@ -33,7 +33,8 @@ struct TransferSummary {
 /// Labels of `reference` taken from the nearest vertex of `source` (a kd-tree, queries in
 /// parallel, the distance reductions in index order). `source_labels` has one id per source vertex.
 std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& source,
-                                    std::span<const int32_t> source_labels, const TransferOptions& options,
+                                    std::span<const int32_t> source_labels,
+                                    const TransferOptions& options,
                                     TransferSummary* summary = nullptr);
 
 }  // namespace utto::eval

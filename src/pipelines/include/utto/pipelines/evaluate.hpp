@@ -28,7 +28,7 @@ struct EvalResult {
     eval::LabelSet label_set;
     eval::ConfusionMatrix confusion;
     eval::Metrics metrics;
-    std::string transfer_mode;        ///< "identity" (same vertices) or "nearest"
+    std::string transfer_mode;  ///< "identity" (same vertices) or "nearest"
     eval::TransferSummary transfer;
     int64_t gt_points = 0;
     int64_t pred_points = 0;
@@ -43,8 +43,9 @@ eval::io::LabelledVertices LoadPrediction(const std::string& pred, const eval::L
 
 /// Scores loaded labels: identity when both share the vertex set, nearest-vertex transfer when
 /// both have positions, otherwise the lengths must agree (FileError naming the prediction).
-EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred, const eval::io::LabelledVertices& gt,
-                          const eval::LabelSet& set, const EvalOptions& options);
+EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
+                          const eval::io::LabelledVertices& gt, const eval::LabelSet& set,
+                          const EvalOptions& options);
 
 /// The metrics document: fractions in [0, 1], per-class values, the confusion matrix, the label
 /// set, the convention and the point counts (provenance is added by the caller).

@@ -13,18 +13,21 @@ namespace utto::pipelines {
 
 /// What a method gets for one scene of a split.
 struct SceneInput {
-    std::string dataset;     ///< synthrooms | scannet | matterport
-    std::string scene_id;    ///< e.g. scene0011_00, 2t7WUuJeko7_region3, room_0007
-    std::string geometry;    ///< geometry-only copy of the reference mesh (positions, normals, faces)
-    std::string depth;       ///< the scene's depth data (.sens file or a SynthRooms folder); may be empty
+    std::string dataset;   ///< synthrooms | scannet | matterport
+    std::string scene_id;  ///< e.g. scene0011_00, 2t7WUuJeko7_region3, room_0007
+    std::string geometry;  ///< geometry-only copy of the reference mesh (positions, normals, faces)
+    std::string
+        depth;  ///< the scene's depth data (.sens file or a SynthRooms folder); may be empty
     eval::LabelSet label_set;  ///< the classes to predict (ids, names)
-    std::string work_dir;    ///< per-scene folder shared by all methods and label sets (caches)
-    int threads = 0;         ///< the run's thread budget (0 = all cores)
+    std::string work_dir;      ///< per-scene folder shared by all methods and label sets (caches)
+    int threads = 0;           ///< the run's thread budget (0 = all cores)
 };
 
 /// A method: writes its outputs under `out_dir` (a staged folder) and returns the path of the
-/// prediction PLY. Throws utto::Error on failure; the scene is then reported and retried by --resume.
-using MethodFunction = std::function<std::string(const SceneInput& scene, const std::string& out_dir)>;
+/// prediction PLY. Throws utto::Error on failure; the scene is then reported and retried by
+/// --resume.
+using MethodFunction =
+    std::function<std::string(const SceneInput& scene, const std::string& out_dir)>;
 
 struct Method {
     std::string name;
@@ -34,7 +37,7 @@ struct Method {
 
 /// The methods a run can name. Filled explicitly (BuiltinMethods, or a test's own registry).
 class MethodRegistry {
-public:
+  public:
     /// Adds a method; throws Error when the name is empty, has '/' or spaces, or is taken.
     void Register(Method method);
     /// The method called `name`; throws ConfigError listing the registered names otherwise.
@@ -42,7 +45,7 @@ public:
     /// Registered names in registration order.
     [[nodiscard]] std::vector<std::string> Names() const;
 
-private:
+  private:
     std::vector<Method> methods_;
 };
 

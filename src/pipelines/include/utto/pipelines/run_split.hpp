@@ -24,19 +24,19 @@ struct RunOptions {
     std::string out;                      ///< results folder
     int shard_index = 0;                  ///< this shard, 0 <= shard_index < shard_count
     int shard_count = 1;
-    bool resume = false;                  ///< skip finished scenes instead of refusing to run
-    int threads = 0;                      ///< passed to the methods (SceneInput::threads)
+    bool resume = false;  ///< skip finished scenes instead of refusing to run
+    int threads = 0;      ///< passed to the methods (SceneInput::threads)
 
     /// Throws ConfigError naming the field.
     void Validate() const;
 };
 
 struct RunSummary {
-    size_t split_scenes = 0;  ///< scenes in the whole split
-    size_t shard_scenes = 0;  ///< scenes of this shard
-    int done = 0;             ///< (scene, method, label set) jobs finished now
-    int skipped = 0;          ///< jobs already finished (resume)
-    int failed = 0;           ///< jobs that threw; retried by the next --resume
+    size_t split_scenes = 0;            ///< scenes in the whole split
+    size_t shard_scenes = 0;            ///< scenes of this shard
+    int done = 0;                       ///< (scene, method, label set) jobs finished now
+    int skipped = 0;                    ///< jobs already finished (resume)
+    int failed = 0;                     ///< jobs that threw; retried by the next --resume
     std::vector<std::string> failures;  ///< "method/labelset/scene: message"
 
     /// "12 done, 3 skipped, 0 failed (15 of 312 scenes in shard 0/20)".

@@ -10,7 +10,8 @@ namespace utto::eval::io {
 
 /// ScanNet NYU40 ground truth: `<scene>_vh_clean_2.labels.ply` (per-vertex `label` = nyu40 id);
 /// when `mesh_path` is given, its vertex count must agree (the `_vh_clean_2.ply` of the scene).
-LabelledVertices ReadScanNetLabels(const std::string& labels_ply, const std::string& mesh_path = "");
+LabelledVertices ReadScanNetLabels(const std::string& labels_ply,
+                                   const std::string& mesh_path = "");
 
 /// ScanNet ground truth from the raw annotation: `<scene>_vh_clean_2.ply` (positions), the
 /// `.0.010000.segs.json` over-segmentation and `<scene>.aggregation.json` (or

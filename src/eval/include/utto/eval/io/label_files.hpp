@@ -13,10 +13,10 @@ namespace utto::eval::io {
 
 /// Labels of a vertex set, with its positions when the file had them (0 rows for text files).
 struct LabelledVertices {
-    std::string source;            ///< the file the labels came from
-    Points3f positions;            ///< empty for one-id-per-line files
-    std::vector<int32_t> labels;   ///< one id per vertex
-    bool text = false;             ///< read from a one-id-per-line file: errors name lines
+    std::string source;           ///< the file the labels came from
+    Points3f positions;           ///< empty for one-id-per-line files
+    std::vector<int32_t> labels;  ///< one id per vertex
+    bool text = false;            ///< read from a one-id-per-line file: errors name lines
 };
 
 /// Reads one integer id per line. Throws FileError naming the line of a non-integer value and

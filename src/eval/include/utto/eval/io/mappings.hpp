@@ -21,7 +21,8 @@ TsvTable ReadTsv(const std::string& path);
 
 /// ScanNet's raw_category -> the id in `column` ("nyu40id" for NYU40, "id" for ScanNet200). The
 /// first row of a raw category wins, as in ScanNet200's preprocessing; empty cells map to 0.
-std::unordered_map<std::string, int> ReadScanNetLabelMap(const std::string& path, const std::string& column);
+std::unordered_map<std::string, int> ReadScanNetLabelMap(const std::string& path,
+                                                         const std::string& column);
 
 /// Matterport's category index (the 1-based 'index' column, as faces' category_id) -> nyu40id;
 /// entry 0 (unlabeled, also used for category_id -1) and empty cells map to 0.

@@ -125,6 +125,10 @@ TEST(EvalPipeline, BadInputWritesNothing) {
     EvalOptions no_mapping;
     no_mapping.gt_format = "matterport";
     expect_error(dir.File("pred.txt"), dir.File("gt.txt"), no_mapping, "--mapping");
+    io::WritePly(dir.File("s_vh_clean_2.labels.ply"), Grid(0.0f));
+    EvalOptions s200;
+    s200.label_set = "scannet200";
+    expect_error(dir.File("pred.txt"), dir.File("s_vh_clean_2.labels.ply"), s200, "NYU40 ids");
     EvalOptions bad_dist;
     bad_dist.transfer.max_distance = -0.1;
     expect_error(dir.File("pred.txt"), dir.File("gt.txt"), bad_dist, "max_distance");

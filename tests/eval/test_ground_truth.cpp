@@ -131,6 +131,10 @@ TEST(LabelText, ReadsOneIdPerLineAndRejectsGarbage) {
     }
     testing::WriteBytes(dir.File("gap.txt"), "1\n\n2\n");
     EXPECT_THROW(ReadLabelText(dir.File("gap.txt")), FileError);
+    testing::WriteBytes(dir.File("trailing.txt"), "1\n2\n\n\r\n");
+    EXPECT_EQ(ReadLabelText(dir.File("trailing.txt")), (std::vector<int32_t>{1, 2}));
+    testing::WriteBytes(dir.File("blank.txt"), "\n\n");
+    EXPECT_THROW(ReadLabelText(dir.File("blank.txt")), FileError);
     EXPECT_THROW(ReadLabelText(dir.File("missing.txt")), FileError);
 }
 

@@ -110,6 +110,7 @@ TEST(RunSplit, WritesPerSceneOutputsAndOneConfusionPerSplit) {
             const auto doc = io::ReadJson(d + "/metrics.json");
             EXPECT_EQ(doc["transfer"]["mode"], "nearest");
             EXPECT_EQ(doc["scene"], SceneId(k));
+            EXPECT_EQ(doc["inputs"]["prediction"]["path"], fs::absolute(d + "/pred.ply").string());
             const auto stored = ReadStoredConfusion(doc, d);
             if (k == 0) sum = eval::ConfusionMatrix::Zero(stored.confusion.num_classes);
             sum.Add(stored.confusion);

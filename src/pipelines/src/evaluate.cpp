@@ -71,6 +71,15 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
                                            const EvalOptions& options) {
     const std::string format = options.gt_format == "auto" ? DetectGtFormat(gt) : options.gt_format;
     eval::io::LabelledVertices out;
+    const std::string name = fs::path(gt).filename().string();
+    if (format == "labels" && set.space == eval::IdSpace::kScanNet200 &&
+        name.ends_with("_vh_clean_2.labels.ply")) {
+        throw FileError(gt, "label",
+                        "ScanNet's labels.ply holds NYU40 ids, not ScanNet200 ids; for " +
+                            set.name +
+                            " pass the _vh_clean_2.ply with --gt-format scannet-aggregation "
+                            "--mapping scannetv2-labels.combined.tsv");
+    }
     if (format == "labels") {
         out = eval::io::ReadLabels(gt);
     } else if (format == "scannet-aggregation") {

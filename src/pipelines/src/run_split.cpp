@@ -207,8 +207,14 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                     doc["dataset"] = o.data.dataset;
                     doc["method"] = m->name;
                     doc["scene"] = scene.id;
+                    nlohmann::json pred_input = utto::io::DescribeInput(pred);
+                    const fs::path staging = fs::path(metrics_path).parent_path();
+                    const fs::path rel = fs::path(pred).lexically_relative(staging);
+                    if (!rel.empty() && *rel.begin() != "..") {
+                        pred_input["path"] = fs::absolute(dir / rel).string();  // after Commit()
+                    }
                     doc["inputs"] = {{"gt", utto::io::DescribeInput(gt_path)},
-                                     {"prediction", utto::io::DescribeInput(pred)}};
+                                     {"prediction", pred_input}};
                     doc["parameters"] = {{"labelset", s.arg},
                                          {"convention", o.eval.convention},
                                          {"max_dist", o.eval.transfer.max_distance},

@@ -67,6 +67,7 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
     labels.reserve(text.size() / 2);
     size_t pos = 0;
     int64_t line = 0;
+    int64_t blank_line = 0;
     while (pos < text.size()) {
         size_t end = text.find('\n', pos);
         if (end == std::string::npos) end = text.size();
@@ -75,9 +76,12 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
         while (b < e && (text[b] == ' ' || text[b] == '\t')) ++b;
         while (e > b && (text[e - 1] == ' ' || text[e - 1] == '\t' || text[e - 1] == '\r')) --e;
         pos = end + 1;
-        if (b == e) {
-            if (end == text.size()) break;
-            throw FileError(path, "line " + std::to_string(line),
+        if (b == e) {  // blank lines may only trail the ids
+            if (blank_line == 0) blank_line = line;
+            continue;
+        }
+        if (blank_line > 0) {
+            throw FileError(path, "line " + std::to_string(blank_line),
                             "empty line (expected one integer id per line)");
         }
         int32_t v = 0;

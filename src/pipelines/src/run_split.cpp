@@ -72,6 +72,58 @@ nlohmann::json SplitDocument(const SplitAggregate& agg, const RunOptions& o, siz
     return doc;
 }
 
+/// The ground truth of one scene for one label set, loaded by the first job that needs it.
+struct GroundTruth {
+    std::string path;
+    EvalOptions options;
+    std::optional<eval::io::LabelledVertices> labels;
+};
+
+/// One (method, label set, scene) job: the method writes into a staged folder, its prediction is
+/// scored, metrics.json is written and the folder committed; DONE is written last.
+eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetArg& s,
+                     const DatasetScene& scene, const std::string& geometry, const fs::path& dir,
+                     GroundTruth* truth) {
+    if (fs::exists(dir)) fs::remove_all(dir);  // a job that was killed before DONE
+    if (!truth->labels) {
+        std::tie(truth->path, truth->options) = GroundTruthSource(o.data, scene, s.set, o.eval);
+        truth->labels = LoadGroundTruth(truth->path, s.set, truth->options);
+    }
+    utto::io::StagedOutputDir staged(dir);
+    const std::string metrics_path = staged.Path("metrics.json");
+    const fs::path staging = fs::path(metrics_path).parent_path();
+    const fs::path work = fs::path(o.out) / "_work" / scene.id;
+    const SceneInput input{o.data.dataset, scene.id,      geometry, scene.depth,
+                           s.set,          work.string(), o.threads};
+    const std::string pred = method.run(input, staging.string());
+    const EvalResult r =
+        EvaluateLabels(LoadPrediction(pred, s.set), *truth->labels, s.set, truth->options);
+    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(o), false);
+    doc["dataset"] = o.data.dataset;
+    doc["method"] = method.name;
+    doc["scene"] = scene.id;
+    nlohmann::json pred_input = utto::io::DescribeInput(pred);
+    const fs::path rel = fs::path(pred).lexically_relative(staging);
+    if (!rel.empty() && *rel.begin() != "..") {
+        pred_input["path"] = fs::absolute(dir / rel).string();  // where it is after Commit()
+    }
+    doc["inputs"] = {{"gt", utto::io::DescribeInput(truth->path)}, {"prediction", pred_input}};
+    doc["parameters"] = {{"labelset", s.arg},
+                         {"convention", o.eval.convention},
+                         {"max_dist", o.eval.transfer.max_distance},
+                         {"gt_format", truth->options.gt_format}};
+    doc.update(MetricsJson(r));
+    utto::io::WriteJson(metrics_path, doc);
+    staged.Commit();
+    const std::string metrics = (dir / "metrics.json").string();
+    utto::io::WriteJson((dir / kDoneMarker).string(),
+                        {{"scene", scene.id},
+                         {"method", method.name},
+                         {"label_set", s.dir},
+                         {"metrics_crc32", utto::io::FileCrc32(metrics)}});
+    return r.metrics;
+}
+
 }  // namespace
 
 void RunOptions::Validate() const {
@@ -172,12 +224,10 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
             scene_error = e.what();
         }
         for (const auto& s : sets) {
-            std::optional<eval::io::LabelledVertices> gt;
-            std::string gt_path;
-            EvalOptions eval_options;
-            for (const Method* m : methods) {
-                const fs::path dir = job_dir(m, s, scene);
-                const std::string job = m->name + "/" + s.dir + "/" + scene.id;
+            GroundTruth truth;
+            for (const Method* method : methods) {
+                const fs::path dir = job_dir(method, s, scene);
+                const std::string job = method->name + "/" + s.dir + "/" + scene.id;
                 const std::string where = "[" + std::to_string(position) + "/" +
                                           std::to_string(shard.size()) + "] " + job;
                 if (fs::exists(dir / kDoneMarker)) {
@@ -187,49 +237,9 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                 }
                 try {
                     if (!scene_error.empty()) throw Error(scene_error);
-                    if (fs::exists(dir)) fs::remove_all(dir);  // a job that was killed before DONE
-                    if (!gt) {
-                        std::tie(gt_path, eval_options) =
-                            GroundTruthSource(o.data, scene, s.set, o.eval);
-                        gt = LoadGroundTruth(gt_path, s.set, eval_options);
-                    }
-                    utto::io::StagedOutputDir staged(dir);
-                    const std::string metrics_path = staged.Path("metrics.json");
-                    const SceneInput input{o.data.dataset, scene.id,
-                                           geometry,       scene.depth,
-                                           s.set,          (out / "_work" / scene.id).string(),
-                                           o.threads};
-                    const std::string pred =
-                        m->run(input, fs::path(metrics_path).parent_path().string());
-                    const EvalResult r =
-                        EvaluateLabels(LoadPrediction(pred, s.set), *gt, s.set, eval_options);
-                    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(o), false);
-                    doc["dataset"] = o.data.dataset;
-                    doc["method"] = m->name;
-                    doc["scene"] = scene.id;
-                    nlohmann::json pred_input = utto::io::DescribeInput(pred);
-                    const fs::path staging = fs::path(metrics_path).parent_path();
-                    const fs::path rel = fs::path(pred).lexically_relative(staging);
-                    if (!rel.empty() && *rel.begin() != "..") {
-                        pred_input["path"] = fs::absolute(dir / rel).string();  // after Commit()
-                    }
-                    doc["inputs"] = {{"gt", utto::io::DescribeInput(gt_path)},
-                                     {"prediction", pred_input}};
-                    doc["parameters"] = {{"labelset", s.arg},
-                                         {"convention", o.eval.convention},
-                                         {"max_dist", o.eval.transfer.max_distance},
-                                         {"gt_format", eval_options.gt_format}};
-                    doc.update(MetricsJson(r));
-                    utto::io::WriteJson(metrics_path, doc);
-                    staged.Commit();
-                    utto::io::WriteJson(
-                        (dir / kDoneMarker).string(),
-                        {{"scene", scene.id},
-                         {"method", m->name},
-                         {"label_set", s.dir},
-                         {"metrics_crc32", utto::io::FileCrc32((dir / "metrics.json").string())}});
+                    const eval::Metrics m = RunJob(o, *method, s, scene, geometry, dir, &truth);
                     ++summary.done;
-                    if (progress) progress(where + ": " + r.metrics.BriefReport());
+                    if (progress) progress(where + ": " + m.BriefReport());
                 } catch (const std::exception& e) {
                     ++summary.failed;
                     summary.failures.push_back(job + ": " + e.what());

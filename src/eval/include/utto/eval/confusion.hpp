@@ -23,9 +23,13 @@ struct ConfusionMatrix {
 
     /// An all-zero matrix for C classes.
     static ConfusionMatrix Zero(int num_classes);
+    /// Columns per row: the classes, then outside, then miss.
     [[nodiscard]] int Cols() const { return num_classes + 2; }
+    /// Column of predictions outside the label set.
     [[nodiscard]] int OutsideCol() const { return num_classes; }
+    /// Column of reference vertices without a prediction within the distance cap.
     [[nodiscard]] int MissCol() const { return num_classes + 1; }
+    /// Count of ground-truth class `gt_class` (row) predicted as column `col`.
     [[nodiscard]] int64_t At(int gt_class, int col) const {
         return counts[static_cast<size_t>(gt_class) * static_cast<size_t>(Cols()) +
                       static_cast<size_t>(col)];

@@ -22,6 +22,7 @@ struct LabelSet {
     std::vector<std::string> names;              ///< one per id
     std::vector<std::array<uint8_t, 3>> colors;  ///< palette, one per id
 
+    /// Number of evaluated classes C.
     [[nodiscard]] int NumClasses() const { return static_cast<int>(ids.size()); }
     /// Dense table id -> class index (-1 when not evaluated), size max_id + 1.
     [[nodiscard]] std::vector<int> IndexTable() const;

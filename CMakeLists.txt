@@ -29,6 +29,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/models)
 add_subdirectory(src/synth)
+add_subdirectory(src/eval)
 add_subdirectory(src/pipelines)
 add_subdirectory(apps/utto)
 

@@ -8,3 +8,4 @@ endfunction()
 
 utto_add_bench(bench_refine SOURCES bench_refine.cpp LIBS utto_core)
 utto_add_bench(bench_synth_render SOURCES bench_synth_render.cpp LIBS utto_synth_io utto_synth)
+utto_add_bench(bench_eval SOURCES bench_eval.cpp LIBS utto_pipelines)

@@ -16,5 +16,8 @@ void RegisterTtaPlan(CLI::App& app, const GlobalOptions& global);
 void RegisterRefine(CLI::App& app, const GlobalOptions& global);
 void RegisterEncodeText(CLI::App& app, const GlobalOptions& global);
 void RegisterSynth(CLI::App& app, const GlobalOptions& global);
+void RegisterEval(CLI::App& app, const GlobalOptions& global);
+void RegisterRun(CLI::App& app, const GlobalOptions& global);
+void RegisterTable(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
     utto::app::RegisterRefine(app, global);
     utto::app::RegisterEncodeText(app, global);
     utto::app::RegisterSynth(app, global);
+    utto::app::RegisterEval(app, global);
+    utto::app::RegisterRun(app, global);
+    utto::app::RegisterTable(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -3,10 +3,17 @@ add_library(utto_pipelines STATIC
   src/encode_text.cpp
   src/refine.cpp
   src/synth.cpp
+  src/datasets.cpp
+  src/evaluate.cpp
+  src/methods.cpp
+  src/metrics_json.cpp
+  src/run_split.cpp
+  src/split_results.cpp
+  src/table.cpp
   src/threading.cpp
   src/tta_plan.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
-target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_io utto_core TBB::tbb
-                      PRIVATE spdlog::spdlog fmt::fmt)
+target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_io utto_core
+                      TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
 utto_configure_target(utto_pipelines)

@@ -11,6 +11,7 @@
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/memory.hpp"
 #include "utto/core/refine.hpp"
+#include "utto/core/spatial_order.hpp"
 
 namespace {
 
@@ -116,17 +117,27 @@ void BM_Solve(benchmark::State& state) {
     const utto::RefineInputs in = Inputs(d, &fv);
     const utto::RefineResult r = utto::Refine(in, utto::RefineOptions());
     const utto::RefineOptions opt;
-    const utto::SparseGraph geo = utto::BuildGeometricGraph(d.positions, d.normals, utto::Faces3i(), opt.geo);
-    const utto::SparseGraph sem = utto::BuildFeatureGraph(d.phi, d.positions, opt.sem);
-    const utto::ConsistencySystem sys(r.weights, geo, opt.lambda_g, sem, opt.lambda_s);
-    const utto::MatrixXdR b = sys.RightHandSide(r.adapted_unary);
+    // The same vertex order as Refine uses internally.
+    const std::vector<int32_t> order = utto::MortonOrder(d.positions);
+    const utto::Points3f pos = utto::GatherRows(d.positions, order), nrm = utto::GatherRows(d.normals, order);
+    const utto::SparseGraph geo = utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo);
+    const utto::SparseGraph sem = utto::BuildFeatureGraph(utto::GatherRows(d.phi, order), pos, opt.sem);
+    std::vector<float> w(order.size());
+    for (size_t i = 0; i < order.size(); ++i) w[i] = r.weights[static_cast<size_t>(order[i])];
+    const utto::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
+    const utto::MatrixXfR y = utto::GatherRows(r.adapted_unary, order);
+    const utto::MatrixXdR b = sys.RightHandSide(y);
     utto::CgWorkspace work;
     utto::CgSummary s;
+    double cpu = 0.0;
     for (auto _ : state) {
-        utto::MatrixXdR x = r.adapted_unary.cast<double>();
+        const double c0 = utto::bench::ProcessCpuSeconds();
+        utto::MatrixXdR x = y.cast<double>();
         s = utto::BlockCg(sys, b, x, work, opt.cg);
         benchmark::DoNotOptimize(x.data());
+        cpu += utto::bench::ProcessCpuSeconds() - c0;
     }
+    state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
     state.counters["vertices"] = static_cast<double>(state.range(0));
     state.counters["nonzeros"] = static_cast<double>(sys.NonZeros());
     state.counters["cg_iterations"] = s.iterations;

@@ -2,6 +2,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <type_traits>
+
 #include "utto/core/error.hpp"
 
 namespace utto {
@@ -62,20 +64,43 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
     });
 }
 
+namespace {
+/// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1). With the column count C known at compile
+/// time the row accumulator stays in registers across the row's entries.
+template <int C>
+void ApplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr,
+               const int32_t* col, const double* val, const double* x, double* y) {
+    const int64_t c = C > 0 ? C : c_runtime;
+    for (int64_t i = r0; i < r1; ++i) {
+        double acc[C > 0 ? C : 1];
+        double* yi = C > 0 ? acc : y + i * c;
+        const double* xi = x + i * c;
+        for (int64_t k = 0; k < c; ++k) yi[k] = diag[i] * xi[k];
+        for (int64_t e = row_ptr[i]; e < row_ptr[i + 1]; ++e) {
+            const double v = val[e];
+            const double* xj = x + static_cast<int64_t>(col[e]) * c;
+            for (int64_t k = 0; k < c; ++k) yi[k] += v * xj[k];
+        }
+        if constexpr (C > 0) {
+            for (int64_t k = 0; k < c; ++k) y[i * c + k] = acc[k];
+        }
+    }
+}
+}  // namespace
+
 void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const {
     const int64_t n = Rows();
     const int64_t c = x.cols();
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
-        for (int64_t i = r.begin(); i != r.end(); ++i) {
-            double* yi = y.data() + i * c;
-            const double* xi = x.data() + i * c;
-            const double d = diag_[static_cast<size_t>(i)];
-            for (int64_t k = 0; k < c; ++k) yi[k] = d * xi[k];
-            for (int64_t e = row_ptr_[static_cast<size_t>(i)]; e < row_ptr_[static_cast<size_t>(i) + 1]; ++e) {
-                const double v = val_[static_cast<size_t>(e)];
-                const double* xj = x.data() + static_cast<int64_t>(col_[static_cast<size_t>(e)]) * c;
-                for (int64_t k = 0; k < c; ++k) yi[k] += v * xj[k];
-            }
+        const auto run = [&](auto width) {
+            ApplyRows<decltype(width)::value>(r.begin(), r.end(), c, diag_.data(), row_ptr_.data(), col_.data(),
+                                              val_.data(), x.data(), y.data());
+        };
+        switch (c) {  // common label-set sizes get a register-resident row accumulator
+            case 20: run(std::integral_constant<int, 20>{}); break;
+            case 21: run(std::integral_constant<int, 21>{}); break;
+            case 40: run(std::integral_constant<int, 40>{}); break;
+            default: run(std::integral_constant<int, 0>{}); break;
         }
     });
 }

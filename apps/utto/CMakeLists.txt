@@ -1,6 +1,8 @@
 # The utto command-line tool: main.cpp plus one cmd_<name>.cpp per subcommand.
 add_executable(utto
   main.cpp
+  cmd_eval_recon.cpp
+  cmd_reconstruct.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

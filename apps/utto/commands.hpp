@@ -12,5 +12,7 @@ struct GlobalOptions {
 };
 
 // One declaration per subcommand: void Register<Name>(CLI::App& app, const GlobalOptions& global);
+void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
+void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

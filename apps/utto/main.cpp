@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     app.add_option("--threads", global.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 
     // One line per subcommand (apps/utto/cmd_<name>.cpp).
+    utto::app::RegisterReconstruct(app, global);
+    utto::app::RegisterEvalRecon(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -1,0 +1,28 @@
+// `utto eval-recon`: accuracy / completeness / F-score of a mesh against a reference surface.
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "utto/pipelines/eval_recon.hpp"
+#include "utto/pipelines/threading.hpp"
+
+namespace utto::app {
+
+void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global) {
+    auto cfg = std::make_shared<pipelines::EvalReconConfig>();
+    auto* cmd = app.add_subcommand("eval-recon", "Accuracy, completeness and F-score at 1, 2, 5 cm against a reference");
+    cmd->add_option("--mesh", cfg->mesh, "Reconstructed mesh (PLY)")->required();
+    cmd->add_option("--ref", cfg->reference, "Reference mesh or point cloud (PLY)")->required();
+    cmd->add_option("--json", cfg->out_json, "Write the metrics to this JSON file");
+    cmd->add_option("--spacing", cfg->metrics.sample_spacing, "Surface sample spacing (m)")->capture_default_str();
+    cmd->callback([cfg, &global]() {
+        cfg->command_line = "utto eval-recon --mesh " + cfg->mesh + " --ref " + cfg->reference;
+        recon::SurfaceMetrics m;
+        pipelines::RunInArena(global.threads, [&] { m = pipelines::RunEvalRecon(*cfg); });
+        std::printf("accuracy mean %.4f m median %.4f m, completeness mean %.4f m median %.4f m\n", m.accuracy_mean,
+                    m.accuracy_median, m.completeness_mean, m.completeness_median);
+        for (const auto& s : m.scores)
+            std::printf("  @%.0f cm: precision %.4f recall %.4f F-score %.4f\n", s.threshold * 100, s.precision, s.recall, s.fscore);
+    });
+}
+
+}  // namespace utto::app

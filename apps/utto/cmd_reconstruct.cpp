@@ -1,0 +1,85 @@
+// `utto reconstruct`: depth-only reconstruction (METHOD.md §1).
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "commands.hpp"
+#include "utto/core/error.hpp"
+#include "utto/pipelines/reconstruct.hpp"
+#include "utto/pipelines/threading.hpp"
+
+namespace utto::app {
+namespace {
+
+struct ReconstructOptions {
+    pipelines::ReconstructConfig config;
+    std::string intrinsics;
+    std::string frames;
+    double depth_scale = 0;
+};
+
+std::array<double, 4> ParseIntrinsics(const std::string& text) {
+    std::array<double, 4> v{};
+    std::stringstream ss(text);
+    std::string item;
+    size_t n = 0;
+    while (std::getline(ss, item, ',')) {
+        if (n >= 4) break;
+        try {
+            v[n++] = std::stod(item);
+        } catch (const std::exception&) {
+            throw ConfigError("--intrinsics = " + text + ": expected fx,fy,cx,cy");
+        }
+    }
+    if (n != 4) throw ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
+    return v;
+}
+
+void ParseFrames(const std::string& text, pipelines::ReconstructConfig& c) {
+    const auto colon = text.find(':');
+    try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+        c.first_frame = a.empty() ? 0 : std::stoll(a);
+        c.end_frame = b.empty() ? -1 : std::stoll(b);
+    } catch (const std::exception&) {
+        throw ConfigError("--frames = " + text + ": expected a:b (half-open, either side may be empty)");
+    }
+}
+
+}  // namespace
+
+void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
+    auto opt = std::make_shared<ReconstructOptions>();
+    auto* cmd = app.add_subcommand("reconstruct", "Depth-only reconstruction: trajectory + mesh from a depth sequence");
+    auto& c = opt->config;
+    cmd->add_option("--input", c.input, "Depth sequence (folder or .sens file)")->required();
+    cmd->add_option("--format", c.format, "auto|tum|sens|scannet|synthrooms|7scenes|redwood")->capture_default_str();
+    cmd->add_option("--out", c.out, "Output folder (mesh.ply, trajectory.txt, run.json)")->required();
+    cmd->add_option("--intrinsics", opt->intrinsics, "fx,fy,cx,cy (overrides the format's)");
+    cmd->add_option("--depth-scale", opt->depth_scale, "raw depth / scale = metres (overrides the format's)");
+    cmd->add_option("--voxel", c.tracker.tsdf.voxel_size, "TSDF voxel size in metres")->capture_default_str();
+    cmd->add_option("--max-depth", c.max_depth, "Ignore depth beyond this (m)")->capture_default_str();
+    cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
+    cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
+    cmd->callback([opt, &global]() {
+        auto& cfg = opt->config;
+        if (!opt->intrinsics.empty()) cfg.intrinsics = ParseIntrinsics(opt->intrinsics);
+        if (opt->depth_scale != 0) cfg.depth_scale = opt->depth_scale;
+        if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
+        cfg.command_line = "utto reconstruct --input " + cfg.input + " --out " + cfg.out;
+        const bool show = !global.quiet && isatty(fileno(stderr));
+        pipelines::ReconstructSummary summary;
+        pipelines::RunInArena(global.threads, [&] {
+            summary = pipelines::RunReconstruct(cfg, [show](int64_t done, int64_t total) {
+                if (show) std::fprintf(stderr, "\rreconstruct: frame %lld/%lld", static_cast<long long>(done), static_cast<long long>(total));
+                if (show && done == total) std::fprintf(stderr, "\n");
+            });
+        });
+        if (!global.quiet) spdlog::info("reconstruct: {}", summary.BriefReport());
+    });
+}
+
+}  // namespace utto::app

@@ -1,0 +1,47 @@
+#pragma once
+// `utto reconstruct`: depth sequence -> tracked trajectory, TSDF mesh and run record (METHOD.md §1).
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "utto/recon/dense_tracker.hpp"
+#include "utto/recon/mesh_extraction.hpp"
+
+namespace utto::pipelines {
+
+struct ReconstructConfig {
+    std::string input;
+    std::string format = "auto";  ///< auto|tum|sens|scannet|synthrooms|7scenes|redwood
+    std::string out;
+    std::optional<std::array<double, 4>> intrinsics;  ///< fx, fy, cx, cy override
+    std::optional<double> depth_scale;                ///< override
+    double max_depth = 5.0;                           ///< metres; farther depth is ignored
+    int64_t first_frame = 0;                          ///< --frames a:b, half-open
+    int64_t end_frame = -1;                           ///< -1 = to the end
+    bool evaluate_ground_truth = false;               ///< --gt: ATE/RPE against the dataset poses
+    std::string command_line;
+    recon::TrackerConfig tracker;
+    recon::MeshCleanupConfig mesh;
+
+    /// Throws ConfigError naming the field and bound.
+    void Validate() const;
+};
+
+struct ReconstructSummary {
+    int64_t frames = 0, frames_dropped = 0;
+    double seconds_total = 0, fps_track_integrate = 0;
+    bool has_ate = false;
+    double ate_rmse = 0;
+    int64_t vertices = 0, triangles = 0;
+    /// One line for the terminal.
+    [[nodiscard]] std::string BriefReport() const;
+};
+
+/// Runs the reconstruction and writes OUT/mesh.ply, OUT/trajectory.txt and OUT/run.json (staged:
+/// nothing is written on error). `progress(done, total)` is called after each frame.
+ReconstructSummary RunReconstruct(const ReconstructConfig& config,
+                                  const std::function<void(int64_t, int64_t)>& progress = {});
+
+}  // namespace utto::pipelines

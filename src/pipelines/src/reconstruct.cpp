@@ -1,0 +1,169 @@
+#include "utto/pipelines/reconstruct.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "utto/core/error.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/recon/io/depth_sequence.hpp"
+#include "utto/recon/io/ground_truth.hpp"
+#include "utto/recon/trajectory_metrics.hpp"
+
+namespace utto::pipelines {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string TumLine(double stamp, const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.rotation());
+    const Eigen::Vector3d t = pose.translation();
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp, t.x(), t.y(), t.z(), q.x(),
+                  q.y(), q.z(), q.w());
+    return buf;
+}
+
+}  // namespace
+
+void ReconstructConfig::Validate() const {
+    if (input.empty()) throw ConfigError("reconstruct.input: must be given");
+    if (out.empty()) throw ConfigError("reconstruct.out: must be given");
+    recon::io::ParseDepthFormat(format);
+    if (depth_scale && !(*depth_scale > 0)) throw ConfigError("reconstruct.depth_scale: must be > 0");
+    if (!(max_depth > 0)) throw ConfigError("reconstruct.max_depth: must be > 0");
+    if (first_frame < 0) throw ConfigError("reconstruct.frames: start must be >= 0");
+    if (end_frame >= 0 && end_frame <= first_frame) throw ConfigError("reconstruct.frames: need a < b");
+    tracker.Validate();
+    mesh.Validate();
+}
+
+std::string ReconstructSummary::BriefReport() const {
+    std::ostringstream s;
+    s << frames << " frames (" << frames_dropped << " dropped), " << vertices << " vertices, " << triangles
+      << " triangles, " << fps_track_integrate << " fps tracking+integration, " << seconds_total << " s";
+    if (has_ate) s << ", ATE RMSE " << ate_rmse * 100.0 << " cm";
+    return s.str();
+}
+
+ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::function<void(int64_t, int64_t)>& progress) {
+    config.Validate();
+    const auto t_start = Clock::now();
+    recon::io::SequenceOverrides overrides;
+    overrides.intrinsics = config.intrinsics;
+    overrides.depth_scale = config.depth_scale;
+    overrides.max_depth = config.max_depth;
+    const recon::io::DepthSequence seq(config.input, recon::io::ParseDepthFormat(config.format), overrides);
+    const auto total = static_cast<int64_t>(seq.NumFrames());
+    const int64_t first = std::min(config.first_frame, total);
+    const int64_t end = config.end_frame < 0 ? total : std::min(config.end_frame, total);
+    if (end <= first) throw ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) + " frames");
+    io::StagedOutputDir out(config.out);
+
+    // Tracking and fusion see depth and intrinsics only.
+    recon::DenseTracker tracker(config.tracker, seq.intrinsics());
+    std::vector<Eigen::Isometry3d> poses;
+    std::vector<int64_t> dropped;
+    double t_read = 0, t_track = 0, t_integrate = 0, t_raycast = 0;
+    for (int64_t i = first; i < end; ++i) {
+        auto t0 = Clock::now();
+        const recon::DepthImage depth = seq.LoadDepth(static_cast<size_t>(i));
+        t_read += Since(t0);
+        const recon::FrameResult r = tracker.Process(depth);
+        t_track += r.seconds_track;
+        t_integrate += r.seconds_integrate;
+        t_raycast += r.seconds_raycast;
+        poses.push_back(r.pose);
+        if (!r.integrated) dropped.push_back(i);
+        if (progress) progress(i - first + 1, end - first);
+    }
+    auto t0 = Clock::now();
+    recon::MeshSummary mesh_summary;
+    const Scene mesh = recon::ExtractMesh(tracker.volume(), config.mesh, mesh_summary);
+    const double t_mesh = Since(t0);
+
+    ReconstructSummary summary;
+    summary.frames = end - first;
+    summary.frames_dropped = static_cast<int64_t>(dropped.size());
+    summary.vertices = mesh_summary.vertices;
+    summary.triangles = mesh_summary.triangles;
+    const double t_loop = t_track + t_integrate + t_raycast;
+    summary.fps_track_integrate = t_loop > 0 ? static_cast<double>(summary.frames) / t_loop : 0.0;
+
+    nlohmann::json doc = io::RunRecordHeader(config.command_line, false);
+    nlohmann::json inputs = nlohmann::json::array();
+    for (const auto& f : seq.index_files()) inputs.push_back(io::DescribeInput(f));
+    nlohmann::json streams = {"depth", "depth intrinsics"};
+    // Evaluation only, after the reconstruction is complete: ground-truth poses.
+    if (config.evaluate_ground_truth) {
+        const auto gt = recon::io::ReadGroundTruth(seq);
+        for (const auto& f : recon::io::GroundTruthFiles(seq))
+            if (f != config.input) inputs.push_back(io::DescribeInput(f));
+        streams.push_back("ground-truth poses (evaluation only, read after reconstruction)");
+        std::vector<Eigen::Isometry3d> ref(poses.size(), Eigen::Isometry3d::Identity());
+        std::vector<bool> valid(poses.size(), false);
+        for (int64_t i = first; i < end; ++i) {
+            const auto& g = gt[static_cast<size_t>(i)];
+            if (!g) continue;
+            ref[static_cast<size_t>(i - first)].matrix() = *g;
+            valid[static_cast<size_t>(i - first)] = true;
+        }
+        const recon::TrajectoryErrors e = recon::EvaluateTrajectory(poses, ref, valid);
+        doc["ground_truth"] = {{"frames_with_pose", e.pairs},
+                               {"ate_rmse_m", e.ate_rmse},
+                               {"ate_mean_m", e.ate_mean},
+                               {"ate_max_m", e.ate_max},
+                               {"rpe_trans_rmse_m", e.rpe_trans_rmse},
+                               {"rpe_rot_rmse_deg", e.rpe_rot_rmse_deg},
+                               {"alignment", "SE(3), Umeyama without scale"}};
+        summary.has_ate = e.pairs >= 3;
+        summary.ate_rmse = e.ate_rmse;
+    }
+    std::string traj;
+    for (int64_t i = first; i < end; ++i) traj += TumLine(seq.Timestamp(static_cast<size_t>(i)), poses[static_cast<size_t>(i - first)]);
+    io::WriteTextAtomic(out.Path("trajectory.txt"), traj);
+    io::WritePly(out.Path("mesh.ply"), mesh);
+    summary.seconds_total = Since(t_start);
+
+    const auto& k = seq.intrinsics();
+    const auto& tc = config.tracker;
+    doc["input"] = {{"path", config.input}, {"format", recon::io::DepthFormatName(seq.format())}, {"files", inputs}};
+    doc["streams_read"] = streams;
+    doc["streams_not_read"] = {"colour"};
+    doc["intrinsics"] = {{"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}, {"width", k.width},
+                         {"height", k.height}, {"source", seq.intrinsics_source()}};
+    doc["depth_scale"] = seq.depth_scale();
+    doc["parameters"] = {{"voxel_size", tc.tsdf.voxel_size},
+                         {"truncation", tc.tsdf.Truncation()},
+                         {"max_weight", tc.tsdf.max_weight},
+                         {"max_depth", config.max_depth},
+                         {"max_tracking_width", tc.max_tracking_width},
+                         {"tracking_level", tracker.tracking_level()},
+                         {"icp_iterations", tc.icp.iterations},
+                         {"icp_max_distance", tc.icp.max_distance},
+                         {"icp_min_distance", tc.icp.min_distance},
+                         {"icp_max_normal_angle_deg", tc.icp.max_normal_angle_deg},
+                         {"icp_huber_delta", tc.icp.huber_delta},
+                         {"constant_velocity", tc.constant_velocity},
+                         {"min_component_triangles", config.mesh.min_component_triangles},
+                         {"merge_distance_voxels", config.mesh.merge_distance_voxels},
+                         {"taubin_iterations", config.mesh.taubin_iterations}};
+    doc["frames"] = {{"sequence_total", total}, {"first", first}, {"end", end}, {"used", summary.frames - summary.frames_dropped},
+                     {"dropped", dropped}};
+    doc["seconds"] = {{"read_depth", t_read}, {"track", t_track}, {"integrate", t_integrate}, {"raycast", t_raycast},
+                      {"mesh", t_mesh}, {"total", summary.seconds_total}};
+    doc["fps_track_integrate"] = summary.fps_track_integrate;
+    doc["mesh"] = {{"vertices", mesh_summary.vertices}, {"triangles", mesh_summary.triangles},
+                   {"components_dropped", mesh_summary.components_dropped},
+                   {"triangles_dropped", mesh_summary.triangles_dropped}, {"colour", false}};
+    doc["method"] = "frame-to-model point-to-plane ICP against the ray-cast voxel-hashed TSDF (no fragments / pose graph)";
+    io::WriteJson(out.Path("run.json"), doc);
+    out.Commit();
+    return summary;
+}
+
+}  // namespace utto::pipelines

@@ -1,0 +1,60 @@
+#pragma once
+// Frame-to-model depth odometry with a live TSDF (KinectFusion; METHOD.md §1.1): each frame is
+// aligned by coarse-to-fine point-to-plane ICP to the surface ray-cast at the previous pose,
+// starting from a constant-velocity prediction, then fused into the TSDF. Depth in, poses out:
+// the tracker has no access to any ground truth.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "utto/recon/camera.hpp"
+#include "utto/recon/icp.hpp"
+#include "utto/recon/surface_maps.hpp"
+#include "utto/recon/tsdf_volume.hpp"
+
+namespace utto::recon {
+
+struct TrackerConfig {
+    TsdfConfig tsdf;
+    IcpConfig icp;
+    int max_tracking_width = 320;  ///< tracking runs on the first pyramid level this narrow
+    bool constant_velocity = true; ///< predict each pose from the last two (else: last pose)
+
+    /// Throws ConfigError naming the field and bound.
+    void Validate() const;
+};
+
+/// What happened to one frame.
+struct FrameResult {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< camera-to-world
+    bool tracked = false;     ///< ICP succeeded (the first frame counts as tracked)
+    bool integrated = false;  ///< fused into the TSDF
+    IcpSummary icp;
+    double seconds_track = 0, seconds_integrate = 0, seconds_raycast = 0;
+};
+
+class DenseTracker {
+public:
+    DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics);
+
+    /// Tracks and fuses the next depth frame (metres, size of the intrinsics).
+    FrameResult Process(const DepthImage& depth);
+
+    [[nodiscard]] const TsdfVolume& volume() const { return volume_; }
+    [[nodiscard]] int tracking_level() const { return base_level_; }
+
+private:
+    std::vector<DepthImage> TrackingDepthPyramid(const DepthImage& depth) const;
+
+    TrackerConfig config_;
+    Intrinsics k_;
+    Intrinsics k_track_;
+    int base_level_ = 0;
+    TsdfVolume volume_;
+    std::vector<SurfaceMap> model_;
+    Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
+    std::vector<Eigen::Isometry3d> history_;
+};
+
+}  // namespace utto::recon

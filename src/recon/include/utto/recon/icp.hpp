@@ -1,0 +1,48 @@
+#pragma once
+// Projective point-to-plane ICP of a frame's surface pyramid against the ray-cast model pyramid
+// (KinectFusion, METHOD.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with TBB.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "utto/recon/camera.hpp"
+#include "utto/recon/surface_maps.hpp"
+
+namespace utto::recon {
+
+struct IcpConfig {
+    std::vector<int> iterations = {10, 5, 4};  ///< per pyramid level, finest first
+    double max_distance = 0.10;                ///< association gate (m) at the coarsest level
+    double min_distance = 0.03;                ///< association gate (m) at the finest level
+    double max_normal_angle_deg = 30.0;        ///< frame/model normal compatibility
+    double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
+    double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
+    double convergence_step = 1e-6;            ///< stop a level when the update is this small
+
+    /// Throws ConfigError naming the field and bound.
+    void Validate() const;
+};
+
+/// The outcome of one frame-to-model alignment.
+struct IcpSummary {
+    bool success = false;
+    int iterations = 0;
+    int64_t inliers = 0;          ///< correspondences at the last finest iteration
+    int64_t valid_pixels = 0;     ///< valid frame pixels at the finest level
+    double rmse = 0;              ///< point-to-plane residual RMS (m)
+    std::string message;
+
+    /// "ok, 19 iterations, 12034/15000 inliers, rmse 3.1 mm" or the failure reason.
+    [[nodiscard]] std::string BriefReport() const;
+};
+
+/// Aligns `frame` (camera-frame surface pyramid, finest first) to `model` (world-frame pyramid
+/// ray-cast from `model_pose` with intrinsics `k`, same sizes), starting at `initial`
+/// (camera-to-world). Returns the refined camera-to-world pose; on failure returns `initial`.
+Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const std::vector<SurfaceMap>& model,
+                                    const Intrinsics& k, const Eigen::Isometry3d& model_pose,
+                                    const Eigen::Isometry3d& initial, const IcpConfig& config,
+                                    IcpSummary& summary);
+
+}  // namespace utto::recon

@@ -1,0 +1,29 @@
+#pragma once
+// Marching cubes on the TSDF and geometry-preserving clean-up (METHOD.md §1.6), through Open3D's
+// legacy ScalableTSDFVolume::ExtractTriangleMesh and TriangleMesh filters.
+
+#include "utto/core/types.hpp"
+#include "utto/recon/tsdf_volume.hpp"
+
+namespace utto::recon {
+
+struct MeshCleanupConfig {
+    int min_component_triangles = 500;  ///< connected components with fewer triangles are dropped
+    double merge_distance_voxels = 0.05; ///< vertices closer than this many voxels are merged
+    int taubin_iterations = 0;           ///< light non-shrinking smoothing; 0 = off
+
+    /// Throws ConfigError naming the field and bound.
+    void Validate() const;
+};
+
+/// What ExtractMesh produced and removed.
+struct MeshSummary {
+    int64_t vertices = 0, triangles = 0;
+    int64_t components_dropped = 0, triangles_dropped = 0;
+};
+
+/// Extracts the zero level set of `volume` as a triangle mesh (positions, normals, faces; no
+/// colour), then cleans it up.
+Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary);
+
+}  // namespace utto::recon

@@ -1,0 +1,22 @@
+#pragma once
+// Small SE(3) helpers: the exponential used by ICP updates and pose interpolation for priors.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace utto::recon {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+/// exp of a twist (omega, v): rotation by Rodrigues' formula, translation v (the first-order
+/// left-multiplicative update p' = p + omega x p + v used by point-to-plane ICP).
+Eigen::Isometry3d ExpTwist(const Vector6d& xi);
+
+/// Re-orthonormalises the rotation part (guards against drift from repeated products).
+Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
+
+/// Rotation angle of a pose, in radians.
+double RotationAngle(const Eigen::Isometry3d& pose);
+
+}  // namespace utto::recon

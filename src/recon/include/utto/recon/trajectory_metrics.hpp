@@ -1,0 +1,32 @@
+#pragma once
+// Trajectory accuracy: closed-form alignment (Umeyama 1991 / Horn 1987) and ATE / RPE as in the
+// TUM RGB-D benchmark (METHOD.md §1, "Quality").
+
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace utto::recon {
+
+/// The similarity (or rigid motion when with_scale is false) T minimising
+/// sum ||target_i - T source_i||^2; columns of the 3xN matrices are corresponding points.
+struct Alignment {
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    double scale = 1.0;
+};
+Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale);
+
+struct TrajectoryErrors {
+    int64_t pairs = 0;          ///< frames with both poses
+    double ate_rmse = 0;        ///< m, after SE(3) alignment of positions
+    double ate_mean = 0, ate_max = 0;
+    double rpe_trans_rmse = 0;  ///< m, between consecutive evaluated frames
+    double rpe_rot_rmse_deg = 0;
+};
+
+/// ATE after aligning `estimate` to `reference` (rigid, no scale) and RPE over consecutive pairs;
+/// entries where `valid` is false are skipped. All three vectors have one entry per frame.
+TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estimate,
+                                    const std::vector<Eigen::Isometry3d>& reference, const std::vector<bool>& valid);
+
+}  // namespace utto::recon

@@ -1,0 +1,82 @@
+#include "utto/recon/dense_tracker.hpp"
+
+#include <chrono>
+
+#include "utto/core/error.hpp"
+#include "utto/recon/raycast.hpp"
+#include "utto/recon/se3.hpp"
+
+namespace utto::recon {
+namespace {
+
+double Since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void TrackerConfig::Validate() const {
+    tsdf.Validate();
+    icp.Validate();
+    if (max_tracking_width < 16)
+        throw ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
+}
+
+DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics)
+    : config_(config), k_(intrinsics), volume_(config.tsdf) {
+    config_.Validate();
+    k_.Validate();
+    while ((k_.width >> base_level_) > config_.max_tracking_width) ++base_level_;
+    k_track_ = k_.Downsampled(base_level_);
+}
+
+std::vector<DepthImage> DenseTracker::TrackingDepthPyramid(const DepthImage& depth) const {
+    DepthImage d = depth;
+    for (int l = 0; l < base_level_; ++l) d = DownsampleDepth(d);
+    std::vector<DepthImage> pyramid{std::move(d)};
+    for (size_t l = 1; l < config_.icp.iterations.size(); ++l) pyramid.push_back(DownsampleDepth(pyramid.back()));
+    return pyramid;
+}
+
+FrameResult DenseTracker::Process(const DepthImage& depth) {
+    if (depth.width != k_.width || depth.height != k_.height)
+        throw Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+                    ", intrinsics are " + std::to_string(k_.width) + "x" + std::to_string(k_.height));
+    FrameResult result;
+    auto t0 = std::chrono::steady_clock::now();
+    const std::vector<DepthImage> pyramid = TrackingDepthPyramid(depth);
+    if (history_.empty()) {
+        result.tracked = true;
+    } else {
+        Eigen::Isometry3d predicted = history_.back();
+        if (config_.constant_velocity && history_.size() >= 2) {
+            const Eigen::Isometry3d& prev = history_[history_.size() - 2];
+            predicted = Orthonormalised(history_.back() * (prev.inverse() * history_.back()));
+        }
+        std::vector<SurfaceMap> frame;
+        for (size_t l = 0; l < pyramid.size(); ++l)
+            frame.push_back(DepthToSurface(pyramid[l], k_track_.Downsampled(static_cast<int>(l))));
+        result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, config_.icp, result.icp);
+        result.tracked = result.icp.success;
+        if (!result.tracked) result.pose = history_.back();
+    }
+    result.seconds_track = Since(t0);
+    history_.push_back(result.pose);
+    if (history_.size() > 2) history_.erase(history_.begin());
+    if (!result.tracked) return result;
+
+    t0 = std::chrono::steady_clock::now();
+    volume_.Integrate(depth, k_, result.pose);
+    result.integrated = true;
+    result.seconds_integrate = Since(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    model_.clear();
+    model_.push_back(RaycastSeeded(volume_, k_track_, result.pose, pyramid[0]));
+    for (size_t l = 1; l < pyramid.size(); ++l) model_.push_back(DownsampleSurface(model_.back()));
+    model_pose_ = result.pose;
+    result.seconds_raycast = Since(t0);
+    return result;
+}
+
+}  // namespace utto::recon

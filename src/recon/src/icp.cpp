@@ -1,0 +1,154 @@
+#include "utto/recon/icp.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "utto/core/error.hpp"
+#include "utto/recon/se3.hpp"
+
+namespace utto::recon {
+namespace {
+
+struct NormalEquations {
+    Matrix6d h = Matrix6d::Zero();
+    Vector6d b = Vector6d::Zero();
+    double r2 = 0;
+    int64_t n = 0;
+
+    void Add(const NormalEquations& o) {
+        h += o.h;
+        b += o.b;
+        r2 += o.r2;
+        n += o.n;
+    }
+};
+
+struct LevelGeometry {
+    Eigen::Matrix3f r_cur;     ///< current camera-to-world rotation
+    Eigen::Vector3f t_cur;
+    Eigen::Matrix3f r_model_inv;  ///< world-to-model-camera
+    Eigen::Vector3f t_model_inv;
+    float fx, fy, cx, cy;
+    float max_dist2, cos_angle, huber;
+};
+
+NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const LevelGeometry& g) {
+    const int w = frame.width, h = frame.height;
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<int>(0, h, 8), NormalEquations{},
+        [&](const tbb::blocked_range<int>& rows, NormalEquations acc) {
+            for (int y = rows.begin(); y != rows.end(); ++y) {
+                for (int x = 0; x < w; ++x) {
+                    const size_t i = static_cast<size_t>(y) * w + x;
+                    if (!frame.Valid(i)) continue;
+                    const Eigen::Vector3f p = g.r_cur * frame.vertices[i] + g.t_cur;
+                    const Eigen::Vector3f q = g.r_model_inv * p + g.t_model_inv;
+                    if (q.z() <= 0) continue;
+                    const float uf = g.fx * q.x() / q.z() + g.cx + 0.5f, vf = g.fy * q.y() / q.z() + g.cy + 0.5f;
+                    if (!(uf >= 0) || !(vf >= 0)) continue;
+                    const int u = static_cast<int>(uf), v = static_cast<int>(vf);
+                    if (u >= w || v >= h) continue;
+                    const size_t j = static_cast<size_t>(v) * w + u;
+                    if (!model.Valid(j)) continue;
+                    const Eigen::Vector3f& mv = model.vertices[j];
+                    const Eigen::Vector3f& mn = model.normals[j];
+                    const Eigen::Vector3f diff = p - mv;
+                    if (diff.squaredNorm() > g.max_dist2) continue;
+                    if ((g.r_cur * frame.normals[i]).dot(mn) < g.cos_angle) continue;
+                    const float r = mn.dot(diff);
+                    const float ar = std::abs(r);
+                    const double wgt = ar <= g.huber ? 1.0 : g.huber / ar;
+                    Vector6d jac;
+                    jac.head<3>() = p.cross(mn).cast<double>();
+                    jac.tail<3>() = mn.cast<double>();
+                    acc.h.selfadjointView<Eigen::Upper>().rankUpdate(jac, wgt);
+                    acc.b += wgt * jac * static_cast<double>(r);
+                    acc.r2 += static_cast<double>(r) * r;
+                    ++acc.n;
+                }
+            }
+            return acc;
+        },
+        [](NormalEquations a, const NormalEquations& b) {
+            a.Add(b);
+            return a;
+        });
+}
+
+}  // namespace
+
+void IcpConfig::Validate() const {
+    if (iterations.empty()) throw ConfigError("icp.iterations: must name at least one level");
+    for (int it : iterations)
+        if (it < 0) throw ConfigError("icp.iterations = " + std::to_string(it) + ": must be >= 0");
+    if (!(min_distance > 0) || max_distance < min_distance)
+        throw ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
+    if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
+        throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
+    if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
+    if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
+}
+
+std::string IcpSummary::BriefReport() const {
+    std::ostringstream s;
+    s << (success ? "ok" : "failed") << ", " << iterations << " iterations, " << inliers << "/" << valid_pixels
+      << " inliers, rmse " << rmse * 1000.0 << " mm";
+    if (!message.empty()) s << " (" << message << ")";
+    return s.str();
+}
+
+Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const std::vector<SurfaceMap>& model,
+                                    const Intrinsics& k, const Eigen::Isometry3d& model_pose,
+                                    const Eigen::Isometry3d& initial, const IcpConfig& config,
+                                    IcpSummary& summary) {
+    summary = IcpSummary{};
+    const int levels = static_cast<int>(std::min({frame.size(), model.size(), config.iterations.size()}));
+    Eigen::Isometry3d pose = initial;
+    const Eigen::Isometry3d model_inv = model_pose.inverse();
+    NormalEquations last;
+    for (int level = levels - 1; level >= 0; --level) {
+        const Intrinsics kl = k.Downsampled(level);
+        const double frac = levels > 1 ? static_cast<double>(level) / (levels - 1) : 0.0;
+        const double gate = config.min_distance + frac * (config.max_distance - config.min_distance);
+        LevelGeometry g{};
+        g.r_model_inv = model_inv.linear().cast<float>();
+        g.t_model_inv = model_inv.translation().cast<float>();
+        g.fx = static_cast<float>(kl.fx);
+        g.fy = static_cast<float>(kl.fy);
+        g.cx = static_cast<float>(kl.cx);
+        g.cy = static_cast<float>(kl.cy);
+        g.max_dist2 = static_cast<float>(gate * gate);
+        g.cos_angle = static_cast<float>(std::cos(config.max_normal_angle_deg * M_PI / 180.0));
+        g.huber = static_cast<float>(config.huber_delta);
+        for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
+            g.r_cur = pose.linear().cast<float>();
+            g.t_cur = pose.translation().cast<float>();
+            NormalEquations eq = Reduce(frame[static_cast<size_t>(level)], model[static_cast<size_t>(level)], g);
+            ++summary.iterations;
+            last = eq;
+            if (eq.n < 6) break;
+            const Matrix6d hs = eq.h.selfadjointView<Eigen::Upper>();
+            const Vector6d xi = hs.ldlt().solve(-eq.b);
+            if (!xi.allFinite()) break;
+            pose = Orthonormalised(ExpTwist(xi) * pose);
+            if (xi.norm() < config.convergence_step) break;
+        }
+    }
+    int64_t valid = 0;
+    for (size_t i = 0; i < frame[0].vertices.size(); ++i) valid += frame[0].Valid(i) ? 1 : 0;
+    summary.valid_pixels = valid;
+    summary.inliers = last.n;
+    summary.rmse = last.n > 0 ? std::sqrt(last.r2 / static_cast<double>(last.n)) : 0.0;
+    const bool enough = valid > 0 && static_cast<double>(last.n) >= config.min_inlier_fraction * static_cast<double>(valid);
+    const Eigen::Isometry3d delta = initial.inverse() * pose;
+    const bool plausible = delta.translation().norm() < 0.3 && RotationAngle(delta) < 0.5;
+    summary.success = enough && plausible;
+    if (!enough) summary.message = "too few correspondences";
+    else if (!plausible) summary.message = "implausibly large motion";
+    return summary.success ? pose : initial;
+}
+
+}  // namespace utto::recon

@@ -1,0 +1,87 @@
+#include "utto/recon/mesh_extraction.hpp"
+
+#include <open3d/geometry/TriangleMesh.h>
+#include <open3d/pipelines/integration/ScalableTSDFVolume.h>
+#include <open3d/pipelines/integration/UniformTSDFVolume.h>
+
+#include <memory>
+
+#include "utto/core/error.hpp"
+
+namespace utto::recon {
+
+namespace o3i = open3d::pipelines::integration;
+
+void MeshCleanupConfig::Validate() const {
+    if (min_component_triangles < 0)
+        throw ConfigError("mesh.min_component_triangles = " + std::to_string(min_component_triangles) + ": must be >= 0");
+    if (merge_distance_voxels < 0)
+        throw ConfigError("mesh.merge_distance_voxels = " + std::to_string(merge_distance_voxels) + ": must be >= 0");
+    if (taubin_iterations < 0)
+        throw ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) + ": must be >= 0");
+}
+
+Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary) {
+    cleanup.Validate();
+    summary = MeshSummary{};
+    constexpr int kB = TsdfVolume::kBlock;
+    const double vs = volume.config().voxel_size;
+    const double trunc = volume.config().Truncation();
+    // Same voxel convention as Open3D's legacy volumes: unit (x, y, z) spans
+    // [x, x + 1) * unit_length, voxel centres at (i + 0.5) * voxel_length.
+    o3i::ScalableTSDFVolume o3d(vs, trunc, o3i::TSDFVolumeColorType::NoColor, kB, 4);
+    for (size_t b = 0; b < volume.NumBlocks(); ++b) {
+        const Eigen::Vector3i key = volume.BlockKey(b);
+        auto unit = std::make_shared<o3i::UniformTSDFVolume>(vs * kB, kB, trunc, o3i::TSDFVolumeColorType::NoColor,
+                                                             key.cast<double>() * vs * kB);
+        const TsdfVoxel* src = volume.BlockVoxels(b);
+        for (int z = 0; z < kB; ++z)
+            for (int y = 0; y < kB; ++y)
+                for (int x = 0; x < kB; ++x) {
+                    const TsdfVoxel& v = src[(z * kB + y) * kB + x];
+                    auto& dst = unit->voxels_[static_cast<size_t>(unit->IndexOf(x, y, z))];
+                    dst.tsdf_ = v.tsdf;
+                    dst.weight_ = v.weight;
+                }
+        auto& slot = o3d.volume_units_[key];
+        slot.volume_ = unit;
+        slot.index_ = key;
+    }
+    std::shared_ptr<open3d::geometry::TriangleMesh> mesh = o3d.ExtractTriangleMesh();
+    if (cleanup.merge_distance_voxels > 0) mesh->MergeCloseVertices(cleanup.merge_distance_voxels * vs);
+    mesh->RemoveDegenerateTriangles();
+    mesh->RemoveDuplicatedTriangles();
+    if (cleanup.min_component_triangles > 0 && !mesh->triangles_.empty()) {
+        auto [ids, counts, areas] = mesh->ClusterConnectedTriangles();
+        std::vector<bool> remove(ids.size(), false);
+        for (size_t t = 0; t < ids.size(); ++t)
+            remove[t] = counts[static_cast<size_t>(ids[t])] < static_cast<size_t>(cleanup.min_component_triangles);
+        for (size_t c = 0; c < counts.size(); ++c)
+            if (counts[c] < static_cast<size_t>(cleanup.min_component_triangles)) {
+                ++summary.components_dropped;
+                summary.triangles_dropped += static_cast<int64_t>(counts[c]);
+            }
+        mesh->RemoveTrianglesByMask(remove);
+    }
+    mesh->RemoveUnreferencedVertices();
+    if (cleanup.taubin_iterations > 0) mesh = mesh->FilterSmoothTaubin(cleanup.taubin_iterations);
+    mesh->vertex_colors_.clear();
+    mesh->ComputeVertexNormals();
+
+    Scene scene;
+    const auto nv = static_cast<Eigen::Index>(mesh->vertices_.size());
+    const auto nf = static_cast<Eigen::Index>(mesh->triangles_.size());
+    scene.positions.resize(nv, 3);
+    scene.normals.resize(nv, 3);
+    scene.faces.resize(nf, 3);
+    for (Eigen::Index i = 0; i < nv; ++i) {
+        scene.positions.row(i) = mesh->vertices_[static_cast<size_t>(i)].cast<float>().transpose();
+        scene.normals.row(i) = mesh->vertex_normals_[static_cast<size_t>(i)].cast<float>().transpose();
+    }
+    for (Eigen::Index f = 0; f < nf; ++f) scene.faces.row(f) = mesh->triangles_[static_cast<size_t>(f)].transpose();
+    summary.vertices = nv;
+    summary.triangles = nf;
+    return scene;
+}
+
+}  // namespace utto::recon

@@ -1,0 +1,28 @@
+#include "utto/recon/se3.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace utto::recon {
+
+Eigen::Isometry3d ExpTwist(const Vector6d& xi) {
+    const Eigen::Vector3d w = xi.head<3>();
+    const double angle = w.norm();
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    if (angle > 1e-12) t.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+    t.translation() = xi.tail<3>();
+    return t;
+}
+
+Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose) {
+    Eigen::Isometry3d out = pose;
+    out.linear() = Eigen::Quaterniond(pose.rotation()).normalized().toRotationMatrix();
+    return out;
+}
+
+double RotationAngle(const Eigen::Isometry3d& pose) {
+    const double c = std::clamp((pose.linear().trace() - 1.0) * 0.5, -1.0, 1.0);
+    return std::acos(c);
+}
+
+}  // namespace utto::recon

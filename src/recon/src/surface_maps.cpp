@@ -1,0 +1,107 @@
+#include "utto/recon/surface_maps.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <limits>
+
+namespace utto::recon {
+
+DepthImage DownsampleDepth(const DepthImage& depth, float max_diff) {
+    DepthImage out;
+    out.width = depth.width / 2;
+    out.height = depth.height / 2;
+    out.depth.assign(static_cast<size_t>(out.width) * out.height, 0.0f);
+    tbb::parallel_for(0, out.height, [&](int y) {
+        for (int x = 0; x < out.width; ++x) {
+            float ref = 0, sum = 0;
+            int n = 0;
+            for (int c = 0; c < 4; ++c) {
+                const float d = depth.At(2 * x + (c & 1), 2 * y + (c >> 1));
+                if (d <= 0) continue;
+                if (n == 0) ref = d;
+                if (std::abs(d - ref) > max_diff) continue;
+                sum += d;
+                ++n;
+            }
+            out.depth[static_cast<size_t>(y) * out.width + x] = n > 0 ? sum / static_cast<float>(n) : 0.0f;
+        }
+    });
+    return out;
+}
+
+void ComputeNormals(SurfaceMap& map, const Eigen::Vector3f& eye) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const int w = map.width, h = map.height;
+    map.normals.assign(map.vertices.size(), Eigen::Vector3f::Constant(nan));
+    tbb::parallel_for(1, h - 1, [&](int y) {
+        for (int x = 1; x < w - 1; ++x) {
+            const size_t i = static_cast<size_t>(y) * w + x;
+            const Eigen::Vector3f& c = map.vertices[i];
+            const Eigen::Vector3f& l = map.vertices[i - 1];
+            const Eigen::Vector3f& r = map.vertices[i + 1];
+            const Eigen::Vector3f& t = map.vertices[i - w];
+            const Eigen::Vector3f& b = map.vertices[i + w];
+            if (std::isnan(c.x()) || std::isnan(l.x()) || std::isnan(r.x()) || std::isnan(t.x()) || std::isnan(b.x()))
+                continue;
+            Eigen::Vector3f n = (r - l).cross(b - t);
+            const float len = n.norm();
+            if (!(len > 0)) continue;
+            n /= len;
+            if (n.dot(eye - c) < 0) n = -n;
+            map.normals[i] = n;
+        }
+    });
+}
+
+SurfaceMap DepthToSurface(const DepthImage& depth, const Intrinsics& k) {
+    SurfaceMap map;
+    map.width = depth.width;
+    map.height = depth.height;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    map.vertices.assign(depth.depth.size(), Eigen::Vector3f::Constant(nan));
+    const float ifx = static_cast<float>(1.0 / k.fx), ify = static_cast<float>(1.0 / k.fy);
+    const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+    for (int y = 0; y < depth.height; ++y) {
+        for (int x = 0; x < depth.width; ++x) {
+            const float d = depth.At(x, y);
+            if (d <= 0) continue;
+            map.vertices[static_cast<size_t>(y) * depth.width + x] =
+                Eigen::Vector3f((static_cast<float>(x) - cx) * ifx * d, (static_cast<float>(y) - cy) * ify * d, d);
+        }
+    }
+    ComputeNormals(map, Eigen::Vector3f::Zero());
+    return map;
+}
+
+SurfaceMap DownsampleSurface(const SurfaceMap& map) {
+    SurfaceMap out;
+    out.width = map.width / 2;
+    out.height = map.height / 2;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    out.vertices.assign(static_cast<size_t>(out.width) * out.height, Eigen::Vector3f::Constant(nan));
+    out.normals = out.vertices;
+    tbb::parallel_for(0, out.height, [&](int y) {
+        for (int x = 0; x < out.width; ++x) {
+            Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
+            Eigen::Vector3f first = Eigen::Vector3f::Zero();
+            int cnt = 0;
+            for (int c = 0; c < 4; ++c) {
+                const size_t i = static_cast<size_t>(2 * y + (c >> 1)) * map.width + 2 * x + (c & 1);
+                if (!map.Valid(i)) continue;
+                if (cnt == 0) first = map.vertices[i];
+                if ((map.vertices[i] - first).squaredNorm() > 0.03f * 0.03f) continue;
+                v += map.vertices[i];
+                n += map.normals[i];
+                ++cnt;
+            }
+            if (cnt == 0 || !(n.norm() > 0)) continue;
+            const size_t o = static_cast<size_t>(y) * out.width + x;
+            out.vertices[o] = v / static_cast<float>(cnt);
+            out.normals[o] = n.normalized();
+        }
+    });
+    return out;
+}
+
+}  // namespace utto::recon

@@ -1,0 +1,71 @@
+#include "utto/recon/trajectory_metrics.hpp"
+
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "utto/core/error.hpp"
+#include "utto/recon/se3.hpp"
+
+namespace utto::recon {
+
+Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale) {
+    if (source.cols() != target.cols() || source.cols() < 3)
+        throw Error("UmeyamaAlignment: need >= 3 corresponding points, got " + std::to_string(source.cols()) + "/" +
+                    std::to_string(target.cols()));
+    const auto n = static_cast<double>(source.cols());
+    const Eigen::Vector3d mu_s = source.rowwise().mean(), mu_t = target.rowwise().mean();
+    const Eigen::Matrix3Xd xs = source.colwise() - mu_s, xt = target.colwise() - mu_t;
+    const Eigen::Matrix3d cov = xt * xs.transpose() / n;
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
+    if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s(2, 2) = -1;
+    Alignment a;
+    a.rotation = svd.matrixU() * s * svd.matrixV().transpose();
+    if (with_scale) {
+        const double var_s = xs.squaredNorm() / n;
+        a.scale = var_s > 0 ? (svd.singularValues().asDiagonal() * s).trace() / var_s : 1.0;
+    }
+    a.translation = mu_t - a.scale * a.rotation * mu_s;
+    return a;
+}
+
+TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estimate,
+                                    const std::vector<Eigen::Isometry3d>& reference, const std::vector<bool>& valid) {
+    TrajectoryErrors e;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < estimate.size() && i < reference.size() && i < valid.size(); ++i)
+        if (valid[i]) idx.push_back(i);
+    e.pairs = static_cast<int64_t>(idx.size());
+    if (idx.size() < 3) return e;
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(idx.size())), dst(3, static_cast<Eigen::Index>(idx.size()));
+    for (size_t j = 0; j < idx.size(); ++j) {
+        src.col(static_cast<Eigen::Index>(j)) = estimate[idx[j]].translation();
+        dst.col(static_cast<Eigen::Index>(j)) = reference[idx[j]].translation();
+    }
+    const Alignment a = UmeyamaAlignment(src, dst, false);
+    double sum2 = 0, sum = 0;
+    for (Eigen::Index j = 0; j < src.cols(); ++j) {
+        const double d = (a.rotation * src.col(j) + a.translation - dst.col(j)).norm();
+        sum2 += d * d;
+        sum += d;
+        e.ate_max = std::max(e.ate_max, d);
+    }
+    e.ate_rmse = std::sqrt(sum2 / static_cast<double>(src.cols()));
+    e.ate_mean = sum / static_cast<double>(src.cols());
+    double t2 = 0, r2 = 0;
+    int64_t m = 0;
+    for (size_t j = 1; j < idx.size(); ++j) {
+        const Eigen::Isometry3d de = estimate[idx[j - 1]].inverse() * estimate[idx[j]];
+        const Eigen::Isometry3d dr = reference[idx[j - 1]].inverse() * reference[idx[j]];
+        const Eigen::Isometry3d err = dr.inverse() * de;
+        t2 += err.translation().squaredNorm();
+        const double ang = RotationAngle(err) * 180.0 / M_PI;
+        r2 += ang * ang;
+        ++m;
+    }
+    e.rpe_trans_rmse = std::sqrt(t2 / static_cast<double>(m));
+    e.rpe_rot_rmse_deg = std::sqrt(r2 / static_cast<double>(m));
+    return e;
+}
+
+}  // namespace utto::recon

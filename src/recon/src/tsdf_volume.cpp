@@ -157,12 +157,20 @@ IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics
                     for (int x = 0; x < kBlock; ++x, pc += dx) {
                         if (pc.z() <= 0) continue;
                         const float iz = 1.0f / pc.z();
-                        const float uf = fx * pc.x() * iz + cx + 0.5f;
-                        const float vf = fy * pc.y() * iz + cy + 0.5f;
-                        if (!(uf >= 0) || !(vf >= 0)) continue;
-                        const int u = static_cast<int>(uf), v = static_cast<int>(vf);
-                        if (u >= w || v >= h) continue;
-                        const float d = dimg[v * w + u];
+                        const float uf = fx * pc.x() * iz + cx;
+                        const float vf = fy * pc.y() * iz + cy;
+                        if (!(uf >= 0) || !(vf >= 0) || uf > static_cast<float>(w - 1) || vf > static_cast<float>(h - 1))
+                            continue;
+                        const int u0 = std::min(static_cast<int>(uf), w - 2), v0 = std::min(static_cast<int>(vf), h - 2);
+                        const float* q = dimg + v0 * w + u0;
+                        const float fu = uf - static_cast<float>(u0), fv = vf - static_cast<float>(v0);
+                        // Bilinear depth where the 2x2 neighbourhood is valid and continuous, else nearest.
+                        float d = q[(fv >= 0.5f ? w : 0) + (fu >= 0.5f ? 1 : 0)];
+                        const float d00 = q[0], d10 = q[1], d01 = q[w], d11 = q[w + 1];
+                        const float lo = std::min(std::min(d00, d10), std::min(d01, d11));
+                        const float hi = std::max(std::max(d00, d10), std::max(d01, d11));
+                        if (lo > 0 && hi - lo < 0.1f * lo)
+                            d = (d00 * (1 - fu) + d10 * fu) * (1 - fv) + (d01 * (1 - fu) + d11 * fu) * fv;
                         if (d <= 0) continue;
                         const float sdf = d - pc.z();
                         if (sdf < -trunc_f) continue;

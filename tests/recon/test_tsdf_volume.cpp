@@ -1,0 +1,116 @@
+// TSDF fusion and ray casting against analytic surfaces (plane, sphere, the analytic room).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../common/synthetic_depth.hpp"
+#include "utto/core/error.hpp"
+#include "utto/recon/raycast.hpp"
+#include "utto/recon/tsdf_volume.hpp"
+
+using namespace utto::recon;
+using utto::testing::AnalyticRoom;
+
+namespace {
+
+/// Depth of the plane z = plane_z seen by a camera at the origin looking along +z.
+DepthImage PlaneDepth(const Intrinsics& k, float plane_z) {
+    DepthImage d;
+    d.width = k.width;
+    d.height = k.height;
+    d.depth.assign(static_cast<size_t>(k.width) * k.height, plane_z);
+    return d;
+}
+
+}  // namespace
+
+TEST(TsdfVolume, FrontoParallelPlaneMatchesAnalyticSdf) {
+    const Intrinsics k = utto::testing::KinectLike(160);
+    TsdfConfig cfg;
+    cfg.voxel_size = 0.02;
+    TsdfVolume vol(cfg);
+    const float plane = 1.0f;
+    vol.Integrate(PlaneDepth(k, plane), k, Eigen::Isometry3d::Identity());
+    const double tau = cfg.Truncation();
+    int checked = 0;
+    for (float z = 0.93f; z <= 1.03f; z += 0.01f) {
+        float sdf = 0;
+        ASSERT_TRUE(vol.SampleSdf(Eigen::Vector3f(0.05f, -0.03f, z), sdf)) << z;
+        EXPECT_NEAR(sdf, std::clamp(plane - z, -static_cast<float>(tau), static_cast<float>(tau)), 1e-4) << z;
+        ++checked;
+    }
+    EXPECT_GE(checked, 10);
+    // Behind the band nothing is observed.
+    float sdf = 0;
+    EXPECT_FALSE(vol.SampleSdf(Eigen::Vector3f(0, 0, 1.3f), sdf));
+}
+
+TEST(TsdfVolume, SphereMatchesAnalyticSdfNearTheSurface) {
+    // A sphere seen from several directions: near the surface the fused projective SDF is close to
+    // the Euclidean distance (it equals it along the viewing rays).
+    AnalyticRoom room;
+    const Intrinsics k = utto::testing::KinectLike(320);
+    TsdfConfig cfg;
+    cfg.voxel_size = 0.01;
+    TsdfVolume vol(cfg);
+    for (int i = 0; i < 12; ++i) vol.Integrate(utto::testing::RenderDepth(room, k, utto::testing::OrbitPose(i, 12)), k,
+                                               utto::testing::OrbitPose(i, 12));
+    // On the surface the fused SDF crosses zero; 5 mm outside it is positive and of that order
+    // (the projective distance overestimates the Euclidean one at oblique views).
+    double max_on = 0;
+    int n = 0;
+    for (int a = 0; a < 40; ++a) {
+        const double th = 2 * M_PI * a / 40.0;
+        const Eigen::Vector3d dir = Eigen::Vector3d(std::cos(th) * 0.6, -0.8, std::sin(th) * 0.6).normalized();
+        const Eigen::Vector3d on = room.sphere_center + dir * room.sphere_radius;
+        const Eigen::Vector3d out = room.sphere_center + dir * (room.sphere_radius + 0.005);
+        float s_on = 0, s_out = 0;
+        if (!vol.SampleSdf(on.cast<float>(), s_on) || !vol.SampleSdf(out.cast<float>(), s_out)) continue;
+        max_on = std::max(max_on, static_cast<double>(std::abs(s_on)));
+        EXPECT_GT(s_out, 0.003f);
+        EXPECT_LT(s_out, 0.02f);
+        ++n;
+    }
+    EXPECT_GE(n, 30);
+    EXPECT_LT(max_on, 0.0015);
+}
+
+TEST(Raycast, RecoversAnalyticDepth) {
+    AnalyticRoom room;
+    const Intrinsics k = utto::testing::KinectLike(320);
+    TsdfConfig cfg;
+    cfg.voxel_size = 0.01;
+    TsdfVolume vol(cfg);
+    const Eigen::Isometry3d pose = utto::testing::OrbitPose(3, 10);
+    const DepthImage depth = utto::testing::RenderDepth(room, k, pose);
+    for (int i = 0; i < 3; ++i) vol.Integrate(depth, k, pose);
+    const SurfaceMap map = RaycastSeeded(vol, k, pose, depth);
+    const Eigen::Isometry3d inv = pose.inverse();
+    int valid = 0, good = 0;
+    std::vector<double> errs;
+    for (int v = 2; v < k.height - 2; ++v)
+        for (int u = 2; u < k.width - 2; ++u) {
+            const size_t i = static_cast<size_t>(v) * k.width + u;
+            if (!map.Valid(i)) continue;
+            ++valid;
+            const double z = (inv * map.vertices[i].cast<double>()).z();
+            if (std::abs(z - depth.depth[i]) < 0.003) ++good;
+            errs.push_back(std::abs(z - depth.depth[i]));
+        }
+    std::sort(errs.begin(), errs.end());
+    EXPECT_LT(errs[errs.size() / 2], 0.0005);      // median well under a millimetre
+    EXPECT_LT(errs[errs.size() * 9 / 10], 0.002);  // the tail is at depth discontinuities
+    EXPECT_GT(valid, k.width * k.height * 8 / 10);
+    EXPECT_GT(good, valid * 90 / 100);
+}
+
+TEST(TsdfConfig, ValidateNamesTheField) {
+    TsdfConfig cfg;
+    cfg.voxel_size = -1;
+    try {
+        cfg.Validate();
+        FAIL();
+    } catch (const utto::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("tsdf.voxel_size"), std::string::npos);
+    }
+}

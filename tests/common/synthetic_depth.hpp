@@ -53,6 +53,19 @@ struct AnalyticRoom {
         return best;
     }
 
+    /// Unsigned distance from p to the nearest surface of the scene.
+    [[nodiscard]] double Distance(const Eigen::Vector3d& p) const {
+        double d = std::abs(WallDistance(p));
+        d = std::min(d, std::abs((p - sphere_center).norm() - sphere_radius));
+        for (const auto& [lo, hi] : {std::pair{box_min, box_max}, std::pair{box2_min, box2_max}}) {
+            const Eigen::Vector3d c = 0.5 * (lo + hi), e = 0.5 * (hi - lo);
+            const Eigen::Vector3d q = (p - c).cwiseAbs() - e;
+            const double outside = q.cwiseMax(0.0).norm(), inside = std::min(q.maxCoeff(), 0.0);
+            d = std::min(d, std::abs(outside + inside));
+        }
+        return d;
+    }
+
     /// Signed distance of the room walls only (positive inside), for TSDF checks away from objects.
     [[nodiscard]] double WallDistance(const Eigen::Vector3d& p) const {
         return std::min((p - room_min).minCoeff(), (room_max - p).minCoeff());

@@ -1,0 +1,1 @@
+utto_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS utto_pipelines)

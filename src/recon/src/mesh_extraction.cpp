@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "utto/core/error.hpp"
+#include "utto/recon/mesh_cleanup.hpp"
 
 namespace utto::recon {
 
@@ -50,19 +51,6 @@ Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, Me
     std::shared_ptr<open3d::geometry::TriangleMesh> mesh = o3d.ExtractTriangleMesh();
     if (cleanup.merge_distance_voxels > 0) mesh->MergeCloseVertices(cleanup.merge_distance_voxels * vs);
     mesh->RemoveDegenerateTriangles();
-    mesh->RemoveDuplicatedTriangles();
-    if (cleanup.min_component_triangles > 0 && !mesh->triangles_.empty()) {
-        auto [ids, counts, areas] = mesh->ClusterConnectedTriangles();
-        std::vector<bool> remove(ids.size(), false);
-        for (size_t t = 0; t < ids.size(); ++t)
-            remove[t] = counts[static_cast<size_t>(ids[t])] < static_cast<size_t>(cleanup.min_component_triangles);
-        for (size_t c = 0; c < counts.size(); ++c)
-            if (counts[c] < static_cast<size_t>(cleanup.min_component_triangles)) {
-                ++summary.components_dropped;
-                summary.triangles_dropped += static_cast<int64_t>(counts[c]);
-            }
-        mesh->RemoveTrianglesByMask(remove);
-    }
     mesh->RemoveUnreferencedVertices();
     if (cleanup.taubin_iterations > 0) mesh = mesh->FilterSmoothTaubin(cleanup.taubin_iterations);
     mesh->vertex_colors_.clear();
@@ -79,8 +67,13 @@ Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, Me
         scene.normals.row(i) = mesh->vertex_normals_[static_cast<size_t>(i)].cast<float>().transpose();
     }
     for (Eigen::Index f = 0; f < nf; ++f) scene.faces.row(f) = mesh->triangles_[static_cast<size_t>(f)].transpose();
-    summary.vertices = nv;
-    summary.triangles = nf;
+    if (cleanup.min_component_triangles > 0) {
+        const ComponentSummary cs = RemoveSmallComponents(scene, cleanup.min_component_triangles);
+        summary.components_dropped = cs.components_dropped;
+        summary.triangles_dropped = cs.triangles_dropped;
+    }
+    summary.vertices = scene.positions.rows();
+    summary.triangles = scene.faces.rows();
     return scene;
 }
 

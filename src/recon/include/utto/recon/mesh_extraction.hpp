@@ -9,7 +9,7 @@ namespace utto::recon {
 
 struct MeshCleanupConfig {
     int min_component_triangles = 500;  ///< connected components with fewer triangles are dropped
-    double merge_distance_voxels = 0.05; ///< vertices closer than this many voxels are merged
+    double merge_distance_voxels = 0.0;  ///< vertices closer than this many voxels are merged; 0 = off (marching cubes already shares edge vertices)
     int taubin_iterations = 0;           ///< light non-shrinking smoothing; 0 = off
 
     /// Throws ConfigError naming the field and bound.

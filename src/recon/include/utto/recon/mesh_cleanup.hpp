@@ -1,0 +1,18 @@
+#pragma once
+// Geometry-preserving mesh clean-up steps that work on utto::Scene directly.
+
+#include <cstdint>
+
+#include "utto/core/types.hpp"
+
+namespace utto::recon {
+
+struct ComponentSummary {
+    int64_t components_dropped = 0, triangles_dropped = 0, vertices_dropped = 0;
+};
+
+/// Drops connected components (triangles sharing a vertex) with fewer than `min_triangles`
+/// triangles, then removes vertices no triangle references (normals and scalars follow).
+ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles);
+
+}  // namespace utto::recon

@@ -1,0 +1,176 @@
+// utto reconstruct end to end: real TUM data (ATE), a rendered analytic room written as a ScanNet
+// folder and as .sens (geometry against the analytic surface; colour bytes cannot matter), and
+// corrupt inputs (clear error, nothing written).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "../common/data_dir.hpp"
+#include "../common/synthetic_depth.hpp"
+#include "../common/temp_dir.hpp"
+#include "utto/core/error.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/pipelines/reconstruct.hpp"
+#include "utto/recon/io/png16.hpp"
+#include "utto/recon/io/sens_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace utto;
+using utto::testing::ReadBytes;
+
+namespace {
+
+constexpr int kFrames = 40;
+
+std::vector<uint16_t> ToMillimetres(const recon::DepthImage& d) {
+    std::vector<uint16_t> raw(d.depth.size());
+    for (size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<uint16_t>(std::lround(d.depth[i] * 1000.0f));
+    return raw;
+}
+
+void WriteSyntheticScanNet(const fs::path& dir, const recon::Intrinsics& k, int frames) {
+    utto::testing::AnalyticRoom room;
+    fs::create_directories(dir / "depth");
+    fs::create_directories(dir / "pose");
+    fs::create_directories(dir / "intrinsic");
+    std::ofstream(dir / "intrinsic" / "intrinsic_depth.txt")
+        << k.fx << " 0 " << k.cx << " 0\n0 " << k.fy << " " << k.cy << " 0\n0 0 1 0\n0 0 0 1\n";
+    for (int i = 0; i < frames; ++i) {
+        const Eigen::Isometry3d pose = utto::testing::OrbitPose(i, frames);
+        const recon::DepthImage d = utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i));
+        recon::io::WritePng16((dir / "depth" / (std::to_string(i) + ".png")).string(), {k.width, k.height, ToMillimetres(d)});
+        std::ofstream out(dir / "pose" / (std::to_string(i) + ".txt"));
+        out.precision(12);
+        out << pose.matrix() << "\n";
+    }
+}
+
+void WriteSyntheticSens(const std::string& path, const recon::Intrinsics& k, int frames, uint64_t colour_seed) {
+    utto::testing::AnalyticRoom room;
+    recon::io::SensHeader h;
+    h.depth_width = static_cast<uint32_t>(k.width);
+    h.depth_height = static_cast<uint32_t>(k.height);
+    h.intrinsic_depth(0, 0) = static_cast<float>(k.fx);
+    h.intrinsic_depth(1, 1) = static_cast<float>(k.fy);
+    h.intrinsic_depth(0, 2) = static_cast<float>(k.cx);
+    h.intrinsic_depth(1, 2) = static_cast<float>(k.cy);
+    std::mt19937_64 rng(colour_seed);
+    std::vector<recon::io::SensFrameData> data(static_cast<size_t>(frames));
+    for (int i = 0; i < frames; ++i) {
+        const Eigen::Isometry3d pose = utto::testing::OrbitPose(i, frames);
+        data[i].depth = ToMillimetres(utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i)));
+        data[i].camera_to_world = pose.matrix().cast<float>();
+        data[i].color_payload.resize(3000 + 17 * static_cast<size_t>(i));
+        for (auto& c : data[i].color_payload) c = static_cast<char>(rng());
+    }
+    recon::io::WriteSens(path, h, data);
+}
+
+pipelines::ReconstructConfig Config(const std::string& in, const std::string& out) {
+    pipelines::ReconstructConfig c;
+    c.input = in;
+    c.out = out;
+    c.evaluate_ground_truth = true;
+    return c;
+}
+
+}  // namespace
+
+TEST(Reconstruct, TumFr1XyzAteWithinOnePointFiveCentimetres) {
+    utto::testing::TempDir tmp;
+    const auto out = tmp.File("out");
+    const auto s = pipelines::RunReconstruct(Config(utto::testing::DataDir() + "/tum_fr1_xyz", out));
+    EXPECT_EQ(s.frames, 37);
+    EXPECT_EQ(s.frames_dropped, 0);
+    ASSERT_TRUE(s.has_ate);
+    EXPECT_LE(s.ate_rmse, 0.015);
+    const auto run = io::ReadJson(out + "/run.json");
+    EXPECT_LE(run["ground_truth"]["ate_rmse_m"].get<double>(), 0.015);
+    EXPECT_EQ(run["setting"], "private");
+    std::ifstream traj(out + "/trajectory.txt");
+    std::string line, first;
+    int lines = 0;
+    while (std::getline(traj, line)) first = lines++ == 0 ? line : first;
+    EXPECT_EQ(lines, 37);
+    EXPECT_EQ(first.rfind("1305031102.160407 ", 0), 0u);
+    const std::string ply = ReadBytes(out + "/mesh.ply");
+    EXPECT_EQ(ply.substr(0, ply.find("end_header")).find("red"), std::string::npos);  // no colour
+    EXPECT_GT(io::ReadPly(out + "/mesh.ply").faces.rows(), 10000);
+}
+
+TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
+    utto::testing::TempDir tmp;
+    const recon::Intrinsics k = utto::testing::KinectLike(320);
+    WriteSyntheticScanNet(tmp.path() / "scene", k, kFrames);
+    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
+    cfg.tracker.tsdf.voxel_size = 0.02;
+    const auto s = pipelines::RunReconstruct(cfg);
+    EXPECT_EQ(s.frames_dropped, 0);
+    ASSERT_TRUE(s.has_ate);
+    EXPECT_LT(s.ate_rmse, 0.01);
+    // The mesh is in the first camera's frame: map it to the world with the first GT pose.
+    const Scene mesh = io::ReadPly(tmp.File("out") + "/mesh.ply");
+    const Eigen::Isometry3d first = utto::testing::OrbitPose(0, kFrames);
+    utto::testing::AnalyticRoom room;
+    std::vector<double> d;
+    for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i)
+        d.push_back(room.Distance(first * mesh.positions.row(i).transpose().cast<double>()));
+    ASSERT_GT(d.size(), 1000u);
+    std::sort(d.begin(), d.end());
+    EXPECT_LT(d[d.size() / 2], 0.005);
+    EXPECT_LT(d[d.size() * 95 / 100], 0.02);
+}
+
+TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {
+    utto::testing::TempDir tmp;
+    const recon::Intrinsics k = utto::testing::KinectLike(160);
+    WriteSyntheticSens(tmp.File("a.sens"), k, 20, 1);
+    WriteSyntheticSens(tmp.File("b.sens"), k, 20, 2);
+    ASSERT_NE(ReadBytes(tmp.File("a.sens")), ReadBytes(tmp.File("b.sens")));
+    auto ca = Config(tmp.File("a.sens"), tmp.File("out_a")), cb = Config(tmp.File("b.sens"), tmp.File("out_b"));
+    ca.tracker.tsdf.voxel_size = cb.tracker.tsdf.voxel_size = 0.02;
+    const auto sa = pipelines::RunReconstruct(ca);
+    const auto sb = pipelines::RunReconstruct(cb);
+    EXPECT_LT(sa.ate_rmse, 0.02);
+    EXPECT_DOUBLE_EQ(sa.ate_rmse, sb.ate_rmse);
+    EXPECT_EQ(ReadBytes(tmp.File("out_a/mesh.ply")), ReadBytes(tmp.File("out_b/mesh.ply")));
+    EXPECT_EQ(ReadBytes(tmp.File("out_a/trajectory.txt")), ReadBytes(tmp.File("out_b/trajectory.txt")));
+    EXPECT_GT(ReadBytes(tmp.File("out_a/mesh.ply")).size(), 1000u);
+}
+
+TEST(Reconstruct, CorruptInputsGiveClearErrorsAndWriteNothing) {
+    utto::testing::TempDir tmp;
+    const recon::Intrinsics k = utto::testing::KinectLike(160);
+    const auto expect_error = [&](const std::string& input, const std::string& needle) {
+        const std::string out = tmp.File("out");
+        try {
+            pipelines::RunReconstruct(Config(input, out));
+            ADD_FAILURE() << "no error for " << input;
+        } catch (const utto::Error& e) {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+        }
+        EXPECT_FALSE(fs::exists(out)) << input;
+        for (const auto& e : fs::directory_iterator(tmp.path()))
+            EXPECT_EQ(e.path().filename().string().find("out"), std::string::npos) << e.path();
+    };
+    // Truncated .sens.
+    WriteSyntheticSens(tmp.File("full.sens"), k, 6, 1);
+    const std::string bytes = ReadBytes(tmp.File("full.sens"));
+    utto::testing::WriteBytes(tmp.File("cut.sens"), bytes.substr(0, bytes.size() * 2 / 3));
+    expect_error(tmp.File("cut.sens"), "truncated");
+    // Missing depth file, wrong bit depth half-way through, missing intrinsics.
+    WriteSyntheticScanNet(tmp.path() / "scene", k, 6);
+    std::ofstream(tmp.path() / "scene" / "depth" / "3.png") << "not a png";
+    expect_error((tmp.path() / "scene").string(), "3.png: depth image: not a PNG file");
+    fs::remove(tmp.path() / "scene" / "depth" / "3.png");
+    fs::remove(tmp.path() / "scene" / "depth" / "2.png");
+    fs::create_directories(tmp.path() / "tum" / "depth");
+    std::ofstream(tmp.path() / "tum" / "depth.txt") << "1.0 depth/1.0.png\n2.0 depth/2.0.png\n";
+    fs::copy(tmp.path() / "scene" / "depth" / "0.png", tmp.path() / "tum" / "depth" / "1.0.png");
+    expect_error((tmp.path() / "tum").string(), "2.0.png: depth image: missing file");
+    fs::remove(tmp.path() / "scene" / "intrinsic" / "intrinsic_depth.txt");
+    expect_error((tmp.path() / "scene").string(), "intrinsics: missing");
+}

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -12,17 +13,31 @@
 namespace utto::recon {
 namespace {
 
+/// The upper triangle of J^T W J (21 values), J^T W r (6), sum r^2 and the count, flat so the
+/// per-pixel update is 27 fused multiply-adds the compiler can vectorise.
 struct NormalEquations {
-    Matrix6d h = Matrix6d::Zero();
-    Vector6d b = Vector6d::Zero();
-    double r2 = 0;
-    int64_t n = 0;
+    std::array<double, 29> v{};
 
     void Add(const NormalEquations& o) {
-        h += o.h;
-        b += o.b;
-        r2 += o.r2;
-        n += o.n;
+        for (size_t i = 0; i < v.size(); ++i) v[i] += o.v[i];
+    }
+    void Accumulate(const float j[6], float r, float w) {
+        size_t k = 0;
+        for (int a = 0; a < 6; ++a) {
+            const double wa = static_cast<double>(w * j[a]);
+            for (int b = a; b < 6; ++b) v[k++] += wa * static_cast<double>(j[b]);
+        }
+        for (int a = 0; a < 6; ++a) v[21 + static_cast<size_t>(a)] += static_cast<double>(w * j[a] * r);
+        v[27] += static_cast<double>(r * r);
+        v[28] += 1.0;
+    }
+    [[nodiscard]] int64_t Count() const { return static_cast<int64_t>(v[28]); }
+    [[nodiscard]] double SumSquares() const { return v[27]; }
+    void Unpack(Matrix6d& h, Vector6d& b) const {
+        size_t k = 0;
+        for (int a = 0; a < 6; ++a)
+            for (int c = a; c < 6; ++c) h(a, c) = h(c, a) = v[k++];
+        for (int a = 0; a < 6; ++a) b(a) = v[21 + static_cast<size_t>(a)];
     }
 };
 
@@ -60,14 +75,10 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     if ((g.r_cur * frame.normals[i]).dot(mn) < g.cos_angle) continue;
                     const float r = mn.dot(diff);
                     const float ar = std::abs(r);
-                    const double wgt = ar <= g.huber ? 1.0 : g.huber / ar;
-                    Vector6d jac;
-                    jac.head<3>() = p.cross(mn).cast<double>();
-                    jac.tail<3>() = mn.cast<double>();
-                    acc.h.selfadjointView<Eigen::Upper>().rankUpdate(jac, wgt);
-                    acc.b += wgt * jac * static_cast<double>(r);
-                    acc.r2 += static_cast<double>(r) * r;
-                    ++acc.n;
+                    const float wgt = ar <= g.huber ? 1.0f : g.huber / ar;
+                    const Eigen::Vector3f pxn = p.cross(mn);
+                    const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
+                    acc.Accumulate(jac, r, wgt);
                 }
             }
             return acc;
@@ -129,9 +140,11 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             NormalEquations eq = Reduce(frame[static_cast<size_t>(level)], model[static_cast<size_t>(level)], g);
             ++summary.iterations;
             last = eq;
-            if (eq.n < 6) break;
-            const Matrix6d hs = eq.h.selfadjointView<Eigen::Upper>();
-            const Vector6d xi = hs.ldlt().solve(-eq.b);
+            if (eq.Count() < 6) break;
+            Matrix6d hs;
+            Vector6d b;
+            eq.Unpack(hs, b);
+            const Vector6d xi = hs.ldlt().solve(-b);
             if (!xi.allFinite()) break;
             pose = Orthonormalised(ExpTwist(xi) * pose);
             if (xi.norm() < config.convergence_step) break;
@@ -140,9 +153,10 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
     int64_t valid = 0;
     for (size_t i = 0; i < frame[0].vertices.size(); ++i) valid += frame[0].Valid(i) ? 1 : 0;
     summary.valid_pixels = valid;
-    summary.inliers = last.n;
-    summary.rmse = last.n > 0 ? std::sqrt(last.r2 / static_cast<double>(last.n)) : 0.0;
-    const bool enough = valid > 0 && static_cast<double>(last.n) >= config.min_inlier_fraction * static_cast<double>(valid);
+    summary.inliers = last.Count();
+    summary.rmse = last.Count() > 0 ? std::sqrt(last.SumSquares() / static_cast<double>(last.Count())) : 0.0;
+    const bool enough =
+        valid > 0 && static_cast<double>(last.Count()) >= config.min_inlier_fraction * static_cast<double>(valid);
     const Eigen::Isometry3d delta = initial.inverse() * pose;
     const bool plausible = delta.translation().norm() < 0.3 && RotationAngle(delta) < 0.5;
     summary.success = enough && plausible;

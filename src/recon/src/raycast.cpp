@@ -84,8 +84,8 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
                 // Ray parametrised by camera depth z: point = o + z * dir (dir has unit z).
                 const Eigen::Vector3f dir = r * Eigen::Vector3f((u - cx) / fx, (v - cy) / fy, 1.0f);
                 const Eigen::Vector3f og = o * inv_vs, dg = dir * inv_vs;
-                float z = std::max(0.05f, d - 2 * tau);
-                const float z_end = d + 2 * tau;
+                float z = std::max(0.05f, d - 1.2f * tau);
+                const float z_end = d + 1.5f * tau;
                 float z_prev = -1, f_prev = 0;
                 bool hit = false;
                 while (z <= z_end) {

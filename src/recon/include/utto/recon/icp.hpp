@@ -12,13 +12,13 @@
 namespace utto::recon {
 
 struct IcpConfig {
-    std::vector<int> iterations = {10, 5, 4};  ///< per pyramid level, finest first
+    std::vector<int> iterations = {6, 4, 3};   ///< per pyramid level, finest first
     double max_distance = 0.10;                ///< association gate (m) at the coarsest level
     double min_distance = 0.03;                ///< association gate (m) at the finest level
     double max_normal_angle_deg = 30.0;        ///< frame/model normal compatibility
     double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
     double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
-    double convergence_step = 1e-6;            ///< stop a level when the update is this small
+    double convergence_step = 1e-5;            ///< stop a level when the update is this small
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

@@ -16,7 +16,7 @@ struct TsdfConfig {
     double voxel_size = 0.01;  ///< metres
     double truncation = 0.0;   ///< metres; 0 = 4 voxels
     float max_weight = 128.0f; ///< running-average cap (keeps the model adaptive)
-    int allocation_stride = 2; ///< pixel stride when allocating blocks (blocks are 8 voxels wide)
+    int allocation_stride = 4; ///< pixel stride when allocating blocks (blocks are 8 voxels wide)
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

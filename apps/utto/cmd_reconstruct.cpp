@@ -63,6 +63,8 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--voxel", c.tracker.tsdf.voxel_size, "TSDF voxel size in metres")->capture_default_str();
     cmd->add_option("--max-depth", c.max_depth, "Ignore depth beyond this (m)")->capture_default_str();
     cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
+    cmd->add_option("--fragment-frames", c.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
+    cmd->add_flag("!--no-fragments", c.use_fragments, "Skip fragments / pose graph / re-integration");
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

@@ -2,6 +2,7 @@
 add_library(utto_recon STATIC
   src/camera.cpp
   src/dense_tracker.cpp
+  src/fragment_registration.cpp
   src/icp.cpp
   src/mesh_cleanup.cpp
   src/mesh_extraction.cpp

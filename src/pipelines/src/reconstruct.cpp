@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "utto/core/error.hpp"
@@ -11,6 +12,7 @@
 #include "utto/io/provenance.hpp"
 #include "utto/recon/io/depth_sequence.hpp"
 #include "utto/recon/io/ground_truth.hpp"
+#include "utto/recon/se3.hpp"
 #include "utto/recon/trajectory_metrics.hpp"
 
 namespace utto::pipelines {
@@ -28,6 +30,12 @@ std::string TumLine(double stamp, const Eigen::Isometry3d& pose) {
     return buf;
 }
 
+nlohmann::json MatrixToJson(const Eigen::Matrix4d& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+    return rows;
+}
+
 }  // namespace
 
 void ReconstructConfig::Validate() const {
@@ -40,6 +48,7 @@ void ReconstructConfig::Validate() const {
     if (end_frame >= 0 && end_frame <= first_frame) throw ConfigError("reconstruct.frames: need a < b");
     tracker.Validate();
     mesh.Validate();
+    fragments.Validate();
 }
 
 std::string ReconstructSummary::BriefReport() const {
@@ -66,9 +75,26 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
 
     // Tracking and fusion see depth and intrinsics only.
     recon::DenseTracker tracker(config.tracker, seq.intrinsics());
+    const int64_t fpf = config.fragments.frames_per_fragment;
+    const bool use_fragments = config.use_fragments && end - first > fpf;
+    recon::TsdfConfig frag_cfg = config.tracker.tsdf;
+    frag_cfg.voxel_size = config.fragments.fragment_voxel;
+    frag_cfg.truncation = 0;
+    std::unique_ptr<recon::TsdfVolume> fragment;
+    std::vector<Scene> fragment_clouds;
+    std::vector<Eigen::Isometry3d> fragment_origins;
+    const auto close_fragment = [&] {
+        if (!fragment) return;
+        recon::MeshSummary ms;
+        recon::MeshCleanupConfig mc;
+        mc.min_component_triangles = 50;
+        fragment_clouds.push_back(recon::ExtractMesh(*fragment, mc, ms));
+        fragment.reset();
+    };
     std::vector<Eigen::Isometry3d> poses;
     std::vector<int64_t> dropped;
-    double t_read = 0, t_track = 0, t_integrate = 0, t_raycast = 0;
+    std::vector<bool> integrated;
+    double t_read = 0, t_track = 0, t_integrate = 0, t_raycast = 0, t_fragments = 0;
     for (int64_t i = first; i < end; ++i) {
         auto t0 = Clock::now();
         const recon::DepthImage depth = seq.LoadDepth(static_cast<size_t>(i));
@@ -78,12 +104,45 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
         t_integrate += r.seconds_integrate;
         t_raycast += r.seconds_raycast;
         poses.push_back(r.pose);
+        integrated.push_back(r.integrated);
         if (!r.integrated) dropped.push_back(i);
+        if (use_fragments) {
+            t0 = Clock::now();
+            if ((i - first) % fpf == 0) {
+                close_fragment();
+                fragment = std::make_unique<recon::TsdfVolume>(frag_cfg);
+                fragment_origins.push_back(r.pose);
+            }
+            if (r.integrated) fragment->Integrate(depth, seq.intrinsics(), fragment_origins.back().inverse() * r.pose);
+            t_fragments += Since(t0);
+        }
         if (progress) progress(i - first + 1, end - first);
+    }
+    double t_registration = 0, t_reintegrate = 0;
+    recon::PoseGraphSummary graph_summary;
+    std::unique_ptr<recon::TsdfVolume> final_volume;
+    if (use_fragments) {
+        auto t0 = Clock::now();
+        close_fragment();
+        t_fragments += Since(t0);
+        t0 = Clock::now();
+        const auto optimised = recon::OptimiseFragmentPoses(fragment_clouds, fragment_origins, config.fragments, graph_summary);
+        for (size_t k = 0; k < poses.size(); ++k) {
+            const size_t f = k / static_cast<size_t>(fpf);
+            poses[k] = recon::Orthonormalised(optimised[f] * fragment_origins[f].inverse() * poses[k]);
+        }
+        t_registration = Since(t0);
+        // Re-integrate the whole sequence with the optimised trajectory into one TSDF.
+        t0 = Clock::now();
+        final_volume = std::make_unique<recon::TsdfVolume>(config.tracker.tsdf);
+        for (int64_t i = first; i < end; ++i)
+            if (integrated[static_cast<size_t>(i - first)])
+                final_volume->Integrate(seq.LoadDepth(static_cast<size_t>(i)), seq.intrinsics(), poses[static_cast<size_t>(i - first)]);
+        t_reintegrate = Since(t0);
     }
     auto t0 = Clock::now();
     recon::MeshSummary mesh_summary;
-    const Scene mesh = recon::ExtractMesh(tracker.volume(), config.mesh, mesh_summary);
+    const Scene mesh = recon::ExtractMesh(final_volume ? *final_volume : tracker.volume(), config.mesh, mesh_summary);
     const double t_mesh = Since(t0);
 
     ReconstructSummary summary;
@@ -91,6 +150,8 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     summary.frames_dropped = static_cast<int64_t>(dropped.size());
     summary.vertices = mesh_summary.vertices;
     summary.triangles = mesh_summary.triangles;
+    summary.fragments = use_fragments ? graph_summary.fragments : 1;
+    summary.loop_closures = graph_summary.loop_edges_kept;
     const double t_loop = t_track + t_integrate + t_raycast;
     summary.fps_track_integrate = t_loop > 0 ? static_cast<double>(summary.frames) / t_loop : 0.0;
 
@@ -119,7 +180,17 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                                {"ate_max_m", e.ate_max},
                                {"rpe_trans_rmse_m", e.rpe_trans_rmse},
                                {"rpe_rot_rmse_deg", e.rpe_rot_rmse_deg},
-                               {"alignment", "SE(3), Umeyama without scale"}};
+                               {"alignment", "SE(3), Umeyama without scale"},
+                               {"alignment_matrix", MatrixToJson(e.alignment.matrix())},
+                               {"mesh_gt_frame", "mesh.ply mapped by alignment_matrix (evaluation only)"}};
+        Scene aligned = mesh;
+        const Eigen::Matrix3f r = e.alignment.linear().cast<float>();
+        const Eigen::Vector3f t = e.alignment.translation().cast<float>();
+        for (Eigen::Index v = 0; v < aligned.positions.rows(); ++v) {
+            aligned.positions.row(v) = (r * aligned.positions.row(v).transpose() + t).transpose();
+            if (aligned.HasNormals()) aligned.normals.row(v) = (r * aligned.normals.row(v).transpose()).transpose();
+        }
+        io::WritePly(out.Path("mesh_gt_frame.ply"), aligned);
         summary.has_ate = e.pairs >= 3;
         summary.ate_rmse = e.ate_rmse;
     }
@@ -154,13 +225,27 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"taubin_iterations", config.mesh.taubin_iterations}};
     doc["frames"] = {{"sequence_total", total}, {"first", first}, {"end", end}, {"used", summary.frames - summary.frames_dropped},
                      {"dropped", dropped}};
-    doc["seconds"] = {{"read_depth", t_read}, {"track", t_track}, {"integrate", t_integrate}, {"raycast", t_raycast},
-                      {"mesh", t_mesh}, {"total", summary.seconds_total}};
+    doc["seconds"] = {{"read_depth", t_read},         {"track", t_track},
+                      {"integrate", t_integrate},     {"raycast", t_raycast},
+                      {"fragments", t_fragments},     {"registration_pose_graph", t_registration},
+                      {"reintegrate", t_reintegrate}, {"mesh", t_mesh},
+                      {"total", summary.seconds_total}};
+    doc["pose_graph"] = {{"used", use_fragments},
+                         {"frames_per_fragment", fpf},
+                         {"fragments", summary.fragments},
+                         {"odometry_edges", graph_summary.odometry_edges},
+                         {"loop_candidates", graph_summary.loop_candidates},
+                         {"loop_edges_kept", graph_summary.loop_edges_kept},
+                         {"fragment_voxel", config.fragments.fragment_voxel},
+                         {"registration_voxel", config.fragments.registration_voxel},
+                         {"icp_distances", config.fragments.icp_distances}};
     doc["fps_track_integrate"] = summary.fps_track_integrate;
     doc["mesh"] = {{"vertices", mesh_summary.vertices}, {"triangles", mesh_summary.triangles},
                    {"components_dropped", mesh_summary.components_dropped},
                    {"triangles_dropped", mesh_summary.triangles_dropped}, {"colour", false}};
-    doc["method"] = "frame-to-model point-to-plane ICP against the ray-cast voxel-hashed TSDF (no fragments / pose graph)";
+    doc["method"] = use_fragments ? "frame-to-model ICP; fragments, FPFH+RANSAC+ICP registration, line-process pose graph, "
+                                    "multi-scale ICP refinement, re-integration"
+                                  : "frame-to-model point-to-plane ICP against the ray-cast TSDF (one fragment)";
     io::WriteJson(out.Path("run.json"), doc);
     out.Commit();
     return summary;

@@ -43,6 +43,8 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estima
         dst.col(static_cast<Eigen::Index>(j)) = reference[idx[j]].translation();
     }
     const Alignment a = UmeyamaAlignment(src, dst, false);
+    e.alignment.linear() = a.rotation;
+    e.alignment.translation() = a.translation;
     double sum2 = 0, sum = 0;
     for (Eigen::Index j = 0; j < src.cols(); ++j) {
         const double d = (a.rotation * src.col(j) + a.translation - dst.col(j)).norm();

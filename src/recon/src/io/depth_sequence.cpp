@@ -106,6 +106,7 @@ DepthFormat DetectDepthFormat(const std::string& path) {
     if (!fs::exists(p)) throw FileError(path, "input", "does not exist");
     if (fs::is_directory(p)) {
         if (fs::exists(p / "depth.txt")) return DepthFormat::kTum;
+        if (fs::exists(p / "scene.json") && fs::exists(p / "intrinsic")) return DepthFormat::kSynthRooms;
         if (fs::exists(p / "intrinsic")) return DepthFormat::kScanNet;
         if (fs::exists(p / "pose") && fs::exists(p / "depth")) return DepthFormat::kSynthRooms;
         if (HasFramePngs(p, ".depth.png")) return DepthFormat::kSevenScenes;

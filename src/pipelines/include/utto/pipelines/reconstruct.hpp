@@ -7,6 +7,7 @@
 #include <string>
 
 #include "utto/recon/dense_tracker.hpp"
+#include "utto/recon/fragment_registration.hpp"
 #include "utto/recon/mesh_extraction.hpp"
 
 namespace utto::pipelines {
@@ -24,6 +25,8 @@ struct ReconstructConfig {
     std::string command_line;
     recon::TrackerConfig tracker;
     recon::MeshCleanupConfig mesh;
+    bool use_fragments = true;  ///< fragments + pose graph + re-integration when > 1 fragment
+    recon::FragmentConfig fragments;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
@@ -35,6 +38,8 @@ struct ReconstructSummary {
     bool has_ate = false;
     double ate_rmse = 0;
     int64_t vertices = 0, triangles = 0;
+    int fragments = 1;
+    int loop_closures = 0;
     /// One line for the terminal.
     [[nodiscard]] std::string BriefReport() const;
 };

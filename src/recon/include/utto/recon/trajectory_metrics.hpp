@@ -22,6 +22,7 @@ struct TrajectoryErrors {
     double ate_mean = 0, ate_max = 0;
     double rpe_trans_rmse = 0;  ///< m, between consecutive evaluated frames
     double rpe_rot_rmse_deg = 0;
+    Eigen::Isometry3d alignment = Eigen::Isometry3d::Identity();  ///< maps the estimate onto the reference
 };
 
 /// ATE after aligning `estimate` to `reference` (rigid, no scale) and RPE over consecutive pairs;

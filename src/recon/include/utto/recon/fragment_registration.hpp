@@ -1,0 +1,47 @@
+#pragma once
+// Geometry-only fragment registration and global pose optimisation (METHOD.md §1.2-1.5):
+// odometry edges between consecutive fragments by multi-scale point-to-plane ICP, loop-closure
+// candidates by FPFH + RANSAC refined by ICP, a pose graph with line processes (Choi et al. 2015,
+// Open3D GlobalOptimization) that prunes false loops, then a multi-scale ICP refinement pass.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "utto/core/types.hpp"
+
+namespace utto::recon {
+
+struct FragmentConfig {
+    int frames_per_fragment = 100;         ///< frames per fragment (submap)
+    double fragment_voxel = 0.02;          ///< TSDF voxel of the fragment maps (m)
+    double registration_voxel = 0.05;      ///< point cloud downsampling for FPFH / RANSAC (m)
+    std::vector<double> icp_distances = {0.08, 0.04, 0.02};  ///< multi-scale ICP gates, coarse to fine
+    double loop_min_fitness = 0.3;         ///< ICP inlier fraction a loop closure needs
+    int ransac_iterations = 100000;
+    double ransac_confidence = 0.999;
+    double edge_prune_threshold = 0.25;    ///< line-process weight under which a loop is pruned
+    double preference_loop_closure = 5.0;  ///< Open3D's default for fragment registration
+    int seed = 1;                          ///< RANSAC sampling seed
+
+    /// Throws ConfigError naming the field and bound.
+    void Validate() const;
+};
+
+struct PoseGraphSummary {
+    int fragments = 0;
+    int odometry_edges = 0;
+    int loop_candidates = 0;   ///< non-adjacent pairs RANSAC + ICP accepted
+    int loop_edges_kept = 0;   ///< after line-process pruning
+    std::string message;
+    /// "3 fragments, 2 odometry edges, 1/1 loop closures kept".
+    [[nodiscard]] std::string BriefReport() const;
+};
+
+/// Optimises world-from-fragment poses. `clouds` are fragment surfaces (positions + normals) in
+/// fragment coordinates; `initial` are the poses from frame-to-model tracking.
+std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& clouds,
+                                                     const std::vector<Eigen::Isometry3d>& initial,
+                                                     const FragmentConfig& config, PoseGraphSummary& summary);
+
+}  // namespace utto::recon

@@ -1,0 +1,171 @@
+#include "utto/recon/fragment_registration.hpp"
+
+#include <open3d/geometry/KDTreeSearchParam.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/CorrespondenceChecker.h>
+#include <open3d/pipelines/registration/Feature.h>
+#include <open3d/pipelines/registration/GlobalOptimization.h>
+#include <open3d/pipelines/registration/PoseGraph.h>
+#include <open3d/pipelines/registration/Registration.h>
+#include <open3d/pipelines/registration/TransformationEstimation.h>
+#include <open3d/utility/Logging.h>
+#include <open3d/utility/Random.h>
+
+#include <sstream>
+
+#include "utto/core/error.hpp"
+
+namespace utto::recon {
+
+namespace o3g = open3d::geometry;
+namespace o3r = open3d::pipelines::registration;
+
+namespace {
+
+struct Prepared {
+    std::shared_ptr<o3g::PointCloud> fine;    ///< for ICP
+    std::shared_ptr<o3g::PointCloud> coarse;  ///< for FPFH + RANSAC
+    std::shared_ptr<o3r::Feature> fpfh;
+};
+
+Prepared Prepare(const Scene& s, const FragmentConfig& cfg) {
+    o3g::PointCloud pc;
+    pc.points_.reserve(static_cast<size_t>(s.positions.rows()));
+    for (Eigen::Index i = 0; i < s.positions.rows(); ++i) {
+        pc.points_.push_back(s.positions.row(i).transpose().cast<double>());
+        if (s.HasNormals()) pc.normals_.push_back(s.normals.row(i).transpose().cast<double>());
+    }
+    if (!pc.HasNormals()) pc.EstimateNormals(o3g::KDTreeSearchParamHybrid(cfg.registration_voxel, 30));
+    Prepared p;
+    p.fine = pc.VoxelDownSample(cfg.icp_distances.back() * 0.5);
+    p.fine->NormalizeNormals();
+    p.coarse = pc.VoxelDownSample(cfg.registration_voxel);
+    p.coarse->NormalizeNormals();
+    p.fpfh = o3r::ComputeFPFHFeature(*p.coarse, o3g::KDTreeSearchParamHybrid(cfg.registration_voxel * 5, 100));
+    return p;
+}
+
+/// Multi-scale point-to-plane ICP of source onto target from `init`; returns the finest result.
+o3r::RegistrationResult MultiScaleIcp(const Prepared& src, const Prepared& dst, const Eigen::Matrix4d& init,
+                                      const FragmentConfig& cfg) {
+    Eigen::Matrix4d t = init;
+    o3r::RegistrationResult result(t);
+    for (double d : cfg.icp_distances) {
+        result = o3r::RegistrationICP(*src.fine, *dst.fine, d, t, o3r::TransformationEstimationPointToPlane(),
+                                      o3r::ICPConvergenceCriteria(1e-6, 1e-6, 30));
+        t = result.transformation_;
+    }
+    return result;
+}
+
+struct Edge {
+    int source, target;
+    Eigen::Matrix4d transformation;
+    bool uncertain;
+};
+
+o3r::PoseGraph BuildGraph(const std::vector<Prepared>& prepared, const std::vector<Eigen::Isometry3d>& poses,
+                          const std::vector<Edge>& edges, const FragmentConfig& cfg) {
+    o3r::PoseGraph graph;
+    for (const auto& p : poses) graph.nodes_.emplace_back(p.matrix());
+    for (const Edge& e : edges) {
+        const Eigen::Matrix6d info = o3r::GetInformationMatrixFromPointClouds(
+            *prepared[static_cast<size_t>(e.source)].fine, *prepared[static_cast<size_t>(e.target)].fine,
+            cfg.icp_distances.back(), e.transformation);
+        graph.edges_.emplace_back(e.source, e.target, e.transformation, info, e.uncertain, 1.0);
+    }
+    return graph;
+}
+
+void Optimise(o3r::PoseGraph& graph, const FragmentConfig& cfg) {
+    o3r::GlobalOptimization(graph, o3r::GlobalOptimizationLevenbergMarquardt(),
+                            o3r::GlobalOptimizationConvergenceCriteria(),
+                            o3r::GlobalOptimizationOption(cfg.icp_distances.back(), cfg.edge_prune_threshold,
+                                                          cfg.preference_loop_closure, 0));
+}
+
+}  // namespace
+
+void FragmentConfig::Validate() const {
+    if (frames_per_fragment < 2)
+        throw ConfigError("fragments.frames_per_fragment = " + std::to_string(frames_per_fragment) + ": must be >= 2");
+    if (!(fragment_voxel > 0)) throw ConfigError("fragments.fragment_voxel: must be > 0");
+    if (!(registration_voxel > 0)) throw ConfigError("fragments.registration_voxel: must be > 0");
+    if (icp_distances.empty()) throw ConfigError("fragments.icp_distances: must name at least one scale");
+    for (double d : icp_distances)
+        if (!(d > 0)) throw ConfigError("fragments.icp_distances: every distance must be > 0");
+    if (loop_min_fitness < 0 || loop_min_fitness > 1) throw ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
+    if (ransac_iterations < 1) throw ConfigError("fragments.ransac_iterations: must be >= 1");
+}
+
+std::string PoseGraphSummary::BriefReport() const {
+    std::ostringstream s;
+    s << fragments << " fragments, " << odometry_edges << " odometry edges, " << loop_edges_kept << "/" << loop_candidates
+      << " loop closures kept";
+    if (!message.empty()) s << " (" << message << ")";
+    return s.str();
+}
+
+std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& clouds,
+                                                     const std::vector<Eigen::Isometry3d>& initial,
+                                                     const FragmentConfig& config, PoseGraphSummary& summary) {
+    config.Validate();
+    summary = PoseGraphSummary{};
+    summary.fragments = static_cast<int>(clouds.size());
+    if (clouds.size() != initial.size()) throw Error("OptimiseFragmentPoses: clouds and poses differ in number");
+    if (clouds.size() < 2) return initial;
+    open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
+    open3d::utility::random::Seed(config.seed);
+    std::vector<Prepared> prepared;
+    for (const Scene& s : clouds) prepared.push_back(Prepare(s, config));
+    const int n = static_cast<int>(clouds.size());
+
+    std::vector<Edge> edges;
+    for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+            const auto& src = prepared[static_cast<size_t>(i)];
+            const auto& dst = prepared[static_cast<size_t>(j)];
+            if (src.fine->points_.size() < 100 || dst.fine->points_.size() < 100) continue;
+            // Maps points of fragment i into fragment j: T = pose_j^-1 pose_i (Open3D's convention).
+            const Eigen::Matrix4d odo = (initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix();
+            if (j == i + 1) {
+                const auto r = MultiScaleIcp(src, dst, odo, config);
+                edges.push_back({i, j, r.fitness_ > 0.05 ? Eigen::Matrix4d(r.transformation_) : odo, false});
+                ++summary.odometry_edges;
+                continue;
+            }
+            o3r::CorrespondenceCheckerBasedOnEdgeLength length_check(0.9);
+            o3r::CorrespondenceCheckerBasedOnDistance distance_check(config.registration_voxel * 1.5);
+            const auto coarse = o3r::RegistrationRANSACBasedOnFeatureMatching(
+                *src.coarse, *dst.coarse, *src.fpfh, *dst.fpfh, true, config.registration_voxel * 1.5,
+                o3r::TransformationEstimationPointToPoint(false), 3, {length_check, distance_check},
+                o3r::RANSACConvergenceCriteria(config.ransac_iterations, config.ransac_confidence));
+            if (coarse.fitness_ <= 0) continue;
+            const auto fine = MultiScaleIcp(src, dst, coarse.transformation_, config);
+            if (fine.fitness_ < config.loop_min_fitness) continue;
+            edges.push_back({i, j, Eigen::Matrix4d(fine.transformation_), true});
+            ++summary.loop_candidates;
+        }
+    }
+    std::vector<Eigen::Isometry3d> poses = initial;
+    o3r::PoseGraph graph = BuildGraph(prepared, poses, edges, config);
+    Optimise(graph, config);
+    for (int i = 0; i < n; ++i) poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
+
+    // Refinement: re-register every surviving edge from the optimised poses, optimise again.
+    std::vector<Edge> refined;
+    for (const auto& e : graph.edges_) {
+        const Eigen::Matrix4d init =
+            (poses[static_cast<size_t>(e.target_node_id_)].inverse() * poses[static_cast<size_t>(e.source_node_id_)]).matrix();
+        const auto r = MultiScaleIcp(prepared[static_cast<size_t>(e.source_node_id_)],
+                                     prepared[static_cast<size_t>(e.target_node_id_)], init, config);
+        refined.push_back({e.source_node_id_, e.target_node_id_, r.fitness_ > 0.05 ? Eigen::Matrix4d(r.transformation_) : init, e.uncertain_});
+    }
+    graph = BuildGraph(prepared, poses, refined, config);
+    Optimise(graph, config);
+    for (const auto& e : graph.edges_) summary.loop_edges_kept += e.uncertain_ ? 1 : 0;
+    for (int i = 0; i < n; ++i) poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
+    return poses;
+}
+
+}  // namespace utto::recon

@@ -65,6 +65,7 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
     cmd->add_option("--fragment-frames", c.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
     cmd->add_flag("!--no-fragments", c.use_fragments, "Skip fragments / pose graph / re-integration");
+    cmd->add_flag("!--no-constant-velocity", c.tracker.constant_velocity, "Predict each pose from the last one only");
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

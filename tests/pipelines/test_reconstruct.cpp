@@ -107,8 +107,10 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     WriteSyntheticScanNet(tmp.path() / "scene", k, kFrames);
     auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
     cfg.tracker.tsdf.voxel_size = 0.02;
+    cfg.fragments.frames_per_fragment = 15;  // 3 fragments: exercises registration + pose graph
     const auto s = pipelines::RunReconstruct(cfg);
     EXPECT_EQ(s.frames_dropped, 0);
+    EXPECT_EQ(s.fragments, 3);
     ASSERT_TRUE(s.has_ate);
     EXPECT_LT(s.ate_rmse, 0.01);
     // The mesh is in the first camera's frame: map it to the world with the first GT pose.

@@ -99,6 +99,7 @@ void IcpConfig::Validate() const {
         throw ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
         throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
+    if (!(damping >= 0)) throw ConfigError("icp.damping: must be >= 0");
     if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
     if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
 }
@@ -144,6 +145,9 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             Matrix6d hs;
             Vector6d b;
             eq.Unpack(hs, b);
+            // Levenberg damping relative to the mean curvature: directions the geometry does not
+            // constrain (a single wall, a corridor) keep the prediction instead of sliding.
+            hs.diagonal().array() += config.damping * hs.trace() / 6.0;
             const Vector6d xi = hs.ldlt().solve(-b);
             if (!xi.allFinite()) break;
             pose = Orthonormalised(ExpTwist(xi) * pose);

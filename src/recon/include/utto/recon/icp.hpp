@@ -18,6 +18,7 @@ struct IcpConfig {
     double max_normal_angle_deg = 30.0;        ///< frame/model normal compatibility
     double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
     double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
+    double damping = 0.0;                      ///< Levenberg term, relative to trace(J^T J) / 6
     double convergence_step = 1e-5;            ///< stop a level when the update is this small
 
     /// Throws ConfigError naming the field and bound.

@@ -37,7 +37,7 @@ Prepared Prepare(const Scene& s, const FragmentConfig& cfg) {
     }
     if (!pc.HasNormals()) pc.EstimateNormals(o3g::KDTreeSearchParamHybrid(cfg.registration_voxel, 30));
     Prepared p;
-    p.fine = pc.VoxelDownSample(cfg.icp_distances.back() * 0.5);
+    p.fine = pc.VoxelDownSample(cfg.icp_distances.back());
     p.fine->NormalizeNormals();
     p.coarse = pc.VoxelDownSample(cfg.registration_voxel);
     p.coarse->NormalizeNormals();
@@ -52,7 +52,7 @@ o3r::RegistrationResult MultiScaleIcp(const Prepared& src, const Prepared& dst, 
     o3r::RegistrationResult result(t);
     for (double d : cfg.icp_distances) {
         result = o3r::RegistrationICP(*src.fine, *dst.fine, d, t, o3r::TransformationEstimationPointToPlane(),
-                                      o3r::ICPConvergenceCriteria(1e-6, 1e-6, 30));
+                                      o3r::ICPConvergenceCriteria(1e-6, 1e-6, 20));
         t = result.transformation_;
     }
     return result;

@@ -33,6 +33,7 @@ DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrin
 std::vector<DepthImage> DenseTracker::TrackingDepthPyramid(const DepthImage& depth) const {
     DepthImage d = depth;
     for (int l = 0; l < base_level_; ++l) d = DownsampleDepth(d);
+    if (config_.bilateral_radius > 0) d = BilateralFilterDepth(d, config_.bilateral_radius);
     std::vector<DepthImage> pyramid{std::move(d)};
     for (size_t l = 1; l < config_.icp.iterations.size(); ++l) pyramid.push_back(DownsampleDepth(pyramid.back()));
     return pyramid;

@@ -30,6 +30,39 @@ DepthImage DownsampleDepth(const DepthImage& depth, float max_diff) {
     return out;
 }
 
+DepthImage BilateralFilterDepth(const DepthImage& depth, int radius, float sigma_px, float sigma_depth) {
+    DepthImage out = depth;
+    const float inv_s = -0.5f / (sigma_px * sigma_px), inv_d = -0.5f / (sigma_depth * sigma_depth);
+    std::vector<float> spatial(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
+    for (int dy = -radius; dy <= radius; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx)
+            spatial[static_cast<size_t>((dy + radius) * (2 * radius + 1) + dx + radius)] =
+                std::exp(static_cast<float>(dx * dx + dy * dy) * inv_s);
+    tbb::parallel_for(0, depth.height, [&](int y) {
+        for (int x = 0; x < depth.width; ++x) {
+            const float c = depth.At(x, y);
+            if (c <= 0) continue;
+            float sum = 0, wsum = 0;
+            for (int dy = -radius; dy <= radius; ++dy) {
+                const int yy = y + dy;
+                if (yy < 0 || yy >= depth.height) continue;
+                for (int dx = -radius; dx <= radius; ++dx) {
+                    const int xx = x + dx;
+                    if (xx < 0 || xx >= depth.width) continue;
+                    const float d = depth.At(xx, yy);
+                    if (d <= 0) continue;
+                    const float w = spatial[static_cast<size_t>((dy + radius) * (2 * radius + 1) + dx + radius)] *
+                                    std::exp((d - c) * (d - c) * inv_d);
+                    sum += w * d;
+                    wsum += w;
+                }
+            }
+            out.depth[static_cast<size_t>(y) * depth.width + x] = sum / wsum;
+        }
+    });
+    return out;
+}
+
 void ComputeNormals(SurfaceMap& map, const Eigen::Vector3f& eye) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const int w = map.width, h = map.height;

@@ -22,6 +22,10 @@ struct SurfaceMap {
 /// within `max_diff` metres of the block's first valid pixel (keeps edges sharp).
 DepthImage DownsampleDepth(const DepthImage& depth, float max_diff = 0.03f);
 
+/// Edge-preserving smoothing of a depth image (KinectFusion's bilateral filter): Gaussian in the
+/// image plane (sigma_px) times Gaussian in depth (sigma_depth, metres); invalid pixels stay invalid.
+DepthImage BilateralFilterDepth(const DepthImage& depth, int radius = 2, float sigma_px = 1.5f, float sigma_depth = 0.03f);
+
 /// Back-projects a depth image to camera-frame vertices and estimates normals from the
 /// neighbouring vertices (central differences), oriented towards the camera.
 SurfaceMap DepthToSurface(const DepthImage& depth, const Intrinsics& k);

@@ -20,7 +20,7 @@ struct TrackerConfig {
     IcpConfig icp;
     int max_tracking_width = 320;  ///< tracking runs on the first pyramid level this narrow
     bool constant_velocity = true; ///< predict each pose from the last two (else: last pose)
-    int bilateral_radius = 2;      ///< bilateral filter on the tracking depth; 0 = off
+    int bilateral_radius = 0;      ///< bilateral filter on the tracking depth (e.g. 2); 0 = off
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

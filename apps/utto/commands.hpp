@@ -19,5 +19,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global);
 void RegisterEval(CLI::App& app, const GlobalOptions& global);
 void RegisterRun(CLI::App& app, const GlobalOptions& global);
 void RegisterTable(CLI::App& app, const GlobalOptions& global);
+void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
+void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -10,10 +10,12 @@ add_library(utto_pipelines STATIC
   src/run_split.cpp
   src/split_results.cpp
   src/table.cpp
+  src/eval_recon.cpp
+  src/reconstruct.cpp
   src/threading.cpp
   src/tta_plan.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
-target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_io utto_core
-                      TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
+target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io
+                      utto_recon utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
 utto_configure_target(utto_pipelines)

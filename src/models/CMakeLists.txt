@@ -14,6 +14,7 @@ add_library(utto_models STATIC
   src/backbone.cpp
   src/command_backbone.cpp
   src/colormap.cpp
+  src/builtin_image_encoder.cpp
   src/model_factories.cpp
   src/torch_models.cpp
 )

@@ -7,6 +7,8 @@ add_library(utto_pipelines STATIC
   src/evaluate.cpp
   src/methods.cpp
   src/metrics_json.cpp
+  src/phi.cpp
+  src/phi_run.cpp
   src/run_split.cpp
   src/split_results.cpp
   src/table.cpp

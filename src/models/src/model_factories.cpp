@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "utto/core/error.hpp"
+#include "utto/models/builtin_image_encoder.hpp"
 #include "utto/models/image_encoder.hpp"
 #include "utto/models/table_text_encoder.hpp"
 #include "utto/models/text_encoder.hpp"
@@ -63,8 +64,8 @@ std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec,
     const Spec s = ParseSpec(spec);
     if (s.scheme == "torchscript" && !s.first.empty() && s.second.empty())
         return MakeTorchScriptImageEncoder(s.first, options.threads);
-    // "builtin": the built-in dense descriptor joins here together with the rendering code.
-    throw ConfigError("image encoder = '" + spec + "': expected torchscript:MODEL.pt");
+    if (s.scheme == "builtin" && s.first.empty()) return std::make_unique<BuiltinImageEncoder>();
+    throw ConfigError("image encoder = '" + spec + "': expected builtin or torchscript:MODEL.pt");
 }
 
 }  // namespace utto::models

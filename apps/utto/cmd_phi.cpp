@@ -1,0 +1,36 @@
+// utto phi: per-vertex image features of a scene (colourised depth renderings, METHOD.md §2.3).
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "utto/pipelines/phi_run.hpp"
+
+namespace utto::app {
+
+void RegisterPhi(CLI::App& app, const GlobalOptions& global) {
+    auto config = std::make_shared<pipelines::PhiConfig>();
+    CLI::App* cmd = app.add_subcommand(
+        "phi", "Per-vertex image features (V x e .npy) from R depth renderings, for refine --phi");
+    cmd->add_option("--scene", config->scene, "Scene PLY (mesh, or point cloud without faces)")
+        ->required();
+    cmd->add_option("--out", config->out, "Output .npy (float32, V x e); run record in OUT.json")
+        ->required();
+    cmd->add_option("--views", config->phi.views, "Number of renderings R")->capture_default_str();
+    cmd->add_option("--image-encoder", config->image_encoder, "builtin | torchscript:MODEL.pt")
+        ->capture_default_str();
+    cmd->add_option("--width", config->phi.width, "Rendering width (px)")->capture_default_str();
+    cmd->add_option("--height", config->phi.height, "Rendering height (px)")->capture_default_str();
+    cmd->callback([config, &global, cmd] {
+        config->threads = global.threads;
+        config->command_line = "utto phi";
+        for (const auto* opt : cmd->get_options()) {
+            if (opt->count() > 0 && !opt->get_lnames().empty()) {
+                config->command_line +=
+                    " --" + opt->get_lnames().front() + " '" + opt->as<std::string>() + "'";
+            }
+        }
+        const pipelines::PhiRunSummary s = pipelines::RunPhi(*config);
+        if (!global.quiet) spdlog::info("{}", s.BriefReport(config->out));
+    });
+}
+
+}  // namespace utto::app

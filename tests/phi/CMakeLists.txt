@@ -1,0 +1,3 @@
+utto_add_test(test_builtin_image_encoder SOURCES test_builtin_image_encoder.cpp LIBS utto_models)
+utto_add_test(test_phi SOURCES test_phi.cpp LIBS utto_pipelines utto_synth)
+utto_add_test(test_phi_room SOURCES test_phi_room.cpp LIBS utto_pipelines utto_synth)

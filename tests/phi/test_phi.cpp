@@ -156,7 +156,7 @@ TEST(Phi, OptionsValidate) {
 }
 
 TEST(Phi, RunWritesNpyAndRecord) {
-    TempDir dir;
+    utto::testing::TempDir dir;
     io::WritePly(dir.File("room.ply"), BoxRoom());
     pipelines::PhiConfig c;
     c.scene = dir.File("room.ply");

@@ -24,7 +24,7 @@ const synth::Room& RoomWithChairs() {
             o.seed = seed;
             synth::Room r = synth::GenerateRoom(o);
             for (double l : r.mesh.scalars.at("label"))
-                if (static_cast<int>(l) == synth::kChair) return r;
+                if (static_cast<int>(l) == synth::nyu40::kChair) return r;
         }
     }();
     return room;
@@ -70,8 +70,8 @@ TEST(PhiRoom, SameWallIsCloserThanWallAndChair) {
     std::vector<int64_t> walls, chairs;
     for (int64_t i = 0; i < mesh.NumVertices(); ++i) {
         if (phi.row(i).norm() == 0.0f) continue;
-        if (static_cast<int>(label[i]) == synth::kWall) walls.push_back(i);
-        if (static_cast<int>(label[i]) == synth::kChair) chairs.push_back(i);
+        if (static_cast<int>(label[i]) == synth::nyu40::kWall) walls.push_back(i);
+        if (static_cast<int>(label[i]) == synth::nyu40::kChair) chairs.push_back(i);
     }
     ASSERT_GT(walls.size(), 100u);
     ASSERT_GT(chairs.size(), 20u);

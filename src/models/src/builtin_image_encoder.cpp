@@ -96,7 +96,7 @@ Integrals BuildIntegrals(const RgbImage& image) {
 }
 
 /// The 13 descriptor dims of the window rows [r0, r1), columns [c0, c1).
-void Describe(const Integrals& in, int r0, int r1, int c0, int c1, float* out) {
+void WindowDescriptor(const Integrals& in, int r0, int r1, int c0, int c1, float* out) {
     const double n = static_cast<double>(r1 - r0) * (c1 - c0);
     double var = 0.0;
     for (int ch = 0; ch < 3; ++ch) {
@@ -146,10 +146,10 @@ PatchFeatures BuiltinImageEncoder::Encode(const RgbImage& image) const {
                 const int c0 = static_cast<int>((static_cast<int64_t>(j) * image.width + out.grid_w - 1) / out.grid_w);
                 const int c1 = static_cast<int>((static_cast<int64_t>(j + 1) * image.width + out.grid_w - 1) / out.grid_w);
                 float* f = out.features.row(static_cast<int64_t>(i) * out.grid_w + j).data();
-                Describe(in, r0, r1, c0, c1, f);
+                WindowDescriptor(in, r0, r1, c0, c1, f);
                 const int hr = (r1 - r0 + 1) / 2;
                 const int hc = (c1 - c0 + 1) / 2;
-                Describe(in, std::max(0, r0 - hr), std::min(image.height, r1 + hr),
+                WindowDescriptor(in, std::max(0, r0 - hr), std::min(image.height, r1 + hr),
                          std::max(0, c0 - hc), std::min(image.width, c1 + hc), f + kPerScale);
                 Eigen::Map<Eigen::VectorXf> v(f, kBuiltinImageFeatureDim);
                 const float norm = v.norm();

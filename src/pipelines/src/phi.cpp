@@ -100,7 +100,10 @@ synth::PinholeIntrinsics PhiOptions::Intrinsics() const {
     return k;
 }
 
-std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions& o) {
+namespace {
+
+std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o,
+                                         const synth::DepthRenderer* renderer) {
     o.Validate();
     if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
     const Eigen::Vector3f lo = scene.positions.colwise().minCoeff();
@@ -110,8 +113,6 @@ std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions
                                  std::clamp(lo.z() + o.height_m, double(lo.z()), double(hi.z())));
     const double radius = o.ring_fraction * 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
     const KdTree tree(scene.positions.data(), scene.NumVertices(), 3);
-    std::unique_ptr<synth::DepthRenderer> renderer;
-    if (scene.HasFaces()) renderer = std::make_unique<synth::DepthRenderer>(scene);
     auto clear_of_geometry = [&](const Eigen::Vector3d& p) {
         const Eigen::Vector3f q = p.cast<float>();
         int32_t idx;
@@ -144,6 +145,8 @@ std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions
     return poses;
 }
 
+}  // namespace
+
 std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o, const Eigen::Isometry3d& pose,
                                   double splat_radius_m) {
     o.Validate();
@@ -152,8 +155,10 @@ std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o, const
     return renderer.Render(pose, o.Intrinsics(), o.max_depth_m).depth;
 }
 
-PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::ImageEncoder& encoder,
-                                         const PhiOptions& o, const std::vector<Eigen::Isometry3d>& poses) {
+namespace {
+
+PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
+                  const std::vector<Eigen::Isometry3d>& poses, const synth::DepthRenderer* renderer) {
     o.Validate();
     const int64_t n = scene.NumVertices();
     if (n == 0) throw Error("phi: the scene has no vertices");
@@ -165,8 +170,7 @@ PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::Image
     auto t = Clock::now();
     std::vector<std::vector<float>> depth(static_cast<size_t>(views));
     if (scene.HasFaces()) {
-        const synth::DepthRenderer renderer(scene);
-        for (int v = 0; v < views; ++v) depth[v] = renderer.Render(poses[v], k, o.max_depth_m).depth;
+        for (int v = 0; v < views; ++v) depth[v] = renderer->Render(poses[v], k, o.max_depth_m).depth;
     } else {
         result.splat_radius_m = o.splat_radius_m;
         if (result.splat_radius_m == 0.0) {
@@ -245,8 +249,33 @@ PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::Image
     return result;
 }
 
+}  // namespace
+
+std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions& o) {
+    o.Validate();
+    if (!scene.HasFaces()) return PlanViews(scene, o, nullptr);
+    const synth::DepthRenderer renderer(scene);
+    return PlanViews(scene, o, &renderer);
+}
+
+PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::ImageEncoder& encoder,
+                                         const PhiOptions& o, const std::vector<Eigen::Isometry3d>& poses) {
+    o.Validate();
+    if (!scene.HasFaces()) return Compute(scene, encoder, o, poses, nullptr);
+    const synth::DepthRenderer renderer(scene);
+    return Compute(scene, encoder, o, poses, &renderer);
+}
+
 PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o) {
-    return ComputeVertexFeaturesFromViews(scene, encoder, o, PlanPhiViews(scene, o));
+    o.Validate();
+    if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
+    if (!scene.HasFaces()) return Compute(scene, encoder, o, PlanViews(scene, o, nullptr), nullptr);
+    const auto t = Clock::now();
+    const synth::DepthRenderer renderer(scene);
+    const double build = Since(t);
+    PhiResult r = Compute(scene, encoder, o, PlanViews(scene, o, &renderer), &renderer);
+    r.render_seconds += build;  // the Embree scene build counts as rendering
+    return r;
 }
 
 }  // namespace utto::pipelines

@@ -56,7 +56,9 @@ Eigen::Isometry3d LookAlongX() {
 }
 
 /// Checks visibility on the wall x = 3 against the panel's analytic shadow, with a margin.
-void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_t percent) {
+/// `edge` skips wall vertices that close to floor or ceiling (point discs of the floor cover them).
+void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_t percent,
+                 double edge) {
     int64_t shadow = 0, shadow_seen = 0, lit = 0, lit_seen = 0, panel = 0, panel_seen = 0;
     const std::vector<double>& inst = scene.scalars.at("instance");
     for (int64_t i = 0; i < scene.NumVertices(); ++i) {
@@ -68,6 +70,7 @@ void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_
             continue;
         }
         if (std::abs(p.x() - 3.0f) > 1e-4f || std::abs(p.y()) > 2.7f) continue;
+        if (p.z() < edge || p.z() > 3.0 - edge) continue;
         // The ray from (0, 0, 1.4) to (3, y, z) crosses x = 1.5 at (y / 2, 1.4 + (z - 1.4) / 2).
         const double y = p.y() / 2.0, z = 1.4 + (p.z() - 1.4) / 2.0;
         const double inside = std::min({0.5 - std::abs(y), z - 1.0, 1.8 - z});  // > 0: occluded
@@ -90,7 +93,7 @@ TEST(Phi, MeshVisibilityMatchesTheOccludersShadow) {
     const Scene scene = BoxRoom();
     const PatchIndexEncoder enc;
     const auto r = pipelines::ComputeVertexFeaturesFromViews(scene, enc, PhiOptions{}, {LookAlongX()});
-    CheckShadow(scene, r.phi, 0.1, 99);
+    CheckShadow(scene, r.phi, 0.1, 99, 0.0);
 }
 
 TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
@@ -100,7 +103,7 @@ TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
     const auto r = pipelines::ComputeVertexFeaturesFromViews(points, enc, PhiOptions{}, {LookAlongX()});
     EXPECT_GT(r.splat_radius_m, 0.02);
     EXPECT_LT(r.splat_radius_m, 0.11);
-    CheckShadow(points, r.phi, 0.5, 95);  // discs widen the shadow by about their radius
+    CheckShadow(points, r.phi, 0.5, 99, 0.15);  // discs widen the shadow by about their radius
 }
 
 TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {

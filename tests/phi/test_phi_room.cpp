@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <random>
 
 #include "utto/models/builtin_image_encoder.hpp"
@@ -48,6 +49,16 @@ TEST(PhiRoom, MostVerticesAreSeenWithTwelveViews) {
                 static_cast<unsigned long long>(RoomWithChairs().seed), static_cast<long long>(n),
                 100.0 * fraction);
     EXPECT_EQ(nonzero, r.seen_vertices);
+    std::map<int, std::pair<int64_t, int64_t>> per_label;  // label -> (seen, all)
+    const auto& label = RoomWithChairs().mesh.scalars.at("label");
+    for (int64_t i = 0; i < n; ++i) {
+        auto& [seen, all] = per_label[static_cast<int>(label[i])];
+        seen += r.phi.row(i).norm() > 0.0f;
+        ++all;
+    }
+    for (const auto& [l, c] : per_label)
+        std::printf("  label %d: %lld of %lld seen\n", l, static_cast<long long>(c.first),
+                    static_cast<long long>(c.second));
     EXPECT_GT(fraction, 0.8);
 }
 

@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     const synth::Room& room = Room150k();
     benchmark::AddCustomContext("scene", "synth seed 7, max_edge_m tuned to >= 150k vertices: " +
-                                             std::to_string(room.mesh.NumVertices()) + " vertices, " +
+                                             std::to_string(room.mesh.NumVertices()) +
+                                             " vertices, " +
                                              std::to_string(room.mesh.faces.rows()) + " triangles");
     benchmark::AddCustomContext("phi", "R = 12 views, 320x240, hfov 90, builtin encoder (e = 26)");
     std::ifstream load("/proc/loadavg");

@@ -42,7 +42,8 @@ TEST(BuiltinImageEncoder, ShapeAndUnitRows) {
     EXPECT_EQ(f.grid_w, 20);
     EXPECT_EQ(f.features.rows(), 300);
     EXPECT_EQ(f.features.cols(), utto::models::kBuiltinImageFeatureDim);
-    for (int64_t i = 0; i < f.features.rows(); ++i) EXPECT_NEAR(f.features.row(i).norm(), 1.0f, 1e-5f);
+    for (int64_t i = 0; i < f.features.rows(); ++i)
+        EXPECT_NEAR(f.features.row(i).norm(), 1.0f, 1e-5f);
     RgbImage black = Ramp(64, 64);
     std::fill(black.rgb.begin(), black.rgb.end(), 0.0f);
     EXPECT_EQ(enc.Encode(black).features.norm(), 0.0f);  // no depth anywhere: zero descriptors
@@ -68,9 +69,9 @@ std::vector<float> DepthImage(int h, int w, int kind) {
     std::vector<float> d(static_cast<size_t>(h) * w);
     for (int r = 0; r < h; ++r)
         for (int c = 0; c < w; ++c) {
-            float z = 3.0f;                                     // 0: flat wall facing the camera
-            if (kind == 1) z = 1.0f + 4.0f * r / h;             // 1: slanted floor
-            if (kind == 2) z = (c % 32 < 16) ? 1.5f : 3.5f;     // 2: depth steps (furniture edges)
+            float z = 3.0f;                                  // 0: flat wall facing the camera
+            if (kind == 1) z = 1.0f + 4.0f * r / h;          // 1: slanted floor
+            if (kind == 2) z = (c % 32 < 16) ? 1.5f : 3.5f;  // 2: depth steps (furniture edges)
             d[static_cast<size_t>(r) * w + c] = z;
         }
     return d;

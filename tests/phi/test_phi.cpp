@@ -92,7 +92,8 @@ void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_
 TEST(Phi, MeshVisibilityMatchesTheOccludersShadow) {
     const Scene scene = BoxRoom();
     const PatchIndexEncoder enc;
-    const auto r = pipelines::ComputeVertexFeaturesFromViews(scene, enc, PhiOptions{}, {LookAlongX()});
+    const auto r =
+        pipelines::ComputeVertexFeaturesFromViews(scene, enc, PhiOptions{}, {LookAlongX()});
     CheckShadow(scene, r.phi, 0.1, 99, 0.0);
 }
 
@@ -100,7 +101,8 @@ TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
     Scene points = BoxRoom();
     points.faces.resize(0, 3);
     const PatchIndexEncoder enc;
-    const auto r = pipelines::ComputeVertexFeaturesFromViews(points, enc, PhiOptions{}, {LookAlongX()});
+    const auto r =
+        pipelines::ComputeVertexFeaturesFromViews(points, enc, PhiOptions{}, {LookAlongX()});
     EXPECT_GT(r.splat_radius_m, 0.02);
     EXPECT_LT(r.splat_radius_m, 0.11);
     CheckShadow(points, r.phi, 0.5, 99, 0.15);  // discs widen the shadow by about their radius
@@ -117,7 +119,8 @@ TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {
     int64_t checked = 0;
     for (int64_t i = 0; i < scene.NumVertices(); ++i) {
         if (r.phi(i, 0) == 0.0f) continue;
-        const Eigen::Vector3d q = pose.inverse() * scene.positions.row(i).transpose().cast<double>();
+        const Eigen::Vector3d q =
+            pose.inverse() * scene.positions.row(i).transpose().cast<double>();
         const long u = std::lround(f * q.x() / q.z() + 0.5 * (o.width - 1));
         const long v = std::lround(f * q.y() / q.z() + 0.5 * (o.height - 1));
         ASSERT_TRUE(u >= 0 && v >= 0 && u < o.width && v < o.height);

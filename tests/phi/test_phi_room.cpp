@@ -34,7 +34,8 @@ const synth::Room& RoomWithChairs() {
 const pipelines::PhiResult& RoomPhi() {
     static const pipelines::PhiResult r = [] {
         const models::BuiltinImageEncoder enc;
-        return pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc, pipelines::PhiOptions{});
+        return pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc,
+                                                pipelines::PhiOptions{});
     }();
     return r;
 }
@@ -67,8 +68,10 @@ TEST(PhiRoom, DeterministicAcrossThreadCounts) {
     pipelines::PhiOptions o;
     o.views = 4;
     pipelines::PhiResult one, two;
-    tbb::task_arena(1).execute([&] { one = pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc, o); });
-    tbb::task_arena(2).execute([&] { two = pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc, o); });
+    tbb::task_arena(1).execute(
+        [&] { one = pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc, o); });
+    tbb::task_arena(2).execute(
+        [&] { two = pipelines::ComputeVertexFeatures(RoomWithChairs().mesh, enc, o); });
     ASSERT_EQ(one.phi.rows(), two.phi.rows());
     EXPECT_EQ(std::memcmp(one.phi.data(), two.phi.data(), sizeof(float) * one.phi.size()), 0);
 }
@@ -99,8 +102,9 @@ TEST(PhiRoom, SameWallIsCloserThanWallAndChair) {
     }
     same /= pairs;
     cross /= pairs;
-    std::printf("mean phi distance: same wall %.4f, wall-chair %.4f (%zu wall, %zu chair vertices)\n",
-                same, cross, walls.size(), chairs.size());
+    std::printf(
+        "mean phi distance: same wall %.4f, wall-chair %.4f (%zu wall, %zu chair vertices)\n", same,
+        cross, walls.size(), chairs.size());
     EXPECT_LT(same, cross);
 }
 

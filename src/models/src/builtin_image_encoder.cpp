@@ -58,14 +58,12 @@ Integrals BuildIntegrals(const RgbImage& image) {
                 for (int ch = 0; ch < 3; ++ch) {
                     v[ch] = p[ch];
                     v[3 + ch] = static_cast<double>(p[ch]) * p[ch];
-                    const double gx = (px(r - 1, c + 1, ch) + 2.0 * px(r, c + 1, ch) +
-                                       px(r + 1, c + 1, ch)) -
-                                      (px(r - 1, c - 1, ch) + 2.0 * px(r, c - 1, ch) +
-                                       px(r + 1, c - 1, ch));
-                    const double gy = (px(r + 1, c - 1, ch) + 2.0 * px(r + 1, c, ch) +
-                                       px(r + 1, c + 1, ch)) -
-                                      (px(r - 1, c - 1, ch) + 2.0 * px(r - 1, c, ch) +
-                                       px(r - 1, c + 1, ch));
+                    const double gx =
+                        (px(r - 1, c + 1, ch) + 2.0 * px(r, c + 1, ch) + px(r + 1, c + 1, ch)) -
+                        (px(r - 1, c - 1, ch) + 2.0 * px(r, c - 1, ch) + px(r + 1, c - 1, ch));
+                    const double gy =
+                        (px(r + 1, c - 1, ch) + 2.0 * px(r + 1, c, ch) + px(r + 1, c + 1, ch)) -
+                        (px(r - 1, c - 1, ch) + 2.0 * px(r - 1, c, ch) + px(r - 1, c + 1, ch));
                     const double mag = std::sqrt(gx * gx + gy * gy);
                     if (mag > best_mag) {
                         best_mag = mag;
@@ -105,24 +103,28 @@ void WindowDescriptor(const Integrals& in, int r0, int r1, int c0, int c1, float
         var += std::max(0.0, in.Box(r0, r1, c0, c1, 3 + ch) / n - mean * mean);
     }
     out[3] = static_cast<float>(std::sqrt(var / 3.0));
-    for (int b = 0; b < kBins; ++b) out[4 + b] = static_cast<float>(in.Box(r0, r1, c0, c1, 6 + b) / n);
+    for (int b = 0; b < kBins; ++b)
+        out[4 + b] = static_cast<float>(in.Box(r0, r1, c0, c1, 6 + b) / n);
     out[4 + kBins] = static_cast<float>(in.Box(r0, r1, c0, c1, 6 + kBins) / n);
 }
 
 }  // namespace
 
 void BuiltinImageEncoderConfig::Validate() const {
-    if (patch < 2) throw ConfigError("builtin image encoder: patch = " + std::to_string(patch) + ": must be >= 2");
+    if (patch < 2)
+        throw ConfigError("builtin image encoder: patch = " + std::to_string(patch) +
+                          ": must be >= 2");
 }
 
-BuiltinImageEncoder::BuiltinImageEncoder(const BuiltinImageEncoderConfig& config) : config_(config) {
+BuiltinImageEncoder::BuiltinImageEncoder(const BuiltinImageEncoderConfig& config)
+    : config_(config) {
     config_.Validate();
 }
 
 std::string BuiltinImageEncoder::Describe() const {
     return "builtin (turbo-depth descriptor: mean colour, contrast, Sobel orientation histogram; " +
-           std::to_string(config_.patch) + " px patches, 2 scales, e = " +
-           std::to_string(kBuiltinImageFeatureDim) + ")";
+           std::to_string(config_.patch) +
+           " px patches, 2 scales, e = " + std::to_string(kBuiltinImageFeatureDim) + ")";
 }
 
 PatchFeatures BuiltinImageEncoder::Encode(const RgbImage& image) const {
@@ -137,26 +139,32 @@ PatchFeatures BuiltinImageEncoder::Encode(const RgbImage& image) const {
     out.grid_h = std::max(1, image.height / config_.patch);
     out.grid_w = std::max(1, image.width / config_.patch);
     out.features.setZero(static_cast<int64_t>(out.grid_h) * out.grid_w, kBuiltinImageFeatureDim);
-    tbb::parallel_for(tbb::blocked_range<int>(0, out.grid_h), [&](const tbb::blocked_range<int>& rows) {
-        for (int i = rows.begin(); i < rows.end(); ++i) {
-            // The patch's pixel range, exactly as PatchFeatures::PatchOf assigns pixels.
-            const int r0 = static_cast<int>((static_cast<int64_t>(i) * image.height + out.grid_h - 1) / out.grid_h);
-            const int r1 = static_cast<int>((static_cast<int64_t>(i + 1) * image.height + out.grid_h - 1) / out.grid_h);
-            for (int j = 0; j < out.grid_w; ++j) {
-                const int c0 = static_cast<int>((static_cast<int64_t>(j) * image.width + out.grid_w - 1) / out.grid_w);
-                const int c1 = static_cast<int>((static_cast<int64_t>(j + 1) * image.width + out.grid_w - 1) / out.grid_w);
-                float* f = out.features.row(static_cast<int64_t>(i) * out.grid_w + j).data();
-                WindowDescriptor(in, r0, r1, c0, c1, f);
-                const int hr = (r1 - r0 + 1) / 2;
-                const int hc = (c1 - c0 + 1) / 2;
-                WindowDescriptor(in, std::max(0, r0 - hr), std::min(image.height, r1 + hr),
-                         std::max(0, c0 - hc), std::min(image.width, c1 + hc), f + kPerScale);
-                Eigen::Map<Eigen::VectorXf> v(f, kBuiltinImageFeatureDim);
-                const float norm = v.norm();
-                if (norm > 0.0f) v /= norm;
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, out.grid_h), [&](const tbb::blocked_range<int>& rows) {
+            for (int i = rows.begin(); i < rows.end(); ++i) {
+                // The patch's pixel range, exactly as PatchFeatures::PatchOf assigns pixels.
+                const int r0 = static_cast<int>(
+                    (static_cast<int64_t>(i) * image.height + out.grid_h - 1) / out.grid_h);
+                const int r1 = static_cast<int>(
+                    (static_cast<int64_t>(i + 1) * image.height + out.grid_h - 1) / out.grid_h);
+                for (int j = 0; j < out.grid_w; ++j) {
+                    const int c0 = static_cast<int>(
+                        (static_cast<int64_t>(j) * image.width + out.grid_w - 1) / out.grid_w);
+                    const int c1 = static_cast<int>(
+                        (static_cast<int64_t>(j + 1) * image.width + out.grid_w - 1) / out.grid_w);
+                    float* f = out.features.row(static_cast<int64_t>(i) * out.grid_w + j).data();
+                    WindowDescriptor(in, r0, r1, c0, c1, f);
+                    const int hr = (r1 - r0 + 1) / 2;
+                    const int hc = (c1 - c0 + 1) / 2;
+                    WindowDescriptor(in, std::max(0, r0 - hr), std::min(image.height, r1 + hr),
+                                     std::max(0, c0 - hc), std::min(image.width, c1 + hc),
+                                     f + kPerScale);
+                    Eigen::Map<Eigen::VectorXf> v(f, kBuiltinImageFeatureDim);
+                    const float norm = v.norm();
+                    if (norm > 0.0f) v /= norm;
+                }
             }
-        }
-    });
+        });
     return out;
 }
 

@@ -18,7 +18,9 @@ namespace utto::pipelines {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void Require(bool ok, const std::string& field, double value, const std::string& bound) {
     if (!ok) throw ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
@@ -40,14 +42,15 @@ double MedianSpacing(const Scene& scene, const KdTree& tree) {
 }
 
 /// Z-buffer of points splatted as camera-facing discs of `radius` metres.
-std::vector<float> SplatPoints(const Scene& scene, const PhiOptions& o, const Eigen::Isometry3d& pose,
-                               double radius) {
+std::vector<float> SplatPoints(const Scene& scene, const PhiOptions& o,
+                               const Eigen::Isometry3d& pose, double radius) {
     const synth::PinholeIntrinsics k = o.Intrinsics();
     std::vector<float> depth(static_cast<size_t>(k.width) * k.height, 0.0f);
     const Eigen::Isometry3f world_to_camera = pose.inverse().cast<float>();
     const float max_px = 0.25f * static_cast<float>(std::max(k.width, k.height));
     for (int64_t i = 0; i < scene.NumVertices(); ++i) {
-        const Eigen::Vector3f q = world_to_camera * Eigen::Vector3f(scene.positions.row(i).transpose());
+        const Eigen::Vector3f q =
+            world_to_camera * Eigen::Vector3f(scene.positions.row(i).transpose());
         if (q.z() <= 1e-3f || q.z() > o.max_depth_m) continue;
         const float u = static_cast<float>(k.fx) * q.x() / q.z() + static_cast<float>(k.cx);
         const float v = static_cast<float>(k.fy) * q.y() / q.z() + static_cast<float>(k.cy);
@@ -78,7 +81,8 @@ void PhiOptions::Validate() const {
     Require(hfov_deg > 1.0 && hfov_deg < 170.0, "hfov_deg", hfov_deg, "must be in (1, 170)");
     Require(ring_fraction >= 0.0 && ring_fraction <= 1.0, "ring_fraction", ring_fraction,
             "must be in [0, 1]");
-    Require(std::abs(pitch_down_deg) < 89.0, "pitch_down_deg", pitch_down_deg, "must be in (-89, 89)");
+    Require(std::abs(pitch_down_deg) < 89.0, "pitch_down_deg", pitch_down_deg,
+            "must be in (-89, 89)");
     Require(std::abs(pitch_up_deg) < 89.0, "pitch_up_deg", pitch_up_deg, "must be in (-89, 89)");
     Require(clearance_m >= 0.0, "clearance_m", clearance_m, "must be >= 0");
     Require(near_m >= 0.0, "near_m", near_m, "must be >= 0");
@@ -122,7 +126,8 @@ std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o
     std::vector<Eigen::Isometry3d> poses;
     for (int i = 0; i < o.views; ++i) {
         const double yaw = 2.0 * std::numbers::pi * i / o.views;
-        const double pitch = (i % 2 == 0 ? -o.pitch_down_deg : o.pitch_up_deg) * std::numbers::pi / 180.0;
+        const double pitch =
+            (i % 2 == 0 ? -o.pitch_down_deg : o.pitch_up_deg) * std::numbers::pi / 180.0;
         const Eigen::Vector3d dir(std::cos(yaw), std::sin(yaw), 0.0);
         double rho = radius;
         if (renderer) {
@@ -131,8 +136,8 @@ std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o
         }
         // Pulled inwards in 5 cm steps until the camera is clear of every vertex.
         while (rho > 0.0 && !clear_of_geometry(centre + rho * dir)) rho = std::max(0.0, rho - 0.05);
-        const Eigen::Vector3d forward(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch),
-                                      std::sin(pitch));
+        const Eigen::Vector3d forward(std::cos(yaw) * std::cos(pitch),
+                                      std::sin(yaw) * std::cos(pitch), std::sin(pitch));
         const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
         const Eigen::Vector3d down = forward.cross(right);
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -147,8 +152,8 @@ std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o
 
 }  // namespace
 
-std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o, const Eigen::Isometry3d& pose,
-                                  double splat_radius_m) {
+std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o,
+                                  const Eigen::Isometry3d& pose, double splat_radius_m) {
     o.Validate();
     if (!scene.HasFaces()) return SplatPoints(scene, o, pose, splat_radius_m);
     const synth::DepthRenderer renderer(scene);
@@ -158,7 +163,8 @@ std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o, const
 namespace {
 
 PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
-                  const std::vector<Eigen::Isometry3d>& poses, const synth::DepthRenderer* renderer) {
+                  const std::vector<Eigen::Isometry3d>& poses,
+                  const synth::DepthRenderer* renderer) {
     o.Validate();
     const int64_t n = scene.NumVertices();
     if (n == 0) throw Error("phi: the scene has no vertices");
@@ -170,14 +176,17 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
     auto t = Clock::now();
     std::vector<std::vector<float>> depth(static_cast<size_t>(views));
     if (scene.HasFaces()) {
-        for (int v = 0; v < views; ++v) depth[v] = renderer->Render(poses[v], k, o.max_depth_m).depth;
+        for (int v = 0; v < views; ++v)
+            depth[v] = renderer->Render(poses[v], k, o.max_depth_m).depth;
     } else {
         result.splat_radius_m = o.splat_radius_m;
         if (result.splat_radius_m == 0.0) {
             const KdTree tree(scene.positions.data(), n, 3);
             result.splat_radius_m = MedianSpacing(scene, tree);
         }
-        tbb::parallel_for(0, views, [&](int v) { depth[v] = SplatPoints(scene, o, poses[v], result.splat_radius_m); });
+        tbb::parallel_for(0, views, [&](int v) {
+            depth[v] = SplatPoints(scene, o, poses[v], result.splat_radius_m);
+        });
     }
     result.render_seconds = Since(t);
 
@@ -185,15 +194,16 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
     std::vector<models::PatchFeatures> features(static_cast<size_t>(views));
     int64_t dim = -1;
     for (int v = 0; v < views; ++v) {
-        const models::RgbImage image = models::ColorizeDepth(depth[v].data(), k.height, k.width,
-                                                             static_cast<float>(o.near_m),
-                                                             static_cast<float>(o.far_m));
+        const models::RgbImage image =
+            models::ColorizeDepth(depth[v].data(), k.height, k.width, static_cast<float>(o.near_m),
+                                  static_cast<float>(o.far_m));
         features[v] = encoder.Encode(image);
         const models::PatchFeatures& f = features[v];
         if (f.grid_h <= 0 || f.grid_w <= 0 || f.image_h <= 0 || f.image_w <= 0 ||
             f.features.rows() != static_cast<int64_t>(f.grid_h) * f.grid_w ||
             (dim >= 0 && f.features.cols() != dim)) {
-            throw Error("phi: image encoder " + encoder.Describe() + " returned inconsistent patch features");
+            throw Error("phi: image encoder " + encoder.Describe() +
+                        " returned inconsistent patch features");
         }
         dim = f.features.cols();
     }
@@ -204,41 +214,44 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
     std::vector<int32_t> seen(static_cast<size_t>(n), 0);
     std::vector<Eigen::Isometry3f> world_to_camera;
     for (const auto& p : poses) world_to_camera.push_back(p.inverse().cast<float>());
-    std::vector<std::vector<uint8_t>> visible(static_cast<size_t>(views), std::vector<uint8_t>(n, 0));
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
-        for (int64_t i = r.begin(); i < r.end(); ++i) {
-            const Eigen::Vector3f p = scene.positions.row(i).transpose();
-            auto row = result.phi.row(i);
-            for (int v = 0; v < views; ++v) {
-                const Eigen::Vector3f q = world_to_camera[v] * p;
-                if (q.z() <= 1e-4f) continue;
-                const double u = k.fx * q.x() / q.z() + k.cx;
-                const double w = k.fy * q.y() / q.z() + k.cy;
-                const long col = std::lround(u);
-                const long rw = std::lround(w);
-                if (col < 0 || rw < 0 || col >= k.width || rw >= k.height) continue;
-                const float tol = static_cast<float>(o.depth_tolerance_m + o.depth_tolerance_rel * q.z());
-                bool ok = false;
-                for (long dr = -1; dr <= 1 && !ok; ++dr) {
-                    for (long dc = -1; dc <= 1 && !ok; ++dc) {
-                        const long rr = rw + dr;
-                        const long cc = col + dc;
-                        if (rr < 0 || cc < 0 || rr >= k.height || cc >= k.width) continue;
-                        const float d = depth[v][static_cast<size_t>(rr) * k.width + cc];
-                        ok = d > 0.0f && std::abs(q.z() - d) <= tol;
+    std::vector<std::vector<uint8_t>> visible(static_cast<size_t>(views),
+                                              std::vector<uint8_t>(n, 0));
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
+            for (int64_t i = r.begin(); i < r.end(); ++i) {
+                const Eigen::Vector3f p = scene.positions.row(i).transpose();
+                auto row = result.phi.row(i);
+                for (int v = 0; v < views; ++v) {
+                    const Eigen::Vector3f q = world_to_camera[v] * p;
+                    if (q.z() <= 1e-4f) continue;
+                    const double u = k.fx * q.x() / q.z() + k.cx;
+                    const double w = k.fy * q.y() / q.z() + k.cy;
+                    const long col = std::lround(u);
+                    const long rw = std::lround(w);
+                    if (col < 0 || rw < 0 || col >= k.width || rw >= k.height) continue;
+                    const float tol =
+                        static_cast<float>(o.depth_tolerance_m + o.depth_tolerance_rel * q.z());
+                    bool ok = false;
+                    for (long dr = -1; dr <= 1 && !ok; ++dr) {
+                        for (long dc = -1; dc <= 1 && !ok; ++dc) {
+                            const long rr = rw + dr;
+                            const long cc = col + dc;
+                            if (rr < 0 || cc < 0 || rr >= k.height || cc >= k.width) continue;
+                            const float d = depth[v][static_cast<size_t>(rr) * k.width + cc];
+                            ok = d > 0.0f && std::abs(q.z() - d) <= tol;
+                        }
                     }
+                    if (!ok) continue;
+                    const models::PatchFeatures& f = features[v];
+                    const int pr = static_cast<int>(rw * f.image_h / k.height);
+                    const int pc = static_cast<int>(col * f.image_w / k.width);
+                    row += f.features.row(f.PatchOf(pr, pc));
+                    ++seen[i];
+                    visible[v][i] = 1;
                 }
-                if (!ok) continue;
-                const models::PatchFeatures& f = features[v];
-                const int pr = static_cast<int>(rw * f.image_h / k.height);
-                const int pc = static_cast<int>(col * f.image_w / k.width);
-                row += f.features.row(f.PatchOf(pr, pc));
-                ++seen[i];
-                visible[v][i] = 1;
+                if (seen[i] > 0) row /= static_cast<float>(seen[i]);
             }
-            if (seen[i] > 0) row /= static_cast<float>(seen[i]);
-        }
-    });
+        });
     for (int v = 0; v < views; ++v) {
         int64_t c = 0;
         for (uint8_t b : visible[v]) c += b;
@@ -259,14 +272,16 @@ std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions
 }
 
 PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::ImageEncoder& encoder,
-                                         const PhiOptions& o, const std::vector<Eigen::Isometry3d>& poses) {
+                                         const PhiOptions& o,
+                                         const std::vector<Eigen::Isometry3d>& poses) {
     o.Validate();
     if (!scene.HasFaces()) return Compute(scene, encoder, o, poses, nullptr);
     const synth::DepthRenderer renderer(scene);
     return Compute(scene, encoder, o, poses, &renderer);
 }
 
-PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o) {
+PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& encoder,
+                                const PhiOptions& o) {
     o.Validate();
     if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
     if (!scene.HasFaces()) return Compute(scene, encoder, o, PlanViews(scene, o, nullptr), nullptr);

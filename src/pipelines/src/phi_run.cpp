@@ -33,7 +33,8 @@ PhiRunSummary RunPhi(const PhiConfig& config) {
     config.Validate();
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = io::ReadPly(config.scene);  // positions and faces only: never colour
-    if (scene.NumVertices() == 0) throw FileError(config.scene, "vertex", "the scene has no vertices");
+    if (scene.NumVertices() == 0)
+        throw FileError(config.scene, "vertex", "the scene has no vertices");
     models::ImageEncoderOptions encoder_options;
     encoder_options.threads = config.threads;
     PhiResult result;
@@ -48,7 +49,8 @@ PhiRunSummary RunPhi(const PhiConfig& config) {
     summary.dim = result.phi.cols();
     summary.seen_vertices = result.seen_vertices;
     summary.views = static_cast<int>(result.poses.size());
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     const PhiOptions& o = config.phi;
     nlohmann::json record = io::RunRecordHeader(config.command_line, false);
@@ -76,7 +78,8 @@ PhiRunSummary RunPhi(const PhiConfig& config) {
                             {"splat_radius_m", result.splat_radius_m},
                             {"threads", config.threads}};
     record["image_encoder"] = described;
-    record["depth"] = scene.HasFaces() ? "Embree ray casting of the mesh" : "point splatting (no faces)";
+    record["depth"] =
+        scene.HasFaces() ? "Embree ray casting of the mesh" : "point splatting (no faces)";
     nlohmann::json poses = nlohmann::json::array();
     for (size_t v = 0; v < result.poses.size(); ++v) {
         const Eigen::Vector3d t = result.poses[v].translation();

@@ -24,21 +24,21 @@
 namespace utto::pipelines {
 
 struct PhiOptions {
-    int views = 12;                ///< R
-    int width = 320;               ///< rendering width, pixels
-    int height = 240;              ///< rendering height, pixels
-    double hfov_deg = 90.0;        ///< horizontal field of view
-    double height_m = 1.4;         ///< camera height above the lowest vertex
-    double ring_fraction = 0.25;   ///< ring radius / smaller half extent of the x-y box
-    double pitch_down_deg = 30.0;  ///< even views
-    double pitch_up_deg = 15.0;    ///< odd views
-    double clearance_m = 0.3;      ///< minimum distance of a camera to the geometry
-    double near_m = 0.0;           ///< turbo colormap range: depth near_m -> 0
-    double far_m = 8.0;            ///< depth far_m -> 1 (clamped beyond)
-    double max_depth_m = 20.0;     ///< rendering range
+    int views = 12;                     ///< R
+    int width = 320;                    ///< rendering width, pixels
+    int height = 240;                   ///< rendering height, pixels
+    double hfov_deg = 90.0;             ///< horizontal field of view
+    double height_m = 1.4;              ///< camera height above the lowest vertex
+    double ring_fraction = 0.25;        ///< ring radius / smaller half extent of the x-y box
+    double pitch_down_deg = 30.0;       ///< even views
+    double pitch_up_deg = 15.0;         ///< odd views
+    double clearance_m = 0.3;           ///< minimum distance of a camera to the geometry
+    double near_m = 0.0;                ///< turbo colormap range: depth near_m -> 0
+    double far_m = 8.0;                 ///< depth far_m -> 1 (clamped beyond)
+    double max_depth_m = 20.0;          ///< rendering range
     double depth_tolerance_m = 0.02;    ///< visibility: |z - rendered| <= tol + rel * z ...
     double depth_tolerance_rel = 0.01;  ///< ... at the vertex's pixel or one of its 8 neighbours
-    double splat_radius_m = 0.0;   ///< point clouds: disc radius; 0 = median neighbour spacing
+    double splat_radius_m = 0.0;        ///< point clouds: disc radius; 0 = median neighbour spacing
     /// Throws ConfigError naming the field and its bound.
     void Validate() const;
     /// Intrinsics of the renderings (principal point at the image centre).
@@ -47,11 +47,11 @@ struct PhiOptions {
 
 /// What ComputeVertexFeatures did.
 struct PhiResult {
-    MatrixXfR phi;                               ///< V x e; all-zero rows for unseen vertices
-    std::vector<Eigen::Isometry3d> poses;        ///< camera-to-world (OpenCV axes), one per view
-    std::vector<int64_t> visible_per_view;       ///< vertices passing the z-buffer test per view
-    int64_t seen_vertices = 0;                   ///< vertices seen in at least one view
-    double splat_radius_m = 0.0;                 ///< the disc radius used (point clouds only)
+    MatrixXfR phi;                          ///< V x e; all-zero rows for unseen vertices
+    std::vector<Eigen::Isometry3d> poses;   ///< camera-to-world (OpenCV axes), one per view
+    std::vector<int64_t> visible_per_view;  ///< vertices passing the z-buffer test per view
+    int64_t seen_vertices = 0;              ///< vertices seen in at least one view
+    double splat_radius_m = 0.0;            ///< the disc radius used (point clouds only)
     double render_seconds = 0.0;
     double encode_seconds = 0.0;
     double backproject_seconds = 0.0;

@@ -9,13 +9,13 @@
 namespace utto::pipelines {
 
 struct PhiConfig {
-    std::string scene;                    ///< PLY mesh or point cloud
-    std::string out;                      ///< the .npy to write
+    std::string scene;                      ///< PLY mesh or point cloud
+    std::string out;                        ///< the .npy to write
     std::string image_encoder = "builtin";  ///< builtin | torchscript:MODEL.pt
-    PhiOptions phi;                       ///< views, rendering size, ...
-    int threads = 0;                      ///< 0 = all cores
-    std::string command_line;             ///< recorded in the run record
-    void Validate() const;                ///< throws ConfigError naming the field
+    PhiOptions phi;                         ///< views, rendering size, ...
+    int threads = 0;                        ///< 0 = all cores
+    std::string command_line;               ///< recorded in the run record
+    void Validate() const;                  ///< throws ConfigError naming the field
 };
 
 struct PhiRunSummary {

@@ -10,6 +10,7 @@ add_executable(utto
   cmd_synth.cpp
   cmd_eval_recon.cpp
   cmd_reconstruct.cpp
+  cmd_phi.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

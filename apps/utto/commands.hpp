@@ -21,5 +21,6 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global);
 void RegisterTable(CLI::App& app, const GlobalOptions& global);
 void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
+void RegisterPhi(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

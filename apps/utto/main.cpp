@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterTable(app, global);
     utto::app::RegisterReconstruct(app, global);
     utto::app::RegisterEvalRecon(app, global);
+    utto::app::RegisterPhi(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

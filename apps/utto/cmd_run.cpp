@@ -14,6 +14,7 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
     struct Options {
         pipelines::RunOptions run;
         std::string shard = "0/1";
+        pipelines::SegmentModelSpecs models;
     };
     auto opt = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("run", "Run methods over a dataset split and score every scene");
@@ -43,13 +44,19 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--shard", opt->shard,
                     "This shard i/n (0 <= i < n); scene k goes to shard k mod n")
         ->capture_default_str();
+    cmd->add_option("--backbone", opt->models.backbone, "Backbone of the segment/backbone methods")
+        ->capture_default_str();
+    cmd->add_option("--text-encoder", opt->models.text_encoder, "Text encoder of the segment/backbone methods")
+        ->capture_default_str();
+    cmd->add_option("--image-encoder", opt->models.image_encoder, "Image encoder (phi) of the segment method")
+        ->capture_default_str();
     cmd->add_flag("--resume", opt->run.resume,
                   "Continue a run: skip scenes whose DONE marker exists");
     cmd->callback([opt, &global]() {
         pipelines::ParseShard(opt->shard, &opt->run.shard_index, &opt->run.shard_count);
         opt->run.threads = global.threads;
         pipelines::RunSummary summary;
-        const auto registry = pipelines::BuiltinMethods();
+        const auto registry = pipelines::BuiltinMethods(opt->models);
         pipelines::ProgressFunction progress;
         if (!global.quiet) progress = [](const std::string& line) { spdlog::info("{}", line); };
         pipelines::RunInArena(

@@ -1,3 +1,4 @@
+find_package(PNG REQUIRED)
 # utto_pipelines: each pipeline composes the core and io from one config struct.
 add_library(utto_pipelines STATIC
   src/encode_text.cpp
@@ -8,6 +9,10 @@ add_library(utto_pipelines STATIC
   src/methods.cpp
   src/metrics_json.cpp
   src/run_split.cpp
+  src/segment.cpp
+  src/segment_classes.cpp
+  src/segment_phi.cpp
+  src/top_view.cpp
   src/split_results.cpp
   src/table.cpp
   src/threading.cpp
@@ -15,5 +20,5 @@ add_library(utto_pipelines STATIC
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_io utto_core
-                      TBB::tbb PRIVATE spdlog::spdlog fmt::fmt)
+                      TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
 utto_configure_target(utto_pipelines)

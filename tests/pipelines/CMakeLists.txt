@@ -1,1 +1,2 @@
 utto_add_test(test_refine_pipeline SOURCES test_refine_pipeline.cpp LIBS utto_pipelines)
+utto_add_test(test_segment SOURCES test_segment.cpp LIBS utto_pipelines)

@@ -1,6 +1,7 @@
 #include "utto/pipelines/methods.hpp"
 
 #include "utto/core/error.hpp"
+#include "utto/pipelines/segment.hpp"
 
 namespace utto::pipelines {
 
@@ -34,9 +35,32 @@ std::vector<std::string> MethodRegistry::Names() const {
     return names;
 }
 
-MethodRegistry BuiltinMethods() {
+MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
     MethodRegistry registry;
     // The pipeline stages register here as they land: refine, segment, reconstruct.
+    // segment / backbone: `utto segment` with the built-in models on the geometry-only mesh, with
+    // and without UTTO (the paper's backbone-only baseline).
+    for (const bool utto : {true, false}) {
+        registry.Register(
+            {utto ? "segment" : "backbone",
+             utto ? "utto segment, built-in models, UTTO defaults"
+                  : "utto segment --no-utto: built-in backbone, identity view, single template",
+             [utto, models](const SceneInput& in, const std::string& out_dir) {
+                 SegmentConfig cfg;
+                 cfg.scene = in.geometry;
+                 cfg.label_set = in.label_set;
+                 cfg.classes = in.label_set.name;
+                 cfg.out_dir = out_dir;
+                 cfg.no_utto = !utto;
+                 cfg.backbone = models.backbone;
+                 cfg.text_encoder = models.text_encoder;
+                 cfg.image_encoder = models.image_encoder;
+                 cfg.threads = in.threads;
+                 cfg.command_line = std::string("utto run --methods ") + (utto ? "segment" : "backbone");
+                 RunSegment(cfg);
+                 return out_dir + "/labels.ply";
+             }});
+    }
     return registry;
 }
 

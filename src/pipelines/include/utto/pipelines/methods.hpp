@@ -49,7 +49,15 @@ class MethodRegistry {
     std::vector<Method> methods_;
 };
 
-/// The product's methods (registered by the pipeline stages: refine, segment, reconstruct).
-MethodRegistry BuiltinMethods();
+/// The frozen models the `segment` and `backbone` methods use (MakeBackbone etc. specs).
+struct SegmentModelSpecs {
+    std::string backbone = "builtin";
+    std::string text_encoder = "builtin";
+    std::string image_encoder = "builtin";
+};
+
+/// The product's methods (registered by the pipeline stages: refine, segment, reconstruct):
+/// `segment` (UTTO with defaults) and `backbone` (the --no-utto baseline) on the geometry mesh.
+MethodRegistry BuiltinMethods(const SegmentModelSpecs& models = {});
 
 }  // namespace utto::pipelines

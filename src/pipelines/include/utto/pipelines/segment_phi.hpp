@@ -1,0 +1,20 @@
+#pragma once
+// The hook through which `utto segment` obtains image-encoder features phi (METHOD.md §2.3): R
+// colourised depth renderings from inside the scene, encoded and back-projected per vertex.
+
+#include <string>
+
+#include "utto/core/types.hpp"
+
+namespace utto::pipelines {
+
+struct ScenePhi {
+    MatrixXfR phi;     ///< V x e; 0 rows when phi is not available
+    std::string note;  ///< why phi is missing, or how it was made (recorded in run.json)
+};
+
+/// SEGMENT_PHI_HOOK: phi of `scene` from the image encoder `image_encoder_spec`. Until the
+/// renderer lands (models::ComputeVertexFeatures), returns no phi and a note saying E_sem is off.
+ScenePhi ComputeScenePhi(const Scene& scene, const std::string& image_encoder_spec, int threads);
+
+}  // namespace utto::pipelines

@@ -1,0 +1,258 @@
+#include "utto/pipelines/segment.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "utto/core/error.hpp"
+#include "utto/core/graph.hpp"
+#include "utto/core/tta.hpp"
+#include "utto/io/atomic_file.hpp"
+#include "utto/io/npy.hpp"
+#include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/models/backbone.hpp"
+#include "utto/models/colormap.hpp"
+#include "utto/models/prompt_templates.hpp"
+#include "utto/models/text_encoder.hpp"
+#include "utto/pipelines/segment_phi.hpp"
+#include "utto/pipelines/threading.hpp"
+#include "utto/pipelines/top_view.hpp"
+
+namespace utto::pipelines {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The scene as the pipeline uses it: geometry only, normals present.
+Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
+    const Scene in = io::ReadPly(path);
+    if (in.NumVertices() == 0) throw FileError(path, "element vertex", "the scene has no vertices");
+    if (!in.positions.allFinite()) throw FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    Scene g;
+    g.positions = in.positions;
+    g.faces = in.faces;
+    if (in.HasNormals() && in.normals.allFinite()) {
+        g.normals = in.normals;
+    } else {
+        bool oriented = false;
+        g.normals = EstimateNormals(g.positions, g.faces, 16, &oriented);
+        notes->push_back(std::string("normals estimated from ") + (oriented ? "faces" : "16 nearest neighbours"));
+    }
+    return g;
+}
+
+/// Backbone-only prediction of the baseline: Y = softmax(tau cos(H, T)) of the identity view.
+void Baseline(const MatrixXfR& h, const MatrixXfR& prototypes, double tau, RefineResult* r) {
+    r->unary = CosineSoftmax(h, prototypes, tau);
+    r->probs = r->unary;
+    const auto n = r->probs.rows();
+    const double log_c = std::log(static_cast<double>(std::max<Eigen::Index>(2, r->probs.cols())));
+    r->labels.resize(static_cast<size_t>(n));
+    r->confidence.resize(static_cast<size_t>(n));
+    r->reliability.resize(static_cast<size_t>(n));
+    for (Eigen::Index v = 0; v < n; ++v) {
+        Eigen::Index best = 0;
+        r->confidence[static_cast<size_t>(v)] = r->probs.row(v).maxCoeff(&best);
+        r->labels[static_cast<size_t>(v)] = static_cast<int32_t>(best);
+        double ent = 0.0;
+        for (Eigen::Index c = 0; c < r->probs.cols(); ++c) {
+            const double p = r->probs(v, c);
+            if (p > 0) ent -= p * std::log(p);
+        }
+        r->reliability[static_cast<size_t>(v)] = static_cast<float>(1.0 - ent / log_c);  // u = normalised entropy
+    }
+}
+
+Scene Coloured(const Scene& g, Colors3u colors) {
+    Scene s;
+    s.positions = g.positions;
+    s.faces = g.faces;
+    s.colors = std::move(colors);
+    return s;
+}
+
+}  // namespace
+
+void SegmentConfig::Validate() const {
+    if (scene.empty()) throw ConfigError("--scene: required");
+    if (out_dir.empty()) throw ConfigError("--out: required");
+    if (backbone_timeout_s <= 0) throw ConfigError("backbone_timeout_s must be > 0");
+    tta.Validate();
+    refine.Validate();
+}
+
+SegmentReport RunSegment(const SegmentConfig& cfg) {
+    cfg.Validate();
+    SegmentReport rep;
+    auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
+
+    // 1. Inputs, all checked before anything is written.
+    auto t0 = Clock::now();
+    const eval::LabelSet set = cfg.label_set.NumClasses() > 0 ? cfg.label_set : ResolveSegmentClasses(cfg.classes);
+    const std::string templ_spec = !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
+    const std::vector<std::string> templates = models::ResolveTemplates(templ_spec);
+    Scene g;
+    RunInArena(cfg.threads, [&] { g = ReadGeometry(cfg.scene, &rep.notes); });
+    const int64_t n = g.NumVertices();
+    MatrixXfR phi;
+    if (!cfg.phi.empty()) {
+        phi = io::ReadNpyMatrix(cfg.phi, "phi");
+        if (phi.rows() != n) throw FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+        if (!phi.allFinite()) throw FileError(cfg.phi, "values", "contains NaN or Inf");
+    }
+    rep.read_s = Since(t0);
+
+    // 2. Text prototypes.
+    t0 = Clock::now();
+    const auto text = models::MakeTextEncoder(cfg.text_encoder)->Encode(set.names, templates);
+    for (const auto& note : text.notes) rep.notes.push_back("text: " + note);
+    const MatrixXfR prototypes = text.Prototypes();
+    rep.text_s = Since(t0);
+
+    // 3. Backbone on every TTA view (same vertex order in every view).
+    t0 = Clock::now();
+    models::BackboneOptions bopt;
+    bopt.timeout_s = cfg.backbone_timeout_s;
+    bopt.threads = cfg.threads;
+    const auto backbone = models::MakeBackbone(cfg.backbone, bopt);
+    TtaPlanOptions plan_opt = cfg.tta;
+    if (cfg.no_utto) plan_opt.views = 1;
+    const std::vector<Augmentation> plan = MakeTtaPlan(plan_opt, PlanCenter(g.positions));
+    std::vector<MatrixXfR> views;
+    for (size_t m = 0; m < plan.size(); ++m) {
+        say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
+        const Scene a = ApplyAugmentation(g, plan[m]);
+        MatrixXfR h = backbone->Embed(a.positions, a.normals);
+        models::ValidateEmbeddings(h, n, backbone->Describe());
+        if (h.cols() != prototypes.cols()) {
+            throw ConfigError("backbone " + backbone->Describe() + ": embedding dimension " + std::to_string(h.cols()) +
+                              " differs from the text encoder's " + std::to_string(prototypes.cols()));
+        }
+        views.push_back(std::move(h));
+    }
+    rep.backbone_s = Since(t0);
+
+    // 4. phi for E_sem.
+    t0 = Clock::now();
+    std::string phi_source = cfg.phi.empty() ? "none" : "file";
+    if (!cfg.no_utto && cfg.phi.empty() && cfg.image_encoder != "none" && cfg.refine.lambda_s > 0) {
+        ScenePhi sp = ComputeScenePhi(g, cfg.image_encoder, cfg.threads);
+        rep.notes.push_back(sp.note);
+        phi = std::move(sp.phi);
+        phi_source = phi.rows() > 0 ? "image encoder" : "none";
+    }
+    rep.phi_used = phi.rows() > 0 && !cfg.no_utto;
+    rep.phi_s = Since(t0);
+
+    // 5. Refinement (or the backbone-only baseline).
+    t0 = Clock::now();
+    RefineResult r;
+    RunInArena(cfg.threads, [&] {
+        if (cfg.no_utto) {
+            Baseline(views[0], prototypes, cfg.refine.tta.tau, &r);
+            return;
+        }
+        std::vector<FeatureView> fv;
+        for (const MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
+        RefineInputs in;
+        in.positions = &g.positions;
+        in.normals = &g.normals;
+        in.faces = g.HasFaces() ? &g.faces : nullptr;
+        in.views = fv;
+        in.prototypes = &prototypes;
+        in.phi = rep.phi_used ? &phi : nullptr;
+        say("refining " + std::to_string(n) + " vertices, " + std::to_string(set.NumClasses()) + " classes");
+        r = Refine(in, cfg.refine);
+    });
+    views.clear();
+    rep.refine_s = Since(t0);
+
+    // 6. Outputs, staged.
+    t0 = Clock::now();
+    io::StagedOutputDir out(cfg.out_dir);
+    Scene labelled;
+    labelled.positions = g.positions;
+    labelled.normals = g.normals;
+    labelled.faces = g.faces;
+    auto& label = labelled.scalars["label"];
+    auto& confidence = labelled.scalars["confidence"];
+    auto& uncertainty = labelled.scalars["uncertainty"];
+    label.resize(static_cast<size_t>(n));
+    confidence.resize(static_cast<size_t>(n));
+    uncertainty.resize(static_cast<size_t>(n));
+    Colors3u label_rgb(n, 3), u_rgb(n, 3);
+    int64_t changed = 0;
+    double u_sum = 0.0;
+    for (int64_t v = 0; v < n; ++v) {
+        const auto i = static_cast<size_t>(v);
+        const auto c = static_cast<size_t>(r.labels[i]);
+        label[i] = set.ids[c];
+        confidence[i] = r.confidence[i];
+        uncertainty[i] = 1.0 - r.reliability[i];
+        u_sum += uncertainty[i];
+        for (int k = 0; k < 3; ++k) label_rgb(v, k) = set.colors[c][static_cast<size_t>(k)];
+        u_rgb.row(v) = models::TurboRgb8(static_cast<float>(uncertainty[i])).transpose();
+        Eigen::Index best = 0;
+        r.unary.row(v).maxCoeff(&best);
+        changed += best != r.labels[i] ? 1 : 0;
+    }
+    io::WritePly(out.Path("labels.ply"), labelled);
+    io::WriteNpy(out.Path("probs.npy"), r.probs);
+    io::WriteNpy(out.Path("unary.npy"), r.unary);
+    io::WritePly(out.Path("labels_palette.ply"), Coloured(g, label_rgb));
+    io::WritePly(out.Path("uncertainty.ply"), Coloured(g, u_rgb));
+    WriteRgbPng(out.Path("labels_top.png"), RenderTopView(g.positions, g.faces, label_rgb));
+    WriteRgbPng(out.Path("uncertainty_top.png"), RenderTopView(g.positions, g.faces, u_rgb));
+    rep.write_s = Since(t0);
+
+    rep.vertices = n;
+    rep.classes = set.NumClasses();
+    rep.views = static_cast<int>(plan.size());
+    rep.templates = static_cast<int>(templates.size());
+    rep.timings = r.timings;
+    rep.solve = r.solve;
+    rep.mean_uncertainty = u_sum / static_cast<double>(n);
+    rep.changed_fraction = static_cast<double>(changed) / static_cast<double>(n);
+    rep.out_dir = cfg.out_dir;
+    if (!rep.phi_used && !cfg.no_utto) rep.notes.push_back("E_sem skipped: no phi");
+
+    nlohmann::json doc = io::RunRecordHeader(cfg.command_line, false);
+    doc["inputs"] = {{"scene", io::DescribeInput(cfg.scene)}};
+    if (!cfg.phi.empty()) doc["inputs"]["phi"] = io::DescribeInput(cfg.phi);
+    if (std::filesystem::is_regular_file(cfg.classes)) doc["inputs"]["classes"] = io::DescribeInput(cfg.classes);
+    doc["streams_read"] = {"geometry"};
+    doc["models"] = {{"backbone", backbone->Describe()}, {"text_encoder", cfg.text_encoder},
+                     {"image_encoder", cfg.image_encoder}, {"phi_source", phi_source}};
+    const RefineOptions& o = cfg.refine;
+    doc["parameters"] = {{"mode", cfg.no_utto ? "backbone" : "utto"}, {"templates", templ_spec},
+                         {"num_templates", templates.size()}, {"views", plan.size()}, {"tta_seed", plan_opt.seed},
+                         {"tau", o.tta.tau}, {"reliability", ToString(o.tta.reliability)}, {"w_min", o.weight.w_min},
+                         {"gamma", o.weight.gamma}, {"eta", o.eta},
+                         {"geo_graph", o.geo.source == GeometricGraphSource::kKnn ? "knn" : "mesh"}, {"geo_k", o.geo.k},
+                         {"geo_sigma", r.geo_sigma}, {"sem_k", o.sem.k}, {"sem_sigma", r.sem_sigma},
+                         {"lambda_g", o.lambda_g}, {"lambda_s", rep.phi_used ? o.lambda_s : 0.0},
+                         {"cg_tol", o.cg.relative_tolerance}, {"cg_max_iters", o.cg.max_iterations}, {"threads", cfg.threads}};
+    doc["shapes"] = {{"vertices", n}, {"classes", set.NumClasses()}, {"views", plan.size()},
+                     {"dim", prototypes.cols()}, {"phi_dim", phi.cols()}};
+    doc["labelset"] = set.name;
+    doc["classes"] = set.names;
+    doc["class_ids"] = set.ids;
+    doc["graphs"] = {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}};
+    doc["solver"] = {{"iterations", r.solve.iterations}, {"relative_residual", r.solve.relative_residual},
+                     {"termination", cfg.no_utto ? "none" : ToString(r.solve.termination)}};
+    doc["time_s"] = {{"read", rep.read_s}, {"text_prototypes", rep.text_s + r.timings.prototypes_s},
+                     {"text_encoder", rep.text_s}, {"backbone", rep.backbone_s}, {"phi", rep.phi_s},
+                     {"tta_aggregation", r.timings.tta_s}, {"scene_prototypes", r.timings.prototypes_s},
+                     {"consistency", r.timings.graphs_s + r.timings.solve_s}, {"graphs", r.timings.graphs_s},
+                     {"solve", r.timings.solve_s}, {"refinement_total", rep.refine_s}, {"write", rep.write_s}};
+    doc["summary"] = {{"mean_uncertainty", rep.mean_uncertainty}, {"changed_fraction", rep.changed_fraction}};
+    doc["notes"] = rep.notes;
+    doc["outputs"] = {"labels.ply", "probs.npy", "unary.npy", "labels_palette.ply", "uncertainty.ply",
+                      "labels_top.png", "uncertainty_top.png", "run.json"};
+    io::WriteJson(out.Path("run.json"), doc);
+    out.Commit();
+    return rep;
+}
+
+}  // namespace utto::pipelines

@@ -133,7 +133,7 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
         EXPECT_NEAR(unc.colors(v, 2), t[2], 1);
     }
 
-    // Top-down PNGs decode; the centre of each plate has its class colour.
+    // Top-down PNGs decode; the centre of each plate below the cut has its class colour.
     const Rgb8Image top = ReadRgbPng(f.dir.File("out/labels_top.png"));
     EXPECT_GT(top.width, top.height);  // 5.0 m x 1.0 m from above
     const Rgb8Image utop = ReadRgbPng(f.dir.File("out/uncertainty_top.png"));
@@ -143,7 +143,9 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
         const int x = static_cast<int>((1.3f * static_cast<float>(p) + 0.5f) * scale);
         const int y = static_cast<int>(0.5f * scale);
         const uint8_t* px = top.rgb.data() + (static_cast<size_t>(y) * top.width + x) * 3;
-        const auto& c = f.set.colors[static_cast<size_t>(kExpectedIndex[p])];
+        // The top plate (z = 1.5) lies above the cut plane at 85% of the height: background.
+        const std::array<uint8_t, 3> white{255, 255, 255};
+        const auto& c = p == 3 ? white : f.set.colors[static_cast<size_t>(kExpectedIndex[p])];
         EXPECT_EQ(px[0], c[0]) << "plate " << p;
         EXPECT_EQ(px[1], c[1]) << "plate " << p;
         EXPECT_EQ(px[2], c[2]) << "plate " << p;

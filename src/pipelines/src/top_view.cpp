@@ -34,7 +34,7 @@ Frame MakeFrame(const Points3f& p, int size) {
 }  // namespace
 
 Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const Colors3u& colors,
-                        int size) {
+                        int size, double cut_fraction) {
     if (size < 2) throw Error("RenderTopView: size must be at least 2");
     if (colors.rows() != positions.rows()) throw Error("RenderTopView: one colour per vertex expected");
     Rgb8Image img;
@@ -45,6 +45,9 @@ Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const C
     img.rgb.assign(static_cast<size_t>(f.width) * f.height * 3, 255);
     std::vector<float> zbuf(static_cast<size_t>(f.width) * f.height,
                             -std::numeric_limits<float>::infinity());
+    const float zmin = positions.col(2).minCoeff(), zmax = positions.col(2).maxCoeff();
+    const float cut = cut_fraction >= 1.0 ? std::numeric_limits<float>::infinity()
+                                          : zmin + static_cast<float>(cut_fraction) * (zmax - zmin);
     auto px = [&](int v) { return (positions(v, 0) - f.x0) * f.scale; };
     auto py = [&](int v) { return (f.y1 - positions(v, 1)) * f.scale; };
     auto put = [&](int x, int y, float z, int v) {
@@ -55,6 +58,7 @@ Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const C
     };
     for (Eigen::Index t = 0; t < faces.rows(); ++t) {
         const int a = faces(t, 0), b = faces(t, 1), c = faces(t, 2);
+        if (std::max({positions(a, 2), positions(b, 2), positions(c, 2)}) > cut) continue;
         const float ax = px(a), ay = py(a), bx = px(b), by = py(b), cx = px(c), cy = py(c);
         const float area = (bx - ax) * (cy - ay) - (cx - ax) * (by - ay);
         const int xmin = std::max(0, static_cast<int>(std::floor(std::min({ax, bx, cx}))));
@@ -76,6 +80,7 @@ Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const C
     }
     if (faces.rows() == 0) {  // a point cloud: 2 x 2 splats
         for (Eigen::Index v = 0; v < positions.rows(); ++v) {
+            if (positions(v, 2) > cut) continue;
             const int x = static_cast<int>(px(static_cast<int>(v)));
             const int y = static_cast<int>(py(static_cast<int>(v)));
             for (int dy = 0; dy < 2; ++dy)

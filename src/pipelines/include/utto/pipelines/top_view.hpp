@@ -1,6 +1,7 @@
 #pragma once
 // Top-down orthographic renders of per-vertex colours (labels, uncertainty): triangles are
-// rasterised with a z-buffer (the highest surface wins), point clouds are splatted. Scene colour
+// rasterised with a z-buffer (the highest surface wins), point clouds are splatted. Geometry above
+// a cut plane (like a floor plan's) is left out so the ceiling does not hide the room. Scene colour
 // never enters: the colours are the caller's (palette or colormap).
 
 #include <cstdint>
@@ -17,9 +18,10 @@ struct Rgb8Image {
 };
 
 /// Renders the scene from above (+Z down the view), the longer x-y side `size` pixels wide;
-/// background white. `colors` is V x 3.
+/// background white. `colors` is V x 3. Faces and points reaching above z_min + cut_fraction *
+/// (z_max - z_min) are not drawn (cut_fraction >= 1 draws everything).
 Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const Colors3u& colors,
-                        int size = 800);
+                        int size = 800, double cut_fraction = 0.85);
 
 /// Writes an 8-bit RGB PNG (libpng). Throws FileError on failure.
 void WriteRgbPng(const std::string& path, const Rgb8Image& image);

@@ -13,7 +13,7 @@ if [[ ! -f build/build.ninja ]]; then
   ./scripts/install-deps.sh
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
-cmake --build build  # a no-op when everything is up to date
+cmake --build build --target utto  # a no-op when it is up to date
 utto=build/apps/utto/utto
 out=demo-out
 scene=$(printf 'synth_%06d' "$seed")
@@ -29,9 +29,9 @@ echo
 
 # Backbone only (the paper's baseline), then UTTO, both with the built-in models.
 if ! "$utto" segment --scene "$gt" --classes scannet20 --out "$out/segment_backbone" --no-utto \
-      2> "$out/segment_error.txt"; then
+      > "$out/segment_backbone.log" 2>&1; then
   echo "demo: utto segment with the built-in models failed:"
-  sed 's/^/  /' "$out/segment_error.txt"
+  sed 's/^/  /' "$out/segment_backbone.log"
   echo "demo: the built-in backbone (MakeBackbone(\"builtin\")) is probably not in this build yet;"
   echo "      segment with your own model instead, e.g."
   echo "      $utto segment --scene $gt --classes scannet20 --out OUT --backbone torchscript:MODEL.pt"

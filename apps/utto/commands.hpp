@@ -22,5 +22,6 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global);
 void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 void RegisterPhi(CLI::App& app, const GlobalOptions& global);
+void RegisterSegment(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterReconstruct(app, global);
     utto::app::RegisterEvalRecon(app, global);
     utto::app::RegisterPhi(app, global);
+    utto::app::RegisterSegment(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -8,6 +8,7 @@ add_executable(utto
   cmd_tta_plan.cpp
   cmd_encode_text.cpp
   cmd_synth.cpp
+  cmd_train_backbone.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

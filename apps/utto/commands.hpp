@@ -19,5 +19,6 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global);
 void RegisterEval(CLI::App& app, const GlobalOptions& global);
 void RegisterRun(CLI::App& app, const GlobalOptions& global);
 void RegisterTable(CLI::App& app, const GlobalOptions& global);
+void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

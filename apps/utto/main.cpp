@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterEval(app, global);
     utto::app::RegisterRun(app, global);
     utto::app::RegisterTable(app, global);
+    utto::app::RegisterTrainBackbone(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -10,6 +10,8 @@ add_library(utto_pipelines STATIC
   src/run_split.cpp
   src/split_results.cpp
   src/table.cpp
+  src/backbone_training_data.cpp
+  src/train_backbone.cpp
   src/threading.cpp
   src/tta_plan.cpp
 )

@@ -1,1 +1,2 @@
 utto_add_test(test_refine_pipeline SOURCES test_refine_pipeline.cpp LIBS utto_pipelines)
+utto_add_test(test_builtin_backbone_validation SOURCES test_builtin_backbone_validation.cpp LIBS utto_pipelines)

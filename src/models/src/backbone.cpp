@@ -1,6 +1,7 @@
 #include "utto/models/backbone.hpp"
 
 #include "utto/core/error.hpp"
+#include "utto/models/builtin_backbone.hpp"
 #include "utto/models/command_backbone.hpp"
 #include "utto/models/torch_models.hpp"
 
@@ -25,9 +26,12 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec, const BackboneOp
         return MakeTorchScriptBackbone(arg, options.threads);
     if (scheme == "cmd" && !arg.empty())
         return std::make_unique<CommandBackbone>(arg, options.timeout_s);
-    // "builtin": the geometric backbone joins here together with its training code.
+    if (scheme == "builtin") {
+        const std::string path = arg.empty() ? DefaultBuiltinBackboneWeights() : arg;
+        return std::make_unique<BuiltinBackbone>(BuiltinBackbone::Load(path));
+    }
     throw ConfigError("backbone = '" + spec +
-                      "': expected torchscript:MODEL.pt or cmd:'PROGRAM {in} {out}'");
+                      "': expected builtin[:WEIGHTS.bin], torchscript:MODEL.pt or cmd:'PROGRAM {in} {out}'");
 }
 
 void ValidateGeometry(const Points3f& positions, const Points3f& normals, const std::string& who) {

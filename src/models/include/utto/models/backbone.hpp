@@ -3,7 +3,7 @@
 // V x d float32 embeddings in a text encoder's space out (METHOD.md §2.4). Specs for MakeBackbone:
 //   torchscript:MODEL.pt        a TorchScript module, contract in torch_models.hpp
 //   cmd:PROGRAM {in} {out}      an external program, contract in command_backbone.hpp
-//   builtin                     the built-in geometric backbone (added with the training code)
+//   builtin[:WEIGHTS.bin]       the built-in geometric backbone (builtin_backbone.hpp)
 
 #include <memory>
 #include <string>

@@ -1,0 +1,45 @@
+// utto train-backbone: trains the built-in geometric backbone on SynthRooms train seeds only.
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "utto/pipelines/train_backbone.hpp"
+
+namespace utto::app {
+
+void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
+    auto cfg = std::make_shared<pipelines::TrainBackboneConfig>();
+    CLI::App* cmd = app.add_subcommand(
+        "train-backbone",
+        "Train the built-in geometric backbone (MLP on multi-scale voxel descriptors -> built-in "
+        "text space) on SynthRooms train seeds generated in memory; writes the weights file.");
+    cmd->add_option("--out", cfg->out, "Weights file to write (e.g. src/models/data/builtin_backbone.bin)")->required();
+    cmd->add_option("--scenes", cfg->scenes, "Train scenes (seeds from --first-seed)")->capture_default_str();
+    cmd->add_option("--first-seed", cfg->first_seed, "First train seed (100000-199999)")->capture_default_str();
+    cmd->add_option("--seed", cfg->seed, "Seed of initialisation, augmentation and batch order")->capture_default_str();
+    cmd->add_option("--epochs", cfg->epochs, "Epochs")->capture_default_str();
+    cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")->capture_default_str();
+    cmd->add_option("--logit-scale", cfg->logit_scale, "Cosine-softmax scale in training (<= 100)")->capture_default_str();
+    cmd->callback([cfg, &global] {
+        pipelines::TrainBackboneConfig c = *cfg;
+        c.threads = global.threads;
+        std::ostringstream line;
+        line << "utto train-backbone --out " << c.out << " --scenes " << c.scenes << " --first-seed "
+             << c.first_seed << " --seed " << c.seed << " --epochs " << c.epochs
+             << " --samples-per-scene " << c.samples_per_scene << " --logit-scale " << c.logit_scale;
+        c.command_line = line.str();
+        const pipelines::TrainBackboneSummary s = pipelines::RunTrainBackbone(c);
+        if (global.quiet) return;
+        spdlog::info("train-backbone: {} samples from {} scenes in {:.1f} s; training {:.1f} s",
+                     s.samples, c.scenes, s.data_seconds, s.train_seconds);
+        for (size_t e = 0; e < s.epoch_loss.size(); ++e)
+            spdlog::info("  epoch {:2d}: loss {:.4f}, train accuracy {:.4f}", e + 1, s.epoch_loss[e], s.epoch_accuracy[e]);
+        for (size_t v = 0; v < s.val_accuracy.size(); ++v)
+            spdlog::info("  validation seed {}: point accuracy {:.4f}", c.val_seeds[v], s.val_accuracy[v]);
+        spdlog::info("train-backbone: wrote {}", c.out);
+    });
+}
+
+}  // namespace utto::app

@@ -1,0 +1,72 @@
+#include "utto/models/builtin_backbone.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <utility>
+
+#include "utto/core/error.hpp"
+#include "utto/models/text_encoder.hpp"
+
+namespace utto::models {
+
+std::string DefaultBuiltinBackboneWeights() {
+    if (const char* env = std::getenv("UTTO_BUILTIN_BACKBONE"); env != nullptr && *env != '\0')
+        return env;
+    return std::string(UTTO_DATA_DIR_BUILTIN) + "/builtin_backbone.bin";
+}
+
+BuiltinBackbone::BuiltinBackbone(BackboneWeights weights, std::string source)
+    : weights_(std::move(weights)), source_(std::move(source)) {
+    weights_.mlp.Validate();
+    descriptor_options().Validate();
+    if (weights_.mlp.InputDim() != DescriptorDim(descriptor_options()))
+        throw Error("builtin backbone: network input " + std::to_string(weights_.mlp.InputDim()) +
+                    " != descriptor dimension " +
+                    std::to_string(DescriptorDim(descriptor_options())));
+}
+
+BuiltinBackbone BuiltinBackbone::Load(const std::string& path) {
+    if (!std::filesystem::exists(path))
+        throw FileError(path, "file", "the built-in backbone weights are missing (set "
+                                      "UTTO_BUILTIN_BACKBONE or run utto train-backbone)");
+    BackboneWeights w = ReadBackboneWeights(path);
+    try {
+        return BuiltinBackbone(std::move(w), path);
+    } catch (const ConfigError& e) {
+        throw FileError(path, "radii", e.what());
+    } catch (const Error& e) {
+        throw FileError(path, "layers", e.what());
+    }
+}
+
+DescriptorOptions BuiltinBackbone::descriptor_options() const {
+    DescriptorOptions o;
+    o.radii = weights_.radii;
+    return o;
+}
+
+MatrixXfR BuiltinBackbone::EmbedVoxels(const VoxelGrid& grid) const {
+    MatrixXfR e = weights_.mlp.Forward(ComputeDescriptors(grid, descriptor_options()));
+    NormalizeRows(&e);
+    return e;
+}
+
+MatrixXfR BuiltinBackbone::Embed(const Points3f& positions, const Points3f& normals) const {
+    ValidateGeometry(positions, normals, "builtin backbone");
+    const VoxelGrid grid = Voxelize(positions, normals, weights_.voxel_size);
+    const MatrixXfR ev = EmbedVoxels(grid);
+    MatrixXfR out(positions.rows(), ev.cols());
+    tbb::parallel_for(Eigen::Index{0}, positions.rows(), [&](Eigen::Index i) {
+        out.row(i) = ev.row(grid.point_voxel[size_t(i)]);
+    });
+    return out;
+}
+
+std::string BuiltinBackbone::Describe() const {
+    return "builtin geometric backbone (" + std::to_string(weights_.mlp.InputDim()) + " -> " +
+           std::to_string(weights_.mlp.OutputDim()) + ", " + source_ + ")";
+}
+
+}  // namespace utto::models

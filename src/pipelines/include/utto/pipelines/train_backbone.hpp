@@ -1,0 +1,42 @@
+#pragma once
+// `utto train-backbone`: trains the built-in backbone's MLP on SynthRooms train-split seeds only
+// (100000-199999, generated in memory), with a cosine-softmax cross-entropy against the built-in
+// text encoder's ScanNet20 prototypes (CLIP's 7 templates). Adam, minibatches, fixed seed.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace utto::pipelines {
+
+struct TrainBackboneConfig {
+    std::string out;                 ///< weights file to write
+    int scenes = 200;                ///< train scenes, seeds first_seed .. first_seed + scenes - 1
+    uint64_t first_seed = 100000;    ///< within the train split, 100000-199999
+    uint64_t seed = 1;               ///< initialisation, augmentation and batch order
+    int epochs = 16;                 ///< passes over the samples, >= 1
+    int samples_per_scene = 2500;    ///< labelled points drawn per scene
+    int batch = 256;                 ///< minibatch size
+    double learning_rate = 2e-3;     ///< Adam step, cosine-decayed to 5 %
+    double logit_scale = 30.0;       ///< cosine-softmax scale (inference uses 100), in (0, 100]
+    std::vector<int> hidden{128, 128};  ///< hidden widths
+    std::vector<uint64_t> val_seeds{0, 1};  ///< validation seeds scored after training (not used)
+    int threads = 0;
+    std::string command_line;        ///< recorded in the weights note
+    void Validate() const;           ///< throws ConfigError naming the field and the bound
+};
+
+struct TrainBackboneSummary {
+    int64_t samples = 0;
+    std::vector<double> epoch_loss;      ///< mean weighted loss per epoch
+    std::vector<double> epoch_accuracy;  ///< sample accuracy per epoch (train)
+    std::vector<double> val_accuracy;    ///< per validation seed, point accuracy on its mesh
+    double data_seconds = 0.0;
+    double train_seconds = 0.0;
+    std::string note;
+};
+
+/// Trains and writes `config.out` atomically; nothing is written on error.
+TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& config);
+
+}  // namespace utto::pipelines

@@ -17,3 +17,4 @@ target_link_libraries(bench_recon PRIVATE utto_recon_io utto_recon benchmark::be
 target_compile_definitions(bench_recon PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
+utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_pipelines)

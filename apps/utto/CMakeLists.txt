@@ -12,6 +12,7 @@ add_executable(utto
   cmd_reconstruct.cpp
   cmd_phi.cpp
   cmd_segment.cpp
+  cmd_train_backbone.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

@@ -23,5 +23,6 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 void RegisterPhi(CLI::App& app, const GlobalOptions& global);
 void RegisterSegment(CLI::App& app, const GlobalOptions& global);
+void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterEvalRecon(app, global);
     utto::app::RegisterPhi(app, global);
     utto::app::RegisterSegment(app, global);
+    utto::app::RegisterTrainBackbone(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -19,6 +19,8 @@ add_library(utto_pipelines STATIC
   src/table.cpp
   src/eval_recon.cpp
   src/reconstruct.cpp
+  src/backbone_training_data.cpp
+  src/train_backbone.cpp
   src/threading.cpp
   src/tta_plan.cpp
 )

@@ -32,10 +32,7 @@ if ! "$utto" segment --scene "$gt" --classes scannet20 --out "$out/segment_backb
       > "$out/segment_backbone.log" 2>&1; then
   echo "demo: utto segment with the built-in models failed:"
   sed 's/^/  /' "$out/segment_backbone.log"
-  echo "demo: the built-in backbone (MakeBackbone(\"builtin\")) is probably not in this build yet;"
-  echo "      segment with your own model instead, e.g."
-  echo "      $utto segment --scene $gt --classes scannet20 --out OUT --backbone torchscript:MODEL.pt"
-  exit 0
+  exit 1
 fi
 "$utto" segment --scene "$gt" --classes scannet20 --out "$out/segment_utto"
 for m in backbone utto; do

@@ -22,7 +22,7 @@ void RegisterTtaPlan(CLI::App& app, const GlobalOptions& global) {
         const pipelines::TtaPlanReport rep = pipelines::RunTtaPlan(*cfg);
         if (!global.quiet) {
             spdlog::info("{} views of {} vertices; plan: {}", rep.views, rep.vertices, rep.plan_path);
-            spdlog::info("compute view_{{m}}.npy (V x d float32, same vertex order) for each view_{{m}}.ply, then run utto refine");
+            spdlog::info("{}", "compute view_{m}.npy (V x d float32, same vertex order) for each view_{m}.ply, then run utto refine");
         }
     });
 }

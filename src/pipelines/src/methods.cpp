@@ -1,5 +1,7 @@
 #include "utto/pipelines/methods.hpp"
 
+#include <functional>
+
 #include "utto/core/error.hpp"
 #include "utto/pipelines/segment.hpp"
 
@@ -35,31 +37,48 @@ std::vector<std::string> MethodRegistry::Names() const {
     return names;
 }
 
+namespace {
+/// A `utto segment` method: the built-in (or chosen) models and a change to the UTTO defaults.
+Method SegmentMethod(const std::string& name, const std::string& description, const SegmentModelSpecs& models,
+                     const std::function<void(SegmentConfig&)>& change) {
+    return {name, description, [name, models, change](const SceneInput& in, const std::string& out_dir) {
+                SegmentConfig cfg;
+                cfg.scene = in.geometry;
+                cfg.label_set = in.label_set;
+                cfg.classes = in.label_set.name;
+                cfg.out_dir = out_dir;
+                cfg.backbone = models.backbone;
+                cfg.text_encoder = models.text_encoder;
+                cfg.image_encoder = models.image_encoder;
+                cfg.threads = in.threads;
+                cfg.command_line = "utto run --methods " + name;
+                change(cfg);
+                RunSegment(cfg);
+                return out_dir + "/labels.ply";
+            }};
+}
+}  // namespace
+
 MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
     MethodRegistry registry;
-    // The pipeline stages register here as they land: refine, segment, reconstruct.
-    // segment / backbone: `utto segment` with the built-in models on the geometry-only mesh, with
-    // and without UTTO (the paper's backbone-only baseline).
-    for (const bool utto : {true, false}) {
-        registry.Register(
-            {utto ? "segment" : "backbone",
-             utto ? "utto segment, built-in models, UTTO defaults"
-                  : "utto segment --no-utto: built-in backbone, identity view, single template",
-             [utto, models](const SceneInput& in, const std::string& out_dir) {
-                 SegmentConfig cfg;
-                 cfg.scene = in.geometry;
-                 cfg.label_set = in.label_set;
-                 cfg.classes = in.label_set.name;
-                 cfg.out_dir = out_dir;
-                 cfg.no_utto = !utto;
-                 cfg.backbone = models.backbone;
-                 cfg.text_encoder = models.text_encoder;
-                 cfg.image_encoder = models.image_encoder;
-                 cfg.threads = in.threads;
-                 cfg.command_line = std::string("utto run --methods ") + (utto ? "segment" : "backbone");
-                 RunSegment(cfg);
-                 return out_dir + "/labels.ply";
-             }});
+    // segment / backbone: `utto segment` on the geometry-only mesh, with and without UTTO (the
+    // paper's backbone-only baseline), and the ablations of issue 5 as UTTO variants.
+    registry.Register(SegmentMethod("segment", "utto segment, UTTO defaults", models, [](SegmentConfig&) {}));
+    registry.Register(SegmentMethod("backbone", "utto segment --no-utto: identity view, single template", models,
+                                    [](SegmentConfig& c) { c.no_utto = true; }));
+    registry.Register(SegmentMethod("utto-w1", "UTTO with w = 1 (no reliability weighting)", models,
+                                    [](SegmentConfig& c) { c.refine.weight.w_min = 1.0; }));
+    registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)", models,
+                                    [](SegmentConfig& c) { c.refine.eta = 0.0; }));
+    registry.Register(SegmentMethod("utto-single-template", "UTTO with the single template 'a {} in a scene'", models,
+                                    [](SegmentConfig& c) { c.templates = "single"; }));
+    registry.Register(SegmentMethod("utto-no-sem", "UTTO without E_sem (lambda_s = 0)", models,
+                                    [](SegmentConfig& c) { c.refine.lambda_s = 0.0; }));
+    registry.Register(SegmentMethod("utto-no-geo", "UTTO without E_geo (lambda_g = 0)", models,
+                                    [](SegmentConfig& c) { c.refine.lambda_g = 0.0; }));
+    for (const int m : {1, 4, 12}) {
+        registry.Register(SegmentMethod("utto-m" + std::to_string(m), "UTTO with M = " + std::to_string(m) + " views",
+                                        models, [m](SegmentConfig& c) { c.tta.views = m; }));
     }
     return registry;
 }

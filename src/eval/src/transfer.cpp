@@ -2,7 +2,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <cmath>
 #include <cstdio>
@@ -10,6 +9,7 @@
 #include <nanoflann.hpp>
 
 #include "utto/core/error.hpp"
+#include "utto/core/spatial_order.hpp"
 #include "utto/eval/confusion.hpp"
 
 namespace utto::eval {
@@ -57,43 +57,10 @@ class NearestWithin {
     uint32_t best_index_ = UINT32_MAX;
 };
 
-/// Spreads the low 21 bits of x so that two zero bits follow each bit.
-uint64_t Spread3(uint64_t x) {
-    x &= 0x1FFFFF;
-    x = (x | x << 32) & 0x1F00000000FFFFull;
-    x = (x | x << 16) & 0x1F0000FF0000FFull;
-    x = (x | x << 8) & 0x100F00F00F00F00Full;
-    x = (x | x << 4) & 0x10C30C30C30C30C3ull;
-    x = (x | x << 2) & 0x1249249249249249ull;
-    return x;
-}
-
-/// Vertex indices sorted along a Morton (Z-order) curve over the bounding box of `p`, so that
-/// consecutive indices are near in space (cache locality for the tree and the queries). Ties keep
-/// index order, so the permutation is deterministic.
-std::vector<uint32_t> MortonOrder(const Points3f& p) {
-    const auto n = static_cast<size_t>(p.rows());
-    std::vector<uint32_t> order(n);
-    if (n == 0) return order;
-    const Eigen::RowVector3f lo = p.colwise().minCoeff();
-    const Eigen::RowVector3f extent = (p.colwise().maxCoeff() - lo).cwiseMax(1e-12f);
-    const float scale = 2097151.0f / extent.maxCoeff();
-    std::vector<std::pair<uint64_t, uint32_t>> keys(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t i = r.begin(); i != r.end(); ++i) {
-                              const auto row = static_cast<Eigen::Index>(i);
-                              uint64_t code = 0;
-                              for (int c = 0; c < 3; ++c) {
-                                  const auto q = static_cast<uint64_t>((p(row, c) - lo[c]) * scale);
-                                  code |= Spread3(q) << c;
-                              }
-                              keys[i] = {code, static_cast<uint32_t>(i)};
-                          }
-                      });
-    tbb::parallel_sort(keys.begin(), keys.end());
-    for (size_t i = 0; i < n; ++i) order[i] = keys[i].second;
-    return order;
+/// The core's Morton vertex order (utto/core/spatial_order.hpp) as unsigned indices for the tree.
+std::vector<uint32_t> MortonOrderU32(const Points3f& p) {
+    const std::vector<int32_t> order = utto::MortonOrder(p);
+    return {order.begin(), order.end()};
 }
 
 }  // namespace
@@ -128,7 +95,7 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
         throw Error("TransferLabels: too many source vertices");
     // The source is copied in Morton order (with its labels) so that tree leaves are contiguous in
     // memory, and the queries run in Morton order so that consecutive queries share tree paths.
-    const std::vector<uint32_t> source_order = MortonOrder(source);
+    const std::vector<uint32_t> source_order = MortonOrderU32(source);
     Points3f sorted(source.rows(), 3);
     std::vector<int32_t> sorted_labels(source_order.size());
     for (size_t i = 0; i < source_order.size(); ++i) {
@@ -141,7 +108,7 @@ std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& s
         nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(options.leaf_size)));
 
     const auto n = static_cast<size_t>(reference.rows());
-    const std::vector<uint32_t> query_order = MortonOrder(reference);
+    const std::vector<uint32_t> query_order = MortonOrderU32(reference);
     std::vector<int32_t> labels(n, kMissLabel);
     std::vector<float> dist2(n, 0.0f);
     // The squared cap in float; NearestWithin keeps a vertex exactly at the cap (equal distance).

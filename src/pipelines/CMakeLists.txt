@@ -3,6 +3,7 @@ find_package(PNG REQUIRED)
 add_library(utto_pipelines STATIC
   src/encode_text.cpp
   src/refine.cpp
+  src/refine_outputs.cpp
   src/synth.cpp
   src/datasets.cpp
   src/evaluate.cpp

@@ -13,6 +13,7 @@
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/refine_outputs.hpp"
 #include "utto/pipelines/threading.hpp"
 
 namespace utto::pipelines {
@@ -154,31 +155,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     // 3. Outputs, staged and moved into place at the end.
     const auto t_write = std::chrono::steady_clock::now();
     io::StagedOutputDir out(cfg.out_dir);
-    Scene labelled;
-    labelled.positions = scene.positions;
-    labelled.normals = scene.normals;
-    labelled.faces = scene.faces;
-    auto& label = labelled.scalars["label"];
-    auto& confidence = labelled.scalars["confidence"];
-    auto& uncertainty = labelled.scalars["uncertainty"];
-    label.resize(static_cast<size_t>(n));
-    confidence.resize(static_cast<size_t>(n));
-    uncertainty.resize(static_cast<size_t>(n));
-    int64_t changed = 0;
-    double u_sum = 0.0;
-    for (int64_t v = 0; v < n; ++v) {
-        const auto i = static_cast<size_t>(v);
-        label[i] = classes.ids[static_cast<size_t>(r.labels[i])];
-        confidence[i] = r.confidence[i];
-        uncertainty[i] = 1.0 - r.reliability[i];
-        u_sum += uncertainty[i];
-        Eigen::Index best = 0;
-        r.unary.row(v).maxCoeff(&best);
-        changed += best != r.labels[i] ? 1 : 0;
-    }
-    io::WritePly(out.Path("labels.ply"), labelled);
-    io::WriteNpy(out.Path("probs.npy"), r.probs);
-    io::WriteNpy(out.Path("unary.npy"), r.unary);
+    const RefineOutputs written = WriteRefineOutputs(out, scene, r, classes.ids);
 
     nlohmann::json doc = io::RunRecordHeader(cfg.command_line, false);
     nlohmann::json inputs = {{"scene", io::DescribeInput(cfg.scene)}, {"plan", io::DescribeInput(cfg.plan)},
@@ -207,8 +184,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     doc["time_s"] = {{"load", rep.load_s}, {"tta_aggregation", r.timings.tta_s}, {"text_prototypes", r.timings.prototypes_s},
                      {"graphs", r.timings.graphs_s}, {"solve", r.timings.solve_s},
                      {"refinement_total", r.timings.tta_s + r.timings.prototypes_s + r.timings.graphs_s + r.timings.solve_s}};
-    doc["summary"] = {{"mean_uncertainty", u_sum / static_cast<double>(n)},
-                      {"changed_fraction", static_cast<double>(changed) / static_cast<double>(n)}};
+    doc["summary"] = {{"mean_uncertainty", written.mean_uncertainty}, {"changed_fraction", written.changed_fraction}};
     doc["outputs"] = {"labels.ply", "probs.npy", "unary.npy", "run.json"};
     io::WriteJson(out.Path("run.json"), doc);
     out.Commit();
@@ -218,8 +194,8 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     rep.views = plan.views;
     rep.solve = r.solve;
     rep.timings = r.timings;
-    rep.mean_uncertainty = u_sum / static_cast<double>(n);
-    rep.changed_fraction = static_cast<double>(changed) / static_cast<double>(n);
+    rep.mean_uncertainty = written.mean_uncertainty;
+    rep.changed_fraction = written.changed_fraction;
     rep.out_dir = cfg.out_dir;
     return rep;
 }

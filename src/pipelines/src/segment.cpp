@@ -14,6 +14,7 @@
 #include "utto/models/colormap.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
+#include "utto/pipelines/refine_outputs.hpp"
 #include "utto/pipelines/segment_phi.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/pipelines/top_view.hpp"
@@ -171,35 +172,14 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     // 6. Outputs, staged.
     t0 = Clock::now();
     io::StagedOutputDir out(cfg.out_dir);
-    Scene labelled;
-    labelled.positions = g.positions;
-    labelled.normals = g.normals;
-    labelled.faces = g.faces;
-    auto& label = labelled.scalars["label"];
-    auto& confidence = labelled.scalars["confidence"];
-    auto& uncertainty = labelled.scalars["uncertainty"];
-    label.resize(static_cast<size_t>(n));
-    confidence.resize(static_cast<size_t>(n));
-    uncertainty.resize(static_cast<size_t>(n));
+    const RefineOutputs written = WriteRefineOutputs(out, g, r, set.ids);
+    const std::vector<double>& uncertainty = written.labelled.scalars.at("uncertainty");
     Colors3u label_rgb(n, 3), u_rgb(n, 3);
-    int64_t changed = 0;
-    double u_sum = 0.0;
     for (int64_t v = 0; v < n; ++v) {
-        const auto i = static_cast<size_t>(v);
-        const auto c = static_cast<size_t>(r.labels[i]);
-        label[i] = set.ids[c];
-        confidence[i] = r.confidence[i];
-        uncertainty[i] = 1.0 - r.reliability[i];
-        u_sum += uncertainty[i];
+        const auto c = static_cast<size_t>(r.labels[static_cast<size_t>(v)]);
         for (int k = 0; k < 3; ++k) label_rgb(v, k) = set.colors[c][static_cast<size_t>(k)];
-        u_rgb.row(v) = models::TurboRgb8(static_cast<float>(uncertainty[i])).transpose();
-        Eigen::Index best = 0;
-        r.unary.row(v).maxCoeff(&best);
-        changed += best != r.labels[i] ? 1 : 0;
+        u_rgb.row(v) = models::TurboRgb8(static_cast<float>(uncertainty[static_cast<size_t>(v)])).transpose();
     }
-    io::WritePly(out.Path("labels.ply"), labelled);
-    io::WriteNpy(out.Path("probs.npy"), r.probs);
-    io::WriteNpy(out.Path("unary.npy"), r.unary);
     io::WritePly(out.Path("labels_palette.ply"), Coloured(g, label_rgb));
     io::WritePly(out.Path("uncertainty.ply"), Coloured(g, u_rgb));
     WriteRgbPng(out.Path("labels_top.png"), RenderTopView(g.positions, g.faces, label_rgb));
@@ -212,8 +192,8 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     rep.templates = static_cast<int>(templates.size());
     rep.timings = r.timings;
     rep.solve = r.solve;
-    rep.mean_uncertainty = u_sum / static_cast<double>(n);
-    rep.changed_fraction = static_cast<double>(changed) / static_cast<double>(n);
+    rep.mean_uncertainty = written.mean_uncertainty;
+    rep.changed_fraction = written.changed_fraction;
     rep.out_dir = cfg.out_dir;
     if (!rep.phi_used && !cfg.no_utto) rep.notes.push_back("E_sem skipped: no phi");
 

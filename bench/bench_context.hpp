@@ -6,9 +6,11 @@
 #include <sys/utsname.h>
 #include <tbb/info.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
+#include "utto/core/memory.hpp"
 #include "utto/core/version.hpp"
 
 namespace utto::bench {
@@ -45,6 +47,8 @@ inline void DescribeMachine() {
     benchmark::AddCustomContext("mem_total", MemTotal());
     benchmark::AddCustomContext("kernel", std::string(u.sysname) + " " + u.release);
     benchmark::AddCustomContext("utto_version", kVersion);
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    benchmark::AddCustomContext("glibc_tunables", tunables ? tunables : "");
 #if defined(__AVX512F__)
     benchmark::AddCustomContext("simd", "AVX-512");
 #elif defined(__AVX2__)
@@ -59,6 +63,7 @@ inline void DescribeMachine() {
 /// A main() that describes the machine before running the registered benchmarks.
 #define UTTO_BENCHMARK_MAIN()                                   \
     int main(int argc, char** argv) {                           \
+        utto::UseHugePageHeap(argv);                            \
         utto::bench::DescribeMachine();                         \
         benchmark::Initialize(&argc, argv);                     \
         if (benchmark::ReportUnrecognizedArguments(argc, argv)) \

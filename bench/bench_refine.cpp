@@ -176,8 +176,45 @@ void BM_Graphs(benchmark::State& state) {
     state.counters["edges"] = static_cast<double>(edges);
 }
 
+/// One stage at a time at 150k, for profiling: 0 geometric kNN graph, 1 feature graph,
+/// 2 operator application A X (both graphs), 3 A X with the geometric graph only.
+void BM_Stage(benchmark::State& state) {
+    const Data& d = GetData(state.range(0));
+    const utto::RefineOptions opt;
+    const std::vector<int32_t> order = utto::MortonOrder(d.positions);
+    const utto::Points3f pos = utto::GatherRows(d.positions, order), nrm = utto::GatherRows(d.normals, order);
+    const utto::MatrixXfR phi = utto::GatherRows(d.phi, order);
+    const int stage = static_cast<int>(state.range(1));
+    utto::SparseGraph geo, sem;
+    if (stage >= 2) {
+        geo = utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo);
+        if (stage == 2) sem = utto::BuildFeatureGraph(phi, pos, opt.sem);
+    }
+    const std::vector<float> w(order.size(), 0.5f);
+    const utto::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
+    const utto::MatrixXdR x = utto::MatrixXdR::Constant(state.range(0), kClasses, 0.05);
+    utto::MatrixXdR y(x.rows(), x.cols());
+    double cpu = 0.0;
+    for (auto _ : state) {
+        const double c0 = utto::bench::ProcessCpuSeconds();
+        if (stage == 0) {
+            benchmark::DoNotOptimize(utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo).col.data());
+        } else if (stage == 1) {
+            benchmark::DoNotOptimize(utto::BuildFeatureGraph(phi, pos, opt.sem).col.data());
+        } else {
+            sys.Apply(x, y);
+            benchmark::DoNotOptimize(y.data());
+        }
+        cpu += utto::bench::ProcessCpuSeconds() - c0;
+    }
+    state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
+    state.counters["nonzeros"] = static_cast<double>(sys.NonZeros());
+}
+
 }  // namespace
 
+BENCHMARK(BM_Stage)->Args({150000, 0})->Args({150000, 1})->Args({150000, 2})->Args({150000, 3})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_Tta)->Arg(150000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 BENCHMARK(BM_Graphs)->Args({150000, 4, 3})->Args({150000, 8, 3})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

@@ -5,9 +5,11 @@
 
 #include "commands.hpp"
 #include "utto/core/error.hpp"
+#include "utto/core/memory.hpp"
 #include "utto/core/version.hpp"
 
 int main(int argc, char** argv) {
+    utto::UseHugePageHeap(argv);
     CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
     app.set_version_flag("--version", utto::kVersion);
     app.require_subcommand(1);

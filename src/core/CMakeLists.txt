@@ -5,6 +5,8 @@ add_library(utto_core STATIC
   src/consistency_system.cpp
   src/graph.cpp
   src/knn.cpp
+  src/grid_knn.cpp
+  src/feature_knn.cpp
   src/memory.cpp
   src/prototypes.cpp
   src/refine.cpp

@@ -42,6 +42,50 @@ TEST(Knn, SelfKnnMatchesBruteForce) {
     }
 }
 
+/// Points on a few tight clusters and a sparse background, so that the grid answers most queries
+/// from its cells and hands the sparse ones to the tree.
+std::vector<float> ClusteredPoints(int64_t n, int dim, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::normal_distribution<float> g01;
+    std::vector<float> centres(static_cast<size_t>(6 * dim));
+    for (float& c : centres) c = 5.0f * u(rng);
+    std::vector<float> p(static_cast<size_t>(n * dim));
+    for (int64_t i = 0; i < n; ++i) {
+        const bool background = i % 10 == 0;
+        for (int d = 0; d < dim; ++d) {
+            p[static_cast<size_t>(i * dim + d)] = background ? 6.0f * u(rng) : centres[static_cast<size_t>((i % 6) * dim + d)] + 0.05f * g01(rng);
+        }
+    }
+    for (int d = 0; d < dim; ++d) p[static_cast<size_t>(7 * dim + d)] = p[static_cast<size_t>(3 * dim + d)];  // a duplicate point
+    return p;
+}
+
+TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
+    for (int dim : {2, 3, 4}) {
+        const int64_t n = 6000;
+        const int k = dim == 4 ? 31 : 10;
+        const auto pts = ClusteredPoints(n, dim, 40u + static_cast<uint32_t>(dim));
+        const KnnLists knn = KnnSelf(pts.data(), n, dim, k);
+        for (int64_t i = 0; i < n; i += 7) {
+            std::vector<std::pair<float, int32_t>> all;
+            for (int64_t j = 0; j < n; ++j) {
+                if (j != i) all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)], &pts[static_cast<size_t>(j * dim)], dim), static_cast<int32_t>(j));
+            }
+            std::sort(all.begin(), all.end());
+            for (int j = 0; j < k; ++j) {
+                // The same distances in order; indices agree except where two distances tie.
+                ASSERT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-6f) << "dim " << dim << " query " << i;
+                if (all[static_cast<size_t>(j)].first != all[static_cast<size_t>(j) + 1].first) {
+                    EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].second) << "dim " << dim << " query " << i;
+                }
+            }
+        }
+        EXPECT_EQ(knn.index[static_cast<size_t>(3 * k)], 7) << "the duplicate is the nearest neighbour";
+        EXPECT_EQ(knn.sqdist[static_cast<size_t>(3 * k)], 0.0f);
+    }
+}
+
 TEST(Knn, RadiusMatchesBruteForce) {
     const int64_t n = 2000;
     const auto pts = RandomPoints(n, 3, 5);

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <string>
 
+#include "feature_knn.hpp"
 #include "utto/core/error.hpp"
 
 namespace utto {
@@ -74,18 +75,66 @@ double Median(std::vector<float> v) {
 }  // namespace
 
 SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices) {
-    std::vector<int32_t> src, dst;
-    src.reserve(knn.index.size());
-    dst.reserve(knn.index.size());
+    const int64_t n = num_vertices;
+    const int k = knn.k;
+    auto neighbour = [&](int64_t i, int j) { return knn.index[static_cast<size_t>(i * k + j)]; };
+    // Reverse lists: rev[rstart[j] ..) = the queries that list j, in increasing order.
+    std::vector<int64_t> rstart(static_cast<size_t>(n) + 1, 0);
     for (int64_t i = 0; i < knn.num_queries; ++i) {
-        for (int j = 0; j < knn.k; ++j) {
-            const int32_t nb = knn.index[static_cast<size_t>(i * knn.k + j)];
-            if (nb < 0) continue;
-            src.push_back(static_cast<int32_t>(i));
-            dst.push_back(nb);
+        for (int j = 0; j < k; ++j) {
+            const int32_t nb = neighbour(i, j);
+            if (nb >= 0 && nb != i) ++rstart[static_cast<size_t>(nb) + 1];
         }
     }
-    return SymmetricUnion(src, dst, num_vertices);
+    std::partial_sum(rstart.begin(), rstart.end(), rstart.begin());
+    std::vector<int32_t> rev(static_cast<size_t>(rstart.back()));
+    std::vector<int64_t> fill(rstart.begin(), rstart.end() - 1);
+    for (int64_t i = 0; i < knn.num_queries; ++i) {
+        for (int j = 0; j < k; ++j) {
+            const int32_t nb = neighbour(i, j);
+            if (nb >= 0 && nb != i) rev[static_cast<size_t>(fill[static_cast<size_t>(nb)]++)] = static_cast<int32_t>(i);
+        }
+    }
+    // Row i = its own (sorted) list merged with its reverse list, duplicates removed.
+    auto merge_row = [&](int64_t i, std::vector<int32_t>& own, int32_t* out) {
+        own.clear();
+        if (i < knn.num_queries) {
+            for (int j = 0; j < k; ++j) {
+                const int32_t nb = neighbour(i, j);
+                if (nb >= 0 && nb != i) own.push_back(nb);
+            }
+        }
+        std::sort(own.begin(), own.end());
+        const int32_t* r = rev.data() + rstart[static_cast<size_t>(i)];
+        const int32_t* r_end = rev.data() + rstart[static_cast<size_t>(i) + 1];
+        size_t a = 0;
+        int64_t count = 0;
+        int32_t last = -1;
+        while (a < own.size() || r != r_end) {
+            const int32_t v = (r == r_end || (a < own.size() && own[a] < *r)) ? own[a++] : *r++;
+            if (v == last) continue;
+            if (out) out[count] = v;
+            last = v;
+            ++count;
+        }
+        return count;
+    };
+    SparseGraph g;
+    g.num_vertices = n;
+    std::vector<int64_t> len(static_cast<size_t>(n));
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
+        std::vector<int32_t> own;
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) len[static_cast<size_t>(i)] = merge_row(i, own, nullptr);
+    });
+    g.row_ptr.assign(static_cast<size_t>(n) + 1, 0);
+    std::partial_sum(len.begin(), len.end(), g.row_ptr.begin() + 1);
+    g.col.resize(static_cast<size_t>(g.row_ptr.back()));
+    g.weight.assign(g.col.size(), 0.0f);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
+        std::vector<int32_t> own;
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) merge_row(i, own, g.col.data() + g.row_ptr[static_cast<size_t>(i)]);
+    });
+    return g;
 }
 
 double MedianNeighbourDistance(const KnnLists& knn) {
@@ -197,49 +246,25 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, c
             }
         });
     } else if (k > 0) {
-        // Search space: phi itself when small, else its leading principal components.
-        const int p = std::min(e, options.search_dims);
-        MatrixXfR search(m, p);
-        if (p == e) {
-            for (int64_t a = 0; a < m; ++a) search.row(a) = phi.row(valid[static_cast<size_t>(a)]);
+        MatrixXfR x(m, e);  // the seen rows, contiguous
+        tbb::parallel_for(int64_t{0}, m, [&](int64_t a) { x.row(a) = phi.row(valid[static_cast<size_t>(a)]); });
+        KnnLists found;
+        if (e <= options.search_dims) {
+            found = KnnSelf(x.data(), m, e, k);  // exact in few dimensions
         } else {
-            Eigen::VectorXd mean = Eigen::VectorXd::Zero(e);
-            for (int64_t a = 0; a < m; ++a) mean += phi.row(valid[static_cast<size_t>(a)]).cast<double>().transpose();
-            mean /= static_cast<double>(m);
-            Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(e, e);
-            for (int64_t a = 0; a < m; ++a) {
-                const Eigen::VectorXd x = phi.row(valid[static_cast<size_t>(a)]).cast<double>().transpose() - mean;
-                cov.selfadjointView<Eigen::Lower>().rankUpdate(x);
-            }
-            cov = cov.selfadjointView<Eigen::Lower>();
+            // Leading principal components order the rows; neighbours are ranked by the full distance.
+            const int p = options.search_dims;
+            const Eigen::RowVectorXf mu = x.colwise().mean();
+            const MatrixXfR centred = x.rowwise() - mu;
+            const Eigen::MatrixXd cov = (centred.transpose() * centred).cast<double>();
             const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
             const Eigen::MatrixXf basis = eig.eigenvectors().rightCols(p).cast<float>();
-            const Eigen::RowVectorXf mu = mean.cast<float>().transpose();
-            tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 4096), [&](const tbb::blocked_range<int64_t>& r) {
-                for (int64_t a = r.begin(); a != r.end(); ++a) search.row(a) = (phi.row(valid[static_cast<size_t>(a)]) - mu) * basis;
-            });
+            const MatrixXfR search = centred * basis;
+            const int window = std::max(k, (k * options.candidates + 1) / 2);
+            found = detail::WindowedKnn(x, search, k, window);
         }
-        const KdTree tree(search.data(), m, p);
-        const int want = (p == e ? k : k * options.candidates) + 1;
-        tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& r) {
-            std::vector<int32_t> idx(static_cast<size_t>(want));
-            std::vector<float> d2(static_cast<size_t>(want));
-            std::vector<std::pair<float, int32_t>> cand;
-            for (int64_t a = r.begin(); a != r.end(); ++a) {
-                const int found = tree.Knn(search.data() + a * p, want, idx.data(), d2.data());
-                cand.clear();
-                for (int t = 0; t < found; ++t) {
-                    const int32_t b = idx[static_cast<size_t>(t)];
-                    if (b != a) cand.emplace_back(p == e ? d2[static_cast<size_t>(t)] : exact_d2(static_cast<int32_t>(a), b), b);
-                }
-                const size_t take = std::min(cand.size(), static_cast<size_t>(k));
-                std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(take), cand.end());
-                for (size_t t = 0; t < take; ++t) {
-                    knn.index[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].second;
-                    knn.sqdist[static_cast<size_t>(a) * static_cast<size_t>(k) + t] = cand[t].first;
-                }
-            }
-        });
+        knn.index = std::move(found.index);
+        knn.sqdist = std::move(found.sqdist);
     }
     // Back to vertex indices.
     for (int32_t& idx : knn.index) {

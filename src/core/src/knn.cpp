@@ -4,6 +4,7 @@
 
 #include <nanoflann.hpp>
 
+#include "grid_knn.hpp"
 #include "utto/core/error.hpp"
 
 namespace utto {
@@ -18,6 +19,8 @@ struct RowMajorCloud {
     template <class BBox>
     bool kdtree_get_bbox(BBox& /*bb*/) const { return false; }
 };
+constexpr int64_t kGridMinPoints = 2048;  // below this the tree alone is as fast
+
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, RowMajorCloud>, RowMajorCloud,
                                                  -1, uint32_t>;
 }  // namespace
@@ -68,6 +71,7 @@ KnnLists KnnSelf(const float* points, int64_t n, int dim, int k) {
     out.sqdist.assign(out.index.size(), 0.0f);
     if (n == 0) return out;
     const KdTree tree(points, n, dim);
+    if (n >= kGridMinPoints && detail::GridKnnSelf(points, n, dim, k, tree, &out)) return out;
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
         std::vector<int32_t> idx(static_cast<size_t>(k) + 1);
         std::vector<float> d2(static_cast<size_t>(k) + 1);

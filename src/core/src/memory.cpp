@@ -2,7 +2,12 @@
 
 #include <sys/mman.h>
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 namespace utto {
 
@@ -16,6 +21,23 @@ void AdviseHugePages(void* p, size_t bytes) {
     (void)p;
     (void)bytes;
 #endif
+}
+
+void UseHugePageHeap(char** argv) {
+    const char* opt = std::getenv("UTTO_HUGE_PAGES");
+    if (opt && std::string(opt) == "0") return;
+    const char* tunables = std::getenv("GLIBC_TUNABLES");
+    std::string value = tunables ? tunables : "";
+    if (value.find("glibc.malloc.hugetlb") != std::string::npos) return;
+    std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string mode;
+    std::getline(thp, mode);
+    if (mode.empty() || mode.find("[never]") != std::string::npos) return;
+    value = value.empty() ? "glibc.malloc.hugetlb=1" : value + ":glibc.malloc.hugetlb=1";
+    if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+    execv("/proc/self/exe", argv);
+    unsetenv("GLIBC_TUNABLES");  // exec failed: carry on as we are
+    if (tunables) setenv("GLIBC_TUNABLES", tunables, 1);
 }
 
 }  // namespace utto

@@ -48,15 +48,16 @@ struct FeatureGraphOptions {
     int k = 10;             ///< neighbours per vertex in phi space
     double sigma = 0.0;     ///< sigma_s; 0 = the median neighbour distance in phi space
     double radius = 0.0;    ///< > 0: neighbours only within this spatial radius (metres)
-    int search_dims = 4;    ///< k-d tree on this many principal components, then exact re-ranking
-    int candidates = 3;     ///< candidates per neighbour taken from the k-d tree before re-ranking
+    int search_dims = 4;    ///< phi with more columns: order rows along curves on this many principal components
+    int candidates = 3;     ///< candidates per neighbour from each curve order (window = candidates * k / 2 each side)
     void Validate() const;
 };
 
 /// E_s with S^s_ij = exp(-|phi_i - phi_j|^2 / sigma_s^2) over a symmetric k-NN graph in phi space.
 /// Rows of phi that are all zero (vertices seen in no rendering) get no edges. When phi has more
-/// than `search_dims` columns, neighbours are found approximately: candidates from a k-d tree on
-/// the leading principal components, re-ranked by the exact distance.
+/// than `search_dims` columns, neighbours are found approximately: candidates from windows along
+/// space-filling-curve orders of the leading principal components, ranked by the exact distance,
+/// then one round of neighbours of neighbours.
 SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, const FeatureGraphOptions& options);
 
 /// Unit vertex normals: area-weighted face normals when faces exist, else PCA of the k nearest

@@ -15,4 +15,10 @@ void AdviseHugePages(M& m) {
     AdviseHugePages(static_cast<void*>(m.data()), static_cast<size_t>(m.size()) * sizeof(typename M::Scalar));
 }
 
+/// Called first thing in main(): re-executes the program once with glibc's allocator backing its
+/// heap with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1). On VMs where a 4 KiB
+/// page fault costs ~10 us, first touches of fresh buffers otherwise dominate large runs. Does
+/// nothing when already set, when the kernel has THP off, or when UTTO_HUGE_PAGES=0.
+void UseHugePageHeap(char** argv);
+
 }  // namespace utto

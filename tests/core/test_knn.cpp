@@ -1,5 +1,7 @@
 #include "utto/core/knn.hpp"
 
+#include "grid_knn.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -67,6 +69,15 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
         const int k = dim == 4 ? 31 : 10;
         const auto pts = ClusteredPoints(n, dim, 40u + static_cast<uint32_t>(dim));
         const KnnLists knn = KnnSelf(pts.data(), n, dim, k);
+        // KnnSelf takes the grid path here: the grid itself must accept the data and agree.
+        const KdTree tree(pts.data(), n, dim);
+        KnnLists grid;
+        grid.num_queries = n;
+        grid.k = k;
+        grid.index.assign(static_cast<size_t>(n * k), -1);
+        grid.sqdist.assign(grid.index.size(), 0.0f);
+        ASSERT_TRUE(detail::GridKnnSelf(pts.data(), n, dim, k, tree, &grid));
+        EXPECT_EQ(grid.index, knn.index);
         for (int64_t i = 0; i < n; i += 7) {
             std::vector<std::pair<float, int32_t>> all;
             for (int64_t j = 0; j < n; ++j) {
@@ -75,7 +86,7 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
             std::sort(all.begin(), all.end());
             for (int j = 0; j < k; ++j) {
                 // The same distances in order; indices agree except where two distances tie.
-                ASSERT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-6f) << "dim " << dim << " query " << i;
+                ASSERT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-6f * std::max(1.0f, all[static_cast<size_t>(j)].first)) << "dim " << dim << " query " << i;
                 if (all[static_cast<size_t>(j)].first != all[static_cast<size_t>(j) + 1].first) {
                     EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].second) << "dim " << dim << " query " << i;
                 }

@@ -7,6 +7,7 @@ add_library(utto_core STATIC
   src/knn.cpp
   src/grid_knn.cpp
   src/feature_knn.cpp
+  src/row_dots_avx512.cpp
   src/memory.cpp
   src/prototypes.cpp
   src/refine.cpp

@@ -50,8 +50,9 @@ TEST(ConsistencySystem, DenseFormIsWPlusLaplacians) {
             }
         }
     }
-    EXPECT_LT((a - want).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((a - a.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+    // Off-diagonal entries are stored in single precision: within float rounding of the weights.
+    EXPECT_LT((a - want).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_EQ((a - a.transpose()).cwiseAbs().maxCoeff(), 0.0);
     // A 1 = w: the Laplacians vanish on constants (this is why X* rows sum to one).
     const Eigen::VectorXd ones = Eigen::VectorXd::Ones(60);
     for (int i = 0; i < 60; ++i) EXPECT_NEAR((a * ones)[i], p.w[static_cast<size_t>(i)], 1e-12);

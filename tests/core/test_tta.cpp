@@ -105,6 +105,42 @@ TEST(Tta, MatchesTheNaiveDefinitionForEveryReliabilityMode) {
     }
 }
 
+TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
+    // Refine streams the views: evidence summed during aggregation and Y~ from a second pass must
+    // equal SceneAdaptivePrototypes + CosineSoftmax on the stored H-bar.
+    std::mt19937 rng(9);
+    std::normal_distribution<float> g;
+    const int64_t n = 5000, d = 40, c = 7;  // several evidence chunks, a ragged last block
+    MatrixXfR t(c, d);
+    for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+    t.rowwise().normalize();
+    std::vector<MatrixXfR> views(3, MatrixXfR(n, d));
+    for (auto& v : views) {
+        for (int64_t i = 0; i < n; ++i) v.row(i) = t.row(i % c) + 0.8f * MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
+    }
+    std::vector<FeatureView> fv;
+    for (const auto& v : views) fv.push_back({v.data(), n, d});
+    TtaOptions opt;
+    opt.tau = 20.0;
+    const WeightOptions weight;
+    const TtaResult full = AggregateViews(fv, t, opt);
+    std::vector<float> w(static_cast<size_t>(n));
+    for (int64_t v = 0; v < n; ++v) w[static_cast<size_t>(v)] = static_cast<float>(weight(full.reliability[static_cast<size_t>(v)]));
+    const SceneAdaptiveResult want = SceneAdaptivePrototypes(full.mean_embedding, full.unary, w, t, 0.3);
+    const MatrixXfR want_y = CosineSoftmax(full.mean_embedding, want.prototypes, opt.tau);
+
+    ClassEvidence ev;
+    const TtaResult got = AggregateViewsWithEvidence(fv, t, opt, weight, &ev);
+    EXPECT_EQ(got.mean_embedding.size(), 0);
+    EXPECT_EQ(got.unary, full.unary);
+    EXPECT_EQ(got.reliability, full.reliability);
+    const SceneAdaptiveResult adapted = AdaptPrototypes(ev, t, 0.3);
+    EXPECT_EQ(adapted.support, want.support);
+    for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)], want.support_weight[static_cast<size_t>(k)], 1e-6);
+    EXPECT_LT((adapted.prototypes - want.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
+    EXPECT_LT((MeanCosineSoftmax(fv, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+}
+
 TEST(Tta, HandComputedAgreement) {
     // T = e1, e2. Vertex 0: three views say class 0, one says class 1.
     MatrixXfR t(2, 2);

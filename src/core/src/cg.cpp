@@ -9,7 +9,7 @@
 
 namespace utto {
 namespace {
-constexpr int64_t kBlock = 2048;
+constexpr int64_t kBlock = kCgRowBlock;
 
 int64_t NumBlocks(int64_t rows) { return (rows + kBlock - 1) / kBlock; }
 
@@ -48,10 +48,66 @@ std::string CgSummary::BriefReport() const {
 }
 
 void CgWorkspace::Resize(int64_t rows, int64_t cols) {
-    for (MatrixXdR* m : {&r, &z, &p, &q}) {
+    for (MatrixXdR* m : {&r, &p, &q}) {
         if (m->rows() != rows || m->cols() != cols) m->resize(rows, cols);
     }
 }
+
+void BlockOperator::ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
+    Apply(x, y);
+    dots = ColumnDots(x, y);
+}
+
+namespace {
+/// Sums per-block partial rows (blocks x width) in block order.
+Eigen::VectorXd ReduceBlocks(const MatrixXdR& partial) {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(partial.cols());
+    for (int64_t blk = 0; blk < partial.rows(); ++blk) out += partial.row(blk).transpose();
+    return out;
+}
+
+/// Jacobi path, one pass: x += alpha p, r -= alpha q; returns [r.r, r.(D^-1 r)] per column.
+Eigen::VectorXd UpdateAndDots(const double* inv, const Eigen::VectorXd& alpha, MatrixXdR& x, MatrixXdR& r,
+                              const MatrixXdR& p, const MatrixXdR& q) {
+    const int64_t n = x.rows(), c = x.cols();
+    MatrixXdR partial = MatrixXdR::Zero(NumBlocks(n), 2 * c);
+    ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+        double* acc = partial.row(r0 / kBlock).data();
+        for (int64_t i = r0; i < r1; ++i) {
+            double* xi = x.row(i).data();
+            double* ri = r.row(i).data();
+            const double* pi = p.row(i).data();
+            const double* qi = q.row(i).data();
+            const double di = inv[i];
+            for (int64_t k = 0; k < c; ++k) {
+                xi[k] += alpha[k] * pi[k];
+                ri[k] -= alpha[k] * qi[k];
+                const double rr = ri[k] * ri[k];
+                acc[k] += rr;
+                acc[c + k] += rr * di;
+            }
+        }
+    });
+    return ReduceBlocks(partial);
+}
+
+/// Jacobi path: [r.r, r.(D^-1 r)] per column.
+Eigen::VectorXd ResidualDots(const double* inv, const MatrixXdR& r) {
+    const int64_t n = r.rows(), c = r.cols();
+    MatrixXdR partial = MatrixXdR::Zero(NumBlocks(n), 2 * c);
+    ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+        double* acc = partial.row(r0 / kBlock).data();
+        for (int64_t i = r0; i < r1; ++i) {
+            const double* ri = r.row(i).data();
+            for (int64_t k = 0; k < c; ++k) {
+                acc[k] += ri[k] * ri[k];
+                acc[c + k] += ri[k] * ri[k] * inv[i];
+            }
+        }
+    });
+    return ReduceBlocks(partial);
+}
+}  // namespace
 
 Eigen::VectorXd ColumnDots(const MatrixXdR& a, const MatrixXdR& b) {
     const int64_t rows = a.rows(), cols = a.cols();
@@ -70,6 +126,8 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     const int64_t n = a.Rows(), c = b.cols();
     if (b.rows() != n || x.rows() != n || x.cols() != c) throw Error("BlockCg: shapes of A, B and X disagree");
     w.Resize(n, c);
+    const double* inv = a.InverseDiagonal();  // Jacobi: z = D^-1 r is never stored
+    if (!inv && (w.z.rows() != n || w.z.cols() != c)) w.z.resize(n, c);
     CgSummary s;
     s.columns = static_cast<int>(c);
 
@@ -83,23 +141,46 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
         for (int64_t j = 0; j < c; ++j) rel[j] = b_norm[j] > 0 ? std::sqrt(rr[j]) / b_norm[j] : std::sqrt(rr[j]);
         return rel;
     };
+    // r.r and r.z for the current residual.
+    Eigen::VectorXd rr(c), rz(c);
+    auto residual_dots = [&]() {
+        if (inv) {
+            const Eigen::VectorXd both = ResidualDots(inv, w.r);
+            rr = both.head(c);
+            rz = both.tail(c);
+        } else {
+            rr = ColumnDots(w.r, w.r);
+            a.Precondition(w.r, w.z);
+            rz = ColumnDots(w.r, w.z);
+        }
+    };
+    // p = z + beta p (beta = 0: p = z).
+    auto update_direction = [&](const Eigen::VectorXd& beta) {
+        ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+            for (int64_t i = r0; i < r1; ++i) {
+                double* pi = w.p.row(i).data();
+                const double* ri = w.r.row(i).data();
+                const double* zi = inv ? nullptr : w.z.row(i).data();
+                for (int64_t k = 0; k < c; ++k) pi[k] = (inv ? ri[k] * inv[i] : zi[k]) + beta[k] * pi[k];
+            }
+        });
+    };
 
     true_residual();
-    Eigen::VectorXd rel = relative(ColumnDots(w.r, w.r));
+    residual_dots();
+    Eigen::VectorXd rel = relative(rr);
     s.initial_relative_residual = rel.maxCoeff();
     Eigen::Array<bool, Eigen::Dynamic, 1> active = rel.array() > options.relative_tolerance;
-    a.Precondition(w.r, w.z);
-    w.p = w.z;
-    Eigen::VectorXd rz = ColumnDots(w.r, w.z);
-    Eigen::VectorXd alpha(c), beta(c);
+    w.p.setZero();
+    update_direction(Eigen::VectorXd::Zero(c));
+    Eigen::VectorXd alpha(c), beta(c), pq(c);
 
     s.termination = CgTermination::kMaxIterations;
     int it = 0;
     while (active.any()) {
         if (it >= options.max_iterations) break;
         ++it;
-        a.Apply(w.p, w.q);
-        const Eigen::VectorXd pq = ColumnDots(w.p, w.q);
+        a.ApplyDot(w.p, w.q, pq);
         for (int64_t j = 0; j < c; ++j) {
             alpha[j] = 0.0;
             if (!active[j]) continue;
@@ -114,23 +195,26 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
             }
         }
         if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
-        ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
-            for (int64_t i = r0; i < r1; ++i) {
-                x.row(i) += w.p.row(i).cwiseProduct(alpha.transpose());
-                w.r.row(i) -= w.q.row(i).cwiseProduct(alpha.transpose());
-            }
-        });
-        if (it % options.residual_refresh == 0) true_residual();
-        rel = relative(ColumnDots(w.r, w.r));
+        const Eigen::VectorXd rz_old = rz;
+        if (inv && it % options.residual_refresh != 0) {
+            const Eigen::VectorXd both = UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
+            rr = both.head(c);
+            rz = both.tail(c);
+        } else {
+            ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+                for (int64_t i = r0; i < r1; ++i) {
+                    x.row(i) += w.p.row(i).cwiseProduct(alpha.transpose());
+                    w.r.row(i) -= w.q.row(i).cwiseProduct(alpha.transpose());
+                }
+            });
+            if (it % options.residual_refresh == 0) true_residual();
+            residual_dots();
+        }
+        rel = relative(rr);
         for (int64_t j = 0; j < c; ++j) active[j] = active[j] && rel[j] > options.relative_tolerance;
         if (!active.any()) break;
-        a.Precondition(w.r, w.z);
-        const Eigen::VectorXd rz_new = ColumnDots(w.r, w.z);
-        for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz[j] != 0.0 ? rz_new[j] / rz[j] : 0.0;
-        rz = rz_new;
-        ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
-            for (int64_t i = r0; i < r1; ++i) w.p.row(i) = w.z.row(i) + w.p.row(i).cwiseProduct(beta.transpose());
-        });
+        for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz_old[j] != 0.0 ? rz[j] / rz_old[j] : 0.0;
+        update_direction(beta);
     }
     s.iterations = it;
     true_residual();

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <type_traits>
 
 #include "utto/core/error.hpp"
@@ -24,7 +25,7 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
     row_ptr_.assign(static_cast<size_t>(n) + 1, 0);
     // Pass 1: size of each merged row; pass 2: merge the two sorted rows.
     std::vector<int64_t> len(static_cast<size_t>(n), 0);
-    auto merge_row = [&](int64_t i, int32_t* out_col, double* out_val, double* diag_sum) {
+    auto merge_row = [&](int64_t i, int32_t* out_col, float* out_val, double* diag_sum) {
         int64_t a = use_g ? geo.row_ptr[static_cast<size_t>(i)] : 0, ae = use_g ? geo.row_ptr[static_cast<size_t>(i) + 1] : 0;
         int64_t b = use_s ? sem.row_ptr[static_cast<size_t>(i)] : 0, be = use_s ? sem.row_ptr[static_cast<size_t>(i) + 1] : 0;
         int64_t count = 0;
@@ -42,11 +43,12 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
                 j = geo.col[static_cast<size_t>(a)];
                 v = lambda_g * geo.weight[static_cast<size_t>(a++)] + lambda_s * sem.weight[static_cast<size_t>(b++)];
             }
+            const auto stored = static_cast<float>(-v);
             if (out_col) {
                 out_col[count] = j;
-                out_val[count] = -v;
+                out_val[count] = stored;
             }
-            sum += v;
+            sum -= static_cast<double>(stored);
             ++count;
         }
         if (diag_sum) *diag_sum = sum;
@@ -62,14 +64,18 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
         merge_row(i, col_.data() + off, val_.data() + off, &sum);
         diag_[static_cast<size_t>(i)] = weights_[static_cast<size_t>(i)] + sum;
     });
+    inv_diag_.resize(diag_.size());
+    for (size_t i = 0; i < diag_.size(); ++i) inv_diag_[i] = 1.0 / diag_[i];
 }
 
 namespace {
-/// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1). With the column count C known at compile
-/// time the row accumulator stays in registers across the row's entries.
+constexpr int kPrefetch = 6;  // entries ahead whose x rows are prefetched (graph neighbours are scattered)
+
+/// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. With the column
+/// count C known at compile time the row accumulator stays in registers across the row's entries.
 template <int C>
-void ApplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr,
-               const int32_t* col, const double* val, const double* x, double* y) {
+void MultiplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr, const int32_t* col,
+                  const float* val, int64_t nnz, const double* x, double* y, double* dots) {
     const int64_t c = C > 0 ? C : c_runtime;
     for (int64_t i = r0; i < r1; ++i) {
         double acc[C > 0 ? C : 1];
@@ -77,24 +83,35 @@ void ApplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, co
         const double* xi = x + i * c;
         for (int64_t k = 0; k < c; ++k) yi[k] = diag[i] * xi[k];
         for (int64_t e = row_ptr[i]; e < row_ptr[i + 1]; ++e) {
-            const double v = val[e];
+            const double* ahead = x + static_cast<int64_t>(col[std::min(e + kPrefetch, nnz - 1)]) * c;
+            for (int64_t b = 0; b < c; b += 8) __builtin_prefetch(ahead + b);
+            const auto v = static_cast<double>(val[e]);
             const double* xj = x + static_cast<int64_t>(col[e]) * c;
             for (int64_t k = 0; k < c; ++k) yi[k] += v * xj[k];
         }
         if constexpr (C > 0) {
             for (int64_t k = 0; k < c; ++k) y[i * c + k] = acc[k];
         }
+        if (dots) {
+            for (int64_t k = 0; k < c; ++k) dots[k] += xi[k] * y[i * c + k];
+        }
     }
 }
 }  // namespace
 
-void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const {
+void ConsistencySystem::Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots) const {
     const int64_t n = Rows();
     const int64_t c = x.cols();
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
+    const auto nnz = static_cast<int64_t>(col_.size());
+    const int64_t blocks = (n + kCgRowBlock - 1) / kCgRowBlock;
+    MatrixXdR partial;
+    if (dots) partial = MatrixXdR::Zero(blocks, c);
+    tbb::parallel_for(int64_t{0}, blocks, [&](int64_t blk) {
+        const int64_t r0 = blk * kCgRowBlock, r1 = std::min(n, r0 + kCgRowBlock);
+        double* acc = dots ? partial.row(blk).data() : nullptr;
         const auto run = [&](auto width) {
-            ApplyRows<decltype(width)::value>(r.begin(), r.end(), c, diag_.data(), row_ptr_.data(), col_.data(),
-                                              val_.data(), x.data(), y.data());
+            MultiplyRows<decltype(width)::value>(r0, r1, c, diag_.data(), row_ptr_.data(), col_.data(), val_.data(), nnz,
+                                                 x.data(), y.data(), acc);
         };
         switch (c) {  // common label-set sizes get a register-resident row accumulator
             case 20: run(std::integral_constant<int, 20>{}); break;
@@ -103,6 +120,19 @@ void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const {
             default: run(std::integral_constant<int, 0>{}); break;
         }
     });
+    if (dots) {
+        for (int64_t k = 0; k < c; ++k) dots[k] = 0.0;
+        for (int64_t blk = 0; blk < blocks; ++blk) {
+            for (int64_t k = 0; k < c; ++k) dots[k] += partial(blk, k);
+        }
+    }
+}
+
+void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const { Multiply(x, y, nullptr); }
+
+void ConsistencySystem::ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
+    dots.resize(x.cols());
+    Multiply(x, y, dots.data());
 }
 
 void ConsistencySystem::Precondition(const MatrixXdR& r, MatrixXdR& z) const {
@@ -127,7 +157,7 @@ Eigen::MatrixXd ConsistencySystem::Dense() const {
     for (int64_t i = 0; i < n; ++i) {
         a(i, i) = diag_[static_cast<size_t>(i)];
         for (int64_t e = row_ptr_[static_cast<size_t>(i)]; e < row_ptr_[static_cast<size_t>(i) + 1]; ++e) {
-            a(i, col_[static_cast<size_t>(e)]) = val_[static_cast<size_t>(e)];
+            a(i, col_[static_cast<size_t>(e)]) = static_cast<double>(val_[static_cast<size_t>(e)]);
         }
     }
     return a;

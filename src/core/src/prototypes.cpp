@@ -55,24 +55,34 @@ SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& h, const MatrixXfR&
         wsum[static_cast<size_t>(b)] = std::move(ws);
         cnt[static_cast<size_t>(b)] = std::move(k);
     });
-    SceneAdaptiveResult out;
-    out.prototypes.resize(c, d);
-    out.support.assign(static_cast<size_t>(c), 0);
-    out.support_weight.assign(static_cast<size_t>(c), 0.0);
-    Eigen::MatrixXd total = Eigen::MatrixXd::Zero(d, c);
+    ClassEvidence ev;
+    ev.sums = Eigen::MatrixXd::Zero(c, d);
+    ev.weight.assign(static_cast<size_t>(c), 0.0);
+    ev.count.assign(static_cast<size_t>(c), 0);
     for (int64_t b = 0; b < blocks; ++b) {
-        total += sums[static_cast<size_t>(b)];
+        ev.sums += sums[static_cast<size_t>(b)].transpose();
         for (int64_t k = 0; k < c; ++k) {
-            out.support[static_cast<size_t>(k)] += cnt[static_cast<size_t>(b)][static_cast<size_t>(k)];
-            out.support_weight[static_cast<size_t>(k)] += wsum[static_cast<size_t>(b)][k];
+            ev.count[static_cast<size_t>(k)] += cnt[static_cast<size_t>(b)][static_cast<size_t>(k)];
+            ev.weight[static_cast<size_t>(k)] += wsum[static_cast<size_t>(b)][k];
         }
     }
+    return AdaptPrototypes(ev, t, eta);
+}
+
+SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& ev, const MatrixXfR& t, double eta) {
+    if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+    const int64_t c = t.rows(), d = t.cols();
+    if (ev.sums.rows() != c || ev.sums.cols() != d) throw Error("AdaptPrototypes: evidence and prototypes differ in shape");
+    SceneAdaptiveResult out;
+    out.prototypes.resize(c, d);
+    out.support = ev.count;
+    out.support_weight = ev.weight;
     for (int64_t k = 0; k < c; ++k) {
         const Eigen::VectorXd tc = t.row(k).cast<double>().transpose();
         Eigen::VectorXd mu = tc;
-        const double len = total.col(k).norm();
+        const double len = ev.sums.row(k).norm();
         if (out.support[static_cast<size_t>(k)] > 0 && out.support_weight[static_cast<size_t>(k)] > 0.0 && len > 0.0) {
-            mu = total.col(k) / len;  // dividing by sum w_v first does not change the direction
+            mu = ev.sums.row(k).transpose() / len;  // dividing by sum w_v first does not change the direction
         }
         Eigen::VectorXd mixed = (1.0 - eta) * tc + eta * mu;
         const double mlen = mixed.norm();

@@ -41,25 +41,26 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     }
     RefineResult r;
 
-    // §2.1 aggregation, reliability and weights.
+    // §2.1 aggregation, reliability and weights; the views are streamed and H-bar is never stored
+    // (at 150k x 768 it would cost more in page faults than the arithmetic that uses it).
     auto t0 = std::chrono::steady_clock::now();
-    TtaResult tta = AggregateViews(in.views, *in.prototypes, opt.tta);
+    ClassEvidence evidence;
+    TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, opt.eta > 0.0 ? &evidence : nullptr);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     for (int64_t v = 0; v < n; ++v) r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
     r.unary = std::move(tta.unary);
     r.timings.tta_s = Seconds(t0);
 
-    // §2.2 scene-adaptive prototypes and Y~.
+    // §2.2 scene-adaptive prototypes and Y~ (a second, cheap pass over the views).
     t0 = std::chrono::steady_clock::now();
     if (opt.eta > 0.0) {
-        SceneAdaptiveResult adapted = SceneAdaptivePrototypes(tta.mean_embedding, r.unary, r.weights, *in.prototypes, opt.eta);
-        r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
+        SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.eta);
+        r.adapted_unary = MeanCosineSoftmax(in.views, adapted.prototypes, opt.tta.tau);
         r.prototype_support = std::move(adapted.support);
     } else {
         r.adapted_unary = r.unary;
     }
-    tta.mean_embedding.resize(0, 0);
     r.timings.prototypes_s = Seconds(t0);
 
     // §2.3 graphs and the system, in a spatially coherent vertex order (results are mapped back).

@@ -1,7 +1,8 @@
 #pragma once
 // Internal: dot products of embedding rows with class prototypes, D = H T^T, for small C and
-// large d. A register-blocked kernel (4 rows x 24 classes per step) that allocates nothing: the
-// per-block Eigen GEMM it replaces packed and heap-allocated its panels on every call.
+// large d. A register-blocked kernel (4 rows x 24 classes per step with AVX2, 8 rows x 32 classes
+// with AVX-512 when the CPU has it, chosen at run time) that allocates nothing: the per-block
+// Eigen GEMM it replaces packed and heap-allocated its panels on every call.
 
 #include <algorithm>
 #include <cstdint>
@@ -14,28 +15,38 @@
 
 namespace utto::detail {
 
-constexpr int kClassTile = 24;  ///< classes per tile: 3 AVX2 registers per row
+constexpr int kClassTile = 24;     ///< classes per tile: 3 AVX2 registers per row
+constexpr int kClassTile512 = 32;  ///< classes per tile: 2 AVX-512 registers per row
 
-/// Prototypes transposed into tiles: tile j holds classes [24 j, 24 j + 24) as d rows of 24 floats.
+/// True when the CPU runs AVX-512F (checked once).
+bool HasAvx512();
+
+/// Prototypes transposed into tiles: tile j holds classes [w j, w j + w) as d rows of w floats,
+/// w = 32 on AVX-512 machines, else 24.
 class PackedPrototypes {
 public:
-    explicit PackedPrototypes(const MatrixXfR& t) : classes_(t.rows()), dim_(t.cols()) {
-        tiles_ = (classes_ + kClassTile - 1) / kClassTile;
-        data_.assign(static_cast<size_t>(tiles_ * dim_ * kClassTile), 0.0f);
+    explicit PackedPrototypes(const MatrixXfR& t)
+        : classes_(t.rows()), dim_(t.cols()), width_(HasAvx512() ? kClassTile512 : kClassTile) {
+        tiles_ = (classes_ + width_ - 1) / width_;
+        data_.assign(static_cast<size_t>(tiles_ * dim_ * width_), 0.0f);
         for (int64_t c = 0; c < classes_; ++c) {
-            float* tile = data_.data() + (c / kClassTile) * dim_ * kClassTile;
-            for (int64_t k = 0; k < dim_; ++k) tile[k * kClassTile + c % kClassTile] = t(c, k);
+            float* tile = data_.data() + (c / width_) * dim_ * width_;
+            for (int64_t k = 0; k < dim_; ++k) tile[k * width_ + c % width_] = t(c, k);
         }
     }
     [[nodiscard]] int64_t classes() const { return classes_; }
     [[nodiscard]] int64_t dim() const { return dim_; }
     [[nodiscard]] int64_t tiles() const { return tiles_; }
-    [[nodiscard]] const float* Tile(int64_t j) const { return data_.data() + j * dim_ * kClassTile; }
+    [[nodiscard]] int64_t width() const { return width_; }
+    [[nodiscard]] const float* Tile(int64_t j) const { return data_.data() + j * dim_ * width_; }
 
 private:
-    int64_t classes_, dim_, tiles_ = 0;
+    int64_t classes_, dim_, width_, tiles_ = 0;
     std::vector<float> data_;
 };
+
+/// The AVX-512 kernel (row_dots_avx512.cpp): out = H T^T for tiles of width 32.
+void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out);
 
 #if defined(__AVX2__) && defined(__FMA__)
 /// AVX2 + FMA: R rows x 24 classes held in 3R registers for the whole pass over d.
@@ -80,6 +91,10 @@ inline void DotsTile(const float* h, int64_t ld, const float* tile, int64_t d, f
 
 /// out (rows x C, row-major, leading dimension C) = H[rows x d] (leading dimension ld) T^T.
 inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out) {
+    if (t.width() == kClassTile512) {
+        RowDotsAvx512(h, rows, ld, t, out);
+        return;
+    }
     const int64_t c = t.classes(), d = t.dim();
     for (int64_t j = 0; j < t.tiles(); ++j) {
         const int64_t c0 = j * kClassTile, width = std::min<int64_t>(kClassTile, c - c0);

@@ -1,6 +1,9 @@
 #include "utto/core/tta.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
@@ -62,11 +65,11 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
     return out;
 }
 
-TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options) {
-    options.Validate();
+namespace {
+
+void CheckViews(std::span<const FeatureView> views, const MatrixXfR& prototypes) {
     if (views.empty()) throw Error("AggregateViews: no views");
-    const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
-    const auto m = static_cast<int64_t>(views.size());
+    const int64_t n = views[0].rows, d = views[0].cols;
     if (prototypes.cols() != d) {
         throw Error("embeddings have d = " + std::to_string(d) + " but the text prototypes have d = " +
                     std::to_string(prototypes.cols()));
@@ -74,69 +77,174 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
     for (const FeatureView& v : views) {
         if (v.rows != n || v.cols != d) throw Error("AggregateViews: views differ in shape");
     }
-    const float tau = static_cast<float>(options.tau);
-    const double log_c = c > 1 ? std::log(static_cast<double>(c)) : 1.0;
-    const detail::PackedPrototypes packed(prototypes);
-    const bool need_entropy = options.reliability == ReliabilityMode::kMutualInformation;
+}
 
+/// Everything one block of rows needs, shared by all blocks.
+struct Aggregation {
+    std::span<const FeatureView> views;
+    const detail::PackedPrototypes* packed = nullptr;
+    const TtaOptions* options = nullptr;
+    const WeightOptions* weight = nullptr;  ///< with evidence: w_v = weight(rho_v)
+    TtaResult* out = nullptr;
+};
+
+/// Rows [r0, r0 + rows) of every view: per-view softmax, unary, reliability; hsum (rows x d)
+/// receives H-bar of the block; evidence (if any) gains the block's w_v h-bar_v per argmax class.
+void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum, ClassEvidence* evidence) {
+    const int64_t d = a.views[0].cols, c = a.packed->classes();
+    const auto m = static_cast<int64_t>(a.views.size());
+    const float tau = static_cast<float>(a.options->tau);
+    const double log_c = c > 1 ? std::log(static_cast<double>(c)) : 1.0;
+    const bool need_entropy = a.options->reliability == ReliabilityMode::kMutualInformation;
+    hsum.setZero();
+    MatrixXfR dsum = MatrixXfR::Zero(rows, c), pbar = MatrixXfR::Zero(rows, c), z(rows, c);
+    Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> argmax(rows, m);
+    Eigen::VectorXf view_entropy = Eigen::VectorXf::Zero(rows);
+    for (int64_t v = 0; v < m; ++v) {
+        const float* hp = a.views[static_cast<size_t>(v)].data + r0 * d;
+        const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
+        detail::RowDots(hp, rows, d, *a.packed, z.data());
+        dsum += z;
+        hsum += hb;
+        ToLogits(z, hb.rowwise().norm(), tau);
+        for (int64_t i = 0; i < rows; ++i) {
+            SoftmaxInPlace(z.row(i));
+            Eigen::Index best = 0;
+            z.row(i).maxCoeff(&best);
+            argmax(i, v) = static_cast<int32_t>(best);
+            if (need_entropy) view_entropy[i] += Entropy(z.row(i).data(), c);
+        }
+        pbar += z;
+    }
+    const float inv_m = 1.0f / static_cast<float>(m);
+    hsum *= inv_m;
+    dsum *= inv_m;
+    pbar *= inv_m;
+    ToLogits(dsum, hsum.rowwise().norm(), tau);  // H-bar . t_c is the mean of the views' dots
+    TtaResult& out = *a.out;
+    for (int64_t i = 0; i < rows; ++i) {
+        SoftmaxInPlace(dsum.row(i));
+        Eigen::Index best = 0;
+        const float p_best = pbar.row(i).maxCoeff(&best);
+        int agree = 0;
+        for (int64_t v = 0; v < m; ++v) agree += argmax(i, v) == best ? 1 : 0;
+        const float frac = static_cast<float>(agree) * inv_m;
+        float rho = 0.0f;
+        switch (a.options->reliability) {
+            case ReliabilityMode::kAgreement: rho = frac * p_best; break;
+            case ReliabilityMode::kEntropy:
+                rho = c > 1 ? static_cast<float>(1.0 - Entropy(pbar.row(i).data(), c) / log_c) : 1.0f;
+                break;
+            case ReliabilityMode::kMutualInformation: {
+                const double mi = Entropy(pbar.row(i).data(), c) - view_entropy[i] * inv_m;
+                rho = c > 1 ? static_cast<float>(1.0 - mi / log_c) : 1.0f;
+                break;
+            }
+        }
+        rho = std::clamp(rho, 0.0f, 1.0f);
+        out.reliability[static_cast<size_t>(r0 + i)] = rho;
+        out.view_agreement[static_cast<size_t>(r0 + i)] = frac;
+        if (evidence) {
+            Eigen::Index cls = 0;
+            dsum.row(i).maxCoeff(&cls);
+            const auto w = static_cast<double>(static_cast<float>((*a.weight)(rho)));
+            evidence->sums.row(cls) += w * hsum.row(i).cast<double>();
+            evidence->weight[static_cast<size_t>(cls)] += w;
+            ++evidence->count[static_cast<size_t>(cls)];
+        }
+    }
+    out.unary.middleRows(r0, rows) = dsum;
+}
+
+TtaResult NewResult(int64_t n, int64_t c) {
     TtaResult out;
-    out.mean_embedding.resize(n, d);
-    AdviseHugePages(out.mean_embedding);
     out.unary.resize(n, c);
     out.reliability.assign(static_cast<size_t>(n), 0.0f);
     out.view_agreement.assign(static_cast<size_t>(n), 0.0f);
+    return out;
+}
 
+ClassEvidence NoEvidence(int64_t c, int64_t d) {
+    ClassEvidence e;
+    e.sums = Eigen::MatrixXd::Zero(c, d);
+    e.weight.assign(static_cast<size_t>(c), 0.0);
+    e.count.assign(static_cast<size_t>(c), 0);
+    return e;
+}
+
+}  // namespace
+
+TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options) {
+    options.Validate();
+    CheckViews(views, prototypes);
+    const int64_t n = views[0].rows, d = views[0].cols;
+    const detail::PackedPrototypes packed(prototypes);
+    TtaResult out = NewResult(n, prototypes.rows());
+    out.mean_embedding.resize(n, d);
+    AdviseHugePages(out.mean_embedding);
+    const Aggregation a{views, &packed, &options, nullptr, &out};
     tbb::parallel_for(int64_t{0}, (n + kRows - 1) / kRows, [&](int64_t blk) {
         const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-        auto hsum = out.mean_embedding.middleRows(r0, rows);
-        hsum.setZero();
-        MatrixXfR dsum = MatrixXfR::Zero(rows, c), pbar = MatrixXfR::Zero(rows, c), z(rows, c);
-        Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> argmax(rows, m);
-        Eigen::VectorXf view_entropy = Eigen::VectorXf::Zero(rows);
-        for (int64_t v = 0; v < m; ++v) {
-            const float* hp = views[static_cast<size_t>(v)].data + r0 * d;
-            const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
-            detail::RowDots(hp, rows, d, packed, z.data());
-            dsum += z;
-            hsum += hb;
-            ToLogits(z, hb.rowwise().norm(), tau);
-            for (int64_t i = 0; i < rows; ++i) {
-                SoftmaxInPlace(z.row(i));
-                Eigen::Index best = 0;
-                z.row(i).maxCoeff(&best);
-                argmax(i, v) = static_cast<int32_t>(best);
-                if (need_entropy) view_entropy[i] += Entropy(z.row(i).data(), c);
+        AggregateBlock(a, r0, rows, out.mean_embedding.middleRows(r0, rows), nullptr);
+    });
+    return out;
+}
+
+TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+                                     const WeightOptions& weight, ClassEvidence* evidence) {
+    options.Validate();
+    weight.Validate();
+    CheckViews(views, prototypes);
+    const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
+    const detail::PackedPrototypes packed(prototypes);
+    TtaResult out = NewResult(n, c);
+    const Aggregation a{views, &packed, &options, &weight, &out};
+    const int64_t blocks = (n + kRows - 1) / kRows;
+    // A fixed split of the blocks into chunks whose evidence is combined in a fixed tree.
+    constexpr int64_t kChunkBlocks = 32;
+    ClassEvidence total = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), NoEvidence(c, d),
+        [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
+            MatrixXfR hsum(kRows, d);
+            for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
+                const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
+                AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
             }
-            pbar += z;
-        }
-        const float inv_m = 1.0f / static_cast<float>(m);
-        hsum *= inv_m;
-        dsum *= inv_m;
-        pbar *= inv_m;
-        ToLogits(dsum, hsum.rowwise().norm(), tau);  // H-bar . t_c is the mean of the views' dots
-        for (int64_t i = 0; i < rows; ++i) {
-            SoftmaxInPlace(dsum.row(i));
-            Eigen::Index best = 0;
-            const float p_best = pbar.row(i).maxCoeff(&best);
-            int agree = 0;
-            for (int64_t v = 0; v < m; ++v) agree += argmax(i, v) == best ? 1 : 0;
-            const float frac = static_cast<float>(agree) * inv_m;
-            float rho = 0.0f;
-            switch (options.reliability) {
-                case ReliabilityMode::kAgreement: rho = frac * p_best; break;
-                case ReliabilityMode::kEntropy:
-                    rho = c > 1 ? static_cast<float>(1.0 - Entropy(pbar.row(i).data(), c) / log_c) : 1.0f;
-                    break;
-                case ReliabilityMode::kMutualInformation: {
-                    const double mi = Entropy(pbar.row(i).data(), c) - view_entropy[i] * inv_m;
-                    rho = c > 1 ? static_cast<float>(1.0 - mi / log_c) : 1.0f;
-                    break;
-                }
+            return acc;
+        },
+        [](ClassEvidence x, const ClassEvidence& y) {
+            x.sums += y.sums;
+            for (size_t k = 0; k < x.weight.size(); ++k) {
+                x.weight[k] += y.weight[k];
+                x.count[k] += y.count[k];
             }
-            out.reliability[static_cast<size_t>(r0 + i)] = std::clamp(rho, 0.0f, 1.0f);
-            out.view_agreement[static_cast<size_t>(r0 + i)] = frac;
+            return x;
+        },
+        tbb::simple_partitioner());
+    if (evidence) *evidence = std::move(total);
+    return out;
+}
+
+MatrixXfR MeanCosineSoftmax(std::span<const FeatureView> views, const MatrixXfR& prototypes, double tau) {
+    CheckViews(views, prototypes);
+    const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
+    const auto m = static_cast<int64_t>(views.size());
+    const detail::PackedPrototypes packed(prototypes);
+    MatrixXfR out(n, c);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, (n + kRows - 1) / kRows, 16), [&](const tbb::blocked_range<int64_t>& r) {
+        MatrixXfR hsum(kRows, d), z(kRows, c);
+        for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
+            const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
+            auto hb = hsum.topRows(rows);
+            hb = Eigen::Map<const MatrixXfR>(views[0].data + r0 * d, rows, d);
+            for (int64_t v = 1; v < m; ++v) hb += Eigen::Map<const MatrixXfR>(views[static_cast<size_t>(v)].data + r0 * d, rows, d);
+            hb *= 1.0f / static_cast<float>(m);
+            auto zb = z.topRows(rows);
+            detail::RowDots(hsum.data(), rows, d, packed, z.data());
+            ToLogits(zb, hb.rowwise().norm(), static_cast<float>(tau));
+            for (int64_t i = 0; i < rows; ++i) SoftmaxInPlace(zb.row(i));
+            out.middleRows(r0, rows) = zb;
         }
-        out.unary.middleRows(r0, rows) = dsum;
     });
     return out;
 }

@@ -18,7 +18,16 @@ public:
     virtual void Apply(const MatrixXdR& x, MatrixXdR& y) const = 0;
     /// z = M^{-1} r for a symmetric positive definite preconditioner M.
     virtual void Precondition(const MatrixXdR& r, MatrixXdR& z) const = 0;
+    /// y = A x and dots = ColumnDots(x, y) (same fixed row blocks). Operators may fuse the two.
+    virtual void ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const;
+    /// 1 / diag(M) when the preconditioner is Jacobi, else nullptr: BlockCg then folds the
+    /// preconditioner into its vector updates instead of calling Precondition.
+    [[nodiscard]] virtual const double* InverseDiagonal() const { return nullptr; }
 };
+
+/// Rows per block of every reduction over rows (ColumnDots, ApplyDot): fixed, so sums do not
+/// depend on the thread count.
+constexpr int64_t kCgRowBlock = 2048;
 
 struct CgOptions {
     double relative_tolerance = 1e-6;  ///< stop a column when |b - A x| <= tol * |b|
@@ -43,7 +52,7 @@ struct CgSummary {
     [[nodiscard]] bool IsUsable() const { return termination == CgTermination::kConverged || termination == CgTermination::kMaxIterations; }
 };
 
-/// Scratch blocks for BlockCg, sized V x C by Resize().
+/// Scratch blocks for BlockCg, sized V x C by Resize() (z stays empty on the Jacobi path).
 struct CgWorkspace {
     MatrixXdR r, z, p, q;
     void Resize(int64_t rows, int64_t cols);

@@ -5,6 +5,8 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "utto/core/cg.hpp"
 #include "utto/core/graph.hpp"
 
@@ -20,6 +22,9 @@ public:
     void Apply(const MatrixXdR& x, MatrixXdR& y) const override;
     /// Jacobi: z = r / diag(A).
     void Precondition(const MatrixXdR& r, MatrixXdR& z) const override;
+    /// A x and its column dots with x in one pass over the matrix.
+    void ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override;
+    [[nodiscard]] const double* InverseDiagonal() const override { return inv_diag_.data(); }
 
     /// The right-hand side W Y~.
     [[nodiscard]] MatrixXdR RightHandSide(const MatrixXfR& y) const;
@@ -28,11 +33,16 @@ public:
     [[nodiscard]] int64_t NonZeros() const { return static_cast<int64_t>(col_.size() + diag_.size()); }
 
 private:
-    std::vector<double> diag_;
+    void Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots) const;
+
+    std::vector<double> diag_, inv_diag_;
     std::vector<double> weights_;
     std::vector<int64_t> row_ptr_;
     std::vector<int32_t> col_;
-    std::vector<double> val_;  ///< off-diagonal entries -(lambda_g S^g_ij + lambda_s S^s_ij)
+    /// Off-diagonal entries -(lambda_g S^g_ij + lambda_s S^s_ij), stored in single precision (the
+    /// affinities are single precision already); the diagonal is w + the sum of the stored values,
+    /// so A 1 = w holds to double rounding.
+    std::vector<float> val_;
 };
 
 }  // namespace utto

@@ -1,6 +1,8 @@
 #pragma once
 // Text prototypes: prompt ensembles and scene-adaptive prototypes (paper §3.2, METHOD §2.2).
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "utto/core/types.hpp"
@@ -10,6 +12,14 @@ namespace utto {
 /// t_c = norm((1/K) sum_k norm(g(q_k(n_c)))) from text embeddings stored C x K x d row-major.
 /// Throws Error if a class's embeddings average to zero.
 MatrixXfR PromptEnsemble(const float* embeddings, int64_t classes, int64_t templates, int64_t dim);
+
+/// The scene evidence of METHOD §2.2: per class c, the sum of w_v h-bar_v over the vertices whose
+/// unary argmax is c, their weight and their count.
+struct ClassEvidence {
+    Eigen::MatrixXd sums;          ///< C x d
+    std::vector<double> weight;    ///< sum of w_v per class
+    std::vector<int64_t> count;    ///< |V_c|
+};
 
 struct SceneAdaptiveResult {
     MatrixXfR prototypes;                ///< T~ (C x d, unit rows)
@@ -22,5 +32,8 @@ struct SceneAdaptiveResult {
 SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& mean_embedding, const MatrixXfR& unary,
                                             const std::vector<float>& weights, const MatrixXfR& prototypes,
                                             double eta);
+
+/// The same from evidence already summed (e.g. by AggregateViewsWithEvidence).
+SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& evidence, const MatrixXfR& prototypes, double eta);
 
 }  // namespace utto

@@ -2,9 +2,11 @@
 // Test-time augmentation aggregation (METHOD §2.1): per-view softmax with temperature, the mean
 // embedding, the unary prediction and the reliability of every vertex, in one pass over the views.
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
 
+#include "utto/core/prototypes.hpp"
 #include "utto/core/reliability.hpp"
 #include "utto/core/types.hpp"
 
@@ -36,5 +38,15 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
 
 /// softmax_c(tau * cos(h_v, t_c)) for every row of H against unit-norm prototypes T, in parallel.
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau);
+
+/// AggregateViews without materialising H-bar (mean_embedding stays empty): the views are read
+/// once, and the class evidence with w_v = weight(rho_v) is summed on the way (deterministic for
+/// any thread count).
+TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+                                     const WeightOptions& weight, ClassEvidence* evidence);
+
+/// softmax_c(tau * cos(h-bar_v, t_c)) with h-bar the mean of the views, computed from the views
+/// block by block (H-bar is never stored).
+MatrixXfR MeanCosineSoftmax(std::span<const FeatureView> views, const MatrixXfR& prototypes, double tau);
 
 }  // namespace utto

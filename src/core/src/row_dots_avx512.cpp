@@ -1,0 +1,60 @@
+// The AVX-512 variant of RowDots, compiled for AVX-512F through a target attribute so that the
+// rest of the project keeps the x86-64-v3 baseline; RowDots calls it only when the CPU has it.
+#include <immintrin.h>
+
+#include <algorithm>
+
+#include "row_dots.hpp"
+
+namespace utto::detail {
+
+bool HasAvx512() {
+    static const bool has = __builtin_cpu_supports("avx512f");
+    return has;
+}
+
+namespace {
+
+/// R rows x 32 classes in 2R zmm accumulators for the whole pass over d.
+template <int R>
+__attribute__((target("avx512f"))) void DotsTile512(const float* h, int64_t ld, const float* tile, int64_t d,
+                                                     float (&acc)[R][kClassTile512]) {
+    __m512 a[R][2];
+    for (int r = 0; r < R; ++r) a[r][0] = a[r][1] = _mm512_setzero_ps();
+    for (int64_t k = 0; k < d; ++k) {
+        const float* t = tile + k * kClassTile512;
+        const __m512 t0 = _mm512_loadu_ps(t), t1 = _mm512_loadu_ps(t + 16);
+        for (int r = 0; r < R; ++r) {
+            const __m512 hv = _mm512_set1_ps(h[r * ld + k]);
+            a[r][0] = _mm512_fmadd_ps(hv, t0, a[r][0]);
+            a[r][1] = _mm512_fmadd_ps(hv, t1, a[r][1]);
+        }
+    }
+    for (int r = 0; r < R; ++r) {
+        _mm512_storeu_ps(acc[r], a[r][0]);
+        _mm512_storeu_ps(acc[r] + 16, a[r][1]);
+    }
+}
+
+}  // namespace
+
+__attribute__((target("avx512f"))) void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t,
+                                                       float* out) {
+    const int64_t c = t.classes(), d = t.dim();
+    for (int64_t j = 0; j < t.tiles(); ++j) {
+        const int64_t c0 = j * kClassTile512, width = std::min<int64_t>(kClassTile512, c - c0);
+        int64_t r = 0;
+        for (; r + 8 <= rows; r += 8) {
+            float acc[8][kClassTile512];
+            DotsTile512<8>(h + r * ld, ld, t.Tile(j), d, acc);
+            for (int i = 0; i < 8; ++i) std::copy_n(acc[i], width, out + (r + i) * c + c0);
+        }
+        for (; r < rows; ++r) {
+            float acc[1][kClassTile512];
+            DotsTile512<1>(h + r * ld, ld, t.Tile(j), d, acc);
+            std::copy_n(acc[0], width, out + r * c + c0);
+        }
+    }
+}
+
+}  // namespace utto::detail

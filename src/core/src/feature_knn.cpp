@@ -15,7 +15,11 @@
 namespace utto::detail {
 namespace {
 
-constexpr int kOrders = 4;  // space-filling-curve orders whose windows give the first candidates
+// Measured on 150k rows of 32-D clustered noise (bench_refine's phi), mean distance of the 10
+// found neighbours over the exact ones: 4 orders + all neighbours' lists 1.16, 2 orders + the
+// first half 1.25 at 55% of the time, 1 order 1.41; a k-d tree on 4 principal components with 3k
+// candidates re-ranked gave 1.49 at 1.8x the time of the choice below.
+constexpr int kOrders = 2;  // space-filling-curve orders whose windows give the first candidates
 
 /// Z-order codes of the rows of `coords` (m x p) quantised over their bounding box.
 std::vector<uint64_t> MortonCodes(const MatrixXfR& coords) {
@@ -147,7 +151,7 @@ KnnLists KnnInCurveOrder(const MatrixXfR& x, const MatrixXfR& search, int k, int
         std::vector<uint32_t>& stamp = stamps.local();
         for (int64_t i = rg.begin(); i != rg.end(); ++i) {
             cand.clear();
-            for (int a = 0; a < k; ++a) {
+            for (int a = 0; a < (k + 1) / 2; ++a) {  // the lists of the closer half of the neighbours
                 const int32_t j = first.index[static_cast<size_t>(i) * static_cast<size_t>(k) + static_cast<size_t>(a)];
                 if (j < 0) continue;
                 cand.push_back(j);

@@ -77,44 +77,48 @@ double Median(std::vector<float> v) {
 SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices) {
     const int64_t n = num_vertices;
     const int k = knn.k;
-    auto neighbour = [&](int64_t i, int j) { return knn.index[static_cast<size_t>(i * k + j)]; };
-    // Reverse lists: rev[rstart[j] ..) = the queries that list j, in increasing order.
+    auto at = [&](int64_t i, int j) { return static_cast<size_t>(i * k + j); };
+    // Reverse lists: rev[rstart[j] ..) = the queries that list j (with the pair's distance), in
+    // increasing order.
     std::vector<int64_t> rstart(static_cast<size_t>(n) + 1, 0);
     for (int64_t i = 0; i < knn.num_queries; ++i) {
         for (int j = 0; j < k; ++j) {
-            const int32_t nb = neighbour(i, j);
+            const int32_t nb = knn.index[at(i, j)];
             if (nb >= 0 && nb != i) ++rstart[static_cast<size_t>(nb) + 1];
         }
     }
     std::partial_sum(rstart.begin(), rstart.end(), rstart.begin());
-    std::vector<int32_t> rev(static_cast<size_t>(rstart.back()));
+    std::vector<std::pair<int32_t, float>> rev(static_cast<size_t>(rstart.back()));
     std::vector<int64_t> fill(rstart.begin(), rstart.end() - 1);
     for (int64_t i = 0; i < knn.num_queries; ++i) {
         for (int j = 0; j < k; ++j) {
-            const int32_t nb = neighbour(i, j);
-            if (nb >= 0 && nb != i) rev[static_cast<size_t>(fill[static_cast<size_t>(nb)]++)] = static_cast<int32_t>(i);
+            const int32_t nb = knn.index[at(i, j)];
+            if (nb >= 0 && nb != i) rev[static_cast<size_t>(fill[static_cast<size_t>(nb)]++)] = {static_cast<int32_t>(i), knn.sqdist[at(i, j)]};
         }
     }
     // Row i = its own (sorted) list merged with its reverse list, duplicates removed.
-    auto merge_row = [&](int64_t i, std::vector<int32_t>& own, int32_t* out) {
+    auto merge_row = [&](int64_t i, std::vector<std::pair<int32_t, float>>& own, int32_t* out, float* out_d2) {
         own.clear();
         if (i < knn.num_queries) {
             for (int j = 0; j < k; ++j) {
-                const int32_t nb = neighbour(i, j);
-                if (nb >= 0 && nb != i) own.push_back(nb);
+                const int32_t nb = knn.index[at(i, j)];
+                if (nb >= 0 && nb != i) own.emplace_back(nb, knn.sqdist[at(i, j)]);
             }
         }
         std::sort(own.begin(), own.end());
-        const int32_t* r = rev.data() + rstart[static_cast<size_t>(i)];
-        const int32_t* r_end = rev.data() + rstart[static_cast<size_t>(i) + 1];
+        const auto* r = rev.data() + rstart[static_cast<size_t>(i)];
+        const auto* r_end = rev.data() + rstart[static_cast<size_t>(i) + 1];
         size_t a = 0;
         int64_t count = 0;
         int32_t last = -1;
         while (a < own.size() || r != r_end) {
-            const int32_t v = (r == r_end || (a < own.size() && own[a] < *r)) ? own[a++] : *r++;
-            if (v == last) continue;
-            if (out) out[count] = v;
-            last = v;
+            const auto& v = (r == r_end || (a < own.size() && own[a].first < r->first)) ? own[a++] : *r++;
+            if (v.first == last) continue;
+            if (out) {
+                out[count] = v.first;
+                out_d2[count] = v.second;
+            }
+            last = v.first;
             ++count;
         }
         return count;
@@ -123,16 +127,19 @@ SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices) {
     g.num_vertices = n;
     std::vector<int64_t> len(static_cast<size_t>(n));
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<int32_t> own;
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) len[static_cast<size_t>(i)] = merge_row(i, own, nullptr);
+        std::vector<std::pair<int32_t, float>> own;
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) len[static_cast<size_t>(i)] = merge_row(i, own, nullptr, nullptr);
     });
     g.row_ptr.assign(static_cast<size_t>(n) + 1, 0);
     std::partial_sum(len.begin(), len.end(), g.row_ptr.begin() + 1);
     g.col.resize(static_cast<size_t>(g.row_ptr.back()));
-    g.weight.assign(g.col.size(), 0.0f);
+    g.weight.resize(g.col.size());
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<int32_t> own;
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) merge_row(i, own, g.col.data() + g.row_ptr[static_cast<size_t>(i)]);
+        std::vector<std::pair<int32_t, float>> own;
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const auto off = static_cast<size_t>(g.row_ptr[static_cast<size_t>(i)]);
+            merge_row(i, own, g.col.data() + off, g.weight.data() + off);
+        }
     });
     return g;
 }
@@ -191,14 +198,20 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
     const bool have_normals = normals.rows() == n && n > 0;
     const bool oriented = options.oriented_normals;
-    FillWeights(&g, [&](int64_t i, int32_t j) {
-        const float d2 = (positions.row(i) - positions.row(j)).squaredNorm();
-        float s = std::exp(-d2 * inv_s2);
-        if (have_normals) {
-            const float dot = normals.row(i).dot(normals.row(j));
-            s *= oriented ? std::max(0.0f, dot) : std::abs(dot);
+    const bool stored_d2 = options.source != GeometricGraphSource::kMeshEdges;  // SymmetrizeKnn keeps |p_i - p_j|^2
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& r) {
+        for (int64_t i = r.begin(); i != r.end(); ++i) {
+            for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+                const int32_t j = g.col[static_cast<size_t>(e)];
+                const float d2 = stored_d2 ? g.weight[static_cast<size_t>(e)] : (positions.row(i) - positions.row(j)).squaredNorm();
+                float s = std::exp(-d2 * inv_s2);
+                if (have_normals) {
+                    const float dot = normals.row(i).dot(normals.row(j));
+                    s *= oriented ? std::max(0.0f, dot) : std::abs(dot);
+                }
+                g.weight[static_cast<size_t>(e)] = s;
+            }
         }
-        return s;
     });
     return g;
 }
@@ -286,7 +299,7 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, c
     if (sigma <= 0.0) sigma = 1e-6;
     g.sigma = sigma;
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
-    FillWeights(&g, [&](int64_t i, int32_t j) { return std::exp(-(phi.row(i) - phi.row(j)).squaredNorm() * inv_s2); });
+    for (float& w : g.weight) w = std::exp(-w * inv_s2);  // SymmetrizeKnn kept |phi_i - phi_j|^2
     return g;
 }
 

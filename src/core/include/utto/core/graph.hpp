@@ -22,7 +22,8 @@ struct SparseGraph {
 };
 
 /// The union of the directed k-NN relations made symmetric: (i, j) is an edge when j is among
-/// the neighbours of i or i among those of j. Rows are sorted and duplicate-free; weights 0.
+/// the neighbours of i or i among those of j. Rows are sorted and duplicate-free; each weight
+/// holds the pair's squared distance from the lists.
 SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices);
 
 /// Median of the (non-squared) neighbour distances of the k-NN lists; 0 when there are none.

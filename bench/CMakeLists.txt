@@ -18,3 +18,4 @@ target_compile_definitions(bench_recon PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE
 utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
 utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_pipelines)
+utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_synth)

@@ -2,6 +2,9 @@
 // A spatially coherent vertex order (Morton / Z-order curve), so that graph neighbours sit close
 // in memory: k-NN queries and the sparse solve then run from cache instead of random DRAM reads.
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cstdint>
 #include <vector>
 
@@ -20,7 +23,9 @@ std::vector<int32_t> InvertOrder(const std::vector<int32_t>& order);
 template <typename M>
 M GatherRows(const M& m, const std::vector<int32_t>& order) {
     M out(static_cast<Eigen::Index>(order.size()), m.cols());
-    for (size_t i = 0; i < order.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(order[i]);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(order[i]);
+    });
     return out;
 }
 

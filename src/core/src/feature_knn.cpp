@@ -85,6 +85,10 @@ void RankCandidates(const MatrixXfR& x, int64_t i, const std::vector<int32_t>& c
     stamp[static_cast<size_t>(i)] = tag;
     const int64_t e = x.cols();
     const float* xi = x.data() + i * e;
+    for (int32_t j : cand) {  // candidate rows are scattered: request them all before using any
+        const float* xj = x.data() + static_cast<int64_t>(j) * e;
+        for (int64_t t = 0; t < e; t += 16) __builtin_prefetch(xj + t);
+    }
     for (int32_t j : cand) {
         if (stamp[static_cast<size_t>(j)] == tag) continue;
         stamp[static_cast<size_t>(j)] = tag;

@@ -114,31 +114,39 @@ SparseGraph SymmetrizeKnn(const KnnLists& knn, int64_t num_vertices) {
         while (a < own.size() || r != r_end) {
             const auto& v = (r == r_end || (a < own.size() && own[a].first < r->first)) ? own[a++] : *r++;
             if (v.first == last) continue;
-            if (out) {
-                out[count] = v.first;
-                out_d2[count] = v.second;
-            }
+            out[count] = v.first;
+            out_d2[count] = v.second;
             last = v.first;
             ++count;
         }
         return count;
     };
-    SparseGraph g;
-    g.num_vertices = n;
+    // Merge once into slots of the upper-bound size (own list + reverse list), then compact.
+    auto bound = [&](int64_t i) { return (i < knn.num_queries ? k : 0) + (rstart[static_cast<size_t>(i) + 1] - rstart[static_cast<size_t>(i)]); };
+    std::vector<int64_t> slot(static_cast<size_t>(n) + 1, 0);
+    for (int64_t i = 0; i < n; ++i) slot[static_cast<size_t>(i) + 1] = slot[static_cast<size_t>(i)] + bound(i);
+    std::vector<int32_t> tmp_col(static_cast<size_t>(slot.back()));
+    std::vector<float> tmp_d2(tmp_col.size());
     std::vector<int64_t> len(static_cast<size_t>(n));
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
         std::vector<std::pair<int32_t, float>> own;
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) len[static_cast<size_t>(i)] = merge_row(i, own, nullptr, nullptr);
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const auto off = static_cast<size_t>(slot[static_cast<size_t>(i)]);
+            len[static_cast<size_t>(i)] = merge_row(i, own, tmp_col.data() + off, tmp_d2.data() + off);
+        }
     });
+    SparseGraph g;
+    g.num_vertices = n;
     g.row_ptr.assign(static_cast<size_t>(n) + 1, 0);
     std::partial_sum(len.begin(), len.end(), g.row_ptr.begin() + 1);
     g.col.resize(static_cast<size_t>(g.row_ptr.back()));
     g.weight.resize(g.col.size());
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<std::pair<int32_t, float>> own;
         for (int64_t i = rg.begin(); i != rg.end(); ++i) {
-            const auto off = static_cast<size_t>(g.row_ptr[static_cast<size_t>(i)]);
-            merge_row(i, own, g.col.data() + off, g.weight.data() + off);
+            const auto from = static_cast<std::ptrdiff_t>(slot[static_cast<size_t>(i)]);
+            const auto to = static_cast<std::ptrdiff_t>(g.row_ptr[static_cast<size_t>(i)]);
+            std::copy_n(tmp_col.begin() + from, len[static_cast<size_t>(i)], g.col.begin() + to);
+            std::copy_n(tmp_d2.begin() + from, len[static_cast<size_t>(i)], g.weight.begin() + to);
         }
     });
     return g;

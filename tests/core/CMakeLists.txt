@@ -6,3 +6,4 @@ utto_add_test(test_tta SOURCES test_tta.cpp LIBS utto_core)
 utto_add_test(test_refine SOURCES test_refine.cpp LIBS utto_core)
 # The k-NN tests also check the internal grid path directly.
 target_include_directories(test_knn PRIVATE ${PROJECT_SOURCE_DIR}/src/core/src)
+target_include_directories(test_tta PRIVATE ${PROJECT_SOURCE_DIR}/src/core/src)

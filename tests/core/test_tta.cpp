@@ -7,6 +7,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"
+#include "row_dots.hpp"
 
 namespace utto {
 namespace {
@@ -139,6 +140,26 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)], want.support_weight[static_cast<size_t>(k)], 1e-6);
     EXPECT_LT((adapted.prototypes - want.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
     EXPECT_LT((MeanCosineSoftmax(fv, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+}
+
+TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {
+    std::mt19937 rng(3);
+    std::normal_distribution<float> g;
+    for (int64_t c : {5, 20, 33}) {  // one partial tile, a full AVX2 tile, two tiles
+        const int64_t rows = 19, d = 70;
+        MatrixXfR h(rows, d), t(c, d);
+        for (int64_t i = 0; i < h.size(); ++i) h.data()[i] = g(rng);
+        for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+        const Eigen::MatrixXd want = h.cast<double>() * t.cast<double>().transpose();
+        std::vector<int> widths{detail::kClassTile};
+        if (detail::HasAvx512()) widths.push_back(detail::kClassTile512);
+        for (int w : widths) {
+            const detail::PackedPrototypes packed(t, w);
+            MatrixXfR out(rows, c);
+            detail::RowDots(h.data(), rows, d, packed, out.data());
+            EXPECT_LT((out.cast<double>() - want).cwiseAbs().maxCoeff(), 1e-4) << "width " << w << ", C = " << c;
+        }
+    }
 }
 
 TEST(Tta, HandComputedAgreement) {

@@ -131,40 +131,39 @@ KnnLists KnnInCurveOrder(const MatrixXfR& x, const MatrixXfR& search, int k, int
     std::vector<std::vector<int32_t>> order(kOrders), rank(kOrders);
     for (int r = 1; r < kOrders; ++r) CurveOrder(Transformed(search, r), &order[static_cast<size_t>(r)], &rank[static_cast<size_t>(r)]);
     tbb::enumerable_thread_specific<std::vector<uint32_t>> stamps([m] { return std::vector<uint32_t>(static_cast<size_t>(m), 0u); });
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<int32_t> cand;
-        std::vector<std::pair<float, int32_t>> scored;
-        std::vector<uint32_t>& stamp = stamps.local();
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
-            cand.clear();
-            for (int64_t t = std::max<int64_t>(0, i - window); t <= std::min<int64_t>(m - 1, i + window); ++t) cand.push_back(static_cast<int32_t>(t));
-            for (int r = 1; r < kOrders; ++r) {
-                const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
-                const int64_t a = std::max<int64_t>(0, pos - window), b = std::min<int64_t>(m - 1, pos + window);
-                for (int64_t t = a; t <= b; ++t) cand.push_back(order[static_cast<size_t>(r)][static_cast<size_t>(t)]);
+    // Ranks, for every row i, the candidates gather(i, cand) lists.
+    auto rank_all = [&](auto&& gather) {
+        tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& rg) {
+            std::vector<int32_t> cand;
+            std::vector<std::pair<float, int32_t>> scored;
+            std::vector<uint32_t>& stamp = stamps.local();
+            for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+                cand.clear();
+                gather(i, cand);
+                RankCandidates(x, i, cand, k, stamp, scored, &out);
             }
-            RankCandidates(x, i, cand, k, stamp, scored, &out);
+        });
+    };
+    rank_all([&](int64_t i, std::vector<int32_t>& cand) {
+        for (int64_t t = std::max<int64_t>(0, i - window); t <= std::min<int64_t>(m - 1, i + window); ++t) cand.push_back(static_cast<int32_t>(t));
+        for (int r = 1; r < kOrders; ++r) {
+            const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
+            const int64_t a = std::max<int64_t>(0, pos - window), b = std::min<int64_t>(m - 1, pos + window);
+            for (int64_t t = a; t <= b; ++t) cand.push_back(order[static_cast<size_t>(r)][static_cast<size_t>(t)]);
         }
     });
     // Stamps are tagged by query row, so round 2 must start from clean arrays.
-    for (auto& s : stamps) std::fill(s.begin(), s.end(), 0u);
+    for (auto& st : stamps) std::fill(st.begin(), st.end(), 0u);
     const KnnLists first = out;
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<int32_t> cand;
-        std::vector<std::pair<float, int32_t>> scored;
-        std::vector<uint32_t>& stamp = stamps.local();
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
-            cand.clear();
-            for (int a = 0; a < (k + 1) / 2; ++a) {  // the lists of the closer half of the neighbours
-                const int32_t j = first.index[static_cast<size_t>(i) * static_cast<size_t>(k) + static_cast<size_t>(a)];
-                if (j < 0) continue;
-                cand.push_back(j);
-                for (int b = 0; b < k; ++b) {
-                    const int32_t jj = first.index[static_cast<size_t>(j) * static_cast<size_t>(k) + static_cast<size_t>(b)];
-                    if (jj >= 0) cand.push_back(jj);
-                }
+    rank_all([&](int64_t i, std::vector<int32_t>& cand) {
+        for (int a = 0; a < (k + 1) / 2; ++a) {  // the lists of the closer half of the neighbours
+            const int32_t j = first.index[static_cast<size_t>(i) * static_cast<size_t>(k) + static_cast<size_t>(a)];
+            if (j < 0) continue;
+            cand.push_back(j);
+            for (int b = 0; b < k; ++b) {
+                const int32_t jj = first.index[static_cast<size_t>(j) * static_cast<size_t>(k) + static_cast<size_t>(b)];
+                if (jj >= 0) cand.push_back(jj);
             }
-            RankCandidates(x, i, cand, k, stamp, scored, &out);
         }
     });
     return out;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -25,8 +26,9 @@ bool HasAvx512();
 /// w = 32 on AVX-512 machines, else 24.
 class PackedPrototypes {
 public:
-    explicit PackedPrototypes(const MatrixXfR& t)
-        : classes_(t.rows()), dim_(t.cols()), width_(HasAvx512() ? kClassTile512 : kClassTile) {
+    /// width 0: the widest kernel this CPU runs (tests pass 24 or 32 to pick one).
+    explicit PackedPrototypes(const MatrixXfR& t, int width = 0)
+        : classes_(t.rows()), dim_(t.cols()), width_(width > 0 ? width : HasAvx512() ? kClassTile512 : kClassTile) {
         tiles_ = (classes_ + width_ - 1) / width_;
         data_.assign(static_cast<size_t>(tiles_ * dim_ * width_), 0.0f);
         for (int64_t c = 0; c < classes_; ++c) {
@@ -89,27 +91,36 @@ inline void DotsTile(const float* h, int64_t ld, const float* tile, int64_t d, f
 }
 #endif
 
+/// The tile loop of both kernels: out (rows x C, leading dimension C) = H T^T, where
+/// tile(R, h, tile_data, acc) computes R rows x W classes into float acc[R][W].
+template <int W, int R, typename Tile>
+inline void RowDotsTiled(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out, Tile&& tile) {
+    const int64_t c = t.classes();
+    for (int64_t j = 0; j < t.tiles(); ++j) {
+        const int64_t c0 = j * W, width = std::min<int64_t>(W, c - c0);
+        int64_t r = 0;
+        for (; r + R <= rows; r += R) {
+            float acc[R][W];
+            tile(std::integral_constant<int, R>{}, h + r * ld, t.Tile(j), acc);
+            for (int i = 0; i < R; ++i) std::copy_n(acc[i], width, out + (r + i) * c + c0);
+        }
+        for (; r < rows; ++r) {
+            float acc[1][W];
+            tile(std::integral_constant<int, 1>{}, h + r * ld, t.Tile(j), acc);
+            std::copy_n(acc[0], width, out + r * c + c0);
+        }
+    }
+}
+
 /// out (rows x C, row-major, leading dimension C) = H[rows x d] (leading dimension ld) T^T.
 inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out) {
     if (t.width() == kClassTile512) {
         RowDotsAvx512(h, rows, ld, t, out);
         return;
     }
-    const int64_t c = t.classes(), d = t.dim();
-    for (int64_t j = 0; j < t.tiles(); ++j) {
-        const int64_t c0 = j * kClassTile, width = std::min<int64_t>(kClassTile, c - c0);
-        int64_t r = 0;
-        for (; r + 4 <= rows; r += 4) {
-            float acc[4][kClassTile];
-            DotsTile<4>(h + r * ld, ld, t.Tile(j), d, acc);
-            for (int i = 0; i < 4; ++i) std::copy_n(acc[i], width, out + (r + i) * c + c0);
-        }
-        for (; r < rows; ++r) {
-            float acc[1][kClassTile];
-            DotsTile<1>(h + r * ld, ld, t.Tile(j), d, acc);
-            std::copy_n(acc[0], width, out + r * c + c0);
-        }
-    }
+    RowDotsTiled<kClassTile, 4>(h, rows, ld, t, out, [&](auto r, const float* hr, const float* tile, auto& acc) {
+        DotsTile<decltype(r)::value>(hr, ld, tile, t.dim(), acc);
+    });
 }
 
 }  // namespace utto::detail

@@ -38,23 +38,10 @@ __attribute__((target("avx512f"))) void DotsTile512(const float* h, int64_t ld, 
 
 }  // namespace
 
-__attribute__((target("avx512f"))) void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t,
-                                                       float* out) {
-    const int64_t c = t.classes(), d = t.dim();
-    for (int64_t j = 0; j < t.tiles(); ++j) {
-        const int64_t c0 = j * kClassTile512, width = std::min<int64_t>(kClassTile512, c - c0);
-        int64_t r = 0;
-        for (; r + 8 <= rows; r += 8) {
-            float acc[8][kClassTile512];
-            DotsTile512<8>(h + r * ld, ld, t.Tile(j), d, acc);
-            for (int i = 0; i < 8; ++i) std::copy_n(acc[i], width, out + (r + i) * c + c0);
-        }
-        for (; r < rows; ++r) {
-            float acc[1][kClassTile512];
-            DotsTile512<1>(h + r * ld, ld, t.Tile(j), d, acc);
-            std::copy_n(acc[0], width, out + r * c + c0);
-        }
-    }
+void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out) {
+    RowDotsTiled<kClassTile512, 8>(h, rows, ld, t, out, [&](auto r, const float* hr, const float* tile, auto& acc) {
+        DotsTile512<decltype(r)::value>(hr, ld, tile, t.dim(), acc);
+    });
 }
 
 }  // namespace utto::detail

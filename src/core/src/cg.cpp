@@ -48,9 +48,13 @@ std::string CgSummary::BriefReport() const {
 }
 
 void CgWorkspace::Resize(int64_t rows, int64_t cols) {
-    for (MatrixXdR* m : {&r, &p, &q}) {
+    for (MatrixXdR* m : {&r, &q}) {
         if (m->rows() != rows || m->cols() != cols) m->resize(rows, cols);
     }
+}
+
+void BlockOperator::ApplyDotSingle(const MatrixXfR& /*x*/, MatrixXdR& /*y*/, Eigen::VectorXd& /*dots*/) const {
+    throw Error("BlockOperator::ApplyDotSingle is not implemented by this operator");
 }
 
 void BlockOperator::ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
@@ -67,8 +71,9 @@ Eigen::VectorXd ReduceBlocks(const MatrixXdR& partial) {
 }
 
 /// Jacobi path, one pass: x += alpha p, r -= alpha q; returns [r.r, r.(D^-1 r)] per column.
+template <typename P>
 Eigen::VectorXd UpdateAndDots(const double* inv, const Eigen::VectorXd& alpha, MatrixXdR& x, MatrixXdR& r,
-                              const MatrixXdR& p, const MatrixXdR& q) {
+                              const P& p, const MatrixXdR& q) {
     const int64_t n = x.rows(), c = x.cols();
     MatrixXdR partial = MatrixXdR::Zero(NumBlocks(n), 2 * c);
     ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
@@ -76,11 +81,11 @@ Eigen::VectorXd UpdateAndDots(const double* inv, const Eigen::VectorXd& alpha, M
         for (int64_t i = r0; i < r1; ++i) {
             double* xi = x.row(i).data();
             double* ri = r.row(i).data();
-            const double* pi = p.row(i).data();
+            const auto* pi = p.row(i).data();
             const double* qi = q.row(i).data();
             const double di = inv[i];
             for (int64_t k = 0; k < c; ++k) {
-                xi[k] += alpha[k] * pi[k];
+                xi[k] += alpha[k] * static_cast<double>(pi[k]);
                 ri[k] -= alpha[k] * qi[k];
                 const double rr = ri[k] * ri[k];
                 acc[k] += rr;
@@ -127,7 +132,10 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     if (b.rows() != n || x.rows() != n || x.cols() != c) throw Error("BlockCg: shapes of A, B and X disagree");
     w.Resize(n, c);
     const double* inv = a.InverseDiagonal();  // Jacobi: z = D^-1 r is never stored
+    const bool single = inv && a.HasSingleApply();  // search direction in single precision
     if (!inv && (w.z.rows() != n || w.z.cols() != c)) w.z.resize(n, c);
+    if (single && (w.p_single.rows() != n || w.p_single.cols() != c)) w.p_single.resize(n, c);
+    if (!single && (w.p.rows() != n || w.p.cols() != c)) w.p.resize(n, c);
     CgSummary s;
     s.columns = static_cast<int>(c);
 
@@ -158,8 +166,13 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     auto update_direction = [&](const Eigen::VectorXd& beta) {
         ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
             for (int64_t i = r0; i < r1; ++i) {
-                double* pi = w.p.row(i).data();
                 const double* ri = w.r.row(i).data();
+                if (single) {
+                    float* pi = w.p_single.row(i).data();
+                    for (int64_t k = 0; k < c; ++k) pi[k] = static_cast<float>(ri[k] * inv[i] + beta[k] * static_cast<double>(pi[k]));
+                    continue;
+                }
+                double* pi = w.p.row(i).data();
                 const double* zi = inv ? nullptr : w.z.row(i).data();
                 for (int64_t k = 0; k < c; ++k) pi[k] = (inv ? ri[k] * inv[i] : zi[k]) + beta[k] * pi[k];
             }
@@ -171,7 +184,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     Eigen::VectorXd rel = relative(rr);
     s.initial_relative_residual = rel.maxCoeff();
     Eigen::Array<bool, Eigen::Dynamic, 1> active = rel.array() > options.relative_tolerance;
-    w.p.setZero();
+    if (single) w.p_single.setZero(); else w.p.setZero();
     update_direction(Eigen::VectorXd::Zero(c));
     Eigen::VectorXd alpha(c), beta(c), pq(c);
 
@@ -180,7 +193,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     while (active.any()) {
         if (it >= options.max_iterations) break;
         ++it;
-        a.ApplyDot(w.p, w.q, pq);
+        if (single) a.ApplyDotSingle(w.p_single, w.q, pq); else a.ApplyDot(w.p, w.q, pq);
         for (int64_t j = 0; j < c; ++j) {
             alpha[j] = 0.0;
             if (!active[j]) continue;
@@ -196,10 +209,14 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
         }
         if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
         const Eigen::VectorXd rz_old = rz;
-        if (inv && it % options.residual_refresh != 0) {
-            const Eigen::VectorXd both = UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
+        if (inv) {
+            const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
             rr = both.head(c);
             rz = both.tail(c);
+            if (it % options.residual_refresh == 0) {
+                true_residual();
+                residual_dots();
+            }
         } else {
             ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
                 for (int64_t i = r0; i < r1; ++i) {

@@ -73,35 +73,35 @@ constexpr int kPrefetch = 6;  // entries ahead whose x rows are prefetched (grap
 
 /// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. With the column
 /// count C known at compile time the row accumulator stays in registers across the row's entries.
-template <int C>
+template <int C, typename T>
 void MultiplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr, const int32_t* col,
-                  const float* val, int64_t nnz, const double* x, double* y, double* dots) {
+                  const float* val, int64_t nnz, const T* x, double* y, double* dots) {
     const int64_t c = C > 0 ? C : c_runtime;
     for (int64_t i = r0; i < r1; ++i) {
         double acc[C > 0 ? C : 1];
         double* yi = C > 0 ? acc : y + i * c;
-        const double* xi = x + i * c;
-        for (int64_t k = 0; k < c; ++k) yi[k] = diag[i] * xi[k];
+        const T* xi = x + i * c;
+        for (int64_t k = 0; k < c; ++k) yi[k] = diag[i] * static_cast<double>(xi[k]);
         for (int64_t e = row_ptr[i]; e < row_ptr[i + 1]; ++e) {
-            const double* ahead = x + static_cast<int64_t>(col[std::min(e + kPrefetch, nnz - 1)]) * c;
-            for (int64_t b = 0; b < c; b += 8) __builtin_prefetch(ahead + b);
+            const T* ahead = x + static_cast<int64_t>(col[std::min(e + kPrefetch, nnz - 1)]) * c;
+            for (int64_t b = 0; b < c; b += static_cast<int64_t>(64 / sizeof(T))) __builtin_prefetch(ahead + b);
             const auto v = static_cast<double>(val[e]);
-            const double* xj = x + static_cast<int64_t>(col[e]) * c;
-            for (int64_t k = 0; k < c; ++k) yi[k] += v * xj[k];
+            const T* xj = x + static_cast<int64_t>(col[e]) * c;
+            for (int64_t k = 0; k < c; ++k) yi[k] += v * static_cast<double>(xj[k]);
         }
         if constexpr (C > 0) {
             for (int64_t k = 0; k < c; ++k) y[i * c + k] = acc[k];
         }
         if (dots) {
-            for (int64_t k = 0; k < c; ++k) dots[k] += xi[k] * y[i * c + k];
+            for (int64_t k = 0; k < c; ++k) dots[k] += static_cast<double>(xi[k]) * y[i * c + k];
         }
     }
 }
 }  // namespace
 
-void ConsistencySystem::Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots) const {
+template <typename T>
+void ConsistencySystem::Multiply(const T* x, int64_t c, MatrixXdR& y, double* dots) const {
     const int64_t n = Rows();
-    const int64_t c = x.cols();
     const auto nnz = static_cast<int64_t>(col_.size());
     const int64_t blocks = (n + kCgRowBlock - 1) / kCgRowBlock;
     MatrixXdR partial;
@@ -110,8 +110,8 @@ void ConsistencySystem::Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots)
         const int64_t r0 = blk * kCgRowBlock, r1 = std::min(n, r0 + kCgRowBlock);
         double* acc = dots ? partial.row(blk).data() : nullptr;
         const auto run = [&](auto width) {
-            MultiplyRows<decltype(width)::value>(r0, r1, c, diag_.data(), row_ptr_.data(), col_.data(), val_.data(), nnz,
-                                                 x.data(), y.data(), acc);
+            MultiplyRows<decltype(width)::value, T>(r0, r1, c, diag_.data(), row_ptr_.data(), col_.data(), val_.data(), nnz, x,
+                                                    y.data(), acc);
         };
         switch (c) {  // common label-set sizes get a register-resident row accumulator
             case 20: run(std::integral_constant<int, 20>{}); break;
@@ -128,11 +128,16 @@ void ConsistencySystem::Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots)
     }
 }
 
-void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const { Multiply(x, y, nullptr); }
+void ConsistencySystem::Apply(const MatrixXdR& x, MatrixXdR& y) const { Multiply(x.data(), x.cols(), y, nullptr); }
 
 void ConsistencySystem::ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
     dots.resize(x.cols());
-    Multiply(x, y, dots.data());
+    Multiply(x.data(), x.cols(), y, dots.data());
+}
+
+void ConsistencySystem::ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
+    dots.resize(x.cols());
+    Multiply(x.data(), x.cols(), y, dots.data());
 }
 
 void ConsistencySystem::Precondition(const MatrixXdR& r, MatrixXdR& z) const {

@@ -23,6 +23,12 @@ public:
     /// 1 / diag(M) when the preconditioner is Jacobi, else nullptr: BlockCg then folds the
     /// preconditioner into its vector updates instead of calling Precondition.
     [[nodiscard]] virtual const double* InverseDiagonal() const { return nullptr; }
+    /// True when ApplyDotSingle is implemented: with a Jacobi preconditioner BlockCg then keeps its
+    /// search direction in single precision (half the memory traffic of the matrix product; the
+    /// iterate, the residual and A p stay double, so the residual stays that of the iterate).
+    [[nodiscard]] virtual bool HasSingleApply() const { return false; }
+    /// ApplyDot for a single-precision x.
+    virtual void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const;
 };
 
 /// Rows per block of every reduction over rows (ColumnDots, ApplyDot): fixed, so sums do not
@@ -55,6 +61,7 @@ struct CgSummary {
 /// Scratch blocks for BlockCg, sized V x C by Resize() (z stays empty on the Jacobi path).
 struct CgWorkspace {
     MatrixXdR r, z, p, q;
+    MatrixXfR p_single;  ///< the search direction on the single-precision path (p then stays empty)
     void Resize(int64_t rows, int64_t cols);
 };
 

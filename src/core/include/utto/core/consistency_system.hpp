@@ -25,6 +25,8 @@ public:
     /// A x and its column dots with x in one pass over the matrix.
     void ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override;
     [[nodiscard]] const double* InverseDiagonal() const override { return inv_diag_.data(); }
+    [[nodiscard]] bool HasSingleApply() const override { return true; }
+    void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override;
 
     /// The right-hand side W Y~.
     [[nodiscard]] MatrixXdR RightHandSide(const MatrixXfR& y) const;
@@ -33,7 +35,8 @@ public:
     [[nodiscard]] int64_t NonZeros() const { return static_cast<int64_t>(col_.size() + diag_.size()); }
 
 private:
-    void Multiply(const MatrixXdR& x, MatrixXdR& y, double* dots) const;
+    template <typename T>
+    void Multiply(const T* x, int64_t cols, MatrixXdR& y, double* dots) const;
 
     std::vector<double> diag_, inv_diag_;
     std::vector<double> weights_;

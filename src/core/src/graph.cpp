@@ -276,11 +276,24 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, c
             // Leading principal components order the rows; neighbours are ranked by the full distance.
             const int p = options.search_dims;
             const Eigen::RowVectorXf mu = x.colwise().mean();
-            const MatrixXfR centred = x.rowwise() - mu;
-            const Eigen::MatrixXd cov = (centred.transpose() * centred).cast<double>();
+            // Covariance from fixed row blocks summed in order (parallel, thread-count independent).
+            constexpr int64_t kCovBlock = 8192;
+            const int64_t blocks = (m + kCovBlock - 1) / kCovBlock;
+            std::vector<Eigen::MatrixXd> part(static_cast<size_t>(blocks));
+            tbb::parallel_for(int64_t{0}, blocks, [&](int64_t b) {
+                const int64_t r0 = b * kCovBlock, rows = std::min(kCovBlock, m - r0);
+                const MatrixXfR centred = x.middleRows(r0, rows).rowwise() - mu;
+                part[static_cast<size_t>(b)] = (centred.transpose() * centred).cast<double>();
+            });
+            Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(e, e);
+            for (const Eigen::MatrixXd& c : part) cov += c;
             const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
             const Eigen::MatrixXf basis = eig.eigenvectors().rightCols(p).cast<float>();
-            const MatrixXfR search = centred * basis;
+            MatrixXfR search(m, p);
+            tbb::parallel_for(int64_t{0}, blocks, [&](int64_t b) {
+                const int64_t r0 = b * kCovBlock, rows = std::min(kCovBlock, m - r0);
+                search.middleRows(r0, rows) = (x.middleRows(r0, rows).rowwise() - mu) * basis;
+            });
             const int window = std::max(k, (k * options.candidates + 1) / 2);
             found = detail::WindowedKnn(x, search, k, window);
         }

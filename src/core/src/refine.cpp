@@ -48,7 +48,9 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, opt.eta > 0.0 ? &evidence : nullptr);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
-    for (int64_t v = 0; v < n; ++v) r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
+        r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
+    });
     r.unary = std::move(tta.unary);
     r.timings.tta_s = Seconds(t0);
 
@@ -92,7 +94,7 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     r.geo_sigma = g_geo.sigma;
     r.sem_sigma = g_sem.sigma;
     std::vector<float> weights(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) weights[static_cast<size_t>(i)] = r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])];
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { weights[static_cast<size_t>(i)] = r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])]; });
     const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
     r.timings.graphs_s = Seconds(t0);
 

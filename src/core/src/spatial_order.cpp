@@ -34,13 +34,13 @@ std::vector<int32_t> MortonOrder(const Points3f& positions) {
         keys[static_cast<size_t>(i)] = {key, static_cast<int32_t>(i)};
     });
     tbb::parallel_sort(keys.begin(), keys.end());  // (key, index) pairs: ties keep the original order
-    for (int64_t i = 0; i < n; ++i) order[static_cast<size_t>(i)] = keys[static_cast<size_t>(i)].second;
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { order[static_cast<size_t>(i)] = keys[static_cast<size_t>(i)].second; });
     return order;
 }
 
 std::vector<int32_t> InvertOrder(const std::vector<int32_t>& order) {
     std::vector<int32_t> inv(order.size());
-    for (size_t i = 0; i < order.size(); ++i) inv[static_cast<size_t>(order[i])] = static_cast<int32_t>(i);
+    tbb::parallel_for(size_t{0}, order.size(), [&](size_t i) { inv[static_cast<size_t>(order[i])] = static_cast<int32_t>(i); });
     return inv;
 }
 

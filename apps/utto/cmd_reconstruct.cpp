@@ -66,6 +66,14 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--fragment-frames", c.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
     cmd->add_flag("!--no-fragments", c.use_fragments, "Skip fragments / pose graph / re-integration");
     cmd->add_flag("!--no-constant-velocity", c.tracker.constant_velocity, "Predict each pose from the last one only");
+    cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
+                    "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
+        ->capture_default_str();
+    cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
+        ->capture_default_str();
+    cmd->add_option("--xangle", c.tracker.icp.max_normal_angle_deg, "TEMP");
+    cmd->add_option("--xhuber", c.tracker.icp.huber_delta, "TEMP");
+    cmd->add_option("--xmind", c.tracker.icp.min_distance, "TEMP");
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

@@ -1,6 +1,7 @@
 #include "utto/pipelines/reconstruct.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -94,6 +95,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     std::vector<Eigen::Isometry3d> poses;
     std::vector<int64_t> dropped;
     std::vector<bool> integrated;
+    nlohmann::json tracking = nlohmann::json::array();
     double t_read = 0, t_track = 0, t_integrate = 0, t_raycast = 0, t_fragments = 0;
     for (int64_t i = first; i < end; ++i) {
         auto t0 = Clock::now();
@@ -105,6 +107,8 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
         t_raycast += r.seconds_raycast;
         poses.push_back(r.pose);
         integrated.push_back(r.integrated);
+        tracking.push_back({r.tracked ? 1 : 0, r.icp.inliers, r.icp.valid_pixels, std::round(r.icp.rmse * 1e5) / 100.0,
+                            r.icp.degenerate_directions, std::round(r.icp.min_eigen_ratio * 1e4) / 1e4});
         if (!r.integrated) dropped.push_back(i);
         if (use_fragments) {
             t0 = Clock::now();
@@ -219,6 +223,8 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"icp_min_distance", tc.icp.min_distance},
                          {"icp_max_normal_angle_deg", tc.icp.max_normal_angle_deg},
                          {"icp_huber_delta", tc.icp.huber_delta},
+                         {"icp_degeneracy_ratio", tc.icp.degeneracy_ratio},
+                         {"tracking_filter_radius", tc.bilateral_radius},
                          {"constant_velocity", tc.constant_velocity},
                          {"min_component_triangles", config.mesh.min_component_triangles},
                          {"merge_distance_voxels", config.mesh.merge_distance_voxels},
@@ -239,6 +245,9 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"fragment_voxel", config.fragments.fragment_voxel},
                          {"registration_voxel", config.fragments.registration_voxel},
                          {"icp_distances", config.fragments.icp_distances}};
+    doc["tracking"] = {{"columns", {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held",
+                                    "min_eigen_ratio"}},
+                       {"frames", tracking}};
     doc["fps_track_integrate"] = summary.fps_track_integrate;
     doc["mesh"] = {{"vertices", mesh_summary.vertices}, {"triangles", mesh_summary.triangles},
                    {"components_dropped", mesh_summary.components_dropped},

@@ -1,5 +1,6 @@
 #include "utto/recon/icp.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
@@ -43,7 +44,7 @@ struct NormalEquations {
 
 struct LevelGeometry {
     Eigen::Matrix3f r_cur;     ///< current camera-to-world rotation
-    Eigen::Vector3f t_cur;
+    Eigen::Vector3f t_cur;        ///< also the centre of the rotation parameters
     Eigen::Matrix3f r_model_inv;  ///< world-to-model-camera
     Eigen::Vector3f t_model_inv;
     float fx, fy, cx, cy;
@@ -76,7 +77,7 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const float r = mn.dot(diff);
                     const float ar = std::abs(r);
                     const float wgt = ar <= g.huber ? 1.0f : g.huber / ar;
-                    const Eigen::Vector3f pxn = p.cross(mn);
+                    const Eigen::Vector3f pxn = (p - g.t_cur).cross(mn);
                     const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
                     acc.Accumulate(jac, r, wgt);
                 }
@@ -87,6 +88,35 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
             a.Add(b);
             return a;
         });
+}
+
+/// Solves h xi = -b. With `ratio` > 0, in coordinates where rotations are lengths at the mean
+/// lever arm, eigen-directions with eigenvalue < ratio * largest get no update (they keep the
+/// current estimate, i.e. the prediction), as in Zhang, Kaess, Singh (ICRA 2016).
+Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, double ratio, int& held, double& min_ratio) {
+    held = 0;
+    min_ratio = 0;
+    const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
+    if (ratio <= 0 || !(tt > 0) || !(tr > 0)) return h.ldlt().solve(-b);
+    Vector6d d;
+    d.head<3>().setConstant(std::sqrt(tt / tr));
+    d.tail<3>().setOnes();
+    const Matrix6d hn = d.asDiagonal() * h * d.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(hn);
+    const Vector6d lambda = es.eigenvalues();  // ascending
+    const double top = lambda(5);
+    if (!(top > 0)) return Vector6d::Zero();
+    min_ratio = lambda(0) / top;
+    const Vector6d bn = es.eigenvectors().transpose() * (d.asDiagonal() * -b);
+    Vector6d y = Vector6d::Zero();
+    for (int i = 0; i < 6; ++i) {
+        if (lambda(i) < ratio * top) {
+            ++held;
+            continue;
+        }
+        y(i) = bn(i) / lambda(i);
+    }
+    return d.asDiagonal() * (es.eigenvectors() * y);
 }
 
 }  // namespace
@@ -100,6 +130,8 @@ void IcpConfig::Validate() const {
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
         throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
     if (!(damping >= 0)) throw ConfigError("icp.damping: must be >= 0");
+    if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
+        throw ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
     if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
     if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
 }
@@ -108,6 +140,7 @@ std::string IcpSummary::BriefReport() const {
     std::ostringstream s;
     s << (success ? "ok" : "failed") << ", " << iterations << " iterations, " << inliers << "/" << valid_pixels
       << " inliers, rmse " << rmse * 1000.0 << " mm";
+    if (degenerate_directions > 0) s << ", " << degenerate_directions << " degenerate directions held";
     if (!message.empty()) s << " (" << message << ")";
     return s.str();
 }
@@ -148,9 +181,14 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             // Levenberg damping relative to the mean curvature: directions the geometry does not
             // constrain (a single wall, a corridor) keep the prediction instead of sliding.
             hs.diagonal().array() += config.damping * hs.trace() / 6.0;
-            const Vector6d xi = hs.ldlt().solve(-b);
+            const Vector6d xi = SolveGuarded(hs, b, config.degeneracy_ratio, summary.degenerate_directions,
+                                             summary.min_eigen_ratio);
             if (!xi.allFinite()) break;
-            pose = Orthonormalised(ExpTwist(xi) * pose);
+            // The rotation acts about the camera centre (the Jacobian's lever arms are p - t).
+            const Eigen::Isometry3d step = ExpTwist(xi);
+            pose.linear() = step.linear() * pose.linear();
+            pose.translation() += step.translation();
+            pose = Orthonormalised(pose);
             if (xi.norm() < config.convergence_step) break;
         }
     }

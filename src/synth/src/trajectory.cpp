@@ -188,6 +188,8 @@ void TrajectoryOptions::Validate() const {
     if (!(max_height_m >= min_height_m)) fail("max_height_m", max_height_m, "must be >= min_height_m");
     if (!(wall_clearance_m >= 0.1)) fail("wall_clearance_m", wall_clearance_m, "must be >= 0.1");
     if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
+    if (!(view_offset_deg >= -180.0 && view_offset_deg <= 180.0)) fail("view_offset_deg", view_offset_deg, "must be in [-180, 180]");
+    if (!(yaw_sweep_deg >= 0.0 && yaw_sweep_deg <= 90.0)) fail("yaw_sweep_deg", yaw_sweep_deg, "must be in [0, 90]");
 }
 
 Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
@@ -283,7 +285,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         if (step < 0 || step % traj.frame_skip != 0) continue;
         const Eigen::Vector2d p = at(arc_at(t));
         // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = heading + 25.0 * kDeg + o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1);
+        const double yaw = heading + o.view_offset_deg * kDeg + o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1);
         const double pitch = (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg;
         const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
         const double h = mid_h + amp_h * std::sin(two_pi * t / height_period + p3);

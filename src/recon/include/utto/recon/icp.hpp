@@ -19,6 +19,10 @@ struct IcpConfig {
     double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
     double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
     double damping = 0.0;                      ///< Levenberg term, relative to trace(J^T J) / 6
+    /// Degeneracy guard: directions of the 6x6 system (rotations scaled to metres at the mean
+    /// lever arm) whose eigenvalue is below this fraction of the largest get no update, so they
+    /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off.
+    double degeneracy_ratio = 0.02;
     double convergence_step = 1e-5;            ///< stop a level when the update is this small
 
     /// Throws ConfigError naming the field and bound.
@@ -32,6 +36,8 @@ struct IcpSummary {
     int64_t inliers = 0;          ///< correspondences at the last finest iteration
     int64_t valid_pixels = 0;     ///< valid frame pixels at the finest level
     double rmse = 0;              ///< point-to-plane residual RMS (m)
+    int degenerate_directions = 0;  ///< directions held at the prediction in the last update
+    double min_eigen_ratio = 0;   ///< smallest / largest normalised eigenvalue, last update
     std::string message;
 
     /// "ok, 19 iterations, 12034/15000 inliers, rmse 3.1 mm" or the failure reason.

@@ -1,6 +1,7 @@
 #pragma once
 // A hand-held scan of a room: a smooth closed walk through the free floor space (clear of walls
-// and furniture) at 1.2-1.7 m height, looking around with realistic angular speed. Frames are
+// and furniture) at 1.2-1.7 m height, looking into the room (never along a bare wall at the start)
+// and around it with realistic angular speed. Frames are
 // a 30 Hz stream subsampled so that the requested number of frames covers one walk round.
 
 #include <Eigen/Geometry>
@@ -19,7 +20,10 @@ struct TrajectoryOptions {
     double max_height_m = 1.7;
     double wall_clearance_m = 0.6;  ///< path distance to walls, at least
     double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
-    double yaw_sweep_deg = 45.0;    ///< amplitude of the look-around about the walking direction
+    /// Mean view direction left of the walking direction: the walk runs counter-clockwise, so
+    /// the camera looks into the room, across it at the furniture and the far corners.
+    double view_offset_deg = 75.0;
+    double yaw_sweep_deg = 45.0;    ///< amplitude of the look-around about the view direction
     double pitch_deg = -20.0;       ///< mean pitch (negative: looking down)
     double pitch_sweep_deg = 10.0;
     double roll_deg = 3.0;

@@ -13,6 +13,7 @@ add_library(utto_synth STATIC
   src/depth_renderer.cpp
   src/sensor_noise.cpp
   src/trajectory.cpp
+  src/view_planner.cpp
 )
 target_include_directories(utto_synth PUBLIC include)
 target_link_libraries(utto_synth PUBLIC utto_core PRIVATE embree TBB::tbb)

@@ -4,17 +4,21 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include "utto/core/error.hpp"
+#include "utto/synth/depth_renderer.hpp"
 #include "utto/synth/random.hpp"
+#include "view_planner.hpp"
 
 namespace utto::synth {
 namespace {
 
 constexpr double kCell = 0.05;
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kGoodScore = 0.01;  ///< observability beyond which a view counts as fully constrained
 
 struct Grid {
     Eigen::Vector2d origin{0, 0};
@@ -257,25 +261,66 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const double duration = L / o.speed_mps;
     traj.frame_skip = std::max(1, static_cast<int>(std::floor(duration * o.fps / o.frames)));
     // Slow look-around: sinusoids with periods and phases drawn per seed.
-    const double yaw_period = rng.Uniform(10.0, 14.0), pitch_period = rng.Uniform(6.0, 9.0);
-    const double height_period = rng.Uniform(10.0, 16.0), roll_period = rng.Uniform(4.0, 7.0);
+    // In big rooms the frames lie further apart; the operator turns more slowly there, so the
+    // rotation between two returned frames stays that of a 15 Hz stream.
+    const double slow = std::max(1.0, traj.frame_skip / 2.0);
+    const double yaw_period = slow * rng.Uniform(10.0, 14.0), pitch_period = slow * rng.Uniform(6.0, 9.0);
+    const double height_period = rng.Uniform(10.0, 16.0), roll_period = slow * rng.Uniform(4.0, 7.0);
     const double p1 = rng.Uniform(0, 2 * std::numbers::pi), p2 = rng.Uniform(0, 2 * std::numbers::pi);
     const double p3 = rng.Uniform(0, 2 * std::numbers::pi), p4 = rng.Uniform(0, 2 * std::numbers::pi);
-    const double s0 = rng.Uniform(0.0, L);
+    double s0 = rng.Uniform(0.0, L);
     const double mid_h = 0.5 * (o.min_height_m + o.max_height_m), amp_h = 0.5 * (o.max_height_m - o.min_height_m);
     const double two_pi = 2.0 * std::numbers::pi;
-    // The walking direction is low-passed and rate-limited at the sensor rate (a person turns
-    // smoothly even where the planned path has a kink), starting a few seconds before frame 0.
-    const double dt = 1.0 / o.fps, tau = 0.8, max_rate = 40.0 * kDeg;
+    const double dt = 1.0 / o.fps, tau = 0.8 * slow, max_rate = 40.0 * kDeg / slow;
     auto tangent = [&](double s) {
         const Eigen::Vector2d d = at(s + 0.5) - at(s - 0.5);
         return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
     };
+    auto view = [&](const Eigen::Vector2d& p, double h, double yaw, double pitch, double roll) {
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = LookRotation(yaw, pitch, roll);
+        pose.translation() = Eigen::Vector3d(p.x(), p.y(), h);
+        return pose;
+    };
+    // A careful operator aims the sensor at structure that pins the motion down (corners,
+    // furniture), not at a bare wall or an empty floor: candidate view directions left of the
+    // walking direction are scored by the tracking observability of a low-resolution rendering.
+    const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
+    std::unique_ptr<DepthRenderer> renderer;
+    if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
+    // Candidates: 9 yaw offsets (15 deg apart) x 3 pitch offsets (-15, 0, +15 deg).
+    const int n_yaw = plan ? 9 : 1, n_pitch = plan ? 3 : 1, n_cand = n_yaw * n_pitch;
+    auto offset_of = [&](int j) { return o.view_offset_deg * kDeg + (plan ? (j / n_pitch - 4) * 15.0 * kDeg : 0.0); };
+    auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 1) * 15.0 * kDeg : 0.0; };
+    auto pitch_at = [&](double t) { return (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg; };
+    auto height_at = [&](double t) { return mid_h + amp_h * std::sin(two_pi * t / height_period + p3); };
+    auto sweep_at = [&](double t) { return o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1); };
+    auto score = [&](const Eigen::Vector2d& p, double t, double yaw, double pitch_offset) {
+        return detail::ViewObservability(*renderer, view(p, height_at(t), yaw, pitch_at(t) + pitch_offset, 0.0), 4.0);
+    };
+    if (plan) {  // start where some view direction is well constrained
+        double best = -1.0;
+        const double base = s0;
+        for (int c = 0; c < 8; ++c) {
+            const double sc = base + L * c / 8.0;
+            const Eigen::Vector2d tg = tangent(sc);
+            for (int j = 0; j < n_cand; ++j) {
+                const double v = std::min(score(at(sc), 0.0, std::atan2(tg.y(), tg.x()) + offset_of(j) + sweep_at(0.0), pitch_offset_of(j)), kGoodScore);
+                if (v > best + 1e-12) {
+                    best = v;
+                    s0 = sc;
+                }
+            }
+        }
+    }
     auto arc_at = [&](double t) { return s0 + o.speed_mps * t + 0.05 * std::sin(two_pi * t / 9.0); };
+    // The walking direction is low-passed and rate-limited at the sensor rate (a person turns
+    // smoothly even where the planned path has a kink), starting a few seconds before frame 0.
     const int warmup = static_cast<int>(4.0 * o.fps);
     Eigen::Vector2d dir = tangent(arc_at(-warmup * dt));
     double heading = std::atan2(dir.y(), dir.x());
     const int64_t last = static_cast<int64_t>(o.frames - 1) * traj.frame_skip;
+    std::vector<double> headings;
     for (int64_t step = -warmup; step <= last; ++step) {
         const double t = static_cast<double>(step) * dt;
         const Eigen::Vector2d target = tangent(arc_at(t));
@@ -283,17 +328,59 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         delta = std::clamp(delta * std::min(1.0, dt / tau), -max_rate * dt, max_rate * dt);
         heading += delta;
         if (step < 0 || step % traj.frame_skip != 0) continue;
-        const Eigen::Vector2d p = at(arc_at(t));
-        // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = heading + o.view_offset_deg * kDeg + o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1);
-        const double pitch = (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg;
-        const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
-        const double h = mid_h + amp_h * std::sin(two_pi * t / height_period + p3);
-        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-        pose.linear() = LookRotation(yaw, pitch, roll);
-        pose.translation() = Eigen::Vector3d(p.x(), p.y(), h);
-        traj.poses.push_back(pose);
+        headings.push_back(heading);
         traj.timestamps.push_back(t);
+    }
+    // The view offset over time: a path through the candidates every ~0.5 s x slow (one 15 deg
+    // step per knot) maximising the saturated score, by dynamic programming, then interpolated.
+    const int frames = o.frames;
+    const int knot = std::max(1, static_cast<int>(std::lround(0.5 * slow * o.fps / traj.frame_skip)));
+    std::vector<int> knots;
+    for (int f = 0; f < frames; f += knot) knots.push_back(f);
+    if (knots.back() != frames - 1) knots.push_back(frames - 1);
+    std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
+    if (plan) {
+        const size_t nk = knots.size();
+        std::vector<double> value(nk * n_cand, 0.0);
+        std::vector<int> from(nk * n_cand, 0);
+        for (size_t k = 0; k < nk; ++k) {
+            const int f = knots[k];
+            const double t = traj.timestamps[static_cast<size_t>(f)];
+            for (int j = 0; j < n_cand; ++j) {
+                const double u = std::min(score(at(arc_at(t)), t, headings[static_cast<size_t>(f)] + offset_of(j) + sweep_at(t),
+                                                pitch_offset_of(j)), kGoodScore) / kGoodScore;
+                double prev = k == 0 ? (j == n_cand / 2 ? 0.05 : 0.0) : -1e300;
+                for (int i = 0; k > 0 && i < n_cand; ++i) {
+                    const int dy = std::abs(i / n_pitch - j / n_pitch), dp = std::abs(i % n_pitch - j % n_pitch);
+                    if (dy > 1 || dp > 1) continue;
+                    const double v = value[(k - 1) * n_cand + i] - 0.02 * (dy + dp);
+                    if (v > prev) {
+                        prev = v;
+                        from[k * n_cand + j] = i;
+                    }
+                }
+                value[k * n_cand + j] = prev + u;
+            }
+        }
+        int j = 0;
+        for (int i = 1; i < n_cand; ++i) if (value[(nk - 1) * n_cand + i] > value[(nk - 1) * n_cand + j]) j = i;
+        for (size_t k = nk; k-- > 0;) {
+            knot_offset[k] = offset_of(j);
+            knot_pitch[k] = pitch_offset_of(j);
+            j = from[k * n_cand + j];
+        }
+    }
+    for (int f = 0; f < frames; ++f) {
+        const double t = traj.timestamps[static_cast<size_t>(f)];
+        const size_t k = std::min(knot_offset.size() - 1, static_cast<size_t>(f / knot));
+        const size_t k1 = std::min(knot_offset.size() - 1, k + 1);
+        const double span = std::max(1, knots[k1] - knots[k]);
+        const double a = k1 == k ? 0.0 : std::clamp((f - knots[k]) / span, 0.0, 1.0);
+        // The walk runs counter-clockwise, so the room's interior lies to the left.
+        const double yaw = headings[static_cast<size_t>(f)] + (1 - a) * knot_offset[k] + a * knot_offset[k1] + sweep_at(t);
+        const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
+        const double pitch = pitch_at(t) + (1 - a) * knot_pitch[k] + a * knot_pitch[k1];
+        traj.poses.push_back(view(at(arc_at(t)), height_at(t), yaw, pitch, roll));
     }
     return traj;
 }

@@ -22,10 +22,13 @@ struct TrajectoryOptions {
     double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
     /// Mean view direction left of the walking direction: the walk runs counter-clockwise, so
     /// the camera looks into the room, across it at the furniture and the far corners.
-    double view_offset_deg = 75.0;
-    double yaw_sweep_deg = 45.0;    ///< amplitude of the look-around about the view direction
-    double pitch_deg = -20.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 10.0;
+    double view_offset_deg = 90.0;
+    /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
+    /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
+    bool plan_views = true;
+    double yaw_sweep_deg = 20.0;    ///< amplitude of the look-around about the view direction
+    double pitch_deg = -12.0;       ///< mean pitch (negative: looking down)
+    double pitch_sweep_deg = 22.0;  ///< floor to the upper walls and ceiling
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

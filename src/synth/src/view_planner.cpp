@@ -1,0 +1,52 @@
+#include "view_planner.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "utto/synth/camera.hpp"
+
+namespace utto::synth::detail {
+
+double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
+                         double max_depth) {
+    constexpr int kW = 48, kH = 36;
+    const PinholeIntrinsics k = PinholeIntrinsics{}.Resized(kW, kH);
+    const DepthFrame f = renderer.Render(camera_to_world, k, max_depth);
+    auto point = [&](int u, int v) {
+        const double z = f.depth[static_cast<size_t>(v * kW + u)];
+        return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+    };
+    auto valid = [&](int u, int v) { return f.depth[static_cast<size_t>(v * kW + u)] > 0.0f; };
+    using Matrix6d = Eigen::Matrix<double, 6, 6>;
+    using Vector6d = Eigen::Matrix<double, 6, 1>;
+    Matrix6d h = Matrix6d::Zero();
+    for (int v = 1; v + 1 < kH; ++v) {
+        for (int u = 1; u + 1 < kW; ++u) {
+            if (!valid(u, v) || !valid(u - 1, v) || !valid(u + 1, v) || !valid(u, v - 1) || !valid(u, v + 1)) continue;
+            const Eigen::Vector3d p = point(u, v);
+            const Eigen::Vector3d du = point(u + 1, v) - point(u - 1, v), dv = point(u, v + 1) - point(u, v - 1);
+            // Skip depth edges: the central differences would mix two surfaces.
+            if (du.norm() > 0.2 * p.z() || dv.norm() > 0.2 * p.z()) continue;
+            const Eigen::Vector3d n = du.cross(dv).normalized();
+            if (!n.allFinite()) continue;
+            const Eigen::Vector3d pn = p.cross(n);  // camera frame: the lever arm is p itself
+            Vector6d j;
+            j(0) = pn.x();
+            j(1) = pn.y();
+            j(2) = pn.z();
+            j(3) = n.x();
+            j(4) = n.y();
+            j(5) = n.z();
+            h += j * j.transpose();
+        }
+    }
+    const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
+    if (!(tt > 0) || !(tr > 0)) return 0.0;
+    Vector6d d;
+    d.head<3>().setConstant(std::sqrt(tt / tr));
+    d.tail<3>().setOnes();
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * h * d.asDiagonal(), Eigen::EigenvaluesOnly);
+    return std::max(0.0, es.eigenvalues()(0)) / static_cast<double>((kW - 2) * (kH - 2));
+}
+
+}  // namespace utto::synth::detail

@@ -108,7 +108,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
         poses.push_back(r.pose);
         integrated.push_back(r.integrated);
         tracking.push_back({r.tracked ? 1 : 0, r.icp.inliers, r.icp.valid_pixels, std::round(r.icp.rmse * 1e5) / 100.0,
-                            r.icp.degenerate_directions, std::round(r.icp.min_eigen_ratio * 1e4) / 1e4});
+                            r.icp.degenerate_directions, std::round(r.icp.min_eigen_ratio * 1e4) / 1e4, r.icp.message});
         if (!r.integrated) dropped.push_back(i);
         if (use_fragments) {
             t0 = Clock::now();
@@ -246,7 +246,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"registration_voxel", config.fragments.registration_voxel},
                          {"icp_distances", config.fragments.icp_distances}};
     doc["tracking"] = {{"columns", {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held",
-                                    "min_eigen_ratio"}},
+                                    "min_eigen_ratio", "message"}},
                        {"frames", tracking}};
     doc["fps_track_integrate"] = summary.fps_track_integrate;
     doc["mesh"] = {{"vertices", mesh_summary.vertices}, {"triangles", mesh_summary.triangles},

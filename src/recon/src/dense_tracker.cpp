@@ -1,6 +1,7 @@
 #include "utto/recon/dense_tracker.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "utto/core/error.hpp"
 #include "utto/recon/raycast.hpp"
@@ -20,6 +21,8 @@ void TrackerConfig::Validate() const {
     icp.Validate();
     if (max_tracking_width < 16)
         throw ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
+    if (!(max_velocity_change > 0)) throw ConfigError("tracker.max_velocity_change: must be > 0");
+    if (!(max_angular_velocity_change_deg > 0)) throw ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
 }
 
 DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics)
@@ -57,9 +60,29 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         std::vector<SurfaceMap> frame;
         for (size_t l = 0; l < pyramid.size(); ++l)
             frame.push_back(DepthToSurface(pyramid[l], k_track_.Downsampled(static_cast<int>(l))));
-        result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, config_.icp, result.icp);
+        // Frames lost since the last tracked one widen the allowed step from its pose.
+        IcpConfig icp = config_.icp;
+        icp.max_step_translation *= 1.0 + lost_;
+        icp.max_step_rotation_deg *= 1.0 + lost_;
+        result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, icp, result.icp);
+        if (!result.icp.success && !predicted.isApprox(history_.back())) {
+            // The velocity may be what is wrong: try again from the last pose.
+            result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, result.icp);
+        }
+        // Hand-held motion is smooth: a step that departs from the predicted one by more than
+        // the allowed change of velocity is a wrong convergence (a slide along a plane).
+        if (result.icp.success && config_.constant_velocity && history_.size() >= 2) {
+            const Eigen::Isometry3d jump = predicted.inverse() * result.pose;
+            if (jump.translation().norm() > config_.max_velocity_change * (1.0 + lost_) ||
+                RotationAngle(jump) > config_.max_angular_velocity_change_deg * (1.0 + lost_) * M_PI / 180.0) {
+                result.icp.success = false;
+                result.icp.message = "implausible change of velocity (" + std::to_string(jump.translation().norm()) + " m, " + std::to_string(RotationAngle(jump) * 180 / M_PI) + " deg)";
+            }
+        }
         result.tracked = result.icp.success;
-        if (!result.tracked) result.pose = history_.back();
+        // Lost: keep the prediction (the motion goes on), fuse nothing, track the next frame.
+        if (!result.tracked) result.pose = predicted;
+        lost_ = result.tracked ? 0 : lost_ + 1;
     }
     result.seconds_track = Since(t0);
     history_.push_back(result.pose);

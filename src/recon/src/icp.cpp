@@ -49,6 +49,7 @@ struct LevelGeometry {
     Eigen::Vector3f t_model_inv;
     float fx, fy, cx, cy;
     float max_dist2, cos_angle, huber;
+    float inv_depth_ref;          ///< 1 / depth_weight_reference, 0 = no depth weights
 };
 
 NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const LevelGeometry& g) {
@@ -75,8 +76,11 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     if (diff.squaredNorm() > g.max_dist2) continue;
                     if ((g.r_cur * frame.normals[i]).dot(mn) < g.cos_angle) continue;
                     const float r = mn.dot(diff);
-                    const float ar = std::abs(r);
-                    const float wgt = ar <= g.huber ? 1.0f : g.huber / ar;
+                    // Noise ~ z^2: the residual in units of the noise at the reference depth.
+                    const float zr = frame.vertices[i].z() * g.inv_depth_ref;
+                    const float sc = zr > 1.0f ? zr * zr : 1.0f;
+                    const float ar = std::abs(r) / sc;
+                    const float wgt = (ar <= g.huber ? 1.0f : g.huber / ar) / (sc * sc);
                     const Eigen::Vector3f pxn = (p - g.t_cur).cross(mn);
                     const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
                     acc.Accumulate(jac, r, wgt);
@@ -133,6 +137,9 @@ void IcpConfig::Validate() const {
     if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
         throw ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
     if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
+    if (!(depth_weight_reference >= 0)) throw ConfigError("icp.depth_weight_reference: must be >= 0");
+    if (!(max_step_translation > 0)) throw ConfigError("icp.max_step_translation: must be > 0");
+    if (!(max_step_rotation_deg > 0)) throw ConfigError("icp.max_step_rotation_deg: must be > 0");
     if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
 }
 
@@ -168,6 +175,7 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         g.max_dist2 = static_cast<float>(gate * gate);
         g.cos_angle = static_cast<float>(std::cos(config.max_normal_angle_deg * M_PI / 180.0));
         g.huber = static_cast<float>(config.huber_delta);
+        g.inv_depth_ref = config.depth_weight_reference > 0 ? static_cast<float>(1.0 / config.depth_weight_reference) : 0.0f;
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();
@@ -199,8 +207,10 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
     summary.rmse = last.Count() > 0 ? std::sqrt(last.SumSquares() / static_cast<double>(last.Count())) : 0.0;
     const bool enough =
         valid > 0 && static_cast<double>(last.Count()) >= config.min_inlier_fraction * static_cast<double>(valid);
-    const Eigen::Isometry3d delta = initial.inverse() * pose;
-    const bool plausible = delta.translation().norm() < 0.3 && RotationAngle(delta) < 0.5;
+    const Eigen::Isometry3d delta = initial.inverse() * pose, step = model_pose.inverse() * pose;
+    const bool plausible = delta.translation().norm() < 0.3 && RotationAngle(delta) < 0.5 &&
+                           step.translation().norm() <= config.max_step_translation &&
+                           RotationAngle(step) <= config.max_step_rotation_deg * M_PI / 180.0;
     summary.success = enough && plausible;
     if (!enough) summary.message = "too few correspondences";
     else if (!plausible) summary.message = "implausibly large motion";

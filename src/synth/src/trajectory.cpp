@@ -370,16 +370,35 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             j = from[k * n_cand + j];
         }
     }
+    // Piecewise linear between knots, then Gaussian-smoothed over about two knots so that the
+    // angular velocity changes gradually (the tracker's constant-velocity prediction holds).
+    std::vector<double> yaw_off(static_cast<size_t>(frames)), pitch_off(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) {
-        const double t = traj.timestamps[static_cast<size_t>(f)];
         const size_t k = std::min(knot_offset.size() - 1, static_cast<size_t>(f / knot));
         const size_t k1 = std::min(knot_offset.size() - 1, k + 1);
         const double span = std::max(1, knots[k1] - knots[k]);
         const double a = k1 == k ? 0.0 : std::clamp((f - knots[k]) / span, 0.0, 1.0);
+        yaw_off[static_cast<size_t>(f)] = (1 - a) * knot_offset[k] + a * knot_offset[k1];
+        pitch_off[static_cast<size_t>(f)] = (1 - a) * knot_pitch[k] + a * knot_pitch[k1];
+    }
+    const double sigma = static_cast<double>(knot);
+    const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+    auto smooth = [&](const std::vector<double>& x, int f) {
+        double sum = 0.0, wsum = 0.0;
+        for (int d = -radius; d <= radius; ++d) {
+            const int g = std::clamp(f + d, 0, frames - 1);
+            const double w = std::exp(-0.5 * d * d / (sigma * sigma));
+            sum += w * x[static_cast<size_t>(g)];
+            wsum += w;
+        }
+        return sum / wsum;
+    };
+    for (int f = 0; f < frames; ++f) {
+        const double t = traj.timestamps[static_cast<size_t>(f)];
         // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = headings[static_cast<size_t>(f)] + (1 - a) * knot_offset[k] + a * knot_offset[k1] + sweep_at(t);
+        const double yaw = headings[static_cast<size_t>(f)] + smooth(yaw_off, f) + sweep_at(t);
         const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
-        const double pitch = pitch_at(t) + (1 - a) * knot_pitch[k] + a * knot_pitch[k1];
+        const double pitch = pitch_at(t) + smooth(pitch_off, f);
         traj.poses.push_back(view(at(arc_at(t)), height_at(t), yaw, pitch, roll));
     }
     return traj;

@@ -1,6 +1,7 @@
 #include "view_planner.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "utto/synth/camera.hpp"
@@ -37,7 +38,9 @@ double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d&
             j(3) = n.x();
             j(4) = n.y();
             j(5) = n.z();
-            h += j * j.transpose();
+            // Structured-light noise grows with z^2: far points constrain less (as in tracking).
+            const double sc = std::max(1.0, (p.z() / 1.5) * (p.z() / 1.5));
+            h += j * j.transpose() / (sc * sc);
         }
     }
     const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();

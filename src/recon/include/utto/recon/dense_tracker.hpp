@@ -20,7 +20,9 @@ struct TrackerConfig {
     IcpConfig icp;
     int max_tracking_width = 320;  ///< tracking runs on the first pyramid level this narrow
     bool constant_velocity = true; ///< predict each pose from the last two (else: last pose)
-    int bilateral_radius = 0;      ///< bilateral filter on the tracking depth (e.g. 2); 0 = off
+    int bilateral_radius = 2;      ///< bilateral filter on the tracking depth; 0 = off
+    double max_velocity_change = 0.05;          ///< m per frame between the predicted and tracked step
+    double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
@@ -56,6 +58,7 @@ private:
     std::vector<SurfaceMap> model_;
     Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
     std::vector<Eigen::Isometry3d> history_;
+    int lost_ = 0;  ///< consecutive frames that failed to track
 };
 
 }  // namespace utto::recon

@@ -22,7 +22,12 @@ struct IcpConfig {
     /// Degeneracy guard: directions of the 6x6 system (rotations scaled to metres at the mean
     /// lever arm) whose eigenvalue is below this fraction of the largest get no update, so they
     /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off.
-    double degeneracy_ratio = 0.02;
+    double degeneracy_ratio = 0.0;
+    /// Depth-dependent weights (structured-light noise grows with z^2): residuals of a point at
+    /// depth z > this are scaled by (z / this)^-2 before the Huber weight. 0 = off.
+    double depth_weight_reference = 1.5;
+    double max_step_translation = 0.15;        ///< m; a larger motion from the last pose fails
+    double max_step_rotation_deg = 20.0;       ///< likewise for the rotation
     double convergence_step = 1e-5;            ///< stop a level when the update is this small
 
     /// Throws ConfigError naming the field and bound.
@@ -46,7 +51,8 @@ struct IcpSummary {
 
 /// Aligns `frame` (camera-frame surface pyramid, finest first) to `model` (world-frame pyramid
 /// ray-cast from `model_pose` with intrinsics `k`, same sizes), starting at `initial`
-/// (camera-to-world). Returns the refined camera-to-world pose; on failure returns `initial`.
+/// (camera-to-world). The result must stay within max_step_* of `model_pose` (the last tracked
+/// pose). Returns the refined camera-to-world pose; on failure returns `initial`.
 Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const std::vector<SurfaceMap>& model,
                                     const Intrinsics& k, const Eigen::Isometry3d& model_pose,
                                     const Eigen::Isometry3d& initial, const IcpConfig& config,

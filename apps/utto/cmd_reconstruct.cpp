@@ -71,12 +71,6 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
-    cmd->add_option("--xangle", c.tracker.icp.max_normal_angle_deg, "TEMP");
-    cmd->add_option("--xhuber", c.tracker.icp.huber_delta, "TEMP");
-    cmd->add_option("--xmind", c.tracker.icp.min_distance, "TEMP");
-    cmd->add_option("--xmaxd", c.tracker.icp.max_distance, "TEMP");
-    cmd->add_option("--xdw", c.tracker.icp.depth_weight_reference, "TEMP");
-    cmd->add_option("--xiters", c.tracker.icp.iterations, "TEMP")->delimiter(',');
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

@@ -65,7 +65,8 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const Eigen::Vector3f q = g.r_model_inv * p + g.t_model_inv;
                     if (q.z() <= 0) continue;
                     const float uf = g.fx * q.x() / q.z() + g.cx + 0.5f, vf = g.fy * q.y() / q.z() + g.cy + 0.5f;
-                    if (!(uf >= 0) || !(vf >= 0)) continue;
+                    // Compare as floats first: a huge or NaN projection must not reach the cast.
+                    if (!(uf >= 0) || !(vf >= 0) || !(uf < static_cast<float>(w)) || !(vf < static_cast<float>(h))) continue;
                     const int u = static_cast<int>(uf), v = static_cast<int>(vf);
                     if (u >= w || v >= h) continue;
                     const size_t j = static_cast<size_t>(v) * w + u;

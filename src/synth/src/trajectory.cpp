@@ -256,6 +256,18 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         const double t = (s - arc[i - 1]) / std::max(1e-9, arc[i] - arc[i - 1]);
         return Eigen::Vector2d(walk[i - 1] + t * (walk[i] - walk[i - 1]));
     };
+    // The walk's polyline has kinks; a hand does not: positions are averaged along the arc
+    // (Gaussian, sigma 0.15 m) so the velocity turns over a few frames instead of one.
+    auto smooth_at = [&](double s) {
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        double wsum = 0.0;
+        for (int k = -6; k <= 6; ++k) {
+            const double w = std::exp(-0.5 * (k / 2.0) * (k / 2.0));
+            sum += w * at(s + 0.075 * k);
+            wsum += w;
+        }
+        return Eigen::Vector2d(sum / wsum);
+    };
     Trajectory traj;
     traj.path_length_m = L;
     const double duration = L / o.speed_mps;
@@ -305,7 +317,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             const double sc = base + L * c / 8.0;
             const Eigen::Vector2d tg = tangent(sc);
             for (int j = 0; j < n_cand; ++j) {
-                const double v = std::min(score(at(sc), 0.0, std::atan2(tg.y(), tg.x()) + offset_of(j) + sweep_at(0.0), pitch_offset_of(j)), kGoodScore);
+                const double v = std::min(score(smooth_at(sc), 0.0, std::atan2(tg.y(), tg.x()) + offset_of(j) + sweep_at(0.0), pitch_offset_of(j)), kGoodScore);
                 if (v > best + 1e-12) {
                     best = v;
                     s0 = sc;
@@ -347,7 +359,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             const int f = knots[k];
             const double t = traj.timestamps[static_cast<size_t>(f)];
             for (int j = 0; j < n_cand; ++j) {
-                const double u = std::min(score(at(arc_at(t)), t, headings[static_cast<size_t>(f)] + offset_of(j) + sweep_at(t),
+                const double u = std::min(score(smooth_at(arc_at(t)), t, headings[static_cast<size_t>(f)] + offset_of(j) + sweep_at(t),
                                                 pitch_offset_of(j)), kGoodScore) / kGoodScore;
                 double prev = k == 0 ? (j == n_cand / 2 ? 0.05 : 0.0) : -1e300;
                 for (int i = 0; k > 0 && i < n_cand; ++i) {
@@ -399,7 +411,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         const double yaw = headings[static_cast<size_t>(f)] + smooth(yaw_off, f) + sweep_at(t);
         const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
         const double pitch = pitch_at(t) + smooth(pitch_off, f);
-        traj.poses.push_back(view(at(arc_at(t)), height_at(t), yaw, pitch, roll));
+        traj.poses.push_back(view(smooth_at(arc_at(t)), height_at(t), yaw, pitch, roll));
     }
     return traj;
 }

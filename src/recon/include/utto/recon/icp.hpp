@@ -12,10 +12,10 @@
 namespace utto::recon {
 
 struct IcpConfig {
-    std::vector<int> iterations = {6, 4, 3};   ///< per pyramid level, finest first
-    double max_distance = 0.10;                ///< association gate (m) at the coarsest level
+    std::vector<int> iterations = {6, 6, 10};  ///< per pyramid level, finest first
+    double max_distance = 0.15;                ///< association gate (m) at the coarsest level
     double min_distance = 0.03;                ///< association gate (m) at the finest level
-    double max_normal_angle_deg = 30.0;        ///< frame/model normal compatibility
+    double max_normal_angle_deg = 60.0;        ///< frame/model normal compatibility
     double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
     double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
     double damping = 0.0;                      ///< Levenberg term, relative to trace(J^T J) / 6

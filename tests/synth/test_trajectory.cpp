@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "utto/core/error.hpp"
+#include "utto/synth/camera.hpp"
+#include "utto/synth/depth_renderer.hpp"
 
 namespace {
 
@@ -116,3 +119,24 @@ TEST(Trajectory, DeterministicAndValidated) {
 }
 
 }  // namespace
+
+// A careful operator starts (and goes on) looking at structure, not at a bare wall: over ten
+// rooms, frame 0 sees at least three surfaces (instances) that each fill >= 3% of the image.
+TEST(Trajectory, FirstViewIsNotABareWall) {
+    for (uint64_t seed = 0; seed < 10; ++seed) {
+        RoomOptions ro;
+        ro.seed = seed;
+        const Room room = GenerateRoom(ro);
+        TrajectoryOptions opt;
+        opt.frames = 300;
+        const Trajectory t = MakeTrajectory(room, opt, seed);
+        const DepthRenderer renderer(room.mesh);
+        const DepthFrame f = renderer.Render(t.poses[0], PinholeIntrinsics{}.Resized(160, 120), 4.5);
+        std::map<int32_t, int> area;
+        for (size_t i = 0; i < f.depth.size(); ++i)
+            if (f.depth[i] > 0) ++area[f.instance[i]];
+        int big = 0;
+        for (const auto& [inst, n] : area) big += n >= 0.03 * static_cast<double>(f.depth.size()) ? 1 : 0;
+        EXPECT_GE(big, 3) << "seed " << seed;
+    }
+}

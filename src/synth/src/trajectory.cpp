@@ -382,8 +382,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             j = from[k * n_cand + j];
         }
     }
-    // Piecewise linear between knots, then Gaussian-smoothed over about two knots so that the
-    // angular velocity changes gradually (the tracker's constant-velocity prediction holds).
+    // Piecewise linear between knots, then Gaussian-smoothed over about two knots (as is the
+    // rate-limited heading) so that the angular velocity changes gradually.
     std::vector<double> yaw_off(static_cast<size_t>(frames)), pitch_off(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) {
         const size_t k = std::min(knot_offset.size() - 1, static_cast<size_t>(f / knot));
@@ -408,7 +408,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     for (int f = 0; f < frames; ++f) {
         const double t = traj.timestamps[static_cast<size_t>(f)];
         // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = headings[static_cast<size_t>(f)] + smooth(yaw_off, f) + sweep_at(t);
+        const double yaw = smooth(headings, f) + smooth(yaw_off, f) + sweep_at(t);
         const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
         const double pitch = pitch_at(t) + smooth(pitch_off, f);
         traj.poses.push_back(view(smooth_at(arc_at(t)), height_at(t), yaw, pitch, roll));

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Issue 6 on SynthRooms: for each seed, synthesise a 300-frame noisy depth sequence, reconstruct
+# it from depth alone (`utto reconstruct --gt`: ATE after SE(3) alignment), score the mesh
+# against the reference (`utto eval-recon`: F-score at 1/2/5 cm), then segment the reconstructed
+# mesh (built-in models, ScanNet20; its vertices voxel-subsampled at 3 cm, a reference-like
+# density) and the reference mesh itself, evaluate both against the reference labels (`utto eval`,
+# labels transferred by nearest neighbour) and print one table row per seed.
+# The reconstruction never reads a pose; mesh_gt_frame.ply is mesh.ply mapped by the trajectory
+# alignment (evaluation only), so segmentation sees the reconstruction in the reference frame.
+# Usage: scripts/recon_synthrooms.sh OUT [SEEDS]   (default seeds "0 1 2 3 4")
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:?usage: scripts/recon_synthrooms.sh OUT [SEEDS]}
+seeds=${2:-0 1 2 3 4}
+utto=build/apps/utto/utto
+[[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
+mkdir -p "$out"
+metric() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+rows=()
+for s in $seeds; do
+  scene=$(printf 'synth_%06d' "$s")
+  gt="$out/data/$scene/${scene}_gt.ply"
+  [[ -f $gt ]] || "$utto" -q synth --seed "$s" --frames 300 --out "$out/data"
+  rm -rf "$out/recon_$s" "$out/seg_recon_$s" "$out/seg_ref_$s"
+  "$utto" -q reconstruct --input "$out/data/$scene" --out "$out/recon_$s" --gt
+  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "$gt" --json "$out/recon_$s/eval_recon.json"
+  python3 scripts/voxel_subsample_ply.py "$out/recon_$s/mesh_gt_frame.ply" "$out/recon_$s/mesh_gt_frame_3cm.ply" 0.03 > /dev/null
+  "$utto" -q segment --scene "$out/recon_$s/mesh_gt_frame_3cm.ply" --classes scannet20 --out "$out/seg_recon_$s"
+  "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_recon_$s/metrics.json"
+  "$utto" -q segment --scene "$gt" --classes scannet20 --out "$out/seg_ref_$s"
+  "$utto" -q eval --pred "$out/seg_ref_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_ref_$s/metrics.json"
+  r="$out/recon_$s"
+  row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |' "$s" \
+    "$(metric "$r/run.json" "100*d['ground_truth']['ate_rmse_m']")" \
+    "$(metric "$r/run.json" "len(d['frames']['dropped'])")" \
+    "$(metric "$r/eval_recon.json" "d['scores'][0]['fscore']")" \
+    "$(metric "$r/eval_recon.json" "d['scores'][1]['fscore']")" \
+    "$(metric "$r/eval_recon.json" "d['scores'][2]['fscore']")" \
+    "$(metric "$r/eval_recon.json" "d['scores'][2]['recall']")" \
+    "$(metric "$out/seg_recon_$s/metrics.json" "100*d['miou']")" \
+    "$(metric "$out/seg_ref_$s/metrics.json" "100*d['miou']")")
+  rows+=("$row")
+  echo "$row"
+done
+{
+  echo "| seed | ATE RMSE (cm) | frames dropped | F@1cm | F@2cm | F@5cm | recall@5cm | mIoU recon mesh | mIoU reference mesh |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+} | tee "$out/table.md"

@@ -1,0 +1,49 @@
+// Depth-only tracking of a SynthRooms scan (the issue-6 failure: ATE of metres on SynthRooms):
+// the first 60 frames of 300-frame scans at 320x240 with sensor noise, against the scene's poses.
+#include <gtest/gtest.h>
+
+#include "utto/recon/dense_tracker.hpp"
+#include "utto/recon/trajectory_metrics.hpp"
+#include "utto/synth/synth.hpp"
+
+namespace {
+
+using namespace utto;
+
+recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
+    synth::RoomOptions ro;
+    ro.seed = seed;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);  // 300 frames, one round
+    const synth::PinholeIntrinsics kc = synth::PinholeIntrinsics{}.Resized(320, 240);
+    const synth::DepthRenderer renderer(room.mesh);
+    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    recon::DenseTracker tracker(recon::TrackerConfig{}, k);
+    std::vector<Eigen::Isometry3d> est, ref;
+    *lost = 0;
+    for (int f = 0; f < frames; ++f) {
+        const auto& pose = traj.poses[static_cast<size_t>(f)];
+        recon::DepthImage d;
+        d.width = kc.width;
+        d.height = kc.height;
+        d.depth = synth::ApplySensorNoise(renderer.Render(pose, kc), synth::SensorNoise{}, seed, static_cast<uint64_t>(f));
+        const recon::FrameResult r = tracker.Process(d);
+        *lost += r.tracked ? 0 : 1;
+        est.push_back(r.pose);
+        ref.push_back(pose);
+    }
+    return recon::EvaluateTrajectory(est, ref, std::vector<bool>(est.size(), true));
+}
+
+TEST(SynthTracking, ShortNoisyScansStayWithinTwoCentimetres) {
+    // Seed 4 (a living room, 4.6 cm and up to 3.9 deg between frames) and seed 2 (an office).
+    for (uint64_t seed : {4ULL, 2ULL}) {
+        int lost = 0;
+        const recon::TrajectoryErrors e = TrackScan(seed, 60, &lost);
+        EXPECT_LT(e.ate_rmse, 0.02) << "seed " << seed;
+        EXPECT_LT(e.ate_max, 0.04) << "seed " << seed;
+        EXPECT_LE(lost, 2) << "seed " << seed;
+    }
+}
+
+}  // namespace

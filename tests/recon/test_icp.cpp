@@ -109,12 +109,12 @@ TEST(Icp, PlaneOnlyHoldsTheDegenerateDirections) {
     predicted.translation() = Eigen::Vector3d(0.02, -0.01, 0.0);  // the constant-velocity guess
     predicted.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     IcpConfig cfg;
-    cfg.degeneracy_ratio = 0.01;
+    cfg.degeneracy_ratio = 0.002;
     IcpSummary summary;
     const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, summary);
     ASSERT_TRUE(summary.success) << summary.BriefReport();
     EXPECT_EQ(summary.degenerate_directions, 3) << summary.BriefReport();
-    EXPECT_LT(summary.min_eigen_ratio, 0.01);
+    EXPECT_LT(summary.min_eigen_ratio, 0.002);
     EXPECT_NEAR(est.translation().z(), 0.015, 0.002) << summary.BriefReport();
     EXPECT_NEAR(est.translation().x(), 0.02, 1e-3);
     EXPECT_NEAR(est.translation().y(), -0.01, 1e-3);
@@ -139,7 +139,7 @@ TEST(Icp, DegeneracyGuardKeepsAWellConstrainedView) {
     xi << 0.02, -0.03, 0.015, 0.04, -0.02, 0.03;
     const Eigen::Isometry3d truth = ExpTwist(xi) * model_pose;
     IcpConfig cfg;
-    cfg.degeneracy_ratio = 0.01;
+    cfg.degeneracy_ratio = 0.002;
     IcpSummary summary;
     const Eigen::Isometry3d est = AlignPointToPlane(Pyramid(utto::testing::RenderDepth(room, k, truth), k), model, k,
                                                     model_pose, model_pose, cfg, summary);

@@ -343,10 +343,10 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         headings.push_back(heading);
         traj.timestamps.push_back(t);
     }
-    // The view offset over time: a path through the candidates every ~0.5 s x slow (one 15 deg
+    // The view offset over time: a path through the candidates every ~1 s x slow (one 15 deg
     // step per knot) maximising the saturated score, by dynamic programming, then interpolated.
     const int frames = o.frames;
-    const int knot = std::max(1, static_cast<int>(std::lround(0.5 * slow * o.fps / traj.frame_skip)));
+    const int knot = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
     std::vector<int> knots;
     for (int f = 0; f < frames; f += knot) knots.push_back(f);
     if (knots.back() != frames - 1) knots.push_back(frames - 1);
@@ -371,7 +371,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
                         from[k * n_cand + j] = i;
                     }
                 }
-                value[k * n_cand + j] = prev + u;
+                value[k * n_cand + j] = prev + (k == 0 ? 5.0 : 1.0) * u;  // the first view matters most
             }
         }
         int j = 0;

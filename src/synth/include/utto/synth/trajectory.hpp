@@ -26,9 +26,9 @@ struct TrajectoryOptions {
     /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
     /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
     bool plan_views = true;
-    double yaw_sweep_deg = 20.0;    ///< amplitude of the look-around about the view direction
+    double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
     double pitch_deg = -12.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 22.0;  ///< floor to the upper walls and ceiling
+    double pitch_sweep_deg = 18.0;  ///< floor to the upper walls and ceiling
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

@@ -77,7 +77,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     // Tracking and fusion see depth and intrinsics only.
     recon::DenseTracker tracker(config.tracker, seq.intrinsics());
     const int64_t fpf = config.fragments.frames_per_fragment;
-    const bool use_fragments = config.use_fragments && end - first > fpf;
+    bool use_fragments = config.use_fragments && end - first > fpf;
     recon::TsdfConfig frag_cfg = config.tracker.tsdf;
     frag_cfg.voxel_size = config.fragments.fragment_voxel;
     frag_cfg.truncation = 0;
@@ -125,6 +125,13 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     double t_registration = 0, t_reintegrate = 0;
     recon::PoseGraphSummary graph_summary;
     std::unique_ptr<recon::TsdfVolume> final_volume;
+    // A track lost for over a fifth of the frames cannot be repaired by registering fragments
+    // (and Open3D 0.16's FPFH crashes on such fragments): keep the tracked trajectory.
+    const bool track_lost = static_cast<double>(dropped.size()) > 0.2 * static_cast<double>(end - first);
+    if (use_fragments && track_lost) {
+        fragment.reset();
+        use_fragments = false;
+    }
     if (use_fragments) {
         auto t0 = Clock::now();
         close_fragment();
@@ -237,6 +244,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                       {"reintegrate", t_reintegrate}, {"mesh", t_mesh},
                       {"total", summary.seconds_total}};
     doc["pose_graph"] = {{"used", use_fragments},
+                         {"skipped_track_lost", track_lost && config.use_fragments},
                          {"frames_per_fragment", fpf},
                          {"fragments", summary.fragments},
                          {"odometry_edges", graph_summary.odometry_edges},

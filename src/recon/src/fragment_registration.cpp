@@ -29,6 +29,13 @@ struct Prepared {
 };
 
 Prepared Prepare(const Scene& s, const FragmentConfig& cfg) {
+    Prepared p;
+    if (s.positions.rows() < 100) {  // a fragment whose frames were (nearly) all lost
+        p.fine = std::make_shared<o3g::PointCloud>();
+        p.coarse = std::make_shared<o3g::PointCloud>();
+        p.fpfh = std::make_shared<o3r::Feature>();
+        return p;
+    }
     o3g::PointCloud pc;
     pc.points_.reserve(static_cast<size_t>(s.positions.rows()));
     for (Eigen::Index i = 0; i < s.positions.rows(); ++i) {
@@ -36,11 +43,16 @@ Prepared Prepare(const Scene& s, const FragmentConfig& cfg) {
         if (s.HasNormals()) pc.normals_.push_back(s.normals.row(i).transpose().cast<double>());
     }
     if (!pc.HasNormals()) pc.EstimateNormals(o3g::KDTreeSearchParamHybrid(cfg.registration_voxel, 30));
-    Prepared p;
     p.fine = pc.VoxelDownSample(cfg.icp_distances.back());
     p.fine->NormalizeNormals();
     p.coarse = pc.VoxelDownSample(cfg.registration_voxel);
     p.coarse->NormalizeNormals();
+    // A fragment whose frames were (nearly) all lost: no features (the pair keeps odometry);
+    // Open3D 0.16 FPFH also crashes on such tiny clouds.
+    if (p.coarse->points_.size() < 100 || !p.coarse->HasNormals()) {
+        p.fpfh = std::make_shared<o3r::Feature>();
+        return p;
+    }
     p.fpfh = o3r::ComputeFPFHFeature(*p.coarse, o3g::KDTreeSearchParamHybrid(cfg.registration_voxel * 5, 100));
     return p;
 }
@@ -69,9 +81,10 @@ o3r::PoseGraph BuildGraph(const std::vector<Prepared>& prepared, const std::vect
     o3r::PoseGraph graph;
     for (const auto& p : poses) graph.nodes_.emplace_back(p.matrix());
     for (const Edge& e : edges) {
-        const Eigen::Matrix6d info = o3r::GetInformationMatrixFromPointClouds(
+        Eigen::Matrix6d info = o3r::GetInformationMatrixFromPointClouds(
             *prepared[static_cast<size_t>(e.source)].fine, *prepared[static_cast<size_t>(e.target)].fine,
             cfg.icp_distances.back(), e.transformation);
+        if (!(info.trace() > 0)) info = Eigen::Matrix6d::Identity();  // an empty fragment: a weak edge
         graph.edges_.emplace_back(e.source, e.target, e.transformation, info, e.uncertain, 1.0);
     }
     return graph;
@@ -125,9 +138,15 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
         for (int j = i + 1; j < n; ++j) {
             const auto& src = prepared[static_cast<size_t>(i)];
             const auto& dst = prepared[static_cast<size_t>(j)];
-            if (src.fine->points_.size() < 100 || dst.fine->points_.size() < 100) continue;
             // Maps points of fragment i into fragment j: T = pose_j^-1 pose_i (Open3D's convention).
             const Eigen::Matrix4d odo = (initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix();
+            if (src.fine->points_.size() < 100 || dst.fine->points_.size() < 100) {
+                if (j == i + 1) {  // keep the chain connected: the tracked odometry as it is
+                    edges.push_back({i, j, odo, false});
+                    ++summary.odometry_edges;
+                }
+                continue;
+            }
             if (j == i + 1) {
                 const auto r = MultiScaleIcp(src, dst, odo, config);
                 edges.push_back({i, j, r.fitness_ > 0.05 ? Eigen::Matrix4d(r.transformation_) : odo, false});

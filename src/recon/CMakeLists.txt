@@ -29,3 +29,7 @@ add_library(utto_recon_io STATIC
 target_include_directories(utto_recon_io PUBLIC include)
 target_link_libraries(utto_recon_io PUBLIC utto_recon utto_io PRIVATE PNG::PNG ZLIB::ZLIB nlohmann_json::nlohmann_json)
 utto_configure_target(utto_recon_io)
+
+# The Open3D 0.16 library is built for baseline x86-64 (16-byte Eigen alignment); the file that
+# hands Eigen objects to it is compiled the same way (with AVX it crashed in ComputeFPFHFeature).
+set_source_files_properties(src/fragment_registration.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")

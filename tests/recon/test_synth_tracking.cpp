@@ -35,8 +35,9 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     return recon::EvaluateTrajectory(est, ref, std::vector<bool>(est.size(), true));
 }
 
-// Seed 4: a living room, 4.1 cm and up to 3.9 deg between frames, whose first view used to be a
-// floor with a table top (two parallel planes). Not every room holds at this size: seed 2's
+// Seed 4: a living room, ~4 cm between frames; a fixed-offset version of the scan started on a
+// floor with a table top (two parallel planes) and lost 1 m in 20 frames. Not every room holds
+// at this size: seed 2's
 // first 60 frames at 320x240 reach 6.4 cm (README, reconstruction section).
 TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
     for (uint64_t seed : {4ULL}) {

@@ -1,6 +1,7 @@
 #pragma once
 // A hand-held scan of a room: a smooth closed walk through the free floor space (clear of walls
-// and furniture) at 1.2-1.7 m height, looking around with realistic angular speed. Frames are
+// and furniture) at 1.2-1.7 m height, looking into the room (never along a bare wall at the start)
+// and around it with realistic angular speed. Frames are
 // a 30 Hz stream subsampled so that the requested number of frames covers one walk round.
 
 #include <Eigen/Geometry>
@@ -19,9 +20,15 @@ struct TrajectoryOptions {
     double max_height_m = 1.7;
     double wall_clearance_m = 0.6;  ///< path distance to walls, at least
     double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
-    double yaw_sweep_deg = 45.0;    ///< amplitude of the look-around about the walking direction
-    double pitch_deg = -20.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 10.0;
+    /// Mean view direction left of the walking direction: the walk runs counter-clockwise, so
+    /// the camera looks into the room, across it at the furniture and the far corners.
+    double view_offset_deg = 90.0;
+    /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
+    /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
+    bool plan_views = true;
+    double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
+    double pitch_deg = -12.0;       ///< mean pitch (negative: looking down)
+    double pitch_sweep_deg = 18.0;  ///< floor to the upper walls and ceiling
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

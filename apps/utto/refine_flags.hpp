@@ -23,6 +23,7 @@ inline void AddRefineOptions(CLI::App* cmd, RefineOptions& o, std::string* relia
     cmd->add_option("--sem-k", o.sem.k, "Neighbours per vertex in the feature graph")->capture_default_str();
     cmd->add_option("--sem-sigma", o.sem.sigma, "sigma_s (0 = median neighbour distance in phi)")->capture_default_str();
     cmd->add_option("--sem-radius", o.sem.radius, "Restrict feature neighbours to this spatial radius in metres (0 = off)")->capture_default_str();
+    cmd->add_option("--sem-candidates", o.sem.candidates, "Feature k-NN: candidates per neighbour along each curve order (more = closer neighbours, slower)")->capture_default_str();
     cmd->add_option("--sem-search-dims", o.sem.search_dims, "Principal components searched before exact re-ranking")->capture_default_str();
     cmd->add_option("--lambda-g", o.lambda_g, "Weight of geometric consistency E_geo")->capture_default_str();
     cmd->add_option("--lambda-s", o.lambda_s, "Weight of feature-space consistency E_sem")->capture_default_str();

@@ -16,9 +16,10 @@ namespace utto::detail {
 namespace {
 
 // Measured on 150k rows of 32-D clustered noise (bench_refine's phi), mean distance of the 10
-// found neighbours over the exact ones: 4 orders + all neighbours' lists 1.16, 2 orders + the
-// first half 1.25 at 55% of the time, 1 order 1.41; a k-d tree on 4 principal components with 3k
-// candidates re-ranked gave 1.49 at 1.8x the time of the choice below.
+// found neighbours over the exact ones (single thread): windows of 15 rows (candidates = 3), 4
+// orders + all neighbours' lists 1.16; 2 orders + the closer half 1.25 in 0.59 s; with windows of
+// 10 rows (the default, candidates = 2) 1.29 in 0.41 s; 1 order 1.41; a k-d tree on 4 principal
+// components with 3k candidates re-ranked gave 1.49 in 1.57 s.
 constexpr int kOrders = 2;  // space-filling-curve orders whose windows give the first candidates
 
 /// Z-order codes of the rows of `coords` (m x p) quantised over their bounding box.

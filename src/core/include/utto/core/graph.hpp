@@ -50,7 +50,7 @@ struct FeatureGraphOptions {
     double sigma = 0.0;     ///< sigma_s; 0 = the median neighbour distance in phi space
     double radius = 0.0;    ///< > 0: neighbours only within this spatial radius (metres)
     int search_dims = 4;    ///< phi with more columns: order rows along curves on this many principal components
-    int candidates = 3;     ///< candidates per neighbour from each curve order (window = candidates * k / 2 each side)
+    int candidates = 2;     ///< candidates per neighbour from each curve order (window = candidates * k / 2 each side)
     void Validate() const;
 };
 

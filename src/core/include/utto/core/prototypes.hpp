@@ -16,7 +16,7 @@ MatrixXfR PromptEnsemble(const float* embeddings, int64_t classes, int64_t templ
 /// The scene evidence of METHOD §2.2: per class c, the sum of w_v h-bar_v over the vertices whose
 /// unary argmax is c, their weight and their count.
 struct ClassEvidence {
-    Eigen::MatrixXd sums;          ///< C x d
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> sums;  ///< C x d (row-major: one class row is contiguous)
     std::vector<double> weight;    ///< sum of w_v per class
     std::vector<int64_t> count;    ///< |V_c|
 };

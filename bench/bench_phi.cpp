@@ -8,31 +8,18 @@
 #include <string>
 
 #include "bench_context.hpp"
+#include "bench_scenes.hpp"
 #include "utto/models/builtin_image_encoder.hpp"
 #include "utto/pipelines/phi.hpp"
-#include "utto/synth/room.hpp"
 
 namespace {
 
 using namespace utto;
 
-/// Seed 7's room, subdivided until it has at least 150k vertices.
-const synth::Room& Room150k() {
-    static const synth::Room room = [] {
-        synth::RoomOptions o;
-        o.seed = 7;
-        for (;; o.max_edge_m *= 0.9) {
-            synth::Room r = synth::GenerateRoom(o);
-            if (r.mesh.NumVertices() >= 150000) return r;
-        }
-    }();
-    return room;
-}
-
 void BM_Phi(benchmark::State& state) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<size_t>(state.range(0)));
-    const Scene& mesh = Room150k().mesh;
+    const Scene& mesh = bench::Room150k().mesh;
     const models::BuiltinImageEncoder enc;
     pipelines::PhiResult r;
     double render = 0, encode = 0, back = 0;
@@ -56,7 +43,7 @@ BENCHMARK(BM_Phi)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()-
 int main(int argc, char** argv) {
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
-    const synth::Room& room = Room150k();
+    const synth::Room& room = bench::Room150k();
     benchmark::AddCustomContext("scene", "synth seed 7, max_edge_m tuned to >= 150k vertices: " +
                                              std::to_string(room.mesh.NumVertices()) +
                                              " vertices, " +

@@ -10,33 +10,27 @@
 #include <string>
 
 #include "bench_context.hpp"
+#include "bench_scenes.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/pipelines/segment.hpp"
-#include "utto/synth/room.hpp"
 
 namespace {
 
 using namespace utto;
 namespace fs = std::filesystem;
 
-/// Seed 7's validation room, subdivided until it has at least 150k vertices, written once as a
-/// geometry-only PLY.
+/// bench::Room150k()'s geometry (no labels), written once as a PLY.
 const std::string& ScenePath() {
     static const std::string path = [] {
-        synth::RoomOptions o;
-        o.seed = 7;
-        for (;; o.max_edge_m *= 0.9) {
-            synth::Room r = synth::GenerateRoom(o);
-            if (r.mesh.NumVertices() < 150000) continue;
-            Scene geometry;
-            geometry.positions = r.mesh.positions;
-            geometry.faces = r.mesh.faces;
-            const fs::path dir = fs::temp_directory_path() / "utto_bench_segment";
-            fs::create_directories(dir);
-            const std::string p = (dir / "room7_150k.ply").string();
-            io::WritePly(p, geometry);
-            return p;
-        }
+        const Scene& mesh = bench::Room150k().mesh;
+        Scene geometry;
+        geometry.positions = mesh.positions;
+        geometry.faces = mesh.faces;
+        const fs::path dir = fs::temp_directory_path() / "utto_bench_segment";
+        fs::create_directories(dir);
+        const std::string p = (dir / "room7_150k.ply").string();
+        io::WritePly(p, geometry);
+        return p;
     }();
     return path;
 }

@@ -1,8 +1,6 @@
 // utto refine: UTTO from per-view embeddings of an external backbone.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include "command_line.hpp"
 #include "commands.hpp"
 #include "refine_flags.hpp"
 #include "utto/pipelines/refine.hpp"
@@ -23,12 +21,7 @@ void RegisterRefine(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--out", cfg->out_dir, "Output folder")->required();
     AddRefineOptions(cmd, cfg->refine, reliability.get(), geo_graph.get());
     cmd->callback([cfg, reliability, geo_graph, &global]() {
-        ApplyRefineStrings(cfg->refine, *reliability, *geo_graph);
-        cfg->threads = global.threads;
-        cfg->command_line = CommandLine();
-        if (!global.quiet && ::isatty(STDERR_FILENO)) {
-            cfg->progress = [](const std::string& s) { spdlog::info("{}", s); };
-        }
+        PrepareRefineRun(*cfg, *reliability, *geo_graph, global);
         const pipelines::RefinePipelineReport r = pipelines::RunRefine(*cfg);
         if (global.quiet) return;
         const double total = r.timings.tta_s + r.timings.prototypes_s + r.timings.graphs_s + r.timings.solve_s;

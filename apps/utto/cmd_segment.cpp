@@ -1,8 +1,6 @@
 // utto segment: open-vocabulary segmentation of a mesh or point cloud with frozen models + UTTO.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include "command_line.hpp"
 #include "commands.hpp"
 #include "refine_flags.hpp"
 #include "utto/pipelines/segment.hpp"
@@ -29,12 +27,7 @@ void RegisterSegment(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--backbone-timeout", cfg->backbone_timeout_s, "cmd: backbone time limit per view (s)")->capture_default_str();
     AddRefineOptions(cmd, cfg->refine, reliability.get(), geo_graph.get());
     cmd->callback([cfg, reliability, geo_graph, &global]() {
-        ApplyRefineStrings(cfg->refine, *reliability, *geo_graph);
-        cfg->threads = global.threads;
-        cfg->command_line = CommandLine();
-        if (!global.quiet && ::isatty(STDERR_FILENO)) {
-            cfg->progress = [](const std::string& s) { spdlog::info("{}", s); };
-        }
+        PrepareRefineRun(*cfg, *reliability, *geo_graph, global);
         const pipelines::SegmentReport r = pipelines::RunSegment(*cfg);
         if (global.quiet) return;
         for (const auto& note : r.notes) spdlog::info("note: {}", note);

@@ -1,9 +1,14 @@
 #pragma once
 // The refine flag set shared by `utto refine` and `utto segment` (METHOD.md section 2 defaults).
 
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "command_line.hpp"
+#include "commands.hpp"
 #include "utto/core/refine.hpp"
 
 namespace utto::app {
@@ -35,6 +40,18 @@ inline void AddRefineOptions(CLI::App* cmd, RefineOptions& o, std::string* relia
 inline void ApplyRefineStrings(RefineOptions& o, const std::string& reliability, const std::string& geo_graph) {
     o.tta.reliability = ParseReliabilityMode(reliability);
     o.geo.source = geo_graph == "mesh" ? GeometricGraphSource::kMeshEdges : GeometricGraphSource::kKnn;
+}
+
+/// The common start of the `refine` and `segment` callbacks: the string flags into cfg.refine, the
+/// thread count, the command line for the run record, progress lines on a terminal unless quiet.
+template <typename Config>
+void PrepareRefineRun(Config& cfg, const std::string& reliability, const std::string& geo_graph, const GlobalOptions& global) {
+    ApplyRefineStrings(cfg.refine, reliability, geo_graph);
+    cfg.threads = global.threads;
+    cfg.command_line = CommandLine();
+    if (!global.quiet && ::isatty(STDERR_FILENO)) {
+        cfg.progress = [](const std::string& line) { spdlog::info("{}", line); };
+    }
 }
 
 }  // namespace utto::app

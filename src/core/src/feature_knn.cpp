@@ -48,9 +48,9 @@ std::vector<uint64_t> MortonCodes(const MatrixXfR& coords) {
     return code;
 }
 
-/// Order r: the identity for r = 0, else a fixed random rotation and shift of the coordinates.
+/// Order r >= 1: a fixed random rotation and shift of the coordinates (order 0 uses them as
+/// they are).
 MatrixXfR Transformed(const MatrixXfR& search, int r) {
-    if (r == 0) return search;
     const int p = static_cast<int>(search.cols());
     std::mt19937 rng(1234u + static_cast<uint32_t>(r));
     std::normal_distribution<double> g01;

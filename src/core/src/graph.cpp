@@ -190,12 +190,9 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
             }
         }
         g = SymmetricUnion(src, dst, n);
-        if (sigma == 0.0) {
-            std::vector<float> d2(g.col.size());
-            FillWeights(&g, [&](int64_t i, int32_t j) { return (positions.row(i) - positions.row(j)).squaredNorm(); });
-            d2.assign(g.weight.begin(), g.weight.end());
-            sigma = Median(std::move(d2));
-        }
+        // Like SymmetrizeKnn, leave |p_i - p_j|^2 in the weights for the affinity pass below.
+        FillWeights(&g, [&](int64_t i, int32_t j) { return (positions.row(i) - positions.row(j)).squaredNorm(); });
+        if (sigma == 0.0) sigma = Median(g.weight);
     } else {
         const KnnLists knn = KnnSelf(positions.data(), n, 3, options.k);
         g = SymmetrizeKnn(knn, n);
@@ -206,13 +203,11 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
     const bool have_normals = normals.rows() == n && n > 0;
     const bool oriented = options.oriented_normals;
-    const bool stored_d2 = options.source != GeometricGraphSource::kMeshEdges;  // SymmetrizeKnn keeps |p_i - p_j|^2
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& r) {
         for (int64_t i = r.begin(); i != r.end(); ++i) {
             for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
                 const int32_t j = g.col[static_cast<size_t>(e)];
-                const float d2 = stored_d2 ? g.weight[static_cast<size_t>(e)] : (positions.row(i) - positions.row(j)).squaredNorm();
-                float s = std::exp(-d2 * inv_s2);
+                float s = std::exp(-g.weight[static_cast<size_t>(e)] * inv_s2);  // the weight holds |p_i - p_j|^2
                 if (have_normals) {
                     const float dot = normals.row(i).dot(normals.row(j));
                     s *= oriented ? std::max(0.0f, dot) : std::abs(dot);

@@ -164,7 +164,8 @@ TtaResult NewResult(int64_t n, int64_t c) {
     return out;
 }
 
-ClassEvidence NoEvidence(int64_t c, int64_t d) {
+/// Zero evidence for c classes of dimension d (0 x 0 when none is wanted: nothing to sum or copy).
+ClassEvidence ZeroEvidence(int64_t c, int64_t d) {
     ClassEvidence e;
     e.sums = Eigen::MatrixXd::Zero(c, d);
     e.weight.assign(static_cast<size_t>(c), 0.0);
@@ -203,7 +204,7 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
     // A fixed split of the blocks into chunks whose evidence is combined in a fixed tree.
     constexpr int64_t kChunkBlocks = 32;
     ClassEvidence total = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), NoEvidence(c, d),
+        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
         [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
             MatrixXfR hsum(kRows, d);
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {

@@ -1,0 +1,22 @@
+#pragma once
+// Scenes shared by the benchmarks.
+
+#include "utto/synth/room.hpp"
+
+namespace utto::bench {
+
+/// Validation room 7 with its mesh subdivided (max_edge_m shrunk by 10% steps) until it has at
+/// least 150k vertices; generated once per process.
+inline const synth::Room& Room150k() {
+    static const synth::Room room = [] {
+        synth::RoomOptions o;
+        o.seed = 7;
+        for (;; o.max_edge_m *= 0.9) {
+            synth::Room r = synth::GenerateRoom(o);
+            if (r.mesh.NumVertices() >= 150000) return r;
+        }
+    }();
+    return room;
+}
+
+}  // namespace utto::bench

@@ -38,6 +38,17 @@ inline double ProcessCpuSeconds() {
     return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+/// Minor page faults and system CPU seconds of this process so far (first-touch cost of memory).
+struct FaultCounter {
+    long faults = 0;
+    double system_s = 0.0;
+    static FaultCounter Now() {
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        return {u.ru_minflt, static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec)};
+    }
+};
+
 /// Adds cpu model, core count, memory, kernel and utto version to the JSON context.
 inline void DescribeMachine() {
     utsname u{};

@@ -94,14 +94,22 @@ void BM_Refine(benchmark::State& state) {
     std::vector<utto::FeatureView> fv;
     const utto::RefineInputs in = Inputs(d, &fv);
     utto::RefineResult r;
-    double cpu = 0.0;
+    double cpu = 0.0, sys = 0.0;
+    long faults = 0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
+        const auto f0 = utto::bench::FaultCounter::Now();
         r = utto::Refine(in, utto::RefineOptions());
         benchmark::DoNotOptimize(r.probs.data());
+        const auto f1 = utto::bench::FaultCounter::Now();
         cpu += utto::bench::ProcessCpuSeconds() - c0;
+        sys += f1.system_s - f0.system_s;
+        faults += f1.faults - f0.faults;
     }
-    state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
+    const auto iters = static_cast<double>(state.iterations());
+    state.counters["process_cpu_s"] = cpu / iters;
+    state.counters["system_cpu_s"] = sys / iters;
+    state.counters["minor_faults"] = static_cast<double>(faults) / iters;
     state.counters["vertices"] = static_cast<double>(state.range(0));
     state.counters["tta_s"] = r.timings.tta_s;
     state.counters["prototypes_s"] = r.timings.prototypes_s;

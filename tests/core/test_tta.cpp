@@ -132,14 +132,19 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
 
     ClassEvidence ev;
     const TtaResult got = AggregateViewsWithEvidence(fv, t, opt, weight, &ev);
-    EXPECT_EQ(got.mean_embedding.size(), 0);
+    EXPECT_EQ(got.mean_embedding, full.mean_embedding);  // kept, since evidence was asked for
     EXPECT_EQ(got.unary, full.unary);
     EXPECT_EQ(got.reliability, full.reliability);
     const SceneAdaptiveResult adapted = AdaptPrototypes(ev, t, 0.3);
     EXPECT_EQ(adapted.support, want.support);
     for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)], want.support_weight[static_cast<size_t>(k)], 1e-6);
     EXPECT_LT((adapted.prototypes - want.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
-    EXPECT_LT((MeanCosineSoftmax(fv, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+    EXPECT_LT((CosineSoftmax(got.mean_embedding, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+    // Without evidence H-bar is not stored, and the rest is the same.
+    const TtaResult lean = AggregateViewsWithEvidence(fv, t, opt, weight, nullptr);
+    EXPECT_EQ(lean.mean_embedding.size(), 0);
+    EXPECT_EQ(lean.unary, full.unary);
+    EXPECT_EQ(lean.reliability, full.reliability);
 }
 
 TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {

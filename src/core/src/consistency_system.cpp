@@ -1,5 +1,6 @@
 #include "utto/core/consistency_system.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -20,56 +21,67 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
     check(sem, "feature");
     const bool use_g = !geo.col.empty() && lambda_g > 0.0;
     const bool use_s = !sem.col.empty() && lambda_s > 0.0;
+    auto degree = [&](const SparseGraph& g, bool use, size_t v) { return use ? g.row_ptr[v + 1] - g.row_ptr[v] : int64_t{0}; };
     diag_.assign(static_cast<size_t>(n), 0.0);
     weights_.assign(weights.begin(), weights.end());
-    row_ptr_.assign(static_cast<size_t>(n) + 1, 0);
-    // Pass 1: size of each merged row; pass 2: merge the two sorted rows.
+    // Each row is merged once into a slot of the upper-bound size (both rows), then compacted.
+    std::vector<int64_t> slot(static_cast<size_t>(n) + 1, 0);
+    for (size_t i = 0; i < static_cast<size_t>(n); ++i) slot[i + 1] = slot[i] + degree(geo, use_g, i) + degree(sem, use_s, i);
+    std::vector<int32_t> tmp_col(static_cast<size_t>(slot.back()));
+    std::vector<float> tmp_val(tmp_col.size());
     std::vector<int64_t> len(static_cast<size_t>(n), 0);
-    auto merge_row = [&](int64_t i, int32_t* out_col, float* out_val, double* diag_sum) {
-        int64_t a = use_g ? geo.row_ptr[static_cast<size_t>(i)] : 0, ae = use_g ? geo.row_ptr[static_cast<size_t>(i) + 1] : 0;
-        int64_t b = use_s ? sem.row_ptr[static_cast<size_t>(i)] : 0, be = use_s ? sem.row_ptr[static_cast<size_t>(i) + 1] : 0;
-        int64_t count = 0;
-        double sum = 0.0;
-        while (a < ae || b < be) {
-            int32_t j;
-            double v = 0.0;
-            if (b >= be || (a < ae && geo.col[static_cast<size_t>(a)] < sem.col[static_cast<size_t>(b)])) {
-                j = geo.col[static_cast<size_t>(a)];
-                v = lambda_g * geo.weight[static_cast<size_t>(a++)];
-            } else if (a >= ae || sem.col[static_cast<size_t>(b)] < geo.col[static_cast<size_t>(a)]) {
-                j = sem.col[static_cast<size_t>(b)];
-                v = lambda_s * sem.weight[static_cast<size_t>(b++)];
-            } else {
-                j = geo.col[static_cast<size_t>(a)];
-                v = lambda_g * geo.weight[static_cast<size_t>(a++)] + lambda_s * sem.weight[static_cast<size_t>(b++)];
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& rg) {
+        std::vector<std::pair<int32_t, double>> entries;  // (column, lambda S), sorted by column
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const auto v = static_cast<size_t>(i);
+            entries.clear();
+            const int64_t ge = use_g ? geo.row_ptr[v + 1] : 0, se = use_s ? sem.row_ptr[v + 1] : 0;
+            int64_t a = use_g ? geo.row_ptr[v] : 0, b = use_s ? sem.row_ptr[v] : 0;
+            auto geo_entry = [&](int64_t e) { return std::pair<int32_t, double>(geo.col[static_cast<size_t>(e)], lambda_g * geo.weight[static_cast<size_t>(e)]); };
+            auto sem_entry = [&](int64_t e) { return std::pair<int32_t, double>(sem.col[static_cast<size_t>(e)], lambda_s * sem.weight[static_cast<size_t>(e)]); };
+            while (a < ge || b < se) {  // both rows are sorted: merge them
+                const bool take_geo = b >= se || (a < ge && geo.col[static_cast<size_t>(a)] <= sem.col[static_cast<size_t>(b)]);
+                entries.push_back(take_geo ? geo_entry(a++) : sem_entry(b++));
             }
-            const auto stored = static_cast<float>(-v);
-            if (out_col) {
-                out_col[count] = j;
-                out_val[count] = stored;
+            const auto off = static_cast<size_t>(slot[static_cast<size_t>(i)]);
+            int64_t count = 0;
+            double sum = 0.0;
+            for (size_t t = 0; t < entries.size();) {
+                const int32_t j = entries[t].first;
+                double value = 0.0;
+                if (t + 1 < entries.size() && entries[t + 1].first == j) {
+                    value = entries[t].second + entries[t + 1].second;  // an edge of both graphs (columns are unique per graph)
+                    t += 2;
+                } else {
+                    value = entries[t++].second;
+                }
+                const auto stored = static_cast<float>(-value);
+                tmp_col[off + static_cast<size_t>(count)] = j;
+                tmp_val[off + static_cast<size_t>(count)] = stored;
+                sum -= static_cast<double>(stored);
+                ++count;
             }
-            sum -= static_cast<double>(stored);
-            ++count;
+            len[static_cast<size_t>(i)] = count;
+            diag_[static_cast<size_t>(i)] = weights_[static_cast<size_t>(i)] + sum;
         }
-        if (diag_sum) *diag_sum = sum;
-        return count;
-    };
-    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { len[static_cast<size_t>(i)] = merge_row(i, nullptr, nullptr, nullptr); });
+    });
+    row_ptr_.assign(static_cast<size_t>(n) + 1, 0);
     for (int64_t i = 0; i < n; ++i) row_ptr_[static_cast<size_t>(i) + 1] = row_ptr_[static_cast<size_t>(i)] + len[static_cast<size_t>(i)];
     col_.resize(static_cast<size_t>(row_ptr_.back()));
     val_.resize(col_.size());
-    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
-        double sum = 0.0;
-        const auto off = static_cast<size_t>(row_ptr_[static_cast<size_t>(i)]);
-        merge_row(i, col_.data() + off, val_.data() + off, &sum);
-        diag_[static_cast<size_t>(i)] = weights_[static_cast<size_t>(i)] + sum;
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& rg) {
+        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const auto src = static_cast<std::ptrdiff_t>(slot[static_cast<size_t>(i)]), dst = static_cast<std::ptrdiff_t>(row_ptr_[static_cast<size_t>(i)]);
+            std::copy_n(tmp_col.begin() + src, len[static_cast<size_t>(i)], col_.begin() + dst);
+            std::copy_n(tmp_val.begin() + src, len[static_cast<size_t>(i)], val_.begin() + dst);
+        }
     });
     inv_diag_.resize(diag_.size());
     for (size_t i = 0; i < diag_.size(); ++i) inv_diag_[i] = 1.0 / diag_[i];
 }
 
 namespace {
-constexpr int kPrefetch = 6;  // entries ahead whose x rows are prefetched (graph neighbours are scattered)
+constexpr int kPrefetch = 12;  // entries ahead whose x rows are prefetched (graph neighbours are scattered)
 
 /// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. With the column
 /// count C known at compile time the row accumulator stays in registers across the row's entries.

@@ -33,7 +33,8 @@ void UseHugePageHeap(char** argv) {
     std::string mode;
     std::getline(thp, mode);
     if (mode.empty() || mode.find("[never]") != std::string::npos) return;
-    value = value.empty() ? "glibc.malloc.hugetlb=1" : value + ":glibc.malloc.hugetlb=1";
+    const std::string ours = "glibc.malloc.hugetlb=1:glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=1099511627776";
+    value = value.empty() ? ours : value + ":" + ours;
     if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
     execv("/proc/self/exe", argv);
     unsetenv("GLIBC_TUNABLES");  // exec failed: carry on as we are

@@ -41,8 +41,8 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     }
     RefineResult r;
 
-    // §2.1 aggregation, reliability and weights; the views are streamed and H-bar is never stored
-    // (at 150k x 768 it would cost more in page faults than the arithmetic that uses it).
+    // §2.1 aggregation, reliability and weights in one pass over the views; H-bar is kept only
+    // when the scene-adaptive prototypes need it (eta > 0).
     auto t0 = std::chrono::steady_clock::now();
     ClassEvidence evidence;
     TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, opt.eta > 0.0 ? &evidence : nullptr);
@@ -54,11 +54,12 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     r.unary = std::move(tta.unary);
     r.timings.tta_s = Seconds(t0);
 
-    // §2.2 scene-adaptive prototypes and Y~ (a second, cheap pass over the views).
+    // §2.2 scene-adaptive prototypes and Y~ from H-bar.
     t0 = std::chrono::steady_clock::now();
     if (opt.eta > 0.0) {
         SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.eta);
-        r.adapted_unary = MeanCosineSoftmax(in.views, adapted.prototypes, opt.tta.tau);
+        r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
+        tta.mean_embedding = MatrixXfR();
         r.prototype_support = std::move(adapted.support);
     } else {
         r.adapted_unary = r.unary;

@@ -199,6 +199,10 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
     const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
     const detail::PackedPrototypes packed(prototypes);
     TtaResult out = NewResult(n, c);
+    if (evidence) {
+        out.mean_embedding.resize(n, d);
+        AdviseHugePages(out.mean_embedding);
+    }
     const Aggregation a{views, &packed, &options, &weight, &out};
     const int64_t blocks = (n + kRows - 1) / kRows;
     // A fixed split of the blocks into chunks whose evidence is combined in a fixed tree.
@@ -206,10 +210,14 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
     ClassEvidence total = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
         [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
-            MatrixXfR hsum(kRows, d);
+            MatrixXfR hsum(evidence ? 0 : kRows, d);  // scratch for H-bar when it is not kept
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
                 const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-                AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
+                if (evidence) {
+                    AggregateBlock(a, r0, rows, out.mean_embedding.middleRows(r0, rows), &acc);
+                } else {
+                    AggregateBlock(a, r0, rows, hsum.topRows(rows), nullptr);
+                }
             }
             return acc;
         },
@@ -223,30 +231,6 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
         },
         tbb::simple_partitioner());
     if (evidence) *evidence = std::move(total);
-    return out;
-}
-
-MatrixXfR MeanCosineSoftmax(std::span<const FeatureView> views, const MatrixXfR& prototypes, double tau) {
-    CheckViews(views, prototypes);
-    const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
-    const auto m = static_cast<int64_t>(views.size());
-    const detail::PackedPrototypes packed(prototypes);
-    MatrixXfR out(n, c);
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, (n + kRows - 1) / kRows, 16), [&](const tbb::blocked_range<int64_t>& r) {
-        MatrixXfR hsum(kRows, d), z(kRows, c);
-        for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
-            const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-            auto hb = hsum.topRows(rows);
-            hb = Eigen::Map<const MatrixXfR>(views[0].data + r0 * d, rows, d);
-            for (int64_t v = 1; v < m; ++v) hb += Eigen::Map<const MatrixXfR>(views[static_cast<size_t>(v)].data + r0 * d, rows, d);
-            hb *= 1.0f / static_cast<float>(m);
-            auto zb = z.topRows(rows);
-            detail::RowDots(hsum.data(), rows, d, packed, z.data());
-            ToLogits(zb, hb.rowwise().norm(), static_cast<float>(tau));
-            for (int64_t i = 0; i < rows; ++i) SoftmaxInPlace(zb.row(i));
-            out.middleRows(r0, rows) = zb;
-        }
-    });
     return out;
 }
 

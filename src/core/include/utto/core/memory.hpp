@@ -16,9 +16,11 @@ void AdviseHugePages(M& m) {
 }
 
 /// Called first thing in main(): re-executes the program once with glibc's allocator backing its
-/// heap with transparent huge pages (GLIBC_TUNABLES=glibc.malloc.hugetlb=1). On VMs where a 4 KiB
-/// page fault costs ~10 us, first touches of fresh buffers otherwise dominate large runs. Does
-/// nothing when already set, when the kernel has THP off, or when UTTO_HUGE_PAGES=0.
+/// heap with transparent huge pages and keeping freed memory for reuse (GLIBC_TUNABLES=
+/// glibc.malloc.hugetlb=1, mmap_max=0, trim_threshold at 1 TiB: large blocks come from the heap
+/// and are not returned to the kernel on free). On VMs where first touching fresh memory costs
+/// ~1 s per GB, a buffer freed by one stage then serves the next without new faults. Does nothing
+/// when the hugetlb tunable is already set, when the kernel has THP off, or when UTTO_HUGE_PAGES=0.
 void UseHugePageHeap(char** argv);
 
 }  // namespace utto

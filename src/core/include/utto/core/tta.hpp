@@ -39,14 +39,10 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
 /// softmax_c(tau * cos(h_v, t_c)) for every row of H against unit-norm prototypes T, in parallel.
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau);
 
-/// AggregateViews without materialising H-bar (mean_embedding stays empty): the views are read
-/// once, and the class evidence with w_v = weight(rho_v) is summed on the way (deterministic for
-/// any thread count).
+/// AggregateViews that also sums the class evidence with w_v = weight(rho_v) on the way
+/// (deterministic for any thread count). H-bar is kept in mean_embedding only when evidence is
+/// wanted (Y~ needs it then); without, the views are reduced block by block and H-bar never stored.
 TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence);
-
-/// softmax_c(tau * cos(h-bar_v, t_c)) with h-bar the mean of the views, computed from the views
-/// block by block (H-bar is never stored).
-MatrixXfR MeanCosineSoftmax(std::span<const FeatureView> views, const MatrixXfR& prototypes, double tau);
 
 }  // namespace utto

@@ -1,6 +1,7 @@
 #include "utto/core/refine.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <chrono>
 #include <cmath>
@@ -88,8 +89,13 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
         geo.oriented_normals = oriented;
     }
     SparseGraph g_geo, g_sem;
-    if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(positions, normals, faces, geo);
-    if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) g_sem = BuildFeatureGraph(GatherRows(*in.phi, order), positions, opt.sem);
+    // The two graphs are independent; built side by side, one fills the other's serial stretches.
+    tbb::parallel_invoke([&] { if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(positions, normals, faces, geo); },
+                         [&] {
+                             if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) {
+                                 g_sem = BuildFeatureGraph(GatherRows(*in.phi, order), positions, opt.sem);
+                             }
+                         });
     r.geo_edges = g_geo.NumEdges();
     r.sem_edges = g_sem.NumEdges();
     r.geo_sigma = g_geo.sigma;

@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <utility>
-#include <cstdio>
 
 namespace utto::detail {
 namespace {
@@ -139,17 +138,28 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
                 const float* x = coord[static_cast<size_t>(d)].data();
                 for (size_t t = 0; t < m; ++t) d2[t] += (x[t] - qd) * (x[t] - qd);
             }
-            // Only points within one cell can be certified; beyond it a closer point may lie outside the block.
-            near.clear();
+            // Only points within one cell can be certified; beyond it a closer point may lie outside
+            // the block. The filter is branch-free (its outcome is unpredictable).
+            near.resize(m);
+            size_t kept = 0;
             for (size_t t = 0; t < m; ++t) {
-                if (d2[t] <= radius2 && cand[t] != i) near.emplace_back(d2[t], cand[t]);
+                near[kept] = {d2[t], cand[t]};
+                kept += d2[t] <= radius2 && cand[t] != i ? 1 : 0;
             }
-            if (near.size() < static_cast<size_t>(k)) {
+            if (kept < static_cast<size_t>(k)) {
                 (*need)[static_cast<size_t>(i)] = 1;
                 continue;
             }
-            std::nth_element(near.begin(), near.begin() + (k - 1), near.end());
-            std::sort(near.begin(), near.begin() + k);
+            // The k smallest (distance, index) pairs, sorted, by insertion into the front of `near`.
+            for (size_t t = 1; t < kept; ++t) {
+                const std::pair<float, int32_t> item = near[t];
+                size_t pos = std::min(t, static_cast<size_t>(k));
+                if (pos == static_cast<size_t>(k) && !(item < near[pos - 1])) continue;
+                for (; pos > 0 && item < near[pos - 1]; --pos) {
+                    if (pos < static_cast<size_t>(k)) near[pos] = near[pos - 1];
+                }
+                near[pos] = item;
+            }
             const size_t base = static_cast<size_t>(i) * static_cast<size_t>(k);
             for (int t = 0; t < k; ++t) {
                 out->index[base + static_cast<size_t>(t)] = near[static_cast<size_t>(t)].second;

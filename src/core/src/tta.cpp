@@ -17,21 +17,31 @@ namespace {
 
 constexpr int64_t kRows = 32;  // rows per block: a block of every view stays in cache
 
-/// In place: row <- softmax(row), using the max for stability.
-template <typename Row>
-void SoftmaxInPlace(Row&& row) {
-    const float mx = row.maxCoeff();
-    row = (row.array() - mx).exp();
-    row /= row.sum();
+using BlockColumn = Eigen::Matrix<float, Eigen::Dynamic, 1, 0, kRows, 1>;  // on the stack
+
+/// In place, for a block of at most kRows rows: each row <- softmax(row), using the row's max for
+/// stability. Whole-block array expressions, so that exp runs vectorised over all rows at once.
+template <typename Block>
+void SoftmaxRows(Block&& z) {
+    const BlockColumn mx = z.rowwise().maxCoeff();
+    z.colwise() -= mx;
+    z.array() = z.array().exp();
+    const BlockColumn sum = z.rowwise().sum();
+    z.array().colwise() /= sum.array();
 }
 
-/// Logits tau * dots / |h| for one block; zero-norm rows give zero logits.
+/// Logits tau * dots / |h| for one block of at most kRows rows; zero-norm rows give zero logits.
 template <typename Dots, typename Norms>
-void ToLogits(Dots& dots, const Norms& norms, float tau) {
-    for (Eigen::Index i = 0; i < dots.rows(); ++i) {
-        const float n = norms[i];
-        dots.row(i) *= n > 0.0f ? tau / n : 0.0f;
-    }
+void ToLogits(Dots&& dots, const Norms& norms) {
+    dots.array().colwise() *= norms.array();
+}
+
+/// The scale of ToLogits: tau / |h| per row, 0 for zero rows.
+template <typename Rows>
+BlockColumn LogitScale(const Rows& h, float tau) {
+    BlockColumn s = h.rowwise().norm();
+    for (Eigen::Index i = 0; i < s.size(); ++i) s[i] = s[i] > 0.0f ? tau / s[i] : 0.0f;
+    return s;
 }
 
 float Entropy(const float* p, int64_t c) {
@@ -58,8 +68,8 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
         const auto hb = h.middleRows(r0, rows);
         MatrixXfR z(rows, c);
         detail::RowDots(h.data() + r0 * h.cols(), rows, h.cols(), packed, z.data());
-        ToLogits(z, hb.rowwise().norm(), static_cast<float>(tau));
-        for (int64_t i = 0; i < rows; ++i) SoftmaxInPlace(z.row(i));
+        ToLogits(z, LogitScale(hb, static_cast<float>(tau)));
+        SoftmaxRows(z);
         out.middleRows(r0, rows) = z;
     });
     return out;
@@ -106,9 +116,9 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
         detail::RowDots(hp, rows, d, *a.packed, z.data());
         dsum += z;
         hsum += hb;
-        ToLogits(z, hb.rowwise().norm(), tau);
+        ToLogits(z, LogitScale(hb, tau));
+        SoftmaxRows(z);
         for (int64_t i = 0; i < rows; ++i) {
-            SoftmaxInPlace(z.row(i));
             Eigen::Index best = 0;
             z.row(i).maxCoeff(&best);
             argmax(i, v) = static_cast<int32_t>(best);
@@ -120,10 +130,10 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
     hsum *= inv_m;
     dsum *= inv_m;
     pbar *= inv_m;
-    ToLogits(dsum, hsum.rowwise().norm(), tau);  // H-bar . t_c is the mean of the views' dots
+    ToLogits(dsum, LogitScale(hsum, tau));  // H-bar . t_c is the mean of the views' dots
+    SoftmaxRows(dsum);
     TtaResult& out = *a.out;
     for (int64_t i = 0; i < rows; ++i) {
-        SoftmaxInPlace(dsum.row(i));
         Eigen::Index best = 0;
         const float p_best = pbar.row(i).maxCoeff(&best);
         int agree = 0;

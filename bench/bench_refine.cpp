@@ -117,6 +117,7 @@ void BM_Refine(benchmark::State& state) {
     state.counters["solve_s"] = r.timings.solve_s;
     state.counters["cg_iterations"] = r.solve.iterations;
     state.counters["cg_residual"] = r.solve.relative_residual;
+    state.counters["cg_restarts"] = r.solve.restarts;
 }
 
 void BM_Solve(benchmark::State& state) {

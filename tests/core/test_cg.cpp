@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <utility>
 #include <random>
 
 #include "utto/core/consistency_system.hpp"
@@ -126,6 +128,52 @@ TEST(BlockCg, DetectsBreakdown) {
     EXPECT_EQ(s.termination, CgTermination::kBreakdown);
     EXPECT_FALSE(s.IsUsable());
     EXPECT_NE(s.BriefReport().find("breakdown"), std::string::npos);
+}
+
+/// A dense SPD operator whose single-precision product is deliberately off by a relative 1e-4
+/// (as a faulty low-precision kernel would be): the CG recursion then converges to the wrong
+/// system, and only the check of the true residual in double can notice.
+class PerturbedSingle final : public BlockOperator {
+public:
+    explicit PerturbedSingle(Eigen::MatrixXd a) : a_(std::move(a)), inv_(a_.rows()) {
+        for (int64_t i = 0; i < a_.rows(); ++i) inv_[i] = 1.0 / a_(i, i);
+        perturbed_ = a_;
+        for (int64_t i = 0; i < a_.rows(); ++i) {
+            for (int64_t j = 0; j < a_.cols(); ++j) perturbed_(i, j) *= 1.0 + 1e-4 * std::sin(static_cast<double>(7 * i + 3 * j));
+        }
+    }
+    [[nodiscard]] int64_t Rows() const override { return a_.rows(); }
+    void Apply(const MatrixXdR& x, MatrixXdR& y) const override { y = a_ * x; }
+    void Precondition(const MatrixXdR& r, MatrixXdR& z) const override { z = inv_.asDiagonal() * r; }
+    [[nodiscard]] const double* InverseDiagonal() const override { return inv_.data(); }
+    [[nodiscard]] bool HasSingleApply() const override { return true; }
+    void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override {
+        y = perturbed_ * x.cast<double>();
+        dots = ColumnDots(x.cast<double>(), y);
+    }
+
+private:
+    Eigen::MatrixXd a_, perturbed_;
+    Eigen::VectorXd inv_;
+};
+
+TEST(BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
+    const Problem p = RandomProblem(120, 9);
+    const ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
+    const PerturbedSingle op(sys.Dense());
+    MatrixXfR y = MatrixXfR::Random(120, 4).cwiseAbs();
+    const MatrixXdR b = sys.RightHandSide(y);
+    MatrixXdR x = y.cast<double>();
+    CgWorkspace work;
+    CgOptions opt;
+    opt.relative_tolerance = 1e-8;
+    const CgSummary s = BlockCg(op, b, x, work, opt);
+    EXPECT_EQ(s.termination, CgTermination::kConverged) << s.BriefReport();
+    EXPECT_GE(s.restarts, 1);
+    EXPECT_LE(s.relative_residual, 1e-8);  // the true residual, recomputed in double
+    const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
+    EXPECT_LT((Eigen::MatrixXd(x) - dense).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_NE(s.BriefReport().find("restart"), std::string::npos);
 }
 
 TEST(BlockCg, ColumnDotsAreReproducible) {

@@ -10,6 +10,7 @@
 namespace utto {
 namespace {
 constexpr int64_t kBlock = kCgRowBlock;
+constexpr int kMaxRestarts = 3;  // restarts from the true residual before the summary says what is left
 
 int64_t NumBlocks(int64_t rows) { return (rows + kBlock - 1) / kBlock; }
 
@@ -43,6 +44,7 @@ std::string CgSummary::BriefReport() const {
     s << "CG " << ToString(termination) << " after " << iterations << " iterations, relative residual "
       << relative_residual << " (from " << initial_relative_residual << "), " << columns_converged << "/" << columns
       << " columns converged";
+    if (restarts > 0) s << ", " << restarts << " restart(s) from the true residual";
     if (!message.empty()) s << ": " << message;
     return s.str();
 }
@@ -190,52 +192,64 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
 
     s.termination = CgTermination::kMaxIterations;
     int it = 0;
-    while (active.any()) {
-        if (it >= options.max_iterations) break;
-        ++it;
-        if (single) a.ApplyDotSingle(w.p_single, w.q, pq); else a.ApplyDot(w.p, w.q, pq);
-        for (int64_t j = 0; j < c; ++j) {
-            alpha[j] = 0.0;
-            if (!active[j]) continue;
-            if (!std::isfinite(pq[j])) {
-                s.termination = CgTermination::kNonFinite;
-                s.message = "p^T A p is not finite in column " + std::to_string(j);
-            } else if (pq[j] <= 0.0) {
-                s.termination = CgTermination::kBreakdown;
-                s.message = "p^T A p <= 0 in column " + std::to_string(j) + " (operator not positive definite)";
-            } else {
-                alpha[j] = rz[j] / pq[j];
+    bool failed = false;
+    for (;;) {
+        while (active.any()) {
+            if (it >= options.max_iterations) break;
+            ++it;
+            if (single) a.ApplyDotSingle(w.p_single, w.q, pq); else a.ApplyDot(w.p, w.q, pq);
+            for (int64_t j = 0; j < c; ++j) {
+                alpha[j] = 0.0;
+                if (!active[j]) continue;
+                if (!std::isfinite(pq[j])) {
+                    s.termination = CgTermination::kNonFinite;
+                    s.message = "p^T A p is not finite in column " + std::to_string(j);
+                } else if (pq[j] <= 0.0) {
+                    s.termination = CgTermination::kBreakdown;
+                    s.message = "p^T A p <= 0 in column " + std::to_string(j) + " (operator not positive definite)";
+                } else {
+                    alpha[j] = rz[j] / pq[j];
+                }
             }
-        }
-        if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
-        const Eigen::VectorXd rz_old = rz;
-        if (inv) {
-            const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
-            rr = both.head(c);
-            rz = both.tail(c);
-            if (it % options.residual_refresh == 0) {
-                true_residual();
+            if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
+            const Eigen::VectorXd rz_old = rz;
+            if (inv) {
+                const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
+                rr = both.head(c);
+                rz = both.tail(c);
+                if (it % options.residual_refresh == 0) {
+                    true_residual();
+                    residual_dots();
+                }
+            } else {
+                ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
+                    for (int64_t i = r0; i < r1; ++i) {
+                        x.row(i) += w.p.row(i).cwiseProduct(alpha.transpose());
+                        w.r.row(i) -= w.q.row(i).cwiseProduct(alpha.transpose());
+                    }
+                });
+                if (it % options.residual_refresh == 0) true_residual();
                 residual_dots();
             }
-        } else {
-            ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
-                for (int64_t i = r0; i < r1; ++i) {
-                    x.row(i) += w.p.row(i).cwiseProduct(alpha.transpose());
-                    w.r.row(i) -= w.q.row(i).cwiseProduct(alpha.transpose());
-                }
-            });
-            if (it % options.residual_refresh == 0) true_residual();
-            residual_dots();
+            rel = relative(rr);
+            for (int64_t j = 0; j < c; ++j) active[j] = active[j] && rel[j] > options.relative_tolerance;
+            if (!active.any()) break;
+            for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz_old[j] != 0.0 ? rz[j] / rz_old[j] : 0.0;
+            update_direction(beta);
         }
+        failed = s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown;
+        // The recursion says every column has converged (or the iterations ran out): check the true
+        // residual in double. Single-precision products can leave the recursive residual slightly
+        // optimistic; then CG restarts from the true residual (p = z) for the columns still above.
+        true_residual();
+        residual_dots();
         rel = relative(rr);
-        for (int64_t j = 0; j < c; ++j) active[j] = active[j] && rel[j] > options.relative_tolerance;
-        if (!active.any()) break;
-        for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz_old[j] != 0.0 ? rz[j] / rz_old[j] : 0.0;
-        update_direction(beta);
+        active = rel.array() > options.relative_tolerance;
+        if (failed || !active.any() || it >= options.max_iterations || s.restarts >= kMaxRestarts) break;
+        ++s.restarts;
+        update_direction(Eigen::VectorXd::Zero(c));
     }
     s.iterations = it;
-    true_residual();
-    rel = relative(ColumnDots(w.r, w.r));
     s.relative_residual = rel.maxCoeff();
     s.columns_converged = static_cast<int>((rel.array() <= options.relative_tolerance * 1.0001).count());
     if (s.termination == CgTermination::kMaxIterations && s.columns_converged == s.columns) {

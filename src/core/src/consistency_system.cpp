@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <type_traits>
+#include <vector>
 
 #include "utto/core/error.hpp"
 
@@ -83,27 +84,28 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
 namespace {
 constexpr int kPrefetch = 12;  // entries ahead whose x rows are prefetched (graph neighbours are scattered)
 
-/// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. With the column
-/// count C known at compile time the row accumulator stays in registers across the row's entries.
+/// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. The off-diagonal
+/// sum is accumulated in T (single precision for a single-precision x: a quarter faster, and BlockCg
+/// checks the true residual in double before it stops); the diagonal term is double. With the
+/// column count C known at compile time the row accumulator stays in registers.
 template <int C, typename T>
 void MultiplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr, const int32_t* col,
                   const float* val, int64_t nnz, const T* x, double* y, double* dots) {
     const int64_t c = C > 0 ? C : c_runtime;
+    std::vector<T> heap_acc(C > 0 ? 0 : static_cast<size_t>(c));
     for (int64_t i = r0; i < r1; ++i) {
-        double acc[C > 0 ? C : 1];
-        double* yi = C > 0 ? acc : y + i * c;
+        T stack_acc[C > 0 ? C : 1];
+        T* acc = C > 0 ? stack_acc : heap_acc.data();
         const T* xi = x + i * c;
-        for (int64_t k = 0; k < c; ++k) yi[k] = diag[i] * static_cast<double>(xi[k]);
+        for (int64_t k = 0; k < c; ++k) acc[k] = T(0);
         for (int64_t e = row_ptr[i]; e < row_ptr[i + 1]; ++e) {
             const T* ahead = x + static_cast<int64_t>(col[std::min(e + kPrefetch, nnz - 1)]) * c;
             for (int64_t b = 0; b < c; b += static_cast<int64_t>(64 / sizeof(T))) __builtin_prefetch(ahead + b);
-            const auto v = static_cast<double>(val[e]);
+            const auto v = static_cast<T>(val[e]);
             const T* xj = x + static_cast<int64_t>(col[e]) * c;
-            for (int64_t k = 0; k < c; ++k) yi[k] += v * static_cast<double>(xj[k]);
+            for (int64_t k = 0; k < c; ++k) acc[k] += v * xj[k];
         }
-        if constexpr (C > 0) {
-            for (int64_t k = 0; k < c; ++k) y[i * c + k] = acc[k];
-        }
+        for (int64_t k = 0; k < c; ++k) y[i * c + k] = diag[i] * static_cast<double>(xi[k]) + static_cast<double>(acc[k]);
         if (dots) {
             for (int64_t k = 0; k < c; ++k) dots[k] += static_cast<double>(xi[k]) * y[i * c + k];
         }

@@ -177,7 +177,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     doc["class_ids"] = classes.ids;
     doc["graphs"] = {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}};
     doc["solver"] = {{"iterations", r.solve.iterations}, {"relative_residual", r.solve.relative_residual},
-                     {"initial_relative_residual", r.solve.initial_relative_residual},
+                     {"initial_relative_residual", r.solve.initial_relative_residual}, {"restarts", r.solve.restarts},
                      {"termination", ToString(r.solve.termination)}, {"report", r.solve.BriefReport()},
                      {"simplex_deviation", r.simplex_deviation}};
     rep.write_s = Since(t_write);

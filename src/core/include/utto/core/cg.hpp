@@ -53,6 +53,7 @@ struct CgSummary {
     double initial_relative_residual = 0.0;
     int columns = 0;
     int columns_converged = 0;
+    int restarts = 0;  ///< restarts from the true residual after the recursion claimed convergence
     std::string message;
     [[nodiscard]] std::string BriefReport() const;
     [[nodiscard]] bool IsUsable() const { return termination == CgTermination::kConverged || termination == CgTermination::kMaxIterations; }

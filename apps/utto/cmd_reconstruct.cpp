@@ -69,6 +69,9 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
                     "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
         ->capture_default_str();
+    cmd->add_option("--motion-prior", c.tracker.icp.motion_prior,
+                    "ICP pull towards the constant-velocity prediction, as a fraction of the data's mean curvature (0 = off)")
+        ->capture_default_str();
     cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");

@@ -14,6 +14,7 @@ add_library(utto_synth STATIC
   src/sensor_noise.cpp
   src/trajectory.cpp
   src/view_planner.cpp
+  src/observable_surface.cpp
 )
 target_include_directories(utto_synth PUBLIC include)
 target_link_libraries(utto_synth PUBLIC utto_core PRIVATE embree TBB::tbb)

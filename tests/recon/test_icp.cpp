@@ -4,6 +4,7 @@
 #include <random>
 
 #include "../common/synthetic_depth.hpp"
+#include "utto/core/error.hpp"
 #include "utto/recon/icp.hpp"
 #include "utto/recon/raycast.hpp"
 #include "utto/recon/se3.hpp"
@@ -148,4 +149,35 @@ TEST(Icp, DegeneracyGuardKeepsAWellConstrainedView) {
     const Eigen::Isometry3d err = truth.inverse() * est;
     EXPECT_LT(err.translation().norm(), 0.002) << summary.BriefReport();
     EXPECT_LT(RotationAngle(err) * 180 / M_PI, 0.1);
+}
+
+// The soft motion prior on the same lone plane: the in-plane translation and the spin stay at the
+// prediction (no data pulls them), the normal translation still converges to the truth.
+TEST(Icp, MotionPriorKeepsThePredictionWhereTheDepthIsSilent) {
+    const Intrinsics k = utto::testing::KinectLike(160);
+    TsdfConfig tc;
+    tc.voxel_size = 0.01;
+    TsdfVolume vol(tc);
+    const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
+    const DepthImage model_depth = WallDepth(k, 0.0, 0.0, 0);
+    vol.Integrate(model_depth, k, model_pose);
+    std::vector<SurfaceMap> model{RaycastSeeded(vol, k, model_pose, model_depth)};
+    model.push_back(DownsampleSurface(model[0]));
+    model.push_back(DownsampleSurface(model[1]));
+    const auto frame = Pyramid(WallDepth(k, 0.015, 0.002, 7), k);
+    Eigen::Isometry3d predicted = Eigen::Isometry3d::Identity();
+    predicted.translation() = Eigen::Vector3d(0.02, -0.01, 0.0);
+    predicted.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    IcpConfig cfg;
+    cfg.motion_prior = 0.01;
+    IcpSummary summary;
+    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, summary);
+    ASSERT_TRUE(summary.success) << summary.BriefReport();
+    EXPECT_NEAR(est.translation().z(), 0.015, 0.002) << summary.BriefReport();
+    EXPECT_NEAR(est.translation().x(), 0.02, 1e-3);
+    EXPECT_NEAR(est.translation().y(), -0.01, 1e-3);
+    const Eigen::AngleAxisd rel((predicted.linear().transpose() * est.linear()).eval());
+    EXPECT_LT(rel.angle() * 180 / M_PI, 0.1);
+    cfg.motion_prior = 1.0;
+    EXPECT_THROW(cfg.Validate(), utto::ConfigError);
 }

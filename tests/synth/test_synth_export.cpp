@@ -45,7 +45,8 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     EXPECT_EQ(s.frames, 3);
     const fs::path scene = tmp.path() / "out" / "synth_000007";
     EXPECT_EQ(Files(scene), (std::vector<std::string>{"depth/0.png", "depth/1.png", "depth/2.png", "intrinsic/intrinsic_depth.txt",
-                                                      "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply"}));
+                                                      "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply",
+                                                      "synth_000007_observable.ply"}));
     EXPECT_TRUE(fs::exists(tmp.path() / "out" / "synth_run.json"));
     const Scene gt = io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
     EXPECT_FALSE(gt.HasColors());

@@ -14,6 +14,7 @@
 #include "utto/pipelines/threading.hpp"
 #include "utto/synth/depth_png.hpp"
 #include "utto/synth/depth_renderer.hpp"
+#include "utto/synth/observable_surface.hpp"
 #include "utto/synth/scannet_export.hpp"
 
 namespace utto::pipelines {
@@ -56,6 +57,8 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
     io::WriteTextAtomic(dir + "/intrinsic/intrinsic_depth.txt", synth::FormatIntrinsic(cfg.camera));
     io::PlyWriteOptions ply;
     io::WritePly(dir + "/" + name + "_gt.ply", room.mesh, ply);
+    // The part of the reference any camera in the room can see (completeness is scored on it).
+    io::WritePly(dir + "/" + name + "_observable.ply", synth::ObservableSurface(room), ply);
     io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
     std::atomic<int64_t> valid{0};
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {

@@ -135,6 +135,8 @@ void IcpConfig::Validate() const {
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
         throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
     if (!(damping >= 0)) throw ConfigError("icp.damping: must be >= 0");
+    if (!(motion_prior >= 0 && motion_prior < 1))
+        throw ConfigError("icp.motion_prior = " + std::to_string(motion_prior) + ": must be in [0, 1)");
     if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
         throw ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
     if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
@@ -190,6 +192,18 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             // Levenberg damping relative to the mean curvature: directions the geometry does not
             // constrain (a single wall, a corridor) keep the prediction instead of sliding.
             hs.diagonal().array() += config.damping * hs.trace() / 6.0;
+            if (config.motion_prior > 0) {
+                // Pull towards the prediction: cost lambda |xi + d|^2 with d the current offset
+                // from `initial` (world-frame rotation vector, translation).
+                const double lr = config.motion_prior * hs.topLeftCorner<3, 3>().trace() / 3.0;
+                const double lt = config.motion_prior * hs.bottomRightCorner<3, 3>().trace() / 3.0;
+                const Eigen::AngleAxisd aa(pose.linear() * initial.linear().transpose());
+                const Eigen::Vector3d dr = aa.angle() * aa.axis(), dt = pose.translation() - initial.translation();
+                hs.topLeftCorner<3, 3>().diagonal().array() += lr;
+                hs.bottomRightCorner<3, 3>().diagonal().array() += lt;
+                b.head<3>() += lr * dr;
+                b.tail<3>() += lt * dt;
+            }
             const Vector6d xi = SolveGuarded(hs, b, config.degeneracy_ratio, summary.degenerate_directions,
                                              summary.min_eigen_ratio);
             if (!xi.allFinite()) break;

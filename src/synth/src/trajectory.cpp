@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <unordered_set>
 
 #include "utto/core/error.hpp"
 #include "utto/synth/depth_renderer.hpp"
@@ -19,6 +20,16 @@ namespace {
 constexpr double kCell = 0.05;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kGoodScore = 0.01;  ///< observability beyond which a view counts as fully constrained
+constexpr double kGoodMotion = 0.02;  ///< likewise for a translation along the direction of travel
+constexpr double kRampSeconds = 2.0;  ///< the scan starts from rest and reaches walking speed
+constexpr double kCoverCell = 0.1;    ///< cell size (m) of the view planner's coverage count
+constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
+constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability per knot
+
+int64_t CellKey(const Eigen::Vector3d& p, double cell) {
+    const auto c = [cell](double x) { return static_cast<int64_t>(std::floor(x / cell)) + (int64_t{1} << 20); };
+    return (c(p.x()) << 42) | (c(p.y()) << 21) | c(p.z());
+}
 
 struct Grid {
     Eigen::Vector2d origin{0, 0};
@@ -271,7 +282,11 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     Trajectory traj;
     traj.path_length_m = L;
     const double duration = L / o.speed_mps;
-    traj.frame_skip = std::max(1, static_cast<int>(std::floor(duration * o.fps / o.frames)));
+    // The frames cover exactly one round: the skip is rounded and the walking speed adjusted to
+    // it (by at most a third where the skip is >= 2; slower in rooms too small for 300 frames).
+    // Flooring the skip alone used to leave up to 40% of the round unwalked (a 5.1 m round at
+    // skip 1 covered 3 m).
+    traj.frame_skip = std::max(1, static_cast<int>(std::lround(duration * o.fps / o.frames)));
     // Slow look-around: sinusoids with periods and phases drawn per seed.
     // In big rooms the frames lie further apart; the operator turns more slowly there, so the
     // rotation between two returned frames stays that of a 15 Hz stream.
@@ -300,15 +315,24 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
     std::unique_ptr<DepthRenderer> renderer;
     if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
-    // Candidates: 9 yaw offsets (15 deg apart) x 3 pitch offsets (-15, 0, +15 deg).
-    const int n_yaw = plan ? 9 : 1, n_pitch = plan ? 3 : 1, n_cand = n_yaw * n_pitch;
+    // Candidates: 9 yaw offsets (15 deg apart) x 5 pitch offsets (12 deg apart, -24..+24).
+    const int n_yaw = plan ? 9 : 1, n_pitch = plan ? 5 : 1, n_cand = n_yaw * n_pitch;
     auto offset_of = [&](int j) { return o.view_offset_deg * kDeg + (plan ? (j / n_pitch - 4) * 15.0 * kDeg : 0.0); };
-    auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 1) * 15.0 * kDeg : 0.0; };
-    auto pitch_at = [&](double t) { return (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * t / pitch_period + p2)) * kDeg; };
-    auto height_at = [&](double t) { return mid_h + amp_h * std::sin(two_pi * t / height_period + p3); };
-    auto sweep_at = [&](double t) { return o.yaw_sweep_deg * kDeg * std::sin(two_pi * t / yaw_period + p1); };
-    auto score = [&](const Eigen::Vector2d& p, double t, double yaw, double pitch_offset) {
-        return detail::ViewObservability(*renderer, view(p, height_at(t), yaw, pitch_at(t) + pitch_offset, 0.0), 4.0);
+    auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 2) * 12.0 * kDeg : 0.0; };
+    // The operator starts from rest: every motion runs on a clock that accelerates from 0 to
+    // real time over the first kRampSeconds (C1), so frame 1 moves by millimetres, not a full step.
+    auto warp = [](double t) { return t <= 0.0 ? 0.0 : t < kRampSeconds ? t * t / (2.0 * kRampSeconds) : t - 0.5 * kRampSeconds; };
+    auto pitch_at = [&](double t) { return (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * warp(t) / pitch_period + p2)) * kDeg; };
+    auto height_at = [&](double t) { return mid_h + amp_h * std::sin(two_pi * warp(t) / height_period + p3); };
+    auto sweep_at = [&](double t) { return o.yaw_sweep_deg * kDeg * std::sin(two_pi * warp(t) / yaw_period + p1); };
+    // Saturated utility in [0, 2]: all six directions constrained, and above all the direction
+    // of travel (a walk past a bare wall or a desk front slides along it).
+    auto score = [&](const Eigen::Vector2d& p, double t, double yaw, double pitch_offset, double travel,
+                     std::vector<Eigen::Vector3d>* points = nullptr) {
+        const Eigen::Isometry3d pose = view(p, height_at(t), yaw, pitch_at(t) + pitch_offset, 0.0);
+        const Eigen::Vector3d motion = pose.linear().transpose() * Eigen::Vector3d(std::cos(travel), std::sin(travel), 0.0);
+        const detail::ViewScore v = detail::ViewObservability(*renderer, pose, 4.0, motion, points);
+        return std::min(v.all, kGoodScore) / kGoodScore + std::min(v.motion, kGoodMotion) / kGoodMotion;
     };
     if (plan) {  // start where some view direction is well constrained
         double best = -1.0;
@@ -317,7 +341,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             const double sc = base + L * c / 8.0;
             const Eigen::Vector2d tg = tangent(sc);
             for (int j = 0; j < n_cand; ++j) {
-                const double v = std::min(score(smooth_at(sc), 0.0, std::atan2(tg.y(), tg.x()) + offset_of(j) + sweep_at(0.0), pitch_offset_of(j)), kGoodScore);
+                const double h = std::atan2(tg.y(), tg.x());
+                const double v = score(smooth_at(sc), 0.0, h + offset_of(j) + sweep_at(0.0), pitch_offset_of(j), h);
                 if (v > best + 1e-12) {
                     best = v;
                     s0 = sc;
@@ -325,7 +350,12 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             }
         }
     }
-    auto arc_at = [&](double t) { return s0 + o.speed_mps * t + 0.05 * std::sin(two_pi * t / 9.0); };
+    const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * dt;
+    const double speed = L / std::max(warp(t_end), 1e-9);
+    auto arc_at = [&](double t) {
+        t = warp(t);
+        return s0 + speed * t + 0.05 * std::sin(two_pi * t / 9.0);
+    };
     // The walking direction is low-passed and rate-limited at the sensor rate (a person turns
     // smoothly even where the planned path has a kink), starting a few seconds before frame 0.
     const int warmup = static_cast<int>(4.0 * o.fps);
@@ -343,8 +373,13 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         headings.push_back(heading);
         traj.timestamps.push_back(t);
     }
-    // The view offset over time: a path through the candidates every ~1 s x slow (one 15 deg
-    // step per knot) maximising the saturated score, by dynamic programming, then interpolated.
+    // The view offset over time: every ~1 s x slow a knot takes one of the candidates (at most
+    // one step in yaw and in pitch from the last knot's), then interpolated. An operator keeps
+    // the sensor on structure that pins the motion down and points it at what is not scanned
+    // yet: a backward dynamic programme gives each candidate the best saturated observability
+    // it can still reach, and a forward pass picks, among the reachable candidates within
+    // kObsSlack of the best reachable observability, the one with the largest such value plus
+    // kCoverWeight x its share of 10 cm cells seen for the first time.
     const int frames = o.frames;
     const int knot = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
     std::vector<int> knots;
@@ -353,33 +388,76 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
     if (plan) {
         const size_t nk = knots.size();
-        std::vector<double> value(nk * n_cand, 0.0);
-        std::vector<int> from(nk * n_cand, 0);
+        const size_t nc = static_cast<size_t>(n_cand);
+        std::vector<double> obs(nk * nc, 0.0), togo(nk * nc, 0.0);
+        std::vector<std::vector<int64_t>> cells(nk * nc);
+        std::vector<Eigen::Vector3d> pts;
         for (size_t k = 0; k < nk; ++k) {
-            const int f = knots[k];
-            const double t = traj.timestamps[static_cast<size_t>(f)];
-            for (int j = 0; j < n_cand; ++j) {
-                const double u = std::min(score(smooth_at(arc_at(t)), t, headings[static_cast<size_t>(f)] + offset_of(j) + sweep_at(t),
-                                                pitch_offset_of(j)), kGoodScore) / kGoodScore;
-                double prev = k == 0 ? (j == n_cand / 2 ? 0.05 : 0.0) : -1e300;
-                for (int i = 0; k > 0 && i < n_cand; ++i) {
-                    const int dy = std::abs(i / n_pitch - j / n_pitch), dp = std::abs(i % n_pitch - j % n_pitch);
-                    if (dy > 1 || dp > 1) continue;
-                    const double v = value[(k - 1) * n_cand + i] - 0.02 * (dy + dp);
-                    if (v > prev) {
-                        prev = v;
-                        from[k * n_cand + j] = i;
-                    }
-                }
-                value[k * n_cand + j] = prev + (k == 0 ? 5.0 : 1.0) * u;  // the first view matters most
+            const size_t f = static_cast<size_t>(knots[k]);
+            const double t = traj.timestamps[f], h = headings[f];
+            for (size_t j = 0; j < nc; ++j) {
+                const int jj = static_cast<int>(j);
+                obs[k * nc + j] = score(smooth_at(arc_at(t)), t, h + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
+                std::vector<int64_t>& c = cells[k * nc + j];
+                for (const Eigen::Vector3d& q : pts) c.push_back(CellKey(q, kCoverCell));
+                std::sort(c.begin(), c.end());
+                c.erase(std::unique(c.begin(), c.end()), c.end());
             }
         }
-        int j = 0;
-        for (int i = 1; i < n_cand; ++i) if (value[(nk - 1) * n_cand + i] > value[(nk - 1) * n_cand + j]) j = i;
+        auto reachable = [&](size_t i, size_t j, double* penalty) {
+            const int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
+            const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
+            *penalty = 0.02 * (dy + dp);
+            return dy <= 1 && dp <= 1;
+        };
         for (size_t k = nk; k-- > 0;) {
-            knot_offset[k] = offset_of(j);
-            knot_pitch[k] = pitch_offset_of(j);
-            j = from[k * n_cand + j];
+            for (size_t j = 0; j < nc; ++j) {
+                double future = 0.0;
+                if (k + 1 < nk) {
+                    future = -1e300;
+                    for (size_t i = 0; i < nc; ++i) {
+                        double pen = 0.0;
+                        if (reachable(j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
+                    }
+                }
+                togo[k * nc + j] = obs[k * nc + j] + future;
+            }
+        }
+        std::unordered_set<int64_t> seen;
+        size_t j = nc / 2;
+        for (size_t k = 0; k < nk; ++k) {
+            size_t best_gain = 1;
+            std::vector<size_t> gain(nc, 0);
+            for (size_t i = 0; i < nc; ++i) {
+                double pen = 0.0;
+                if (k > 0 && !reachable(j, i, &pen)) continue;
+                for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;
+                best_gain = std::max(best_gain, gain[i]);
+            }
+            // Coverage only chooses among views nearly as trackable as the best reachable one.
+            double best_obs = 0.0;
+            for (size_t i = 0; i < nc; ++i) {
+                double pen = 0.0;
+                if (k == 0 || reachable(j, i, &pen)) best_obs = std::max(best_obs, obs[k * nc + i]);
+            }
+            size_t pick = j;
+            double best = -1e300;
+            for (size_t i = 0; i < nc; ++i) {
+                double pen = 0.0;
+                if (k > 0 && !reachable(j, i, &pen)) continue;
+                if (obs[k * nc + i] < best_obs - kObsSlack) continue;
+                // The first view matters most: it must constrain the start on its own.
+                const double v = togo[k * nc + i] - pen + (k == 0 ? 4.0 * obs[i] : 0.0) +
+                                 kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);
+                if (v > best) {
+                    best = v;
+                    pick = i;
+                }
+            }
+            j = pick;
+            seen.insert(cells[k * nc + j].begin(), cells[k * nc + j].end());
+            knot_offset[k] = offset_of(static_cast<int>(j));
+            knot_pitch[k] = pitch_offset_of(static_cast<int>(j));
         }
     }
     // Piecewise linear between knots, then Gaussian-smoothed over about two knots (as is the
@@ -409,7 +487,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         const double t = traj.timestamps[static_cast<size_t>(f)];
         // The walk runs counter-clockwise, so the room's interior lies to the left.
         const double yaw = smooth(headings, f) + smooth(yaw_off, f) + sweep_at(t);
-        const double roll = o.roll_deg * kDeg * std::sin(two_pi * t / roll_period + p4);
+        const double roll = o.roll_deg * kDeg * std::sin(two_pi * warp(t) / roll_period + p4);
         const double pitch = pitch_at(t) + smooth(pitch_off, f);
         traj.poses.push_back(view(smooth_at(arc_at(t)), height_at(t), yaw, pitch, roll));
     }

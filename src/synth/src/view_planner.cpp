@@ -8,8 +8,9 @@
 
 namespace utto::synth::detail {
 
-double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
-                         double max_depth) {
+ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
+                            double max_depth, const Eigen::Vector3d& motion,
+                            std::vector<Eigen::Vector3d>* world_points) {
     constexpr int kW = 48, kH = 36;
     const PinholeIntrinsics k = PinholeIntrinsics{}.Resized(kW, kH);
     const DepthFrame f = renderer.Render(camera_to_world, k, max_depth);
@@ -18,6 +19,12 @@ double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d&
         return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
     };
     auto valid = [&](int u, int v) { return f.depth[static_cast<size_t>(v * kW + u)] > 0.0f; };
+    if (world_points) {
+        world_points->clear();
+        for (int v = 0; v < kH; ++v)
+            for (int u = 0; u < kW; ++u)
+                if (valid(u, v)) world_points->push_back(camera_to_world * point(u, v));
+    }
     using Matrix6d = Eigen::Matrix<double, 6, 6>;
     using Vector6d = Eigen::Matrix<double, 6, 1>;
     Matrix6d h = Matrix6d::Zero();
@@ -44,12 +51,35 @@ double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d&
         }
     }
     const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
-    if (!(tt > 0) || !(tr > 0)) return 0.0;
+    if (!(tt > 0) || !(tr > 0)) return {};
     Vector6d d;
     d.head<3>().setConstant(std::sqrt(tt / tr));
     d.tail<3>().setOnes();
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * h * d.asDiagonal(), Eigen::EigenvaluesOnly);
-    return std::max(0.0, es.eigenvalues()(0)) / static_cast<double>((kW - 2) * (kH - 2));
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * h * d.asDiagonal());
+    const double rays = static_cast<double>((kW - 2) * (kH - 2));
+    ViewScore s;
+    s.all = std::max(0.0, es.eigenvalues()(0)) / rays;
+    // Information on a translation along `motion` with the other five directions free:
+    // 1 / (e^T H^-1 e), e = (0, 0, 0, motion); translations are not rescaled by d.
+    const double mn = motion.norm();
+    if (!(mn > 0)) {
+        s.motion = s.all;
+        return s;
+    }
+    Vector6d e = Vector6d::Zero();
+    e.tail<3>() = motion / mn;
+    const double top = es.eigenvalues()(5);
+    double var = 0.0;
+    for (int i = 0; i < 6; ++i) {
+        const double c = es.eigenvectors().col(i).dot(e);
+        if (es.eigenvalues()(i) <= 1e-12 * top) {
+            if (c * c > 1e-12) return ViewScore{s.all, 0.0};
+            continue;
+        }
+        var += c * c / es.eigenvalues()(i);
+    }
+    s.motion = var > 0 ? 1.0 / (var * rays) : s.all;
+    return s;
 }
 
 }  // namespace utto::synth::detail

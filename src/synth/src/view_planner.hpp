@@ -5,14 +5,24 @@
 // ray. A bare wall, a floor with a table top or a wall/floor pair score 0.
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "utto/synth/depth_renderer.hpp"
 
 namespace utto::synth::detail {
 
+/// Per-ray observabilities of a view (0 = unconstrained; larger is better constrained).
+struct ViewScore {
+    double all = 0.0;     ///< smallest eigenvalue: the worst direction of all six
+    double motion = 0.0;  ///< a translation along the direction of travel, the rest free
+};
+
 /// Observability of the view from `camera_to_world` (OpenCV axes) with the default camera's
-/// field of view, depth limited to `max_depth` metres; in [0, 1], larger is better constrained.
-double ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
-                         double max_depth);
+/// field of view, depth limited to `max_depth` metres; `motion` is the direction of travel in
+/// camera axes (zero: `motion` = `all`). A walk along a bare wall scores `motion` ~ 0.
+/// `world_points`, when given, receives the world positions of the rendering's valid pixels.
+ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
+                            double max_depth, const Eigen::Vector3d& motion = Eigen::Vector3d::Zero(),
+                            std::vector<Eigen::Vector3d>* world_points = nullptr);
 
 }  // namespace utto::synth::detail

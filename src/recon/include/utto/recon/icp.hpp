@@ -23,6 +23,11 @@ struct IcpConfig {
     /// lever arm) whose eigenvalue is below this fraction of the largest get no update, so they
     /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off.
     double degeneracy_ratio = 0.0;
+    /// Motion prior: a quadratic pull towards `initial` (the constant-velocity prediction) of
+    /// this fraction of the mean translational (rotational) curvature of the data, so that
+    /// directions the depth barely constrains follow the prediction and the others the data
+    /// (a soft version of the degeneracy guard). 0 = off.
+    double motion_prior = 0.0;
     /// Depth-dependent weights (structured-light noise grows with z^2): residuals of a point at
     /// depth z > this are scaled by (z / this)^-2 before the Huber weight. 0 = off.
     double depth_weight_reference = 1.5;

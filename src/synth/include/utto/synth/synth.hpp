@@ -13,5 +13,6 @@
 #include "utto/synth/depth_renderer.hpp"
 #include "utto/synth/labels.hpp"
 #include "utto/synth/room.hpp"
+#include "utto/synth/observable_surface.hpp"
 #include "utto/synth/sensor_noise.hpp"
 #include "utto/synth/trajectory.hpp"

@@ -1,8 +1,10 @@
 #pragma once
 // A hand-held scan of a room: a smooth closed walk through the free floor space (clear of walls
 // and furniture) at 1.2-1.7 m height, looking into the room (never along a bare wall at the start)
-// and around it with realistic angular speed. Frames are
-// a 30 Hz stream subsampled so that the requested number of frames covers one walk round.
+// and around it with realistic angular speed, starting from rest. Frames are a 30 Hz stream
+// subsampled so that the requested number of frames covers exactly one walk round (the walking
+// speed is adjusted to the rounded frame skip). The view direction aims at structure that pins
+// the motion down and at surfaces not yet seen (view_planner.hpp).
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -15,7 +17,7 @@ namespace utto::synth {
 struct TrajectoryOptions {
     int frames = 300;               ///< frames to return
     double fps = 30.0;              ///< sensor frame rate of the underlying stream
-    double speed_mps = 0.3;         ///< walking speed along the path
+    double speed_mps = 0.3;         ///< walking speed (adjusted so the frames cover one round)
     double min_height_m = 1.2;      ///< camera height band
     double max_height_m = 1.7;
     double wall_clearance_m = 0.6;  ///< path distance to walls, at least
@@ -27,8 +29,8 @@ struct TrajectoryOptions {
     /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
     bool plan_views = true;
     double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
-    double pitch_deg = -12.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 18.0;  ///< floor to the upper walls and ceiling
+    double pitch_deg = -10.0;       ///< mean pitch (negative: looking down)
+    double pitch_sweep_deg = 8.0;   ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

@@ -1,0 +1,69 @@
+// The scan planner's observability of a view (src/synth/src/view_planner.hpp) against cases whose
+// answer is known: a wall and a floor leave the translation along their intersection free, so a
+// walk along the wall scores 0 there while a walk towards it does not; a box standing on the floor
+// pins the sideways translation down.
+#include "view_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "utto/synth/mesh_builder.hpp"
+#include "utto/synth/trajectory.hpp"
+
+namespace {
+
+using namespace utto::synth;
+
+utto::Scene WallAndFloor(bool with_box) {
+    MeshBuilder mb(0.25);
+    mb.SetLabel(2, 1);
+    mb.AddQuad({-6, -2, 0}, {12, 0, 0}, {0, 8, 0}, {0, 0, 1});   // floor z = 0
+    mb.SetLabel(1, 2);
+    mb.AddQuad({-6, 3, 0}, {12, 0, 0}, {0, 0, 3}, {0, -1, 0});   // wall y = 3, facing -y
+    if (with_box) {
+        mb.SetLabel(3, 3);
+        mb.AddBox({0.3, 1.8, 0.0}, {0.9, 2.4, 0.9}, false);  // a cabinet in front of the wall
+    }
+    return mb.Build();
+}
+
+Eigen::Isometry3d CameraLookingAtTheWall() {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = LookRotation(0.5 * std::numbers::pi, -20.0 * std::numbers::pi / 180.0, 0.0);
+    pose.translation() = Eigen::Vector3d(0, 0, 1.4);
+    return pose;
+}
+
+detail::ViewScore Score(bool with_box, const Eigen::Vector3d& world_motion) {
+    const DepthRenderer renderer(WallAndFloor(with_box));
+    const Eigen::Isometry3d pose = CameraLookingAtTheWall();
+    return detail::ViewObservability(renderer, pose, 6.0, pose.linear().transpose() * world_motion);
+}
+
+TEST(ViewPlanner, WalkAlongAWallIsUnobservableWalkTowardsItIsNot) {
+    const detail::ViewScore along = Score(false, {1, 0, 0}), towards = Score(false, {0, 1, 0});
+    EXPECT_LT(along.all, 1e-6);
+    EXPECT_LT(along.motion, 1e-6);   // x slides along the wall-floor line
+    EXPECT_GT(towards.motion, 0.01);  // the wall's normal
+}
+
+TEST(ViewPlanner, ABoxPinsTheSidewaysTranslation) {
+    const detail::ViewScore bare = Score(false, {1, 0, 0}), box = Score(true, {1, 0, 0});
+    EXPECT_GT(box.motion, 1e-3);
+    EXPECT_GT(box.motion, 100.0 * bare.motion);
+    EXPECT_GE(box.motion, box.all - 1e-12);  // one direction is never worse than the worst one
+}
+
+TEST(ViewPlanner, ReturnsTheRenderedPoints) {
+    const DepthRenderer renderer(WallAndFloor(false));
+    std::vector<Eigen::Vector3d> points;
+    detail::ViewObservability(renderer, CameraLookingAtTheWall(), 6.0, Eigen::Vector3d::Zero(), &points);
+    ASSERT_GT(points.size(), 1000U);
+    for (const Eigen::Vector3d& p : points) {
+        const bool on_floor = std::abs(p.z()) < 1e-4, on_wall = std::abs(p.y() - 3.0) < 1e-4;
+        ASSERT_TRUE(on_floor || on_wall) << p.transpose();
+    }
+}
+
+}  // namespace

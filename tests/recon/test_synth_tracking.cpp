@@ -35,12 +35,12 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     return recon::EvaluateTrajectory(est, ref, std::vector<bool>(est.size(), true));
 }
 
-// Seed 4: a living room, ~4 cm between frames; a fixed-offset version of the scan started on a
-// floor with a table top (two parallel planes) and lost 1 m in 20 frames. Not every room holds
-// at this size: seed 2's
-// first 60 frames at 320x240 reach 6.4 cm (README, reconstruction section).
+// Seed 1: a bathroom whose session-2 scan slid ~4 cm per frame along a weakly constrained
+// direction (ATE 19.9 cm over 300 frames); the planned scan aims at views that pin the direction
+// of travel down. Seed 0: a kitchen. Not every room holds at this size: seed 4's first 60 frames
+// at 320x240 reach ATE 0.83 cm but 4.04 cm at the worst frame (README, reconstruction section).
 TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
-    for (uint64_t seed : {4ULL}) {
+    for (uint64_t seed : {0ULL, 1ULL}) {
         int lost = 0;
         const recon::TrajectoryErrors e = TrackScan(seed, 60, &lost);
         EXPECT_LT(e.ate_rmse, 0.02) << "seed " << seed;

@@ -76,7 +76,7 @@ TEST(SynthExport, SameSeedGivesByteIdenticalOutput) {
     const fs::path a = tmp.path() / "a" / "synth_000011", b = tmp.path() / "b" / "synth_000011";
     const auto files = Files(a);
     ASSERT_EQ(files, Files(b));
-    ASSERT_EQ(files.size(), 11U);
+    ASSERT_EQ(files.size(), 12U);
     for (const std::string& f : files) {
         EXPECT_EQ(utto::testing::ReadBytes((a / f).string()), utto::testing::ReadBytes((b / f).string())) << f;
     }

@@ -21,6 +21,7 @@ constexpr double kCell = 0.05;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kGoodScore = 0.01;  ///< observability beyond which a view counts as fully constrained
 constexpr double kGoodMotion = 0.02;  ///< likewise for a translation along the direction of travel
+constexpr double kRoundFraction = 0.9;  ///< share of the walk round the frames cover
 constexpr double kRampSeconds = 2.0;  ///< the scan starts from rest and reaches walking speed
 constexpr double kCoverCell = 0.1;    ///< cell size (m) of the view planner's coverage count
 constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
@@ -282,11 +283,12 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     Trajectory traj;
     traj.path_length_m = L;
     const double duration = L / o.speed_mps;
-    // The frames cover exactly one round: the skip is rounded and the walking speed adjusted to
-    // it (by at most a third where the skip is >= 2; slower in rooms too small for 300 frames).
-    // Flooring the skip alone used to leave up to 40% of the round unwalked (a 5.1 m round at
-    // skip 1 covered 3 m).
-    traj.frame_skip = std::max(1, static_cast<int>(std::lround(duration * o.fps / o.frames)));
+    // The frames cover kRoundFraction of the round: the skip is rounded and the walking speed
+    // adjusted to it (by at most a third where the skip is >= 2; slower in rooms too small for
+    // 300 frames). Flooring the skip alone used to leave up to 40% of the round unwalked (a 5.1 m
+    // round at skip 1 covered 3 m). The walk stops short of its start: coming back to it with
+    // centimetres of drift, frame-to-model tracking met the start's surfaces twice and jumped.
+    traj.frame_skip = std::max(1, static_cast<int>(std::lround(kRoundFraction * duration * o.fps / o.frames)));
     // Slow look-around: sinusoids with periods and phases drawn per seed.
     // In big rooms the frames lie further apart; the operator turns more slowly there, so the
     // rotation between two returned frames stays that of a 15 Hz stream.
@@ -351,7 +353,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         }
     }
     const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * dt;
-    const double speed = L / std::max(warp(t_end), 1e-9);
+    const double speed = kRoundFraction * L / std::max(warp(t_end), 1e-9);
     auto arc_at = [&](double t) {
         t = warp(t);
         return s0 + speed * t + 0.05 * std::sin(two_pi * t / 9.0);

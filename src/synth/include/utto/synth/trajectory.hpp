@@ -2,8 +2,8 @@
 // A hand-held scan of a room: a smooth closed walk through the free floor space (clear of walls
 // and furniture) at 1.2-1.7 m height, looking into the room (never along a bare wall at the start)
 // and around it with realistic angular speed, starting from rest. Frames are a 30 Hz stream
-// subsampled so that the requested number of frames covers exactly one walk round (the walking
-// speed is adjusted to the rounded frame skip). The view direction aims at structure that pins
+// subsampled so that the requested number of frames covers 90% of one walk round (the walking
+// speed is adjusted to the rounded frame skip; the scan stops short of its start). The view direction aims at structure that pins
 // the motion down and at surfaces not yet seen (view_planner.hpp).
 
 #include <Eigen/Geometry>

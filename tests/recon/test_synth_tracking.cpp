@@ -37,8 +37,8 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
 
 // Seed 1: a bathroom whose session-2 scan slid ~4 cm per frame along a weakly constrained
 // direction (ATE 19.9 cm over 300 frames); the planned scan aims at views that pin the direction
-// of travel down. Seed 0: a kitchen. Not every room holds at this size: seed 4's first 60 frames
-// at 320x240 reach ATE 0.83 cm but 4.04 cm at the worst frame (README, reconstruction section).
+// of travel down. Seed 0: a kitchen. Not every room holds at this size: seed 4 (an intermediate
+// version of this scan: first 60 frames at 320x240 0.83 cm ATE, 4.04 cm max; README).
 TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
     for (uint64_t seed : {0ULL, 1ULL}) {
         int lost = 0;

@@ -25,7 +25,8 @@ public:
     [[nodiscard]] virtual const double* InverseDiagonal() const { return nullptr; }
     /// True when ApplyDotSingle is implemented: with a Jacobi preconditioner BlockCg then keeps its
     /// search direction in single precision (half the memory traffic of the matrix product; the
-    /// iterate, the residual and A p stay double, so the residual stays that of the iterate).
+    /// iterate and the residual stay double). The operator may compute that product in lower
+    /// precision: BlockCg confirms convergence on the true residual in double (see BlockCg).
     [[nodiscard]] virtual bool HasSingleApply() const { return false; }
     /// ApplyDot for a single-precision x.
     virtual void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const;
@@ -66,7 +67,9 @@ struct CgWorkspace {
     void Resize(int64_t rows, int64_t cols);
 };
 
-/// Solves A X = B column by column from the initial guess in `x` (warm start).
+/// Solves A X = B column by column from the initial guess in `x` (warm start). When the recursion
+/// says every column has converged, the true residual B - A X is recomputed with Apply (double);
+/// columns still above the tolerance restart from it (p = z), at most 3 times (`restarts`).
 CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWorkspace& work, const CgOptions& options);
 
 /// Column sums of a .* b in fixed-size row blocks reduced in index order (bit-reproducible for

@@ -31,23 +31,21 @@ inline std::string MemTotal() {
     return line.substr(line.find(':') + 1);
 }
 
-/// CPU seconds used by all threads of this process so far (user + system).
-inline double ProcessCpuSeconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-/// Minor page faults and system CPU seconds of this process so far (first-touch cost of memory).
-struct FaultCounter {
+/// This process's resource use so far, all threads: CPU seconds (user + system), system seconds
+/// and minor page faults (the first-touch cost of fresh memory).
+struct Usage {
+    double cpu_s = 0.0, system_s = 0.0;
     long faults = 0;
-    double system_s = 0.0;
-    static FaultCounter Now() {
+    static Usage Now() {
         rusage u{};
         getrusage(RUSAGE_SELF, &u);
-        return {u.ru_minflt, static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec)};
+        const double system = static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+        return {static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec) + system, system, u.ru_minflt};
     }
 };
+
+/// CPU seconds used by all threads of this process so far (user + system).
+inline double ProcessCpuSeconds() { return Usage::Now().cpu_s; }
 
 /// Adds cpu model, core count, memory, kernel and utto version to the JSON context.
 inline void DescribeMachine() {

@@ -97,12 +97,11 @@ void BM_Refine(benchmark::State& state) {
     double cpu = 0.0, sys = 0.0;
     long faults = 0;
     for (auto _ : state) {
-        const double c0 = utto::bench::ProcessCpuSeconds();
-        const auto f0 = utto::bench::FaultCounter::Now();
+        const auto f0 = utto::bench::Usage::Now();
         r = utto::Refine(in, utto::RefineOptions());
         benchmark::DoNotOptimize(r.probs.data());
-        const auto f1 = utto::bench::FaultCounter::Now();
-        cpu += utto::bench::ProcessCpuSeconds() - c0;
+        const auto f1 = utto::bench::Usage::Now();
+        cpu += f1.cpu_s - f0.cpu_s;
         sys += f1.system_s - f0.system_s;
         faults += f1.faults - f0.faults;
     }

@@ -192,7 +192,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
 
     s.termination = CgTermination::kMaxIterations;
     int it = 0;
-    bool failed = false;
+    auto failed = [&] { return s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown; };
     for (;;) {
         while (active.any()) {
             if (it >= options.max_iterations) break;
@@ -211,7 +211,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
                     alpha[j] = rz[j] / pq[j];
                 }
             }
-            if (s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown) break;
+            if (failed()) break;
             const Eigen::VectorXd rz_old = rz;
             if (inv) {
                 const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
@@ -237,7 +237,6 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
             for (int64_t j = 0; j < c; ++j) beta[j] = active[j] && rz_old[j] != 0.0 ? rz[j] / rz_old[j] : 0.0;
             update_direction(beta);
         }
-        failed = s.termination == CgTermination::kNonFinite || s.termination == CgTermination::kBreakdown;
         // The recursion says every column has converged (or the iterations ran out): check the true
         // residual in double. Single-precision products can leave the recursive residual slightly
         // optimistic; then CG restarts from the true residual (p = z) for the columns still above.
@@ -245,7 +244,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
         residual_dots();
         rel = relative(rr);
         active = rel.array() > options.relative_tolerance;
-        if (failed || !active.any() || it >= options.max_iterations || s.restarts >= kMaxRestarts) break;
+        if (failed() || !active.any() || it >= options.max_iterations || s.restarts >= kMaxRestarts) break;
         ++s.restarts;
         update_direction(Eigen::VectorXd::Zero(c));
     }

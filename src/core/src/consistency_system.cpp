@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <type_traits>
 #include <vector>
 
@@ -31,39 +32,29 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
     std::vector<int32_t> tmp_col(static_cast<size_t>(slot.back()));
     std::vector<float> tmp_val(tmp_col.size());
     std::vector<int64_t> len(static_cast<size_t>(n), 0);
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& rg) {
-        std::vector<std::pair<int32_t, double>> entries;  // (column, lambda S), sorted by column
-        for (int64_t i = rg.begin(); i != rg.end(); ++i) {
-            const auto v = static_cast<size_t>(i);
-            entries.clear();
-            const int64_t ge = use_g ? geo.row_ptr[v + 1] : 0, se = use_s ? sem.row_ptr[v + 1] : 0;
-            int64_t a = use_g ? geo.row_ptr[v] : 0, b = use_s ? sem.row_ptr[v] : 0;
-            auto geo_entry = [&](int64_t e) { return std::pair<int32_t, double>(geo.col[static_cast<size_t>(e)], lambda_g * geo.weight[static_cast<size_t>(e)]); };
-            auto sem_entry = [&](int64_t e) { return std::pair<int32_t, double>(sem.col[static_cast<size_t>(e)], lambda_s * sem.weight[static_cast<size_t>(e)]); };
-            while (a < ge || b < se) {  // both rows are sorted: merge them
-                const bool take_geo = b >= se || (a < ge && geo.col[static_cast<size_t>(a)] <= sem.col[static_cast<size_t>(b)]);
-                entries.push_back(take_geo ? geo_entry(a++) : sem_entry(b++));
-            }
-            const auto off = static_cast<size_t>(slot[static_cast<size_t>(i)]);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, static_cast<size_t>(n), 2048), [&](const tbb::blocked_range<size_t>& rg) {
+        for (size_t i = rg.begin(); i != rg.end(); ++i) {
+            // Merge the two sorted rows; an edge of both graphs (columns are unique per graph) sums.
+            int64_t a = use_g ? geo.row_ptr[i] : 0, b = use_s ? sem.row_ptr[i] : 0;
+            const int64_t ae = use_g ? geo.row_ptr[i + 1] : 0, be = use_s ? sem.row_ptr[i + 1] : 0;
+            const auto off = static_cast<size_t>(slot[i]);
             int64_t count = 0;
             double sum = 0.0;
-            for (size_t t = 0; t < entries.size();) {
-                const int32_t j = entries[t].first;
+            while (a < ae || b < be) {
+                const int32_t ja = a < ae ? geo.col[static_cast<size_t>(a)] : INT32_MAX;
+                const int32_t jb = b < be ? sem.col[static_cast<size_t>(b)] : INT32_MAX;
+                const int32_t j = std::min(ja, jb);
                 double value = 0.0;
-                if (t + 1 < entries.size() && entries[t + 1].first == j) {
-                    value = entries[t].second + entries[t + 1].second;  // an edge of both graphs (columns are unique per graph)
-                    t += 2;
-                } else {
-                    value = entries[t++].second;
-                }
+                if (ja == j) value += lambda_g * geo.weight[static_cast<size_t>(a++)];
+                if (jb == j) value += lambda_s * sem.weight[static_cast<size_t>(b++)];
                 const auto stored = static_cast<float>(-value);
                 tmp_col[off + static_cast<size_t>(count)] = j;
                 tmp_val[off + static_cast<size_t>(count)] = stored;
                 sum -= static_cast<double>(stored);
                 ++count;
             }
-            len[static_cast<size_t>(i)] = count;
-            diag_[static_cast<size_t>(i)] = weights_[static_cast<size_t>(i)] + sum;
+            len[i] = count;
+            diag_[i] = weights_[i] + sum;
         }
     });
     row_ptr_.assign(static_cast<size_t>(n) + 1, 0);

@@ -30,18 +30,13 @@ void SoftmaxRows(Block&& z) {
     z.array().colwise() /= sum.array();
 }
 
-/// Logits tau * dots / |h| for one block of at most kRows rows; zero-norm rows give zero logits.
-template <typename Dots, typename Norms>
-void ToLogits(Dots&& dots, const Norms& norms) {
-    dots.array().colwise() *= norms.array();
-}
-
-/// The scale of ToLogits: tau / |h| per row, 0 for zero rows.
-template <typename Rows>
-BlockColumn LogitScale(const Rows& h, float tau) {
-    BlockColumn s = h.rowwise().norm();
-    for (Eigen::Index i = 0; i < s.size(); ++i) s[i] = s[i] > 0.0f ? tau / s[i] : 0.0f;
-    return s;
+/// In place: logits tau * dots / |h| for a block of at most kRows rows and its embeddings h;
+/// zero-norm rows give zero logits.
+template <typename Dots, typename Rows>
+void ToLogits(Dots&& dots, const Rows& h, float tau) {
+    BlockColumn scale = h.rowwise().norm();
+    for (Eigen::Index i = 0; i < scale.size(); ++i) scale[i] = scale[i] > 0.0f ? tau / scale[i] : 0.0f;
+    dots.array().colwise() *= scale.array();
 }
 
 float Entropy(const float* p, int64_t c) {
@@ -68,7 +63,7 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
         const auto hb = h.middleRows(r0, rows);
         MatrixXfR z(rows, c);
         detail::RowDots(h.data() + r0 * h.cols(), rows, h.cols(), packed, z.data());
-        ToLogits(z, LogitScale(hb, static_cast<float>(tau)));
+        ToLogits(z, hb, static_cast<float>(tau));
         SoftmaxRows(z);
         out.middleRows(r0, rows) = z;
     });
@@ -116,7 +111,7 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
         detail::RowDots(hp, rows, d, *a.packed, z.data());
         dsum += z;
         hsum += hb;
-        ToLogits(z, LogitScale(hb, tau));
+        ToLogits(z, hb, tau);
         SoftmaxRows(z);
         for (int64_t i = 0; i < rows; ++i) {
             Eigen::Index best = 0;
@@ -130,7 +125,7 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
     hsum *= inv_m;
     dsum *= inv_m;
     pbar *= inv_m;
-    ToLogits(dsum, LogitScale(hsum, tau));  // H-bar . t_c is the mean of the views' dots
+    ToLogits(dsum, hsum, tau);  // H-bar . t_c is the mean of the views' dots
     SoftmaxRows(dsum);
     TtaResult& out = *a.out;
     for (int64_t i = 0; i < rows; ++i) {
@@ -183,51 +178,32 @@ ClassEvidence ZeroEvidence(int64_t c, int64_t d) {
     return e;
 }
 
-}  // namespace
-
-TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options) {
+/// Both entry points: H-bar is written to out.mean_embedding when `keep_mean`, else to per-chunk
+/// scratch; with `evidence`, the class evidence (w_v = (*weight)(rho_v)) is summed over fixed
+/// chunks of blocks combined in a fixed tree, so sums do not depend on the thread count.
+TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+                    const WeightOptions* weight, ClassEvidence* evidence, bool keep_mean) {
     options.Validate();
-    CheckViews(views, prototypes);
-    const int64_t n = views[0].rows, d = views[0].cols;
-    const detail::PackedPrototypes packed(prototypes);
-    TtaResult out = NewResult(n, prototypes.rows());
-    out.mean_embedding.resize(n, d);
-    AdviseHugePages(out.mean_embedding);
-    const Aggregation a{views, &packed, &options, nullptr, &out};
-    tbb::parallel_for(int64_t{0}, (n + kRows - 1) / kRows, [&](int64_t blk) {
-        const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-        AggregateBlock(a, r0, rows, out.mean_embedding.middleRows(r0, rows), nullptr);
-    });
-    return out;
-}
-
-TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
-                                     const WeightOptions& weight, ClassEvidence* evidence) {
-    options.Validate();
-    weight.Validate();
+    if (weight) weight->Validate();
     CheckViews(views, prototypes);
     const int64_t n = views[0].rows, d = views[0].cols, c = prototypes.rows();
     const detail::PackedPrototypes packed(prototypes);
     TtaResult out = NewResult(n, c);
-    if (evidence) {
+    if (keep_mean) {
         out.mean_embedding.resize(n, d);
         AdviseHugePages(out.mean_embedding);
     }
-    const Aggregation a{views, &packed, &options, &weight, &out};
+    const Aggregation a{views, &packed, &options, weight, &out};
     const int64_t blocks = (n + kRows - 1) / kRows;
-    // A fixed split of the blocks into chunks whose evidence is combined in a fixed tree.
     constexpr int64_t kChunkBlocks = 32;
     ClassEvidence total = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
         [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
-            MatrixXfR hsum(evidence ? 0 : kRows, d);  // scratch for H-bar when it is not kept
+            MatrixXfR hsum(keep_mean ? 0 : kRows, d);  // scratch for H-bar when it is not kept
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
                 const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-                if (evidence) {
-                    AggregateBlock(a, r0, rows, out.mean_embedding.middleRows(r0, rows), &acc);
-                } else {
-                    AggregateBlock(a, r0, rows, hsum.topRows(rows), nullptr);
-                }
+                AggregateBlock(a, r0, rows, keep_mean ? out.mean_embedding.middleRows(r0, rows) : hsum.topRows(rows),
+                               evidence ? &acc : nullptr);
             }
             return acc;
         },
@@ -242,6 +218,17 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
         tbb::simple_partitioner());
     if (evidence) *evidence = std::move(total);
     return out;
+}
+
+}  // namespace
+
+TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options) {
+    return Aggregate(views, prototypes, options, nullptr, nullptr, true);
+}
+
+TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+                                     const WeightOptions& weight, ClassEvidence* evidence) {
+    return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr);
 }
 
 }  // namespace utto

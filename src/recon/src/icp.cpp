@@ -68,7 +68,6 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     // Compare as floats first: a huge or NaN projection must not reach the cast.
                     if (!(uf >= 0) || !(vf >= 0) || !(uf < static_cast<float>(w)) || !(vf < static_cast<float>(h))) continue;
                     const int u = static_cast<int>(uf), v = static_cast<int>(vf);
-                    if (u >= w || v >= h) continue;
                     const size_t j = static_cast<size_t>(v) * w + u;
                     if (!model.Valid(j)) continue;
                     const Eigen::Vector3f& mv = model.vertices[j];

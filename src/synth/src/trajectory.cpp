@@ -7,7 +7,6 @@
 #include <memory>
 #include <numbers>
 #include <string>
-#include <unordered_set>
 
 #include "utto/core/error.hpp"
 #include "utto/synth/depth_renderer.hpp"
@@ -24,8 +23,6 @@ constexpr double kGoodMotion = 0.02;  ///< likewise for a translation along the 
 constexpr double kRoundFraction = 0.9;  ///< share of the walk round the frames cover
 constexpr double kRampSeconds = 2.0;  ///< the scan starts from rest and reaches walking speed
 constexpr double kCoverCell = 0.1;    ///< cell size (m) of the view planner's coverage count
-constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
-constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability per knot
 
 int64_t CellKey(const Eigen::Vector3d& p, double cell) {
     const auto c = [cell](double x) { return static_cast<int64_t>(std::floor(x / cell)) + (int64_t{1} << 20); };
@@ -378,10 +375,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     // The view offset over time: every ~1 s x slow a knot takes one of the candidates (at most
     // one step in yaw and in pitch from the last knot's), then interpolated. An operator keeps
     // the sensor on structure that pins the motion down and points it at what is not scanned
-    // yet: a backward dynamic programme gives each candidate the best saturated observability
-    // it can still reach, and a forward pass picks, among the reachable candidates within
-    // kObsSlack of the best reachable observability, the one with the largest such value plus
-    // kCoverWeight x its share of 10 cm cells seen for the first time.
+    // yet (detail::PlanKnots: observability to go, plus new 10 cm cells seen).
     const int frames = o.frames;
     const int knot = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
     std::vector<int> knots;
@@ -391,7 +385,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     if (plan) {
         const size_t nk = knots.size();
         const size_t nc = static_cast<size_t>(n_cand);
-        std::vector<double> obs(nk * nc, 0.0), togo(nk * nc, 0.0);
+        std::vector<double> obs(nk * nc, 0.0);
         std::vector<std::vector<int64_t>> cells(nk * nc);
         std::vector<Eigen::Vector3d> pts;
         for (size_t k = 0; k < nk; ++k) {
@@ -406,60 +400,10 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
                 c.erase(std::unique(c.begin(), c.end()), c.end());
             }
         }
-        auto reachable = [&](size_t i, size_t j, double* penalty) {
-            const int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
-            const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
-            *penalty = 0.02 * (dy + dp);
-            return dy <= 1 && dp <= 1;
-        };
-        for (size_t k = nk; k-- > 0;) {
-            for (size_t j = 0; j < nc; ++j) {
-                double future = 0.0;
-                if (k + 1 < nk) {
-                    future = -1e300;
-                    for (size_t i = 0; i < nc; ++i) {
-                        double pen = 0.0;
-                        if (reachable(j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
-                    }
-                }
-                togo[k * nc + j] = obs[k * nc + j] + future;
-            }
-        }
-        std::unordered_set<int64_t> seen;
-        size_t j = nc / 2;
+        const std::vector<size_t> picks = detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch);
         for (size_t k = 0; k < nk; ++k) {
-            size_t best_gain = 1;
-            std::vector<size_t> gain(nc, 0);
-            for (size_t i = 0; i < nc; ++i) {
-                double pen = 0.0;
-                if (k > 0 && !reachable(j, i, &pen)) continue;
-                for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;
-                best_gain = std::max(best_gain, gain[i]);
-            }
-            // Coverage only chooses among views nearly as trackable as the best reachable one.
-            double best_obs = 0.0;
-            for (size_t i = 0; i < nc; ++i) {
-                double pen = 0.0;
-                if (k == 0 || reachable(j, i, &pen)) best_obs = std::max(best_obs, obs[k * nc + i]);
-            }
-            size_t pick = j;
-            double best = -1e300;
-            for (size_t i = 0; i < nc; ++i) {
-                double pen = 0.0;
-                if (k > 0 && !reachable(j, i, &pen)) continue;
-                if (obs[k * nc + i] < best_obs - kObsSlack) continue;
-                // The first view matters most: it must constrain the start on its own.
-                const double v = togo[k * nc + i] - pen + (k == 0 ? 4.0 * obs[i] : 0.0) +
-                                 kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);
-                if (v > best) {
-                    best = v;
-                    pick = i;
-                }
-            }
-            j = pick;
-            seen.insert(cells[k * nc + j].begin(), cells[k * nc + j].end());
-            knot_offset[k] = offset_of(static_cast<int>(j));
-            knot_pitch[k] = pitch_offset_of(static_cast<int>(j));
+            knot_offset[k] = offset_of(static_cast<int>(picks[k]));
+            knot_pitch[k] = pitch_offset_of(static_cast<int>(picks[k]));
         }
     }
     // Piecewise linear between knots, then Gaussian-smoothed over about two knots (as is the

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <unordered_set>
 
 #include "utto/synth/camera.hpp"
 
@@ -80,6 +82,74 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
     }
     s.motion = var > 0 ? 1.0 / (var * rays) : s.all;
     return s;
+}
+
+namespace {
+constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
+constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability per knot
+constexpr double kStepPenalty = 0.02;  ///< per yaw or pitch step between consecutive knots
+}  // namespace
+
+std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
+                              int n_yaw, int n_pitch) {
+    const auto nc = static_cast<size_t>(n_yaw * n_pitch);
+    // Whether candidate j can follow i, and the cost of the turn.
+    auto reachable = [&](size_t i, size_t j, double* penalty) {
+        const int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
+        const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
+        *penalty = kStepPenalty * (dy + dp);
+        return dy <= 1 && dp <= 1;
+    };
+    std::vector<double> togo(knots * nc, 0.0);
+    for (size_t k = knots; k-- > 0;) {
+        for (size_t j = 0; j < nc; ++j) {
+            double future = 0.0;
+            if (k + 1 < knots) {
+                future = -1e300;
+                for (size_t i = 0; i < nc; ++i) {
+                    double pen = 0.0;
+                    if (reachable(j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
+                }
+            }
+            togo[k * nc + j] = obs[k * nc + j] + future;
+        }
+    }
+    std::vector<size_t> picks(knots);
+    std::unordered_set<int64_t> seen;
+    std::vector<char> allowed(nc);
+    std::vector<double> pen(nc);
+    std::vector<size_t> gain(nc);
+    size_t j = nc / 2;
+    for (size_t k = 0; k < knots; ++k) {
+        size_t best_gain = 1;
+        double best_obs = 0.0;
+        for (size_t i = 0; i < nc; ++i) {
+            pen[i] = 0.0;
+            allowed[i] = k == 0 || reachable(j, i, &pen[i]) ? 1 : 0;
+            gain[i] = 0;
+            if (!allowed[i]) continue;
+            for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;
+            best_gain = std::max(best_gain, gain[i]);
+            best_obs = std::max(best_obs, obs[k * nc + i]);
+        }
+        // Coverage only chooses among views nearly as trackable as the best reachable one.
+        size_t pick = j;
+        double best = -1e300;
+        for (size_t i = 0; i < nc; ++i) {
+            if (!allowed[i] || obs[k * nc + i] < best_obs - kObsSlack) continue;
+            // The first view matters most: it must constrain the start on its own.
+            const double v = togo[k * nc + i] - pen[i] + (k == 0 ? 4.0 * obs[i] : 0.0) +
+                             kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);
+            if (v > best) {
+                best = v;
+                pick = i;
+            }
+        }
+        j = pick;
+        seen.insert(cells[k * nc + j].begin(), cells[k * nc + j].end());
+        picks[k] = j;
+    }
+    return picks;
 }
 
 }  // namespace utto::synth::detail

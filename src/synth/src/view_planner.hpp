@@ -5,6 +5,8 @@
 // ray. A bare wall, a floor with a table top or a wall/floor pair score 0.
 
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "utto/synth/depth_renderer.hpp"
@@ -24,5 +26,15 @@ struct ViewScore {
 ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
                             double max_depth, const Eigen::Vector3d& motion = Eigen::Vector3d::Zero(),
                             std::vector<Eigen::Vector3d>* world_points = nullptr);
+
+/// The view direction of each knot of a scan, among n_yaw x n_pitch candidates (candidate j has
+/// yaw index j / n_pitch and pitch index j % n_pitch; a knot moves at most one step in each from
+/// the last). obs[k * C + j] is candidate j's saturated observability at knot k and cells[k * C + j]
+/// the sorted coverage cells it sees. A backward dynamic programme gives each candidate the best
+/// observability it can still reach; a forward pass takes, among the reachable candidates within
+/// a slack of the best reachable observability, the largest such value plus a weight x its share
+/// of cells seen for the first time. Returns the chosen candidate per knot.
+std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
+                              int n_yaw, int n_pitch);
 
 }  // namespace utto::synth::detail

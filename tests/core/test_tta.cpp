@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"
@@ -150,19 +152,24 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
 TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {
     std::mt19937 rng(3);
     std::normal_distribution<float> g;
-    for (int64_t c : {5, 20, 33}) {  // one partial tile, a full AVX2 tile, two tiles
-        const int64_t rows = 19, d = 70;
-        MatrixXfR h(rows, d), t(c, d);
-        for (int64_t i = 0; i < h.size(); ++i) h.data()[i] = g(rng);
-        for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
-        const Eigen::MatrixXd want = h.cast<double>() * t.cast<double>().transpose();
-        std::vector<int> widths{detail::kClassTile};
-        if (detail::HasAvx512()) widths.push_back(detail::kClassTile512);
-        for (int w : widths) {
-            const detail::PackedPrototypes packed(t, w);
-            MatrixXfR out(rows, c);
-            detail::RowDots(h.data(), rows, d, packed, out.data());
-            EXPECT_LT((out.cast<double>() - want).cwiseAbs().maxCoeff(), 1e-4) << "width " << w << ", C = " << c;
+    // C: one partial tile, a full AVX2 tile, 24/25 around the AVX2 tile, 32/33 around the
+    // AVX-512 one, 200 (many tiles); rows with remainders of the 4- and 8-row steps.
+    for (int64_t c : {1, 5, 20, 24, 25, 32, 33, 200}) {
+        for (const auto& [rows, d] : std::vector<std::pair<int64_t, int64_t>>{{19, 70}, {32, 768}, {5, 300}}) {
+            MatrixXfR h(rows, d + 3), t(c, d);  // h with a leading dimension larger than d
+            for (int64_t i = 0; i < h.size(); ++i) h.data()[i] = g(rng);
+            for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+            const Eigen::MatrixXd want = h.leftCols(d).cast<double>() * t.cast<double>().transpose();
+            std::vector<int> widths{detail::kClassTile};
+            if (detail::HasAvx512()) widths.push_back(detail::kClassTile512);
+            for (int w : widths) {
+                const detail::PackedPrototypes packed(t, w);
+                MatrixXfR out(rows, c);
+                detail::RowDots(h.data(), rows, h.cols(), packed, out.data());
+                const double tol = 1e-5 * std::sqrt(static_cast<double>(d)) * 10;
+                EXPECT_LT((out.cast<double>() - want).cwiseAbs().maxCoeff(), tol)
+                    << "width " << w << ", C = " << c << ", rows = " << rows << ", d = " << d;
+            }
         }
     }
 }

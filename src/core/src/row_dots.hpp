@@ -47,8 +47,10 @@ private:
     std::vector<float> data_;
 };
 
-/// The AVX-512 kernel (row_dots_avx512.cpp): out = H T^T for tiles of width 32.
-void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out);
+/// The AVX-512 kernel (row_dots_avx512.cpp): out = H T^T for tiles of width 32; meanwhile it
+/// prefetches the `prefetch_bytes` at `prefetch`, one cache line per step over d.
+void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out, const void* prefetch,
+                   int64_t prefetch_bytes);
 
 #if defined(__AVX2__) && defined(__FMA__)
 /// AVX2 + FMA: R rows x 24 classes held in 3R registers for the whole pass over d.
@@ -112,10 +114,13 @@ inline void RowDotsTiled(const float* h, int64_t rows, int64_t ld, const PackedP
     }
 }
 
-/// out (rows x C, row-major, leading dimension C) = H[rows x d] (leading dimension ld) T^T.
-inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out) {
+/// out (rows x C, row-major, leading dimension C) = H[rows x d] (leading dimension ld) T^T. The
+/// AVX-512 kernel also prefetches [prefetch, prefetch + prefetch_bytes): the rows the caller
+/// needs next (the next view's block, which no hardware prefetcher can guess).
+inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out,
+                    const void* prefetch = nullptr, int64_t prefetch_bytes = 0) {
     if (t.width() == kClassTile512) {
-        RowDotsAvx512(h, rows, ld, t, out);
+        RowDotsAvx512(h, rows, ld, t, out, prefetch, prefetch_bytes);
         return;
     }
     RowDotsTiled<kClassTile, 4>(h, rows, ld, t, out, [&](auto r, const float* hr, const float* tile, auto& acc) {

@@ -108,7 +108,11 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
     for (int64_t v = 0; v < m; ++v) {
         const float* hp = a.views[static_cast<size_t>(v)].data + r0 * d;
         const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
-        detail::RowDots(hp, rows, d, *a.packed, z.data());
+        // Meanwhile fetch the next view's rows; after the last view, the next block's of view 0.
+        const int64_t next_r0 = v + 1 < m ? r0 : r0 + rows;
+        const int64_t next_rows = std::clamp<int64_t>(a.views[0].rows - next_r0, 0, rows);
+        const float* next = a.views[static_cast<size_t>(v + 1 < m ? v + 1 : 0)].data + next_r0 * d;
+        detail::RowDots(hp, rows, d, *a.packed, z.data(), next, next_rows * d * static_cast<int64_t>(sizeof(float)));
         dsum += z;
         hsum += hb;
         ToLogits(z, hb, tau);

@@ -73,7 +73,11 @@ ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const Sp
 }
 
 namespace {
-constexpr int kPrefetch = 12;  // entries ahead whose x rows are prefetched (graph neighbours are scattered)
+// Entries ahead whose x rows are prefetched: graph neighbours are scattered, and on the 2-core VM
+// of bench/results a random miss beyond the 1 MB L2 costs 115-160 ns (no usable L3) against ~2.5 ns
+// of work per entry. BlockCg at 150k (BM_Solve median): distance 12 0.31 s, 32 0.25 s, 64 0.23 s,
+// 96 0.21 s, 160 0.21-0.22 s.
+constexpr int kPrefetch = 96;
 
 /// y_i = d_i x_i + sum_e v_e x_{col_e} for rows [r0, r1), and dots += x_i .* y_i. The off-diagonal
 /// sum is accumulated in T (single precision for a single-precision x: a quarter faster, and BlockCg

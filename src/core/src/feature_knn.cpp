@@ -7,6 +7,7 @@
 
 #include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <random>
 #include <utility>
 
@@ -86,10 +87,6 @@ void RankCandidates(const MatrixXfR& x, int64_t i, const std::vector<int32_t>& c
     stamp[static_cast<size_t>(i)] = tag;
     const int64_t e = x.cols();
     const float* xi = x.data() + i * e;
-    for (int32_t j : cand) {  // candidate rows are scattered: request them all before using any
-        const float* xj = x.data() + static_cast<int64_t>(j) * e;
-        for (int64_t t = 0; t < e; t += 16) __builtin_prefetch(xj + t);
-    }
     for (int32_t j : cand) {
         if (stamp[static_cast<size_t>(j)] == tag) continue;
         stamp[static_cast<size_t>(j)] = tag;
@@ -132,41 +129,74 @@ KnnLists KnnInCurveOrder(const MatrixXfR& x, const MatrixXfR& search, int k, int
     std::vector<std::vector<int32_t>> order(kOrders), rank(kOrders);
     for (int r = 1; r < kOrders; ++r) CurveOrder(Transformed(search, r), &order[static_cast<size_t>(r)], &rank[static_cast<size_t>(r)]);
     tbb::enumerable_thread_specific<std::vector<uint32_t>> stamps([m] { return std::vector<uint32_t>(static_cast<size_t>(m), 0u); });
-    // Ranks, for every row i, the candidates gather(i, cand) lists.
-    auto rank_all = [&](auto&& gather) {
+    // Ranks, for every row i, the candidates gather(i, cand) lists. Random reads beyond L2 cost
+    // 115-160 ns on the VM of bench/results, so the loop is software-pipelined: touch(i) requests
+    // what gather(i) reads kTouchAhead rows ahead, and the candidates' rows (and their stamps)
+    // are requested kRowsAhead rows before they are ranked.
+    constexpr int64_t kRowsAhead = 2, kTouchAhead = 4;
+    auto rank_all = [&](auto&& gather, auto&& touch) {
         tbb::parallel_for(tbb::blocked_range<int64_t>(0, m, 512), [&](const tbb::blocked_range<int64_t>& rg) {
-            std::vector<int32_t> cand;
+            std::array<std::vector<int32_t>, kRowsAhead + 1> ring;
             std::vector<std::pair<float, int32_t>> scored;
             std::vector<uint32_t>& stamp = stamps.local();
-            for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+            const int64_t e = x.cols();
+            auto prepare = [&](int64_t i) {
+                if (i >= rg.end()) return;
+                if (i + kTouchAhead - kRowsAhead < rg.end()) touch(i + kTouchAhead - kRowsAhead);
+                std::vector<int32_t>& cand = ring[static_cast<size_t>(i % (kRowsAhead + 1))];
                 cand.clear();
                 gather(i, cand);
-                RankCandidates(x, i, cand, k, stamp, scored, &out);
+                for (int32_t j : cand) {
+                    const float* xj = x.data() + static_cast<int64_t>(j) * e;
+                    for (int64_t t = 0; t < e; t += 16) __builtin_prefetch(xj + t);
+                    __builtin_prefetch(stamp.data() + j, 1);
+                }
+            };
+            for (int64_t i = rg.begin(); i < std::min(rg.end(), rg.begin() + kTouchAhead - kRowsAhead); ++i) touch(i);
+            for (int64_t i = rg.begin(); i < rg.begin() + kRowsAhead; ++i) prepare(i);
+            for (int64_t i = rg.begin(); i != rg.end(); ++i) {
+                prepare(i + kRowsAhead);
+                RankCandidates(x, i, ring[static_cast<size_t>(i % (kRowsAhead + 1))], k, stamp, scored, &out);
             }
         });
     };
-    rank_all([&](int64_t i, std::vector<int32_t>& cand) {
-        for (int64_t t = std::max<int64_t>(0, i - window); t <= std::min<int64_t>(m - 1, i + window); ++t) cand.push_back(static_cast<int32_t>(t));
-        for (int r = 1; r < kOrders; ++r) {
-            const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
-            const int64_t a = std::max<int64_t>(0, pos - window), b = std::min<int64_t>(m - 1, pos + window);
-            for (int64_t t = a; t <= b; ++t) cand.push_back(order[static_cast<size_t>(r)][static_cast<size_t>(t)]);
-        }
-    });
+    rank_all(
+        [&](int64_t i, std::vector<int32_t>& cand) {
+            for (int64_t t = std::max<int64_t>(0, i - window); t <= std::min<int64_t>(m - 1, i + window); ++t) cand.push_back(static_cast<int32_t>(t));
+            for (int r = 1; r < kOrders; ++r) {
+                const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
+                const int64_t a = std::max<int64_t>(0, pos - window), b = std::min<int64_t>(m - 1, pos + window);
+                for (int64_t t = a; t <= b; ++t) cand.push_back(order[static_cast<size_t>(r)][static_cast<size_t>(t)]);
+            }
+        },
+        [&](int64_t i) {
+            for (int r = 1; r < kOrders; ++r) {
+                const int64_t pos = std::max<int64_t>(0, rank[static_cast<size_t>(r)][static_cast<size_t>(i)] - window);
+                for (int64_t t = pos; t <= std::min<int64_t>(m - 1, pos + 2 * window); t += 16) __builtin_prefetch(order[static_cast<size_t>(r)].data() + t);
+            }
+        });
     // Stamps are tagged by query row, so round 2 must start from clean arrays.
     for (auto& st : stamps) std::fill(st.begin(), st.end(), 0u);
     const KnnLists first = out;
-    rank_all([&](int64_t i, std::vector<int32_t>& cand) {
-        for (int a = 0; a < (k + 1) / 2; ++a) {  // the lists of the closer half of the neighbours
-            const int32_t j = first.index[static_cast<size_t>(i) * static_cast<size_t>(k) + static_cast<size_t>(a)];
-            if (j < 0) continue;
-            cand.push_back(j);
-            for (int b = 0; b < k; ++b) {
-                const int32_t jj = first.index[static_cast<size_t>(j) * static_cast<size_t>(k) + static_cast<size_t>(b)];
-                if (jj >= 0) cand.push_back(jj);
+    const auto ku = static_cast<size_t>(k);
+    rank_all(
+        [&](int64_t i, std::vector<int32_t>& cand) {
+            for (int a = 0; a < (k + 1) / 2; ++a) {  // the lists of the closer half of the neighbours
+                const int32_t j = first.index[static_cast<size_t>(i) * ku + static_cast<size_t>(a)];
+                if (j < 0) continue;
+                cand.push_back(j);
+                for (int b = 0; b < k; ++b) {
+                    const int32_t jj = first.index[static_cast<size_t>(j) * ku + static_cast<size_t>(b)];
+                    if (jj >= 0) cand.push_back(jj);
+                }
             }
-        }
-    });
+        },
+        [&](int64_t i) {
+            for (int a = 0; a < (k + 1) / 2; ++a) {
+                const int32_t j = first.index[static_cast<size_t>(i) * ku + static_cast<size_t>(a)];
+                if (j >= 0) __builtin_prefetch(first.index.data() + static_cast<size_t>(j) * ku);
+            }
+        });
     return out;
 }
 

@@ -35,11 +35,6 @@ struct Grid {
         }
         return key_value;
     }
-    /// Index of the cell with this key, or -1.
-    [[nodiscard]] int64_t Find(uint64_t k) const {
-        const auto it = std::lower_bound(key.begin(), key.end(), k);
-        return it != key.end() && *it == k ? it - key.begin() : -1;
-    }
 };
 
 /// The cell size: a high quantile of the sampled queries' k-th neighbour distance, so that most
@@ -101,26 +96,41 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
     std::array<std::vector<float>, D> coord;  // candidates' coordinates, one array per axis
     std::vector<float> d2;
     std::vector<std::pair<float, int32_t>> near;
-    constexpr int kBlock = D == 2 ? 9 : D == 3 ? 27 : 81;
+    // The block of 3^D cells around a cell is 3^(D-1) runs of up to three cells adjacent along axis
+    // 0 (the lowest key bits), in key order. Cells come in key order, so each run's first key only
+    // grows from cell to cell: a cursor per run finds it by a short forward scan instead of a
+    // binary search per block cell (the candidates and their order are the same).
+    constexpr int kRuns = D == 2 ? 3 : D == 3 ? 9 : 27;
+    std::array<int64_t, kRuns> cursor;
+    cursor.fill(-1);
+    const auto cells = static_cast<int64_t>(g.key.size());
     for (int64_t c = c0; c < c1; ++c) {
         std::array<int64_t, D> at{};
         for (int d = 0; d < D; ++d) at[static_cast<size_t>(d)] = static_cast<int64_t>((g.key[static_cast<size_t>(c)] >> (kKeyBits * d)) & kKeyMask);
         cand.clear();
         for (auto& v : coord) v.clear();
-        for (int b = 0; b < kBlock; ++b) {
-            uint64_t nk = 0;
+        const auto x0 = static_cast<uint64_t>(std::max<int64_t>(at[0] - 1, 0)), x1 = static_cast<uint64_t>(std::min(at[0] + 1, g.extent[0] - 1));
+        for (int run = 0; run < kRuns; ++run) {
+            uint64_t high = 0;
             bool inside = true;
-            for (int d = 0, rest = b; d < D; ++d, rest /= 3) {
+            for (int d = 1, rest = run; d < D; ++d, rest /= 3) {
                 const int64_t v = at[static_cast<size_t>(d)] + rest % 3 - 1;
                 inside = inside && v >= 0 && v < g.extent[static_cast<size_t>(d)];
-                nk |= static_cast<uint64_t>(std::max<int64_t>(v, 0)) << (kKeyBits * d);
+                high |= static_cast<uint64_t>(std::max<int64_t>(v, 0)) << (kKeyBits * d);
             }
-            const int64_t nc = inside ? g.Find(nk) : -1;
-            if (nc < 0) continue;
-            for (int64_t s = g.start[static_cast<size_t>(nc)]; s < g.start[static_cast<size_t>(nc) + 1]; ++s) {
-                const int32_t j = g.sorted[static_cast<size_t>(s)];
-                cand.push_back(j);
-                for (int d = 0; d < D; ++d) coord[static_cast<size_t>(d)].push_back(points[static_cast<int64_t>(j) * D + d]);
+            if (!inside) continue;
+            const uint64_t lo = high | x0, hi = high | x1;
+            int64_t& cur = cursor[static_cast<size_t>(run)];
+            if (cur < 0 || (cur + 16 < cells && g.key[static_cast<size_t>(cur) + 16] < lo)) {
+                cur = std::lower_bound(g.key.begin() + std::max<int64_t>(cur, 0), g.key.end(), lo) - g.key.begin();
+            }
+            while (cur < cells && g.key[static_cast<size_t>(cur)] < lo) ++cur;
+            for (int64_t nc = cur; nc < cells && g.key[static_cast<size_t>(nc)] <= hi; ++nc) {
+                for (int64_t s = g.start[static_cast<size_t>(nc)]; s < g.start[static_cast<size_t>(nc) + 1]; ++s) {
+                    const int32_t j = g.sorted[static_cast<size_t>(s)];
+                    cand.push_back(j);
+                    for (int d = 0; d < D; ++d) coord[static_cast<size_t>(d)].push_back(points[static_cast<int64_t>(j) * D + d]);
+                }
             }
         }
         const size_t m = cand.size();

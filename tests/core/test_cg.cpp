@@ -147,9 +147,10 @@ public:
     void Precondition(const MatrixXdR& r, MatrixXdR& z) const override { z = inv_.asDiagonal() * r; }
     [[nodiscard]] const double* InverseDiagonal() const override { return inv_.data(); }
     [[nodiscard]] bool HasSingleApply() const override { return true; }
-    void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override {
-        y = perturbed_ * x.cast<double>();
-        dots = ColumnDots(x.cast<double>(), y);
+    void ApplyDotSingle(const MatrixXfR& x, MatrixXfR& y, Eigen::VectorXd& dots) const override {
+        const MatrixXdR yd = perturbed_ * x.cast<double>();
+        dots = ColumnDots(x.cast<double>(), yd);
+        y = yd.cast<float>();
     }
 
 private:

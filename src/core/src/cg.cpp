@@ -55,7 +55,7 @@ void CgWorkspace::Resize(int64_t rows, int64_t cols) {
     }
 }
 
-void BlockOperator::ApplyDotSingle(const MatrixXfR& /*x*/, MatrixXdR& /*y*/, Eigen::VectorXd& /*dots*/) const {
+void BlockOperator::ApplyDotSingle(const MatrixXfR& /*x*/, MatrixXfR& /*y*/, Eigen::VectorXd& /*dots*/) const {
     throw Error("BlockOperator::ApplyDotSingle is not implemented by this operator");
 }
 
@@ -73,9 +73,9 @@ Eigen::VectorXd ReduceBlocks(const MatrixXdR& partial) {
 }
 
 /// Jacobi path, one pass: x += alpha p, r -= alpha q; returns [r.r, r.(D^-1 r)] per column.
-template <typename P>
+template <typename P, typename Q>
 Eigen::VectorXd UpdateAndDots(const double* inv, const Eigen::VectorXd& alpha, MatrixXdR& x, MatrixXdR& r,
-                              const P& p, const MatrixXdR& q) {
+                              const P& p, const Q& q) {
     const int64_t n = x.rows(), c = x.cols();
     MatrixXdR partial = MatrixXdR::Zero(NumBlocks(n), 2 * c);
     ForRowBlocks(n, [&](int64_t r0, int64_t r1) {
@@ -84,11 +84,11 @@ Eigen::VectorXd UpdateAndDots(const double* inv, const Eigen::VectorXd& alpha, M
             double* xi = x.row(i).data();
             double* ri = r.row(i).data();
             const auto* pi = p.row(i).data();
-            const double* qi = q.row(i).data();
+            const auto* qi = q.row(i).data();
             const double di = inv[i];
             for (int64_t k = 0; k < c; ++k) {
                 xi[k] += alpha[k] * static_cast<double>(pi[k]);
-                ri[k] -= alpha[k] * qi[k];
+                ri[k] -= alpha[k] * static_cast<double>(qi[k]);
                 const double rr = ri[k] * ri[k];
                 acc[k] += rr;
                 acc[c + k] += rr * di;
@@ -137,6 +137,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     const bool single = inv && a.HasSingleApply();  // search direction in single precision
     if (!inv && (w.z.rows() != n || w.z.cols() != c)) w.z.resize(n, c);
     if (single && (w.p_single.rows() != n || w.p_single.cols() != c)) w.p_single.resize(n, c);
+    if (single && (w.q_single.rows() != n || w.q_single.cols() != c)) w.q_single.resize(n, c);
     if (!single && (w.p.rows() != n || w.p.cols() != c)) w.p.resize(n, c);
     CgSummary s;
     s.columns = static_cast<int>(c);
@@ -197,7 +198,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
         while (active.any()) {
             if (it >= options.max_iterations) break;
             ++it;
-            if (single) a.ApplyDotSingle(w.p_single, w.q, pq); else a.ApplyDot(w.p, w.q, pq);
+            if (single) a.ApplyDotSingle(w.p_single, w.q_single, pq); else a.ApplyDot(w.p, w.q, pq);
             for (int64_t j = 0; j < c; ++j) {
                 alpha[j] = 0.0;
                 if (!active[j]) continue;
@@ -214,7 +215,7 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
             if (failed()) break;
             const Eigen::VectorXd rz_old = rz;
             if (inv) {
-                const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
+                const Eigen::VectorXd both = single ? UpdateAndDots(inv, alpha, x, w.r, w.p_single, w.q_single) : UpdateAndDots(inv, alpha, x, w.r, w.p, w.q);
                 rr = both.head(c);
                 rz = both.tail(c);
                 if (it % options.residual_refresh == 0) {

@@ -83,9 +83,9 @@ constexpr int kPrefetch = 96;
 /// sum is accumulated in T (single precision for a single-precision x: a quarter faster, and BlockCg
 /// checks the true residual in double before it stops); the diagonal term is double. With the
 /// column count C known at compile time the row accumulator stays in registers.
-template <int C, typename T>
+template <int C, typename T, typename Y>
 void MultiplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag, const int64_t* row_ptr, const int32_t* col,
-                  const float* val, int64_t nnz, const T* x, double* y, double* dots) {
+                  const float* val, int64_t nnz, const T* x, Y* y, double* dots) {
     const int64_t c = C > 0 ? C : c_runtime;
     std::vector<T> heap_acc(C > 0 ? 0 : static_cast<size_t>(c));
     for (int64_t i = r0; i < r1; ++i) {
@@ -100,16 +100,17 @@ void MultiplyRows(int64_t r0, int64_t r1, int64_t c_runtime, const double* diag,
             const T* xj = x + static_cast<int64_t>(col[e]) * c;
             for (int64_t k = 0; k < c; ++k) acc[k] += v * xj[k];
         }
-        for (int64_t k = 0; k < c; ++k) y[i * c + k] = diag[i] * static_cast<double>(xi[k]) + static_cast<double>(acc[k]);
-        if (dots) {
-            for (int64_t k = 0; k < c; ++k) dots[k] += static_cast<double>(xi[k]) * y[i * c + k];
+        for (int64_t k = 0; k < c; ++k) {
+            const double yk = diag[i] * static_cast<double>(xi[k]) + static_cast<double>(acc[k]);
+            y[i * c + k] = static_cast<Y>(yk);
+            if (dots) dots[k] += static_cast<double>(xi[k]) * yk;
         }
     }
 }
 }  // namespace
 
-template <typename T>
-void ConsistencySystem::Multiply(const T* x, int64_t c, MatrixXdR& y, double* dots) const {
+template <typename T, typename Y>
+void ConsistencySystem::Multiply(const T* x, int64_t c, Y& y, double* dots) const {
     const int64_t n = Rows();
     const auto nnz = static_cast<int64_t>(col_.size());
     const int64_t blocks = (n + kCgRowBlock - 1) / kCgRowBlock;
@@ -119,8 +120,8 @@ void ConsistencySystem::Multiply(const T* x, int64_t c, MatrixXdR& y, double* do
         const int64_t r0 = blk * kCgRowBlock, r1 = std::min(n, r0 + kCgRowBlock);
         double* acc = dots ? partial.row(blk).data() : nullptr;
         const auto run = [&](auto width) {
-            MultiplyRows<decltype(width)::value, T>(r0, r1, c, diag_.data(), row_ptr_.data(), col_.data(), val_.data(), nnz, x,
-                                                    y.data(), acc);
+            MultiplyRows<decltype(width)::value, T, typename Y::Scalar>(r0, r1, c, diag_.data(), row_ptr_.data(), col_.data(),
+                                                                        val_.data(), nnz, x, y.data(), acc);
         };
         switch (c) {  // common label-set sizes get a register-resident row accumulator
             case 20: run(std::integral_constant<int, 20>{}); break;
@@ -144,7 +145,7 @@ void ConsistencySystem::ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::Vector
     Multiply(x.data(), x.cols(), y, dots.data());
 }
 
-void ConsistencySystem::ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const {
+void ConsistencySystem::ApplyDotSingle(const MatrixXfR& x, MatrixXfR& y, Eigen::VectorXd& dots) const {
     dots.resize(x.cols());
     Multiply(x.data(), x.cols(), y, dots.data());
 }

@@ -24,12 +24,14 @@ public:
     /// preconditioner into its vector updates instead of calling Precondition.
     [[nodiscard]] virtual const double* InverseDiagonal() const { return nullptr; }
     /// True when ApplyDotSingle is implemented: with a Jacobi preconditioner BlockCg then keeps its
-    /// search direction in single precision (half the memory traffic of the matrix product; the
-    /// iterate and the residual stay double). The operator may compute that product in lower
-    /// precision: BlockCg confirms convergence on the true residual in double (see BlockCg).
+    /// search direction p and the product A p in single precision (half the memory traffic of the
+    /// matrix product and of the vectors it touches; the iterate and the residual stay double).
+    /// The operator may compute that product in lower precision: BlockCg confirms convergence on
+    /// the true residual in double (see BlockCg).
     [[nodiscard]] virtual bool HasSingleApply() const { return false; }
-    /// ApplyDot for a single-precision x.
-    virtual void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const;
+    /// ApplyDot in single precision: y = A x rounded to float; dots = x . (A x) in double, from
+    /// the product before rounding.
+    virtual void ApplyDotSingle(const MatrixXfR& x, MatrixXfR& y, Eigen::VectorXd& dots) const;
 };
 
 /// Rows per block of every reduction over rows (ColumnDots, ApplyDot): fixed, so sums do not
@@ -64,6 +66,7 @@ struct CgSummary {
 struct CgWorkspace {
     MatrixXdR r, z, p, q;
     MatrixXfR p_single;  ///< the search direction on the single-precision path (p then stays empty)
+    MatrixXfR q_single;  ///< A p on the single-precision path
     void Resize(int64_t rows, int64_t cols);
 };
 

@@ -26,7 +26,7 @@ public:
     void ApplyDot(const MatrixXdR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override;
     [[nodiscard]] const double* InverseDiagonal() const override { return inv_diag_.data(); }
     [[nodiscard]] bool HasSingleApply() const override { return true; }
-    void ApplyDotSingle(const MatrixXfR& x, MatrixXdR& y, Eigen::VectorXd& dots) const override;
+    void ApplyDotSingle(const MatrixXfR& x, MatrixXfR& y, Eigen::VectorXd& dots) const override;
 
     /// The right-hand side W Y~.
     [[nodiscard]] MatrixXdR RightHandSide(const MatrixXfR& y) const;
@@ -35,8 +35,8 @@ public:
     [[nodiscard]] int64_t NonZeros() const { return static_cast<int64_t>(col_.size() + diag_.size()); }
 
 private:
-    template <typename T>
-    void Multiply(const T* x, int64_t cols, MatrixXdR& y, double* dots) const;
+    template <typename T, typename Y>
+    void Multiply(const T* x, int64_t cols, Y& y, double* dots) const;
 
     std::vector<double> diag_, inv_diag_;
     std::vector<double> weights_;

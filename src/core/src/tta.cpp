@@ -5,6 +5,8 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,6 +47,19 @@ float Entropy(const float* p, int64_t c) {
         if (p[k] > 0.0f) h -= static_cast<double>(p[k]) * std::log(static_cast<double>(p[k]));
     }
     return static_cast<float>(h);
+}
+
+/// dst = src for `count` floats with non-temporal stores where dst is 32-byte aligned: H-bar is
+/// written once and read back only after the whole pass, so the stores need not fetch the lines
+/// first (a read of 460 MB at 150k x 768) nor evict the views' blocks from the caches.
+void StreamCopy(const float* src, float* dst, int64_t count) {
+    int64_t i = 0;
+    while (i < count && (reinterpret_cast<uintptr_t>(dst + i) & 31u) != 0) {
+        dst[i] = src[i];
+        ++i;
+    }
+    for (; i + 8 <= count; i += 8) _mm256_stream_ps(dst + i, _mm256_loadu_ps(src + i));
+    for (; i < count; ++i) dst[i] = src[i];
 }
 
 }  // namespace
@@ -203,12 +218,13 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
     ClassEvidence total = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
         [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
-            MatrixXfR hsum(keep_mean ? 0 : kRows, d);  // scratch for H-bar when it is not kept
+            MatrixXfR hsum(kRows, d);  // H-bar of a block, streamed to out.mean_embedding when kept
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
                 const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-                AggregateBlock(a, r0, rows, keep_mean ? out.mean_embedding.middleRows(r0, rows) : hsum.topRows(rows),
-                               evidence ? &acc : nullptr);
+                AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
+                if (keep_mean) StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
             }
+            _mm_sfence();  // the streamed stores are visible before the pass is joined
             return acc;
         },
         [](ClassEvidence x, const ClassEvidence& y) {

@@ -19,3 +19,7 @@ utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
 utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_pipelines)
 utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_synth)
+# Session-4 tracking diagnosis harness (not a benchmark, not shipped): README "session 4".
+add_executable(diag_tracking diag_tracking.cpp)
+target_link_libraries(diag_tracking PRIVATE utto_recon utto_synth TBB::tbb)
+utto_configure_target(diag_tracking)

@@ -74,6 +74,9 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
+    cmd->add_option("--tracking-width", c.tracker.max_tracking_width,
+                    "Track on the first pyramid level at most this many pixels wide")
+        ->capture_default_str();
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

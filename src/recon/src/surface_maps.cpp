@@ -14,14 +14,24 @@ DepthImage DownsampleDepth(const DepthImage& depth, float max_diff) {
     out.depth.assign(static_cast<size_t>(out.width) * out.height, 0.0f);
     tbb::parallel_for(0, out.height, [&](int y) {
         for (int x = 0; x < out.width; ++x) {
-            float ref = 0, sum = 0;
-            int n = 0;
+            // The reference is the block's lower median, not its first pixel: a first-pixel
+            // reference hands a depth edge's block to the surface in its top-left corner, which
+            // shifts every silhouette by half a fine pixel right and down (a tracking bias).
+            float vals[4];
+            int m = 0;
             for (int c = 0; c < 4; ++c) {
-                const float d = depth.At(2 * x + (c & 1), 2 * y + (c >> 1));
-                if (d <= 0) continue;
-                if (n == 0) ref = d;
-                if (std::abs(d - ref) > max_diff) continue;
-                sum += d;
+                float d = depth.At(2 * x + (c & 1), 2 * y + (c >> 1));
+                if (!(d > 0)) continue;
+                int p = m++;  // insertion sort of at most four values
+                for (; p > 0 && vals[p - 1] > d; --p) vals[p] = vals[p - 1];
+                vals[p] = d;
+            }
+            const float ref = m > 0 ? vals[(m - 1) / 2] : 0.0f;
+            float sum = 0;
+            int n = 0;
+            for (int c = 0; c < m; ++c) {
+                if (std::abs(vals[c] - ref) > max_diff) continue;
+                sum += vals[c];
                 ++n;
             }
             out.depth[static_cast<size_t>(y) * out.width + x] = n > 0 ? sum / static_cast<float>(n) : 0.0f;
@@ -117,12 +127,27 @@ SurfaceMap DownsampleSurface(const SurfaceMap& map) {
     tbb::parallel_for(0, out.height, [&](int y) {
         for (int x = 0; x < out.width; ++x) {
             Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
-            Eigen::Vector3f first = Eigen::Vector3f::Zero();
-            int cnt = 0;
+            // The reference is the block's medoid, not its first valid vertex (which would hand
+            // edge blocks to the surface in the top-left corner; see DownsampleDepth).
+            size_t idx[4];
+            int m = 0;
             for (int c = 0; c < 4; ++c) {
                 const size_t i = static_cast<size_t>(2 * y + (c >> 1)) * map.width + 2 * x + (c & 1);
-                if (!map.Valid(i)) continue;
-                if (cnt == 0) first = map.vertices[i];
+                if (map.Valid(i)) idx[m++] = i;
+            }
+            Eigen::Vector3f first = Eigen::Vector3f::Zero();
+            float best = std::numeric_limits<float>::infinity();
+            for (int a = 0; a < m; ++a) {
+                float cost = 0;
+                for (int b = 0; b < m; ++b) cost += (map.vertices[idx[a]] - map.vertices[idx[b]]).squaredNorm();
+                if (cost < best) {
+                    best = cost;
+                    first = map.vertices[idx[a]];
+                }
+            }
+            int cnt = 0;
+            for (int c = 0; c < m; ++c) {
+                const size_t i = idx[c];
                 if ((map.vertices[i] - first).squaredNorm() > 0.03f * 0.03f) continue;
                 v += map.vertices[i];
                 n += map.normals[i];

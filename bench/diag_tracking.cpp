@@ -134,7 +134,9 @@ int main(int argc, char** argv) {
             for (const Eigen::Isometry3d& s : {target, cv, prev_raw}) {
                 recon::IcpSummary sum;
                 const Eigen::Isometry3d out = recon::AlignPointToPlane(frame, own_model, kt, prev_raw, s, tc.icp, sum);
-                own += Err(out, target) + (sum.success ? " " : "F") + " ";
+                char q[48];
+                std::snprintf(q, sizeof q, "[%.2fmm %lld] ", 1000 * sum.rmse, static_cast<long long>(sum.inliers));
+                own += Err(out, target) + (sum.success ? " " : "F") + q;
             }
             own += "| ";
         }

@@ -2,6 +2,7 @@ utto_add_test(test_depth_sequence SOURCES test_depth_sequence.cpp LIBS utto_reco
 utto_add_test(test_sens_file SOURCES test_sens_file.cpp LIBS utto_recon_io)
 utto_add_test(test_tsdf_volume SOURCES test_tsdf_volume.cpp LIBS utto_recon)
 utto_add_test(test_icp SOURCES test_icp.cpp LIBS utto_recon)
+utto_add_test(test_downsample SOURCES test_downsample.cpp LIBS utto_recon)
 utto_add_test(test_trajectory_metrics SOURCES test_trajectory_metrics.cpp LIBS utto_recon)
 utto_add_test(test_surface_metrics SOURCES test_surface_metrics.cpp LIBS utto_recon)
 utto_add_test(test_synth_tracking SOURCES test_synth_tracking.cpp LIBS utto_recon utto_synth)

@@ -2,6 +2,9 @@
 // the first 60 frames of 300-frame scans at 320x240 with sensor noise, against the scene's poses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "utto/recon/dense_tracker.hpp"
 #include "utto/recon/trajectory_metrics.hpp"
 #include "utto/synth/synth.hpp"
@@ -50,3 +53,37 @@ TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
 }
 
 }  // namespace
+
+namespace {
+
+// Largest camera-position error (m) over the first `frames` frames of seed `seed`'s scan, ideal
+// depth at 640x480 (tracked at 320x240), the first pose given.
+double NoiseFreeMaxDrift(uint64_t seed, int frames) {
+    synth::RoomOptions ro;
+    ro.seed = seed;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);
+    const synth::PinholeIntrinsics kc;
+    const synth::DepthRenderer renderer(room.mesh);
+    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    recon::DenseTracker tracker(recon::TrackerConfig{}, k);
+    double worst = 0;
+    for (int f = 0; f < frames; ++f) {
+        const auto& pose = traj.poses[static_cast<size_t>(f)];
+        recon::DepthImage d{kc.width, kc.height, renderer.Render(pose, kc).depth};
+        for (float& z : d.depth) z = z > 5.0f ? 0.0f : std::round(z * 1000.0f) / 1000.0f;  // PNG mm, 5 m
+        const recon::FrameResult r = tracker.Process(d);
+        worst = std::max(worst, ((traj.poses[0] * r.pose).translation() - pose.translation()).norm());
+    }
+    return worst;
+}
+
+}  // namespace
+
+// Seed 4, frames 0-84 (a living room walked sideways past furniture, 4-5 cm between frames):
+// without any noise the tracker drifted 7.3 cm by frame 84 because the 2x2 pyramid blocks were
+// handed to their top-left pixel (silhouettes shifted by half a fine pixel in the tracking image,
+// not in the model). With symmetric downsampling it stays within 2 cm (1.65 cm at frame 84).
+TEST(SynthTracking, NoiseFreeSidewaysStretchDoesNotDrift) {
+    EXPECT_LT(NoiseFreeMaxDrift(4, 85), 0.03);
+}

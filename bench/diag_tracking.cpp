@@ -92,6 +92,9 @@ int main(int argc, char** argv) {
         std::stringstream ss(argv[7]);
         for (std::string t; std::getline(ss, t, ',');) tc.icp.iterations.push_back(std::stoi(t));
     }
+    // Optional ICP overrides for ablations: DIAG_GATE (finest gate, m), DIAG_DEPTH_WEIGHT (m, 0 = off).
+    if (const char* e = std::getenv("DIAG_GATE")) tc.icp.min_distance = std::atof(e);
+    if (const char* e = std::getenv("DIAG_DEPTH_WEIGHT")) tc.icp.depth_weight_reference = std::atof(e);
     synth::TrajectoryOptions to;
     to.frames = argc > 8 ? std::atoi(argv[8]) : 300;
 
@@ -142,6 +145,9 @@ int main(int argc, char** argv) {
         }
         const recon::FrameResult r = tracker.Process(depth);
         const Eigen::Isometry3d est = traj.poses[0] * r.pose;  // the tracker starts at identity
+        const Eigen::Isometry3d jump =
+            recon::Orthonormalised(prev_raw * (prev2_raw.inverse() * prev_raw)).inverse() * r.pose;
+        if (f >= first) std::printf("    jump from prediction %.2f cm\n", 100 * jump.translation().norm());
         {
             recon::DepthImage d = depth;
             for (int l = 0; l < base; ++l) d = recon::DownsampleDepth(d);

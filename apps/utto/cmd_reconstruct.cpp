@@ -74,6 +74,9 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
+    cmd->add_option("--depth-weight", c.tracker.icp.depth_weight_reference,
+                    "ICP residuals of points beyond this depth (m) are down-weighted by (z / it)^-2 (0 = off)")
+        ->capture_default_str();
     cmd->add_option("--tracking-width", c.tracker.max_tracking_width,
                     "Track on the first pyramid level at most this many pixels wide")
         ->capture_default_str();

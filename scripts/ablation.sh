@@ -12,5 +12,5 @@ find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' 
 methods=backbone,segment,utto-w1,utto-eta0,utto-single-template,utto-no-sem,utto-no-geo,utto-m1,utto-m4,utto-m12
 "$utto" --quiet run --dataset synthrooms --root "$out/root" --split val --methods "$methods" \
   --labelsets scannet20 --out "$out/run" --resume
-"$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv"
+"$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv" --json "$out/table.json"
 cat "$out/table.md"

@@ -13,7 +13,7 @@ namespace utto::app {
 void RegisterTable(CLI::App& app, const GlobalOptions& global) {
     struct Options {
         std::vector<std::string> runs;
-        std::string markdown, csv;
+        std::string markdown, csv, json;
         pipelines::TableOptions table;
     };
     auto opt = std::make_shared<Options>();
@@ -25,11 +25,18 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--markdown", opt->markdown, "Write the Markdown table to this file");
     cmd->add_option("--csv", opt->csv, "Write the CSV table to this file");
+    cmd->add_option("--json", opt->json, "Write the run record (inputs, convention, cells with their scenes) to this file");
     cmd->callback([opt, &global]() {
         const pipelines::Table t = pipelines::BuildTable(opt->runs, opt->table);
         const std::string md = pipelines::TableMarkdown(t);
         if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
         if (!opt->csv.empty()) io::WriteTextAtomic(opt->csv, pipelines::TableCsv(t));
+        if (!opt->json.empty()) {
+            std::string command = "utto table";
+            for (const std::string& r : opt->runs) command += " " + r;
+            command += " --convention " + opt->table.convention;
+            io::WriteTextAtomic(opt->json, pipelines::TableJson(t, command));
+        }
         if (!global.quiet) std::cout << md;
     });
 }

@@ -148,6 +148,19 @@ TEST(RunSplit, WritesPerSceneOutputsAndOneConfusionPerSplit) {
         csv.substr(0, csv.find('\n')),
         "method,SynthRooms/scannet20 mIoU,SynthRooms/scannet20 mAcc,SynthRooms/scannet40 mIoU,"
         "SynthRooms/scannet40 mAcc,SynthRooms/scannet20 scenes,SynthRooms/scannet40 scenes");
+    // The run record: the folder read, the convention, each cell's figures and summed scenes.
+    const auto rec = nlohmann::json::parse(TableJson(t, "utto table " + out));
+    EXPECT_EQ(rec["command"], "utto table " + out);
+    EXPECT_EQ(rec["run_dirs"], nlohmann::json::array({out}));
+    EXPECT_EQ(rec["convention"], "scannet");
+    ASSERT_EQ(rec["cells"].size(), t.cells.size());
+    for (const auto& c : rec["cells"]) {
+        const TableCell& cell = t.cells.at({c["method"].get<std::string>(), c["column"].get<std::string>()});
+        EXPECT_DOUBLE_EQ(c["miou_percent"].get<double>(), cell.miou);
+        EXPECT_DOUBLE_EQ(c["macc_percent"].get<double>(), cell.macc);
+        EXPECT_EQ(c["scenes"].size(), cell.scenes);
+        EXPECT_EQ(c["scenes"].get<std::vector<std::string>>(), cell.scene_ids);
+    }
 }
 
 TEST(RunSplit, ShardsPartitionTheSplitAndAggregateToTheSameTable) {

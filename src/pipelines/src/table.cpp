@@ -6,6 +6,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/eval/metrics.hpp"
+#include "utto/io/provenance.hpp"
 #include "utto/pipelines/split_results.hpp"
 
 namespace utto::pipelines {
@@ -61,6 +62,7 @@ Table BuildTable(const std::vector<std::string>& out_dirs, const TableOptions& o
     const eval::Convention convention = eval::ParseConvention(options.convention);
     Table t;
     t.convention = options.convention;
+    t.run_dirs = out_dirs;
     for (const auto& [key, agg] : aggregates) {
         const std::string column = ColumnTitle(agg.dataset, std::get<2>(key));
         if (std::find(t.methods.begin(), t.methods.end(), agg.method) == t.methods.end())
@@ -69,7 +71,7 @@ Table BuildTable(const std::vector<std::string>& out_dirs, const TableOptions& o
             t.columns.push_back(column);
         const eval::Metrics m = eval::ComputeMetrics(agg.confusion, agg.label_set, convention);
         t.cells[{agg.method, column}] = {100.0 * m.mean_iou, 100.0 * m.mean_accuracy,
-                                         agg.scenes.size()};
+                                         agg.scenes.size(), agg.scenes};
     }
     std::sort(t.methods.begin(), t.methods.end());
     std::stable_sort(
@@ -132,6 +134,24 @@ std::string TableCsv(const Table& t) {
         csv += "\n";
     }
     return csv;
+}
+
+std::string TableJson(const Table& t, const std::string& command) {
+    nlohmann::json doc = io::RunRecordHeader(command, false);
+    doc["run_dirs"] = t.run_dirs;
+    doc["convention"] = t.convention;
+    doc["methods"] = t.methods;
+    doc["columns"] = t.columns;
+    nlohmann::json cells = nlohmann::json::array();
+    for (const auto& [key, cell] : t.cells) {
+        cells.push_back({{"method", key.first},
+                         {"column", key.second},
+                         {"miou_percent", cell.miou},
+                         {"macc_percent", cell.macc},
+                         {"scenes", cell.scene_ids}});
+    }
+    doc["cells"] = cells;
+    return doc.dump(2) + "\n";
 }
 
 }  // namespace utto::pipelines

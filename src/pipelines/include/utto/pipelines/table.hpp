@@ -20,10 +20,12 @@ struct TableCell {
     double miou = 0.0;  ///< percent
     double macc = 0.0;  ///< percent
     size_t scenes = 0;  ///< finished scenes summed into the cell
+    std::vector<std::string> scene_ids;  ///< those scenes, sorted
 };
 
 struct Table {
     std::string convention;
+    std::vector<std::string> run_dirs;  ///< the folders read
     std::vector<std::string> methods;  ///< rows
     std::vector<std::string>
         columns;  ///< "ScanNet20", "ScanNet40", "ScanNet200", "Matterport3D", ...
@@ -42,5 +44,9 @@ std::string TableMarkdown(const Table& table);
 
 /// CSV of the same shape (method, then mIoU/mAcc per column, four decimals, then scene counts).
 std::string TableCsv(const Table& table);
+
+/// The run record of a table (`utto table --json`): tool, version, command line, the run folders
+/// read, the convention, and every cell with its full-precision mIoU/mAcc and the scenes summed.
+std::string TableJson(const Table& table, const std::string& command);
 
 }  // namespace utto::pipelines

@@ -36,12 +36,17 @@ recon::DepthImage Sensor(const synth::DepthRenderer& r, const Eigen::Isometry3d&
     return recon::DepthImage{k.width, k.height, std::move(d)};
 }
 
-std::vector<recon::SurfaceMap> FramePyramid(const recon::DepthImage& full, int base, int bilateral, size_t levels,
-                                            const recon::Intrinsics& kt) {
+/// The tracker's finest tracking depth: `base` halvings, then the bilateral pre-filter (as
+/// DenseTracker does).
+recon::DepthImage TrackingDepth(const recon::DepthImage& full, int base, int bilateral) {
     recon::DepthImage d = full;
     for (int l = 0; l < base; ++l) d = recon::DownsampleDepth(d);
-    if (bilateral > 0) d = recon::BilateralFilterDepth(d, bilateral);
-    std::vector<recon::DepthImage> dp{d};
+    return bilateral > 0 ? recon::BilateralFilterDepth(d, bilateral) : d;
+}
+
+std::vector<recon::SurfaceMap> FramePyramid(const recon::DepthImage& full, int base, int bilateral, size_t levels,
+                                            const recon::Intrinsics& kt) {
+    std::vector<recon::DepthImage> dp{TrackingDepth(full, base, bilateral)};
     for (size_t l = 1; l < levels; ++l) dp.push_back(recon::DownsampleDepth(dp.back()));
     std::vector<recon::SurfaceMap> out;
     for (size_t l = 0; l < levels; ++l) out.push_back(recon::DepthToSurface(dp[l], kt.Downsampled(static_cast<int>(l))));
@@ -118,7 +123,6 @@ int main(int argc, char** argv) {
     recon::DenseTracker tracker(tc, k);
     recon::TsdfVolume gt_volume(tc.tsdf);
     Eigen::Isometry3d prev_est = Eigen::Isometry3d::Identity();
-    std::vector<recon::SurfaceMap> prev_frame;
     recon::DepthImage prev_seed;
     Eigen::Isometry3d prev_raw = Eigen::Isometry3d::Identity(), prev2_raw = prev_raw;
     for (int f = 0; f <= last; ++f) {
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
             const auto own_model = ModelPyramid(recon::RaycastSeeded(tracker.volume(), kt, prev_raw, prev_seed), levels);
             const Eigen::Isometry3d true_step = traj.poses[static_cast<size_t>(f - 1)].inverse() * gt;
             const Eigen::Isometry3d target = prev_raw * true_step;
-            const Eigen::Isometry3d cv = recon::Orthonormalised(prev_raw * (prev2_raw.inverse() * prev_raw));
+            const Eigen::Isometry3d cv = recon::PredictConstantVelocity(prev2_raw, prev_raw);
             for (const Eigen::Isometry3d& s : {target, cv, prev_raw}) {
                 recon::IcpSummary sum;
                 const Eigen::Isometry3d out = recon::AlignPointToPlane(frame, own_model, kt, prev_raw, s, tc.icp, sum);
@@ -145,30 +149,21 @@ int main(int argc, char** argv) {
         }
         const recon::FrameResult r = tracker.Process(depth);
         const Eigen::Isometry3d est = traj.poses[0] * r.pose;  // the tracker starts at identity
-        const Eigen::Isometry3d jump =
-            recon::Orthonormalised(prev_raw * (prev2_raw.inverse() * prev_raw)).inverse() * r.pose;
+        const Eigen::Isometry3d jump = recon::PredictConstantVelocity(prev2_raw, prev_raw).inverse() * r.pose;
         if (f >= first) std::printf("    jump from prediction %.2f cm\n", 100 * jump.translation().norm());
-        {
-            recon::DepthImage d = depth;
-            for (int l = 0; l < base; ++l) d = recon::DownsampleDepth(d);
-            prev_seed = bilateral > 0 ? recon::BilateralFilterDepth(d, bilateral) : d;
-            prev2_raw = prev_raw;
-            prev_raw = r.pose;
-        }
+        prev_seed = TrackingDepth(depth, base, bilateral);
+        prev2_raw = prev_raw;
+        prev_raw = r.pose;
         if (f >= first && f >= 2) {
             std::printf("    drift %s\n", Err(est, gt).c_str());
             const Eigen::Isometry3d& g1 = traj.poses[static_cast<size_t>(f - 1)];
             const Eigen::Isometry3d& g2 = traj.poses[static_cast<size_t>(f - 2)];
             const Eigen::Isometry3d step = g1.inverse() * gt;
-            const Eigen::Isometry3d cv = recon::Orthonormalised(g1 * (g2.inverse() * g1));
+            const Eigen::Isometry3d cv = recon::PredictConstantVelocity(g2, g1);
             // Model 1: the TSDF fused at true poses, ray-cast at the previous true pose seeded by
             // the previous frame (as the tracker does). Model 2: the mesh rendered there.
-            recon::DepthImage seed_depth = depth;
-            {
-                recon::DepthImage pd = Sensor(renderer, g1, kc, noise, seed, static_cast<uint64_t>(f - 1));
-                for (int l = 0; l < base; ++l) pd = recon::DownsampleDepth(pd);
-                seed_depth = bilateral > 0 ? recon::BilateralFilterDepth(pd, bilateral) : pd;
-            }
+            const recon::DepthImage seed_depth =
+                TrackingDepth(Sensor(renderer, g1, kc, noise, seed, static_cast<uint64_t>(f - 1)), base, bilateral);
             const auto tsdf_model = ModelPyramid(recon::RaycastSeeded(gt_volume, kt, g1, seed_depth), levels);
             synth::DepthFrame exact = renderer.Render(g1, kct);
             recon::SurfaceMap em =
@@ -199,7 +194,6 @@ int main(int argc, char** argv) {
         }
         gt_volume.Integrate(depth, k, gt);
         prev_est = est;
-        prev_frame = frame;
     }
     return 0;
 }

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/pipelines/table.hpp"
@@ -31,12 +32,7 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         const std::string md = pipelines::TableMarkdown(t);
         if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
         if (!opt->csv.empty()) io::WriteTextAtomic(opt->csv, pipelines::TableCsv(t));
-        if (!opt->json.empty()) {
-            std::string command = "utto table";
-            for (const std::string& r : opt->runs) command += " " + r;
-            command += " --convention " + opt->table.convention;
-            io::WriteTextAtomic(opt->json, pipelines::TableJson(t, command));
-        }
+        if (!opt->json.empty()) io::WriteTextAtomic(opt->json, pipelines::TableJson(t, CommandLine()));
         if (!global.quiet) std::cout << md;
     });
 }

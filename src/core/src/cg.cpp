@@ -50,9 +50,8 @@ std::string CgSummary::BriefReport() const {
 }
 
 void CgWorkspace::Resize(int64_t rows, int64_t cols) {
-    for (MatrixXdR* m : {&r, &q}) {
-        if (m->rows() != rows || m->cols() != cols) m->resize(rows, cols);
-    }
+    r.resize(rows, cols);  // Eigen reallocates only when the size changes
+    q.resize(rows, cols);
 }
 
 void BlockOperator::ApplyDotSingle(const MatrixXfR& /*x*/, MatrixXfR& /*y*/, Eigen::VectorXd& /*dots*/) const {
@@ -135,10 +134,13 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     w.Resize(n, c);
     const double* inv = a.InverseDiagonal();  // Jacobi: z = D^-1 r is never stored
     const bool single = inv && a.HasSingleApply();  // search direction in single precision
-    if (!inv && (w.z.rows() != n || w.z.cols() != c)) w.z.resize(n, c);
-    if (single && (w.p_single.rows() != n || w.p_single.cols() != c)) w.p_single.resize(n, c);
-    if (single && (w.q_single.rows() != n || w.q_single.cols() != c)) w.q_single.resize(n, c);
-    if (!single && (w.p.rows() != n || w.p.cols() != c)) w.p.resize(n, c);
+    if (!inv) w.z.resize(n, c);
+    if (single) {
+        w.p_single.resize(n, c);
+        w.q_single.resize(n, c);
+    } else {
+        w.p.resize(n, c);
+    }
     CgSummary s;
     s.columns = static_cast<int>(c);
 

@@ -160,19 +160,23 @@ KnnLists KnnInCurveOrder(const MatrixXfR& x, const MatrixXfR& search, int k, int
             }
         });
     };
+    // Positions [a, b] of row i's window along order r.
+    auto window_of = [&](int r, int64_t i) {
+        const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
+        return std::pair<int64_t, int64_t>(std::max<int64_t>(0, pos - window), std::min<int64_t>(m - 1, pos + window));
+    };
     rank_all(
         [&](int64_t i, std::vector<int32_t>& cand) {
             for (int64_t t = std::max<int64_t>(0, i - window); t <= std::min<int64_t>(m - 1, i + window); ++t) cand.push_back(static_cast<int32_t>(t));
             for (int r = 1; r < kOrders; ++r) {
-                const int64_t pos = rank[static_cast<size_t>(r)][static_cast<size_t>(i)];
-                const int64_t a = std::max<int64_t>(0, pos - window), b = std::min<int64_t>(m - 1, pos + window);
+                const auto [a, b] = window_of(r, i);
                 for (int64_t t = a; t <= b; ++t) cand.push_back(order[static_cast<size_t>(r)][static_cast<size_t>(t)]);
             }
         },
         [&](int64_t i) {
             for (int r = 1; r < kOrders; ++r) {
-                const int64_t pos = std::max<int64_t>(0, rank[static_cast<size_t>(r)][static_cast<size_t>(i)] - window);
-                for (int64_t t = pos; t <= std::min<int64_t>(m - 1, pos + 2 * window); t += 16) __builtin_prefetch(order[static_cast<size_t>(r)].data() + t);
+                const auto [a, b] = window_of(r, i);
+                for (int64_t t = a; t <= b; t += 16) __builtin_prefetch(order[static_cast<size_t>(r)].data() + t);
             }
         });
     // Stamps are tagged by query row, so round 2 must start from clean arrays.

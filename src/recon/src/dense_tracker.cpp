@@ -54,8 +54,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
     } else {
         Eigen::Isometry3d predicted = history_.back();
         if (config_.constant_velocity && history_.size() >= 2) {
-            const Eigen::Isometry3d& prev = history_[history_.size() - 2];
-            predicted = Orthonormalised(history_.back() * (prev.inverse() * history_.back()));
+            predicted = PredictConstantVelocity(history_[history_.size() - 2], history_.back());
         }
         std::vector<SurfaceMap> frame;
         for (size_t l = 0; l < pyramid.size(); ++l)

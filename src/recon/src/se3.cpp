@@ -20,6 +20,10 @@ Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose) {
     return out;
 }
 
+Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before, const Eigen::Isometry3d& last) {
+    return Orthonormalised(last * (before.inverse() * last));
+}
+
 double RotationAngle(const Eigen::Isometry3d& pose) {
     const double c = std::clamp((pose.linear().trace() - 1.0) * 0.5, -1.0, 1.0);
     return std::acos(c);

@@ -135,20 +135,20 @@ SurfaceMap DownsampleSurface(const SurfaceMap& map) {
                 const size_t i = static_cast<size_t>(2 * y + (c >> 1)) * map.width + 2 * x + (c & 1);
                 if (map.Valid(i)) idx[m++] = i;
             }
-            Eigen::Vector3f first = Eigen::Vector3f::Zero();
+            Eigen::Vector3f ref = Eigen::Vector3f::Zero();
             float best = std::numeric_limits<float>::infinity();
             for (int a = 0; a < m; ++a) {
                 float cost = 0;
                 for (int b = 0; b < m; ++b) cost += (map.vertices[idx[a]] - map.vertices[idx[b]]).squaredNorm();
                 if (cost < best) {
                     best = cost;
-                    first = map.vertices[idx[a]];
+                    ref = map.vertices[idx[a]];
                 }
             }
             int cnt = 0;
             for (int c = 0; c < m; ++c) {
                 const size_t i = idx[c];
-                if ((map.vertices[i] - first).squaredNorm() > 0.03f * 0.03f) continue;
+                if ((map.vertices[i] - ref).squaredNorm() > 0.03f * 0.03f) continue;
                 v += map.vertices[i];
                 n += map.normals[i];
                 ++cnt;

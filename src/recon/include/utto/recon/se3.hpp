@@ -16,6 +16,9 @@ Eigen::Isometry3d ExpTwist(const Vector6d& xi);
 /// Re-orthonormalises the rotation part (guards against drift from repeated products).
 Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
 
+/// The constant-velocity prediction of the pose after `last`: last * (before^-1 last), re-orthonormalised.
+Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before, const Eigen::Isometry3d& last);
+
 /// Rotation angle of a pose, in radians.
 double RotationAngle(const Eigen::Isometry3d& pose);
 

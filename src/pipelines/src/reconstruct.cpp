@@ -232,6 +232,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"icp_huber_delta", tc.icp.huber_delta},
                          {"icp_degeneracy_ratio", tc.icp.degeneracy_ratio},
                          {"icp_motion_prior", tc.icp.motion_prior},
+                         {"icp_depth_weight_reference_m", tc.icp.depth_weight_reference},
                          {"tracking_filter_radius", tc.bilateral_radius},
                          {"constant_velocity", tc.constant_velocity},
                          {"min_component_triangles", config.mesh.min_component_triangles},

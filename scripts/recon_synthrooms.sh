@@ -2,7 +2,10 @@
 # Issue 6 on SynthRooms: for each seed, synthesise a 300-frame noisy depth sequence, reconstruct
 # it from depth alone (`utto reconstruct --gt`: ATE after SE(3) alignment), score the mesh
 # against the reference (`utto eval-recon`: F-score at 1/2/5 cm) and against its observable part
-# (SCENE_observable.ply: the faces some camera in the room can see), then segment the reconstructed
+# (SCENE_observable.ply: the faces some camera in the room can see) and against the part this scan
+# saw (SCENE_scanned.ply: the reference split into <= 5 cm pieces, those some frame of the scan
+# sees within the sensor's range; the culling SLAM evaluations on synthetic rooms apply), then
+# segment the reconstructed
 # mesh (built-in models, ScanNet20; its vertices voxel-subsampled at 3 cm, a reference-like
 # density) and the reference mesh itself, evaluate both against the reference labels (`utto eval`,
 # labels transferred by nearest neighbour) and print one table row per seed.
@@ -27,13 +30,15 @@ for s in $seeds; do
   "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "$gt" --json "$out/recon_$s/eval_recon.json"
   "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "${gt%_gt.ply}_observable.ply" \
     --json "$out/recon_$s/eval_recon_observable.json"
+  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "${gt%_gt.ply}_scanned.ply" \
+    --json "$out/recon_$s/eval_recon_scanned.json"
   python3 scripts/voxel_subsample_ply.py "$out/recon_$s/mesh_gt_frame.ply" "$out/recon_$s/mesh_gt_frame_3cm.ply" 0.03 > /dev/null
   "$utto" -q segment --scene "$out/recon_$s/mesh_gt_frame_3cm.ply" --classes scannet20 --out "$out/seg_recon_$s"
   "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_recon_$s/metrics.json"
   "$utto" -q segment --scene "$gt" --classes scannet20 --out "$out/seg_ref_$s"
   "$utto" -q eval --pred "$out/seg_ref_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_ref_$s/metrics.json"
   r="$out/recon_$s"
-  row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |' "$s" \
+  row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |' "$s" \
     "$(metric "$r/run.json" "100*d['ground_truth']['ate_rmse_m']")" \
     "$(metric "$r/run.json" "len(d['frames']['dropped'])")" \
     "$(metric "$r/eval_recon.json" "d['scores'][0]['fscore']")" \
@@ -42,13 +47,16 @@ for s in $seeds; do
     "$(metric "$r/eval_recon.json" "d['scores'][2]['recall']")" \
     "$(metric "$r/eval_recon_observable.json" "d['scores'][2]['fscore']")" \
     "$(metric "$r/eval_recon_observable.json" "d['scores'][2]['recall']")" \
+    "$(metric "$r/eval_recon_scanned.json" "d['scores'][1]['fscore']")" \
+    "$(metric "$r/eval_recon_scanned.json" "d['scores'][2]['fscore']")" \
+    "$(metric "$r/eval_recon_scanned.json" "d['scores'][2]['recall']")" \
     "$(metric "$out/seg_recon_$s/metrics.json" "100*d['miou']")" \
     "$(metric "$out/seg_ref_$s/metrics.json" "100*d['miou']")")
   rows+=("$row")
   echo "$row"
 done
 {
-  echo "| seed | ATE RMSE (cm) | frames dropped | F@1cm | F@2cm | F@5cm | recall@5cm | F@5cm observable | recall@5cm observable | mIoU recon mesh | mIoU reference mesh |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| seed | ATE RMSE (cm) | frames dropped | F@1cm | F@2cm | F@5cm | recall@5cm | F@5cm observable | recall@5cm observable | F@2cm scanned | F@5cm scanned | recall@5cm scanned | mIoU recon mesh | mIoU reference mesh |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/table.md"

@@ -21,7 +21,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
     CLI::App* cmd = app.add_subcommand(
         "synth",
         "Generate labelled synthetic rooms and depth sequences in the ScanNet export layout "
-        "(OUT/synth_NNNNNN/{depth,pose,intrinsic,SCENE_gt.ply,SCENE_observable.ply,scene.json}). Splits: validation seeds 0-9999, "
+        "(OUT/synth_NNNNNN/{depth,pose,intrinsic,SCENE_gt.ply,SCENE_observable.ply,SCENE_scanned.ply,scene.json}). Splits: validation seeds 0-9999, "
         "train seeds 100000-199999.");
     cmd->add_option("--out", cfg->out_dir, "Output folder")->required();
     auto* seed_opt = cmd->add_option("--seed", *seed, "Seed of one scene");

@@ -15,6 +15,7 @@ add_library(utto_synth STATIC
   src/trajectory.cpp
   src/view_planner.cpp
   src/observable_surface.cpp
+  src/scanned_surface.cpp
 )
 target_include_directories(utto_synth PUBLIC include)
 target_link_libraries(utto_synth PUBLIC utto_core PRIVATE embree TBB::tbb)

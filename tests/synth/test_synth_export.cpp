@@ -46,7 +46,7 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     const fs::path scene = tmp.path() / "out" / "synth_000007";
     EXPECT_EQ(Files(scene), (std::vector<std::string>{"depth/0.png", "depth/1.png", "depth/2.png", "intrinsic/intrinsic_depth.txt",
                                                       "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply",
-                                                      "synth_000007_observable.ply"}));
+                                                      "synth_000007_observable.ply", "synth_000007_scanned.ply"}));
     EXPECT_TRUE(fs::exists(tmp.path() / "out" / "synth_run.json"));
     const Scene gt = io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
     EXPECT_FALSE(gt.HasColors());
@@ -76,7 +76,7 @@ TEST(SynthExport, SameSeedGivesByteIdenticalOutput) {
     const fs::path a = tmp.path() / "a" / "synth_000011", b = tmp.path() / "b" / "synth_000011";
     const auto files = Files(a);
     ASSERT_EQ(files, Files(b));
-    ASSERT_EQ(files.size(), 12U);
+    ASSERT_EQ(files.size(), 13U);
     for (const std::string& f : files) {
         EXPECT_EQ(utto::testing::ReadBytes((a / f).string()), utto::testing::ReadBytes((b / f).string())) << f;
     }

@@ -15,6 +15,7 @@
 #include "utto/synth/depth_png.hpp"
 #include "utto/synth/depth_renderer.hpp"
 #include "utto/synth/observable_surface.hpp"
+#include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/scannet_export.hpp"
 
 namespace utto::pipelines {
@@ -59,6 +60,12 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
     io::WritePly(dir + "/" + name + "_gt.ply", room.mesh, ply);
     // The part of the reference any camera in the room can see (completeness is scored on it).
     io::WritePly(dir + "/" + name + "_observable.ply", synth::ObservableSurface(room), ply);
+    // The part this scan saw (the reference for the completeness of a reconstruction of it).
+    synth::ScannedOptions scanned;
+    scanned.min_depth_m = cfg.noise.min_depth_m;
+    scanned.max_depth_m = cfg.noise.max_depth_m;
+    scanned.max_incidence_deg = cfg.noise.grazing_end_deg;
+    io::WritePly(dir + "/" + name + "_scanned.ply", synth::ScannedSurface(room.mesh, traj.poses, cfg.camera, scanned), ply);
     io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
     std::atomic<int64_t> valid{0};
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {

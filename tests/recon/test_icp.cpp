@@ -181,3 +181,45 @@ TEST(Icp, MotionPriorKeepsThePredictionWhereTheDepthIsSilent) {
     cfg.motion_prior = 1.0;
     EXPECT_THROW(cfg.Validate(), utto::ConfigError);
 }
+
+// The guard's test uses the model's smooth normals where it has them. A lone wall whose model
+// normals are tilted by +-6 degrees in stripes (as the vertex map's normals follow a sensor's
+// disparity steps) looks constrained sideways; with the exact normals as the smooth ones the
+// three free directions are held at the prediction and the constrained ones still converge.
+TEST(Icp, SmoothNormalsRevealTheDegenerateDirections) {
+    const Intrinsics k = utto::testing::KinectLike(160);
+    TsdfConfig tc;
+    tc.voxel_size = 0.01;
+    TsdfVolume vol(tc);
+    const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
+    const DepthImage model_depth = WallDepth(k, 0.0, 0.0, 0);
+    vol.Integrate(model_depth, k, model_pose);
+    std::vector<SurfaceMap> model{RaycastSeeded(vol, k, model_pose, model_depth)};
+    const double tilt = 6.0 * M_PI / 180.0;
+    model[0].smooth_normals.assign(model[0].normals.size(), Eigen::Vector3f(0, 0, -1));  // the wall's own
+    for (size_t i = 0; i < model[0].normals.size(); ++i) {
+        if (!model[0].Valid(i)) continue;
+        const int u = static_cast<int>(i % static_cast<size_t>(k.width)), v = static_cast<int>(i / static_cast<size_t>(k.width));
+        const double ax = ((u / 4) % 2 == 0 ? 1 : -1) * tilt, ay = ((v / 4) % 2 == 0 ? 1 : -1) * tilt;
+        model[0].normals[i] = Eigen::Vector3f(static_cast<float>(std::sin(ax)), static_cast<float>(std::sin(ay)), -1.0f).normalized();
+    }
+    model.push_back(DownsampleSurface(model[0]));
+    model.push_back(DownsampleSurface(model[1]));
+    ASSERT_EQ(model[2].smooth_normals.size(), model[2].normals.size());
+    const auto frame = Pyramid(WallDepth(k, 0.015, 0.0, 7), k);
+    Eigen::Isometry3d predicted = Eigen::Isometry3d::Identity();
+    predicted.translation() = Eigen::Vector3d(0.02, -0.01, 0.0);
+    IcpConfig cfg;
+    cfg.degeneracy_ratio = 0.002;
+    IcpSummary with, without;
+    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, with);
+    ASSERT_TRUE(with.success) << with.BriefReport();
+    EXPECT_EQ(with.degenerate_directions, 3) << with.BriefReport();
+    EXPECT_NEAR(est.translation().z(), 0.015, 0.002) << with.BriefReport();
+    EXPECT_NEAR(est.translation().x(), 0.02, 1e-3);
+    EXPECT_NEAR(est.translation().y(), -0.01, 1e-3);
+    for (SurfaceMap& m : model) m.smooth_normals.clear();
+    AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, without);
+    EXPECT_LT(without.degenerate_directions, 3) << without.BriefReport();
+    EXPECT_GT(without.min_eigen_ratio, 10.0 * with.min_eigen_ratio) << with.BriefReport() << " / " << without.BriefReport();
+}

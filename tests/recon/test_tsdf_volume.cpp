@@ -1,7 +1,9 @@
 // TSDF fusion and ray casting against analytic surfaces (plane, sphere, the analytic room).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "../common/synthetic_depth.hpp"
 #include "utto/core/error.hpp"
@@ -113,4 +115,61 @@ TEST(TsdfConfig, ValidateNamesTheField) {
     } catch (const utto::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("tsdf.voxel_size"), std::string::npos);
     }
+}
+
+// The ray cast's smooth normals (ICP's degeneracy test) come from the fused TSDF's gradient: on an oblique wall whose depth has
+// a structured-light sensor's disparity steps (1/8 px, fixed in the image: about 1 cm at 2 m),
+// fused from eight positions 1 cm apart sideways and 3 mm in depth (so that the steps fall at
+// other places on the wall in each frame), they stay within a few degrees of the wall's normal,
+// where normals from the latest frame's own vertex differences follow the steps.
+TEST(Raycast, NormalsFollowTheFusedSurfaceNotTheDisparitySteps) {
+    const Intrinsics k = utto::testing::KinectLike(320);
+    const Eigen::Vector3d n = Eigen::Vector3d(-0.6, 0.0, -0.8).normalized();  // faces the camera
+    const double plane_d = -2.0 * 0.8 / Eigen::Vector3d(-0.6, 0.0, -0.8).norm();  // n . X = d, through (0, 0, 2)
+    const double fb = k.fx * 0.075;  // focal length x baseline, in pixel metres
+    auto render = [&](const Eigen::Isometry3d& pose) {
+        DepthImage d;
+        d.width = k.width;
+        d.height = k.height;
+        d.depth.assign(static_cast<size_t>(k.width * k.height), 0.0f);
+        const Eigen::Vector3d nc = pose.linear().transpose() * n;
+        const double dc = plane_d - n.dot(pose.translation());
+        for (int v = 0; v < k.height; ++v)
+            for (int u = 0; u < k.width; ++u) {
+                const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+                const double z = dc / nc.dot(ray);
+                if (!(z > 0.4 && z < 4.0)) continue;
+                const double disparity = std::round(fb / z * 8.0) / 8.0;
+                d.depth[static_cast<size_t>(v * k.width + u)] = static_cast<float>(fb / disparity);
+            }
+        return d;
+    };
+    TsdfConfig cfg;
+    cfg.voxel_size = 0.01;
+    TsdfVolume vol(cfg);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    DepthImage last;
+    for (int i = 0; i < 8; ++i) {
+        pose.translation() = Eigen::Vector3d(0.01 * i, 0.0, 0.003 * i);
+        last = render(pose);
+        vol.Integrate(last, k, pose);
+    }
+    SurfaceMap latest = DepthToSurface(last, k);
+    const Eigen::Isometry3f posef = pose.cast<float>();
+    for (auto& p : latest.vertices) p = posef * p;
+    ComputeNormals(latest, pose.translation().cast<float>());
+    const SurfaceMap cast = RaycastSeeded(vol, k, pose, last);
+    auto median_error_deg = [&](const SurfaceMap& m, const std::vector<Eigen::Vector3f>& normals) {
+        std::vector<double> e;
+        for (size_t i = 0; i < normals.size(); ++i)
+            if (m.Valid(i) && !std::isnan(normals[i].x()))
+                e.push_back(std::acos(std::min(1.0, std::abs(normals[i].cast<double>().dot(n)))) * 180.0 / M_PI);
+        std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+        EXPECT_GT(e.size(), static_cast<size_t>(k.width * k.height / 2));
+        return e[e.size() / 2];
+    };
+    ASSERT_EQ(cast.smooth_normals.size(), cast.normals.size());
+    const double fused = median_error_deg(cast, cast.smooth_normals), steps = median_error_deg(latest, latest.normals);
+    EXPECT_LT(fused, 3.0);
+    EXPECT_GT(steps, 2.0 * fused) << "vertex differences " << steps << " deg, TSDF gradient " << fused << " deg";
 }

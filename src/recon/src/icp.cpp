@@ -14,10 +14,11 @@
 namespace utto::recon {
 namespace {
 
-/// The upper triangle of J^T W J (21 values), J^T W r (6), sum r^2 and the count, flat so the
-/// per-pixel update is 27 fused multiply-adds the compiler can vectorise.
+/// The upper triangle of J^T W J (21 values), J^T W r (6), sum r^2, the count and the upper
+/// triangle of the degeneracy test's J_s^T W J_s (21; J_s uses the model's smooth normals), flat
+/// so the per-pixel update is a run of fused multiply-adds the compiler can vectorise.
 struct NormalEquations {
-    std::array<double, 29> v{};
+    std::array<double, 50> v{};
 
     void Add(const NormalEquations& o) {
         for (size_t i = 0; i < v.size(); ++i) v[i] += o.v[i];
@@ -32,7 +33,21 @@ struct NormalEquations {
         v[27] += static_cast<double>(r * r);
         v[28] += 1.0;
     }
+    void AccumulateDetection(const float j[6], float w) {
+        size_t k = 29;
+        for (int a = 0; a < 6; ++a) {
+            const double wa = static_cast<double>(w * j[a]);
+            for (int b = a; b < 6; ++b) v[k++] += wa * static_cast<double>(j[b]);
+        }
+    }
     [[nodiscard]] int64_t Count() const { return static_cast<int64_t>(v[28]); }
+    [[nodiscard]] Matrix6d Detection() const {
+        Matrix6d h;
+        size_t k = 29;
+        for (int a = 0; a < 6; ++a)
+            for (int c = a; c < 6; ++c) h(a, c) = h(c, a) = v[k++];
+        return h;
+    }
     [[nodiscard]] double SumSquares() const { return v[27]; }
     void Unpack(Matrix6d& h, Vector6d& b) const {
         size_t k = 0;
@@ -54,6 +69,7 @@ struct LevelGeometry {
 
 NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const LevelGeometry& g) {
     const int w = frame.width, h = frame.height;
+    const bool smooth = model.smooth_normals.size() == model.normals.size();
     return tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int>(0, h, 8), NormalEquations{},
         [&](const tbb::blocked_range<int>& rows, NormalEquations acc) {
@@ -84,6 +100,14 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const Eigen::Vector3f pxn = (p - g.t_cur).cross(mn);
                     const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
                     acc.Accumulate(jac, r, wgt);
+                    if (smooth) {
+                        const Eigen::Vector3f& sn = model.smooth_normals[j];
+                        const Eigen::Vector3f sxn = (p - g.t_cur).cross(sn);
+                        const float js[6] = {sxn.x(), sxn.y(), sxn.z(), sn.x(), sn.y(), sn.z()};
+                        acc.AccumulateDetection(js, wgt);
+                    } else {
+                        acc.AccumulateDetection(jac, wgt);
+                    }
                 }
             }
             return acc;
@@ -95,32 +119,41 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
 }
 
 /// Solves h xi = -b. With `ratio` > 0, in coordinates where rotations are lengths at the mean
-/// lever arm, eigen-directions with eigenvalue < ratio * largest get no update (they keep the
-/// current estimate, i.e. the prediction), as in Zhang, Kaess, Singh (ICRA 2016).
-Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, double ratio, int& held, double& min_ratio) {
+/// lever arm, the eigen-directions of the detection matrix `hd` with eigenvalue < ratio * largest
+/// get no update (they keep the current estimate, i.e. the prediction), as in Zhang, Kaess, Singh
+/// (ICRA 2016); h is solved in the remaining subspace. `hd` is h built with the model's smooth
+/// normals: the vertex map's normals carry the sensor's disparity steps, which make a wall-and-
+/// floor slide look constrained (and pull it back onto the model's steps).
+Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, double ratio, int& held, double& min_ratio) {
     held = 0;
     min_ratio = 0;
-    const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
+    const double tt = hd.bottomRightCorner<3, 3>().trace(), tr = hd.topLeftCorner<3, 3>().trace();
     if (ratio <= 0 || !(tt > 0) || !(tr > 0)) return h.ldlt().solve(-b);
     Vector6d d;
     d.head<3>().setConstant(std::sqrt(tt / tr));
     d.tail<3>().setOnes();
-    const Matrix6d hn = d.asDiagonal() * h * d.asDiagonal();
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(hn);
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * hd * d.asDiagonal());
     const Vector6d lambda = es.eigenvalues();  // ascending
     const double top = lambda(5);
     if (!(top > 0)) return Vector6d::Zero();
     min_ratio = lambda(0) / top;
-    const Vector6d bn = es.eigenvectors().transpose() * (d.asDiagonal() * -b);
-    Vector6d y = Vector6d::Zero();
+    Eigen::Matrix<double, 6, Eigen::Dynamic> keep(6, 0);
     for (int i = 0; i < 6; ++i) {
         if (lambda(i) < ratio * top) {
             ++held;
             continue;
         }
-        y(i) = bn(i) / lambda(i);
+        keep.conservativeResize(Eigen::NoChange, keep.cols() + 1);
+        keep.col(keep.cols() - 1) = es.eigenvectors().col(i);
     }
-    return d.asDiagonal() * (es.eigenvectors() * y);
+    if (held == 0) return h.ldlt().solve(-b);
+    if (keep.cols() == 0) return Vector6d::Zero();
+    // In the scaled coordinates xi_n = D^-1 xi: minimise over xi_n = keep * y.
+    const Matrix6d hn = d.asDiagonal() * h * d.asDiagonal();
+    const Vector6d bn = d.asDiagonal() * b;
+    const Eigen::MatrixXd hk = keep.transpose() * hn * keep;
+    const Eigen::VectorXd y = hk.ldlt().solve(-(keep.transpose() * bn));
+    return d.asDiagonal() * (keep * y);
 }
 
 }  // namespace
@@ -203,7 +236,7 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
                 b.head<3>() += lr * dr;
                 b.tail<3>() += lt * dt;
             }
-            const Vector6d xi = SolveGuarded(hs, b, config.degeneracy_ratio, summary.degenerate_directions,
+            const Vector6d xi = SolveGuarded(hs, b, eq.Detection(), config.degeneracy_ratio, summary.degenerate_directions,
                                              summary.min_eigen_ratio);
             if (!xi.allFinite()) break;
             // The rotation acts about the camera centre (the Jacobian's lever arms are p - t).

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace utto::recon {
 namespace {
@@ -68,6 +69,7 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
     const float nan = std::numeric_limits<float>::quiet_NaN();
     map.vertices.assign(static_cast<size_t>(map.width) * map.height, Eigen::Vector3f::Constant(nan));
     map.normals.assign(map.vertices.size(), Eigen::Vector3f::Constant(nan));
+    std::vector<Eigen::Vector3f> gradient_normals(map.vertices.size(), Eigen::Vector3f::Constant(nan));
     const float inv_vs = static_cast<float>(1.0 / volume.config().voxel_size);
     const float tau = static_cast<float>(volume.config().Truncation());
     const float min_step = 0.5f * static_cast<float>(volume.config().voxel_size);
@@ -111,11 +113,34 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
                     zs = z_prev + (z - z_prev) * fa / (fa - fb);
                 else
                     zs = 0.5f * (z_prev + z);
-                map.vertices[static_cast<size_t>(v) * map.width + u] = o + dir * zs;
+                const size_t i = static_cast<size_t>(v) * map.width + u;
+                map.vertices[i] = o + dir * zs;
+                // The normal from the TSDF's gradient (central differences of trilinear samples one
+                // voxel apart): it averages every frame fused there, where the vertex map's own
+                // differences see the latest frames' disparity-quantisation steps. ICP's residuals
+                // keep the map's normals (sharper at edges and corners); its degeneracy test uses
+                // these, on which a wall-and-floor slide looks as free as it is.
+                const Eigen::Vector3f gp = og + dg * zs;
+                float gx0, gx1, gy0, gy1, gz0, gz1;
+                if (reader.Trilinear(gp - Eigen::Vector3f::UnitX(), gx0) && reader.Trilinear(gp + Eigen::Vector3f::UnitX(), gx1) &&
+                    reader.Trilinear(gp - Eigen::Vector3f::UnitY(), gy0) && reader.Trilinear(gp + Eigen::Vector3f::UnitY(), gy1) &&
+                    reader.Trilinear(gp - Eigen::Vector3f::UnitZ(), gz0) && reader.Trilinear(gp + Eigen::Vector3f::UnitZ(), gz1)) {
+                    const Eigen::Vector3f grad(gx1 - gx0, gy1 - gy0, gz1 - gz0);
+                    const float len = grad.norm();
+                    if (len > 0) gradient_normals[i] = grad / len;
+                }
             }
         }
     });
     ComputeNormals(map, o);
+    // Smooth normals (for ICP's degeneracy test): the gradient's where it exists, else the map's.
+    map.smooth_normals = map.normals;
+    for (size_t i = 0; i < map.normals.size(); ++i) {
+        if (std::isnan(map.normals[i].x()) || std::isnan(gradient_normals[i].x())) continue;
+        Eigen::Vector3f n = gradient_normals[i];
+        if (n.dot(o - map.vertices[i]) < 0) n = -n;
+        map.smooth_normals[i] = n;
+    }
     return map;
 }
 

@@ -124,9 +124,11 @@ SurfaceMap DownsampleSurface(const SurfaceMap& map) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     out.vertices.assign(static_cast<size_t>(out.width) * out.height, Eigen::Vector3f::Constant(nan));
     out.normals = out.vertices;
+    const bool smooth = map.smooth_normals.size() == map.normals.size();
+    if (smooth) out.smooth_normals = out.vertices;
     tbb::parallel_for(0, out.height, [&](int y) {
         for (int x = 0; x < out.width; ++x) {
-            Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
+            Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero(), sn = Eigen::Vector3f::Zero();
             // The reference is the block's medoid, not its first valid vertex (which would hand
             // edge blocks to the surface in the top-left corner; see DownsampleDepth).
             size_t idx[4];
@@ -151,12 +153,14 @@ SurfaceMap DownsampleSurface(const SurfaceMap& map) {
                 if ((map.vertices[i] - ref).squaredNorm() > 0.03f * 0.03f) continue;
                 v += map.vertices[i];
                 n += map.normals[i];
+                if (smooth) sn += map.smooth_normals[i];
                 ++cnt;
             }
             if (cnt == 0 || !(n.norm() > 0)) continue;
             const size_t o = static_cast<size_t>(y) * out.width + x;
             out.vertices[o] = v / static_cast<float>(cnt);
             out.normals[o] = n.normalized();
+            if (smooth) out.smooth_normals[o] = sn.norm() > 0 ? sn.normalized() : out.normals[o];
         }
     });
     return out;

@@ -314,9 +314,15 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
     std::unique_ptr<DepthRenderer> renderer;
     if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
-    // Candidates: 9 yaw offsets (15 deg apart) x 5 pitch offsets (12 deg apart, -24..+24).
-    const int n_yaw = plan ? 9 : 1, n_pitch = plan ? 5 : 1, n_cand = n_yaw * n_pitch;
-    auto offset_of = [&](int j) { return o.view_offset_deg * kDeg + (plan ? (j / n_pitch - 4) * 15.0 * kDeg : 0.0); };
+    // Candidates: 24 yaw offsets round the full circle (15 deg apart, index 0 = view_offset_deg,
+    // into the room) x 5 pitch offsets (12 deg apart, -24..+24). Looking into the room is not
+    // always best: from a walk past a bare stretch of floor the interior may show nothing but
+    // floor and a far wall, while the wall and furniture the operator passes pin every direction.
+    const int n_yaw = plan ? 24 : 1, n_pitch = plan ? 5 : 1, n_cand = n_yaw * n_pitch;
+    auto offset_of = [&](int j) {
+        const int y = j / n_pitch;
+        return o.view_offset_deg * kDeg + (plan ? (y <= n_yaw / 2 ? y : y - n_yaw) * 15.0 * kDeg : 0.0);
+    };
     auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 2) * 12.0 * kDeg : 0.0; };
     // The operator starts from rest: every motion runs on a clock that accelerates from 0 to
     // real time over the first kRampSeconds (C1), so frame 1 moves by millimetres, not a full step.
@@ -324,14 +330,17 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     auto pitch_at = [&](double t) { return (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * warp(t) / pitch_period + p2)) * kDeg; };
     auto height_at = [&](double t) { return mid_h + amp_h * std::sin(two_pi * warp(t) / height_period + p3); };
     auto sweep_at = [&](double t) { return o.yaw_sweep_deg * kDeg * std::sin(two_pi * warp(t) / yaw_period + p1); };
-    // Saturated utility in [0, 2]: all six directions constrained, and above all the direction
-    // of travel (a walk past a bare wall or a desk front slides along it).
+    // Saturated utility in [0, 2]: all six directions constrained, and the direction of travel
+    // (a walk past a bare wall or a desk front slides along it).
     auto score = [&](const Eigen::Vector2d& p, double t, double yaw, double pitch_offset, double travel,
                      std::vector<Eigen::Vector3d>* points = nullptr) {
         const Eigen::Isometry3d pose = view(p, height_at(t), yaw, pitch_at(t) + pitch_offset, 0.0);
         const Eigen::Vector3d motion = pose.linear().transpose() * Eigen::Vector3d(std::cos(travel), std::sin(travel), 0.0);
         const detail::ViewScore v = detail::ViewObservability(*renderer, pose, 4.0, motion, points);
-        return std::min(v.all, kGoodScore) / kGoodScore + std::min(v.motion, kGoodMotion) / kGoodMotion;
+        // The worst direction of all six weighs three times the direction of travel: a view that
+        // pins only the travel (walking towards a bare wall) still lets the tracker slide sideways.
+        // A close-up counts only for its share of rays beyond 1 m.
+        return (1.0 - v.near) * (1.5 * std::min(v.all, kGoodScore) / kGoodScore + 0.5 * std::min(v.motion, kGoodMotion) / kGoodMotion);
     };
     if (plan) {  // start where some view direction is well constrained
         double best = -1.0;
@@ -391,23 +400,37 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         for (size_t k = 0; k < nk; ++k) {
             const size_t f = static_cast<size_t>(knots[k]);
             const double t = traj.timestamps[f], h = headings[f];
+            // The frames half a knot either side see this view too, blended with the neighbours'
+            // (and with the look-around): a candidate scores its worst of the three, so that a
+            // view that is good only at the knot's instant is not taken.
+            const size_t before = static_cast<size_t>(std::max(0, knots[k] - knot / 2));
+            const size_t after = static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2));
             for (size_t j = 0; j < nc; ++j) {
                 const int jj = static_cast<int>(j);
-                obs[k * nc + j] = score(smooth_at(arc_at(t)), t, h + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
+                double worst = score(smooth_at(arc_at(t)), t, h + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
+                for (const size_t g : {before, after}) {
+                    if (g == f) continue;
+                    const double tg = traj.timestamps[g], hg = headings[g];
+                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, hg + offset_of(jj) + sweep_at(tg), pitch_offset_of(jj), hg));
+                }
+                obs[k * nc + j] = worst;
                 std::vector<int64_t>& c = cells[k * nc + j];
                 for (const Eigen::Vector3d& q : pts) c.push_back(CellKey(q, kCoverCell));
                 std::sort(c.begin(), c.end());
                 c.erase(std::unique(c.begin(), c.end()), c.end());
             }
         }
-        const std::vector<size_t> picks = detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch);
+        const std::vector<size_t> picks = detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch, /*yaw_wraps=*/true);
         for (size_t k = 0; k < nk; ++k) {
+            // Unwrapped, so that interpolation and smoothing turn the short way round.
             knot_offset[k] = offset_of(static_cast<int>(picks[k]));
+            if (k > 0) knot_offset[k] = knot_offset[k - 1] + std::remainder(knot_offset[k] - knot_offset[k - 1], two_pi);
             knot_pitch[k] = pitch_offset_of(static_cast<int>(picks[k]));
         }
     }
-    // Piecewise linear between knots, then Gaussian-smoothed over about two knots (as is the
-    // rate-limited heading) so that the angular velocity changes gradually.
+    // Piecewise linear between knots, then Gaussian-smoothed (sigma half a knot, as is the
+    // rate-limited heading) so that the angular velocity changes gradually; a wider kernel blurred
+    // a knot's view into its neighbours' and left the frames between knots on views nobody chose.
     std::vector<double> yaw_off(static_cast<size_t>(frames)), pitch_off(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) {
         const size_t k = std::min(knot_offset.size() - 1, static_cast<size_t>(f / knot));
@@ -417,7 +440,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         yaw_off[static_cast<size_t>(f)] = (1 - a) * knot_offset[k] + a * knot_offset[k1];
         pitch_off[static_cast<size_t>(f)] = (1 - a) * knot_pitch[k] + a * knot_pitch[k1];
     }
-    const double sigma = static_cast<double>(knot);
+    const double sigma = 0.5 * knot;
     const int radius = static_cast<int>(std::ceil(3.0 * sigma));
     auto smooth = [&](const std::vector<double>& x, int f) {
         double sum = 0.0, wsum = 0.0;

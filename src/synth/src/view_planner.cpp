@@ -20,7 +20,10 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
         const double z = f.depth[static_cast<size_t>(v * kW + u)];
         return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
     };
-    auto valid = [&](int u, int v) { return f.depth[static_cast<size_t>(v * kW + u)] > 0.0f; };
+    // The sensor returns nothing closer than 0.4 m (as SensorNoise's default minimum range).
+    auto valid = [&](int u, int v) { return f.depth[static_cast<size_t>(v * kW + u)] >= 0.4f; };
+    int near = 0;
+    for (const float z : f.depth) near += z > 0.0f && z < kNearDepth ? 1 : 0;
     if (world_points) {
         world_points->clear();
         for (int v = 0; v < kH; ++v)
@@ -60,6 +63,7 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
     const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * h * d.asDiagonal());
     const double rays = static_cast<double>((kW - 2) * (kH - 2));
     ViewScore s;
+    s.near = static_cast<double>(near) / static_cast<double>(kW * kH);
     s.all = std::max(0.0, es.eigenvalues()(0)) / rays;
     // Information on a translation along `motion` with the other five directions free:
     // 1 / (e^T H^-1 e), e = (0, 0, 0, motion); translations are not rescaled by d.
@@ -75,7 +79,7 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
     for (int i = 0; i < 6; ++i) {
         const double c = es.eigenvectors().col(i).dot(e);
         if (es.eigenvalues()(i) <= 1e-12 * top) {
-            if (c * c > 1e-12) return ViewScore{s.all, 0.0};
+            if (c * c > 1e-12) return ViewScore{s.all, 0.0, s.near};
             continue;
         }
         var += c * c / es.eigenvalues()(i);
@@ -86,19 +90,23 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
 
 namespace {
 constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
-constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability per knot
+constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability to go per choice
 constexpr double kStepPenalty = 0.02;  ///< per yaw or pitch step between consecutive knots
+constexpr int kMaxYawSteps = 4;       ///< yaw steps from one knot to the next (60 deg in about 1 s)
+constexpr double kLowObs = 1.0;        ///< a knot below this saturated observability is a weak view
+constexpr double kLowPenalty = 4.0;    ///< extra cost per unit below kLowObs: avoid weak stretches
 }  // namespace
 
 std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
-                              int n_yaw, int n_pitch) {
+                              int n_yaw, int n_pitch, bool yaw_wraps) {
     const auto nc = static_cast<size_t>(n_yaw * n_pitch);
     // Whether candidate j can follow i, and the cost of the turn.
     auto reachable = [&](size_t i, size_t j, double* penalty) {
-        const int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
+        int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
+        if (yaw_wraps) dy = std::min(dy, n_yaw - dy);
         const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
         *penalty = kStepPenalty * (dy + dp);
-        return dy <= 1 && dp <= 1;
+        return dy <= kMaxYawSteps && dp <= 1;
     };
     std::vector<double> togo(knots * nc, 0.0);
     for (size_t k = knots; k-- > 0;) {
@@ -111,7 +119,9 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
                     if (reachable(j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
                 }
             }
-            togo[k * nc + j] = obs[k * nc + j] + future;
+            // A weak view costs more than its shortfall: one stretch of them is where tracking slides.
+            const double o = obs[k * nc + j];
+            togo[k * nc + j] = o - kLowPenalty * std::max(0.0, kLowObs - o) + future;
         }
     }
     std::vector<size_t> picks(knots);
@@ -122,7 +132,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
     size_t j = nc / 2;
     for (size_t k = 0; k < knots; ++k) {
         size_t best_gain = 1;
-        double best_obs = 0.0;
+        double best_togo = -1e300;
         for (size_t i = 0; i < nc; ++i) {
             pen[i] = 0.0;
             allowed[i] = k == 0 || reachable(j, i, &pen[i]) ? 1 : 0;
@@ -130,13 +140,15 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
             if (!allowed[i]) continue;
             for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;
             best_gain = std::max(best_gain, gain[i]);
-            best_obs = std::max(best_obs, obs[k * nc + i]);
+            best_togo = std::max(best_togo, togo[k * nc + i] - pen[i]);
         }
-        // Coverage only chooses among views nearly as trackable as the best reachable one.
+        // Coverage only chooses among views whose observability to go (this knot and the best
+        // continuation) is nearly that of the best reachable one: a greedy choice on this knot's
+        // observability alone can walk into a corner from which no good view is reachable.
         size_t pick = j;
         double best = -1e300;
         for (size_t i = 0; i < nc; ++i) {
-            if (!allowed[i] || obs[k * nc + i] < best_obs - kObsSlack) continue;
+            if (!allowed[i] || togo[k * nc + i] - pen[i] < best_togo - kObsSlack) continue;
             // The first view matters most: it must constrain the start on its own.
             const double v = togo[k * nc + i] - pen[i] + (k == 0 ? 4.0 * obs[i] : 0.0) +
                              kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);

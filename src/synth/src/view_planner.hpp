@@ -17,7 +17,12 @@ namespace utto::synth::detail {
 struct ViewScore {
     double all = 0.0;     ///< smallest eigenvalue: the worst direction of all six
     double motion = 0.0;  ///< a translation along the direction of travel, the rest free
+    double near = 0.0;    ///< share of the rays that hit within kNearDepth (1 m) or return nothing closer than 0.4 m
 };
+
+/// Closer than this, a view is a close-up: large image motion per frame, few surfaces, and
+/// repetitive structure (curtain folds, shelf boards) that ICP can match one period off.
+inline constexpr double kNearDepth = 1.0;
 
 /// Observability of the view from `camera_to_world` (OpenCV axes) with the default camera's
 /// field of view, depth limited to `max_depth` metres; `motion` is the direction of travel in
@@ -30,11 +35,12 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
 /// The view direction of each knot of a scan, among n_yaw x n_pitch candidates (candidate j has
 /// yaw index j / n_pitch and pitch index j % n_pitch; a knot moves at most one step in each from
 /// the last). obs[k * C + j] is candidate j's saturated observability at knot k and cells[k * C + j]
-/// the sorted coverage cells it sees. A backward dynamic programme gives each candidate the best
-/// observability it can still reach; a forward pass takes, among the reachable candidates within
+/// the sorted coverage cells it sees; with `yaw_wraps` the yaw candidates go round the full circle
+/// (index n_yaw - 1 neighbours 0). A backward dynamic programme gives each candidate the best
+/// observability it can still reach (a knot below 1 counts five times its shortfall); a forward pass takes, among the reachable candidates within
 /// a slack of the best reachable observability, the largest such value plus a weight x its share
 /// of cells seen for the first time. Returns the chosen candidate per knot.
 std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
-                              int n_yaw, int n_pitch);
+                              int n_yaw, int n_pitch, bool yaw_wraps = false);
 
 }  // namespace utto::synth::detail

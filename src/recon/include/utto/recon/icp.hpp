@@ -21,8 +21,11 @@ struct IcpConfig {
     double damping = 0.0;                      ///< Levenberg term, relative to trace(J^T J) / 6
     /// Degeneracy guard: directions of the 6x6 system (rotations scaled to metres at the mean
     /// lever arm) whose eigenvalue is below this fraction of the largest get no update, so they
-    /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off.
-    double degeneracy_ratio = 0.0;
+    /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off. With the
+    /// model's normals from the TSDF gradient, well-constrained SynthRooms views sit at 0.01-0.03
+    /// and a wall-and-floor slide at 0.002-0.005 (with the vertex map's normals both read ~0.017:
+    /// the quantisation steps in them faked a constraint).
+    double degeneracy_ratio = 0.005;
     /// Motion prior: a quadratic pull towards `initial` (the constant-velocity prediction) of
     /// this fraction of the mean translational (rotational) curvature of the data, so that
     /// directions the depth barely constrains follow the prediction and the others the data

@@ -16,7 +16,11 @@ Eigen::Isometry3d ExpTwist(const Vector6d& xi);
 /// Re-orthonormalises the rotation part (guards against drift from repeated products).
 Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
 
-/// The constant-velocity prediction of the pose after `last`: last * (before^-1 last), re-orthonormalised.
+/// The constant-velocity prediction of the pose after `last`, with the translation's velocity in
+/// the world frame (t_last + (t_last - t_before)) and the rotation's repeated (R_last R_before^T
+/// R_last), re-orthonormalised. A hand-held scan pans while it walks: the body-frame model
+/// (last * (before^-1 last)) turned the walking direction with every pan, about 0.2 cm per frame
+/// at 4 cm and 3 degrees per frame, which is what the degeneracy guard then kept.
 Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before, const Eigen::Isometry3d& last);
 
 /// Rotation angle of a pose, in radians.

@@ -14,6 +14,9 @@ struct SurfaceMap {
     int width = 0, height = 0;
     std::vector<Eigen::Vector3f> vertices;  ///< NaN x when invalid
     std::vector<Eigen::Vector3f> normals;   ///< NaN x when invalid
+    /// Optional (empty, or one per pixel): normals for ICP's degeneracy test only. The ray-cast
+    /// model's come from the TSDF's gradient, which averages every frame fused there.
+    std::vector<Eigen::Vector3f> smooth_normals;
 
     [[nodiscard]] bool Valid(size_t i) const { return !std::isnan(vertices[i].x()) && !std::isnan(normals[i].x()); }
 };

@@ -1,0 +1,39 @@
+// The constant-velocity prediction on motions whose next pose is known: a walk in a straight line
+// while panning (the translation's velocity is constant in the world, not in the camera), and a
+// steady turn on the spot.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "utto/recon/se3.hpp"
+
+using namespace utto::recon;
+
+namespace {
+
+Eigen::Isometry3d Pose(double x, double yaw) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    p.translation() = Eigen::Vector3d(x, 0.0, 0.0);
+    return p;
+}
+
+}  // namespace
+
+TEST(Se3, ConstantVelocityWalksStraightWhilePanning) {
+    const double step = 0.04, pan = 3.0 * M_PI / 180.0;
+    const Eigen::Isometry3d p = PredictConstantVelocity(Pose(0.0, 0.0), Pose(step, pan));
+    const Eigen::Isometry3d truth = Pose(2 * step, 2 * pan);
+    EXPECT_LT((p.translation() - truth.translation()).norm(), 1e-12);
+    EXPECT_LT(RotationAngle(truth.inverse() * p), 1e-9);
+    // The body-frame model would have turned the walk with the pan: 4 cm x sin(3 deg) = 2 mm off.
+    const Eigen::Isometry3d body = Pose(step, pan) * (Pose(0.0, 0.0).inverse() * Pose(step, pan));
+    EXPECT_GT((body.translation() - truth.translation()).norm(), 0.0019);
+}
+
+TEST(Se3, ConstantVelocityTurnsOnTheSpot) {
+    const Eigen::Isometry3d p = PredictConstantVelocity(Pose(0.5, 0.1), Pose(0.5, 0.15));
+    EXPECT_LT((p.translation() - Eigen::Vector3d(0.5, 0, 0)).norm(), 1e-12);
+    EXPECT_LT(RotationAngle(Pose(0.5, 0.2).inverse() * p), 1e-9);
+    EXPECT_NEAR(p.linear().determinant(), 1.0, 1e-12);
+}

@@ -66,4 +66,35 @@ TEST(ViewPlanner, ReturnsTheRenderedPoints) {
     }
 }
 
+// A close-up: 0.3 m from the wall the sensor returns nothing (under its 0.4 m range), at 0.8 m
+// every ray is within 1 m; at 3 m none is.
+TEST(ViewPlanner, CloseUpsAreMarkedNear) {
+    const DepthRenderer renderer(WallAndFloor(false));
+    auto at = [&](double distance) {
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = LookRotation(0.5 * std::numbers::pi, 0.0, 0.0);
+        pose.translation() = Eigen::Vector3d(0, 3.0 - distance, 1.5);
+        return detail::ViewObservability(renderer, pose, 6.0);
+    };
+    const detail::ViewScore touching = at(0.3), close = at(0.8), far = at(3.0);
+    EXPECT_EQ(touching.all, 0.0);
+    EXPECT_GT(close.near, 0.95);
+    EXPECT_EQ(far.near, 0.0);
+}
+
+// With `yaw_wraps` the last yaw candidate neighbours the first: a good view three steps away
+// across the wrap is reached at once; without it the walk has to go the long way round.
+TEST(ViewPlanner, YawWrapsRoundTheCircle) {
+    const int n_yaw = 24, n_pitch = 1;
+    const size_t knots = 3, nc = n_yaw;
+    std::vector<double> obs(knots * nc, 0.1);
+    obs[1] = 2.0;  // knot 0: yaw 1 is best
+    for (size_t k = 1; k < knots; ++k) obs[k * nc + 22] = 2.0;  // then only yaw 22
+    const std::vector<std::vector<int64_t>> cells(knots * nc);
+    const std::vector<size_t> wrapped = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true);
+    EXPECT_EQ(wrapped, (std::vector<size_t>{1, 22, 22}));
+    const std::vector<size_t> flat = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, false);
+    EXPECT_NE(flat, wrapped);  // 1 -> 22 is 21 steps without the wrap
+}
+
 }  // namespace

@@ -17,7 +17,7 @@ namespace utto::synth::detail {
 struct ViewScore {
     double all = 0.0;     ///< smallest eigenvalue: the worst direction of all six
     double motion = 0.0;  ///< a translation along the direction of travel, the rest free
-    double near = 0.0;    ///< share of the rays that hit within kNearDepth (1 m) or return nothing closer than 0.4 m
+    double near = 0.0;    ///< share of the rays that hit within kNearDepth (1 m)
 };
 
 /// Closer than this, a view is a close-up: large image motion per frame, few surfaces, and

@@ -78,6 +78,16 @@ DepthImage WallDepth(const Intrinsics& k, double eye_z, double sigma, uint64_t s
     return d;
 }
 
+// The wall's model as the tracker sees it: fused once at the identity pose and ray-cast there.
+SurfaceMap WallModel(const Intrinsics& k) {
+    TsdfConfig tc;
+    tc.voxel_size = 0.01;
+    TsdfVolume vol(tc);
+    const DepthImage depth = WallDepth(k, 0.0, 0.0, 0);
+    vol.Integrate(depth, k, Eigen::Isometry3d::Identity());
+    return RaycastSeeded(vol, k, Eigen::Isometry3d::Identity(), depth);
+}
+
 std::vector<SurfaceMap> Pyramid(DepthImage d, const Intrinsics& k) {
     std::vector<SurfaceMap> out;
     for (int l = 0; l < 3; ++l) {
@@ -94,13 +104,8 @@ std::vector<SurfaceMap> Pyramid(DepthImage d, const Intrinsics& k) {
 // the constrained translation converges to the truth.
 TEST(Icp, PlaneOnlyHoldsTheDegenerateDirections) {
     const Intrinsics k = utto::testing::KinectLike(160);
-    TsdfConfig tc;
-    tc.voxel_size = 0.01;
-    TsdfVolume vol(tc);
     const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
-    const DepthImage model_depth = WallDepth(k, 0.0, 0.0, 0);
-    vol.Integrate(model_depth, k, model_pose);
-    std::vector<SurfaceMap> model{RaycastSeeded(vol, k, model_pose, model_depth)};
+    std::vector<SurfaceMap> model{WallModel(k)};
     model.push_back(DownsampleSurface(model[0]));
     model.push_back(DownsampleSurface(model[1]));
 
@@ -155,13 +160,8 @@ TEST(Icp, DegeneracyGuardKeepsAWellConstrainedView) {
 // prediction (no data pulls them), the normal translation still converges to the truth.
 TEST(Icp, MotionPriorKeepsThePredictionWhereTheDepthIsSilent) {
     const Intrinsics k = utto::testing::KinectLike(160);
-    TsdfConfig tc;
-    tc.voxel_size = 0.01;
-    TsdfVolume vol(tc);
     const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
-    const DepthImage model_depth = WallDepth(k, 0.0, 0.0, 0);
-    vol.Integrate(model_depth, k, model_pose);
-    std::vector<SurfaceMap> model{RaycastSeeded(vol, k, model_pose, model_depth)};
+    std::vector<SurfaceMap> model{WallModel(k)};
     model.push_back(DownsampleSurface(model[0]));
     model.push_back(DownsampleSurface(model[1]));
     const auto frame = Pyramid(WallDepth(k, 0.015, 0.002, 7), k);
@@ -188,13 +188,8 @@ TEST(Icp, MotionPriorKeepsThePredictionWhereTheDepthIsSilent) {
 // three free directions are held at the prediction and the constrained ones still converge.
 TEST(Icp, SmoothNormalsRevealTheDegenerateDirections) {
     const Intrinsics k = utto::testing::KinectLike(160);
-    TsdfConfig tc;
-    tc.voxel_size = 0.01;
-    TsdfVolume vol(tc);
     const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
-    const DepthImage model_depth = WallDepth(k, 0.0, 0.0, 0);
-    vol.Integrate(model_depth, k, model_pose);
-    std::vector<SurfaceMap> model{RaycastSeeded(vol, k, model_pose, model_depth)};
+    std::vector<SurfaceMap> model{WallModel(k)};
     const double tilt = 6.0 * M_PI / 180.0;
     model[0].smooth_normals.assign(model[0].normals.size(), Eigen::Vector3f(0, 0, -1));  // the wall's own
     for (size_t i = 0; i < model[0].normals.size(); ++i) {

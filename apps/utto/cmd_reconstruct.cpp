@@ -66,6 +66,9 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--fragment-frames", c.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
     cmd->add_flag("!--no-fragments", c.use_fragments, "Skip fragments / pose graph / re-integration");
     cmd->add_flag("!--no-constant-velocity", c.tracker.constant_velocity, "Predict each pose from the last one only");
+    cmd->add_option("--hold-release", c.tracker.hold_release_rmse,
+                    "Re-align a frame without the degeneracy guard when the guarded fit's rmse exceeds this x the last unguarded frame's (0 = never)")
+        ->capture_default_str();
     cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
                     "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
         ->capture_default_str();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "utto/core/error.hpp"
 #include "utto/recon/dense_tracker.hpp"
 #include "utto/recon/trajectory_metrics.hpp"
 #include "utto/synth/synth.hpp"
@@ -86,4 +87,51 @@ double NoiseFreeMaxDrift(uint64_t seed, int frames) {
 // not in the model). With symmetric downsampling it stays within 2 cm (1.65 cm at frame 84).
 TEST(SynthTracking, NoiseFreeSidewaysStretchDoesNotDrift) {
     EXPECT_LT(NoiseFreeMaxDrift(4, 85), 0.03);
+}
+
+TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
+    recon::TrackerConfig c;
+    c.hold_release_rmse = 0.0;
+    EXPECT_NO_THROW(c.Validate());
+    c.hold_release_rmse = 0.5;  // would release every hold
+    EXPECT_THROW(c.Validate(), utto::ConfigError);
+}
+
+namespace {
+
+// Camera-position error (m) at the last of the first `frames` frames of seed `seed`'s scan as
+// `utto reconstruct` sees it (640x480 with sensor noise, millimetre PNG depth, tracked at
+// 320x240), the first pose given.
+double NoisyErrorAt(uint64_t seed, int frames, const recon::TrackerConfig& config) {
+    synth::RoomOptions ro;
+    ro.seed = seed;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);
+    const synth::PinholeIntrinsics kc;
+    const synth::DepthRenderer renderer(room.mesh);
+    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    recon::DenseTracker tracker(config, k);
+    Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+    for (int f = 0; f < frames; ++f) {
+        const auto& pose = traj.poses[static_cast<size_t>(f)];
+        recon::DepthImage d{kc.width, kc.height,
+                            synth::ApplySensorNoise(renderer.Render(pose, kc), synth::SensorNoise{}, seed, static_cast<uint64_t>(f))};
+        for (float& z : d.depth) z = std::round(z * 1000.0f) / 1000.0f;  // PNG millimetres
+        last = tracker.Process(d).pose;
+    }
+    return ((traj.poses[0] * last).translation() - traj.poses[static_cast<size_t>(frames - 1)].translation()).norm();
+}
+
+}  // namespace
+
+// Seed 0, frames 121-126: a corner seen at a grazing angle reads as degenerate on the smooth
+// normals; the guard held a direction the data constrains and the held fit's rmse grew from 3.8
+// to 5.7 mm (4.4 cm off by frame 130 in `utto reconstruct`). Releasing holds the data contradicts
+// keeps the scan on track.
+TEST(SynthTracking, ContradictedHoldIsReleased) {
+    recon::TrackerConfig with, without;
+    without.hold_release_rmse = 0.0;
+    const double released = NoisyErrorAt(0, 132, with), held = NoisyErrorAt(0, 132, without);
+    EXPECT_LT(released, 0.02) << "held " << held;
+    EXPECT_GT(held, 1.5 * released) << "released " << released;
 }

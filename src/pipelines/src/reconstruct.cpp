@@ -231,6 +231,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"icp_max_normal_angle_deg", tc.icp.max_normal_angle_deg},
                          {"icp_huber_delta", tc.icp.huber_delta},
                          {"icp_degeneracy_ratio", tc.icp.degeneracy_ratio},
+                         {"tracker_hold_release_rmse", tc.hold_release_rmse},
                          {"icp_motion_prior", tc.icp.motion_prior},
                          {"icp_depth_weight_reference_m", tc.icp.depth_weight_reference},
                          {"tracking_filter_radius", tc.bilateral_radius},

@@ -23,6 +23,8 @@ void TrackerConfig::Validate() const {
         throw ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
     if (!(max_velocity_change > 0)) throw ConfigError("tracker.max_velocity_change: must be > 0");
     if (!(max_angular_velocity_change_deg > 0)) throw ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+    if (!(hold_release_rmse == 0 || hold_release_rmse >= 1))
+        throw ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
 }
 
 DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics)
@@ -68,6 +70,18 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             // The velocity may be what is wrong: try again from the last pose.
             result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, result.icp);
         }
+        if (result.icp.success && result.icp.degenerate_directions > 0 && config_.hold_release_rmse > 0 && free_rmse_ > 0 &&
+            result.icp.rmse > config_.hold_release_rmse * free_rmse_) {
+            IcpConfig unguarded = icp;
+            unguarded.degeneracy_ratio = 0.0;
+            IcpSummary s;
+            const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, unguarded, s);
+            if (s.success && s.rmse < result.icp.rmse) {
+                s.message = "hold released";
+                result.pose = pose;
+                result.icp = s;
+            }
+        }
         // Hand-held motion is smooth: a step that departs from the predicted one by more than
         // the allowed change of velocity is a wrong convergence (a slide along a plane).
         if (result.icp.success && config_.constant_velocity && history_.size() >= 2) {
@@ -79,6 +93,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             }
         }
         result.tracked = result.icp.success;
+        if (result.tracked && result.icp.degenerate_directions == 0 && result.icp.message.empty()) free_rmse_ = result.icp.rmse;
         // Lost: keep the prediction (the motion goes on), fuse nothing, track the next frame.
         if (!result.tracked) result.pose = predicted;
         lost_ = result.tracked ? 0 : lost_ + 1;

@@ -23,6 +23,11 @@ struct TrackerConfig {
     int bilateral_radius = 2;      ///< bilateral filter on the tracking depth; 0 = off
     double max_velocity_change = 0.05;          ///< m per frame between the predicted and tracked step
     double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation
+    /// A frame whose guarded fit (some direction held at the prediction) leaves an rmse above this
+    /// times that of the last frame tracked without a hold is re-aligned without the guard, and
+    /// that fit kept if its rmse is lower: a hold the data contradicts (a corner seen at a grazing
+    /// angle reads as degenerate) must not last. 0 = never.
+    double hold_release_rmse = 1.1;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
@@ -59,6 +64,7 @@ private:
     Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
     std::vector<Eigen::Isometry3d> history_;
     int lost_ = 0;  ///< consecutive frames that failed to track
+    double free_rmse_ = 0.0;  ///< ICP rmse of the last frame tracked without a held direction
 };
 
 }  // namespace utto::recon

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "utto/core/error.hpp"
 #include "utto/recon/dense_tracker.hpp"
@@ -57,9 +58,10 @@ TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
 
 namespace {
 
-// Largest camera-position error (m) over the first `frames` frames of seed `seed`'s scan, ideal
-// depth at 640x480 (tracked at 320x240), the first pose given.
-double NoiseFreeMaxDrift(uint64_t seed, int frames) {
+// Camera-position errors (m, the first pose given) over the first `frames` frames of seed
+// `seed`'s scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
+// (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
+std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {}) {
     synth::RoomOptions ro;
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
@@ -67,16 +69,23 @@ double NoiseFreeMaxDrift(uint64_t seed, int frames) {
     const synth::PinholeIntrinsics kc;
     const synth::DepthRenderer renderer(room.mesh);
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
-    recon::DenseTracker tracker(recon::TrackerConfig{}, k);
-    double worst = 0;
+    recon::DenseTracker tracker(config, k);
+    std::vector<double> errors;
     for (int f = 0; f < frames; ++f) {
         const auto& pose = traj.poses[static_cast<size_t>(f)];
-        recon::DepthImage d{kc.width, kc.height, renderer.Render(pose, kc).depth};
-        for (float& z : d.depth) z = z > 5.0f ? 0.0f : std::round(z * 1000.0f) / 1000.0f;  // PNG mm, 5 m
+        const synth::DepthFrame ideal = renderer.Render(pose, kc);
+        recon::DepthImage d{kc.width, kc.height,
+                            noise ? synth::ApplySensorNoise(ideal, synth::SensorNoise{}, seed, static_cast<uint64_t>(f)) : ideal.depth};
+        for (float& z : d.depth) z = !noise && z > 5.0f ? 0.0f : std::round(z * 1000.0f) / 1000.0f;
         const recon::FrameResult r = tracker.Process(d);
-        worst = std::max(worst, ((traj.poses[0] * r.pose).translation() - pose.translation()).norm());
+        errors.push_back(((traj.poses[0] * r.pose).translation() - pose.translation()).norm());
     }
-    return worst;
+    return errors;
+}
+
+double NoiseFreeMaxDrift(uint64_t seed, int frames) {
+    const std::vector<double> e = ScanErrors(seed, frames, false);
+    return *std::max_element(e.begin(), e.end());
 }
 
 }  // namespace
@@ -97,32 +106,7 @@ TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
     EXPECT_THROW(c.Validate(), utto::ConfigError);
 }
 
-namespace {
 
-// Camera-position error (m) at the last of the first `frames` frames of seed `seed`'s scan as
-// `utto reconstruct` sees it (640x480 with sensor noise, millimetre PNG depth, tracked at
-// 320x240), the first pose given.
-double NoisyErrorAt(uint64_t seed, int frames, const recon::TrackerConfig& config) {
-    synth::RoomOptions ro;
-    ro.seed = seed;
-    const synth::Room room = synth::GenerateRoom(ro);
-    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);
-    const synth::PinholeIntrinsics kc;
-    const synth::DepthRenderer renderer(room.mesh);
-    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
-    recon::DenseTracker tracker(config, k);
-    Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
-    for (int f = 0; f < frames; ++f) {
-        const auto& pose = traj.poses[static_cast<size_t>(f)];
-        recon::DepthImage d{kc.width, kc.height,
-                            synth::ApplySensorNoise(renderer.Render(pose, kc), synth::SensorNoise{}, seed, static_cast<uint64_t>(f))};
-        for (float& z : d.depth) z = std::round(z * 1000.0f) / 1000.0f;  // PNG millimetres
-        last = tracker.Process(d).pose;
-    }
-    return ((traj.poses[0] * last).translation() - traj.poses[static_cast<size_t>(frames - 1)].translation()).norm();
-}
-
-}  // namespace
 
 // Seed 0, frames 121-126: a corner seen at a grazing angle reads as degenerate on the smooth
 // normals; the guard held a direction the data constrains and the held fit's rmse grew from 3.8
@@ -131,7 +115,7 @@ double NoisyErrorAt(uint64_t seed, int frames, const recon::TrackerConfig& confi
 TEST(SynthTracking, ContradictedHoldIsReleased) {
     recon::TrackerConfig with, without;
     without.hold_release_rmse = 0.0;
-    const double released = NoisyErrorAt(0, 132, with), held = NoisyErrorAt(0, 132, without);
+    const double released = ScanErrors(0, 132, true, with).back(), held = ScanErrors(0, 132, true, without).back();
     EXPECT_LT(released, 0.02) << "held " << held;
     EXPECT_GT(held, 1.5 * released) << "released " << released;
 }

@@ -70,6 +70,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             // The velocity may be what is wrong: try again from the last pose.
             result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, result.icp);
         }
+        bool released = false;
         if (result.icp.success && result.icp.degenerate_directions > 0 && config_.hold_release_rmse > 0 && free_rmse_ > 0 &&
             result.icp.rmse > config_.hold_release_rmse * free_rmse_) {
             IcpConfig unguarded = icp;
@@ -80,6 +81,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
                 s.message = "hold released";
                 result.pose = pose;
                 result.icp = s;
+                released = true;
             }
         }
         // Hand-held motion is smooth: a step that departs from the predicted one by more than
@@ -93,7 +95,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             }
         }
         result.tracked = result.icp.success;
-        if (result.tracked && result.icp.degenerate_directions == 0 && result.icp.message.empty()) free_rmse_ = result.icp.rmse;
+        if (result.tracked && result.icp.degenerate_directions == 0 && !released) free_rmse_ = result.icp.rmse;
         // Lost: keep the prediction (the motion goes on), fuse nothing, track the next frame.
         if (!result.tracked) result.pose = predicted;
         lost_ = result.tracked ? 0 : lost_ + 1;

@@ -65,11 +65,11 @@ struct LevelGeometry {
     float fx, fy, cx, cy;
     float max_dist2, cos_angle, huber;
     float inv_depth_ref;          ///< 1 / depth_weight_reference, 0 = no depth weights
+    bool detect;                  ///< accumulate the degeneracy test's system (guard on, model has smooth normals)
 };
 
 NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const LevelGeometry& g) {
     const int w = frame.width, h = frame.height;
-    const bool smooth = model.smooth_normals.size() == model.normals.size();
     return tbb::parallel_deterministic_reduce(
         tbb::blocked_range<int>(0, h, 8), NormalEquations{},
         [&](const tbb::blocked_range<int>& rows, NormalEquations acc) {
@@ -100,13 +100,11 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const Eigen::Vector3f pxn = (p - g.t_cur).cross(mn);
                     const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
                     acc.Accumulate(jac, r, wgt);
-                    if (smooth) {
+                    if (g.detect) {
                         const Eigen::Vector3f& sn = model.smooth_normals[j];
                         const Eigen::Vector3f sxn = (p - g.t_cur).cross(sn);
                         const float js[6] = {sxn.x(), sxn.y(), sxn.z(), sn.x(), sn.y(), sn.z()};
                         acc.AccumulateDetection(js, wgt);
-                    } else {
-                        acc.AccumulateDetection(jac, wgt);
                     }
                 }
             }
@@ -211,6 +209,8 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         g.cos_angle = static_cast<float>(std::cos(config.max_normal_angle_deg * M_PI / 180.0));
         g.huber = static_cast<float>(config.huber_delta);
         g.inv_depth_ref = config.depth_weight_reference > 0 ? static_cast<float>(1.0 / config.depth_weight_reference) : 0.0f;
+        const SurfaceMap& model_level = model[static_cast<size_t>(level)];
+        g.detect = config.degeneracy_ratio > 0 && model_level.smooth_normals.size() == model_level.normals.size();
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();
@@ -221,6 +221,8 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             Matrix6d hs;
             Vector6d b;
             eq.Unpack(hs, b);
+            // Without smooth normals the test runs on the data's own system (before damping).
+            const Matrix6d hd = g.detect ? eq.Detection() : hs;
             // Levenberg damping relative to the mean curvature: directions the geometry does not
             // constrain (a single wall, a corridor) keep the prediction instead of sliding.
             hs.diagonal().array() += config.damping * hs.trace() / 6.0;
@@ -236,7 +238,7 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
                 b.head<3>() += lr * dr;
                 b.tail<3>() += lt * dt;
             }
-            const Vector6d xi = SolveGuarded(hs, b, eq.Detection(), config.degeneracy_ratio, summary.degenerate_directions,
+            const Vector6d xi = SolveGuarded(hs, b, hd, config.degeneracy_ratio, summary.degenerate_directions,
                                              summary.min_eigen_ratio);
             if (!xi.allFinite()) break;
             // The rotation acts about the camera centre (the Jacobian's lever arms are p - t).

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <limits>
-#include <vector>
 
 namespace utto::recon {
 namespace {
@@ -69,7 +68,7 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
     const float nan = std::numeric_limits<float>::quiet_NaN();
     map.vertices.assign(static_cast<size_t>(map.width) * map.height, Eigen::Vector3f::Constant(nan));
     map.normals.assign(map.vertices.size(), Eigen::Vector3f::Constant(nan));
-    std::vector<Eigen::Vector3f> gradient_normals(map.vertices.size(), Eigen::Vector3f::Constant(nan));
+    map.smooth_normals = map.normals;
     const float inv_vs = static_cast<float>(1.0 / volume.config().voxel_size);
     const float tau = static_cast<float>(volume.config().Truncation());
     const float min_step = 0.5f * static_cast<float>(volume.config().voxel_size);
@@ -114,7 +113,8 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
                 else
                     zs = 0.5f * (z_prev + z);
                 const size_t i = static_cast<size_t>(v) * map.width + u;
-                map.vertices[i] = o + dir * zs;
+                const Eigen::Vector3f vertex = o + dir * zs;
+                map.vertices[i] = vertex;
                 // The normal from the TSDF's gradient (central differences of trilinear samples one
                 // voxel apart): it averages every frame fused there, where the vertex map's own
                 // differences see the latest frames' disparity-quantisation steps. ICP's residuals
@@ -127,20 +127,16 @@ SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Ei
                     reader.Trilinear(gp - Eigen::Vector3f::UnitZ(), gz0) && reader.Trilinear(gp + Eigen::Vector3f::UnitZ(), gz1)) {
                     const Eigen::Vector3f grad(gx1 - gx0, gy1 - gy0, gz1 - gz0);
                     const float len = grad.norm();
-                    if (len > 0) gradient_normals[i] = grad / len;
+                    if (len > 0) map.smooth_normals[i] = (grad.dot(o - vertex) < 0 ? -grad : grad) / len;
                 }
             }
         }
     });
     ComputeNormals(map, o);
-    // Smooth normals (for ICP's degeneracy test): the gradient's where it exists, else the map's.
-    map.smooth_normals = map.normals;
-    for (size_t i = 0; i < map.normals.size(); ++i) {
-        if (std::isnan(map.normals[i].x()) || std::isnan(gradient_normals[i].x())) continue;
-        Eigen::Vector3f n = gradient_normals[i];
-        if (n.dot(o - map.vertices[i]) < 0) n = -n;
-        map.smooth_normals[i] = n;
-    }
+    // Smooth normals (for ICP's degeneracy test): the gradient's where it exists, else the map's
+    // (invalid where the map's normal is).
+    for (size_t i = 0; i < map.normals.size(); ++i)
+        if (std::isnan(map.normals[i].x()) || std::isnan(map.smooth_normals[i].x())) map.smooth_normals[i] = map.normals[i];
     return map;
 }
 

@@ -14,10 +14,19 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--ref", cfg->reference, "Reference mesh or point cloud (PLY)")->required();
     cmd->add_option("--json", cfg->out_json, "Write the metrics to this JSON file");
     cmd->add_option("--spacing", cfg->metrics.sample_spacing, "Surface sample spacing (m)")->capture_default_str();
+    cmd->add_option("--align", cfg->align,
+                    "auto: map a `utto reconstruct --gt` mesh.ply into the reference frame by the alignment in the "
+                    "run.json beside it (mesh.ply is in the first camera's frame); run: require that; none: compare as written")
+        ->check(CLI::IsMember({"auto", "run", "none"}))
+        ->capture_default_str();
+    cmd->add_option("--run", cfg->run_record, "The reconstruct run.json to take the alignment from (default: beside --mesh)");
     cmd->callback([cfg, &global]() {
-        cfg->command_line = "utto eval-recon --mesh " + cfg->mesh + " --ref " + cfg->reference;
-        recon::SurfaceMetrics m;
-        pipelines::RunInArena(global.threads, [&] { m = pipelines::RunEvalRecon(*cfg); });
+        cfg->command_line = "utto eval-recon --mesh " + cfg->mesh + " --ref " + cfg->reference + " --align " + cfg->align +
+                            (cfg->run_record.empty() ? "" : " --run " + cfg->run_record);
+        pipelines::EvalReconResult r;
+        pipelines::RunInArena(global.threads, [&] { r = pipelines::RunEvalRecon(*cfg); });
+        const recon::SurfaceMetrics& m = r.metrics;
+        if (r.alignment.applied) std::printf("mesh %s by %s\n", r.alignment.reason.c_str(), r.alignment.source.c_str());
         std::printf("accuracy mean %.4f m median %.4f m, completeness mean %.4f m median %.4f m\n", m.accuracy_mean,
                     m.accuracy_median, m.completeness_mean, m.completeness_median);
         for (const auto& s : m.scores)

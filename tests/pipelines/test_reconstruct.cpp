@@ -13,6 +13,7 @@
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/eval_recon.hpp"
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/recon/io/png16.hpp"
 #include "utto/recon/io/sens_file.hpp"
@@ -124,6 +125,78 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.005);
     EXPECT_LT(d[d.size() * 95 / 100], 0.02);
+}
+
+// mesh.ply is in the first camera's frame. `utto eval-recon --mesh OUT/mesh.ply --ref REF.ply`
+// maps it into the reference frame by the run's ground-truth alignment; the oracle reference is
+// mesh.ply moved by the true first pose.
+TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
+    utto::testing::TempDir tmp;
+    const recon::Intrinsics k = utto::testing::KinectLike(160);
+    WriteSyntheticScanNet(tmp.path() / "scene", k, 20);
+    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
+    cfg.tracker.tsdf.voxel_size = 0.02;
+    cfg.use_fragments = false;
+    ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
+    const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20);
+    ASSERT_GT((first.matrix() - Eigen::Matrix4d::Identity()).norm(), 0.5);  // the frames differ
+    for (Eigen::Index i = 0; i < ref.positions.rows(); ++i)
+        ref.positions.row(i) = (first * ref.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+    io::WritePly(tmp.File("ref.ply"), ref);
+    pipelines::EvalReconConfig e;
+    e.mesh = tmp.File("out/mesh.ply");
+    e.reference = tmp.File("ref.ply");
+    e.out_json = tmp.File("eval.json");
+    e.metrics.sample_spacing = 0.02;
+    const auto aligned = pipelines::RunEvalRecon(e);
+    EXPECT_TRUE(aligned.alignment.applied);
+    // The trajectory alignment is the true first pose up to the first frame's own error.
+    const Eigen::Isometry3d diff = first.inverse() * aligned.alignment.transform;
+    EXPECT_LT(diff.translation().norm(), 0.03);
+    EXPECT_LT(Eigen::AngleAxisd(diff.linear()).angle(), 1.5 * M_PI / 180.0);
+    EXPECT_GT(aligned.metrics.scores[2].fscore, 0.95);  // @5 cm
+    EXPECT_TRUE(io::ReadJson(tmp.File("eval.json"))["alignment"]["applied"].get<bool>());
+    e.align = "none";
+    e.out_json.clear();
+    const auto as_written = pipelines::RunEvalRecon(e);
+    EXPECT_FALSE(as_written.alignment.applied);
+    EXPECT_LT(as_written.metrics.scores[2].fscore, 0.5);
+    // mesh_gt_frame.ply is already in the reference frame: auto leaves it, run refuses it.
+    e.align = "auto";
+    e.mesh = tmp.File("out/mesh_gt_frame.ply");
+    const auto gt_frame = pipelines::RunEvalRecon(e);
+    EXPECT_FALSE(gt_frame.alignment.applied);
+    EXPECT_NEAR(gt_frame.metrics.scores[2].fscore, aligned.metrics.scores[2].fscore, 1e-3);
+    e.align = "run";
+    EXPECT_THROW(pipelines::RunEvalRecon(e), FileError);
+    // A record without an alignment (no --gt): auto compares as written, run names the field.
+    cfg.out = tmp.File("out_nogt");
+    cfg.evaluate_ground_truth = false;
+    pipelines::RunReconstruct(cfg);
+    e.mesh = tmp.File("out_nogt/mesh.ply");
+    e.align = "auto";
+    EXPECT_FALSE(pipelines::RunEvalRecon(e).alignment.applied);
+    e.align = "run";
+    try {
+        pipelines::RunEvalRecon(e);
+        ADD_FAILURE() << "no error without an alignment";
+    } catch (const FileError& err) {
+        EXPECT_NE(std::string(err.what()).find("ground_truth.alignment_matrix"), std::string::npos) << err.what();
+    }
+    // A malformed matrix is an error naming the record and the field, in either mode.
+    auto doc = io::ReadJson(tmp.File("out/run.json"));
+    doc["ground_truth"]["alignment_matrix"][0][0] = 2.0;
+    io::WriteJson(tmp.File("out/run.json"), doc);
+    e.mesh = tmp.File("out/mesh.ply");
+    e.align = "auto";
+    try {
+        pipelines::RunEvalRecon(e);
+        ADD_FAILURE() << "no error for a non-rigid alignment";
+    } catch (const FileError& err) {
+        EXPECT_NE(std::string(err.what()).find("run.json"), std::string::npos) << err.what();
+        EXPECT_NE(std::string(err.what()).find("rigid"), std::string::npos) << err.what();
+    }
 }
 
 TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {

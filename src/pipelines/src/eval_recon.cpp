@@ -1,27 +1,127 @@
 #include "utto/pipelines/eval_recon.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/recon/mesh_cleanup.hpp"
 
 namespace utto::pipelines {
+namespace {
+
+nlohmann::json MatrixJson(const Eigen::Matrix4d& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+    return rows;
+}
+
+// ground_truth.alignment_matrix of a reconstruct record: 4x4 rigid, last row 0 0 0 1.
+Eigen::Isometry3d ReadAlignment(const std::string& path, const nlohmann::json& m) {
+    const std::string field = "ground_truth.alignment_matrix";
+    if (!m.is_array() || m.size() != 4) throw FileError(path, field, "expected a 4x4 array of numbers");
+    Eigen::Matrix4d a;
+    for (int r = 0; r < 4; ++r) {
+        if (!m[r].is_array() || m[r].size() != 4) throw FileError(path, field, "expected a 4x4 array of numbers");
+        for (int c = 0; c < 4; ++c) {
+            if (!m[r][c].is_number()) throw FileError(path, field, "expected a 4x4 array of numbers");
+            a(r, c) = m[r][c].get<double>();
+        }
+    }
+    const Eigen::Matrix3d rot = a.topLeftCorner<3, 3>();
+    if (!a.allFinite() || (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6 || rot.determinant() < 0 ||
+        a.row(3).cwiseAbs().sum() - 1.0 > 1e-9 || a(3, 3) != 1.0)
+        throw FileError(path, field, "expected a rigid transform (rotation, translation, last row 0 0 0 1)");
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = rot;
+    t.translation() = a.topRightCorner<3, 1>();
+    return t;
+}
+
+}  // namespace
 
 void EvalReconConfig::Validate() const {
     if (mesh.empty()) throw ConfigError("eval_recon.mesh: must be given");
     if (reference.empty()) throw ConfigError("eval_recon.reference: must be given");
+    if (align != "auto" && align != "run" && align != "none")
+        throw ConfigError("eval_recon.align = '" + align + "': expected auto, run or none");
+    if (align == "none" && !run_record.empty())
+        throw ConfigError("eval_recon.run_record: given with align = none, which reads no record");
     metrics.Validate();
 }
 
-recon::SurfaceMetrics RunEvalRecon(const EvalReconConfig& config) {
+MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_vertices) {
+    MeshAlignment out;
+    if (config.align == "none") {
+        out.reason = "--align none: compared as written";
+        return out;
+    }
+    const bool required = config.align == "run";
+    const std::filesystem::path mesh_path(config.mesh);
+    const std::string record = config.run_record.empty() ? (mesh_path.parent_path() / "run.json").string() : config.run_record;
+    auto skip = [&](const std::string& field, const std::string& why) {
+        if (required) throw FileError(record, field, why + " (--align run)");
+        out.reason = why + ": compared as written";
+        return out;
+    };
+    if (!std::filesystem::is_regular_file(record)) {
+        if (required) throw FileError(record, "file", "missing: --align run needs the run.json of `utto reconstruct --gt`");
+        out.reason = "no run.json beside the mesh: compared as written";
+        return out;
+    }
+    const nlohmann::json doc = io::ReadJson(record);
+    out.source = record;
+    if (!doc.is_object() || doc.value("tool", "") != "utto" || !doc.contains("tracking") || !doc.contains("mesh"))
+        return skip("tool", "not a `utto reconstruct` record");
+    // Only the record's own mesh.ply is in its first camera's frame; mesh_gt_frame.ply (or any
+    // other file) is taken as written.
+    if (config.run_record.empty() && mesh_path.filename() != "mesh.ply")
+        return skip("mesh", mesh_path.filename().string() + " is not the record's mesh.ply");
+    if (!doc.contains("mesh") || !doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
+        throw FileError(record, "mesh.vertices", "expected the mesh's vertex count");
+    const int64_t recorded = doc["mesh"]["vertices"].get<int64_t>();
+    if (recorded != mesh_vertices)
+        return skip("mesh.vertices", "the record's mesh has " + std::to_string(recorded) + " vertices, " + config.mesh + " " +
+                                         std::to_string(mesh_vertices) + ": not its mesh.ply");
+    if (!doc.contains("ground_truth") || !doc["ground_truth"].contains("alignment_matrix"))
+        return skip("ground_truth.alignment_matrix",
+                    "the run had no ground-truth alignment (run `utto reconstruct --gt`)");
+    out.transform = ReadAlignment(record, doc["ground_truth"]["alignment_matrix"]);
+    out.applied = true;
+    out.reason = "mapped by the run's ground-truth trajectory alignment (evaluation only)";
+    return out;
+}
+
+EvalReconResult RunEvalRecon(const EvalReconConfig& config) {
     config.Validate();
-    const Scene est = io::ReadPly(config.mesh);
+    Scene est = io::ReadPly(config.mesh);
     const Scene ref = io::ReadPly(config.reference);
     if (est.NumVertices() == 0) throw FileError(config.mesh, "vertex", "mesh has no vertices");
     if (ref.NumVertices() == 0) throw FileError(config.reference, "vertex", "mesh has no vertices");
-    const recon::SurfaceMetrics m = recon::CompareSurfaces(est, ref, config.metrics);
+    EvalReconResult result;
+    result.alignment = ResolveMeshAlignment(config, est.NumVertices());
+    if (result.alignment.applied) {
+        recon::TransformRigid(est, result.alignment.transform);
+        spdlog::info("eval-recon: {} {} ({}; --align none compares it as written)", config.mesh, result.alignment.reason,
+                     result.alignment.source);
+    } else {
+        spdlog::info("eval-recon: {}", result.alignment.reason);
+    }
+    result.metrics = recon::CompareSurfaces(est, ref, config.metrics);
+    const recon::SurfaceMetrics& m = result.metrics;
+    if (!result.alignment.applied && !m.scores.empty() && m.scores.back().precision < 0.1)
+        spdlog::warn("eval-recon: only {:.1f}% of {} lies within {:.0f} cm of {}: are they in one frame? `utto reconstruct "
+                     "--gt` stores the alignment in run.json and writes mesh_gt_frame.ply",
+                     100.0 * m.scores.back().precision, config.mesh, 100.0 * m.scores.back().threshold, config.reference);
     if (!config.out_json.empty()) {
         nlohmann::json doc = io::RunRecordHeader(config.command_line, false);
         doc["inputs"] = {io::DescribeInput(config.mesh), io::DescribeInput(config.reference)};
+        nlohmann::json align = {{"mode", config.align}, {"applied", result.alignment.applied}, {"reason", result.alignment.reason}};
+        if (!result.alignment.source.empty()) align["record"] = io::DescribeInput(result.alignment.source);
+        if (result.alignment.applied) align["matrix"] = MatrixJson(result.alignment.transform.matrix());
+        doc["alignment"] = align;
         doc["sample_spacing"] = config.metrics.sample_spacing;
         doc["samples"] = {{"mesh", m.samples_estimate}, {"reference", m.samples_reference}};
         doc["accuracy_m"] = {{"mean", m.accuracy_mean}, {"median", m.accuracy_median}};
@@ -32,7 +132,7 @@ recon::SurfaceMetrics RunEvalRecon(const EvalReconConfig& config) {
         doc["scores"] = scores;
         io::WriteJson(config.out_json, doc);
     }
-    return m;
+    return result;
 }
 
 }  // namespace utto::pipelines

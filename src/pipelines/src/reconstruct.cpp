@@ -13,6 +13,7 @@
 #include "utto/io/provenance.hpp"
 #include "utto/recon/io/depth_sequence.hpp"
 #include "utto/recon/io/ground_truth.hpp"
+#include "utto/recon/mesh_cleanup.hpp"
 #include "utto/recon/se3.hpp"
 #include "utto/recon/trajectory_metrics.hpp"
 
@@ -195,12 +196,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                                {"alignment_matrix", MatrixToJson(e.alignment.matrix())},
                                {"mesh_gt_frame", "mesh.ply mapped by alignment_matrix (evaluation only)"}};
         Scene aligned = mesh;
-        const Eigen::Matrix3f r = e.alignment.linear().cast<float>();
-        const Eigen::Vector3f t = e.alignment.translation().cast<float>();
-        for (Eigen::Index v = 0; v < aligned.positions.rows(); ++v) {
-            aligned.positions.row(v) = (r * aligned.positions.row(v).transpose() + t).transpose();
-            if (aligned.HasNormals()) aligned.normals.row(v) = (r * aligned.normals.row(v).transpose()).transpose();
-        }
+        recon::TransformRigid(aligned, e.alignment);
         io::WritePly(out.Path("mesh_gt_frame.ply"), aligned);
         summary.has_ate = e.pairs >= 3;
         summary.ate_rmse = e.ate_rmse;

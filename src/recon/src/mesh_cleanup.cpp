@@ -78,4 +78,13 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
     return summary;
 }
 
+void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform) {
+    const Eigen::Matrix3f r = transform.linear().cast<float>();
+    const Eigen::Vector3f t = transform.translation().cast<float>();
+    for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {
+        mesh.positions.row(v) = (r * mesh.positions.row(v).transpose() + t).transpose();
+        if (mesh.HasNormals()) mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
+    }
+}
+
 }  // namespace utto::recon

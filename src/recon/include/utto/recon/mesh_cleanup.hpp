@@ -1,6 +1,7 @@
 #pragma once
 // Geometry-preserving mesh clean-up steps that work on utto::Scene directly.
 
+#include <Eigen/Geometry>
 #include <cstdint>
 
 #include "utto/core/types.hpp"
@@ -14,5 +15,8 @@ struct ComponentSummary {
 /// Drops connected components (triangles sharing a vertex) with fewer than `min_triangles`
 /// triangles, then removes vertices no triangle references (normals and scalars follow).
 ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles);
+
+/// Maps positions (and normals, rotated) by the rigid `transform` in place.
+void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform);
 
 }  // namespace utto::recon

@@ -27,18 +27,28 @@ for s in $seeds; do
   [[ -f $gt ]] || "$utto" -q synth --seed "$s" --frames 300 --out "$out/data"
   rm -rf "$out/recon_$s" "$out/seg_recon_$s" "$out/seg_ref_$s"
   "$utto" -q reconstruct --input "$out/data/$scene" --out "$out/recon_$s" --gt
-  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "$gt" --json "$out/recon_$s/eval_recon.json"
-  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "${gt%_gt.ply}_observable.ply" \
+  # mesh.ply is in the first camera's frame: eval-recon maps it by the alignment in run.json.
+  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh.ply" --ref "$gt" --align run --json "$out/recon_$s/eval_recon.json"
+  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh.ply" --ref "${gt%_gt.ply}_observable.ply" --align run \
     --json "$out/recon_$s/eval_recon_observable.json"
-  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh_gt_frame.ply" --ref "${gt%_gt.ply}_scanned.ply" \
+  "$utto" -q eval-recon --mesh "$out/recon_$s/mesh.ply" --ref "${gt%_gt.ply}_scanned.ply" --align run \
     --json "$out/recon_$s/eval_recon_scanned.json"
   python3 scripts/voxel_subsample_ply.py "$out/recon_$s/mesh_gt_frame.ply" "$out/recon_$s/mesh_gt_frame_3cm.ply" 0.03 > /dev/null
   "$utto" -q segment --scene "$out/recon_$s/mesh_gt_frame_3cm.ply" --classes scannet20 --out "$out/seg_recon_$s"
   "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_recon_$s/metrics.json"
   "$utto" -q segment --scene "$gt" --classes scannet20 --out "$out/seg_ref_$s"
   "$utto" -q eval --pred "$out/seg_ref_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_ref_$s/metrics.json"
+  # The per-scene figures again with classes absent from the scene left out of the mean
+  # (openscene convention), and the reconstruction's labels on the part of the reference the scan
+  # saw (SCENE_scanned.ply): segmentation quality apart from coverage.
+  for m in recon ref; do
+    "$utto" -q eval --pred "$out/seg_${m}_$s/labels.ply" --gt "$gt" --labelset scannet20 --convention openscene \
+      --out "$out/seg_${m}_$s/metrics_openscene.json"
+  done
+  "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "${gt%_gt.ply}_scanned.ply" --labelset scannet20 \
+    --convention openscene --out "$out/seg_recon_$s/metrics_scanned_openscene.json"
   r="$out/recon_$s"
-  row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f |' "$s" \
+  row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f |' "$s" \
     "$(metric "$r/run.json" "100*d['ground_truth']['ate_rmse_m']")" \
     "$(metric "$r/run.json" "len(d['frames']['dropped'])")" \
     "$(metric "$r/eval_recon.json" "d['scores'][0]['fscore']")" \
@@ -51,12 +61,15 @@ for s in $seeds; do
     "$(metric "$r/eval_recon_scanned.json" "d['scores'][2]['fscore']")" \
     "$(metric "$r/eval_recon_scanned.json" "d['scores'][2]['recall']")" \
     "$(metric "$out/seg_recon_$s/metrics.json" "100*d['miou']")" \
-    "$(metric "$out/seg_ref_$s/metrics.json" "100*d['miou']")")
+    "$(metric "$out/seg_ref_$s/metrics.json" "100*d['miou']")" \
+    "$(metric "$out/seg_recon_$s/metrics_openscene.json" "100*d['miou']")" \
+    "$(metric "$out/seg_ref_$s/metrics_openscene.json" "100*d['miou']")" \
+    "$(metric "$out/seg_recon_$s/metrics_scanned_openscene.json" "100*d['miou']")")
   rows+=("$row")
   echo "$row"
 done
 {
-  echo "| seed | ATE RMSE (cm) | frames dropped | F@1cm | F@2cm | F@5cm | recall@5cm | F@5cm observable | recall@5cm observable | F@2cm scanned | F@5cm scanned | recall@5cm scanned | mIoU recon mesh | mIoU reference mesh |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| seed | ATE RMSE (cm) | frames dropped | F@1cm | F@2cm | F@5cm | recall@5cm | F@5cm observable | recall@5cm observable | F@2cm scanned | F@5cm scanned | recall@5cm scanned | mIoU recon mesh | mIoU reference mesh | mIoU recon (openscene) | mIoU reference (openscene) | mIoU recon on scanned part (openscene) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
 } | tee "$out/table.md"

@@ -26,7 +26,9 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global) {
         pipelines::EvalReconResult r;
         pipelines::RunInArena(global.threads, [&] { r = pipelines::RunEvalRecon(*cfg); });
         const recon::SurfaceMetrics& m = r.metrics;
-        if (r.alignment.applied) std::printf("mesh %s by %s\n", r.alignment.reason.c_str(), r.alignment.source.c_str());
+        if (r.alignment.applied)
+            std::printf("%s %s (%s; --align none compares it as written)\n", cfg->mesh.c_str(), r.alignment.reason.c_str(),
+                        r.alignment.source.c_str());
         std::printf("accuracy mean %.4f m median %.4f m, completeness mean %.4f m median %.4f m\n", m.accuracy_mean,
                     m.accuracy_median, m.completeness_mean, m.completeness_median);
         for (const auto& s : m.scores)

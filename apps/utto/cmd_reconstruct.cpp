@@ -56,7 +56,7 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     auto* cmd = app.add_subcommand("reconstruct", "Depth-only reconstruction: trajectory + mesh from a depth sequence");
     auto& c = opt->config;
     cmd->add_option("--input", c.input, "Depth sequence (folder or .sens file)")->required();
-    cmd->add_option("--format", c.format, "auto|tum|sens|scannet|synthrooms|7scenes|redwood")->capture_default_str();
+    cmd->add_option("--format", c.format, "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica")->capture_default_str();
     cmd->add_option("--out", c.out, "Output folder (mesh.ply, trajectory.txt, run.json)")->required();
     cmd->add_option("--intrinsics", opt->intrinsics, "fx,fy,cx,cy (overrides the format's)");
     cmd->add_option("--depth-scale", opt->depth_scale, "raw depth / scale = metres (overrides the format's)");

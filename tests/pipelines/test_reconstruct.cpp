@@ -186,7 +186,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     }
     // A malformed matrix is an error naming the record and the field, in either mode.
     auto doc = io::ReadJson(tmp.File("out/run.json"));
-    doc["ground_truth"]["alignment_matrix"][0][0] = 2.0;
+    doc["ground_truth"]["mesh_alignment_matrix"][0][0] = 2.0;
     io::WriteJson(tmp.File("out/run.json"), doc);
     e.mesh = tmp.File("out/mesh.ply");
     e.align = "auto";
@@ -197,6 +197,28 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
         EXPECT_NE(std::string(err.what()).find("run.json"), std::string::npos) << err.what();
         EXPECT_NE(std::string(err.what()).find("rigid"), std::string::npos) << err.what();
     }
+}
+
+// Real data: four frames of Replica office0 (1200x680), tracked from depth alone, then scored
+// against the scene's reference mesh by `utto eval-recon` (mesh.ply mapped by run.json's
+// alignment). Four frames see a small part of the office: precision is the test, not recall.
+TEST(Reconstruct, ReplicaOffice0AgainstItsReferenceMesh) {
+    utto::testing::TempDir tmp;
+    const std::string data = utto::testing::DataDir() + "/3dmatch_replica/replica";
+    const auto s = pipelines::RunReconstruct(Config(data + "/office0", tmp.File("out")));
+    EXPECT_EQ(s.frames, 4);
+    EXPECT_EQ(s.frames_dropped, 0);
+    ASSERT_TRUE(s.has_ate);
+    EXPECT_LT(s.ate_rmse, 0.01);
+    pipelines::EvalReconConfig e;
+    e.mesh = tmp.File("out/mesh.ply");
+    e.reference = data + "/office0_mesh.ply";
+    e.align = "run";
+    e.metrics.sample_spacing = 0.01;
+    const auto r = pipelines::RunEvalRecon(e);
+    EXPECT_TRUE(r.alignment.applied);
+    EXPECT_GT(r.metrics.scores[1].precision, 0.9);  // @2 cm
+    EXPECT_LT(r.metrics.accuracy_median, 0.01);
 }
 
 TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {

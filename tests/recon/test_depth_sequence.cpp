@@ -75,6 +75,57 @@ TEST(DepthSequence, SevenScenesLayoutReal3DMatch) {
     }
 }
 
+// Replica office0 in NICE-SLAM's layout: results/depthNNNNNN.png (value / 6553.5 = m),
+// traj.txt (line n = frame n, camera-to-world row-major), ../cam_params.json.
+TEST(DepthSequence, ReplicaNiceSlamLayoutRealData) {
+    const std::string dir = utto::testing::DataDir() + "/3dmatch_replica/replica/office0";
+    DepthSequence seq(dir, DepthFormat::kAuto, {});
+    EXPECT_EQ(seq.format(), DepthFormat::kReplica);
+    ASSERT_EQ(seq.NumFrames(), 4u);
+    EXPECT_DOUBLE_EQ(seq.Timestamp(3), 3.0);
+    EXPECT_DOUBLE_EQ(seq.intrinsics().fx, 600.0);
+    EXPECT_DOUBLE_EQ(seq.intrinsics().cy, 339.5);
+    EXPECT_EQ(seq.intrinsics().width, 1200);
+    EXPECT_EQ(seq.intrinsics().height, 680);
+    EXPECT_DOUBLE_EQ(seq.depth_scale(), 6553.5);
+    EXPECT_NE(seq.intrinsics_source().find("cam_params.json"), std::string::npos);
+    const DepthImage d = seq.LoadDepth(0);
+    const Image16 raw = ReadPng16(seq.DepthFile(0));
+    const size_t centre = 340 * 1200 + 600;
+    ASSERT_GT(raw.pixels[centre], 0);
+    EXPECT_NEAR(d.depth[centre], raw.pixels[centre] / 6553.5, 1e-6);
+    const auto gt = ReadGroundTruth(seq);
+    ASSERT_EQ(gt.size(), 4u);
+    for (const auto& p : gt) ASSERT_TRUE(p.has_value());
+    // traj.txt, first line: 9.062491181555123454e-01 ... -3.569159214564542326e-01 (row 0).
+    EXPECT_NEAR((*gt[0])(0, 0), 0.9062491181555123, 1e-12);
+    EXPECT_NEAR((*gt[0])(0, 3), -0.3569159214564542, 1e-12);
+    EXPECT_NEAR((*gt[1])(0, 3), -0.3392391072404580, 1e-12);  // line 2 is frame 1
+    EXPECT_NE(ParseDepthFormat("replica"), DepthFormat::kAuto);
+    EXPECT_EQ(DepthFormatName(DepthFormat::kReplica), "replica");
+}
+
+TEST(DepthSequence, ReplicaWithoutCamParamsNeedsIntrinsics) {
+    utto::testing::TempDir tmp;
+    const fs::path dir = tmp.path() / "office";
+    fs::create_directories(dir / "results");
+    WritePng16((dir / "results" / "depth000000.png").string(), Image16{8, 6, std::vector<uint16_t>(48, 13107)});
+    std::ofstream(dir / "traj.txt") << "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n";
+    try {
+        DepthSequence seq(dir.string(), DepthFormat::kAuto, {});
+        ADD_FAILURE() << "no error without cam_params.json";
+    } catch (const utto::FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("cam_params.json"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("intrinsics"), std::string::npos) << e.what();
+    }
+    SequenceOverrides o;
+    o.intrinsics = std::array<double, 4>{5.0, 5.0, 3.5, 2.5};
+    DepthSequence seq(dir.string(), DepthFormat::kReplica, o);
+    EXPECT_NEAR(seq.LoadDepth(0).depth[0], 13107 / 6553.5, 1e-6);  // NICE-SLAM's scale by default
+    std::ofstream(dir / "traj.txt") << "1 0 0\n";
+    EXPECT_THROW(ReadGroundTruth(seq), utto::FileError);
+}
+
 namespace {
 
 void WriteScanNetFolder(const fs::path& dir, int frames, bool with_intrinsics) {

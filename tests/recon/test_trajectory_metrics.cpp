@@ -57,3 +57,35 @@ TEST(TrajectoryErrors, ZeroForRigidlyMovedCopyAndKnownForOffsets) {
     EXPECT_NEAR(e.ate_rmse, 0.01, 2e-4);
     EXPECT_NEAR(e.rpe_trans_rmse, 0.02, 2e-4);
 }
+
+// A straight walk (the first frames of TUM fr1/xyz, a few Replica frames): the positions alone
+// leave the rotation about the walk's line to the noise, the whole poses do not.
+TEST(TrajectoryErrors, PoseAlignmentHoldsOnAStraightWalk) {
+    const Eigen::Isometry3d truth = Eigen::Translation3d(0.4, -1.0, 1.3) * Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized());
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.002);
+    std::vector<Eigen::Isometry3d> est, ref;
+    for (int i = 0; i < 30; ++i) {
+        Eigen::Isometry3d r = Eigen::Translation3d(0.01 * i, 0.0, 1.5) * Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d::UnitY());
+        ref.push_back(r);
+        Eigen::Isometry3d e = truth.inverse() * r;
+        e.translation() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        est.push_back(e);
+    }
+    const TrajectoryErrors e = EvaluateTrajectory(est, ref, std::vector<bool>(30, true));
+    EXPECT_LT(e.position_spread, 1e-9);
+    EXPECT_LT(e.position_spread, kMinAlignmentSpread);
+    const Eigen::Isometry3d off = truth.inverse() * e.pose_alignment;
+    EXPECT_LT(RotationAngle(off) * 180.0 / M_PI, 0.2);
+    EXPECT_LT(off.translation().norm(), 0.005);
+    EXPECT_GT(RotationAngle(truth.inverse() * e.alignment) * 180.0 / M_PI, 1.0);  // the positions' alignment turns
+    // Spread out, both alignments agree with the truth.
+    for (int i = 0; i < 30; ++i) {
+        ref[static_cast<size_t>(i)].translation() += Eigen::Vector3d(0.0, std::sin(0.3 * i), std::cos(0.2 * i));
+        est[static_cast<size_t>(i)] = truth.inverse() * ref[static_cast<size_t>(i)];
+    }
+    const TrajectoryErrors w = EvaluateTrajectory(est, ref, std::vector<bool>(30, true));
+    EXPECT_GT(w.position_spread, kMinAlignmentSpread);
+    EXPECT_LT(RotationAngle(truth.inverse() * w.alignment), 1e-9);
+    EXPECT_LT(RotationAngle(truth.inverse() * w.pose_alignment), 1e-9);
+}

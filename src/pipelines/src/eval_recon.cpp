@@ -18,9 +18,8 @@ nlohmann::json MatrixJson(const Eigen::Matrix4d& m) {
     return rows;
 }
 
-// ground_truth.alignment_matrix of a reconstruct record: 4x4 rigid, last row 0 0 0 1.
-Eigen::Isometry3d ReadAlignment(const std::string& path, const nlohmann::json& m) {
-    const std::string field = "ground_truth.alignment_matrix";
+// An alignment of a reconstruct record (`field`): 4x4 rigid, last row 0 0 0 1.
+Eigen::Isometry3d ReadAlignment(const std::string& path, const std::string& field, const nlohmann::json& m) {
     if (!m.is_array() || m.size() != 4) throw FileError(path, field, "expected a 4x4 array of numbers");
     Eigen::Matrix4d a;
     for (int r = 0; r < 4; ++r) {
@@ -88,7 +87,9 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
     if (!doc.contains("ground_truth") || !doc["ground_truth"].contains("alignment_matrix"))
         return skip("ground_truth.alignment_matrix",
                     "the run had no ground-truth alignment (run `utto reconstruct --gt`)");
-    out.transform = ReadAlignment(record, doc["ground_truth"]["alignment_matrix"]);
+    // mesh_alignment_matrix: the one mesh_gt_frame.ply was made with (records before it: the ATE's).
+    const std::string field = doc["ground_truth"].contains("mesh_alignment_matrix") ? "mesh_alignment_matrix" : "alignment_matrix";
+    out.transform = ReadAlignment(record, "ground_truth." + field, doc["ground_truth"][field]);
     out.applied = true;
     out.reason = "mapped by the run's ground-truth trajectory alignment (evaluation only)";
     return out;
@@ -104,8 +105,7 @@ EvalReconResult RunEvalRecon(const EvalReconConfig& config) {
     result.alignment = ResolveMeshAlignment(config, est.NumVertices());
     if (result.alignment.applied) {
         recon::TransformRigid(est, result.alignment.transform);
-        spdlog::info("eval-recon: {} {} ({}; --align none compares it as written)", config.mesh, result.alignment.reason,
-                     result.alignment.source);
+        spdlog::debug("eval-recon: {} {} ({})", config.mesh, result.alignment.reason, result.alignment.source);
     } else {
         spdlog::info("eval-recon: {}", result.alignment.reason);
     }

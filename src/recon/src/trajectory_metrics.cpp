@@ -1,6 +1,8 @@
 #include "utto/recon/trajectory_metrics.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "utto/core/error.hpp"
@@ -45,6 +47,26 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estima
     const Alignment a = UmeyamaAlignment(src, dst, false);
     e.alignment.linear() = a.rotation;
     e.alignment.translation() = a.translation;
+    {
+        const Eigen::Matrix3Xd centred = dst.colwise() - dst.rowwise().mean();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(centred * centred.transpose() / static_cast<double>(dst.cols()));
+        e.position_spread = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+        Eigen::Matrix3Xd ps(3, 4 * src.cols()), pd(3, 4 * src.cols());
+        for (size_t j = 0; j < idx.size(); ++j) {
+            const auto c = static_cast<Eigen::Index>(4 * j);
+            const Eigen::Isometry3d& es_pose = estimate[idx[j]];
+            const Eigen::Isometry3d& rf_pose = reference[idx[j]];
+            ps.col(c) = es_pose.translation();
+            pd.col(c) = rf_pose.translation();
+            for (int axis = 0; axis < 3; ++axis) {
+                ps.col(c + 1 + axis) = es_pose.translation() + es_pose.linear().col(axis);
+                pd.col(c + 1 + axis) = rf_pose.translation() + rf_pose.linear().col(axis);
+            }
+        }
+        const Alignment p = UmeyamaAlignment(ps, pd, false);
+        e.pose_alignment.linear() = p.rotation;
+        e.pose_alignment.translation() = p.translation;
+    }
     double sum2 = 0, sum = 0;
     for (Eigen::Index j = 0; j < src.cols(); ++j) {
         const double d = (a.rotation * src.col(j) + a.translation - dst.col(j)).norm();

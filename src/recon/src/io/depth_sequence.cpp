@@ -74,6 +74,32 @@ std::optional<Intrinsics> RedwoodJsonIntrinsics(const fs::path& dir, std::string
     return std::nullopt;
 }
 
+// Replica as NICE-SLAM ships it: cam_params.json {"camera": {"w", "h", "fx", "fy", "cx", "cy",
+// "scale"}} beside the scene folder (or in it). Returns nullopt when there is none.
+std::optional<Intrinsics> ReplicaCamParams(const fs::path& dir, double& scale, std::string& file) {
+    for (const fs::path& f : {dir / "cam_params.json", dir.parent_path() / "cam_params.json"}) {
+        if (!fs::is_regular_file(f)) continue;
+        std::ifstream in(f);
+        const auto doc = nlohmann::json::parse(in, nullptr, false);
+        if (doc.is_discarded()) throw FileError(f.string(), "json", "not valid JSON");
+        if (!doc.contains("camera") || !doc["camera"].is_object()) throw FileError(f.string(), "camera", "expected an object");
+        const auto& c = doc["camera"];
+        auto number = [&](const char* key) {
+            if (!c.contains(key) || !c[key].is_number()) throw FileError(f.string(), std::string("camera.") + key, "expected a number");
+            return c[key].get<double>();
+        };
+        Intrinsics k;
+        k.fx = number("fx");
+        k.fy = number("fy");
+        k.cx = number("cx");
+        k.cy = number("cy");
+        if (c.contains("scale")) scale = number("scale");
+        file = f.string();
+        return k;
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 DepthFormat ParseDepthFormat(const std::string& name) {
@@ -84,7 +110,8 @@ DepthFormat ParseDepthFormat(const std::string& name) {
     if (name == "synthrooms") return DepthFormat::kSynthRooms;
     if (name == "7scenes") return DepthFormat::kSevenScenes;
     if (name == "redwood") return DepthFormat::kRedwood;
-    throw ConfigError("format = " + name + ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood");
+    if (name == "replica") return DepthFormat::kReplica;
+    throw ConfigError("format = " + name + ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica");
 }
 
 std::string DepthFormatName(DepthFormat format) {
@@ -96,6 +123,7 @@ std::string DepthFormatName(DepthFormat format) {
         case DepthFormat::kSynthRooms: return "synthrooms";
         case DepthFormat::kSevenScenes: return "7scenes";
         case DepthFormat::kRedwood: return "redwood";
+        case DepthFormat::kReplica: return "replica";
     }
     return "auto";
 }
@@ -110,6 +138,7 @@ DepthFormat DetectDepthFormat(const std::string& path) {
         if (fs::exists(p / "intrinsic")) return DepthFormat::kScanNet;
         if (fs::exists(p / "pose") && fs::exists(p / "depth")) return DepthFormat::kSynthRooms;
         if (HasFramePngs(p, ".depth.png")) return DepthFormat::kSevenScenes;
+        if (fs::exists(p / "traj.txt") && fs::is_directory(p / "results")) return DepthFormat::kReplica;
         if (fs::exists(p / "trajectory.log") || fs::is_directory(p / "depth")) return DepthFormat::kRedwood;
     }
     throw FileError(path, "format", "cannot tell the depth format; pass --format");
@@ -198,6 +227,17 @@ void DepthSequence::OpenFolder(const std::string& path) {
             index_files_.push_back(file);
         }
         depth_scale_ = 1000.0;
+    } else if (format_ == DepthFormat::kReplica) {
+        files = NumberedPngs(dir / "results", "depth", ".png");
+        depth_scale_ = 6553.5;
+        std::string file;
+        file_intrinsics_ = ReplicaCamParams(dir, depth_scale_, file);
+        if (file_intrinsics_) {
+            intrinsics_file_ = file;
+            index_files_.push_back(file);
+        } else {
+            intrinsics_file_ = (dir.parent_path() / "cam_params.json").string();
+        }
     }
     for (const auto& [n, f] : files) {
         timestamps_.push_back(static_cast<double>(n));

@@ -67,6 +67,29 @@ PoseList ReadRedwoodLog(const std::string& file, const std::vector<double>& stam
     return out;
 }
 
+// NICE-SLAM's traj.txt: one camera-to-world pose per line, 16 numbers row-major, line n = frame n.
+PoseList ReadReplicaTraj(const std::string& file, const std::vector<double>& stamps) {
+    std::ifstream in(file);
+    if (!in) throw FileError(file, "open", "missing traj.txt");
+    std::vector<Eigen::Matrix4d> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::istringstream ss(line);
+        Eigen::Matrix4d m;
+        for (int r = 0; r < 4; ++r)
+            for (int k = 0; k < 4; ++k)
+                if (!(ss >> m(r, k))) throw FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
+        rows.push_back(m);
+    }
+    PoseList out(stamps.size());
+    for (size_t i = 0; i < stamps.size(); ++i) {
+        const auto n = static_cast<long long>(stamps[i]);
+        if (n >= 0 && n < static_cast<long long>(rows.size()) && rows[static_cast<size_t>(n)].allFinite()) out[i] = rows[static_cast<size_t>(n)];
+    }
+    return out;
+}
+
 std::optional<Eigen::Matrix4d> ReadPoseFile(const std::string& file) {
     if (!fs::exists(file)) return std::nullopt;
     Eigen::Matrix4d m = ReadTextMatrix(file, 4, 4, true);
@@ -81,6 +104,7 @@ std::vector<std::string> GroundTruthFiles(const DepthSequence& sequence) {
     switch (sequence.format()) {
         case DepthFormat::kTum: return {(dir / "groundtruth.txt").string()};
         case DepthFormat::kRedwood: return {(dir / "trajectory.log").string()};
+        case DepthFormat::kReplica: return {(dir / "traj.txt").string()};
         case DepthFormat::kSens: return {sequence.path()};
         default: return {};
     }
@@ -92,6 +116,7 @@ std::vector<std::optional<Eigen::Matrix4d>> ReadGroundTruth(const DepthSequence&
     switch (sequence.format()) {
         case DepthFormat::kTum: return ReadTum((dir / "groundtruth.txt").string(), stamps);
         case DepthFormat::kRedwood: return ReadRedwoodLog((dir / "trajectory.log").string(), stamps);
+        case DepthFormat::kReplica: return ReadReplicaTraj((dir / "traj.txt").string(), stamps);
         case DepthFormat::kSens: {
             SensHeader header;
             std::vector<SensFrameIndex> frames;

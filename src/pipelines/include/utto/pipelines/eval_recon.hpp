@@ -3,7 +3,8 @@
 //
 // `utto reconstruct` writes mesh.ply in the first camera's frame, and a reference mesh lives in
 // the dataset's world frame, so the two are compared after mapping the mesh by the trajectory
-// alignment that `utto reconstruct --gt` stores in its run.json (ground_truth.alignment_matrix,
+// alignment that `utto reconstruct --gt` stores in its run.json (ground_truth.mesh_alignment_matrix,
+// the one mesh_gt_frame.ply was made with; ground_truth.alignment_matrix in older records;
 // evaluation only). With `align` = "auto" that happens when the mesh is the mesh.ply of the
 // run.json beside it (or `run_record`) and that record has an alignment; "run" requires it;
 // "none" compares the files as they are (mesh_gt_frame.ply is already in the reference frame).

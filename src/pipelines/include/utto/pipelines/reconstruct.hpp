@@ -14,7 +14,7 @@ namespace utto::pipelines {
 
 struct ReconstructConfig {
     std::string input;
-    std::string format = "auto";  ///< auto|tum|sens|scannet|synthrooms|7scenes|redwood
+    std::string format = "auto";  ///< auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica
     std::string out;
     std::optional<std::array<double, 4>> intrinsics;  ///< fx, fy, cx, cy override
     std::optional<double> depth_scale;                ///< override

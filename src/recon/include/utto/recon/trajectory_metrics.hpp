@@ -23,7 +23,18 @@ struct TrajectoryErrors {
     double rpe_trans_rmse = 0;  ///< m, between consecutive evaluated frames
     double rpe_rot_rmse_deg = 0;
     Eigen::Isometry3d alignment = Eigen::Isometry3d::Identity();  ///< maps the estimate onto the reference
+    /// Standard deviation of the reference positions along their second principal axis (m): under
+    /// a few centimetres the positions (a short or straight walk) leave the rotation about the
+    /// walk's line to noise, and `alignment` may turn the scene about it.
+    double position_spread = 0;
+    /// The rigid motion that best maps the estimated poses onto the reference ones as a whole:
+    /// Umeyama on each camera centre and the tips of its axes at 1 m, so orientations count too.
+    Eigen::Isometry3d pose_alignment = Eigen::Isometry3d::Identity();
 };
+
+/// Below this `position_spread` (m) a reconstruction is mapped into the reference frame by
+/// `pose_alignment` rather than by the ATE's `alignment`.
+inline constexpr double kMinAlignmentSpread = 0.05;
 
 /// ATE after aligning `estimate` to `reference` (rigid, no scale) and RPE over consecutive pairs;
 /// entries where `valid` is false are skipped. All three vectors have one entry per frame.

@@ -1,6 +1,7 @@
 #pragma once
 // Depth sequences on disk: TUM RGB-D, ScanNet .sens, ScanNet-exported folders, SynthRooms scenes,
-// 7-Scenes and Redwood. A DepthSequence exposes depth, intrinsics and timestamps only; ground-truth
+// 7-Scenes, Redwood and Replica as NICE-SLAM lays it out (results/depthNNNNNN.png, traj.txt,
+// cam_params.json). A DepthSequence exposes depth, intrinsics and timestamps only; ground-truth
 // poses are read by ReadGroundTruth (ground_truth.hpp), never through this class.
 
 #include <array>
@@ -14,9 +15,9 @@
 
 namespace utto::recon::io {
 
-enum class DepthFormat { kAuto, kTum, kSens, kScanNet, kSynthRooms, kSevenScenes, kRedwood };
+enum class DepthFormat { kAuto, kTum, kSens, kScanNet, kSynthRooms, kSevenScenes, kRedwood, kReplica };
 
-/// Parses "auto|tum|sens|scannet|synthrooms|7scenes|redwood"; throws ConfigError otherwise.
+/// Parses "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica"; throws ConfigError otherwise.
 DepthFormat ParseDepthFormat(const std::string& name);
 /// The name ParseDepthFormat accepts for `format`.
 std::string DepthFormatName(DepthFormat format);

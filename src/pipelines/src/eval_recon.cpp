@@ -78,7 +78,7 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
     // other file) is taken as written.
     if (config.run_record.empty() && mesh_path.filename() != "mesh.ply")
         return skip("mesh", mesh_path.filename().string() + " is not the record's mesh.ply");
-    if (!doc.contains("mesh") || !doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
+    if (!doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
         throw FileError(record, "mesh.vertices", "expected the mesh's vertex count");
     const int64_t recorded = doc["mesh"]["vertices"].get<int64_t>();
     if (recorded != mesh_vertices)

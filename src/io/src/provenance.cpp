@@ -69,4 +69,10 @@ nlohmann::json ReadJson(const std::string& path) {
     }
 }
 
+nlohmann::json MatrixToJson(const Eigen::Matrix4d& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+    return rows;
+}
+
 }  // namespace utto::io

@@ -12,11 +12,6 @@
 namespace utto::pipelines {
 namespace {
 
-nlohmann::json MatrixJson(const Eigen::Matrix4d& m) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return rows;
-}
 
 // An alignment of a reconstruct record (`field`): 4x4 rigid, last row 0 0 0 1.
 Eigen::Isometry3d ReadAlignment(const std::string& path, const std::string& field, const nlohmann::json& m) {
@@ -120,7 +115,7 @@ EvalReconResult RunEvalRecon(const EvalReconConfig& config) {
         doc["inputs"] = {io::DescribeInput(config.mesh), io::DescribeInput(config.reference)};
         nlohmann::json align = {{"mode", config.align}, {"applied", result.alignment.applied}, {"reason", result.alignment.reason}};
         if (!result.alignment.source.empty()) align["record"] = io::DescribeInput(result.alignment.source);
-        if (result.alignment.applied) align["matrix"] = MatrixJson(result.alignment.transform.matrix());
+        if (result.alignment.applied) align["matrix"] = io::MatrixToJson(result.alignment.transform.matrix());
         doc["alignment"] = align;
         doc["sample_spacing"] = config.metrics.sample_spacing;
         doc["samples"] = {{"mesh", m.samples_estimate}, {"reference", m.samples_reference}};

@@ -32,11 +32,6 @@ std::string TumLine(double stamp, const Eigen::Isometry3d& pose) {
     return buf;
 }
 
-nlohmann::json MatrixToJson(const Eigen::Matrix4d& m) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return rows;
-}
 
 }  // namespace
 
@@ -193,21 +188,19 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                                {"rpe_trans_rmse_m", e.rpe_trans_rmse},
                                {"rpe_rot_rmse_deg", e.rpe_rot_rmse_deg},
                                {"alignment", "SE(3), Umeyama without scale"},
-                               {"alignment_matrix", MatrixToJson(e.alignment.matrix())},
+                               {"alignment_matrix", io::MatrixToJson(e.alignment.matrix())},
                                {"position_spread_m", e.position_spread}};
         // A short or straight walk leaves the positions' alignment free to turn about the walk's
         // line: the mesh then follows the whole poses (centres and orientations).
-        const bool by_poses = e.position_spread < recon::kMinAlignmentSpread;
-        const Eigen::Isometry3d mesh_alignment = by_poses ? e.pose_alignment : e.alignment;
         doc["ground_truth"]["mesh_alignment"] =
-            by_poses ? "SE(3) of the whole poses (camera centres and axes at 1 m): the positions span under " +
+            e.mesh_alignment_by_poses ? "SE(3) of the whole poses (camera centres and axes at 1 m): the positions span under " +
                            std::to_string(static_cast<int>(std::lround(100 * recon::kMinAlignmentSpread))) +
                            " cm across their second axis"
                      : "alignment_matrix";
-        doc["ground_truth"]["mesh_alignment_matrix"] = MatrixToJson(mesh_alignment.matrix());
+        doc["ground_truth"]["mesh_alignment_matrix"] = io::MatrixToJson(e.mesh_alignment.matrix());
         doc["ground_truth"]["mesh_gt_frame"] = "mesh.ply mapped by mesh_alignment_matrix (evaluation only)";
         Scene aligned = mesh;
-        recon::TransformRigid(aligned, mesh_alignment);
+        recon::TransformRigid(aligned, e.mesh_alignment);
         io::WritePly(out.Path("mesh_gt_frame.ply"), aligned);
         summary.has_ate = e.pairs >= 3;
         summary.ate_rmse = e.ate_rmse;

@@ -10,14 +10,6 @@
 
 namespace utto::pipelines {
 
-namespace {
-nlohmann::json MatrixJson(const Eigen::Matrix4d& m) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return rows;
-}
-}  // namespace
-
 TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     config.plan.Validate();
     const Scene scene = io::ReadPly(config.scene);
@@ -47,7 +39,7 @@ TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
                         {"yaw_deg", a.yaw * 180.0 / std::numbers::pi},
                         {"scale", a.scale},
                         {"flip", a.flip_x ? "x" : "none"},
-                        {"matrix", MatrixJson(a.Matrix())},
+                        {"matrix", io::MatrixToJson(a.Matrix())},
                         {"file", file}});
     }
     doc["augmentations"] = augs;

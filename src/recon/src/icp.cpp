@@ -135,17 +135,11 @@ Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, 
     const double top = lambda(5);
     if (!(top > 0)) return Vector6d::Zero();
     min_ratio = lambda(0) / top;
-    Eigen::Matrix<double, 6, Eigen::Dynamic> keep(6, 0);
-    for (int i = 0; i < 6; ++i) {
-        if (lambda(i) < ratio * top) {
-            ++held;
-            continue;
-        }
-        keep.conservativeResize(Eigen::NoChange, keep.cols() + 1);
-        keep.col(keep.cols() - 1) = es.eigenvectors().col(i);
-    }
+    // Eigenvalues ascend: the first `held` directions are the ones under the threshold.
+    while (held < 6 && lambda(held) < ratio * top) ++held;
     if (held == 0) return h.ldlt().solve(-b);
-    if (keep.cols() == 0) return Vector6d::Zero();
+    if (held == 6) return Vector6d::Zero();
+    const Eigen::Matrix<double, 6, Eigen::Dynamic> keep = es.eigenvectors().rightCols(6 - held);
     // In the scaled coordinates xi_n = D^-1 xi: minimise over xi_n = keep * y.
     const Matrix6d hn = d.asDiagonal() * h * d.asDiagonal();
     const Vector6d bn = d.asDiagonal() * b;

@@ -9,6 +9,32 @@
 #include "utto/recon/se3.hpp"
 
 namespace utto::recon {
+namespace {
+
+// Umeyama on each pose's centre and the tips of its axes at 1 m (pairs listed in `idx`).
+Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, const std::vector<Eigen::Isometry3d>& reference,
+                                const std::vector<size_t>& idx) {
+    const auto n = static_cast<Eigen::Index>(4 * idx.size());
+    Eigen::Matrix3Xd ps(3, n), pd(3, n);
+    for (size_t j = 0; j < idx.size(); ++j) {
+        const auto c = static_cast<Eigen::Index>(4 * j);
+        const Eigen::Isometry3d& est = estimate[idx[j]];
+        const Eigen::Isometry3d& ref = reference[idx[j]];
+        ps.col(c) = est.translation();
+        pd.col(c) = ref.translation();
+        for (int axis = 0; axis < 3; ++axis) {
+            ps.col(c + 1 + axis) = est.translation() + est.linear().col(axis);
+            pd.col(c + 1 + axis) = ref.translation() + ref.linear().col(axis);
+        }
+    }
+    const Alignment p = UmeyamaAlignment(ps, pd, false);
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = p.rotation;
+    t.translation() = p.translation;
+    return t;
+}
+
+}  // namespace
 
 Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale) {
     if (source.cols() != target.cols() || source.cols() < 3)
@@ -47,26 +73,12 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estima
     const Alignment a = UmeyamaAlignment(src, dst, false);
     e.alignment.linear() = a.rotation;
     e.alignment.translation() = a.translation;
-    {
-        const Eigen::Matrix3Xd centred = dst.colwise() - dst.rowwise().mean();
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(centred * centred.transpose() / static_cast<double>(dst.cols()));
-        e.position_spread = std::sqrt(std::max(0.0, es.eigenvalues()(1)));
-        Eigen::Matrix3Xd ps(3, 4 * src.cols()), pd(3, 4 * src.cols());
-        for (size_t j = 0; j < idx.size(); ++j) {
-            const auto c = static_cast<Eigen::Index>(4 * j);
-            const Eigen::Isometry3d& es_pose = estimate[idx[j]];
-            const Eigen::Isometry3d& rf_pose = reference[idx[j]];
-            ps.col(c) = es_pose.translation();
-            pd.col(c) = rf_pose.translation();
-            for (int axis = 0; axis < 3; ++axis) {
-                ps.col(c + 1 + axis) = es_pose.translation() + es_pose.linear().col(axis);
-                pd.col(c + 1 + axis) = rf_pose.translation() + rf_pose.linear().col(axis);
-            }
-        }
-        const Alignment p = UmeyamaAlignment(ps, pd, false);
-        e.pose_alignment.linear() = p.rotation;
-        e.pose_alignment.translation() = p.translation;
-    }
+    const Eigen::Matrix3Xd centred = dst.colwise() - dst.rowwise().mean();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(centred * centred.transpose() / static_cast<double>(dst.cols()));
+    e.position_spread = std::sqrt(std::max(0.0, spread.eigenvalues()(1)));
+    e.pose_alignment = PoseAlignment(estimate, reference, idx);
+    e.mesh_alignment_by_poses = e.position_spread < kMinAlignmentSpread;
+    e.mesh_alignment = e.mesh_alignment_by_poses ? e.pose_alignment : e.alignment;
     double sum2 = 0, sum = 0;
     for (Eigen::Index j = 0; j < src.cols(); ++j) {
         const double d = (a.rotation * src.col(j) + a.translation - dst.col(j)).norm();

@@ -1,6 +1,7 @@
 #pragma once
 // Run records: input files with hashes, the privacy setting, software version and parameters.
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,6 +20,9 @@ nlohmann::json RunRecordHeader(const std::string& command, bool non_private);
 
 /// Writes a JSON document atomically with two-space indentation.
 void WriteJson(const std::string& path, const nlohmann::json& doc);
+
+/// A 4x4 matrix as four rows of four numbers (poses and alignments in run records).
+nlohmann::json MatrixToJson(const Eigen::Matrix4d& m);
 
 /// Reads a JSON document; throws FileError naming the file on a parse error.
 nlohmann::json ReadJson(const std::string& path);

@@ -30,6 +30,10 @@ struct TrajectoryErrors {
     /// The rigid motion that best maps the estimated poses onto the reference ones as a whole:
     /// Umeyama on each camera centre and the tips of its axes at 1 m, so orientations count too.
     Eigen::Isometry3d pose_alignment = Eigen::Isometry3d::Identity();
+    /// What maps a reconstruction into the reference frame: `pose_alignment` when the positions
+    /// span under kMinAlignmentSpread (`mesh_alignment_by_poses`), else `alignment`.
+    Eigen::Isometry3d mesh_alignment = Eigen::Isometry3d::Identity();
+    bool mesh_alignment_by_poses = false;
 };
 
 /// Below this `position_spread` (m) a reconstruction is mapped into the reference frame by

@@ -18,6 +18,7 @@ struct ReconstructOptions {
     std::string intrinsics;
     std::string frames;
     double depth_scale = 0;
+    std::string residual_normals = "vertex";
 };
 
 std::array<double, 4> ParseIntrinsics(const std::string& text) {
@@ -72,6 +73,10 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
                     "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
         ->capture_default_str();
+    cmd->add_option("--residual-normals", opt->residual_normals,
+                    "ICP residual normals: vertex (the ray-cast vertex map's) or smooth (the TSDF gradient's)")
+        ->check(CLI::IsMember({"vertex", "smooth"}))
+        ->capture_default_str();
     cmd->add_option("--motion-prior", c.tracker.icp.motion_prior,
                     "ICP pull towards the constant-velocity prediction, as a fraction of the data's mean curvature (0 = off)")
         ->capture_default_str();
@@ -88,6 +93,7 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         auto& cfg = opt->config;
         if (!opt->intrinsics.empty()) cfg.intrinsics = ParseIntrinsics(opt->intrinsics);
         if (opt->depth_scale != 0) cfg.depth_scale = opt->depth_scale;
+        cfg.tracker.icp.smooth_normal_residuals = opt->residual_normals == "smooth";
         if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
         cfg.command_line = "utto reconstruct --input " + cfg.input + " --out " + cfg.out;
         const bool show = !global.quiet && isatty(fileno(stderr));

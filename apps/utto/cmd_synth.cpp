@@ -33,6 +33,10 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--frames", cfg->trajectory.frames, "Depth frames per scene")->capture_default_str()->check(CLI::Range(1, 100000));
     cmd->add_option("--width", cfg->camera.width, "Image width (intrinsics scale with it)")->capture_default_str();
     cmd->add_option("--height", cfg->camera.height, "Image height (intrinsics scale with it)")->capture_default_str();
+    cmd->add_option("--view-knots", cfg->trajectory.knots_per_second,
+                    "View-planning knots per second: 1 (a knot a second) or up to 10 (3: every view a pan passes through is scored)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10));
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
     cmd->add_option("--room-type", *type, "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
     cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {

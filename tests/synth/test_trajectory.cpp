@@ -117,6 +117,26 @@ TEST(Trajectory, DeterministicAndValidated) {
     for (size_t f = 0; f < a.poses.size(); ++f) EXPECT_TRUE(a.poses[f].matrix() == b.poses[f].matrix());
     opt.frames = 0;
     EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::ConfigError);
+    opt.frames = 10;
+    opt.knots_per_second = 0;
+    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::ConfigError);
+}
+
+// Finer view planning (knots_per_second = 3): the same walk, knots a third as far apart (the
+// planner's own rules, the still start and the yaw step bound, are tested on PlanKnots).
+TEST(Trajectory, FinerKnotsKeepTheWalk) {
+    RoomOptions ro;
+    ro.seed = 4;
+    const Room room = GenerateRoom(ro);
+    TrajectoryOptions coarse, fine;
+    coarse.frames = fine.frames = 60;
+    fine.knots_per_second = 3;
+    const Trajectory c = MakeTrajectory(room, coarse, 4), f = MakeTrajectory(room, fine, 4);
+    ASSERT_EQ(c.frame_skip, f.frame_skip);
+    EXPECT_NEAR(f.view_knot_frames, c.view_knot_frames / 3.0, 0.5);
+    ASSERT_EQ(f.poses.size(), c.poses.size());
+    for (size_t k = 0; k < f.poses.size(); ++k)
+        EXPECT_LT((f.poses[k].translation() - c.poses[k].translation()).norm(), 1e-9) << "frame " << k;
 }
 
 }  // namespace

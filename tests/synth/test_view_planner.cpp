@@ -97,4 +97,25 @@ TEST(ViewPlanner, YawWrapsRoundTheCircle) {
     EXPECT_NE(flat, wrapped);  // 1 -> 22 is 21 steps without the wrap
 }
 
+// The first `still_knots` keep the first knot's view (the operator starts from rest), and a
+// knot moves at most `max_yaw_steps`: with one step per knot a good view two steps away is
+// reached one knot later than with two.
+TEST(ViewPlanner, StartStaysStillAndYawStepsAreBounded) {
+    const int n_yaw = 24, n_pitch = 1;
+    const size_t knots = 6, nc = n_yaw;
+    std::vector<double> obs(knots * nc, 0.1);
+    obs[5] = 2.0;                                             // knot 0: yaw 5 is best
+    for (size_t k = 1; k < knots; ++k) obs[k * nc + 7] = 2.0;  // then only yaw 7
+    const std::vector<std::vector<int64_t>> cells(knots * nc);
+    const auto free_start = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true, 1, 1.0, 0);
+    EXPECT_EQ(free_start, (std::vector<size_t>{5, 6, 7, 7, 7, 7}));
+    const auto two_steps = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true, 2, 1.0, 0);
+    EXPECT_EQ(two_steps, (std::vector<size_t>{5, 7, 7, 7, 7, 7}));
+    // Held still for three knots, the plan starts where the stretch after the start is good.
+    const auto still_start = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true, 1, 1.0, 3);
+    EXPECT_EQ(still_start[0], still_start[1]);
+    EXPECT_EQ(still_start[1], still_start[2]);
+    EXPECT_EQ(still_start, (std::vector<size_t>{7, 7, 7, 7, 7, 7}));
+}
+
 }  // namespace

@@ -233,6 +233,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                          {"icp_degeneracy_ratio", tc.icp.degeneracy_ratio},
                          {"tracker_hold_release_rmse", tc.hold_release_rmse},
                          {"icp_motion_prior", tc.icp.motion_prior},
+                         {"icp_residual_normals", tc.icp.smooth_normal_residuals ? "smooth" : "vertex"},
                          {"icp_depth_weight_reference_m", tc.icp.depth_weight_reference},
                          {"tracking_filter_radius", tc.bilateral_radius},
                          {"constant_velocity", tc.constant_velocity},

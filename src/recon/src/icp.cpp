@@ -65,6 +65,7 @@ struct LevelGeometry {
     float fx, fy, cx, cy;
     float max_dist2, cos_angle, huber;
     float inv_depth_ref;          ///< 1 / depth_weight_reference, 0 = no depth weights
+    bool smooth_residuals;        ///< residuals on the smooth normals
     bool detect;                  ///< accumulate the degeneracy test's system (guard on, model has smooth normals)
 };
 
@@ -87,7 +88,7 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const size_t j = static_cast<size_t>(v) * w + u;
                     if (!model.Valid(j)) continue;
                     const Eigen::Vector3f& mv = model.vertices[j];
-                    const Eigen::Vector3f& mn = model.normals[j];
+                    const Eigen::Vector3f& mn = g.smooth_residuals ? model.smooth_normals[j] : model.normals[j];
                     const Eigen::Vector3f diff = p - mv;
                     if (diff.squaredNorm() > g.max_dist2) continue;
                     if ((g.r_cur * frame.normals[i]).dot(mn) < g.cos_angle) continue;
@@ -205,6 +206,7 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         g.inv_depth_ref = config.depth_weight_reference > 0 ? static_cast<float>(1.0 / config.depth_weight_reference) : 0.0f;
         const SurfaceMap& model_level = model[static_cast<size_t>(level)];
         g.detect = config.degeneracy_ratio > 0 && model_level.smooth_normals.size() == model_level.normals.size();
+        g.smooth_residuals = config.smooth_normal_residuals && model_level.smooth_normals.size() == model_level.normals.size();
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();

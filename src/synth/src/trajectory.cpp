@@ -202,6 +202,7 @@ void TrajectoryOptions::Validate() const {
     if (!(wall_clearance_m >= 0.1)) fail("wall_clearance_m", wall_clearance_m, "must be >= 0.1");
     if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
     if (!(view_offset_deg >= -180.0 && view_offset_deg <= 180.0)) fail("view_offset_deg", view_offset_deg, "must be in [-180, 180]");
+    if (knots_per_second < 1 || knots_per_second > 10) fail("knots_per_second", knots_per_second, "must be in [1, 10]");
     if (!(yaw_sweep_deg >= 0.0 && yaw_sweep_deg <= 90.0)) fail("yaw_sweep_deg", yaw_sweep_deg, "must be in [0, 90]");
 }
 
@@ -381,12 +382,22 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         headings.push_back(heading);
         traj.timestamps.push_back(t);
     }
-    // The view offset over time: every ~1 s x slow a knot takes one of the candidates (at most
-    // one step in yaw and in pitch from the last knot's), then interpolated. An operator keeps
+    // The view offset over time: at every knot the view takes one of the candidates (a bounded
+    // step in yaw and at most one in pitch from the last knot's), then interpolated. An operator keeps
     // the sensor on structure that pins the motion down and points it at what is not scanned
     // yet (detail::PlanKnots: observability to go, plus new 10 cm cells seen).
     const int frames = o.frames;
-    const int knot = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
+    // Knots every 1 / knots_per_second s (x slow). Each candidate is scored at its knot; with one
+    // knot a second also half a knot either side (worst of the three). Finer knots see the views
+    // a turn sweeps through, which coarse knots left to interpolation (seed 7 of the coarse scans
+    // panned across a blank wall between two good views). The yaw may move 4 steps (60 deg) a
+    // second, rounded to whole steps per knot: one 15 deg step per knot at three knots a second;
+    // two steps there (90 deg/s) lost the track (seeds 3 and 7: 46 and 139 cm ATE).
+    const int knot_1s = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
+    const int knot = std::max(1, static_cast<int>(std::lround(static_cast<double>(knot_1s) / o.knots_per_second)));
+    const int max_yaw_steps = std::max(1, static_cast<int>(std::lround(4.0 * knot / knot_1s)));
+    const double knot_weight = static_cast<double>(knot) / knot_1s;  // the planner's sums stay per second
+    traj.view_knot_frames = knot;
     std::vector<int> knots;
     for (int f = 0; f < frames; f += knot) knots.push_back(f);
     if (knots.back() != frames - 1) knots.push_back(frames - 1);
@@ -403,8 +414,9 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             // The frames half a knot either side see this view too, blended with the neighbours'
             // (and with the look-around): a candidate scores its worst of the three, so that a
             // view that is good only at the knot's instant is not taken.
-            const size_t before = static_cast<size_t>(std::max(0, knots[k] - knot / 2));
-            const size_t after = static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2));
+            const bool coarse = o.knots_per_second == 1;
+            const size_t before = coarse ? static_cast<size_t>(std::max(0, knots[k] - knot / 2)) : f;
+            const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2)) : f;
             for (size_t j = 0; j < nc; ++j) {
                 const int jj = static_cast<int>(j);
                 double worst = score(smooth_at(arc_at(t)), t, h + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
@@ -420,7 +432,14 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
                 c.erase(std::unique(c.begin(), c.end()), c.end());
             }
         }
-        const std::vector<size_t> picks = detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch, /*yaw_wraps=*/true);
+        // The operator starts from rest: the knots of the first kRampSeconds keep the first view
+        // (an immediate pan of 2-3 deg a frame from a standing start let frame 1 trade the turn
+        // for a sideways shift). The coarse scans kept no such rule.
+        size_t still = 0;
+        if (o.knots_per_second > 1)
+            while (still < nk && traj.timestamps[static_cast<size_t>(knots[still])] < kRampSeconds) ++still;
+        const std::vector<size_t> picks =
+            detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch, /*yaw_wraps=*/true, max_yaw_steps, knot_weight, still);
         for (size_t k = 0; k < nk; ++k) {
             // Unwrapped, so that interpolation and smoothing turn the short way round.
             knot_offset[k] = offset_of(static_cast<int>(picks[k]));

@@ -92,13 +92,13 @@ namespace {
 constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
 constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability to go per choice
 constexpr double kStepPenalty = 0.02;  ///< per yaw or pitch step between consecutive knots
-constexpr int kMaxYawSteps = 4;       ///< yaw steps from one knot to the next (60 deg in about 1 s)
 constexpr double kLowObs = 1.0;        ///< a knot below this saturated observability is a weak view
 constexpr double kLowPenalty = 4.0;    ///< extra cost per unit below kLowObs: avoid weak stretches
 }  // namespace
 
 std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
-                              int n_yaw, int n_pitch, bool yaw_wraps) {
+                              int n_yaw, int n_pitch, bool yaw_wraps, int max_yaw_steps, double knot_weight,
+                              size_t still_knots) {
     const auto nc = static_cast<size_t>(n_yaw * n_pitch);
     // Whether candidate j can follow i, and the cost of the turn.
     auto reachable = [&](size_t i, size_t j, double* penalty) {
@@ -106,7 +106,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
         if (yaw_wraps) dy = std::min(dy, n_yaw - dy);
         const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
         *penalty = kStepPenalty * (dy + dp);
-        return dy <= kMaxYawSteps && dp <= 1;
+        return dy <= max_yaw_steps && dp <= 1;
     };
     std::vector<double> togo(knots * nc, 0.0);
     for (size_t k = knots; k-- > 0;) {
@@ -116,12 +116,12 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
                 future = -1e300;
                 for (size_t i = 0; i < nc; ++i) {
                     double pen = 0.0;
-                    if (reachable(j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
+                    if (reachable(j, i, &pen) && (k + 1 >= still_knots || i == j)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
                 }
             }
             // A weak view costs more than its shortfall: one stretch of them is where tracking slides.
             const double o = obs[k * nc + j];
-            togo[k * nc + j] = o - kLowPenalty * std::max(0.0, kLowObs - o) + future;
+            togo[k * nc + j] = knot_weight * (o - kLowPenalty * std::max(0.0, kLowObs - o)) + future;
         }
     }
     std::vector<size_t> picks(knots);
@@ -135,7 +135,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
         double best_togo = -1e300;
         for (size_t i = 0; i < nc; ++i) {
             pen[i] = 0.0;
-            allowed[i] = k == 0 || reachable(j, i, &pen[i]) ? 1 : 0;
+            allowed[i] = k == 0 || (reachable(j, i, &pen[i]) && (k >= still_knots || i == j)) ? 1 : 0;
             gain[i] = 0;
             if (!allowed[i]) continue;
             for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;
@@ -148,7 +148,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
         size_t pick = j;
         double best = -1e300;
         for (size_t i = 0; i < nc; ++i) {
-            if (!allowed[i] || togo[k * nc + i] - pen[i] < best_togo - kObsSlack) continue;
+            if (!allowed[i] || togo[k * nc + i] - pen[i] < best_togo - knot_weight * kObsSlack) continue;
             // The first view matters most: it must constrain the start on its own.
             const double v = togo[k * nc + i] - pen[i] + (k == 0 ? 4.0 * obs[i] : 0.0) +
                              kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);

@@ -33,14 +33,18 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
                             std::vector<Eigen::Vector3d>* world_points = nullptr);
 
 /// The view direction of each knot of a scan, among n_yaw x n_pitch candidates (candidate j has
-/// yaw index j / n_pitch and pitch index j % n_pitch; a knot moves at most one step in each from
-/// the last). obs[k * C + j] is candidate j's saturated observability at knot k and cells[k * C + j]
-/// the sorted coverage cells it sees; with `yaw_wraps` the yaw candidates go round the full circle
+/// yaw index j / n_pitch and pitch index j % n_pitch; a knot moves at most `max_yaw_steps` in yaw
+/// and one in pitch from the last, and the first `still_knots` keep the first knot's view).
+/// obs[k * C + j] is candidate j's saturated observability at knot k and cells[k * C + j] the
+/// sorted coverage cells it sees; with `yaw_wraps` the yaw candidates go round the full circle
 /// (index n_yaw - 1 neighbours 0). A backward dynamic programme gives each candidate the best
-/// observability it can still reach (a knot below 1 counts five times its shortfall); a forward pass takes, among the reachable candidates within
-/// a slack of the best reachable observability, the largest such value plus a weight x its share
-/// of cells seen for the first time. Returns the chosen candidate per knot.
+/// observability it can still reach, each knot weighted `knot_weight` (its share of a second;
+/// a knot below 1 counts five times its shortfall); a forward pass takes, among the reachable
+/// candidates within a slack (also per second) of the best reachable observability, the largest
+/// such value plus a weight x its share of cells seen for the first time. Returns the chosen
+/// candidate per knot.
 std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
-                              int n_yaw, int n_pitch, bool yaw_wraps = false);
+                              int n_yaw, int n_pitch, bool yaw_wraps = false, int max_yaw_steps = 4,
+                              double knot_weight = 1.0, size_t still_knots = 0);
 
 }  // namespace utto::synth::detail

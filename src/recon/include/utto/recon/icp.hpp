@@ -31,6 +31,12 @@ struct IcpConfig {
     /// directions the depth barely constrains follow the prediction and the others the data
     /// (a soft version of the degeneracy guard). 0 = off.
     double motion_prior = 0.0;
+    /// Point-to-plane residuals on the model's TSDF-gradient normals (true) instead of its vertex
+    /// map's (false, default). The vertex map's normals tilt at the sensor's disparity steps, which
+    /// stay put in the image while the camera moves along a plane and can hold a frame where the
+    /// last one was; the gradient normals are blunter at edges. Neither won on fresh SynthRooms
+    /// seeds (README, "SynthRooms (session 7)").
+    bool smooth_normal_residuals = false;
     /// Depth-dependent weights (structured-light noise grows with z^2): residuals of a point at
     /// depth z > this are scaled by (z / this)^-2 before the Huber weight. 0 = off.
     double depth_weight_reference = 1.5;

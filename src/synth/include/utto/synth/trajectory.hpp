@@ -28,6 +28,12 @@ struct TrajectoryOptions {
     /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
     /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
     bool plan_views = true;
+    /// View-planning knots per second (times the slow-down of big rooms). 1 (default): a knot a
+    /// second, each candidate scored at the knot and half a knot either side. 3: a knot every
+    /// 5 frames at 15 Hz, scored at the knot, one 15 deg yaw step per knot, the first view kept
+    /// while the operator starts; it sees every view a pan passes through, but tracked no better
+    /// on fresh seeds (README, "SynthRooms (session 7)").
+    int knots_per_second = 1;
     double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
     double pitch_deg = -10.0;       ///< mean pitch (negative: looking down)
     double pitch_sweep_deg = 8.0;   ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
@@ -41,6 +47,7 @@ struct Trajectory {
     std::vector<double> timestamps;        ///< seconds
     int frame_skip = 1;                    ///< sensor frames between two returned frames
     double path_length_m = 0.0;            ///< length of one walk round
+    int view_knot_frames = 0;              ///< frames between two view-planning knots
 };
 
 /// The scan of `room` (deterministic in `seed`). Throws Error when no free walk exists.

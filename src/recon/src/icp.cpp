@@ -205,8 +205,9 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         g.huber = static_cast<float>(config.huber_delta);
         g.inv_depth_ref = config.depth_weight_reference > 0 ? static_cast<float>(1.0 / config.depth_weight_reference) : 0.0f;
         const SurfaceMap& model_level = model[static_cast<size_t>(level)];
-        g.detect = config.degeneracy_ratio > 0 && model_level.smooth_normals.size() == model_level.normals.size();
-        g.smooth_residuals = config.smooth_normal_residuals && model_level.smooth_normals.size() == model_level.normals.size();
+        const bool has_smooth = model_level.smooth_normals.size() == model_level.normals.size();
+        g.detect = config.degeneracy_ratio > 0 && has_smooth;
+        g.smooth_residuals = config.smooth_normal_residuals && has_smooth;
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();

@@ -11,6 +11,13 @@
 namespace utto::recon {
 namespace {
 
+Eigen::Isometry3d Rigid(const Alignment& a) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = a.rotation;
+    t.translation() = a.translation;
+    return t;
+}
+
 // Umeyama on each pose's centre and the tips of its axes at 1 m (pairs listed in `idx`).
 Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, const std::vector<Eigen::Isometry3d>& reference,
                                 const std::vector<size_t>& idx) {
@@ -27,11 +34,7 @@ Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, 
             pd.col(c + 1 + axis) = ref.translation() + ref.linear().col(axis);
         }
     }
-    const Alignment p = UmeyamaAlignment(ps, pd, false);
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() = p.rotation;
-    t.translation() = p.translation;
-    return t;
+    return Rigid(UmeyamaAlignment(ps, pd, false));
 }
 
 }  // namespace
@@ -71,8 +74,7 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estima
         dst.col(static_cast<Eigen::Index>(j)) = reference[idx[j]].translation();
     }
     const Alignment a = UmeyamaAlignment(src, dst, false);
-    e.alignment.linear() = a.rotation;
-    e.alignment.translation() = a.translation;
+    e.alignment = Rigid(a);
     const Eigen::Matrix3Xd centred = dst.colwise() - dst.rowwise().mean();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(centred * centred.transpose() / static_cast<double>(dst.cols()));
     e.position_spread = std::sqrt(std::max(0.0, spread.eigenvalues()(1)));

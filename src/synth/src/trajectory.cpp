@@ -404,6 +404,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
     if (plan) {
         const size_t nk = knots.size();
+        const bool coarse = o.knots_per_second == 1;
         const size_t nc = static_cast<size_t>(n_cand);
         std::vector<double> obs(nk * nc, 0.0);
         std::vector<std::vector<int64_t>> cells(nk * nc);
@@ -414,7 +415,6 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             // The frames half a knot either side see this view too, blended with the neighbours'
             // (and with the look-around): a candidate scores its worst of the three, so that a
             // view that is good only at the knot's instant is not taken.
-            const bool coarse = o.knots_per_second == 1;
             const size_t before = coarse ? static_cast<size_t>(std::max(0, knots[k] - knot / 2)) : f;
             const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2)) : f;
             for (size_t j = 0; j < nc; ++j) {
@@ -436,7 +436,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         // (an immediate pan of 2-3 deg a frame from a standing start let frame 1 trade the turn
         // for a sideways shift). The coarse scans kept no such rule.
         size_t still = 0;
-        if (o.knots_per_second > 1)
+        if (!coarse)
             while (still < nk && traj.timestamps[static_cast<size_t>(knots[still])] < kRampSeconds) ++still;
         const std::vector<size_t> picks =
             detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch, /*yaw_wraps=*/true, max_yaw_steps, knot_weight, still);

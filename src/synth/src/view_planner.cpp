@@ -100,13 +100,14 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
                               int n_yaw, int n_pitch, bool yaw_wraps, int max_yaw_steps, double knot_weight,
                               size_t still_knots) {
     const auto nc = static_cast<size_t>(n_yaw * n_pitch);
-    // Whether candidate j can follow i, and the cost of the turn.
-    auto reachable = [&](size_t i, size_t j, double* penalty) {
+    // Whether candidate j at knot k can follow candidate i at knot k - 1, and the cost of the
+    // turn; the first still_knots keep their view.
+    auto reachable = [&](size_t k, size_t i, size_t j, double* penalty) {
         int dy = std::abs(static_cast<int>(i) / n_pitch - static_cast<int>(j) / n_pitch);
         if (yaw_wraps) dy = std::min(dy, n_yaw - dy);
         const int dp = std::abs(static_cast<int>(i) % n_pitch - static_cast<int>(j) % n_pitch);
         *penalty = kStepPenalty * (dy + dp);
-        return dy <= max_yaw_steps && dp <= 1;
+        return dy <= max_yaw_steps && dp <= 1 && (k >= still_knots || i == j);
     };
     std::vector<double> togo(knots * nc, 0.0);
     for (size_t k = knots; k-- > 0;) {
@@ -116,7 +117,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
                 future = -1e300;
                 for (size_t i = 0; i < nc; ++i) {
                     double pen = 0.0;
-                    if (reachable(j, i, &pen) && (k + 1 >= still_knots || i == j)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
+                    if (reachable(k + 1, j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
                 }
             }
             // A weak view costs more than its shortfall: one stretch of them is where tracking slides.
@@ -135,7 +136,7 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
         double best_togo = -1e300;
         for (size_t i = 0; i < nc; ++i) {
             pen[i] = 0.0;
-            allowed[i] = k == 0 || (reachable(j, i, &pen[i]) && (k >= still_knots || i == j)) ? 1 : 0;
+            allowed[i] = k == 0 || reachable(k, j, i, &pen[i]) ? 1 : 0;
             gain[i] = 0;
             if (!allowed[i]) continue;
             for (int64_t c : cells[k * nc + i]) gain[i] += seen.count(c) == 0 ? 1 : 0;

@@ -17,6 +17,14 @@ namespace {
 
 using PoseList = std::vector<std::optional<Eigen::Matrix4d>>;
 
+// The next 16 numbers of `in` as a row-major 4x4 matrix; false when fewer follow.
+bool ReadRowMajor4x4(std::istream& in, Eigen::Matrix4d& m) {
+    for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k)
+            if (!(in >> m(r, k))) return false;
+    return true;
+}
+
 PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
     std::ifstream in(file);
     if (!in) throw FileError(file, "open", "missing groundtruth.txt");
@@ -57,9 +65,7 @@ PoseList ReadRedwoodLog(const std::string& file, const std::vector<double>& stam
     int block = 0;
     while (in >> a >> b >> c) {
         Eigen::Matrix4d m;
-        for (int r = 0; r < 4; ++r)
-            for (int k = 0; k < 4; ++k)
-                if (!(in >> m(r, k))) throw FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
+        if (!ReadRowMajor4x4(in, m)) throw FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
         for (size_t i = 0; i < stamps.size(); ++i)
             if (static_cast<long long>(stamps[i]) == a) out[i] = m;
         ++block;
@@ -77,9 +83,7 @@ PoseList ReadReplicaTraj(const std::string& file, const std::vector<double>& sta
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         std::istringstream ss(line);
         Eigen::Matrix4d m;
-        for (int r = 0; r < 4; ++r)
-            for (int k = 0; k < 4; ++k)
-                if (!(ss >> m(r, k))) throw FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
+        if (!ReadRowMajor4x4(ss, m)) throw FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
         rows.push_back(m);
     }
     PoseList out(stamps.size());

@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <map>
 #include <memory>
+#include <string>
 
 #include "commands.hpp"
 #include "utto/core/error.hpp"
@@ -37,6 +39,14 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
                     "View-planning knots per second: 1 (a knot a second) or up to 10 (3: every view a pan passes through is scored)")
         ->capture_default_str()
         ->check(CLI::Range(1, 10));
+    cmd->add_option("--view-yaw", cfg->trajectory.view_yaw,
+                    "Planned view directions: world (compass directions; default) or heading (offsets from the walking direction)")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, synth::ViewYaw>{{"world", synth::ViewYaw::kWorld},
+                                                                                  {"heading", synth::ViewYaw::kHeading}}));
+    cmd->add_option("--max-frame-skip", cfg->trajectory.max_frame_skip,
+                    "At most this many 30 Hz sensor frames between two frames (0: no cap; bigger rooms are walked in part)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
     cmd->add_option("--room-type", *type, "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
     cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {

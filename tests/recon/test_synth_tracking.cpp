@@ -61,11 +61,21 @@ namespace {
 // Camera-position errors (m, the first pose given) over the first `frames` frames of seed
 // `seed`'s scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
 // (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
+// The scans the cases below were found on (sessions 4-7): views planned every second as offsets
+// from the walking direction, and big rooms subsampled to cover the round.
+synth::TrajectoryOptions SessionSevenScan() {
+    synth::TrajectoryOptions o;
+    o.knots_per_second = 1;
+    o.view_yaw = synth::ViewYaw::kHeading;
+    o.max_frame_skip = 0;
+    return o;
+}
+
 std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {}) {
     synth::RoomOptions ro;
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
-    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, SessionSevenScan(), seed);
     const synth::PinholeIntrinsics kc;
     const synth::DepthRenderer renderer(room.mesh);
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};

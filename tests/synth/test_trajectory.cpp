@@ -130,6 +130,7 @@ TEST(Trajectory, FinerKnotsKeepTheWalk) {
     const Room room = GenerateRoom(ro);
     TrajectoryOptions coarse, fine;
     coarse.frames = fine.frames = 60;
+    coarse.knots_per_second = 1;
     fine.knots_per_second = 3;
     const Trajectory c = MakeTrajectory(room, coarse, 4), f = MakeTrajectory(room, fine, 4);
     ASSERT_EQ(c.frame_skip, f.frame_skip);

@@ -108,7 +108,9 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
     record["inputs"] = nlohmann::json::array();
     record["parameters"] = {{"first_seed", cfg.first_seed}, {"count", cfg.count}, {"frames", cfg.trajectory.frames},
                             {"width", cfg.camera.width}, {"height", cfg.camera.height}, {"noise", cfg.noise.enabled},
-                            {"split", SynthSplit(cfg.first_seed)}};
+                            {"split", SynthSplit(cfg.first_seed)}, {"view_knots", cfg.trajectory.knots_per_second},
+                            {"view_yaw", cfg.trajectory.view_yaw == synth::ViewYaw::kWorld ? "world" : "heading"},
+                            {"max_frame_skip", cfg.trajectory.max_frame_skip}};
     nlohmann::json scenes = nlohmann::json::array();
     for (int i = 0; i < cfg.count; ++i) scenes.push_back(synth::SceneName(cfg.first_seed + static_cast<uint64_t>(i)));
     record["scenes"] = scenes;

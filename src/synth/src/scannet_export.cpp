@@ -121,7 +121,8 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const 
                    {"grazing_end_deg", noise.grazing_end_deg}, {"edge_jump_rel", noise.edge_jump_rel},
                    {"edge_dropout", noise.edge_dropout}, {"dropout", noise.dropout}}},
         {"trajectory", {{"frames", traj.poses.size()}, {"frame_skip", traj.frame_skip},
-                        {"path_length_m", Round6(traj.path_length_m)}, {"view_knot_frames", traj.view_knot_frames},
+                        {"path_length_m", Round6(traj.path_length_m)}, {"walked_length_m", Round6(traj.walked_length_m)},
+                        {"view_knot_frames", traj.view_knot_frames},
                         {"timestamps_s", times}}},
     };
 }

@@ -203,6 +203,7 @@ void TrajectoryOptions::Validate() const {
     if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
     if (!(view_offset_deg >= -180.0 && view_offset_deg <= 180.0)) fail("view_offset_deg", view_offset_deg, "must be in [-180, 180]");
     if (knots_per_second < 1 || knots_per_second > 10) fail("knots_per_second", knots_per_second, "must be in [1, 10]");
+    if (max_frame_skip < 0) fail("max_frame_skip", max_frame_skip, "must be >= 0 (0: no cap)");
     if (!(yaw_sweep_deg >= 0.0 && yaw_sweep_deg <= 90.0)) fail("yaw_sweep_deg", yaw_sweep_deg, "must be in [0, 90]");
 }
 
@@ -287,6 +288,12 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     // round at skip 1 covered 3 m). The walk stops short of its start: coming back to it with
     // centimetres of drift, frame-to-model tracking met the start's surfaces twice and jumped.
     traj.frame_skip = std::max(1, static_cast<int>(std::lround(kRoundFraction * duration * o.fps / o.frames)));
+    // Big rooms: the stream is subsampled at most max_frame_skip times and the walk keeps its
+    // speed, covering only part of the round. Frames 4-6 sensor frames apart (rounds of 12-19 m)
+    // moved 5-6 cm and turned for seconds between views the tracker could follow; 8 of the 11
+    // fresh seeds that failed the 2 cm ATE bound had such a skip (README, "SynthRooms (session 8)").
+    const bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
+    if (capped) traj.frame_skip = o.max_frame_skip;
     // Slow look-around: sinusoids with periods and phases drawn per seed.
     // In big rooms the frames lie further apart; the operator turns more slowly there, so the
     // rotation between two returned frames stays that of a 15 Hz stream.
@@ -325,6 +332,11 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         return o.view_offset_deg * kDeg + (plan ? (y <= n_yaw / 2 ? y : y - n_yaw) * 15.0 * kDeg : 0.0);
     };
     auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 2) * 12.0 * kDeg : 0.0; };
+    // World yaw: candidate j is the same compass direction at every knot, so the yaw-step bound
+    // limits the camera's own turn and holding a view while the walk turns a corner costs
+    // nothing. Relative to the heading (the older planner) a corner spent the step budget on
+    // following the walk: seed 43 panned at 3.5 deg a frame across 16 blank frames.
+    const bool world = plan && o.view_yaw == ViewYaw::kWorld;
     // The operator starts from rest: every motion runs on a clock that accelerates from 0 to
     // real time over the first kRampSeconds (C1), so frame 1 moves by millimetres, not a full step.
     auto warp = [](double t) { return t <= 0.0 ? 0.0 : t < kRampSeconds ? t * t / (2.0 * kRampSeconds) : t - 0.5 * kRampSeconds; };
@@ -360,7 +372,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
         }
     }
     const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * dt;
-    const double speed = kRoundFraction * L / std::max(warp(t_end), 1e-9);
+    const double speed = capped ? o.speed_mps : kRoundFraction * L / std::max(warp(t_end), 1e-9);
+    traj.walked_length_m = speed * warp(t_end);
     auto arc_at = [&](double t) {
         t = warp(t);
         return s0 + speed * t + 0.05 * std::sin(two_pi * t / 9.0);
@@ -402,6 +415,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     for (int f = 0; f < frames; f += knot) knots.push_back(f);
     if (knots.back() != frames - 1) knots.push_back(frames - 1);
     std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
+    const double yaw0 = headings.empty() ? 0.0 : headings[0];  // world yaw: offsets from the first heading
     if (plan) {
         const size_t nk = knots.size();
         const bool coarse = o.knots_per_second == 1;
@@ -419,11 +433,13 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2)) : f;
             for (size_t j = 0; j < nc; ++j) {
                 const int jj = static_cast<int>(j);
-                double worst = score(smooth_at(arc_at(t)), t, h + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
+                const double base = world ? yaw0 + offset_of(jj) : h + offset_of(jj);
+                double worst = score(smooth_at(arc_at(t)), t, base + sweep_at(t), pitch_offset_of(jj), h, &pts);
                 for (const size_t g : {before, after}) {
                     if (g == f) continue;
                     const double tg = traj.timestamps[g], hg = headings[g];
-                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, hg + offset_of(jj) + sweep_at(tg), pitch_offset_of(jj), hg));
+                    const double bg = world ? base : hg + offset_of(jj);
+                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, bg + sweep_at(tg), pitch_offset_of(jj), hg));
                 }
                 obs[k * nc + j] = worst;
                 std::vector<int64_t>& c = cells[k * nc + j];
@@ -474,7 +490,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     for (int f = 0; f < frames; ++f) {
         const double t = traj.timestamps[static_cast<size_t>(f)];
         // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = smooth(headings, f) + smooth(yaw_off, f) + sweep_at(t);
+        const double yaw = (world ? yaw0 : smooth(headings, f)) + smooth(yaw_off, f) + sweep_at(t);
         const double roll = o.roll_deg * kDeg * std::sin(two_pi * warp(t) / roll_period + p4);
         const double pitch = pitch_at(t) + smooth(pitch_off, f);
         traj.poses.push_back(view(smooth_at(arc_at(t)), height_at(t), yaw, pitch, roll));

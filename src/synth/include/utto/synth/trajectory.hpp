@@ -3,8 +3,10 @@
 // and furniture) at 1.2-1.7 m height, looking into the room (never along a bare wall at the start)
 // and around it with realistic angular speed, starting from rest. Frames are a 30 Hz stream
 // subsampled so that the requested number of frames covers 90% of one walk round (the walking
-// speed is adjusted to the rounded frame skip; the scan stops short of its start). The view direction aims at structure that pins
-// the motion down and at surfaces not yet seen (view_planner.hpp).
+// speed is adjusted to the rounded frame skip; the scan stops short of its start), but at most
+// max_frame_skip times: in bigger rooms the walk keeps its speed and covers part of the round.
+// The view direction aims at structure that pins the motion down and at surfaces not yet seen
+// (view_planner.hpp).
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -13,6 +15,12 @@
 #include "utto/synth/room.hpp"
 
 namespace utto::synth {
+
+/// What the view planner's yaw candidates are fixed to.
+enum class ViewYaw {
+    kWorld,    ///< compass directions: the yaw-step bound limits the camera's own turn (default)
+    kHeading,  ///< offsets from the walking direction (sessions 2-7)
+};
 
 struct TrajectoryOptions {
     int frames = 300;               ///< frames to return
@@ -28,12 +36,18 @@ struct TrajectoryOptions {
     /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
     /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
     bool plan_views = true;
-    /// View-planning knots per second (times the slow-down of big rooms). 1 (default): a knot a
-    /// second, each candidate scored at the knot and half a knot either side. 3: a knot every
-    /// 5 frames at 15 Hz, scored at the knot, one 15 deg yaw step per knot, the first view kept
-    /// while the operator starts; it sees every view a pan passes through, but tracked no better
-    /// on fresh seeds (README, "SynthRooms (session 7)").
-    int knots_per_second = 1;
+    /// View-planning knots per second (times the slow-down of big rooms). 1: a knot a second,
+    /// each candidate scored at the knot and half a knot either side (sessions 2-7). 3 (default):
+    /// a knot every 5 frames at 15 Hz, scored at the knot, one 15 deg yaw step per knot, the first
+    /// view kept while the operator starts; it sees every view a pan passes through.
+    int knots_per_second = 3;
+    /// Candidate view directions as compass directions (default) or as offsets from the walking
+    /// direction. Relative to the heading, a corner of the walk spent the yaw-step bound on
+    /// following the walk and panned across blank walls.
+    ViewYaw view_yaw = ViewYaw::kWorld;
+    /// At most this many sensor frames between two returned frames (0: no cap). 2 (default):
+    /// 15 Hz, 2-2.6 cm of walk per frame.
+    int max_frame_skip = 2;
     double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
     double pitch_deg = -10.0;       ///< mean pitch (negative: looking down)
     double pitch_sweep_deg = 8.0;   ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
@@ -47,6 +61,7 @@ struct Trajectory {
     std::vector<double> timestamps;        ///< seconds
     int frame_skip = 1;                    ///< sensor frames between two returned frames
     double path_length_m = 0.0;            ///< length of one walk round
+    double walked_length_m = 0.0;          ///< of it, walked from the first frame to the last
     int view_knot_frames = 0;              ///< frames between two view-planning knots
 };
 

@@ -140,6 +140,63 @@ TEST(Trajectory, FinerKnotsKeepTheWalk) {
         EXPECT_LT((f.poses[k].translation() - c.poses[k].translation()).norm(), 1e-9) << "frame " << k;
 }
 
+// Compass-direction planning (the default): a knot moves the view one 15 deg step, so the camera
+// yaws at most 3 deg a frame (15 Hz) plus the look-around sinusoid's rate (15 deg amplitude, period
+// >= 10 s: 0.63 deg a frame), however the walk turns. Offsets from the walking direction add the
+// walk's own turn (up to 2.7 deg a frame) to that: the scan of at least one of these rooms turns
+// faster than the bound, which is what panned seed 43's camera across 16 blank frames.
+TEST(Trajectory, WorldYawBoundsTheCamerasTurn) {
+    const auto max_yaw_rate = [](uint64_t seed, ViewYaw mode) {
+        RoomOptions ro;
+        ro.seed = seed;
+        const Room room = GenerateRoom(ro);
+        TrajectoryOptions opt;
+        opt.frames = 150;
+        opt.view_yaw = mode;
+        const Trajectory t = MakeTrajectory(room, opt, seed);
+        EXPECT_LE(t.frame_skip, 2);
+        double worst = 0.0;
+        for (size_t f = 1; f < t.poses.size(); ++f) {
+            const Eigen::Vector3d a = t.poses[f - 1].linear().col(2), b = t.poses[f].linear().col(2);
+            const double d = std::remainder(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x()), 2.0 * std::numbers::pi);
+            worst = std::max(worst, std::abs(d) * 180.0 / std::numbers::pi * 2.0 / t.frame_skip);  // deg per 15 Hz frame
+        }
+        return worst;
+    };
+    double heading_worst = 0.0;
+    for (uint64_t seed : {0ULL, 3ULL, 7ULL, 43ULL}) {
+        EXPECT_LT(max_yaw_rate(seed, ViewYaw::kWorld), 3.0 + 0.63 + 0.05) << "seed " << seed;
+        heading_worst = std::max(heading_worst, max_yaw_rate(seed, ViewYaw::kHeading));
+    }
+    EXPECT_GT(heading_worst, 3.0 + 0.63 + 0.05);
+}
+
+// Big rooms: frames at most 2 sensor frames apart (15 Hz) and the walk at its speed over part of
+// the round; without the cap the frames cover 90% of the round. Seed 43's round is 14.8 m.
+TEST(Trajectory, BigRoomsAreWalkedInPartAtFifteenHertz) {
+    RoomOptions ro;
+    ro.seed = 43;
+    const Room room = GenerateRoom(ro);
+    TrajectoryOptions capped, uncapped;
+    capped.frames = uncapped.frames = 300;
+    uncapped.max_frame_skip = 0;
+    const Trajectory c = MakeTrajectory(room, capped, 43), u = MakeTrajectory(room, uncapped, 43);
+    ASSERT_GT(c.path_length_m, 12.0);
+    EXPECT_EQ(c.frame_skip, 2);
+    EXPECT_GE(u.frame_skip, 4);
+    EXPECT_NEAR(u.walked_length_m, 0.9 * u.path_length_m, 1e-6);
+    const double seconds = c.timestamps.back() - c.timestamps.front();
+    EXPECT_NEAR(seconds, 299 * 2 / 30.0, 1e-9);
+    // 0.3 m/s on the clock that ramps up over the first 2 s.
+    EXPECT_NEAR(c.walked_length_m, capped.speed_mps * (seconds - 1.0), 1e-6);
+    double walked = 0.0;
+    for (size_t f = 1; f < c.poses.size(); ++f) walked += (c.poses[f].translation() - c.poses[f - 1].translation()).head<2>().norm();
+    EXPECT_NEAR(walked, c.walked_length_m, 0.15 * c.walked_length_m);
+    TrajectoryOptions bad;
+    bad.max_frame_skip = -1;
+    EXPECT_THROW(bad.Validate(), utto::ConfigError);
+}
+
 }  // namespace
 
 // A careful operator starts looking at structure, not at a bare wall (or a wall and the floor):

@@ -323,7 +323,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     std::unique_ptr<DepthRenderer> renderer;
     if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
     // Candidates: 24 yaw offsets round the full circle (15 deg apart, index 0 = view_offset_deg,
-    // into the room) x 5 pitch offsets (12 deg apart, -24..+24). Looking into the room is not
+    // into the room; with world yaw, from the first frame's heading, so index j is the same
+    // compass direction at every knot) x 5 pitch offsets (12 deg apart, -24..+24). Looking into the room is not
     // always best: from a walk past a bare stretch of floor the interior may show nothing but
     // floor and a far wall, while the wall and furniture the operator passes pin every direction.
     const int n_yaw = plan ? 24 : 1, n_pitch = plan ? 5 : 1, n_cand = n_yaw * n_pitch;

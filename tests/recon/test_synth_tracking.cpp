@@ -58,9 +58,6 @@ TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
 
 namespace {
 
-// Camera-position errors (m, the first pose given) over the first `frames` frames of seed
-// `seed`'s scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
-// (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
 // The scans the cases below were found on (sessions 4-7): views planned every second as offsets
 // from the walking direction, and big rooms subsampled to cover the round.
 synth::TrajectoryOptions SessionSevenScan() {
@@ -71,6 +68,9 @@ synth::TrajectoryOptions SessionSevenScan() {
     return o;
 }
 
+// Camera-position errors (m, the first pose given) over the first `frames` frames of seed
+// `seed`'s session-7 scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
+// (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
 std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {}) {
     synth::RoomOptions ro;
     ro.seed = seed;

@@ -289,9 +289,10 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     // centimetres of drift, frame-to-model tracking met the start's surfaces twice and jumped.
     traj.frame_skip = std::max(1, static_cast<int>(std::lround(kRoundFraction * duration * o.fps / o.frames)));
     // Big rooms: the stream is subsampled at most max_frame_skip times and the walk keeps its
-    // speed, covering only part of the round. Frames 4-6 sensor frames apart (rounds of 12-19 m)
-    // moved 5-6 cm and turned for seconds between views the tracker could follow; 8 of the 11
-    // fresh seeds that failed the 2 cm ATE bound had such a skip (README, "SynthRooms (session 8)").
+    // speed, covering only part of the round. Frames 3-5 sensor frames apart (rounds of 9-19 m)
+    // moved 5-6 cm and turned for seconds between views the tracker could follow: of seeds 40-55,
+    // four of the six such scans failed the 2 cm ATE bound, two of the ten at a skip <= 2
+    // (README, "SynthRooms (session 8)").
     const bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
     if (capped) traj.frame_skip = o.max_frame_skip;
     // Slow look-around: sinusoids with periods and phases drawn per seed.

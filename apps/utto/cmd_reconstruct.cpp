@@ -70,6 +70,10 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--hold-release", c.tracker.hold_release_rmse,
                     "Re-align a frame without the degeneracy guard when the guarded fit's rmse exceeds this x the last unguarded frame's (0 = never)")
         ->capture_default_str();
+    cmd->add_option("--restart-jump", c.tracker.restart_jump,
+                    "Re-align a frame from the last pose when its fit lies more than this (m) from the prediction; keep the lower rmse (0 = never)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
                     "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
         ->capture_default_str();

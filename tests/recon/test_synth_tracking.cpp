@@ -71,11 +71,12 @@ synth::TrajectoryOptions SessionSevenScan() {
 // Camera-position errors (m, the first pose given) over the first `frames` frames of seed
 // `seed`'s session-7 scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
 // (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
-std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {}) {
+std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {},
+                               const synth::TrajectoryOptions& scan = SessionSevenScan()) {
     synth::RoomOptions ro;
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
-    const synth::Trajectory traj = synth::MakeTrajectory(room, SessionSevenScan(), seed);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, scan, seed);
     const synth::PinholeIntrinsics kc;
     const synth::DepthRenderer renderer(room.mesh);
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
@@ -128,4 +129,24 @@ TEST(SynthTracking, ContradictedHoldIsReleased) {
     const double released = ScanErrors(0, 132, true, with).back(), held = ScanErrors(0, 132, true, without).back();
     EXPECT_LT(released, 0.02) << "held " << held;
     EXPECT_GT(held, 1.5 * released) << "released " << released;
+}
+
+// Seed 54 (session 8's scan), frame 86: a wall with a slatted radiator. ICP from a prediction
+// 0.3 cm off converged 4.9 cm sideways into the next basin, and the frames after kept the error
+// as velocity (15 cm ATE in `utto reconstruct`). Aligned again from the last pose, the frame
+// finds the lower-rmse fit at the true pose.
+TEST(SynthTracking, FarFitIsRestartedFromTheLastPose) {
+    recon::TrackerConfig with, without;
+    without.restart_jump = 0.0;
+    const std::vector<double> restarted = ScanErrors(54, 92, true, with, {}), kept = ScanErrors(54, 92, true, without, {});
+    EXPECT_LT(*std::max_element(restarted.begin(), restarted.end()), 0.02);
+    EXPECT_GT(kept.back(), 0.1) << "restarted " << restarted.back();
+}
+
+TEST(TrackerConfig, RestartJumpIsOffOrPositive) {
+    recon::TrackerConfig c;
+    c.restart_jump = 0.0;
+    EXPECT_NO_THROW(c.Validate());
+    c.restart_jump = -0.01;
+    EXPECT_THROW(c.Validate(), utto::ConfigError);
 }

@@ -23,6 +23,8 @@ void TrackerConfig::Validate() const {
         throw ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
     if (!(max_velocity_change > 0)) throw ConfigError("tracker.max_velocity_change: must be > 0");
     if (!(max_angular_velocity_change_deg > 0)) throw ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+    if (!(restart_jump >= 0))
+        throw ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) + ": must be >= 0 (0: off)");
     if (!(hold_release_rmse == 0 || hold_release_rmse >= 1))
         throw ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
 }
@@ -69,6 +71,21 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         if (!result.icp.success && !predicted.isApprox(history_.back())) {
             // The velocity may be what is wrong: try again from the last pose.
             result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, result.icp);
+        }
+        // A fit that lands far from the prediction may sit in a neighbouring basin of the cost:
+        // on SynthRooms seed 54 (frame 86: a wall with a slatted radiator) ICP from a prediction
+        // 0.3 cm off converged 4.9 cm sideways (rmse 3.39 mm), while from the last pose it found
+        // the true pose (3.32 mm); the frames after kept the error as velocity. Such a frame is
+        // aligned again from the last pose and the fit with the lower rmse kept.
+        if (result.icp.success && config_.constant_velocity && history_.size() >= 2 && config_.restart_jump > 0 &&
+            (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump) {
+            IcpSummary s;
+            const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, s);
+            if (s.success && s.rmse < result.icp.rmse) {
+                s.message = "restarted from the last pose";
+                result.pose = pose;
+                result.icp = s;
+            }
         }
         bool released = false;
         if (result.icp.success && result.icp.degenerate_directions > 0 && config_.hold_release_rmse > 0 && free_rmse_ > 0 &&

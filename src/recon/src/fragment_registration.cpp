@@ -11,6 +11,7 @@
 #include <open3d/utility/Logging.h>
 #include <open3d/utility/Random.h>
 
+#include <numbers>
 #include <sstream>
 
 #include "utto/core/error.hpp"
@@ -109,6 +110,8 @@ void FragmentConfig::Validate() const {
         if (!(d > 0)) throw ConfigError("fragments.icp_distances: every distance must be > 0");
     if (loop_min_fitness < 0 || loop_min_fitness > 1) throw ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
     if (ransac_iterations < 1) throw ConfigError("fragments.ransac_iterations: must be >= 1");
+    if (!(odometry_max_correction_m > 0)) throw ConfigError("fragments.odometry_max_correction_m: must be > 0");
+    if (!(odometry_max_correction_deg > 0)) throw ConfigError("fragments.odometry_max_correction_deg: must be > 0");
 }
 
 std::string PoseGraphSummary::BriefReport() const {
@@ -133,13 +136,26 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
     for (const Scene& s : clouds) prepared.push_back(Prepare(s, config));
     const int n = static_cast<int>(clouds.size());
 
+    // Tracked odometry from fragment i to fragment j, and whether an ICP result stays within the
+    // correction bound of it: over one fragment the tracker drifts by centimetres, while ICP
+    // between two fragments can slide along a direction their overlap leaves free (SynthRooms
+    // seed 97: 55 cm at frame 200, a 2.3 cm ATE without fragments turned into 25.9 cm).
+    const auto tracked = [&](int i, int j) {
+        return Eigen::Matrix4d((initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix());
+    };
+    const auto near_tracked = [&](const Eigen::Matrix4d& t, int i, int j) {
+        const Eigen::Matrix4d d = tracked(i, j).inverse() * t;
+        const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(d.topLeftCorner<3, 3>())).angle();
+        return d.topRightCorner<3, 1>().norm() <= config.odometry_max_correction_m &&
+               angle <= config.odometry_max_correction_deg * std::numbers::pi / 180.0;
+    };
     std::vector<Edge> edges;
     for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
             const auto& src = prepared[static_cast<size_t>(i)];
             const auto& dst = prepared[static_cast<size_t>(j)];
             // Maps points of fragment i into fragment j: T = pose_j^-1 pose_i (Open3D's convention).
-            const Eigen::Matrix4d odo = (initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix();
+            const Eigen::Matrix4d odo = tracked(i, j);
             if (src.fine->points_.size() < 100 || dst.fine->points_.size() < 100) {
                 if (j == i + 1) {  // keep the chain connected: the tracked odometry as it is
                     edges.push_back({i, j, odo, false});
@@ -149,8 +165,10 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
             }
             if (j == i + 1) {
                 const auto r = MultiScaleIcp(src, dst, odo, config);
-                edges.push_back({i, j, r.fitness_ > 0.05 ? Eigen::Matrix4d(r.transformation_) : odo, false});
+                const bool keep = r.fitness_ > 0.05 && near_tracked(r.transformation_, i, j);
+                edges.push_back({i, j, keep ? Eigen::Matrix4d(r.transformation_) : odo, false});
                 ++summary.odometry_edges;
+                summary.odometry_corrections_refused += r.fitness_ > 0.05 && !keep ? 1 : 0;
                 continue;
             }
             o3r::CorrespondenceCheckerBasedOnEdgeLength length_check(0.9);
@@ -178,7 +196,10 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
             (poses[static_cast<size_t>(e.target_node_id_)].inverse() * poses[static_cast<size_t>(e.source_node_id_)]).matrix();
         const auto r = MultiScaleIcp(prepared[static_cast<size_t>(e.source_node_id_)],
                                      prepared[static_cast<size_t>(e.target_node_id_)], init, config);
-        refined.push_back({e.source_node_id_, e.target_node_id_, r.fitness_ > 0.05 ? Eigen::Matrix4d(r.transformation_) : init, e.uncertain_});
+        const int si = e.source_node_id_, ti = e.target_node_id_;
+        const bool keep = r.fitness_ > 0.05 && (e.uncertain_ || near_tracked(r.transformation_, si, ti));
+        summary.odometry_corrections_refused += r.fitness_ > 0.05 && !keep ? 1 : 0;
+        refined.push_back({si, ti, keep ? Eigen::Matrix4d(r.transformation_) : (e.uncertain_ ? init : tracked(si, ti)), e.uncertain_});
     }
     graph = BuildGraph(prepared, poses, refined, config);
     Optimise(graph, config);

@@ -28,6 +28,11 @@ struct TrackerConfig {
     /// that fit kept if its rmse is lower: a hold the data contradicts (a corner seen at a grazing
     /// angle reads as degenerate) must not last. 0 = never.
     double hold_release_rmse = 1.1;
+    /// A fit whose translation departs from the constant-velocity prediction by more than this
+    /// (m) is aligned again from the last pose and the fit with the lower rmse kept (a repeating
+    /// structure has basins a period apart). 0 = never. SynthRooms scans at <= 15 Hz depart
+    /// 0.1 cm (median) and 0.9 cm (99th percentile) from the prediction.
+    double restart_jump = 0.02;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

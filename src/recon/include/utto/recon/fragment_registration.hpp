@@ -23,6 +23,11 @@ struct FragmentConfig {
     double edge_prune_threshold = 0.25;    ///< line-process weight under which a loop is pruned
     double preference_loop_closure = 5.0;  ///< Open3D's default for fragment registration
     int seed = 1;                          ///< RANSAC sampling seed
+    /// ICP between consecutive fragments may correct the tracked odometry by at most this much;
+    /// a larger move is a slide along a direction the overlap leaves free, and the tracked
+    /// odometry is kept instead.
+    double odometry_max_correction_m = 0.05;
+    double odometry_max_correction_deg = 2.0;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
@@ -33,6 +38,7 @@ struct PoseGraphSummary {
     int odometry_edges = 0;
     int loop_candidates = 0;   ///< non-adjacent pairs RANSAC + ICP accepted
     int loop_edges_kept = 0;   ///< after line-process pruning
+    int odometry_corrections_refused = 0;  ///< odometry ICP results beyond the correction bound (both passes)
     std::string message;
     /// "3 fragments, 2 odometry edges, 1/1 loop closures kept".
     [[nodiscard]] std::string BriefReport() const;

@@ -68,23 +68,24 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         icp.max_step_translation *= 1.0 + lost_;
         icp.max_step_rotation_deg *= 1.0 + lost_;
         result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, icp, result.icp);
-        if (!result.icp.success && !predicted.isApprox(history_.back())) {
-            // The velocity may be what is wrong: try again from the last pose.
-            result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, result.icp);
-        }
-        // A fit that lands far from the prediction may sit in a neighbouring basin of the cost:
-        // on SynthRooms seed 54 (frame 86: a wall with a slatted radiator) ICP from a prediction
-        // 0.3 cm off converged 4.9 cm sideways (rmse 3.39 mm), while from the last pose it found
-        // the true pose (3.32 mm); the frames after kept the error as velocity. Such a frame is
-        // aligned again from the last pose and the fit with the lower rmse kept.
-        if (result.icp.success && config_.constant_velocity && history_.size() >= 2 && config_.restart_jump > 0 &&
-            (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump) {
-            IcpSummary s;
-            const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, s);
-            if (s.success && s.rmse < result.icp.rmse) {
-                s.message = "restarted from the last pose";
-                result.pose = pose;
-                result.icp = s;
+        // Try again from the last pose when the fit from the prediction failed (the velocity may
+        // be what is wrong) or landed more than restart_jump from it: the fit may then sit in a
+        // neighbouring basin of the cost. On SynthRooms seed 54 (frame 86: a wall with a slatted
+        // radiator) ICP from a prediction 0.3 cm off converged 4.9 cm sideways (rmse 3.39 mm),
+        // while from the last pose it found the true pose (3.32 mm); the frames after kept the
+        // error as velocity. A far fit gives way only to one with a lower rmse.
+        if (!predicted.isApprox(history_.back())) {
+            const bool failed = !result.icp.success;
+            const bool far = !failed && config_.restart_jump > 0 &&
+                             (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump;
+            if (failed || far) {
+                IcpSummary s;
+                const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, s);
+                if (failed || (s.success && s.rmse < result.icp.rmse)) {
+                    if (far) s.message = "restarted from the last pose";
+                    result.pose = pose;
+                    result.icp = s;
+                }
             }
         }
         bool released = false;

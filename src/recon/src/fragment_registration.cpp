@@ -143,11 +143,17 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
     const auto tracked = [&](int i, int j) {
         return Eigen::Matrix4d((initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix());
     };
-    const auto near_tracked = [&](const Eigen::Matrix4d& t, int i, int j) {
-        const Eigen::Matrix4d d = tracked(i, j).inverse() * t;
+    // Whether an edge takes ICP's result `r` for the pair i -> j: enough overlap, and for odometry
+    // a correction within the bound (a refusal is counted).
+    const auto takes = [&](const o3r::RegistrationResult& r, int i, int j, bool odometry) {
+        if (!(r.fitness_ > 0.05)) return false;
+        if (!odometry) return true;
+        const Eigen::Matrix4d d = tracked(i, j).inverse() * r.transformation_;
         const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(d.topLeftCorner<3, 3>())).angle();
-        return d.topRightCorner<3, 1>().norm() <= config.odometry_max_correction_m &&
-               angle <= config.odometry_max_correction_deg * std::numbers::pi / 180.0;
+        const bool near = d.topRightCorner<3, 1>().norm() <= config.odometry_max_correction_m &&
+                          angle <= config.odometry_max_correction_deg * std::numbers::pi / 180.0;
+        summary.odometry_corrections_refused += near ? 0 : 1;
+        return near;
     };
     std::vector<Edge> edges;
     for (int i = 0; i < n; ++i) {
@@ -165,10 +171,8 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
             }
             if (j == i + 1) {
                 const auto r = MultiScaleIcp(src, dst, odo, config);
-                const bool keep = r.fitness_ > 0.05 && near_tracked(r.transformation_, i, j);
-                edges.push_back({i, j, keep ? Eigen::Matrix4d(r.transformation_) : odo, false});
+                edges.push_back({i, j, takes(r, i, j, true) ? Eigen::Matrix4d(r.transformation_) : odo, false});
                 ++summary.odometry_edges;
-                summary.odometry_corrections_refused += r.fitness_ > 0.05 && !keep ? 1 : 0;
                 continue;
             }
             o3r::CorrespondenceCheckerBasedOnEdgeLength length_check(0.9);
@@ -197,9 +201,8 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
         const auto r = MultiScaleIcp(prepared[static_cast<size_t>(e.source_node_id_)],
                                      prepared[static_cast<size_t>(e.target_node_id_)], init, config);
         const int si = e.source_node_id_, ti = e.target_node_id_;
-        const bool keep = r.fitness_ > 0.05 && (e.uncertain_ || near_tracked(r.transformation_, si, ti));
-        summary.odometry_corrections_refused += r.fitness_ > 0.05 && !keep ? 1 : 0;
-        refined.push_back({si, ti, keep ? Eigen::Matrix4d(r.transformation_) : (e.uncertain_ ? init : tracked(si, ti)), e.uncertain_});
+        const Eigen::Matrix4d fallback = e.uncertain_ ? init : tracked(si, ti);
+        refined.push_back({si, ti, takes(r, si, ti, !e.uncertain_) ? Eigen::Matrix4d(r.transformation_) : fallback, e.uncertain_});
     }
     graph = BuildGraph(prepared, poses, refined, config);
     Optimise(graph, config);

@@ -417,7 +417,10 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     for (int f = 0; f < frames; f += knot) knots.push_back(f);
     if (knots.back() != frames - 1) knots.push_back(frames - 1);
     std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
-    const double yaw0 = headings.empty() ? 0.0 : headings[0];  // world yaw: offsets from the first heading
+    // What the candidates' offsets are taken from at frame f: the first heading (world yaw) or
+    // the frame's own.
+    const double yaw0 = headings.front();
+    auto yaw_ref = [&](size_t f) { return world ? yaw0 : headings[f]; };
     if (plan) {
         const size_t nk = knots.size();
         const bool coarse = o.knots_per_second == 1;
@@ -435,13 +438,12 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2)) : f;
             for (size_t j = 0; j < nc; ++j) {
                 const int jj = static_cast<int>(j);
-                const double base = world ? yaw0 + offset_of(jj) : h + offset_of(jj);
-                double worst = score(smooth_at(arc_at(t)), t, base + sweep_at(t), pitch_offset_of(jj), h, &pts);
+                double worst = score(smooth_at(arc_at(t)), t, yaw_ref(f) + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
                 for (const size_t g : {before, after}) {
                     if (g == f) continue;
-                    const double tg = traj.timestamps[g], hg = headings[g];
-                    const double bg = world ? base : hg + offset_of(jj);
-                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, bg + sweep_at(tg), pitch_offset_of(jj), hg));
+                    const double tg = traj.timestamps[g];
+                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, yaw_ref(g) + offset_of(jj) + sweep_at(tg),
+                                                  pitch_offset_of(jj), headings[g]));
                 }
                 obs[k * nc + j] = worst;
                 std::vector<int64_t>& c = cells[k * nc + j];

@@ -5,12 +5,13 @@
 # (SCENE_observable.ply: the faces some camera in the room can see) and against the part this scan
 # saw (SCENE_scanned.ply: the reference split into <= 5 cm pieces, those some frame of the scan
 # sees within the sensor's range; the culling SLAM evaluations on synthetic rooms apply), then
-# segment the reconstructed
-# mesh (built-in models, ScanNet20; its vertices voxel-subsampled at 3 cm, a reference-like
-# density) and the reference mesh itself, evaluate both against the reference labels (`utto eval`,
-# labels transferred by nearest neighbour) and print one table row per seed.
-# The reconstruction never reads a pose; mesh_gt_frame.ply is mesh.ply mapped by the trajectory
-# alignment (evaluation only), so segmentation sees the reconstruction in the reference frame.
+# segment the reconstructed mesh.ply as written (built-in models, ScanNet20) and the reference mesh
+# itself, evaluate both against the reference labels (`utto eval`, labels transferred by nearest
+# neighbour) and print one table row per seed.
+# The reconstruction never reads a pose and segmentation never sees one: it runs on mesh.ply in
+# the run's own gravity frame (Z up, floor at z = 0, from the geometry), and `utto eval --align
+# run` maps the labels into the reference frame by the run's ground-truth alignment (evaluation
+# only), found through the segment run.json that names the mesh.
 # Usage: scripts/recon_synthrooms.sh OUT [SEEDS]   (default seeds "0 1 2 3 4")
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,20 +34,20 @@ for s in $seeds; do
     --json "$out/recon_$s/eval_recon_observable.json"
   "$utto" -q eval-recon --mesh "$out/recon_$s/mesh.ply" --ref "${gt%_gt.ply}_scanned.ply" --align run \
     --json "$out/recon_$s/eval_recon_scanned.json"
-  python3 scripts/voxel_subsample_ply.py "$out/recon_$s/mesh_gt_frame.ply" "$out/recon_$s/mesh_gt_frame_3cm.ply" 0.03 > /dev/null
-  "$utto" -q segment --scene "$out/recon_$s/mesh_gt_frame_3cm.ply" --classes scannet20 --out "$out/seg_recon_$s"
-  "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_recon_$s/metrics.json"
+  "$utto" -q segment --scene "$out/recon_$s/mesh.ply" --classes scannet20 --out "$out/seg_recon_$s"
+  run=(--align run)  # through seg_recon_S/run.json, which names recon_S/mesh.ply, to recon_S/run.json
+  "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 "${run[@]}" --out "$out/seg_recon_$s/metrics.json"
   "$utto" -q segment --scene "$gt" --classes scannet20 --out "$out/seg_ref_$s"
   "$utto" -q eval --pred "$out/seg_ref_$s/labels.ply" --gt "$gt" --labelset scannet20 --out "$out/seg_ref_$s/metrics.json"
   # The per-scene figures again with classes absent from the scene left out of the mean
   # (openscene convention), and the reconstruction's labels on the part of the reference the scan
   # saw (SCENE_scanned.ply): segmentation quality apart from coverage.
-  for m in recon ref; do
-    "$utto" -q eval --pred "$out/seg_${m}_$s/labels.ply" --gt "$gt" --labelset scannet20 --convention openscene \
-      --out "$out/seg_${m}_$s/metrics_openscene.json"
-  done
+  "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "$gt" --labelset scannet20 --convention openscene "${run[@]}" \
+    --out "$out/seg_recon_$s/metrics_openscene.json"
+  "$utto" -q eval --pred "$out/seg_ref_$s/labels.ply" --gt "$gt" --labelset scannet20 --convention openscene \
+    --out "$out/seg_ref_$s/metrics_openscene.json"
   "$utto" -q eval --pred "$out/seg_recon_$s/labels.ply" --gt "${gt%_gt.ply}_scanned.ply" --labelset scannet20 \
-    --convention openscene --out "$out/seg_recon_$s/metrics_scanned_openscene.json"
+    --convention openscene "${run[@]}" --out "$out/seg_recon_$s/metrics_scanned_openscene.json"
   r="$out/recon_$s"
   row=$(printf '| %s | %.2f | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f |' "$s" \
     "$(metric "$r/run.json" "100*d['ground_truth']['ate_rmse_m']")" \

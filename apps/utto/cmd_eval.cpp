@@ -41,12 +41,21 @@ void RegisterEval(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option(
         "--mapping", opt->eval.mapping,
         "scannetv2-labels.combined.tsv (scannet-aggregation) or Matterport category_mapping.tsv");
+    cmd->add_option("--align", opt->eval.align,
+                    "auto: a prediction on a `utto reconstruct --gt` mesh.ply (found through the segment run.json beside "
+                    "it) is mapped into the reference frame by the run's alignment; run: require that; none: as written")
+        ->check(CLI::IsMember({"auto", "run", "none"}))
+        ->capture_default_str();
+    cmd->add_option("--run", opt->eval.run_record,
+                    "The reconstruct run.json whose alignment maps the prediction (e.g. segment run on a subsampled mesh.ply)");
     cmd->add_option("--out", opt->out, "metrics.json to write")->required();
     cmd->callback([opt, &global]() {
         pipelines::EvalResult r;
         pipelines::RunInArena(global.threads, [&]() {
             r = pipelines::RunEval(opt->pred, opt->gt, opt->eval, opt->out);
         });
+        if (!global.quiet && r.alignment.applied)
+            spdlog::info("{}: {} ({})", opt->pred, r.alignment.reason, r.alignment.source);
         if (!global.quiet) {
             spdlog::info(
                 "{}: {} ({} transfer{})", opt->out, r.metrics.BriefReport(), r.transfer_mode,

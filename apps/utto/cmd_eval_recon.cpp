@@ -16,7 +16,7 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--spacing", cfg->metrics.sample_spacing, "Surface sample spacing (m)")->capture_default_str();
     cmd->add_option("--align", cfg->align,
                     "auto: map a `utto reconstruct --gt` mesh.ply into the reference frame by the alignment in the "
-                    "run.json beside it (mesh.ply is in the first camera's frame); run: require that; none: compare as written")
+                    "run.json beside it (mesh.ply is in the run's own frame); run: require that; none: compare as written")
         ->check(CLI::IsMember({"auto", "run", "none"}))
         ->capture_default_str();
     cmd->add_option("--run", cfg->run_record, "The reconstruct run.json to take the alignment from (default: beside --mesh)");

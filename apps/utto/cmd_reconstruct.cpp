@@ -92,6 +92,11 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--tracking-width", c.tracker.max_tracking_width,
                     "Track on the first pyramid level at most this many pixels wide")
         ->capture_default_str();
+    cmd->add_option("--world-frame", c.world_frame,
+                    "Frame of mesh.ply and trajectory.txt: gravity (Z up, floor at z = 0, walls along X/Y, from the "
+                    "mesh) or first-camera (the tracking frame)")
+        ->check(CLI::IsMember({"gravity", "first-camera"}))
+        ->capture_default_str();
     cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;

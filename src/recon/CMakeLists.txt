@@ -3,6 +3,7 @@ add_library(utto_recon STATIC
   src/camera.cpp
   src/dense_tracker.cpp
   src/fragment_registration.cpp
+  src/gravity_frame.cpp
   src/icp.cpp
   src/mesh_cleanup.cpp
   src/mesh_extraction.cpp

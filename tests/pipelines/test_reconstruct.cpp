@@ -14,6 +14,7 @@
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/eval_recon.hpp"
+#include "utto/pipelines/evaluate.hpp"
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/recon/io/png16.hpp"
 #include "utto/recon/io/sens_file.hpp"
@@ -70,6 +71,16 @@ void WriteSyntheticSens(const std::string& path, const recon::Intrinsics& k, int
     recon::io::WriteSens(path, h, data);
 }
 
+// run.json's world_frame.world_from_tracking: the tracking frame (the first camera's) into the
+// frame of mesh.ply and trajectory.txt.
+Eigen::Isometry3d WorldFromTracking(const std::string& run_json) {
+    const auto m = io::ReadJson(run_json)["world_frame"]["world_from_tracking"];
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) t.matrix()(r, c) = m[r][c].get<double>();
+    return t;
+}
+
 pipelines::ReconstructConfig Config(const std::string& in, const std::string& out) {
     pipelines::ReconstructConfig c;
     c.input = in;
@@ -114,22 +125,35 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     EXPECT_EQ(s.fragments, 3);
     ASSERT_TRUE(s.has_ate);
     EXPECT_LT(s.ate_rmse, 0.01);
-    // The mesh is in the first camera's frame: map it to the world with the first GT pose.
+    // The mesh is in the gravity frame found from its own geometry: the analytic room's world
+    // (Z up, floor at z = 0, walls along X and Y) turned about Z by a multiple of 90 degrees and
+    // shifted so that the first camera is at x = y = 0.
     const Scene mesh = io::ReadPly(tmp.File("out") + "/mesh.ply");
     const Eigen::Isometry3d first = utto::testing::OrbitPose(0, kFrames);
+    const auto run = io::ReadJson(tmp.File("out/run.json"));
+    EXPECT_TRUE(run["world_frame"]["up_from_surfaces"].get<bool>());
+    EXPECT_TRUE(run["world_frame"]["floor_found"].get<bool>());
+    EXPECT_TRUE(run["world_frame"]["yaw_from_walls"].get<bool>());
+    const Eigen::Isometry3d world_from_mesh = first * WorldFromTracking(tmp.File("out/run.json")).inverse();
+    const Eigen::Matrix3d r = world_from_mesh.linear();
+    EXPECT_LT(std::acos(std::min(1.0, r(2, 2))), 0.5 * M_PI / 180.0) << r;  // up
+    const double turn = std::atan2(r(1, 0), r(0, 0)) / (M_PI / 2);
+    EXPECT_LT(std::abs(turn - std::round(turn)) * 90.0, 0.5) << r;  // walls along X and Y
+    EXPECT_LT(std::abs(world_from_mesh.translation().z()), 0.01);   // the floor at z = 0
+    EXPECT_LT((world_from_mesh.inverse() * first.translation()).head<2>().norm(), 1e-6);
     utto::testing::AnalyticRoom room;
     std::vector<double> d;
     for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i)
-        d.push_back(room.Distance(first * mesh.positions.row(i).transpose().cast<double>()));
+        d.push_back(room.Distance(world_from_mesh * mesh.positions.row(i).transpose().cast<double>()));
     ASSERT_GT(d.size(), 1000u);
     std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.005);
     EXPECT_LT(d[d.size() * 95 / 100], 0.02);
 }
 
-// mesh.ply is in the first camera's frame. `utto eval-recon --mesh OUT/mesh.ply --ref REF.ply`
+// mesh.ply is in the run's own (gravity) frame. `utto eval-recon --mesh OUT/mesh.ply --ref REF.ply`
 // maps it into the reference frame by the run's ground-truth alignment; the oracle reference is
-// mesh.ply moved by the true first pose.
+// mesh.ply moved back into the first camera's frame and from there by the true first pose.
 TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     utto::testing::TempDir tmp;
     const recon::Intrinsics k = utto::testing::KinectLike(160);
@@ -139,7 +163,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     cfg.use_fragments = false;
     ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
     Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
-    const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20);
+    const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
     ASSERT_GT((first.matrix() - Eigen::Matrix4d::Identity()).norm(), 0.5);  // the frames differ
     for (Eigen::Index i = 0; i < ref.positions.rows(); ++i)
         ref.positions.row(i) = (first * ref.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
@@ -197,6 +221,61 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
         EXPECT_NE(std::string(err.what()).find("run.json"), std::string::npos) << err.what();
         EXPECT_NE(std::string(err.what()).find("rigid"), std::string::npos) << err.what();
     }
+}
+
+// `utto eval` of a prediction made on a reconstruction: the labels sit on mesh.ply's vertices in
+// the run's frame; the segment run.json beside them names that mesh.ply, whose run.json holds the
+// ground-truth alignment. The oracle ground truth is the same vertices at their true world
+// positions, labelled by height (floor below 5 cm, wall above), so a correct mapping scores ~1.
+TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
+    utto::testing::TempDir tmp;
+    WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
+    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
+    cfg.tracker.tsdf.voxel_size = 0.02;
+    cfg.use_fragments = false;
+    ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    const Scene mesh = io::ReadPly(tmp.File("out/mesh.ply"));
+    const Eigen::Isometry3d world_from_mesh =
+        utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
+    Scene pred, gt;
+    pred.positions = gt.positions = mesh.positions;
+    std::vector<double> labels;
+    for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i) {
+        const Eigen::Vector3d w = world_from_mesh * mesh.positions.row(i).transpose().cast<double>();
+        gt.positions.row(i) = w.cast<float>().transpose();
+        labels.push_back(w.z() < 0.05 ? 2 : 1);  // floor, wall
+    }
+    pred.scalars["label"] = gt.scalars["label"] = labels;
+    fs::create_directories(tmp.path() / "seg");
+    io::WritePly(tmp.File("seg/labels.ply"), pred);
+    io::WritePly(tmp.File("gt.ply"), gt);
+    pipelines::EvalOptions o;
+    // Without the segment record nothing says where the labels lie: compared as written.
+    const auto as_written = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
+    EXPECT_FALSE(as_written.alignment.applied);
+    EXPECT_LT(as_written.metrics.mean_iou, 0.5);
+    o.align = "run";
+    try {
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m1.json"));
+        ADD_FAILURE() << "no error without the segment record";
+    } catch (const FileError& err) {
+        EXPECT_NE(std::string(err.what()).find("inputs.scene.path"), std::string::npos) << err.what();
+    }
+    EXPECT_FALSE(fs::exists(tmp.File("m1.json")));
+    // With it (as `utto segment` writes it) the labels follow the run's alignment.
+    io::WriteJson(tmp.File("seg/run.json"), {{"tool", "utto"}, {"inputs", {{"scene", io::DescribeInput(tmp.File("out/mesh.ply"))}}}});
+    o.align = "auto";
+    const auto mapped = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m2.json"));
+    EXPECT_TRUE(mapped.alignment.applied);
+    EXPECT_GT(mapped.metrics.mean_iou, 0.95);
+    EXPECT_TRUE(io::ReadJson(tmp.File("m2.json"))["alignment"]["applied"].get<bool>());
+    // Naming the reconstruct record does the same, for a file of any name or size in its frame.
+    fs::remove(tmp.File("seg/run.json"));
+    o.run_record = tmp.File("out/run.json");
+    EXPECT_NEAR(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m3.json")).metrics.mean_iou,
+                mapped.metrics.mean_iou, 1e-12);
+    o.align = "none";
+    EXPECT_THROW(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")), ConfigError);
 }
 
 // Real data: four frames of Replica office0 (1200x680), tracked from depth alone, then scored

@@ -46,15 +46,16 @@ void EvalReconConfig::Validate() const {
     metrics.Validate();
 }
 
-MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_vertices) {
+MeshAlignment ResolveMeshAlignment(const std::string& mesh, int64_t mesh_vertices, const std::string& align,
+                                   const std::string& run_record) {
     MeshAlignment out;
-    if (config.align == "none") {
+    if (align == "none") {
         out.reason = "--align none: compared as written";
         return out;
     }
-    const bool required = config.align == "run";
-    const std::filesystem::path mesh_path(config.mesh);
-    const std::string record = config.run_record.empty() ? (mesh_path.parent_path() / "run.json").string() : config.run_record;
+    const bool required = align == "run";
+    const std::filesystem::path mesh_path(mesh);
+    const std::string record = run_record.empty() ? (mesh_path.parent_path() / "run.json").string() : run_record;
     auto skip = [&](const std::string& field, const std::string& why) {
         if (required) throw FileError(record, field, why + " (--align run)");
         out.reason = why + ": compared as written";
@@ -69,16 +70,17 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
     out.source = record;
     if (!doc.is_object() || doc.value("tool", "") != "utto" || !doc.contains("tracking") || !doc.contains("mesh"))
         return skip("tool", "not a `utto reconstruct` record");
-    // Only the record's own mesh.ply is in its first camera's frame; mesh_gt_frame.ply (or any
-    // other file) is taken as written.
-    if (config.run_record.empty() && mesh_path.filename() != "mesh.ply")
-        return skip("mesh", mesh_path.filename().string() + " is not the record's mesh.ply");
-    if (!doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
-        throw FileError(record, "mesh.vertices", "expected the mesh's vertex count");
-    const int64_t recorded = doc["mesh"]["vertices"].get<int64_t>();
-    if (recorded != mesh_vertices)
-        return skip("mesh.vertices", "the record's mesh has " + std::to_string(recorded) + " vertices, " + config.mesh + " " +
-                                         std::to_string(mesh_vertices) + ": not its mesh.ply");
+    // Found beside the mesh, the record vouches only for its own mesh.ply (mesh_gt_frame.ply, or
+    // any other file, is taken as written); a record named explicitly vouches for the file given.
+    if (run_record.empty()) {
+        if (mesh_path.filename() != "mesh.ply") return skip("mesh", mesh_path.filename().string() + " is not the record's mesh.ply");
+        if (!doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
+            throw FileError(record, "mesh.vertices", "expected the mesh's vertex count");
+        const int64_t recorded = doc["mesh"]["vertices"].get<int64_t>();
+        if (recorded != mesh_vertices)
+            return skip("mesh.vertices", "the record's mesh has " + std::to_string(recorded) + " vertices, " + mesh + " " +
+                                             std::to_string(mesh_vertices) + ": not its mesh.ply");
+    }
     if (!doc.contains("ground_truth") || !doc["ground_truth"].contains("alignment_matrix"))
         return skip("ground_truth.alignment_matrix",
                     "the run had no ground-truth alignment (run `utto reconstruct --gt`)");
@@ -88,6 +90,10 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
     out.applied = true;
     out.reason = "mapped by the run's ground-truth trajectory alignment (evaluation only)";
     return out;
+}
+
+MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_vertices) {
+    return ResolveMeshAlignment(config.mesh, mesh_vertices, config.align, config.run_record);
 }
 
 EvalReconResult RunEvalRecon(const EvalReconConfig& config) {

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <spdlog/spdlog.h>
+
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
 #include "utto/io/provenance.hpp"
@@ -47,7 +49,33 @@ std::string CommandLine(const std::string& pred, const std::string& gt, const Ev
                       " --convention " + o.convention + " --max-dist " +
                       std::to_string(o.transfer.max_distance) + " --gt-format " + o.gt_format;
     if (!o.mapping.empty()) cmd += " --mapping " + o.mapping;
+    cmd += " --align " + o.align;
+    if (!o.run_record.empty()) cmd += " --run " + o.run_record;
     return cmd + " --out " + out;
+}
+
+// The alignment of a prediction into the reference frame (EvalOptions::align).
+MeshAlignment ResolvePredictionAlignment(const std::string& pred, int64_t vertices, const EvalOptions& o) {
+    if (o.align == "none" || !o.run_record.empty())
+        return ResolveMeshAlignment(pred, vertices, o.align == "none" ? "none" : "run", o.run_record);
+    // The scene `utto segment` was run on, named by its run.json beside the prediction.
+    const std::string record = (fs::path(pred).parent_path() / "run.json").string();
+    std::string scene;
+    if (fs::is_regular_file(record)) {
+        const nlohmann::json doc = utto::io::ReadJson(record);
+        const nlohmann::json::json_pointer at("/inputs/scene/path");
+        if (doc.is_object() && doc.contains(at) && doc[at].is_string()) scene = doc[at].get<std::string>();
+    }
+    if (scene.empty() || !fs::is_regular_file(scene)) {
+        if (o.align == "run")
+            throw FileError(record, "inputs.scene.path",
+                            "expected the `utto segment` record of the prediction, naming an existing scene (--align run; "
+                            "or name the reconstruct record with --run)");
+        MeshAlignment none;
+        none.reason = "no `utto segment` record naming the scene beside the prediction: compared as written";
+        return none;
+    }
+    return ResolveMeshAlignment(scene, vertices, o.align, "");
 }
 
 }  // namespace
@@ -55,6 +83,10 @@ std::string CommandLine(const std::string& pred, const std::string& gt, const Ev
 void EvalOptions::Validate() const {
     eval::ParseConvention(convention, "eval.convention");
     transfer.Validate();
+    if (align != "auto" && align != "run" && align != "none")
+        throw ConfigError("eval.align = '" + align + "': expected auto, run or none");
+    if (align == "none" && !run_record.empty())
+        throw ConfigError("eval.run_record: given with align = none, which reads no record");
     if (gt_format != "auto" && gt_format != "labels" && gt_format != "scannet-aggregation" &&
         gt_format != "matterport") {
         throw ConfigError("eval.gt_format = '" + gt_format +
@@ -144,8 +176,21 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
     if (out.empty()) throw ConfigError("--out = '': expected a path for metrics.json");
     const eval::LabelSet set = eval::io::ResolveLabelSet(options.label_set);
     const auto gt_labels = LoadGroundTruth(gt, set, options);
-    const auto pred_labels = LoadPrediction(pred, set);
+    auto pred_labels = LoadPrediction(pred, set);
+    MeshAlignment alignment;
+    if (pred_labels.positions.rows() > 0) {
+        alignment = ResolvePredictionAlignment(pred, pred_labels.positions.rows(), options);
+        if (alignment.applied)
+            for (Eigen::Index i = 0; i < pred_labels.positions.rows(); ++i)
+                pred_labels.positions.row(i) =
+                    (alignment.transform * pred_labels.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+    }
     EvalResult r = EvaluateLabels(pred_labels, gt_labels, set, options);
+    r.alignment = alignment;
+    if (!alignment.applied && r.transfer_mode == "nearest" && r.transfer.missed > 0.9 * static_cast<double>(r.transfer.queries))
+        spdlog::warn("eval: {} of {} reference vertices lie farther than {} m from {}: are they in one frame? A prediction "
+                     "on a `utto reconstruct` mesh.ply is mapped by its run.json's alignment (--gt; --run)",
+                     r.transfer.missed, r.transfer.queries, options.transfer.max_distance, pred);
     if (r.confusion.Evaluated() == 0) {
         throw FileError(
             gt, "labels",
@@ -162,6 +207,12 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
                          {"convention", options.convention},
                          {"max_dist", options.transfer.max_distance},
                          {"gt_format", options.gt_format}};
+    nlohmann::json align = {{"mode", options.run_record.empty() ? options.align : "run"},
+                            {"applied", alignment.applied},
+                            {"reason", alignment.reason}};
+    if (!alignment.source.empty()) align["record"] = utto::io::DescribeInput(alignment.source);
+    if (alignment.applied) align["matrix"] = utto::io::MatrixToJson(alignment.transform.matrix());
+    doc["alignment"] = align;
     doc.update(MetricsJson(r));
     const fs::path parent = fs::absolute(out).parent_path();
     if (!fs::exists(parent)) fs::create_directories(parent);

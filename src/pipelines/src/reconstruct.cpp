@@ -46,6 +46,9 @@ void ReconstructConfig::Validate() const {
     tracker.Validate();
     mesh.Validate();
     fragments.Validate();
+    if (world_frame != "gravity" && world_frame != "first-camera")
+        throw ConfigError("reconstruct.world_frame = '" + world_frame + "': expected gravity or first-camera");
+    gravity.Validate();
 }
 
 std::string ReconstructSummary::BriefReport() const {
@@ -149,8 +152,38 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     }
     auto t0 = Clock::now();
     recon::MeshSummary mesh_summary;
-    const Scene mesh = recon::ExtractMesh(final_volume ? *final_volume : tracker.volume(), config.mesh, mesh_summary);
+    Scene mesh = recon::ExtractMesh(final_volume ? *final_volume : tracker.volume(), config.mesh, mesh_summary);
     const double t_mesh = Since(t0);
+    // The outputs' world: gravity-aligned from the mesh and the integrated frames' poses.
+    t0 = Clock::now();
+    nlohmann::json world = {{"mode", config.world_frame}};
+    if (config.world_frame == "gravity") {
+        std::vector<Eigen::Isometry3d> used;
+        for (size_t k = 0; k < poses.size(); ++k)
+            if (integrated[k]) used.push_back(poses[k]);
+        const recon::GravityFrame g = recon::EstimateGravityFrame(mesh, used, config.gravity);
+        recon::TransformRigid(mesh, g.world_from_input);
+        for (auto& p : poses) p = recon::Orthonormalised(g.world_from_input * p);
+        world["world_from_tracking"] = io::MatrixToJson(g.world_from_input.matrix());
+        world["up"] = g.up_from_surfaces ? "horizontal surfaces" : "the cameras' mean up (too little horizontal surface)";
+        world["up_correction_deg"] = g.up_correction_deg;
+        world["horizontal_area_m2"] = g.horizontal_area_m2;
+        world["total_area_m2"] = g.total_area_m2;
+        world["up_from_surfaces"] = g.up_from_surfaces;
+        world["floor_found"] = g.floor_found;
+        world["yaw_from_walls"] = g.yaw_from_walls;
+        world["z0"] = g.floor_found ? "the lowest horizontal level below the cameras (the floor where the scan sees it)"
+                                    : "the first camera (no horizontal level below the cameras)";
+        world["floor_area_m2"] = g.floor_area_m2;
+        world["first_camera_height_m"] = g.first_camera_height_m;
+        world["yaw"] = g.yaw_from_walls ? "walls along X and Y" : "X along the first camera's right (walls too few or not at right angles)";
+        world["wall_area_m2"] = g.wall_area_m2;
+        world["wall_agreement"] = g.wall_agreement;
+        world["xy0"] = "the first camera";
+    } else {
+        world["world_from_tracking"] = io::MatrixToJson(Eigen::Matrix4d::Identity());
+    }
+    const double t_world = Since(t0);
 
     ReconstructSummary summary;
     summary.frames = end - first;
@@ -247,6 +280,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
                       {"integrate", t_integrate},     {"raycast", t_raycast},
                       {"fragments", t_fragments},     {"registration_pose_graph", t_registration},
                       {"reintegrate", t_reintegrate}, {"mesh", t_mesh},
+                      {"world_frame", t_world},
                       {"total", summary.seconds_total}};
     doc["pose_graph"] = {{"used", use_fragments},
                          {"skipped_track_lost", track_lost && config.use_fragments},
@@ -262,6 +296,7 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     doc["tracking"] = {{"columns", {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held",
                                     "min_eigen_ratio", "message"}},
                        {"frames", tracking}};
+    doc["world_frame"] = world;
     doc["fps_track_integrate"] = summary.fps_track_integrate;
     doc["mesh"] = {{"vertices", mesh_summary.vertices}, {"triangles", mesh_summary.triangles},
                    {"components_dropped", mesh_summary.components_dropped},

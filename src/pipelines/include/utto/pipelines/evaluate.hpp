@@ -10,6 +10,7 @@
 #include "utto/eval/label_set.hpp"
 #include "utto/eval/metrics.hpp"
 #include "utto/eval/transfer.hpp"
+#include "utto/pipelines/eval_recon.hpp"
 
 namespace utto::pipelines {
 
@@ -19,6 +20,12 @@ struct EvalOptions {
     eval::TransferOptions transfer;       ///< nearest-vertex transfer, max_distance 0.05 m
     std::string gt_format = "auto";       ///< auto | labels | scannet-aggregation | matterport
     std::string mapping;                  ///< scannetv2-labels.combined.tsv or category_mapping.tsv
+    /// A prediction made on a `utto reconstruct` mesh lies in that run's frame. "auto": when the
+    /// `utto segment` run.json beside the prediction names a reconstruct mesh.ply whose run.json
+    /// holds a ground-truth alignment, the prediction is mapped by it (eval_recon.hpp); "run":
+    /// require that; "none": compare as written.
+    std::string align = "auto";
+    std::string run_record;  ///< the reconstruct run.json to take the alignment from (implies "run")
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;
@@ -32,6 +39,7 @@ struct EvalResult {
     eval::TransferSummary transfer;
     int64_t gt_points = 0;
     int64_t pred_points = 0;
+    MeshAlignment alignment;  ///< of the prediction into the reference frame (RunEval)
 };
 
 /// Reads the ground truth `gt` in `options.gt_format` for `set` (ids validated).

@@ -8,6 +8,7 @@
 
 #include "utto/recon/dense_tracker.hpp"
 #include "utto/recon/fragment_registration.hpp"
+#include "utto/recon/gravity_frame.hpp"
 #include "utto/recon/mesh_extraction.hpp"
 
 namespace utto::pipelines {
@@ -27,6 +28,11 @@ struct ReconstructConfig {
     recon::MeshCleanupConfig mesh;
     bool use_fragments = true;  ///< fragments + pose graph + re-integration when > 1 fragment
     recon::FragmentConfig fragments;
+    /// Frame of mesh.ply and trajectory.txt: "gravity" (Z up, floor at z = 0, walls along X and Y,
+    /// from the mesh's own geometry; recon/gravity_frame.hpp) or "first-camera" (the tracking frame:
+    /// the first camera at the origin, OpenCV axes).
+    std::string world_frame = "gravity";
+    recon::GravityFrameConfig gravity;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

@@ -298,6 +298,10 @@ TEST(Reconstruct, ReplicaOffice0AgainstItsReferenceMesh) {
     EXPECT_TRUE(r.alignment.applied);
     EXPECT_GT(r.metrics.scores[1].precision, 0.9);  // @2 cm
     EXPECT_LT(r.metrics.accuracy_median, 0.01);
+    // The gravity frame, from four frames looking 39 degrees down at a corner: Replica's world is
+    // Z up, so the alignment into it keeps Z (the histogram peak alone was 5 degrees off).
+    const Eigen::Matrix3d up = r.alignment.transform.linear();
+    EXPECT_LT(std::acos(std::min(1.0, up(2, 2))) * 180.0 / M_PI, 1.0) << up;
 }
 
 TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {

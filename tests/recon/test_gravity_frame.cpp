@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "utto/core/error.hpp"
 #include "utto/recon/gravity_frame.hpp"
@@ -70,14 +71,31 @@ Eigen::Isometry3d Camera(const Eigen::Vector3d& eye, double yaw, double pitch, d
     return pose;
 }
 
-// A walk at 1.4 m with pitches of -10 +- 12 degrees and rolls of +-3.
-std::vector<Eigen::Isometry3d> Walk() {
+// A walk at 1.4 m with pitches of `pitch` +- `sweep` degrees and rolls of +-3.
+std::vector<Eigen::Isometry3d> Walk(double pitch = -10, double sweep = 12) {
     std::vector<Eigen::Isometry3d> poses;
     for (int i = 0; i < 40; ++i) {
         const Eigen::Vector3d eye(1.0 + 0.05 * i, 1.2 + 0.04 * i, 1.4 + 0.05 * std::sin(0.3 * i));
-        poses.push_back(Camera(eye, 0.6 + 0.05 * i, (-10 + 12 * std::sin(0.2 * i)) * kDeg, 3 * std::sin(0.5 * i) * kDeg));
+        poses.push_back(Camera(eye, 0.6 + 0.05 * i, (pitch + sweep * std::sin(0.2 * i)) * kDeg, 3 * std::sin(0.5 * i) * kDeg));
     }
     return poses;
+}
+
+// The room's floor as a 10 cm grid whose vertices are jittered by 1 cm in height: face normals
+// spread by several degrees about the up, as a TSDF floor's do.
+void NoisyFloor(MeshBuilder& m, uint32_t seed) {
+    const Eigen::Matrix3d yaw = Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> jitter(0.0, 0.01);
+    const int nx = 40, ny = 50, base = static_cast<int>(m.vertices.size());
+    for (int i = 0; i <= nx; ++i)
+        for (int j = 0; j <= ny; ++j) m.vertices.push_back(yaw * Eigen::Vector3d(0.1 * i, 0.1 * j, jitter(rng)));
+    const auto at = [&](int i, int j) { return base + i * (ny + 1) + j; };
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) {
+            m.faces.emplace_back(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            m.faces.emplace_back(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
 }
 
 // The tracking frame: the first camera's (as `utto reconstruct` starts), so the room is tilted.
@@ -125,6 +143,22 @@ TEST(GravityFrame, FloorTablesAndWallsGiveUpFloorAndYaw) {
     // The floor at z = 0, the first camera at x = y = 0.
     EXPECT_NEAR((gravity_from_world * Eigen::Vector3d(1, 1, 0)).z(), 0.0, 1e-5);
     EXPECT_LT((gravity_from_world * world_poses.front().translation()).head<2>().norm(), 1e-5);
+}
+
+// Cameras pitched 37 degrees down (as over a desk) put the true up near the search cone's edge,
+// and a noisy floor spreads its normals across that edge: the mean shift still finds the up.
+TEST(GravityFrame, SteeplyPitchedCamerasAndANoisyFloor) {
+    const auto world_poses = Walk(-37, 2);
+    const Eigen::Isometry3d tracking_from_world = TrackingFromWorld(world_poses);
+    MeshBuilder m = Room(false, false, false);
+    NoisyFloor(m, 5);
+    const auto g = recon::EstimateGravityFrame(m.Build(tracking_from_world), Moved(tracking_from_world, world_poses));
+    EXPECT_TRUE(g.up_from_surfaces);
+    EXPECT_TRUE(g.floor_found);
+    EXPECT_GT(g.up_correction_deg, 30.0);
+    const Eigen::Matrix3d r = (g.world_from_input * tracking_from_world).linear();
+    EXPECT_LT(std::acos(std::min(1.0, r(2, 2))) / kDeg, 0.5) << r;  // without the mean shift: 1.1
+    EXPECT_NEAR((g.world_from_input * tracking_from_world * Eigen::Vector3d(1, 1, 0)).z(), 0.0, 0.01);
 }
 
 TEST(GravityFrame, NoFloorBelowTheCamerasKeepsTheFirstCameraAtZeroHeight) {

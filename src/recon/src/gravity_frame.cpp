@@ -37,9 +37,13 @@ Eigen::Vector3d Perpendicular(const Eigen::Vector3d& n) {
     return n.cross(helper).normalized();
 }
 
-// The dominant normal axis within `cone` of `guess`: an area histogram of the normals' gnomonic
-// projection (1 degree bins, summed over +-2 bins), then the area-weighted mean of the normals
-// within 3 degrees of the peak, twice.
+// The dominant normal axis within `cone` of `guess`: the peak of an area histogram of the normals'
+// gnomonic projection (1 degree bins, summed over +-2 bins), then mean shift from it with a
+// Gaussian kernel of 5 degrees (cut at 15; a flat kernel stalls on the noise of a TSDF floor's
+// normals), until it moves under 1e-4 degrees. The shift is not held to the cone: a camera pitched
+// 40 degrees down puts the true up at the cone's edge, where the histogram sees only the half of
+// the horizontal faces' spread inside it (Replica office0's four frames: 5 degrees off without the
+// shift, 0.3 with it).
 Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector3d& guess, double cone) {
     const Eigen::Vector3d b1 = Perpendicular(guess), b2 = guess.cross(b1);
     const double bin = std::tan(1.0 * kDeg), cos_cone = std::cos(cone);
@@ -67,13 +71,20 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
         }
     if (!(best > 0)) return guess;
     Eigen::Vector3d axis = (guess + (bi - half) * bin * b1 + (bj - half) * bin * b2).normalized();
-    for (int it = 0; it < 2; ++it) {
+    constexpr double kKernel = 5.0 * kDeg;
+    for (int it = 0; it < 100; ++it) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         for (const Face& f : faces) {
             const double c = f.normal.dot(axis);
-            if (std::abs(c) >= std::cos(3.0 * kDeg)) sum += (c < 0 ? -f.area : f.area) * f.normal;
+            if (std::abs(c) < std::cos(3 * kKernel)) continue;
+            const double theta = std::acos(std::min(1.0, std::abs(c))) / kKernel;
+            sum += (c < 0 ? -f.area : f.area) * std::exp(-0.5 * theta * theta) * f.normal;
         }
-        if (sum.norm() > 0) axis = sum.normalized();
+        if (!(sum.norm() > 0)) break;
+        const Eigen::Vector3d next = sum.normalized();
+        const bool settled = next.dot(axis) >= std::cos(1e-4 * kDeg);
+        axis = next;
+        if (settled) break;
     }
     return axis;
 }

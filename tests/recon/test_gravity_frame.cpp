@@ -8,6 +8,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/recon/gravity_frame.hpp"
+#include "utto/synth/trajectory.hpp"
 
 using namespace utto;
 
@@ -59,14 +60,8 @@ MeshBuilder Room(bool floor, bool ceiling, bool furniture) {
 
 // Camera-to-world (OpenCV axes) at `eye` looking along yaw with pitch and roll.
 Eigen::Isometry3d Camera(const Eigen::Vector3d& eye, double yaw, double pitch, double roll) {
-    const Eigen::Vector3d forward(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
-    const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
-    const Eigen::Vector3d down = forward.cross(right);
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear().col(0) = right;
-    pose.linear().col(1) = down;
-    pose.linear().col(2) = forward;
-    pose.linear() = pose.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    pose.linear() = synth::LookRotation(yaw, pitch, roll);
     pose.translation() = eye;
     return pose;
 }

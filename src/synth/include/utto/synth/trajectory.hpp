@@ -33,8 +33,9 @@ struct TrajectoryOptions {
     /// Mean view direction left of the walking direction: the walk runs counter-clockwise, so
     /// the camera looks into the room, across it at the furniture and the far corners.
     double view_offset_deg = 90.0;
-    /// Aim like a careful operator: the view offset moves within +-60 deg of view_offset_deg
-    /// (15 deg steps, smoothly) towards directions whose depth constrains tracking best.
+    /// Aim like a careful operator: the view turns (24 yaws 15 deg apart, the full circle, x 5
+    /// pitch offsets 12 deg apart; bounded steps per knot, smoothly) towards directions whose
+    /// depth constrains tracking best.
     bool plan_views = true;
     /// View-planning knots per second (times the slow-down of big rooms). 1: a knot a second,
     /// each candidate scored at the knot and half a knot either side (sessions 2-7). 3 (default):

@@ -23,3 +23,7 @@ utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_
 add_executable(diag_tracking diag_tracking.cpp)
 target_link_libraries(diag_tracking PRIVATE utto_recon utto_synth TBB::tbb)
 utto_configure_target(diag_tracking)
+
+add_executable(diag_coverage diag_coverage.cpp)
+target_link_libraries(diag_coverage PRIVATE utto_synth utto_io TBB::tbb)
+utto_configure_target(diag_coverage)

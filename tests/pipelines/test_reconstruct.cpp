@@ -354,3 +354,19 @@ TEST(Reconstruct, CorruptInputsGiveClearErrorsAndWriteNothing) {
     fs::remove(tmp.path() / "scene" / "intrinsic" / "intrinsic_depth.txt");
     expect_error((tmp.path() / "scene").string(), "intrinsics: missing");
 }
+
+TEST(Reconstruct, WorldFrameIsValidated) {
+    auto cfg = Config("in", "out");
+    cfg.world_frame = "z-up";
+    try {
+        cfg.Validate();
+        ADD_FAILURE() << "no error for world_frame z-up";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("world_frame"), std::string::npos) << e.what();
+    }
+    cfg.world_frame = "first-camera";
+    cfg.gravity.floor_share = 2.0;
+    EXPECT_THROW(cfg.Validate(), ConfigError);
+    cfg.gravity = {};
+    EXPECT_NO_THROW(cfg.Validate());
+}

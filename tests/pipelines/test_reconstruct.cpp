@@ -16,6 +16,7 @@
 #include "utto/pipelines/eval_recon.hpp"
 #include "utto/pipelines/evaluate.hpp"
 #include "utto/pipelines/reconstruct.hpp"
+#include "utto/pipelines/segment.hpp"
 #include "utto/recon/io/png16.hpp"
 #include "utto/recon/io/sens_file.hpp"
 
@@ -276,6 +277,42 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
                 mapped.metrics.mean_iou, 1e-12);
     o.align = "none";
     EXPECT_THROW(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")), ConfigError);
+}
+
+// The chain as a user types it: `utto segment` on the run's mesh.ply (its own frame), then `utto
+// eval` against a reference in the dataset's frame. The segment record `utto segment` writes must
+// lead eval to the run's alignment: with it every reference vertex finds a labelled vertex within
+// the transfer's 5 cm; compared as written, most do not. (What the labels are is not the test.)
+TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
+    utto::testing::TempDir tmp;
+    WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
+    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
+    cfg.tracker.tsdf.voxel_size = 0.03;
+    cfg.use_fragments = false;
+    ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    pipelines::SegmentConfig seg;
+    seg.scene = tmp.File("out/mesh.ply");
+    seg.out_dir = tmp.File("seg");
+    seg.image_encoder = "none";
+    seg.tta.views = 2;
+    pipelines::RunSegment(seg);
+    // The reference: mesh.ply's vertices at their true positions, all labelled wall.
+    Scene gt = io::ReadPly(tmp.File("out/mesh.ply"));
+    const Eigen::Isometry3d world_from_mesh =
+        utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
+    for (Eigen::Index i = 0; i < gt.positions.rows(); ++i)
+        gt.positions.row(i) = (world_from_mesh * gt.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+    gt.scalars["label"].assign(static_cast<size_t>(gt.NumVertices()), 1.0);
+    io::WritePly(tmp.File("gt.ply"), gt);
+    pipelines::EvalOptions o;
+    o.align = "run";
+    const auto mapped = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m.json"));
+    EXPECT_TRUE(mapped.alignment.applied);
+    EXPECT_EQ(mapped.transfer_mode, "nearest");
+    EXPECT_LT(mapped.transfer.missed, mapped.transfer.queries / 100);
+    o.align = "none";
+    const auto as_written = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
+    EXPECT_GT(as_written.transfer.missed, as_written.transfer.queries / 2);
 }
 
 // Real data: four frames of Replica office0 (1200x680), tracked from depth alone, then scored

@@ -90,6 +90,18 @@ pipelines::ReconstructConfig Config(const std::string& in, const std::string& ou
     return c;
 }
 
+// The 20-frame analytic-room scan at 160 px, reconstructed without fragments into TMP/out (ATE
+// under 1 cm); returns mesh.ply's true placement in the room (the first pose after the run's world
+// frame).
+Eigen::Isometry3d ReconstructSmallRoom(const utto::testing::TempDir& tmp, double voxel) {
+    WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
+    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
+    cfg.tracker.tsdf.voxel_size = voxel;
+    cfg.use_fragments = false;
+    EXPECT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    return utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
+}
+
 }  // namespace
 
 TEST(Reconstruct, TumFr1XyzAteWithinOnePointFiveCentimetres) {
@@ -230,14 +242,8 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
 // positions, labelled by height (floor below 5 cm, wall above), so a correct mapping scores ~1.
 TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     utto::testing::TempDir tmp;
-    WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
-    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
-    cfg.tracker.tsdf.voxel_size = 0.02;
-    cfg.use_fragments = false;
-    ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    const Eigen::Isometry3d world_from_mesh = ReconstructSmallRoom(tmp, 0.02);
     const Scene mesh = io::ReadPly(tmp.File("out/mesh.ply"));
-    const Eigen::Isometry3d world_from_mesh =
-        utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
     Scene pred, gt;
     pred.positions = gt.positions = mesh.positions;
     std::vector<double> labels;
@@ -285,11 +291,7 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
 // the transfer's 5 cm; compared as written, most do not. (What the labels are is not the test.)
 TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
     utto::testing::TempDir tmp;
-    WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
-    auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
-    cfg.tracker.tsdf.voxel_size = 0.03;
-    cfg.use_fragments = false;
-    ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
+    const Eigen::Isometry3d world_from_mesh = ReconstructSmallRoom(tmp, 0.03);
     pipelines::SegmentConfig seg;
     seg.scene = tmp.File("out/mesh.ply");
     seg.out_dir = tmp.File("seg");
@@ -298,8 +300,6 @@ TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
     pipelines::RunSegment(seg);
     // The reference: mesh.ply's vertices at their true positions, all labelled wall.
     Scene gt = io::ReadPly(tmp.File("out/mesh.ply"));
-    const Eigen::Isometry3d world_from_mesh =
-        utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
     for (Eigen::Index i = 0; i < gt.positions.rows(); ++i)
         gt.positions.row(i) = (world_from_mesh * gt.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
     gt.scalars["label"].assign(static_cast<size_t>(gt.NumVertices()), 1.0);

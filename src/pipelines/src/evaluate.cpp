@@ -8,6 +8,7 @@
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/recon/mesh_cleanup.hpp"
 
 namespace utto::pipelines {
 namespace fs = std::filesystem;
@@ -180,10 +181,7 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
     MeshAlignment alignment;
     if (pred_labels.positions.rows() > 0) {
         alignment = ResolvePredictionAlignment(pred, pred_labels.positions.rows(), options);
-        if (alignment.applied)
-            for (Eigen::Index i = 0; i < pred_labels.positions.rows(); ++i)
-                pred_labels.positions.row(i) =
-                    (alignment.transform * pred_labels.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+        if (alignment.applied) recon::TransformPoints(pred_labels.positions, alignment.transform);
     }
     EvalResult r = EvaluateLabels(pred_labels, gt_labels, set, options);
     r.alignment = alignment;

@@ -72,17 +72,18 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
     if (!(best > 0)) return guess;
     Eigen::Vector3d axis = (guess + (bi - half) * bin * b1 + (bj - half) * bin * b2).normalized();
     constexpr double kKernel = 5.0 * kDeg;
+    const double cos_cut = std::cos(3 * kKernel), cos_settled = std::cos(1e-4 * kDeg);
     for (int it = 0; it < 100; ++it) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         for (const Face& f : faces) {
             const double c = f.normal.dot(axis);
-            if (std::abs(c) < std::cos(3 * kKernel)) continue;
+            if (std::abs(c) < cos_cut) continue;
             const double theta = std::acos(std::min(1.0, std::abs(c))) / kKernel;
             sum += (c < 0 ? -f.area : f.area) * std::exp(-0.5 * theta * theta) * f.normal;
         }
         if (!(sum.norm() > 0)) break;
         const Eigen::Vector3d next = sum.normalized();
-        const bool settled = next.dot(axis) >= std::cos(1e-4 * kDeg);
+        const bool settled = next.dot(axis) >= cos_settled;
         axis = next;
         if (settled) break;
     }
@@ -121,6 +122,7 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
 
     const std::vector<Face> faces = Faces(mesh);
     for (const Face& f : faces) out.total_area_m2 += f.area;
+    const double cos_horizontal = std::cos(config.horizontal_tolerance_deg * kDeg);
 
     // Up: the dominant horizontal axis, oriented like the cameras' up.
     Eigen::Vector3d up = camera_up;
@@ -129,7 +131,7 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
         if (axis.dot(camera_up) < 0) axis = -axis;
         double horizontal = 0;
         for (const Face& f : faces)
-            if (std::abs(f.normal.dot(axis)) >= std::cos(config.horizontal_tolerance_deg * kDeg)) horizontal += f.area;
+            if (std::abs(f.normal.dot(axis)) >= cos_horizontal) horizontal += f.area;
         if (horizontal > 0 && horizontal >= config.min_horizontal_fraction * out.total_area_m2) {
             up = axis;
             out.up_from_surfaces = true;
@@ -139,26 +141,29 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
     out.up_correction_deg = std::acos(std::clamp(up.dot(camera_up), -1.0, 1.0)) / kDeg;
 
     // Floor: the lowest level below every camera holding floor_share of the largest level there.
-    double lowest_camera = first.translation().dot(up);
+    const double first_height = first.translation().dot(up);
+    double lowest_camera = first_height;
     for (const auto& p : camera_poses) lowest_camera = std::min(lowest_camera, p.translation().dot(up));
     const double ceiling_of_floor = lowest_camera - config.floor_below_cameras_m;
-    std::vector<const Face*> low;
+    struct Low {
+        double height, area;
+    };
+    std::vector<Low> low;  // horizontal faces below ceiling_of_floor
     double h_min = ceiling_of_floor;
     if (out.up_from_surfaces)
         for (const Face& f : faces) {
             const double h = f.centroid.dot(up);
-            if (h < ceiling_of_floor && std::abs(f.normal.dot(up)) >= std::cos(config.horizontal_tolerance_deg * kDeg)) {
-                low.push_back(&f);
+            if (h < ceiling_of_floor && std::abs(f.normal.dot(up)) >= cos_horizontal) {
+                low.push_back({h, f.area});
                 h_min = std::min(h_min, h);
             }
         }
-    double floor_height = first.translation().dot(up);
+    double floor_height = first_height;
     if (!low.empty()) {
         const double bin = config.level_bin_m;
         const auto bins = static_cast<size_t>(std::floor((ceiling_of_floor - h_min) / bin)) + 1;
         std::vector<double> level(bins, 0.0);
-        for (const Face* f : low)
-            level[std::min(bins - 1, static_cast<size_t>((f->centroid.dot(up) - h_min) / bin))] += f->area;
+        for (const Low& f : low) level[std::min(bins - 1, static_cast<size_t>((f.height - h_min) / bin))] += f.area;
         // A level is a bin with its two neighbours (a floor +-2 cm of noise spans three bins).
         std::vector<double> smooth(bins, 0.0);
         for (size_t b = 0; b < bins; ++b)
@@ -173,15 +178,13 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
             if (level[k] > level[b]) b = k;
         const double centre = h_min + (static_cast<double>(b) + 0.5) * bin;
         double area = 0, moment = 0;
-        for (const Face* f : low) {
-            const double h = f->centroid.dot(up);
-            if (std::abs(h - centre) <= 1.5 * bin) area += f->area, moment += f->area * h;
-        }
+        for (const Low& f : low)
+            if (std::abs(f.height - centre) <= 1.5 * bin) area += f.area, moment += f.area * f.height;
         if (area > 0) {
             out.floor_found = true;
             out.floor_area_m2 = area;
             floor_height = moment / area;
-            out.first_camera_height_m = first.translation().dot(up) - floor_height;
+            out.first_camera_height_m = first_height - floor_height;
         }
     }
 
@@ -189,9 +192,10 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
     Eigen::Vector3d x_ref = first.linear().col(0) - first.linear().col(0).dot(up) * up;
     x_ref = x_ref.norm() > 1e-6 ? x_ref.normalized() : Perpendicular(up);
     const Eigen::Vector3d y_ref = up.cross(x_ref);
+    const double sin_wall = std::sin(config.wall_tolerance_deg * kDeg);
     double c4 = 0, s4 = 0;
     for (const Face& f : faces) {
-        if (std::abs(f.normal.dot(up)) > std::sin(config.wall_tolerance_deg * kDeg)) continue;
+        if (std::abs(f.normal.dot(up)) > sin_wall) continue;
         const double theta = std::atan2(f.normal.dot(y_ref), f.normal.dot(x_ref));
         c4 += f.area * std::cos(4 * theta);
         s4 += f.area * std::sin(4 * theta);
@@ -210,7 +214,7 @@ GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Is
     world_from_input.row(0) = x_axis.transpose();
     world_from_input.row(1) = up.cross(x_axis).transpose();
     world_from_input.row(2) = up.transpose();
-    const Eigen::Vector3d origin = first.translation() - (first.translation().dot(up) - floor_height) * up;
+    const Eigen::Vector3d origin = first.translation() - (first_height - floor_height) * up;
     out.world_from_input.linear() = world_from_input;
     out.world_from_input.translation() = -(world_from_input * origin);
     return out;

@@ -78,13 +78,18 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
     return summary;
 }
 
-void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform) {
+void TransformPoints(Points3f& points, const Eigen::Isometry3d& transform) {
     const Eigen::Matrix3f r = transform.linear().cast<float>();
     const Eigen::Vector3f t = transform.translation().cast<float>();
-    for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {
-        mesh.positions.row(v) = (r * mesh.positions.row(v).transpose() + t).transpose();
-        if (mesh.HasNormals()) mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
-    }
+    for (Eigen::Index v = 0; v < points.rows(); ++v) points.row(v) = (r * points.row(v).transpose() + t).transpose();
+}
+
+void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform) {
+    const bool normals = mesh.HasNormals();
+    TransformPoints(mesh.positions, transform);
+    if (!normals) return;
+    const Eigen::Matrix3f r = transform.linear().cast<float>();
+    for (Eigen::Index v = 0; v < mesh.normals.rows(); ++v) mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
 }
 
 }  // namespace utto::recon

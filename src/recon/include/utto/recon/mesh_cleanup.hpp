@@ -19,4 +19,8 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles);
 /// Maps positions (and normals, rotated) by the rigid `transform` in place.
 void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform);
 
+/// Maps points by the rigid `transform` in place (TransformRigid's positions, for point sets
+/// that are not a Scene, e.g. labelled vertices).
+void TransformPoints(Points3f& points, const Eigen::Isometry3d& transform);
+
 }  // namespace utto::recon

@@ -27,3 +27,9 @@ utto_configure_target(diag_tracking)
 add_executable(diag_coverage diag_coverage.cpp)
 target_link_libraries(diag_coverage PRIVATE utto_synth utto_io TBB::tbb)
 utto_configure_target(diag_coverage)
+
+# Session-10 view diagnosis (not a benchmark, not shipped): the planner's private observability.
+add_executable(diag_views diag_views.cpp)
+target_include_directories(diag_views PRIVATE ${PROJECT_SOURCE_DIR}/src/synth/src)
+target_link_libraries(diag_views PRIVATE utto_synth TBB::tbb)
+utto_configure_target(diag_views)

@@ -22,6 +22,9 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--epochs", cfg->epochs, "Epochs")->capture_default_str();
     cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")->capture_default_str();
     cmd->add_option("--logit-scale", cfg->logit_scale, "Cosine-softmax scale in training (<= 100)")->capture_default_str();
+    cmd->add_option("--scan-share", cfg->scan_share,
+                    "Share of the scenes taken as the part their default scan sees (a partial map), in [0, 1]")
+        ->capture_default_str();
     cmd->callback([cfg, &global] {
         pipelines::TrainBackboneConfig c = *cfg;
         c.threads = global.threads;
@@ -29,6 +32,7 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
         line << "utto train-backbone --out " << c.out << " --scenes " << c.scenes << " --first-seed "
              << c.first_seed << " --seed " << c.seed << " --epochs " << c.epochs
              << " --samples-per-scene " << c.samples_per_scene << " --logit-scale " << c.logit_scale;
+        if (c.scan_share > 0.0) line << " --scan-share " << c.scan_share;
         c.command_line = line.str();
         const pipelines::TrainBackboneSummary s = pipelines::RunTrainBackbone(c);
         if (global.quiet) return;

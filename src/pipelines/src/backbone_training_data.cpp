@@ -10,6 +10,7 @@
 #include "utto/models/deterministic_random.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
+#include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/synth.hpp"
 
 namespace utto::pipelines {
@@ -49,8 +50,22 @@ LabelledPoints RoomVertices(uint64_t seed) {
 }
 
 LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed) {
+    return MeshSurfaceSamples(MakeRoom(seed).mesh, spacing, noise, rng_seed);
+}
+
+LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed) {
     const synth::Room room = MakeRoom(seed);
-    const Scene& m = room.mesh;
+    synth::Trajectory scan;
+    try {
+        scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
+    } catch (const Error&) {  // no free walk through the room: the whole surface
+        return MeshSurfaceSamples(room.mesh, spacing, noise, rng_seed);
+    }
+    return MeshSurfaceSamples(synth::ScannedSurface(room.mesh, scan.poses, synth::PinholeIntrinsics{}), spacing, noise,
+                              rng_seed);
+}
+
+LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, uint64_t rng_seed) {
     const std::vector<int> table = ScanNet20IndexTable();
     const std::vector<double>& flab = m.face_scalars.at("label");
     models::SplitMix64 rng(rng_seed);

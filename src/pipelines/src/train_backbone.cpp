@@ -22,16 +22,24 @@ double Since(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// One scene's samples: vertices or 1-2 cm surface samples, augmented.
+// One scene's samples: vertices or 1-2 cm surface samples of the whole room, or (a share
+// scan_share of the scenes) surface samples of the part one scan sees, augmented. The scan choice
+// draws from its own stream. The spacing, noise and sampling seed are drawn one statement each:
+// as arguments of one call (before session 10) their order was the compiler's.
 TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed,
                              const models::DescriptorOptions& opts) {
     models::SplitMix64 rng(models::Fnv1a64(std::to_string(scene_seed), cfg.seed));
+    models::SplitMix64 pick(models::Fnv1a64("scan " + std::to_string(scene_seed), cfg.seed));
+    const bool vertices = rng.Uniform() < 0.35;
+    const bool scan = cfg.scan_share > 0.0 && pick.Uniform() < cfg.scan_share;
     LabelledPoints pts;
-    if (rng.Uniform() < 0.35) {
+    if (vertices && !scan) {
         pts = RoomVertices(scene_seed);
     } else {
-        pts = RoomSurfaceSamples(scene_seed, 0.01 + 0.01 * rng.Uniform(), 0.004 * rng.Uniform(),
-                                 rng.Next());
+        const double spacing = 0.01 + 0.01 * rng.Uniform(), noise = 0.004 * rng.Uniform();
+        const uint64_t sample_seed = rng.Next();
+        pts = scan ? RoomScanSamples(scene_seed, spacing, noise, sample_seed)
+                   : RoomSurfaceSamples(scene_seed, spacing, noise, sample_seed);
     }
     const Eigen::Vector3d shift(4.0 * rng.Uniform() - 2.0, 4.0 * rng.Uniform() - 2.0,
                                 0.2 * rng.Uniform() - 0.1);
@@ -66,6 +74,7 @@ void TrainBackboneConfig::Validate() const {
                           "100000-199999");
     if (epochs < 1) throw ConfigError("epochs must be >= 1");
     if (samples_per_scene < 1) throw ConfigError("samples_per_scene must be >= 1");
+    if (!(scan_share >= 0.0 && scan_share <= 1.0)) throw ConfigError("scan_share must be in [0, 1]");
     if (batch < 1) throw ConfigError("batch must be >= 1");
     if (!(learning_rate > 0.0)) throw ConfigError("learning_rate must be > 0");
     if (!(logit_scale > 0.0 && logit_scale <= 100.0))

@@ -1,7 +1,8 @@
 #pragma once
 // Training and validation data for the built-in backbone, made in memory from SynthRooms
 // (utto_synth): a labelled room is either taken as its mesh vertices or sampled uniformly on its
-// surface at 1-2 cm with small noise (a depth-only reconstruction), rotated about Z, scaled
+// surface at 1-2 cm with small noise (a depth-only reconstruction), or only the part of it that one
+// scan of the room sees sampled so (a partial map), rotated about Z, scaled
 // 0.9-1.1 and shifted, then voxelised and described exactly as at inference.
 
 #include <cstdint>
@@ -28,6 +29,14 @@ LabelledPoints RoomVertices(uint64_t seed);
 /// The room of `seed` sampled on its surface at `spacing` metres, with Gaussian noise of
 /// `noise` metres along the face normal (deterministic in `rng_seed`).
 LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
+
+/// The faces of `m` (per-face "label" = NYU40 id) sampled on their surface, as RoomSurfaceSamples.
+LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, uint64_t rng_seed);
+
+/// The part of the room of `seed` that its default 300-frame scan sees (`utto synth`'s walk;
+/// synth::ScannedSurface), sampled as RoomSurfaceSamples: a partial map, as a robot's
+/// reconstruction is (no ceiling, walls seen to about 2 m, furniture from one side).
+LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
 
 /// Rotates by `yaw` about Z, scales by `scale` and shifts by `shift`, in place.
 void Augment(double yaw, double scale, const Eigen::Vector3d& shift, LabelledPoints* points);

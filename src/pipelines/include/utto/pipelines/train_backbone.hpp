@@ -16,6 +16,9 @@ struct TrainBackboneConfig {
     uint64_t seed = 1;               ///< initialisation, augmentation and batch order
     int epochs = 16;                 ///< passes over the samples, >= 1
     int samples_per_scene = 2500;    ///< labelled points drawn per scene
+    /// Share of the scenes taken as the part their default scan sees (a partial map, as a robot's
+    /// reconstruction is), in [0, 1]; 0: every scene whole.
+    double scan_share = 0.0;
     int batch = 256;                 ///< minibatch size
     double learning_rate = 2e-3;     ///< Adam step, cosine-decayed to 5 %
     double logit_scale = 30.0;       ///< cosine-softmax scale (inference uses 100), in (0, 100]

@@ -33,3 +33,8 @@ add_executable(diag_views diag_views.cpp)
 target_include_directories(diag_views PRIVATE ${PROJECT_SOURCE_DIR}/src/synth/src)
 target_link_libraries(diag_views PRIVATE utto_synth TBB::tbb)
 utto_configure_target(diag_views)
+
+# Session-10 backbone validation on whole rooms and on one scan's part (not a benchmark).
+add_executable(diag_backbone diag_backbone.cpp)
+target_link_libraries(diag_backbone PRIVATE utto_pipelines)
+utto_configure_target(diag_backbone)

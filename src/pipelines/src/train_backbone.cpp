@@ -24,8 +24,9 @@ double Since(Clock::time_point t) {
 
 // One scene's samples: vertices or 1-2 cm surface samples of the whole room, or (a share
 // scan_share of the scenes) surface samples of the part one scan sees, augmented. The scan choice
-// draws from its own stream. The spacing, noise and sampling seed are drawn one statement each:
-// as arguments of one call (before session 10) their order was the compiler's.
+// draws from its own stream. Every random number is drawn in a statement of its own: as
+// arguments of one call or constructor (before session 10) their order was the compiler's, so
+// the weights depended on it.
 TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed,
                              const models::DescriptorOptions& opts) {
     models::SplitMix64 rng(models::Fnv1a64(std::to_string(scene_seed), cfg.seed));
@@ -41,9 +42,13 @@ TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed
         pts = scan ? RoomScanSamples(scene_seed, spacing, noise, sample_seed)
                    : RoomSurfaceSamples(scene_seed, spacing, noise, sample_seed);
     }
-    const Eigen::Vector3d shift(4.0 * rng.Uniform() - 2.0, 4.0 * rng.Uniform() - 2.0,
-                                0.2 * rng.Uniform() - 0.1);
-    Augment(6.283185307179586 * rng.Uniform(), 0.9 + 0.2 * rng.Uniform(), shift, &pts);
+    Eigen::Vector3d shift;
+    shift.x() = 4.0 * rng.Uniform() - 2.0;
+    shift.y() = 4.0 * rng.Uniform() - 2.0;
+    shift.z() = 0.2 * rng.Uniform() - 0.1;
+    const double yaw = 6.283185307179586 * rng.Uniform();
+    const double scale = 0.9 + 0.2 * rng.Uniform();
+    Augment(yaw, scale, shift, &pts);
     return DrawSamples(pts, opts, 0.02f, cfg.samples_per_scene, rng.Next());
 }
 

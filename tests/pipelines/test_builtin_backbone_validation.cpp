@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "utto/core/error.hpp"
 #include "utto/eval/label_set.hpp"
 #include "utto/models/backbone.hpp"
 #include "utto/models/mlp.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
-#include "utto/core/error.hpp"
 #include "utto/pipelines/backbone_training_data.hpp"
 #include "utto/pipelines/train_backbone.hpp"
 #include "utto/synth/scanned_surface.hpp"
@@ -21,6 +21,15 @@
 
 namespace utto::pipelines {
 namespace {
+
+double MeanClassAccuracy(const PointAccuracy& a) {
+    double sum = 0.0;
+    int present = 0;
+    for (double c : a.per_class) {
+        if (!std::isnan(c)) sum += c, ++present;
+    }
+    return sum / present;
+}
 
 TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
     const auto bb = models::MakeBackbone("builtin");
@@ -30,12 +39,9 @@ TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
         LabelledPoints pts = RoomVertices(seed);
         Augment(0.7, 1.05, Eigen::Vector3d(0.3, -0.2, 0.0), &pts);  // a TTA-like view
         const PointAccuracy a = BackboneAccuracy(*bb, pts, protos);
-        double mean_class = 0.0;
+        const double mean_class = MeanClassAccuracy(a);
         int present = 0;
-        for (double c : a.per_class) {
-            if (!std::isnan(c)) mean_class += c, ++present;
-        }
-        mean_class /= present;
+        for (double c : a.per_class) present += std::isnan(c) ? 0 : 1;
         std::printf("validation seed %llu: accuracy %.3f over %lld labelled points, mean class "
                     "accuracy %.3f over %d classes, wall %.3f, floor %.3f\n",
                     static_cast<unsigned long long>(seed), a.accuracy,
@@ -47,15 +53,6 @@ TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
         EXPECT_GT(a.per_class[0], 0.6) << "wall, seed " << seed;
         EXPECT_GT(a.per_class[1], 0.9) << "floor, seed " << seed;
     }
-}
-
-double MeanClassAccuracy(const PointAccuracy& a) {
-    double sum = 0.0;
-    int present = 0;
-    for (double c : a.per_class) {
-        if (!std::isnan(c)) sum += c, ++present;
-    }
-    return sum / present;
 }
 
 // A robot's map is partial: the walk of `utto synth` sees no ceiling, the walls to about 2 m and

@@ -5,9 +5,9 @@
 //
 //   diag_backbone BACKBONE SEED [SEED ...]     e.g. diag_backbone builtin 0 1 2 3 4 5 6 7 8 9
 //                                              (builtin:FILE for other weights)
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+
 #include "utto/models/backbone.hpp"
 #include "utto/pipelines/backbone_training_data.hpp"
 using namespace utto;
@@ -22,18 +22,16 @@ int main(int argc, char** argv) {
     int n = 0;
     for (int a = 2; a < argc; ++a) {
         const uint64_t seed = std::strtoull(argv[a], nullptr, 10);
-        auto mc = [](const pipelines::PointAccuracy& p) {
-            double m = 0;
-            int k = 0;
-            for (double c : p.per_class)
-                if (!std::isnan(c)) m += c, ++k;
-            return m / k;
-        };
         const auto full = pipelines::BackboneAccuracy(*bb, pipelines::RoomVertices(seed), protos);
         const auto part = pipelines::BackboneAccuracy(*bb, pipelines::RoomScanSamples(seed, 0.02, 0.0, 7), protos);
+        const double full_class = pipelines::MeanClassAccuracy(full), part_class = pipelines::MeanClassAccuracy(part);
         std::printf("seed %llu: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n",
-                    static_cast<unsigned long long>(seed), full.accuracy, mc(full), part.accuracy, mc(part));
-        s1 += full.accuracy; s2 += part.accuracy; m1 += mc(full); m2 += mc(part); ++n;
+                    static_cast<unsigned long long>(seed), full.accuracy, full_class, part.accuracy, part_class);
+        s1 += full.accuracy;
+        s2 += part.accuracy;
+        m1 += full_class;
+        m2 += part_class;
+        ++n;
     }
     std::printf("mean: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n", s1 / n, m1 / n, s2 / n, m2 / n);
 }

@@ -22,15 +22,6 @@
 namespace utto::pipelines {
 namespace {
 
-double MeanClassAccuracy(const PointAccuracy& a) {
-    double sum = 0.0;
-    int present = 0;
-    for (double c : a.per_class) {
-        if (!std::isnan(c)) sum += c, ++present;
-    }
-    return sum / present;
-}
-
 TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
     const auto bb = models::MakeBackbone("builtin");
     const MatrixXfR protos = BuiltinScanNet20Prototypes();

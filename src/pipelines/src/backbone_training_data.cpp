@@ -163,6 +163,14 @@ PointAccuracy BackboneAccuracy(const models::Backbone& backbone, const LabelledP
     return a;
 }
 
+double MeanClassAccuracy(const PointAccuracy& accuracy) {
+    double sum = 0.0;
+    int present = 0;
+    for (double c : accuracy.per_class)
+        if (!std::isnan(c)) sum += c, ++present;
+    return present > 0 ? sum / present : std::numeric_limits<double>::quiet_NaN();
+}
+
 MatrixXfR BuiltinScanNet20Prototypes() {
     const eval::LabelSet set = eval::BuiltinLabelSet("scannet20");
     const auto enc = models::MakeTextEncoder("builtin");

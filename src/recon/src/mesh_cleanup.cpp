@@ -85,9 +85,8 @@ void TransformPoints(Points3f& points, const Eigen::Isometry3d& transform) {
 }
 
 void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform) {
-    const bool normals = mesh.HasNormals();
     TransformPoints(mesh.positions, transform);
-    if (!normals) return;
+    if (!mesh.HasNormals()) return;
     const Eigen::Matrix3f r = transform.linear().cast<float>();
     for (Eigen::Index v = 0; v < mesh.normals.rows(); ++v) mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
 }

@@ -60,6 +60,9 @@ struct PointAccuracy {
 PointAccuracy BackboneAccuracy(const models::Backbone& backbone, const LabelledPoints& points,
                                const MatrixXfR& prototypes);
 
+/// The mean of `accuracy.per_class` over the classes present (NaN when none is).
+double MeanClassAccuracy(const PointAccuracy& accuracy);
+
 /// The ScanNet20 prototypes of the built-in text encoder with CLIP's 7 templates (20 x 256).
 MatrixXfR BuiltinScanNet20Prototypes();
 

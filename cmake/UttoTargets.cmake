@@ -31,11 +31,24 @@ function(utto_configure_target target)
 endfunction()
 
 # utto_add_test(<name> SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
+# The tests of core, io, eval and models that link no pipeline form the sanitizer subset: CTest
+# label `sanitizer`, all built by the target `utto_sanitizer_tests` (scripts/test.sh builds and
+# runs them under ASan+UBSan without building the rest).
 function(utto_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   utto_configure_target(${name})
   target_compile_definitions(${name} PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  get_filename_component(module "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
+  set(labels "${module}")
+  if(module MATCHES "^(core|io|eval|models)$" AND NOT "utto_pipelines" IN_LIST ARG_LIBS)
+    list(APPEND labels sanitizer)
+    if(NOT TARGET utto_sanitizer_tests)
+      add_custom_target(utto_sanitizer_tests)
+    endif()
+    add_dependencies(utto_sanitizer_tests ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "${labels}")
 endfunction()

@@ -1,17 +1,32 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds utto (Release) and runs the whole test suite with CTest.
-# Usage: scripts/test.sh [--sanitize]   (--sanitize: an ASan+UBSan build in build-asan/)
+# Installs the dependencies, checks the declared style, builds utto (Release) and runs the whole
+# test suite with CTest, then builds the sanitizer subset (core, io, eval, models tests) with
+# AddressSanitizer + UndefinedBehaviorSanitizer and runs it.
+# Usage: scripts/test.sh [--quick]   (--quick: only the Release build and the suite)
+# Environment: UTTO_WERROR=ON turns warnings into errors (CI sets it); UTTO_REQUIRE_DATA=1 makes
+# the tests that read ../shared/data fail instead of skipping when it is absent (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 
-build_dir=build
-extra=()
-if [[ ${1:-} == --sanitize ]]; then
-  build_dir=build-asan
-  extra=(-DUTTO_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUTTO_BUILD_BENCH=OFF)
-fi
+quick=0
+[[ ${1:-} == --quick ]] && quick=1
 jobs=$(nproc)
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/dev/null
-cmake --build "$build_dir" -j "$jobs"
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900
+common=(-G Ninja "-DUTTO_WERROR=${UTTO_WERROR:-OFF}")
+if command -v ccache >/dev/null; then common+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+if ((!quick)); then
+  ./scripts/check-format.sh
+fi
+
+cmake -S . -B build "${common[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
+
+if ((!quick)); then
+  cmake -S . -B build-asan "${common[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUTTO_SANITIZE=ON \
+    -DUTTO_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j "$jobs" --target utto_sanitizer_tests
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan -L sanitizer --output-on-failure -j "$jobs" --timeout 900
+fi

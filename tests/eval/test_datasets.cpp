@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
@@ -41,6 +41,7 @@ MethodRegistry WallEverywhere() {
 }
 
 TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
+    UTTO_REQUIRE_DATA("labels/openscene/scannetv2-labels.combined.tsv");
     testing::TempDir dir;
     const std::string root = dir.File("scannet");
     const std::vector<std::string> ids = {"scene0011_00", "scene0015_00"};
@@ -91,6 +92,7 @@ TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
 }
 
 TEST(Datasets, MatterportRegionsVoteFaceCategories) {
+    UTTO_REQUIRE_DATA("labels/matterport/category_mapping.tsv");
     testing::TempDir dir;
     const std::string root = dir.File("mp");
     const std::string house = "2t7WUuJeko7";

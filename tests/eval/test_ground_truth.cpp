@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
 #include "utto/eval/io/mappings.hpp"
@@ -21,6 +21,7 @@ Scene Strip(int n) {
 }
 
 TEST(MatterportCategoryMap, ReadsTheRealTable) {
+    UTTO_REQUIRE_DATA("labels/matterport/category_mapping.tsv");
     const auto map = ReadMatterportCategoryMap(LabelsDir() + "/matterport/category_mapping.tsv");
     ASSERT_EQ(map.size(), 1660u);  // 1659 categories + entry 0
     EXPECT_EQ(map[0], 0);
@@ -31,6 +32,7 @@ TEST(MatterportCategoryMap, ReadsTheRealTable) {
 
 // Five vertices, faces with chosen categories. Rows of the real table: 1 wall (nyu 1), 2 door (8).
 TEST(MatterportMesh, MajorityVotePerVertex) {
+    UTTO_REQUIRE_DATA("labels/matterport/category_mapping.tsv");
     const auto map = ReadMatterportCategoryMap(LabelsDir() + "/matterport/category_mapping.tsv");
     int blinds = -1;  // a category row whose nyu40 id (13) is not one of Matterport's 21 classes
     for (size_t k = 1; k < map.size(); ++k) {
@@ -70,6 +72,7 @@ TEST(MatterportMesh, MajorityVotePerVertex) {
 }
 
 TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
+    UTTO_REQUIRE_DATA("labels/openscene/scannetv2-labels.combined.tsv");
     testing::TempDir dir;
     const std::string id = "scene0999_00";
     utto::io::WritePly(dir.File(id + "_vh_clean_2.ply"), Strip(6));

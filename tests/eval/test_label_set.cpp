@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/eval/io/label_files.hpp"
 #include "utto/eval/io/mappings.hpp"
@@ -48,6 +48,7 @@ void ExpectSame(const LabelSet& set, const std::vector<std::pair<int, std::strin
 }
 
 TEST(LabelSet, BuiltinsMatchTheDatasetTables) {
+    UTTO_REQUIRE_DATA("labels");
     const std::string labels = testing::DataDir() + "/labels";
     ExpectSame(BuiltinLabelSet("scannet20"),
                ReadPairs(labels + "/scannet/scannet20_classes.tsv", 1, 2));
@@ -66,6 +67,7 @@ TEST(LabelSet, BuiltinsMatchTheDatasetTables) {
 }
 
 TEST(LabelSet, ScanNet200IdsResolveInTheLabelTsv) {
+    UTTO_REQUIRE_DATA("labels/openscene/scannetv2-labels.combined.tsv");
     const auto map = io::ReadScanNetLabelMap(
         testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv", "id");
     const auto nyu = io::ReadScanNetLabelMap(

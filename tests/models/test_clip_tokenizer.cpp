@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
 
@@ -45,6 +45,7 @@ std::vector<Pair> ReferencePairs() {
 }
 
 TEST(ClipTokenizer, MatchesAll37ReferencePairs) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     const std::vector<Pair> pairs = ReferencePairs();
     ASSERT_EQ(pairs.size(), 37u);
     int matched = 0;
@@ -57,6 +58,7 @@ TEST(ClipTokenizer, MatchesAll37ReferencePairs) {
 }
 
 TEST(ClipTokenizer, VocabularyLayout) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     EXPECT_EQ(Tokenizer().Symbol(ClipTokenizer::kStartToken), "<|startoftext|>");
     EXPECT_EQ(Tokenizer().Symbol(ClipTokenizer::kEndToken), "<|endoftext|>");
     EXPECT_EQ(Tokenizer().Symbol(0), "!");
@@ -71,6 +73,7 @@ TEST(ClipTokenizer, CleanAndPreTokenize) {
 }
 
 TEST(ClipTokenizer, TokenizePadsAndTruncates) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     const std::vector<int64_t> t = Tokenizer().Tokenize({"a dog", ""});
     ASSERT_EQ(t.size(), 2u * 77u);
     EXPECT_EQ(std::vector<int64_t>(t.begin(), t.begin() + 5),

@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
@@ -12,6 +12,7 @@ namespace utto::models {
 namespace {
 
 TEST(PromptTemplates, EightyMatchTheSharedList) {
+    UTTO_REQUIRE_DATA("clip/imagenet_templates_80.txt");
     const std::vector<std::string> from_file =
         ReadTemplateFile(testing::DataDir() + "/clip/imagenet_templates_80.txt");
     EXPECT_EQ(from_file, ClipImageNetTemplates());

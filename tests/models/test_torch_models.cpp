@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "../common/temp_dir.hpp"
-#include "data_dir.hpp"
+#include "../common/data_dir.hpp"
 #include "python_helper.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
@@ -173,6 +173,7 @@ TEST_F(TorchModels, BackboneOutputIsValidated) {
 }
 
 TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     const auto enc = MakeTextEncoder("clip:" + Model("clip") + "," + Vocab());
     const ClipTokenizer tok(Vocab());
     const std::vector<std::string> classes = {"sofa", "shower curtain", "chair"};
@@ -196,6 +197,7 @@ TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
 }
 
 TEST_F(TorchModels, ClipArchiveTracedForCudaInHalfRunsOnTheCpu) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     const std::vector<std::string> classes = {"sofa", "chair"};
     const TextEmbeddings want = MakeTextEncoder("clip:" + Model("clip") + "," + Vocab())
                                     ->Encode(classes, ClipSevenTemplates());
@@ -206,6 +208,7 @@ TEST_F(TorchModels, ClipArchiveTracedForCudaInHalfRunsOnTheCpu) {
 }
 
 TEST_F(TorchModels, ClipEncoderNeedsEncodeTextAndAVocabulary) {
+    UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
     EXPECT_THROW((void)MakeClipTextEncoder(Model("backbone"), Vocab(), 1), FileError);
     EXPECT_THROW((void)MakeTextEncoder("clip:" + Model("clip")),
                  FileError);  // no vocabulary beside it

@@ -105,6 +105,7 @@ Eigen::Isometry3d ReconstructSmallRoom(const utto::testing::TempDir& tmp, double
 }  // namespace
 
 TEST(Reconstruct, TumFr1XyzAteWithinOnePointFiveCentimetres) {
+    UTTO_REQUIRE_DATA("tum_fr1_xyz");
     utto::testing::TempDir tmp;
     const auto out = tmp.File("out");
     const auto s = pipelines::RunReconstruct(Config(utto::testing::DataDir() + "/tum_fr1_xyz", out));
@@ -319,6 +320,7 @@ TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
 // against the scene's reference mesh by `utto eval-recon` (mesh.ply mapped by run.json's
 // alignment). Four frames see a small part of the office: precision is the test, not recall.
 TEST(Reconstruct, ReplicaOffice0AgainstItsReferenceMesh) {
+    UTTO_REQUIRE_DATA("3dmatch_replica/replica");
     utto::testing::TempDir tmp;
     const std::string data = utto::testing::DataDir() + "/3dmatch_replica/replica";
     const auto s = pipelines::RunReconstruct(Config(data + "/office0", tmp.File("out")));

@@ -18,6 +18,7 @@ using namespace utto::recon;
 using namespace utto::recon::io;
 
 TEST(DepthSequence, TumFr1XyzRealData) {
+    UTTO_REQUIRE_DATA("tum_fr1_xyz");
     const std::string dir = utto::testing::DataDir() + "/tum_fr1_xyz";
     DepthSequence seq(dir, DepthFormat::kAuto, {});
     EXPECT_EQ(seq.format(), DepthFormat::kTum);
@@ -46,6 +47,7 @@ TEST(DepthSequence, TumFr1XyzRealData) {
 }
 
 TEST(DepthSequence, RedwoodRealData) {
+    UTTO_REQUIRE_DATA("redwood_open3d/RGBD");
     const std::string dir = utto::testing::DataDir() + "/redwood_open3d/RGBD";
     DepthSequence seq(dir, DepthFormat::kAuto, {});
     EXPECT_EQ(seq.format(), DepthFormat::kRedwood);
@@ -61,6 +63,7 @@ TEST(DepthSequence, RedwoodRealData) {
 }
 
 TEST(DepthSequence, SevenScenesLayoutReal3DMatch) {
+    UTTO_REQUIRE_DATA("3dmatch_replica/3dmatch/seq-01");
     const std::string dir = utto::testing::DataDir() + "/3dmatch_replica/3dmatch/seq-01";
     DepthSequence seq(dir, DepthFormat::kAuto, {});
     EXPECT_EQ(seq.format(), DepthFormat::kSevenScenes);
@@ -78,6 +81,7 @@ TEST(DepthSequence, SevenScenesLayoutReal3DMatch) {
 // Replica office0 in NICE-SLAM's layout: results/depthNNNNNN.png (value / 6553.5 = m),
 // traj.txt (line n = frame n, camera-to-world row-major), ../cam_params.json.
 TEST(DepthSequence, ReplicaNiceSlamLayoutRealData) {
+    UTTO_REQUIRE_DATA("3dmatch_replica/replica/office0");
     const std::string dir = utto::testing::DataDir() + "/3dmatch_replica/replica/office0";
     DepthSequence seq(dir, DepthFormat::kAuto, {});
     EXPECT_EQ(seq.format(), DepthFormat::kReplica);

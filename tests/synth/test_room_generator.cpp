@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/synth/depth_renderer.hpp"
 #include "utto/synth/labels.hpp"
@@ -163,8 +164,8 @@ TEST(RoomGenerator, DoorsAndWindowsAreCutIntoWalls) {
 // The object categories are ScanNet raw categories whose nyu40id (scannetv2-labels.combined.tsv)
 // is the label the generator gave.
 TEST(RoomGenerator, CategoriesMapToTheirNyu40IdInScanNetLabels) {
-    const char* env = std::getenv("UTTO_DATA_DIR");
-    const std::string dir = env ? env : std::string(UTTO_SOURCE_DIR) + "/../shared/data";
+    UTTO_REQUIRE_DATA("labels/openscene/scannetv2-labels.combined.tsv");
+    const std::string dir = utto::testing::DataDir();
     std::ifstream in(dir + "/labels/openscene/scannetv2-labels.combined.tsv");
     ASSERT_TRUE(in) << "ScanNet label table under " << dir << " (set UTTO_DATA_DIR)";
     std::map<std::string, int> nyu40_of;

@@ -19,7 +19,8 @@ utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
 utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_pipelines)
 utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_synth)
-# Session-4 tracking diagnosis harness (not a benchmark, not shipped): README "session 4".
+# Tracking diagnosis harness (not a benchmark, not shipped): ICP against a TSDF fused at the true
+# poses and against the exact mesh, frame by frame (docs/reconstruction.md).
 add_executable(diag_tracking diag_tracking.cpp)
 target_link_libraries(diag_tracking PRIVATE utto_recon utto_synth TBB::tbb)
 utto_configure_target(diag_tracking)
@@ -28,13 +29,13 @@ add_executable(diag_coverage diag_coverage.cpp)
 target_link_libraries(diag_coverage PRIVATE utto_synth utto_io TBB::tbb)
 utto_configure_target(diag_coverage)
 
-# Session-10 view diagnosis (not a benchmark, not shipped): the planner's private observability.
+# View diagnosis (not a benchmark, not shipped): the planner's private observability per frame.
 add_executable(diag_views diag_views.cpp)
 target_include_directories(diag_views PRIVATE ${PROJECT_SOURCE_DIR}/src/synth/src)
 target_link_libraries(diag_views PRIVATE utto_synth TBB::tbb)
 utto_configure_target(diag_views)
 
-# Session-10 backbone validation on whole rooms and on one scan's part (not a benchmark).
+# Backbone validation on whole rooms and on one scan's part (not a benchmark).
 add_executable(diag_backbone diag_backbone.cpp)
 target_link_libraries(diag_backbone PRIVATE utto_pipelines)
 utto_configure_target(diag_backbone)

@@ -1,4 +1,4 @@
-// Evaluation with nearest-vertex transfer on 1M-vertex scenes (issue 4: < 2 s on 2 cores).
+// Evaluation with nearest-vertex transfer on 1M-vertex scenes (target: < 2 s on 2 cores).
 // Run: build/bench/bench_eval --benchmark_out=bench/results/eval.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 #include <unistd.h>

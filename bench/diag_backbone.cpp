@@ -1,4 +1,4 @@
-// Validation of the built-in backbone (session 10; not a benchmark, not shipped): per-point argmax
+// Validation of the built-in backbone (not a benchmark, not shipped): per-point argmax
 // over the ScanNet20 prototypes (identity view) on each SynthRooms validation seed's whole room
 // (its mesh vertices) and on the part its default 300-frame scan sees (RoomScanSamples at 2 cm,
 // no noise): point accuracy and the mean of the per-class accuracies over the classes present.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 5's table: 10 SynthRooms validation scenes (seeds 0-9, never used in training), ScanNet20,
+# The ablation table: 10 SynthRooms validation scenes (seeds 0-9, never used in training), ScanNet20,
 # scannet convention, built-in models: backbone only vs UTTO and its ablations.
 # Usage: scripts/ablation.sh [OUT=ablation-out]   (needs a built tree: scripts/test.sh or demo.sh)
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 on SynthRooms: for each seed, synthesise a 300-frame noisy depth sequence, reconstruct
+# Reconstruction on SynthRooms: for each seed, synthesise a 300-frame noisy depth sequence, reconstruct
 # it from depth alone (`utto reconstruct --gt`: ATE after SE(3) alignment), score the mesh
 # against the reference (`utto eval-recon`: F-score at 1/2/5 cm) and against its observable part
 # (SCENE_observable.ply: the faces some camera in the room can see) and against the part this scan

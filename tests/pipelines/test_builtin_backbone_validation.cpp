@@ -47,9 +47,9 @@ TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
 }
 
 // A robot's map is partial: the walk of `utto synth` sees no ceiling, the walls to about 2 m and
-// the furniture from one side. Weights trained on whole rooms only (before session 10) scored
-// 0.715 / 0.661 here, with a mean class accuracy of 0.47 on seed 7; these score 0.866 / 0.866 and
-// 0.776 / 0.816.
+// the furniture from one side. Weights trained on whole rooms only score about 0.7 here; the
+// committed weights, which also learnt partial maps, score 0.866 / 0.866 (mean class 0.776 /
+// 0.816).
 TEST(BuiltinBackboneValidation, PartialMapOfOneScan) {
     const auto bb = models::MakeBackbone("builtin");
     const MatrixXfR protos = BuiltinScanNet20Prototypes();

@@ -62,7 +62,7 @@ Method SegmentMethod(const std::string& name, const std::string& description, co
 MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
     MethodRegistry registry;
     // segment / backbone: `utto segment` on the geometry-only mesh, with and without UTTO (the
-    // paper's backbone-only baseline), and the ablations of issue 5 as UTTO variants.
+    // paper's backbone-only baseline), and the ablations of the validation table as UTTO variants.
     registry.Register(SegmentMethod("segment", "utto segment, UTTO defaults", models, [](SegmentConfig&) {}));
     registry.Register(SegmentMethod("backbone", "utto segment --no-utto: identity view, single template", models,
                                     [](SegmentConfig& c) { c.no_utto = true; }));

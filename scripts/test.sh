@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Installs the dependencies, checks the declared style, builds utto (Release) and runs the whole
-# test suite with CTest, then builds the sanitizer subset (core, io, eval, models tests) with
+# Installs the dependencies, checks the declared style (clang-format), builds utto (Release), runs
+# the whole test suite with CTest, runs clang-tidy over the recently changed sources
+# (scripts/lint.sh), then builds the sanitizer subset (core, io, eval, models tests) with
 # AddressSanitizer + UndefinedBehaviorSanitizer and runs it.
 # Usage: scripts/test.sh [--quick]   (--quick: only the Release build and the suite)
 # Environment: UTTO_WERROR=ON turns warnings into errors (CI sets it); UTTO_REQUIRE_DATA=1 makes
-# the tests that read ../shared/data fail instead of skipping when it is absent (CI sets it).
+# the tests that read ../shared/data fail instead of skipping when it is absent (CI sets it);
+# UTTO_TIDY_BUDGET=SECONDS bounds the clang-tidy pass (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -22,6 +24,10 @@ fi
 cmake -S . -B build "${common[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
+
+if ((!quick)); then
+  ./scripts/lint.sh
+fi
 
 if ((!quick)); then
   cmake -S . -B build-asan "${common[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUTTO_SANITIZE=ON \

@@ -1,3 +1,8 @@
 utto_add_test(test_cli_refine SOURCES test_cli_refine.cpp LIBS utto_io)
 target_compile_definitions(test_cli_refine PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(test_cli_refine utto)
+
+# The README's quick start, end to end with the binary just built (scripts/quickstart.sh).
+add_test(NAME QuickStart
+         COMMAND ${CMAKE_COMMAND} -E env UTTO=$<TARGET_FILE:utto>
+                 ${PROJECT_SOURCE_DIR}/scripts/quickstart.sh ${CMAKE_CURRENT_BINARY_DIR}/quickstart-out)

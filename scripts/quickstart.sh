@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The README's quick start: a small SynthRooms scan (validation seed 7, 60 depth frames at
+# The README's quick start: a small SynthRooms scan (validation seed 7, 100 depth frames at
 # 320x240), reconstructed from depth alone, segmented with the built-in models and UTTO, and
-# scored against the room's ground truth. Only `utto eval` reads the labels and the true poses.
+# scored against the part of the room's ground truth those frames saw (SCENE_scanned.ply). Only
+# `utto eval` reads the labels and the true poses (`reconstruct --gt` records their alignment).
 # Usage: scripts/quickstart.sh [OUT=quickstart-out]   (binary: $UTTO, default build/apps/utto/utto)
 set -euo pipefail
 out=${1:-quickstart-out}
@@ -9,13 +10,13 @@ utto=${UTTO:-build/apps/utto/utto}
 scene=synth_000007
 
 rm -rf "$out/synth" "$out/recon" "$out/segment" "$out/metrics.json"
-"$utto" synth --seed 7 --frames 60 --width 320 --height 240 --out "$out/synth"
+"$utto" synth --seed 7 --frames 100 --width 320 --height 240 --out "$out/synth"
 "$utto" reconstruct --input "$out/synth/$scene" --out "$out/recon" --gt
 "$utto" segment --scene "$out/recon/mesh.ply" --classes scannet20 --out "$out/segment"
-"$utto" eval --pred "$out/segment/labels.ply" --gt "$out/synth/$scene/${scene}_gt.ply" \
-  --out "$out/metrics.json"
+"$utto" eval --pred "$out/segment/labels.ply" --gt "$out/synth/$scene/${scene}_scanned.ply" \
+  --convention openscene --out "$out/metrics.json"
 
-for f in "synth/$scene/${scene}_gt.ply" recon/mesh.ply recon/trajectory.txt recon/run.json \
+for f in "synth/$scene/${scene}_scanned.ply" recon/mesh.ply recon/trajectory.txt recon/run.json \
   segment/labels.ply segment/labels_top.png segment/run.json metrics.json; do
   if [[ ! -s "$out/$f" ]]; then
     echo "quickstart: $out/$f is missing or empty" >&2

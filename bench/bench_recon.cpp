@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../tests/common/data_dir.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/recon/dense_tracker.hpp"
 #include "utto/recon/io/depth_sequence.hpp"
 #include "utto/recon/mesh_extraction.hpp"
@@ -94,10 +95,10 @@ void BM_Sequence300Stages(benchmark::State& state) {
                 integrate += r.seconds_integrate;
                 raycast += r.seconds_raycast;
             }
-            const auto t0 = std::chrono::steady_clock::now();
+            const Stopwatch clock;
             MeshSummary ms;
             benchmark::DoNotOptimize(ExtractMesh(tracker.volume(), MeshCleanupConfig{}, ms));
-            mesh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            mesh = clock.Seconds();
         });
         state.counters["s_track"] = track;
         state.counters["s_integrate"] = integrate;

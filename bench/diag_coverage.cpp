@@ -1,7 +1,8 @@
-// Diagnosis harness for issue 6's completeness bound (session 9; not part of the product): how
-// much of a SynthRooms reference mesh 300 frames can see at all, with perfect poses. For one
-// room it prints the share of the reference's area that synth::ScannedSurface keeps (seen by some
-// frame, within the sensor's 0.4-4.5 m, not hidden, under 85 deg of incidence) for
+// Diagnosis harness for the completeness bound (F@5cm against the whole reference; not part of
+// the product): how much of a SynthRooms reference mesh 300 frames can see at all, with perfect
+// poses. For one room it prints the share of the reference's area that synth::ScannedSurface
+// keeps (seen by some frame, within the sensor's 0.4-4.5 m, not hidden, under 85 deg of
+// incidence) for
 //   - the default scan (`utto synth`'s walk and planned views),
 //   - the default walk's positions with the view spinning 2, 3 or 4 turns over the scan (pitch
 //     between -35 and +5 deg, a period of 1.5 turns),
@@ -10,7 +11,7 @@
 //     first looking 35 deg down, the second 5 deg up; and the same with 900 frames per centre (a
 //     bound that ignores the frame budget).
 // Tracking and driving between the centres are not considered: this bounds recall, it does not
-// say that such a scan can be tracked (README, session 9).
+// say that such a scan can be tracked (README, "SynthRooms").
 //
 //   diag_coverage SEED [SEED ...]
 //   DIAG_OUT=DIR diag_coverage SEED ...     also writes DIR/gt_SEED.ply and DIR/spins4_SEED.ply (four

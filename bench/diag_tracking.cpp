@@ -1,4 +1,4 @@
-// Diagnosis harness for the SynthRooms tracking failures (issue 6, session 4; not part of the
+// Diagnosis harness for the SynthRooms tracking failures (not part of the
 // product): on a stretch of a SynthRooms scan it separates a bias of the point-to-plane cost (the
 // ICP walks away from the ground truth) from a convergence problem (the ICP stops short of it),
 // and a bias of the TSDF model from one of the ICP, by aligning each frame

@@ -1,4 +1,4 @@
-// Diagnosis harness for issue 6's fresh-seed ATE failures (session 10; not part of the product):
+// Diagnosis harness for the fresh-seed ATE failures on SynthRooms (not part of the product):
 // how well each frame of a SynthRooms scan constrains point-to-plane tracking, by the view
 // planner's own measure (synth::detail::ViewObservability, `all`: the smallest eigenvalue of the
 // 6x6 information per ray of a 48x36 noise-free rendering; the planner counts 0.01 as fully

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/reconstruct.hpp"
@@ -18,7 +19,7 @@ struct ReconstructOptions {
     std::string intrinsics;
     std::string frames;
     double depth_scale = 0;
-    std::string residual_normals = "vertex";
+    std::string world_frame = recon::WorldFrameName(recon::Reconstructor::Options{}.world_frame);
 };
 
 std::array<double, 4> ParseIntrinsics(const std::string& text) {
@@ -56,43 +57,37 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     auto opt = std::make_shared<ReconstructOptions>();
     auto* cmd = app.add_subcommand("reconstruct", "Depth-only reconstruction: trajectory + mesh from a depth sequence");
     auto& c = opt->config;
+    auto& r = c.reconstruction;
     cmd->add_option("--input", c.input, "Depth sequence (folder or .sens file)")->required();
     cmd->add_option("--format", c.format, "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica")->capture_default_str();
     cmd->add_option("--out", c.out, "Output folder (mesh.ply, trajectory.txt, run.json)")->required();
     cmd->add_option("--intrinsics", opt->intrinsics, "fx,fy,cx,cy (overrides the format's)");
     cmd->add_option("--depth-scale", opt->depth_scale, "raw depth / scale = metres (overrides the format's)");
-    cmd->add_option("--voxel", c.tracker.tsdf.voxel_size, "TSDF voxel size in metres")->capture_default_str();
+    cmd->add_option("--voxel", r.tracker.tsdf.voxel_size, "TSDF voxel size in metres")->capture_default_str();
     cmd->add_option("--max-depth", c.max_depth, "Ignore depth beyond this (m)")->capture_default_str();
     cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
-    cmd->add_option("--fragment-frames", c.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
-    cmd->add_flag("!--no-fragments", c.use_fragments, "Skip fragments / pose graph / re-integration");
-    cmd->add_flag("!--no-constant-velocity", c.tracker.constant_velocity, "Predict each pose from the last one only");
-    cmd->add_option("--hold-release", c.tracker.hold_release_rmse,
+    cmd->add_option("--fragment-frames", r.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
+    cmd->add_flag("!--no-fragments", r.use_fragments, "Skip fragments / pose graph / re-integration");
+    cmd->add_flag("!--no-constant-velocity", r.tracker.constant_velocity, "Predict each pose from the last one only");
+    cmd->add_option("--hold-release", r.tracker.hold_release_rmse,
                     "Re-align a frame without the degeneracy guard when the guarded fit's rmse exceeds this x the last unguarded frame's (0 = never)")
         ->capture_default_str();
-    cmd->add_option("--restart-jump", c.tracker.restart_jump,
+    cmd->add_option("--restart-jump", r.tracker.restart_jump,
                     "Re-align a frame from the last pose when its fit lies more than this (m) from the prediction; keep the lower rmse (0 = never)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--degeneracy-ratio", c.tracker.icp.degeneracy_ratio,
+    cmd->add_option("--degeneracy-ratio", r.tracker.icp.degeneracy_ratio,
                     "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
         ->capture_default_str();
-    cmd->add_option("--residual-normals", opt->residual_normals,
-                    "ICP residual normals: vertex (the ray-cast vertex map's) or smooth (the TSDF gradient's)")
-        ->check(CLI::IsMember({"vertex", "smooth"}))
+    cmd->add_option("--tracking-filter", r.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
-    cmd->add_option("--motion-prior", c.tracker.icp.motion_prior,
-                    "ICP pull towards the constant-velocity prediction, as a fraction of the data's mean curvature (0 = off)")
-        ->capture_default_str();
-    cmd->add_option("--tracking-filter", c.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
-        ->capture_default_str();
-    cmd->add_option("--depth-weight", c.tracker.icp.depth_weight_reference,
+    cmd->add_option("--depth-weight", r.tracker.icp.depth_weight_reference,
                     "ICP residuals of points beyond this depth (m) are down-weighted by (z / it)^-2 (0 = off)")
         ->capture_default_str();
-    cmd->add_option("--tracking-width", c.tracker.max_tracking_width,
+    cmd->add_option("--tracking-width", r.tracker.max_tracking_width,
                     "Track on the first pyramid level at most this many pixels wide")
         ->capture_default_str();
-    cmd->add_option("--world-frame", c.world_frame,
+    cmd->add_option("--world-frame", opt->world_frame,
                     "Frame of mesh.ply and trajectory.txt: gravity (Z up, floor at z = 0, walls along X/Y, from the "
                     "mesh) or first-camera (the tracking frame)")
         ->check(CLI::IsMember({"gravity", "first-camera"}))
@@ -102,9 +97,9 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         auto& cfg = opt->config;
         if (!opt->intrinsics.empty()) cfg.intrinsics = ParseIntrinsics(opt->intrinsics);
         if (opt->depth_scale != 0) cfg.depth_scale = opt->depth_scale;
-        cfg.tracker.icp.smooth_normal_residuals = opt->residual_normals == "smooth";
         if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
-        cfg.command_line = "utto reconstruct --input " + cfg.input + " --out " + cfg.out;
+        cfg.reconstruction.world_frame = recon::ParseWorldFrame(opt->world_frame);
+        cfg.command_line = CommandLine();
         const bool show = !global.quiet && isatty(fileno(stderr));
         pipelines::ReconstructSummary summary;
         pipelines::RunInArena(global.threads, [&] {

@@ -1,4 +1,5 @@
-# utto_recon: depth-only reconstruction (tracking, TSDF, ray casting, meshing, metrics). No I/O.
+# utto_recon: depth-only reconstruction (tracking, TSDF, ray casting, meshing, metrics, and the
+# Reconstructor that runs them in order). No I/O; run-record JSON values only.
 add_library(utto_recon STATIC
   src/camera.cpp
   src/dense_tracker.cpp
@@ -8,6 +9,7 @@ add_library(utto_recon STATIC
   src/mesh_cleanup.cpp
   src/mesh_extraction.cpp
   src/raycast.cpp
+  src/reconstructor.cpp
   src/se3.cpp
   src/surface_metrics.cpp
   src/surface_maps.cpp
@@ -16,7 +18,7 @@ add_library(utto_recon STATIC
 )
 target_include_directories(utto_recon PUBLIC include)
 target_include_directories(utto_recon SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(utto_recon PUBLIC utto_core Eigen3::Eigen TBB::tbb PRIVATE Open3D::Open3D)
+target_link_libraries(utto_recon PUBLIC utto_core Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json PRIVATE Open3D::Open3D)
 utto_configure_target(utto_recon)
 
 # utto_recon_io: depth sequence readers (TUM, .sens, ScanNet/SynthRooms folders, 7-Scenes, Redwood).

@@ -96,8 +96,8 @@ pipelines::ReconstructConfig Config(const std::string& in, const std::string& ou
 Eigen::Isometry3d ReconstructSmallRoom(const utto::testing::TempDir& tmp, double voxel) {
     WriteSyntheticScanNet(tmp.path() / "scene", utto::testing::KinectLike(160), 20);
     auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
-    cfg.tracker.tsdf.voxel_size = voxel;
-    cfg.use_fragments = false;
+    cfg.reconstruction.tracker.tsdf.voxel_size = voxel;
+    cfg.reconstruction.use_fragments = false;
     EXPECT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
     return utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
 }
@@ -131,8 +131,8 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     const recon::Intrinsics k = utto::testing::KinectLike(320);
     WriteSyntheticScanNet(tmp.path() / "scene", k, kFrames);
     auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
-    cfg.tracker.tsdf.voxel_size = 0.02;
-    cfg.fragments.frames_per_fragment = 15;  // 3 fragments: exercises registration + pose graph
+    cfg.reconstruction.tracker.tsdf.voxel_size = 0.02;
+    cfg.reconstruction.fragments.frames_per_fragment = 15;  // 3 fragments: exercises registration + pose graph
     const auto s = pipelines::RunReconstruct(cfg);
     EXPECT_EQ(s.frames_dropped, 0);
     EXPECT_EQ(s.fragments, 3);
@@ -172,8 +172,8 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     const recon::Intrinsics k = utto::testing::KinectLike(160);
     WriteSyntheticScanNet(tmp.path() / "scene", k, 20);
     auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
-    cfg.tracker.tsdf.voxel_size = 0.02;
-    cfg.use_fragments = false;
+    cfg.reconstruction.tracker.tsdf.voxel_size = 0.02;
+    cfg.reconstruction.use_fragments = false;
     ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
     Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
     const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
@@ -348,7 +348,7 @@ TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {
     WriteSyntheticSens(tmp.File("b.sens"), k, 20, 2);
     ASSERT_NE(ReadBytes(tmp.File("a.sens")), ReadBytes(tmp.File("b.sens")));
     auto ca = Config(tmp.File("a.sens"), tmp.File("out_a")), cb = Config(tmp.File("b.sens"), tmp.File("out_b"));
-    ca.tracker.tsdf.voxel_size = cb.tracker.tsdf.voxel_size = 0.02;
+    ca.reconstruction.tracker.tsdf.voxel_size = cb.reconstruction.tracker.tsdf.voxel_size = 0.02;
     const auto sa = pipelines::RunReconstruct(ca);
     const auto sb = pipelines::RunReconstruct(cb);
     EXPECT_LT(sa.ate_rmse, 0.02);
@@ -393,17 +393,18 @@ TEST(Reconstruct, CorruptInputsGiveClearErrorsAndWriteNothing) {
 }
 
 TEST(Reconstruct, WorldFrameIsValidated) {
-    auto cfg = Config("in", "out");
-    cfg.world_frame = "z-up";
     try {
-        cfg.Validate();
+        recon::ParseWorldFrame("z-up");
         ADD_FAILURE() << "no error for world_frame z-up";
     } catch (const ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("world_frame"), std::string::npos) << e.what();
     }
-    cfg.world_frame = "first-camera";
-    cfg.gravity.floor_share = 2.0;
+    EXPECT_EQ(recon::ParseWorldFrame("first-camera"), recon::WorldFrame::kFirstCamera);
+    EXPECT_EQ(recon::ParseWorldFrame(recon::WorldFrameName(recon::WorldFrame::kGravity)), recon::WorldFrame::kGravity);
+    auto cfg = Config("in", "out");
+    cfg.reconstruction.world_frame = recon::WorldFrame::kFirstCamera;
+    cfg.reconstruction.gravity.floor_share = 2.0;
     EXPECT_THROW(cfg.Validate(), ConfigError);
-    cfg.gravity = {};
+    cfg.reconstruction.gravity = {};
     EXPECT_NO_THROW(cfg.Validate());
 }

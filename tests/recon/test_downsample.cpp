@@ -1,5 +1,5 @@
-// Pyramid downsampling must not move silhouettes: the session-4 tracking drift on SynthRooms came
-// from 2x2 blocks handed to the surface in their top-left pixel, which shifted every depth edge
+// Pyramid downsampling must not move silhouettes: a tracking drift on SynthRooms came from
+// 2x2 blocks handed to the surface in their top-left pixel, which shifted every depth edge
 // by half a fine pixel right and down in the tracking image but not in the ray-cast model.
 #include <gtest/gtest.h>
 

@@ -156,32 +156,6 @@ TEST(Icp, DegeneracyGuardKeepsAWellConstrainedView) {
     EXPECT_LT(RotationAngle(err) * 180 / M_PI, 0.1);
 }
 
-// The soft motion prior on the same lone plane: the in-plane translation and the spin stay at the
-// prediction (no data pulls them), the normal translation still converges to the truth.
-TEST(Icp, MotionPriorKeepsThePredictionWhereTheDepthIsSilent) {
-    const Intrinsics k = utto::testing::KinectLike(160);
-    const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
-    std::vector<SurfaceMap> model{WallModel(k)};
-    model.push_back(DownsampleSurface(model[0]));
-    model.push_back(DownsampleSurface(model[1]));
-    const auto frame = Pyramid(WallDepth(k, 0.015, 0.002, 7), k);
-    Eigen::Isometry3d predicted = Eigen::Isometry3d::Identity();
-    predicted.translation() = Eigen::Vector3d(0.02, -0.01, 0.0);
-    predicted.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    IcpConfig cfg;
-    cfg.motion_prior = 0.01;
-    IcpSummary summary;
-    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, summary);
-    ASSERT_TRUE(summary.success) << summary.BriefReport();
-    EXPECT_NEAR(est.translation().z(), 0.015, 0.002) << summary.BriefReport();
-    EXPECT_NEAR(est.translation().x(), 0.02, 1e-3);
-    EXPECT_NEAR(est.translation().y(), -0.01, 1e-3);
-    const Eigen::AngleAxisd rel((predicted.linear().transpose() * est.linear()).eval());
-    EXPECT_LT(rel.angle() * 180 / M_PI, 0.1);
-    cfg.motion_prior = 1.0;
-    EXPECT_THROW(cfg.Validate(), utto::ConfigError);
-}
-
 // The guard's test uses the model's smooth normals where it has them. A lone wall whose model
 // normals are tilted by +-6 degrees in stripes (as the vertex map's normals follow a sensor's
 // disparity steps) looks constrained sideways; with the exact normals as the smooth ones the

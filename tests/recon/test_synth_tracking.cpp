@@ -1,4 +1,4 @@
-// Depth-only tracking of a SynthRooms scan (the issue-6 failure: ATE of metres on SynthRooms):
+// Depth-only tracking of SynthRooms scans (ATE of metres where tracking slides):
 // the first 60 frames of 300-frame scans at 320x240 with sensor noise, against the scene's poses.
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     return recon::EvaluateTrajectory(est, ref, std::vector<bool>(est.size(), true));
 }
 
-// Seed 1: a bathroom whose session-2 scan slid ~4 cm per frame along a weakly constrained
+// Seed 1: a bathroom whose unplanned scan slid ~4 cm per frame along a weakly constrained
 // direction (ATE 19.9 cm over 300 frames); the planned scan aims at views that pin the direction
 // of travel down. Seed 0: a kitchen. Not every room holds at this size: seed 4 (an intermediate
 // version of this scan: first 60 frames at 320x240 0.83 cm ATE, 4.04 cm max; README).
@@ -58,9 +58,9 @@ TEST(SynthTracking, ShortNoisyScanStaysWithinTwoCentimetres) {
 
 namespace {
 
-// The scans the cases below were found on (sessions 4-7): views planned every second as offsets
-// from the walking direction, and big rooms subsampled to cover the round.
-synth::TrajectoryOptions SessionSevenScan() {
+// The scans the cases below were found on: views planned every second as offsets from the
+// walking direction, and big rooms subsampled to cover the round.
+synth::TrajectoryOptions HeadingRelativeScan() {
     synth::TrajectoryOptions o;
     o.knots_per_second = 1;
     o.view_yaw = synth::ViewYaw::kHeading;
@@ -69,10 +69,10 @@ synth::TrajectoryOptions SessionSevenScan() {
 }
 
 // Camera-position errors (m, the first pose given) over the first `frames` frames of seed
-// `seed`'s session-7 scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
+// `seed`'s heading-relative scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
 // (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
 std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {},
-                               const synth::TrajectoryOptions& scan = SessionSevenScan()) {
+                               const synth::TrajectoryOptions& scan = HeadingRelativeScan()) {
     synth::RoomOptions ro;
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
@@ -131,7 +131,7 @@ TEST(SynthTracking, ContradictedHoldIsReleased) {
     EXPECT_GT(held, 1.5 * released) << "released " << released;
 }
 
-// Seed 54 (session 8's scan), frame 86: a wall with a slatted radiator. ICP from a prediction
+// Seed 54 (the default scan), frame 86: a wall with a slatted radiator. ICP from a prediction
 // 0.3 cm off converged 4.9 cm sideways into the next basin, and the frames after kept the error
 // as velocity (15 cm ATE in `utto reconstruct`). Aligned again from the last pose, the frame
 // finds the lower-rmse fit at the true pose.

@@ -1,21 +1,14 @@
 #include "utto/recon/dense_tracker.hpp"
 
-#include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/recon/raycast.hpp"
 #include "utto/recon/se3.hpp"
 
 namespace utto::recon {
-namespace {
-
-double Since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 void TrackerConfig::Validate() const {
     tsdf.Validate();
     icp.Validate();
@@ -27,6 +20,18 @@ void TrackerConfig::Validate() const {
         throw ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) + ": must be >= 0 (0: off)");
     if (!(hold_release_rmse == 0 || hold_release_rmse >= 1))
         throw ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
+}
+
+nlohmann::json TrackerConfig::ToJson() const {
+    return {{"tsdf", tsdf.ToJson()},
+            {"icp", icp.ToJson()},
+            {"max_tracking_width", max_tracking_width},
+            {"constant_velocity", constant_velocity},
+            {"bilateral_radius", bilateral_radius},
+            {"max_velocity_change", max_velocity_change},
+            {"max_angular_velocity_change_deg", max_angular_velocity_change_deg},
+            {"hold_release_rmse", hold_release_rmse},
+            {"restart_jump", restart_jump}};
 }
 
 DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics)
@@ -51,7 +56,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         throw Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                     ", intrinsics are " + std::to_string(k_.width) + "x" + std::to_string(k_.height));
     FrameResult result;
-    auto t0 = std::chrono::steady_clock::now();
+    Stopwatch clock;
     const std::vector<DepthImage> pyramid = TrackingDepthPyramid(depth);
     if (history_.empty()) {
         result.tracked = true;
@@ -118,22 +123,21 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         if (!result.tracked) result.pose = predicted;
         lost_ = result.tracked ? 0 : lost_ + 1;
     }
-    result.seconds_track = Since(t0);
+    result.seconds_track = clock.Seconds();
     history_.push_back(result.pose);
     if (history_.size() > 2) history_.erase(history_.begin());
     if (!result.tracked) return result;
 
-    t0 = std::chrono::steady_clock::now();
+    clock.Restart();
     volume_.Integrate(depth, k_, result.pose);
     result.integrated = true;
-    result.seconds_integrate = Since(t0);
+    result.seconds_integrate = clock.Lap();
 
-    t0 = std::chrono::steady_clock::now();
     model_.clear();
     model_.push_back(RaycastSeeded(volume_, k_track_, result.pose, pyramid[0]));
     for (size_t l = 1; l < pyramid.size(); ++l) model_.push_back(DownsampleSurface(model_.back()));
     model_pose_ = result.pose;
-    result.seconds_raycast = Since(t0);
+    result.seconds_raycast = clock.Seconds();
     return result;
 }
 

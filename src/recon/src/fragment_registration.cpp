@@ -11,6 +11,7 @@
 #include <open3d/utility/Logging.h>
 #include <open3d/utility/Random.h>
 
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 
@@ -112,6 +113,29 @@ void FragmentConfig::Validate() const {
     if (ransac_iterations < 1) throw ConfigError("fragments.ransac_iterations: must be >= 1");
     if (!(odometry_max_correction_m > 0)) throw ConfigError("fragments.odometry_max_correction_m: must be > 0");
     if (!(odometry_max_correction_deg > 0)) throw ConfigError("fragments.odometry_max_correction_deg: must be > 0");
+}
+
+nlohmann::json FragmentConfig::ToJson() const {
+    return {{"frames_per_fragment", frames_per_fragment},
+            {"fragment_voxel", fragment_voxel},
+            {"registration_voxel", registration_voxel},
+            {"icp_distances", icp_distances},
+            {"loop_min_fitness", loop_min_fitness},
+            {"ransac_iterations", ransac_iterations},
+            {"ransac_confidence", ransac_confidence},
+            {"edge_prune_threshold", edge_prune_threshold},
+            {"preference_loop_closure", preference_loop_closure},
+            {"seed", seed},
+            {"odometry_max_correction_m", odometry_max_correction_m},
+            {"odometry_max_correction_deg", odometry_max_correction_deg}};
+}
+
+nlohmann::json PoseGraphSummary::ToJson() const {
+    return {{"fragments", fragments},
+            {"odometry_edges", odometry_edges},
+            {"odometry_corrections_refused", odometry_corrections_refused},
+            {"loop_candidates", loop_candidates},
+            {"loop_edges_kept", loop_edges_kept}};
 }
 
 std::string PoseGraphSummary::BriefReport() const {

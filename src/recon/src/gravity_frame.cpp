@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "utto/core/error.hpp"
 
@@ -108,6 +109,37 @@ void GravityFrameConfig::Validate() const {
     fraction(floor_share, "floor_share");
     if (!(level_bin_m > 0)) throw ConfigError("gravity_frame.level_bin_m: must be > 0");
     if (!(floor_below_cameras_m >= 0)) throw ConfigError("gravity_frame.floor_below_cameras_m: must be >= 0");
+}
+
+nlohmann::json GravityFrameConfig::ToJson() const {
+    return {{"search_cone_deg", search_cone_deg},
+            {"horizontal_tolerance_deg", horizontal_tolerance_deg},
+            {"wall_tolerance_deg", wall_tolerance_deg},
+            {"min_horizontal_fraction", min_horizontal_fraction},
+            {"min_wall_fraction", min_wall_fraction},
+            {"min_wall_agreement", min_wall_agreement},
+            {"level_bin_m", level_bin_m},
+            {"floor_share", floor_share},
+            {"floor_below_cameras_m", floor_below_cameras_m}};
+}
+
+nlohmann::json GravityFrame::ToJson() const {
+    return {{"up", up_from_surfaces ? "horizontal surfaces" : "the cameras' mean up (too little horizontal surface)"},
+            {"up_correction_deg", up_correction_deg},
+            {"horizontal_area_m2", horizontal_area_m2},
+            {"total_area_m2", total_area_m2},
+            {"up_from_surfaces", up_from_surfaces},
+            {"floor_found", floor_found},
+            {"yaw_from_walls", yaw_from_walls},
+            {"z0", floor_found ? "the lowest horizontal level below the cameras (the floor where the scan sees it)"
+                               : "the first camera (no horizontal level below the cameras)"},
+            {"floor_area_m2", floor_area_m2},
+            {"first_camera_height_m", first_camera_height_m},
+            {"yaw", yaw_from_walls ? "walls along X and Y"
+                                   : "X along the first camera's right (walls too few or not at right angles)"},
+            {"wall_area_m2", wall_area_m2},
+            {"wall_agreement", wall_agreement},
+            {"xy0", "the first camera"}};
 }
 
 GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,

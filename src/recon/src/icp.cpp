@@ -4,11 +4,15 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "utto/core/error.hpp"
+#include "utto/core/point_to_plane_information.hpp"
 #include "utto/recon/se3.hpp"
 
 namespace utto::recon {
@@ -65,7 +69,6 @@ struct LevelGeometry {
     float fx, fy, cx, cy;
     float max_dist2, cos_angle, huber;
     float inv_depth_ref;          ///< 1 / depth_weight_reference, 0 = no depth weights
-    bool smooth_residuals;        ///< residuals on the smooth normals
     bool detect;                  ///< accumulate the degeneracy test's system (guard on, model has smooth normals)
 };
 
@@ -88,7 +91,7 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const size_t j = static_cast<size_t>(v) * w + u;
                     if (!model.Valid(j)) continue;
                     const Eigen::Vector3f& mv = model.vertices[j];
-                    const Eigen::Vector3f& mn = g.smooth_residuals ? model.smooth_normals[j] : model.normals[j];
+                    const Eigen::Vector3f& mn = model.normals[j];
                     const Eigen::Vector3f diff = p - mv;
                     if (diff.squaredNorm() > g.max_dist2) continue;
                     if ((g.r_cur * frame.normals[i]).dot(mn) < g.cos_angle) continue;
@@ -98,15 +101,9 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const float sc = zr > 1.0f ? zr * zr : 1.0f;
                     const float ar = std::abs(r) / sc;
                     const float wgt = (ar <= g.huber ? 1.0f : g.huber / ar) / (sc * sc);
-                    const Eigen::Vector3f pxn = (p - g.t_cur).cross(mn);
-                    const float jac[6] = {pxn.x(), pxn.y(), pxn.z(), mn.x(), mn.y(), mn.z()};
-                    acc.Accumulate(jac, r, wgt);
-                    if (g.detect) {
-                        const Eigen::Vector3f& sn = model.smooth_normals[j];
-                        const Eigen::Vector3f sxn = (p - g.t_cur).cross(sn);
-                        const float js[6] = {sxn.x(), sxn.y(), sxn.z(), sn.x(), sn.y(), sn.z()};
-                        acc.AccumulateDetection(js, wgt);
-                    }
+                    const Eigen::Vector3f lever = p - g.t_cur;
+                    acc.Accumulate(PointToPlaneJacobian(lever, mn).data(), r, wgt);
+                    if (g.detect) acc.AccumulateDetection(PointToPlaneJacobian(lever, model.smooth_normals[j]).data(), wgt);
                 }
             }
             return acc;
@@ -126,12 +123,11 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
 Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, double ratio, int& held, double& min_ratio) {
     held = 0;
     min_ratio = 0;
-    const double tt = hd.bottomRightCorner<3, 3>().trace(), tr = hd.topLeftCorner<3, 3>().trace();
-    if (ratio <= 0 || !(tt > 0) || !(tr > 0)) return h.ldlt().solve(-b);
-    Vector6d d;
-    d.head<3>().setConstant(std::sqrt(tt / tr));
-    d.tail<3>().setOnes();
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * hd * d.asDiagonal());
+    if (ratio <= 0) return h.ldlt().solve(-b);
+    const std::optional<LeverArmScaledInformation> scaled = ScaleByLeverArm(hd);
+    if (!scaled) return h.ldlt().solve(-b);
+    const Vector6d& d = scaled->scale;
+    const Eigen::SelfAdjointEigenSolver<Matrix6d>& es = scaled->eigen;
     const Vector6d lambda = es.eigenvalues();  // ascending
     const double top = lambda(5);
     if (!(top > 0)) return Vector6d::Zero();
@@ -159,9 +155,6 @@ void IcpConfig::Validate() const {
         throw ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
         throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
-    if (!(damping >= 0)) throw ConfigError("icp.damping: must be >= 0");
-    if (!(motion_prior >= 0 && motion_prior < 1))
-        throw ConfigError("icp.motion_prior = " + std::to_string(motion_prior) + ": must be in [0, 1)");
     if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
         throw ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
     if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
@@ -169,6 +162,20 @@ void IcpConfig::Validate() const {
     if (!(max_step_translation > 0)) throw ConfigError("icp.max_step_translation: must be > 0");
     if (!(max_step_rotation_deg > 0)) throw ConfigError("icp.max_step_rotation_deg: must be > 0");
     if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
+}
+
+nlohmann::json IcpConfig::ToJson() const {
+    return {{"iterations", iterations},
+            {"max_distance", max_distance},
+            {"min_distance", min_distance},
+            {"max_normal_angle_deg", max_normal_angle_deg},
+            {"huber_delta", huber_delta},
+            {"min_inlier_fraction", min_inlier_fraction},
+            {"degeneracy_ratio", degeneracy_ratio},
+            {"depth_weight_reference", depth_weight_reference},
+            {"max_step_translation", max_step_translation},
+            {"max_step_rotation_deg", max_step_rotation_deg},
+            {"convergence_step", convergence_step}};
 }
 
 std::string IcpSummary::BriefReport() const {
@@ -207,7 +214,6 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         const SurfaceMap& model_level = model[static_cast<size_t>(level)];
         const bool has_smooth = model_level.smooth_normals.size() == model_level.normals.size();
         g.detect = config.degeneracy_ratio > 0 && has_smooth;
-        g.smooth_residuals = config.smooth_normal_residuals && has_smooth;
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();
@@ -218,23 +224,8 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             Matrix6d hs;
             Vector6d b;
             eq.Unpack(hs, b);
-            // Without smooth normals the test runs on the data's own system (before damping).
+            // Without smooth normals the test runs on the data's own system.
             const Matrix6d hd = g.detect ? eq.Detection() : hs;
-            // Levenberg damping relative to the mean curvature: directions the geometry does not
-            // constrain (a single wall, a corridor) keep the prediction instead of sliding.
-            hs.diagonal().array() += config.damping * hs.trace() / 6.0;
-            if (config.motion_prior > 0) {
-                // Pull towards the prediction: cost lambda |xi + d|^2 with d the current offset
-                // from `initial` (world-frame rotation vector, translation).
-                const double lr = config.motion_prior * hs.topLeftCorner<3, 3>().trace() / 3.0;
-                const double lt = config.motion_prior * hs.bottomRightCorner<3, 3>().trace() / 3.0;
-                const Eigen::AngleAxisd aa(pose.linear() * initial.linear().transpose());
-                const Eigen::Vector3d dr = aa.angle() * aa.axis(), dt = pose.translation() - initial.translation();
-                hs.topLeftCorner<3, 3>().diagonal().array() += lr;
-                hs.bottomRightCorner<3, 3>().diagonal().array() += lt;
-                b.head<3>() += lr * dr;
-                b.tail<3>() += lt * dt;
-            }
             const Vector6d xi = SolveGuarded(hs, b, hd, config.degeneracy_ratio, summary.degenerate_directions,
                                              summary.min_eigen_ratio);
             if (!xi.allFinite()) break;

@@ -5,6 +5,7 @@
 #include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "utto/core/error.hpp"
 #include "utto/recon/mesh_cleanup.hpp"
@@ -20,6 +21,19 @@ void MeshCleanupConfig::Validate() const {
         throw ConfigError("mesh.merge_distance_voxels = " + std::to_string(merge_distance_voxels) + ": must be >= 0");
     if (taubin_iterations < 0)
         throw ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) + ": must be >= 0");
+}
+
+nlohmann::json MeshCleanupConfig::ToJson() const {
+    return {{"min_component_triangles", min_component_triangles},
+            {"merge_distance_voxels", merge_distance_voxels},
+            {"taubin_iterations", taubin_iterations}};
+}
+
+nlohmann::json MeshSummary::ToJson() const {
+    return {{"vertices", vertices},
+            {"triangles", triangles},
+            {"components_dropped", components_dropped},
+            {"triangles_dropped", triangles_dropped}};
 }
 
 Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary) {

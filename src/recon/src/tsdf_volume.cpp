@@ -1,6 +1,7 @@
 #include "utto/recon/tsdf_volume.hpp"
 
 #include <tbb/parallel_for.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,13 @@ void TsdfConfig::Validate() const {
     if (!(max_weight >= 1)) throw ConfigError("tsdf.max_weight = " + std::to_string(max_weight) + ": must be >= 1");
     if (allocation_stride < 1 || allocation_stride > 8)
         throw ConfigError("tsdf.allocation_stride = " + std::to_string(allocation_stride) + ": must be in [1, 8]");
+}
+
+nlohmann::json TsdfConfig::ToJson() const {
+    return {{"voxel_size", voxel_size},
+            {"truncation", Truncation()},
+            {"max_weight", max_weight},
+            {"allocation_stride", allocation_stride}};
 }
 
 TsdfVolume::TsdfVolume(const TsdfConfig& config) : config_(config) {

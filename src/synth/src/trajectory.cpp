@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "utto/core/error.hpp"
 #include "utto/synth/depth_renderer.hpp"
@@ -188,41 +189,12 @@ std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, Rng& rng) {
     return simple;
 }
 
-}  // namespace
 
-void TrajectoryOptions::Validate() const {
-    auto fail = [](const char* f, double v, const char* b) {
-        throw ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " + b);
-    };
-    if (frames < 1) fail("frames", frames, "must be >= 1");
-    if (!(fps > 0.0)) fail("fps", fps, "must be > 0");
-    if (!(speed_mps > 0.0 && speed_mps <= 3.0)) fail("speed_mps", speed_mps, "must be in (0, 3]");
-    if (!(min_height_m > 0.0)) fail("min_height_m", min_height_m, "must be > 0");
-    if (!(max_height_m >= min_height_m)) fail("max_height_m", max_height_m, "must be >= min_height_m");
-    if (!(wall_clearance_m >= 0.1)) fail("wall_clearance_m", wall_clearance_m, "must be >= 0.1");
-    if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
-    if (!(view_offset_deg >= -180.0 && view_offset_deg <= 180.0)) fail("view_offset_deg", view_offset_deg, "must be in [-180, 180]");
-    if (knots_per_second < 1 || knots_per_second > 10) fail("knots_per_second", knots_per_second, "must be in [1, 10]");
-    if (max_frame_skip < 0) fail("max_frame_skip", max_frame_skip, "must be >= 0 (0: no cap)");
-    if (!(yaw_sweep_deg >= 0.0 && yaw_sweep_deg <= 90.0)) fail("yaw_sweep_deg", yaw_sweep_deg, "must be in [0, 90]");
-}
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
-    const Eigen::Vector3d f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
-    const Eigen::Vector3d right = f.cross(Eigen::Vector3d::UnitZ()).normalized();
-    const Eigen::Vector3d down = f.cross(right);
-    Eigen::Matrix3d R;
-    R.col(0) = right;
-    R.col(1) = down;
-    R.col(2) = f;
-    return Eigen::AngleAxisd(roll, f).toRotationMatrix() * R;
-}
-
-Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t seed) {
-    o.Validate();
-    Rng rng(HashCombine(seed, 0x7472616A65637479ULL));
-    // Crowded rooms: relax the clearances step by step; a room without any free walk gets a
-    // small loop around its freest reachable spot (the scan turns on the spot).
+// Crowded rooms: the clearances are relaxed step by step; a room without any free walk gets a
+// small loop around its freest reachable spot (the scan turns on the spot).
+std::vector<Eigen::Vector2d> ChooseWalk(const Room& room, const TrajectoryOptions& o, const Rng& rng) {
     std::vector<Eigen::Vector2d> walk;
     Eigen::Vector2d fallback = Eigen::Vector2d::Zero();
     for (const auto& p : room.outline) fallback += p / static_cast<double>(room.outline.size());
@@ -256,248 +228,396 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
             walk.push_back(fallback + 0.15 * Eigen::Vector2d(std::cos(a), std::sin(a)));
         }
     }
-    std::vector<double> arc{0.0};
-    for (size_t k = 1; k < walk.size(); ++k) arc.push_back(arc.back() + (walk[k] - walk[k - 1]).norm());
-    const double L = arc.back();
-    auto at = [&](double s) {
+    return walk;
+}
+
+// The closed walk parametrised by arc length s (taken modulo the length).
+class ArcPath {
+public:
+    explicit ArcPath(std::vector<Eigen::Vector2d> walk) : walk_(std::move(walk)) {
+        for (size_t k = 1; k < walk_.size(); ++k) arc_.push_back(arc_.back() + (walk_[k] - walk_[k - 1]).norm());
+    }
+    [[nodiscard]] double Length() const { return arc_.back(); }
+    [[nodiscard]] Eigen::Vector2d At(double s) const {
+        const double L = arc_.back();
         s = std::fmod(s, L);
         if (s < 0) s += L;
-        const size_t k = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin());
-        const size_t i = std::clamp<size_t>(k, 1, walk.size() - 1);
-        const double t = (s - arc[i - 1]) / std::max(1e-9, arc[i] - arc[i - 1]);
-        return Eigen::Vector2d(walk[i - 1] + t * (walk[i] - walk[i - 1]));
-    };
-    // The walk's polyline has kinks; a hand does not: positions are averaged along the arc
-    // (Gaussian, sigma 0.15 m) so the velocity turns over a few frames instead of one.
-    auto smooth_at = [&](double s) {
+        const size_t k = static_cast<size_t>(std::upper_bound(arc_.begin(), arc_.end(), s) - arc_.begin());
+        const size_t i = std::clamp<size_t>(k, 1, walk_.size() - 1);
+        const double t = (s - arc_[i - 1]) / std::max(1e-9, arc_[i] - arc_[i - 1]);
+        return Eigen::Vector2d(walk_[i - 1] + t * (walk_[i] - walk_[i - 1]));
+    }
+    // The polyline has kinks; a hand does not: positions are averaged along the arc (Gaussian,
+    // sigma 0.15 m) so the velocity turns over a few frames instead of one.
+    [[nodiscard]] Eigen::Vector2d SmoothAt(double s) const {
         Eigen::Vector2d sum = Eigen::Vector2d::Zero();
         double wsum = 0.0;
         for (int k = -6; k <= 6; ++k) {
             const double w = std::exp(-0.5 * (k / 2.0) * (k / 2.0));
-            sum += w * at(s + 0.075 * k);
+            sum += w * At(s + 0.075 * k);
             wsum += w;
         }
         return Eigen::Vector2d(sum / wsum);
-    };
-    Trajectory traj;
-    traj.path_length_m = L;
-    const double duration = L / o.speed_mps;
-    // The frames cover kRoundFraction of the round: the skip is rounded and the walking speed
-    // adjusted to it (by at most a third where the skip is >= 2; slower in rooms too small for
-    // 300 frames). Flooring the skip alone used to leave up to 40% of the round unwalked (a 5.1 m
-    // round at skip 1 covered 3 m). The walk stops short of its start: coming back to it with
-    // centimetres of drift, frame-to-model tracking met the start's surfaces twice and jumped.
-    traj.frame_skip = std::max(1, static_cast<int>(std::lround(kRoundFraction * duration * o.fps / o.frames)));
-    // Big rooms: the stream is subsampled at most max_frame_skip times and the walk keeps its
-    // speed, covering only part of the round. Frames 3-5 sensor frames apart (rounds of 9-19 m)
-    // moved 5-6 cm and turned for seconds between views the tracker could follow: of seeds 40-55,
-    // four of the six such scans failed the 2 cm ATE bound, two of the ten at a skip <= 2
-    // (README, "SynthRooms (session 8)").
-    const bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
-    if (capped) traj.frame_skip = o.max_frame_skip;
-    // Slow look-around: sinusoids with periods and phases drawn per seed.
-    // In big rooms the frames lie further apart; the operator turns more slowly there, so the
-    // rotation between two returned frames stays that of a 15 Hz stream.
-    const double slow = std::max(1.0, traj.frame_skip / 2.0);
-    const double yaw_period = slow * rng.Uniform(10.0, 14.0), pitch_period = slow * rng.Uniform(6.0, 9.0);
-    const double height_period = rng.Uniform(10.0, 16.0), roll_period = slow * rng.Uniform(4.0, 7.0);
-    const double p1 = rng.Uniform(0, 2 * std::numbers::pi), p2 = rng.Uniform(0, 2 * std::numbers::pi);
-    const double p3 = rng.Uniform(0, 2 * std::numbers::pi), p4 = rng.Uniform(0, 2 * std::numbers::pi);
-    double s0 = rng.Uniform(0.0, L);
-    const double mid_h = 0.5 * (o.min_height_m + o.max_height_m), amp_h = 0.5 * (o.max_height_m - o.min_height_m);
-    const double two_pi = 2.0 * std::numbers::pi;
-    const double dt = 1.0 / o.fps, tau = 0.8 * slow, max_rate = 40.0 * kDeg / slow;
-    auto tangent = [&](double s) {
-        const Eigen::Vector2d d = at(s + 0.5) - at(s - 0.5);
+    }
+    [[nodiscard]] Eigen::Vector2d Tangent(double s) const {
+        const Eigen::Vector2d d = At(s + 0.5) - At(s - 0.5);
         return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1, 0);
-    };
-    auto view = [&](const Eigen::Vector2d& p, double h, double yaw, double pitch, double roll) {
-        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-        pose.linear() = LookRotation(yaw, pitch, roll);
-        pose.translation() = Eigen::Vector3d(p.x(), p.y(), h);
-        return pose;
-    };
-    // A careful operator aims the sensor at structure that pins the motion down (corners,
-    // furniture), not at a bare wall or an empty floor: candidate view directions left of the
-    // walking direction are scored by the tracking observability of a low-resolution rendering.
-    const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
-    std::unique_ptr<DepthRenderer> renderer;
-    if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
-    // Candidates: 24 yaw offsets round the full circle (15 deg apart, index 0 = view_offset_deg,
-    // into the room; with world yaw, from the first frame's heading, so index j is the same
-    // compass direction at every knot) x 5 pitch offsets (12 deg apart, -24..+24). Looking into the room is not
-    // always best: from a walk past a bare stretch of floor the interior may show nothing but
-    // floor and a far wall, while the wall and furniture the operator passes pin every direction.
-    const int n_yaw = plan ? 24 : 1, n_pitch = plan ? 5 : 1, n_cand = n_yaw * n_pitch;
-    auto offset_of = [&](int j) {
+    }
+
+private:
+    std::vector<Eigen::Vector2d> walk_;
+    std::vector<double> arc_{0.0};
+};
+
+// The operator starts from rest: every motion runs on a clock that accelerates from 0 to real
+// time over the first kRampSeconds (C1), so frame 1 moves by millimetres, not a full step.
+double Warp(double t) { return t <= 0.0 ? 0.0 : t < kRampSeconds ? t * t / (2.0 * kRampSeconds) : t - 0.5 * kRampSeconds; }
+
+// Slow look-around: sinusoids with periods and phases drawn per seed, on the warped clock. In big
+// rooms the frames lie further apart; the operator turns more slowly there (`slow`), so the
+// rotation between two returned frames stays that of a 15 Hz stream.
+struct LookAround {
+    const TrajectoryOptions* o = nullptr;
+    double yaw_period = 0, pitch_period = 0, height_period = 0, roll_period = 0;
+    double p1 = 0, p2 = 0, p3 = 0, p4 = 0;
+
+    LookAround(const TrajectoryOptions& options, double slow, Rng& rng) : o(&options) {
+        yaw_period = slow * rng.Uniform(10.0, 14.0);
+        pitch_period = slow * rng.Uniform(6.0, 9.0);
+        height_period = rng.Uniform(10.0, 16.0);
+        roll_period = slow * rng.Uniform(4.0, 7.0);
+        p1 = rng.Uniform(0, 2 * std::numbers::pi);
+        p2 = rng.Uniform(0, 2 * std::numbers::pi);
+        p3 = rng.Uniform(0, 2 * std::numbers::pi);
+        p4 = rng.Uniform(0, 2 * std::numbers::pi);
+    }
+    [[nodiscard]] double Pitch(double t) const {
+        return (o->pitch_deg + o->pitch_sweep_deg * std::sin(kTwoPi * Warp(t) / pitch_period + p2)) * kDeg;
+    }
+    [[nodiscard]] double Height(double t) const {
+        const double mid_h = 0.5 * (o->min_height_m + o->max_height_m), amp_h = 0.5 * (o->max_height_m - o->min_height_m);
+        return mid_h + amp_h * std::sin(kTwoPi * Warp(t) / height_period + p3);
+    }
+    [[nodiscard]] double Sweep(double t) const { return o->yaw_sweep_deg * kDeg * std::sin(kTwoPi * Warp(t) / yaw_period + p1); }
+    [[nodiscard]] double Roll(double t) const { return o->roll_deg * kDeg * std::sin(kTwoPi * Warp(t) / roll_period + p4); }
+};
+
+Eigen::Isometry3d CameraPose(const Eigen::Vector2d& p, double h, double yaw, double pitch, double roll) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = LookRotation(yaw, pitch, roll);
+    pose.translation() = Eigen::Vector3d(p.x(), p.y(), h);
+    return pose;
+}
+
+// Where along the arc the walk is at time t: from s0 at `speed` on the warped clock, with a slow
+// surge.
+struct WalkClock {
+    double s0 = 0, speed = 0;
+    [[nodiscard]] double Arc(double t) const {
+        t = Warp(t);
+        return s0 + speed * t + 0.05 * std::sin(kTwoPi * t / 9.0);
+    }
+};
+
+// The view planner's candidates: 24 yaw offsets round the full circle (15 deg apart, index 0 =
+// view_offset_deg, into the room; with world yaw, from the first frame's heading, so index j is
+// the same compass direction at every knot) x 5 pitch offsets (12 deg apart, -24..+24). Looking
+// into the room is not always best: from a walk past a bare stretch of floor the interior may show
+// nothing but floor and a far wall, while the wall and furniture the operator passes pin every
+// direction. Without planning, one candidate: view_offset_deg.
+struct ViewCandidates {
+    bool plan = false;
+    int n_yaw = 1, n_pitch = 1;
+    double view_offset_deg = 0;
+
+    ViewCandidates(bool planned, double offset_deg)
+        : plan(planned), n_yaw(planned ? 24 : 1), n_pitch(planned ? 5 : 1), view_offset_deg(offset_deg) {}
+    [[nodiscard]] int Count() const { return n_yaw * n_pitch; }
+    [[nodiscard]] double YawOffset(int j) const {
         const int y = j / n_pitch;
-        return o.view_offset_deg * kDeg + (plan ? (y <= n_yaw / 2 ? y : y - n_yaw) * 15.0 * kDeg : 0.0);
-    };
-    auto pitch_offset_of = [&](int j) { return plan ? (j % n_pitch - 2) * 12.0 * kDeg : 0.0; };
-    // World yaw: candidate j is the same compass direction at every knot, so the yaw-step bound
-    // limits the camera's own turn and holding a view while the walk turns a corner costs
-    // nothing. Relative to the heading (the older planner) a corner spent the step budget on
-    // following the walk: seed 43 panned at 3.5 deg a frame across 16 blank frames.
-    const bool world = plan && o.view_yaw == ViewYaw::kWorld;
-    // The operator starts from rest: every motion runs on a clock that accelerates from 0 to
-    // real time over the first kRampSeconds (C1), so frame 1 moves by millimetres, not a full step.
-    auto warp = [](double t) { return t <= 0.0 ? 0.0 : t < kRampSeconds ? t * t / (2.0 * kRampSeconds) : t - 0.5 * kRampSeconds; };
-    auto pitch_at = [&](double t) { return (o.pitch_deg + o.pitch_sweep_deg * std::sin(two_pi * warp(t) / pitch_period + p2)) * kDeg; };
-    auto height_at = [&](double t) { return mid_h + amp_h * std::sin(two_pi * warp(t) / height_period + p3); };
-    auto sweep_at = [&](double t) { return o.yaw_sweep_deg * kDeg * std::sin(two_pi * warp(t) / yaw_period + p1); };
-    // Saturated utility in [0, 2]: all six directions constrained, and the direction of travel
-    // (a walk past a bare wall or a desk front slides along it).
-    auto score = [&](const Eigen::Vector2d& p, double t, double yaw, double pitch_offset, double travel,
-                     std::vector<Eigen::Vector3d>* points = nullptr) {
-        const Eigen::Isometry3d pose = view(p, height_at(t), yaw, pitch_at(t) + pitch_offset, 0.0);
+        return view_offset_deg * kDeg + (plan ? (y <= n_yaw / 2 ? y : y - n_yaw) * 15.0 * kDeg : 0.0);
+    }
+    [[nodiscard]] double PitchOffset(int j) const { return plan ? (j % n_pitch - 2) * 12.0 * kDeg : 0.0; }
+};
+
+// A careful operator aims the sensor at structure that pins the motion down (corners,
+// furniture), not at a bare wall or an empty floor: a view is scored by the tracking
+// observability of a low-resolution rendering. Saturated utility in [0, 2]: all six directions
+// constrained, and the direction of travel (a walk past a bare wall or a desk front slides along
+// it).
+struct ViewScorer {
+    const DepthRenderer& renderer;
+    const LookAround& look;
+
+    double operator()(const Eigen::Vector2d& p, double t, double yaw, double pitch_offset, double travel,
+                      std::vector<Eigen::Vector3d>* points = nullptr) const {
+        const Eigen::Isometry3d pose = CameraPose(p, look.Height(t), yaw, look.Pitch(t) + pitch_offset, 0.0);
         const Eigen::Vector3d motion = pose.linear().transpose() * Eigen::Vector3d(std::cos(travel), std::sin(travel), 0.0);
-        const detail::ViewScore v = detail::ViewObservability(*renderer, pose, 4.0, motion, points);
+        const detail::ViewScore v = detail::ViewObservability(renderer, pose, 4.0, motion, points);
         // The worst direction of all six weighs three times the direction of travel: a view that
         // pins only the travel (walking towards a bare wall) still lets the tracker slide sideways.
         // A close-up counts only for its share of rays beyond 1 m.
         return (1.0 - v.near) * (1.5 * std::min(v.all, kGoodScore) / kGoodScore + 0.5 * std::min(v.motion, kGoodMotion) / kGoodMotion);
-    };
-    if (plan) {  // start where some view direction is well constrained
-        double best = -1.0;
-        const double base = s0;
-        for (int c = 0; c < 8; ++c) {
-            const double sc = base + L * c / 8.0;
-            const Eigen::Vector2d tg = tangent(sc);
-            for (int j = 0; j < n_cand; ++j) {
-                const double h = std::atan2(tg.y(), tg.x());
-                const double v = score(smooth_at(sc), 0.0, h + offset_of(j) + sweep_at(0.0), pitch_offset_of(j), h);
-                if (v > best + 1e-12) {
-                    best = v;
-                    s0 = sc;
-                }
+    }
+};
+
+// With planning, the walk starts where some view direction is well constrained: the best of 8
+// points spread round the walk from `s0`.
+double ChooseStart(const ArcPath& path, double s0, const ViewCandidates& cand, const ViewScorer& score) {
+    double best = -1.0, start = s0;
+    const double L = path.Length();
+    for (int c = 0; c < 8; ++c) {
+        const double sc = s0 + L * c / 8.0;
+        const Eigen::Vector2d tg = path.Tangent(sc);
+        for (int j = 0; j < cand.Count(); ++j) {
+            const double h = std::atan2(tg.y(), tg.x());
+            const double v = score(path.SmoothAt(sc), 0.0, h + cand.YawOffset(j) + score.look.Sweep(0.0), cand.PitchOffset(j), h);
+            if (v > best + 1e-12) {
+                best = v;
+                start = sc;
             }
         }
     }
-    const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * dt;
-    const double speed = capped ? o.speed_mps : kRoundFraction * L / std::max(warp(t_end), 1e-9);
-    traj.walked_length_m = speed * warp(t_end);
-    auto arc_at = [&](double t) {
-        t = warp(t);
-        return s0 + speed * t + 0.05 * std::sin(two_pi * t / 9.0);
-    };
-    // The walking direction is low-passed and rate-limited at the sensor rate (a person turns
-    // smoothly even where the planned path has a kink), starting a few seconds before frame 0.
+    return start;
+}
+
+// The walking direction at each returned frame, low-passed and rate-limited at the sensor rate (a
+// person turns smoothly even where the planned path has a kink), starting a few seconds before
+// frame 0; fills traj.timestamps.
+std::vector<double> WalkingHeadings(const ArcPath& path, const WalkClock& clock, const TrajectoryOptions& o, double slow,
+                                    Trajectory& traj) {
+    const double dt = 1.0 / o.fps, tau = 0.8 * slow, max_rate = 40.0 * kDeg / slow;
     const int warmup = static_cast<int>(4.0 * o.fps);
-    Eigen::Vector2d dir = tangent(arc_at(-warmup * dt));
+    Eigen::Vector2d dir = path.Tangent(clock.Arc(-warmup * dt));
     double heading = std::atan2(dir.y(), dir.x());
     const int64_t last = static_cast<int64_t>(o.frames - 1) * traj.frame_skip;
     std::vector<double> headings;
     for (int64_t step = -warmup; step <= last; ++step) {
         const double t = static_cast<double>(step) * dt;
-        const Eigen::Vector2d target = tangent(arc_at(t));
-        double delta = std::remainder(std::atan2(target.y(), target.x()) - heading, two_pi);
+        const Eigen::Vector2d target = path.Tangent(clock.Arc(t));
+        double delta = std::remainder(std::atan2(target.y(), target.x()) - heading, kTwoPi);
         delta = std::clamp(delta * std::min(1.0, dt / tau), -max_rate * dt, max_rate * dt);
         heading += delta;
         if (step < 0 || step % traj.frame_skip != 0) continue;
         headings.push_back(heading);
         traj.timestamps.push_back(t);
     }
-    // The view offset over time: at every knot the view takes one of the candidates (a bounded
-    // step in yaw and at most one in pitch from the last knot's), then interpolated. An operator keeps
-    // the sensor on structure that pins the motion down and points it at what is not scanned
-    // yet (detail::PlanKnots: observability to go, plus new 10 cm cells seen).
-    const int frames = o.frames;
-    // Knots every 1 / knots_per_second s (x slow). Each candidate is scored at its knot; with one
-    // knot a second also half a knot either side (worst of the three). Finer knots see the views
-    // a turn sweeps through, which coarse knots left to interpolation (seed 7 of the coarse scans
-    // panned across a blank wall between two good views). The yaw may move 4 steps (60 deg) a
-    // second, rounded to whole steps per knot: one 15 deg step per knot at three knots a second;
-    // two steps there (90 deg/s) lost the track (seeds 3 and 7: 46 and 139 cm ATE).
-    const int knot_1s = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / traj.frame_skip)));
-    const int knot = std::max(1, static_cast<int>(std::lround(static_cast<double>(knot_1s) / o.knots_per_second)));
-    const int max_yaw_steps = std::max(1, static_cast<int>(std::lround(4.0 * knot / knot_1s)));
-    const double knot_weight = static_cast<double>(knot) / knot_1s;  // the planner's sums stay per second
-    traj.view_knot_frames = knot;
-    std::vector<int> knots;
-    for (int f = 0; f < frames; f += knot) knots.push_back(f);
-    if (knots.back() != frames - 1) knots.push_back(frames - 1);
-    std::vector<double> knot_offset(knots.size(), offset_of(0)), knot_pitch(knots.size(), 0.0);
-    // What the candidates' offsets are taken from at frame f: the first heading (world yaw) or
-    // the frame's own.
-    const double yaw0 = headings.front();
-    auto yaw_ref = [&](size_t f) { return world ? yaw0 : headings[f]; };
-    if (plan) {
-        const size_t nk = knots.size();
-        const bool coarse = o.knots_per_second == 1;
-        const size_t nc = static_cast<size_t>(n_cand);
-        std::vector<double> obs(nk * nc, 0.0);
-        std::vector<std::vector<int64_t>> cells(nk * nc);
-        std::vector<Eigen::Vector3d> pts;
-        for (size_t k = 0; k < nk; ++k) {
-            const size_t f = static_cast<size_t>(knots[k]);
-            const double t = traj.timestamps[f], h = headings[f];
-            // The frames half a knot either side see this view too, blended with the neighbours'
-            // (and with the look-around): a candidate scores its worst of the three, so that a
-            // view that is good only at the knot's instant is not taken.
-            const size_t before = coarse ? static_cast<size_t>(std::max(0, knots[k] - knot / 2)) : f;
-            const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, knots[k] + knot / 2)) : f;
-            for (size_t j = 0; j < nc; ++j) {
-                const int jj = static_cast<int>(j);
-                double worst = score(smooth_at(arc_at(t)), t, yaw_ref(f) + offset_of(jj) + sweep_at(t), pitch_offset_of(jj), h, &pts);
-                for (const size_t g : {before, after}) {
-                    if (g == f) continue;
-                    const double tg = traj.timestamps[g];
-                    worst = std::min(worst, score(smooth_at(arc_at(tg)), tg, yaw_ref(g) + offset_of(jj) + sweep_at(tg),
-                                                  pitch_offset_of(jj), headings[g]));
-                }
-                obs[k * nc + j] = worst;
-                std::vector<int64_t>& c = cells[k * nc + j];
-                for (const Eigen::Vector3d& q : pts) c.push_back(CellKey(q, kCoverCell));
-                std::sort(c.begin(), c.end());
-                c.erase(std::unique(c.begin(), c.end()), c.end());
+    return headings;
+}
+
+// Knots every 1 / knots_per_second s (x slow). Each candidate is scored at its knot; with one
+// knot a second also half a knot either side (worst of the three). Finer knots see the views
+// a turn sweeps through, which coarse knots left to interpolation (seed 7 of the coarse scans
+// panned across a blank wall between two good views). The yaw may move 4 steps (60 deg) a
+// second, rounded to whole steps per knot: one 15 deg step per knot at three knots a second;
+// two steps there (90 deg/s) lost the track (seeds 3 and 7: 46 and 139 cm ATE).
+struct KnotSchedule {
+    int knot = 1;              ///< frames between two knots
+    int max_yaw_steps = 1;     ///< per knot
+    double knot_weight = 1.0;  ///< a knot's share of a second: the planner's sums stay per second
+    std::vector<int> frames;   ///< the knots' frames, the last frame included
+
+    KnotSchedule(const TrajectoryOptions& o, double slow, int frame_skip) {
+        const int knot_1s = std::max(1, static_cast<int>(std::lround(1.0 * slow * o.fps / frame_skip)));
+        knot = std::max(1, static_cast<int>(std::lround(static_cast<double>(knot_1s) / o.knots_per_second)));
+        max_yaw_steps = std::max(1, static_cast<int>(std::lround(4.0 * knot / knot_1s)));
+        knot_weight = static_cast<double>(knot) / knot_1s;
+        for (int f = 0; f < o.frames; f += knot) frames.push_back(f);
+        if (frames.back() != o.frames - 1) frames.push_back(o.frames - 1);
+    }
+};
+
+// The inputs of detail::PlanKnots: each knot's candidates' observability and coverage cells.
+// With `coarse` knots, the frames half a knot either side see a view too, blended with the
+// neighbours' (and with the look-around): a candidate scores its worst of the three, so that a
+// view that is good only at the knot's instant is not taken.
+struct KnotScores {
+    std::vector<double> obs;
+    std::vector<std::vector<int64_t>> cells;
+};
+
+KnotScores ScoreKnots(const KnotSchedule& ks, bool coarse, const ViewCandidates& cand, const ViewScorer& score,
+                      const ArcPath& path, const WalkClock& clock, const Trajectory& traj,
+                      const std::vector<double>& headings, const std::vector<double>& yaw_ref) {
+    const size_t nk = ks.frames.size(), nc = static_cast<size_t>(cand.Count());
+    const int frames = static_cast<int>(traj.timestamps.size());
+    KnotScores out{std::vector<double>(nk * nc, 0.0), std::vector<std::vector<int64_t>>(nk * nc)};
+    std::vector<Eigen::Vector3d> pts;
+    for (size_t k = 0; k < nk; ++k) {
+        const size_t f = static_cast<size_t>(ks.frames[k]);
+        const double t = traj.timestamps[f], h = headings[f];
+        const size_t before = coarse ? static_cast<size_t>(std::max(0, ks.frames[k] - ks.knot / 2)) : f;
+        const size_t after = coarse ? static_cast<size_t>(std::min(frames - 1, ks.frames[k] + ks.knot / 2)) : f;
+        for (size_t j = 0; j < nc; ++j) {
+            const int jj = static_cast<int>(j);
+            double worst = score(path.SmoothAt(clock.Arc(t)), t, yaw_ref[f] + cand.YawOffset(jj) + score.look.Sweep(t),
+                                 cand.PitchOffset(jj), h, &pts);
+            for (const size_t g : {before, after}) {
+                if (g == f) continue;
+                const double tg = traj.timestamps[g];
+                worst = std::min(worst, score(path.SmoothAt(clock.Arc(tg)), tg, yaw_ref[g] + cand.YawOffset(jj) + score.look.Sweep(tg),
+                                              cand.PitchOffset(jj), headings[g]));
             }
-        }
-        // The operator starts from rest: the knots of the first kRampSeconds keep the first view
-        // (an immediate pan of 2-3 deg a frame from a standing start let frame 1 trade the turn
-        // for a sideways shift). The coarse scans kept no such rule.
-        size_t still = 0;
-        if (!coarse)
-            while (still < nk && traj.timestamps[static_cast<size_t>(knots[still])] < kRampSeconds) ++still;
-        const std::vector<size_t> picks =
-            detail::PlanKnots(obs, cells, nk, n_yaw, n_pitch, /*yaw_wraps=*/true, max_yaw_steps, knot_weight, still);
-        for (size_t k = 0; k < nk; ++k) {
-            // Unwrapped, so that interpolation and smoothing turn the short way round.
-            knot_offset[k] = offset_of(static_cast<int>(picks[k]));
-            if (k > 0) knot_offset[k] = knot_offset[k - 1] + std::remainder(knot_offset[k] - knot_offset[k - 1], two_pi);
-            knot_pitch[k] = pitch_offset_of(static_cast<int>(picks[k]));
+            out.obs[k * nc + j] = worst;
+            std::vector<int64_t>& c = out.cells[k * nc + j];
+            for (const Eigen::Vector3d& q : pts) c.push_back(CellKey(q, kCoverCell));
+            std::sort(c.begin(), c.end());
+            c.erase(std::unique(c.begin(), c.end()), c.end());
         }
     }
-    // Piecewise linear between knots, then Gaussian-smoothed (sigma half a knot, as is the
-    // rate-limited heading) so that the angular velocity changes gradually; a wider kernel blurred
-    // a knot's view into its neighbours' and left the frames between knots on views nobody chose.
-    std::vector<double> yaw_off(static_cast<size_t>(frames)), pitch_off(static_cast<size_t>(frames));
+    return out;
+}
+
+// The view offset per knot (yaw unwrapped, so that interpolation and smoothing turn the short way
+// round) and pitch: at every knot the view takes one of the candidates (a bounded step in yaw and
+// at most one in pitch from the last knot's). An operator keeps the sensor on structure that pins
+// the motion down and points it at what is not scanned yet (detail::PlanKnots: observability to
+// go, plus new 10 cm cells seen). The operator starts from rest: the knots of the first
+// kRampSeconds keep the first view (an immediate pan of 2-3 deg a frame from a standing start let
+// frame 1 trade the turn for a sideways shift); coarse knots keep no such rule.
+void PlanKnotViews(const KnotSchedule& ks, bool coarse, const ViewCandidates& cand, const KnotScores& scores,
+                   const Trajectory& traj, std::vector<double>& knot_offset, std::vector<double>& knot_pitch) {
+    const size_t nk = ks.frames.size();
+    size_t still = 0;
+    if (!coarse)
+        while (still < nk && traj.timestamps[static_cast<size_t>(ks.frames[still])] < kRampSeconds) ++still;
+    const std::vector<size_t> picks = detail::PlanKnots(scores.obs, scores.cells, nk, cand.n_yaw, cand.n_pitch,
+                                                        /*yaw_wraps=*/true, ks.max_yaw_steps, ks.knot_weight, still);
+    for (size_t k = 0; k < nk; ++k) {
+        knot_offset[k] = cand.YawOffset(static_cast<int>(picks[k]));
+        if (k > 0) knot_offset[k] = knot_offset[k - 1] + std::remainder(knot_offset[k] - knot_offset[k - 1], kTwoPi);
+        knot_pitch[k] = cand.PitchOffset(static_cast<int>(picks[k]));
+    }
+}
+
+// Per frame: piecewise linear between the knots' values.
+std::vector<double> BetweenKnots(const KnotSchedule& ks, const std::vector<double>& value, int frames) {
+    std::vector<double> out(static_cast<size_t>(frames));
     for (int f = 0; f < frames; ++f) {
-        const size_t k = std::min(knot_offset.size() - 1, static_cast<size_t>(f / knot));
-        const size_t k1 = std::min(knot_offset.size() - 1, k + 1);
-        const double span = std::max(1, knots[k1] - knots[k]);
-        const double a = k1 == k ? 0.0 : std::clamp((f - knots[k]) / span, 0.0, 1.0);
-        yaw_off[static_cast<size_t>(f)] = (1 - a) * knot_offset[k] + a * knot_offset[k1];
-        pitch_off[static_cast<size_t>(f)] = (1 - a) * knot_pitch[k] + a * knot_pitch[k1];
+        const size_t k = std::min(value.size() - 1, static_cast<size_t>(f / ks.knot));
+        const size_t k1 = std::min(value.size() - 1, k + 1);
+        const double span = std::max(1, ks.frames[k1] - ks.frames[k]);
+        const double a = k1 == k ? 0.0 : std::clamp((f - ks.frames[k]) / span, 0.0, 1.0);
+        out[static_cast<size_t>(f)] = (1 - a) * value[k] + a * value[k1];
     }
-    const double sigma = 0.5 * knot;
-    const int radius = static_cast<int>(std::ceil(3.0 * sigma));
-    auto smooth = [&](const std::vector<double>& x, int f) {
+    return out;
+}
+
+// Gaussian smoothing (sigma half a knot, as is the rate-limited heading) so that the angular
+// velocity changes gradually; a wider kernel blurred a knot's view into its neighbours' and left
+// the frames between knots on views nobody chose.
+class KnotSmoother {
+public:
+    explicit KnotSmoother(int knot) : sigma_(0.5 * knot), radius_(static_cast<int>(std::ceil(3.0 * sigma_))) {}
+    [[nodiscard]] double operator()(const std::vector<double>& x, int f) const {
+        const int frames = static_cast<int>(x.size());
         double sum = 0.0, wsum = 0.0;
-        for (int d = -radius; d <= radius; ++d) {
+        for (int d = -radius_; d <= radius_; ++d) {
             const int g = std::clamp(f + d, 0, frames - 1);
-            const double w = std::exp(-0.5 * d * d / (sigma * sigma));
+            const double w = std::exp(-0.5 * d * d / (sigma_ * sigma_));
             sum += w * x[static_cast<size_t>(g)];
             wsum += w;
         }
         return sum / wsum;
+    }
+
+private:
+    double sigma_;
+    int radius_;
+};
+
+}  // namespace
+
+void TrajectoryOptions::Validate() const {
+    auto fail = [](const char* f, double v, const char* b) {
+        throw ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " + b);
     };
+    if (frames < 1) fail("frames", frames, "must be >= 1");
+    if (!(fps > 0.0)) fail("fps", fps, "must be > 0");
+    if (!(speed_mps > 0.0 && speed_mps <= 3.0)) fail("speed_mps", speed_mps, "must be in (0, 3]");
+    if (!(min_height_m > 0.0)) fail("min_height_m", min_height_m, "must be > 0");
+    if (!(max_height_m >= min_height_m)) fail("max_height_m", max_height_m, "must be >= min_height_m");
+    if (!(wall_clearance_m >= 0.1)) fail("wall_clearance_m", wall_clearance_m, "must be >= 0.1");
+    if (!(object_clearance_m >= 0.05)) fail("object_clearance_m", object_clearance_m, "must be >= 0.05");
+    if (!(view_offset_deg >= -180.0 && view_offset_deg <= 180.0)) fail("view_offset_deg", view_offset_deg, "must be in [-180, 180]");
+    if (knots_per_second < 1 || knots_per_second > 10) fail("knots_per_second", knots_per_second, "must be in [1, 10]");
+    if (max_frame_skip < 0) fail("max_frame_skip", max_frame_skip, "must be >= 0 (0: no cap)");
+    if (!(yaw_sweep_deg >= 0.0 && yaw_sweep_deg <= 90.0)) fail("yaw_sweep_deg", yaw_sweep_deg, "must be in [0, 90]");
+}
+
+Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
+    const Eigen::Vector3d f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    const Eigen::Vector3d right = f.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const Eigen::Vector3d down = f.cross(right);
+    Eigen::Matrix3d R;
+    R.col(0) = right;
+    R.col(1) = down;
+    R.col(2) = f;
+    return Eigen::AngleAxisd(roll, f).toRotationMatrix() * R;
+}
+
+Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t seed) {
+    o.Validate();
+    Rng rng(HashCombine(seed, 0x7472616A65637479ULL));
+    const ArcPath path(ChooseWalk(room, o, rng));
+    const double L = path.Length();
+    Trajectory traj;
+    traj.path_length_m = L;
+    const double duration = L / o.speed_mps;
+    // The frames cover kRoundFraction of the round: the skip is rounded and the walking speed
+    // adjusted to it (by at most a third where the skip is >= 2; slower in rooms too small for
+    // 300 frames). Flooring the skip alone would leave up to 40% of the round unwalked (a 5.1 m
+    // round at skip 1 would cover 3 m). The walk stops short of its start: coming back to it with centimetres
+    // of drift, frame-to-model tracking met the start's surfaces twice and jumped.
+    traj.frame_skip = std::max(1, static_cast<int>(std::lround(kRoundFraction * duration * o.fps / o.frames)));
+    // Big rooms: the stream is subsampled at most max_frame_skip times and the walk keeps its
+    // speed, covering only part of the round. Frames 3-5 sensor frames apart (rounds of 9-19 m)
+    // moved 5-6 cm and turned for seconds between views the tracker could follow: of seeds 40-55,
+    // four of the six such scans failed the 2 cm ATE bound, two of the ten at a skip <= 2
+    // (README, "SynthRooms").
+    const bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
+    if (capped) traj.frame_skip = o.max_frame_skip;
+    const double slow = std::max(1.0, traj.frame_skip / 2.0);
+    const LookAround look(o, slow, rng);
+    double s0 = rng.Uniform(0.0, L);
+    const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
+    std::unique_ptr<DepthRenderer> renderer;
+    if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
+    const ViewCandidates cand(plan, o.view_offset_deg);
+    // World yaw: candidate j is the same compass direction at every knot, so the yaw-step bound
+    // limits the camera's own turn and holding a view while the walk turns a corner costs
+    // nothing. Relative to the heading a corner spent the step budget on following the walk:
+    // seed 43 panned at 3.5 deg a frame across 16 blank frames.
+    const bool world = plan && o.view_yaw == ViewYaw::kWorld;
+    if (plan) s0 = ChooseStart(path, s0, cand, ViewScorer{*renderer, look});
+    const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * (1.0 / o.fps);
+    const WalkClock clock{s0, capped ? o.speed_mps : kRoundFraction * L / std::max(Warp(t_end), 1e-9)};
+    traj.walked_length_m = clock.speed * Warp(t_end);
+    const std::vector<double> headings = WalkingHeadings(path, clock, o, slow, traj);
+
+    const int frames = o.frames;
+    const KnotSchedule ks(o, slow, traj.frame_skip);
+    traj.view_knot_frames = ks.knot;
+    std::vector<double> knot_offset(ks.frames.size(), cand.YawOffset(0)), knot_pitch(ks.frames.size(), 0.0);
+    // What the candidates' offsets are taken from at each frame: the first heading (world yaw) or
+    // the frame's own.
+    const double yaw0 = headings.front();
+    const std::vector<double> yaw_ref = world ? std::vector<double>(headings.size(), yaw0) : headings;
+    if (plan) {
+        const bool coarse = o.knots_per_second == 1;
+        const KnotScores scores =
+            ScoreKnots(ks, coarse, cand, ViewScorer{*renderer, look}, path, clock, traj, headings, yaw_ref);
+        PlanKnotViews(ks, coarse, cand, scores, traj, knot_offset, knot_pitch);
+    }
+    const std::vector<double> yaw_off = BetweenKnots(ks, knot_offset, frames);
+    const std::vector<double> pitch_off = BetweenKnots(ks, knot_pitch, frames);
+    const KnotSmoother smooth(ks.knot);
     for (int f = 0; f < frames; ++f) {
         const double t = traj.timestamps[static_cast<size_t>(f)];
         // The walk runs counter-clockwise, so the room's interior lies to the left.
-        const double yaw = (world ? yaw0 : smooth(headings, f)) + smooth(yaw_off, f) + sweep_at(t);
-        const double roll = o.roll_deg * kDeg * std::sin(two_pi * warp(t) / roll_period + p4);
-        const double pitch = pitch_at(t) + smooth(pitch_off, f);
-        traj.poses.push_back(view(smooth_at(arc_at(t)), height_at(t), yaw, pitch, roll));
+        const double yaw = (world ? yaw0 : smooth(headings, f)) + smooth(yaw_off, f) + look.Sweep(t);
+        const double pitch = look.Pitch(t) + smooth(pitch_off, f);
+        traj.poses.push_back(CameraPose(path.SmoothAt(clock.Arc(t)), look.Height(t), yaw, pitch, look.Roll(t)));
     }
     return traj;
 }

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <unordered_set>
 
+#include "utto/core/point_to_plane_information.hpp"
 #include "utto/synth/camera.hpp"
 
 namespace utto::synth::detail {
@@ -42,31 +44,21 @@ ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry
             if (du.norm() > 0.2 * p.z() || dv.norm() > 0.2 * p.z()) continue;
             const Eigen::Vector3d n = du.cross(dv).normalized();
             if (!n.allFinite()) continue;
-            const Eigen::Vector3d pn = p.cross(n);  // camera frame: the lever arm is p itself
-            Vector6d j;
-            j(0) = pn.x();
-            j(1) = pn.y();
-            j(2) = pn.z();
-            j(3) = n.x();
-            j(4) = n.y();
-            j(5) = n.z();
+            const Vector6d j = PointToPlaneJacobian(p, n);  // camera frame: the lever arm is p itself
             // Structured-light noise grows with z^2: far points constrain less (as in tracking).
             const double sc = std::max(1.0, (p.z() / 1.5) * (p.z() / 1.5));
             h += j * j.transpose() / (sc * sc);
         }
     }
-    const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
-    if (!(tt > 0) || !(tr > 0)) return {};
-    Vector6d d;
-    d.head<3>().setConstant(std::sqrt(tt / tr));
-    d.tail<3>().setOnes();
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(d.asDiagonal() * h * d.asDiagonal());
+    const std::optional<LeverArmScaledInformation> scaled = ScaleByLeverArm(h);
+    if (!scaled) return {};
+    const Eigen::SelfAdjointEigenSolver<Matrix6d>& es = scaled->eigen;
     const double rays = static_cast<double>((kW - 2) * (kH - 2));
     ViewScore s;
     s.near = static_cast<double>(near) / static_cast<double>(kW * kH);
     s.all = std::max(0.0, es.eigenvalues()(0)) / rays;
     // Information on a translation along `motion` with the other five directions free:
-    // 1 / (e^T H^-1 e), e = (0, 0, 0, motion); translations are not rescaled by d.
+    // 1 / (e^T H^-1 e), e = (0, 0, 0, motion); the lever-arm scale leaves translations as they are.
     const double mn = motion.norm();
     if (!(mn > 0)) {
         s.motion = s.all;

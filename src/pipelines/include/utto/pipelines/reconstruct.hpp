@@ -3,13 +3,11 @@
 
 #include <array>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 
-#include "utto/recon/dense_tracker.hpp"
-#include "utto/recon/fragment_registration.hpp"
-#include "utto/recon/gravity_frame.hpp"
-#include "utto/recon/mesh_extraction.hpp"
+#include "utto/recon/reconstructor.hpp"
 
 namespace utto::pipelines {
 
@@ -23,19 +21,13 @@ struct ReconstructConfig {
     int64_t first_frame = 0;                          ///< --frames a:b, half-open
     int64_t end_frame = -1;                           ///< -1 = to the end
     bool evaluate_ground_truth = false;               ///< --gt: ATE/RPE against the dataset poses
-    std::string command_line;
-    recon::TrackerConfig tracker;
-    recon::MeshCleanupConfig mesh;
-    bool use_fragments = true;  ///< fragments + pose graph + re-integration when > 1 fragment
-    recon::FragmentConfig fragments;
-    /// Frame of mesh.ply and trajectory.txt: "gravity" (Z up, floor at z = 0, walls along X and Y,
-    /// from the mesh's own geometry; recon/gravity_frame.hpp) or "first-camera" (the tracking frame:
-    /// the first camera at the origin, OpenCV axes).
-    std::string world_frame = "gravity";
-    recon::GravityFrameConfig gravity;
+    std::string command_line;                         ///< recorded in run.json
+    recon::Reconstructor::Options reconstruction;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The parameters for run.json (the reconstruction's options nested).
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 struct ReconstructSummary {

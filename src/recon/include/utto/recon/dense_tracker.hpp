@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "utto/recon/camera.hpp"
@@ -36,6 +37,8 @@ struct TrackerConfig {
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The fields for run records (tsdf and icp nested).
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// What happened to one frame.

@@ -5,6 +5,7 @@
 // Open3D GlobalOptimization) that prunes false loops, then a multi-scale ICP refinement pass.
 
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct FragmentConfig {
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The fields for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 struct PoseGraphSummary {
@@ -42,6 +45,8 @@ struct PoseGraphSummary {
     std::string message;
     /// "3 fragments, 2 odometry edges, 1/1 loop closures kept".
     [[nodiscard]] std::string BriefReport() const;
+    /// The counts for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// Optimises world-from-fragment poses. `clouds` are fragment surfaces (positions + normals) in

@@ -17,6 +17,7 @@
 // camera's right as X.
 
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct GravityFrameConfig {
 
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;
+    /// The fields for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 struct GravityFrame {
@@ -52,6 +55,9 @@ struct GravityFrame {
     double wall_area_m2 = 0;
     double wall_agreement = 0;        ///< |mean of exp(4i theta)|: 1 for walls at right angles
     double first_camera_height_m = 0; ///< above the floor (0 without one)
+    /// What was found and what each axis came from, in words, for run records (without the
+    /// matrix).
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// The gravity frame of `mesh` (faces required; a point cloud gives the cameras' frame) scanned

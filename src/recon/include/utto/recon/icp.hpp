@@ -3,6 +3,7 @@
 // (KinectFusion, METHOD.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with TBB.
 
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,6 @@ struct IcpConfig {
     double max_normal_angle_deg = 60.0;        ///< frame/model normal compatibility
     double huber_delta = 0.01;                 ///< robust weight on point-to-plane residuals (m)
     double min_inlier_fraction = 0.05;         ///< of valid frame pixels, else tracking failed
-    double damping = 0.0;                      ///< Levenberg term, relative to trace(J^T J) / 6
     /// Degeneracy guard: directions of the 6x6 system (rotations scaled to metres at the mean
     /// lever arm) whose eigenvalue is below this fraction of the largest get no update, so they
     /// keep the prediction (a lone wall cannot slide the camera along itself). 0 = off. With the
@@ -26,17 +26,6 @@ struct IcpConfig {
     /// and a wall-and-floor slide at 0.002-0.005 (with the vertex map's normals both read ~0.017:
     /// the quantisation steps in them faked a constraint).
     double degeneracy_ratio = 0.005;
-    /// Motion prior: a quadratic pull towards `initial` (the constant-velocity prediction) of
-    /// this fraction of the mean translational (rotational) curvature of the data, so that
-    /// directions the depth barely constrains follow the prediction and the others the data
-    /// (a soft version of the degeneracy guard). 0 = off.
-    double motion_prior = 0.0;
-    /// Point-to-plane residuals on the model's TSDF-gradient normals (true) instead of its vertex
-    /// map's (false, default). The vertex map's normals tilt at the sensor's disparity steps, which
-    /// stay put in the image while the camera moves along a plane and can hold a frame where the
-    /// last one was; the gradient normals are blunter at edges. Neither won on fresh SynthRooms
-    /// seeds (README, "SynthRooms (session 7)").
-    bool smooth_normal_residuals = false;
     /// Depth-dependent weights (structured-light noise grows with z^2): residuals of a point at
     /// depth z > this are scaled by (z / this)^-2 before the Huber weight. 0 = off.
     double depth_weight_reference = 1.5;
@@ -46,6 +35,8 @@ struct IcpConfig {
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The fields for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// The outcome of one frame-to-model alignment.

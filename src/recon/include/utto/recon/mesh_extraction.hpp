@@ -2,6 +2,8 @@
 // Marching cubes on the TSDF and geometry-preserving clean-up (METHOD.md §1.6), through Open3D's
 // legacy ScalableTSDFVolume::ExtractTriangleMesh and TriangleMesh filters.
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "utto/core/types.hpp"
 #include "utto/recon/tsdf_volume.hpp"
 
@@ -14,12 +16,16 @@ struct MeshCleanupConfig {
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The fields for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// What ExtractMesh produced and removed.
 struct MeshSummary {
     int64_t vertices = 0, triangles = 0;
     int64_t components_dropped = 0, triangles_dropped = 0;
+    /// The counts for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// Extracts the zero level set of `volume` as a triangle mesh (positions, normals, faces; no

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "utto/recon/camera.hpp"
@@ -20,6 +21,8 @@ struct TsdfConfig {
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
+    /// The fields for run records (truncation: the effective one).
+    [[nodiscard]] nlohmann::json ToJson() const;
     [[nodiscard]] double Truncation() const { return truncation > 0 ? truncation : 4.0 * voxel_size; }
 };
 

@@ -19,7 +19,7 @@ namespace utto::synth {
 /// What the view planner's yaw candidates are fixed to.
 enum class ViewYaw {
     kWorld,    ///< compass directions: the yaw-step bound limits the camera's own turn (default)
-    kHeading,  ///< offsets from the walking direction (sessions 2-7)
+    kHeading,  ///< offsets from the walking direction
 };
 
 struct TrajectoryOptions {
@@ -38,7 +38,7 @@ struct TrajectoryOptions {
     /// depth constrains tracking best.
     bool plan_views = true;
     /// View-planning knots per second (times the slow-down of big rooms). 1: a knot a second,
-    /// each candidate scored at the knot and half a knot either side (sessions 2-7). 3 (default):
+    /// each candidate scored at the knot and half a knot either side. 3 (default):
     /// a knot every 5 frames at 15 Hz, scored at the knot, one 15 deg yaw step per knot, the first
     /// view kept while the operator starts; it sees every view a pan passes through.
     int knots_per_second = 3;

@@ -9,3 +9,4 @@ utto_add_test(test_synth_tracking SOURCES test_synth_tracking.cpp LIBS utto_reco
 utto_add_test(test_se3 SOURCES test_se3.cpp LIBS utto_recon)
 utto_add_test(test_fragment_registration SOURCES test_fragment_registration.cpp LIBS utto_recon)
 utto_add_test(test_gravity_frame SOURCES test_gravity_frame.cpp LIBS utto_recon utto_synth)
+utto_add_test(test_reconstructor SOURCES test_reconstructor.cpp LIBS utto_recon)

@@ -21,7 +21,7 @@ namespace {
 
 /// Frames [first, end) of a depth sequence.
 class SequenceFrames final : public recon::DepthFrames {
-public:
+  public:
     SequenceFrames(const recon::io::DepthSequence& seq, int64_t first, int64_t end)
         : seq_(seq), first_(first), end_(end) {}
     [[nodiscard]] int64_t size() const override { return end_ - first_; }
@@ -29,7 +29,7 @@ public:
         return seq_.LoadDepth(static_cast<size_t>(first_ + index));
     }
 
-private:
+  private:
     const recon::io::DepthSequence& seq_;
     int64_t first_, end_;
 };
@@ -50,27 +50,33 @@ std::string TumTrajectory(const recon::io::DepthSequence& seq, int64_t first,
         const Eigen::Vector3d t = poses[k].translation();
         char buf[256];
         std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
-                      seq.Timestamp(static_cast<size_t>(first) + k), t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
-                      q.w());
+                      seq.Timestamp(static_cast<size_t>(first) + k), t.x(), t.y(), t.z(), q.x(),
+                      q.y(), q.z(), q.w());
         text += buf;
     }
     return text;
 }
 
 /// The record without the ground truth and the total time.
-nlohmann::json RunRecord(const ReconstructConfig& config, const recon::io::DepthSequence& seq, int64_t first,
-                         int64_t end, const recon::Reconstructor::Summary& r) {
+nlohmann::json RunRecord(const ReconstructConfig& config, const recon::io::DepthSequence& seq,
+                         int64_t first, int64_t end, const recon::Reconstructor::Summary& r) {
     nlohmann::json doc = io::RunRecordHeader(config.command_line, false);
     doc.update(r.ToJson());
     doc["world_frame"]["world_from_tracking"] = io::MatrixToJson(r.world_from_tracking.matrix());
     nlohmann::json files = nlohmann::json::array();
     for (const auto& f : seq.index_files()) files.push_back(io::DescribeInput(f));
     const auto& k = seq.intrinsics();
-    doc["input"] = {{"path", config.input}, {"format", recon::io::DepthFormatName(seq.format())}, {"files", files}};
+    doc["input"] = {{"path", config.input},
+                    {"format", recon::io::DepthFormatName(seq.format())},
+                    {"files", files}};
     doc["streams_read"] = {"depth", "depth intrinsics"};
     doc["streams_not_read"] = {"colour"};
-    doc["intrinsics"] = {{"fx", k.fx},         {"fy", k.fy},         {"cx", k.cx},
-                         {"cy", k.cy},         {"width", k.width},   {"height", k.height},
+    doc["intrinsics"] = {{"fx", k.fx},
+                         {"fy", k.fy},
+                         {"cx", k.cx},
+                         {"cy", k.cy},
+                         {"width", k.width},
+                         {"height", k.height},
                          {"source", seq.intrinsics_source()}};
     doc["depth_scale"] = seq.depth_scale();
     doc["parameters"] = config.ToJson();
@@ -87,13 +93,15 @@ nlohmann::json RunRecord(const ReconstructConfig& config, const recon::io::Depth
 
 /// Evaluation only, after the reconstruction is complete: ATE/RPE against the ground-truth poses
 /// into doc["ground_truth"], and OUT/mesh_gt_frame.ply (the mesh in the ground truth's frame).
-recon::TrajectoryErrors EvaluateGroundTruth(const ReconstructConfig& config, const recon::io::DepthSequence& seq,
-                                            int64_t first, const recon::Reconstructor& reconstructor,
+recon::TrajectoryErrors EvaluateGroundTruth(const ReconstructConfig& config,
+                                            const recon::io::DepthSequence& seq, int64_t first,
+                                            const recon::Reconstructor& reconstructor,
                                             io::StagedOutputDir& out, nlohmann::json& doc) {
     const auto gt = recon::io::ReadGroundTruth(seq);
     for (const auto& f : recon::io::GroundTruthFiles(seq))
         if (f != config.input) doc["input"]["files"].push_back(io::DescribeInput(f));
-    doc["streams_read"].push_back("ground-truth poses (evaluation only, read after reconstruction)");
+    doc["streams_read"].push_back(
+        "ground-truth poses (evaluation only, read after reconstruction)");
     const auto& poses = reconstructor.poses();
     std::vector<Eigen::Isometry3d> ref(poses.size(), Eigen::Isometry3d::Identity());
     std::vector<bool> valid(poses.size(), false);
@@ -106,21 +114,23 @@ recon::TrajectoryErrors EvaluateGroundTruth(const ReconstructConfig& config, con
     const recon::TrajectoryErrors e = recon::EvaluateTrajectory(poses, ref, valid);
     // A short or straight walk leaves the positions' alignment free to turn about the walk's
     // line: the mesh then follows the whole poses (centres and orientations).
-    const std::string by_poses = "SE(3) of the whole poses (camera centres and axes at 1 m): the positions span under " +
-                                 std::to_string(static_cast<int>(std::lround(100 * recon::kMinAlignmentSpread))) +
-                                 " cm across their second axis";
-    doc["ground_truth"] = {{"frames_with_pose", e.pairs},
-                           {"ate_rmse_m", e.ate_rmse},
-                           {"ate_mean_m", e.ate_mean},
-                           {"ate_max_m", e.ate_max},
-                           {"rpe_trans_rmse_m", e.rpe_trans_rmse},
-                           {"rpe_rot_rmse_deg", e.rpe_rot_rmse_deg},
-                           {"alignment", "SE(3), Umeyama without scale"},
-                           {"alignment_matrix", io::MatrixToJson(e.alignment.matrix())},
-                           {"position_spread_m", e.position_spread},
-                           {"mesh_alignment", e.mesh_alignment_by_poses ? by_poses : "alignment_matrix"},
-                           {"mesh_alignment_matrix", io::MatrixToJson(e.mesh_alignment.matrix())},
-                           {"mesh_gt_frame", "mesh.ply mapped by mesh_alignment_matrix (evaluation only)"}};
+    const std::string by_poses =
+        "SE(3) of the whole poses (camera centres and axes at 1 m): the positions span under " +
+        std::to_string(static_cast<int>(std::lround(100 * recon::kMinAlignmentSpread))) +
+        " cm across their second axis";
+    doc["ground_truth"] = {
+        {"frames_with_pose", e.pairs},
+        {"ate_rmse_m", e.ate_rmse},
+        {"ate_mean_m", e.ate_mean},
+        {"ate_max_m", e.ate_max},
+        {"rpe_trans_rmse_m", e.rpe_trans_rmse},
+        {"rpe_rot_rmse_deg", e.rpe_rot_rmse_deg},
+        {"alignment", "SE(3), Umeyama without scale"},
+        {"alignment_matrix", io::MatrixToJson(e.alignment.matrix())},
+        {"position_spread_m", e.position_spread},
+        {"mesh_alignment", e.mesh_alignment_by_poses ? by_poses : "alignment_matrix"},
+        {"mesh_alignment_matrix", io::MatrixToJson(e.mesh_alignment.matrix())},
+        {"mesh_gt_frame", "mesh.ply mapped by mesh_alignment_matrix (evaluation only)"}};
     Scene aligned = reconstructor.mesh();
     recon::TransformRigid(aligned, e.mesh_alignment);
     io::WritePly(out.Path("mesh_gt_frame.ply"), aligned);
@@ -133,10 +143,12 @@ void ReconstructConfig::Validate() const {
     if (input.empty()) throw ConfigError("reconstruct.input: must be given");
     if (out.empty()) throw ConfigError("reconstruct.out: must be given");
     recon::io::ParseDepthFormat(format);
-    if (depth_scale && !(*depth_scale > 0)) throw ConfigError("reconstruct.depth_scale: must be > 0");
+    if (depth_scale && !(*depth_scale > 0))
+        throw ConfigError("reconstruct.depth_scale: must be > 0");
     if (!(max_depth > 0)) throw ConfigError("reconstruct.max_depth: must be > 0");
     if (first_frame < 0) throw ConfigError("reconstruct.frames: start must be >= 0");
-    if (end_frame >= 0 && end_frame <= first_frame) throw ConfigError("reconstruct.frames: need a < b");
+    if (end_frame >= 0 && end_frame <= first_frame)
+        throw ConfigError("reconstruct.frames: need a < b");
     reconstruction.Validate();
 }
 
@@ -148,25 +160,30 @@ nlohmann::json ReconstructConfig::ToJson() const {
 
 std::string ReconstructSummary::BriefReport() const {
     std::ostringstream s;
-    s << frames << " frames (" << frames_dropped << " dropped), " << vertices << " vertices, " << triangles
-      << " triangles, " << fps_track_integrate << " fps tracking+integration, " << seconds_total << " s";
+    s << frames << " frames (" << frames_dropped << " dropped), " << vertices << " vertices, "
+      << triangles << " triangles, " << fps_track_integrate << " fps tracking+integration, "
+      << seconds_total << " s";
     if (has_ate) s << ", ATE RMSE " << ate_rmse * 100.0 << " cm";
     return s.str();
 }
 
-ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::function<void(int64_t, int64_t)>& progress) {
+ReconstructSummary RunReconstruct(const ReconstructConfig& config,
+                                  const std::function<void(int64_t, int64_t)>& progress) {
     config.Validate();
     const Stopwatch clock;
     const recon::io::DepthSequence seq = OpenSequence(config);
     const auto total = static_cast<int64_t>(seq.NumFrames());
     const int64_t first = std::min(config.first_frame, total);
     const int64_t end = config.end_frame < 0 ? total : std::min(config.end_frame, total);
-    if (end <= first) throw ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) + " frames");
+    if (end <= first)
+        throw ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) +
+                          " frames");
     io::StagedOutputDir out(config.out);
 
     // Tracking and fusion see depth and intrinsics only.
     recon::Reconstructor reconstructor(config.reconstruction, seq.intrinsics());
-    const recon::Reconstructor::Summary& r = reconstructor.Run(SequenceFrames(seq, first, end), progress);
+    const recon::Reconstructor::Summary& r =
+        reconstructor.Run(SequenceFrames(seq, first, end), progress);
     nlohmann::json doc = RunRecord(config, seq, first, end, r);
     ReconstructSummary summary;
     summary.frames = r.frames;
@@ -177,11 +194,13 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config, const std::fu
     summary.loop_closures = r.pose_graph.loop_edges_kept;
     summary.fps_track_integrate = r.FpsTrackIntegrate();
     if (config.evaluate_ground_truth) {
-        const recon::TrajectoryErrors e = EvaluateGroundTruth(config, seq, first, reconstructor, out, doc);
+        const recon::TrajectoryErrors e =
+            EvaluateGroundTruth(config, seq, first, reconstructor, out, doc);
         summary.has_ate = e.pairs >= 3;
         summary.ate_rmse = e.ate_rmse;
     }
-    io::WriteTextAtomic(out.Path("trajectory.txt"), TumTrajectory(seq, first, reconstructor.poses()));
+    io::WriteTextAtomic(out.Path("trajectory.txt"),
+                        TumTrajectory(seq, first, reconstructor.poses()));
     io::WritePly(out.Path("mesh.ply"), reconstructor.mesh());
     summary.seconds_total = clock.Seconds();
     doc["seconds"]["total"] = summary.seconds_total;

@@ -11,7 +11,9 @@
 
 namespace utto::recon {
 
-std::string WorldFrameName(WorldFrame frame) { return frame == WorldFrame::kGravity ? "gravity" : "first-camera"; }
+std::string WorldFrameName(WorldFrame frame) {
+    return frame == WorldFrame::kGravity ? "gravity" : "first-camera";
+}
 
 WorldFrame ParseWorldFrame(const std::string& name) {
     if (name == "gravity") return WorldFrame::kGravity;
@@ -27,9 +29,12 @@ void Reconstructor::Options::Validate() const {
 }
 
 nlohmann::json Reconstructor::Options::ToJson() const {
-    return {{"tracker", tracker.ToJson()},     {"use_fragments", use_fragments},
-            {"fragments", fragments.ToJson()}, {"mesh", mesh.ToJson()},
-            {"world_frame", WorldFrameName(world_frame)}, {"gravity", gravity.ToJson()}};
+    return {{"tracker", tracker.ToJson()},
+            {"use_fragments", use_fragments},
+            {"fragments", fragments.ToJson()},
+            {"mesh", mesh.ToJson()},
+            {"world_frame", WorldFrameName(world_frame)},
+            {"gravity", gravity.ToJson()}};
 }
 
 double Reconstructor::Summary::FpsTrackIntegrate() const {
@@ -39,16 +44,17 @@ double Reconstructor::Summary::FpsTrackIntegrate() const {
 
 std::string Reconstructor::Summary::BriefReport() const {
     std::ostringstream s;
-    s << frames << " frames (" << dropped.size() << " dropped), " << Fragments() << " fragments, " << mesh.vertices
-      << " vertices, " << FpsTrackIntegrate() << " fps tracking+integration";
+    s << frames << " frames (" << dropped.size() << " dropped), " << Fragments() << " fragments, "
+      << mesh.vertices << " vertices, " << FpsTrackIntegrate() << " fps tracking+integration";
     return s.str();
 }
 
 nlohmann::json Reconstructor::Summary::ToJson() const {
     nlohmann::json rows = nlohmann::json::array();
     for (const FrameResult& r : frames_tracked)
-        rows.push_back({r.tracked ? 1 : 0, r.icp.inliers, r.icp.valid_pixels, std::round(r.icp.rmse * 1e5) / 100.0,
-                        r.icp.degenerate_directions, std::round(r.icp.min_eigen_ratio * 1e4) / 1e4, r.icp.message});
+        rows.push_back({r.tracked ? 1 : 0, r.icp.inliers, r.icp.valid_pixels,
+                        std::round(r.icp.rmse * 1e5) / 100.0, r.icp.degenerate_directions,
+                        std::round(r.icp.min_eigen_ratio * 1e4) / 1e4, r.icp.message});
     nlohmann::json graph = pose_graph.ToJson();
     graph["used"] = fragments_used;
     graph["skipped_track_lost"] = fragments_skipped_track_lost;
@@ -59,13 +65,16 @@ nlohmann::json Reconstructor::Summary::ToJson() const {
     mesh_json["colour"] = false;
     return {{"tracking",
              {{"columns",
-               {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held", "min_eigen_ratio", "message"}},
+               {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held",
+                "min_eigen_ratio", "message"}},
               {"frames", rows}}},
             {"pose_graph", graph},
             {"mesh", mesh_json},
-            {"method", fragments_used ? "frame-to-model ICP; fragments, FPFH+RANSAC+ICP registration, line-process "
-                                        "pose graph, multi-scale ICP refinement, re-integration"
-                                      : "frame-to-model point-to-plane ICP against the ray-cast TSDF (one fragment)"},
+            {"method",
+             fragments_used
+                 ? "frame-to-model ICP; fragments, FPFH+RANSAC+ICP registration, line-process "
+                   "pose graph, multi-scale ICP refinement, re-integration"
+                 : "frame-to-model point-to-plane ICP against the ray-cast TSDF (one fragment)"},
             {"world_frame", world},
             {"fps_track_integrate", FpsTrackIntegrate()},
             {"seconds",
@@ -89,7 +98,8 @@ Reconstructor::Reconstructor(const Options& options, const Intrinsics& intrinsic
 
 Reconstructor::~Reconstructor() = default;
 
-const Reconstructor::Summary& Reconstructor::Run(const DepthFrames& frames, const Progress& progress) {
+const Reconstructor::Summary& Reconstructor::Run(const DepthFrames& frames,
+                                                 const Progress& progress) {
     TrackFrames(frames, progress);
     RegisterFragments();
     Reintegrate(frames);
@@ -119,7 +129,8 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
     }
 }
 
-void Reconstructor::AddToFragment(int64_t index, const DepthImage& depth, const FrameResult& frame) {
+void Reconstructor::AddToFragment(int64_t index, const DepthImage& depth,
+                                  const FrameResult& frame) {
     Stopwatch clock;
     if (index % options_.fragments.frames_per_fragment == 0) {
         CloseFragment();
@@ -129,7 +140,8 @@ void Reconstructor::AddToFragment(int64_t index, const DepthImage& depth, const 
         fragment_ = std::make_unique<TsdfVolume>(config);
         fragment_origins_.push_back(frame.pose);
     }
-    if (frame.integrated) fragment_->Integrate(depth, intrinsics_, fragment_origins_.back().inverse() * frame.pose);
+    if (frame.integrated)
+        fragment_->Integrate(depth, intrinsics_, fragment_origins_.back().inverse() * frame.pose);
     summary_.seconds.fragments += clock.Seconds();
 }
 
@@ -145,7 +157,8 @@ void Reconstructor::CloseFragment() {
 void Reconstructor::RegisterFragments() {
     // A track lost for over a fifth of the frames cannot be repaired by registering fragments
     // (and Open3D 0.16's FPFH crashes on such fragments): keep the tracked trajectory.
-    const bool track_lost = static_cast<double>(summary_.dropped.size()) > 0.2 * static_cast<double>(summary_.frames);
+    const bool track_lost =
+        static_cast<double>(summary_.dropped.size()) > 0.2 * static_cast<double>(summary_.frames);
     summary_.fragments_skipped_track_lost = track_lost && options_.use_fragments;
     if (use_fragments_ && track_lost) {
         fragment_.reset();
@@ -156,8 +169,8 @@ void Reconstructor::RegisterFragments() {
     Stopwatch clock;
     CloseFragment();
     summary_.seconds.fragments += clock.Lap();
-    const auto optimised =
-        OptimiseFragmentPoses(fragment_clouds_, fragment_origins_, options_.fragments, summary_.pose_graph);
+    const auto optimised = OptimiseFragmentPoses(fragment_clouds_, fragment_origins_,
+                                                 options_.fragments, summary_.pose_graph);
     const auto fpf = static_cast<size_t>(options_.fragments.frames_per_fragment);
     for (size_t k = 0; k < poses_.size(); ++k) {
         const size_t f = k / fpf;
@@ -178,7 +191,8 @@ void Reconstructor::Reintegrate(const DepthFrames& frames) {
 
 void Reconstructor::ExtractMesh() {
     Stopwatch clock;
-    mesh_ = recon::ExtractMesh(final_volume_ ? *final_volume_ : tracker_.volume(), options_.mesh, summary_.mesh);
+    mesh_ = recon::ExtractMesh(final_volume_ ? *final_volume_ : tracker_.volume(), options_.mesh,
+                               summary_.mesh);
     summary_.seconds.mesh = clock.Seconds();
 }
 

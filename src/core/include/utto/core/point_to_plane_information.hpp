@@ -26,13 +26,14 @@ Eigen::Matrix<Scalar, 6, 1> PointToPlaneJacobian(const Eigen::Matrix<Scalar, 3, 
 /// The information matrix H = sum w J^T J rescaled so that rotations are lengths at the mean
 /// lever arm: D H D with D = diag(s, s, s, 1, 1, 1), s = sqrt(trace(H_tt) / trace(H_rr)).
 struct LeverArmScaledInformation {
-    Eigen::Matrix<double, 6, 1> scale;                                ///< D's diagonal
+    Eigen::Matrix<double, 6, 1> scale;                                 ///< D's diagonal
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen;  ///< of D H D, ascending
 };
 
 /// The decomposition of `h` in lever-arm coordinates; empty when either 3x3 trace is not
 /// positive (no rotational or no translational information).
-inline std::optional<LeverArmScaledInformation> ScaleByLeverArm(const Eigen::Matrix<double, 6, 6>& h) {
+inline std::optional<LeverArmScaledInformation> ScaleByLeverArm(
+    const Eigen::Matrix<double, 6, 6>& h) {
     const double tt = h.bottomRightCorner<3, 3>().trace(), tr = h.topLeftCorner<3, 3>().trace();
     if (!(tt > 0) || !(tr > 0)) return std::nullopt;
     LeverArmScaledInformation s;

@@ -24,7 +24,7 @@ namespace utto::recon {
 
 /// Random access to the depth frames of a sequence (metres, the size of its intrinsics).
 class DepthFrames {
-public:
+  public:
     virtual ~DepthFrames() = default;
     [[nodiscard]] virtual int64_t size() const = 0;
     /// Frame `index` in [0, size()); called once per frame while tracking, again to re-integrate.
@@ -42,7 +42,7 @@ std::string WorldFrameName(WorldFrame frame);
 WorldFrame ParseWorldFrame(const std::string& name);
 
 class Reconstructor {
-public:
+  public:
     struct Options {
         TrackerConfig tracker;
         bool use_fragments = true;  ///< fragments + pose graph + re-integration when > 1 fragment
@@ -64,10 +64,10 @@ public:
 
     struct Summary {
         int64_t frames = 0;
-        std::vector<int64_t> dropped;     ///< frames (0-based, in input order) lost and not fused
-        std::vector<FrameResult> frames_tracked;  ///< each frame's tracking, before registration
-        int tracking_level = 0;           ///< pyramid level the tracker runs on
-        bool fragments_used = false;      ///< the trajectory comes from the pose graph
+        std::vector<int64_t> dropped;  ///< frames (0-based, in input order) lost and not fused
+        std::vector<FrameResult> frames_tracked;    ///< each frame's tracking, before registration
+        int tracking_level = 0;                     ///< pyramid level the tracker runs on
+        bool fragments_used = false;                ///< the trajectory comes from the pose graph
         bool fragments_skipped_track_lost = false;  ///< fragments asked for, the track too broken
         PoseGraphSummary pose_graph;
         MeshSummary mesh;
@@ -114,7 +114,7 @@ public:
     [[nodiscard]] const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
     [[nodiscard]] const Scene& mesh() const { return mesh_; }
 
-private:
+  private:
     void AddToFragment(int64_t index, const DepthImage& depth, const FrameResult& frame);
     void CloseFragment();
 

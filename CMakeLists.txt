@@ -33,6 +33,7 @@ add_subdirectory(src/models)
 add_subdirectory(src/synth)
 add_subdirectory(src/eval)
 add_subdirectory(src/recon)
+add_subdirectory(src/ground)
 add_subdirectory(src/pipelines)
 add_subdirectory(apps/utto)
 

@@ -13,6 +13,8 @@ add_executable(utto
   cmd_phi.cpp
   cmd_segment.cpp
   cmd_train_backbone.cpp
+  cmd_ground.cpp
+  cmd_eval_ground.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)

@@ -50,6 +50,9 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--image-encoder", opt->models.image_encoder, "Image encoder (phi) of the segment method")
         ->capture_default_str();
+    cmd->add_option("--ground", opt->run.ground,
+                    "Goal queries (e.g. chair,sofa,table,door): ground every prediction and score the goals")
+        ->delimiter(',');
     cmd->add_flag("--resume", opt->run.resume,
                   "Continue a run: skip scenes whose DONE marker exists");
     cmd->callback([opt, &global]() {

@@ -7,6 +7,8 @@
 #include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/io/atomic_file.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/pipelines/eval_ground.hpp"
 #include "utto/pipelines/table.hpp"
 
 namespace utto::app {
@@ -15,6 +17,7 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
     struct Options {
         std::vector<std::string> runs;
         std::string markdown, csv, json;
+        bool ground = false;
         pipelines::TableOptions table;
     };
     auto opt = std::make_shared<Options>();
@@ -27,7 +30,22 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--markdown", opt->markdown, "Write the Markdown table to this file");
     cmd->add_option("--csv", opt->csv, "Write the CSV table to this file");
     cmd->add_option("--json", opt->json, "Write the run record (inputs, convention, cells with their scenes) to this file");
+    cmd->add_flag("--ground", opt->ground,
+                  "Table 3 instead: goal hit rates of `utto run --ground` folders or eval-ground metrics files");
     cmd->callback([opt, &global]() {
+        if (opt->ground) {
+            const auto rows = pipelines::CollectGroundRows(opt->runs);
+            const std::string md = pipelines::GroundTableMarkdown(rows);
+            if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
+            if (!opt->json.empty()) {
+                nlohmann::json doc = io::RunRecordHeader(CommandLine(), false);
+                doc["inputs"] = opt->runs;
+                for (const auto& [name, scores] : rows) doc["rows"].push_back({{"method", name}, {"ground", scores.ToJson()}});
+                io::WriteJson(opt->json, doc);
+            }
+            if (!global.quiet) std::cout << md;
+            return;
+        }
         const pipelines::Table t = pipelines::BuildTable(opt->runs, opt->table);
         const std::string md = pipelines::TableMarkdown(t);
         if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);

@@ -24,5 +24,7 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 void RegisterPhi(CLI::App& app, const GlobalOptions& global);
 void RegisterSegment(CLI::App& app, const GlobalOptions& global);
 void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
+void RegisterGround(CLI::App& app, const GlobalOptions& global);
+void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

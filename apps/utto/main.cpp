@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
     utto::app::RegisterPhi(app, global);
     utto::app::RegisterSegment(app, global);
     utto::app::RegisterTrainBackbone(app, global);
+    utto::app::RegisterGround(app, global);
+    utto::app::RegisterEvalGround(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

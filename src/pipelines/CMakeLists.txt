@@ -24,8 +24,10 @@ add_library(utto_pipelines STATIC
   src/train_backbone.cpp
   src/threading.cpp
   src/tta_plan.cpp
+  src/ground.cpp
+  src/eval_ground.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io
-                      utto_recon utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
+                      utto_recon utto_ground utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
 utto_configure_target(utto_pipelines)

@@ -103,11 +103,11 @@ TEST(GroundPipeline, ReferenceMapsOfValidationSeeds) {
         // triangles at half a cell, so points between samples may come 2.5 cm closer).
         const Scene mesh = io::ReadPly(gt);
         const double r0 = cfg.options.robot_radius;
-        const double floor =
+        const double floor_z =
             io::ReadJson(cfg.out_dir + "/goals.json")["map"]["floor_z"].get<double>();
-        EXPECT_NEAR(floor, 0.0, 0.01);
-        const double lo = floor + cfg.options.floor_clearance,
-                     hi = floor + cfg.options.robot_height;
+        EXPECT_NEAR(floor_z, 0.0, 0.01);
+        const double lo = floor_z + cfg.options.floor_clearance,
+                     hi = floor_z + cfg.options.robot_height;
         for (const GoalRow& g : Goals(cfg.out_dir + "/goals.json")) {
             EXPECT_NEAR(g.z, 0.0, 0.02);
             for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {

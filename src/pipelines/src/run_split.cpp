@@ -10,6 +10,8 @@
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/eval_ground.hpp"
+#include "utto/pipelines/ground.hpp"
 #include "utto/pipelines/split_results.hpp"
 
 namespace utto::pipelines {
@@ -37,6 +39,7 @@ std::string CommandLine(const RunOptions& o) {
     if (!o.data.mapping.empty()) cmd += " --mapping " + o.data.mapping;
     cmd += " --convention " + o.eval.convention + " --max-dist " +
            std::to_string(o.eval.transfer.max_distance);
+    if (!o.ground.empty()) cmd += " --ground " + Join(o.ground);
     return o.resume ? cmd + " --resume" : cmd;
 }
 
@@ -79,6 +82,29 @@ struct GroundTruth {
     std::optional<eval::io::LabelledVertices> labels;
 };
 
+/// `--ground`: grounds the committed prediction into <dir>/ground/ and scores its goals against
+/// the reference (same frame: methods run on the reference's geometry).
+void GroundJob(const RunOptions& o, const Method& method, const LabelSetArg& s,
+               const std::string& prediction, const std::string& reference, const fs::path& dir) {
+    GroundConfig g;
+    g.map = prediction;
+    g.classes = s.arg;
+    g.queries = o.ground;
+    g.out_dir = (dir / "ground").string();
+    g.threads = o.threads;
+    g.command_line = CommandLine(o);
+    RunGround(g);
+    EvalGroundConfig e;
+    e.goals = {g.out_dir + "/goals.json"};
+    e.gt = {reference};
+    e.label_set = s.arg;
+    e.align = "none";
+    e.method = method.name;
+    e.out = g.out_dir + "/metrics.json";
+    e.command_line = CommandLine(o);
+    RunEvalGround(e);
+}
+
 /// One (method, label set, scene) job: the method writes into a staged folder, its prediction is
 /// scored, metrics.json is written and the folder committed; DONE is written last.
 eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetArg& s,
@@ -115,6 +141,7 @@ eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetAr
     doc.update(MetricsJson(r));
     utto::io::WriteJson(metrics_path, doc);
     staged.Commit();
+    if (!o.ground.empty()) GroundJob(o, method, s, pred_input["path"].get<std::string>(), truth->path, dir);
     const std::string metrics = (dir / "metrics.json").string();
     utto::io::WriteJson((dir / kDoneMarker).string(),
                         {{"scene", scene.id},
@@ -209,7 +236,8 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                             {"split", o.data.split},
                             {"methods", o.methods},
                             {"convention", o.eval.convention},
-                            {"max_dist", o.eval.transfer.max_distance}};
+                            {"max_dist", o.eval.transfer.max_distance},
+                            {"ground", o.ground}};
     utto::io::WriteJson(record_path, record);
 
     size_t position = 0;
@@ -253,8 +281,18 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
         for (const auto& s : sets) {
             const auto it = aggregates.find({o.data.dataset, m->name, s.dir});
             if (it == aggregates.end()) continue;
-            utto::io::WriteJson((out / m->name / s.dir / "split.json").string(),
-                                SplitDocument(it->second, o, scenes.size()));
+            nlohmann::json doc = SplitDocument(it->second, o, scenes.size());
+            if (!o.ground.empty()) {
+                GroundScores sum;
+                for (const std::string& scene : it->second.scenes) {
+                    const fs::path g = out / m->name / s.dir / scene / "ground" / "metrics.json";
+                    if (fs::is_regular_file(g))
+                        sum.Add(GroundScores::FromJson(utto::io::ReadJson(g.string())["ground"], g.string()));
+                }
+                doc["ground"] = sum.ToJson();
+                doc["ground_queries"] = o.ground;
+            }
+            utto::io::WriteJson((out / m->name / s.dir / "split.json").string(), doc);
         }
     }
     record["status"] = "finished";

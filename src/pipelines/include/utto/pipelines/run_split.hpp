@@ -26,6 +26,9 @@ struct RunOptions {
     int shard_count = 1;
     bool resume = false;  ///< skip finished scenes instead of refusing to run
     int threads = 0;      ///< passed to the methods (SceneInput::threads)
+    /// Goal queries: each finished prediction is grounded (`utto ground`, into <scene>/ground/)
+    /// and scored against the scene's reference (`utto eval-ground`); split.json sums the counts.
+    std::vector<std::string> ground;
 
     /// Throws ConfigError naming the field.
     void Validate() const;

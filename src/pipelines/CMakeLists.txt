@@ -24,6 +24,7 @@ add_library(utto_pipelines STATIC
   src/train_backbone.cpp
   src/threading.cpp
   src/tta_plan.cpp
+  src/plan_file.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io

@@ -13,6 +13,7 @@
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/plan_file.hpp"
 #include "utto/pipelines/refine_outputs.hpp"
 #include "utto/pipelines/threading.hpp"
 
@@ -38,30 +39,6 @@ void CheckFinite(const std::string& path, const float* data, int64_t rows, int64
         }
     });
     if (bad_row.load() >= 0) throw FileError(path, "row " + std::to_string(bad_row.load()), "contains NaN or Inf (expected finite values)");
-}
-
-struct PlanInfo {
-    int views = 0;
-    int64_t vertices = 0;
-    std::string scene_crc;
-};
-
-PlanInfo ReadPlanInfo(const std::string& path) {
-    const nlohmann::json doc = io::ReadJson(path);
-    PlanInfo p;
-    if (!doc.contains("augmentations") || !doc["augmentations"].is_array() || doc["augmentations"].empty()) {
-        throw FileError(path, "augmentations", "expected a non-empty array (write it with `utto tta-plan`)");
-    }
-    p.views = static_cast<int>(doc["augmentations"].size());
-    for (size_t m = 0; m < doc["augmentations"].size(); ++m) {
-        const auto& a = doc["augmentations"][m];
-        if (!a.contains("matrix") || !a["matrix"].is_array() || a["matrix"].size() != 4) {
-            throw FileError(path, "augmentations[" + std::to_string(m) + "].matrix", "expected a 4x4 array");
-        }
-    }
-    if (doc.contains("vertices") && doc["vertices"].is_number_integer()) p.vertices = doc["vertices"].get<int64_t>();
-    if (doc.contains("scene") && doc["scene"].contains("crc32")) p.scene_crc = doc["scene"]["crc32"].get<std::string>();
-    return p;
 }
 
 }  // namespace

@@ -8,3 +8,6 @@ add_subdirectory(eval)
 add_subdirectory(apps)
 add_subdirectory(recon)
 add_subdirectory(phi)
+
+option(UTTO_FUZZ "Build the libFuzzer targets of the file readers (clang only; scripts/fuzz.sh)" OFF)
+add_subdirectory(fuzz)

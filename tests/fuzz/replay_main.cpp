@@ -1,5 +1,5 @@
 // Replays kept fuzz inputs through a target's LLVMFuzzerTestOneInput without libFuzzer: every
-// regular file under the folders given on the command line, in name order. A finding aborts or
+// file given on the command line and every regular file under the folders given, in name order. A finding aborts or
 // throws out of main, so CTest reports the failing input by the last line printed.
 #include <algorithm>
 #include <cstdint>
@@ -15,6 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 int main(int argc, char** argv) {
     std::vector<std::filesystem::path> files;
     for (int i = 1; i < argc; ++i) {
+        if (std::filesystem::is_regular_file(argv[i])) files.emplace_back(argv[i]);
         if (!std::filesystem::is_directory(argv[i])) continue;
         for (const auto& e : std::filesystem::recursive_directory_iterator(argv[i])) {
             if (e.is_regular_file()) files.push_back(e.path());

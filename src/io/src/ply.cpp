@@ -94,6 +94,16 @@ public:
         return 0.0;
     }
 
+    /// Reads a list length: an integer that the rest of the body can hold.
+    int64_t ReadCount(Type t, const char* element, int64_t row) {
+        const double count = Read(t, element, row);
+        if (!(count >= 0) || count != std::floor(count) || count > static_cast<double>(data_.size() - pos_)) {
+            throw FileError(path_, Where(element, row),
+                            "list length " + std::to_string(count) + " is not a count that fits in the file");
+        }
+        return static_cast<int64_t>(count);
+    }
+
     [[nodiscard]] bool AtEnd() {
         if (enc_ == Encoding::kAscii) SkipSpace();
         return pos_ >= data_.size();
@@ -218,6 +228,24 @@ Header ParseHeader(const std::string& path, const std::string& data) {
     }
     if (!have_format) throw FileError(path, "header", "no 'format' line");
     h.body_offset = pos;
+    // Each row takes at least one byte per property (ASCII) or its scalars' and list lengths'
+    // sizes (binary): a count the body cannot hold is rejected before anything is allocated.
+    const auto body_bytes = static_cast<double>(data.size() - pos);
+    int vertex_elements = 0, face_elements = 0;
+    for (const Element& e : h.elements) {
+        vertex_elements += e.name == "vertex";
+        face_elements += e.name == "face";
+        size_t row_bytes = 0;
+        for (const Property& p : e.properties) {
+            row_bytes += h.encoding == Encoding::kAscii ? 1 : SizeOf(p.is_list ? p.count_type : p.type);
+        }
+        if (e.count > 0 && (row_bytes == 0 || static_cast<double>(e.count) * static_cast<double>(row_bytes) > body_bytes)) {
+            throw FileError(path, "element " + e.name,
+                            "declares " + std::to_string(e.count) + " rows but the body holds " +
+                                std::to_string(data.size() - pos) + " bytes");
+        }
+    }
+    if (vertex_elements > 1 || face_elements > 1) throw FileError(path, "header", "more than one vertex or face element");
     return h;
 }
 
@@ -258,7 +286,7 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
         for (size_t i = 0; i < e.properties.size(); ++i) {
             const auto& p = e.properties[i];
             if (p.is_list) {
-                const auto count = static_cast<int64_t>(body.Read(p.count_type, "vertex", v));
+                const int64_t count = body.ReadCount(p.count_type, "vertex", v);
                 for (int64_t k = 0; k < count; ++k) body.Read(p.type, "vertex", v);
                 continue;
             }
@@ -281,7 +309,8 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
                 const double value = row[static_cast<size_t>(icolor[c])];
                 const bool is_float = e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat32 ||
                                       e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat64;
-                s->colors(v, c) = static_cast<uint8_t>(std::clamp(is_float ? value * 255.0 : value, 0.0, 255.0));
+                const double scaled = is_float ? value * 255.0 : value;
+                s->colors(v, c) = std::isnan(scaled) ? 0 : static_cast<uint8_t>(std::clamp(scaled, 0.0, 255.0));
             }
         }
         for (size_t k = 0; k < scalar_props.size(); ++k) {
@@ -311,9 +340,7 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, Scen
                 values[i] = body.Read(p.type, "face", f);
                 continue;
             }
-            const double count_d = body.Read(p.count_type, "face", f);
-            if (count_d < 0) throw FileError(path, "face " + std::to_string(f), "negative list length");
-            const auto count = static_cast<int64_t>(count_d);
+            const int64_t count = body.ReadCount(p.count_type, "face", f);
             if (static_cast<int>(i) != list_idx) {
                 for (int64_t k = 0; k < count; ++k) body.Read(p.type, "face", f);
                 continue;
@@ -321,7 +348,7 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, Scen
             poly.resize(static_cast<size_t>(count));
             for (int64_t k = 0; k < count; ++k) {
                 const double idx = body.Read(p.type, "face", f);
-                if (idx < 0 || idx >= static_cast<double>(nv)) {
+                if (!(idx >= 0 && idx < static_cast<double>(nv))) {
                     throw FileError(path, "face " + std::to_string(f), "vertex index " + std::to_string(static_cast<int64_t>(idx)) +
                                                      " outside [0, " + std::to_string(nv) + ")");
                 }
@@ -365,7 +392,7 @@ Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
             for (int64_t r = 0; r < e.count; ++r) {
                 for (const auto& p : e.properties) {
                     if (p.is_list) {
-                        const auto count = static_cast<int64_t>(body.Read(p.count_type, e.name.c_str(), r));
+                        const int64_t count = body.ReadCount(p.count_type, e.name.c_str(), r);
                         for (int64_t k = 0; k < count; ++k) body.Read(p.type, e.name.c_str(), r);
                     } else {
                         body.Read(p.type, e.name.c_str(), r);

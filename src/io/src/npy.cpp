@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -110,16 +111,35 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
     if (fortran != "False") throw FileError(path, "fortran_order", "expected True or False, got '" + fortran + "'");
 
     const std::string shape = DictValue(path, dict, "shape");
+    if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')') {
+        throw FileError(path, "shape", "expected a tuple, got '" + shape + "'");
+    }
     std::string inner = shape.substr(1, shape.size() - 2);
     std::stringstream ss(inner);
     std::string item;
     while (std::getline(ss, item, ',')) {
         item.erase(std::remove(item.begin(), item.end(), ' '), item.end());
         if (item.empty()) continue;
-        if (!std::all_of(item.begin(), item.end(), ::isdigit)) throw FileError(path, "shape", "malformed shape " + shape);
-        h.shape.push_back(std::stoll(item));
+        int64_t dim = 0;
+        const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), dim);
+        if (ec != std::errc() || end != item.data() + item.size() || dim < 0) {
+            throw FileError(path, "shape", "malformed shape " + shape);
+        }
+        h.shape.push_back(dim);
     }
-    const size_t need = h.data_offset + static_cast<size_t>(h.NumElements()) * ItemSize(h.type);
+    // The element count, bounded by the file size before it is multiplied out.
+    const size_t item_size = ItemSize(h.type);
+    const bool empty = std::find(h.shape.begin(), h.shape.end(), 0) != h.shape.end();
+    size_t elements = 1;
+    for (const int64_t dim : h.shape) {
+        if (empty) break;
+        if (static_cast<uint64_t>(dim) > file_size / item_size / elements) {
+            throw FileError(path, "data", "file is truncated: shape " + shape + " needs more than the " +
+                                              std::to_string(file_size) + " bytes of the file");
+        }
+        elements *= static_cast<size_t>(dim);
+    }
+    const size_t need = h.data_offset + (empty ? 0 : elements) * item_size;
     if (file_size < need) {
         throw FileError(path, "data", "file is truncated: shape " + shape + " needs " + std::to_string(need) +
                                           " bytes, file has " + std::to_string(file_size));
@@ -267,7 +287,7 @@ std::vector<int64_t> ReadNpyAsInt(const std::string& path, std::vector<int64_t>*
     const NpyHeader h = ReadNpyHeader(path);
     std::vector<int64_t> out(static_cast<size_t>(h.NumElements()));
     ForEachValue(path, h, [&](int64_t i, double v) {
-        if (std::floor(v) != v) {
+        if (std::floor(v) != v || std::abs(v) >= 9.2e18) {
             throw FileError(path, "element " + std::to_string(i), "expected an integer value, got " + std::to_string(v));
         }
         out[static_cast<size_t>(i)] = static_cast<int64_t>(v);

@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <fstream>
+#include <mutex>
+#include <set>
 
 #include "utto/core/error.hpp"
 
@@ -15,7 +17,34 @@ std::string UniqueSuffix() {
     static std::atomic<int> counter{0};
     return std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
 }
+
+// Staging folders and temporary files not yet committed, for RemoveUncommittedOutputs.
+std::mutex& PendingMutex() {
+    static std::mutex m;
+    return m;
+}
+std::set<fs::path>& Pending() {
+    static std::set<fs::path> pending;
+    return pending;
+}
+void AddPending(const fs::path& p) {
+    const std::lock_guard lock(PendingMutex());
+    Pending().insert(p);
+}
+void DropPending(const fs::path& p) {
+    const std::lock_guard lock(PendingMutex());
+    Pending().erase(p);
+}
 }  // namespace
+
+void RemoveUncommittedOutputs() {
+    const std::lock_guard lock(PendingMutex());
+    for (const fs::path& p : Pending()) {
+        std::error_code ec;
+        fs::remove_all(p, ec);
+    }
+    Pending().clear();
+}
 
 void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
     const fs::path target(path);
@@ -23,6 +52,7 @@ void WriteFileAtomic(const std::string& path, const std::function<void(std::ostr
         throw FileError(path, "path", "parent folder does not exist");
     }
     const std::string tmp = path + ".tmp-" + UniqueSuffix();
+    AddPending(tmp);
     try {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw FileError(path, "open", "cannot create temporary file " + tmp);
@@ -31,9 +61,11 @@ void WriteFileAtomic(const std::string& path, const std::function<void(std::ostr
         if (!out) throw FileError(path, "write", "write failed (disk full?)");
         out.close();
         fs::rename(tmp, target);
+        DropPending(tmp);
     } catch (...) {
         std::error_code ec;
         fs::remove(tmp, ec);
+        DropPending(tmp);
         throw;
     }
 }
@@ -48,9 +80,16 @@ StagedOutputDir::StagedOutputDir(fs::path destination) : destination_(std::move(
         throw FileError(destination_.string(), "--out", "exists and is not a folder");
     }
     fs::path parent = fs::absolute(destination_).parent_path();
-    if (!fs::exists(parent)) fs::create_directories(parent);
+    std::error_code ec;
+    if (!fs::exists(parent)) fs::create_directories(parent, ec);
+    if (ec) throw FileError(destination_.string(), "--out", "cannot create the parent folder: " + ec.message());
     staging_ = parent / ("." + fs::absolute(destination_).filename().string() + ".staging-" + UniqueSuffix());
-    fs::create_directories(staging_);
+    AddPending(staging_);
+    if (!fs::create_directories(staging_, ec) || ec) {
+        DropPending(staging_);
+        throw FileError(destination_.string(), "--out",
+                        "cannot create the staging folder " + staging_.string() + ": " + (ec ? ec.message() : "it exists"));
+    }
 }
 
 StagedOutputDir::~StagedOutputDir() {
@@ -58,6 +97,7 @@ StagedOutputDir::~StagedOutputDir() {
         std::error_code ec;
         fs::remove_all(staging_, ec);
     }
+    DropPending(staging_);
 }
 
 std::string StagedOutputDir::Path(const std::string& name) const {

@@ -4,6 +4,7 @@ add_executable(utto
   cmd_run.cpp
   cmd_table.cpp
   main.cpp
+  interrupt.cpp
   cmd_refine.cpp
   cmd_tta_plan.cpp
   cmd_encode_text.cpp

@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/memory.hpp"
 #include "utto/core/version.hpp"
 
 int main(int argc, char** argv) {
     utto::UseHugePageHeap(argv);
+    utto::app::RemoveOutputsOnInterrupt();
     CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
     app.set_version_flag("--version", utto::kVersion);
     app.require_subcommand(1);
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0, a bad command line 2
     } catch (const utto::Error& e) {
         spdlog::error("{}", e.what());
         return 2;

@@ -89,12 +89,20 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
         }
         const auto it = map.find(group["label"].get<std::string>());
         const int id = it == map.end() ? 0 : it->second;
-        for (const auto& s : group["segments"]) seg_label[s.get<int64_t>()] = id;
+        if (!group["segments"].is_array())
+            throw FileError(agg_path, where + ".segments", "expected an array of segment ids");
+        for (const auto& s : group["segments"]) {
+            if (!s.is_number_integer())
+                throw FileError(agg_path, where + ".segments", "expected integer segment ids");
+            seg_label[s.get<int64_t>()] = id;
+        }
     }
     LabelledVertices out;
     out.source = mesh_path;
     out.labels.resize(seg_indices.size(), 0);
     for (size_t v = 0; v < seg_indices.size(); ++v) {
+        if (!seg_indices[v].is_number_integer())
+            throw FileError(segs_path, "segIndices[" + std::to_string(v) + "]", "expected an integer segment id");
         const auto it = seg_label.find(seg_indices[v].get<int64_t>());
         if (it != seg_label.end()) out.labels[v] = it->second;
     }
@@ -117,6 +125,10 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     // Rank of each nyu40 id in the tie-break order; ids outside the evaluated list become 0.
     const int max_nyu =
         std::max(40, *std::max_element(category_to_nyu.begin(), category_to_nyu.end()));
+    if (max_nyu > 0xFFFF) {  // ranks are packed into the low 16 bits of the vote keys below
+        throw FileError(category_tsv, "nyu40id",
+                        "id " + std::to_string(max_nyu) + " is above 65535 (expected NYU40 ids)");
+    }
     std::vector<int> rank(static_cast<size_t>(max_nyu) + 1, -1);
     if (options.evaluated_ids.empty()) {
         for (int id = 0; id <= max_nyu; ++id) rank[static_cast<size_t>(id)] = id;
@@ -136,13 +148,12 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     keys.reserve(static_cast<size_t>(mesh.faces.size()));
     for (int64_t f = 0; f < mesh.faces.rows(); ++f) {
         const double c = category[static_cast<size_t>(f)];
-        int k = static_cast<int>(c);
         if (std::floor(c) != c || c < -1 || c >= static_cast<double>(category_to_nyu.size())) {
             throw FileError(ply_path, "face " + std::to_string(f) + " category_id",
                             "expected -1..." + std::to_string(category_to_nyu.size() - 1) +
                                 " (rows of " + category_tsv + "), got " + std::to_string(c));
         }
-        if (k < 0) k = 0;
+        const int k = std::max(0, static_cast<int>(c));
         const int nyu = category_to_nyu[static_cast<size_t>(k)];
         const int r = rank[static_cast<size_t>(nyu)] >= 0 ? rank[static_cast<size_t>(nyu)] : 0;
         for (int j = 0; j < 3; ++j) {

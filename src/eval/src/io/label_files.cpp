@@ -244,6 +244,12 @@ LabelSet ReadLabelSetFile(const std::string& path) {
         max_id = set.space == IdSpace::kNyu40 ? 40 : set.space == IdSpace::kScanNet200 ? 1357 : 0;
         for (const int id : set.ids) max_id = std::max(max_id, id);
     }
+    // Dense per-id tables (LabelSet::IndexTable) are allocated from max_id.
+    constexpr int kMaxLabelId = 65535;
+    if (max_id > kMaxLabelId) {
+        throw FileError(path, "max_id", std::to_string(max_id) + " is above " + std::to_string(kMaxLabelId) +
+                                            " (the largest id the evaluation supports)");
+    }
     set.max_id = max_id;
     try {
         set.Validate();

@@ -86,9 +86,11 @@ std::vector<int> ReadMatterportCategoryMap(const std::string& path) {
         const auto& row = t.rows[r];
         const int line = static_cast<int>(r) + 2;
         const int k = index < row.size() ? ParseIdCell(row[index], path, line, "index") : 0;
-        if (k < 1)
+        // Matterport's categories are numbered 1..1659; the map is dense in the index.
+        constexpr int kMaxIndex = 65535;
+        if (k < 1 || k > kMaxIndex)
             throw FileError(path, "line " + std::to_string(line) + " index",
-                            "expected an index >= 1");
+                            "expected an index in 1.." + std::to_string(kMaxIndex));
         if (static_cast<size_t>(k) >= map.size()) map.resize(static_cast<size_t>(k) + 1, 0);
         map[static_cast<size_t>(k)] =
             nyu < row.size() ? ParseIdCell(row[nyu], path, line, "nyu40id") : 0;

@@ -5,7 +5,7 @@
 #include <csignal>
 #include <thread>
 
-#include "utto/io/atomic_file.hpp"
+#include "utto/io/uncommitted_outputs.hpp"
 
 namespace utto::app {
 namespace {

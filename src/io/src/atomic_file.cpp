@@ -8,6 +8,7 @@
 #include <set>
 
 #include "utto/core/error.hpp"
+#include "utto/io/uncommitted_outputs.hpp"
 
 namespace utto::io {
 namespace fs = std::filesystem;

@@ -40,8 +40,4 @@ private:
     bool committed_ = false;
 };
 
-/// Removes every staging folder and temporary file of this process that is not yet committed or
-/// renamed (the app calls it when interrupted, before exiting).
-void RemoveUncommittedOutputs();
-
 }  // namespace utto::io

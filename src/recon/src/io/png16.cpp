@@ -56,6 +56,17 @@ Image16 ReadPng16(const std::string& path) {
     }
     img.width = static_cast<int>(png_get_image_width(png, info));
     img.height = static_cast<int>(png_get_image_height(png, info));
+    // Deflate expands at most 1032:1, so a header larger than that is a damaged file; checked
+    // before the pixels are allocated.
+    std::error_code ec;
+    const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+    if (ec || 2.0 * img.width * img.height > 1100.0 * file_bytes) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        throw FileError(path, "depth image",
+                        std::to_string(img.width) + " x " + std::to_string(img.height) +
+                            " pixels cannot be stored in a file of " +
+                            std::to_string(static_cast<uint64_t>(file_bytes)) + " bytes");
+    }
     img.pixels.resize(static_cast<size_t>(img.width) * img.height);
     png_set_swap(png);  // PNG stores 16-bit samples big-endian; the host is little-endian
     rows.resize(static_cast<size_t>(img.height));

@@ -99,13 +99,22 @@ void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<Sens
 
 std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& header,
                                     const SensFrameIndex& frame) {
+    const size_t n = static_cast<size_t>(header.depth_width) * header.depth_height;
+    // Raw depth is exactly 2 bytes a pixel and deflate expands at most 1032:1: checked before
+    // the image is allocated.
+    if ((header.depth_compression == 0 && frame.depth_bytes != n * 2) ||
+        static_cast<double>(n) * 2.0 > 1100.0 * static_cast<double>(frame.depth_bytes)) {
+        throw FileError(path, "depth payload",
+                        std::to_string(frame.depth_bytes) + " bytes cannot hold a " +
+                            std::to_string(header.depth_width) + " x " + std::to_string(header.depth_height) +
+                            " depth image");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) throw FileError(path, "open", "cannot open .sens file");
     in.seekg(static_cast<std::streamoff>(frame.depth_offset));
     std::string payload(frame.depth_bytes, '\0');
     in.read(payload.data(), static_cast<std::streamsize>(payload.size()));
     if (!in) throw FileError(path, "depth payload", "file is truncated");
-    const size_t n = static_cast<size_t>(header.depth_width) * header.depth_height;
     std::vector<uint16_t> depth(n);
     if (header.depth_compression == 0) {
         if (payload.size() != n * 2) throw FileError(path, "depth payload", "wrong size for raw depth");

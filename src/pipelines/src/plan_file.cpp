@@ -23,8 +23,11 @@ PlanInfo ReadPlanInfo(const std::string& path) {
     }
     if (doc.contains("vertices") && doc["vertices"].is_number_integer())
         p.vertices = doc["vertices"].get<int64_t>();
-    if (doc.contains("scene") && doc["scene"].contains("crc32"))
+    if (doc.contains("scene") && doc["scene"].contains("crc32")) {
+        if (!doc["scene"]["crc32"].is_string())
+            throw FileError(path, "scene.crc32", "expected a string of 8 hex digits");
         p.scene_crc = doc["scene"]["crc32"].get<std::string>();
+    }
     return p;
 }
 

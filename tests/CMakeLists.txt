@@ -9,3 +9,6 @@ add_subdirectory(apps)
 add_subdirectory(recon)
 add_subdirectory(phi)
 add_subdirectory(ground)
+
+option(UTTO_FUZZ "Build the libFuzzer targets of the file readers (clang only; scripts/fuzz.sh)" OFF)
+add_subdirectory(fuzz)

@@ -26,6 +26,7 @@ add_library(utto_pipelines STATIC
   src/tta_plan.cpp
   src/ground.cpp
   src/eval_ground.cpp
+  src/plan_file.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io

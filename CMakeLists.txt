@@ -34,6 +34,7 @@ add_subdirectory(src/synth)
 add_subdirectory(src/eval)
 add_subdirectory(src/recon)
 add_subdirectory(src/pipelines)
+add_subdirectory(src/view)
 add_subdirectory(apps/utto)
 
 if(UTTO_BUILD_TESTS)

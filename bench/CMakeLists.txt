@@ -39,3 +39,9 @@ utto_configure_target(diag_views)
 add_executable(diag_backbone diag_backbone.cpp)
 target_link_libraries(diag_backbone PRIVATE utto_pipelines)
 utto_configure_target(diag_backbone)
+
+# A segmented run folder of N vertices for bench/view_page.sh (the `utto view` page's size and
+# first-frame time in headless Chromium).
+add_executable(make_view_scene make_view_scene.cpp)
+target_link_libraries(make_view_scene PRIVATE utto_eval utto_io)
+utto_configure_target(make_view_scene)

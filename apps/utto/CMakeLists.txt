@@ -13,7 +13,9 @@ add_executable(utto
   cmd_phi.cpp
   cmd_segment.cpp
   cmd_train_backbone.cpp
+  cmd_view.cpp
+  progress.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)
+target_link_libraries(utto PRIVATE utto_view utto_pipelines spdlog::spdlog fmt::fmt)
 utto_configure_target(utto)

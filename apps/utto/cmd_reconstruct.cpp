@@ -1,11 +1,9 @@
 // `utto reconstruct`: depth-only reconstruction (METHOD.md §1).
 #include <spdlog/spdlog.h>
-#include <unistd.h>
-
-#include <cstdio>
 #include <sstream>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/pipelines/threading.hpp"
@@ -105,14 +103,12 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         cfg.tracker.icp.smooth_normal_residuals = opt->residual_normals == "smooth";
         if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
         cfg.command_line = "utto reconstruct --input " + cfg.input + " --out " + cfg.out;
-        const bool show = !global.quiet && isatty(fileno(stderr));
+        Progress progress("reconstruct", "frames", DetectProgressMode(global.quiet));
         pipelines::ReconstructSummary summary;
         pipelines::RunInArena(global.threads, [&] {
-            summary = pipelines::RunReconstruct(cfg, [show](int64_t done, int64_t total) {
-                if (show) std::fprintf(stderr, "\rreconstruct: frame %lld/%lld", static_cast<long long>(done), static_cast<long long>(total));
-                if (show && done == total) std::fprintf(stderr, "\n");
-            });
+            summary = pipelines::RunReconstruct(cfg, [&progress](int64_t done, int64_t total) { progress.Update(done, total); });
         });
+        progress.Finish();
         if (!global.quiet) spdlog::info("reconstruct: {}", summary.BriefReport());
     });
 }

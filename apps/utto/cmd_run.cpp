@@ -4,9 +4,12 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "utto/core/error.hpp"
+#include "utto/pipelines/results_index.hpp"
 #include "utto/pipelines/run_split.hpp"
 #include "utto/pipelines/threading.hpp"
+#include "utto/view/page.hpp"
 
 namespace utto::app {
 
@@ -15,6 +18,7 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         pipelines::RunOptions run;
         std::string shard = "0/1";
         pipelines::SegmentModelSpecs models;
+        bool view = false;
     };
     auto opt = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("run", "Run methods over a dataset split and score every scene");
@@ -52,16 +56,23 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_flag("--resume", opt->run.resume,
                   "Continue a run: skip scenes whose DONE marker exists");
+    cmd->add_flag("--view", opt->view, "Write each finished scene's page (view.html, see `utto view`) and link it from OUT/index.html");
     cmd->callback([opt, &global]() {
         pipelines::ParseShard(opt->shard, &opt->run.shard_index, &opt->run.shard_count);
         opt->run.threads = global.threads;
         pipelines::RunSummary summary;
         const auto registry = pipelines::BuiltinMethods(opt->models);
         pipelines::ProgressFunction progress;
-        if (!global.quiet) progress = [](const std::string& line) { spdlog::info("{}", line); };
+        Progress lines("run", "jobs", DetectProgressMode(global.quiet));
+        if (!global.quiet) progress = [&lines](const std::string& line) { lines.Line(line); };
         pipelines::RunInArena(
             global.threads, [&]() { summary = pipelines::RunSplit(opt->run, registry, progress); });
         if (!global.quiet) spdlog::info("{}", summary.BriefReport());
+        if (opt->view) {
+            const int pages = view::WriteRunPages(opt->run.out, view::ViewConfig{}.max_vertices);
+            pipelines::WriteResultsIndex(opt->run.out + "/index.html", {opt->run.out});
+            lines.Line(std::to_string(pages) + " scene pages written; " + opt->run.out + "/index.html links them");
+        }
         if (summary.failed > 0) {
             throw Error(std::to_string(summary.failed) + " job(s) failed (first: " +
                         summary.failures.front() + "); fix and rerun with --resume");

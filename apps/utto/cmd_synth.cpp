@@ -1,13 +1,13 @@
 // utto synth: labelled synthetic rooms seen by a simulated structured-light depth camera,
 // written in the ScanNet export layout.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <map>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "progress.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/synth.hpp"
 
@@ -68,10 +68,9 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
                          " --frames " + std::to_string(c.trajectory.frames) + " --width " + std::to_string(c.camera.width) +
                          " --height " + std::to_string(c.camera.height) + (*no_noise ? " --no-noise" : "") +
                          (type->empty() ? "" : " --room-type " + *type);
-        const bool show = !global.quiet && ::isatty(STDERR_FILENO) != 0;
-        const pipelines::SynthSummary s = pipelines::RunSynth(c, [show](int i, int n) {
-            if (show) spdlog::info("synth: scene {}/{} written", i, n);
-        });
+        Progress progress("synth", "scenes", DetectProgressMode(global.quiet));
+        const pipelines::SynthSummary s = pipelines::RunSynth(c, [&progress](int i, int n) { progress.Update(i, n); });
+        progress.Finish();
         if (!global.quiet) {
             spdlog::info("{}", s.BriefReport());
             spdlog::info("synth: outputs under {} ({})", c.out_dir, s.scene_dirs.size() == 1 ? s.scene_dirs.front() : "one folder per seed");

@@ -1,12 +1,14 @@
 // utto table: the paper's Table 1 from `utto run` folders.
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/io/atomic_file.hpp"
+#include "utto/pipelines/results_index.hpp"
 #include "utto/pipelines/table.hpp"
 
 namespace utto::app {
@@ -33,6 +35,9 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
         if (!opt->csv.empty()) io::WriteTextAtomic(opt->csv, pipelines::TableCsv(t));
         if (!opt->json.empty()) io::WriteTextAtomic(opt->json, pipelines::TableJson(t, CommandLine()));
+        const std::string table_file = !opt->markdown.empty() ? opt->markdown : !opt->csv.empty() ? opt->csv : opt->json;
+        if (!table_file.empty())  // index.html beside the tables, linking every scene's page
+            pipelines::WriteResultsIndex((std::filesystem::absolute(table_file).parent_path() / "index.html").string(), opt->runs);
         if (!global.quiet) std::cout << md;
     });
 }

@@ -24,5 +24,6 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 void RegisterPhi(CLI::App& app, const GlobalOptions& global);
 void RegisterSegment(CLI::App& app, const GlobalOptions& global);
 void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
+void RegisterView(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterPhi(app, global);
     utto::app::RegisterSegment(app, global);
     utto::app::RegisterTrainBackbone(app, global);
+    utto::app::RegisterView(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

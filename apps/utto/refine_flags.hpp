@@ -2,7 +2,6 @@
 // The refine flag set shared by `utto refine` and `utto segment` (METHOD.md section 2 defaults).
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -43,15 +42,13 @@ inline void ApplyRefineStrings(RefineOptions& o, const std::string& reliability,
 }
 
 /// The common start of the `refine` and `segment` callbacks: the string flags into cfg.refine, the
-/// thread count, the command line for the run record, progress lines on a terminal unless quiet.
+/// thread count, the command line for the run record, progress lines on stderr unless quiet.
 template <typename Config>
 void PrepareRefineRun(Config& cfg, const std::string& reliability, const std::string& geo_graph, const GlobalOptions& global) {
     ApplyRefineStrings(cfg.refine, reliability, geo_graph);
     cfg.threads = global.threads;
     cfg.command_line = CommandLine();
-    if (!global.quiet && ::isatty(STDERR_FILENO)) {
-        cfg.progress = [](const std::string& line) { spdlog::info("{}", line); };
-    }
+    if (!global.quiet) cfg.progress = [](const std::string& line) { spdlog::info("{}", line); };
 }
 
 }  // namespace utto::app

@@ -11,6 +11,7 @@ add_library(utto_pipelines STATIC
   src/metrics_json.cpp
   src/phi.cpp
   src/phi_run.cpp
+  src/results_index.cpp
   src/run_split.cpp
   src/segment.cpp
   src/segment_classes.cpp

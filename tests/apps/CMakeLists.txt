@@ -1,3 +1,8 @@
 utto_add_test(test_cli_refine SOURCES test_cli_refine.cpp LIBS utto_io)
 target_compile_definitions(test_cli_refine PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(test_cli_refine utto)
+utto_add_test(test_cli_progress SOURCES test_cli_progress.cpp LIBS utto_io)
+target_compile_definitions(test_cli_progress PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_progress utto)
+utto_add_test(test_progress SOURCES test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/utto/progress.cpp LIBS fmt::fmt)
+target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)

@@ -10,6 +10,7 @@
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/results_index.hpp"
 #include "utto/pipelines/split_results.hpp"
 
 namespace utto::pipelines {
@@ -257,6 +258,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                                 SplitDocument(it->second, o, scenes.size()));
         }
     }
+    WriteResultsIndex((out / "index.html").string(), {o.out});
     record["status"] = "finished";
     record["summary"] = {{"done", summary.done},
                          {"skipped", summary.skipped},

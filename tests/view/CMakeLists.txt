@@ -1,0 +1,5 @@
+utto_add_test(test_view_base64 SOURCES test_base64.cpp LIBS utto_view)
+utto_add_test(test_view_decimate SOURCES test_decimate.cpp LIBS utto_view)
+utto_add_test(test_view_goals SOURCES test_goals.cpp LIBS utto_view)
+utto_add_test(test_view_scene SOURCES test_view_scene.cpp LIBS utto_view)
+utto_add_test(test_view_page_browser SOURCES test_page_browser.cpp LIBS utto_view PNG::PNG)

@@ -102,10 +102,10 @@ inline std::string MakeGroundRun(const TempDir& dir, const std::string& map) {
      "candidates": [
        {"rank": 1, "component": 0, "area": 1.2, "centroid": [3.0, 1.5, 0.4],
         "bbox": {"min": [2.5, 1.0, 0.0], "max": [3.5, 2.0, 0.8]},
-        "goal": {"x": 2.0, "y": 1.5, "z": 0.0, "yaw": 0.0}, "reachable": true, "path_length": 2.3},
+        "goal": {"x": 2.0, "y": 1.5, "z": 0.3, "yaw": 0.0}, "reachable": true, "path_length": 2.3},
        {"rank": 2, "component": 1, "area": 0.3, "centroid": [1.0, 2.5, 0.4],
         "bbox": {"min": [0.8, 2.3, 0.0], "max": [1.2, 2.7, 0.8]},
-        "goal": {"x": 1.0, "y": 1.0, "z": 0.0, "yaw": 1.5708}, "reachable": false, "path_length": null,
+        "goal": {"x": 1.0, "y": 1.0, "z": 0.3, "yaw": 1.5708}, "reachable": false, "path_length": null,
         "reason": "no free cell in the standoff ring"}
      ]},
     {"query": "a purple unicorn", "class": null, "no_match": "best cosine 0.21 < --min-similarity 0.5",

@@ -96,8 +96,12 @@ const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x1d2026);
 const geometry = new THREE.BufferGeometry();
 geometry.setAttribute('position', new THREE.BufferAttribute(data.positions, 3));
+// Colourings write 8-bit sRGB into `rgb`; the attribute holds their linear values (three.js
+// treats vertex colours as linear).
 const rgb = new Uint8Array(3 * n);
-const colourAttr = new THREE.BufferAttribute(rgb, 3, true);
+const linear = new Float32Array(3 * n);
+const toLinear = new Float32Array(256).map((_, i) => new THREE.Color().setRGB(i / 255, 0, 0, THREE.SRGBColorSpace).r);
+const colourAttr = new THREE.BufferAttribute(linear, 3);
 geometry.setAttribute('color', colourAttr);
 let object;
 const isMesh = !!data.faces && data.faces.length > 0;
@@ -114,11 +118,11 @@ geometry.computeBoundingBox();
 const centre = geometry.boundingSphere.center.clone();
 const radius = Math.max(geometry.boundingSphere.radius, 0.1);
 
-scene.add(new THREE.HemisphereLight(0xffffff, 0x606070, 2.0));
+scene.add(new THREE.HemisphereLight(0xffffff, 0x505060, 1.6));
 const camera = new THREE.PerspectiveCamera(50, window.innerWidth / window.innerHeight, radius / 500, radius * 20);
 camera.up.set(0, 0, 1);
 camera.position.copy(centre).add(new THREE.Vector3(-0.9, -1.3, 1.2).multiplyScalar(radius));
-const headlight = new THREE.DirectionalLight(0xffffff, 1.2);
+const headlight = new THREE.DirectionalLight(0xffffff, 1.4);
 camera.add(headlight);
 scene.add(camera);
 const controls = new OrbitControls(camera, renderer.domElement);
@@ -245,6 +249,7 @@ function setColouring(mode) {
   if (!meta.colourings.includes(mode)) mode = meta.colourings[0];
   select.value = mode;
   const legend = colour(mode, rgb);
+  for (let i = 0; i < rgb.length; ++i) linear[i] = toLinear[rgb[i]];
   colourAttr.needsUpdate = true;
   showLegend(mode, legend);
   const present = legend.items ? legend.items.filter((it) => !it.other).map((it) => it.name) : [];

@@ -2,6 +2,9 @@
 // group keeps the member nearest its mean, faces are remapped without degenerate ones.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>

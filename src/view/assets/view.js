@@ -19,12 +19,14 @@ function decode(name) {
     bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
   }
-  const types = { f32: Float32Array, u32: Uint32Array, u16: Uint16Array, u8: Uint8Array, unit8: Uint8Array };
+  const types = { f32: Float32Array, u32: Uint32Array, u16: Uint16Array, u8: Uint8Array, unit8: Uint8Array, i8: Int8Array };
   return new types[info.type](bytes.buffer, bytes.byteOffset, info.length);
 }
 
+const startMs = performance.now();  // after the page's HTML and modules were parsed
 const data = {};
 for (const name of Object.keys(meta.arrays)) data[name] = decode(name);
+const decodedMs = performance.now();
 const n = meta.vertices;
 const classes = meta.classes;
 const grey = [128, 128, 128];
@@ -88,7 +90,8 @@ function colour(mode, rgb) {
 }
 
 // Scene.
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+// Multisampling costs a software renderer (headless browsers, no GPU) several times the frame time.
+const renderer = new THREE.WebGLRenderer({ antialias: n < 100000, preserveDrawingBuffer: true });
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 renderer.setSize(window.innerWidth, window.innerHeight);
 $('canvas').appendChild(renderer.domElement);
@@ -107,7 +110,11 @@ let object;
 const isMesh = !!data.faces && data.faces.length > 0;
 if (isMesh) {
   geometry.setIndex(new THREE.BufferAttribute(data.faces, 1));
-  geometry.computeVertexNormals();
+  if (data.normals) {
+    geometry.setAttribute('normal', new THREE.BufferAttribute(data.normals, 3, true));
+  } else {
+    geometry.computeVertexNormals();
+  }
   object = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide }));
 } else {
   object = new THREE.Points(geometry, new THREE.PointsMaterial({ vertexColors: true, size: 2, sizeAttenuation: false }));
@@ -296,11 +303,15 @@ renderer.domElement.addEventListener('pointerup', (e) => {
   showInfo(v);
 });
 
+const builtMs = performance.now();
 const hash = parseHash();
 setColouring(hash.colour);
 if (hash.pick !== undefined) showInfo(Number(hash.pick));
 // The first frame is on screen once its pixels can be read back.
 const gl = renderer.getContext();
 gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
-document.body.dataset.firstFrameMs = performance.now().toFixed(0);
+const frameMs = performance.now();
+document.body.dataset.firstFrameMs = frameMs.toFixed(0);
+// Where the time went: parsing the page, decoding the arrays, building the scene, the first frame.
+document.body.dataset.stagesMs = [startMs, decodedMs - startMs, builtMs - decodedMs, frameMs - builtMs].map((t) => t.toFixed(0)).join(',');
 document.body.dataset.ready = '1';

@@ -74,6 +74,27 @@ class ArrayWriter {
     std::string html_;
 };
 
+/// Area-weighted vertex normals of the page mesh as normalized int8 triples (empty without faces).
+std::vector<int8_t> PackedNormals(const Points3f& p, const Faces3i& faces) {
+    if (faces.rows() == 0) return {};
+    Points3f sum = Points3f::Zero(p.rows(), 3);
+    for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+        const Eigen::RowVector3f a = p.row(faces(f, 0)), b = p.row(faces(f, 1)),
+                                 c = p.row(faces(f, 2));
+        const Eigen::RowVector3f n = (b - a).cross(c - a);  // twice the area, along the normal
+        for (int k = 0; k < 3; ++k) sum.row(faces(f, k)) += n;
+    }
+    std::vector<int8_t> out(static_cast<size_t>(p.rows()) * 3, 0);
+    for (Eigen::Index v = 0; v < p.rows(); ++v) {
+        const float len = sum.row(v).norm();
+        if (len <= 0.0f) continue;
+        for (int k = 0; k < 3; ++k)
+            out[static_cast<size_t>(v) * 3 + static_cast<size_t>(k)] =
+                static_cast<int8_t>(std::lround(127.0f * sum(v, k) / len));
+    }
+    return out;
+}
+
 json GoalsJson(const std::vector<GroundingQuery>& goals) {
     json out = json::array();
     for (const auto& q : goals) {
@@ -147,6 +168,7 @@ std::string RenderPage(const ViewScene& s, int64_t source_vertices) {
     std::vector<uint32_t> faces(static_cast<size_t>(s.faces.size()));
     for (size_t i = 0; i < faces.size(); ++i) faces[i] = static_cast<uint32_t>(s.faces.data()[i]);
     arrays.Add("faces", "u32", faces);
+    arrays.Add("normals", "i8", PackedNormals(s.positions, s.faces));
     arrays.AddClasses("label", s.label, classes);
     arrays.AddClasses("ground_truth", s.ground_truth, classes);
     arrays.AddClasses("backbone", s.backbone, classes);

@@ -9,7 +9,7 @@
 namespace utto::app {
 namespace {
 
-std::string Run(ProgressMode mode, int total) {
+std::string Drive(ProgressMode mode, int total) {
     std::FILE* f = std::tmpfile();
     {
         Progress p("stage", "items", mode, f);
@@ -31,25 +31,25 @@ int Count(const std::string& s, const std::string& what) {
 }
 
 TEST(Progress, LogModePrintsEachTenthOnItsOwnLine) {
-    const std::string out = Run(ProgressMode::kLog, 100);
+    const std::string out = Drive(ProgressMode::kLog, 100);
     EXPECT_EQ(Count(out, "\n"), 12) << out;  // 1, 10, 20, ..., 100, and the note
     EXPECT_EQ(Count(out, "\r"), 0);
     EXPECT_NE(out.find("stage: items 1/100 (1%)"), std::string::npos) << out;
     EXPECT_NE(out.find("stage: items 50/100 (50%)"), std::string::npos) << out;
     EXPECT_NE(out.find("stage: items 100/100 (100%)"), std::string::npos) << out;
     EXPECT_NE(out.find("stage: a note\n"), std::string::npos);
-    EXPECT_EQ(Count(Run(ProgressMode::kLog, 3), "\n"), 4);  // every step is a new tenth
+    EXPECT_EQ(Count(Drive(ProgressMode::kLog, 3), "\n"), 4);  // every step is a new tenth
 }
 
 TEST(Progress, TerminalModeRewritesOneLine) {
-    const std::string out = Run(ProgressMode::kTerminal, 100);
+    const std::string out = Drive(ProgressMode::kTerminal, 100);
     EXPECT_GE(Count(out, "\r"), 2);  // the first step and the last (the rest come too fast)
     EXPECT_EQ(Count(out, "\n"), 2);  // the finished line and the note
     EXPECT_NE(out.find("\rstage: items 100/100 (100%)"), std::string::npos) << out;
     EXPECT_EQ(out.substr(out.size() - std::string("stage: a note\n").size()), "stage: a note\n");
 }
 
-TEST(Progress, QuietPrintsNothing) { EXPECT_EQ(Run(ProgressMode::kQuiet, 50), ""); }
+TEST(Progress, QuietPrintsNothing) { EXPECT_EQ(Drive(ProgressMode::kQuiet, 50), ""); }
 
 TEST(Progress, FormatStatesRateAndTimeLeft) {
     EXPECT_EQ(Progress::Format("frames", 120, 300, 10.0),

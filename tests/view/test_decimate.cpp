@@ -2,6 +2,7 @@
 // group keeps the member nearest its mean, faces are remapped without degenerate ones.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>

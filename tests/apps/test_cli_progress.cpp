@@ -43,7 +43,7 @@ class CliProgress : public ::testing::Test {
 testing::TempDir* CliProgress::dir_ = nullptr;
 
 TEST_F(CliProgress, LogGetsPeriodicLines) {
-    ASSERT_EQ(Shell(Reconstruct("log") + " 2> " + dir_->File("log.txt")), 0);
+    ASSERT_EQ(Shell(Reconstruct("log") + " 2> " + dir_->File("log.txt") + " > /dev/null"), 0);
     const std::string log = testing::ReadBytes(dir_->File("log.txt"));
     EXPECT_EQ(Count(log, "\r"), 0) << log;
     // One line per tenth of the 20 frames: 2/20, 4/20, ..., 20/20 (and 1/20 first).

@@ -115,7 +115,8 @@ if (isMesh) {
   } else {
     geometry.computeVertexNormals();
   }
-  object = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.DoubleSide }));
+  // Back faces hidden by default: a room is seen from outside through its near walls and ceiling.
+  object = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ vertexColors: true, side: THREE.FrontSide }));
 } else {
   object = new THREE.Points(geometry, new THREE.PointsMaterial({ vertexColors: true, size: 2, sizeAttenuation: false }));
 }
@@ -209,9 +210,15 @@ function showLegend(mode, legend) {
 function pct(x) { return (100 * x).toFixed(1) + '%'; }
 function className(field, v) { const c = field[v]; return c > 0 ? classes[c - 1].name : 'not in the label set'; }
 
+const marker = new THREE.Mesh(new THREE.SphereGeometry(radius / 120), new THREE.MeshBasicMaterial({ color: 0xffffff }));
+marker.visible = false;
+scene.add(marker);
+
 function showInfo(v) {
-  if (v < 0 || v >= n) return;
+  if (!(v >= 0 && v < n)) return;
   const p = data.positions;
+  marker.position.set(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
+  marker.visible = true;
   const rows = [`<b>vertex ${v}</b> <span class="muted">(${p[3 * v].toFixed(2)}, ${p[3 * v + 1].toFixed(2)}, ${p[3 * v + 2].toFixed(2)})</span>`];
   if (data.label) rows.push(`class: <b id="info-class">${esc(className(data.label, v))}</b>`);
   if (data.top_class) {
@@ -228,6 +235,7 @@ function showInfo(v) {
   if (data.backbone) rows.push(`backbone only: ${esc(className(data.backbone, v))}`);
   $('info').innerHTML = rows.map((r) => `<div>${r}</div>`).join('');
   $('info').hidden = false;
+  render();
 }
 
 function parseHash() {
@@ -265,6 +273,12 @@ function setColouring(mode) {
   render();
 }
 
+$('backfaces').disabled = !isMesh;
+$('backfaces').addEventListener('change', () => {
+  object.material.side = $('backfaces').checked ? THREE.DoubleSide : THREE.FrontSide;
+  object.material.needsUpdate = true;
+  render();
+});
 select.addEventListener('change', () => {
   const h = parseHash();
   h.colour = select.value;

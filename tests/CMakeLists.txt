@@ -12,3 +12,4 @@ add_subdirectory(ground)
 
 option(UTTO_FUZZ "Build the libFuzzer targets of the file readers (clang only; scripts/fuzz.sh)" OFF)
 add_subdirectory(fuzz)
+add_subdirectory(view)

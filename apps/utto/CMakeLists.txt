@@ -16,7 +16,9 @@ add_executable(utto
   cmd_train_backbone.cpp
   cmd_ground.cpp
   cmd_eval_ground.cpp
+  cmd_view.cpp
+  progress.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(utto PRIVATE utto_pipelines spdlog::spdlog fmt::fmt)
+target_link_libraries(utto PRIVATE utto_view utto_pipelines spdlog::spdlog fmt::fmt)
 utto_configure_target(utto)

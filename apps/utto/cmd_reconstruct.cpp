@@ -1,12 +1,10 @@
 // `utto reconstruct`: depth-only reconstruction (METHOD.md §1).
 #include <spdlog/spdlog.h>
-#include <unistd.h>
-
-#include <cstdio>
 #include <sstream>
 
 #include "command_line.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/pipelines/threading.hpp"
@@ -100,14 +98,12 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
         cfg.reconstruction.world_frame = recon::ParseWorldFrame(opt->world_frame);
         cfg.command_line = CommandLine();
-        const bool show = !global.quiet && isatty(fileno(stderr));
+        Progress progress("reconstruct", "frames", DetectProgressMode(global.quiet));
         pipelines::ReconstructSummary summary;
         pipelines::RunInArena(global.threads, [&] {
-            summary = pipelines::RunReconstruct(cfg, [show](int64_t done, int64_t total) {
-                if (show) std::fprintf(stderr, "\rreconstruct: frame %lld/%lld", static_cast<long long>(done), static_cast<long long>(total));
-                if (show && done == total) std::fprintf(stderr, "\n");
-            });
+            summary = pipelines::RunReconstruct(cfg, [&progress](int64_t done, int64_t total) { progress.Update(done, total); });
         });
+        progress.Finish();
         if (!global.quiet) spdlog::info("reconstruct: {}", summary.BriefReport());
     });
 }

@@ -26,5 +26,6 @@ void RegisterSegment(CLI::App& app, const GlobalOptions& global);
 void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
 void RegisterGround(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);
+void RegisterView(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

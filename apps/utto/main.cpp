@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterTrainBackbone(app, global);
     utto::app::RegisterGround(app, global);
     utto::app::RegisterEvalGround(app, global);
+    utto::app::RegisterView(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -6,3 +6,8 @@ add_dependencies(test_cli_refine utto)
 add_test(NAME QuickStart
          COMMAND ${CMAKE_COMMAND} -E env UTTO=$<TARGET_FILE:utto>
                  ${PROJECT_SOURCE_DIR}/scripts/quickstart.sh ${CMAKE_CURRENT_BINARY_DIR}/quickstart-out)
+utto_add_test(test_cli_progress SOURCES test_cli_progress.cpp LIBS utto_io)
+target_compile_definitions(test_cli_progress PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_progress utto)
+utto_add_test(test_progress SOURCES test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/utto/progress.cpp LIBS fmt::fmt)
+target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)

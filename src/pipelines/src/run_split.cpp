@@ -12,6 +12,7 @@
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/eval_ground.hpp"
 #include "utto/pipelines/ground.hpp"
+#include "utto/pipelines/results_index.hpp"
 #include "utto/pipelines/split_results.hpp"
 
 namespace utto::pipelines {
@@ -295,6 +296,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
             utto::io::WriteJson((out / m->name / s.dir / "split.json").string(), doc);
         }
     }
+    WriteResultsIndex((out / "index.html").string(), {o.out});
     record["status"] = "finished";
     record["summary"] = {{"done", summary.done},
                          {"skipped", summary.skipped},

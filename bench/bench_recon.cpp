@@ -95,10 +95,10 @@ void BM_Sequence300Stages(benchmark::State& state) {
                 integrate += r.seconds_integrate;
                 raycast += r.seconds_raycast;
             }
-            const Stopwatch clock;
+            const utto::Stopwatch watch;
             MeshSummary ms;
             benchmark::DoNotOptimize(ExtractMesh(tracker.volume(), MeshCleanupConfig{}, ms));
-            mesh = clock.Seconds();
+            mesh = watch.Seconds();
         });
         state.counters["s_track"] = track;
         state.counters["s_integrate"] = integrate;

@@ -255,7 +255,7 @@ int WriteRunPages(const std::string& results_dir, int64_t max_vertices) {
         for (const auto& set : fs::directory_iterator(method.path())) {
             if (!set.is_directory()) continue;
             for (const auto& job : fs::directory_iterator(set.path())) {
-                const fs::path dir = job.path();
+                const fs::path& dir = job.path();
                 if (!fs::is_regular_file(dir / pipelines::kDoneMarker) ||
                     !fs::is_regular_file(dir / "labels.ply") ||
                     fs::exists(dir / pipelines::kScenePageName))

@@ -19,7 +19,7 @@ std::vector<fs::path> Subdirs(const fs::path& dir) {
     std::vector<fs::path> out;
     if (!fs::is_directory(dir)) return out;
     for (const auto& e : fs::directory_iterator(dir)) {
-        if (e.is_directory() && e.path().filename().string().front() != '_')
+        if (e.is_directory() && e.path().filename().string().find_first_of("_.") != 0)
             out.push_back(e.path());
     }
     std::sort(out.begin(), out.end());

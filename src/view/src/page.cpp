@@ -251,7 +251,8 @@ int WriteRunPages(const std::string& results_dir, int64_t max_vertices) {
     if (!fs::is_directory(results_dir))
         throw FileError(results_dir, "folder", "not a folder of `utto run` results");
     for (const auto& method : fs::directory_iterator(results_dir)) {
-        if (!method.is_directory() || method.path().filename().string().find_first_of("_.") == 0) continue;
+        if (!method.is_directory() || method.path().filename().string().find_first_of("_.") == 0)
+            continue;
         for (const auto& set : fs::directory_iterator(method.path())) {
             if (!set.is_directory()) continue;
             for (const auto& job : fs::directory_iterator(set.path())) {

@@ -72,7 +72,7 @@ std::vector<int16_t> GroundTruthFor(const Points3f& positions, const Scene& gt,
     const auto it = gt.scalars.find("label");
     if (it == gt.scalars.end())
         throw FileError(gt_path, "label", "missing; expected a per-vertex label property");
-    const std::vector<int16_t> gt_class = ToClassIndex(it->second, table);
+    std::vector<int16_t> gt_class = ToClassIndex(it->second, table);
     bool same = gt.NumVertices() == positions.rows();
     for (Eigen::Index v = 0; same && v < positions.rows();
          v += std::max<Eigen::Index>(1, positions.rows() / 64))
@@ -217,8 +217,11 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
         bool known = false;
         if (fs::is_regular_file(dir / "labels.ply")) {
             if (!segment_dir.empty())
-                throw ConfigError("RUN_DIR = " + d +
-                                  ": a second segmentation (first: " + segment_dir + ")");
+                throw ConfigError(std::string("RUN_DIR = ")
+                                      .append(d)
+                                      .append(": a second segmentation (first: ")
+                                      .append(segment_dir)
+                                      .append(")"));
             segment_dir = d;
             known = true;
         }

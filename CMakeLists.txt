@@ -13,6 +13,7 @@ option(UTTO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UTTO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(UTTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UTTO_HOST_ARCH "Use x86-64-v3 (AVX2/FMA) when the build machine supports it" ON)
+option(UTTO_WERROR "Treat compiler warnings as errors on the project's own targets (CI)" OFF)
 
 include(cmake/UttoTargets.cmake)
 

@@ -18,12 +18,20 @@ if(UTTO_SANITIZE)
   set(UTTO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 endif()
 
-# utto_configure_target(<target>): warnings as errors, architecture and sanitizer flags.
+set(UTTO_WERROR_FLAGS "")
+set(UTTO_WERROR_EXCEPTIONS "")
+if(UTTO_WERROR)
+  set(UTTO_WERROR_FLAGS -Werror)
+  set(UTTO_WERROR_EXCEPTIONS -Wno-error=restrict)
+endif()
+
+# utto_configure_target(<target>): warnings (errors with UTTO_WERROR), architecture and sanitizer
+# flags.
 function(utto_configure_target target)
   # GCC 12 reports -Wrestrict / -Wstringop-overflow false positives inside libstdc++ at -O3
-  # (GCC bugs 105329, 106199); they stay warnings, everything else is an error.
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor
-                                           -Wno-error=restrict -Wno-restrict -Wno-stringop-overflow
+  # (GCC bugs 105329, 106199): both are off, and -Wrestrict is never an error.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic ${UTTO_WERROR_FLAGS} -Wshadow -Wnon-virtual-dtor
+                                           ${UTTO_WERROR_EXCEPTIONS} -Wno-restrict -Wno-stringop-overflow
                                            ${UTTO_ARCH_FLAGS} ${UTTO_SANITIZER_FLAGS})
   if(UTTO_SANITIZE)
     target_link_options(${target} PRIVATE ${UTTO_SANITIZER_FLAGS})

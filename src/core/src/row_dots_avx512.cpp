@@ -1,12 +1,17 @@
 // The AVX-512 variant of RowDots, compiled for AVX-512F through a target attribute so that the
-// rest of the project keeps the x86-64-v3 baseline; RowDots calls it only when the CPU has it.
+// rest of the project keeps its baseline; RowDots calls it only when the CPU has it. Off x86-64
+// HasAvx512() is false and the kernel is never called.
+#if defined(__x86_64__)
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 
 #include "row_dots.hpp"
 
 namespace utto::detail {
+
+#if defined(__x86_64__)
 
 bool HasAvx512() {
     static const bool has = __builtin_cpu_supports("avx512f");
@@ -49,5 +54,13 @@ void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototy
         line += n;
     });
 }
+
+#else
+
+bool HasAvx512() { return false; }
+
+void RowDotsAvx512(const float*, int64_t, int64_t, const PackedPrototypes&, float*, const void*, int64_t) {}
+
+#endif
 
 }  // namespace utto::detail

@@ -5,7 +5,9 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
+#if defined(__SSE2__)
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -49,17 +51,37 @@ float Entropy(const float* p, int64_t c) {
     return static_cast<float>(h);
 }
 
-/// dst = src for `count` floats with non-temporal stores where dst is 32-byte aligned: H-bar is
-/// written once and read back only after the whole pass, so the stores need not fetch the lines
-/// first (a read of 460 MB at 150k x 768) nor evict the views' blocks from the caches.
+/// dst = src for `count` floats with non-temporal stores where dst is aligned (32 bytes with AVX,
+/// 16 with SSE2; a plain copy elsewhere): H-bar is written once and read back only after the
+/// whole pass, so the stores need not fetch the lines first (a read of 460 MB at 150k x 768) nor
+/// evict the views' blocks from the caches.
 void StreamCopy(const float* src, float* dst, int64_t count) {
+#if defined(__AVX__)
+    constexpr int64_t kLanes = 8;
+#elif defined(__SSE2__)
+    constexpr int64_t kLanes = 4;
+#else
+    constexpr int64_t kLanes = 1;
+#endif
+    constexpr uintptr_t kMask = kLanes * sizeof(float) - 1;
     int64_t i = 0;
-    while (i < count && (reinterpret_cast<uintptr_t>(dst + i) & 31u) != 0) {
+    while (i < count && (reinterpret_cast<uintptr_t>(dst + i) & kMask) != 0) {
         dst[i] = src[i];
         ++i;
     }
-    for (; i + 8 <= count; i += 8) _mm256_stream_ps(dst + i, _mm256_loadu_ps(src + i));
+#if defined(__AVX__)
+    for (; i + kLanes <= count; i += kLanes) _mm256_stream_ps(dst + i, _mm256_loadu_ps(src + i));
+#elif defined(__SSE2__)
+    for (; i + kLanes <= count; i += kLanes) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
+#endif
     for (; i < count; ++i) dst[i] = src[i];
+}
+
+/// Makes the streamed stores of this thread visible before the pass is joined.
+void StreamFence() {
+#if defined(__SSE2__)
+    _mm_sfence();
+#endif
 }
 
 }  // namespace
@@ -224,7 +246,7 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
                 AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
                 if (keep_mean) StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
             }
-            _mm_sfence();  // the streamed stores are visible before the pass is joined
+            StreamFence();
             return acc;
         },
         [](ClassEvidence x, const ClassEvidence& y) {

@@ -2,7 +2,7 @@
 add_library(utto_recon STATIC
   src/camera.cpp
   src/dense_tracker.cpp
-  src/fragment_registration.cpp
+  src/fragment_poses.cpp
   src/gravity_frame.cpp
   src/icp.cpp
   src/mesh_cleanup.cpp
@@ -16,8 +16,26 @@ add_library(utto_recon STATIC
 )
 target_include_directories(utto_recon PUBLIC include)
 target_include_directories(utto_recon SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(utto_recon PUBLIC utto_core Eigen3::Eigen TBB::tbb PRIVATE Open3D::Open3D)
+target_link_libraries(utto_recon PUBLIC utto_core Eigen3::Eigen TBB::tbb PRIVATE utto_recon_open3d Open3D::Open3D)
 utto_configure_target(utto_recon)
+
+# utto_recon_open3d: the code that hands Eigen objects to Open3D (fragment registration). The
+# Open3D 0.16 library is built for baseline x86-64 (16-byte Eigen alignment; with AVX it crashed
+# in ComputeFPFHFeature), so this code is compiled the same way, in a shared object of its own
+# whose only exported symbols are its boundary (src/open3d_bridge.hpp, plain arrays, no Eigen
+# types): its Eigen and Open3D inline instantiations stay local to it and cannot be merged with
+# the host-architecture ones of the rest of the build.
+add_library(utto_recon_open3d SHARED src/fragment_registration.cpp)
+target_include_directories(utto_recon_open3d PRIVATE include ${PROJECT_SOURCE_DIR}/src/core/include)
+target_link_libraries(utto_recon_open3d PRIVATE Eigen3::Eigen Open3D::Open3D)
+utto_configure_target(utto_recon_open3d)
+target_compile_options(utto_recon_open3d PRIVATE -fvisibility-inlines-hidden)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(utto_recon_open3d PRIVATE -march=x86-64)
+endif()
+target_link_options(utto_recon_open3d PRIVATE
+                    "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/open3d_bridge.map" "LINKER:--exclude-libs,ALL")
+set_target_properties(utto_recon_open3d PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/open3d_bridge.map)
 
 # utto_recon_io: depth sequence readers (TUM, .sens, ScanNet/SynthRooms folders, 7-Scenes, Redwood).
 add_library(utto_recon_io STATIC
@@ -30,7 +48,3 @@ add_library(utto_recon_io STATIC
 target_include_directories(utto_recon_io PUBLIC include)
 target_link_libraries(utto_recon_io PUBLIC utto_recon utto_io PRIVATE PNG::PNG ZLIB::ZLIB nlohmann_json::nlohmann_json)
 utto_configure_target(utto_recon_io)
-
-# The Open3D 0.16 library is built for baseline x86-64 (16-byte Eigen alignment); the file that
-# hands Eigen objects to it is compiled the same way (with AVX it crashed in ComputeFPFHFeature).
-set_source_files_properties(src/fragment_registration.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")

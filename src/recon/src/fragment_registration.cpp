@@ -14,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "open3d_bridge.hpp"
 #include "utto/core/error.hpp"
 
 namespace utto::recon {
@@ -122,9 +123,10 @@ std::string PoseGraphSummary::BriefReport() const {
     return s.str();
 }
 
-std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& clouds,
-                                                     const std::vector<Eigen::Isometry3d>& initial,
-                                                     const FragmentConfig& config, PoseGraphSummary& summary) {
+namespace {
+
+std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<Scene>& clouds, const std::vector<Eigen::Isometry3d>& initial,
+                                             const FragmentConfig& config, PoseGraphSummary& summary) {
     config.Validate();
     summary = PoseGraphSummary{};
     summary.fragments = static_cast<int>(clouds.size());
@@ -209,6 +211,25 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& c
     for (const auto& e : graph.edges_) summary.loop_edges_kept += e.uncertain_ ? 1 : 0;
     for (int i = 0; i < n; ++i) poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
     return poses;
+}
+
+}  // namespace
+
+std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(const std::vector<Cloud>& clouds,
+                                                                      const std::vector<Pose>& initial,
+                                                                      const FragmentConfig& config,
+                                                                      PoseGraphSummary& summary) {
+    std::vector<Scene> scenes(clouds.size());
+    for (size_t i = 0; i < clouds.size(); ++i) {
+        scenes[i].positions = Eigen::Map<const Points3f>(clouds[i].positions, clouds[i].rows, 3);
+        if (clouds[i].normals) scenes[i].normals = Eigen::Map<const Points3f>(clouds[i].normals, clouds[i].rows, 3);
+    }
+    std::vector<Eigen::Isometry3d> poses(initial.size());
+    for (size_t i = 0; i < initial.size(); ++i) poses[i].matrix() = Eigen::Map<const Eigen::Matrix4d>(initial[i].data());
+    const std::vector<Eigen::Isometry3d> optimised = OptimisePoses(scenes, poses, config, summary);
+    std::vector<Pose> out(optimised.size());
+    for (size_t i = 0; i < optimised.size(); ++i) Eigen::Map<Eigen::Matrix4d>(out[i].data()) = optimised[i].matrix();
+    return out;
 }
 
 }  // namespace utto::recon

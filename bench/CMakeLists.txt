@@ -3,6 +3,7 @@ function(utto_add_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark TBB::tbb)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)  # huge_page_heap.hpp
   utto_configure_target(${name})
 endfunction()
 

@@ -10,6 +10,7 @@
 #include "bench_context.hpp"
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/memory.hpp"
+#include "utto/core/random.hpp"
 #include "utto/core/refine.hpp"
 #include "utto/core/spatial_order.hpp"
 
@@ -19,12 +20,10 @@ using utto::MatrixXfR;
 
 constexpr int kClasses = 20, kViews = 8, kDim = 768, kPhiDim = 32;
 
-/// Deterministic, fast noise in [-1, 1) from a hash of (seed, index).
+/// Deterministic, fast noise in [-1, 1) from a hash of (seed, index): the splitmix64 mix of
+/// seed * golden + i (Mix64 adds the golden ratio itself).
 inline float Noise(uint64_t seed, uint64_t i) {
-    uint64_t z = seed * 0x9E3779B97F4A7C15ull + i;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
+    const uint64_t z = utto::Mix64((seed - 1) * 0x9E3779B97F4A7C15ull + i);
     return static_cast<float>(static_cast<double>(z >> 40) * 0x1.0p-23 - 1.0);
 }
 

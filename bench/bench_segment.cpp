@@ -64,7 +64,7 @@ BENCHMARK(BM_Segment)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Ite
 }  // namespace
 
 int main(int argc, char** argv) {
-    utto::UseHugePageHeap(argv);
+    utto::app::UseHugePageHeap(argv);
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
     benchmark::AddCustomContext("scene", "synth seed 7 geometry, max_edge_m tuned to >= 150k vertices, " + ScenePath());

@@ -1,6 +1,7 @@
 // utto encode-text: class names through a text encoder into a C x K x d .npy.
 #include <spdlog/spdlog.h>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/pipelines/encode_text.hpp"
 
@@ -26,15 +27,9 @@ void RegisterEncodeText(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--out", config->out,
                     "Output .npy (float32, C x K x d); the run record goes to OUT.json")
         ->required();
-    cmd->callback([config, &global, cmd] {
+    cmd->callback([config, &global] {
         config->threads = global.threads;
-        config->command_line = "utto encode-text";
-        for (const auto* opt : cmd->get_options()) {
-            if (opt->count() > 0 && !opt->get_lnames().empty()) {
-                config->command_line +=
-                    " --" + opt->get_lnames().front() + " '" + opt->as<std::string>() + "'";
-            }
-        }
+        config->command_line = CommandLine();
         const pipelines::EncodeTextSummary s = pipelines::RunEncodeText(*config);
         if (!global.quiet) {
             for (const std::string& note : s.notes) spdlog::warn("{}", note);

@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/pipelines/evaluate.hpp"
 #include "utto/pipelines/threading.hpp"
@@ -50,6 +51,7 @@ void RegisterEval(CLI::App& app, const GlobalOptions& global) {
                     "The reconstruct run.json whose alignment maps the prediction (e.g. segment run on a subsampled mesh.ply)");
     cmd->add_option("--out", opt->out, "metrics.json to write")->required();
     cmd->callback([opt, &global]() {
+        opt->eval.command_line = CommandLine();
         pipelines::EvalResult r;
         pipelines::RunInArena(global.threads, [&]() {
             r = pipelines::RunEval(opt->pred, opt->gt, opt->eval, opt->out);

@@ -1,6 +1,7 @@
 // `utto eval-recon`: accuracy / completeness / F-score of a mesh against a reference surface.
 #include <spdlog/spdlog.h>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/pipelines/eval_recon.hpp"
 #include "utto/pipelines/threading.hpp"
@@ -21,8 +22,7 @@ void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--run", cfg->run_record, "The reconstruct run.json to take the alignment from (default: beside --mesh)");
     cmd->callback([cfg, &global]() {
-        cfg->command_line = "utto eval-recon --mesh " + cfg->mesh + " --ref " + cfg->reference + " --align " + cfg->align +
-                            (cfg->run_record.empty() ? "" : " --run " + cfg->run_record);
+        cfg->command_line = CommandLine();
         pipelines::EvalReconResult r;
         pipelines::RunInArena(global.threads, [&] { r = pipelines::RunEvalRecon(*cfg); });
         const recon::SurfaceMetrics& m = r.metrics;

@@ -1,6 +1,7 @@
 // utto phi: per-vertex image features of a scene (colourised depth renderings, METHOD.md §2.3).
 #include <spdlog/spdlog.h>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/pipelines/phi_run.hpp"
 
@@ -19,15 +20,9 @@ void RegisterPhi(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--width", config->phi.width, "Rendering width (px)")->capture_default_str();
     cmd->add_option("--height", config->phi.height, "Rendering height (px)")->capture_default_str();
-    cmd->callback([config, &global, cmd] {
+    cmd->callback([config, &global] {
         config->threads = global.threads;
-        config->command_line = "utto phi";
-        for (const auto* opt : cmd->get_options()) {
-            if (opt->count() > 0 && !opt->get_lnames().empty()) {
-                config->command_line +=
-                    " --" + opt->get_lnames().front() + " '" + opt->as<std::string>() + "'";
-            }
-        }
+        config->command_line = CommandLine();
         const pipelines::PhiRunSummary s = pipelines::RunPhi(*config);
         if (!global.quiet) spdlog::info("{}", s.BriefReport(config->out));
     });

@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/run_split.hpp"
@@ -55,6 +56,7 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
     cmd->callback([opt, &global]() {
         pipelines::ParseShard(opt->shard, &opt->run.shard_index, &opt->run.shard_count);
         opt->run.threads = global.threads;
+        opt->run.command_line = CommandLine();
         pipelines::RunSummary summary;
         const auto registry = pipelines::BuiltinMethods(opt->models);
         pipelines::ProgressFunction progress;

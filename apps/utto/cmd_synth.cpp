@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/synth.hpp"
@@ -62,12 +63,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
             c.room.type = synth::ParseRoomType(*type);
             if (!c.room.type) throw ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
         }
-        c.command_line = "utto synth --out " + c.out_dir +
-                         (*count > 0 ? " --count " + std::to_string(*count) + " --first-seed " + std::to_string(*first_seed)
-                                     : " --seed " + std::to_string(*seed)) +
-                         " --frames " + std::to_string(c.trajectory.frames) + " --width " + std::to_string(c.camera.width) +
-                         " --height " + std::to_string(c.camera.height) + (*no_noise ? " --no-noise" : "") +
-                         (type->empty() ? "" : " --room-type " + *type);
+        c.command_line = CommandLine();
         const bool show = !global.quiet && ::isatty(STDERR_FILENO) != 0;
         const pipelines::SynthSummary s = pipelines::RunSynth(c, [show](int i, int n) {
             if (show) spdlog::info("synth: scene {}/{} written", i, n);

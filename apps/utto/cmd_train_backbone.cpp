@@ -2,8 +2,8 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
-#include <sstream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "utto/pipelines/train_backbone.hpp"
 
@@ -28,12 +28,7 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
     cmd->callback([cfg, &global] {
         pipelines::TrainBackboneConfig c = *cfg;
         c.threads = global.threads;
-        std::ostringstream line;
-        line << "utto train-backbone --out " << c.out << " --scenes " << c.scenes << " --first-seed "
-             << c.first_seed << " --seed " << c.seed << " --epochs " << c.epochs
-             << " --samples-per-scene " << c.samples_per_scene << " --logit-scale " << c.logit_scale;
-        if (c.scan_share > 0.0) line << " --scan-share " << c.scan_share;
-        c.command_line = line.str();
+        c.command_line = CommandLine();
         const pipelines::TrainBackboneSummary s = pipelines::RunTrainBackbone(c);
         if (global.quiet) return;
         spdlog::info("train-backbone: {} samples from {} scenes in {:.1f} s; training {:.1f} s",

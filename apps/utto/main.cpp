@@ -4,12 +4,12 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "huge_page_heap.hpp"
 #include "utto/core/error.hpp"
-#include "utto/core/memory.hpp"
 #include "utto/core/version.hpp"
 
 int main(int argc, char** argv) {
-    utto::UseHugePageHeap(argv);
+    utto::app::UseHugePageHeap(argv);
     CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
     app.set_version_flag("--version", utto::kVersion);
     app.require_subcommand(1);

@@ -17,5 +17,6 @@ add_library(utto_core STATIC
 )
 target_include_directories(utto_core PUBLIC include)
 target_include_directories(utto_core SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(utto_core PUBLIC Eigen3::Eigen TBB::tbb)
+# nlohmann_json (header-only) builds the options' ToJson values; core writes no files.
+target_link_libraries(utto_core PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json)
 utto_configure_target(utto_core)

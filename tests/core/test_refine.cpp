@@ -1,6 +1,7 @@
 #include "utto/core/refine.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <random>
 
@@ -133,6 +134,39 @@ TEST(Refine, RejectsBadShapesAndOptions) {
     } catch (const ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("lambda_g = -1"), std::string::npos);
     }
+}
+
+TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
+    RefineOptions o;
+    o.tta.tau = 12.5;
+    o.tta.reliability = ReliabilityMode::kEntropy;
+    o.weight.w_min = 0.2;
+    o.weight.gamma = 3.0;
+    o.eta = 0.25;
+    o.geo.source = GeometricGraphSource::kMeshEdges;
+    o.geo.k = 7;
+    o.geo.sigma = 0.03;
+    o.geo.oriented_normals = false;
+    o.sem.k = 6;
+    o.sem.sigma = 0.5;
+    o.sem.radius = 0.4;
+    o.sem.search_dims = 3;
+    o.sem.candidates = 5;
+    o.lambda_g = 2.0;
+    o.lambda_s = 0.75;
+    o.cg.relative_tolerance = 1e-5;
+    o.cg.max_iterations = 77;
+    o.cg.residual_refresh = 9;
+    const nlohmann::json expected = nlohmann::json::parse(R"({
+        "tta": {"tau": 12.5, "reliability": "entropy"},
+        "weight": {"w_min": 0.2, "gamma": 3.0},
+        "eta": 0.25,
+        "geo": {"source": "mesh", "k": 7, "sigma": 0.03, "oriented_normals": false},
+        "sem": {"k": 6, "sigma": 0.5, "radius": 0.4, "search_dims": 3, "candidates": 5},
+        "lambda_g": 2.0,
+        "lambda_s": 0.75,
+        "cg": {"relative_tolerance": 1e-5, "max_iterations": 77, "residual_refresh": 9}})");
+    EXPECT_EQ(o.ToJson(), expected);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include "data_dir.hpp"
 #include "python_helper.hpp"
 #include "utto/core/error.hpp"
+#include "utto/core/random.hpp"
 #include "utto/models/clip_tokenizer.hpp"
-#include "utto/models/deterministic_random.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/torch_models.hpp"
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "utto/core/error.hpp"
-#include "utto/models/deterministic_random.hpp"
+#include "utto/core/random.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/wordnet_text_encoder.hpp"
 
@@ -100,7 +100,7 @@ TEST(WordNetTextEncoder, DeterministicAcrossInstances) {
     const TextEmbeddings b = second.Encode(kScanNet20, ClipSevenTemplates());
     EXPECT_EQ(a.rows, b.rows);
     // Pinned values: platform-independent generator, so these must not drift.
-    EXPECT_EQ(SplitMix64(1).Next(), 0x910A2DEC89025CC1ULL);
+    EXPECT_EQ(Rng(1).Next(), 0x910A2DEC89025CC1ULL);
     EXPECT_EQ(a.rows.rows(), 20 * 7);
     EXPECT_EQ(a.Dim(), 256);
     for (Eigen::Index r = 0; r < a.rows.rows(); ++r) EXPECT_NEAR(a.rows.row(r).norm(), 1.0f, 1e-5f);
@@ -110,12 +110,12 @@ TEST(WordNetTextEncoder, TemplatesDoNotChangeTheWinningClass) {
     const auto single = Encoder().Encode(kScanNet20, SingleSceneTemplate()).Prototypes();
     const auto ensemble = Encoder().Encode(kScanNet20, ClipImageNetTemplates()).Prototypes();
     const auto bare = Encoder().Encode(kScanNet20, {"{}"}).Prototypes();
-    SplitMix64 rng(7);
+    Rng rng(7);
     int differ = 0;
     std::vector<int> wins(kScanNet20.size(), 0);
     for (int trial = 0; trial < 2000; ++trial) {
         Eigen::RowVectorXf h = Eigen::RowVectorXf::Zero(256);
-        for (int k = 0; k < 224; ++k) h[k] = static_cast<float>(rng.Gaussian());
+        for (int k = 0; k < 224; ++k) h[k] = static_cast<float>(rng.NormalFromOpenUnits());
         Eigen::Index a = 0, b = 0, c = 0;
         (single * h.transpose()).maxCoeff(&a);
         (ensemble * h.transpose()).maxCoeff(&b);

@@ -81,6 +81,8 @@ TEST(RefinePipeline, WritesTheFourOutputsWithTheStatedShapes) {
     for (const char* k : {"iterations", "relative_residual", "termination"}) EXPECT_TRUE(run["solver"].contains(k)) << k;
     for (const char* k : {"tta_aggregation", "text_prototypes", "graphs", "solve"}) EXPECT_TRUE(run["time_s"].contains(k)) << k;
     EXPECT_EQ(run["solver"]["termination"], "converged");
+    EXPECT_EQ(run["parameters"]["refine"], f.cfg.refine.ToJson());  // tau = 10, not the default
+    EXPECT_TRUE(run["solver"].contains("simplex_deviation"));
 }
 
 TEST(RefinePipeline, PlanRecordsMatricesThatReproduceTheViews) {

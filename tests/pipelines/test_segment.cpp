@@ -153,6 +153,8 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     const auto doc = io::ReadJson(f.dir.File("out/run.json"));
     EXPECT_EQ(doc["parameters"]["views"], 8);
     EXPECT_EQ(doc["parameters"]["num_templates"], 80);
+    EXPECT_EQ(doc["parameters"]["refine"], f.Config("out").refine.ToJson());  // the same block as utto refine's
+    EXPECT_TRUE(doc["solver"].contains("restarts"));
     for (const char* k : {"tta_aggregation", "text_prototypes", "consistency", "backbone", "phi"}) {
         EXPECT_TRUE(doc["time_s"].contains(k)) << k;
     }

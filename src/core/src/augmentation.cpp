@@ -1,23 +1,15 @@
 #include "utto/core/augmentation.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <numbers>
 #include <string>
 
 #include "utto/core/error.hpp"
+#include "utto/core/random.hpp"
 
 namespace utto {
-namespace {
-/// splitmix64: a tiny, portable generator so plans are identical across standard libraries.
-uint64_t SplitMix64(uint64_t* state) {
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-double Uniform01(uint64_t* state) { return static_cast<double>(SplitMix64(state) >> 11) * 0x1.0p-53; }
-}  // namespace
-
 Eigen::Matrix3d Augmentation::Linear() const {
     Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
     if (flip_x) f(0, 0) = -1.0;
@@ -43,15 +35,21 @@ void TtaPlanOptions::Validate() const {
     }
 }
 
+nlohmann::json TtaPlanOptions::ToJson() const {
+    return {{"views", views},         {"seed", seed}, {"scale_min", scale_min}, {"scale_max", scale_max},
+            {"yaw_jitter", yaw_jitter}, {"flips", flips}};
+}
+
 std::vector<Augmentation> MakeTtaPlan(const TtaPlanOptions& options, const Eigen::Vector3d& center) {
     options.Validate();
     std::vector<Augmentation> plan(static_cast<size_t>(options.views));
-    uint64_t state = options.seed ^ 0x5554544F504C414Eull;  // "UTTOPLAN"
+    Rng rng(options.seed ^ 0x5554544F504C414Eull);  // "UTTOPLAN"
     const double spacing = 2.0 * std::numbers::pi / options.views;
     for (int m = 0; m < options.views; ++m) {
         Augmentation& a = plan[static_cast<size_t>(m)];
         a.center = center;
-        const double u_yaw = Uniform01(&state), u_scale = Uniform01(&state);
+        const double u_yaw = rng.Unit();
+        const double u_scale = rng.Unit();
         if (m == 0) continue;  // identity first
         a.yaw = spacing * m + options.yaw_jitter * spacing * (u_yaw - 0.5);
         a.scale = options.scale_min + (options.scale_max - options.scale_min) * u_scale;

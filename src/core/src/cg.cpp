@@ -1,5 +1,6 @@
 #include "utto/core/cg.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -39,6 +40,12 @@ void CgOptions::Validate() const {
     if (residual_refresh < 1) throw ConfigError("cg.residual_refresh = " + std::to_string(residual_refresh) + ": must be >= 1");
 }
 
+nlohmann::json CgOptions::ToJson() const {
+    return {{"relative_tolerance", relative_tolerance},
+            {"max_iterations", max_iterations},
+            {"residual_refresh", residual_refresh}};
+}
+
 std::string CgSummary::BriefReport() const {
     std::ostringstream s;
     s << "CG " << ToString(termination) << " after " << iterations << " iterations, relative residual "
@@ -47,6 +54,17 @@ std::string CgSummary::BriefReport() const {
     if (restarts > 0) s << ", " << restarts << " restart(s) from the true residual";
     if (!message.empty()) s << ": " << message;
     return s.str();
+}
+
+nlohmann::json CgSummary::ToJson() const {
+    return {{"termination", ToString(termination)},
+            {"iterations", iterations},
+            {"relative_residual", relative_residual},
+            {"initial_relative_residual", initial_relative_residual},
+            {"columns", columns},
+            {"columns_converged", columns_converged},
+            {"restarts", restarts},
+            {"report", BriefReport()}};
 }
 
 void CgWorkspace::Resize(int64_t rows, int64_t cols) {

@@ -1,5 +1,6 @@
 #include "utto/core/graph.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
@@ -166,12 +167,23 @@ void GeometricGraphOptions::Validate() const {
     if (!(sigma >= 0.0)) throw ConfigError("geo.sigma = " + std::to_string(sigma) + ": must be >= 0 (0 = median)");
 }
 
+nlohmann::json GeometricGraphOptions::ToJson() const {
+    return {{"source", source == GeometricGraphSource::kKnn ? "knn" : "mesh"},
+            {"k", k},
+            {"sigma", sigma},
+            {"oriented_normals", oriented_normals}};
+}
+
 void FeatureGraphOptions::Validate() const {
     if (k < 1) throw ConfigError("sem.k = " + std::to_string(k) + ": must be >= 1");
     if (!(sigma >= 0.0)) throw ConfigError("sem.sigma = " + std::to_string(sigma) + ": must be >= 0 (0 = median)");
     if (!(radius >= 0.0)) throw ConfigError("sem.radius = " + std::to_string(radius) + ": must be >= 0 (0 = unrestricted)");
     if (search_dims < 1) throw ConfigError("sem.search_dims = " + std::to_string(search_dims) + ": must be >= 1");
     if (candidates < 1) throw ConfigError("sem.candidates = " + std::to_string(candidates) + ": must be >= 1");
+}
+
+nlohmann::json FeatureGraphOptions::ToJson() const {
+    return {{"k", k}, {"sigma", sigma}, {"radius", radius}, {"search_dims", search_dims}, {"candidates", candidates}};
 }
 
 SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals, const Faces3i& faces,

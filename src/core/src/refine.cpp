@@ -1,22 +1,18 @@
 #include "utto/core/refine.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"
 #include "utto/core/spatial_order.hpp"
+#include "utto/core/stopwatch.hpp"
 
 namespace utto {
-namespace {
-double Seconds(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-}  // namespace
 
 void RefineOptions::Validate() const {
     tta.Validate();
@@ -27,6 +23,11 @@ void RefineOptions::Validate() const {
     if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
     if (!(lambda_g >= 0.0)) throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
     if (!(lambda_s >= 0.0)) throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
+}
+
+nlohmann::json RefineOptions::ToJson() const {
+    return {{"tta", tta.ToJson()}, {"weight", weight.ToJson()}, {"eta", eta},           {"geo", geo.ToJson()},
+            {"sem", sem.ToJson()}, {"lambda_g", lambda_g},      {"lambda_s", lambda_s}, {"cg", cg.ToJson()}};
 }
 
 RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
@@ -44,7 +45,7 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
 
     // §2.1 aggregation, reliability and weights in one pass over the views; H-bar is kept only
     // when the scene-adaptive prototypes need it (eta > 0).
-    auto t0 = std::chrono::steady_clock::now();
+    Stopwatch stage;
     ClassEvidence evidence;
     TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, opt.eta > 0.0 ? &evidence : nullptr);
     r.reliability = std::move(tta.reliability);
@@ -53,10 +54,10 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
         r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
     });
     r.unary = std::move(tta.unary);
-    r.timings.tta_s = Seconds(t0);
+    r.timings.tta_s = stage.Seconds();
 
     // §2.2 scene-adaptive prototypes and Y~ from H-bar.
-    t0 = std::chrono::steady_clock::now();
+    stage.Restart();
     if (opt.eta > 0.0) {
         SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.eta);
         r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
@@ -65,10 +66,10 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     } else {
         r.adapted_unary = r.unary;
     }
-    r.timings.prototypes_s = Seconds(t0);
+    r.timings.prototypes_s = stage.Seconds();
 
     // §2.3 graphs and the system, in a spatially coherent vertex order (results are mapped back).
-    t0 = std::chrono::steady_clock::now();
+    stage.Restart();
     const std::vector<int32_t> order = MortonOrder(*in.positions);
     const std::vector<int32_t> inverse = InvertOrder(order);
     const Points3f positions = GatherRows(*in.positions, order);
@@ -103,10 +104,10 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     std::vector<float> weights(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { weights[static_cast<size_t>(i)] = r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])]; });
     const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
-    r.timings.graphs_s = Seconds(t0);
+    r.timings.graphs_s = stage.Seconds();
 
     // Solve from the warm start Y~.
-    t0 = std::chrono::steady_clock::now();
+    stage.Restart();
     const MatrixXfR y_tilde = GatherRows(r.adapted_unary, order);
     const MatrixXdR b = system.RightHandSide(y_tilde);
     MatrixXdR x = y_tilde.cast<double>();
@@ -114,7 +115,7 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     r.solve = BlockCg(system, b, x, work, opt.cg);
     if (!r.solve.IsUsable()) throw Error("UTTO solve failed: " + r.solve.BriefReport());
     x = GatherRows(x, inverse);
-    r.timings.solve_s = Seconds(t0);
+    r.timings.solve_s = stage.Seconds();
 
     // The exact solution lies on the simplex (A 1 = w); remove the solver's round-off so outputs do.
     const int64_t c = x.cols();

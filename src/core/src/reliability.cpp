@@ -1,5 +1,7 @@
 #include "utto/core/reliability.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include "utto/core/error.hpp"
 
 namespace utto {
@@ -26,5 +28,7 @@ void WeightOptions::Validate() const {
     }
     if (!(gamma > 0.0)) throw ConfigError("weight.gamma = " + std::to_string(gamma) + ": must be > 0");
 }
+
+nlohmann::json WeightOptions::ToJson() const { return {{"w_min", w_min}, {"gamma", gamma}}; }
 
 }  // namespace utto

@@ -1,5 +1,6 @@
 #include "utto/core/tta.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -89,6 +90,8 @@ void StreamFence() {
 void TtaOptions::Validate() const {
     if (!(tau > 0.0)) throw ConfigError("tta.tau = " + std::to_string(tau) + ": must be > 0");
 }
+
+nlohmann::json TtaOptions::ToJson() const { return {{"tau", tau}, {"reliability", ToString(reliability)}}; }
 
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau) {
     if (h.cols() != prototypes.cols()) throw Error("CosineSoftmax: embedding and prototype dimensions differ");

@@ -14,17 +14,9 @@
 #include <thread>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 
 namespace utto::models {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-}
-
-}  // namespace
 
 std::string CommandResult::Describe(double timeout_s) const {
     if (timed_out)
@@ -48,7 +40,7 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
     std::array<int, 2> fds{};
     if (pipe2(fds.data(), O_CLOEXEC) != 0)
         throw Error("cannot create a pipe for '" + command + "': " + std::strerror(errno));
-    const auto start = Clock::now();
+    const Stopwatch clock;
     const pid_t pid = fork();
     if (pid < 0) {
         close(fds[0]), close(fds[1]);
@@ -71,7 +63,7 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
     int status = 0;
     bool reaped = false;
     while (true) {
-        const double left = timeout_s - Seconds(start, Clock::now());
+        const double left = timeout_s - clock.Seconds();
         if (left <= 0.0) {
             result.timed_out = true;
             break;
@@ -113,7 +105,7 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
     close(fds[0]);
     if (result.output_tail.size() > tail_bytes)
         result.output_tail.erase(0, result.output_tail.size() - tail_bytes);
-    result.wall_s = Seconds(start, Clock::now());
+    result.wall_s = clock.Seconds();
     if (!result.timed_out) {
         if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
         if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "utto/core/error.hpp"
-#include "utto/models/deterministic_random.hpp"
+#include "utto/core/random.hpp"
 
 namespace utto::models {
 namespace {
@@ -34,9 +34,9 @@ std::string Join(const std::vector<std::string>& words, size_t begin, size_t end
 }
 
 Eigen::VectorXf GaussianVector(uint64_t seed, int dim) {
-    SplitMix64 rng(seed);
+    Rng rng(seed);
     Eigen::VectorXf v(dim);
-    for (int k = 0; k < dim; ++k) v[k] = static_cast<float>(rng.Gaussian());
+    for (int k = 0; k < dim; ++k) v[k] = static_cast<float>(rng.NormalFromOpenUnits());
     return v;
 }
 

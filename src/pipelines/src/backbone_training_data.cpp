@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "utto/core/error.hpp"
+#include "utto/core/random.hpp"
 #include "utto/eval/label_set.hpp"
-#include "utto/models/deterministic_random.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
 #include "utto/synth/scanned_surface.hpp"
@@ -68,7 +68,7 @@ LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint
 LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, uint64_t rng_seed) {
     const std::vector<int> table = ScanNet20IndexTable();
     const std::vector<double>& flab = m.face_scalars.at("label");
-    models::SplitMix64 rng(rng_seed);
+    Rng rng(rng_seed);
     std::vector<Eigen::Vector3f> pos, nrm;
     std::vector<int> lab;
     const double density = 1.0 / (spacing * spacing);
@@ -80,15 +80,15 @@ LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, 
         const double area = 0.5 * cr.norm();
         if (!(area > 0.0)) continue;
         const Eigen::Vector3d n = cr.normalized();
-        const int count = static_cast<int>(std::floor(area * density + rng.Uniform()));
+        const int count = static_cast<int>(std::floor(area * density + rng.OpenUnit()));
         const int cls = ClassOf(table, flab[size_t(f)]);
         for (int k = 0; k < count; ++k) {
-            double u = rng.Uniform(), v = rng.Uniform();
+            double u = rng.OpenUnit(), v = rng.OpenUnit();
             if (u + v > 1.0) {
                 u = 1.0 - u;
                 v = 1.0 - v;
             }
-            const Eigen::Vector3d q = a + u * (b - a) + v * (c - a) + noise * rng.Gaussian() * n;
+            const Eigen::Vector3d q = a + u * (b - a) + v * (c - a) + noise * rng.NormalFromOpenUnits() * n;
             pos.push_back(q.cast<float>());
             nrm.push_back(n.cast<float>());
             lab.push_back(cls);
@@ -120,7 +120,7 @@ TrainingSamples DrawSamples(const LabelledPoints& points, const models::Descript
     for (size_t i = 0; i < points.label.size(); ++i) {
         if (points.label[i] >= 0) labelled.push_back(static_cast<int32_t>(i));
     }
-    models::SplitMix64 rng(rng_seed);
+    Rng rng(rng_seed);
     const int n = std::min<int>(max_samples, static_cast<int>(labelled.size()));
     for (int k = 0; k < n; ++k) {  // partial Fisher-Yates shuffle
         const size_t j = size_t(k) + size_t(rng.Next() % uint64_t(labelled.size() - size_t(k)));

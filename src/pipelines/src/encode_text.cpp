@@ -1,10 +1,10 @@
 #include "utto/pipelines/encode_text.hpp"
 
-#include <chrono>
 #include <filesystem>
 #include <sstream>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/io/class_list.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/provenance.hpp"
@@ -67,7 +67,7 @@ std::vector<std::string> ParseClassNames(const std::string& classes) {
 
 EncodeTextSummary RunEncodeText(const EncodeTextConfig& config) {
     config.Validate();
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     EncodeTextSummary summary;
     summary.class_names = ParseClassNames(config.classes);
     const std::vector<std::string> templates = models::ResolveTemplates(config.templates);
@@ -85,8 +85,7 @@ EncodeTextSummary RunEncodeText(const EncodeTextConfig& config) {
     summary.num_templates = e.num_templates;
     summary.dim = e.Dim();
     summary.notes = e.notes;
-    summary.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds = clock.Seconds();
 
     nlohmann::json record = io::RunRecordHeader(config.command_line, false);
     nlohmann::json inputs = nlohmann::json::array();

@@ -194,7 +194,8 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
             gt, "labels",
             "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
     }
-    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(pred, gt, options, out), false);
+    nlohmann::json doc = utto::io::RunRecordHeader(
+        options.command_line.empty() ? CommandLine(pred, gt, options, out) : options.command_line, false);
     doc["inputs"] = {{"pred", utto::io::DescribeInput(pred)}, {"gt", utto::io::DescribeInput(gt)}};
     if (!options.mapping.empty())
         doc["inputs"]["mapping"] = utto::io::DescribeInput(options.mapping);

@@ -1,26 +1,22 @@
 #include "utto/pipelines/phi.hpp"
 
+#include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <numbers>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/core/knn.hpp"
 #include "utto/models/colormap.hpp"
 #include "utto/synth/depth_renderer.hpp"
 
 namespace utto::pipelines {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 void Require(bool ok, const std::string& field, double value, const std::string& bound) {
     if (!ok) throw ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
@@ -91,6 +87,24 @@ void PhiOptions::Validate() const {
     Require(depth_tolerance_m >= 0.0, "depth_tolerance_m", depth_tolerance_m, "must be >= 0");
     Require(depth_tolerance_rel >= 0.0, "depth_tolerance_rel", depth_tolerance_rel, "must be >= 0");
     Require(splat_radius_m >= 0.0, "splat_radius_m", splat_radius_m, "must be >= 0");
+}
+
+nlohmann::json PhiOptions::ToJson() const {
+    return {{"views", views},
+            {"width", width},
+            {"height", height},
+            {"hfov_deg", hfov_deg},
+            {"height_m", height_m},
+            {"ring_fraction", ring_fraction},
+            {"pitch_down_deg", pitch_down_deg},
+            {"pitch_up_deg", pitch_up_deg},
+            {"clearance_m", clearance_m},
+            {"near_m", near_m},
+            {"far_m", far_m},
+            {"max_depth_m", max_depth_m},
+            {"depth_tolerance_m", depth_tolerance_m},
+            {"depth_tolerance_rel", depth_tolerance_rel},
+            {"splat_radius_m", splat_radius_m}};
 }
 
 synth::PinholeIntrinsics PhiOptions::Intrinsics() const {
@@ -173,7 +187,7 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
     const int views = static_cast<int>(poses.size());
     const synth::PinholeIntrinsics k = o.Intrinsics();
 
-    auto t = Clock::now();
+    Stopwatch stage;
     std::vector<std::vector<float>> depth(static_cast<size_t>(views));
     if (scene.HasFaces()) {
         for (int v = 0; v < views; ++v)
@@ -188,9 +202,9 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
             depth[v] = SplatPoints(scene, o, poses[v], result.splat_radius_m);
         });
     }
-    result.render_seconds = Since(t);
+    result.render_seconds = stage.Seconds();
 
-    t = Clock::now();
+    stage.Restart();
     std::vector<models::PatchFeatures> features(static_cast<size_t>(views));
     int64_t dim = -1;
     for (int v = 0; v < views; ++v) {
@@ -207,9 +221,9 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
         }
         dim = f.features.cols();
     }
-    result.encode_seconds = Since(t);
+    result.encode_seconds = stage.Seconds();
 
-    t = Clock::now();
+    stage.Restart();
     result.phi.setZero(n, std::max<int64_t>(dim, 0));
     std::vector<int32_t> seen(static_cast<size_t>(n), 0);
     std::vector<Eigen::Isometry3f> world_to_camera;
@@ -258,7 +272,7 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
         result.visible_per_view.push_back(c);
     }
     for (int32_t s : seen) result.seen_vertices += s > 0 ? 1 : 0;
-    result.backproject_seconds = Since(t);
+    result.backproject_seconds = stage.Seconds();
     return result;
 }
 
@@ -285,9 +299,9 @@ PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& 
     o.Validate();
     if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
     if (!scene.HasFaces()) return Compute(scene, encoder, o, PlanViews(scene, o, nullptr), nullptr);
-    const auto t = Clock::now();
+    const Stopwatch build_clock;
     const synth::DepthRenderer renderer(scene);
-    const double build = Since(t);
+    const double build = build_clock.Seconds();
     PhiResult r = Compute(scene, encoder, o, PlanViews(scene, o, &renderer), &renderer);
     r.render_seconds += build;  // the Embree scene build counts as rendering
     return r;

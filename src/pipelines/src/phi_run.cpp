@@ -1,10 +1,10 @@
 #include "utto/pipelines/phi_run.hpp"
 
-#include <chrono>
 #include <filesystem>
 #include <sstream>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
@@ -31,7 +31,7 @@ std::string PhiRunSummary::BriefReport(const std::string& out) const {
 
 PhiRunSummary RunPhi(const PhiConfig& config) {
     config.Validate();
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     const Scene scene = io::ReadPly(config.scene);  // positions and faces only: never colour
     if (scene.NumVertices() == 0)
         throw FileError(config.scene, "vertex", "the scene has no vertices");
@@ -49,10 +49,8 @@ PhiRunSummary RunPhi(const PhiConfig& config) {
     summary.dim = result.phi.cols();
     summary.seen_vertices = result.seen_vertices;
     summary.views = static_cast<int>(result.poses.size());
-    summary.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds = clock.Seconds();
 
-    const PhiOptions& o = config.phi;
     nlohmann::json record = io::RunRecordHeader(config.command_line, false);
     nlohmann::json inputs = nlohmann::json::array({io::DescribeInput(config.scene)});
     const size_t colon = config.image_encoder.find(':');
@@ -60,23 +58,11 @@ PhiRunSummary RunPhi(const PhiConfig& config) {
         std::filesystem::is_regular_file(config.image_encoder.substr(colon + 1)))
         inputs.push_back(io::DescribeInput(config.image_encoder.substr(colon + 1)));
     record["inputs"] = inputs;
-    record["parameters"] = {{"image_encoder", config.image_encoder},
-                            {"views", o.views},
-                            {"width", o.width},
-                            {"height", o.height},
-                            {"hfov_deg", o.hfov_deg},
-                            {"height_m", o.height_m},
-                            {"ring_fraction", o.ring_fraction},
-                            {"pitch_down_deg", o.pitch_down_deg},
-                            {"pitch_up_deg", o.pitch_up_deg},
-                            {"clearance_m", o.clearance_m},
-                            {"colormap", "turbo"},
-                            {"near_m", o.near_m},
-                            {"far_m", o.far_m},
-                            {"depth_tolerance_m", o.depth_tolerance_m},
-                            {"depth_tolerance_rel", o.depth_tolerance_rel},
-                            {"splat_radius_m", result.splat_radius_m},
-                            {"threads", config.threads}};
+    record["parameters"] = config.phi.ToJson();
+    record["parameters"]["image_encoder"] = config.image_encoder;
+    record["parameters"]["colormap"] = "turbo";
+    record["parameters"]["splat_radius_m"] = result.splat_radius_m;  // as used (0 = median spacing)
+    record["parameters"]["threads"] = config.threads;
     record["image_encoder"] = described;
     record["depth"] =
         scene.HasFaces() ? "Embree ray casting of the mesh" : "point splatting (no faces)";

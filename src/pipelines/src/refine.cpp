@@ -3,10 +3,10 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/core/prototypes.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/class_list.hpp"
@@ -18,10 +18,6 @@
 
 namespace utto::pipelines {
 namespace {
-
-double Since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Throws FileError at the first non-finite value of a float array.
 void CheckFinite(const std::string& path, const float* data, int64_t rows, int64_t cols) {
@@ -81,7 +77,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     cfg.refine.Validate();
     RefinePipelineReport rep;
     auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
-    const auto t_load = std::chrono::steady_clock::now();
+    const Stopwatch load_clock;
 
     // 1. Read and check every input before anything is written.
     const Scene scene = io::ReadPly(cfg.scene);
@@ -132,7 +128,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
         }
         CheckFinite(cfg.phi, phi.data(), phi.rows(), phi.cols());
     }
-    rep.load_s = Since(t_load);
+    rep.load_s = load_clock.Seconds();
 
     // 2. UTTO.
     RefineResult r;
@@ -153,7 +149,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     views.clear();
 
     // 3. Outputs, staged and moved into place at the end.
-    const auto t_write = std::chrono::steady_clock::now();
+    const Stopwatch write_clock;
     io::StagedOutputDir out(cfg.out_dir);
     const RefineOutputs written = WriteRefineOutputs(out, scene, r, classes.ids);
 
@@ -165,22 +161,12 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     doc["inputs"] = inputs;
     doc["streams_read"] = {"geometry", "backbone embeddings", "text embeddings"};
     doc["plan_scene_matches"] = plan.scene_crc.empty() || plan.scene_crc == inputs["scene"]["crc32"];
-    const RefineOptions& o = cfg.refine;
-    doc["parameters"] = {{"tau", o.tta.tau}, {"reliability", ToString(o.tta.reliability)}, {"w_min", o.weight.w_min},
-                         {"gamma", o.weight.gamma}, {"eta", o.eta}, {"templates", k},
-                         {"geo_graph", o.geo.source == GeometricGraphSource::kKnn ? "knn" : "mesh"}, {"geo_k", o.geo.k},
-                         {"geo_sigma", r.geo_sigma}, {"sem_k", o.sem.k}, {"sem_sigma", r.sem_sigma},
-                         {"sem_radius", o.sem.radius}, {"lambda_g", o.lambda_g}, {"lambda_s", o.lambda_s},
-                         {"cg_tol", o.cg.relative_tolerance}, {"cg_max_iters", o.cg.max_iterations}, {"threads", cfg.threads}};
+    doc["parameters"] = {{"refine", cfg.refine.ToJson()}, {"templates", k}, {"threads", cfg.threads}};
     doc["shapes"] = {{"vertices", n}, {"classes", c}, {"views", plan.views}, {"dim", d}, {"phi_dim", phi.cols()}};
     doc["classes"] = classes.names;
     doc["class_ids"] = classes.ids;
-    doc["graphs"] = {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}};
-    doc["solver"] = {{"iterations", r.solve.iterations}, {"relative_residual", r.solve.relative_residual},
-                     {"initial_relative_residual", r.solve.initial_relative_residual}, {"restarts", r.solve.restarts},
-                     {"termination", ToString(r.solve.termination)}, {"report", r.solve.BriefReport()},
-                     {"simplex_deviation", r.simplex_deviation}};
-    rep.write_s = Since(t_write);
+    doc.update(RefineResultJson(r));
+    rep.write_s = write_clock.Seconds();
     doc["time_s"] = {{"load", rep.load_s}, {"tta_aggregation", r.timings.tta_s}, {"text_prototypes", r.timings.prototypes_s},
                      {"graphs", r.timings.graphs_s}, {"solve", r.timings.solve_s},
                      {"refinement_total", r.timings.tta_s + r.timings.prototypes_s + r.timings.graphs_s + r.timings.solve_s}};

@@ -38,4 +38,12 @@ RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const Scene& geometry
     return o;
 }
 
+nlohmann::json RefineResultJson(const RefineResult& r) {
+    nlohmann::json solver = r.solve.ToJson();
+    solver["simplex_deviation"] = r.simplex_deviation;
+    return {{"graphs",
+             {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}, {"geo_sigma", r.geo_sigma}, {"sem_sigma", r.sem_sigma}}},
+            {"solver", solver}};
+}
+
 }  // namespace utto::pipelines

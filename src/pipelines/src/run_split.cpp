@@ -98,7 +98,7 @@ eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetAr
     const std::string pred = method.run(input, staging.string());
     const EvalResult r =
         EvaluateLabels(LoadPrediction(pred, s.set), *truth->labels, s.set, truth->options);
-    nlohmann::json doc = utto::io::RunRecordHeader(CommandLine(o), false);
+    nlohmann::json doc = utto::io::RunRecordHeader(o.command_line.empty() ? CommandLine(o) : o.command_line, false);
     doc["dataset"] = o.data.dataset;
     doc["method"] = method.name;
     doc["scene"] = scene.id;
@@ -203,7 +203,8 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                                      ("run-shard-" + std::to_string(o.shard_index) + "-of-" +
                                       std::to_string(o.shard_count) + ".json"))
                                         .string();
-    nlohmann::json record = utto::io::RunRecordHeader(CommandLine(o), false);
+    nlohmann::json record =
+        utto::io::RunRecordHeader(o.command_line.empty() ? CommandLine(o) : o.command_line, false);
     record["status"] = "running";
     record["parameters"] = {{"dataset", o.data.dataset},
                             {"split", o.data.split},

@@ -1,9 +1,9 @@
 #include "utto/pipelines/segment.hpp"
 
-#include <chrono>
 #include <cmath>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/core/graph.hpp"
 #include "utto/core/tta.hpp"
 #include "utto/io/atomic_file.hpp"
@@ -21,9 +21,6 @@
 
 namespace utto::pipelines {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// The scene as the pipeline uses it: geometry only, normals present.
 Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
@@ -83,13 +80,25 @@ void SegmentConfig::Validate() const {
     refine.Validate();
 }
 
+nlohmann::json SegmentConfig::ToJson() const {
+    return {{"mode", no_utto ? "backbone" : "utto"},
+            {"backbone", backbone},
+            {"text_encoder", text_encoder},
+            {"image_encoder", image_encoder},
+            {"templates", templates},
+            {"tta", tta.ToJson()},
+            {"refine", refine.ToJson()},
+            {"backbone_timeout_s", backbone_timeout_s},
+            {"threads", threads}};
+}
+
 SegmentReport RunSegment(const SegmentConfig& cfg) {
     cfg.Validate();
     SegmentReport rep;
     auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
 
     // 1. Inputs, all checked before anything is written.
-    auto t0 = Clock::now();
+    Stopwatch stage;
     const eval::LabelSet set = cfg.label_set.NumClasses() > 0 ? cfg.label_set : ResolveSegmentClasses(cfg.classes);
     const std::string templ_spec = !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
     const std::vector<std::string> templates = models::ResolveTemplates(templ_spec);
@@ -102,17 +111,17 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         if (phi.rows() != n) throw FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
         if (!phi.allFinite()) throw FileError(cfg.phi, "values", "contains NaN or Inf");
     }
-    rep.read_s = Since(t0);
+    rep.read_s = stage.Seconds();
 
     // 2. Text prototypes.
-    t0 = Clock::now();
+    stage.Restart();
     const auto text = models::MakeTextEncoder(cfg.text_encoder)->Encode(set.names, templates);
     for (const auto& note : text.notes) rep.notes.push_back("text: " + note);
     const MatrixXfR prototypes = text.Prototypes();
-    rep.text_s = Since(t0);
+    rep.text_s = stage.Seconds();
 
     // 3. Backbone on every TTA view (same vertex order in every view).
-    t0 = Clock::now();
+    stage.Restart();
     models::BackboneOptions bopt;
     bopt.timeout_s = cfg.backbone_timeout_s;
     bopt.threads = cfg.threads;
@@ -132,10 +141,10 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         }
         views.push_back(std::move(h));
     }
-    rep.backbone_s = Since(t0);
+    rep.backbone_s = stage.Seconds();
 
     // 4. phi for E_sem.
-    t0 = Clock::now();
+    stage.Restart();
     std::string phi_source = cfg.phi.empty() ? "none" : "file";
     if (!cfg.no_utto && cfg.phi.empty() && cfg.image_encoder != "none" && cfg.refine.lambda_s > 0) {
         ScenePhi sp = ComputeScenePhi(g, cfg.image_encoder, cfg.threads);
@@ -144,10 +153,10 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         phi_source = phi.rows() > 0 ? "image encoder" : "none";
     }
     rep.phi_used = phi.rows() > 0 && !cfg.no_utto;
-    rep.phi_s = Since(t0);
+    rep.phi_s = stage.Seconds();
 
     // 5. Refinement (or the backbone-only baseline).
-    t0 = Clock::now();
+    stage.Restart();
     RefineResult r;
     RunInArena(cfg.threads, [&] {
         if (cfg.no_utto) {
@@ -167,10 +176,10 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         r = Refine(in, cfg.refine);
     });
     views.clear();
-    rep.refine_s = Since(t0);
+    rep.refine_s = stage.Seconds();
 
     // 6. Outputs, staged.
-    t0 = Clock::now();
+    stage.Restart();
     io::StagedOutputDir out(cfg.out_dir);
     const RefineOutputs written = WriteRefineOutputs(out, g, r, set.ids);
     const std::vector<double>& uncertainty = written.labelled.scalars.at("uncertainty");
@@ -184,7 +193,7 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     io::WritePly(out.Path("uncertainty.ply"), Coloured(g, u_rgb));
     WriteRgbPng(out.Path("labels_top.png"), RenderTopView(g.positions, g.faces, label_rgb));
     WriteRgbPng(out.Path("uncertainty_top.png"), RenderTopView(g.positions, g.faces, u_rgb));
-    rep.write_s = Since(t0);
+    rep.write_s = stage.Seconds();
 
     rep.vertices = n;
     rep.classes = set.NumClasses();
@@ -204,23 +213,18 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     doc["streams_read"] = {"geometry"};
     doc["models"] = {{"backbone", backbone->Describe()}, {"text_encoder", cfg.text_encoder},
                      {"image_encoder", cfg.image_encoder}, {"phi_source", phi_source}};
-    const RefineOptions& o = cfg.refine;
-    doc["parameters"] = {{"mode", cfg.no_utto ? "backbone" : "utto"}, {"templates", templ_spec},
-                         {"num_templates", templates.size()}, {"views", plan.size()}, {"tta_seed", plan_opt.seed},
-                         {"tau", o.tta.tau}, {"reliability", ToString(o.tta.reliability)}, {"w_min", o.weight.w_min},
-                         {"gamma", o.weight.gamma}, {"eta", o.eta},
-                         {"geo_graph", o.geo.source == GeometricGraphSource::kKnn ? "knn" : "mesh"}, {"geo_k", o.geo.k},
-                         {"geo_sigma", r.geo_sigma}, {"sem_k", o.sem.k}, {"sem_sigma", r.sem_sigma},
-                         {"lambda_g", o.lambda_g}, {"lambda_s", rep.phi_used ? o.lambda_s : 0.0},
-                         {"cg_tol", o.cg.relative_tolerance}, {"cg_max_iters", o.cg.max_iterations}, {"threads", cfg.threads}};
+    doc["parameters"] = cfg.ToJson();
+    doc["parameters"]["templates"] = templ_spec;  // resolved
+    doc["parameters"]["num_templates"] = templates.size();
+    doc["parameters"]["views"] = plan.size();
+    doc["parameters"]["tta"] = plan_opt.ToJson();  // as run (the baseline uses the identity view only)
     doc["shapes"] = {{"vertices", n}, {"classes", set.NumClasses()}, {"views", plan.size()},
                      {"dim", prototypes.cols()}, {"phi_dim", phi.cols()}};
     doc["labelset"] = set.name;
     doc["classes"] = set.names;
     doc["class_ids"] = set.ids;
-    doc["graphs"] = {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}};
-    doc["solver"] = {{"iterations", r.solve.iterations}, {"relative_residual", r.solve.relative_residual},
-                     {"termination", cfg.no_utto ? "none" : ToString(r.solve.termination)}};
+    doc.update(RefineResultJson(r));
+    if (cfg.no_utto) doc["solver"]["termination"] = "none";
     doc["time_s"] = {{"read", rep.read_s}, {"text_prototypes", rep.text_s + r.timings.prototypes_s},
                      {"text_encoder", rep.text_s}, {"backbone", rep.backbone_s}, {"phi", rep.phi_s},
                      {"tta_aggregation", r.timings.tta_s}, {"scene_prototypes", r.timings.prototypes_s},

@@ -4,10 +4,10 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <chrono>
 #include <filesystem>
 
 #include "utto/core/error.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
@@ -85,7 +85,7 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
 
 SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)>& progress) {
     cfg.Validate();
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     SynthSummary summary;
     io::StagedOutputDir out(cfg.out_dir);
     int64_t valid = 0;
@@ -100,7 +100,7 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
             if (progress) progress(i + 1, cfg.count);
         }
     });
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary.seconds = clock.Seconds();
     summary.valid_pixel_fraction = static_cast<double>(valid) /
                                    (static_cast<double>(summary.frames) * cfg.camera.width * cfg.camera.height);
     nlohmann::json record = io::RunRecordHeader(cfg.command_line.empty() ? "utto synth" : cfg.command_line, false);

@@ -2,25 +2,19 @@
 
 #include <tbb/parallel_for.h>
 
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 
 #include "utto/core/error.hpp"
-#include "utto/models/deterministic_random.hpp"
+#include "utto/core/stopwatch.hpp"
+#include "utto/core/random.hpp"
 #include "utto/pipelines/backbone_training_data.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/synth/synth.hpp"
 
 namespace utto::pipelines {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // One scene's samples: vertices or 1-2 cm surface samples of the whole room, or (a share
 // scan_share of the scenes) surface samples of the part one scan sees, augmented. The scan choice
@@ -29,25 +23,25 @@ double Since(Clock::time_point t) {
 // the weights depended on it.
 TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed,
                              const models::DescriptorOptions& opts) {
-    models::SplitMix64 rng(models::Fnv1a64(std::to_string(scene_seed), cfg.seed));
-    models::SplitMix64 pick(models::Fnv1a64("scan " + std::to_string(scene_seed), cfg.seed));
-    const bool vertices = rng.Uniform() < 0.35;
-    const bool scan = cfg.scan_share > 0.0 && pick.Uniform() < cfg.scan_share;
+    Rng rng(Fnv1a64(std::to_string(scene_seed), cfg.seed));
+    Rng pick(Fnv1a64("scan " + std::to_string(scene_seed), cfg.seed));
+    const bool vertices = rng.OpenUnit() < 0.35;
+    const bool scan = cfg.scan_share > 0.0 && pick.OpenUnit() < cfg.scan_share;
     LabelledPoints pts;
     if (vertices && !scan) {
         pts = RoomVertices(scene_seed);
     } else {
-        const double spacing = 0.01 + 0.01 * rng.Uniform(), noise = 0.004 * rng.Uniform();
+        const double spacing = 0.01 + 0.01 * rng.OpenUnit(), noise = 0.004 * rng.OpenUnit();
         const uint64_t sample_seed = rng.Next();
         pts = scan ? RoomScanSamples(scene_seed, spacing, noise, sample_seed)
                    : RoomSurfaceSamples(scene_seed, spacing, noise, sample_seed);
     }
     Eigen::Vector3d shift;
-    shift.x() = 4.0 * rng.Uniform() - 2.0;
-    shift.y() = 4.0 * rng.Uniform() - 2.0;
-    shift.z() = 0.2 * rng.Uniform() - 0.1;
-    const double yaw = 6.283185307179586 * rng.Uniform();
-    const double scale = 0.9 + 0.2 * rng.Uniform();
+    shift.x() = 4.0 * rng.OpenUnit() - 2.0;
+    shift.y() = 4.0 * rng.OpenUnit() - 2.0;
+    shift.z() = 0.2 * rng.OpenUnit() - 0.1;
+    const double yaw = 6.283185307179586 * rng.OpenUnit();
+    const double scale = 0.9 + 0.2 * rng.OpenUnit();
     Augment(yaw, scale, shift, &pts);
     return DrawSamples(pts, opts, 0.02f, cfg.samples_per_scene, rng.Next());
 }
@@ -98,7 +92,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
     const models::DescriptorOptions opts;
     const MatrixXfR protos = BuiltinScanNet20Prototypes();  // C x d
     const int C = static_cast<int>(protos.rows());
-    auto t0 = Clock::now();
+    Stopwatch stage;
     std::vector<TrainingSamples> per(static_cast<size_t>(cfg.scenes));
     RunInArena(cfg.threads, [&] {
         tbb::parallel_for(0, cfg.scenes, [&](int i) {
@@ -119,8 +113,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
         s = {};
     }
     sum.samples = n;
-    sum.data_seconds = Since(t0);
-    t0 = Clock::now();
+    sum.data_seconds = stage.Seconds();
+    stage.Restart();
     // Standardisation and class weights (inverse square-root frequency, mean 1 over samples).
     models::BackboneWeights w;
     w.radii = opts.radii;
@@ -140,7 +134,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
                          w.mlp.input_scale.transpose().array();
     X = MatrixXfR();
     // He initialisation from the fixed seed.
-    models::SplitMix64 rng(cfg.seed * 0x9E3779B97F4A7C15ULL + 7);
+    Rng rng(cfg.seed * 0x9E3779B97F4A7C15ULL + 7);
     std::vector<int> dims{F};
     dims.insert(dims.end(), cfg.hidden.begin(), cfg.hidden.end());
     dims.push_back(static_cast<int>(protos.cols()));
@@ -150,7 +144,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
         models::MlpLayer layer{MatrixXfR(dims[l + 1], dims[l]), Eigen::VectorXf::Zero(dims[l + 1])};
         const double s = std::sqrt(2.0 / dims[l]);
         for (Eigen::Index i = 0; i < layer.weight.size(); ++i)
-            layer.weight.data()[i] = float(s * rng.Gaussian());
+            layer.weight.data()[i] = float(s * rng.NormalFromOpenUnits());
         aw[l].Init(dims[l + 1], dims[l]);
         ab[l].Init(1, dims[l + 1]);
         w.mlp.layers.push_back(std::move(layer));
@@ -217,7 +211,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
         sum.epoch_loss.push_back(loss_sum / double(n));
         sum.epoch_accuracy.push_back(double(hits) / double(n));
     }
-    sum.train_seconds = Since(t0);
+    sum.train_seconds = stage.Seconds();
     std::ostringstream note;
     note << "utto built-in backbone weights. Trained by: "
          << (cfg.command_line.empty() ? "utto train-backbone" : cfg.command_line)

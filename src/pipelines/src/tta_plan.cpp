@@ -24,6 +24,7 @@ TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     doc["views"] = config.plan.views;
     doc["seed"] = config.plan.seed;
     doc["scale_range"] = {config.plan.scale_min, config.plan.scale_max};
+    doc["parameters"] = config.plan.ToJson();
     doc["center"] = {center.x(), center.y(), center.z()};
     doc["convention"] =
         "p' = M p (homogeneous, metres, Z up). Vertex order is unchanged in every view, so row v of "

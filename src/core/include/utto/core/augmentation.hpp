@@ -2,6 +2,7 @@
 // Label-preserving test-time augmentations: yaw about gravity, isotropic scale, mirror (METHOD §2.1).
 
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct TtaPlanOptions {
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// The deterministic set of M augmentations about `center`: view 0 is the identity; view m has

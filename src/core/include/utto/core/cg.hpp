@@ -3,6 +3,8 @@
 // All columns of the V x C block are iterated together, each with its own step sizes, sharing one
 // operator application per iteration. The caller owns the workspace, so the loop never allocates.
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 
 #include "utto/core/types.hpp"
@@ -43,6 +45,8 @@ struct CgOptions {
     int max_iterations = 1000;
     int residual_refresh = 50;  ///< recompute the true residual b - A x every this many iterations
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 enum class CgTermination { kConverged, kMaxIterations, kBreakdown, kNonFinite };
@@ -59,6 +63,8 @@ struct CgSummary {
     int restarts = 0;  ///< restarts from the true residual after the recursion claimed convergence
     std::string message;
     [[nodiscard]] std::string BriefReport() const;
+    /// Termination, iterations, residuals and restarts, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
     [[nodiscard]] bool IsUsable() const { return termination == CgTermination::kConverged || termination == CgTermination::kMaxIterations; }
 };
 

@@ -1,6 +1,8 @@
 #pragma once
 // Symmetric affinity graphs for the consistency terms E_geo and E_sem (METHOD §2.3).
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +40,8 @@ struct GeometricGraphOptions {
     /// Normals whose sign is arbitrary (estimated by PCA) use |n_i . n_j| instead of max(0, n_i . n_j).
     bool oriented_normals = true;
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// E_g with S^g_ij = exp(-|p_i - p_j|^2 / sigma_g^2) * max(0, n_i . n_j) (METHOD §2.3). With no
@@ -52,6 +56,8 @@ struct FeatureGraphOptions {
     int search_dims = 4;    ///< phi with more columns: order rows along curves on this many principal components
     int candidates = 2;     ///< candidates per neighbour from each curve order (window = candidates * k / 2 each side)
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// E_s with S^s_ij = exp(-|phi_i - phi_j|^2 / sigma_s^2) over a symmetric k-NN graph in phi space.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string_view>
 
 namespace utto {
 
@@ -56,6 +57,13 @@ public:
         const double u2 = Unit();
         return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
     }
+    /// Standard normal draw (Box-Muller on two OpenUnit() draws, the radius's first; one value per
+    /// call): the built-in models' initialisations and sampling noise.
+    double NormalFromOpenUnits() {
+        const double r = std::sqrt(-2.0 * std::log(OpenUnit()));
+        const double u2 = OpenUnit();
+        return r * std::cos(2.0 * std::numbers::pi * u2);
+    }
     /// A generator for an independent sub-stream named by `key`.
     [[nodiscard]] Rng Fork(uint64_t key) const { return Rng(HashCombine(state_, key)); }
 
@@ -68,6 +76,16 @@ inline double NormalFromKey(uint64_t key) {
     const double u1 = 1.0 - BitsToUnit(Mix64(key));
     const double u2 = BitsToUnit(Mix64(key ^ 0xD1B54A32D192ED03ULL));
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+/// FNV-1a 64-bit hash of a byte string: a seed from a name (a word, a template, a scene).
+inline uint64_t Fnv1a64(std::string_view bytes, uint64_t basis = 0xCBF29CE484222325ULL) {
+    uint64_t h = basis;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 0x100000001B3ULL;
+    }
+    return h;
 }
 
 }  // namespace utto

@@ -22,6 +22,9 @@ struct RefineOptions {
     double lambda_s = 0.5;          ///< weight of E_sem
     CgOptions cg;                   ///< the sparse solve
     void Validate() const;
+    /// The fields under their names (the parts as objects: tta, weight, geo, sem, cg), for run
+    /// records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 /// Everything the refinement reads. Pointers stay owned by the caller.

@@ -1,6 +1,8 @@
 #pragma once
 // Reliability rho_v from agreement across test-time views and the weight W(rho) (METHOD §2.1).
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -20,6 +22,8 @@ struct WeightOptions {
     double w_min = 0.05;  ///< > 0 keeps the system positive definite
     double gamma = 2.0;   ///< exponent of rho
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
     /// w = W(rho) = w_min + (1 - w_min) rho^gamma.
     [[nodiscard]] double operator()(double rho) const { return w_min + (1.0 - w_min) * std::pow(rho, gamma); }
 };

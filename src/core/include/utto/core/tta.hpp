@@ -3,6 +3,7 @@
 // embedding, the unary prediction and the reliability of every vertex, in one pass over the views.
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct TtaOptions {
     double tau = 100.0;  ///< logit scale: z = tau * cos(h, t)
     ReliabilityMode reliability = ReliabilityMode::kAgreement;
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 struct TtaResult {

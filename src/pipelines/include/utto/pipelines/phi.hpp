@@ -14,6 +14,7 @@
 // nearest-neighbour spacing).
 
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct PhiOptions {
     double splat_radius_m = 0.0;        ///< point clouds: disc radius; 0 = median neighbour spacing
     /// Throws ConfigError naming the field and its bound.
     void Validate() const;
+    /// The fields under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
     /// Intrinsics of the renderings (principal point at the image centre).
     [[nodiscard]] synth::PinholeIntrinsics Intrinsics() const;
 };

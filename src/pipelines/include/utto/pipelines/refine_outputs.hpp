@@ -1,6 +1,8 @@
 #pragma once
 // The outputs that `utto refine` and `utto segment` share: labels.ply, probs.npy, unary.npy.
 
+#include <nlohmann/json.hpp>
+
 #include <vector>
 
 #include "utto/core/refine.hpp"
@@ -18,5 +20,9 @@ struct RefineOutputs {
 /// probs.npy and unary.npy into the staged output folder.
 RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const Scene& geometry, const RefineResult& r,
                                  const std::vector<int>& ids);
+
+/// The run-record blocks of a refinement: "graphs" (edges and the sigmas used) and "solver" (the
+/// CG summary and the simplex deviation before the final clean-up).
+nlohmann::json RefineResultJson(const RefineResult& r);
 
 }  // namespace utto::pipelines

@@ -26,6 +26,7 @@ struct RunOptions {
     int shard_count = 1;
     bool resume = false;  ///< skip finished scenes instead of refusing to run
     int threads = 0;      ///< passed to the methods (SceneInput::threads)
+    std::string command_line;  ///< recorded in the run records (empty: the equivalent `utto run` line)
 
     /// Throws ConfigError naming the field.
     void Validate() const;

@@ -3,6 +3,8 @@
 // through a backbone, text prototypes from a text encoder, optional image-encoder features phi,
 // then UTTO's refinement. `no_utto` is the paper's baseline (one template, identity view only).
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,6 +34,8 @@ struct SegmentConfig {
     std::function<void(const std::string&)> progress;  ///< optional progress lines
     /// Throws ConfigError naming the field.
     void Validate() const;
+    /// The settings (not the paths) under their names, for run records.
+    [[nodiscard]] nlohmann::json ToJson() const;
 };
 
 struct SegmentReport {

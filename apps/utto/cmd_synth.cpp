@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 #include "utto/core/error.hpp"
@@ -62,12 +63,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
             c.room.type = synth::ParseRoomType(*type);
             if (!c.room.type) throw ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
         }
-        c.command_line = "utto synth --out " + c.out_dir +
-                         (*count > 0 ? " --count " + std::to_string(*count) + " --first-seed " + std::to_string(*first_seed)
-                                     : " --seed " + std::to_string(*seed)) +
-                         " --frames " + std::to_string(c.trajectory.frames) + " --width " + std::to_string(c.camera.width) +
-                         " --height " + std::to_string(c.camera.height) + (*no_noise ? " --no-noise" : "") +
-                         (type->empty() ? "" : " --room-type " + *type);
+        c.command_line = CommandLine();
         Progress progress("synth", "scenes", DetectProgressMode(global.quiet));
         const pipelines::SynthSummary s = pipelines::RunSynth(c, [&progress](int i, int n) { progress.Update(i, n); });
         progress.Finish();

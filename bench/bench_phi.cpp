@@ -1,4 +1,4 @@
-// phi_v (METHOD.md §2.3) on a ~150k-vertex SynthRooms mesh: R = 12 Embree depth renderings at
+// phi_v (docs/method.md §2.3) on a ~150k-vertex SynthRooms mesh: R = 12 Embree depth renderings at
 // 320x240, turbo colourisation, the built-in image encoder and z-buffer back-projection.
 // Run: build/bench/bench_phi --benchmark_out=bench/results/phi.json
 #include <benchmark/benchmark.h>

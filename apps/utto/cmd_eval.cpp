@@ -1,4 +1,4 @@
-// utto eval: score one prediction against one ground truth (METHOD.md §3).
+// utto eval: score one prediction against one ground truth (docs/method.md §3).
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -30,7 +30,7 @@ void RegisterEval(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--labelset", opt->eval.label_set,
                     "scannet20 | scannet40 | scannet200 | matterport21 | a label-set file")
         ->capture_default_str();
-    cmd->add_option("--convention", opt->eval.convention, "scannet | openscene (METHOD.md §3)")
+    cmd->add_option("--convention", opt->eval.convention, "scannet | openscene (docs/method.md §3)")
         ->capture_default_str();
     cmd->add_option("--max-dist", opt->eval.transfer.max_distance,
                     "Transfer distance cap in metres; farther reference vertices count as misses "

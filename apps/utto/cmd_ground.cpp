@@ -20,7 +20,7 @@ void RegisterGround(CLI::App& app, const GlobalOptions& global) {
     ground::GroundOptions& g = c.options;
     opt->standoff = fmt::format("{}:{}", g.standoff_min, g.standoff_max);
     auto* cmd = app.add_subcommand(
-        "ground", "Goal poses for open-vocabulary queries on a labelled map (METHOD.md §4)");
+        "ground", "Goal poses for open-vocabulary queries on a labelled map (docs/method.md §4)");
     cmd->add_option("--map", c.map,
                     "Labelled PLY (per-vertex label; `utto segment` labels.ply or a ground-truth "
                     "mesh), Z up")

@@ -1,4 +1,4 @@
-// `utto reconstruct`: depth-only reconstruction (METHOD.md §1).
+// `utto reconstruct`: depth-only reconstruction (docs/method.md §1).
 #include <spdlog/spdlog.h>
 #include <sstream>
 

@@ -11,7 +11,7 @@ void RegisterRefine(CLI::App& app, const GlobalOptions& global) {
     auto cfg = std::make_shared<pipelines::RefinePipelineConfig>();
     auto reliability = std::make_shared<std::string>(ToString(cfg->refine.tta.reliability));
     auto geo_graph = std::make_shared<std::string>("knn");
-    CLI::App* cmd = app.add_subcommand("refine", "UTTO from per-view backbone embeddings (METHOD.md section 2)");
+    CLI::App* cmd = app.add_subcommand("refine", "UTTO from per-view backbone embeddings (docs/method.md §2)");
     cmd->add_option("--scene", cfg->scene, "Scene PLY the plan was made from")->required()->check(CLI::ExistingFile);
     cmd->add_option("--plan", cfg->plan, "plan.json written by utto tta-plan")->required()->check(CLI::ExistingFile);
     cmd->add_option("--features", cfg->features_pattern, "Per-view embeddings, e.g. 'DIR/view_{m}.npy' (V x d)")->required();

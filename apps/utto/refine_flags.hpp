@@ -1,5 +1,5 @@
 #pragma once
-// The refine flag set shared by `utto refine` and `utto segment` (METHOD.md section 2 defaults).
+// The refine flag set shared by `utto refine` and `utto segment` (docs/method.md §2 defaults).
 
 #include <spdlog/spdlog.h>
 

@@ -1,4 +1,4 @@
-# utto_ground: semantic goal grounding on a labelled geometry-only map (METHOD.md §4): floor,
+# utto_ground: semantic goal grounding on a labelled geometry-only map (docs/method.md §4): floor,
 # top-down navigation grid, class components, goal poses, the top-down picture. No file I/O.
 # OpenCV's core and imgproc (Debian libopencv-{core,imgproc}-dev ship no CMake package file).
 find_path(UTTO_OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)

@@ -1,4 +1,4 @@
-// Metrics against hand-made confusion matrices, for both conventions of METHOD.md §3.
+// Metrics against hand-made confusion matrices, for both conventions of docs/method.md §3.
 #include <gtest/gtest.h>
 
 #include <cmath>

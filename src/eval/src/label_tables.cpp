@@ -1,5 +1,5 @@
 // Fixed label tables (facts transcribed from ScanNet's scannet200_constants.py and OpenScene's
-// label_constants.py): evaluated ids, names and palette colours. See METHOD.md §3.
+// label_constants.py): evaluated ids, names and palette colours. See docs/method.md §3.
 #include "label_tables.hpp"
 
 namespace utto::eval::tables {

@@ -19,8 +19,8 @@ namespace {
 // One scene's samples: vertices or 1-2 cm surface samples of the whole room, or (a share
 // scan_share of the scenes) surface samples of the part one scan sees, augmented. The scan choice
 // draws from its own stream. Every random number is drawn in a statement of its own: as
-// arguments of one call or constructor (before session 10) their order was the compiler's, so
-// the weights depended on it.
+// arguments of one call or constructor their order would be the compiler's, and the weights would
+// depend on it.
 TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed,
                              const models::DescriptorOptions& opts) {
     Rng rng(Fnv1a64(std::to_string(scene_seed), cfg.seed));

@@ -1,5 +1,5 @@
 #pragma once
-// The 6x6 information matrix of point-to-plane alignment (METHOD.md §1.1): the Jacobian row of
+// The 6x6 information matrix of point-to-plane alignment (docs/method.md §1.1): the Jacobian row of
 // one correspondence with respect to a twist (rotation vector about a centre, then translation),
 // and the matrix's eigen-decomposition in coordinates where rotations are lengths at the mean
 // lever arm. ICP's degeneracy guard (recon/icp.cpp) and the view planner's observability

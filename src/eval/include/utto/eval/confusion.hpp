@@ -1,5 +1,5 @@
 #pragma once
-// The confusion matrix of one evaluation or of a whole split (METHOD.md §3): rows are the
+// The confusion matrix of one evaluation or of a whole split (docs/method.md §3): rows are the
 // ground-truth classes of a label set, columns the predicted classes plus two extra columns,
 // "outside" (a predicted id of the id space that the label set does not evaluate) and "miss" (no
 // predicted vertex within the transfer distance). Ground truth outside the label set is skipped

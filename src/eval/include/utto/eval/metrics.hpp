@@ -1,6 +1,6 @@
 #pragma once
 // Per-class IoU and accuracy, mIoU and mAcc from a confusion matrix, in the two conventions of
-// METHOD.md §3.
+// docs/method.md §3.
 //
 // Both conventions: ground truth outside the label set is skipped; a prediction outside the label
 // set or a miss is a false negative of the true class; IoU_c = TP / (TP + FP + FN) and
@@ -10,7 +10,7 @@
 //   neither present nor predicted has an undefined IoU (the script's NaN) and is left out. mAcc
 //   averages the classes with ground-truth points (accuracy is undefined otherwise).
 // - openscene: classes without ground-truth points are left out of both means. (OpenScene's own
-//   metric.py divides the sums by the number of all classes; METHOD.md §3 leaves them out.)
+//   metric.py divides the sums by the number of all classes; docs/method.md §3 leaves them out.)
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The class mask of one class on the navigation grid and its connected components (METHOD.md §4):
+// The class mask of one class on the navigation grid and its connected components (docs/method.md §4):
 // cells under samples of the class (confidence >= min_confidence), cleaned by an opening (the
 // union of openings by a horizontal and a vertical segment of 2 open_cells + 1 cells, so that
 // strips one cell wide along X or Y -- doors, windows and pictures in the walls of a gravity

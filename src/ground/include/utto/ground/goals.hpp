@@ -1,5 +1,5 @@
 #pragma once
-// Goal poses on the navigation grid (METHOD.md §4): path lengths from a start over the free
+// Goal poses on the navigation grid (docs/method.md §4): path lengths from a start over the free
 // cells, and for each class component the free cell nearest it within the standoff ring
 // (standoff_min..standoff_max metres, centre to centre, from its nearest cell), preferring cells
 // reachable from the start; the yaw faces the component's centroid.

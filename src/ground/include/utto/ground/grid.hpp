@@ -1,5 +1,5 @@
 #pragma once
-// The top-down navigation grid of a labelled map (METHOD.md §4). The map is in a gravity frame
+// The top-down navigation grid of a labelled map (docs/method.md §4). The map is in a gravity frame
 // (Z up, as `utto reconstruct` writes mesh.ply and as ground-truth meshes are). Its surface is
 // turned into samples (the vertices, plus points on every triangle spaced at most half a cell
 // apart, each with the label and confidence of its nearest corner), the floor height is the

@@ -1,5 +1,5 @@
 #pragma once
-// Semantic goal grounding on one labelled map (METHOD.md §4): the map's samples, floor,
+// Semantic goal grounding on one labelled map (docs/method.md §4): the map's samples, floor,
 // navigation grid, start and path lengths are built once; Ground(label) then yields one candidate
 // goal per kept component of that class, ranked by score (area x mean confidence).
 

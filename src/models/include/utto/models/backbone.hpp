@@ -1,6 +1,6 @@
 #pragma once
 // Frozen 3D backbones: geometry in (positions and normals, V x 3 float32 each; never colour),
-// V x d float32 embeddings in a text encoder's space out (METHOD.md §2.4). Specs for MakeBackbone:
+// V x d float32 embeddings in a text encoder's space out (docs/method.md §2.4). Specs for MakeBackbone:
 //   torchscript:MODEL.pt        a TorchScript module, contract in torch_models.hpp
 //   cmd:PROGRAM {in} {out}      an external program, contract in command_backbone.hpp
 //   builtin[:WEIGHTS.bin]       the built-in geometric backbone (builtin_backbone.hpp)

@@ -1,6 +1,6 @@
 #pragma once
 // Text encoders map class names, each in several prompt templates, to unit embeddings in the
-// backbone's text space (METHOD.md §2.2, §2.4). Specs for MakeTextEncoder:
+// backbone's text space (docs/method.md §2.2, §2.4). Specs for MakeTextEncoder:
 //   builtin                      the WordNet lexical encoder (wordnet_text_encoder.hpp)
 //   clip:MODEL.pt[,VOCAB.txt.gz] a CLIP TorchScript checkpoint + CLIP's BPE vocabulary
 //   table:T.npy[,NAMES.txt]      precomputed embeddings (table_text_encoder.hpp)
@@ -25,7 +25,7 @@ struct TextEmbeddings {
     [[nodiscard]] int64_t Dim() const { return rows.cols(); }
     /// Row index of class c in template k.
     [[nodiscard]] int64_t Index(int64_t c, int64_t k) const { return c * num_templates + k; }
-    /// C x d prototypes t_c = norm(mean_k rows(c, k)) (METHOD.md §2.2).
+    /// C x d prototypes t_c = norm(mean_k rows(c, k)) (docs/method.md §2.2).
     [[nodiscard]] MatrixXfR Prototypes() const;
 };
 

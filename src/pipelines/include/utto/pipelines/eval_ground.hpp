@@ -1,5 +1,5 @@
 #pragma once
-// `utto eval-ground`: the hit rate of candidate goal poses (the paper's Table 3, METHOD.md §4).
+// `utto eval-ground`: the hit rate of candidate goal poses (the paper's Table 3, docs/method.md §4).
 // A candidate of class c is a hit when its goal lies within hit_radius metres in the floor plane
 // of a ground-truth vertex (or triangle sample) of c and in ground-truth free space: its cell of
 // the reference's own navigation grid is traversable (floor under it, nothing between floor +

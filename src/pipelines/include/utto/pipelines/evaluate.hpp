@@ -1,6 +1,6 @@
 #pragma once
 // `utto eval`: predictions against ground truth, transferred to the reference vertices when the
-// vertex sets differ, scored as METHOD.md §3 defines (one confusion matrix, both conventions).
+// vertex sets differ, scored as docs/method.md §3 defines (one confusion matrix, both conventions).
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// `utto ground`: semantic goal grounding on a labelled geometry-only map (METHOD.md §4, the
+// `utto ground`: semantic goal grounding on a labelled geometry-only map (docs/method.md §4, the
 // paper's §4.3). Free-text queries are resolved to the map's classes by the text encoder of
 // `utto segment` (cosine of the query's prototype against the class prototypes, same templates);
 // each kept component of the class yields one candidate goal pose (utto::ground). Outputs, staged:

@@ -1,5 +1,5 @@
 #pragma once
-// Per-vertex image features phi_v (METHOD.md §2.3): R depth renderings of the scene from
+// Per-vertex image features phi_v (docs/method.md §2.3): R depth renderings of the scene from
 // viewpoints inside it, colourised with the fixed turbo colormap, encoded by a frozen image
 // encoder and back-projected to the vertices each view sees (z-buffer test), averaged over views.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// `utto reconstruct`: depth sequence -> tracked trajectory, TSDF mesh and run record (METHOD.md §1).
+// `utto reconstruct`: depth sequence -> tracked trajectory, TSDF mesh and run record (docs/method.md §1).
 
 #include <array>
 #include <functional>

@@ -1,5 +1,5 @@
 #pragma once
-// `utto segment`: the whole of METHOD.md §2 from a mesh or point cloud and frozen models: TTA views
+// `utto segment`: the whole of docs/method.md §2 from a mesh or point cloud and frozen models: TTA views
 // through a backbone, text prototypes from a text encoder, optional image-encoder features phi,
 // then UTTO's refinement. `no_utto` is the paper's baseline (one template, identity view only).
 

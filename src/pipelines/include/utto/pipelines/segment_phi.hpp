@@ -1,5 +1,5 @@
 #pragma once
-// The hook through which `utto segment` obtains image-encoder features phi (METHOD.md §2.3): R
+// The hook through which `utto segment` obtains image-encoder features phi (docs/method.md §2.3): R
 // colourised depth renderings from inside the scene, encoded and back-projected per vertex.
 
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Frame-to-model depth odometry with a live TSDF (KinectFusion; METHOD.md §1.1): each frame is
+// Frame-to-model depth odometry with a live TSDF (KinectFusion; docs/method.md §1.1): each frame is
 // aligned by coarse-to-fine point-to-plane ICP to the surface ray-cast at the previous pose,
 // starting from a constant-velocity prediction, then fused into the TSDF. Depth in, poses out:
 // the tracker has no access to any ground truth.

@@ -1,5 +1,5 @@
 #pragma once
-// Geometry-only fragment registration and global pose optimisation (METHOD.md §1.2-1.5):
+// Geometry-only fragment registration and global pose optimisation (docs/method.md §1.2-§1.5):
 // odometry edges between consecutive fragments by multi-scale point-to-plane ICP, loop-closure
 // candidates by FPFH + RANSAC refined by ICP, a pose graph with line processes (Choi et al. 2015,
 // Open3D GlobalOptimization) that prunes false loops, then a multi-scale ICP refinement pass.

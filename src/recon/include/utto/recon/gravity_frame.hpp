@@ -3,7 +3,7 @@
 //
 // Tracking starts in the first camera's frame (x right, y down, z forward), but everything after
 // `utto reconstruct` (segmentation's height and normal descriptors, yaw augmentations about Z,
-// top views, navigation goals) expects METHOD.md's world: Z up, the floor at z = 0, as ScanNet's
+// top views, navigation goals) expects the world of docs/method.md §0.1: Z up, the floor at z = 0, as ScanNet's
 // axis-aligned scenes. Depth alone gives it:
 //   - up: the dominant orientation of the mesh's horizontal surfaces (floor, table tops, seats,
 //     ceiling: all share one normal axis), sought within a cone about the cameras' mean up

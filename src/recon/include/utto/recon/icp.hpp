@@ -1,6 +1,6 @@
 #pragma once
 // Projective point-to-plane ICP of a frame's surface pyramid against the ray-cast model pyramid
-// (KinectFusion, METHOD.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with TBB.
+// (KinectFusion, docs/method.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with TBB.
 
 #include <Eigen/Geometry>
 #include <nlohmann/json_fwd.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Marching cubes on the TSDF and geometry-preserving clean-up (METHOD.md §1.6), through Open3D's
+// Marching cubes on the TSDF and geometry-preserving clean-up (docs/method.md §1.6), through Open3D's
 // legacy ScalableTSDFVolume::ExtractTriangleMesh and TriangleMesh filters.
 
 #include <nlohmann/json_fwd.hpp>

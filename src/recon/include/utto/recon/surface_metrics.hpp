@@ -1,5 +1,5 @@
 #pragma once
-// Surface reconstruction quality against a reference surface (METHOD.md §1, "Quality"):
+// Surface reconstruction quality against a reference surface (docs/method.md §1.8):
 // accuracy (reconstruction -> reference), completeness (reference -> reconstruction) and
 // precision / recall / F-score at distance thresholds, on points sampled uniformly by area.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Trajectory accuracy: closed-form alignment (Umeyama 1991 / Horn 1987) and ATE / RPE as in the
-// TUM RGB-D benchmark (METHOD.md §1, "Quality").
+// TUM RGB-D benchmark (docs/method.md §1.8).
 
 #include <Eigen/Geometry>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // A voxel-hashed TSDF (blocks of 8^3 voxels in an open-addressing hash table), integrated
-// projectively from depth images (Curless & Levoy weighting; METHOD.md §1.6). Voxel (i, j, k) has
+// projectively from depth images (Curless & Levoy weighting; docs/method.md §1.6). Voxel (i, j, k) has
 // its centre at ((i, j, k) + 0.5) * voxel_size; tsdf values are normalised to [-1, 1].
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 #pragma once
 // Raw-category mapping tables of the datasets, given by the user: ScanNet's
-// scannetv2-labels.combined.tsv and Matterport's category_mapping.tsv (METHOD.md §3).
+// scannetv2-labels.combined.tsv and Matterport's category_mapping.tsv (docs/method.md §3).
 
 #include <string>
 #include <unordered_map>

@@ -1,6 +1,6 @@
 #pragma once
 // ScanNet .sens files (version 4): the depth stream, depth intrinsics and per-frame poses are
-// read; colour payloads are skipped by their byte count and never decoded (METHOD.md §0).
+// read; colour payloads are skipped by their byte count and never decoded (docs/method.md §0).
 
 #include <Eigen/Core>
 #include <cstdint>

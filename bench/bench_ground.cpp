@@ -1,4 +1,4 @@
-// Semantic goal grounding on a 500k-vertex labelled map (issue: < 1 s on 2 cores), with stages.
+// Semantic goal grounding on a 500k-vertex labelled map (target: under 1 s on 2 cores), by stage.
 // The map is SynthRooms validation room 7 subdivided to about 500k vertices (labels from the
 // room, confidences drawn per vertex). BM_Grounder: the computation for four queries (samples,
 // floor, grid, start and paths, class components and goals); BM_RunGround: the whole `utto

@@ -6,6 +6,7 @@
 // reconstruction's alignment. Queries, bad input and exit codes through the CLI.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -67,7 +68,7 @@ std::vector<GoalRow> Goals(const std::string& goals_json) {
     return out;
 }
 
-int Run(const std::string& args) {
+int RunUtto(const std::string& args) {
     const int rc =
         std::system((std::string(UTTO_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -215,7 +216,6 @@ TEST(GroundPipeline, GoalsOnAReconstructionFrameMapBack) {
     GroundConfig cfg;
     cfg.map = gt;
     cfg.queries = classes;
-    cfg.start = Eigen::Vector2d(2.0, 2.0);
     cfg.out_dir = dir.File("direct");
     RunGround(cfg);
     EvalGroundConfig ev;
@@ -223,6 +223,7 @@ TEST(GroundPipeline, GoalsOnAReconstructionFrameMapBack) {
     ev.gt = {gt};
     ev.out = dir.File("direct.json");
     const GroundScores direct = RunEvalGround(ev).scores;
+    const nlohmann::json direct_start = io::ReadJson(cfg.out_dir + "/goals.json")["start"];
 
     // The reconstruction's frame: a yaw of 30 degrees and a shift (gravity frames share Z up).
     Eigen::Isometry3d world_from_recon = Eigen::Isometry3d::Identity();
@@ -238,7 +239,8 @@ TEST(GroundPipeline, GoalsOnAReconstructionFrameMapBack) {
     geometry.scalars.clear();
     io::WritePly(dir.File("recon/mesh.ply"), geometry);
     io::WritePly(dir.File("seg/labels.ply"), m);
-    const Eigen::Vector3d cam = world_from_recon.inverse() * Eigen::Vector3d(2.0, 2.0, 1.4);
+    const Eigen::Vector3d cam =
+        world_from_recon.inverse() * Eigen::Vector3d(direct_start["x"], direct_start["y"], 1.4);
     std::ofstream(dir.File("recon/trajectory.txt"))
         << "0.0 " << cam.x() << " " << cam.y() << " " << cam.z() << " 0 0 0 1\n";
     nlohmann::json recon = {
@@ -260,7 +262,7 @@ TEST(GroundPipeline, GoalsOnAReconstructionFrameMapBack) {
     const GroundReport rep = RunGround(moved);
     EXPECT_NE(rep.start_source.find("trajectory.txt"), std::string::npos) << rep.start_source;
     ASSERT_GE(rep.start.cell, 0);
-    EXPECT_LT(rep.start.snapped_m, 0.05);
+    EXPECT_LT(rep.start.snapped_m, 0.05);  // a free cell's centre maps into a free cell
     EvalGroundConfig ev2 = ev;
     ev2.goals = {moved.out_dir + "/goals.json"};
     ev2.out = dir.File("moved.json");
@@ -280,8 +282,8 @@ TEST(GroundCli, QueriesResolveOrAnswerNoMatch) {
     TempDir dir;
     const std::string gt = WriteRoom(0, dir);
     const std::string out = dir.File("q");
-    ASSERT_EQ(Run("ground --map " + gt +
-                  " --query couch --query 'a purple unicorn' --query '' --out " + out),
+    ASSERT_EQ(RunUtto("ground --map " + gt +
+                      " --query couch --query 'a purple unicorn' --query '' --out " + out),
               0);
     const nlohmann::json doc = io::ReadJson(out + "/goals.json");
     ASSERT_EQ(doc["queries"].size(), 3u);
@@ -301,17 +303,17 @@ TEST(GroundCli, QueriesResolveOrAnswerNoMatch) {
     EXPECT_EQ(run["inputs"]["map"]["crc32"], io::FileCrc32(gt));
     // A goals file, and eval-ground on it.
     std::ofstream(dir.File("goals.txt")) << "chair\n\ndoor\n";
-    ASSERT_EQ(
-        Run("ground --map " + gt + " --goals " + dir.File("goals.txt") + " --out " + dir.File("g")),
-        0);
+    ASSERT_EQ(RunUtto("ground --map " + gt + " --goals " + dir.File("goals.txt") + " --out " +
+                      dir.File("g")),
+              0);
     EXPECT_EQ(io::ReadJson(dir.File("g/goals.json"))["queries"].size(), 2u);
-    ASSERT_EQ(Run("eval-ground --goals " + dir.File("g/goals.json") + " --gt " + gt +
-                  " --method gt --out " + dir.File("m.json")),
+    ASSERT_EQ(RunUtto("eval-ground --goals " + dir.File("g/goals.json") + " --gt " + gt +
+                      " --method gt --out " + dir.File("m.json")),
               0);
     const nlohmann::json m = io::ReadJson(dir.File("m.json"));
     EXPECT_EQ(m["method"], "gt");
     EXPECT_GE(m["ground"]["total"]["candidates"].get<int>(), 2);
-    ASSERT_EQ(Run("table --ground " + dir.File("m.json") + " > " + dir.File("t.md")), 0);
+    ASSERT_EQ(RunUtto("table --ground " + dir.File("m.json") + " > " + dir.File("t.md")), 0);
 }
 
 TEST(GroundCli, BadInputExitsTwoAndWritesNothing) {
@@ -331,7 +333,7 @@ TEST(GroundCli, BadInputExitsTwoAndWritesNothing) {
           "ground --map " + gt + " --query chair --standoff 0.3 --out " + out,
           "ground --map " + gt + " --query chair --robot-radius -1 --out " + out,
           "ground --map " + gt + " --out " + out}) {
-        EXPECT_EQ(Run(args), 2) << args;
+        EXPECT_EQ(RunUtto(args), 2) << args;
         EXPECT_FALSE(fs::exists(out)) << args;
     }
     // The message names the input.

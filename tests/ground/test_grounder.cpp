@@ -130,7 +130,7 @@ TEST(Grounder, TableInABoxRoom) {
     EXPECT_LE(c.goal->standoff_m, o.standoff_min + 1.5 * o.cell);
     const double d = RectDistance(c.goal->x, c.goal->y, 2.0, 1.5, 2.8, 2.1);
     EXPECT_GT(d, o.robot_radius);
-    EXPECT_LE(d, o.standoff_min + 2 * o.cell);
+    EXPECT_LE(d, o.standoff_min + 3 * o.cell);
     // Yaw faces the component's centroid.
     const double want = std::atan2(k.centroid.y() - c.goal->y, k.centroid.x() - c.goal->x);
     EXPECT_NEAR(std::remainder(c.goal->yaw - want, 2 * M_PI), 0.0, 1e-12);

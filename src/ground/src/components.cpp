@@ -1,6 +1,7 @@
 #include "utto/ground/components.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace utto::ground {
@@ -11,12 +12,21 @@ ClassMaskResult ExtractClassComponents(const MapSamples& s, const NavigationGrid
     const auto cells = static_cast<size_t>(f.Size());
     ClassMaskResult r;
     r.raw.assign(cells, 0);
+    // Each sample marks the cells that a cell-sized square centred on it overlaps.
+    const double half = 0.5 * f.cell, inv = 1.0 / f.cell;
     for (size_t k = 0; k < s.Size(); ++k) {
         if (s.label[k] != label) continue;
         ++r.class_samples;
         if (s.confidence[k] < o.min_confidence) continue;
         ++r.confident_samples;
-        r.raw[static_cast<size_t>(g.sample_cell[k])] = 1;
+        const int i0 = std::max(0, static_cast<int>(std::floor((s.x[k] - half - f.x0) * inv)));
+        const int i1 =
+            std::min(f.width - 1, static_cast<int>(std::floor((s.x[k] + half - f.x0) * inv)));
+        const int j0 = std::max(0, static_cast<int>(std::floor((s.y[k] - half - f.y0) * inv)));
+        const int j1 =
+            std::min(f.height - 1, static_cast<int>(std::floor((s.y[k] + half - f.y0) * inv)));
+        for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) r.raw[static_cast<size_t>(f.Index(i, j))] = 1;
     }
     r.cleaned = r.raw;
     cv::Mat mask(f.height, f.width, CV_8U, r.cleaned.data());
@@ -73,7 +83,6 @@ ClassMaskResult ExtractClassComponents(const MapSamples& s, const NavigationGrid
             lo = lo.cwiseMin(p);
             hi = hi.cwiseMax(p);
         }
-        const double half = 0.5 * f.cell;
         const bool has = k.samples > 0;
         const auto n = static_cast<double>(k.cells.size());
         k.mean_confidence =

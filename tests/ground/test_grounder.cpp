@@ -118,7 +118,8 @@ TEST(Grounder, TableInABoxRoom) {
     const ClassGrounding t = gr.Ground(kTable);
     ASSERT_EQ(t.candidates.size(), 1u);
     const ClassComponent& k = t.mask.kept[0];
-    EXPECT_NEAR(k.area_m2, 0.48, 0.12);
+    EXPECT_NEAR(k.area_m2, (0.8 + o.cell) * (0.6 + o.cell),
+                0.12);  // samples mark half a cell around
     EXPECT_NEAR(k.centroid.x(), 2.4, o.cell);
     EXPECT_NEAR(k.centroid.y(), 1.8, o.cell);
     const Candidate& c = t.candidates[0];
@@ -216,12 +217,13 @@ TEST(Grounder, FreeCellsKeepTheRobotRadiusFromEveryObstacleSample) {
 
 TEST(Grounder, FencedChairIsAnEntryWithoutAReachableGoal) {
     MapBuilder m = BoxRoom();
-    // A closed pen of 1.2 m walls, 1.6 x 1.6 m inside, a chair in its middle.
-    m.Box({3.0f, 1.0f, 0.0f}, {4.8f, 1.1f, 1.2f}, kWall);
-    m.Box({3.0f, 2.8f, 0.0f}, {4.8f, 2.9f, 1.2f}, kWall);
-    m.Box({3.0f, 1.1f, 0.0f}, {3.1f, 2.8f, 1.2f}, kWall);
-    m.Box({4.7f, 1.1f, 0.0f}, {4.8f, 2.8f, 1.2f}, kWall);
-    m.Box({3.75f, 1.75f, 0.0f}, {4.15f, 2.15f, 0.9f}, kChair);
+    // A closed pen of 1.2 m walls, 1.8 x 2.2 m inside, a chair in its middle: every free cell
+    // outside lies over 1.2 m from the chair.
+    m.Box({2.9f, 0.8f, 0.0f}, {4.9f, 0.9f, 1.2f}, kWall);
+    m.Box({2.9f, 3.1f, 0.0f}, {4.9f, 3.2f, 1.2f}, kWall);
+    m.Box({2.9f, 0.9f, 0.0f}, {3.0f, 3.1f, 1.2f}, kWall);
+    m.Box({4.8f, 0.9f, 0.0f}, {4.9f, 3.1f, 1.2f}, kWall);
+    m.Box({3.7f, 1.8f, 0.0f}, {4.1f, 2.2f, 0.9f}, kChair);
     const Scene map = m.Build();
     Grounder gr(map, m.labels, {}, GroundOptions{}, Eigen::Vector2d(1.0, 1.0));
     const ClassGrounding c = gr.Ground(kChair);
@@ -231,8 +233,11 @@ TEST(Grounder, FencedChairIsAnEntryWithoutAReachableGoal) {
     EXPECT_FALSE(c.candidates[0].reason.empty());
     EXPECT_TRUE(std::isinf(c.candidates[0].path_length));
     // The goal lies inside the pen.
-    EXPECT_GT(c.candidates[0].goal->x, 3.1);
-    EXPECT_LT(c.candidates[0].goal->y, 2.8);
+    const Goal& goal = *c.candidates[0].goal;
+    EXPECT_GT(goal.x, 3.0);
+    EXPECT_LT(goal.x, 4.8);
+    EXPECT_GT(goal.y, 0.9);
+    EXPECT_LT(goal.y, 3.1);
 }
 
 TEST(Grounder, StartFarFromFreeSpaceReachesNothing) {

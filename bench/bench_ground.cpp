@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -42,7 +43,7 @@ const BenchMap& Map() {
             m.scene = utto::synth::GenerateRoom(ro).mesh;
             const double ratio = static_cast<double>(m.scene.NumVertices()) / kTargetVertices;
             if (std::abs(ratio - 1) < 0.05) break;
-            edge *= std::sqrt(ratio);
+            edge = std::max(0.02, edge * std::sqrt(ratio));  // RoomOptions::max_edge_m >= 0.02
         }
         const auto& l = m.scene.scalars.at("label");
         m.labels.assign(l.begin(), l.end());

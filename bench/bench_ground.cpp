@@ -1,4 +1,4 @@
-// Semantic goal grounding on a 500k-vertex labelled map (issue: < 1 s on 2 cores), with stages.
+// Semantic goal grounding on a 500k-vertex labelled map (target: under 1 s on 2 cores), by stage.
 // The map is SynthRooms validation room 7 subdivided to about 500k vertices (labels from the
 // room, confidences drawn per vertex). BM_Grounder: the computation for four queries (samples,
 // floor, grid, start and paths, class components and goals); BM_RunGround: the whole `utto
@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -42,7 +43,7 @@ const BenchMap& Map() {
             m.scene = utto::synth::GenerateRoom(ro).mesh;
             const double ratio = static_cast<double>(m.scene.NumVertices()) / kTargetVertices;
             if (std::abs(ratio - 1) < 0.05) break;
-            edge *= std::sqrt(ratio);
+            edge = std::max(0.02, edge * std::sqrt(ratio));  // RoomOptions::max_edge_m >= 0.02
         }
         const auto& l = m.scene.scalars.at("label");
         m.labels.assign(l.begin(), l.end());

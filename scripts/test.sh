@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Installs the dependencies, checks the declared style (clang-format), builds utto (Release), runs
-# the whole test suite with CTest, runs clang-tidy over the recently changed sources
-# (scripts/lint.sh), then builds the sanitizer subset (core, io, eval, models tests) with
-# AddressSanitizer + UndefinedBehaviorSanitizer and runs it.
-# Usage: scripts/test.sh [--quick]   (--quick: only the Release build and the suite)
+# Installs the dependencies, builds utto (Release) and runs the whole test suite with CTest, then
+# runs clang-tidy over the recently changed sources (scripts/lint.sh, advisory).
+# Usage: scripts/test.sh [--format] [--sanitize]
+#   --format    also check the sources against .clang-format first (scripts/check-format.sh)
+#   --sanitize  also build the sanitizer subset (the core, io, eval and models tests, CTest label
+#               `sanitizer`) with AddressSanitizer + UndefinedBehaviorSanitizer and run it
 # Environment: UTTO_WERROR=ON turns warnings into errors (CI sets it); UTTO_REQUIRE_DATA=1 makes
 # the tests that read ../shared/data fail instead of skipping when it is absent (CI sets it);
 # UTTO_TIDY_BUDGET=SECONDS bounds the clang-tidy pass (CI sets it); UTTO_TIDY_STRICT=1 makes its
@@ -12,13 +13,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 
-quick=0
-[[ ${1:-} == --quick ]] && quick=1
+format=0 sanitize=0
+for arg in "$@"; do
+  case $arg in
+    --format) format=1 ;;
+    --sanitize) sanitize=1 ;;
+    *) echo "test.sh: unknown option $arg (expected --format or --sanitize)" >&2; exit 2 ;;
+  esac
+done
 jobs=$(nproc)
 common=(-G Ninja "-DUTTO_WERROR=${UTTO_WERROR:-OFF}")
 if command -v ccache >/dev/null; then common+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
-if ((!quick)); then
+if ((format)); then
   ./scripts/check-format.sh
 fi
 
@@ -26,13 +33,11 @@ cmake -S . -B build "${common[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
 
-if ((!quick)); then
-  # clang-tidy's findings fail the run only with UTTO_TIDY_STRICT=1: not every source has been
-  # checked clean yet (docs/reliability.md says how far the checks went).
-  if ! ./scripts/lint.sh && [[ ${UTTO_TIDY_STRICT:-0} == 1 ]]; then exit 1; fi
-fi
+# clang-tidy's findings fail the run only with UTTO_TIDY_STRICT=1: not every source has been
+# checked clean yet (docs/reliability.md says how far the checks went).
+if ! ./scripts/lint.sh && [[ ${UTTO_TIDY_STRICT:-0} == 1 ]]; then exit 1; fi
 
-if ((!quick)); then
+if ((sanitize)); then
   cmake -S . -B build-asan "${common[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DUTTO_SANITIZE=ON \
     -DUTTO_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$jobs" --target utto_sanitizer_tests

@@ -6,7 +6,8 @@
 # build. Prints one line per target: executions, seconds, result.
 # Usage: scripts/fuzz.sh [RUNS=1000000] [TARGET...]   (targets: tests/fuzz/fuzz_<TARGET>.cpp)
 # Environment: UTTO_FUZZ_MAX_TIME (seconds per target, a safety cap; default 3600), UTTO_DATA_DIR
-# (the folder holding clip/, for clip_text), JOBS (build jobs).
+# (the folder holding clip/, for clip_text), JOBS (build jobs), UTTO_FUZZ_NO_BUILD=1 (run the
+# targets already built in build-fuzz/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
@@ -22,11 +23,13 @@ else
   done
 fi
 
-launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DUTTO_FUZZ=ON -DUTTO_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-cmake --build build-fuzz -j "${JOBS:-2}" --target "${targets[@]/#/fuzz_}"
+if [[ ${UTTO_FUZZ_NO_BUILD:-0} != 1 ]]; then
+  launcher=()
+  if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DUTTO_FUZZ=ON -DUTTO_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
+  cmake --build build-fuzz -j "${JOBS:-2}" --target "${targets[@]/#/fuzz_}"
+fi
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -1,7 +1,8 @@
 // Fuzz target: the CLIP tokenizer on arbitrary text with the real vocabulary
 // (clip/bpe_simple_vocab_16e6.txt.gz under $UTTO_DATA_DIR, else ../shared/data beside the source
-// tree). Every id is in the vocabulary, and the padded tokenization starts with the start token.
-// Without the vocabulary it exits 77 (CTest: skipped), or fails when UTTO_REQUIRE_DATA=1.
+// tree). Every id is in the vocabulary (special tokens in the text included), and the padded
+// tokenization starts with the start token. Without the vocabulary it exits 77 (CTest: skipped), or
+// fails when UTTO_REQUIRE_DATA=1.
 #include "fuzz_input.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
@@ -29,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
         for (const int64_t id : tokenizer.Encode(text))
-            FUZZ_CHECK(id >= 0 && id < ClipTokenizer::kStartToken);
+            FUZZ_CHECK(id >= 0 && id <= ClipTokenizer::kEndToken);
     } catch (const utto::Error&) {
     }
     try {

@@ -22,11 +22,22 @@ std::string VocabPath() {
     return path;
 }
 
+const utto::models::ClipTokenizer& Tokenizer() {
+    static const utto::models::ClipTokenizer tokenizer(VocabPath());
+    return tokenizer;
+}
+
 }  // namespace
+
+/// Loads the vocabulary before the first input (libFuzzer's 1 s limit applies to inputs only).
+extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
+    (void)Tokenizer();
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using utto::models::ClipTokenizer;
-    static const ClipTokenizer tokenizer(VocabPath());
+    const ClipTokenizer& tokenizer = Tokenizer();
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
         for (const int64_t id : tokenizer.Encode(text))

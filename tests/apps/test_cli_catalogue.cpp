@@ -112,7 +112,9 @@ class CliCatalogue : public ::testing::Test {
         ASSERT_EQ(
             Utto("synth --out " + F("syn") + " --seed 3 --frames 6 --width 64 --height 48").code,
             0);
-        for (const auto& e : fs::directory_iterator(F("syn"))) scene_dir_ = e.path().string();
+        for (const auto& e : fs::directory_iterator(F("syn"))) {
+            if (e.is_directory()) scene_dir_ = e.path().string();
+        }
         ASSERT_EQ(
             Utto("reconstruct --input " + scene_dir_ + " --out " + F("rec") + " --voxel 0.05").code,
             0);

@@ -1,8 +1,8 @@
 // Determinism of the utto binary: synth, refine, segment, eval and reconstruct (with and without
 // fragments) write byte-identical files for --threads 1, 2 and 4 and on a repeated run. Run
 // records (*.json) are compared after dropping the fields that record wall-clock times, the
-// thread count and the command line, and after replacing the output folder's path by OUT:
-// everything else, including every number, must be equal.
+// thread count, the creation time and the command line, and after replacing the output folder's
+// path by OUT: everything else, including every number, must be equal.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -36,8 +36,8 @@ bool VolatileKey(const std::string& key) {
     for (const std::string& k : kExact) {
         if (key == k) return true;
     }
-    return key.ends_with("_s") || key.ends_with("_ms") || key.ends_with("_seconds") ||
-           key.ends_with("_time");
+    return key.ends_with("_s") || key.ends_with("_utc") || key.ends_with("_ms") ||
+           key.ends_with("_seconds") || key.ends_with("_time");
 }
 
 void DropVolatile(nlohmann::json& j) {
@@ -70,7 +70,7 @@ std::string NormalisedJson(const std::string& path, const std::string& out) {
 std::map<std::string, std::string> Files(const fs::path& root) {
     std::map<std::string, std::string> out;
     if (fs::is_regular_file(root)) {
-        out[root.filename().string()] = root.string();
+        out["output file"] = root.string();
         return out;
     }
     for (const auto& e : fs::recursive_directory_iterator(root)) {
@@ -124,7 +124,9 @@ TEST_F(CliDeterminism, SynthAndReconstructWithAndWithoutFragments) {
     ExpectSameOutputs("synth", [&](const std::string& out) { return synth + out; });
     ASSERT_EQ(RunUtto(synth + dir_.File("scan")), 0);
     std::string scene;
-    for (const auto& e : fs::directory_iterator(dir_.File("scan"))) scene = e.path().string();
+    for (const auto& e : fs::directory_iterator(dir_.File("scan"))) {
+        if (e.is_directory()) scene = e.path().string();
+    }
     const std::string rec = "reconstruct --input " + scene + " --voxel 0.04 ";
     ExpectSameOutputs("reconstruct-fragments", [&](const std::string& out) {
         return rec + "--fragment-frames 10 --out " + out;

@@ -11,3 +11,10 @@ target_compile_definitions(test_cli_progress PRIVATE UTTO_BINARY="$<TARGET_FILE:
 add_dependencies(test_cli_progress utto)
 utto_add_test(test_progress SOURCES test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/utto/progress.cpp LIBS fmt::fmt)
 target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)
+utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io)
+target_compile_definitions(test_cli_catalogue PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_catalogue utto)
+
+utto_add_test(test_cli_determinism SOURCES test_cli_determinism.cpp LIBS utto_io)
+target_compile_definitions(test_cli_determinism PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_determinism utto)

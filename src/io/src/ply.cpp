@@ -241,7 +241,7 @@ Header ParseHeader(const std::string& path, const std::string& data) {
         }
         if (e.count > 0 && (row_bytes == 0 || static_cast<double>(e.count) * static_cast<double>(row_bytes) > body_bytes)) {
             throw FileError(path, "element " + e.name,
-                            "declares " + std::to_string(e.count) + " rows but the body holds " +
+                            "truncated: declares " + std::to_string(e.count) + " rows but the body holds " +
                                 std::to_string(data.size() - pos) + " bytes");
         }
     }

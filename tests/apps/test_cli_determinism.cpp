@@ -15,6 +15,7 @@
 #include "../common/temp_dir.hpp"
 #include "../support/planted.hpp"
 #include "utto/io/atomic_file.hpp"
+#include "../support/run_utto.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 
@@ -22,11 +23,7 @@ namespace utto {
 namespace {
 namespace fs = std::filesystem;
 
-int RunUtto(const std::string& args) {
-    const std::string cmd = std::string(UTTO_BINARY) + " --quiet " + args + " > /dev/null 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using testing::RunUtto;
 
 /// True for run-record fields that legitimately differ between runs.
 bool VolatileKey(const std::string& key) {

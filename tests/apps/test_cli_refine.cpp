@@ -5,6 +5,7 @@
 #include "../common/temp_dir.hpp"
 #include "../support/planted.hpp"
 #include "utto/io/atomic_file.hpp"
+#include "../support/run_utto.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 
@@ -12,11 +13,7 @@ namespace utto {
 namespace {
 namespace fs = std::filesystem;
 
-int RunUtto(const std::string& args) {
-    const std::string cmd = std::string(UTTO_BINARY) + " --quiet " + args + " > /dev/null 2>&1";
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using testing::RunUtto;
 
 TEST(CliRefine, PlanThenRefineEndToEndAndExitCodes) {
     testing::TempDir dir;

@@ -18,7 +18,7 @@ target_link_libraries(bench_recon PRIVATE utto_recon_io utto_recon benchmark::be
 target_compile_definitions(bench_recon PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
-utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_pipelines)
+utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_training)
 utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_synth)
 # Tracking diagnosis harness (not a benchmark, not shipped): ICP against a TSDF fused at the true
 # poses and against the exact mesh, frame by frame (docs/reconstruction.md).
@@ -38,7 +38,7 @@ utto_configure_target(diag_views)
 
 # Backbone validation on whole rooms and on one scan's part (not a benchmark).
 add_executable(diag_backbone diag_backbone.cpp)
-target_link_libraries(diag_backbone PRIVATE utto_pipelines)
+target_link_libraries(diag_backbone PRIVATE utto_training)
 utto_configure_target(diag_backbone)
 utto_add_bench(bench_ground SOURCES bench_ground.cpp LIBS utto_pipelines utto_synth)
 

@@ -7,13 +7,13 @@
 
 #include "bench_context.hpp"
 #include "utto/models/builtin_backbone.hpp"
-#include "utto/pipelines/backbone_training_data.hpp"
+#include "utto/training/backbone_training_data.hpp"
 
 namespace {
 
-const utto::pipelines::LabelledPoints& Room() {
-    static const utto::pipelines::LabelledPoints p =
-        utto::pipelines::RoomSurfaceSamples(0, 0.03, 0.0, 1);
+const utto::training::LabelledPoints& Room() {
+    static const utto::training::LabelledPoints p =
+        utto::training::RoomSurfaceSamples(0, 0.03, 0.0, 1);
     return p;
 }
 

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "utto/synth/depth_png.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 #include "utto/synth/room.hpp"
 #include "utto/synth/sensor_noise.hpp"
 #include "utto/synth/trajectory.hpp"
@@ -21,7 +21,7 @@ using namespace utto::synth;
 struct Fixture {
     Room room;
     Trajectory trajectory;
-    std::unique_ptr<DepthRenderer> renderer;
+    std::unique_ptr<render::DepthRenderer> renderer;
     Fixture() {
         RoomOptions ro;
         ro.seed = 7;
@@ -29,7 +29,7 @@ struct Fixture {
         TrajectoryOptions to;
         to.frames = 300;
         trajectory = MakeTrajectory(room, to, 7);
-        renderer = std::make_unique<DepthRenderer>(room.mesh);
+        renderer = std::make_unique<render::DepthRenderer>(room.mesh);
     }
 };
 
@@ -42,10 +42,10 @@ void BM_RenderFrame(benchmark::State& state) {
     const int threads = static_cast<int>(state.range(0));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
     Fixture& f = Scene7();
-    const PinholeIntrinsics k;
+    const render::PinholeIntrinsics k;
     size_t i = 0;
     for (auto _ : state) {
-        const DepthFrame frame = f.renderer->Render(f.trajectory.poses[i++ % f.trajectory.poses.size()], k);
+        const render::DepthFrame frame = f.renderer->Render(f.trajectory.poses[i++ % f.trajectory.poses.size()], k);
         benchmark::DoNotOptimize(frame.depth.data());
     }
     state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
@@ -57,7 +57,7 @@ BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRea
 void BM_SensorNoise(benchmark::State& state) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     Fixture& f = Scene7();
-    const DepthFrame frame = f.renderer->Render(f.trajectory.poses[0], PinholeIntrinsics{});
+    const render::DepthFrame frame = f.renderer->Render(f.trajectory.poses[0], render::PinholeIntrinsics{});
     const SensorNoise noise;
     uint64_t n = 0;
     for (auto _ : state) benchmark::DoNotOptimize(ApplySensorNoise(frame, noise, 7, n++).data());
@@ -67,7 +67,7 @@ BENCHMARK(BM_SensorNoise)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PngWrite(benchmark::State& state) {
     Fixture& f = Scene7();
-    const DepthFrame frame = f.renderer->Render(f.trajectory.poses[0], PinholeIntrinsics{});
+    const render::DepthFrame frame = f.renderer->Render(f.trajectory.poses[0], render::PinholeIntrinsics{});
     const DepthImage16 img = QuantiseDepth(ApplySensorNoise(frame, SensorNoise{}, 7, 0), frame.width, frame.height);
     const std::string path = "/tmp/utto_bench_synth_depth.png";
     for (auto _ : state) WriteDepthPng(path, img);

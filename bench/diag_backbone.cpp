@@ -9,7 +9,7 @@
 #include <cstdlib>
 
 #include "utto/models/backbone.hpp"
-#include "utto/pipelines/backbone_training_data.hpp"
+#include "utto/training/backbone_training_data.hpp"
 using namespace utto;
 int main(int argc, char** argv) {
     if (argc < 3) {
@@ -17,14 +17,14 @@ int main(int argc, char** argv) {
         return 2;
     }
     const auto bb = models::MakeBackbone(argv[1]);
-    const MatrixXfR protos = pipelines::BuiltinScanNet20Prototypes();
+    const MatrixXfR protos = training::BuiltinScanNet20Prototypes();
     double s1 = 0, s2 = 0, m1 = 0, m2 = 0;
     int n = 0;
     for (int a = 2; a < argc; ++a) {
         const uint64_t seed = std::strtoull(argv[a], nullptr, 10);
-        const auto full = pipelines::BackboneAccuracy(*bb, pipelines::RoomVertices(seed), protos);
-        const auto part = pipelines::BackboneAccuracy(*bb, pipelines::RoomScanSamples(seed, 0.02, 0.0, 7), protos);
-        const double full_class = pipelines::MeanClassAccuracy(full), part_class = pipelines::MeanClassAccuracy(part);
+        const auto full = training::BackboneAccuracy(*bb, training::RoomVertices(seed), protos);
+        const auto part = training::BackboneAccuracy(*bb, training::RoomScanSamples(seed, 0.02, 0.0, 7), protos);
+        const double full_class = training::MeanClassAccuracy(full), part_class = training::MeanClassAccuracy(part);
         std::printf("seed %llu: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n",
                     static_cast<unsigned long long>(seed), full.accuracy, full_class, part.accuracy, part_class);
         s1 += full.accuracy;

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "usage: diag_coverage SEED [SEED ...]\n");
         return 2;
     }
-    const synth::PinholeIntrinsics camera;
+    const render::PinholeIntrinsics camera;
     for (int a = 1; a < argc; ++a) {
         const uint64_t seed = std::strtoull(argv[a], nullptr, 10);
         synth::RoomOptions ro;

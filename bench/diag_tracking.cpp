@@ -27,7 +27,7 @@ namespace {
 
 using namespace utto;
 
-recon::DepthImage Sensor(const synth::DepthRenderer& r, const Eigen::Isometry3d& pose, const synth::PinholeIntrinsics& k,
+recon::DepthImage Sensor(const render::DepthRenderer& r, const Eigen::Isometry3d& pose, const render::PinholeIntrinsics& k,
                          bool noise, uint64_t seed, uint64_t f) {
     synth::SensorNoise sn;
     sn.enabled = noise;
@@ -107,13 +107,13 @@ int main(int argc, char** argv) {
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, to, seed);
-    const synth::DepthRenderer renderer(room.mesh);
-    const synth::PinholeIntrinsics kc;
+    const render::DepthRenderer renderer(room.mesh);
+    const render::PinholeIntrinsics kc;
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
     int base = 0;
     while ((k.width >> base) > track_width) ++base;
     const recon::Intrinsics kt = k.Downsampled(base);
-    const synth::PinholeIntrinsics kct = kc.Resized(kt.width, kt.height);
+    const render::PinholeIntrinsics kct = kc.Resized(kt.width, kt.height);
     const size_t levels = tc.icp.iterations.size();
     std::printf("seed %llu frames %d..%d noise %d width %d bilateral %d skip %d\n", static_cast<unsigned long long>(seed),
                 first, last, noise ? 1 : 0, kt.width, bilateral, traj.frame_skip);
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
             const recon::DepthImage seed_depth =
                 TrackingDepth(Sensor(renderer, g1, kc, noise, seed, static_cast<uint64_t>(f - 1)), base, bilateral);
             const auto tsdf_model = ModelPyramid(recon::RaycastSeeded(gt_volume, kt, g1, seed_depth), levels);
-            synth::DepthFrame exact = renderer.Render(g1, kct);
+            render::DepthFrame exact = renderer.Render(g1, kct);
             recon::SurfaceMap em =
                 recon::DepthToSurface(recon::DepthImage{kt.width, kt.height, exact.depth}, kt);
             for (size_t i = 0; i < em.vertices.size(); ++i) {

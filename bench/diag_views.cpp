@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
         ro.seed = seed;
         const synth::Room room = synth::GenerateRoom(ro);
         const synth::Trajectory scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
-        const synth::DepthRenderer renderer(room.mesh);
+        const render::DepthRenderer renderer(room.mesh);
         int blank = 0, run = 0, longest = 0, longest_start = -1;
         for (size_t f = 0; f < scan.poses.size(); ++f) {
             const Eigen::Vector3d step = f > 0 ? Eigen::Vector3d(scan.poses[f].translation() - scan.poses[f - 1].translation())

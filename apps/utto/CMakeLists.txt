@@ -20,5 +20,5 @@ add_executable(utto
   progress.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(utto PRIVATE utto_view utto_pipelines spdlog::spdlog fmt::fmt)
+target_link_libraries(utto PRIVATE utto_view utto_pipelines utto_training spdlog::spdlog fmt::fmt)
 utto_configure_target(utto)

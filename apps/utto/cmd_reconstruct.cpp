@@ -98,12 +98,21 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
         if (!opt->frames.empty()) ParseFrames(opt->frames, cfg);
         cfg.reconstruction.world_frame = recon::ParseWorldFrame(opt->world_frame);
         cfg.command_line = CommandLine();
-        Progress progress("reconstruct", "frames", DetectProgressMode(global.quiet));
+        // One progress line per step: tracking, fragment registration, re-integration.
+        const ProgressMode mode = DetectProgressMode(global.quiet);
+        Progress track("reconstruct", "frames", mode);
+        Progress registration("reconstruct registration", "fragments", mode);
+        Progress reintegration("reconstruct reintegration", "frames", mode);
+        const auto report = [&](recon::Reconstructor::Step step, int64_t done, int64_t total) {
+            using Step = recon::Reconstructor::Step;
+            Progress& p = step == Step::kTrack      ? track
+                          : step == Step::kRegister ? registration
+                                                    : reintegration;
+            p.Update(done, total);
+        };
         pipelines::ReconstructSummary summary;
-        pipelines::RunInArena(global.threads, [&] {
-            summary = pipelines::RunReconstruct(cfg, [&progress](int64_t done, int64_t total) { progress.Update(done, total); });
-        });
-        progress.Finish();
+        pipelines::RunInArena(global.threads,
+                              [&] { summary = pipelines::RunReconstruct(cfg, report); });
         if (!global.quiet) spdlog::info("reconstruct: {}", summary.BriefReport());
     });
 }

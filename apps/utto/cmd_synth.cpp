@@ -52,7 +52,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--room-type", *type, "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
     cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {
         pipelines::SynthConfig c = *cfg;
-        const synth::PinholeIntrinsics defaults;
+        const render::PinholeIntrinsics defaults;
         c.camera = defaults.Resized(cfg->camera.width, cfg->camera.height);
         c.camera.Validate();
         c.first_seed = *count > 0 ? *first_seed : *seed;

@@ -5,12 +5,14 @@
 
 #include "command_line.hpp"
 #include "commands.hpp"
-#include "utto/pipelines/train_backbone.hpp"
+#include "progress.hpp"
+#include "utto/pipelines/threading.hpp"
+#include "utto/training/train_backbone.hpp"
 
 namespace utto::app {
 
 void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
-    auto cfg = std::make_shared<pipelines::TrainBackboneConfig>();
+    auto cfg = std::make_shared<training::TrainBackboneConfig>();
     CLI::App* cmd = app.add_subcommand(
         "train-backbone",
         "Train the built-in geometric backbone (MLP on multi-scale voxel descriptors -> built-in "
@@ -26,10 +28,17 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
                     "Share of the scenes taken as the part their default scan sees (a partial map), in [0, 1]")
         ->capture_default_str();
     cmd->callback([cfg, &global] {
-        pipelines::TrainBackboneConfig c = *cfg;
-        c.threads = global.threads;
+        training::TrainBackboneConfig c = *cfg;
         c.command_line = CommandLine();
-        const pipelines::TrainBackboneSummary s = pipelines::RunTrainBackbone(c);
+        training::TrainBackboneSummary s;
+        {
+            Progress scenes("train-backbone data", "scenes", DetectProgressMode(global.quiet));
+            Progress steps("train-backbone", "steps", DetectProgressMode(global.quiet));
+            training::TrainProgress progress;
+            progress.scenes = [&scenes](int64_t done, int64_t total) { scenes.Update(done, total); };
+            progress.steps = [&steps](int64_t done, int64_t total) { steps.Update(done, total); };
+            pipelines::RunInArena(global.threads, [&] { s = training::RunTrainBackbone(c, progress); });
+        }
         if (global.quiet) return;
         spdlog::info("train-backbone: {} samples from {} scenes in {:.1f} s; training {:.1f} s",
                      s.samples, c.scenes, s.data_seconds, s.train_seconds);

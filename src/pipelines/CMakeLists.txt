@@ -16,13 +16,10 @@ add_library(utto_pipelines STATIC
   src/segment.cpp
   src/segment_classes.cpp
   src/segment_phi.cpp
-  src/top_view.cpp
   src/split_results.cpp
   src/table.cpp
   src/eval_recon.cpp
   src/reconstruct.cpp
-  src/backbone_training_data.cpp
-  src/train_backbone.cpp
   src/threading.cpp
   src/tta_plan.cpp
   src/ground.cpp
@@ -31,5 +28,5 @@ add_library(utto_pipelines STATIC
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io
-                      utto_recon utto_ground utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
+                      utto_recon utto_ground utto_render utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
 utto_configure_target(utto_pipelines)

@@ -1,4 +1,4 @@
-# utto_synth: procedural labelled rooms, camera trajectories, Embree depth rendering and a
+# utto_synth: procedural labelled rooms, camera trajectories (rendered with utto_render) and a
 # structured-light noise model. No file I/O (the writer lives in utto_synth_io).
 find_package(embree 3 REQUIRED)
 find_package(PNG REQUIRED)
@@ -9,8 +9,6 @@ add_library(utto_synth STATIC
   src/furniture.cpp
   src/room_shell.cpp
   src/room_generator.cpp
-  src/camera.cpp
-  src/depth_renderer.cpp
   src/sensor_noise.cpp
   src/trajectory.cpp
   src/view_planner.cpp
@@ -18,7 +16,7 @@ add_library(utto_synth STATIC
   src/scanned_surface.cpp
 )
 target_include_directories(utto_synth PUBLIC include)
-target_link_libraries(utto_synth PUBLIC utto_core PRIVATE embree TBB::tbb)
+target_link_libraries(utto_synth PUBLIC utto_render utto_core PRIVATE embree TBB::tbb)
 utto_configure_target(utto_synth)
 
 # utto_synth_io: the ScanNet-layout writer (16-bit PNG depth, pose/intrinsic text, scene.json).

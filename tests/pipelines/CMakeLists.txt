@@ -1,4 +1,3 @@
 utto_add_test(test_refine_pipeline SOURCES test_refine_pipeline.cpp LIBS utto_pipelines)
 utto_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS utto_pipelines)
 utto_add_test(test_segment SOURCES test_segment.cpp LIBS utto_pipelines)
-utto_add_test(test_builtin_backbone_validation SOURCES test_builtin_backbone_validation.cpp LIBS utto_pipelines)

@@ -17,7 +17,7 @@
 #include "utto/pipelines/segment.hpp"
 #include "utto/pipelines/synth.hpp"
 #include "utto/pipelines/table.hpp"
-#include "utto/pipelines/top_view.hpp"
+#include "utto/render/top_view.hpp"
 
 namespace utto::pipelines {
 namespace {
@@ -134,9 +134,9 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     }
 
     // Top-down PNGs decode; the centre of each plate below the cut has its class colour.
-    const Rgb8Image top = ReadRgbPng(f.dir.File("out/labels_top.png"));
+    const render::Rgb8Image top = render::ReadRgbPng(f.dir.File("out/labels_top.png"));
     EXPECT_GT(top.width, top.height);  // 5.0 m x 1.0 m from above
-    const Rgb8Image utop = ReadRgbPng(f.dir.File("out/uncertainty_top.png"));
+    const render::Rgb8Image utop = render::ReadRgbPng(f.dir.File("out/uncertainty_top.png"));
     EXPECT_EQ(utop.width, top.width);
     const float scale = static_cast<float>(800 - 1) / 4.9f;
     for (int p = 0; p < 4; ++p) {
@@ -215,7 +215,7 @@ TEST(Segment, RunSplitWithSegmentAndBackboneMethodsGivesTableOne) {
     sc.first_seed = 3;
     sc.count = 2;
     sc.trajectory.frames = 2;
-    sc.camera = synth::PinholeIntrinsics{}.Resized(64, 48);
+    sc.camera = render::PinholeIntrinsics{}.Resized(64, 48);
     sc.room.max_edge_m = 0.25;
     RunSynth(sc);
     RunOptions o;

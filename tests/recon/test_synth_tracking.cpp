@@ -20,8 +20,8 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);  // 300 frames, one round
-    const synth::PinholeIntrinsics kc = synth::PinholeIntrinsics{}.Resized(320, 240);
-    const synth::DepthRenderer renderer(room.mesh);
+    const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
+    const render::DepthRenderer renderer(room.mesh);
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
     recon::DenseTracker tracker(recon::TrackerConfig{}, k);
     std::vector<Eigen::Isometry3d> est, ref;
@@ -77,14 +77,14 @@ std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const reco
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, scan, seed);
-    const synth::PinholeIntrinsics kc;
-    const synth::DepthRenderer renderer(room.mesh);
+    const render::PinholeIntrinsics kc;
+    const render::DepthRenderer renderer(room.mesh);
     const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
     recon::DenseTracker tracker(config, k);
     std::vector<double> errors;
     for (int f = 0; f < frames; ++f) {
         const auto& pose = traj.poses[static_cast<size_t>(f)];
-        const synth::DepthFrame ideal = renderer.Render(pose, kc);
+        const render::DepthFrame ideal = renderer.Render(pose, kc);
         recon::DepthImage d{kc.width, kc.height,
                             noise ? synth::ApplySensorNoise(ideal, synth::SensorNoise{}, seed, static_cast<uint64_t>(f)) : ideal.depth};
         for (float& z : d.depth) z = !noise && z > 5.0f ? 0.0f : std::round(z * 1000.0f) / 1000.0f;

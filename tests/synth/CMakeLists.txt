@@ -1,6 +1,5 @@
 utto_add_test(test_mesh_builder SOURCES test_mesh_builder.cpp LIBS utto_synth)
 utto_add_test(test_room_generator SOURCES test_room_generator.cpp LIBS utto_synth)
-utto_add_test(test_depth_renderer SOURCES test_depth_renderer.cpp LIBS utto_synth)
 utto_add_test(test_sensor_noise SOURCES test_sensor_noise.cpp LIBS utto_synth)
 utto_add_test(test_trajectory SOURCES test_trajectory.cpp LIBS utto_synth)
 utto_add_test(test_synth_export SOURCES test_synth_export.cpp LIBS utto_pipelines utto_synth_io utto_io)

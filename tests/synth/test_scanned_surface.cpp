@@ -48,7 +48,7 @@ TEST(ScannedSurface, KeepsWhatTheCameraSees) {
     o.max_edge_m = 0.02;
     o.render_width = 640;
     const std::vector<Eigen::Isometry3d> poses{Eigen::Isometry3d::Identity()};
-    const utto::Scene seen = ScannedSurface(mesh, poses, PinholeIntrinsics{}, o);
+    const utto::Scene seen = ScannedSurface(mesh, poses, render::PinholeIntrinsics{}, o);
     const double band = 2.0 * 2.0 * 239.5 / 577.6;  // the wall's visible height
     EXPECT_NEAR(Area(seen, 1), 2.0 * band - 1.0, 0.08);
     EXPECT_NEAR(Area(seen, 2), 0.25, 0.02);
@@ -76,8 +76,8 @@ TEST(ScannedSurface, SecondViewAddsTheShadow) {
     Eigen::Isometry3d side = Eigen::Isometry3d::Identity();
     side.translation() = Eigen::Vector3d(1.2, 0, 0);
     side.linear() = Eigen::AngleAxisd(-std::atan2(1.2, 2.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const double one = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, PinholeIntrinsics{}, o), 1);
-    const double two = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side}, PinholeIntrinsics{}, o), 1);
+    const double one = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, render::PinholeIntrinsics{}, o), 1);
+    const double two = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side}, render::PinholeIntrinsics{}, o), 1);
     EXPECT_GT(two, one + 0.3);
 }
 
@@ -85,11 +85,11 @@ TEST(ScannedSurface, Validated) {
     const utto::Scene mesh = Scene();
     ScannedOptions o;
     o.max_edge_m = 0.0;
-    EXPECT_THROW(ScannedSurface(mesh, {}, PinholeIntrinsics{}, o), utto::ConfigError);
+    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::ConfigError);
     o = ScannedOptions{};
     o.max_depth_m = 0.3;
-    EXPECT_THROW(ScannedSurface(mesh, {}, PinholeIntrinsics{}, o), utto::ConfigError);
-    EXPECT_THROW(ScannedSurface(utto::Scene{}, {}, PinholeIntrinsics{}), utto::Error);
+    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::ConfigError);
+    EXPECT_THROW(ScannedSurface(utto::Scene{}, {}, render::PinholeIntrinsics{}), utto::Error);
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ pipelines::SynthConfig Config(const std::string& out, uint64_t seed, int frames,
     c.out_dir = out;
     c.first_seed = seed;
     c.trajectory.frames = frames;
-    c.camera = synth::PinholeIntrinsics{}.Resized(w, h);
+    c.camera = render::PinholeIntrinsics{}.Resized(w, h);
     c.noise.enabled = noise;
     return c;
 }
@@ -61,7 +61,7 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     const synth::DepthImage16 d = synth::ReadDepthPng((scene / "depth/0.png").string());
     EXPECT_EQ(d.width, 160);
     EXPECT_EQ(d.height, 120);
-    const synth::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), 160, 120);
+    const render::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), 160, 120);
     EXPECT_NEAR(k.fx, 577.6 / 4, 1e-6);
     EXPECT_NEAR(k.cx, 79.5, 1e-6);
 }
@@ -109,7 +109,7 @@ double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 std::vector<double> BackProjectionDistances(const fs::path& scene, int frames, int w, int h, int stride) {
     const std::string name = scene.filename().string();
     const Scene gt = io::ReadPly((scene / (name + "_gt.ply")).string());
-    const synth::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), w, h);
+    const render::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), w, h);
     std::vector<double> dist;
     for (int f = 0; f < frames; ++f) {
         const synth::DepthImage16 d = synth::ReadDepthPng((scene / "depth" / (std::to_string(f) + ".png")).string());

@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "utto/core/error.hpp"
-#include "utto/synth/camera.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/camera.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace {
 
@@ -212,9 +212,9 @@ TEST(Trajectory, FirstViewIsNotABareWall) {
         TrajectoryOptions opt;
         opt.frames = 300;
         const Trajectory t = MakeTrajectory(room, opt, seed);
-        const DepthRenderer renderer(room.mesh);
-        const PinholeIntrinsics k = PinholeIntrinsics{}.Resized(160, 120);
-        const DepthFrame f = renderer.Render(t.poses[0], k, 4.5);
+        const render::DepthRenderer renderer(room.mesh);
+        const render::PinholeIntrinsics k = render::PinholeIntrinsics{}.Resized(160, 120);
+        const render::DepthFrame f = renderer.Render(t.poses[0], k, 4.5);
         auto point = [&](int u, int v) {
             const double z = f.depth[static_cast<size_t>(v * k.width + u)];
             return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);

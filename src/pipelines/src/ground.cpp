@@ -16,7 +16,7 @@
 #include "utto/models/text_encoder.hpp"
 #include "utto/pipelines/segment.hpp"
 #include "utto/pipelines/threading.hpp"
-#include "utto/pipelines/top_view.hpp"
+#include "utto/render/top_view.hpp"
 
 namespace utto::pipelines {
 namespace fs = std::filesystem;
@@ -343,7 +343,7 @@ GroundReport RunGround(const GroundConfig& cfg) {
     io::WriteJson(out.Path("goals.json"), doc);
     WriteOccupancy(out, grid);
     const ground::RgbImage img = ground::RenderGoalsTop(grid, rep.start, drawn);
-    WriteRgbPng(out.Path("goals_top.png"), {img.width, img.height, img.rgb});
+    render::WriteRgbPng(out.Path("goals_top.png"), {img.width, img.height, img.rgb});
     rep.write_s = watch.Lap();
     rep.total_s = total.Seconds();
 

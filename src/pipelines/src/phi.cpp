@@ -13,7 +13,7 @@
 #include "utto/core/stopwatch.hpp"
 #include "utto/core/knn.hpp"
 #include "utto/models/colormap.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace utto::pipelines {
 namespace {
@@ -40,7 +40,7 @@ double MedianSpacing(const Scene& scene, const KdTree& tree) {
 /// Z-buffer of points splatted as camera-facing discs of `radius` metres.
 std::vector<float> SplatPoints(const Scene& scene, const PhiOptions& o,
                                const Eigen::Isometry3d& pose, double radius) {
-    const synth::PinholeIntrinsics k = o.Intrinsics();
+    const render::PinholeIntrinsics k = o.Intrinsics();
     std::vector<float> depth(static_cast<size_t>(k.width) * k.height, 0.0f);
     const Eigen::Isometry3f world_to_camera = pose.inverse().cast<float>();
     const float max_px = 0.25f * static_cast<float>(std::max(k.width, k.height));
@@ -107,8 +107,8 @@ nlohmann::json PhiOptions::ToJson() const {
             {"splat_radius_m", splat_radius_m}};
 }
 
-synth::PinholeIntrinsics PhiOptions::Intrinsics() const {
-    synth::PinholeIntrinsics k;
+render::PinholeIntrinsics PhiOptions::Intrinsics() const {
+    render::PinholeIntrinsics k;
     k.width = width;
     k.height = height;
     k.fx = 0.5 * width / std::tan(0.5 * hfov_deg * std::numbers::pi / 180.0);
@@ -121,7 +121,7 @@ synth::PinholeIntrinsics PhiOptions::Intrinsics() const {
 namespace {
 
 std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o,
-                                         const synth::DepthRenderer* renderer) {
+                                         const render::DepthRenderer* renderer) {
     o.Validate();
     if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
     const Eigen::Vector3f lo = scene.positions.colwise().minCoeff();
@@ -170,7 +170,7 @@ std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o,
                                   const Eigen::Isometry3d& pose, double splat_radius_m) {
     o.Validate();
     if (!scene.HasFaces()) return SplatPoints(scene, o, pose, splat_radius_m);
-    const synth::DepthRenderer renderer(scene);
+    const render::DepthRenderer renderer(scene);
     return renderer.Render(pose, o.Intrinsics(), o.max_depth_m).depth;
 }
 
@@ -178,14 +178,14 @@ namespace {
 
 PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
                   const std::vector<Eigen::Isometry3d>& poses,
-                  const synth::DepthRenderer* renderer) {
+                  const render::DepthRenderer* renderer) {
     o.Validate();
     const int64_t n = scene.NumVertices();
     if (n == 0) throw Error("phi: the scene has no vertices");
     PhiResult result;
     result.poses = poses;
     const int views = static_cast<int>(poses.size());
-    const synth::PinholeIntrinsics k = o.Intrinsics();
+    const render::PinholeIntrinsics k = o.Intrinsics();
 
     Stopwatch stage;
     std::vector<std::vector<float>> depth(static_cast<size_t>(views));
@@ -281,7 +281,7 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
 std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions& o) {
     o.Validate();
     if (!scene.HasFaces()) return PlanViews(scene, o, nullptr);
-    const synth::DepthRenderer renderer(scene);
+    const render::DepthRenderer renderer(scene);
     return PlanViews(scene, o, &renderer);
 }
 
@@ -290,7 +290,7 @@ PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::Image
                                          const std::vector<Eigen::Isometry3d>& poses) {
     o.Validate();
     if (!scene.HasFaces()) return Compute(scene, encoder, o, poses, nullptr);
-    const synth::DepthRenderer renderer(scene);
+    const render::DepthRenderer renderer(scene);
     return Compute(scene, encoder, o, poses, &renderer);
 }
 
@@ -300,7 +300,7 @@ PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& 
     if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
     if (!scene.HasFaces()) return Compute(scene, encoder, o, PlanViews(scene, o, nullptr), nullptr);
     const Stopwatch build_clock;
-    const synth::DepthRenderer renderer(scene);
+    const render::DepthRenderer renderer(scene);
     const double build = build_clock.Seconds();
     PhiResult r = Compute(scene, encoder, o, PlanViews(scene, o, &renderer), &renderer);
     r.render_seconds += build;  // the Embree scene build counts as rendering

@@ -168,7 +168,7 @@ std::string ReconstructSummary::BriefReport() const {
 }
 
 ReconstructSummary RunReconstruct(const ReconstructConfig& config,
-                                  const std::function<void(int64_t, int64_t)>& progress) {
+                                  const recon::Reconstructor::Progress& progress) {
     config.Validate();
     const Stopwatch clock;
     const recon::io::DepthSequence seq = OpenSequence(config);

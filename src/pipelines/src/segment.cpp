@@ -17,7 +17,7 @@
 #include "utto/pipelines/refine_outputs.hpp"
 #include "utto/pipelines/segment_phi.hpp"
 #include "utto/pipelines/threading.hpp"
-#include "utto/pipelines/top_view.hpp"
+#include "utto/render/top_view.hpp"
 
 namespace utto::pipelines {
 namespace {
@@ -191,8 +191,8 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     }
     io::WritePly(out.Path("labels_palette.ply"), Coloured(g, label_rgb));
     io::WritePly(out.Path("uncertainty.ply"), Coloured(g, u_rgb));
-    WriteRgbPng(out.Path("labels_top.png"), RenderTopView(g.positions, g.faces, label_rgb));
-    WriteRgbPng(out.Path("uncertainty_top.png"), RenderTopView(g.positions, g.faces, u_rgb));
+    render::WriteRgbPng(out.Path("labels_top.png"), render::RenderTopView(g.positions, g.faces, label_rgb));
+    render::WriteRgbPng(out.Path("uncertainty_top.png"), render::RenderTopView(g.positions, g.faces, u_rgb));
     rep.write_s = stage.Seconds();
 
     rep.vertices = n;

@@ -13,7 +13,7 @@
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/synth/depth_png.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 #include "utto/synth/observable_surface.hpp"
 #include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/scannet_export.hpp"
@@ -50,7 +50,7 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, cfg.trajectory, seed);
-    const synth::DepthRenderer renderer(room.mesh);
+    const render::DepthRenderer renderer(room.mesh);
     const std::string name = synth::SceneName(seed);
     std::filesystem::create_directories(dir + "/depth");
     std::filesystem::create_directories(dir + "/pose");
@@ -69,7 +69,7 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
     io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
     std::atomic<int64_t> valid{0};
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {
-        const synth::DepthFrame ideal = renderer.Render(traj.poses[f], cfg.camera);
+        const render::DepthFrame ideal = renderer.Render(traj.poses[f], cfg.camera);
         const std::vector<float> depth = synth::ApplySensorNoise(ideal, cfg.noise, seed, f);
         const synth::DepthImage16 img = synth::QuantiseDepth(depth, ideal.width, ideal.height);
         int64_t n = 0;

@@ -101,8 +101,8 @@ Reconstructor::~Reconstructor() = default;
 const Reconstructor::Summary& Reconstructor::Run(const DepthFrames& frames,
                                                  const Progress& progress) {
     TrackFrames(frames, progress);
-    RegisterFragments();
-    Reintegrate(frames);
+    RegisterFragments(progress);
+    Reintegrate(frames, progress);
     ExtractMesh();
     AlignToWorld();
     return summary_;
@@ -125,7 +125,7 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
         summary_.frames_tracked.push_back(r);
         if (!r.integrated) summary_.dropped.push_back(k);
         if (use_fragments_) AddToFragment(k, depth, r);
-        if (progress) progress(k + 1, n);
+        if (progress) progress(Step::kTrack, k + 1, n);
     }
 }
 
@@ -154,7 +154,7 @@ void Reconstructor::CloseFragment() {
     fragment_.reset();
 }
 
-void Reconstructor::RegisterFragments() {
+void Reconstructor::RegisterFragments(const Progress& progress) {
     // A track lost for over a fifth of the frames cannot be repaired by registering fragments
     // (and Open3D 0.16's FPFH crashes on such fragments): keep the tracked trajectory.
     const bool track_lost =
@@ -169,8 +169,11 @@ void Reconstructor::RegisterFragments() {
     Stopwatch clock;
     CloseFragment();
     summary_.seconds.fragments += clock.Lap();
+    const auto count = static_cast<int64_t>(fragment_clouds_.size());
+    if (progress) progress(Step::kRegister, 0, count);
     const auto optimised = OptimiseFragmentPoses(fragment_clouds_, fragment_origins_,
                                                  options_.fragments, summary_.pose_graph);
+    if (progress) progress(Step::kRegister, count, count);
     const auto fpf = static_cast<size_t>(options_.fragments.frames_per_fragment);
     for (size_t k = 0; k < poses_.size(); ++k) {
         const size_t f = k / fpf;
@@ -179,13 +182,15 @@ void Reconstructor::RegisterFragments() {
     summary_.seconds.registration_pose_graph = clock.Seconds();
 }
 
-void Reconstructor::Reintegrate(const DepthFrames& frames) {
+void Reconstructor::Reintegrate(const DepthFrames& frames, const Progress& progress) {
     if (!use_fragments_) return;
     Stopwatch clock;
     final_volume_ = std::make_unique<TsdfVolume>(options_.tracker.tsdf);
-    for (int64_t k = 0; k < summary_.frames; ++k)
+    for (int64_t k = 0; k < summary_.frames; ++k) {
         if (summary_.frames_tracked[static_cast<size_t>(k)].integrated)
             final_volume_->Integrate(frames.Load(k), intrinsics_, poses_[static_cast<size_t>(k)]);
+        if (progress) progress(Step::kReintegrate, k + 1, summary_.frames);
+    }
     summary_.seconds.reintegrate = clock.Seconds();
 }
 

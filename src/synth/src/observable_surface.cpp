@@ -7,7 +7,7 @@
 #include <string>
 
 #include "utto/core/error.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace utto::synth {
 
@@ -22,7 +22,7 @@ Scene ObservableSurface(const Room& room, const ObservableOptions& options, std:
     options.Validate();
     const Scene& mesh = room.mesh;
     if (!mesh.HasFaces()) throw Error("ObservableSurface: the room mesh has no faces");
-    const DepthRenderer renderer(mesh);
+    const render::DepthRenderer renderer(mesh);
     // Directions in the face frame: the normal, then rings at 1/3, 2/3 and 3/3 of the cone.
     std::vector<Eigen::Vector3d> cone{Eigen::Vector3d::UnitZ()};
     for (int ring = 1; ring <= 3; ++ring) {

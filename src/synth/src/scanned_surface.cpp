@@ -8,7 +8,7 @@
 #include <string>
 
 #include "utto/core/error.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace utto::synth {
 
@@ -55,7 +55,7 @@ std::vector<Piece> Split(const Scene& mesh, double max_edge) {
 
 }  // namespace
 
-Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const PinholeIntrinsics& camera,
+Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const render::PinholeIntrinsics& camera,
                      const ScannedOptions& options) {
     options.Validate();
     camera.Validate();
@@ -75,12 +75,12 @@ Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& po
     }
     const int w = options.render_width;
     const int h = std::max(1, static_cast<int>(std::lround(static_cast<double>(w) * camera.height / camera.width)));
-    const PinholeIntrinsics k = camera.Resized(w, h);
+    const render::PinholeIntrinsics k = camera.Resized(w, h);
     const double cos_max = std::cos(options.max_incidence_deg * std::numbers::pi / 180.0);
-    const DepthRenderer renderer(mesh);
+    const render::DepthRenderer renderer(mesh);
     std::vector<uint8_t> seen(pieces.size(), 0);
     for (const Eigen::Isometry3d& pose : poses) {
-        const DepthFrame frame = renderer.Render(pose, k, options.max_depth_m + options.occlusion_tolerance_m);
+        const render::DepthFrame frame = renderer.Render(pose, k, options.max_depth_m + options.occlusion_tolerance_m);
         const Eigen::Isometry3d world_to_camera = pose.inverse();
         tbb::parallel_for(size_t{0}, pieces.size(), [&](size_t i) {
             if (seen[i]) return;

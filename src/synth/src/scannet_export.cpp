@@ -49,7 +49,7 @@ std::string FormatPose(const Eigen::Isometry3d& camera_to_world) {
     return out;
 }
 
-std::string FormatIntrinsic(const PinholeIntrinsics& k) {
+std::string FormatIntrinsic(const render::PinholeIntrinsics& k) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "%.6f 0.000000 %.6f 0.000000\n0.000000 %.6f %.6f 0.000000\n0.000000 0.000000 1.000000 0.000000\n"
@@ -71,9 +71,9 @@ Eigen::Isometry3d ReadPoseText(const std::string& path) {
     return pose;
 }
 
-PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int height) {
+render::PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int height) {
     const Eigen::Matrix4d m = ReadMatrix4(path);
-    PinholeIntrinsics k;
+    render::PinholeIntrinsics k;
     k.width = width;
     k.height = height;
     k.fx = m(0, 0);
@@ -84,7 +84,7 @@ PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int heig
     return k;
 }
 
-nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const PinholeIntrinsics& k,
+nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const render::PinholeIntrinsics& k,
                                 const SensorNoise& noise) {
     nlohmann::json objects = nlohmann::json::array();
     for (const RoomObject& o : room.objects) {

@@ -53,7 +53,7 @@ double SensorNoise::Quantise(double z) const {
     return d > 0.0 ? fb / d : 0.0;
 }
 
-std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
+std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
                                     uint64_t frame_index) {
     if (!noise.enabled) return ideal.depth;
     noise.Validate();

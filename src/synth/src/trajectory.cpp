@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "utto/core/error.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 #include "utto/synth/random.hpp"
 #include "view_planner.hpp"
 
@@ -346,7 +346,7 @@ struct ViewCandidates {
 // constrained, and the direction of travel (a walk past a bare wall or a desk front slides along
 // it).
 struct ViewScorer {
-    const DepthRenderer& renderer;
+    const render::DepthRenderer& renderer;
     const LookAround& look;
 
     double operator()(const Eigen::Vector2d& p, double t, double yaw, double pitch_offset, double travel,
@@ -581,8 +581,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const LookAround look(o, slow, rng);
     double s0 = rng.Uniform(0.0, L);
     const bool plan = o.plan_views && room.mesh.faces.rows() > 0;
-    std::unique_ptr<DepthRenderer> renderer;
-    if (plan) renderer = std::make_unique<DepthRenderer>(room.mesh);
+    std::unique_ptr<render::DepthRenderer> renderer;
+    if (plan) renderer = std::make_unique<render::DepthRenderer>(room.mesh);
     const ViewCandidates cand(plan, o.view_offset_deg);
     // World yaw: candidate j is the same compass direction at every knot, so the yaw-step bound
     // limits the camera's own turn and holding a view while the walk turns a corner costs

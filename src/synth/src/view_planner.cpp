@@ -8,16 +8,16 @@
 #include <unordered_set>
 
 #include "utto/core/point_to_plane_information.hpp"
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 
 namespace utto::synth::detail {
 
-ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
+ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
                             double max_depth, const Eigen::Vector3d& motion,
                             std::vector<Eigen::Vector3d>* world_points) {
     constexpr int kW = 48, kH = 36;
-    const PinholeIntrinsics k = PinholeIntrinsics{}.Resized(kW, kH);
-    const DepthFrame f = renderer.Render(camera_to_world, k, max_depth);
+    const render::PinholeIntrinsics k = render::PinholeIntrinsics{}.Resized(kW, kH);
+    const render::DepthFrame f = renderer.Render(camera_to_world, k, max_depth);
     auto point = [&](int u, int v) {
         const double z = f.depth[static_cast<size_t>(v * kW + u)];
         return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace utto::synth::detail {
 
@@ -28,7 +28,7 @@ inline constexpr double kNearDepth = 1.0;
 /// field of view, depth limited to `max_depth` metres; `motion` is the direction of travel in
 /// camera axes (zero: `motion` = `all`). A walk along a bare wall scores `motion` ~ 0.
 /// `world_points`, when given, receives the world positions of the rendering's valid pixels.
-ViewScore ViewObservability(const DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
+ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
                             double max_depth, const Eigen::Vector3d& motion = Eigen::Vector3d::Zero(),
                             std::vector<Eigen::Vector3d>* world_points = nullptr);
 

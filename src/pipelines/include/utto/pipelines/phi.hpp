@@ -20,7 +20,7 @@
 
 #include "utto/core/types.hpp"
 #include "utto/models/image_encoder.hpp"
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 
 namespace utto::pipelines {
 
@@ -45,7 +45,7 @@ struct PhiOptions {
     /// The fields under their names, for run records.
     [[nodiscard]] nlohmann::json ToJson() const;
     /// Intrinsics of the renderings (principal point at the image centre).
-    [[nodiscard]] synth::PinholeIntrinsics Intrinsics() const;
+    [[nodiscard]] render::PinholeIntrinsics Intrinsics() const;
 };
 
 /// What ComputeVertexFeatures did.

@@ -43,8 +43,8 @@ struct ReconstructSummary {
 };
 
 /// Runs the reconstruction and writes OUT/mesh.ply, OUT/trajectory.txt and OUT/run.json (staged:
-/// nothing is written on error). `progress(done, total)` is called after each frame.
+/// nothing is written on error). `progress` is told of each step's work (recon::Reconstructor::Progress).
 ReconstructSummary RunReconstruct(const ReconstructConfig& config,
-                                  const std::function<void(int64_t, int64_t)>& progress = {});
+                                  const recon::Reconstructor::Progress& progress = {});
 
 }  // namespace utto::pipelines

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 #include "utto/synth/room.hpp"
 #include "utto/synth/sensor_noise.hpp"
 #include "utto/synth/trajectory.hpp"
@@ -27,7 +27,7 @@ struct SynthConfig {
     std::string command_line;      ///< recorded in the run record
     synth::RoomOptions room;       ///< room.seed is set per scene
     synth::TrajectoryOptions trajectory;
-    synth::PinholeIntrinsics camera;
+    render::PinholeIntrinsics camera;
     synth::SensorNoise noise;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

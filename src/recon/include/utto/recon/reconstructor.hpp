@@ -86,8 +86,11 @@ class Reconstructor {
         [[nodiscard]] nlohmann::json ToJson() const;
     };
 
-    /// `progress(done, total)` after each tracked frame.
-    using Progress = std::function<void(int64_t, int64_t)>;
+    /// The long steps' progress, `progress(step, done, total)`: after each tracked frame
+    /// (kTrack, frames), before and after fragment registration (kRegister, fragments) and
+    /// after each frame fused again (kReintegrate, frames).
+    enum class Step { kTrack, kRegister, kReintegrate };
+    using Progress = std::function<void(Step step, int64_t done, int64_t total)>;
 
     /// Throws ConfigError for invalid options or intrinsics.
     Reconstructor(const Options& options, const Intrinsics& intrinsics);
@@ -101,9 +104,9 @@ class Reconstructor {
     void TrackFrames(const DepthFrames& frames, const Progress& progress = {});
     /// Step 2: registers the fragments, optimises the pose graph and moves every pose with its
     /// fragment (skipped for one fragment, or when over a fifth of the frames were lost).
-    void RegisterFragments();
+    void RegisterFragments(const Progress& progress = {});
     /// Step 3: fuses the fused frames again at the optimised poses into one TSDF (with fragments).
-    void Reintegrate(const DepthFrames& frames);
+    void Reintegrate(const DepthFrames& frames, const Progress& progress = {});
     /// Step 4: the mesh of the final TSDF.
     void ExtractMesh();
     /// Step 5: maps the mesh and the poses into the world frame.

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 #include "utto/synth/room.hpp"
 #include "utto/synth/sensor_noise.hpp"
 #include "utto/synth/trajectory.hpp"
@@ -25,15 +25,15 @@ std::string SceneName(uint64_t seed);
 /// Pose file text: four lines of four numbers.
 std::string FormatPose(const Eigen::Isometry3d& camera_to_world);
 /// intrinsic_depth.txt text.
-std::string FormatIntrinsic(const PinholeIntrinsics& intrinsics);
+std::string FormatIntrinsic(const render::PinholeIntrinsics& intrinsics);
 
 /// Reads a 4x4 pose text file; throws FileError on a malformed or non-rigid matrix.
 Eigen::Isometry3d ReadPoseText(const std::string& path);
 /// Reads intrinsic_depth.txt; width and height are not in the file and are passed in.
-PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int height);
+render::PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int height);
 
 /// scene.json: seed, room, objects, camera, noise, trajectory summary and per-frame timestamps.
-nlohmann::json SceneDescription(const Room& room, const Trajectory& trajectory, const PinholeIntrinsics& intrinsics,
+nlohmann::json SceneDescription(const Room& room, const Trajectory& trajectory, const render::PinholeIntrinsics& intrinsics,
                                 const SensorNoise& noise);
 
 }  // namespace utto::synth

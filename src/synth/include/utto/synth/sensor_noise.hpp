@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 namespace utto::synth {
 
@@ -37,7 +37,7 @@ struct SensorNoise {
 };
 
 /// Noisy depth (metres, 0 = missing) from an ideal frame; `seed` and `frame_index` pick the noise.
-std::vector<float> ApplySensorNoise(const DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
+std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
                                     uint64_t frame_index);
 
 }  // namespace utto::synth

@@ -9,8 +9,8 @@
 //   const synth::DepthFrame ideal = renderer.Render(traj.poses[0], k);  // + per-pixel labels
 //   const std::vector<float> depth = synth::ApplySensorNoise(ideal, {}, ro.seed, 0);
 
-#include "utto/synth/camera.hpp"
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/camera.hpp"
+#include "utto/render/depth_renderer.hpp"
 #include "utto/synth/labels.hpp"
 #include "utto/synth/room.hpp"
 #include "utto/synth/observable_surface.hpp"

@@ -1,4 +1,4 @@
-#include "utto/pipelines/top_view.hpp"
+#include "utto/render/top_view.hpp"
 
 #include <png.h>
 
@@ -11,7 +11,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto::pipelines {
+namespace utto::render {
 namespace {
 
 struct Frame {
@@ -134,4 +134,4 @@ Rgb8Image ReadRgbPng(const std::string& path) {
     return out;
 }
 
-}  // namespace utto::pipelines
+}  // namespace utto::render

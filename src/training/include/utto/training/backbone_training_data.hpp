@@ -11,7 +11,7 @@
 #include "utto/core/types.hpp"
 #include "utto/models/builtin_backbone.hpp"
 
-namespace utto::pipelines {
+namespace utto::training {
 
 /// A labelled point set: positions, normals and a ScanNet20 class index per point (-1: none).
 struct LabelledPoints {
@@ -66,4 +66,4 @@ double MeanClassAccuracy(const PointAccuracy& accuracy);
 /// The ScanNet20 prototypes of the built-in text encoder with CLIP's 7 templates (20 x 256).
 MatrixXfR BuiltinScanNet20Prototypes();
 
-}  // namespace utto::pipelines
+}  // namespace utto::training

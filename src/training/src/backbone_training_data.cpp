@@ -1,4 +1,4 @@
-#include "utto/pipelines/backbone_training_data.hpp"
+#include "utto/training/backbone_training_data.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -13,7 +13,7 @@
 #include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/synth.hpp"
 
-namespace utto::pipelines {
+namespace utto::training {
 
 std::vector<int> ScanNet20IndexTable() {
     std::vector<int> table(41, -1);
@@ -61,7 +61,7 @@ LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint
     } catch (const Error&) {  // no free walk through the room: the whole surface
         return MeshSurfaceSamples(room.mesh, spacing, noise, rng_seed);
     }
-    return MeshSurfaceSamples(synth::ScannedSurface(room.mesh, scan.poses, synth::PinholeIntrinsics{}), spacing, noise,
+    return MeshSurfaceSamples(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}), spacing, noise,
                               rng_seed);
 }
 
@@ -177,4 +177,4 @@ MatrixXfR BuiltinScanNet20Prototypes() {
     return enc->Encode(set.names, models::ClipSevenTemplates()).Prototypes();
 }
 
-}  // namespace utto::pipelines
+}  // namespace utto::training

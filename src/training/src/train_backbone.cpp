@@ -1,19 +1,19 @@
-#include "utto/pipelines/train_backbone.hpp"
+#include "utto/training/train_backbone.hpp"
 
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
 #include "utto/core/error.hpp"
 #include "utto/core/stopwatch.hpp"
 #include "utto/core/random.hpp"
-#include "utto/pipelines/backbone_training_data.hpp"
-#include "utto/pipelines/threading.hpp"
+#include "utto/training/backbone_training_data.hpp"
 #include "utto/synth/synth.hpp"
 
-namespace utto::pipelines {
+namespace utto::training {
 namespace {
 
 // One scene's samples: vertices or 1-2 cm surface samples of the whole room, or (a share
@@ -86,7 +86,8 @@ void TrainBackboneConfig::Validate() const {
     }
 }
 
-TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
+TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
+                                      const TrainProgress& progress) {
     cfg.Validate();
     TrainBackboneSummary sum;
     const models::DescriptorOptions opts;
@@ -94,10 +95,13 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
     const int C = static_cast<int>(protos.rows());
     Stopwatch stage;
     std::vector<TrainingSamples> per(static_cast<size_t>(cfg.scenes));
-    RunInArena(cfg.threads, [&] {
-        tbb::parallel_for(0, cfg.scenes, [&](int i) {
-            per[size_t(i)] = SceneSamples(cfg, cfg.first_seed + uint64_t(i), opts);
-        });
+    std::mutex progress_mutex;
+    int64_t scenes_done = 0;
+    tbb::parallel_for(0, cfg.scenes, [&](int i) {
+        per[size_t(i)] = SceneSamples(cfg, cfg.first_seed + uint64_t(i), opts);
+        if (!progress.scenes) return;
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.scenes(++scenes_done, cfg.scenes);
     });
     int64_t n = 0;
     for (const auto& s : per) n += s.features.rows();
@@ -207,6 +211,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
                 ab[l].Step(w.mlp.layers[l].bias.data(), gb, lr, t);
             }
             (void)bw;
+            if (progress.steps) progress.steps(t, steps_per_epoch * cfg.epochs);
         }
         sum.epoch_loss.push_back(loss_sum / double(n));
         sum.epoch_accuracy.push_back(double(hits) / double(n));
@@ -225,12 +230,10 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg) {
     w.note = note.str();
     sum.note = w.note;
     const models::BuiltinBackbone bb(w, cfg.out);
-    RunInArena(cfg.threads, [&] {
-        for (uint64_t vs : cfg.val_seeds)
-            sum.val_accuracy.push_back(BackboneAccuracy(bb, RoomVertices(vs), protos).accuracy);
-    });
+    for (uint64_t vs : cfg.val_seeds)
+        sum.val_accuracy.push_back(BackboneAccuracy(bb, RoomVertices(vs), protos).accuracy);
     models::WriteBackboneWeights(cfg.out, w);
     return sum;
 }
 
-}  // namespace utto::pipelines
+}  // namespace utto::training

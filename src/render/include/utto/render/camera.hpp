@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-namespace utto::synth {
+namespace utto::render {
 
 struct PinholeIntrinsics {
     int width = 640;
@@ -22,4 +22,4 @@ struct PinholeIntrinsics {
     [[nodiscard]] Eigen::Matrix3d K() const;
 };
 
-}  // namespace utto::synth
+}  // namespace utto::render

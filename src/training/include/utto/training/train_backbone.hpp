@@ -4,10 +4,11 @@
 // text encoder's ScanNet20 prototypes (CLIP's 7 templates). Adam, minibatches, fixed seed.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
-namespace utto::pipelines {
+namespace utto::training {
 
 struct TrainBackboneConfig {
     std::string out;                 ///< weights file to write
@@ -24,7 +25,6 @@ struct TrainBackboneConfig {
     double logit_scale = 30.0;       ///< cosine-softmax scale (inference uses 100), in (0, 100]
     std::vector<int> hidden{128, 128};  ///< hidden widths
     std::vector<uint64_t> val_seeds{0, 1};  ///< validation seeds scored after training (not used)
-    int threads = 0;
     std::string command_line;        ///< recorded in the weights note
     void Validate() const;           ///< throws ConfigError naming the field and the bound
 };
@@ -39,7 +39,16 @@ struct TrainBackboneSummary {
     std::string note;
 };
 
-/// Trains and writes `config.out` atomically; nothing is written on error.
-TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& config);
+/// Progress of the two long stages, each called with (done, total): scenes generated (from the
+/// generating threads, one call at a time), then minibatch steps over all epochs.
+struct TrainProgress {
+    std::function<void(int64_t, int64_t)> scenes;
+    std::function<void(int64_t, int64_t)> steps;
+};
 
-}  // namespace utto::pipelines
+/// Trains and writes `config.out` atomically; nothing is written on error. Runs in the caller's
+/// task arena (its thread count).
+TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& config,
+                                      const TrainProgress& progress = {});
+
+}  // namespace utto::training

@@ -10,7 +10,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto::pipelines {
+namespace utto::render {
 
 struct Rgb8Image {
     int width = 0, height = 0;
@@ -29,4 +29,4 @@ void WriteRgbPng(const std::string& path, const Rgb8Image& image);
 /// Reads an 8-bit RGB PNG (for tests and tools). Throws FileError on a bad file.
 Rgb8Image ReadRgbPng(const std::string& path);
 
-}  // namespace utto::pipelines
+}  // namespace utto::render

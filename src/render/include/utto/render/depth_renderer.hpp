@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "utto/core/types.hpp"
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 
-namespace utto::synth {
+namespace utto::render {
 
 /// One rendered frame, row-major (index v * width + u). Pixels without a hit have depth 0,
 /// label 0 and instance 0.
@@ -42,4 +42,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace utto::synth
+}  // namespace utto::render

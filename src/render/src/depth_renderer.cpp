@@ -1,4 +1,4 @@
-#include "utto/synth/depth_renderer.hpp"
+#include "utto/render/depth_renderer.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -10,7 +10,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto::synth {
+namespace utto::render {
 
 struct DepthRenderer::Impl {
     RTCDevice device = nullptr;
@@ -162,4 +162,4 @@ double DepthRenderer::CastRay(const Eigen::Vector3d& origin, const Eigen::Vector
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0 : static_cast<double>(rh.ray.tfar);
 }
 
-}  // namespace utto::synth
+}  // namespace utto::render

@@ -14,12 +14,12 @@
 #include "utto/models/mlp.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
-#include "utto/pipelines/backbone_training_data.hpp"
-#include "utto/pipelines/train_backbone.hpp"
+#include "utto/training/backbone_training_data.hpp"
+#include "utto/training/train_backbone.hpp"
 #include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/synth.hpp"
 
-namespace utto::pipelines {
+namespace utto::training {
 namespace {
 
 TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
@@ -86,7 +86,7 @@ TEST(BackboneTrainingData, ScanSamplesCoverWhatTheScanSees) {
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
-    const double seen = Area(synth::ScannedSurface(room.mesh, scan.poses, synth::PinholeIntrinsics{}));
+    const double seen = Area(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}));
     const double whole = Area(room.mesh);
     const double spacing = 0.02;
     const LabelledPoints part = RoomScanSamples(seed, spacing, 0.0, 5);
@@ -175,4 +175,4 @@ TEST(BuiltinBackboneValidation, Deterministic) {
 }
 
 }  // namespace
-}  // namespace utto::pipelines
+}  // namespace utto::training

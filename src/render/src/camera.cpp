@@ -1,10 +1,10 @@
-#include "utto/synth/camera.hpp"
+#include "utto/render/camera.hpp"
 
 #include <string>
 
 #include "utto/core/error.hpp"
 
-namespace utto::synth {
+namespace utto::render {
 
 void PinholeIntrinsics::Validate() const {
     if (width < 8 || width > 8192) throw ConfigError("camera.width = " + std::to_string(width) + ": must be in [8, 8192]");
@@ -31,4 +31,4 @@ Eigen::Matrix3d PinholeIntrinsics::K() const {
     return k;
 }
 
-}  // namespace utto::synth
+}  // namespace utto::render

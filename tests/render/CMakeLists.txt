@@ -1,0 +1,1 @@
+utto_add_test(test_depth_renderer SOURCES test_depth_renderer.cpp LIBS utto_render utto_synth)

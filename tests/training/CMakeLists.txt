@@ -1,0 +1,1 @@
+utto_add_test(test_builtin_backbone_validation SOURCES test_builtin_backbone_validation.cpp LIBS utto_training utto_synth utto_eval)

@@ -38,7 +38,7 @@ void BM_Stage(benchmark::State& state) {
     const auto& m = Model();
     tbb::task_arena arena(2);
     const utto::models::VoxelGrid g = utto::models::Voxelize(p.positions, p.normals, 0.02f);
-    const utto::MatrixXfR d = utto::models::ComputeDescriptors(g, m.descriptor_options());
+    const utto::core::MatrixXfR d = utto::models::ComputeDescriptors(g, m.descriptor_options());
     for (auto _ : state) {
         arena.execute([&] {
             if (state.range(0) == 0)

@@ -55,7 +55,7 @@ inline void DescribeMachine() {
     benchmark::AddCustomContext("cores", std::to_string(tbb::info::default_concurrency()));
     benchmark::AddCustomContext("mem_total", MemTotal());
     benchmark::AddCustomContext("kernel", std::string(u.sysname) + " " + u.release);
-    benchmark::AddCustomContext("utto_version", kVersion);
+    benchmark::AddCustomContext("utto_version", core::kVersion);
     const char* tunables = std::getenv("GLIBC_TUNABLES");
     benchmark::AddCustomContext("glibc_tunables", tunables ? tunables : "");
 #if defined(__AVX512F__)

@@ -26,7 +26,7 @@ constexpr int64_t kTargetVertices = 500000;
 const std::vector<int32_t> kQueryIds = {5, 6, 7, 8};  // chair, sofa, table, door (NYU40)
 
 struct BenchMap {
-    utto::Scene scene;
+    utto::core::Scene scene;
     std::vector<int32_t> labels;
     std::vector<float> confidence;
     std::string path;

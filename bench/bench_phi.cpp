@@ -19,7 +19,7 @@ using namespace utto;
 void BM_Phi(benchmark::State& state) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<size_t>(state.range(0)));
-    const Scene& mesh = bench::Room150k().mesh;
+    const core::Scene& mesh = bench::Room150k().mesh;
     const models::BuiltinImageEncoder enc;
     pipelines::PhiResult r;
     double render = 0, encode = 0, back = 0;

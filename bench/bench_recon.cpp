@@ -95,7 +95,7 @@ void BM_Sequence300Stages(benchmark::State& state) {
                 integrate += r.seconds_integrate;
                 raycast += r.seconds_raycast;
             }
-            const utto::Stopwatch watch;
+            const utto::core::Stopwatch watch;
             MeshSummary ms;
             benchmark::DoNotOptimize(ExtractMesh(tracker.volume(), MeshCleanupConfig{}, ms));
             mesh = watch.Seconds();

@@ -16,22 +16,22 @@
 
 namespace {
 
-using utto::MatrixXfR;
+using utto::core::MatrixXfR;
 
 constexpr int kClasses = 20, kViews = 8, kDim = 768, kPhiDim = 32;
 
 /// Deterministic, fast noise in [-1, 1) from a hash of (seed, index): the splitmix64 mix of
 /// seed * golden + i (Mix64 adds the golden ratio itself).
 inline float Noise(uint64_t seed, uint64_t i) {
-    const uint64_t z = utto::Mix64((seed - 1) * 0x9E3779B97F4A7C15ull + i);
+    const uint64_t z = utto::core::Mix64((seed - 1) * 0x9E3779B97F4A7C15ull + i);
     return static_cast<float>(static_cast<double>(z >> 40) * 0x1.0p-23 - 1.0);
 }
 
 /// A room-sized slab of V vertices in class stripes with M noisy views of d-dim embeddings.
 struct Data {
-    utto::Points3f positions, normals;
-    MatrixXfR prototypes, phi;
-    std::vector<MatrixXfR> views;
+    utto::core::Points3f positions, normals;
+    core::MatrixXfR prototypes, phi;
+    std::vector<core::MatrixXfR> views;
 };
 
 const Data& GetData(int64_t n) {
@@ -54,9 +54,9 @@ const Data& GetData(int64_t n) {
     d->prototypes.rowwise().normalize();
     d->views.resize(kViews);
     for (int m = 0; m < kViews; ++m) {
-        MatrixXfR& h = d->views[static_cast<size_t>(m)];
+        core::MatrixXfR& h = d->views[static_cast<size_t>(m)];
         h.resize(n, kDim);
-        utto::AdviseHugePages(h);
+        utto::core::AdviseHugePages(h);
         tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
             const auto base = static_cast<uint64_t>(i) * kDim;
             for (int k = 0; k < kDim; ++k) {
@@ -76,10 +76,10 @@ const Data& GetData(int64_t n) {
     return *cached;
 }
 
-utto::RefineInputs Inputs(const Data& d, std::vector<utto::FeatureView>* fv) {
+utto::core::RefineInputs Inputs(const Data& d, std::vector<utto::core::FeatureView>* fv) {
     fv->clear();
-    for (const MatrixXfR& v : d.views) fv->push_back({v.data(), v.rows(), v.cols()});
-    utto::RefineInputs in;
+    for (const core::MatrixXfR& v : d.views) fv->push_back({v.data(), v.rows(), v.cols()});
+    utto::core::RefineInputs in;
     in.positions = &d.positions;
     in.normals = &d.normals;
     in.views = *fv;
@@ -90,14 +90,14 @@ utto::RefineInputs Inputs(const Data& d, std::vector<utto::FeatureView>* fv) {
 
 void BM_Refine(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
-    std::vector<utto::FeatureView> fv;
-    const utto::RefineInputs in = Inputs(d, &fv);
-    utto::RefineResult r;
+    std::vector<utto::core::FeatureView> fv;
+    const utto::core::RefineInputs in = Inputs(d, &fv);
+    utto::core::RefineResult r;
     double cpu = 0.0, sys = 0.0;
     long faults = 0;
     for (auto _ : state) {
         const auto f0 = utto::bench::Usage::Now();
-        r = utto::Refine(in, utto::RefineOptions());
+        r = utto::core::Refine(in, utto::core::RefineOptions());
         benchmark::DoNotOptimize(r.probs.data());
         const auto f1 = utto::bench::Usage::Now();
         cpu += f1.cpu_s - f0.cpu_s;
@@ -120,27 +120,27 @@ void BM_Refine(benchmark::State& state) {
 
 void BM_Solve(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
-    std::vector<utto::FeatureView> fv;
-    const utto::RefineInputs in = Inputs(d, &fv);
-    const utto::RefineResult r = utto::Refine(in, utto::RefineOptions());
-    const utto::RefineOptions opt;
+    std::vector<utto::core::FeatureView> fv;
+    const utto::core::RefineInputs in = Inputs(d, &fv);
+    const utto::core::RefineResult r = utto::core::Refine(in, utto::core::RefineOptions());
+    const utto::core::RefineOptions opt;
     // The same vertex order as Refine uses internally.
-    const std::vector<int32_t> order = utto::MortonOrder(d.positions);
-    const utto::Points3f pos = utto::GatherRows(d.positions, order), nrm = utto::GatherRows(d.normals, order);
-    const utto::SparseGraph geo = utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo);
-    const utto::SparseGraph sem = utto::BuildFeatureGraph(utto::GatherRows(d.phi, order), pos, opt.sem);
+    const std::vector<int32_t> order = utto::core::MortonOrder(d.positions);
+    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order), nrm = utto::core::GatherRows(d.normals, order);
+    const utto::core::SparseGraph geo = utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo);
+    const utto::core::SparseGraph sem = utto::core::BuildFeatureGraph(utto::core::GatherRows(d.phi, order), pos, opt.sem);
     std::vector<float> w(order.size());
     for (size_t i = 0; i < order.size(); ++i) w[i] = r.weights[static_cast<size_t>(order[i])];
-    const utto::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
-    const utto::MatrixXfR y = utto::GatherRows(r.adapted_unary, order);
-    const utto::MatrixXdR b = sys.RightHandSide(y);
-    utto::CgWorkspace work;
-    utto::CgSummary s;
+    const utto::core::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
+    const utto::core::MatrixXfR y = utto::core::GatherRows(r.adapted_unary, order);
+    const utto::core::MatrixXdR b = sys.RightHandSide(y);
+    utto::core::CgWorkspace work;
+    utto::core::CgSummary s;
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
-        utto::MatrixXdR x = y.cast<double>();
-        s = utto::BlockCg(sys, b, x, work, opt.cg);
+        utto::core::MatrixXdR x = y.cast<double>();
+        s = utto::core::BlockCg(sys, b, x, work, opt.cg);
         benchmark::DoNotOptimize(x.data());
         cpu += utto::bench::ProcessCpuSeconds() - c0;
     }
@@ -152,12 +152,12 @@ void BM_Solve(benchmark::State& state) {
 
 void BM_Tta(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
-    std::vector<utto::FeatureView> fv;
-    const utto::RefineInputs in = Inputs(d, &fv);
+    std::vector<utto::core::FeatureView> fv;
+    const utto::core::RefineInputs in = Inputs(d, &fv);
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
-        utto::TtaResult t = utto::AggregateViews(in.views, d.prototypes, utto::TtaOptions());
+        utto::core::TtaResult t = utto::core::AggregateViews(in.views, d.prototypes, utto::core::TtaOptions());
         benchmark::DoNotOptimize(t.unary.data());
         cpu += utto::bench::ProcessCpuSeconds() - c0;
     }
@@ -166,15 +166,15 @@ void BM_Tta(benchmark::State& state) {
 
 void BM_Graphs(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
-    utto::RefineOptions opt;
+    utto::core::RefineOptions opt;
     opt.sem.search_dims = static_cast<int>(state.range(1));
     opt.sem.candidates = static_cast<int>(state.range(2));
     int64_t edges = 0;
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
-        const utto::SparseGraph geo = utto::BuildGeometricGraph(d.positions, d.normals, utto::Faces3i(), opt.geo);
-        const utto::SparseGraph sem = utto::BuildFeatureGraph(d.phi, d.positions, opt.sem);
+        const utto::core::SparseGraph geo = utto::core::BuildGeometricGraph(d.positions, d.normals, utto::core::Faces3i(), opt.geo);
+        const utto::core::SparseGraph sem = utto::core::BuildFeatureGraph(d.phi, d.positions, opt.sem);
         edges = geo.NumEdges() + sem.NumEdges();
         benchmark::DoNotOptimize(edges);
         cpu += utto::bench::ProcessCpuSeconds() - c0;
@@ -187,27 +187,27 @@ void BM_Graphs(benchmark::State& state) {
 /// 2 operator application A X (both graphs), 3 A X with the geometric graph only.
 void BM_Stage(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
-    const utto::RefineOptions opt;
-    const std::vector<int32_t> order = utto::MortonOrder(d.positions);
-    const utto::Points3f pos = utto::GatherRows(d.positions, order), nrm = utto::GatherRows(d.normals, order);
-    const utto::MatrixXfR phi = utto::GatherRows(d.phi, order);
+    const utto::core::RefineOptions opt;
+    const std::vector<int32_t> order = utto::core::MortonOrder(d.positions);
+    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order), nrm = utto::core::GatherRows(d.normals, order);
+    const utto::core::MatrixXfR phi = utto::core::GatherRows(d.phi, order);
     const int stage = static_cast<int>(state.range(1));
-    utto::SparseGraph geo, sem;
+    utto::core::SparseGraph geo, sem;
     if (stage >= 2) {
-        geo = utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo);
-        if (stage == 2) sem = utto::BuildFeatureGraph(phi, pos, opt.sem);
+        geo = utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo);
+        if (stage == 2) sem = utto::core::BuildFeatureGraph(phi, pos, opt.sem);
     }
     const std::vector<float> w(order.size(), 0.5f);
-    const utto::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
-    const utto::MatrixXdR x = utto::MatrixXdR::Constant(state.range(0), kClasses, 0.05);
-    utto::MatrixXdR y(x.rows(), x.cols());
+    const utto::core::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
+    const utto::core::MatrixXdR x = utto::core::MatrixXdR::Constant(state.range(0), kClasses, 0.05);
+    utto::core::MatrixXdR y(x.rows(), x.cols());
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
         if (stage == 0) {
-            benchmark::DoNotOptimize(utto::BuildGeometricGraph(pos, nrm, utto::Faces3i(), opt.geo).col.data());
+            benchmark::DoNotOptimize(utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo).col.data());
         } else if (stage == 1) {
-            benchmark::DoNotOptimize(utto::BuildFeatureGraph(phi, pos, opt.sem).col.data());
+            benchmark::DoNotOptimize(utto::core::BuildFeatureGraph(phi, pos, opt.sem).col.data());
         } else {
             sys.Apply(x, y);
             benchmark::DoNotOptimize(y.data());

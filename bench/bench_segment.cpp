@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 /// bench::Room150k()'s geometry (no labels), written once as a PLY.
 const std::string& ScenePath() {
     static const std::string path = [] {
-        const Scene& mesh = bench::Room150k().mesh;
-        Scene geometry;
+        const core::Scene& mesh = bench::Room150k().mesh;
+        core::Scene geometry;
         geometry.positions = mesh.positions;
         geometry.faces = mesh.faces;
         const fs::path dir = fs::temp_directory_path() / "utto_bench_segment";

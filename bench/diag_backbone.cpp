@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     const auto bb = models::MakeBackbone(argv[1]);
-    const MatrixXfR protos = training::BuiltinScanNet20Prototypes();
+    const core::MatrixXfR protos = training::BuiltinScanNet20Prototypes();
     double s1 = 0, s2 = 0, m1 = 0, m2 = 0;
     int n = 0;
     for (int a = 2; a < argc; ++a) {

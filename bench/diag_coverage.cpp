@@ -34,7 +34,7 @@ namespace {
 
 using namespace utto;
 
-double Area(const Scene& m) {
+double Area(const core::Scene& m) {
     double a = 0;
     for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
         const Eigen::Vector3d p0 = m.positions.row(m.faces(f, 0)).transpose().cast<double>();
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
         if (const char* dir = std::getenv("NODDING_OUT")) {
             const auto free_points = FreePoints(room);
             for (int k : {3, 4}) {
-                const Scene seen = synth::ScannedSurface(room.mesh, NoddingSpins(Centres(free_points, k), 300 / k), camera);
+                const core::Scene seen = synth::ScannedSurface(room.mesh, NoddingSpins(Centres(free_points, k), 300 / k), camera);
                 std::printf(", nodding %d %.3f", k, Area(seen) / total);
                 io::WritePly(std::string(dir) + "/nod" + std::to_string(k) + "_" + std::to_string(seed) + ".ply", seen);
             }

@@ -23,14 +23,14 @@ int main(int argc, char** argv) {
     const int cols = static_cast<int>((want + rows - 1) / rows);
     const utto::eval::LabelSet set = utto::eval::BuiltinLabelSet("scannet20");
     const int C = set.NumClasses();
-    utto::Scene s;
+    utto::core::Scene s;
     const int n = rows * cols;
     s.positions.resize(n, 3);
     auto& label = s.scalars["label"];
     auto& confidence = s.scalars["confidence"];
     auto& uncertainty = s.scalars["uncertainty"];
-    utto::MatrixXfR probs = utto::MatrixXfR::Constant(n, C, 0.2f / static_cast<float>(C));
-    utto::MatrixXfR unary = probs;
+    utto::core::MatrixXfR probs = utto::core::MatrixXfR::Constant(n, C, 0.2f / static_cast<float>(C));
+    utto::core::MatrixXfR unary = probs;
     for (int r = 0; r < rows; ++r) {
         for (int c = 0; c < cols; ++c) {
             const int v = r * cols + c;

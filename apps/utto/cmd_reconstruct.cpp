@@ -30,10 +30,10 @@ std::array<double, 4> ParseIntrinsics(const std::string& text) {
         try {
             v[n++] = std::stod(item);
         } catch (const std::exception&) {
-            throw ConfigError("--intrinsics = " + text + ": expected fx,fy,cx,cy");
+            throw core::ConfigError("--intrinsics = " + text + ": expected fx,fy,cx,cy");
         }
     }
-    if (n != 4) throw ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
+    if (n != 4) throw core::ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
     return v;
 }
 
@@ -45,7 +45,7 @@ void ParseFrames(const std::string& text, pipelines::ReconstructConfig& c) {
         c.first_frame = a.empty() ? 0 : std::stoll(a);
         c.end_frame = b.empty() ? -1 : std::stoll(b);
     } catch (const std::exception&) {
-        throw ConfigError("--frames = " + text + ": expected a:b (half-open, either side may be empty)");
+        throw core::ConfigError("--frames = " + text + ": expected a:b (half-open, either side may be empty)");
     }
 }
 

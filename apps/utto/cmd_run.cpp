@@ -79,7 +79,7 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
             lines.Line(std::to_string(pages) + " scene pages written; " + opt->run.out + "/index.html links them");
         }
         if (summary.failed > 0) {
-            throw Error(std::to_string(summary.failed) + " job(s) failed (first: " +
+            throw core::Error(std::to_string(summary.failed) + " job(s) failed (first: " +
                         summary.failures.front() + "); fix and rerun with --resume");
         }
     });

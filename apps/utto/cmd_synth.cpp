@@ -61,7 +61,7 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
         c.threads = global.threads;
         if (!type->empty()) {
             c.room.type = synth::ParseRoomType(*type);
-            if (!c.room.type) throw ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
+            if (!c.room.type) throw core::ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
         }
         c.command_line = CommandLine();
         Progress progress("synth", "scenes", DetectProgressMode(global.quiet));

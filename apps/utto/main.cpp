@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     utto::app::UseHugePageHeap(argv);
     utto::app::RemoveOutputsOnInterrupt();
     CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
-    app.set_version_flag("--version", utto::kVersion);
+    app.set_version_flag("--version", utto::core::kVersion);
     app.require_subcommand(1);
     app.fallthrough();  // global flags may also follow the subcommand
     utto::app::GlobalOptions global;
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;  // --help and --version exit 0, a bad command line 2
-    } catch (const utto::Error& e) {
+    } catch (const utto::core::Error& e) {
         spdlog::error("{}", e.what());
         return 2;
     } catch (const std::exception& e) {

@@ -13,7 +13,7 @@
 namespace utto::app {
 
 /// Adds --tau ... --cg-max-iters bound to `o`; the two string flags go to `reliability`, `geo_graph`.
-inline void AddRefineOptions(CLI::App* cmd, RefineOptions& o, std::string* reliability, std::string* geo_graph) {
+inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string* reliability, std::string* geo_graph) {
     cmd->add_option("--tau", o.tta.tau, "Logit scale: z = tau * cos(h, t)")->capture_default_str();
     cmd->add_option("--reliability", *reliability, "Reliability from the views: agreement, entropy or mutual_info")
         ->check(CLI::IsMember({"agreement", "entropy", "mutual_info"}))->capture_default_str();
@@ -36,9 +36,9 @@ inline void AddRefineOptions(CLI::App* cmd, RefineOptions& o, std::string* relia
 }
 
 /// Applies the string-valued flags to the options.
-inline void ApplyRefineStrings(RefineOptions& o, const std::string& reliability, const std::string& geo_graph) {
-    o.tta.reliability = ParseReliabilityMode(reliability);
-    o.geo.source = geo_graph == "mesh" ? GeometricGraphSource::kMeshEdges : GeometricGraphSource::kKnn;
+inline void ApplyRefineStrings(core::RefineOptions& o, const std::string& reliability, const std::string& geo_graph) {
+    o.tta.reliability = core::ParseReliabilityMode(reliability);
+    o.geo.source = geo_graph == "mesh" ? core::GeometricGraphSource::kMeshEdges : core::GeometricGraphSource::kKnn;
 }
 
 /// The common start of the `refine` and `segment` callbacks: the string flags into cfg.refine, the

@@ -89,7 +89,7 @@ class CliCatalogue : public ::testing::Test {
         dir_ = new testing::TempDir();
         const testing::PlantedScene p = testing::MakePlantedScene(kVertices, 3, kDim, 5);
         io::WritePly(F("s.ply"), p.scene);
-        Scene gt = p.scene;
+        core::Scene gt = p.scene;
         std::vector<double> label(static_cast<size_t>(kVertices));
         for (int64_t i = 0; i < kVertices; ++i)
             label[static_cast<size_t>(i)] = p.truth[static_cast<size_t>(i)] + 1;
@@ -261,7 +261,7 @@ TEST_F(CliCatalogue, TtaPlan) {
            "prlimit --fsize=2000");
 }
 
-TEST_F(CliCatalogue, Refine) {
+TEST_F(CliCatalogue, core::Refine) {
     const std::string views = F("plan/view_{m}.npy"), text = F("t.npy"), classes = F("c.txt"),
                       plan = F("plan/plan.json"), scene = F("s.ply");
     const std::string out = " --out " + F("o");

@@ -135,7 +135,7 @@ TEST_F(CliDeterminism, SynthAndReconstructWithAndWithoutFragments) {
 TEST_F(CliDeterminism, RefineSegmentEval) {
     const testing::PlantedScene p = testing::MakePlantedScene(3000, 3, 16, 3);
     io::WritePly(dir_.File("s.ply"), p.scene);
-    Scene gt = p.scene;
+    core::Scene gt = p.scene;
     std::vector<double> label;
     for (const int t : p.truth) label.push_back(t + 1);
     gt.scalars["label"] = label;

@@ -33,7 +33,7 @@ TEST(CliRefine, PlanThenRefineEndToEndAndExitCodes) {
     for (const char* f : {"labels.ply", "probs.npy", "unary.npy", "run.json"}) EXPECT_TRUE(fs::exists(dir.File(std::string("out/") + f))) << f;
 
     // Bad inputs: non-zero exit and nothing under OUT.
-    io::WriteNpy(dir.File("plan/view_1.npy"), MatrixXfR::Zero(1999, 16));
+    io::WriteNpy(dir.File("plan/view_1.npy"), core::MatrixXfR::Zero(1999, 16));
     EXPECT_EQ(RunUtto(common + " --out " + dir.File("bad1")), 2);
     EXPECT_FALSE(fs::exists(dir.File("bad1")));
     EXPECT_NE(RunUtto(common + " --lambda-g -1 --out " + dir.File("bad2")), 0);

@@ -7,12 +7,12 @@
 namespace utto {
 namespace {
 
-TEST(Augmentation, IdentityFirstAndDeterministic) {
-    TtaPlanOptions opt;
+TEST(core::Augmentation, IdentityFirstAndDeterministic) {
+    core::TtaPlanOptions opt;
     opt.views = 8;
     opt.seed = 3;
-    const auto a = MakeTtaPlan(opt, {1.0, 2.0, 0.0});
-    const auto b = MakeTtaPlan(opt, {1.0, 2.0, 0.0});
+    const auto a = core::MakeTtaPlan(opt, {1.0, 2.0, 0.0});
+    const auto b = core::MakeTtaPlan(opt, {1.0, 2.0, 0.0});
     ASSERT_EQ(a.size(), 8u);
     EXPECT_TRUE(a[0].Matrix().isApprox(Eigen::Matrix4d::Identity(), 1e-15));
     for (size_t m = 0; m < a.size(); ++m) {
@@ -22,15 +22,15 @@ TEST(Augmentation, IdentityFirstAndDeterministic) {
         EXPECT_EQ(a[m].flip_x, m % 2 == 1);
     }
     opt.seed = 4;
-    const auto c = MakeTtaPlan(opt, {1.0, 2.0, 0.0});
+    const auto c = core::MakeTtaPlan(opt, {1.0, 2.0, 0.0});
     EXPECT_NE(a[1].yaw, c[1].yaw);
 }
 
-TEST(Augmentation, MatrixMatchesDefinitionAndInverts) {
-    TtaPlanOptions opt;
+TEST(core::Augmentation, MatrixMatchesDefinitionAndInverts) {
+    core::TtaPlanOptions opt;
     opt.views = 6;
     const Eigen::Vector3d center(0.5, -1.0, 0.0);
-    for (const Augmentation& a : MakeTtaPlan(opt, center)) {
+    for (const core::Augmentation& a : core::MakeTtaPlan(opt, center)) {
         const Eigen::Matrix4d m = a.Matrix();
         const Eigen::Vector3d p(0.3, 2.0, 1.5);
         Eigen::Vector3d f = p - center;
@@ -47,19 +47,19 @@ TEST(Augmentation, MatrixMatchesDefinitionAndInverts) {
     }
 }
 
-TEST(Augmentation, AppliedSceneMapsBackExactly) {
-    Scene s;
+TEST(core::Augmentation, AppliedSceneMapsBackExactly) {
+    core::Scene s;
     s.positions.resize(3, 3);
     s.positions << 0, 0, 0, 1, 0, 0, 0, 1, 0;
     s.normals.resize(3, 3);
     s.normals << 0, 0, 1, 0, 0, 1, 0, 0, 1;
     s.faces.resize(1, 3);
     s.faces << 0, 1, 2;
-    Augmentation a;
+    core::Augmentation a;
     a.yaw = 0.7;
     a.scale = 1.05;
     a.flip_x = true;
-    const Scene t = ApplyAugmentation(s, a);
+    const core::Scene t = core::ApplyAugmentation(s, a);
     const Eigen::Matrix4d inv = a.Matrix().inverse();
     for (int v = 0; v < 3; ++v) {
         const Eigen::Vector3d back = (inv * t.positions.row(v).cast<double>().transpose().homogeneous()).head<3>();
@@ -72,13 +72,13 @@ TEST(Augmentation, AppliedSceneMapsBackExactly) {
     EXPECT_GT(e1.cross(e2).dot(t.normals.row(0).transpose()), 0.0f);
 }
 
-TEST(Augmentation, ValidateNamesTheField) {
-    TtaPlanOptions opt;
+TEST(core::Augmentation, ValidateNamesTheField) {
+    core::TtaPlanOptions opt;
     opt.views = 0;
     try {
         opt.Validate();
         FAIL() << "expected ConfigError";
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("tta.views"), std::string::npos);
     }
 }

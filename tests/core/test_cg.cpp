@@ -15,8 +15,8 @@ namespace {
 
 struct Problem {
     std::vector<float> w;
-    SparseGraph geo, sem;
-    Points3f positions;
+    core::SparseGraph geo, sem;
+    core::Points3f positions;
 };
 
 Problem RandomProblem(int64_t n, uint32_t seed) {
@@ -27,18 +27,18 @@ Problem RandomProblem(int64_t n, uint32_t seed) {
     for (int64_t i = 0; i < n; ++i) p.positions.row(i) << u(rng), u(rng), u(rng);
     p.w.resize(static_cast<size_t>(n));
     for (float& x : p.w) x = 0.05f + 0.95f * u(rng) * u(rng);
-    GeometricGraphOptions go;
+    core::GeometricGraphOptions go;
     go.k = 5;
-    p.geo = BuildGeometricGraph(p.positions, Points3f(), Faces3i(), go);
-    FeatureGraphOptions so;
+    p.geo = core::BuildGeometricGraph(p.positions, core::Points3f(), core::Faces3i(), go);
+    core::FeatureGraphOptions so;
     so.k = 4;
-    p.sem = BuildFeatureGraph(MatrixXfR::Random(n, 5), p.positions, so);
+    p.sem = core::BuildFeatureGraph(core::MatrixXfR::Random(n, 5), p.positions, so);
     return p;
 }
 
-TEST(ConsistencySystem, DenseFormIsWPlusLaplacians) {
+TEST(core::ConsistencySystem, DenseFormIsWPlusLaplacians) {
     const Problem p = RandomProblem(60, 1);
-    const ConsistencySystem sys(p.w, p.geo, 1.3, p.sem, 0.7);
+    const core::ConsistencySystem sys(p.w, p.geo, 1.3, p.sem, 0.7);
     const Eigen::MatrixXd a = sys.Dense();
     Eigen::MatrixXd want = Eigen::MatrixXd::Zero(60, 60);
     for (int i = 0; i < 60; ++i) want(i, i) = p.w[static_cast<size_t>(i)];
@@ -60,21 +60,21 @@ TEST(ConsistencySystem, DenseFormIsWPlusLaplacians) {
     for (int i = 0; i < 60; ++i) EXPECT_NEAR((a * ones)[i], p.w[static_cast<size_t>(i)], 1e-12);
 }
 
-TEST(BlockCg, MatchesDenseLdltOnRandomGraphs) {
+TEST(core::BlockCg, MatchesDenseLdltOnRandomGraphs) {
     for (uint32_t seed : {2u, 3u, 4u}) {
         const int64_t n = 150;
         const Problem p = RandomProblem(n, seed);
-        const ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
+        const core::ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
         // Right-hand sides W Y with random rows of Y on the simplex.
-        MatrixXfR y = MatrixXfR::Random(n, 7).cwiseAbs();
+        core::MatrixXfR y = core::MatrixXfR::Random(n, 7).cwiseAbs();
         for (int64_t i = 0; i < n; ++i) y.row(i) /= y.row(i).sum();
-        const MatrixXdR b = sys.RightHandSide(y);
-        MatrixXdR x = y.cast<double>();
-        CgWorkspace work;
-        CgOptions opt;
+        const core::MatrixXdR b = sys.RightHandSide(y);
+        core::MatrixXdR x = y.cast<double>();
+        core::CgWorkspace work;
+        core::CgOptions opt;
         opt.relative_tolerance = 1e-12;
-        const CgSummary s = BlockCg(sys, b, x, work, opt);
-        EXPECT_EQ(s.termination, CgTermination::kConverged) << s.BriefReport();
+        const core::CgSummary s = core::BlockCg(sys, b, x, work, opt);
+        EXPECT_EQ(s.termination, core::CgTermination::kConverged) << s.BriefReport();
         EXPECT_LE(s.relative_residual, 1e-12);
         const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
         EXPECT_LT((Eigen::MatrixXd(x) - dense).cwiseAbs().maxCoeff(), 1e-9);
@@ -85,47 +85,47 @@ TEST(BlockCg, MatchesDenseLdltOnRandomGraphs) {
     }
 }
 
-TEST(BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
+TEST(core::BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
     const Problem p = RandomProblem(400, 5);
-    const ConsistencySystem sys(p.w, p.geo, 5.0, p.sem, 5.0);
-    MatrixXfR y = MatrixXfR::Random(400, 3).cwiseAbs();
-    const MatrixXdR b = sys.RightHandSide(y);
-    CgWorkspace work;
-    CgOptions opt;
+    const core::ConsistencySystem sys(p.w, p.geo, 5.0, p.sem, 5.0);
+    core::MatrixXfR y = core::MatrixXfR::Random(400, 3).cwiseAbs();
+    const core::MatrixXdR b = sys.RightHandSide(y);
+    core::CgWorkspace work;
+    core::CgOptions opt;
     opt.max_iterations = 2;
-    MatrixXdR x = MatrixXdR::Zero(400, 3);
-    CgSummary s = BlockCg(sys, b, x, work, opt);
-    EXPECT_EQ(s.termination, CgTermination::kMaxIterations);
+    core::MatrixXdR x = core::MatrixXdR::Zero(400, 3);
+    core::CgSummary s = core::BlockCg(sys, b, x, work, opt);
+    EXPECT_EQ(s.termination, core::CgTermination::kMaxIterations);
     EXPECT_EQ(s.iterations, 2);
     EXPECT_GT(s.relative_residual, opt.relative_tolerance);
     opt.max_iterations = 1000;
-    MatrixXdR cold = MatrixXdR::Zero(400, 3);
-    const CgSummary cs = BlockCg(sys, b, cold, work, opt);
-    MatrixXdR warm = cold;  // start at the solution: no iterations needed
-    const CgSummary ws = BlockCg(sys, b, warm, work, opt);
-    EXPECT_EQ(cs.termination, CgTermination::kConverged);
+    core::MatrixXdR cold = core::MatrixXdR::Zero(400, 3);
+    const core::CgSummary cs = core::BlockCg(sys, b, cold, work, opt);
+    core::MatrixXdR warm = cold;  // start at the solution: no iterations needed
+    const core::CgSummary ws = core::BlockCg(sys, b, warm, work, opt);
+    EXPECT_EQ(cs.termination, core::CgTermination::kConverged);
     EXPECT_EQ(ws.iterations, 0);
     EXPECT_GT(cs.iterations, 3);
 }
 
 /// An indefinite operator: CG must name the breakdown instead of returning garbage as converged.
-class Indefinite final : public BlockOperator {
+class Indefinite final : public core::BlockOperator {
 public:
     [[nodiscard]] int64_t Rows() const override { return 2; }
-    void Apply(const MatrixXdR& x, MatrixXdR& y) const override {
+    void Apply(const core::MatrixXdR& x, core::MatrixXdR& y) const override {
         y.row(0) = x.row(0);
         y.row(1) = -x.row(1);
     }
-    void Precondition(const MatrixXdR& r, MatrixXdR& z) const override { z = r; }
+    void Precondition(const core::MatrixXdR& r, core::MatrixXdR& z) const override { z = r; }
 };
 
-TEST(BlockCg, DetectsBreakdown) {
-    MatrixXdR b(2, 1);
+TEST(core::BlockCg, DetectsBreakdown) {
+    core::MatrixXdR b(2, 1);
     b << 1.0, 1.0;
-    MatrixXdR x = MatrixXdR::Zero(2, 1);
-    CgWorkspace work;
-    const CgSummary s = BlockCg(Indefinite(), b, x, work, CgOptions());
-    EXPECT_EQ(s.termination, CgTermination::kBreakdown);
+    core::MatrixXdR x = core::MatrixXdR::Zero(2, 1);
+    core::CgWorkspace work;
+    const core::CgSummary s = core::BlockCg(Indefinite(), b, x, work, core::CgOptions());
+    EXPECT_EQ(s.termination, core::CgTermination::kBreakdown);
     EXPECT_FALSE(s.IsUsable());
     EXPECT_NE(s.BriefReport().find("breakdown"), std::string::npos);
 }
@@ -133,7 +133,7 @@ TEST(BlockCg, DetectsBreakdown) {
 /// A dense SPD operator whose single-precision product is deliberately off by a relative 1e-4
 /// (as a faulty low-precision kernel would be): the CG recursion then converges to the wrong
 /// system, and only the check of the true residual in double can notice.
-class PerturbedSingle final : public BlockOperator {
+class PerturbedSingle final : public core::BlockOperator {
 public:
     explicit PerturbedSingle(Eigen::MatrixXd a) : a_(std::move(a)), inv_(a_.rows()) {
         for (int64_t i = 0; i < a_.rows(); ++i) inv_[i] = 1.0 / a_(i, i);
@@ -143,13 +143,13 @@ public:
         }
     }
     [[nodiscard]] int64_t Rows() const override { return a_.rows(); }
-    void Apply(const MatrixXdR& x, MatrixXdR& y) const override { y = a_ * x; }
-    void Precondition(const MatrixXdR& r, MatrixXdR& z) const override { z = inv_.asDiagonal() * r; }
+    void Apply(const core::MatrixXdR& x, core::MatrixXdR& y) const override { y = a_ * x; }
+    void Precondition(const core::MatrixXdR& r, core::MatrixXdR& z) const override { z = inv_.asDiagonal() * r; }
     [[nodiscard]] const double* InverseDiagonal() const override { return inv_.data(); }
     [[nodiscard]] bool HasSingleApply() const override { return true; }
-    void ApplyDotSingle(const MatrixXfR& x, MatrixXfR& y, Eigen::VectorXd& dots) const override {
-        const MatrixXdR yd = perturbed_ * x.cast<double>();
-        dots = ColumnDots(x.cast<double>(), yd);
+    void ApplyDotSingle(const core::MatrixXfR& x, core::MatrixXfR& y, Eigen::VectorXd& dots) const override {
+        const core::MatrixXdR yd = perturbed_ * x.cast<double>();
+        dots = core::ColumnDots(x.cast<double>(), yd);
         y = yd.cast<float>();
     }
 
@@ -158,18 +158,18 @@ private:
     Eigen::VectorXd inv_;
 };
 
-TEST(BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
+TEST(core::BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
     const Problem p = RandomProblem(120, 9);
-    const ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
+    const core::ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
     const PerturbedSingle op(sys.Dense());
-    MatrixXfR y = MatrixXfR::Random(120, 4).cwiseAbs();
-    const MatrixXdR b = sys.RightHandSide(y);
-    MatrixXdR x = y.cast<double>();
-    CgWorkspace work;
-    CgOptions opt;
+    core::MatrixXfR y = core::MatrixXfR::Random(120, 4).cwiseAbs();
+    const core::MatrixXdR b = sys.RightHandSide(y);
+    core::MatrixXdR x = y.cast<double>();
+    core::CgWorkspace work;
+    core::CgOptions opt;
     opt.relative_tolerance = 1e-8;
-    const CgSummary s = BlockCg(op, b, x, work, opt);
-    EXPECT_EQ(s.termination, CgTermination::kConverged) << s.BriefReport();
+    const core::CgSummary s = core::BlockCg(op, b, x, work, opt);
+    EXPECT_EQ(s.termination, core::CgTermination::kConverged) << s.BriefReport();
     EXPECT_GE(s.restarts, 1);
     EXPECT_LE(s.relative_residual, 1e-8);  // the true residual, recomputed in double
     const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
@@ -177,9 +177,9 @@ TEST(BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
     EXPECT_NE(s.BriefReport().find("restart"), std::string::npos);
 }
 
-TEST(BlockCg, ColumnDotsAreReproducible) {
-    MatrixXdR a = MatrixXdR::Random(10000, 5), b = MatrixXdR::Random(10000, 5);
-    const Eigen::VectorXd d1 = ColumnDots(a, b), d2 = ColumnDots(a, b);
+TEST(core::BlockCg, ColumnDotsAreReproducible) {
+    core::MatrixXdR a = core::MatrixXdR::Random(10000, 5), b = core::MatrixXdR::Random(10000, 5);
+    const Eigen::VectorXd d1 = core::ColumnDots(a, b), d2 = core::ColumnDots(a, b);
     EXPECT_EQ(d1, d2);
     for (int c = 0; c < 5; ++c) EXPECT_NEAR(d1[c], a.col(c).dot(b.col(c)), 1e-9);
 }

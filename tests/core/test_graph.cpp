@@ -9,15 +9,15 @@
 namespace utto {
 namespace {
 
-Points3f RandomPositions(int64_t n, uint32_t seed) {
+core::Points3f RandomPositions(int64_t n, uint32_t seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    Points3f p(n, 3);
+    core::Points3f p(n, 3);
     for (int64_t i = 0; i < n; ++i) p.row(i) << u(rng), u(rng), u(rng);
     return p;
 }
 
-float Weight(const SparseGraph& g, int64_t i, int32_t j) {
+float Weight(const core::SparseGraph& g, int64_t i, int32_t j) {
     for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
         if (g.col[static_cast<size_t>(e)] == j) return g.weight[static_cast<size_t>(e)];
     }
@@ -26,19 +26,19 @@ float Weight(const SparseGraph& g, int64_t i, int32_t j) {
 
 TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
     const int64_t n = 400;
-    const Points3f p = RandomPositions(n, 3);
-    Points3f normals(n, 3);
+    const core::Points3f p = RandomPositions(n, 3);
+    core::Points3f normals(n, 3);
     std::mt19937 rng(9);
     std::normal_distribution<float> g01;
     for (int64_t i = 0; i < n; ++i) {
         normals.row(i) << g01(rng), g01(rng), std::abs(g01(rng)) + 1.0f;
         normals.row(i).normalize();
     }
-    GeometricGraphOptions opt;
+    core::GeometricGraphOptions opt;
     opt.k = 6;
-    const SparseGraph g = BuildGeometricGraph(p, normals, Faces3i(), opt);
-    const KnnLists knn = KnnSelf(p.data(), n, 3, 6);
-    EXPECT_NEAR(g.sigma, MedianNeighbourDistance(knn), 1e-12);
+    const core::SparseGraph g = core::BuildGeometricGraph(p, normals, core::Faces3i(), opt);
+    const core::KnnLists knn = core::KnnSelf(p.data(), n, 3, 6);
+    EXPECT_NEAR(g.sigma, core::MedianNeighbourDistance(knn), 1e-12);
     std::set<std::pair<int, int>> expected;
     for (int64_t i = 0; i < n; ++i) {
         for (int j = 0; j < 6; ++j) {
@@ -59,13 +59,13 @@ TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
 }
 
 TEST(Graph, MeshEdgeGraph) {
-    Points3f p(4, 3);
+    core::Points3f p(4, 3);
     p << 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0;
-    Faces3i f(2, 3);
+    core::Faces3i f(2, 3);
     f << 0, 1, 2, 1, 3, 2;
-    GeometricGraphOptions opt;
-    opt.source = GeometricGraphSource::kMeshEdges;
-    const SparseGraph g = BuildGeometricGraph(p, Points3f(), f, opt);
+    core::GeometricGraphOptions opt;
+    opt.source = core::GeometricGraphSource::kMeshEdges;
+    const core::SparseGraph g = core::BuildGeometricGraph(p, core::Points3f(), f, opt);
     EXPECT_EQ(g.NumEdges(), 5);  // 6 half-edges, the diagonal 1-2 shared
     EXPECT_LT(Weight(g, 0, 3), 0.0f);
     EXPECT_NEAR(g.sigma, 1.0, 1e-9);  // median edge length (four of length 1, one sqrt 2)
@@ -73,13 +73,13 @@ TEST(Graph, MeshEdgeGraph) {
 
 TEST(Graph, FeatureGraphExactInLowDimensionsAndSkipsUnseenVertices) {
     const int64_t n = 300;
-    const Points3f p = RandomPositions(n, 4);
-    MatrixXfR phi = MatrixXfR::Random(n, 6);
+    const core::Points3f p = RandomPositions(n, 4);
+    core::MatrixXfR phi = core::MatrixXfR::Random(n, 6);
     for (int64_t i = 0; i < n; i += 10) phi.row(i).setZero();  // unseen
-    FeatureGraphOptions opt;
+    core::FeatureGraphOptions opt;
     opt.k = 5;
     opt.search_dims = 6;  // e <= search_dims: the search is exact
-    const SparseGraph g = BuildFeatureGraph(phi, p, opt);
+    const core::SparseGraph g = core::BuildFeatureGraph(phi, p, opt);
     for (int64_t i = 0; i < n; i += 10) EXPECT_EQ(g.row_ptr[static_cast<size_t>(i) + 1], g.row_ptr[static_cast<size_t>(i)]);
     // Vertex 1's brute-force 5 nearest seen vertices are all neighbours.
     std::vector<std::pair<float, int32_t>> all;
@@ -99,16 +99,16 @@ TEST(Graph, ApproximateFeatureKnnRecallOnClusteredData) {
     const int e = 64;
     std::mt19937 rng(2);
     std::normal_distribution<float> g01;
-    MatrixXfR centers(12, e);
+    core::MatrixXfR centers(12, e);
     for (int64_t i = 0; i < centers.size(); ++i) centers.data()[i] = 3.0f * g01(rng);
-    MatrixXfR phi(n, e);
+    core::MatrixXfR phi(n, e);
     for (int64_t i = 0; i < n; ++i) {
         phi.row(i) = centers.row(i % 12);
         for (int d = 0; d < e; ++d) phi(i, d) += 0.3f * g01(rng);
     }
-    FeatureGraphOptions opt;
+    core::FeatureGraphOptions opt;
     opt.k = 10;
-    const SparseGraph g = BuildFeatureGraph(phi, RandomPositions(n, 1), opt);
+    const core::SparseGraph g = core::BuildFeatureGraph(phi, RandomPositions(n, 1), opt);
     // Found neighbours must be as close as the exact ones (within 15% on average) and from the same cluster.
     double found_d = 0, exact_d = 0;
     int same = 0, found = 0;
@@ -132,12 +132,12 @@ TEST(Graph, ApproximateFeatureKnnRecallOnClusteredData) {
 
 TEST(Graph, FeatureGraphRadiusRestriction) {
     const int64_t n = 500;
-    const Points3f p = RandomPositions(n, 8);
-    const MatrixXfR phi = MatrixXfR::Random(n, 4);
-    FeatureGraphOptions opt;
+    const core::Points3f p = RandomPositions(n, 8);
+    const core::MatrixXfR phi = core::MatrixXfR::Random(n, 4);
+    core::FeatureGraphOptions opt;
     opt.k = 5;
     opt.radius = 0.2;
-    const SparseGraph g = BuildFeatureGraph(phi, p, opt);
+    const core::SparseGraph g = core::BuildFeatureGraph(phi, p, opt);
     ASSERT_GT(g.NumEdges(), 0);
     for (int64_t i = 0; i < n; ++i) {
         for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
@@ -148,15 +148,15 @@ TEST(Graph, FeatureGraphRadiusRestriction) {
 
 TEST(Graph, EstimatedNormalsOfAPlane) {
     const int64_t n = 500;
-    Points3f p = RandomPositions(n, 6);
+    core::Points3f p = RandomPositions(n, 6);
     p.col(2).setConstant(0.5f);
     bool oriented = true;
-    const Points3f nrm = EstimateNormals(p, Faces3i(), 8, &oriented);
+    const core::Points3f nrm = core::EstimateNormals(p, core::Faces3i(), 8, &oriented);
     EXPECT_FALSE(oriented);
     for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(std::abs(nrm(i, 2)), 1.0f, 1e-4f);
-    Faces3i f(1, 3);
+    core::Faces3i f(1, 3);
     f << 0, 1, 2;
-    const Points3f fn = EstimateNormals(p, f, 8, &oriented);
+    const core::Points3f fn = core::EstimateNormals(p, f, 8, &oriented);
     EXPECT_TRUE(oriented);
     EXPECT_NEAR(std::abs(fn(0, 2)), 1.0f, 1e-5f);
 }

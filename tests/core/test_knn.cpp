@@ -29,7 +29,7 @@ TEST(Knn, SelfKnnMatchesBruteForce) {
         const int64_t n = 700;
         const int k = 10;
         const auto pts = RandomPoints(n, dim, 11u + static_cast<uint32_t>(dim));
-        const KnnLists knn = KnnSelf(pts.data(), n, dim, k);
+        const core::KnnLists knn = core::KnnSelf(pts.data(), n, dim, k);
         for (int64_t i = 0; i < n; ++i) {
             std::vector<std::pair<float, int32_t>> all;
             for (int64_t j = 0; j < n; ++j) {
@@ -68,15 +68,15 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
         const int64_t n = 6000;
         const int k = dim == 4 ? 31 : 10;
         const auto pts = ClusteredPoints(n, dim, 40u + static_cast<uint32_t>(dim));
-        const KnnLists knn = KnnSelf(pts.data(), n, dim, k);
+        const core::KnnLists knn = core::KnnSelf(pts.data(), n, dim, k);
         // KnnSelf takes the grid path here: the grid itself must accept the data and agree.
-        const KdTree tree(pts.data(), n, dim);
-        KnnLists grid;
+        const core::KdTree tree(pts.data(), n, dim);
+        core::KnnLists grid;
         grid.num_queries = n;
         grid.k = k;
         grid.index.assign(static_cast<size_t>(n * k), -1);
         grid.sqdist.assign(grid.index.size(), 0.0f);
-        ASSERT_TRUE(detail::GridKnnSelf(pts.data(), n, dim, k, tree, &grid));
+        ASSERT_TRUE(core::detail::GridKnnSelf(pts.data(), n, dim, k, tree, &grid));
         EXPECT_EQ(grid.index, knn.index);
         for (int64_t i = 0; i < n; i += 7) {
             std::vector<std::pair<float, int32_t>> all;
@@ -100,7 +100,7 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
 TEST(Knn, RadiusMatchesBruteForce) {
     const int64_t n = 2000;
     const auto pts = RandomPoints(n, 3, 5);
-    const KdTree tree(pts.data(), n, 3);
+    const core::KdTree tree(pts.data(), n, 3);
     const float q[3] = {0.1f, -0.2f, 0.3f};
     std::vector<int32_t> idx;
     std::vector<float> d2;
@@ -116,7 +116,7 @@ TEST(Knn, RadiusMatchesBruteForce) {
 
 TEST(Knn, FewerPointsThanK) {
     const auto pts = RandomPoints(3, 3, 1);
-    const KnnLists knn = KnnSelf(pts.data(), 3, 3, 5);
+    const core::KnnLists knn = core::KnnSelf(pts.data(), 3, 3, 5);
     for (int64_t i = 0; i < 3; ++i) {
         EXPECT_GE(knn.index[static_cast<size_t>(i * 5)], 0);
         EXPECT_GE(knn.index[static_cast<size_t>(i * 5 + 1)], 0);

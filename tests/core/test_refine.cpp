@@ -14,11 +14,11 @@ namespace {
 /// embeds a vertex as its class prototype plus noise that is partly shared across views (the
 /// backbone's systematic error) and partly per view.
 struct Planted {
-    Points3f positions;
+    core::Points3f positions;
     std::vector<int> truth;
-    MatrixXfR prototypes;
-    std::vector<MatrixXfR> views;
-    MatrixXfR phi;
+    core::MatrixXfR prototypes;
+    std::vector<core::MatrixXfR> views;
+    core::MatrixXfR phi;
 };
 
 Planted MakePlanted(uint32_t seed) {
@@ -37,10 +37,10 @@ Planted MakePlanted(uint32_t seed) {
     for (int64_t i = 0; i < p.prototypes.size(); ++i) p.prototypes.data()[i] = g(rng);
     p.prototypes.rowwise().normalize();
     const int64_t n = p.positions.rows();
-    MatrixXfR shared(n, d);
+    core::MatrixXfR shared(n, d);
     for (int64_t i = 0; i < shared.size(); ++i) shared.data()[i] = 0.5f * g(rng);
     for (int v = 0; v < m; ++v) {
-        MatrixXfR h(n, d);
+        core::MatrixXfR h(n, d);
         for (int64_t i = 0; i < n; ++i) {
             h.row(i) = p.prototypes.row(p.truth[static_cast<size_t>(i)]) + shared.row(i);
             for (int k = 0; k < d; ++k) h(i, k) += 0.4f * g(rng);
@@ -48,7 +48,7 @@ Planted MakePlanted(uint32_t seed) {
         p.views.push_back(std::move(h));
     }
     // phi: a noisy one-hot of the region, like an image encoder that sees object boundaries.
-    p.phi = MatrixXfR::Zero(n, c);
+    p.phi = core::MatrixXfR::Zero(n, c);
     for (int64_t i = 0; i < n; ++i) {
         p.phi(i, p.truth[static_cast<size_t>(i)]) = 1.0f;
         for (int k = 0; k < c; ++k) p.phi(i, k) += 0.3f * g(rng);
@@ -56,7 +56,7 @@ Planted MakePlanted(uint32_t seed) {
     return p;
 }
 
-double Accuracy(const MatrixXfR& probs, const std::vector<int>& truth) {
+double Accuracy(const core::MatrixXfR& probs, const std::vector<int>& truth) {
     int ok = 0;
     for (int64_t i = 0; i < probs.rows(); ++i) {
         Eigen::Index best = 0;
@@ -66,22 +66,22 @@ double Accuracy(const MatrixXfR& probs, const std::vector<int>& truth) {
     return static_cast<double>(ok) / static_cast<double>(probs.rows());
 }
 
-TEST(Refine, PlantedProblemIsMeasurablyImproved) {
+TEST(core::Refine, PlantedProblemIsMeasurablyImproved) {
     const Planted p = MakePlanted(42);
-    std::vector<FeatureView> fv;
+    std::vector<core::FeatureView> fv;
     for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
-    RefineInputs in;
+    core::RefineInputs in;
     in.positions = &p.positions;
     in.views = fv;
     in.prototypes = &p.prototypes;
     in.phi = &p.phi;
-    RefineOptions opt;
+    core::RefineOptions opt;
     opt.tta.tau = 10.0;
-    const RefineResult r = Refine(in, opt);
+    const core::RefineResult r = core::Refine(in, opt);
     const double unary = Accuracy(r.unary, p.truth), refined = Accuracy(r.probs, p.truth);
     EXPECT_LT(unary, 0.9) << "the planted problem must be hard for the unary";
     EXPECT_GT(refined, unary + 0.05) << "unary " << unary << " refined " << refined;
-    EXPECT_EQ(r.solve.termination, CgTermination::kConverged) << r.solve.BriefReport();
+    EXPECT_EQ(r.solve.termination, core::CgTermination::kConverged) << r.solve.BriefReport();
     EXPECT_GT(r.geo_edges, 0);
     EXPECT_GT(r.sem_edges, 0);
     for (int64_t i = 0; i < r.probs.rows(); ++i) {
@@ -101,49 +101,49 @@ TEST(Refine, PlantedProblemIsMeasurablyImproved) {
     EXPECT_GT(rho_ok / n_ok, rho_bad / n_bad);
 }
 
-TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
+TEST(core::Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     const Planted p = MakePlanted(3);
-    std::vector<FeatureView> fv;
+    std::vector<core::FeatureView> fv;
     for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
-    RefineInputs in;
+    core::RefineInputs in;
     in.positions = &p.positions;
     in.views = fv;
     in.prototypes = &p.prototypes;
-    RefineOptions opt;
+    core::RefineOptions opt;
     opt.lambda_g = 0.0;
     opt.lambda_s = 0.0;
     opt.eta = 0.0;
-    const RefineResult r = Refine(in, opt);
+    const core::RefineResult r = core::Refine(in, opt);
     EXPECT_LT((r.probs - r.unary).cwiseAbs().maxCoeff(), 1e-5f);  // W X = W Y has X = Y
 }
 
-TEST(Refine, RejectsBadShapesAndOptions) {
+TEST(core::Refine, RejectsBadShapesAndOptions) {
     const Planted p = MakePlanted(1);
-    std::vector<FeatureView> fv = {{p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
-    RefineInputs in;
+    std::vector<core::FeatureView> fv = {{p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
+    core::RefineInputs in;
     in.positions = &p.positions;
     in.views = fv;
     in.prototypes = &p.prototypes;
-    EXPECT_THROW(Refine(in, RefineOptions()), Error);
+    EXPECT_THROW(core::Refine(in, core::RefineOptions()), core::Error);
     fv[0].rows = p.views[0].rows();
-    RefineOptions bad;
+    core::RefineOptions bad;
     bad.lambda_g = -1;
     try {
-        Refine(in, bad);
+        core::Refine(in, bad);
         FAIL();
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("lambda_g = -1"), std::string::npos);
     }
 }
 
-TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
-    RefineOptions o;
+TEST(core::RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
+    core::RefineOptions o;
     o.tta.tau = 12.5;
-    o.tta.reliability = ReliabilityMode::kEntropy;
+    o.tta.reliability = core::ReliabilityMode::kEntropy;
     o.weight.w_min = 0.2;
     o.weight.gamma = 3.0;
     o.eta = 0.25;
-    o.geo.source = GeometricGraphSource::kMeshEdges;
+    o.geo.source = core::GeometricGraphSource::kMeshEdges;
     o.geo.k = 7;
     o.geo.sigma = 0.03;
     o.geo.oriented_normals = false;

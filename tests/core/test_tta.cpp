@@ -30,7 +30,7 @@ std::vector<double> Softmax(const std::vector<double>& z) {
     return p;
 }
 
-std::vector<double> CosLogits(const float* h, const MatrixXfR& t, double tau) {
+std::vector<double> CosLogits(const float* h, const core::MatrixXfR& t, double tau) {
     const int64_t d = t.cols();
     double hn = 0;
     for (int64_t k = 0; k < d; ++k) hn += double{h[k]} * h[k];
@@ -50,7 +50,7 @@ double H(const std::vector<double>& p) {
     return h;
 }
 
-Naive NaiveTta(const std::vector<MatrixXfR>& views, const MatrixXfR& t, double tau) {
+Naive NaiveTta(const std::vector<core::MatrixXfR>& views, const core::MatrixXfR& t, double tau) {
     Naive out;
     const int64_t n = views[0].rows(), c = t.rows();
     const double m = static_cast<double>(views.size());
@@ -58,7 +58,7 @@ Naive NaiveTta(const std::vector<MatrixXfR>& views, const MatrixXfR& t, double t
         std::vector<double> pbar(static_cast<size_t>(c), 0.0), mean(static_cast<size_t>(t.cols()), 0.0);
         std::vector<int> amax;
         double hsum = 0;
-        for (const MatrixXfR& view : views) {
+        for (const core::MatrixXfR& view : views) {
             const auto p = Softmax(CosLogits(view.row(v).data(), t, tau));
             amax.push_back(static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin()));
             for (int64_t k = 0; k < c; ++k) pbar[static_cast<size_t>(k)] += p[static_cast<size_t>(k)] / m;
@@ -81,23 +81,23 @@ TEST(Tta, MatchesTheNaiveDefinitionForEveryReliabilityMode) {
     std::mt19937 rng(7);
     std::normal_distribution<float> g;
     const int64_t n = 100, d = 12, c = 5;
-    MatrixXfR t(c, d);
+    core::MatrixXfR t(c, d);
     for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
     t.rowwise().normalize();
-    std::vector<MatrixXfR> views(4, MatrixXfR(n, d));
+    std::vector<core::MatrixXfR> views(4, core::MatrixXfR(n, d));
     for (auto& v : views) for (int64_t i = 0; i < v.size(); ++i) v.data()[i] = g(rng);
-    std::vector<FeatureView> fv;
+    std::vector<core::FeatureView> fv;
     for (const auto& v : views) fv.push_back({v.data(), n, d});
     const Naive want = NaiveTta(views, t, 10.0);
-    for (auto mode : {ReliabilityMode::kAgreement, ReliabilityMode::kEntropy, ReliabilityMode::kMutualInformation}) {
-        TtaOptions opt;
+    for (auto mode : {core::ReliabilityMode::kAgreement, core::ReliabilityMode::kEntropy, core::ReliabilityMode::kMutualInformation}) {
+        core::TtaOptions opt;
         opt.tau = 10.0;
         opt.reliability = mode;
-        const TtaResult got = AggregateViews(fv, t, opt);
+        const core::TtaResult got = core::AggregateViews(fv, t, opt);
         for (int64_t v = 0; v < n; ++v) {
             for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(got.unary(v, k), want.unary[static_cast<size_t>(v)][static_cast<size_t>(k)], 2e-5);
-            const double rho = mode == ReliabilityMode::kAgreement ? want.rho_agree[static_cast<size_t>(v)]
-                             : mode == ReliabilityMode::kEntropy   ? want.rho_entropy[static_cast<size_t>(v)]
+            const double rho = mode == core::ReliabilityMode::kAgreement ? want.rho_agree[static_cast<size_t>(v)]
+                             : mode == core::ReliabilityMode::kEntropy   ? want.rho_entropy[static_cast<size_t>(v)]
                                                                    : want.rho_mi[static_cast<size_t>(v)];
             EXPECT_NEAR(got.reliability[static_cast<size_t>(v)], std::clamp(rho, 0.0, 1.0), 2e-5);
             for (int64_t k = 0; k < d; ++k) {
@@ -114,36 +114,36 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     std::mt19937 rng(9);
     std::normal_distribution<float> g;
     const int64_t n = 5000, d = 40, c = 7;  // several evidence chunks, a ragged last block
-    MatrixXfR t(c, d);
+    core::MatrixXfR t(c, d);
     for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
     t.rowwise().normalize();
-    std::vector<MatrixXfR> views(3, MatrixXfR(n, d));
+    std::vector<core::MatrixXfR> views(3, core::MatrixXfR(n, d));
     for (auto& v : views) {
-        for (int64_t i = 0; i < n; ++i) v.row(i) = t.row(i % c) + 0.8f * MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
+        for (int64_t i = 0; i < n; ++i) v.row(i) = t.row(i % c) + 0.8f * core::MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
     }
-    std::vector<FeatureView> fv;
+    std::vector<core::FeatureView> fv;
     for (const auto& v : views) fv.push_back({v.data(), n, d});
-    TtaOptions opt;
+    core::TtaOptions opt;
     opt.tau = 20.0;
-    const WeightOptions weight;
-    const TtaResult full = AggregateViews(fv, t, opt);
+    const core::WeightOptions weight;
+    const core::TtaResult full = core::AggregateViews(fv, t, opt);
     std::vector<float> w(static_cast<size_t>(n));
     for (int64_t v = 0; v < n; ++v) w[static_cast<size_t>(v)] = static_cast<float>(weight(full.reliability[static_cast<size_t>(v)]));
-    const SceneAdaptiveResult want = SceneAdaptivePrototypes(full.mean_embedding, full.unary, w, t, 0.3);
-    const MatrixXfR want_y = CosineSoftmax(full.mean_embedding, want.prototypes, opt.tau);
+    const core::SceneAdaptiveResult want = core::SceneAdaptivePrototypes(full.mean_embedding, full.unary, w, t, 0.3);
+    const core::MatrixXfR want_y = core::CosineSoftmax(full.mean_embedding, want.prototypes, opt.tau);
 
-    ClassEvidence ev;
-    const TtaResult got = AggregateViewsWithEvidence(fv, t, opt, weight, &ev);
+    core::ClassEvidence ev;
+    const core::TtaResult got = core::AggregateViewsWithEvidence(fv, t, opt, weight, &ev);
     EXPECT_EQ(got.mean_embedding, full.mean_embedding);  // kept, since evidence was asked for
     EXPECT_EQ(got.unary, full.unary);
     EXPECT_EQ(got.reliability, full.reliability);
-    const SceneAdaptiveResult adapted = AdaptPrototypes(ev, t, 0.3);
+    const core::SceneAdaptiveResult adapted = core::AdaptPrototypes(ev, t, 0.3);
     EXPECT_EQ(adapted.support, want.support);
     for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)], want.support_weight[static_cast<size_t>(k)], 1e-6);
     EXPECT_LT((adapted.prototypes - want.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
-    EXPECT_LT((CosineSoftmax(got.mean_embedding, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+    EXPECT_LT((core::CosineSoftmax(got.mean_embedding, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
     // Without evidence H-bar is not stored, and the rest is the same.
-    const TtaResult lean = AggregateViewsWithEvidence(fv, t, opt, weight, nullptr);
+    const core::TtaResult lean = core::AggregateViewsWithEvidence(fv, t, opt, weight, nullptr);
     EXPECT_EQ(lean.mean_embedding.size(), 0);
     EXPECT_EQ(lean.unary, full.unary);
     EXPECT_EQ(lean.reliability, full.reliability);
@@ -156,16 +156,16 @@ TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {
     // AVX-512 one, 200 (many tiles); rows with remainders of the 4- and 8-row steps.
     for (int64_t c : {1, 5, 20, 24, 25, 32, 33, 200}) {
         for (const auto& [rows, d] : std::vector<std::pair<int64_t, int64_t>>{{19, 70}, {32, 768}, {5, 300}}) {
-            MatrixXfR h(rows, d + 3), t(c, d);  // h with a leading dimension larger than d
+            core::MatrixXfR h(rows, d + 3), t(c, d);  // h with a leading dimension larger than d
             for (int64_t i = 0; i < h.size(); ++i) h.data()[i] = g(rng);
             for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
             const Eigen::MatrixXd want = h.leftCols(d).cast<double>() * t.cast<double>().transpose();
-            std::vector<int> widths{detail::kClassTile};
-            if (detail::HasAvx512()) widths.push_back(detail::kClassTile512);
+            std::vector<int> widths{core::detail::kClassTile};
+            if (core::detail::HasAvx512()) widths.push_back(core::detail::kClassTile512);
             for (int w : widths) {
-                const detail::PackedPrototypes packed(t, w);
-                MatrixXfR out(rows, c);
-                detail::RowDots(h.data(), rows, h.cols(), packed, out.data());
+                const core::detail::PackedPrototypes packed(t, w);
+                core::MatrixXfR out(rows, c);
+                core::detail::RowDots(h.data(), rows, h.cols(), packed, out.data());
                 const double tol = 1e-5 * std::sqrt(static_cast<double>(d)) * 10;
                 EXPECT_LT((out.cast<double>() - want).cwiseAbs().maxCoeff(), tol)
                     << "width " << w << ", C = " << c << ", rows = " << rows << ", d = " << d;
@@ -176,16 +176,16 @@ TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {
 
 TEST(Tta, HandComputedAgreement) {
     // T = e1, e2. Vertex 0: three views say class 0, one says class 1.
-    MatrixXfR t(2, 2);
+    core::MatrixXfR t(2, 2);
     t << 1, 0, 0, 1;
     const std::vector<std::array<float, 2>> h = {{1, 0}, {1, 0}, {1, 0}, {0, 1}};
-    std::vector<MatrixXfR> views;
-    std::vector<FeatureView> fv;
-    for (const auto& x : h) views.emplace_back(MatrixXfR{{x[0], x[1]}});
+    std::vector<core::MatrixXfR> views;
+    std::vector<core::FeatureView> fv;
+    for (const auto& x : h) views.emplace_back(core::MatrixXfR{{x[0], x[1]}});
     for (const auto& v : views) fv.push_back({v.data(), 1, 2});
-    TtaOptions opt;
+    core::TtaOptions opt;
     opt.tau = 1.0;
-    const TtaResult r = AggregateViews(fv, t, opt);
+    const core::TtaResult r = core::AggregateViews(fv, t, opt);
     const double p1 = std::exp(1.0) / (std::exp(1.0) + 1.0);  // softmax(1, 0)[0]
     const double pbar0 = (3 * p1 + (1 - p1)) / 4;
     EXPECT_NEAR(r.reliability[0], 0.75 * pbar0, 1e-6);
@@ -198,23 +198,23 @@ TEST(Tta, HandComputedAgreement) {
 TEST(Prototypes, PromptEnsembleAveragesNormalisedEmbeddings) {
     // Class 0: templates (3, 0) and (0, 1) -> norm((1,0)+(0,1)) = (1,1)/sqrt2.
     const std::vector<float> e = {3, 0, 0, 1, /*class 1*/ 0, 2, 0, 5};
-    const MatrixXfR t = PromptEnsemble(e.data(), 2, 2, 2);
+    const core::MatrixXfR t = core::PromptEnsemble(e.data(), 2, 2, 2);
     EXPECT_NEAR(t(0, 0), 1 / std::sqrt(2.0), 1e-7);
     EXPECT_NEAR(t(0, 1), 1 / std::sqrt(2.0), 1e-7);
     EXPECT_NEAR(t(1, 1), 1.0, 1e-7);
     const std::vector<float> zero = {0, 0};
-    EXPECT_THROW(PromptEnsemble(zero.data(), 1, 1, 2), Error);
+    EXPECT_THROW(core::PromptEnsemble(zero.data(), 1, 1, 2), core::Error);
 }
 
 TEST(Prototypes, SceneAdaptiveHandCase) {
-    MatrixXfR t(3, 2);
+    core::MatrixXfR t(3, 2);
     t << 1, 0, 0, 1, -1, 0;
     // Two vertices predicted class 0 with weights 1 and 3; none of class 2.
-    MatrixXfR h(3, 2), y(3, 3);
+    core::MatrixXfR h(3, 2), y(3, 3);
     h << 1, 1, 1, -1, 0, 2;
     y << 0.8f, 0.1f, 0.1f, 0.6f, 0.3f, 0.1f, 0.1f, 0.8f, 0.1f;
     const std::vector<float> w = {1.0f, 3.0f, 0.5f};
-    const SceneAdaptiveResult r = SceneAdaptivePrototypes(h, y, w, t, 0.5);
+    const core::SceneAdaptiveResult r = core::SceneAdaptivePrototypes(h, y, w, t, 0.5);
     // mu_0 = norm(1*(1,1) + 3*(1,-1)) = norm(4, -2); t~_0 = norm(0.5 (1,0) + 0.5 mu_0).
     const Eigen::Vector2d mu0 = Eigen::Vector2d(4, -2).normalized();
     const Eigen::Vector2d t0 = (0.5 * Eigen::Vector2d(1, 0) + 0.5 * mu0).normalized();
@@ -223,7 +223,7 @@ TEST(Prototypes, SceneAdaptiveHandCase) {
     EXPECT_NEAR(r.prototypes(1, 1), 1.0, 1e-6);  // mu_1 = (0, 1) = t_1
     EXPECT_NEAR(r.prototypes(2, 0), -1.0, 1e-6);  // empty class keeps its text prototype
     EXPECT_EQ(r.support, (std::vector<int64_t>{2, 1, 0}));
-    const SceneAdaptiveResult all = SceneAdaptivePrototypes(h, y, w, t, 1.0);
+    const core::SceneAdaptiveResult all = core::SceneAdaptivePrototypes(h, y, w, t, 1.0);
     EXPECT_NEAR(all.prototypes(0, 0), mu0.x(), 1e-6);
 }
 

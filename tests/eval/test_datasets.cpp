@@ -18,8 +18,8 @@ namespace utto::pipelines {
 namespace {
 namespace fs = std::filesystem;
 
-Scene Strip(int n) {
-    Scene s;
+core::Scene Strip(int n) {
+    core::Scene s;
     s.positions.resize(n, 3);
     for (int i = 0; i < n; ++i) s.positions.row(i) << 0.1f * static_cast<float>(i), 0.0f, 0.0f;
     s.faces.resize(n - 2, 3);
@@ -31,7 +31,7 @@ Scene Strip(int n) {
 MethodRegistry WallEverywhere() {
     MethodRegistry r;
     r.Register({"wall", "", [](const SceneInput& in, const std::string& out) {
-                    Scene g = io::ReadPly(in.geometry);
+                    core::Scene g = io::ReadPly(in.geometry);
                     EXPECT_TRUE(g.scalars.empty() && g.face_scalars.empty());
                     g.scalars["label"].assign(static_cast<size_t>(g.NumVertices()), 1.0);
                     io::WritePly(out + "/pred.ply", g);
@@ -49,7 +49,7 @@ TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
         const std::string d = root + "/scans/" + id + "/";
         fs::create_directories(d);
         io::WritePly(d + id + "_vh_clean_2.ply", Strip(6));
-        Scene labelled = Strip(6);
+        core::Scene labelled = Strip(6);
         labelled.scalars["label"] = {1, 1, 5, 5, 0, 13};  // wall, wall, chair, chair, none, blinds
         io::WritePly(d + id + "_vh_clean_2.labels.ply", labelled);
         testing::WriteBytes(d + id + "_vh_clean_2.0.010000.segs.json",
@@ -70,7 +70,7 @@ TEST(Datasets, ScanNetLayoutWithNyu40AndScanNet200GroundTruth) {
     o.data = d;
     o.methods = {"wall"};
     o.out = dir.File("out");
-    EXPECT_THROW(RunSplit(o, WallEverywhere()), ConfigError);  // scannet200 needs --mapping
+    EXPECT_THROW(RunSplit(o, WallEverywhere()), core::ConfigError);  // scannet200 needs --mapping
     EXPECT_FALSE(fs::exists(o.out));
     o.data.mapping = testing::DataDir() + "/labels/openscene/scannetv2-labels.combined.tsv";
     const RunSummary s = RunSplit(o, WallEverywhere());
@@ -101,7 +101,7 @@ TEST(Datasets, MatterportRegionsVoteFaceCategories) {
         root + "/" + house + "/region_segmentations/" + house + "/region_segmentations/";
     fs::create_directories(seg);
     for (int r : {0, 1, 10}) {
-        Scene s = Strip(5);                         // faces (0,1,2) (1,2,3) (2,3,4)
+        core::Scene s = Strip(5);                         // faces (0,1,2) (1,2,3) (2,3,4)
         s.face_scalars["category_id"] = {1, 1, 2};  // wall, wall, door (nyu40 1, 1, 8)
         io::WritePly(seg + "region" + std::to_string(r) + ".ply", s);
     }
@@ -111,7 +111,7 @@ TEST(Datasets, MatterportRegionsVoteFaceCategories) {
     o.data.root = root;
     o.methods = {"wall"};
     o.out = dir.File("out");
-    EXPECT_THROW(RunSplit(o, WallEverywhere()), ConfigError);  // needs --mapping
+    EXPECT_THROW(RunSplit(o, WallEverywhere()), core::ConfigError);  // needs --mapping
     o.data.mapping = testing::DataDir() + "/labels/matterport/category_mapping.tsv";
     const auto scenes = ListScenes(o.data);
     ASSERT_EQ(scenes.size(), 3u);

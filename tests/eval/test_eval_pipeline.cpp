@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // A 10 x 10 grid of vertices 10 cm apart; wall on the left half, floor on the right.
-Scene Grid(float dx) {
-    Scene s;
+core::Scene Grid(float dx) {
+    core::Scene s;
     s.positions.resize(100, 3);
     std::vector<double> labels(100);
     for (int i = 0; i < 100; ++i) {
@@ -33,7 +33,7 @@ Scene Grid(float dx) {
 TEST(EvalPipeline, TransfersPlyPredictionsAndWritesTheDocument) {
     testing::TempDir dir;
     io::WritePly(dir.File("gt.ply"), Grid(0.0f));
-    Scene pred = Grid(0.02f);       // 2 cm shift: every vertex keeps its nearest partner
+    core::Scene pred = Grid(0.02f);       // 2 cm shift: every vertex keeps its nearest partner
     pred.scalars["label"][0] = 13;  // outside scannet20 -> false negative of wall
     io::WritePly(dir.File("pred.ply"), pred);
     EvalOptions o;
@@ -89,7 +89,7 @@ TEST(EvalPipeline, BadInputWritesNothing) {
     eval::io::WriteLabelText(dir.File("negative.txt"), std::vector<int32_t>{1, -3, 2, 4});
     eval::io::WriteLabelText(dir.File("ignored.txt"), std::vector<int32_t>{0, 0, 13, 0});
     testing::WriteBytes(dir.File("empty.txt"), "");
-    Scene no_label = Grid(0.0f);
+    core::Scene no_label = Grid(0.0f);
     no_label.scalars.clear();
     io::WritePly(dir.File("nolabel.ply"), no_label);
     const std::string out = dir.File("m.json");
@@ -98,7 +98,7 @@ TEST(EvalPipeline, BadInputWritesNothing) {
         try {
             RunEval(pred, gt, o, out);
             ADD_FAILURE() << "no error for " << pred << " vs " << gt;
-        } catch (const Error& e) {
+        } catch (const core::Error& e) {
             EXPECT_NE(std::string(e.what()).find(must_mention), std::string::npos) << e.what();
         }
         EXPECT_FALSE(fs::exists(out));

@@ -13,8 +13,8 @@ namespace {
 
 std::string LabelsDir() { return testing::DataDir() + "/labels"; }
 
-Scene Strip(int n) {
-    Scene s;
+core::Scene Strip(int n) {
+    core::Scene s;
     s.positions.resize(n, 3);
     for (int i = 0; i < n; ++i) s.positions.row(i) << static_cast<float>(i), 0.0f, 0.0f;
     return s;
@@ -43,7 +43,7 @@ TEST(MatterportMesh, MajorityVotePerVertex) {
     }
     ASSERT_GT(blinds, 0);
     testing::TempDir dir;
-    Scene s = Strip(6);
+    core::Scene s = Strip(6);
     s.faces.resize(4, 3);
     s.faces << 0, 1, 2, 0, 1, 3, 0, 2, 3, 1, 2, 4;
     // categories: wall, door, door, blinds. Vertex 5 has no face.
@@ -61,14 +61,14 @@ TEST(MatterportMesh, MajorityVotePerVertex) {
     EXPECT_EQ(mp.labels, (std::vector<int32_t>{8, 0, 0, 8, 0, 0}));
     EXPECT_EQ(mp.positions.rows(), 6);
 
-    Scene no_cat = Strip(3);
+    core::Scene no_cat = Strip(3);
     no_cat.faces.resize(1, 3);
     no_cat.faces << 0, 1, 2;
     utto::io::WritePly(dir.File("plain.ply"), no_cat);
-    EXPECT_THROW(ReadMatterportMesh(dir.File("plain.ply"), tsv), FileError);
+    EXPECT_THROW(ReadMatterportMesh(dir.File("plain.ply"), tsv), core::FileError);
     s.face_scalars["category_id"] = {1, 2, 2, 5000};
     utto::io::WritePly(dir.File("badcat.ply"), s);
-    EXPECT_THROW(ReadMatterportMesh(dir.File("badcat.ply"), tsv), FileError);
+    EXPECT_THROW(ReadMatterportMesh(dir.File("badcat.ply"), tsv), core::FileError);
 }
 
 TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
@@ -94,13 +94,13 @@ TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
 
     testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"),
                         R"({"segIndices": [10, 10]})");
-    EXPECT_THROW(ReadScanNetAggregation(dir.File(id + "_vh_clean_2.ply"), tsv, "id"), FileError);
-    EXPECT_THROW(ReadScanNetAggregation(dir.File("other.ply"), tsv, "id"), FileError);
+    EXPECT_THROW(ReadScanNetAggregation(dir.File(id + "_vh_clean_2.ply"), tsv, "id"), core::FileError);
+    EXPECT_THROW(ReadScanNetAggregation(dir.File("other.ply"), tsv, "id"), core::FileError);
 }
 
 TEST(ScanNetLabels, ReadsLabelsPlyAndChecksTheMesh) {
     testing::TempDir dir;
-    Scene s = Strip(4);
+    core::Scene s = Strip(4);
     s.scalars["label"] = {1, 5, 0, 39};
     utto::io::WritePly(dir.File("s_vh_clean_2.labels.ply"), s);
     utto::io::WritePly(dir.File("s_vh_clean_2.ply"), Strip(4));
@@ -109,14 +109,14 @@ TEST(ScanNetLabels, ReadsLabelsPlyAndChecksTheMesh) {
         ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("s_vh_clean_2.ply"));
     EXPECT_EQ(gt.labels, (std::vector<int32_t>{1, 5, 0, 39}));
     EXPECT_THROW(ReadScanNetLabels(dir.File("s_vh_clean_2.labels.ply"), dir.File("short.ply")),
-                 FileError);
-    EXPECT_THROW(ReadScanNetLabels(dir.File("short.ply")), FileError);  // no label property
+                 core::FileError);
+    EXPECT_THROW(ReadScanNetLabels(dir.File("short.ply")), core::FileError);  // no label property
     s.scalars["label"] = {1, 5.5, 0, 39};
     s.scalars["instance"] = {0, 0, 0, 0};
     utto::io::PlyWriteOptions as_float;
     as_float.integer_scalars.clear();
     utto::io::WritePly(dir.File("frac.ply"), s, as_float);
-    EXPECT_THROW(ReadSynthRoomsGroundTruth(dir.File("frac.ply")), FileError);
+    EXPECT_THROW(ReadSynthRoomsGroundTruth(dir.File("frac.ply")), core::FileError);
 }
 
 TEST(LabelText, ReadsOneIdPerLineAndRejectsGarbage) {
@@ -124,21 +124,21 @@ TEST(LabelText, ReadsOneIdPerLineAndRejectsGarbage) {
     testing::WriteBytes(dir.File("a.txt"), "1\n2\r\n 40 \n");
     EXPECT_EQ(ReadLabelText(dir.File("a.txt")), (std::vector<int32_t>{1, 2, 40}));
     testing::WriteBytes(dir.File("empty.txt"), "");
-    EXPECT_THROW(ReadLabelText(dir.File("empty.txt")), FileError);
+    EXPECT_THROW(ReadLabelText(dir.File("empty.txt")), core::FileError);
     testing::WriteBytes(dir.File("float.txt"), "1\n2.5\n");
     try {
         ReadLabelText(dir.File("float.txt"));
         FAIL();
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
     }
     testing::WriteBytes(dir.File("gap.txt"), "1\n\n2\n");
-    EXPECT_THROW(ReadLabelText(dir.File("gap.txt")), FileError);
+    EXPECT_THROW(ReadLabelText(dir.File("gap.txt")), core::FileError);
     testing::WriteBytes(dir.File("trailing.txt"), "1\n2\n\n\r\n");
     EXPECT_EQ(ReadLabelText(dir.File("trailing.txt")), (std::vector<int32_t>{1, 2}));
     testing::WriteBytes(dir.File("blank.txt"), "\n\n");
-    EXPECT_THROW(ReadLabelText(dir.File("blank.txt")), FileError);
-    EXPECT_THROW(ReadLabelText(dir.File("missing.txt")), FileError);
+    EXPECT_THROW(ReadLabelText(dir.File("blank.txt")), core::FileError);
+    EXPECT_THROW(ReadLabelText(dir.File("missing.txt")), core::FileError);
 }
 
 }  // namespace

@@ -85,11 +85,11 @@ TEST(LabelSet, UnknownNameIsAClearError) {
     try {
         BuiltinLabelSet("scannet21");
         FAIL() << "no error";
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("scannet21"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("matterport21"), std::string::npos);
     }
-    EXPECT_THROW(io::ResolveLabelSet("/no/such/file.tsv"), ConfigError);
+    EXPECT_THROW(io::ResolveLabelSet("/no/such/file.tsv"), core::ConfigError);
 }
 
 TEST(LabelSetFile, ReadsHeaderedAndPlainFiles) {
@@ -109,11 +109,11 @@ TEST(LabelSetFile, ReadsHeaderedAndPlainFiles) {
     EXPECT_EQ(b.max_id, 7);
     EXPECT_EQ(b.space, IdSpace::kCustom);
     testing::WriteBytes(dir.File("dup.tsv"), "1\twall\n1\tfloor\n");
-    EXPECT_THROW(io::ReadLabelSetFile(dir.File("dup.tsv")), FileError);
+    EXPECT_THROW(io::ReadLabelSetFile(dir.File("dup.tsv")), core::FileError);
     testing::WriteBytes(dir.File("empty.tsv"), "# nothing\n");
-    EXPECT_THROW(io::ReadLabelSetFile(dir.File("empty.tsv")), FileError);
+    EXPECT_THROW(io::ReadLabelSetFile(dir.File("empty.tsv")), core::FileError);
     testing::WriteBytes(dir.File("bad.tsv"), "1\twall\nx\tfloor\n");
-    EXPECT_THROW(io::ReadLabelSetFile(dir.File("bad.tsv")), FileError);
+    EXPECT_THROW(io::ReadLabelSetFile(dir.File("bad.tsv")), core::FileError);
 }
 
 }  // namespace

@@ -128,16 +128,16 @@ TEST(Confusion, AggregatesBySummingMatrices) {
     const ConfusionMatrix joint = Accumulate(gt2, pred2, set);
     EXPECT_EQ(total.counts, joint.counts);
     EXPECT_EQ(total.ignored, joint.ignored);
-    EXPECT_THROW(total.Add(ConfusionMatrix::Zero(3)), Error);
+    EXPECT_THROW(total.Add(ConfusionMatrix::Zero(3)), core::Error);
 }
 
 TEST(Confusion, RejectsInvalidInput) {
     const LabelSet set = Small();
     const std::vector<int32_t> a = {1, 2}, b = {1};
-    EXPECT_THROW(Accumulate(a, b, set), Error);
+    EXPECT_THROW(Accumulate(a, b, set), core::Error);
     const std::vector<int32_t> bad = {1, 10};
-    EXPECT_THROW(Accumulate(bad, a, set), Error);
-    EXPECT_THROW(Accumulate(a, bad, set), Error);
+    EXPECT_THROW(Accumulate(bad, a, set), core::Error);
+    EXPECT_THROW(Accumulate(a, bad, set), core::Error);
     EXPECT_EQ(FindInvalidId(bad, set, false), 1);
     const std::vector<int32_t> miss = {kMissLabel};
     EXPECT_EQ(FindInvalidId(miss, set, true), -1);
@@ -171,7 +171,7 @@ TEST(Confusion, LargeInputIsDeterministicAcrossBlocks) {
 TEST(Convention, ParsesNames) {
     EXPECT_EQ(ParseConvention("scannet"), Convention::kScanNet);
     EXPECT_EQ(ParseConvention("openscene"), Convention::kOpenScene);
-    EXPECT_THROW(ParseConvention("nyu"), ConfigError);
+    EXPECT_THROW(ParseConvention("nyu"), core::ConfigError);
 }
 
 }  // namespace

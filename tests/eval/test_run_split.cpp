@@ -23,8 +23,8 @@ std::string SceneId(int k) { return "room_" + std::to_string(k); }
 
 // Scene k: a 12 x 12 grid; labels wall / floor / chair / table (NYU40 1, 2, 5, 7) by quadrant,
 // and blinds (13, not in ScanNet20) on one row.
-Scene MakeScene(int k) {
-    Scene s;
+core::Scene MakeScene(int k) {
+    core::Scene s;
     const int n = 12;
     s.positions.resize(n * n, 3);
     std::vector<double> label(static_cast<size_t>(n * n)), instance(static_cast<size_t>(n * n), 0);
@@ -59,10 +59,10 @@ struct Fixture {
         registry.Register(
             {"noisy", "test method", [this](const SceneInput& in, const std::string& out) {
                  ++calls["noisy/" + in.scene_id + "/" + in.label_set.name];
-                 if (in.scene_id == fail_scene) throw Error("noisy: failing on purpose");
-                 const Scene geometry = io::ReadPly(in.geometry);
+                 if (in.scene_id == fail_scene) throw core::Error("noisy: failing on purpose");
+                 const core::Scene geometry = io::ReadPly(in.geometry);
                  EXPECT_TRUE(geometry.scalars.empty());
-                 Scene gt = io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
+                 core::Scene gt = io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
                  auto& label = gt.scalars["label"];
                  const int k = in.scene_id.back() - '0';
                  for (size_t i = 0; i < label.size(); ++i) {
@@ -77,7 +77,7 @@ struct Fixture {
         registry.Register(
             {"wall", "everything is wall", [this](const SceneInput& in, const std::string& out) {
                  ++calls["wall/" + in.scene_id + "/" + in.label_set.name];
-                 Scene g = io::ReadPly(in.geometry);
+                 core::Scene g = io::ReadPly(in.geometry);
                  g.scalars["label"].assign(static_cast<size_t>(g.NumVertices()), 1.0);
                  const std::string path = out + "/pred.ply";
                  io::WritePly(path, g);
@@ -214,7 +214,7 @@ TEST(RunSplit, ResumeNeverRedoesFinishedScenes) {
     EXPECT_FALSE(io::ReadJson(out + "/noisy/scannet20/split.json")["complete"].get<bool>());
     // A scene folder left by a killed run (no DONE) is redone.
     fs::create_directories(out + "/noisy/scannet20/" + SceneId(2) + "/junk");
-    EXPECT_THROW(RunSplit(o, f.registry), ConfigError);  // finished scenes and no --resume
+    EXPECT_THROW(RunSplit(o, f.registry), core::ConfigError);  // finished scenes and no --resume
     f.fail_scene.clear();
     f.calls.clear();
     o.resume = true;
@@ -235,26 +235,26 @@ TEST(RunSplit, BadOptionsFailBeforeWritingAnything) {
     try {
         RunSplit(o, f.registry);
         FAIL();
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("unknown method 'refine-but-not-registered'"),
                   std::string::npos);
         EXPECT_NE(std::string(e.what()).find("noisy, wall"), std::string::npos) << e.what();
     }
     o = f.Options(out);
     o.label_sets = {"scannet21"};
-    EXPECT_THROW(RunSplit(o, f.registry), ConfigError);
+    EXPECT_THROW(RunSplit(o, f.registry), core::ConfigError);
     o = f.Options(out);
     o.data.dataset = "replica";
-    EXPECT_THROW(RunSplit(o, f.registry), ConfigError);
+    EXPECT_THROW(RunSplit(o, f.registry), core::ConfigError);
     o = f.Options(out);
     o.data.split_file = f.dir.File("list.txt");
     testing::WriteBytes(o.data.split_file, "room_0\nroom_9\n");
-    EXPECT_THROW(RunSplit(o, f.registry), FileError);  // room_9 does not exist
+    EXPECT_THROW(RunSplit(o, f.registry), core::FileError);  // room_9 does not exist
     o = f.Options(out);
     o.data.dataset = "matterport";
-    EXPECT_THROW(RunSplit(o, f.registry), FileError);  // no split list
+    EXPECT_THROW(RunSplit(o, f.registry), core::FileError);  // no split list
     EXPECT_FALSE(fs::exists(out));
-    EXPECT_THROW(BuildTable({f.dir.File("nothing")}, {}), FileError);
+    EXPECT_THROW(BuildTable({f.dir.File("nothing")}, {}), core::FileError);
 }
 
 TEST(Shards, DeterministicRoundRobin) {
@@ -264,14 +264,14 @@ TEST(Shards, DeterministicRoundRobin) {
     ParseShard("3/8", &i, &n);
     EXPECT_EQ(i, 3);
     EXPECT_EQ(n, 8);
-    EXPECT_THROW(ParseShard("8/8", &i, &n), ConfigError);
-    EXPECT_THROW(ParseShard("1-4", &i, &n), ConfigError);
-    EXPECT_THROW(ParseShard("-1/4", &i, &n), ConfigError);
+    EXPECT_THROW(ParseShard("8/8", &i, &n), core::ConfigError);
+    EXPECT_THROW(ParseShard("1-4", &i, &n), core::ConfigError);
+    EXPECT_THROW(ParseShard("-1/4", &i, &n), core::ConfigError);
     MethodRegistry r;
     EXPECT_THROW(r.Register({"a/b", "",
                              [](const SceneInput&, const std::string&) { return std::string(); }}),
-                 Error);
-    EXPECT_THROW(r.Register({"x", "", nullptr}), Error);
+                 core::Error);
+    EXPECT_THROW(r.Register({"x", "", nullptr}), core::Error);
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 namespace utto::eval {
 namespace {
 
-Points3f RandomPoints(std::mt19937& rng, int n, float extent) {
+core::Points3f RandomPoints(std::mt19937& rng, int n, float extent) {
     std::uniform_real_distribution<float> u(0.0f, extent);
-    Points3f p(n, 3);
+    core::Points3f p(n, 3);
     for (int i = 0; i < n; ++i) {
         for (int c = 0; c < 3; ++c) p(i, c) = u(rng);
     }
@@ -21,8 +21,8 @@ Points3f RandomPoints(std::mt19937& rng, int n, float extent) {
 
 TEST(Transfer, MatchesBruteForceNearestNeighbour) {
     std::mt19937 rng(5);
-    const Points3f source = RandomPoints(rng, 3000, 2.0f);
-    const Points3f reference = RandomPoints(rng, 2000, 2.2f);  // some references lie outside
+    const core::Points3f source = RandomPoints(rng, 3000, 2.0f);
+    const core::Points3f reference = RandomPoints(rng, 2000, 2.2f);  // some references lie outside
     std::vector<int32_t> labels(3000);
     for (int i = 0; i < 3000; ++i)
         labels[static_cast<size_t>(i)] = i;  // label = index: reveals the match
@@ -50,8 +50,8 @@ TEST(Transfer, MatchesBruteForceNearestNeighbour) {
 
 TEST(Transfer, DistanceCapGivesMisses) {
     std::mt19937 rng(6);
-    const Points3f source = RandomPoints(rng, 500, 1.0f);
-    Points3f reference = RandomPoints(rng, 400, 1.0f);
+    const core::Points3f source = RandomPoints(rng, 500, 1.0f);
+    core::Points3f reference = RandomPoints(rng, 400, 1.0f);
     reference.row(0) << 10.0f, 10.0f, 10.0f;  // far from everything
     std::vector<int32_t> labels(500, 7);
     TransferOptions options;
@@ -75,7 +75,7 @@ TEST(Transfer, DistanceCapGivesMisses) {
 
 TEST(Transfer, IdenticalVertexSetsKeepTheirLabels) {
     std::mt19937 rng(7);
-    const Points3f p = RandomPoints(rng, 1000, 1.0f);
+    const core::Points3f p = RandomPoints(rng, 1000, 1.0f);
     std::vector<int32_t> labels(1000);
     for (size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<int32_t>(i % 13);
     const auto out = TransferLabels(p, p, labels, {});
@@ -83,14 +83,14 @@ TEST(Transfer, IdenticalVertexSetsKeepTheirLabels) {
 }
 
 TEST(Transfer, RejectsBadInput) {
-    const Points3f p = Points3f::Zero(3, 3);
+    const core::Points3f p = core::Points3f::Zero(3, 3);
     const std::vector<int32_t> two = {1, 2};
-    EXPECT_THROW(TransferLabels(p, p, two, {}), Error);
+    EXPECT_THROW(TransferLabels(p, p, two, {}), core::Error);
     TransferOptions bad;
     bad.max_distance = -1.0;
-    EXPECT_THROW(bad.Validate(), ConfigError);
-    const Points3f empty(0, 3);
-    EXPECT_THROW(TransferLabels(p, empty, std::vector<int32_t>{}, {}), Error);
+    EXPECT_THROW(bad.Validate(), core::ConfigError);
+    const core::Points3f empty(0, 3);
+    EXPECT_THROW(TransferLabels(p, empty, std::vector<int32_t>{}, {}), core::Error);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const utto::io::ClassList list = utto::io::ReadClassList(path);
         FUZZ_CHECK(!list.names.empty());
         FUZZ_CHECK(list.ids.size() == list.names.size());
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -42,14 +42,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         for (const int64_t id : tokenizer.Encode(text))
             FUZZ_CHECK(id >= 0 && id <= ClipTokenizer::kEndToken);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         const std::vector<int64_t> ids =
             tokenizer.Tokenize({text}, ClipTokenizer::kContextLength, true);
         FUZZ_CHECK(ids.size() == ClipTokenizer::kContextLength &&
                    ids[0] == ClipTokenizer::kStartToken);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

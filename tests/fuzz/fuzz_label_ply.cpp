@@ -15,17 +15,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const utto::eval::io::LabelledVertices v = utto::eval::io::ReadLabelPly(path, "label");
         FUZZ_CHECK(!v.labels.empty());
         FUZZ_CHECK(v.positions.rows() == static_cast<int64_t>(v.labels.size()));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         const utto::eval::io::LabelledVertices v = utto::eval::io::ReadSynthRoomsGroundTruth(path);
         FUZZ_CHECK(v.positions.rows() == static_cast<int64_t>(v.labels.size()));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         const utto::eval::io::LabelledVertices v = utto::eval::io::ReadMatterportMesh(path, tsv);
         FUZZ_CHECK(v.positions.rows() == static_cast<int64_t>(v.labels.size()));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const utto::eval::LabelSet set = utto::eval::io::ReadLabelSetFile(path);
         set.Validate();
         FUZZ_CHECK(static_cast<int>(set.IndexTable().size()) == set.max_id + 1);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

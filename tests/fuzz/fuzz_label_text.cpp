@@ -12,9 +12,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(v.labels == labels && v.text);
         try {
             utto::eval::io::CheckIds(v, utto::eval::io::ResolveLabelSet("scannet20"));
-        } catch (const utto::Error&) {
+        } catch (const utto::core::Error&) {
         }
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

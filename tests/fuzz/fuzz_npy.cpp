@@ -20,23 +20,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         const utto::io::NpyHeader h = utto::io::ReadNpyHeader(path);
         FUZZ_CHECK(h.data_offset <= size);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         std::vector<int64_t> shape;
         const std::vector<float> v = utto::io::ReadNpyAsFloat(path, &shape);
         FUZZ_CHECK(static_cast<int64_t>(v.size()) == Product(shape));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         std::vector<int64_t> shape;
         const std::vector<int64_t> v = utto::io::ReadNpyAsInt(path, &shape);
         FUZZ_CHECK(static_cast<int64_t>(v.size()) == Product(shape));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         (void)utto::io::ReadNpyMatrix(path, "fuzz");
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -10,12 +10,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string path = utto::fuzz::WriteInput(data, size, "plan.json");
     try {
         (void)utto::io::ReadJson(path);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     try {
         const utto::pipelines::PlanInfo plan = utto::pipelines::ReadPlanInfo(path);
         FUZZ_CHECK(plan.views > 0);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -7,7 +7,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string path = utto::fuzz::WriteInput(data, size, "input.ply");
     try {
-        const utto::Scene s = utto::io::ReadPly(path, {.keep_colors = true});
+        const utto::core::Scene s = utto::io::ReadPly(path, {.keep_colors = true});
         const int64_t n = s.NumVertices();
         FUZZ_CHECK(s.normals.rows() == 0 || s.normals.rows() == n);
         FUZZ_CHECK(s.colors.rows() == 0 || s.colors.rows() == n);
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             FUZZ_CHECK(static_cast<int64_t>(values.size()) == s.faces.rows());
         }
         if (s.HasFaces()) FUZZ_CHECK(s.faces.minCoeff() >= 0 && s.faces.maxCoeff() < n);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -11,7 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         FUZZ_CHECK(image.width > 0 && image.height > 0);
         FUZZ_CHECK(image.pixels.size() ==
                    static_cast<size_t>(image.width) * static_cast<size_t>(image.height));
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

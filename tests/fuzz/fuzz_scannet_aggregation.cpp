@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const utto::eval::io::LabelledVertices v =
             utto::eval::io::ReadScanNetAggregation(mesh, tsv, "nyu40id");
         FUZZ_CHECK(v.labels.size() == 4 && v.positions.rows() == 4);
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -19,10 +19,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                     utto::recon::io::ReadSensDepth(path, header, frames[i]);
                 FUZZ_CHECK(depth.size() ==
                            static_cast<size_t>(header.depth_width) * header.depth_height);
-            } catch (const utto::Error&) {
+            } catch (const utto::core::Error&) {
             }
         }
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -23,19 +23,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         const utto::eval::io::TsvTable t = utto::eval::io::ReadTsv(path);
         FUZZ_CHECK(!t.header.empty());
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     for (const char* column : {"nyu40id", "id"}) {
         try {
             (void)utto::eval::io::ReadScanNetLabelMap(path, column);
-        } catch (const utto::Error&) {
+        } catch (const utto::core::Error&) {
         }
     }
     std::vector<int> map;
     try {
         map = utto::eval::io::ReadMatterportCategoryMap(path);
         FUZZ_CHECK(!map.empty());
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     static const std::string mesh = utto::fuzz::WriteInput(kMesh, "region.ply");
     try {
@@ -45,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         for (const int32_t label : v.labels) {
             FUZZ_CHECK(label == 0 || std::find(map.begin(), map.end(), label) != map.end());
         }
-    } catch (const utto::Error&) {
+    } catch (const utto::core::Error&) {
     }
     return 0;
 }

@@ -42,7 +42,7 @@ std::string WriteRoom(uint64_t seed, const TempDir& dir) {
 
 /// ScanNet20 object classes (not wall or floor) with a vertex in the mesh.
 std::vector<std::string> PresentObjectClasses(const std::string& gt) {
-    const Scene s = io::ReadPly(gt);
+    const core::Scene s = io::ReadPly(gt);
     const std::set<double> ids(s.scalars.at("label").begin(), s.scalars.at("label").end());
     const eval::LabelSet set = eval::BuiltinLabelSet("scannet20");
     std::vector<std::string> names;
@@ -102,7 +102,7 @@ TEST(GroundPipeline, ReferenceMapsOfValidationSeeds) {
         // Brute force: no geometry between floor + 0.1 m and 1.5 m within the robot radius of a
         // goal, over the vertices and over points on the triangles (1 cm lattice; the grid samples
         // triangles at half a cell, so points between samples may come 2.5 cm closer).
-        const Scene mesh = io::ReadPly(gt);
+        const core::Scene mesh = io::ReadPly(gt);
         const double r0 = cfg.options.robot_radius;
         const double floor_z =
             io::ReadJson(cfg.out_dir + "/goals.json")["map"]["floor_z"].get<double>();
@@ -193,7 +193,7 @@ TEST(GroundPipeline, OccupancyGridReadsBackInRosConvention) {
     ASSERT_FALSE(goals.empty());
     for (const GoalRow& g : goals) EXPECT_EQ(state(g.x, g.y), 0) << g.cls;
     // The walls are occupied: a point just inside the first wall vertex row of the room.
-    const Scene mesh = io::ReadPly(gt);
+    const core::Scene mesh = io::ReadPly(gt);
     int walls_occupied = 0, walls = 0;
     for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {
         const double z = mesh.positions(v, 2);
@@ -229,13 +229,13 @@ TEST(GroundPipeline, GoalsOnAReconstructionFrameMapBack) {
     Eigen::Isometry3d world_from_recon = Eigen::Isometry3d::Identity();
     world_from_recon.rotate(Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()));
     world_from_recon.pretranslate(Eigen::Vector3d(1.0, -0.5, 0.0));
-    Scene m = io::ReadPly(gt);
+    core::Scene m = io::ReadPly(gt);
     const Eigen::Isometry3f inv = world_from_recon.inverse().cast<float>();
     for (Eigen::Index v = 0; v < m.positions.rows(); ++v)
         m.positions.row(v) = (inv * Eigen::Vector3f(m.positions.row(v))).transpose();
     fs::create_directories(dir.path() / "recon");
     fs::create_directories(dir.path() / "seg");
-    Scene geometry = m;
+    core::Scene geometry = m;
     geometry.scalars.clear();
     io::WritePly(dir.File("recon/mesh.ply"), geometry);
     io::WritePly(dir.File("seg/labels.ply"), m);
@@ -319,7 +319,7 @@ TEST(GroundCli, QueriesResolveOrAnswerNoMatch) {
 TEST(GroundCli, BadInputExitsTwoAndWritesNothing) {
     TempDir dir;
     const std::string gt = WriteRoom(0, dir);
-    Scene unlabelled = io::ReadPly(gt);
+    core::Scene unlabelled = io::ReadPly(gt);
     unlabelled.scalars.clear();
     io::WritePly(dir.File("nolabel.ply"), unlabelled);
     std::ofstream(dir.File("corrupt.ply"))

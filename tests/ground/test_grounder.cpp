@@ -19,7 +19,7 @@ constexpr int kWall = 1, kFloor = 2, kChair = 5, kTable = 7, kPicture = 11;
 
 /// A triangle mesh built from axis-aligned boxes and quads, with a label per vertex.
 struct MapBuilder {
-    Scene scene;
+    core::Scene scene;
     std::vector<int32_t> labels;
     std::vector<Eigen::Vector3f> v;
     std::vector<Eigen::Vector3i> f;
@@ -44,8 +44,8 @@ struct MapBuilder {
         Quad(lo, Z, Y, label);
         Quad(lo + X, Y, Z, label);
     }
-    Scene Build() {
-        Scene s;
+    core::Scene Build() {
+        core::Scene s;
         s.positions.resize(static_cast<Eigen::Index>(v.size()), 3);
         for (size_t i = 0; i < v.size(); ++i) s.positions.row(static_cast<Eigen::Index>(i)) = v[i];
         s.faces.resize(static_cast<Eigen::Index>(f.size()), 3);
@@ -108,7 +108,7 @@ std::vector<double> OraclePaths(const NavigationGrid& g, int64_t start) {
 TEST(Grounder, TableInABoxRoom) {
     MapBuilder m = BoxRoom();
     m.Box({2.0f, 1.5f, 0.0f}, {2.8f, 2.1f, 0.75f}, kTable);  // 0.8 x 0.6 m, 0.75 m high
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     GroundOptions o;
     const Eigen::Vector2d start(0.8, 0.8);
     Grounder gr(map, m.labels, {}, o, start);
@@ -170,7 +170,7 @@ TEST(Grounder, FreeCellsKeepTheRobotRadiusFromEveryObstacleSample) {
     m.Box({2.0f, 1.5f, 0.0f}, {2.8f, 2.1f, 0.75f}, kTable);
     m.Box({3.7f, 0.4f, 1.0f}, {4.1f, 0.9f, 1.3f}, kTable);  // floating: blocks though off the floor
     m.Box({1.0f, 3.0f, 1.6f}, {1.6f, 3.6f, 1.9f}, kTable);  // above the robot: does not block
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     GroundOptions o;
     Grounder gr(map, m.labels, {}, o, std::nullopt);
     const NavigationGrid& g = gr.grid();
@@ -224,7 +224,7 @@ TEST(Grounder, FencedChairIsAnEntryWithoutAReachableGoal) {
     m.Box({2.9f, 0.9f, 0.0f}, {3.0f, 3.1f, 1.2f}, kWall);
     m.Box({4.8f, 0.9f, 0.0f}, {4.9f, 3.1f, 1.2f}, kWall);
     m.Box({3.7f, 1.8f, 0.0f}, {4.1f, 2.2f, 0.9f}, kChair);
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     Grounder gr(map, m.labels, {}, GroundOptions{}, Eigen::Vector2d(1.0, 1.0));
     const ClassGrounding c = gr.Ground(kChair);
     ASSERT_EQ(c.candidates.size(), 1u);
@@ -243,7 +243,7 @@ TEST(Grounder, FencedChairIsAnEntryWithoutAReachableGoal) {
 TEST(Grounder, StartFarFromFreeSpaceReachesNothing) {
     MapBuilder m = BoxRoom();
     m.Box({2.0f, 1.5f, 0.0f}, {2.8f, 2.1f, 0.75f}, kTable);
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     Grounder gr(map, m.labels, {}, GroundOptions{}, Eigen::Vector2d(20.0, 20.0));
     EXPECT_EQ(gr.start().cell, -1);
     EXPECT_FALSE(gr.start().reason.empty());
@@ -258,7 +258,7 @@ TEST(Grounder, FloorIsTheLowestLargeLevel) {
     m.Quad({0, 0, 2.8f}, {0, 4, 0}, {5, 0, 0}, 22);          // a ceiling as large as the floor
     m.Box({2.0f, 1.5f, 0.3f}, {2.8f, 2.1f, 1.05f}, kTable);  // a table top: a small level
     m.Quad({0.5f, 3.0f, 0.05f}, {0.3f, 0, 0}, {0, 0.3f, 0}, kTable);  // a small level below it
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     const FloorEstimate f = EstimateFloor(map, GroundOptions{});
     EXPECT_TRUE(f.found);
     EXPECT_NEAR(f.z, 0.3, 1e-6);
@@ -268,7 +268,7 @@ TEST(Grounder, OpeningKeepsWallStripsAndDropsSpecks) {
     MapBuilder m = BoxRoom();
     m.Box({1.0f, 3.985f, 1.2f}, {1.9f, 4.0f, 1.7f}, kPicture);  // 1.5 cm thick on the north wall
     m.Box({3.0f, 2.0f, 0.0f}, {3.02f, 2.02f, 0.02f}, kChair);   // a 2 cm speck
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     GroundOptions o;
     o.min_component_area = 0;
     Grounder gr(map, m.labels, {}, o, std::nullopt);
@@ -285,7 +285,7 @@ TEST(Grounder, OpeningKeepsWallStripsAndDropsSpecks) {
 TEST(Grounder, MinConfidenceAndAreaDropComponents) {
     MapBuilder m = BoxRoom();
     m.Box({2.0f, 1.5f, 0.0f}, {2.8f, 2.1f, 0.75f}, kTable);
-    const Scene map = m.Build();
+    const core::Scene map = m.Build();
     std::vector<float> conf(m.labels.size(), 0.9f);
     GroundOptions o;
     o.min_confidence = 0.95;
@@ -304,7 +304,7 @@ TEST(Grounder, MinConfidenceAndAreaDropComponents) {
 }
 
 TEST(Query, BestCosineAndThreshold) {
-    MatrixXfR protos(3, 2);
+    core::MatrixXfR protos(3, 2);
     protos << 1, 0, 0, 1, 0.6f, 0.8f;
     const std::vector<std::string> names = {"a", "b", "c"};
     const QueryMatch m = MatchQuery(Eigen::RowVector2f(0.5f, 1.0f), protos, names, 0.5);
@@ -321,16 +321,16 @@ TEST(GroundOptions, ValidateAndStandoff) {
     GroundOptions o;
     EXPECT_NO_THROW(o.Validate());
     o.cell = 0;
-    EXPECT_THROW(o.Validate(), ConfigError);
+    EXPECT_THROW(o.Validate(), core::ConfigError);
     o = GroundOptions{};
     o.robot_height = 0.05;
-    EXPECT_THROW(o.Validate(), ConfigError);
+    EXPECT_THROW(o.Validate(), core::ConfigError);
     o = GroundOptions{};
     o.ParseStandoff("0.2:0.8");
     EXPECT_DOUBLE_EQ(o.standoff_min, 0.2);
     EXPECT_DOUBLE_EQ(o.standoff_max, 0.8);
     for (const char* bad : {"", "0.5", "1:0.5", "a:b", "0.3:", "-1:2", "0.3:1.0:2"})
-        EXPECT_THROW(o.ParseStandoff(bad), ConfigError) << bad;
+        EXPECT_THROW(o.ParseStandoff(bad), core::ConfigError) << bad;
 }
 
 }  // namespace

@@ -17,15 +17,15 @@ TEST(ClassList, NamesWithAndWithoutIds) {
 }
 
 TEST(ClassList, Errors) {
-    EXPECT_THROW(ParseClassList("", "e.txt"), FileError);
-    EXPECT_THROW(ParseClassList("\n# only a comment\n", "e.txt"), FileError);
-    EXPECT_THROW(ParseClassList("wall\t1\nfloor\n", "e.txt"), FileError);
-    EXPECT_THROW(ParseClassList("wall\tone\n", "e.txt"), FileError);
-    EXPECT_THROW(ParseClassList("wall\nwall\n", "e.txt"), FileError);
-    EXPECT_THROW(ParseClassList("wall\t1\nfloor\t1\n", "e.txt"), FileError);
+    EXPECT_THROW(ParseClassList("", "e.txt"), core::FileError);
+    EXPECT_THROW(ParseClassList("\n# only a comment\n", "e.txt"), core::FileError);
+    EXPECT_THROW(ParseClassList("wall\t1\nfloor\n", "e.txt"), core::FileError);
+    EXPECT_THROW(ParseClassList("wall\tone\n", "e.txt"), core::FileError);
+    EXPECT_THROW(ParseClassList("wall\nwall\n", "e.txt"), core::FileError);
+    EXPECT_THROW(ParseClassList("wall\t1\nfloor\t1\n", "e.txt"), core::FileError);
     try {
         ParseClassList("", "empty.txt");
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("empty.txt"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
     }

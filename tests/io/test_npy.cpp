@@ -30,10 +30,10 @@ std::string Bytes(std::initializer_list<T> values) {
 
 TEST(Npy, RoundTripFloat32) {
     testing::TempDir dir;
-    MatrixXfR m(3, 2);
+    core::MatrixXfR m(3, 2);
     m << 1, 2, 3, 4, 5, 6.5f;
     WriteNpy(dir.File("m.npy"), m);
-    const MatrixXfR r = ReadNpyMatrix(dir.File("m.npy"));
+    const core::MatrixXfR r = ReadNpyMatrix(dir.File("m.npy"));
     EXPECT_EQ(r, m);
     const NpyHeader h = ReadNpyHeader(dir.File("m.npy"));
     EXPECT_EQ(h.data_offset % 64, 0u);  // the header is padded to 64 bytes as numpy writes it
@@ -84,7 +84,7 @@ void ExpectError(const std::string& path, const std::string& fragment) {
     try {
         ReadNpyMatrix(path);
         FAIL() << "expected an error mentioning " << fragment;
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find(path), std::string::npos) << msg;
         EXPECT_NE(msg.find(fragment), std::string::npos) << msg;

@@ -8,8 +8,8 @@
 namespace utto::io {
 namespace {
 
-Scene MakeScene() {
-    Scene s;
+core::Scene MakeScene() {
+    core::Scene s;
     s.positions.resize(4, 3);
     s.positions << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0.25f, 0.5f, 2.0f;
     s.normals.resize(4, 3);
@@ -21,7 +21,7 @@ Scene MakeScene() {
     return s;
 }
 
-void ExpectSame(const Scene& a, const Scene& b) {
+void ExpectSame(const core::Scene& a, const core::Scene& b) {
     EXPECT_TRUE(a.positions.isApprox(b.positions, 1e-6f));
     EXPECT_TRUE(a.normals.isApprox(b.normals, 1e-6f));
     EXPECT_EQ(a.faces, b.faces);
@@ -34,7 +34,7 @@ void ExpectSame(const Scene& a, const Scene& b) {
 
 TEST(Ply, RoundTripBinaryAndAscii) {
     testing::TempDir dir;
-    const Scene s = MakeScene();
+    const core::Scene s = MakeScene();
     for (auto fmt : {PlyFormat::kBinaryLittleEndian, PlyFormat::kAscii}) {
         PlyWriteOptions opt;
         opt.format = fmt;
@@ -53,7 +53,7 @@ TEST(Ply, ReadsHandWrittenAsciiWithColorsQuadsAndExtraElements) {
                         "property int category\r\nelement edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\n"
                         "end_header\r\n0 0 0 255 0 0 5\r\n1 0 0 0 255 0 5\r\n1 1 0 0 0 255 6\r\n0 1 0 9 9 9 6\r\n"
                         "4 0 1 2 3 7\r\n0 1\r\n");
-    const Scene s = ReadPly(dir.File("q.ply"));
+    const core::Scene s = ReadPly(dir.File("q.ply"));
     EXPECT_EQ(s.NumVertices(), 4);
     EXPECT_FALSE(s.HasColors());  // scene colour is dropped unless asked for
     EXPECT_FALSE(s.HasNormals());
@@ -64,7 +64,7 @@ TEST(Ply, ReadsHandWrittenAsciiWithColorsQuadsAndExtraElements) {
     EXPECT_EQ(s.face_scalars.at("category"), (std::vector<double>{7, 7}));
     PlyReadOptions keep;
     keep.keep_colors = true;
-    const Scene c = ReadPly(dir.File("q.ply"), keep);
+    const core::Scene c = ReadPly(dir.File("q.ply"), keep);
     ASSERT_TRUE(c.HasColors());
     EXPECT_EQ(c.colors(1, 1), 255);
 }
@@ -79,7 +79,7 @@ TEST(Ply, ReadsBigEndian) {
         bytes.append({b[3], b[2], b[1], b[0]});
     }
     testing::WriteBytes(dir.File("be.ply"), bytes);
-    const Scene s = ReadPly(dir.File("be.ply"));
+    const core::Scene s = ReadPly(dir.File("be.ply"));
     EXPECT_FLOAT_EQ(s.positions(0, 0), 1.5f);
     EXPECT_FLOAT_EQ(s.positions(0, 1), -2.0f);
     EXPECT_FLOAT_EQ(s.positions(0, 2), 3.25f);
@@ -89,7 +89,7 @@ void ExpectError(const std::string& path, const std::string& fragment) {
     try {
         ReadPly(path);
         FAIL() << "expected an error mentioning " << fragment;
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find(path), std::string::npos) << msg;
         EXPECT_NE(msg.find(fragment), std::string::npos) << msg;

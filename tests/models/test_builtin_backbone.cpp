@@ -15,8 +15,8 @@
 namespace utto::models {
 namespace {
 
-Points3f Rows(std::initializer_list<std::array<float, 3>> rows) {
-    Points3f p(static_cast<Eigen::Index>(rows.size()), 3);
+core::Points3f Rows(std::initializer_list<std::array<float, 3>> rows) {
+    core::Points3f p(static_cast<Eigen::Index>(rows.size()), 3);
     Eigen::Index i = 0;
     for (const auto& r : rows) p.row(i++) << r[0], r[1], r[2];
     return p;
@@ -24,8 +24,8 @@ Points3f Rows(std::initializer_list<std::array<float, 3>> rows) {
 
 TEST(Voxelize, HandMadeCase) {
     // Two points share voxel (0,0,0) at 1 m, one is in (1,0,0), one in (-1,0,0).
-    const Points3f p = Rows({{0.2f, 0.2f, 0.2f}, {1.5f, 0.5f, 0.5f}, {0.4f, 0.6f, 0.8f}, {-0.5f, 0.1f, 0.1f}});
-    const Points3f n = Rows({{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}});
+    const core::Points3f p = Rows({{0.2f, 0.2f, 0.2f}, {1.5f, 0.5f, 0.5f}, {0.4f, 0.6f, 0.8f}, {-0.5f, 0.1f, 0.1f}});
+    const core::Points3f n = Rows({{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}});
     const VoxelGrid g = Voxelize(p, n, 1.0f);
     ASSERT_EQ(g.NumVoxels(), 3);
     // Ordered by cell: (-1,0,0), (0,0,0), (1,0,0).
@@ -37,14 +37,14 @@ TEST(Voxelize, HandMadeCase) {
     EXPECT_NEAR(g.normals(1, 1), std::sqrt(0.5f), 1e-6f);
     EXPECT_NEAR(g.normals(1, 2), std::sqrt(0.5f), 1e-6f);
     EXPECT_NEAR(g.normals(0, 2), -1.0f, 1e-6f);
-    EXPECT_THROW((void)Voxelize(p, n, 0.0f), ConfigError);
+    EXPECT_THROW((void)Voxelize(p, n, 0.0f), core::ConfigError);
 }
 
 // A plane through the origin with unit normal `nrm`, sampled on a 1 cm grid over 2 m x 2 m.
 VoxelGrid PlaneGrid(const Eigen::Vector3f& nrm) {
     const Eigen::Vector3f a = nrm.unitOrthogonal();
     const Eigen::Vector3f b = nrm.cross(a);
-    Points3f p(40000, 3), n(40000, 3);
+    core::Points3f p(40000, 3), n(40000, 3);
     for (int i = 0; i < 200; ++i) {
         for (int j = 0; j < 200; ++j) {
             p.row(i * 200 + j) = ((i - 100) * 0.01f * a + (j - 100) * 0.01f * b).transpose();
@@ -59,7 +59,7 @@ TEST(Descriptors, PlanesAreFlatWithTheirVerticality) {
     for (const Eigen::Vector3f& nrm : {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0),
                                       Eigen::Vector3f(0.6f, 0.0f, 0.8f)}) {
         const VoxelGrid g = PlaneGrid(nrm.normalized());
-        const MatrixXfR d = ComputeDescriptors(g, opts);
+        const core::MatrixXfR d = ComputeDescriptors(g, opts);
         // A voxel in the middle of the plane, at the 10 cm scale (columns 10..19).
         Eigen::Index mid = 0;
         g.centroids.rowwise().squaredNorm().minCoeff(&mid);
@@ -77,13 +77,13 @@ TEST(Descriptors, PlanesAreFlatWithTheirVerticality) {
 }
 
 TEST(Descriptors, LineIsLinearAndHeightsFollowTheFloor) {
-    Points3f p(300, 3), n(300, 3);
+    core::Points3f p(300, 3), n(300, 3);
     for (int i = 0; i < 300; ++i) {
         p.row(i) << 0.01f * float(i), 0.0f, 0.5f + 0.001f * float(i % 3);
         n.row(i) << 0, 0, 1;
     }
     const VoxelGrid g = Voxelize(p, n, 0.02f);
-    const MatrixXfR d = ComputeDescriptors(g, {});
+    const core::MatrixXfR d = ComputeDescriptors(g, {});
     const int c = 2 * kFeaturesPerScale;  // 20 cm scale
     EXPECT_GT(d(g.point_voxel[150], c + 0), 0.95f) << "linearity";
     EXPECT_NEAR(EigenFeatures(Eigen::Vector3d(1, 0, 0) * Eigen::RowVector3d(1, 0, 0))(0), 1.0f, 1e-6f);
@@ -106,7 +106,7 @@ Mlp RandomMlp(int in, int hidden, int out, uint32_t seed) {
     fill(m.input_mean);
     for (int i = 0; i < in; ++i) m.input_scale(i) = 0.5f + std::abs(nd(gen));
     for (auto [a, b] : {std::pair{in, hidden}, std::pair{hidden, out}}) {
-        MlpLayer l{MatrixXfR(b, a), Eigen::VectorXf(b)};
+        MlpLayer l{core::MatrixXfR(b, a), Eigen::VectorXf(b)};
         fill(l.weight);
         fill(l.bias);
         m.layers.push_back(l);
@@ -118,9 +118,9 @@ TEST(Mlp, ForwardMatchesAnIndependentLoop) {
     const Mlp m = RandomMlp(5, 7, 3, 11);
     std::mt19937 gen(3);
     std::uniform_real_distribution<float> ud(-2.0f, 2.0f);
-    MatrixXfR x(2500, 5);  // spans several 1024-row blocks
+    core::MatrixXfR x(2500, 5);  // spans several 1024-row blocks
     for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = ud(gen);
-    const MatrixXfR y = m.Forward(x);
+    const core::MatrixXfR y = m.Forward(x);
     for (Eigen::Index r : {0, 1023, 1024, 2499}) {
         double h[7];
         for (int j = 0; j < 7; ++j) {
@@ -153,11 +153,11 @@ TEST(BackboneWeights, RoundTripAndCorruption) {
     std::string bytes = testing::ReadBytes(path);
     bytes[bytes.size() / 2] ^= 0x5A;
     testing::WriteBytes(path, bytes);
-    EXPECT_THROW((void)ReadBackboneWeights(path), FileError);
+    EXPECT_THROW((void)ReadBackboneWeights(path), core::FileError);
     testing::WriteBytes(path, bytes.substr(0, 40));
-    EXPECT_THROW((void)ReadBackboneWeights(path), FileError);
-    EXPECT_THROW((void)BuiltinBackbone::Load(dir.File("missing.bin")), FileError);
-    EXPECT_THROW((void)MakeBackbone("builtin:" + dir.File("missing.bin")), FileError);
+    EXPECT_THROW((void)ReadBackboneWeights(path), core::FileError);
+    EXPECT_THROW((void)BuiltinBackbone::Load(dir.File("missing.bin")), core::FileError);
+    EXPECT_THROW((void)MakeBackbone("builtin:" + dir.File("missing.bin")), core::FileError);
 }
 
 TEST(BuiltinBackbone, CommittedWeightsLoadAndAreDeterministic) {
@@ -168,9 +168,9 @@ TEST(BuiltinBackbone, CommittedWeightsLoadAndAreDeterministic) {
     EXPECT_NE(direct.weights().note.find("100000"), std::string::npos);
     EXPECT_LE(std::filesystem::file_size(DefaultBuiltinBackboneWeights()), 10u << 20);
     const VoxelGrid g = PlaneGrid(Eigen::Vector3f(0, 0, 1));
-    Points3f p = g.centroids, n = g.normals;
-    const MatrixXfR a = bb->Embed(p, n);
-    const MatrixXfR b = bb->Embed(p, n);
+    core::Points3f p = g.centroids, n = g.normals;
+    const core::MatrixXfR a = bb->Embed(p, n);
+    const core::MatrixXfR b = bb->Embed(p, n);
     EXPECT_EQ(a, b);
     ASSERT_EQ(a.rows(), p.rows());
     EXPECT_NEAR(a.row(0).norm(), 1.0f, 1e-4f);

@@ -83,7 +83,7 @@ TEST(ClipTokenizer, TokenizePadsAndTruncates) {
     EXPECT_EQ(t[79], 0);
     std::string longtext;
     for (int i = 0; i < 100; ++i) longtext += "dog ";
-    EXPECT_THROW((void)Tokenizer().EncodeWithSpecial(longtext), Error);
+    EXPECT_THROW((void)Tokenizer().EncodeWithSpecial(longtext), core::Error);
     const std::vector<int64_t> cut = Tokenizer().EncodeWithSpecial(longtext, 77, true);
     ASSERT_EQ(cut.size(), 77u);
     EXPECT_EQ(cut[1], 1929);
@@ -93,8 +93,8 @@ TEST(ClipTokenizer, TokenizePadsAndTruncates) {
 TEST(ClipTokenizer, BadVocabularyIsAFileError) {
     testing::TempDir dir;
     testing::WriteBytes(dir.File("v.txt.gz"), "not gzip at all");
-    EXPECT_THROW(ClipTokenizer(dir.File("v.txt.gz")), FileError);
-    EXPECT_THROW(ClipTokenizer(dir.File("missing.gz")), FileError);
+    EXPECT_THROW(ClipTokenizer(dir.File("v.txt.gz")), core::FileError);
+    EXPECT_THROW(ClipTokenizer(dir.File("missing.gz")), core::FileError);
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST(Colormap, ColorizeDepthBlacksOutMissingDepth) {
     EXPECT_EQ(Eigen::Map<const Eigen::Vector3f>(img.Pixel(1, 0)), Eigen::Vector3f::Zero());
     EXPECT_EQ(Eigen::Map<const Eigen::Vector3f>(img.Pixel(1, 1)), Turbo(0.5f));
     EXPECT_EQ(Eigen::Map<const Eigen::Vector3f>(img.Pixel(1, 2)), Turbo(1.0f));  // clamped
-    EXPECT_THROW((void)ColorizeDepth(depth.data(), 2, 3, 2.0f, 2.0f), ConfigError);
+    EXPECT_THROW((void)ColorizeDepth(depth.data(), 2, 3, 2.0f, 2.0f), core::ConfigError);
 }
 
 }  // namespace

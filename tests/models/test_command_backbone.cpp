@@ -64,22 +64,22 @@ class CommandBackboneTest : public ::testing::Test {
     std::string ErrorOf(const std::string& command, double timeout_s = 60.0) const {
         try {
             (void)CommandBackbone(command, timeout_s).Embed(positions_, normals_);
-        } catch (const Error& e) {
+        } catch (const core::Error& e) {
             return e.what();
         }
         return "";
     }
     testing::TempDir dir_;
     std::string program_;
-    Points3f positions_, normals_;
+    core::Points3f positions_, normals_;
 };
 
 TEST_F(CommandBackboneTest, RunsARealProgramAndReadsItsNpy) {
     const CommandBackbone backbone(Cmd("ok"), 60.0);
-    const MatrixXfR e = backbone.Embed(positions_, normals_);
+    const core::MatrixXfR e = backbone.Embed(positions_, normals_);
     ASSERT_EQ(e.rows(), 50);
     ASSERT_EQ(e.cols(), 5);
-    EXPECT_EQ(MatrixXfR(e.leftCols(3)), MatrixXfR(positions_));
+    EXPECT_EQ(core::MatrixXfR(e.leftCols(3)), core::MatrixXfR(positions_));
     EXPECT_NEAR(e(7, 3), 1.4f, 1e-6f);
     EXPECT_EQ(e(0, 4), 50.0f);
     // also through the factory, with the quotes a shell user would type
@@ -119,14 +119,14 @@ TEST_F(CommandBackboneTest, TimeoutKillsTheProgram) {
 }
 
 TEST_F(CommandBackboneTest, BadConfigurations) {
-    EXPECT_THROW(CommandBackbone("prog {in}", 10.0), ConfigError);
-    EXPECT_THROW(CommandBackbone("prog {in} {out}", 0.0), ConfigError);
-    EXPECT_THROW((void)MakeBackbone("nosuch:thing"), ConfigError);
+    EXPECT_THROW(CommandBackbone("prog {in}", 10.0), core::ConfigError);
+    EXPECT_THROW(CommandBackbone("prog {in} {out}", 0.0), core::ConfigError);
+    EXPECT_THROW((void)MakeBackbone("nosuch:thing"), core::ConfigError);
     BackboneOptions o;
     o.timeout_s = -1;
-    EXPECT_THROW((void)MakeBackbone("cmd:prog {in} {out}", o), ConfigError);
-    const Points3f no_normals(50, 3);
-    EXPECT_THROW((void)CommandBackbone(Cmd("ok"), 10.0).Embed(positions_, Points3f()), Error);
+    EXPECT_THROW((void)MakeBackbone("cmd:prog {in} {out}", o), core::ConfigError);
+    const core::Points3f no_normals(50, 3);
+    EXPECT_THROW((void)CommandBackbone(Cmd("ok"), 10.0).Embed(positions_, core::Points3f()), core::Error);
 }
 
 TEST(Subprocess, QuotingAndResults) {

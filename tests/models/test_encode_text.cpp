@@ -34,13 +34,13 @@ TEST(EncodeText, BadInputWritesNothing) {
     EncodeTextConfig c;
     c.classes = "sofa,,chair";
     c.out = dir.File("t.npy");
-    EXPECT_THROW((void)RunEncodeText(c), ConfigError);
+    EXPECT_THROW((void)RunEncodeText(c), core::ConfigError);
     c.classes = "sofa";
     c.templates = dir.File("missing.txt");
-    EXPECT_THROW((void)RunEncodeText(c), ConfigError);
+    EXPECT_THROW((void)RunEncodeText(c), core::ConfigError);
     c.templates = "single";
     c.text_encoder = "table:" + dir.File("missing.npy");
-    EXPECT_THROW((void)RunEncodeText(c), FileError);
+    EXPECT_THROW((void)RunEncodeText(c), core::FileError);
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 

@@ -38,11 +38,11 @@ TEST(PromptTemplates, FileErrors) {
     try {
         (void)ReadTemplateFile(dir.File("bad.txt"));
         FAIL();
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
     }
-    EXPECT_THROW((void)ResolveTemplates("clip81"), ConfigError);
-    EXPECT_THROW((void)FillTemplate("{} and {}", "x"), ConfigError);
+    EXPECT_THROW((void)ResolveTemplates("clip81"), core::ConfigError);
+    EXPECT_THROW((void)FillTemplate("{} and {}", "x"), core::ConfigError);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ namespace {
 
 TEST(TableTextEncoder, SelectsRowsByNameAndNormalises) {
     testing::TempDir dir;
-    MatrixXfR t(3, 2);
+    core::MatrixXfR t(3, 2);
     t << 3, 4, 0, 2, -1, 0;
     io::WriteNpy(dir.File("t.npy"), t);
     testing::WriteBytes(dir.File("names.txt"), "sofa\nChair\ntable\n");
@@ -27,7 +27,7 @@ TEST(TableTextEncoder, SelectsRowsByNameAndNormalises) {
     try {
         (void)enc->Encode({"sofa", "lamp", "bed"}, {"{}"});
         FAIL();
-    } catch (const FileError& err) {
+    } catch (const core::FileError& err) {
         const std::string m = err.what();
         EXPECT_NE(m.find("'lamp', 'bed'"), std::string::npos) << m;
         EXPECT_NE(m.find("names.txt"), std::string::npos) << m;
@@ -45,21 +45,21 @@ TEST(TableTextEncoder, ThreeDimensionalTablesAndNoNames) {
     EXPECT_EQ(e.Dim(), 4);
     EXPECT_TRUE(
         e.rows.row(e.Index(1, 2)).isApprox(Eigen::RowVector4f(21, 22, 23, 24).normalized()));
-    EXPECT_THROW((void)enc.Encode({"a", "b", "c"}, {"{}"}), FileError);
+    EXPECT_THROW((void)enc.Encode({"a", "b", "c"}, {"{}"}), core::FileError);
 }
 
 TEST(TableTextEncoder, BadTables) {
     testing::TempDir dir;
-    MatrixXfR t(2, 2);
+    core::MatrixXfR t(2, 2);
     t << 1, std::numeric_limits<float>::quiet_NaN(), 1, 1;
     io::WriteNpy(dir.File("nan.npy"), t);
-    EXPECT_THROW(TableTextEncoder(dir.File("nan.npy"), ""), FileError);
+    EXPECT_THROW(TableTextEncoder(dir.File("nan.npy"), ""), core::FileError);
     t << 1, 0, 1, 1;
     io::WriteNpy(dir.File("ok.npy"), t);
     testing::WriteBytes(dir.File("three.txt"), "a\nb\nc\n");
-    EXPECT_THROW(TableTextEncoder(dir.File("ok.npy"), dir.File("three.txt")), FileError);
-    EXPECT_THROW(TableTextEncoder(dir.File("missing.npy"), ""), FileError);
-    EXPECT_THROW((void)MakeTextEncoder("tables:x.npy"), ConfigError);
+    EXPECT_THROW(TableTextEncoder(dir.File("ok.npy"), dir.File("three.txt")), core::FileError);
+    EXPECT_THROW(TableTextEncoder(dir.File("missing.npy"), ""), core::FileError);
+    EXPECT_THROW((void)MakeTextEncoder("tables:x.npy"), core::ConfigError);
 }
 
 }  // namespace

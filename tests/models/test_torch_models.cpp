@@ -112,7 +112,7 @@ for name, m in [("backbone", Backbone()), ("short", ShortBackbone()), ("nan", Na
 class TorchModels : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
-        const std::string key = std::to_string(Fnv1a64(kMakeModels));
+        const std::string key = std::to_string(core::Fnv1a64(kMakeModels));
         models_ = std::filesystem::path(UTTO_TEST_CACHE_DIR) / ("torch_models_" + key);
         if (std::filesystem::exists(models_ / "done")) return;
         testing::TempDir scratch;
@@ -132,8 +132,8 @@ class TorchModels : public ::testing::Test {
 };
 std::filesystem::path TorchModels::models_;
 
-Points3f Grid(int n, float scale) {
-    Points3f p(n, 3);
+core::Points3f Grid(int n, float scale) {
+    core::Points3f p(n, 3);
     for (int i = 0; i < n; ++i)
         p.row(i) << scale * static_cast<float>(i), 1.0f - static_cast<float>(i % 7), 0.25f;
     return p;
@@ -141,8 +141,8 @@ Points3f Grid(int n, float scale) {
 
 TEST_F(TorchModels, BackboneComputesForwardOfPositionsAndNormals) {
     const auto backbone = MakeBackbone("torchscript:" + Model("backbone"), {});
-    const Points3f p = Grid(40, 0.1f), n = Grid(40, -0.3f);
-    const MatrixXfR e = backbone->Embed(p, n);
+    const core::Points3f p = Grid(40, 0.1f), n = Grid(40, -0.3f);
+    const core::MatrixXfR e = backbone->Embed(p, n);
     ASSERT_EQ(e.rows(), 40);
     ASSERT_EQ(e.cols(), 4);
     Eigen::Matrix<float, 4, 6> w;
@@ -156,11 +156,11 @@ TEST_F(TorchModels, BackboneComputesForwardOfPositionsAndNormals) {
 }
 
 TEST_F(TorchModels, BackboneOutputIsValidated) {
-    const Points3f p = Grid(10, 0.1f);
+    const core::Points3f p = Grid(10, 0.1f);
     auto error_of = [&](const std::string& name) -> std::string {
         try {
             (void)MakeTorchScriptBackbone(Model(name), 1)->Embed(p, p);
-        } catch (const Error& e) {
+        } catch (const core::Error& e) {
             return e.what();
         }
         return "";
@@ -169,7 +169,7 @@ TEST_F(TorchModels, BackboneOutputIsValidated) {
         << error_of("short");
     EXPECT_NE(error_of("nan").find("non-finite"), std::string::npos) << error_of("nan");
     EXPECT_NE(error_of("int").find("expected float32"), std::string::npos) << error_of("int");
-    EXPECT_THROW((void)MakeTorchScriptBackbone(Vocab(), 1), FileError);
+    EXPECT_THROW((void)MakeTorchScriptBackbone(Vocab(), 1), core::FileError);
 }
 
 TEST_F(TorchModels, ClipEncoderFeedsTokenizedPromptsInClassTemplateOrder) {
@@ -209,9 +209,9 @@ TEST_F(TorchModels, ClipArchiveTracedForCudaInHalfRunsOnTheCpu) {
 
 TEST_F(TorchModels, ClipEncoderNeedsEncodeTextAndAVocabulary) {
     UTTO_REQUIRE_DATA("clip/bpe_simple_vocab_16e6.txt.gz");
-    EXPECT_THROW((void)MakeClipTextEncoder(Model("backbone"), Vocab(), 1), FileError);
+    EXPECT_THROW((void)MakeClipTextEncoder(Model("backbone"), Vocab(), 1), core::FileError);
     EXPECT_THROW((void)MakeTextEncoder("clip:" + Model("clip")),
-                 FileError);  // no vocabulary beside it
+                 core::FileError);  // no vocabulary beside it
     TextEncoderOptions o;
     o.clip_vocab = Vocab();
     EXPECT_NO_THROW((void)MakeTextEncoder("clip:" + Model("clip"), o));
@@ -261,8 +261,8 @@ TEST_F(TorchModels, ImageEncoderAcceptsFeatureMapsAndTokens) {
         EXPECT_EQ(f.PatchOf(55, 83), 23);
         EXPECT_EQ(f.PatchOf(14, 13), 6);
     }
-    EXPECT_THROW((void)MakeImageEncoder("torchscript:" + Model("badtokens"))->Encode(img), Error);
-    EXPECT_THROW((void)MakeImageEncoder("builtin-later"), ConfigError);
+    EXPECT_THROW((void)MakeImageEncoder("torchscript:" + Model("badtokens"))->Encode(img), core::Error);
+    EXPECT_THROW((void)MakeImageEncoder("builtin-later"), core::ConfigError);
 }
 
 }  // namespace

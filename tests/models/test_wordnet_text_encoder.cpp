@@ -44,8 +44,8 @@ TEST(WordNet, SynsetsAndClosure) {
         if (a == wn.Senses("furniture")[0]) has_furniture = d >= 2;
     }
     EXPECT_TRUE(has_furniture);
-    EXPECT_THROW((void)wn.Synset(sofa.offset + 1), FileError);
-    EXPECT_THROW(WordNet("/nonexistent/wordnet"), FileError);
+    EXPECT_THROW((void)wn.Synset(sofa.offset + 1), core::FileError);
+    EXPECT_THROW(WordNet("/nonexistent/wordnet"), core::FileError);
 }
 
 TEST(WordNetTextEncoder, SynonymsAreIdentical) {
@@ -100,7 +100,7 @@ TEST(WordNetTextEncoder, DeterministicAcrossInstances) {
     const TextEmbeddings b = second.Encode(kScanNet20, ClipSevenTemplates());
     EXPECT_EQ(a.rows, b.rows);
     // Pinned values: platform-independent generator, so these must not drift.
-    EXPECT_EQ(Rng(1).Next(), 0x910A2DEC89025CC1ULL);
+    EXPECT_EQ(core::Rng(1).Next(), 0x910A2DEC89025CC1ULL);
     EXPECT_EQ(a.rows.rows(), 20 * 7);
     EXPECT_EQ(a.Dim(), 256);
     for (Eigen::Index r = 0; r < a.rows.rows(); ++r) EXPECT_NEAR(a.rows.row(r).norm(), 1.0f, 1e-5f);
@@ -110,7 +110,7 @@ TEST(WordNetTextEncoder, TemplatesDoNotChangeTheWinningClass) {
     const auto single = Encoder().Encode(kScanNet20, SingleSceneTemplate()).Prototypes();
     const auto ensemble = Encoder().Encode(kScanNet20, ClipImageNetTemplates()).Prototypes();
     const auto bare = Encoder().Encode(kScanNet20, {"{}"}).Prototypes();
-    Rng rng(7);
+    core::Rng rng(7);
     int differ = 0;
     std::vector<int> wins(kScanNet20.size(), 0);
     for (int trial = 0; trial < 2000; ++trial) {
@@ -132,11 +132,11 @@ TEST(WordNetTextEncoder, TemplatesDoNotChangeTheWinningClass) {
 }
 
 TEST(WordNetTextEncoder, BadInputs) {
-    EXPECT_THROW((void)Encoder().Encode({"chair"}, {"no placeholder"}), ConfigError);
-    EXPECT_THROW((void)Encoder().Encode({}, SingleSceneTemplate()), ConfigError);
+    EXPECT_THROW((void)Encoder().Encode({"chair"}, {"no placeholder"}), core::ConfigError);
+    EXPECT_THROW((void)Encoder().Encode({}, SingleSceneTemplate()), core::ConfigError);
     WordNetEncoderConfig bad;
     bad.hypernym_decay = 1.5;
-    EXPECT_THROW(bad.Validate(), ConfigError);
+    EXPECT_THROW(bad.Validate(), core::ConfigError);
 }
 
 }  // namespace

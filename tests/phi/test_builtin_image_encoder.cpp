@@ -92,11 +92,11 @@ TEST(BuiltinImageEncoder, DifferentDepthStructureGivesDifferentDescriptors) {
 
 TEST(BuiltinImageEncoder, Factory) {
     EXPECT_NE(utto::models::MakeImageEncoder("builtin"), nullptr);
-    EXPECT_THROW((void)utto::models::MakeImageEncoder("builtin:x"), utto::ConfigError);
-    EXPECT_THROW((void)utto::models::MakeImageEncoder("dino"), utto::ConfigError);
+    EXPECT_THROW((void)utto::models::MakeImageEncoder("builtin:x"), utto::core::ConfigError);
+    EXPECT_THROW((void)utto::models::MakeImageEncoder("dino"), utto::core::ConfigError);
     utto::models::BuiltinImageEncoderConfig bad;
     bad.patch = 1;
-    EXPECT_THROW(bad.Validate(), utto::ConfigError);
+    EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ class PatchIndexEncoder : public models::ImageEncoder {
 };
 
 /// A 6 x 6 x 3 m box room around the origin and a 1 x 0.8 m panel at x = 1.5 (instance 2).
-Scene BoxRoom() {
+core::Scene BoxRoom() {
     synth::MeshBuilder mb(0.1);
     mb.SetLabel(1, 1);
     mb.AddBox({-3, -3, 0}, {3, 3, 3});
@@ -57,7 +57,7 @@ Eigen::Isometry3d LookAlongX() {
 
 /// Checks visibility on the wall x = 3 against the panel's analytic shadow, with a margin.
 /// `edge` skips wall vertices that close to floor or ceiling (point discs of the floor cover them).
-void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_t percent,
+void CheckShadow(const core::Scene& scene, const core::MatrixXfR& phi, double margin, int64_t percent,
                  double edge) {
     int64_t shadow = 0, shadow_seen = 0, lit = 0, lit_seen = 0, panel = 0, panel_seen = 0;
     const std::vector<double>& inst = scene.scalars.at("instance");
@@ -90,7 +90,7 @@ void CheckShadow(const Scene& scene, const MatrixXfR& phi, double margin, int64_
 }
 
 TEST(Phi, MeshVisibilityMatchesTheOccludersShadow) {
-    const Scene scene = BoxRoom();
+    const core::Scene scene = BoxRoom();
     const PatchIndexEncoder enc;
     const auto r =
         pipelines::ComputeVertexFeaturesFromViews(scene, enc, PhiOptions{}, {LookAlongX()});
@@ -98,7 +98,7 @@ TEST(Phi, MeshVisibilityMatchesTheOccludersShadow) {
 }
 
 TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
-    Scene points = BoxRoom();
+    core::Scene points = BoxRoom();
     points.faces.resize(0, 3);
     const PatchIndexEncoder enc;
     const auto r =
@@ -109,7 +109,7 @@ TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
 }
 
 TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {
-    const Scene scene = BoxRoom();
+    const core::Scene scene = BoxRoom();
     const PatchIndexEncoder enc;
     PhiOptions o;
     const Eigen::Isometry3d pose = LookAlongX();
@@ -137,7 +137,7 @@ TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {
 }
 
 TEST(Phi, PlannedViewsAreInsideTheRoomAndClearOfGeometry) {
-    const Scene scene = BoxRoom();
+    const core::Scene scene = BoxRoom();
     const auto poses = pipelines::PlanPhiViews(scene, PhiOptions{});
     ASSERT_EQ(poses.size(), 12u);
     for (size_t i = 0; i < poses.size(); ++i) {
@@ -152,13 +152,13 @@ TEST(Phi, PlannedViewsAreInsideTheRoomAndClearOfGeometry) {
 TEST(Phi, OptionsValidate) {
     PhiOptions o;
     o.views = 0;
-    EXPECT_THROW(o.Validate(), ConfigError);
+    EXPECT_THROW(o.Validate(), core::ConfigError);
     o = PhiOptions{};
     o.far_m = o.near_m;
-    EXPECT_THROW(o.Validate(), ConfigError);
+    EXPECT_THROW(o.Validate(), core::ConfigError);
     o = PhiOptions{};
     o.hfov_deg = 180;
-    EXPECT_THROW(o.Validate(), ConfigError);
+    EXPECT_THROW(o.Validate(), core::ConfigError);
 }
 
 TEST(Phi, RunWritesNpyAndRecord) {
@@ -169,7 +169,7 @@ TEST(Phi, RunWritesNpyAndRecord) {
     c.out = dir.File("phi.npy");
     c.phi.views = 4;
     const auto s = pipelines::RunPhi(c);
-    const MatrixXfR phi = io::ReadNpyMatrix(c.out);
+    const core::MatrixXfR phi = io::ReadNpyMatrix(c.out);
     EXPECT_EQ(phi.rows(), BoxRoom().NumVertices());
     EXPECT_EQ(phi.cols(), 26);
     EXPECT_EQ(s.views, 4);
@@ -181,7 +181,7 @@ TEST(Phi, RunWritesNpyAndRecord) {
 
     c.scene = dir.File("missing.ply");
     c.out = dir.File("phi2.npy");
-    EXPECT_THROW((void)pipelines::RunPhi(c), Error);
+    EXPECT_THROW((void)pipelines::RunPhi(c), core::Error);
     EXPECT_FALSE(std::filesystem::exists(c.out));
     EXPECT_FALSE(std::filesystem::exists(c.out + ".json"));
 }

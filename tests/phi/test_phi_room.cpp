@@ -77,7 +77,7 @@ TEST(PhiRoom, DeterministicAcrossThreadCounts) {
 }
 
 TEST(PhiRoom, SameWallIsCloserThanWallAndChair) {
-    const Scene& mesh = RoomWithChairs().mesh;
+    const core::Scene& mesh = RoomWithChairs().mesh;
     const auto& phi = RoomPhi().phi;
     const auto& label = mesh.scalars.at("label");
     const auto& instance = mesh.scalars.at("instance");

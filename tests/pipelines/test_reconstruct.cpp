@@ -142,7 +142,7 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     // The mesh is in the gravity frame found from its own geometry: the analytic room's world
     // (Z up, floor at z = 0, walls along X and Y) turned about Z by a multiple of 90 degrees and
     // shifted so that the first camera is at x = y = 0.
-    const Scene mesh = io::ReadPly(tmp.File("out") + "/mesh.ply");
+    const core::Scene mesh = io::ReadPly(tmp.File("out") + "/mesh.ply");
     const Eigen::Isometry3d first = utto::testing::OrbitPose(0, kFrames);
     const auto run = io::ReadJson(tmp.File("out/run.json"));
     EXPECT_TRUE(run["world_frame"]["up_from_surfaces"].get<bool>());
@@ -176,7 +176,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     cfg.reconstruction.tracker.tsdf.voxel_size = 0.02;
     cfg.reconstruction.use_fragments = false;
     ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
-    Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
+    core::Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
     const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
     ASSERT_GT((first.matrix() - Eigen::Matrix4d::Identity()).norm(), 0.5);  // the frames differ
     for (Eigen::Index i = 0; i < ref.positions.rows(); ++i)
@@ -207,7 +207,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     EXPECT_FALSE(gt_frame.alignment.applied);
     EXPECT_NEAR(gt_frame.metrics.scores[2].fscore, aligned.metrics.scores[2].fscore, 1e-3);
     e.align = "run";
-    EXPECT_THROW(pipelines::RunEvalRecon(e), FileError);
+    EXPECT_THROW(pipelines::RunEvalRecon(e), core::FileError);
     // A record without an alignment (no --gt): auto compares as written, run names the field.
     cfg.out = tmp.File("out_nogt");
     cfg.evaluate_ground_truth = false;
@@ -219,7 +219,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     try {
         pipelines::RunEvalRecon(e);
         ADD_FAILURE() << "no error without an alignment";
-    } catch (const FileError& err) {
+    } catch (const core::FileError& err) {
         EXPECT_NE(std::string(err.what()).find("ground_truth.alignment_matrix"), std::string::npos) << err.what();
     }
     // A malformed matrix is an error naming the record and the field, in either mode.
@@ -231,7 +231,7 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     try {
         pipelines::RunEvalRecon(e);
         ADD_FAILURE() << "no error for a non-rigid alignment";
-    } catch (const FileError& err) {
+    } catch (const core::FileError& err) {
         EXPECT_NE(std::string(err.what()).find("run.json"), std::string::npos) << err.what();
         EXPECT_NE(std::string(err.what()).find("rigid"), std::string::npos) << err.what();
     }
@@ -244,8 +244,8 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
 TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     utto::testing::TempDir tmp;
     const Eigen::Isometry3d world_from_mesh = ReconstructSmallRoom(tmp, 0.02);
-    const Scene mesh = io::ReadPly(tmp.File("out/mesh.ply"));
-    Scene pred, gt;
+    const core::Scene mesh = io::ReadPly(tmp.File("out/mesh.ply"));
+    core::Scene pred, gt;
     pred.positions = gt.positions = mesh.positions;
     std::vector<double> labels;
     for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i) {
@@ -266,7 +266,7 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     try {
         pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m1.json"));
         ADD_FAILURE() << "no error without the segment record";
-    } catch (const FileError& err) {
+    } catch (const core::FileError& err) {
         EXPECT_NE(std::string(err.what()).find("inputs.scene.path"), std::string::npos) << err.what();
     }
     EXPECT_FALSE(fs::exists(tmp.File("m1.json")));
@@ -283,7 +283,7 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     EXPECT_NEAR(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m3.json")).metrics.mean_iou,
                 mapped.metrics.mean_iou, 1e-12);
     o.align = "none";
-    EXPECT_THROW(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")), ConfigError);
+    EXPECT_THROW(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")), core::ConfigError);
 }
 
 // The chain as a user types it: `utto segment` on the run's mesh.ply (its own frame), then `utto
@@ -300,7 +300,7 @@ TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
     seg.tta.views = 2;
     pipelines::RunSegment(seg);
     // The reference: mesh.ply's vertices at their true positions, all labelled wall.
-    Scene gt = io::ReadPly(tmp.File("out/mesh.ply"));
+    core::Scene gt = io::ReadPly(tmp.File("out/mesh.ply"));
     for (Eigen::Index i = 0; i < gt.positions.rows(); ++i)
         gt.positions.row(i) = (world_from_mesh * gt.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
     gt.scalars["label"].assign(static_cast<size_t>(gt.NumVertices()), 1.0);
@@ -368,7 +368,7 @@ TEST(Reconstruct, CorruptInputsGiveClearErrorsAndWriteNothing) {
         try {
             pipelines::RunReconstruct(Config(input, out));
             ADD_FAILURE() << "no error for " << input;
-        } catch (const utto::Error& e) {
+        } catch (const utto::core::Error& e) {
             EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
         }
         EXPECT_FALSE(fs::exists(out)) << input;
@@ -398,7 +398,7 @@ TEST(Reconstruct, WorldFrameIsValidated) {
     try {
         recon::ParseWorldFrame("z-up");
         ADD_FAILURE() << "no error for world_frame z-up";
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("world_frame"), std::string::npos) << e.what();
     }
     EXPECT_EQ(recon::ParseWorldFrame("first-camera"), recon::WorldFrame::kFirstCamera);
@@ -406,7 +406,7 @@ TEST(Reconstruct, WorldFrameIsValidated) {
     auto cfg = Config("in", "out");
     cfg.reconstruction.world_frame = recon::WorldFrame::kFirstCamera;
     cfg.reconstruction.gravity.floor_share = 2.0;
-    EXPECT_THROW(cfg.Validate(), ConfigError);
+    EXPECT_THROW(cfg.Validate(), core::ConfigError);
     cfg.reconstruction.gravity = {};
     EXPECT_NO_THROW(cfg.Validate());
 }

@@ -29,7 +29,7 @@ struct Fixture {
         plan.plan.views = 4;
         RunTtaPlan(plan);
         for (int m = 0; m < 4; ++m) {
-            const Scene view = io::ReadPly(dir.File("plan/view_" + std::to_string(m) + ".ply"));
+            const core::Scene view = io::ReadPly(dir.File("plan/view_" + std::to_string(m) + ".ply"));
             EXPECT_EQ(view.NumVertices(), 3000);
             io::WriteNpy(dir.File("plan/view_" + std::to_string(m) + ".npy"), testing::PlantedView(planted, m, 0.5f, 0.4f, 9));
         }
@@ -49,11 +49,11 @@ TEST(RefinePipeline, WritesTheFourOutputsWithTheStatedShapes) {
     Fixture f;
     const RefinePipelineReport rep = RunRefine(f.cfg);
     EXPECT_EQ(rep.vertices, 3000);
-    const Scene labels = io::ReadPly(f.dir.File("out/labels.ply"));
+    const core::Scene labels = io::ReadPly(f.dir.File("out/labels.ply"));
     ASSERT_EQ(labels.NumVertices(), 3000);
     for (const char* s : {"label", "confidence", "uncertainty"}) ASSERT_TRUE(labels.scalars.count(s)) << s;
-    const MatrixXfR probs = io::ReadNpyMatrix(f.dir.File("out/probs.npy"));
-    const MatrixXfR unary = io::ReadNpyMatrix(f.dir.File("out/unary.npy"));
+    const core::MatrixXfR probs = io::ReadNpyMatrix(f.dir.File("out/probs.npy"));
+    const core::MatrixXfR unary = io::ReadNpyMatrix(f.dir.File("out/unary.npy"));
     ASSERT_EQ(probs.rows(), 3000);
     ASSERT_EQ(probs.cols(), 4);
     ASSERT_EQ(unary.rows(), 3000);
@@ -94,7 +94,7 @@ TEST(RefinePipeline, PlanRecordsMatricesThatReproduceTheViews) {
         Eigen::Matrix4d mat;
         for (int r = 0; r < 4; ++r) for (int c = 0; c < 4; ++c) mat(r, c) = a["matrix"][static_cast<size_t>(r)][static_cast<size_t>(c)];
         if (m == 0) { EXPECT_TRUE(mat.isApprox(Eigen::Matrix4d::Identity())); }
-        const Scene view = io::ReadPly(f.dir.File("plan/" + a["file"].get<std::string>()));
+        const core::Scene view = io::ReadPly(f.dir.File("plan/" + a["file"].get<std::string>()));
         for (int64_t v = 0; v < 3000; v += 301) {
             const Eigen::Vector4d p = mat * f.planted.scene.positions.row(v).cast<double>().transpose().homogeneous();
             EXPECT_NEAR((p.head<3>() - view.positions.row(v).cast<double>().transpose()).norm(), 0.0, 1e-5);
@@ -108,7 +108,7 @@ void ExpectRejected(Fixture& f, const std::string& fragment) {
     try {
         RunRefine(f.cfg);
         FAIL() << "expected an error mentioning " << fragment;
-    } catch (const Error& e) {
+    } catch (const core::Error& e) {
         EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
     EXPECT_FALSE(fs::exists(f.cfg.out_dir));
@@ -130,12 +130,12 @@ TEST(RefinePipeline, BadInputsAreClearErrorsAndWriteNothing) {
     }
     {
         Fixture f;
-        io::WriteNpy(f.dir.File("plan/view_1.npy"), MatrixXfR::Ones(2999, 24));
+        io::WriteNpy(f.dir.File("plan/view_1.npy"), core::MatrixXfR::Ones(2999, 24));
         ExpectRejected(f, "has 2999 rows but the scene");
     }
     {
         Fixture f;
-        MatrixXfR h = testing::PlantedView(f.planted, 3, 0.5f, 0.4f, 9);
+        core::MatrixXfR h = testing::PlantedView(f.planted, 3, 0.5f, 0.4f, 9);
         h(1234, 5) = std::numeric_limits<float>::quiet_NaN();
         io::WriteNpy(f.dir.File("plan/view_3.npy"), h);
         ExpectRejected(f, "row 1234");

@@ -41,8 +41,8 @@ constexpr int kExpectedIndex[4] = {1, 4, 6, 0};
 constexpr int kGrid = 12;
 
 /// Four horizontal 1 m x 1 m triangulated plates side by side, at the four band heights; no normals.
-Scene MakePlates() {
-    Scene s;
+core::Scene MakePlates() {
+    core::Scene s;
     s.positions.resize(4 * kGrid * kGrid, 3);
     s.faces.resize(4 * 2 * (kGrid - 1) * (kGrid - 1), 3);
     int f = 0;
@@ -76,7 +76,7 @@ struct Fixture {
         std::string names;
         for (const auto& n : set.names) names += n + "\n";
         testing::WriteBytes(dir.File("names.txt"), names);
-        const MatrixXfR t = MatrixXfR::Identity(20, 20);
+        const core::MatrixXfR t = core::MatrixXfR::Identity(20, 20);
         io::WriteNpy(dir.File("text.npy"), t);
         text = "table:" + dir.File("text.npy") + "," + dir.File("names.txt");
     }
@@ -98,7 +98,7 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     EXPECT_EQ(r.vertices, n);
     EXPECT_EQ(r.views, 8);
     EXPECT_EQ(r.classes, 20);
-    const Scene labels = io::ReadPly(f.dir.File("out/labels.ply"));
+    const core::Scene labels = io::ReadPly(f.dir.File("out/labels.ply"));
     ASSERT_EQ(labels.NumVertices(), n);
     ASSERT_TRUE(labels.HasNormals());  // estimated from the faces
     const auto& label = labels.scalars.at("label");
@@ -111,16 +111,16 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
         EXPECT_LE(u[i], 1.0);
         EXPECT_GT(conf[i], 1.0 / 20);
     }
-    const MatrixXfR probs = io::ReadNpyMatrix(f.dir.File("out/probs.npy"), "probs");
-    const MatrixXfR unary = io::ReadNpyMatrix(f.dir.File("out/unary.npy"), "unary");
+    const core::MatrixXfR probs = io::ReadNpyMatrix(f.dir.File("out/probs.npy"), "probs");
+    const core::MatrixXfR unary = io::ReadNpyMatrix(f.dir.File("out/unary.npy"), "unary");
     ASSERT_EQ(probs.rows(), n);
     ASSERT_EQ(probs.cols(), 20);
     ASSERT_EQ(unary.rows(), n);
     EXPECT_NEAR((probs.rowwise().sum().array() - 1.0f).abs().maxCoeff(), 0.0f, 1e-4f);
 
     // Palette and uncertainty colours.
-    const Scene pal = io::ReadPly(f.dir.File("out/labels_palette.ply"), io::PlyReadOptions{true});
-    const Scene unc = io::ReadPly(f.dir.File("out/uncertainty.ply"), io::PlyReadOptions{true});
+    const core::Scene pal = io::ReadPly(f.dir.File("out/labels_palette.ply"), io::PlyReadOptions{true});
+    const core::Scene unc = io::ReadPly(f.dir.File("out/uncertainty.ply"), io::PlyReadOptions{true});
     ASSERT_TRUE(pal.HasColors());
     ASSERT_TRUE(unc.HasColors());
     for (int64_t v = 0; v < n; v += 37) {
@@ -172,7 +172,7 @@ TEST(Segment, NoUttoIsOneViewOneTemplateAndInlineClassesUseTheirOrder) {
     const auto doc = io::ReadJson(f.dir.File("base/run.json"));
     EXPECT_EQ(doc["parameters"]["mode"], "backbone");
     EXPECT_EQ(doc["parameters"]["templates"], "single");
-    const Scene labels = io::ReadPly(f.dir.File("base/labels.ply"));
+    const core::Scene labels = io::ReadPly(f.dir.File("base/labels.ply"));
     const int inline_ids[4] = {1, 2, 3, 0};  // floor, chair, table, wall in "wall,floor,chair,table"
     for (int64_t v = 0; v < labels.NumVertices(); ++v) {
         ASSERT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)], inline_ids[v / (kGrid * kGrid)]);
@@ -186,7 +186,7 @@ TEST(Segment, BadInputIsAClearErrorAndWritesNothing) {
         try {
             RunSegment(c);
             ADD_FAILURE() << "no error for " << needle;
-        } catch (const Error& e) {
+        } catch (const core::Error& e) {
             EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
         }
         EXPECT_FALSE(fs::exists(c.out_dir)) << needle;

@@ -118,7 +118,7 @@ TEST(DepthSequence, ReplicaWithoutCamParamsNeedsIntrinsics) {
     try {
         DepthSequence seq(dir.string(), DepthFormat::kAuto, {});
         ADD_FAILURE() << "no error without cam_params.json";
-    } catch (const utto::FileError& e) {
+    } catch (const utto::core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("cam_params.json"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("intrinsics"), std::string::npos) << e.what();
     }
@@ -127,7 +127,7 @@ TEST(DepthSequence, ReplicaWithoutCamParamsNeedsIntrinsics) {
     DepthSequence seq(dir.string(), DepthFormat::kReplica, o);
     EXPECT_NEAR(seq.LoadDepth(0).depth[0], 13107 / 6553.5, 1e-6);  // NICE-SLAM's scale by default
     std::ofstream(dir / "traj.txt") << "1 0 0\n";
-    EXPECT_THROW(ReadGroundTruth(seq), utto::FileError);
+    EXPECT_THROW(ReadGroundTruth(seq), utto::core::FileError);
 }
 
 namespace {
@@ -178,7 +178,7 @@ TEST(DepthSequence, MissingIntrinsicsIsAClearError) {
     try {
         DepthSequence seq(dir.string(), DepthFormat::kScanNet, {});
         FAIL() << "expected an error";
-    } catch (const utto::FileError& e) {
+    } catch (const utto::core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("intrinsic_depth.txt: intrinsics: missing"), std::string::npos) << e.what();
     }
 }
@@ -190,7 +190,7 @@ TEST(DepthSequence, MissingDepthFileIsAClearError) {
     try {
         DepthSequence seq(tmp.path().string(), DepthFormat::kTum, {});
         FAIL() << "expected an error";
-    } catch (const utto::FileError& e) {
+    } catch (const utto::core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("a.png: depth image: missing file"), std::string::npos) << e.what();
     }
 }
@@ -215,7 +215,7 @@ TEST(DepthSequence, EightBitPngIsRejected) {
     try {
         (void)ReadPng16(tmp.File("d8.png"));
         FAIL() << "expected an error";
-    } catch (const utto::FileError& e) {
+    } catch (const utto::core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("expected a 16-bit single-channel PNG, found bit depth 8"), std::string::npos)
             << e.what();
     }

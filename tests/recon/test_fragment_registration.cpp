@@ -11,9 +11,9 @@ namespace {
 
 using namespace utto;
 
-Scene Corner() {
+core::Scene Corner() {
     constexpr int n = 100;
-    Scene s;
+    core::Scene s;
     s.positions.resize(3 * n * n, 3);
     s.normals.resize(3 * n * n, 3);
     Eigen::Index r = 0;
@@ -52,7 +52,7 @@ TEST(FragmentRegistration, OdometryCorrectionIsBounded) {
     EXPECT_EQ(s.odometry_corrections_refused, 0);
     recon::FragmentConfig bad;
     bad.odometry_max_correction_deg = 0.0;
-    EXPECT_THROW(bad.Validate(), utto::ConfigError);
+    EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@ struct MeshBuilder {
         faces.emplace_back(base, base + 1, base + 2);
         faces.emplace_back(base, base + 2, base + 3);
     }
-    Scene Build(const Eigen::Isometry3d& placement) const {
-        Scene s;
+    core::Scene Build(const Eigen::Isometry3d& placement) const {
+        core::Scene s;
         s.positions.resize(static_cast<Eigen::Index>(vertices.size()), 3);
         for (size_t i = 0; i < vertices.size(); ++i)
             s.positions.row(static_cast<Eigen::Index>(i)) = (placement * vertices[i]).cast<float>().transpose();
@@ -119,7 +119,7 @@ double DistanceToRightAngles(double angle) {
 TEST(GravityFrame, FloorTablesAndWallsGiveUpFloorAndYaw) {
     const auto world_poses = Walk();
     const Eigen::Isometry3d tracking_from_world = TrackingFromWorld(world_poses);
-    const Scene mesh = Room(true, true, true).Build(tracking_from_world);
+    const core::Scene mesh = Room(true, true, true).Build(tracking_from_world);
     const auto g = recon::EstimateGravityFrame(mesh, Moved(tracking_from_world, world_poses));
     EXPECT_TRUE(g.up_from_surfaces);
     EXPECT_TRUE(g.floor_found);
@@ -159,7 +159,7 @@ TEST(GravityFrame, SteeplyPitchedCamerasAndANoisyFloor) {
 TEST(GravityFrame, NoFloorBelowTheCamerasKeepsTheFirstCameraAtZeroHeight) {
     const auto world_poses = Walk();
     const Eigen::Isometry3d tracking_from_world = TrackingFromWorld(world_poses);
-    const Scene mesh = Room(false, true, false).Build(tracking_from_world);  // walls and ceiling
+    const core::Scene mesh = Room(false, true, false).Build(tracking_from_world);  // walls and ceiling
     const auto g = recon::EstimateGravityFrame(mesh, Moved(tracking_from_world, world_poses));
     EXPECT_TRUE(g.up_from_surfaces);  // the ceiling is horizontal too
     EXPECT_FALSE(g.floor_found);
@@ -171,7 +171,7 @@ TEST(GravityFrame, NoFloorBelowTheCamerasKeepsTheFirstCameraAtZeroHeight) {
 TEST(GravityFrame, WithoutHorizontalSurfacesTheCamerasMeanUpIsKept) {
     const auto world_poses = Walk();
     const Eigen::Isometry3d tracking_from_world = TrackingFromWorld(world_poses);
-    const Scene mesh = Room(false, false, false).Build(tracking_from_world);  // walls only
+    const core::Scene mesh = Room(false, false, false).Build(tracking_from_world);  // walls only
     const auto tracking_poses = Moved(tracking_from_world, world_poses);
     const auto g = recon::EstimateGravityFrame(mesh, tracking_poses);
     EXPECT_FALSE(g.up_from_surfaces);
@@ -185,11 +185,11 @@ TEST(GravityFrame, WithoutHorizontalSurfacesTheCamerasMeanUpIsKept) {
 TEST(GravityFrame, ConfigIsValidated) {
     recon::GravityFrameConfig c;
     c.search_cone_deg = 95;
-    EXPECT_THROW(c.Validate(), ConfigError);
+    EXPECT_THROW(c.Validate(), core::ConfigError);
     c = {};
     c.floor_share = 1.5;
-    EXPECT_THROW(c.Validate(), ConfigError);
+    EXPECT_THROW(c.Validate(), core::ConfigError);
     c = {};
     c.level_bin_m = 0;
-    EXPECT_THROW(c.Validate(), ConfigError);
+    EXPECT_THROW(c.Validate(), core::ConfigError);
 }

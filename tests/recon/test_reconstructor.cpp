@@ -114,7 +114,7 @@ TEST(Reconstructor, OptionsNameTheBadField) {
     const auto message = [](const Reconstructor::Options& o) {
         try {
             o.Validate();
-        } catch (const ConfigError& e) {
+        } catch (const core::ConfigError& e) {
             return std::string(e.what());
         }
         return std::string("no error");
@@ -132,7 +132,7 @@ TEST(Reconstructor, OptionsNameTheBadField) {
     o.gravity.floor_share = 2;
     EXPECT_NE(message(o).find("gravity_frame.floor_share"), std::string::npos) << message(o);
     EXPECT_EQ(message(Reconstructor::Options{}), "no error");
-    EXPECT_THROW(Reconstructor(o, testing::KinectLike(160)), ConfigError);
+    EXPECT_THROW(Reconstructor(o, testing::KinectLike(160)), core::ConfigError);
 }
 
 TEST(Reconstructor, OptionsToJsonHoldsEveryConfig) {
@@ -157,7 +157,7 @@ TEST(Reconstructor, OptionsToJsonHoldsEveryConfig) {
 TEST(Reconstructor, WorldFrameNamesRoundTrip) {
     for (const WorldFrame f : {WorldFrame::kGravity, WorldFrame::kFirstCamera})
         EXPECT_EQ(ParseWorldFrame(WorldFrameName(f)), f);
-    EXPECT_THROW(ParseWorldFrame("z-up"), ConfigError);
+    EXPECT_THROW(ParseWorldFrame("z-up"), core::ConfigError);
 }
 
 }  // namespace

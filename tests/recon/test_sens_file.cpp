@@ -81,7 +81,7 @@ TEST(SensFile, TruncatedFileIsAClearError) {
         try {
             DepthSequence seq(tmp.File("cut.sens"), DepthFormat::kSens, {});
             FAIL() << "expected an error at cut " << cut;
-        } catch (const utto::FileError& e) {
+        } catch (const utto::core::FileError& e) {
             EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
         }
     }
@@ -90,5 +90,5 @@ TEST(SensFile, TruncatedFileIsAClearError) {
 TEST(SensFile, UnsupportedDepthCompressionIsRejected) {
     utto::testing::TempDir tmp;
     WriteSens(tmp.File("occi.sens"), SmallHeader(2), SmallFrames());
-    EXPECT_THROW(DepthSequence(tmp.File("occi.sens"), DepthFormat::kSens, {}), utto::FileError);
+    EXPECT_THROW(DepthSequence(tmp.File("occi.sens"), DepthFormat::kSens, {}), utto::core::FileError);
 }

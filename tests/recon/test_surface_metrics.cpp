@@ -7,8 +7,8 @@ using namespace utto::recon;
 
 namespace {
 
-utto::Scene Square(float z, float size) {
-    utto::Scene s;
+utto::core::Scene Square(float z, float size) {
+    utto::core::Scene s;
     s.positions.resize(4, 3);
     s.positions << 0, 0, z, size, 0, z, size, size, z, 0, size, z;
     s.faces.resize(2, 3);
@@ -33,7 +33,7 @@ TEST(SurfaceMetrics, ParallelPlanesThreeCentimetresApart) {
 TEST(SurfaceMetrics, HalfCoverageGivesHalfRecall) {
     SurfaceMetricsConfig cfg;
     cfg.sample_spacing = 0.005;
-    utto::Scene half = Square(0.0f, 1.0f);
+    utto::core::Scene half = Square(0.0f, 1.0f);
     half.positions(1, 0) = 0.5f;
     half.positions(2, 0) = 0.5f;  // covers x in [0, 0.5]
     const SurfaceMetrics m = CompareSurfaces(half, Square(0.0f, 1.0f), cfg);

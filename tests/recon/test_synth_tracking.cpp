@@ -114,7 +114,7 @@ TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
     c.hold_release_rmse = 0.0;
     EXPECT_NO_THROW(c.Validate());
     c.hold_release_rmse = 0.5;  // would release every hold
-    EXPECT_THROW(c.Validate(), utto::ConfigError);
+    EXPECT_THROW(c.Validate(), utto::core::ConfigError);
 }
 
 
@@ -148,5 +148,5 @@ TEST(TrackerConfig, RestartJumpIsOffOrPositive) {
     c.restart_jump = 0.0;
     EXPECT_NO_THROW(c.Validate());
     c.restart_jump = -0.01;
-    EXPECT_THROW(c.Validate(), utto::ConfigError);
+    EXPECT_THROW(c.Validate(), utto::core::ConfigError);
 }

@@ -112,7 +112,7 @@ TEST(TsdfConfig, ValidateNamesTheField) {
     try {
         cfg.Validate();
         FAIL();
-    } catch (const utto::ConfigError& e) {
+    } catch (const utto::core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("tsdf.voxel_size"), std::string::npos);
     }
 }

@@ -15,7 +15,7 @@ using namespace utto::synth;
 render::PinholeIntrinsics SmallCamera() { return render::PinholeIntrinsics{}.Resized(160, 120); }
 
 // A large square at world z = d facing the camera at the origin (identity pose looks along +z).
-utto::Scene Plane(double d, int label) {
+utto::core::Scene Plane(double d, int label) {
     MeshBuilder mb(100.0);
     mb.SetLabel(label, 4);
     mb.AddQuad({-50, -50, d}, {100, 0, 0}, {0, 100, 0}, {0, 0, -1});
@@ -126,7 +126,7 @@ TEST(render::DepthRenderer, SubdividedSurfacesAreWatertight) {
     for (size_t i = 0; i < fw.depth.size(); ++i) ASSERT_NEAR(fw.depth[i], 1.0, 1e-5) << "pixel " << i;
 }
 
-TEST(render::DepthRenderer, RejectsEmptyMesh) { EXPECT_THROW(render::DepthRenderer(utto::Scene{}), utto::Error); }
+TEST(render::DepthRenderer, RejectsEmptyMesh) { EXPECT_THROW(render::DepthRenderer(utto::core::Scene{}), utto::core::Error); }
 
 TEST(render::PinholeIntrinsics, ResizedKeepsTheFieldOfView) {
     const render::PinholeIntrinsics k;
@@ -136,7 +136,7 @@ TEST(render::PinholeIntrinsics, ResizedKeepsTheFieldOfView) {
     EXPECT_DOUBLE_EQ(h.cy, 119.5);
     render::PinholeIntrinsics bad;
     bad.fx = -1;
-    EXPECT_THROW(bad.Validate(), utto::ConfigError);
+    EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
 }
 
 }  // namespace

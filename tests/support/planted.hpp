@@ -12,9 +12,9 @@
 namespace utto::testing {
 
 struct PlantedScene {
-    Scene scene;               ///< positions on a 3-D grid, normals +Z
+    core::Scene scene;               ///< positions on a 3-D grid, normals +Z
     std::vector<int> truth;    ///< class index per vertex
-    MatrixXfR prototypes;      ///< C x d unit rows
+    core::MatrixXfR prototypes;      ///< C x d unit rows
 };
 
 /// `n` random vertices in a 6 x 4 x 0.5 m slab; class = region along x (C stripes).
@@ -38,9 +38,9 @@ inline PlantedScene MakePlantedScene(int64_t n, int classes, int dim, uint32_t s
 }
 
 /// View m's embeddings: prototype of the true class + shared noise (seeded per vertex) + view noise.
-inline MatrixXfR PlantedView(const PlantedScene& p, int m, float shared_sigma, float view_sigma, uint32_t seed) {
+inline core::MatrixXfR PlantedView(const PlantedScene& p, int m, float shared_sigma, float view_sigma, uint32_t seed) {
     const int64_t n = p.scene.NumVertices(), d = p.prototypes.cols();
-    MatrixXfR h(n, d);
+    core::MatrixXfR h(n, d);
     std::mt19937 shared_rng(seed), view_rng(seed + 1000u * static_cast<uint32_t>(m + 1));
     std::normal_distribution<float> g;
     for (int64_t i = 0; i < n; ++i) {

@@ -9,11 +9,11 @@
 
 namespace {
 
-using utto::Scene;
+using utto::core::Scene;
 using utto::synth::MeshBuilder;
 using utto::synth::Rect2;
 
-double Area(const Scene& s) {
+double Area(const core::Scene& s) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)), p1 = s.positions.row(s.faces(f, 1)), p2 = s.positions.row(s.faces(f, 2));
@@ -23,7 +23,7 @@ double Area(const Scene& s) {
 }
 
 // Every triangle's geometric normal agrees with the stored vertex normals (outward faces).
-void ExpectWindingMatchesNormals(const Scene& s) {
+void ExpectWindingMatchesNormals(const core::Scene& s) {
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)), p1 = s.positions.row(s.faces(f, 1)), p2 = s.positions.row(s.faces(f, 2));
         const Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
@@ -36,7 +36,7 @@ TEST(MeshBuilder, BoxHasAreaLabelsAndOutwardFaces) {
     MeshBuilder mb(10.0);
     mb.SetLabel(7, 3);
     mb.AddBox({0, 0, 0}, {1, 2, 3});
-    const Scene s = mb.Build();
+    const core::Scene s = mb.Build();
     EXPECT_EQ(s.faces.rows(), 12);
     EXPECT_NEAR(Area(s), 2 * (1 * 2 + 1 * 3 + 2 * 3), 1e-5);
     ExpectWindingMatchesNormals(s);
@@ -47,7 +47,7 @@ TEST(MeshBuilder, BoxHasAreaLabelsAndOutwardFaces) {
 TEST(MeshBuilder, SubdivisionBoundsEdgesAndKeepsArea) {
     MeshBuilder mb(0.25);
     mb.AddBox({0, 0, 0}, {1, 0.5, 0.3}, false);
-    const Scene s = mb.Build();
+    const core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 1 * 0.5 + 2 * (1 * 0.3 + 0.5 * 0.3), 1e-5);
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         for (int k = 0; k < 3; ++k) {
@@ -63,7 +63,7 @@ TEST(MeshBuilder, RegionCutsHoles) {
     mb.SetLabel(1, 1);
     mb.AddRegion({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0.0, 4.0}, {0.0, 3.0}, nullptr, {Rect2{1.0, 0.0, 1.9, 2.1}, Rect2{2.5, 1.0, 3.5, 2.0}},
                  {0, 1, 0});
-    const Scene s = mb.Build();
+    const core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 12.0 - 0.9 * 2.1 - 1.0 * 1.0, 1e-5);
     ExpectWindingMatchesNormals(s);
     // No triangle centroid inside a hole.
@@ -77,7 +77,7 @@ TEST(MeshBuilder, RegionCutsHoles) {
 TEST(MeshBuilder, QuadSpansItsEdgeVectors) {
     MeshBuilder mb(0.3);
     mb.AddQuad({1, 2, 3}, {0.5, 0, 0}, {0, 0, 2.0}, {0, -1, 0});
-    const Scene s = mb.Build();
+    const core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 1.0, 1e-5);
     const Eigen::Vector3f lo = s.positions.colwise().minCoeff(), hi = s.positions.colwise().maxCoeff();
     EXPECT_TRUE(lo.isApprox(Eigen::Vector3f(1, 2, 3)));
@@ -88,12 +88,12 @@ TEST(MeshBuilder, QuadSpansItsEdgeVectors) {
 TEST(MeshBuilder, CylinderApproachesAnalyticArea) {
     MeshBuilder mb(0.1);
     mb.AddCylinder(0.0, 0.0, 0.5, 0.0, 1.0, 64);
-    const Scene s = mb.Build();
+    const core::Scene s = mb.Build();
     const double analytic = 2 * std::numbers::pi * 0.5 * 1.0 + 2 * std::numbers::pi * 0.25;
     EXPECT_NEAR(Area(s), analytic, 0.01 * analytic);
     EXPECT_LT(Area(s), analytic);
 }
 
-TEST(MeshBuilder, RejectsNonPositiveEdge) { EXPECT_THROW(MeshBuilder(0.0), utto::ConfigError); }
+TEST(MeshBuilder, RejectsNonPositiveEdge) { EXPECT_THROW(MeshBuilder(0.0), utto::core::ConfigError); }
 
 }  // namespace

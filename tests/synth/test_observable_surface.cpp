@@ -40,8 +40,8 @@ Room BoxRoom() {
 }
 
 // Faces of `label` whose normal is `n`, in the input and in the output.
-std::pair<int, int> Count(const utto::Scene& in, const utto::Scene& out, int label, const Eigen::Vector3f& n) {
-    auto count = [&](const utto::Scene& s) {
+std::pair<int, int> Count(const utto::core::Scene& in, const utto::core::Scene& out, int label, const Eigen::Vector3f& n) {
+    auto count = [&](const utto::core::Scene& s) {
         int c = 0;
         for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
             if (static_cast<int>(s.face_scalars.at("label")[static_cast<size_t>(f)]) != label) continue;
@@ -57,7 +57,7 @@ std::pair<int, int> Count(const utto::Scene& in, const utto::Scene& out, int lab
 TEST(ObservableSurface, DropsHiddenFacesKeepsVisibleOnes) {
     const Room room = BoxRoom();
     std::vector<int64_t> kept;
-    const utto::Scene out = ObservableSurface(room, {}, &kept);
+    const utto::core::Scene out = ObservableSurface(room, {}, &kept);
     EXPECT_EQ(out.faces.rows(), static_cast<Eigen::Index>(kept.size()));
     const Eigen::Vector3f up(0, 0, 1), down(0, 0, -1), py(0, 1, 0), my(0, -1, 0);
     auto gone = [&](int label, const Eigen::Vector3f& n) {
@@ -107,12 +107,12 @@ TEST(ObservableSurface, GeneratedRoomKeepsMostOfItsFacesAndValidates) {
     RoomOptions ro;
     ro.seed = 3;
     const Room room = GenerateRoom(ro);
-    const utto::Scene out = ObservableSurface(room);
+    const utto::core::Scene out = ObservableSurface(room);
     EXPECT_GT(out.faces.rows(), room.mesh.faces.rows() / 2);
     EXPECT_LT(out.faces.rows(), room.mesh.faces.rows());
     ObservableOptions bad;
     bad.max_angle_deg = 90.0;
-    EXPECT_THROW(ObservableSurface(room, bad), utto::ConfigError);
+    EXPECT_THROW(ObservableSurface(room, bad), utto::core::ConfigError);
 }
 
 }  // namespace

@@ -193,10 +193,10 @@ TEST(RoomGenerator, CategoriesMapToTheirNyu40IdInScanNetLabels) {
 TEST(RoomGenerator, OptionsAreValidated) {
     RoomOptions o;
     o.max_edge_m = 0.0;
-    EXPECT_THROW(GenerateRoom(o), utto::ConfigError);
+    EXPECT_THROW(GenerateRoom(o), utto::core::ConfigError);
     o = RoomOptions{};
     o.ceiling_probability = 1.5;
-    EXPECT_THROW(o.Validate(), utto::ConfigError);
+    EXPECT_THROW(o.Validate(), utto::core::ConfigError);
     o = RoomOptions{};
     o.type = RoomType::kBathroom;
     o.seed = 99;

@@ -16,7 +16,7 @@ namespace {
 
 using namespace utto::synth;
 
-double Area(const utto::Scene& s, int label) {
+double Area(const utto::core::Scene& s, int label) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         if (static_cast<int>(s.face_scalars.at("label")[static_cast<size_t>(f)]) != label) continue;
@@ -27,7 +27,7 @@ double Area(const utto::Scene& s, int label) {
     return a;
 }
 
-utto::Scene Scene() {
+utto::core::Scene RoomScene() {
     MeshBuilder mb(1.0);  // coarse faces: ScannedSurface splits them itself
     mb.SetLabel(1, 1);    // the wall, facing the camera
     mb.AddQuad({-1, -1, 2}, {2, 0, 0}, {0, 2, 0}, {0, 0, -1});
@@ -43,12 +43,12 @@ utto::Scene Scene() {
 }
 
 TEST(ScannedSurface, KeepsWhatTheCameraSees) {
-    const utto::Scene mesh = Scene();
+    const utto::core::Scene mesh = RoomScene();
     ScannedOptions o;
     o.max_edge_m = 0.02;
     o.render_width = 640;
     const std::vector<Eigen::Isometry3d> poses{Eigen::Isometry3d::Identity()};
-    const utto::Scene seen = ScannedSurface(mesh, poses, render::PinholeIntrinsics{}, o);
+    const utto::core::Scene seen = ScannedSurface(mesh, poses, render::PinholeIntrinsics{}, o);
     const double band = 2.0 * 2.0 * 239.5 / 577.6;  // the wall's visible height
     EXPECT_NEAR(Area(seen, 1), 2.0 * band - 1.0, 0.08);
     EXPECT_NEAR(Area(seen, 2), 0.25, 0.02);
@@ -70,7 +70,7 @@ TEST(ScannedSurface, KeepsWhatTheCameraSees) {
 
 TEST(ScannedSurface, SecondViewAddsTheShadow) {
     // A second camera 1 m to the right, turned to look at the wall's centre, sees into the shadow.
-    const utto::Scene mesh = Scene();
+    const utto::core::Scene mesh = RoomScene();
     ScannedOptions o;
     o.max_edge_m = 0.05;
     Eigen::Isometry3d side = Eigen::Isometry3d::Identity();
@@ -82,14 +82,14 @@ TEST(ScannedSurface, SecondViewAddsTheShadow) {
 }
 
 TEST(ScannedSurface, Validated) {
-    const utto::Scene mesh = Scene();
+    const utto::core::Scene mesh = RoomScene();
     ScannedOptions o;
     o.max_edge_m = 0.0;
-    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::ConfigError);
+    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::core::ConfigError);
     o = ScannedOptions{};
     o.max_depth_m = 0.3;
-    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::ConfigError);
-    EXPECT_THROW(ScannedSurface(utto::Scene{}, {}, render::PinholeIntrinsics{}), utto::Error);
+    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::core::ConfigError);
+    EXPECT_THROW(ScannedSurface(utto::core::Scene{}, {}, render::PinholeIntrinsics{}), utto::core::Error);
 }
 
 }  // namespace

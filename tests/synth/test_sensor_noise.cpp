@@ -199,7 +199,7 @@ TEST(SensorNoise, ValidateNamesTheField) {
     try {
         n.Validate();
         FAIL();
-    } catch (const utto::ConfigError& e) {
+    } catch (const utto::core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("noise.max_depth_m"), std::string::npos);
     }
 }

@@ -48,7 +48,7 @@ TEST(SynthExport, WritesTheScanNetLayout) {
                                                       "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply",
                                                       "synth_000007_observable.ply", "synth_000007_scanned.ply"}));
     EXPECT_TRUE(fs::exists(tmp.path() / "out" / "synth_run.json"));
-    const Scene gt = io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
+    const core::Scene gt = io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
     EXPECT_FALSE(gt.HasColors());
     ASSERT_TRUE(gt.scalars.count("label") && gt.scalars.count("instance"));
     EXPECT_GT(gt.faces.rows(), 1000);
@@ -108,7 +108,7 @@ double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 // Brute-force distance from sampled back-projected pixels to every triangle of the written mesh.
 std::vector<double> BackProjectionDistances(const fs::path& scene, int frames, int w, int h, int stride) {
     const std::string name = scene.filename().string();
-    const Scene gt = io::ReadPly((scene / (name + "_gt.ply")).string());
+    const core::Scene gt = io::ReadPly((scene / (name + "_gt.ply")).string());
     const render::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), w, h);
     std::vector<double> dist;
     for (int f = 0; f < frames; ++f) {
@@ -165,7 +165,7 @@ TEST(SynthExport, SplitsAndBadConfigWriteNothing) {
     EXPECT_STREQ(pipelines::SynthSplit(50000), "other");
     utto::testing::TempDir tmp;
     pipelines::SynthConfig c = Config(tmp.File("bad"), 1, 0, true);
-    EXPECT_THROW(pipelines::RunSynth(c), ConfigError);
+    EXPECT_THROW(pipelines::RunSynth(c), core::ConfigError);
     EXPECT_FALSE(fs::exists(tmp.File("bad")));
     c = Config(tmp.File("split"), 100000, 1, true, 80, 60);
     c.count = 2;

@@ -116,10 +116,10 @@ TEST(Trajectory, DeterministicAndValidated) {
     const Trajectory a = MakeTrajectory(room, opt, 4), b = MakeTrajectory(room, opt, 4);
     for (size_t f = 0; f < a.poses.size(); ++f) EXPECT_TRUE(a.poses[f].matrix() == b.poses[f].matrix());
     opt.frames = 0;
-    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::ConfigError);
+    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::core::ConfigError);
     opt.frames = 10;
     opt.knots_per_second = 0;
-    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::ConfigError);
+    EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::core::ConfigError);
 }
 
 // Finer view planning (knots_per_second = 3): the same walk, knots a third as far apart (the
@@ -194,7 +194,7 @@ TEST(Trajectory, BigRoomsAreWalkedInPartAtFifteenHertz) {
     EXPECT_NEAR(walked, c.walked_length_m, 0.15 * c.walked_length_m);
     TrajectoryOptions bad;
     bad.max_frame_skip = -1;
-    EXPECT_THROW(bad.Validate(), utto::ConfigError);
+    EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace {
 
 using namespace utto::synth;
 
-utto::Scene WallAndFloor(bool with_box) {
+utto::core::Scene WallAndFloor(bool with_box) {
     MeshBuilder mb(0.25);
     mb.SetLabel(2, 1);
     mb.AddQuad({-6, -2, 0}, {12, 0, 0}, {0, 8, 0}, {0, 0, 1});   // floor z = 0

@@ -24,7 +24,7 @@ namespace {
 
 TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
     const auto bb = models::MakeBackbone("builtin");
-    const MatrixXfR protos = BuiltinScanNet20Prototypes();
+    const core::MatrixXfR protos = BuiltinScanNet20Prototypes();
     ASSERT_EQ(protos.rows(), 20);
     for (uint64_t seed : {uint64_t{3}, uint64_t{7}}) {
         LabelledPoints pts = RoomVertices(seed);
@@ -52,7 +52,7 @@ TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
 // 0.816).
 TEST(BuiltinBackboneValidation, PartialMapOfOneScan) {
     const auto bb = models::MakeBackbone("builtin");
-    const MatrixXfR protos = BuiltinScanNet20Prototypes();
+    const core::MatrixXfR protos = BuiltinScanNet20Prototypes();
     for (uint64_t seed : {uint64_t{3}, uint64_t{7}}) {
         LabelledPoints pts = RoomScanSamples(seed, 0.02, 0.002, 11);
         Augment(-0.4, 0.95, Eigen::Vector3d(-0.5, 0.4, 0.0), &pts);
@@ -67,7 +67,7 @@ TEST(BuiltinBackboneValidation, PartialMapOfOneScan) {
     }
 }
 
-double Area(const Scene& m) {
+double Area(const core::Scene& m) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
         const Eigen::Vector3d p0 = m.positions.row(m.faces(f, 0)).transpose().cast<double>();
@@ -138,7 +138,7 @@ TEST(BackboneTrainingData, ScanShareChangesTheTrainingAndIsValidated) {
     try {
         RunTrainBackbone(bad);
         ADD_FAILURE() << "scan_share 1.5 was accepted";
-    } catch (const ConfigError& e) {
+    } catch (const core::ConfigError& e) {
         EXPECT_NE(std::string(e.what()).find("scan_share"), std::string::npos) << e.what();
     }
     EXPECT_FALSE(std::filesystem::exists(bad.out));
@@ -148,16 +148,16 @@ TEST(BackboneTrainingData, ScanShareChangesTheTrainingAndIsValidated) {
 TEST(BuiltinBackboneValidation, OpenVocabularyCouchForSofa) {
     // The output is a text-space vector: any class name can be compared with it.
     const auto bb = models::MakeBackbone("builtin");
-    const MatrixXfR protos = BuiltinScanNet20Prototypes();
+    const core::MatrixXfR protos = BuiltinScanNet20Prototypes();
     std::vector<std::string> names = eval::BuiltinLabelSet("scannet20").names;
     for (std::string& n : names) {
         if (n == "sofa") n = "couch";
     }
-    const MatrixXfR couch =
+    const core::MatrixXfR couch =
         models::MakeTextEncoder("builtin")->Encode(names, models::ClipSevenTemplates()).Prototypes();
     const LabelledPoints pts = RoomVertices(3);
-    const MatrixXfR e = bb->Embed(pts.positions, pts.normals);
-    const MatrixXfR a = e * protos.transpose(), b = e * couch.transpose();
+    const core::MatrixXfR e = bb->Embed(pts.positions, pts.normals);
+    const core::MatrixXfR a = e * protos.transpose(), b = e * couch.transpose();
     int64_t same = 0;
     for (Eigen::Index i = 0; i < e.rows(); ++i) {
         Eigen::Index ia = 0, ib = 0;

@@ -29,7 +29,7 @@ inline SegmentedFixture MakeSegmentedRun(const TempDir& dir, int side = 40) {
     const eval::LabelSet set = eval::BuiltinLabelSet("scannet20");
     const int C = set.NumClasses();
     const int bands[3] = {1, 4, 6};
-    Scene mesh, gt;
+    core::Scene mesh, gt;
     const int n = side * side;
     mesh.positions.resize(n, 3);
     for (int i = 0; i < side; ++i) {
@@ -55,7 +55,7 @@ inline SegmentedFixture MakeSegmentedRun(const TempDir& dir, int side = 40) {
     gt.positions = mesh.positions;
     gt.faces = mesh.faces;
     auto& gt_label = gt.scalars["label"];
-    MatrixXfR probs = MatrixXfR::Constant(n, C, 0.01f), unary = MatrixXfR::Constant(n, C, 0.01f);
+    core::MatrixXfR probs = core::MatrixXfR::Constant(n, C, 0.01f), unary = core::MatrixXfR::Constant(n, C, 0.01f);
     for (int v = 0; v < n; ++v) {
         const float x = mesh.positions(v, 0), y = mesh.positions(v, 1);
         const int band = std::min(2, static_cast<int>(x / (4.0f / 3.0f)));

@@ -17,7 +17,7 @@ namespace utto::view {
 namespace {
 
 /// A k x k grid of unit squares (two triangles each) in the plane z = 0.
-void Grid(int k, Points3f* p, Faces3i* f) {
+void Grid(int k, core::Points3f* p, core::Faces3i* f) {
     p->resize(k * k, 3);
     for (int i = 0; i < k; ++i)
         for (int j = 0; j < k; ++j)
@@ -34,19 +34,19 @@ void Grid(int k, Points3f* p, Faces3i* f) {
 }
 
 TEST(Decimate, SmallSceneIsKeptWhole) {
-    Points3f p;
-    Faces3i f;
+    core::Points3f p;
+    core::Faces3i f;
     Grid(5, &p, &f);
     const Decimation d = DecimateForPage(p, f, 25);
     EXPECT_EQ(d.cell, 0.0);
     ASSERT_EQ(d.kept.size(), 25u);
     EXPECT_EQ(d.faces, f);
-    EXPECT_THROW(DecimateForPage(p, f, 0), ConfigError);
+    EXPECT_THROW(DecimateForPage(p, f, 0), core::ConfigError);
 }
 
 TEST(Decimate, GroupsMatchBruteForce) {
-    Points3f p;
-    Faces3i f;
+    core::Points3f p;
+    core::Faces3i f;
     Grid(40, &p, &f);
     const int64_t budget = 300;
     const Decimation d = DecimateForPage(p, f, budget);
@@ -95,11 +95,11 @@ TEST(Decimate, GroupsMatchBruteForce) {
 }
 
 TEST(Decimate, PointCloudWithoutFaces) {
-    Points3f p(1000, 3);
+    core::Points3f p(1000, 3);
     for (int v = 0; v < 1000; ++v)
         p.row(v) << static_cast<float>(v % 10), static_cast<float>((v / 10) % 10),
             static_cast<float>(v / 100);
-    const Decimation d = DecimateForPage(p, Faces3i(0, 3), 100);
+    const Decimation d = DecimateForPage(p, core::Faces3i(0, 3), 100);
     EXPECT_LE(d.kept.size(), 100u);
     EXPECT_GE(d.kept.size(), 27u);
     EXPECT_EQ(d.faces.rows(), 0);

@@ -36,7 +36,7 @@ void ExpectError(const testing::TempDir& dir, const std::string& text, const std
     try {
         ReadGoals(path);
         ADD_FAILURE() << "no error for " << text;
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
@@ -68,7 +68,7 @@ TEST(Trajectory, ReadsTumPositions) {
     try {
         ReadTumPositions(dir.File("bad.txt"));
         ADD_FAILURE();
-    } catch (const FileError& e) {
+    } catch (const core::FileError& e) {
         EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
     }
 }

@@ -44,7 +44,7 @@ TEST(ViewScene, SegmentRunWithReferenceAndTopThree) {
 TEST(ViewScene, ReferenceOnAnotherMeshIsTransferredByNearestVertex) {
     testing::TempDir dir;
     const auto fx = testing::MakeSegmentedRun(dir, 20);
-    Scene other = io::ReadPly(fx.gt_path);
+    core::Scene other = io::ReadPly(fx.gt_path);
     other.positions.array() += 0.01f;  // same shape, shifted by 1 cm: nearest vertex is the twin
     other.positions.conservativeResize(other.positions.rows() - 20, 3);
     other.scalars["label"].resize(static_cast<size_t>(other.positions.rows()));
@@ -71,9 +71,9 @@ TEST(ViewScene, GoalsAloneUseTheirMapAndBadFoldersAreErrors) {
     EXPECT_FALSE(both.label.empty());
 
     std::filesystem::create_directories(dir.File("empty"));
-    EXPECT_THROW(LoadViewScene({dir.File("empty")}), ConfigError);
-    EXPECT_THROW(LoadViewScene({dir.File("missing")}), ConfigError);
-    EXPECT_THROW(LoadViewScene({fx.run_dir, fx.run_dir}), ConfigError);
+    EXPECT_THROW(LoadViewScene({dir.File("empty")}), core::ConfigError);
+    EXPECT_THROW(LoadViewScene({dir.File("missing")}), core::ConfigError);
+    EXPECT_THROW(LoadViewScene({fx.run_dir, fx.run_dir}), core::ConfigError);
 }
 
 TEST(ViewScene, SubsetKeepsTheChosenVerticesFields) {
@@ -81,7 +81,7 @@ TEST(ViewScene, SubsetKeepsTheChosenVerticesFields) {
     const auto fx = testing::MakeSegmentedRun(dir, 10);
     const ViewScene s = LoadViewScene({fx.run_dir});
     const std::vector<int32_t> kept = {3, 50, 99};
-    Faces3i faces(1, 3);
+    core::Faces3i faces(1, 3);
     faces << 0, 1, 2;
     const ViewScene t = SubsetVertices(s, kept, faces);
     ASSERT_EQ(t.NumVertices(), 3);

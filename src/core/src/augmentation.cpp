@@ -9,7 +9,7 @@
 #include "utto/core/error.hpp"
 #include "utto/core/random.hpp"
 
-namespace utto {
+namespace utto::core {
 Eigen::Matrix3d Augmentation::Linear() const {
     Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
     if (flip_x) f(0, 0) = -1.0;
@@ -79,4 +79,4 @@ Scene ApplyAugmentation(const Scene& scene, const Augmentation& a) {
     return out;
 }
 
-}  // namespace utto
+}  // namespace utto::core

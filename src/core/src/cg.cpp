@@ -8,7 +8,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 namespace {
 constexpr int64_t kBlock = kCgRowBlock;
 constexpr int kMaxRestarts = 3;  // restarts from the true residual before the summary says what is left
@@ -279,4 +279,4 @@ CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWo
     return s;
 }
 
-}  // namespace utto
+}  // namespace utto::core

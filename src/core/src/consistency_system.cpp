@@ -10,7 +10,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 
 ConsistencySystem::ConsistencySystem(const std::vector<float>& weights, const SparseGraph& geo, double lambda_g,
                                      const SparseGraph& sem, double lambda_s) {
@@ -178,4 +178,4 @@ Eigen::MatrixXd ConsistencySystem::Dense() const {
     return a;
 }
 
-}  // namespace utto
+}  // namespace utto::core

@@ -13,7 +13,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto::detail {
+namespace utto::core::detail {
 namespace {
 
 // Measured on 150k rows of 32-D clustered noise (bench_refine's phi), mean distance of the 10
@@ -235,4 +235,4 @@ KnnLists WindowedKnn(const MatrixXfR& x, const MatrixXfR& search, int k, int win
     return out;
 }
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

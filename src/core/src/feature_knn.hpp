@@ -8,11 +8,11 @@
 #include "utto/core/knn.hpp"
 #include "utto/core/types.hpp"
 
-namespace utto::detail {
+namespace utto::core::detail {
 
 /// Approximate k nearest rows of `x` (m x e) for every row, itself excluded, sorted by exact
 /// squared distance. `search` (m x p, 1 <= p <= 8) orders the rows; `window` rows on each side of
 /// a row in each of the orders are its first candidates. Deterministic for any thread count.
 KnnLists WindowedKnn(const MatrixXfR& x, const MatrixXfR& search, int k, int window);
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

@@ -12,7 +12,7 @@
 #include "feature_knn.hpp"
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 namespace {
 
 /// Builds the CSR structure of the symmetric union of directed pairs (src[e], dst[e]).
@@ -373,4 +373,4 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
     return normals;
 }
 
-}  // namespace utto
+}  // namespace utto::core

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <utility>
 
-namespace utto::detail {
+namespace utto::core::detail {
 namespace {
 
 constexpr int kKeyBits = 16;                      // per dimension: up to 65535 cells along an axis
@@ -218,4 +218,4 @@ bool GridKnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& t
     return true;
 }
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

@@ -6,11 +6,11 @@
 
 #include "utto/core/knn.hpp"
 
-namespace utto::detail {
+namespace utto::core::detail {
 
 /// Fills `out` (sized n x k, index -1) with the exact k nearest neighbours of every point, the
 /// point itself excluded, for 2 <= dim <= 4. Returns false, leaving `out` untouched, when the data
 /// do not suit a grid (e.g. most points coincide).
 bool GridKnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& tree, KnnLists* out);
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

@@ -7,7 +7,7 @@
 #include "grid_knn.hpp"
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 
 namespace {
 struct RowMajorCloud {
@@ -90,4 +90,4 @@ KnnLists KnnSelf(const float* points, int64_t n, int dim, int k) {
     return out;
 }
 
-}  // namespace utto
+}  // namespace utto::core

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace utto {
+namespace utto::core {
 
 void AdviseHugePages(void* p, size_t bytes) {
 #ifdef MADV_HUGEPAGE
@@ -18,4 +18,4 @@ void AdviseHugePages(void* p, size_t bytes) {
 #endif
 }
 
-}  // namespace utto
+}  // namespace utto::core

@@ -6,7 +6,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 
 MatrixXfR PromptEnsemble(const float* embeddings, int64_t classes, int64_t templates, int64_t dim) {
     MatrixXfR t(classes, dim);
@@ -91,4 +91,4 @@ SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& ev, const MatrixXfR& t,
     return out;
 }
 
-}  // namespace utto
+}  // namespace utto::core

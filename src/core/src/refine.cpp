@@ -12,7 +12,7 @@
 #include "utto/core/spatial_order.hpp"
 #include "utto/core/stopwatch.hpp"
 
-namespace utto {
+namespace utto::core {
 
 void RefineOptions::Validate() const {
     tta.Validate();
@@ -138,4 +138,4 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     return r;
 }
 
-}  // namespace utto
+}  // namespace utto::core

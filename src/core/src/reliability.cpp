@@ -4,7 +4,7 @@
 
 #include "utto/core/error.hpp"
 
-namespace utto {
+namespace utto::core {
 
 ReliabilityMode ParseReliabilityMode(const std::string& name) {
     if (name == "agreement") return ReliabilityMode::kAgreement;
@@ -31,4 +31,4 @@ void WeightOptions::Validate() const {
 
 nlohmann::json WeightOptions::ToJson() const { return {{"w_min", w_min}, {"gamma", gamma}}; }
 
-}  // namespace utto
+}  // namespace utto::core

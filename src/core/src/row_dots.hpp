@@ -14,7 +14,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto::detail {
+namespace utto::core::detail {
 
 constexpr int kClassTile = 24;     ///< classes per tile: 3 AVX2 registers per row
 constexpr int kClassTile512 = 32;  ///< classes per tile: 2 AVX-512 registers per row
@@ -128,4 +128,4 @@ inline void RowDots(const float* h, int64_t rows, int64_t ld, const PackedProtot
     });
 }
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

@@ -9,7 +9,7 @@
 
 #include "row_dots.hpp"
 
-namespace utto::detail {
+namespace utto::core::detail {
 
 #if defined(__x86_64__)
 
@@ -63,4 +63,4 @@ void RowDotsAvx512(const float*, int64_t, int64_t, const PackedPrototypes&, floa
 
 #endif
 
-}  // namespace utto::detail
+}  // namespace utto::core::detail

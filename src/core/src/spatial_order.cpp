@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-namespace utto {
+namespace utto::core {
 namespace {
 /// Spreads the low 21 bits of x so that two zero bits separate consecutive bits.
 uint64_t Spread3(uint64_t x) {
@@ -44,4 +44,4 @@ std::vector<int32_t> InvertOrder(const std::vector<int32_t>& order) {
     return inv;
 }
 
-}  // namespace utto
+}  // namespace utto::core

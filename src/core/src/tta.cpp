@@ -17,7 +17,7 @@
 #include "utto/core/memory.hpp"
 #include "row_dots.hpp"
 
-namespace utto {
+namespace utto::core {
 namespace {
 
 constexpr int64_t kRows = 32;  // rows per block: a block of every view stays in cache
@@ -276,4 +276,4 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const M
     return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr);
 }
 
-}  // namespace utto
+}  // namespace utto::core

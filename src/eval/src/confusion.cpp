@@ -18,7 +18,7 @@ ConfusionMatrix ConfusionMatrix::Zero(int num_classes) {
 
 void ConfusionMatrix::Add(const ConfusionMatrix& other) {
     if (other.num_classes != num_classes || other.counts.size() != counts.size()) {
-        throw Error("confusion matrices of " + std::to_string(num_classes) + " and " +
+        throw core::Error("confusion matrices of " + std::to_string(num_classes) + " and " +
                     std::to_string(other.num_classes) + " classes cannot be added");
     }
     for (size_t i = 0; i < counts.size(); ++i) counts[i] += other.counts[i];
@@ -42,11 +42,11 @@ int64_t FindInvalidId(std::span<const int32_t> ids, const LabelSet& set, bool al
 ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t> pred,
                            const LabelSet& set) {
     if (gt.size() != pred.size()) {
-        throw Error("Accumulate: " + std::to_string(gt.size()) + " ground-truth labels but " +
+        throw core::Error("Accumulate: " + std::to_string(gt.size()) + " ground-truth labels but " +
                     std::to_string(pred.size()) + " predictions");
     }
     if (FindInvalidId(gt, set, false) >= 0 || FindInvalidId(pred, set, true) >= 0) {
-        throw Error("Accumulate: ids outside 0.." + std::to_string(set.max_id) + " of " + set.name);
+        throw core::Error("Accumulate: ids outside 0.." + std::to_string(set.max_id) + " of " + set.name);
     }
     const int c = set.NumClasses();
     const std::vector<int> index = set.IndexTable();

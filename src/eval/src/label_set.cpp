@@ -37,18 +37,18 @@ std::vector<int> LabelSet::IndexTable() const {
 }
 
 void LabelSet::Validate() const {
-    if (ids.empty()) throw Error("label set " + name + ": no classes");
+    if (ids.empty()) throw core::Error("label set " + name + ": no classes");
     if (names.size() != ids.size() || colors.size() != ids.size()) {
-        throw Error("label set " + name + ": ids, names and colours differ in length");
+        throw core::Error("label set " + name + ": ids, names and colours differ in length");
     }
     std::set<int> seen;
     for (const int id : ids) {
         if (id < 1 || id > max_id) {
-            throw Error("label set " + name + ": id " + std::to_string(id) + " outside 1.." +
+            throw core::Error("label set " + name + ": id " + std::to_string(id) + " outside 1.." +
                         std::to_string(max_id) + " (0 means unannotated)");
         }
         if (!seen.insert(id).second) {
-            throw Error("label set " + name + ": id " + std::to_string(id) + " appears twice");
+            throw core::Error("label set " + name + ": id " + std::to_string(id) + " appears twice");
         }
     }
 }
@@ -77,7 +77,7 @@ LabelSet BuiltinLabelSet(const std::string& name) {
     }
     std::string known;
     for (const auto& n : BuiltinLabelSetNames()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError("--labelset = '" + name + "': unknown label set (built-in: " + known +
+    throw core::ConfigError("--labelset = '" + name + "': unknown label set (built-in: " + known +
                       "; or a path to a label-set file)");
 }
 

@@ -15,7 +15,7 @@ std::string ConventionName(Convention c) {
 Convention ParseConvention(const std::string& name, const std::string& field) {
     if (name == "scannet") return Convention::kScanNet;
     if (name == "openscene") return Convention::kOpenScene;
-    throw ConfigError(field + " = '" + name + "': expected 'scannet' or 'openscene'");
+    throw core::ConfigError(field + " = '" + name + "': expected 'scannet' or 'openscene'");
 }
 
 std::string Metrics::BriefReport() const {
@@ -29,7 +29,7 @@ std::string Metrics::BriefReport() const {
 Metrics ComputeMetrics(const ConfusionMatrix& m, const LabelSet& set, Convention convention) {
     const int c = m.num_classes;
     if (c != set.NumClasses()) {
-        throw Error("confusion matrix of " + std::to_string(c) + " classes for label set " +
+        throw core::Error("confusion matrix of " + std::to_string(c) + " classes for label set " +
                     set.name + " of " + std::to_string(set.NumClasses()));
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -17,7 +17,7 @@ namespace {
 
 /// nanoflann dataset adaptor over a row-major V x 3 float matrix.
 struct PointsAdaptor {
-    const Points3f& points;
+    const core::Points3f& points;
     [[nodiscard]] size_t kdtree_get_point_count() const {
         return static_cast<size_t>(points.rows());
     }
@@ -58,8 +58,8 @@ class NearestWithin {
 };
 
 /// The core's Morton vertex order (utto/core/spatial_order.hpp) as unsigned indices for the tree.
-std::vector<uint32_t> MortonOrderU32(const Points3f& p) {
-    const std::vector<int32_t> order = utto::MortonOrder(p);
+std::vector<uint32_t> MortonOrderU32(const core::Points3f& p) {
+    const std::vector<int32_t> order = utto::core::MortonOrder(p);
     return {order.begin(), order.end()};
 }
 
@@ -67,11 +67,11 @@ std::vector<uint32_t> MortonOrderU32(const Points3f& p) {
 
 void TransferOptions::Validate() const {
     if (!(max_distance >= 0.0) || !std::isfinite(max_distance)) {
-        throw ConfigError("transfer.max_distance = " + std::to_string(max_distance) +
+        throw core::ConfigError("transfer.max_distance = " + std::to_string(max_distance) +
                           ": must be finite and >= 0 (0 disables the cap)");
     }
     if (leaf_size < 1)
-        throw ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) + ": must be >= 1");
+        throw core::ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) + ": must be >= 1");
 }
 
 std::string TransferSummary::BriefReport() const {
@@ -82,21 +82,21 @@ std::string TransferSummary::BriefReport() const {
     return buf;
 }
 
-std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& source,
+std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core::Points3f& source,
                                     std::span<const int32_t> source_labels,
                                     const TransferOptions& options, TransferSummary* summary) {
     options.Validate();
     if (static_cast<int64_t>(source_labels.size()) != source.rows()) {
-        throw Error("TransferLabels: " + std::to_string(source_labels.size()) + " labels for " +
+        throw core::Error("TransferLabels: " + std::to_string(source_labels.size()) + " labels for " +
                     std::to_string(source.rows()) + " source vertices");
     }
-    if (source.rows() == 0) throw Error("TransferLabels: the source has no vertices");
+    if (source.rows() == 0) throw core::Error("TransferLabels: the source has no vertices");
     if (source.rows() > static_cast<int64_t>(UINT32_MAX))
-        throw Error("TransferLabels: too many source vertices");
+        throw core::Error("TransferLabels: too many source vertices");
     // The source is copied in Morton order (with its labels) so that tree leaves are contiguous in
     // memory, and the queries run in Morton order so that consecutive queries share tree paths.
     const std::vector<uint32_t> source_order = MortonOrderU32(source);
-    Points3f sorted(source.rows(), 3);
+    core::Points3f sorted(source.rows(), 3);
     std::vector<int32_t> sorted_labels(source_order.size());
     for (size_t i = 0; i < source_order.size(); ++i) {
         sorted.row(static_cast<Eigen::Index>(i)) = source.row(source_order[i]);

@@ -22,13 +22,13 @@ Eigen::Vector2d GridFrame::Center(int64_t index) const {
     return Center(static_cast<int>(index % width), static_cast<int>(index / width));
 }
 
-MapSamples SampleMap(const Scene& map, const std::vector<int32_t>& labels,
+MapSamples SampleMap(const core::Scene& map, const std::vector<int32_t>& labels,
                      const std::vector<float>& confidence, double spacing) {
     const auto n = static_cast<size_t>(map.NumVertices());
-    if (labels.size() != n) throw Error("SampleMap: one label per vertex expected");
+    if (labels.size() != n) throw core::Error("SampleMap: one label per vertex expected");
     if (!confidence.empty() && confidence.size() != n)
-        throw Error("SampleMap: one confidence per vertex expected");
-    if (!(spacing > 0)) throw Error("SampleMap: spacing must be > 0");
+        throw core::Error("SampleMap: one confidence per vertex expected");
+    if (!(spacing > 0)) throw core::Error("SampleMap: spacing must be > 0");
     MapSamples s;
     s.x.reserve(n);
     auto add = [&](const Eigen::Vector3f& p, size_t v) {
@@ -62,7 +62,7 @@ MapSamples SampleMap(const Scene& map, const std::vector<int32_t>& labels,
     return s;
 }
 
-FloorEstimate EstimateFloor(const Scene& map, const GroundOptions& o) {
+FloorEstimate EstimateFloor(const core::Scene& map, const GroundOptions& o) {
     FloorEstimate out;
     if (map.NumVertices() == 0) return out;
     const double zmin = map.positions.col(2).minCoeff(), zmax = map.positions.col(2).maxCoeff();
@@ -115,7 +115,7 @@ int64_t NavigationGrid::CountFree() const {
 
 NavigationGrid BuildNavigationGrid(const MapSamples& s, double floor_z, const GroundOptions& o) {
     o.Validate();
-    if (s.Size() == 0) throw Error("BuildNavigationGrid: the map has no samples");
+    if (s.Size() == 0) throw core::Error("BuildNavigationGrid: the map has no samples");
     NavigationGrid g;
     g.floor_z = floor_z;
     const auto [xmin, xmax] = std::minmax_element(s.x.begin(), s.x.end());
@@ -128,7 +128,7 @@ NavigationGrid BuildNavigationGrid(const MapSamples& s, double floor_z, const Gr
     const double w = std::floor((*xmax - f.x0) / o.cell) + 1 + pad;
     const double h = std::floor((*ymax - f.y0) / o.cell) + 1 + pad;
     if (w * h > 4e8) {
-        throw ConfigError("ground.cell = " + std::to_string(o.cell) + ": the map's " +
+        throw core::ConfigError("ground.cell = " + std::to_string(o.cell) + ": the map's " +
                           std::to_string(*xmax - *xmin) + " x " + std::to_string(*ymax - *ymin) +
                           " m need over 4e8 cells");
     }

@@ -7,13 +7,13 @@
 
 namespace utto::ground {
 
-Grounder::Grounder(const Scene& map, const std::vector<int32_t>& labels,
+Grounder::Grounder(const core::Scene& map, const std::vector<int32_t>& labels,
                    const std::vector<float>& confidence, const GroundOptions& options,
                    const std::optional<Eigen::Vector2d>& start)
     : options_(options) {
     options_.Validate();
-    if (map.NumVertices() == 0) throw Error("Grounder: the map has no vertices");
-    Stopwatch watch;
+    if (map.NumVertices() == 0) throw core::Error("Grounder: the map has no vertices");
+    core::Stopwatch watch;
     samples_ = SampleMap(map, labels, confidence, 0.5 * options_.cell);
     timings_.samples_s = watch.Lap();
     floor_ = EstimateFloor(map, options_);
@@ -26,7 +26,7 @@ Grounder::Grounder(const Scene& map, const std::vector<int32_t>& labels,
 }
 
 ClassGrounding Grounder::Ground(int32_t label) {
-    Stopwatch watch;
+    core::Stopwatch watch;
     ClassGrounding out;
     out.label = label;
     out.mask = ExtractClassComponents(samples_, grid_, label, options_);

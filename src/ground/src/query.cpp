@@ -6,12 +6,12 @@
 
 namespace utto::ground {
 
-QueryMatch MatchQuery(const Eigen::RowVectorXf& query, const MatrixXfR& prototypes,
+QueryMatch MatchQuery(const Eigen::RowVectorXf& query, const core::MatrixXfR& prototypes,
                       const std::vector<std::string>& names, double min_similarity) {
     if (prototypes.cols() != query.cols())
-        throw Error("MatchQuery: the query and the prototypes differ in dimension");
+        throw core::Error("MatchQuery: the query and the prototypes differ in dimension");
     if (static_cast<size_t>(prototypes.rows()) != names.size())
-        throw Error("MatchQuery: one name per prototype expected");
+        throw core::Error("MatchQuery: one name per prototype expected");
     QueryMatch m;
     const double qn = query.cast<double>().norm();
     if (!(qn > 0)) {

@@ -50,16 +50,16 @@ void RemoveUncommittedOutputs() {
 void WriteFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
     const fs::path target(path);
     if (target.has_parent_path() && !fs::exists(target.parent_path())) {
-        throw FileError(path, "path", "parent folder does not exist");
+        throw core::FileError(path, "path", "parent folder does not exist");
     }
     const std::string tmp = path + ".tmp-" + UniqueSuffix();
     AddPending(tmp);
     try {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw FileError(path, "open", "cannot create temporary file " + tmp);
+        if (!out) throw core::FileError(path, "open", "cannot create temporary file " + tmp);
         write(out);
         out.flush();
-        if (!out) throw FileError(path, "write", "write failed (disk full?)");
+        if (!out) throw core::FileError(path, "write", "write failed (disk full?)");
         out.close();
         fs::rename(tmp, target);
         DropPending(tmp);
@@ -76,19 +76,19 @@ void WriteTextAtomic(const std::string& path, const std::string& text) {
 }
 
 StagedOutputDir::StagedOutputDir(fs::path destination) : destination_(std::move(destination)) {
-    if (destination_.empty()) throw Error("--out: expected a folder path, got an empty string");
+    if (destination_.empty()) throw core::Error("--out: expected a folder path, got an empty string");
     if (fs::exists(destination_) && !fs::is_directory(destination_)) {
-        throw FileError(destination_.string(), "--out", "exists and is not a folder");
+        throw core::FileError(destination_.string(), "--out", "exists and is not a folder");
     }
     fs::path parent = fs::absolute(destination_).parent_path();
     std::error_code ec;
     if (!fs::exists(parent)) fs::create_directories(parent, ec);
-    if (ec) throw FileError(destination_.string(), "--out", "cannot create the parent folder: " + ec.message());
+    if (ec) throw core::FileError(destination_.string(), "--out", "cannot create the parent folder: " + ec.message());
     staging_ = parent / ("." + fs::absolute(destination_).filename().string() + ".staging-" + UniqueSuffix());
     AddPending(staging_);
     if (!fs::create_directories(staging_, ec) || ec) {
         DropPending(staging_);
-        throw FileError(destination_.string(), "--out",
+        throw core::FileError(destination_.string(), "--out",
                         "cannot create the staging folder " + staging_.string() + ": " + (ec ? ec.message() : "it exists"));
     }
 }

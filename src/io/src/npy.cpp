@@ -41,19 +41,19 @@ std::string DictValue(const std::string& path, const std::string& dict, const st
         k = dict.find(quoted2);
         klen = quoted2.size();
     }
-    if (k == std::string::npos) throw FileError(path, "header", "missing key '" + key + "'");
+    if (k == std::string::npos) throw core::FileError(path, "header", "missing key '" + key + "'");
     size_t colon = dict.find(':', k + klen);
-    if (colon == std::string::npos) throw FileError(path, "header", "malformed entry for '" + key + "'");
+    if (colon == std::string::npos) throw core::FileError(path, "header", "malformed entry for '" + key + "'");
     size_t start = colon + 1;
     while (start < dict.size() && dict[start] == ' ') ++start;
     size_t end = start;
     if (start < dict.size() && dict[start] == '(') {
         end = dict.find(')', start);
-        if (end == std::string::npos) throw FileError(path, "header", "unterminated shape tuple");
+        if (end == std::string::npos) throw core::FileError(path, "header", "unterminated shape tuple");
         ++end;
     } else if (start < dict.size() && (dict[start] == '\'' || dict[start] == '"')) {
         end = dict.find(dict[start], start + 1);
-        if (end == std::string::npos) throw FileError(path, "header", "unterminated string for '" + key + "'");
+        if (end == std::string::npos) throw core::FileError(path, "header", "unterminated string for '" + key + "'");
         ++end;
     } else {
         while (end < dict.size() && dict[end] != ',' && dict[end] != '}') ++end;
@@ -65,7 +65,7 @@ std::string DictValue(const std::string& path, const std::string& dict, const st
 
 NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, size_t file_size) {
     if (head.size() < 10 || std::memcmp(head.data(), "\x93NUMPY", 6) != 0) {
-        throw FileError(path, "magic", "not a .npy file (missing \\x93NUMPY)");
+        throw core::FileError(path, "magic", "not a .npy file (missing \\x93NUMPY)");
     }
     const auto major = static_cast<unsigned char>(head[6]);
     size_t hlen = 0, hstart = 0;
@@ -73,19 +73,19 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
         hlen = static_cast<unsigned char>(head[8]) | (static_cast<size_t>(static_cast<unsigned char>(head[9])) << 8);
         hstart = 10;
     } else if (major == 2 || major == 3) {
-        if (head.size() < 12) throw FileError(path, "header", "file ends inside the header");
+        if (head.size() < 12) throw core::FileError(path, "header", "file ends inside the header");
         for (int i = 0; i < 4; ++i) hlen |= static_cast<size_t>(static_cast<unsigned char>(head[8 + static_cast<size_t>(i)])) << (8 * i);
         hstart = 12;
     } else {
-        throw FileError(path, "version", "unsupported format version " + std::to_string(major) + " (expected 1, 2 or 3)");
+        throw core::FileError(path, "version", "unsupported format version " + std::to_string(major) + " (expected 1, 2 or 3)");
     }
-    if (hstart + hlen > head.size()) throw FileError(path, "header", "file ends inside the header");
+    if (hstart + hlen > head.size()) throw core::FileError(path, "header", "file ends inside the header");
     const std::string dict = head.substr(hstart, hlen);
     NpyHeader h;
     h.data_offset = hstart + hlen;
 
     std::string descr = DictValue(path, dict, "descr");
-    if (descr.size() < 4) throw FileError(path, "descr", "malformed dtype " + descr);
+    if (descr.size() < 4) throw core::FileError(path, "descr", "malformed dtype " + descr);
     descr = descr.substr(1, descr.size() - 2);
     const char order = descr[0];
     const std::string code = descr.substr(1);
@@ -101,18 +101,18 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
         }
     }
     if (!known || (order != '<' && order != '>' && order != '|' && order != '=')) {
-        throw FileError(path, "descr", "unsupported dtype '" + descr +
+        throw core::FileError(path, "descr", "unsupported dtype '" + descr +
                                            "' (expected float16/32/64, int8..64 or uint8..64)");
     }
     h.big_endian = order == '>';
 
     const std::string fortran = DictValue(path, dict, "fortran_order");
-    if (fortran == "True") throw FileError(path, "fortran_order", "Fortran-order arrays are not supported (expected C order)");
-    if (fortran != "False") throw FileError(path, "fortran_order", "expected True or False, got '" + fortran + "'");
+    if (fortran == "True") throw core::FileError(path, "fortran_order", "Fortran-order arrays are not supported (expected C order)");
+    if (fortran != "False") throw core::FileError(path, "fortran_order", "expected True or False, got '" + fortran + "'");
 
     const std::string shape = DictValue(path, dict, "shape");
     if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')') {
-        throw FileError(path, "shape", "expected a tuple, got '" + shape + "'");
+        throw core::FileError(path, "shape", "expected a tuple, got '" + shape + "'");
     }
     std::string inner = shape.substr(1, shape.size() - 2);
     std::stringstream ss(inner);
@@ -123,7 +123,7 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
         int64_t dim = 0;
         const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), dim);
         if (ec != std::errc() || end != item.data() + item.size() || dim < 0) {
-            throw FileError(path, "shape", "malformed shape " + shape);
+            throw core::FileError(path, "shape", "malformed shape " + shape);
         }
         h.shape.push_back(dim);
     }
@@ -134,14 +134,14 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
     for (const int64_t dim : h.shape) {
         if (empty) break;
         if (static_cast<uint64_t>(dim) > file_size / item_size / elements) {
-            throw FileError(path, "data", "file is truncated: shape " + shape + " needs more than the " +
+            throw core::FileError(path, "data", "file is truncated: shape " + shape + " needs more than the " +
                                               std::to_string(file_size) + " bytes of the file");
         }
         elements *= static_cast<size_t>(dim);
     }
     const size_t need = h.data_offset + (empty ? 0 : elements) * item_size;
     if (file_size < need) {
-        throw FileError(path, "data", "file is truncated: shape " + shape + " needs " + std::to_string(need) +
+        throw core::FileError(path, "data", "file is truncated: shape " + shape + " needs " + std::to_string(need) +
                                           " bytes, file has " + std::to_string(file_size));
     }
     return h;
@@ -149,7 +149,7 @@ NpyHeader ParseHeaderBytes(const std::string& path, const std::string& head, siz
 
 std::string ReadPrefix(const std::string& path, size_t n, size_t* file_size) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
     *file_size = static_cast<size_t>(in.tellg());
     in.seekg(0);
     std::string buf(std::min(n, *file_size), '\0');
@@ -191,7 +191,7 @@ void ForEachValue(const std::string& path, const NpyHeader& h, Sink&& sink) {
     const int64_t n = h.NumElements();
     std::vector<char> buf(static_cast<size_t>(n) * item);
     in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    if (!in) throw FileError(path, "data", "read failed");
+    if (!in) throw core::FileError(path, "data", "read failed");
     const bool swap = h.big_endian != (std::endian::native == std::endian::big) && item > 1;
     for (int64_t i = 0; i < n; ++i) {
         char b[8];
@@ -263,7 +263,7 @@ NpyHeader ReadNpyHeader(const std::string& path) {
             want = 12 + hlen;
         }
     }
-    if (want > (1u << 24)) throw FileError(path, "header", "header length is implausibly large");
+    if (want > (1u << 24)) throw core::FileError(path, "header", "header length is implausibly large");
     prefix = ReadPrefix(path, want, &file_size);
     return ParseHeaderBytes(path, prefix, file_size);
 }
@@ -275,7 +275,7 @@ std::vector<float> ReadNpyAsFloat(const std::string& path, std::vector<int64_t>*
         std::ifstream in(path, std::ios::binary);
         in.seekg(static_cast<std::streamoff>(h.data_offset));
         in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(float)));
-        if (!in) throw FileError(path, "data", "read failed");
+        if (!in) throw core::FileError(path, "data", "read failed");
     } else {
         ForEachValue(path, h, [&](int64_t i, double v) { out[static_cast<size_t>(i)] = static_cast<float>(v); });
     }
@@ -288,7 +288,7 @@ std::vector<int64_t> ReadNpyAsInt(const std::string& path, std::vector<int64_t>*
     std::vector<int64_t> out(static_cast<size_t>(h.NumElements()));
     ForEachValue(path, h, [&](int64_t i, double v) {
         if (std::floor(v) != v || std::abs(v) >= 9.2e18) {
-            throw FileError(path, "element " + std::to_string(i), "expected an integer value, got " + std::to_string(v));
+            throw core::FileError(path, "element " + std::to_string(i), "expected an integer value, got " + std::to_string(v));
         }
         out[static_cast<size_t>(i)] = static_cast<int64_t>(v);
     });
@@ -296,18 +296,18 @@ std::vector<int64_t> ReadNpyAsInt(const std::string& path, std::vector<int64_t>*
     return out;
 }
 
-MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field) {
+core::MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field) {
     const NpyHeader h = ReadNpyHeader(path);
     if (h.shape.size() != 2) {
-        throw FileError(path, field, "expected a 2-D array, got " + std::to_string(h.shape.size()) + " dimensions");
+        throw core::FileError(path, field, "expected a 2-D array, got " + std::to_string(h.shape.size()) + " dimensions");
     }
-    MatrixXfR m(h.shape[0], h.shape[1]);
-    AdviseHugePages(m);
+    core::MatrixXfR m(h.shape[0], h.shape[1]);
+    core::AdviseHugePages(m);
     if (h.type == NpyType::kFloat32 && !h.big_endian) {  // the common case: straight into the matrix
         std::ifstream in(path, std::ios::binary);
         in.seekg(static_cast<std::streamoff>(h.data_offset));
         in.read(reinterpret_cast<char*>(m.data()), static_cast<std::streamsize>(m.size() * static_cast<Eigen::Index>(sizeof(float))));
-        if (!in) throw FileError(path, "data", "read failed");
+        if (!in) throw core::FileError(path, "data", "read failed");
     } else {
         ForEachValue(path, h, [&](int64_t i, double v) { m.data()[i] = static_cast<float>(v); });
     }
@@ -323,6 +323,6 @@ void WriteNpy(const std::string& path, const int32_t* data, const std::vector<in
     WriteRaw(path, "<i4", data, static_cast<size_t>(Product(shape)) * sizeof(int32_t), shape);
 }
 
-void WriteNpy(const std::string& path, const MatrixXfR& m) { WriteNpy(path, m.data(), {m.rows(), m.cols()}); }
+void WriteNpy(const std::string& path, const core::MatrixXfR& m) { WriteNpy(path, m.data(), {m.rows(), m.cols()}); }
 
 }  // namespace utto::io

@@ -73,7 +73,7 @@ public:
         if (enc_ == Encoding::kAscii) return ReadAscii(element, row);
         const size_t n = SizeOf(t);
         if (pos_ + n > data_.size()) {
-            throw FileError(path_, Where(element, row), "file ends early (truncated binary body, " +
+            throw core::FileError(path_, Where(element, row), "file ends early (truncated binary body, " +
                                               std::to_string(data_.size()) + " bytes)");
         }
         unsigned char b[8];
@@ -98,7 +98,7 @@ public:
     int64_t ReadCount(Type t, const char* element, int64_t row) {
         const double count = Read(t, element, row);
         if (!(count >= 0) || count != std::floor(count) || count > static_cast<double>(data_.size() - pos_)) {
-            throw FileError(path_, Where(element, row),
+            throw core::FileError(path_, Where(element, row),
                             "list length " + std::to_string(count) + " is not a count that fits in the file");
         }
         return static_cast<int64_t>(count);
@@ -120,13 +120,13 @@ private:
 
     double ReadAscii(const char* element, int64_t row) {
         SkipSpace();
-        if (pos_ >= data_.size()) throw FileError(path_, Where(element, row), "file ends early (missing ASCII values)");
+        if (pos_ >= data_.size()) throw core::FileError(path_, Where(element, row), "file ends early (missing ASCII values)");
         size_t end = pos_;
         while (end < data_.size() && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
         double v = 0.0;
         const auto [ptr, ec] = std::from_chars(data_.data() + pos_, data_.data() + end, v);
         if (ec != std::errc() || ptr != data_.data() + end) {
-            throw FileError(path_, Where(element, row), "expected a number, got '" + data_.substr(pos_, end - pos_) + "'");
+            throw core::FileError(path_, Where(element, row), "expected a number, got '" + data_.substr(pos_, end - pos_) + "'");
         }
         pos_ = end;
         return v;
@@ -140,7 +140,7 @@ private:
 
 std::string ReadWholeFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -175,9 +175,9 @@ Header ParseHeader(const std::string& path, const std::string& data) {
         return true;
     };
     std::string line;
-    if (!next_line(&line) || line != "ply") throw FileError(path, "header", "not a PLY file (first line must be 'ply')");
+    if (!next_line(&line) || line != "ply") throw core::FileError(path, "header", "not a PLY file (first line must be 'ply')");
     while (true) {
-        if (!next_line(&line)) throw FileError(path, "header", "no 'end_header' line");
+        if (!next_line(&line)) throw core::FileError(path, "header", "no 'end_header' line");
         std::istringstream ls(line);
         std::string word;
         ls >> word;
@@ -190,7 +190,7 @@ Header ParseHeader(const std::string& path, const std::string& data) {
             if (fmt == "ascii") h.encoding = Encoding::kAscii;
             else if (fmt == "binary_little_endian") h.encoding = Encoding::kLittle;
             else if (fmt == "binary_big_endian") h.encoding = Encoding::kBig;
-            else throw FileError(path, where, "unknown format '" + fmt + "'");
+            else throw core::FileError(path, where, "unknown format '" + fmt + "'");
             have_format = true;
         } else if (word == "element") {
             Element e;
@@ -201,11 +201,11 @@ Header ParseHeader(const std::string& path, const std::string& data) {
                 e.count = std::stoll(count, &used);
                 if (used != count.size() || e.count < 0) throw std::invalid_argument("count");
             } catch (const std::exception&) {
-                throw FileError(path, where, "element '" + e.name + "' needs a non-negative count, got '" + count + "'");
+                throw core::FileError(path, where, "element '" + e.name + "' needs a non-negative count, got '" + count + "'");
             }
             h.elements.push_back(std::move(e));
         } else if (word == "property") {
-            if (h.elements.empty()) throw FileError(path, where, "property before any element");
+            if (h.elements.empty()) throw core::FileError(path, where, "property before any element");
             Property p;
             std::string type;
             ls >> type;
@@ -214,19 +214,19 @@ Header ParseHeader(const std::string& path, const std::string& data) {
                 ls >> ct >> it >> p.name;
                 p.is_list = true;
                 if (!ParseType(ct, &p.count_type) || !ParseType(it, &p.type)) {
-                    throw FileError(path, where, "unknown list types '" + ct + " " + it + "'");
+                    throw core::FileError(path, where, "unknown list types '" + ct + " " + it + "'");
                 }
             } else {
                 ls >> p.name;
-                if (!ParseType(type, &p.type)) throw FileError(path, where, "unknown property type '" + type + "'");
+                if (!ParseType(type, &p.type)) throw core::FileError(path, where, "unknown property type '" + type + "'");
             }
-            if (p.name.empty()) throw FileError(path, where, "property without a name");
+            if (p.name.empty()) throw core::FileError(path, where, "property without a name");
             h.elements.back().properties.push_back(p);
         } else {
-            throw FileError(path, where, "unexpected keyword '" + word + "'");
+            throw core::FileError(path, where, "unexpected keyword '" + word + "'");
         }
     }
-    if (!have_format) throw FileError(path, "header", "no 'format' line");
+    if (!have_format) throw core::FileError(path, "header", "no 'format' line");
     h.body_offset = pos;
     // Each row takes at least one byte per property (ASCII) or its scalars' and list lengths'
     // sizes (binary): a count the body cannot hold is rejected before anything is allocated.
@@ -240,12 +240,12 @@ Header ParseHeader(const std::string& path, const std::string& data) {
             row_bytes += h.encoding == Encoding::kAscii ? 1 : SizeOf(p.is_list ? p.count_type : p.type);
         }
         if (e.count > 0 && (row_bytes == 0 || static_cast<double>(e.count) * static_cast<double>(row_bytes) > body_bytes)) {
-            throw FileError(path, "element " + e.name,
+            throw core::FileError(path, "element " + e.name,
                             "truncated: declares " + std::to_string(e.count) + " rows but the body holds " +
                                 std::to_string(data.size() - pos) + " bytes");
         }
     }
-    if (vertex_elements > 1 || face_elements > 1) throw FileError(path, "header", "more than one vertex or face element");
+    if (vertex_elements > 1 || face_elements > 1) throw core::FileError(path, "header", "more than one vertex or face element");
     return h;
 }
 
@@ -254,13 +254,13 @@ bool IsColorName(const std::string& n) {
            n == "diffuse_red" || n == "diffuse_green" || n == "diffuse_blue";
 }
 
-void ReadVertices(const std::string& path, const Element& e, BodyReader& body, const PlyReadOptions& opt, Scene* s) {
+void ReadVertices(const std::string& path, const Element& e, BodyReader& body, const PlyReadOptions& opt, core::Scene* s) {
     const int ix = FindProperty(e, "x"), iy = FindProperty(e, "y"), iz = FindProperty(e, "z");
-    if (ix < 0 || iy < 0 || iz < 0) throw FileError(path, "element vertex", "needs scalar properties x, y and z");
+    if (ix < 0 || iy < 0 || iz < 0) throw core::FileError(path, "element vertex", "needs scalar properties x, y and z");
     const int inx = FindProperty(e, "nx"), iny = FindProperty(e, "ny"), inz = FindProperty(e, "nz");
     const bool normals = inx >= 0 && iny >= 0 && inz >= 0;
     if (!normals && (inx >= 0 || iny >= 0 || inz >= 0)) {
-        throw FileError(path, "element vertex", "normals need all of nx, ny and nz");
+        throw core::FileError(path, "element vertex", "normals need all of nx, ny and nz");
     }
     int icolor[3] = {FindProperty(e, "red"), FindProperty(e, "green"), FindProperty(e, "blue")};
     const bool colors = opt.keep_colors && icolor[0] >= 0 && icolor[1] >= 0 && icolor[2] >= 0;
@@ -295,7 +295,7 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
         for (int c = 0; c < 3; ++c) {
             const double value = row[static_cast<size_t>(c == 0 ? ix : c == 1 ? iy : iz)];
             if (!std::isfinite(value)) {
-                throw FileError(path, "vertex " + std::to_string(v), "coordinate is not finite");
+                throw core::FileError(path, "vertex " + std::to_string(v), "coordinate is not finite");
             }
             s->positions(v, c) = static_cast<float>(value);
         }
@@ -319,13 +319,13 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
     }
 }
 
-void ReadFaces(const std::string& path, const Element& e, BodyReader& body, Scene* s) {
+void ReadFaces(const std::string& path, const Element& e, BodyReader& body, core::Scene* s) {
     int list_idx = -1;
     for (size_t i = 0; i < e.properties.size(); ++i) {
         const auto& p = e.properties[i];
         if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) list_idx = static_cast<int>(i);
     }
-    if (list_idx < 0) throw FileError(path, "element face", "needs a list property vertex_indices");
+    if (list_idx < 0) throw core::FileError(path, "element face", "needs a list property vertex_indices");
     std::vector<int32_t> tris;
     tris.reserve(static_cast<size_t>(e.count) * 3);
     std::map<std::string, std::vector<double>> face_scalars;
@@ -349,12 +349,12 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, Scen
             for (int64_t k = 0; k < count; ++k) {
                 const double idx = body.Read(p.type, "face", f);
                 if (!(idx >= 0 && idx < static_cast<double>(nv))) {
-                    throw FileError(path, "face " + std::to_string(f), "vertex index " + std::to_string(static_cast<int64_t>(idx)) +
+                    throw core::FileError(path, "face " + std::to_string(f), "vertex index " + std::to_string(static_cast<int64_t>(idx)) +
                                                      " outside [0, " + std::to_string(nv) + ")");
                 }
                 poly[static_cast<size_t>(k)] = static_cast<int64_t>(idx);
             }
-            if (count < 3) throw FileError(path, "face " + std::to_string(f), "a face needs at least 3 vertices, got " + std::to_string(count));
+            if (count < 3) throw core::FileError(path, "face " + std::to_string(f), "a face needs at least 3 vertices, got " + std::to_string(count));
             for (int64_t k = 1; k + 1 < count; ++k) {
                 tris.push_back(static_cast<int32_t>(poly[0]));
                 tris.push_back(static_cast<int32_t>(poly[static_cast<size_t>(k)]));
@@ -375,18 +375,18 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, Scen
 
 }  // namespace
 
-Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
+core::Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
     std::string data = ReadWholeFile(path);
     const Header h = ParseHeader(path, data);
     BodyReader body(path, std::move(data), h.body_offset, h.encoding);
-    Scene scene;
+    core::Scene scene;
     bool have_vertices = false;
     for (const Element& e : h.elements) {
         if (e.name == "vertex") {
             ReadVertices(path, e, body, options, &scene);
             have_vertices = true;
         } else if (e.name == "face") {
-            if (!have_vertices) throw FileError(path, "element face", "must come after element vertex");
+            if (!have_vertices) throw core::FileError(path, "element face", "must come after element vertex");
             ReadFaces(path, e, body, &scene);
         } else {
             for (int64_t r = 0; r < e.count; ++r) {
@@ -401,9 +401,9 @@ Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
             }
         }
     }
-    if (!have_vertices) throw FileError(path, "header", "no 'element vertex'");
+    if (!have_vertices) throw core::FileError(path, "header", "no 'element vertex'");
     if (h.encoding == Encoding::kAscii && !body.AtEnd()) {
-        throw FileError(path, "body", "more ASCII values than the header declares");
+        throw core::FileError(path, "body", "more ASCII values than the header declares");
     }
     return scene;
 }
@@ -427,11 +427,11 @@ void Put(std::string& buf, T v) {
 
 }  // namespace
 
-void WritePly(const std::string& path, const Scene& s, const PlyWriteOptions& opt) {
+void WritePly(const std::string& path, const core::Scene& s, const PlyWriteOptions& opt) {
     const int64_t n = s.NumVertices();
     for (const auto& [name, values] : s.scalars) {
         if (static_cast<int64_t>(values.size()) != n) {
-            throw Error("WritePly " + path + ": scalar '" + name + "' has " + std::to_string(values.size()) +
+            throw core::Error("WritePly " + path + ": scalar '" + name + "' has " + std::to_string(values.size()) +
                         " values for " + std::to_string(n) + " vertices");
         }
     }

@@ -18,7 +18,7 @@ namespace utto::io {
 std::string FileCrc32(const std::string& path) {
     std::error_code ec;
     const auto size = static_cast<size_t>(std::filesystem::file_size(path, ec));
-    if (ec) throw FileError(path, "open", "cannot read file size");
+    if (ec) throw core::FileError(path, "open", "cannot read file size");
     constexpr size_t kChunk = size_t{16} << 20;
     const size_t chunks = (size + kChunk - 1) / kChunk;
     std::vector<uLong> crcs(chunks, 0);
@@ -51,7 +51,7 @@ nlohmann::json RunRecordHeader(const std::string& command, bool non_private) {
     char when[32];
     std::strftime(when, sizeof(when), "%Y-%m-%dT%H:%M:%SZ", &tm);
     return {{"tool", "utto"},
-            {"version", kVersion},
+            {"version", core::kVersion},
             {"command", command},
             {"setting", non_private ? "non-private" : "private"},
             {"created_utc", when}};
@@ -61,11 +61,11 @@ void WriteJson(const std::string& path, const nlohmann::json& doc) { WriteTextAt
 
 nlohmann::json ReadJson(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "open", "cannot open JSON file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open JSON file for reading");
     try {
         return nlohmann::json::parse(in);
     } catch (const nlohmann::json::parse_error& e) {
-        throw FileError(path, "json", std::string("parse error: ") + e.what());
+        throw core::FileError(path, "json", std::string("parse error: ") + e.what());
     }
 }
 

@@ -22,22 +22,22 @@ BuiltinBackbone::BuiltinBackbone(BackboneWeights weights, std::string source)
     weights_.mlp.Validate();
     descriptor_options().Validate();
     if (weights_.mlp.InputDim() != DescriptorDim(descriptor_options()))
-        throw Error("builtin backbone: network input " + std::to_string(weights_.mlp.InputDim()) +
+        throw core::Error("builtin backbone: network input " + std::to_string(weights_.mlp.InputDim()) +
                     " != descriptor dimension " +
                     std::to_string(DescriptorDim(descriptor_options())));
 }
 
 BuiltinBackbone BuiltinBackbone::Load(const std::string& path) {
     if (!std::filesystem::exists(path))
-        throw FileError(path, "file", "the built-in backbone weights are missing (set "
+        throw core::FileError(path, "file", "the built-in backbone weights are missing (set "
                                       "UTTO_BUILTIN_BACKBONE or run utto train-backbone)");
     BackboneWeights w = ReadBackboneWeights(path);
     try {
         return BuiltinBackbone(std::move(w), path);
-    } catch (const ConfigError& e) {
-        throw FileError(path, "radii", e.what());
-    } catch (const Error& e) {
-        throw FileError(path, "layers", e.what());
+    } catch (const core::ConfigError& e) {
+        throw core::FileError(path, "radii", e.what());
+    } catch (const core::Error& e) {
+        throw core::FileError(path, "layers", e.what());
     }
 }
 
@@ -47,17 +47,17 @@ DescriptorOptions BuiltinBackbone::descriptor_options() const {
     return o;
 }
 
-MatrixXfR BuiltinBackbone::EmbedVoxels(const VoxelGrid& grid) const {
-    MatrixXfR e = weights_.mlp.Forward(ComputeDescriptors(grid, descriptor_options()));
+core::MatrixXfR BuiltinBackbone::EmbedVoxels(const VoxelGrid& grid) const {
+    core::MatrixXfR e = weights_.mlp.Forward(ComputeDescriptors(grid, descriptor_options()));
     NormalizeRows(&e);
     return e;
 }
 
-MatrixXfR BuiltinBackbone::Embed(const Points3f& positions, const Points3f& normals) const {
+core::MatrixXfR BuiltinBackbone::Embed(const core::Points3f& positions, const core::Points3f& normals) const {
     ValidateGeometry(positions, normals, "builtin backbone");
     const VoxelGrid grid = Voxelize(positions, normals, weights_.voxel_size);
-    const MatrixXfR ev = EmbedVoxels(grid);
-    MatrixXfR out(positions.rows(), ev.cols());
+    const core::MatrixXfR ev = EmbedVoxels(grid);
+    core::MatrixXfR out(positions.rows(), ev.cols());
     tbb::parallel_for(Eigen::Index{0}, positions.rows(), [&](Eigen::Index i) {
         out.row(i) = ev.row(grid.point_voxel[size_t(i)]);
     });

@@ -112,7 +112,7 @@ void WindowDescriptor(const Integrals& in, int r0, int r1, int c0, int c1, float
 
 void BuiltinImageEncoderConfig::Validate() const {
     if (patch < 2)
-        throw ConfigError("builtin image encoder: patch = " + std::to_string(patch) +
+        throw core::ConfigError("builtin image encoder: patch = " + std::to_string(patch) +
                           ": must be >= 2");
 }
 
@@ -130,7 +130,7 @@ std::string BuiltinImageEncoder::Describe() const {
 PatchFeatures BuiltinImageEncoder::Encode(const RgbImage& image) const {
     if (image.height <= 0 || image.width <= 0 ||
         image.rgb.size() != static_cast<size_t>(image.height) * image.width * 3) {
-        throw Error("builtin image encoder: the image is empty or its buffer has the wrong size");
+        throw core::Error("builtin image encoder: the image is empty or its buffer has the wrong size");
     }
     const Integrals in = BuildIntegrals(image);
     PatchFeatures out;

@@ -15,7 +15,7 @@ constexpr int kNumMerges = 49152 - 256 - 2;  // lines 1..48894 of the vocabulary
 
 std::string ReadGzip(const std::string& path) {
     gzFile file = gzopen(path.c_str(), "rb");
-    if (file == nullptr) throw FileError(path, "file", "cannot open the gzipped CLIP vocabulary");
+    if (file == nullptr) throw core::FileError(path, "file", "cannot open the gzipped CLIP vocabulary");
     std::string data;
     std::array<char, 1 << 16> buffer{};
     int n = 0;
@@ -24,7 +24,7 @@ std::string ReadGzip(const std::string& path) {
     }
     const bool failed = n < 0;
     gzclose(file);
-    if (failed) throw FileError(path, "gzip stream", "corrupt or not gzip data");
+    if (failed) throw core::FileError(path, "gzip stream", "corrupt or not gzip data");
     return data;
 }
 
@@ -141,7 +141,7 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
     int line_no = 1;
     while (line_no <= kNumMerges) {
         if (pos == std::string::npos) {
-            throw FileError(vocab_gz_path, "merges",
+            throw core::FileError(vocab_gz_path, "merges",
                             "expected " + std::to_string(kNumMerges) +
                                 " merge lines, the file ends at line " + std::to_string(line_no));
         }
@@ -152,7 +152,7 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
         const size_t space = line.find(' ');
         if (space == std::string::npos || space == 0 || space + 1 >= line.size() ||
             line.find(' ', space + 1) != std::string::npos) {
-            throw FileError(vocab_gz_path, "line " + std::to_string(line_no + 1),
+            throw core::FileError(vocab_gz_path, "line " + std::to_string(line_no + 1),
                             "expected two symbols: '" + line + "'");
         }
         ranks_.emplace(line, line_no - 1);
@@ -201,7 +201,7 @@ std::vector<int64_t> ClipTokenizer::Encode(const std::string& text) const {
         for (const std::string& symbol : Bpe(piece)) {
             const auto it = encoder_.find(symbol);
             if (it == encoder_.end())
-                throw Error("CLIP tokenizer: symbol '" + symbol + "' is not in the vocabulary");
+                throw core::Error("CLIP tokenizer: symbol '" + symbol + "' is not in the vocabulary");
             ids.push_back(it->second);
         }
     }
@@ -216,7 +216,7 @@ std::vector<int64_t> ClipTokenizer::EncodeWithSpecial(const std::string& text, i
     ids.push_back(kEndToken);
     if (static_cast<int>(ids.size()) > context_length) {
         if (!truncate) {
-            throw Error("CLIP tokenizer: '" + text + "' has " + std::to_string(ids.size()) +
+            throw core::Error("CLIP tokenizer: '" + text + "' has " + std::to_string(ids.size()) +
                         " tokens, more than the context length " + std::to_string(context_length));
         }
         ids.resize(static_cast<size_t>(context_length));

@@ -17,7 +17,7 @@ class ScratchDir {
     ScratchDir() {
         std::string templ = (std::filesystem::temp_directory_path() / "utto-cmd-XXXXXX").string();
         if (mkdtemp(templ.data()) == nullptr)
-            throw Error("cannot create a temporary folder " + templ);
+            throw core::Error("cannot create a temporary folder " + templ);
         path_ = templ;
     }
     ~ScratchDir() {
@@ -50,41 +50,41 @@ std::string SubstituteCommand(const std::string& command, const std::string& in,
 CommandBackbone::CommandBackbone(std::string command, double timeout_s)
     : command_(std::move(command)), timeout_s_(timeout_s) {
     if (command_.find("{in}") == std::string::npos || command_.find("{out}") == std::string::npos) {
-        throw ConfigError("backbone = 'cmd:" + command_ +
+        throw core::ConfigError("backbone = 'cmd:" + command_ +
                           "': the command needs both {in} and {out}");
     }
     if (!(timeout_s_ > 0.0))
-        throw ConfigError("backbone timeout = " + std::to_string(timeout_s_) + ": must be > 0");
+        throw core::ConfigError("backbone timeout = " + std::to_string(timeout_s_) + ": must be > 0");
 }
 
-MatrixXfR CommandBackbone::Embed(const Points3f& positions, const Points3f& normals) const {
+core::MatrixXfR CommandBackbone::Embed(const core::Points3f& positions, const core::Points3f& normals) const {
     const std::string who = "backbone command '" + command_ + "'";
     ValidateGeometry(positions, normals, who);
     ScratchDir dir;
     const std::string in = dir.File("in.ply");
     const std::string out = dir.File("out.npy");
-    Scene geometry;
+    core::Scene geometry;
     geometry.positions = positions;
     geometry.normals = normals;
     io::WritePly(in, geometry);
     const CommandResult run = RunShellCommand(SubstituteCommand(command_, in, out), timeout_s_);
     const std::string tail =
         run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
-    if (!run.Ok()) throw Error(who + " " + run.Describe(timeout_s_) + tail);
+    if (!run.Ok()) throw core::Error(who + " " + run.Describe(timeout_s_) + tail);
     if (!std::filesystem::exists(out))
-        throw Error(who + " exited with status 0 but wrote no {out} file (.npy)" + tail);
+        throw core::Error(who + " exited with status 0 but wrote no {out} file (.npy)" + tail);
     std::vector<int64_t> shape;
     std::vector<float> data;
     try {
         data = io::ReadNpyAsFloat(out, &shape);
-    } catch (const Error& e) {
-        throw Error(who + " wrote a bad {out} file: " + e.what());
+    } catch (const core::Error& e) {
+        throw core::Error(who + " wrote a bad {out} file: " + e.what());
     }
     if (shape.size() != 2) {
-        throw Error(who + " wrote an array of " + std::to_string(shape.size()) +
+        throw core::Error(who + " wrote an array of " + std::to_string(shape.size()) +
                     " dimensions; expected V x d = " + std::to_string(positions.rows()) + " x d");
     }
-    MatrixXfR e(shape[0], shape[1]);
+    core::MatrixXfR e(shape[0], shape[1]);
     std::copy(data.begin(), data.end(), e.data());
     ValidateEmbeddings(e, positions.rows(), who);
     return e;

@@ -41,7 +41,7 @@ float Percentile(std::vector<float> z, float q) {
 
 // Fills the kFeaturesPerScale columns starting at `col` for scale radius r.
 void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, int col,
-                   MatrixXfR* out) {
+                   core::MatrixXfR* out) {
     const int64_t nv = g.NumVoxels();
     const double cell = 2.0 * double(r) / 3.0;
     std::vector<std::pair<uint64_t, int32_t>> keys(static_cast<size_t>(nv));
@@ -129,14 +129,14 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
 }  // namespace
 
 void DescriptorOptions::Validate() const {
-    if (radii.empty()) throw ConfigError("descriptor radii: need at least one scale");
+    if (radii.empty()) throw core::ConfigError("descriptor radii: need at least one scale");
     for (float r : radii) {
-        if (!(r > 0.0f)) throw ConfigError("descriptor radii: each must be > 0");
+        if (!(r > 0.0f)) throw core::ConfigError("descriptor radii: each must be > 0");
     }
     if (!(floor_percentile >= 0.0f && floor_percentile < 0.5f))
-        throw ConfigError("floor_percentile must be in [0, 0.5)");
+        throw core::ConfigError("floor_percentile must be in [0, 0.5)");
     if (!(top_percentile > 0.5f && top_percentile <= 1.0f))
-        throw ConfigError("top_percentile must be in (0.5, 1]");
+        throw core::ConfigError("top_percentile must be in (0.5, 1]");
 }
 
 int DescriptorDim(const DescriptorOptions& options) {
@@ -154,11 +154,11 @@ Eigen::Vector4f EigenFeatures(const Eigen::Matrix3d& covariance) {
     return {float((l1 - l2) / l1), float((l2 - l3) / l1), float(l3 / l1), float(nz)};
 }
 
-MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOptions& options) {
+core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOptions& options) {
     options.Validate();
     const int64_t nv = grid.NumVoxels();
-    if (nv == 0) throw Error("ComputeDescriptors: the grid has no voxels");
-    MatrixXfR out(nv, DescriptorDim(options));
+    if (nv == 0) throw core::Error("ComputeDescriptors: the grid has no voxels");
+    core::MatrixXfR out(nv, DescriptorDim(options));
     std::vector<float> z(static_cast<size_t>(nv));
     for (int64_t v = 0; v < nv; ++v) z[size_t(v)] = grid.centroids(v, 2);
     const float zf = Percentile(z, options.floor_percentile);

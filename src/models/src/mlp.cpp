@@ -35,14 +35,14 @@ class Reader {
     Reader(const std::string& path, const std::string& buf, size_t end)
         : path_(path), buf_(buf), end_(end) {}
     void Bytes(void* p, size_t n, const char* field) {
-        if (pos_ + n > end_) throw FileError(path_, field, "file ends early (truncated?)");
+        if (pos_ + n > end_) throw core::FileError(path_, field, "file ends early (truncated?)");
         std::memcpy(p, buf_.data() + pos_, n);
         pos_ += n;
     }
     uint32_t U32(const char* field, uint32_t max) {
         uint32_t v = 0;
         Bytes(&v, 4, field);
-        if (v > max) throw FileError(path_, field, "value " + std::to_string(v) + " out of range");
+        if (v > max) throw core::FileError(path_, field, "value " + std::to_string(v) + " out of range");
         return v;
     }
     float F32(const char* field) {
@@ -67,31 +67,31 @@ int Mlp::OutputDim() const {
 }
 
 void Mlp::Validate() const {
-    if (layers.empty()) throw Error("mlp: no layers");
-    if (input_scale.size() != input_mean.size()) throw Error("mlp: input mean/scale differ");
+    if (layers.empty()) throw core::Error("mlp: no layers");
+    if (input_scale.size() != input_mean.size()) throw core::Error("mlp: input mean/scale differ");
     Eigen::Index in = input_mean.size();
     for (size_t l = 0; l < layers.size(); ++l) {
         const MlpLayer& L = layers[l];
         if (L.weight.cols() != in || L.bias.size() != L.weight.rows())
-            throw Error("mlp: layer " + std::to_string(l) + " dimensions do not chain");
+            throw core::Error("mlp: layer " + std::to_string(l) + " dimensions do not chain");
         if (!L.weight.allFinite() || !L.bias.allFinite())
-            throw Error("mlp: layer " + std::to_string(l) + " has non-finite values");
+            throw core::Error("mlp: layer " + std::to_string(l) + " has non-finite values");
         in = L.weight.rows();
     }
 }
 
-MatrixXfR Mlp::Forward(const MatrixXfR& x) const {
+core::MatrixXfR Mlp::Forward(const core::MatrixXfR& x) const {
     const Eigen::Index n = x.rows();
-    MatrixXfR out(n, OutputDim());
+    core::MatrixXfR out(n, OutputDim());
     constexpr Eigen::Index kBlock = 1024;
     const Eigen::Index blocks = (n + kBlock - 1) / kBlock;
     tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
         const Eigen::Index r0 = b * kBlock;
         const Eigen::Index rn = std::min(kBlock, n - r0);
-        MatrixXfR h = (x.middleRows(r0, rn).rowwise() - input_mean.transpose()).array().rowwise() *
+        core::MatrixXfR h = (x.middleRows(r0, rn).rowwise() - input_mean.transpose()).array().rowwise() *
                       input_scale.transpose().array();
         for (size_t l = 0; l < layers.size(); ++l) {
-            MatrixXfR z = h * layers[l].weight.transpose();
+            core::MatrixXfR z = h * layers[l].weight.transpose();
             z.rowwise() += layers[l].bias.transpose();
             if (l + 1 < layers.size()) z = z.cwiseMax(0.0f);
             h = std::move(z);
@@ -128,24 +128,24 @@ void WriteBackboneWeights(const std::string& path, const BackboneWeights& w) {
 
 BackboneWeights ReadBackboneWeights(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
-    if (!f) throw FileError(path, "file", "cannot open the built-in backbone weights");
+    if (!f) throw core::FileError(path, "file", "cannot open the built-in backbone weights");
     const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     if (buf.size() < 16 || std::memcmp(buf.data(), kMagic, 8) != 0)
-        throw FileError(path, "magic", "not a utto built-in backbone weights file");
+        throw core::FileError(path, "magic", "not a utto built-in backbone weights file");
     uint32_t stored = 0;
     std::memcpy(&stored, buf.data() + buf.size() - 4, 4);
     const uint32_t crc = static_cast<uint32_t>(
         crc32(0L, reinterpret_cast<const Bytef*>(buf.data()), static_cast<uInt>(buf.size() - 4)));
-    if (crc != stored) throw FileError(path, "crc32", "checksum mismatch (corrupt file)");
+    if (crc != stored) throw core::FileError(path, "crc32", "checksum mismatch (corrupt file)");
     Reader in(path, buf, buf.size() - 4);
     char magic[8];
     in.Bytes(magic, 8, "magic");
     const uint32_t version = in.U32("version", 1000);
     if (version != kBackboneWeightsVersion)
-        throw FileError(path, "version", "version " + std::to_string(version) + " is not supported");
+        throw core::FileError(path, "version", "version " + std::to_string(version) + " is not supported");
     BackboneWeights w;
     w.voxel_size = in.F32("voxel_size");
-    if (!(w.voxel_size > 0.0f)) throw FileError(path, "voxel_size", "must be > 0");
+    if (!(w.voxel_size > 0.0f)) throw core::FileError(path, "voxel_size", "must be > 0");
     w.radii.resize(in.U32("radii", 64));
     in.Floats(w.radii.data(), w.radii.size(), "radii");
     w.note.resize(in.U32("note", 1u << 20));
@@ -159,17 +159,17 @@ BackboneWeights ReadBackboneWeights(const std::string& path) {
     uint32_t prev = dim;
     for (uint32_t l = 0; l < nl; ++l) {
         const uint32_t out = in.U32("layer_dim", 1u << 16);
-        MlpLayer L{MatrixXfR(out, prev), Eigen::VectorXf(out)};
+        MlpLayer L{core::MatrixXfR(out, prev), Eigen::VectorXf(out)};
         in.Floats(L.weight.data(), size_t(L.weight.size()), "layer_weight");
         in.Floats(L.bias.data(), out, "layer_bias");
         w.mlp.layers.push_back(std::move(L));
         prev = out;
     }
-    if (in.pos() != buf.size() - 4) throw FileError(path, "size", "trailing bytes after the layers");
+    if (in.pos() != buf.size() - 4) throw core::FileError(path, "size", "trailing bytes after the layers");
     try {
         w.mlp.Validate();
-    } catch (const Error& e) {
-        throw FileError(path, "layers", e.what());
+    } catch (const core::Error& e) {
+        throw core::FileError(path, "layers", e.what());
     }
     return w;
 }

@@ -113,7 +113,7 @@ const std::vector<std::string>& SingleSceneTemplate() {
 
 std::vector<std::string> ReadTemplateFile(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "file", "cannot open the template file");
+    if (!in) throw core::FileError(path, "file", "cannot open the template file");
     std::vector<std::string> templates;
     std::string line;
     int line_no = 0;
@@ -123,12 +123,12 @@ std::vector<std::string> ReadTemplateFile(const std::string& path) {
         if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
         const size_t at = line.find("{}");
         if (at == std::string::npos || line.find("{}", at + 2) != std::string::npos) {
-            throw FileError(path, "line " + std::to_string(line_no),
+            throw core::FileError(path, "line " + std::to_string(line_no),
                             "a template needs exactly one \"{}\": '" + line + "'");
         }
         templates.push_back(line);
     }
-    if (templates.empty()) throw FileError(path, "templates", "no template in the file");
+    if (templates.empty()) throw core::FileError(path, "templates", "no template in the file");
     return templates;
 }
 
@@ -138,7 +138,7 @@ std::vector<std::string> ResolveTemplates(const std::string& spec) {
     if (spec == "clip80") return ClipImageNetTemplates();
     if (spec == "bare") return {"{}"};
     if (!std::filesystem::exists(spec)) {
-        throw ConfigError("templates = '" + spec +
+        throw core::ConfigError("templates = '" + spec +
                           "': expected single, clip7, clip80, bare or an existing file");
     }
     return ReadTemplateFile(spec);

@@ -39,12 +39,12 @@ std::string ShellQuote(const std::string& s) {
 CommandResult RunShellCommand(const std::string& command, double timeout_s, size_t tail_bytes) {
     std::array<int, 2> fds{};
     if (pipe2(fds.data(), O_CLOEXEC) != 0)
-        throw Error("cannot create a pipe for '" + command + "': " + std::strerror(errno));
-    const Stopwatch clock;
+        throw core::Error("cannot create a pipe for '" + command + "': " + std::strerror(errno));
+    const core::Stopwatch clock;
     const pid_t pid = fork();
     if (pid < 0) {
         close(fds[0]), close(fds[1]);
-        throw Error("cannot start '" + command + "': fork failed: " + std::strerror(errno));
+        throw core::Error("cannot start '" + command + "': fork failed: " + std::strerror(errno));
     }
     if (pid == 0) {  // child: only async-signal-safe calls until exec
         setpgid(0, 0);

@@ -31,7 +31,7 @@ TableTextEncoder::TableTextEncoder(std::string npy_path, std::string names_path)
     std::vector<int64_t> shape;
     const std::vector<float> data = io::ReadNpyAsFloat(npy_path_, &shape);
     if (shape.size() != 2 && shape.size() != 3) {
-        throw FileError(npy_path_, "shape",
+        throw core::FileError(npy_path_, "shape",
                         "expected C x d or C x K x d text embeddings, got " +
                             std::to_string(shape.size()) + " dimensions");
     }
@@ -39,20 +39,20 @@ TableTextEncoder::TableTextEncoder(std::string npy_path, std::string names_path)
     templates_ = shape.size() == 3 ? shape[1] : 1;
     dim_ = shape.back();
     if (classes_ < 1 || templates_ < 1 || dim_ < 1)
-        throw FileError(npy_path_, "shape", "an empty table");
+        throw core::FileError(npy_path_, "shape", "an empty table");
     rows_.resize(classes_ * templates_, dim_);
     std::memcpy(rows_.data(), data.data(), data.size() * sizeof(float));
     for (Eigen::Index r = 0; r < rows_.rows(); ++r) {
         if (!rows_.row(r).allFinite())
-            throw FileError(npy_path_, "row " + std::to_string(r), "non-finite values");
+            throw core::FileError(npy_path_, "row " + std::to_string(r), "non-finite values");
         if (rows_.row(r).norm() == 0.0f)
-            throw FileError(npy_path_, "row " + std::to_string(r), "an all-zero embedding");
+            throw core::FileError(npy_path_, "row " + std::to_string(r), "an all-zero embedding");
     }
     NormalizeRows(&rows_);
     if (!names_path_.empty()) {
         names_ = io::ReadClassList(names_path_).names;
         if (static_cast<int64_t>(names_.size()) != classes_) {
-            throw FileError(names_path_, "class names",
+            throw core::FileError(names_path_, "class names",
                             std::to_string(names_.size()) + " names for the " +
                                 std::to_string(classes_) + " rows of " + npy_path_);
         }
@@ -67,12 +67,12 @@ std::string TableTextEncoder::Describe() const {
 
 TextEmbeddings TableTextEncoder::Encode(const std::vector<std::string>& class_names,
                                         const std::vector<std::string>& templates) const {
-    if (class_names.empty()) throw ConfigError("classes: at least one class name is needed");
+    if (class_names.empty()) throw core::ConfigError("classes: at least one class name is needed");
     std::vector<int64_t> source(class_names.size());
     TextEmbeddings out;
     if (names_.empty()) {
         if (static_cast<int64_t>(class_names.size()) != classes_) {
-            throw FileError(npy_path_, "rows",
+            throw core::FileError(npy_path_, "rows",
                             "the table has " + std::to_string(classes_) + " classes but " +
                                 std::to_string(class_names.size()) +
                                 " were requested; give a names file (table:T.npy,NAMES.txt)");
@@ -97,7 +97,7 @@ TextEmbeddings TableTextEncoder::Encode(const std::vector<std::string>& class_na
             for (size_t k = 0; k < names_.size() && k < 12; ++k)
                 held += (k ? ", " : "") + names_[k];
             if (names_.size() > 12) held += ", ...";
-            throw FileError(names_path_, "class names",
+            throw core::FileError(names_path_, "class names",
                             "no embedding for " + missing + " (the table holds: " + held + ")");
         }
     }

@@ -71,7 +71,7 @@ torch::jit::Module Load(const std::string& path) {
         PatchForCpu(&m);
         return m;
     } catch (const c10::Error& e) {
-        throw FileError(path, "TorchScript",
+        throw core::FileError(path, "TorchScript",
                         std::string("cannot load the module: ") + e.what_without_backtrace());
     }
 }
@@ -85,17 +85,17 @@ std::string ShapeOf(const at::Tensor& t) {
 /// Converts a floating tensor to a contiguous CPU float32 tensor; throws Error otherwise.
 at::Tensor AsFloat(const c10::IValue& value, const std::string& who) {
     if (!value.isTensor())
-        throw Error(who + " returned a " + value.tagKind() + ", expected a tensor");
+        throw core::Error(who + " returned a " + value.tagKind() + ", expected a tensor");
     const at::Tensor t = value.toTensor();
     if (!at::isFloatingType(t.scalar_type())) {
-        throw Error(who + " returned a tensor of type " +
+        throw core::Error(who + " returned a tensor of type " +
                     std::string(c10::toString(t.scalar_type())) + ", expected float32");
     }
     return t.to(torch::kCPU, torch::kFloat32).contiguous();
 }
 
-MatrixXfR ToMatrix(const at::Tensor& t) {
-    MatrixXfR m(t.size(0), t.size(1));
+core::MatrixXfR ToMatrix(const at::Tensor& t) {
+    core::MatrixXfR m(t.size(0), t.size(1));
     std::memcpy(m.data(), t.data_ptr<float>(), static_cast<size_t>(t.numel()) * sizeof(float));
     return m;
 }
@@ -108,8 +108,8 @@ class TorchScriptBackbone : public Backbone {
     }
     [[nodiscard]] std::string Describe() const override { return "torchscript:" + path_; }
 
-    [[nodiscard]] MatrixXfR Embed(const Points3f& positions,
-                                  const Points3f& normals) const override {
+    [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
+                                  const core::Points3f& normals) const override {
         const std::string who = "backbone " + path_;
         ValidateGeometry(positions, normals, who);
         const int64_t v = positions.rows();
@@ -124,15 +124,15 @@ class TorchScriptBackbone : public Backbone {
             try {
                 out = module_.forward({p, n});
             } catch (const c10::Error& e) {
-                throw Error(who + ": forward(positions [V,3], normals [V,3]) failed: " +
+                throw core::Error(who + ": forward(positions [V,3], normals [V,3]) failed: " +
                             e.what_without_backtrace());
             }
         }
         const at::Tensor t = AsFloat(out, who);
         if (t.dim() != 2)
-            throw Error(who + " returned a tensor of shape " + ShapeOf(t) +
+            throw core::Error(who + " returned a tensor of shape " + ShapeOf(t) +
                         ", expected [V, d] with V = " + std::to_string(v));
-        const MatrixXfR e = ToMatrix(t);
+        const core::MatrixXfR e = ToMatrix(t);
         ValidateEmbeddings(e, v, who);
         return e;
     }
@@ -149,7 +149,7 @@ class ClipTextEncoder : public TextEncoder {
         : path_(std::move(path)), module_(Load(path_)), tokenizer_(vocab) {
         SetThreads(threads);
         if (!module_.find_method("encode_text")) {
-            throw FileError(path_, "encode_text",
+            throw core::FileError(path_, "encode_text",
                             "the TorchScript module has no encode_text method (not a CLIP model?)");
         }
     }
@@ -158,7 +158,7 @@ class ClipTextEncoder : public TextEncoder {
     [[nodiscard]] TextEmbeddings Encode(const std::vector<std::string>& class_names,
                                         const std::vector<std::string>& templates) const override {
         ValidateTemplates(templates);
-        if (class_names.empty()) throw ConfigError("classes: at least one class name is needed");
+        if (class_names.empty()) throw core::ConfigError("classes: at least one class name is needed");
         std::vector<std::string> prompts;
         for (const std::string& c : class_names) {
             for (const std::string& t : templates) prompts.push_back(FillTemplate(t, c));
@@ -183,23 +183,23 @@ class ClipTextEncoder : public TextEncoder {
                 try {
                     value = module_.get_method("encode_text")({tokens});
                 } catch (const c10::Error& e) {
-                    throw Error(who + ": encode_text(tokens [N,77] int64) failed: " +
+                    throw core::Error(who + ": encode_text(tokens [N,77] int64) failed: " +
                                 e.what_without_backtrace());
                 }
             }
             const at::Tensor t = AsFloat(value, who);
             if (t.dim() != 2 || t.size(0) != count) {
-                throw Error(who + ": encode_text returned shape " + ShapeOf(t) + " for " +
+                throw core::Error(who + ": encode_text returned shape " + ShapeOf(t) + " for " +
                             std::to_string(count) + " prompts, expected [N, d]");
             }
             if (begin == 0) out.rows.resize(total, t.size(1));
             if (t.size(1) != out.rows.cols())
-                throw Error(who + ": encode_text changed its output dimension between batches");
+                throw core::Error(who + ": encode_text changed its output dimension between batches");
             out.rows.middleRows(begin, count) = ToMatrix(t);
         }
         for (Eigen::Index r = 0; r < out.rows.rows(); ++r) {
             if (!out.rows.row(r).allFinite())
-                throw Error(who + ": non-finite embedding for '" + prompts[static_cast<size_t>(r)] +
+                throw core::Error(who + ": non-finite embedding for '" + prompts[static_cast<size_t>(r)] +
                             "'");
         }
         NormalizeRows(&out.rows);
@@ -226,7 +226,7 @@ class TorchScriptImageEncoder : public ImageEncoder {
         const int h = image.height, w = image.width;
         if (h <= 0 || w <= 0 ||
             image.rgb.size() != static_cast<size_t>(h) * static_cast<size_t>(w) * 3) {
-            throw Error(who + ": the image buffer does not hold H x W x 3 values");
+            throw core::Error(who + ": the image buffer does not hold H x W x 3 values");
         }
         at::Tensor x = torch::empty({1, 3, h, w}, torch::kFloat32);
         float* dst = x.data_ptr<float>();
@@ -242,7 +242,7 @@ class TorchScriptImageEncoder : public ImageEncoder {
             try {
                 value = module_.forward({x});
             } catch (const c10::Error& e) {
-                throw Error(who +
+                throw core::Error(who +
                             ": forward(image [1,3,H,W]) failed: " + e.what_without_backtrace());
             }
         }
@@ -260,22 +260,22 @@ class TorchScriptImageEncoder : public ImageEncoder {
                 t = t.slice(1, 1, n);
                 --n;
             } else if (f.grid_h == 0) {
-                throw Error(who + " returned " + std::to_string(n) +
+                throw core::Error(who + " returned " + std::to_string(n) +
                             " tokens, which is no patch grid of a " + std::to_string(h) + " x " +
                             std::to_string(w) + " image");
             }
             t = t[0].contiguous();
         } else {
-            throw Error(who + " returned shape " + ShapeOf(t) +
+            throw core::Error(who + " returned shape " + ShapeOf(t) +
                         ", expected [1, e, h, w] or [1, h*w(+1), e]");
         }
         if (f.grid_h > h || f.grid_w > w || f.grid_h < 1 || f.grid_w < 1) {
-            throw Error(who + " returned a " + std::to_string(f.grid_h) + " x " +
+            throw core::Error(who + " returned a " + std::to_string(f.grid_h) + " x " +
                         std::to_string(f.grid_w) + " grid for a " + std::to_string(h) + " x " +
                         std::to_string(w) + " image");
         }
         f.features = ToMatrix(t);
-        if (!f.features.allFinite()) throw Error(who + " returned non-finite features");
+        if (!f.features.allFinite()) throw core::Error(who + " returned non-finite features");
         return f;
     }
 

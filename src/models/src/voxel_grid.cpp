@@ -11,10 +11,10 @@
 
 namespace utto::models {
 
-VoxelGrid Voxelize(const Points3f& positions, const Points3f& normals, float voxel_size) {
-    if (!(voxel_size > 0.0f)) throw ConfigError("voxel_size must be > 0");
+VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normals, float voxel_size) {
+    if (!(voxel_size > 0.0f)) throw core::ConfigError("voxel_size must be > 0");
     if (normals.rows() != positions.rows())
-        throw Error("Voxelize: positions and normals differ in rows");
+        throw core::Error("Voxelize: positions and normals differ in rows");
     const int64_t n = positions.rows();
     constexpr double kLimit = double(int64_t{1} << 20) - 2.0;
     std::vector<std::pair<uint64_t, int32_t>> keys(static_cast<size_t>(n));
@@ -23,7 +23,7 @@ VoxelGrid Voxelize(const Points3f& positions, const Points3f& normals, float vox
         for (int a = 0; a < 3; ++a) {
             const double v = std::floor(double(positions(i, a)) / double(voxel_size));
             if (!(std::abs(v) < kLimit))
-                throw Error("Voxelize: point " + std::to_string(i) + " is outside the grid range");
+                throw core::Error("Voxelize: point " + std::to_string(i) + " is outside the grid range");
             c[a] = static_cast<int64_t>(v);
         }
         keys[static_cast<size_t>(i)] = {PackCell(c[0], c[1], c[2]), static_cast<int32_t>(i)};

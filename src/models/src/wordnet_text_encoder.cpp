@@ -34,7 +34,7 @@ std::string Join(const std::vector<std::string>& words, size_t begin, size_t end
 }
 
 Eigen::VectorXf GaussianVector(uint64_t seed, int dim) {
-    Rng rng(seed);
+    core::Rng rng(seed);
     Eigen::VectorXf v(dim);
     for (int k = 0; k < dim; ++k) v[k] = static_cast<float>(rng.NormalFromOpenUnits());
     return v;
@@ -49,7 +49,7 @@ Eigen::VectorXf Normalized(Eigen::VectorXf v) {
 }  // namespace
 
 void WordNetEncoderConfig::Validate() const {
-    auto fail = [](const std::string& what) { throw ConfigError("builtin text encoder: " + what); };
+    auto fail = [](const std::string& what) { throw core::ConfigError("builtin text encoder: " + what); };
     if (content_dim < 8) fail("content_dim = " + std::to_string(content_dim) + ": must be >= 8");
     if (style_dim < 1) fail("style_dim = " + std::to_string(style_dim) + ": must be >= 1");
     if (!(hypernym_decay > 0.0 && hypernym_decay < 1.0))
@@ -171,7 +171,7 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
     }
     if (r.lemma.empty()) {
         const uint64_t seed =
-            Fnv1a64(Join(words, 0, words.size(), " "), config_.seed ^ 0xA5A5A5A5ULL);
+            core::Fnv1a64(Join(words, 0, words.size(), " "), config_.seed ^ 0xA5A5A5A5ULL);
         r.content = Normalized(GaussianVector(seed, config_.content_dim));
         r.note =
             "'" + name +
@@ -195,7 +195,7 @@ ResolvedName WordNetTextEncoder::Resolve(const std::string& name) const {
 }
 
 Eigen::VectorXf WordNetTextEncoder::StyleVector(const std::string& templ) const {
-    const uint64_t seed = Fnv1a64(templ, config_.seed ^ 0x5717E5ULL);
+    const uint64_t seed = core::Fnv1a64(templ, config_.seed ^ 0x5717E5ULL);
     return static_cast<float>(config_.style_norm) *
            Normalized(GaussianVector(seed, config_.style_dim));
 }
@@ -203,7 +203,7 @@ Eigen::VectorXf WordNetTextEncoder::StyleVector(const std::string& templ) const 
 TextEmbeddings WordNetTextEncoder::Encode(const std::vector<std::string>& class_names,
                                           const std::vector<std::string>& templates) const {
     ValidateTemplates(templates);
-    if (class_names.empty()) throw ConfigError("classes: at least one class name is needed");
+    if (class_names.empty()) throw core::ConfigError("classes: at least one class name is needed");
     const int d = config_.content_dim + config_.style_dim;
     TextEmbeddings out;
     out.num_classes = static_cast<int64_t>(class_names.size());

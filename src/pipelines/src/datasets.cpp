@@ -12,7 +12,7 @@ namespace {
 
 std::vector<std::string> ReadSplitList(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "open", "cannot open the split list");
+    if (!in) throw core::FileError(path, "open", "cannot open the split list");
     std::vector<std::string> ids;
     std::string line;
     while (std::getline(in, line)) {
@@ -22,7 +22,7 @@ std::vector<std::string> ReadSplitList(const std::string& path) {
         if (b == std::string::npos || line[b] == '#') continue;
         ids.push_back(line.substr(b));
     }
-    if (ids.empty()) throw FileError(path, "scenes", "the split list is empty");
+    if (ids.empty()) throw core::FileError(path, "scenes", "the split list is empty");
     return ids;
 }
 
@@ -37,7 +37,7 @@ std::string SplitList(const DatasetOptions& o, const std::vector<fs::path>& cand
     if (!o.split_file.empty()) return o.split_file;
     const std::string found = FirstExisting(candidates);
     if (found.empty()) {
-        throw FileError(candidates.front().string(), "split",
+        throw core::FileError(candidates.front().string(), "split",
                         "no split list for '" + o.split + "' (also tried " +
                             candidates.back().string() + "); pass --split-file");
     }
@@ -45,7 +45,7 @@ std::string SplitList(const DatasetOptions& o, const std::vector<fs::path>& cand
 }
 
 void RequireFile(const std::string& path, const std::string& what) {
-    if (!fs::is_regular_file(path)) throw FileError(path, what, "missing");
+    if (!fs::is_regular_file(path)) throw core::FileError(path, what, "missing");
 }
 
 std::vector<DatasetScene> ScanNetScenes(const DatasetOptions& o) {
@@ -84,7 +84,7 @@ std::vector<DatasetScene> MatterportScenes(const DatasetOptions& o) {
     for (const auto& house : houses) {
         const fs::path seg = root / house / "region_segmentations";
         if (!fs::is_directory(seg))
-            throw FileError(seg.string(), "region_segmentations", "missing folder");
+            throw core::FileError(seg.string(), "region_segmentations", "missing folder");
         std::vector<fs::path> regions;
         for (const auto& e : fs::recursive_directory_iterator(seg)) {
             const auto name = e.path().filename().string();
@@ -93,7 +93,7 @@ std::vector<DatasetScene> MatterportScenes(const DatasetOptions& o) {
                 regions.push_back(e.path());
             }
         }
-        if (regions.empty()) throw FileError(seg.string(), "regions", "no region*.ply inside");
+        if (regions.empty()) throw core::FileError(seg.string(), "regions", "no region*.ply inside");
         std::sort(regions.begin(), regions.end(), [](const fs::path& a, const fs::path& b) {
             return RegionNumber(a) != RegionNumber(b) ? RegionNumber(a) < RegionNumber(b) : a < b;
         });
@@ -113,7 +113,7 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
         ids = ReadSplitList(list);
     } else {
         if (fs::is_directory(root / o.split)) base = root / o.split;
-        if (!fs::is_directory(base)) throw FileError(base.string(), "root", "not a folder");
+        if (!fs::is_directory(base)) throw core::FileError(base.string(), "root", "not a folder");
         for (const auto& e : fs::directory_iterator(base)) {
             const std::string id = e.path().filename().string();
             if (e.is_directory() && fs::is_regular_file(e.path() / (id + "_gt.ply")))
@@ -121,7 +121,7 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
         }
         std::sort(ids.begin(), ids.end());
         if (ids.empty())
-            throw FileError(base.string(), "scenes", "no SCENE/SCENE_gt.ply folders inside");
+            throw core::FileError(base.string(), "scenes", "no SCENE/SCENE_gt.ply folders inside");
     }
     std::vector<DatasetScene> scenes;
     for (const auto& id : ids) {
@@ -137,13 +137,13 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
 
 void DatasetOptions::Validate() const {
     if (dataset != "synthrooms" && dataset != "scannet" && dataset != "matterport") {
-        throw ConfigError("--dataset = '" + dataset +
+        throw core::ConfigError("--dataset = '" + dataset +
                           "': expected synthrooms, scannet or matterport");
     }
-    if (root.empty()) throw ConfigError("--root = '': expected the dataset folder");
-    if (!fs::is_directory(root)) throw FileError(root, "--root", "not a folder");
+    if (root.empty()) throw core::ConfigError("--root = '': expected the dataset folder");
+    if (!fs::is_directory(root)) throw core::FileError(root, "--root", "not a folder");
     if (split.empty() && split_file.empty())
-        throw ConfigError("--split = '': expected a split name such as val");
+        throw core::ConfigError("--split = '': expected a split name such as val");
 }
 
 std::vector<DatasetScene> ListScenes(const DatasetOptions& o) {
@@ -166,7 +166,7 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
     if (o.dataset == "scannet") {
         if (set.space == eval::IdSpace::kScanNet200) {
             if (o.mapping.empty()) {
-                throw ConfigError("--mapping = '': label set " + set.name +
+                throw core::ConfigError("--mapping = '': label set " + set.name +
                                   " on ScanNet needs --mapping scannetv2-labels.combined.tsv");
             }
             base.gt_format = "scannet-aggregation";
@@ -178,7 +178,7 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
     }
     if (o.dataset == "matterport") {
         if (o.mapping.empty()) {
-            throw ConfigError("--mapping = '': Matterport needs --mapping category_mapping.tsv");
+            throw core::ConfigError("--mapping = '': Matterport needs --mapping category_mapping.tsv");
         }
         base.gt_format = "matterport";
         return {scene.reference, base};
@@ -189,7 +189,7 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
 
 std::vector<size_t> ShardScenes(size_t num_scenes, int index, int count) {
     if (count < 1 || index < 0 || index >= count) {
-        throw ConfigError("--shard = " + std::to_string(index) + "/" + std::to_string(count) +
+        throw core::ConfigError("--shard = " + std::to_string(index) + "/" + std::to_string(count) +
                           ": expected i/n with 0 <= i < n");
     }
     std::vector<size_t> out;

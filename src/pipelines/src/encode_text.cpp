@@ -38,9 +38,9 @@ std::vector<std::string> SpecFiles(const std::string& spec) {
 
 void EncodeTextConfig::Validate() const {
     if (Trim(classes).empty())
-        throw ConfigError("classes = '': give a class-list file or names separated by commas");
-    if (out.empty()) throw ConfigError("out = '': the output .npy path is required");
-    if (threads < 0) throw ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
+        throw core::ConfigError("classes = '': give a class-list file or names separated by commas");
+    if (out.empty()) throw core::ConfigError("out = '': the output .npy path is required");
+    if (threads < 0) throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
 }
 
 std::string EncodeTextSummary::BriefReport(const std::string& out) const {
@@ -58,16 +58,16 @@ std::vector<std::string> ParseClassNames(const std::string& classes) {
     std::string part;
     while (std::getline(in, part, ',')) {
         const std::string name = Trim(part);
-        if (name.empty()) throw ConfigError("classes = '" + classes + "': an empty class name");
+        if (name.empty()) throw core::ConfigError("classes = '" + classes + "': an empty class name");
         names.push_back(name);
     }
-    if (names.empty()) throw ConfigError("classes = '" + classes + "': no class names");
+    if (names.empty()) throw core::ConfigError("classes = '" + classes + "': no class names");
     return names;
 }
 
 EncodeTextSummary RunEncodeText(const EncodeTextConfig& config) {
     config.Validate();
-    const Stopwatch clock;
+    const core::Stopwatch clock;
     EncodeTextSummary summary;
     summary.class_names = ParseClassNames(config.classes);
     const std::vector<std::string> templates = models::ResolveTemplates(config.templates);

@@ -35,7 +35,7 @@ GroundCounts CountsFromJson(const nlohmann::json& j, const std::string& source,
     GroundCounts c;
     auto get = [&](const char* key, int64_t* v) {
         if (!j.is_object() || !j.contains(key) || !j[key].is_number_integer())
-            throw FileError(source, field + "." + key, "expected an integer count");
+            throw core::FileError(source, field + "." + key, "expected an integer count");
         *v = j[key].get<int64_t>();
     };
     get("candidates", &c.candidates);
@@ -51,14 +51,14 @@ GroundCounts CountsFromJson(const nlohmann::json& j, const std::string& source,
 const nlohmann::json& Member(const nlohmann::json& j, const std::string& key,
                              const std::string& source, const std::string& where) {
     if (!j.is_object() || !j.contains(key))
-        throw FileError(source, where + key, "missing (expected a `utto ground` goals.json)");
+        throw core::FileError(source, where + key, "missing (expected a `utto ground` goals.json)");
     return j[key];
 }
 
 double NumberAt(const nlohmann::json& j, const std::string& key, const std::string& source,
                 const std::string& where) {
     const nlohmann::json& v = Member(j, key, source, where);
-    if (!v.is_number()) throw FileError(source, where + key, "expected a number");
+    if (!v.is_number()) throw core::FileError(source, where + key, "expected a number");
     return v.get<double>();
 }
 
@@ -79,7 +79,7 @@ MeshAlignment ResolveMapAlignment(const std::string& map, int64_t vertices,
     }
     if (scene.empty() || !fs::is_regular_file(scene)) {
         if (o.align == "run")
-            throw FileError(
+            throw core::FileError(
                 record, "inputs.scene.path",
                 "expected the `utto segment` record of the map, naming an existing scene "
                 "(--align run; or name the reconstruct record with --run)");
@@ -98,7 +98,7 @@ GroundScores ScoreScene(const std::string& goals_path, const std::string& gt_pat
     const nlohmann::json doc = io::ReadJson(goals_path);
     const nlohmann::json& map = Member(doc, "map", goals_path, "");
     const nlohmann::json& map_path = Member(map, "path", goals_path, "map.");
-    if (!map_path.is_string()) throw FileError(goals_path, "map.path", "expected a string");
+    if (!map_path.is_string()) throw core::FileError(goals_path, "map.path", "expected a string");
     const auto vertices = static_cast<int64_t>(NumberAt(map, "vertices", goals_path, "map."));
     const nlohmann::json& p = Member(doc, "parameters", goals_path, "");
     ground::GroundOptions g;
@@ -111,20 +111,20 @@ GroundScores ScoreScene(const std::string& goals_path, const std::string& gt_pat
     g.floor_share = NumberAt(p, "floor_share", goals_path, "parameters.");
     try {
         g.Validate();
-    } catch (const ConfigError& e) {
-        throw FileError(goals_path, "parameters", e.what());
+    } catch (const core::ConfigError& e) {
+        throw core::FileError(goals_path, "parameters", e.what());
     }
     const nlohmann::json& queries = Member(doc, "queries", goals_path, "");
-    if (!queries.is_array()) throw FileError(goals_path, "queries", "expected an array");
+    if (!queries.is_array()) throw core::FileError(goals_path, "queries", "expected an array");
 
     const MeshAlignment align = ResolveMapAlignment(map_path.get<std::string>(), vertices, o);
 
     // The reference: labels, instances, its own floor and grid.
-    const Scene gt = io::ReadPly(gt_path);
-    if (gt.NumVertices() == 0) throw FileError(gt_path, "element vertex", "no vertices");
+    const core::Scene gt = io::ReadPly(gt_path);
+    if (gt.NumVertices() == 0) throw core::FileError(gt_path, "element vertex", "no vertices");
     const auto label_it = gt.scalars.find("label");
     if (label_it == gt.scalars.end())
-        throw FileError(gt_path, "vertex label", "expected a per-vertex 'label' property");
+        throw core::FileError(gt_path, "vertex label", "expected a per-vertex 'label' property");
     std::vector<int32_t> labels(label_it->second.begin(), label_it->second.end());
     const ground::MapSamples samples = ground::SampleMap(gt, labels, {}, 0.5 * g.cell);
     const ground::FloorEstimate ref_floor = ground::EstimateFloor(gt, g);
@@ -149,7 +149,7 @@ GroundScores ScoreScene(const std::string& goals_path, const std::string& gt_pat
             continue;
         }
         const nlohmann::json& name_j = Member(q, "class", goals_path, where);
-        if (!name_j.is_string()) throw FileError(goals_path, where + "class", "expected a string");
+        if (!name_j.is_string()) throw core::FileError(goals_path, where + "class", "expected a string");
         const std::string name = name_j.get<std::string>();
         int gt_id = std::numeric_limits<int>::min();
         for (size_t c = 0; c < set.names.size(); ++c)
@@ -272,38 +272,38 @@ nlohmann::json GroundScores::ToJson() const {
 GroundScores GroundScores::FromJson(const nlohmann::json& doc, const std::string& source) {
     GroundScores s;
     if (!doc.is_object() || !doc.contains("classes") || !doc["classes"].is_array())
-        throw FileError(source, "ground.classes", "expected an array of per-class counts");
+        throw core::FileError(source, "ground.classes", "expected an array of per-class counts");
     for (size_t i = 0; i < doc["classes"].size(); ++i) {
         const nlohmann::json& row = doc["classes"][i];
         const std::string field = "ground.classes[" + std::to_string(i) + "]";
         if (!row.contains("class") || !row["class"].is_string())
-            throw FileError(source, field + ".class", "expected the class name");
+            throw core::FileError(source, field + ".class", "expected the class name");
         const std::string name = row["class"].get<std::string>();
         if (!s.per_class.count(name)) s.classes.push_back(name);
         s.per_class[name].Add(CountsFromJson(row, source, field));
     }
-    if (!doc.contains("total")) throw FileError(source, "ground.total", "missing");
+    if (!doc.contains("total")) throw core::FileError(source, "ground.total", "missing");
     s.total = CountsFromJson(doc["total"], source, "ground.total");
     return s;
 }
 
 void EvalGroundConfig::Validate() const {
-    if (goals.empty()) throw ConfigError("--goals: at least one goals.json is needed");
+    if (goals.empty()) throw core::ConfigError("--goals: at least one goals.json is needed");
     if (goals.size() != gt.size())
-        throw ConfigError("--gt: one reference per --goals expected (" +
+        throw core::ConfigError("--gt: one reference per --goals expected (" +
                           std::to_string(goals.size()) + " goals, " + std::to_string(gt.size()) +
                           " references)");
     if (!(hit_radius > 0) || !std::isfinite(hit_radius))
-        throw ConfigError("eval_ground.hit_radius = " + std::to_string(hit_radius) +
+        throw core::ConfigError("eval_ground.hit_radius = " + std::to_string(hit_radius) +
                           ": must be > 0");
     if (align != "auto" && align != "run" && align != "none")
-        throw ConfigError("eval_ground.align = '" + align + "': expected auto, run or none");
+        throw core::ConfigError("eval_ground.align = '" + align + "': expected auto, run or none");
     if (!run_record.empty() && align == "none")
-        throw ConfigError("eval_ground.run_record: given with align = none, which reads no record");
+        throw core::ConfigError("eval_ground.run_record: given with align = none, which reads no record");
     if (!run_record.empty() && goals.size() != 1)
-        throw ConfigError(
+        throw core::ConfigError(
             "--run: names the record of one reconstruction; give one --goals with it");
-    if (out.empty()) throw ConfigError("--out: required");
+    if (out.empty()) throw core::ConfigError("--out: required");
 }
 
 EvalGroundResult RunEvalGround(const EvalGroundConfig& o) {
@@ -365,13 +365,13 @@ std::vector<std::pair<std::string, GroundScores>> CollectGroundRows(
         if (fs::is_regular_file(p)) {
             const nlohmann::json doc = io::ReadJson(p);
             if (!doc.is_object() || !doc.contains("ground"))
-                throw FileError(p, "ground", "expected a `utto eval-ground` metrics file");
+                throw core::FileError(p, "ground", "expected a `utto eval-ground` metrics file");
             rows.emplace_back(doc.value("method", fs::path(p).stem().string()),
                               GroundScores::FromJson(doc["ground"], p));
             continue;
         }
         if (!fs::is_directory(p))
-            throw FileError(p, "path", "neither a run folder nor a metrics file");
+            throw core::FileError(p, "path", "neither a run folder nor a metrics file");
         std::vector<fs::path> splits;
         for (const auto& method : fs::directory_iterator(p)) {
             if (!method.is_directory()) continue;
@@ -392,7 +392,7 @@ std::vector<std::pair<std::string, GroundScores>> CollectGroundRows(
         }
     }
     if (rows.empty())
-        throw FileError(paths.empty() ? std::string("utto table --ground") : paths.front(),
+        throw core::FileError(paths.empty() ? std::string("utto table --ground") : paths.front(),
                         "ground",
                         "no grounding results (run `utto run --ground ...` or `utto eval-ground`)");
     return rows;

@@ -15,19 +15,19 @@ namespace {
 
 // An alignment of a reconstruct record (`field`): 4x4 rigid, last row 0 0 0 1.
 Eigen::Isometry3d ReadAlignment(const std::string& path, const std::string& field, const nlohmann::json& m) {
-    if (!m.is_array() || m.size() != 4) throw FileError(path, field, "expected a 4x4 array of numbers");
+    if (!m.is_array() || m.size() != 4) throw core::FileError(path, field, "expected a 4x4 array of numbers");
     Eigen::Matrix4d a;
     for (int r = 0; r < 4; ++r) {
-        if (!m[r].is_array() || m[r].size() != 4) throw FileError(path, field, "expected a 4x4 array of numbers");
+        if (!m[r].is_array() || m[r].size() != 4) throw core::FileError(path, field, "expected a 4x4 array of numbers");
         for (int c = 0; c < 4; ++c) {
-            if (!m[r][c].is_number()) throw FileError(path, field, "expected a 4x4 array of numbers");
+            if (!m[r][c].is_number()) throw core::FileError(path, field, "expected a 4x4 array of numbers");
             a(r, c) = m[r][c].get<double>();
         }
     }
     const Eigen::Matrix3d rot = a.topLeftCorner<3, 3>();
     if (!a.allFinite() || (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6 || rot.determinant() < 0 ||
         a.row(3).cwiseAbs().sum() - 1.0 > 1e-9 || a(3, 3) != 1.0)
-        throw FileError(path, field, "expected a rigid transform (rotation, translation, last row 0 0 0 1)");
+        throw core::FileError(path, field, "expected a rigid transform (rotation, translation, last row 0 0 0 1)");
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.linear() = rot;
     t.translation() = a.topRightCorner<3, 1>();
@@ -37,12 +37,12 @@ Eigen::Isometry3d ReadAlignment(const std::string& path, const std::string& fiel
 }  // namespace
 
 void EvalReconConfig::Validate() const {
-    if (mesh.empty()) throw ConfigError("eval_recon.mesh: must be given");
-    if (reference.empty()) throw ConfigError("eval_recon.reference: must be given");
+    if (mesh.empty()) throw core::ConfigError("eval_recon.mesh: must be given");
+    if (reference.empty()) throw core::ConfigError("eval_recon.reference: must be given");
     if (align != "auto" && align != "run" && align != "none")
-        throw ConfigError("eval_recon.align = '" + align + "': expected auto, run or none");
+        throw core::ConfigError("eval_recon.align = '" + align + "': expected auto, run or none");
     if (align == "none" && !run_record.empty())
-        throw ConfigError("eval_recon.run_record: given with align = none, which reads no record");
+        throw core::ConfigError("eval_recon.run_record: given with align = none, which reads no record");
     metrics.Validate();
 }
 
@@ -57,12 +57,12 @@ MeshAlignment ResolveMeshAlignment(const std::string& mesh, int64_t mesh_vertice
     const std::filesystem::path mesh_path(mesh);
     const std::string record = run_record.empty() ? (mesh_path.parent_path() / "run.json").string() : run_record;
     auto skip = [&](const std::string& field, const std::string& why) {
-        if (required) throw FileError(record, field, why + " (--align run)");
+        if (required) throw core::FileError(record, field, why + " (--align run)");
         out.reason = why + ": compared as written";
         return out;
     };
     if (!std::filesystem::is_regular_file(record)) {
-        if (required) throw FileError(record, "file", "missing: --align run needs the run.json of `utto reconstruct --gt`");
+        if (required) throw core::FileError(record, "file", "missing: --align run needs the run.json of `utto reconstruct --gt`");
         out.reason = "no run.json beside the mesh: compared as written";
         return out;
     }
@@ -75,7 +75,7 @@ MeshAlignment ResolveMeshAlignment(const std::string& mesh, int64_t mesh_vertice
     if (run_record.empty()) {
         if (mesh_path.filename() != "mesh.ply") return skip("mesh", mesh_path.filename().string() + " is not the record's mesh.ply");
         if (!doc["mesh"].contains("vertices") || !doc["mesh"]["vertices"].is_number_integer())
-            throw FileError(record, "mesh.vertices", "expected the mesh's vertex count");
+            throw core::FileError(record, "mesh.vertices", "expected the mesh's vertex count");
         const int64_t recorded = doc["mesh"]["vertices"].get<int64_t>();
         if (recorded != mesh_vertices)
             return skip("mesh.vertices", "the record's mesh has " + std::to_string(recorded) + " vertices, " + mesh + " " +
@@ -98,10 +98,10 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
 
 EvalReconResult RunEvalRecon(const EvalReconConfig& config) {
     config.Validate();
-    Scene est = io::ReadPly(config.mesh);
-    const Scene ref = io::ReadPly(config.reference);
-    if (est.NumVertices() == 0) throw FileError(config.mesh, "vertex", "mesh has no vertices");
-    if (ref.NumVertices() == 0) throw FileError(config.reference, "vertex", "mesh has no vertices");
+    core::Scene est = io::ReadPly(config.mesh);
+    const core::Scene ref = io::ReadPly(config.reference);
+    if (est.NumVertices() == 0) throw core::FileError(config.mesh, "vertex", "mesh has no vertices");
+    if (ref.NumVertices() == 0) throw core::FileError(config.reference, "vertex", "mesh has no vertices");
     EvalReconResult result;
     result.alignment = ResolveMeshAlignment(config, est.NumVertices());
     if (result.alignment.applied) {

@@ -17,7 +17,7 @@ namespace {
 /// The header of a PLY (up to end_header), to pick a ground-truth reader without reading twice.
 std::string PlyHeader(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
     std::string header, line;
     while (std::getline(in, line) && header.size() < (1u << 20)) {
         header += line + "\n";
@@ -34,13 +34,13 @@ std::string DetectGtFormat(const std::string& gt) {
     if (label != std::string::npos && (face == std::string::npos || label < face)) return "labels";
     if (face != std::string::npos && h.find(" category_id\n", face) != std::string::npos)
         return "matterport";
-    throw FileError(
+    throw core::FileError(
         gt, "format",
         "cannot tell the ground-truth format (no vertex 'label', no face 'category_id'); "
         "pass --gt-format");
 }
 
-bool SamePositions(const Points3f& a, const Points3f& b) {
+bool SamePositions(const core::Points3f& a, const core::Points3f& b) {
     return a.rows() == b.rows() && a.rows() > 0 && a == b;
 }
 
@@ -69,7 +69,7 @@ MeshAlignment ResolvePredictionAlignment(const std::string& pred, int64_t vertic
     }
     if (scene.empty() || !fs::is_regular_file(scene)) {
         if (o.align == "run")
-            throw FileError(record, "inputs.scene.path",
+            throw core::FileError(record, "inputs.scene.path",
                             "expected the `utto segment` record of the prediction, naming an existing scene (--align run; "
                             "or name the reconstruct record with --run)");
         MeshAlignment none;
@@ -85,16 +85,16 @@ void EvalOptions::Validate() const {
     eval::ParseConvention(convention, "eval.convention");
     transfer.Validate();
     if (align != "auto" && align != "run" && align != "none")
-        throw ConfigError("eval.align = '" + align + "': expected auto, run or none");
+        throw core::ConfigError("eval.align = '" + align + "': expected auto, run or none");
     if (align == "none" && !run_record.empty())
-        throw ConfigError("eval.run_record: given with align = none, which reads no record");
+        throw core::ConfigError("eval.run_record: given with align = none, which reads no record");
     if (gt_format != "auto" && gt_format != "labels" && gt_format != "scannet-aggregation" &&
         gt_format != "matterport") {
-        throw ConfigError("eval.gt_format = '" + gt_format +
+        throw core::ConfigError("eval.gt_format = '" + gt_format +
                           "': expected auto, labels, scannet-aggregation or matterport");
     }
     if ((gt_format == "scannet-aggregation" || gt_format == "matterport") && mapping.empty()) {
-        throw ConfigError(
+        throw core::ConfigError(
             "eval.mapping = '': --gt-format " + gt_format +
             " needs --mapping (scannetv2-labels.combined.tsv or category_mapping.tsv)");
     }
@@ -107,7 +107,7 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
     const std::string name = fs::path(gt).filename().string();
     if (format == "labels" && set.space == eval::IdSpace::kScanNet200 &&
         name.ends_with("_vh_clean_2.labels.ply")) {
-        throw FileError(gt, "label",
+        throw core::FileError(gt, "label",
                         "ScanNet's labels.ply holds NYU40 ids, not ScanNet200 ids; for " +
                             set.name +
                             " pass the _vh_clean_2.ply with --gt-format scannet-aggregation "
@@ -120,7 +120,7 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
         out = eval::io::ReadScanNetAggregation(gt, options.mapping, column);
     } else {
         if (options.mapping.empty()) {
-            throw ConfigError(
+            throw core::ConfigError(
                 "--mapping = '': a Matterport mesh needs --mapping category_mapping.tsv");
         }
         eval::io::MatterportVoteOptions vote;
@@ -145,9 +145,9 @@ EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
     r.label_set = set;
     r.gt_points = static_cast<int64_t>(gt.labels.size());
     r.pred_points = static_cast<int64_t>(pred.labels.size());
-    if (gt.labels.empty()) throw FileError(gt.source, "labels", "the ground truth has no vertices");
+    if (gt.labels.empty()) throw core::FileError(gt.source, "labels", "the ground truth has no vertices");
     if (pred.labels.empty())
-        throw FileError(pred.source, "labels", "the prediction has no vertices");
+        throw core::FileError(pred.source, "labels", "the prediction has no vertices");
     const bool positions = pred.positions.rows() > 0 && gt.positions.rows() > 0;
     std::vector<int32_t> transferred;
     const std::vector<int32_t>* labels = &pred.labels;
@@ -158,7 +158,7 @@ EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
         labels = &transferred;
     } else {
         if (pred.labels.size() != gt.labels.size()) {
-            throw FileError(pred.source, "labels",
+            throw core::FileError(pred.source, "labels",
                             std::to_string(pred.labels.size()) + " ids but the ground truth " +
                                 gt.source + " has " + std::to_string(gt.labels.size()) +
                                 " vertices (the files must share a vertex order)");
@@ -174,7 +174,7 @@ EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
 EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOptions& options,
                    const std::string& out) {
     options.Validate();
-    if (out.empty()) throw ConfigError("--out = '': expected a path for metrics.json");
+    if (out.empty()) throw core::ConfigError("--out = '': expected a path for metrics.json");
     const eval::LabelSet set = eval::io::ResolveLabelSet(options.label_set);
     const auto gt_labels = LoadGroundTruth(gt, set, options);
     auto pred_labels = LoadPrediction(pred, set);
@@ -190,7 +190,7 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
                      "on a `utto reconstruct` mesh.ply is mapped by its run.json's alignment (--gt; --run)",
                      r.transfer.missed, r.transfer.queries, options.transfer.max_distance, pred);
     if (r.confusion.Evaluated() == 0) {
-        throw FileError(
+        throw core::FileError(
             gt, "labels",
             "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
     }

@@ -29,20 +29,20 @@ std::string Trim(const std::string& s) {
 
 std::vector<std::string> ReadQueries(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "open", "cannot open the goals file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open the goals file for reading");
     std::vector<std::string> out;
     std::string line;
     while (std::getline(in, line)) {
         const std::string q = Trim(line);
         if (!q.empty()) out.push_back(q);
     }
-    if (out.empty()) throw FileError(path, "queries", "expected one query per line, found none");
+    if (out.empty()) throw core::FileError(path, "queries", "expected one query per line, found none");
     return out;
 }
 
 /// The map's geometry, labels and confidences; FileError names the map and the field.
 struct LabelledMap {
-    Scene scene;
+    core::Scene scene;
     std::vector<int32_t> labels;
     std::vector<float> confidence;
 };
@@ -50,25 +50,25 @@ struct LabelledMap {
 LabelledMap ReadLabelledMap(const std::string& path) {
     LabelledMap m;
     m.scene = io::ReadPly(path);
-    Scene& s = m.scene;
-    if (s.NumVertices() == 0) throw FileError(path, "element vertex", "the map has no vertices");
-    if (!s.positions.allFinite()) throw FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    core::Scene& s = m.scene;
+    if (s.NumVertices() == 0) throw core::FileError(path, "element vertex", "the map has no vertices");
+    if (!s.positions.allFinite()) throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
     const auto label = s.scalars.find("label");
     if (label == s.scalars.end()) {
-        throw FileError(path, "vertex label",
+        throw core::FileError(path, "vertex label",
                         "expected a per-vertex 'label' property (a `utto segment` labels.ply or a "
                         "labelled ground-truth mesh)");
     }
     m.labels.reserve(label->second.size());
     for (const double v : label->second) {
         if (!std::isfinite(v) || v != std::floor(v) || std::abs(v) > 2e9)
-            throw FileError(path, "vertex label", "expected integer ids");
+            throw core::FileError(path, "vertex label", "expected integer ids");
         m.labels.push_back(static_cast<int32_t>(v));
     }
     if (const auto c = s.scalars.find("confidence"); c != s.scalars.end()) {
         for (const double v : c->second) {
             if (!std::isfinite(v))
-                throw FileError(path, "vertex confidence", "contains NaN or Inf");
+                throw core::FileError(path, "vertex confidence", "contains NaN or Inf");
             m.confidence.push_back(static_cast<float>(v));
         }
     }
@@ -137,14 +137,14 @@ void WriteOccupancy(const io::StagedOutputDir& out, const ground::NavigationGrid
 }  // namespace
 
 void GroundConfig::Validate() const {
-    if (map.empty()) throw ConfigError("--map: required");
-    if (out_dir.empty()) throw ConfigError("--out: required");
+    if (map.empty()) throw core::ConfigError("--map: required");
+    if (out_dir.empty()) throw core::ConfigError("--out: required");
     if (queries.empty() == goals_file.empty())
-        throw ConfigError("--query / --goals: give one or more --query, or one --goals FILE");
+        throw core::ConfigError("--query / --goals: give one or more --query, or one --goals FILE");
     if (!std::isfinite(min_similarity) || min_similarity < -1 || min_similarity > 1)
-        throw ConfigError("ground.min_similarity = " + std::to_string(min_similarity) +
+        throw core::ConfigError("ground.min_similarity = " + std::to_string(min_similarity) +
                           ": must be in [-1, 1]");
-    if (start && !start->allFinite()) throw ConfigError("--start: must be finite");
+    if (start && !start->allFinite()) throw core::ConfigError("--start: must be finite");
     options.Validate();
 }
 
@@ -181,7 +181,7 @@ Eigen::Vector2d ParseStart(const std::string& text) {
     };
     if (comma == std::string::npos || !parse(text.substr(0, comma), &v.x()) ||
         !parse(text.substr(comma + 1), &v.y()))
-        throw ConfigError("--start = '" + text + "': expected x,y in metres, e.g. 1.5,-0.2");
+        throw core::ConfigError("--start = '" + text + "': expected x,y in metres, e.g. 1.5,-0.2");
     return v;
 }
 
@@ -200,23 +200,23 @@ std::optional<Eigen::Vector2d> FirstCameraOfReconstruction(const std::string& ma
     }
     const fs::path traj = record.parent_path() / "trajectory.txt";
     std::ifstream in(traj);
-    if (!in) throw FileError(traj.string(), "open", "the reconstruction's trajectory is missing");
+    if (!in) throw core::FileError(traj.string(), "open", "the reconstruction's trajectory is missing");
     std::string line;
     while (std::getline(in, line)) {
         if (Trim(line).empty() || Trim(line)[0] == '#') continue;
         std::istringstream ss(line);
         double t = 0, x = 0, y = 0;
         if (!(ss >> t >> x >> y) || !std::isfinite(x) || !std::isfinite(y))
-            throw FileError(traj.string(), "line 1", "expected 'timestamp tx ty tz qx qy qz qw'");
+            throw core::FileError(traj.string(), "line 1", "expected 'timestamp tx ty tz qx qy qz qw'");
         if (source) *source = "first camera of " + traj.string();
         return Eigen::Vector2d(x, y);
     }
-    throw FileError(traj.string(), "poses", "the trajectory is empty");
+    throw core::FileError(traj.string(), "poses", "the trajectory is empty");
 }
 
 GroundReport RunGround(const GroundConfig& cfg) {
     cfg.Validate();
-    Stopwatch total, watch;
+    core::Stopwatch total, watch;
     GroundReport rep;
     // 1. Inputs, all checked before anything is written.
     const eval::LabelSet set = ResolveSegmentClasses(cfg.classes);
@@ -235,7 +235,7 @@ GroundReport RunGround(const GroundConfig& cfg) {
 
     // 2. Queries to classes.
     const auto encoder = models::MakeTextEncoder(cfg.text_encoder);
-    const MatrixXfR prototypes = encoder->Encode(set.names, templates).Prototypes();
+    const core::MatrixXfR prototypes = encoder->Encode(set.names, templates).Prototypes();
     for (const std::string& text : queries) {
         GroundedQuery q;
         q.query = text;
@@ -247,7 +247,7 @@ GroundReport RunGround(const GroundConfig& cfg) {
                 q.notes = e.notes;
                 q.match = ground::MatchQuery(e.Prototypes().row(0), prototypes, set.names,
                                              cfg.min_similarity);
-            } catch (const Error& e) {
+            } catch (const core::Error& e) {
                 q.match.reason = std::string("the text encoder cannot embed it: ") + e.what();
             }
         }

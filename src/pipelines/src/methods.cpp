@@ -10,13 +10,13 @@ namespace utto::pipelines {
 void MethodRegistry::Register(Method method) {
     if (method.name.empty() || method.name.find_first_of("/ \t,") != std::string::npos ||
         method.name[0] == '.' || method.name[0] == '_') {
-        throw Error("method name '" + method.name +
+        throw core::Error("method name '" + method.name +
                     "': must be non-empty, without '/', ',' or spaces, "
                     "and not start with '.' or '_'");
     }
-    if (!method.run) throw Error("method " + method.name + ": no function");
+    if (!method.run) throw core::Error("method " + method.name + ": no function");
     for (const auto& m : methods_) {
-        if (m.name == method.name) throw Error("method " + method.name + " is registered twice");
+        if (m.name == method.name) throw core::Error("method " + method.name + " is registered twice");
     }
     methods_.push_back(std::move(method));
 }
@@ -27,7 +27,7 @@ const Method& MethodRegistry::Find(const std::string& name) const {
     }
     std::string known;
     for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m.name;
-    throw ConfigError("--methods: unknown method '" + name +
+    throw core::ConfigError("--methods: unknown method '" + name +
                       "' (registered: " + (known.empty() ? "none" : known) + ")");
 }
 

@@ -102,7 +102,7 @@ StoredConfusion ReadStoredConfusion(const nlohmann::json& doc, const std::string
             }
         }
     } catch (const std::exception& e) {
-        throw FileError(source, "confusion",
+        throw core::FileError(source, "confusion",
                         std::string("not a utto metrics document: ") + e.what());
     }
     return s;

@@ -19,11 +19,11 @@ namespace utto::pipelines {
 namespace {
 
 void Require(bool ok, const std::string& field, double value, const std::string& bound) {
-    if (!ok) throw ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
+    if (!ok) throw core::ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
 }
 
 /// Median distance of a vertex to its nearest other vertex, over an evenly strided sample.
-double MedianSpacing(const Scene& scene, const KdTree& tree) {
+double MedianSpacing(const core::Scene& scene, const core::KdTree& tree) {
     const int64_t n = scene.NumVertices();
     if (n < 2) return 0.05;
     const int64_t step = std::max<int64_t>(1, n / 2000);
@@ -38,7 +38,7 @@ double MedianSpacing(const Scene& scene, const KdTree& tree) {
 }
 
 /// Z-buffer of points splatted as camera-facing discs of `radius` metres.
-std::vector<float> SplatPoints(const Scene& scene, const PhiOptions& o,
+std::vector<float> SplatPoints(const core::Scene& scene, const PhiOptions& o,
                                const Eigen::Isometry3d& pose, double radius) {
     const render::PinholeIntrinsics k = o.Intrinsics();
     std::vector<float> depth(static_cast<size_t>(k.width) * k.height, 0.0f);
@@ -120,17 +120,17 @@ render::PinholeIntrinsics PhiOptions::Intrinsics() const {
 
 namespace {
 
-std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o,
+std::vector<Eigen::Isometry3d> PlanViews(const core::Scene& scene, const PhiOptions& o,
                                          const render::DepthRenderer* renderer) {
     o.Validate();
-    if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
+    if (scene.NumVertices() == 0) throw core::Error("phi: the scene has no vertices");
     const Eigen::Vector3f lo = scene.positions.colwise().minCoeff();
     const Eigen::Vector3f hi = scene.positions.colwise().maxCoeff();
     const Eigen::Vector3d mean = scene.positions.cast<double>().colwise().mean();
     const Eigen::Vector3d centre(mean.x(), mean.y(),
                                  std::clamp(lo.z() + o.height_m, double(lo.z()), double(hi.z())));
     const double radius = o.ring_fraction * 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
-    const KdTree tree(scene.positions.data(), scene.NumVertices(), 3);
+    const core::KdTree tree(scene.positions.data(), scene.NumVertices(), 3);
     auto clear_of_geometry = [&](const Eigen::Vector3d& p) {
         const Eigen::Vector3f q = p.cast<float>();
         int32_t idx;
@@ -166,7 +166,7 @@ std::vector<Eigen::Isometry3d> PlanViews(const Scene& scene, const PhiOptions& o
 
 }  // namespace
 
-std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o,
+std::vector<float> RenderPhiDepth(const core::Scene& scene, const PhiOptions& o,
                                   const Eigen::Isometry3d& pose, double splat_radius_m) {
     o.Validate();
     if (!scene.HasFaces()) return SplatPoints(scene, o, pose, splat_radius_m);
@@ -176,18 +176,18 @@ std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& o,
 
 namespace {
 
-PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
+PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
                   const std::vector<Eigen::Isometry3d>& poses,
                   const render::DepthRenderer* renderer) {
     o.Validate();
     const int64_t n = scene.NumVertices();
-    if (n == 0) throw Error("phi: the scene has no vertices");
+    if (n == 0) throw core::Error("phi: the scene has no vertices");
     PhiResult result;
     result.poses = poses;
     const int views = static_cast<int>(poses.size());
     const render::PinholeIntrinsics k = o.Intrinsics();
 
-    Stopwatch stage;
+    core::Stopwatch stage;
     std::vector<std::vector<float>> depth(static_cast<size_t>(views));
     if (scene.HasFaces()) {
         for (int v = 0; v < views; ++v)
@@ -195,7 +195,7 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
     } else {
         result.splat_radius_m = o.splat_radius_m;
         if (result.splat_radius_m == 0.0) {
-            const KdTree tree(scene.positions.data(), n, 3);
+            const core::KdTree tree(scene.positions.data(), n, 3);
             result.splat_radius_m = MedianSpacing(scene, tree);
         }
         tbb::parallel_for(0, views, [&](int v) {
@@ -216,7 +216,7 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
         if (f.grid_h <= 0 || f.grid_w <= 0 || f.image_h <= 0 || f.image_w <= 0 ||
             f.features.rows() != static_cast<int64_t>(f.grid_h) * f.grid_w ||
             (dim >= 0 && f.features.cols() != dim)) {
-            throw Error("phi: image encoder " + encoder.Describe() +
+            throw core::Error("phi: image encoder " + encoder.Describe() +
                         " returned inconsistent patch features");
         }
         dim = f.features.cols();
@@ -278,14 +278,14 @@ PhiResult Compute(const Scene& scene, const models::ImageEncoder& encoder, const
 
 }  // namespace
 
-std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions& o) {
+std::vector<Eigen::Isometry3d> PlanPhiViews(const core::Scene& scene, const PhiOptions& o) {
     o.Validate();
     if (!scene.HasFaces()) return PlanViews(scene, o, nullptr);
     const render::DepthRenderer renderer(scene);
     return PlanViews(scene, o, &renderer);
 }
 
-PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::ImageEncoder& encoder,
+PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene, const models::ImageEncoder& encoder,
                                          const PhiOptions& o,
                                          const std::vector<Eigen::Isometry3d>& poses) {
     o.Validate();
@@ -294,12 +294,12 @@ PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::Image
     return Compute(scene, encoder, o, poses, &renderer);
 }
 
-PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& encoder,
+PhiResult ComputeVertexFeatures(const core::Scene& scene, const models::ImageEncoder& encoder,
                                 const PhiOptions& o) {
     o.Validate();
-    if (scene.NumVertices() == 0) throw Error("phi: the scene has no vertices");
+    if (scene.NumVertices() == 0) throw core::Error("phi: the scene has no vertices");
     if (!scene.HasFaces()) return Compute(scene, encoder, o, PlanViews(scene, o, nullptr), nullptr);
-    const Stopwatch build_clock;
+    const core::Stopwatch build_clock;
     const render::DepthRenderer renderer(scene);
     const double build = build_clock.Seconds();
     PhiResult r = Compute(scene, encoder, o, PlanViews(scene, o, &renderer), &renderer);

@@ -14,9 +14,9 @@
 namespace utto::pipelines {
 
 void PhiConfig::Validate() const {
-    if (scene.empty()) throw ConfigError("scene = '': the input PLY is required");
-    if (out.empty()) throw ConfigError("out = '': the output .npy path is required");
-    if (threads < 0) throw ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
+    if (scene.empty()) throw core::ConfigError("scene = '': the input PLY is required");
+    if (out.empty()) throw core::ConfigError("out = '': the output .npy path is required");
+    if (threads < 0) throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
     phi.Validate();
 }
 
@@ -31,10 +31,10 @@ std::string PhiRunSummary::BriefReport(const std::string& out) const {
 
 PhiRunSummary RunPhi(const PhiConfig& config) {
     config.Validate();
-    const Stopwatch clock;
-    const Scene scene = io::ReadPly(config.scene);  // positions and faces only: never colour
+    const core::Stopwatch clock;
+    const core::Scene scene = io::ReadPly(config.scene);  // positions and faces only: never colour
     if (scene.NumVertices() == 0)
-        throw FileError(config.scene, "vertex", "the scene has no vertices");
+        throw core::FileError(config.scene, "vertex", "the scene has no vertices");
     models::ImageEncoderOptions encoder_options;
     encoder_options.threads = config.threads;
     PhiResult result;

@@ -131,7 +131,7 @@ recon::TrajectoryErrors EvaluateGroundTruth(const ReconstructConfig& config,
         {"mesh_alignment", e.mesh_alignment_by_poses ? by_poses : "alignment_matrix"},
         {"mesh_alignment_matrix", io::MatrixToJson(e.mesh_alignment.matrix())},
         {"mesh_gt_frame", "mesh.ply mapped by mesh_alignment_matrix (evaluation only)"}};
-    Scene aligned = reconstructor.mesh();
+    core::Scene aligned = reconstructor.mesh();
     recon::TransformRigid(aligned, e.mesh_alignment);
     io::WritePly(out.Path("mesh_gt_frame.ply"), aligned);
     return e;
@@ -140,15 +140,15 @@ recon::TrajectoryErrors EvaluateGroundTruth(const ReconstructConfig& config,
 }  // namespace
 
 void ReconstructConfig::Validate() const {
-    if (input.empty()) throw ConfigError("reconstruct.input: must be given");
-    if (out.empty()) throw ConfigError("reconstruct.out: must be given");
+    if (input.empty()) throw core::ConfigError("reconstruct.input: must be given");
+    if (out.empty()) throw core::ConfigError("reconstruct.out: must be given");
     recon::io::ParseDepthFormat(format);
     if (depth_scale && !(*depth_scale > 0))
-        throw ConfigError("reconstruct.depth_scale: must be > 0");
-    if (!(max_depth > 0)) throw ConfigError("reconstruct.max_depth: must be > 0");
-    if (first_frame < 0) throw ConfigError("reconstruct.frames: start must be >= 0");
+        throw core::ConfigError("reconstruct.depth_scale: must be > 0");
+    if (!(max_depth > 0)) throw core::ConfigError("reconstruct.max_depth: must be > 0");
+    if (first_frame < 0) throw core::ConfigError("reconstruct.frames: start must be >= 0");
     if (end_frame >= 0 && end_frame <= first_frame)
-        throw ConfigError("reconstruct.frames: need a < b");
+        throw core::ConfigError("reconstruct.frames: need a < b");
     reconstruction.Validate();
 }
 
@@ -170,13 +170,13 @@ std::string ReconstructSummary::BriefReport() const {
 ReconstructSummary RunReconstruct(const ReconstructConfig& config,
                                   const recon::Reconstructor::Progress& progress) {
     config.Validate();
-    const Stopwatch clock;
+    const core::Stopwatch clock;
     const recon::io::DepthSequence seq = OpenSequence(config);
     const auto total = static_cast<int64_t>(seq.NumFrames());
     const int64_t first = std::min(config.first_frame, total);
     const int64_t end = config.end_frame < 0 ? total : std::min(config.end_frame, total);
     if (end <= first)
-        throw ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) +
+        throw core::ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) +
                           " frames");
     io::StagedOutputDir out(config.out);
 

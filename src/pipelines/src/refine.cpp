@@ -34,7 +34,7 @@ void CheckFinite(const std::string& path, const float* data, int64_t rows, int64
             }
         }
     });
-    if (bad_row.load() >= 0) throw FileError(path, "row " + std::to_string(bad_row.load()), "contains NaN or Inf (expected finite values)");
+    if (bad_row.load() >= 0) throw core::FileError(path, "row " + std::to_string(bad_row.load()), "contains NaN or Inf (expected finite values)");
 }
 
 }  // namespace
@@ -42,7 +42,7 @@ void CheckFinite(const std::string& path, const float* data, int64_t rows, int64
 std::string ViewPath(const std::string& pattern, int m, int views) {
     const auto pos = pattern.find("{m}");
     if (pos == std::string::npos) {
-        if (views > 1) throw Error("--features " + pattern + ": expected a pattern with {m} for " + std::to_string(views) + " views");
+        if (views > 1) throw core::Error("--features " + pattern + ": expected a pattern with {m} for " + std::to_string(views) + " views");
         return pattern;
     }
     std::string out = pattern;
@@ -54,66 +54,66 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     cfg.refine.Validate();
     RefinePipelineReport rep;
     auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
-    const Stopwatch load_clock;
+    const core::Stopwatch load_clock;
 
     // 1. Read and check every input before anything is written.
-    const Scene scene = io::ReadPly(cfg.scene);
+    const core::Scene scene = io::ReadPly(cfg.scene);
     const int64_t n = scene.NumVertices();
-    if (n == 0) throw FileError(cfg.scene, "element vertex", "the scene has no vertices");
+    if (n == 0) throw core::FileError(cfg.scene, "element vertex", "the scene has no vertices");
     const PlanInfo plan = ReadPlanInfo(cfg.plan);
     if (plan.vertices != 0 && plan.vertices != n) {
-        throw FileError(cfg.plan, "vertices", "the plan was made for " + std::to_string(plan.vertices) +
+        throw core::FileError(cfg.plan, "vertices", "the plan was made for " + std::to_string(plan.vertices) +
                                                   " vertices but " + cfg.scene + " has " + std::to_string(n));
     }
     const io::ClassList classes = io::ReadClassList(cfg.classes);
     const auto c = static_cast<int64_t>(classes.names.size());
     std::vector<int64_t> tshape;
     const std::vector<float> text = io::ReadNpyAsFloat(cfg.text, &tshape);
-    if (tshape.size() != 2 && tshape.size() != 3) throw FileError(cfg.text, "shape", "expected C x d or C x K x d text embeddings");
+    if (tshape.size() != 2 && tshape.size() != 3) throw core::FileError(cfg.text, "shape", "expected C x d or C x K x d text embeddings");
     if (tshape[0] != c) {
-        throw FileError(cfg.text, "shape[0]", "has " + std::to_string(tshape[0]) + " classes but " + cfg.classes +
+        throw core::FileError(cfg.text, "shape[0]", "has " + std::to_string(tshape[0]) + " classes but " + cfg.classes +
                                                   " lists " + std::to_string(c));
     }
     const int64_t k = tshape.size() == 3 ? tshape[1] : 1, d = tshape.back();
-    if (k < 1 || d < 1) throw FileError(cfg.text, "shape", "empty template or embedding dimension");
+    if (k < 1 || d < 1) throw core::FileError(cfg.text, "shape", "empty template or embedding dimension");
     CheckFinite(cfg.text, text.data(), c * k, d);
 
-    std::vector<MatrixXfR> views(static_cast<size_t>(plan.views));
+    std::vector<core::MatrixXfR> views(static_cast<size_t>(plan.views));
     std::vector<std::string> view_paths;
     for (int m = 0; m < plan.views; ++m) {
         const std::string path = ViewPath(cfg.features_pattern, m, plan.views);
         view_paths.push_back(path);
         const io::NpyHeader h = io::ReadNpyHeader(path);
-        if (h.shape.size() != 2) throw FileError(path, "shape", "expected a 2-D V x d array");
+        if (h.shape.size() != 2) throw core::FileError(path, "shape", "expected a 2-D V x d array");
         if (h.shape[0] != n) {
-            throw FileError(path, "shape[0]", "has " + std::to_string(h.shape[0]) + " rows but the scene " + cfg.scene +
+            throw core::FileError(path, "shape[0]", "has " + std::to_string(h.shape[0]) + " rows but the scene " + cfg.scene +
                                                   " has " + std::to_string(n) + " vertices");
         }
         if (h.shape[1] != d) {
-            throw FileError(path, "shape[1]", "embedding dimension " + std::to_string(h.shape[1]) +
+            throw core::FileError(path, "shape[1]", "embedding dimension " + std::to_string(h.shape[1]) +
                                                   " differs from the text embeddings' " + std::to_string(d));
         }
         say("reading " + path);
         views[static_cast<size_t>(m)] = io::ReadNpyMatrix(path, "features");
         CheckFinite(path, views[static_cast<size_t>(m)].data(), n, d);
     }
-    MatrixXfR phi;
+    core::MatrixXfR phi;
     if (!cfg.phi.empty()) {
         phi = io::ReadNpyMatrix(cfg.phi, "phi");
         if (phi.rows() != n) {
-            throw FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+            throw core::FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
         }
         CheckFinite(cfg.phi, phi.data(), phi.rows(), phi.cols());
     }
     rep.load_s = load_clock.Seconds();
 
     // 2. UTTO.
-    RefineResult r;
+    core::RefineResult r;
     RunInArena(cfg.threads, [&] {
-        const MatrixXfR prototypes = PromptEnsemble(text.data(), c, k, d);
-        std::vector<FeatureView> fv;
-        for (const MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
-        RefineInputs in;
+        const core::MatrixXfR prototypes = core::PromptEnsemble(text.data(), c, k, d);
+        std::vector<core::FeatureView> fv;
+        for (const core::MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
+        core::RefineInputs in;
         in.positions = &scene.positions;
         in.normals = scene.HasNormals() ? &scene.normals : nullptr;
         in.faces = scene.HasFaces() ? &scene.faces : nullptr;
@@ -121,12 +121,12 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
         in.prototypes = &prototypes;
         in.phi = phi.rows() > 0 ? &phi : nullptr;
         say("refining " + std::to_string(n) + " vertices, " + std::to_string(c) + " classes, " + std::to_string(plan.views) + " views");
-        r = Refine(in, cfg.refine);
+        r = core::Refine(in, cfg.refine);
     });
     views.clear();
 
     // 3. Outputs, staged and moved into place at the end.
-    const Stopwatch write_clock;
+    const core::Stopwatch write_clock;
     io::StagedOutputDir out(cfg.out_dir);
     const RefineOutputs written = WriteRefineOutputs(out, scene, r, classes.ids);
 

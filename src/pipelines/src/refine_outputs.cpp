@@ -5,7 +5,7 @@
 
 namespace utto::pipelines {
 
-RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const Scene& geometry, const RefineResult& r,
+RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const core::Scene& geometry, const core::RefineResult& r,
                                  const std::vector<int>& ids) {
     const int64_t n = geometry.NumVertices();
     RefineOutputs o;
@@ -38,7 +38,7 @@ RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const Scene& geometry
     return o;
 }
 
-nlohmann::json RefineResultJson(const RefineResult& r) {
+nlohmann::json RefineResultJson(const core::RefineResult& r) {
     nlohmann::json solver = r.solve.ToJson();
     solver["simplex_deviation"] = r.simplex_deviation;
     return {{"graphs",

@@ -49,7 +49,7 @@ std::string PrepareGeometry(const DatasetScene& scene, const fs::path& work_dir)
     const fs::path path = work_dir / "geometry.ply";
     if (fs::is_regular_file(path)) return path.string();
     fs::create_directories(work_dir);
-    Scene mesh = utto::io::ReadPly(scene.reference);
+    core::Scene mesh = utto::io::ReadPly(scene.reference);
     mesh.scalars.clear();
     mesh.face_scalars.clear();
     mesh.colors.resize(0, 3);
@@ -158,8 +158,8 @@ void RunOptions::Validate() const {
     data.Validate();
     eval.Validate();
     if (methods.empty())
-        throw ConfigError("--methods = '': expected a comma-separated list of methods");
-    if (out.empty()) throw ConfigError("--out = '': expected a results folder");
+        throw core::ConfigError("--methods = '': expected a comma-separated list of methods");
+    if (out.empty()) throw core::ConfigError("--out = '': expected a results folder");
     ShardScenes(0, shard_index, shard_count);
 }
 
@@ -177,7 +177,7 @@ void ParseShard(const std::string& text, int* index, int* count) {
     };
     if (slash == std::string::npos || !parse(std::string_view(text).substr(0, slash), index) ||
         !parse(std::string_view(text).substr(slash + 1), count)) {
-        throw ConfigError("--shard = '" + text + "': expected i/n, e.g. 0/8");
+        throw core::ConfigError("--shard = '" + text + "': expected i/n, e.g. 0/8");
     }
     ShardScenes(0, *index, *count);
 }
@@ -189,7 +189,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
     std::set<std::string> names;
     for (const auto& name : o.methods) {
         if (!names.insert(name).second)
-            throw ConfigError("--methods: '" + name + "' is listed twice");
+            throw core::ConfigError("--methods: '" + name + "' is listed twice");
         methods.push_back(&registry.Find(name));
     }
     std::vector<LabelSetArg> sets;
@@ -197,7 +197,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
     for (const auto& arg : o.label_sets.empty() ? DefaultLabelSets(o.data.dataset) : o.label_sets) {
         LabelSetArg a{arg, LabelSetDirName(arg), eval::io::ResolveLabelSet(arg)};
         if (!set_dirs.insert(a.dir).second)
-            throw ConfigError("--labelsets: '" + a.dir + "' is listed twice");
+            throw core::ConfigError("--labelsets: '" + a.dir + "' is listed twice");
         sets.push_back(std::move(a));
     }
     const std::vector<DatasetScene> scenes = ListScenes(o.data);
@@ -215,7 +215,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                 for (const Method* m : methods) {
                     const fs::path d = job_dir(m, s, scenes[k]);
                     if (fs::exists(d / kDoneMarker)) {
-                        throw ConfigError(
+                        throw core::ConfigError(
                             "--out = " + o.out + ": already holds finished scenes (" + d.string() +
                             "); pass --resume to continue that run, or choose another --out");
                     }
@@ -266,7 +266,7 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                     continue;
                 }
                 try {
-                    if (!scene_error.empty()) throw Error(scene_error);
+                    if (!scene_error.empty()) throw core::Error(scene_error);
                     const eval::Metrics m = RunJob(o, *method, s, scene, geometry, dir, &truth);
                     ++summary.done;
                     if (progress) progress(where + ": " + m.BriefReport());

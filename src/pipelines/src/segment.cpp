@@ -23,26 +23,26 @@ namespace utto::pipelines {
 namespace {
 
 /// The scene as the pipeline uses it: geometry only, normals present.
-Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
-    const Scene in = io::ReadPly(path);
-    if (in.NumVertices() == 0) throw FileError(path, "element vertex", "the scene has no vertices");
-    if (!in.positions.allFinite()) throw FileError(path, "vertex x/y/z", "contains NaN or Inf");
-    Scene g;
+core::Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
+    const core::Scene in = io::ReadPly(path);
+    if (in.NumVertices() == 0) throw core::FileError(path, "element vertex", "the scene has no vertices");
+    if (!in.positions.allFinite()) throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    core::Scene g;
     g.positions = in.positions;
     g.faces = in.faces;
     if (in.HasNormals() && in.normals.allFinite()) {
         g.normals = in.normals;
     } else {
         bool oriented = false;
-        g.normals = EstimateNormals(g.positions, g.faces, 16, &oriented);
+        g.normals = core::EstimateNormals(g.positions, g.faces, 16, &oriented);
         notes->push_back(std::string("normals estimated from ") + (oriented ? "faces" : "16 nearest neighbours"));
     }
     return g;
 }
 
 /// Backbone-only prediction of the baseline: Y = softmax(tau cos(H, T)) of the identity view.
-void Baseline(const MatrixXfR& h, const MatrixXfR& prototypes, double tau, RefineResult* r) {
-    r->unary = CosineSoftmax(h, prototypes, tau);
+void Baseline(const core::MatrixXfR& h, const core::MatrixXfR& prototypes, double tau, core::RefineResult* r) {
+    r->unary = core::CosineSoftmax(h, prototypes, tau);
     r->probs = r->unary;
     const auto n = r->probs.rows();
     const double log_c = std::log(static_cast<double>(std::max<Eigen::Index>(2, r->probs.cols())));
@@ -62,8 +62,8 @@ void Baseline(const MatrixXfR& h, const MatrixXfR& prototypes, double tau, Refin
     }
 }
 
-Scene Coloured(const Scene& g, Colors3u colors) {
-    Scene s;
+core::Scene Coloured(const core::Scene& g, core::Colors3u colors) {
+    core::Scene s;
     s.positions = g.positions;
     s.faces = g.faces;
     s.colors = std::move(colors);
@@ -73,9 +73,9 @@ Scene Coloured(const Scene& g, Colors3u colors) {
 }  // namespace
 
 void SegmentConfig::Validate() const {
-    if (scene.empty()) throw ConfigError("--scene: required");
-    if (out_dir.empty()) throw ConfigError("--out: required");
-    if (backbone_timeout_s <= 0) throw ConfigError("backbone_timeout_s must be > 0");
+    if (scene.empty()) throw core::ConfigError("--scene: required");
+    if (out_dir.empty()) throw core::ConfigError("--out: required");
+    if (backbone_timeout_s <= 0) throw core::ConfigError("backbone_timeout_s must be > 0");
     tta.Validate();
     refine.Validate();
 }
@@ -98,18 +98,18 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
 
     // 1. Inputs, all checked before anything is written.
-    Stopwatch stage;
+    core::Stopwatch stage;
     const eval::LabelSet set = cfg.label_set.NumClasses() > 0 ? cfg.label_set : ResolveSegmentClasses(cfg.classes);
     const std::string templ_spec = !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
     const std::vector<std::string> templates = models::ResolveTemplates(templ_spec);
-    Scene g;
+    core::Scene g;
     RunInArena(cfg.threads, [&] { g = ReadGeometry(cfg.scene, &rep.notes); });
     const int64_t n = g.NumVertices();
-    MatrixXfR phi;
+    core::MatrixXfR phi;
     if (!cfg.phi.empty()) {
         phi = io::ReadNpyMatrix(cfg.phi, "phi");
-        if (phi.rows() != n) throw FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
-        if (!phi.allFinite()) throw FileError(cfg.phi, "values", "contains NaN or Inf");
+        if (phi.rows() != n) throw core::FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+        if (!phi.allFinite()) throw core::FileError(cfg.phi, "values", "contains NaN or Inf");
     }
     rep.read_s = stage.Seconds();
 
@@ -117,7 +117,7 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     stage.Restart();
     const auto text = models::MakeTextEncoder(cfg.text_encoder)->Encode(set.names, templates);
     for (const auto& note : text.notes) rep.notes.push_back("text: " + note);
-    const MatrixXfR prototypes = text.Prototypes();
+    const core::MatrixXfR prototypes = text.Prototypes();
     rep.text_s = stage.Seconds();
 
     // 3. Backbone on every TTA view (same vertex order in every view).
@@ -126,17 +126,17 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     bopt.timeout_s = cfg.backbone_timeout_s;
     bopt.threads = cfg.threads;
     const auto backbone = models::MakeBackbone(cfg.backbone, bopt);
-    TtaPlanOptions plan_opt = cfg.tta;
+    core::TtaPlanOptions plan_opt = cfg.tta;
     if (cfg.no_utto) plan_opt.views = 1;
-    const std::vector<Augmentation> plan = MakeTtaPlan(plan_opt, PlanCenter(g.positions));
-    std::vector<MatrixXfR> views;
+    const std::vector<core::Augmentation> plan = core::MakeTtaPlan(plan_opt, core::PlanCenter(g.positions));
+    std::vector<core::MatrixXfR> views;
     for (size_t m = 0; m < plan.size(); ++m) {
         say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
-        const Scene a = ApplyAugmentation(g, plan[m]);
-        MatrixXfR h = backbone->Embed(a.positions, a.normals);
+        const core::Scene a = core::ApplyAugmentation(g, plan[m]);
+        core::MatrixXfR h = backbone->Embed(a.positions, a.normals);
         models::ValidateEmbeddings(h, n, backbone->Describe());
         if (h.cols() != prototypes.cols()) {
-            throw ConfigError("backbone " + backbone->Describe() + ": embedding dimension " + std::to_string(h.cols()) +
+            throw core::ConfigError("backbone " + backbone->Describe() + ": embedding dimension " + std::to_string(h.cols()) +
                               " differs from the text encoder's " + std::to_string(prototypes.cols()));
         }
         views.push_back(std::move(h));
@@ -157,15 +157,15 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
 
     // 5. Refinement (or the backbone-only baseline).
     stage.Restart();
-    RefineResult r;
+    core::RefineResult r;
     RunInArena(cfg.threads, [&] {
         if (cfg.no_utto) {
             Baseline(views[0], prototypes, cfg.refine.tta.tau, &r);
             return;
         }
-        std::vector<FeatureView> fv;
-        for (const MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
-        RefineInputs in;
+        std::vector<core::FeatureView> fv;
+        for (const core::MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
+        core::RefineInputs in;
         in.positions = &g.positions;
         in.normals = &g.normals;
         in.faces = g.HasFaces() ? &g.faces : nullptr;
@@ -173,7 +173,7 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         in.prototypes = &prototypes;
         in.phi = rep.phi_used ? &phi : nullptr;
         say("refining " + std::to_string(n) + " vertices, " + std::to_string(set.NumClasses()) + " classes");
-        r = Refine(in, cfg.refine);
+        r = core::Refine(in, cfg.refine);
     });
     views.clear();
     rep.refine_s = stage.Seconds();
@@ -183,7 +183,7 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     io::StagedOutputDir out(cfg.out_dir);
     const RefineOutputs written = WriteRefineOutputs(out, g, r, set.ids);
     const std::vector<double>& uncertainty = written.labelled.scalars.at("uncertainty");
-    Colors3u label_rgb(n, 3), u_rgb(n, 3);
+    core::Colors3u label_rgb(n, 3), u_rgb(n, 3);
     for (int64_t v = 0; v < n; ++v) {
         const auto c = static_cast<size_t>(r.labels[static_cast<size_t>(v)]);
         for (int k = 0; k < 3; ++k) label_rgb(v, k) = set.colors[c][static_cast<size_t>(k)];

@@ -56,22 +56,22 @@ eval::LabelSet ResolveSegmentClasses(const std::string& spec) {
             const std::string name = Trim(s.substr(start, comma - start));
             if (!name.empty()) {
                 for (const auto& n : list.names) {
-                    if (n == name) throw ConfigError("--classes: '" + name + "' is listed twice");
+                    if (n == name) throw core::ConfigError("--classes: '" + name + "' is listed twice");
                 }
                 list.ids.push_back(static_cast<int>(list.names.size()));
                 list.names.push_back(name);
             }
             start = comma + 1;
         }
-        if (list.names.empty()) throw ConfigError("--classes '" + spec + "': empty class list");
+        if (list.names.empty()) throw core::ConfigError("--classes '" + spec + "': empty class list");
         return CustomSet("inline", list);
     }
-    if (s.empty()) throw ConfigError("--classes: empty class list");
+    if (s.empty()) throw core::ConfigError("--classes: empty class list");
     if (eval::IsBuiltinLabelSet(s)) return eval::BuiltinLabelSet(s);
     if (std::filesystem::is_regular_file(s)) return CustomSet(s, io::ReadClassList(s));
     std::string known;
     for (const auto& n : eval::BuiltinLabelSetNames()) known += (known.empty() ? "" : ", ") + n;
-    throw ConfigError("--classes '" + s + "': unknown label set (built-in: " + known +
+    throw core::ConfigError("--classes '" + s + "': unknown label set (built-in: " + known +
                       "), not a file, and not a comma-separated list of names");
 }
 

@@ -34,7 +34,7 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
     std::map<std::pair<SplitKey, std::string>, std::vector<int64_t>> seen;  // scene -> its counts
     for (const auto& out_dir : out_dirs) {
         if (!fs::is_directory(out_dir))
-            throw FileError(out_dir, "folder", "not a folder of `utto run` results");
+            throw core::FileError(out_dir, "folder", "not a folder of `utto run` results");
         for (const auto& method_dir : SortedSubdirs(out_dir)) {
             for (const auto& set_dir : SortedSubdirs(method_dir)) {
                 for (const auto& scene_dir : SortedSubdirs(set_dir)) {
@@ -49,7 +49,7 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                     const auto prev = seen.find({key, scene});
                     if (prev != seen.end()) {
                         if (prev->second == stored.confusion.counts) continue;
-                        throw FileError(path, "scene",
+                        throw core::FileError(path, "scene",
                                         "scene " + scene + " of " + method + "/" +
                                             std::get<2>(key) +
                                             " appears twice with different results");
@@ -62,7 +62,7 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                         agg.label_set = stored.label_set;
                         agg.confusion = eval::ConfusionMatrix::Zero(stored.label_set.NumClasses());
                     } else if (agg.label_set.ids != stored.label_set.ids) {
-                        throw FileError(path, "label_set",
+                        throw core::FileError(path, "label_set",
                                         "differs from other scenes of " + method + "/" +
                                             std::get<2>(key) + " (ids do not match)");
                     }

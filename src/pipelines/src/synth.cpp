@@ -21,9 +21,9 @@
 namespace utto::pipelines {
 
 void SynthConfig::Validate() const {
-    if (out_dir.empty()) throw ConfigError("synth.out_dir = '': an output folder is required");
-    if (count < 1 || count > 100000) throw ConfigError("synth.count = " + std::to_string(count) + ": must be in [1, 100000]");
-    if (threads < 0) throw ConfigError("synth.threads = " + std::to_string(threads) + ": must be >= 0");
+    if (out_dir.empty()) throw core::ConfigError("synth.out_dir = '': an output folder is required");
+    if (count < 1 || count > 100000) throw core::ConfigError("synth.count = " + std::to_string(count) + ": must be in [1, 100000]");
+    if (threads < 0) throw core::ConfigError("synth.threads = " + std::to_string(threads) + ": must be >= 0");
     room.Validate();
     trajectory.Validate();
     camera.Validate();
@@ -85,7 +85,7 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
 
 SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)>& progress) {
     cfg.Validate();
-    const Stopwatch clock;
+    const core::Stopwatch clock;
     SynthSummary summary;
     io::StagedOutputDir out(cfg.out_dir);
     int64_t valid = 0;

@@ -53,10 +53,10 @@ std::string ColumnTitle(const std::string& dataset, const std::string& label_set
 
 Table BuildTable(const std::vector<std::string>& out_dirs, const TableOptions& options) {
     options.Validate();
-    if (out_dirs.empty()) throw ConfigError("utto table: expected at least one run folder");
+    if (out_dirs.empty()) throw core::ConfigError("utto table: expected at least one run folder");
     const auto aggregates = CollectFinished(out_dirs);
     if (aggregates.empty()) {
-        throw FileError(out_dirs.front(), "scenes",
+        throw core::FileError(out_dirs.front(), "scenes",
                         "no finished scene (no <method>/<label set>/<scene>/DONE)");
     }
     const eval::Convention convention = eval::ParseConvention(options.convention);

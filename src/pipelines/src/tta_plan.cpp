@@ -12,10 +12,10 @@ namespace utto::pipelines {
 
 TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     config.plan.Validate();
-    const Scene scene = io::ReadPly(config.scene);
-    if (scene.NumVertices() == 0) throw FileError(config.scene, "element vertex", "the scene has no vertices");
-    const Eigen::Vector3d center = PlanCenter(scene.positions);
-    const std::vector<Augmentation> plan = MakeTtaPlan(config.plan, center);
+    const core::Scene scene = io::ReadPly(config.scene);
+    if (scene.NumVertices() == 0) throw core::FileError(config.scene, "element vertex", "the scene has no vertices");
+    const Eigen::Vector3d center = core::PlanCenter(scene.positions);
+    const std::vector<core::Augmentation> plan = core::MakeTtaPlan(config.plan, center);
 
     io::StagedOutputDir out(config.out_dir);
     nlohmann::json doc = io::RunRecordHeader(config.command_line, false);
@@ -32,9 +32,9 @@ TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     doc["features_pattern"] = "view_{m}.npy";
     nlohmann::json augs = nlohmann::json::array();
     for (size_t m = 0; m < plan.size(); ++m) {
-        const Augmentation& a = plan[m];
+        const core::Augmentation& a = plan[m];
         const std::string file = "view_" + std::to_string(m) + ".ply";
-        io::WritePly(out.Path(file), ApplyAugmentation(scene, a));
+        io::WritePly(out.Path(file), core::ApplyAugmentation(scene, a));
         augs.push_back({{"index", m},
                         {"yaw", a.yaw},
                         {"yaw_deg", a.yaw * 180.0 / std::numbers::pi},

@@ -13,13 +13,13 @@ void TrackerConfig::Validate() const {
     tsdf.Validate();
     icp.Validate();
     if (max_tracking_width < 16)
-        throw ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
-    if (!(max_velocity_change > 0)) throw ConfigError("tracker.max_velocity_change: must be > 0");
-    if (!(max_angular_velocity_change_deg > 0)) throw ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+        throw core::ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
+    if (!(max_velocity_change > 0)) throw core::ConfigError("tracker.max_velocity_change: must be > 0");
+    if (!(max_angular_velocity_change_deg > 0)) throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
     if (!(restart_jump >= 0))
-        throw ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) + ": must be >= 0 (0: off)");
+        throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) + ": must be >= 0 (0: off)");
     if (!(hold_release_rmse == 0 || hold_release_rmse >= 1))
-        throw ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
+        throw core::ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
 }
 
 nlohmann::json TrackerConfig::ToJson() const {
@@ -53,10 +53,10 @@ std::vector<DepthImage> DenseTracker::TrackingDepthPyramid(const DepthImage& dep
 
 FrameResult DenseTracker::Process(const DepthImage& depth) {
     if (depth.width != k_.width || depth.height != k_.height)
-        throw Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+        throw core::Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
                     ", intrinsics are " + std::to_string(k_.width) + "x" + std::to_string(k_.height));
     FrameResult result;
-    Stopwatch clock;
+    core::Stopwatch clock;
     const std::vector<DepthImage> pyramid = TrackingDepthPyramid(depth);
     if (history_.empty()) {
         result.tracked = true;

@@ -7,13 +7,13 @@
 
 namespace utto::recon {
 
-std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& clouds,
+std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<core::Scene>& clouds,
                                                      const std::vector<Eigen::Isometry3d>& initial,
                                                      const FragmentConfig& config,
                                                      PoseGraphSummary& summary) {
     std::vector<open3d_bridge::Cloud> plain_clouds;
     plain_clouds.reserve(clouds.size());
-    for (const Scene& s : clouds) {
+    for (const core::Scene& s : clouds) {
         plain_clouds.push_back({s.positions.data(), s.HasNormals() ? s.normals.data() : nullptr,
                                 static_cast<int64_t>(s.positions.rows())});
     }

@@ -31,7 +31,7 @@ struct Prepared {
     std::shared_ptr<o3r::Feature> fpfh;
 };
 
-Prepared Prepare(const Scene& s, const FragmentConfig& cfg) {
+Prepared Prepare(const core::Scene& s, const FragmentConfig& cfg) {
     Prepared p;
     if (s.positions.rows() < 100) {  // a fragment whose frames were (nearly) all lost
         p.fine = std::make_shared<o3g::PointCloud>();
@@ -104,16 +104,16 @@ void Optimise(o3r::PoseGraph& graph, const FragmentConfig& cfg) {
 
 void FragmentConfig::Validate() const {
     if (frames_per_fragment < 2)
-        throw ConfigError("fragments.frames_per_fragment = " + std::to_string(frames_per_fragment) + ": must be >= 2");
-    if (!(fragment_voxel > 0)) throw ConfigError("fragments.fragment_voxel: must be > 0");
-    if (!(registration_voxel > 0)) throw ConfigError("fragments.registration_voxel: must be > 0");
-    if (icp_distances.empty()) throw ConfigError("fragments.icp_distances: must name at least one scale");
+        throw core::ConfigError("fragments.frames_per_fragment = " + std::to_string(frames_per_fragment) + ": must be >= 2");
+    if (!(fragment_voxel > 0)) throw core::ConfigError("fragments.fragment_voxel: must be > 0");
+    if (!(registration_voxel > 0)) throw core::ConfigError("fragments.registration_voxel: must be > 0");
+    if (icp_distances.empty()) throw core::ConfigError("fragments.icp_distances: must name at least one scale");
     for (double d : icp_distances)
-        if (!(d > 0)) throw ConfigError("fragments.icp_distances: every distance must be > 0");
-    if (loop_min_fitness < 0 || loop_min_fitness > 1) throw ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
-    if (ransac_iterations < 1) throw ConfigError("fragments.ransac_iterations: must be >= 1");
-    if (!(odometry_max_correction_m > 0)) throw ConfigError("fragments.odometry_max_correction_m: must be > 0");
-    if (!(odometry_max_correction_deg > 0)) throw ConfigError("fragments.odometry_max_correction_deg: must be > 0");
+        if (!(d > 0)) throw core::ConfigError("fragments.icp_distances: every distance must be > 0");
+    if (loop_min_fitness < 0 || loop_min_fitness > 1) throw core::ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
+    if (ransac_iterations < 1) throw core::ConfigError("fragments.ransac_iterations: must be >= 1");
+    if (!(odometry_max_correction_m > 0)) throw core::ConfigError("fragments.odometry_max_correction_m: must be > 0");
+    if (!(odometry_max_correction_deg > 0)) throw core::ConfigError("fragments.odometry_max_correction_deg: must be > 0");
 }
 
 nlohmann::json FragmentConfig::ToJson() const {
@@ -149,17 +149,17 @@ std::string PoseGraphSummary::BriefReport() const {
 
 namespace {
 
-std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<Scene>& clouds, const std::vector<Eigen::Isometry3d>& initial,
+std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clouds, const std::vector<Eigen::Isometry3d>& initial,
                                              const FragmentConfig& config, PoseGraphSummary& summary) {
     config.Validate();
     summary = PoseGraphSummary{};
     summary.fragments = static_cast<int>(clouds.size());
-    if (clouds.size() != initial.size()) throw Error("OptimiseFragmentPoses: clouds and poses differ in number");
+    if (clouds.size() != initial.size()) throw core::Error("OptimiseFragmentPoses: clouds and poses differ in number");
     if (clouds.size() < 2) return initial;
     open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
     open3d::utility::random::Seed(config.seed);
     std::vector<Prepared> prepared;
-    for (const Scene& s : clouds) prepared.push_back(Prepare(s, config));
+    for (const core::Scene& s : clouds) prepared.push_back(Prepare(s, config));
     const int n = static_cast<int>(clouds.size());
 
     // Tracked odometry from fragment i to fragment j, and whether an ICP result stays within the
@@ -243,10 +243,10 @@ std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(const std:
                                                                       const std::vector<Pose>& initial,
                                                                       const FragmentConfig& config,
                                                                       PoseGraphSummary& summary) {
-    std::vector<Scene> scenes(clouds.size());
+    std::vector<core::Scene> scenes(clouds.size());
     for (size_t i = 0; i < clouds.size(); ++i) {
-        scenes[i].positions = Eigen::Map<const Points3f>(clouds[i].positions, clouds[i].rows, 3);
-        if (clouds[i].normals) scenes[i].normals = Eigen::Map<const Points3f>(clouds[i].normals, clouds[i].rows, 3);
+        scenes[i].positions = Eigen::Map<const core::Points3f>(clouds[i].positions, clouds[i].rows, 3);
+        if (clouds[i].normals) scenes[i].normals = Eigen::Map<const core::Points3f>(clouds[i].normals, clouds[i].rows, 3);
     }
     std::vector<Eigen::Isometry3d> poses(initial.size());
     for (size_t i = 0; i < initial.size(); ++i) poses[i].matrix() = Eigen::Map<const Eigen::Matrix4d>(initial[i].data());

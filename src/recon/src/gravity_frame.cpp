@@ -17,7 +17,7 @@ struct Face {
     double area;
 };
 
-std::vector<Face> Faces(const Scene& mesh) {
+std::vector<Face> Faces(const core::Scene& mesh) {
     std::vector<Face> out;
     out.reserve(static_cast<size_t>(mesh.faces.rows()));
     for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
@@ -95,20 +95,20 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
 
 void GravityFrameConfig::Validate() const {
     const auto angle = [](double v, const char* field) {
-        if (!(v > 0 && v < 90)) throw ConfigError(std::string("gravity_frame.") + field + ": must be in (0, 90) degrees");
+        if (!(v > 0 && v < 90)) throw core::ConfigError(std::string("gravity_frame.") + field + ": must be in (0, 90) degrees");
     };
     angle(search_cone_deg, "search_cone_deg");
     angle(horizontal_tolerance_deg, "horizontal_tolerance_deg");
     angle(wall_tolerance_deg, "wall_tolerance_deg");
     const auto fraction = [](double v, const char* field) {
-        if (!(v >= 0 && v <= 1)) throw ConfigError(std::string("gravity_frame.") + field + ": must be in [0, 1]");
+        if (!(v >= 0 && v <= 1)) throw core::ConfigError(std::string("gravity_frame.") + field + ": must be in [0, 1]");
     };
     fraction(min_horizontal_fraction, "min_horizontal_fraction");
     fraction(min_wall_fraction, "min_wall_fraction");
     fraction(min_wall_agreement, "min_wall_agreement");
     fraction(floor_share, "floor_share");
-    if (!(level_bin_m > 0)) throw ConfigError("gravity_frame.level_bin_m: must be > 0");
-    if (!(floor_below_cameras_m >= 0)) throw ConfigError("gravity_frame.floor_below_cameras_m: must be >= 0");
+    if (!(level_bin_m > 0)) throw core::ConfigError("gravity_frame.level_bin_m: must be > 0");
+    if (!(floor_below_cameras_m >= 0)) throw core::ConfigError("gravity_frame.floor_below_cameras_m: must be >= 0");
 }
 
 nlohmann::json GravityFrameConfig::ToJson() const {
@@ -142,7 +142,7 @@ nlohmann::json GravityFrame::ToJson() const {
             {"xy0", "the first camera"}};
 }
 
-GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,
+GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,
                                   const GravityFrameConfig& config) {
     config.Validate();
     GravityFrame out;

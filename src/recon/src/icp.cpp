@@ -102,8 +102,8 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const float ar = std::abs(r) / sc;
                     const float wgt = (ar <= g.huber ? 1.0f : g.huber / ar) / (sc * sc);
                     const Eigen::Vector3f lever = p - g.t_cur;
-                    acc.Accumulate(PointToPlaneJacobian(lever, mn).data(), r, wgt);
-                    if (g.detect) acc.AccumulateDetection(PointToPlaneJacobian(lever, model.smooth_normals[j]).data(), wgt);
+                    acc.Accumulate(core::PointToPlaneJacobian(lever, mn).data(), r, wgt);
+                    if (g.detect) acc.AccumulateDetection(core::PointToPlaneJacobian(lever, model.smooth_normals[j]).data(), wgt);
                 }
             }
             return acc;
@@ -124,7 +124,7 @@ Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, 
     held = 0;
     min_ratio = 0;
     if (ratio <= 0) return h.ldlt().solve(-b);
-    const std::optional<LeverArmScaledInformation> scaled = ScaleByLeverArm(hd);
+    const std::optional<core::LeverArmScaledInformation> scaled = core::ScaleByLeverArm(hd);
     if (!scaled) return h.ldlt().solve(-b);
     const Vector6d& d = scaled->scale;
     const Eigen::SelfAdjointEigenSolver<Matrix6d>& es = scaled->eigen;
@@ -148,20 +148,20 @@ Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, 
 }  // namespace
 
 void IcpConfig::Validate() const {
-    if (iterations.empty()) throw ConfigError("icp.iterations: must name at least one level");
+    if (iterations.empty()) throw core::ConfigError("icp.iterations: must name at least one level");
     for (int it : iterations)
-        if (it < 0) throw ConfigError("icp.iterations = " + std::to_string(it) + ": must be >= 0");
+        if (it < 0) throw core::ConfigError("icp.iterations = " + std::to_string(it) + ": must be >= 0");
     if (!(min_distance > 0) || max_distance < min_distance)
-        throw ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
+        throw core::ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
-        throw ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
+        throw core::ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
     if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
-        throw ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
-    if (!(huber_delta > 0)) throw ConfigError("icp.huber_delta: must be > 0");
-    if (!(depth_weight_reference >= 0)) throw ConfigError("icp.depth_weight_reference: must be >= 0");
-    if (!(max_step_translation > 0)) throw ConfigError("icp.max_step_translation: must be > 0");
-    if (!(max_step_rotation_deg > 0)) throw ConfigError("icp.max_step_rotation_deg: must be > 0");
-    if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
+        throw core::ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
+    if (!(huber_delta > 0)) throw core::ConfigError("icp.huber_delta: must be > 0");
+    if (!(depth_weight_reference >= 0)) throw core::ConfigError("icp.depth_weight_reference: must be >= 0");
+    if (!(max_step_translation > 0)) throw core::ConfigError("icp.max_step_translation: must be > 0");
+    if (!(max_step_rotation_deg > 0)) throw core::ConfigError("icp.max_step_rotation_deg: must be > 0");
+    if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw core::ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
 }
 
 nlohmann::json IcpConfig::ToJson() const {

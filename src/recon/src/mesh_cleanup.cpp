@@ -17,7 +17,7 @@ int32_t Find(std::vector<int32_t>& parent, int32_t x) {
 
 }  // namespace
 
-ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
+ComponentSummary RemoveSmallComponents(core::Scene& mesh, int64_t min_triangles) {
     ComponentSummary summary;
     const auto nv = static_cast<size_t>(mesh.positions.rows());
     const Eigen::Index nf = mesh.faces.rows();
@@ -36,7 +36,7 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
             summary.triangles_dropped += count[v];
         }
     std::vector<int32_t> remap(nv, -1);
-    Faces3i faces(nf, 3);
+    core::Faces3i faces(nf, 3);
     Eigen::Index kept = 0;
     int32_t next = 0;
     std::vector<int32_t> order;
@@ -60,8 +60,8 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
     for (size_t i = 0; i < sorted.size(); ++i) final_index[static_cast<size_t>(sorted[i])] = static_cast<int32_t>(i);
     for (Eigen::Index f = 0; f < kept; ++f)
         for (int c = 0; c < 3; ++c) faces(f, c) = final_index[static_cast<size_t>(order[static_cast<size_t>(faces(f, c))])];
-    Points3f pos(static_cast<Eigen::Index>(sorted.size()), 3);
-    Points3f nrm(mesh.HasNormals() ? pos.rows() : 0, 3);
+    core::Points3f pos(static_cast<Eigen::Index>(sorted.size()), 3);
+    core::Points3f nrm(mesh.HasNormals() ? pos.rows() : 0, 3);
     for (size_t i = 0; i < sorted.size(); ++i) {
         pos.row(static_cast<Eigen::Index>(i)) = mesh.positions.row(sorted[i]);
         if (nrm.rows() > 0) nrm.row(static_cast<Eigen::Index>(i)) = mesh.normals.row(sorted[i]);
@@ -78,13 +78,13 @@ ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles) {
     return summary;
 }
 
-void TransformPoints(Points3f& points, const Eigen::Isometry3d& transform) {
+void TransformPoints(core::Points3f& points, const Eigen::Isometry3d& transform) {
     const Eigen::Matrix3f r = transform.linear().cast<float>();
     const Eigen::Vector3f t = transform.translation().cast<float>();
     for (Eigen::Index v = 0; v < points.rows(); ++v) points.row(v) = (r * points.row(v).transpose() + t).transpose();
 }
 
-void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform) {
+void TransformRigid(core::Scene& mesh, const Eigen::Isometry3d& transform) {
     TransformPoints(mesh.positions, transform);
     if (!mesh.HasNormals()) return;
     const Eigen::Matrix3f r = transform.linear().cast<float>();

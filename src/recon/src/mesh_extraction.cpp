@@ -16,11 +16,11 @@ namespace o3i = open3d::pipelines::integration;
 
 void MeshCleanupConfig::Validate() const {
     if (min_component_triangles < 0)
-        throw ConfigError("mesh.min_component_triangles = " + std::to_string(min_component_triangles) + ": must be >= 0");
+        throw core::ConfigError("mesh.min_component_triangles = " + std::to_string(min_component_triangles) + ": must be >= 0");
     if (merge_distance_voxels < 0)
-        throw ConfigError("mesh.merge_distance_voxels = " + std::to_string(merge_distance_voxels) + ": must be >= 0");
+        throw core::ConfigError("mesh.merge_distance_voxels = " + std::to_string(merge_distance_voxels) + ": must be >= 0");
     if (taubin_iterations < 0)
-        throw ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) + ": must be >= 0");
+        throw core::ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) + ": must be >= 0");
 }
 
 nlohmann::json MeshCleanupConfig::ToJson() const {
@@ -36,7 +36,7 @@ nlohmann::json MeshSummary::ToJson() const {
             {"triangles_dropped", triangles_dropped}};
 }
 
-Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary) {
+core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary) {
     cleanup.Validate();
     summary = MeshSummary{};
     constexpr int kB = TsdfVolume::kBlock;
@@ -70,7 +70,7 @@ Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, Me
     mesh->vertex_colors_.clear();
     mesh->ComputeVertexNormals();
 
-    Scene scene;
+    core::Scene scene;
     const auto nv = static_cast<Eigen::Index>(mesh->vertices_.size());
     const auto nf = static_cast<Eigen::Index>(mesh->triangles_.size());
     scene.positions.resize(nv, 3);

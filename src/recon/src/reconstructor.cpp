@@ -18,7 +18,7 @@ std::string WorldFrameName(WorldFrame frame) {
 WorldFrame ParseWorldFrame(const std::string& name) {
     if (name == "gravity") return WorldFrame::kGravity;
     if (name == "first-camera") return WorldFrame::kFirstCamera;
-    throw ConfigError("reconstruct.world_frame = '" + name + "': expected gravity or first-camera");
+    throw core::ConfigError("reconstruct.world_frame = '" + name + "': expected gravity or first-camera");
 }
 
 void Reconstructor::Options::Validate() const {
@@ -114,7 +114,7 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
     use_fragments_ = options_.use_fragments && n > options_.fragments.frames_per_fragment;
     Seconds& t = summary_.seconds;
     for (int64_t k = 0; k < n; ++k) {
-        Stopwatch clock;
+        core::Stopwatch clock;
         const DepthImage depth = frames.Load(k);
         t.read_depth += clock.Seconds();
         const FrameResult r = tracker_.Process(depth);
@@ -131,7 +131,7 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
 
 void Reconstructor::AddToFragment(int64_t index, const DepthImage& depth,
                                   const FrameResult& frame) {
-    Stopwatch clock;
+    core::Stopwatch clock;
     if (index % options_.fragments.frames_per_fragment == 0) {
         CloseFragment();
         TsdfConfig config = options_.tracker.tsdf;
@@ -166,7 +166,7 @@ void Reconstructor::RegisterFragments(const Progress& progress) {
     }
     summary_.fragments_used = use_fragments_;
     if (!use_fragments_) return;
-    Stopwatch clock;
+    core::Stopwatch clock;
     CloseFragment();
     summary_.seconds.fragments += clock.Lap();
     const auto count = static_cast<int64_t>(fragment_clouds_.size());
@@ -184,7 +184,7 @@ void Reconstructor::RegisterFragments(const Progress& progress) {
 
 void Reconstructor::Reintegrate(const DepthFrames& frames, const Progress& progress) {
     if (!use_fragments_) return;
-    Stopwatch clock;
+    core::Stopwatch clock;
     final_volume_ = std::make_unique<TsdfVolume>(options_.tracker.tsdf);
     for (int64_t k = 0; k < summary_.frames; ++k) {
         if (summary_.frames_tracked[static_cast<size_t>(k)].integrated)
@@ -195,14 +195,14 @@ void Reconstructor::Reintegrate(const DepthFrames& frames, const Progress& progr
 }
 
 void Reconstructor::ExtractMesh() {
-    Stopwatch clock;
+    core::Stopwatch clock;
     mesh_ = recon::ExtractMesh(final_volume_ ? *final_volume_ : tracker_.volume(), options_.mesh,
                                summary_.mesh);
     summary_.seconds.mesh = clock.Seconds();
 }
 
 void Reconstructor::AlignToWorld() {
-    Stopwatch clock;
+    core::Stopwatch clock;
     if (options_.world_frame == WorldFrame::kGravity) {
         // From the mesh and the poses of the frames fused into it.
         std::vector<Eigen::Isometry3d> used;

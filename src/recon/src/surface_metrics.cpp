@@ -16,7 +16,7 @@ namespace utto::recon {
 namespace {
 
 struct CloudAdaptor {
-    const Points3f& pts;
+    const core::Points3f& pts;
     [[nodiscard]] size_t kdtree_get_point_count() const { return static_cast<size_t>(pts.rows()); }
     [[nodiscard]] float kdtree_get_pt(size_t i, size_t d) const {
         return pts(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
@@ -43,13 +43,13 @@ double Mean(const std::vector<double>& v) {
 }  // namespace
 
 void SurfaceMetricsConfig::Validate() const {
-    if (!(sample_spacing > 0)) throw ConfigError("metrics.sample_spacing: must be > 0");
-    if (max_samples < 1) throw ConfigError("metrics.max_samples: must be >= 1");
+    if (!(sample_spacing > 0)) throw core::ConfigError("metrics.sample_spacing: must be > 0");
+    if (max_samples < 1) throw core::ConfigError("metrics.max_samples: must be >= 1");
     for (double t : thresholds)
-        if (!(t > 0)) throw ConfigError("metrics.thresholds: every threshold must be > 0");
+        if (!(t > 0)) throw core::ConfigError("metrics.thresholds: every threshold must be > 0");
 }
 
-Points3f SampleSurface(const Scene& mesh, double spacing, int64_t max_samples, uint64_t seed) {
+core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples, uint64_t seed) {
     if (!mesh.HasFaces()) return mesh.positions;
     const Eigen::Index nf = mesh.faces.rows();
     std::vector<double> cdf(static_cast<size_t>(nf));
@@ -63,7 +63,7 @@ Points3f SampleSurface(const Scene& mesh, double spacing, int64_t max_samples, u
     const auto n = std::clamp<int64_t>(static_cast<int64_t>(total / (spacing * spacing)), 1, max_samples);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
-    Points3f out(n, 3);
+    core::Points3f out(n, 3);
     for (int64_t s = 0; s < n; ++s) {
         const double r = uni(rng) * total;
         const auto f = static_cast<Eigen::Index>(std::min<size_t>(
@@ -80,7 +80,7 @@ Points3f SampleSurface(const Scene& mesh, double spacing, int64_t max_samples, u
     return out;
 }
 
-std::vector<double> NearestDistances(const Points3f& query, const Points3f& target) {
+std::vector<double> NearestDistances(const core::Points3f& query, const core::Points3f& target) {
     if (target.rows() == 0) return std::vector<double>(static_cast<size_t>(query.rows()), 1e9);
     CloudAdaptor adaptor{target};
     KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
@@ -96,10 +96,10 @@ std::vector<double> NearestDistances(const Points3f& query, const Points3f& targ
     return d;
 }
 
-SurfaceMetrics CompareSurfaces(const Scene& estimate, const Scene& reference, const SurfaceMetricsConfig& config) {
+SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference, const SurfaceMetricsConfig& config) {
     config.Validate();
-    const Points3f est = SampleSurface(estimate, config.sample_spacing, config.max_samples, config.seed);
-    const Points3f ref = SampleSurface(reference, config.sample_spacing, config.max_samples, config.seed + 1);
+    const core::Points3f est = SampleSurface(estimate, config.sample_spacing, config.max_samples, config.seed);
+    const core::Points3f ref = SampleSurface(reference, config.sample_spacing, config.max_samples, config.seed + 1);
     const std::vector<double> acc = NearestDistances(est, ref);
     const std::vector<double> comp = NearestDistances(ref, est);
     SurfaceMetrics m;

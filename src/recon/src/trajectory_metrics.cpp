@@ -41,7 +41,7 @@ Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, 
 
 Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale) {
     if (source.cols() != target.cols() || source.cols() < 3)
-        throw Error("UmeyamaAlignment: need >= 3 corresponding points, got " + std::to_string(source.cols()) + "/" +
+        throw core::Error("UmeyamaAlignment: need >= 3 corresponding points, got " + std::to_string(source.cols()) + "/" +
                     std::to_string(target.cols()));
     const auto n = static_cast<double>(source.cols());
     const Eigen::Vector3d mu_s = source.rowwise().mean(), mu_t = target.rowwise().mean();

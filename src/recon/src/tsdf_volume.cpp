@@ -20,13 +20,13 @@ inline size_t Slot(const Eigen::Vector3i& key, size_t mask) {
 }  // namespace
 
 void TsdfConfig::Validate() const {
-    if (!(voxel_size > 0)) throw ConfigError("tsdf.voxel_size = " + std::to_string(voxel_size) + ": must be > 0");
-    if (truncation < 0) throw ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= 0");
+    if (!(voxel_size > 0)) throw core::ConfigError("tsdf.voxel_size = " + std::to_string(voxel_size) + ": must be > 0");
+    if (truncation < 0) throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= 0");
     if (truncation > 0 && truncation < voxel_size)
-        throw ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= voxel_size");
-    if (!(max_weight >= 1)) throw ConfigError("tsdf.max_weight = " + std::to_string(max_weight) + ": must be >= 1");
+        throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= voxel_size");
+    if (!(max_weight >= 1)) throw core::ConfigError("tsdf.max_weight = " + std::to_string(max_weight) + ": must be >= 1");
     if (allocation_stride < 1 || allocation_stride > 8)
-        throw ConfigError("tsdf.allocation_stride = " + std::to_string(allocation_stride) + ": must be in [1, 8]");
+        throw core::ConfigError("tsdf.allocation_stride = " + std::to_string(allocation_stride) + ": must be in [1, 8]");
 }
 
 nlohmann::json TsdfConfig::ToJson() const {

@@ -7,10 +7,10 @@
 namespace utto::render {
 
 void PinholeIntrinsics::Validate() const {
-    if (width < 8 || width > 8192) throw ConfigError("camera.width = " + std::to_string(width) + ": must be in [8, 8192]");
-    if (height < 8 || height > 8192) throw ConfigError("camera.height = " + std::to_string(height) + ": must be in [8, 8192]");
-    if (!(fx > 0.0)) throw ConfigError("camera.fx = " + std::to_string(fx) + ": must be > 0");
-    if (!(fy > 0.0)) throw ConfigError("camera.fy = " + std::to_string(fy) + ": must be > 0");
+    if (width < 8 || width > 8192) throw core::ConfigError("camera.width = " + std::to_string(width) + ": must be in [8, 8192]");
+    if (height < 8 || height > 8192) throw core::ConfigError("camera.height = " + std::to_string(height) + ": must be in [8, 8192]");
+    if (!(fx > 0.0)) throw core::ConfigError("camera.fx = " + std::to_string(fx) + ": must be > 0");
+    if (!(fy > 0.0)) throw core::ConfigError("camera.fy = " + std::to_string(fy) + ": must be > 0");
 }
 
 PinholeIntrinsics PinholeIntrinsics::Resized(int new_width, int new_height) const {

@@ -24,7 +24,7 @@ struct DepthRenderer::Impl {
 
 namespace {
 
-std::vector<int32_t> FaceScalar(const Scene& mesh, const char* name) {
+std::vector<int32_t> FaceScalar(const core::Scene& mesh, const char* name) {
     std::vector<int32_t> out(static_cast<size_t>(mesh.faces.rows()), 0);
     const auto it = mesh.face_scalars.find(name);
     if (it == mesh.face_scalars.end() || it->second.size() != out.size()) return out;
@@ -52,10 +52,10 @@ void InitRay(RTCRayHit& rh, const Eigen::Vector3f& o, const Eigen::Vector3f& d, 
 
 }  // namespace
 
-DepthRenderer::DepthRenderer(const Scene& mesh) : impl_(std::make_unique<Impl>()) {
-    if (mesh.faces.rows() == 0 || mesh.positions.rows() == 0) throw Error("synth: depth renderer: the mesh has no triangles");
+DepthRenderer::DepthRenderer(const core::Scene& mesh) : impl_(std::make_unique<Impl>()) {
+    if (mesh.faces.rows() == 0 || mesh.positions.rows() == 0) throw core::Error("synth: depth renderer: the mesh has no triangles");
     impl_->device = rtcNewDevice(nullptr);
-    if (!impl_->device) throw Error("synth: depth renderer: Embree device creation failed");
+    if (!impl_->device) throw core::Error("synth: depth renderer: Embree device creation failed");
     impl_->scene = rtcNewScene(impl_->device);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
     rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);  // watertight: no cracks along shared edges
@@ -70,7 +70,7 @@ DepthRenderer::DepthRenderer(const Scene& mesh) : impl_(std::make_unique<Impl>()
     for (Eigen::Index i = 0; i < mesh.faces.rows(); ++i) {
         for (int k = 0; k < 3; ++k) {
             const int32_t idx = mesh.faces(i, k);
-            if (idx < 0 || idx >= mesh.positions.rows()) throw Error("synth: depth renderer: face " + std::to_string(i) + " has an invalid vertex index");
+            if (idx < 0 || idx >= mesh.positions.rows()) throw core::Error("synth: depth renderer: face " + std::to_string(i) + " has an invalid vertex index");
             f[3 * i + k] = static_cast<unsigned>(idx);
         }
     }

@@ -19,7 +19,7 @@ struct Frame {
     int width = 1, height = 1;
 };
 
-Frame MakeFrame(const Points3f& p, int size) {
+Frame MakeFrame(const core::Points3f& p, int size) {
     const Eigen::Vector3f lo = p.colwise().minCoeff(), hi = p.colwise().maxCoeff();
     const float ext = std::max({hi.x() - lo.x(), hi.y() - lo.y(), 1e-6f});
     Frame f;
@@ -33,10 +33,10 @@ Frame MakeFrame(const Points3f& p, int size) {
 
 }  // namespace
 
-Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const Colors3u& colors,
+Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& faces, const core::Colors3u& colors,
                         int size, double cut_fraction) {
-    if (size < 2) throw Error("RenderTopView: size must be at least 2");
-    if (colors.rows() != positions.rows()) throw Error("RenderTopView: one colour per vertex expected");
+    if (size < 2) throw core::Error("RenderTopView: size must be at least 2");
+    if (colors.rows() != positions.rows()) throw core::Error("RenderTopView: one colour per vertex expected");
     Rgb8Image img;
     if (positions.rows() == 0) return img;
     const Frame f = MakeFrame(positions, size);
@@ -93,17 +93,17 @@ Rgb8Image RenderTopView(const Points3f& positions, const Faces3i& faces, const C
 }
 
 void WriteRgbPng(const std::string& path, const Rgb8Image& image) {
-    if (image.width <= 0 || image.height <= 0) throw FileError(path, "image", "empty image");
+    if (image.width <= 0 || image.height <= 0) throw core::FileError(path, "image", "empty image");
     const std::string tmp = path + ".tmp";
     FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) throw FileError(path, "file", "cannot open for writing");
+    if (!fp) throw core::FileError(path, "file", "cannot open for writing");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info || setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         std::fclose(fp);
         std::filesystem::remove(tmp);
-        throw FileError(path, "png", "libpng failed to write the image");
+        throw core::FileError(path, "png", "libpng failed to write the image");
     }
     png_init_io(png, fp);
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
@@ -114,14 +114,14 @@ void WriteRgbPng(const std::string& path, const Rgb8Image& image) {
     }
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    if (std::fclose(fp) != 0) throw FileError(path, "file", "write failed");
+    if (std::fclose(fp) != 0) throw core::FileError(path, "file", "write failed");
     std::filesystem::rename(tmp, path);
 }
 
 Rgb8Image ReadRgbPng(const std::string& path) {
     png_image im{};
     im.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&im, path.c_str())) throw FileError(path, "png", "not a readable PNG");
+    if (!png_image_begin_read_from_file(&im, path.c_str())) throw core::FileError(path, "png", "not a readable PNG");
     im.format = PNG_FORMAT_RGB;
     Rgb8Image out;
     out.width = static_cast<int>(im.width);
@@ -129,7 +129,7 @@ Rgb8Image ReadRgbPng(const std::string& path) {
     out.rgb.resize(PNG_IMAGE_SIZE(im));
     if (!png_image_finish_read(&im, nullptr, out.rgb.data(), 0, nullptr)) {
         png_image_free(&im);
-        throw FileError(path, "png", "cannot decode the image");
+        throw core::FileError(path, "png", "cannot decode the image");
     }
     return out;
 }

@@ -45,19 +45,19 @@ DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int hei
 
 void WriteDepthPng(const std::string& path, const DepthImage16& image) {
     if (image.width <= 0 || image.height <= 0 || image.pixels.size() != static_cast<size_t>(image.width) * static_cast<size_t>(image.height)) {
-        throw FileError(path, "image", "size does not match its pixels");
+        throw core::FileError(path, "image", "size does not match its pixels");
     }
     std::string bytes;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
         png_destroy_write_struct(&png, &info);
-        throw FileError(path, "png", "cannot allocate the encoder");
+        throw core::FileError(path, "png", "cannot allocate the encoder");
     }
     std::vector<png_byte> row(static_cast<size_t>(image.width) * 2);
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        throw FileError(path, "png", "encoding failed");
+        throw core::FileError(path, "png", "encoding failed");
     }
     png_set_write_fn(png, &bytes, AppendBytes, NoFlush);
     png_set_compression_level(png, 3);
@@ -82,33 +82,33 @@ DepthImage16 ReadDepthPng(const std::string& path) {
     std::string bytes;
     {
         std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-        if (!f) throw FileError(path, "file", "cannot be opened");
+        if (!f) throw core::FileError(path, "file", "cannot be opened");
         char buf[65536];
         size_t n = 0;
         while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) bytes.append(buf, n);
     }
     if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
-        throw FileError(path, "signature", "not a PNG file");
+        throw core::FileError(path, "signature", "not a PNG file");
     }
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "png", "cannot allocate the decoder");
+        throw core::FileError(path, "png", "cannot allocate the decoder");
     }
     DepthImage16 img;
     std::vector<png_byte> row;
     ReadSource src{&bytes, 0};
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "png", "corrupt image data");
+        throw core::FileError(path, "png", "corrupt image data");
     }
     png_set_read_fn(png, &src, ReadBytes);
     png_read_info(png, info);
     const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);
     if (type != PNG_COLOR_TYPE_GRAY || (depth != 16 && depth != 8)) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "color type", "expected an 8- or 16-bit greyscale depth image");
+        throw core::FileError(path, "color type", "expected an 8- or 16-bit greyscale depth image");
     }
     img.width = static_cast<int>(png_get_image_width(png, info));
     img.height = static_cast<int>(png_get_image_height(png, info));

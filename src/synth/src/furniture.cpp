@@ -64,7 +64,7 @@ void Legs(const Draw& d, double w, double dp, double z1, double inset, double t,
     }
 }
 
-void Chair(const Draw& d, double w, double dp, double h, Rng& rng) {
+void Chair(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double sh = rng.Uniform(0.44, 0.48), t = rng.Uniform(0.03, 0.045);
     Legs(d, w, dp, sh - 0.04, 0.01, t, rng.Chance(0.4));
     d.Box(-0.5 * w, -0.5 * dp, sh - 0.04, 0.5 * w, 0.5 * dp, sh);
@@ -82,7 +82,7 @@ void Chair(const Draw& d, double w, double dp, double h, Rng& rng) {
     }
 }
 
-void OfficeChair(const Draw& d, double w, double dp, double h, Rng& rng, MeshBuilder& mb) {
+void OfficeChair(const Draw& d, double w, double dp, double h, core::Rng& rng, MeshBuilder& mb) {
     const Eigen::Isometry3d base = mb.frame();
     const double arm = 0.5 * std::min(w, dp) - 0.02;
     for (int k = 0; k < 5; ++k) {
@@ -106,7 +106,7 @@ void OfficeChair(const Draw& d, double w, double dp, double h, Rng& rng, MeshBui
     }
 }
 
-void Sofa(const Draw& d, double w, double dp, double h, int seats, Rng& rng) {
+void Sofa(const Draw& d, double w, double dp, double h, int seats, core::Rng& rng) {
     const double aw = rng.Uniform(0.12, 0.22), legs = rng.Uniform(0.06, 0.12), seat = legs + 0.3;
     Legs(d, w, dp, legs, 0.04, 0.05, true);
     d.Box(-0.5 * w, -0.5 * dp, legs, 0.5 * w, 0.5 * dp, seat);
@@ -122,7 +122,7 @@ void Sofa(const Draw& d, double w, double dp, double h, int seats, Rng& rng) {
     }
 }
 
-void Table(const Draw& d, double w, double dp, double h, Rng& rng, bool coffee) {
+void Table(const Draw& d, double w, double dp, double h, core::Rng& rng, bool coffee) {
     const double top = rng.Uniform(0.025, 0.05), leg = rng.Uniform(0.04, 0.07), inset = rng.Uniform(0.02, 0.08);
     d.Box(-0.5 * w, -0.5 * dp, h - top, 0.5 * w, 0.5 * dp, h);
     Legs(d, w, dp, h - top, inset, leg, rng.Chance(0.4));
@@ -134,7 +134,7 @@ void Table(const Draw& d, double w, double dp, double h, Rng& rng, bool coffee) 
     }
 }
 
-void Desk(const Draw& d, double w, double dp, double h, Rng& rng) {
+void Desk(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double top = 0.03;
     d.Box(-0.5 * w, -0.5 * dp, h - top, 0.5 * w, 0.5 * dp, h);
     if (rng.Chance(0.5)) {
@@ -152,7 +152,7 @@ void Desk(const Draw& d, double w, double dp, double h, Rng& rng) {
     d.Box(-0.5 * w + 0.05, -0.5 * dp + 0.03, 0.3, 0.5 * w - 0.05, -0.5 * dp + 0.05, h - top);  // modesty panel
 }
 
-void Bed(const Draw& d, double w, double dp, double h, Rng& rng) {
+void Bed(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double head = 0.06, base = rng.Uniform(0.3, 0.4), mat = base + rng.Uniform(0.18, 0.26);
     const bool foot = rng.Chance(0.4);
     const double y1 = 0.5 * dp - (foot ? 0.05 : 0.0);
@@ -189,7 +189,7 @@ void Cabinet(const Draw& d, double w, double dp, double h, int doors, bool drawe
     }
 }
 
-void Bookshelf(const Draw& d, double w, double dp, double h, Rng& rng) {
+void Bookshelf(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double t = 0.018;
     d.Box(-0.5 * w, -0.5 * dp, 0.0, -0.5 * w + t, 0.5 * dp, h);
     d.Box(0.5 * w - t, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp, h);
@@ -239,7 +239,7 @@ void Bathtub(const Draw& d, double w, double dp, double h) {
     d.Box(-0.5 * w + t, -0.5 * dp + t, 0.0, 0.5 * w - t, 0.5 * dp - t, 0.12);
 }
 
-void Refrigerator(const Draw& d, double w, double dp, double h, Rng& rng) {
+void Refrigerator(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double front = 0.5 * dp - 0.05, split = h * rng.Uniform(0.6, 0.72);
     d.Box(-0.5 * w, -0.5 * dp, 0.0, 0.5 * w, front, h);
     d.Box(-0.5 * w + 0.005, front, 0.02, 0.5 * w - 0.005, front + 0.03, split - 0.005);
@@ -273,7 +273,7 @@ void Radiator(const Draw& d, double w, double dp, double h) {
 
 const KindInfo& Info(Kind kind) { return kCatalogue[static_cast<size_t>(kind)]; }
 
-Eigen::Vector3d SampleSize(Kind kind, Rng& rng) {
+Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng) {
     const KindInfo& k = Info(kind);
     Eigen::Vector3d s(rng.Uniform(k.w0, k.w1), rng.Uniform(k.d0, k.d1), rng.Uniform(k.h0, k.h1));
     if (kind == Kind::kRoundTable || kind == Kind::kTrashCan) s.y() = s.x();
@@ -281,7 +281,7 @@ Eigen::Vector3d SampleSize(Kind kind, Rng& rng) {
     return s;
 }
 
-void BuildFurniture(Kind kind, const Eigen::Vector3d& size, Rng& rng, MeshBuilder& mb) {
+void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb) {
     const Draw d{mb};
     const double w = size.x(), dp = size.y(), h = size.z();
     switch (kind) {

@@ -27,8 +27,8 @@ struct KindInfo {
 /// Catalogue entry of a kind.
 const KindInfo& Info(Kind kind);
 /// A size (w, d, h) drawn from the kind's ranges.
-Eigen::Vector3d SampleSize(Kind kind, Rng& rng);
+Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng);
 /// Draws the kind at `size` into `mb` in the builder's current frame (label set by the caller).
-void BuildFurniture(Kind kind, const Eigen::Vector3d& size, Rng& rng, MeshBuilder& mb);
+void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb);
 
 }  // namespace utto::synth::detail

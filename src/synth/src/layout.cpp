@@ -89,7 +89,7 @@ Obb Layout::AgainstWall(int wall, double s, double w, double d, double z0, doubl
     return box;
 }
 
-std::optional<Pose2> Layout::PlaceAgainstWall(Rng& rng, double w, double d, double z0, double h, double gap,
+std::optional<Pose2> Layout::PlaceAgainstWall(core::Rng& rng, double w, double d, double z0, double h, double gap,
                                               double clearance, int tries, int only_wall) {
     const int nw = static_cast<int>(walls_.size());
     for (int t = 0; t < tries; ++t) {
@@ -108,7 +108,7 @@ std::optional<Pose2> Layout::PlaceAgainstWall(Rng& rng, double w, double d, doub
     return std::nullopt;
 }
 
-std::optional<Pose2> Layout::PlaceFree(Rng& rng, double w, double d, double h, double clearance,
+std::optional<Pose2> Layout::PlaceFree(core::Rng& rng, double w, double d, double h, double clearance,
                                        const std::vector<double>& yaws, int tries) {
     Eigen::Vector2d lo = outline_[0], hi = outline_[0];
     for (const auto& p : outline_) {

@@ -52,10 +52,10 @@ public:
     /// Box of size (w, d) at height [z0, z0 + h] with its back `gap` from wall `wall` at s.
     [[nodiscard]] Obb AgainstWall(int wall, double s, double w, double d, double z0, double h, double gap) const;
     /// Random placement of a (w, d, h) box against a wall; empty when nothing fits in `tries`.
-    std::optional<Pose2> PlaceAgainstWall(Rng& rng, double w, double d, double z0, double h, double gap,
+    std::optional<Pose2> PlaceAgainstWall(core::Rng& rng, double w, double d, double z0, double h, double gap,
                                           double clearance, int tries = 60, int only_wall = -1);
     /// Random placement in free space with yaw from `yaws`; empty when nothing fits.
-    std::optional<Pose2> PlaceFree(Rng& rng, double w, double d, double h, double clearance,
+    std::optional<Pose2> PlaceFree(core::Rng& rng, double w, double d, double h, double clearance,
                                    const std::vector<double>& yaws, int tries = 80);
 
 private:

@@ -9,7 +9,7 @@
 namespace utto::synth {
 
 MeshBuilder::MeshBuilder(double max_edge) : max_edge_(max_edge) {
-    if (!(max_edge > 0.0)) throw ConfigError("room.max_edge_m = " + std::to_string(max_edge) + ": must be > 0");
+    if (!(max_edge > 0.0)) throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge) + ": must be > 0");
 }
 
 int MeshBuilder::AddVertex(const Eigen::Vector3d& local, const Eigen::Vector3d& local_normal) {
@@ -152,8 +152,8 @@ void MeshBuilder::AddZigZag(double x0, double x1, double y, double z0, double z1
     }
 }
 
-Scene MeshBuilder::Build() const {
-    Scene scene;
+core::Scene MeshBuilder::Build() const {
+    core::Scene scene;
     const auto nv = static_cast<Eigen::Index>(positions_.size());
     scene.positions.resize(nv, 3);
     scene.normals.resize(nv, 3);

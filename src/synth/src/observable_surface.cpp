@@ -13,15 +13,15 @@ namespace utto::synth {
 
 void ObservableOptions::Validate() const {
     if (!(clearance_m > 0.0))
-        throw ConfigError("observable.clearance_m = " + std::to_string(clearance_m) + ": must be > 0");
+        throw core::ConfigError("observable.clearance_m = " + std::to_string(clearance_m) + ": must be > 0");
     if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0))
-        throw ConfigError("observable.max_angle_deg = " + std::to_string(max_angle_deg) + ": must be in (0, 90)");
+        throw core::ConfigError("observable.max_angle_deg = " + std::to_string(max_angle_deg) + ": must be in (0, 90)");
 }
 
-Scene ObservableSurface(const Room& room, const ObservableOptions& options, std::vector<int64_t>* kept_faces) {
+core::Scene ObservableSurface(const Room& room, const ObservableOptions& options, std::vector<int64_t>* kept_faces) {
     options.Validate();
-    const Scene& mesh = room.mesh;
-    if (!mesh.HasFaces()) throw Error("ObservableSurface: the room mesh has no faces");
+    const core::Scene& mesh = room.mesh;
+    if (!mesh.HasFaces()) throw core::Error("ObservableSurface: the room mesh has no faces");
     const render::DepthRenderer renderer(mesh);
     // Directions in the face frame: the normal, then rings at 1/3, 2/3 and 3/3 of the cone.
     std::vector<Eigen::Vector3d> cone{Eigen::Vector3d::UnitZ()};
@@ -84,7 +84,7 @@ Scene ObservableSurface(const Room& room, const ObservableOptions& options, std:
             if (m < 0) m = nv++;
         }
     }
-    Scene out;
+    core::Scene out;
     out.positions.resize(nv, 3);
     if (mesh.normals.rows() == mesh.positions.rows()) out.normals.resize(nv, 3);
     for (const auto& [name, values] : mesh.scalars) out.scalars[name].resize(static_cast<size_t>(nv));

@@ -17,7 +17,7 @@ struct WindowRef {
 };
 
 struct RoomContext {
-    Rng& rng;
+    core::Rng& rng;
     MeshBuilder& mb;
     Layout& layout;
     Room& room;
@@ -36,7 +36,7 @@ struct RoomContext {
 };
 
 /// Draws the outline and height for a room type into ctx.room.
-std::vector<Eigen::Vector2d> DrawOutline(Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped);
+std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped);
 /// Cuts doors and windows into the walls, draws floor, walls, openings and (optionally) the
 /// ceiling, places curtains beside windows and reserves the space in front of the openings.
 void BuildShell(RoomContext& ctx, bool ceiling, double curtain_probability);

@@ -126,7 +126,7 @@ void Pictures(RoomContext& ctx, int n) {
 }
 
 void KitchenRun(RoomContext& ctx, bool with_sink) {
-    Rng& rng = ctx.rng;
+    core::Rng& rng = ctx.rng;
     const double L = rng.Uniform(1.6, 3.2), depth = 0.62;
     const auto pose = ctx.layout.PlaceAgainstWall(rng, L, depth, 0.0, 0.9, 0.01, 0.05);
     if (!pose) return;
@@ -166,7 +166,7 @@ void KitchenRun(RoomContext& ctx, bool with_sink) {
 }
 
 void Furnish(RoomContext& ctx) {
-    Rng& rng = ctx.rng;
+    core::Rng& rng = ctx.rng;
     const double area = [&] {
         double a = 0.0;
         const auto& o = ctx.room.outline;
@@ -277,13 +277,13 @@ int CountOtherClasses(const Room& room) {
 }
 
 Room Attempt(const RoomOptions& options, uint64_t seed) {
-    Rng rng(seed);
+    core::Rng rng(seed);
     Room room;
     room.seed = options.seed;
     constexpr std::array<RoomType, 5> kTypes = {RoomType::kBedroom, RoomType::kOffice, RoomType::kLivingRoom,
                                                 RoomType::kKitchen, RoomType::kBathroom};
     // The type depends on the seed only, never on the attempt.
-    Rng type_rng(Mix64(options.seed ^ 0x7970655F726F6F6DULL));
+    core::Rng type_rng(core::Mix64(options.seed ^ 0x7970655F726F6F6DULL));
     room.type = options.type ? *options.type : kTypes[static_cast<size_t>(type_rng.Int(0, 4))];
     room.outline = DrawOutline(rng, room.type, options.l_shape_probability, &room.l_shaped);
     room.height = rng.Uniform(2.5, 3.0);
@@ -323,13 +323,13 @@ std::optional<RoomType> ParseRoomType(std::string_view name) {
 
 void RoomOptions::Validate() const {
     if (!(max_edge_m >= 0.02 && max_edge_m <= 10.0))
-        throw ConfigError("room.max_edge_m = " + std::to_string(max_edge_m) + ": must be in [0.02, 10]");
+        throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge_m) + ": must be in [0.02, 10]");
     if (!(ceiling_probability >= 0.0 && ceiling_probability <= 1.0))
-        throw ConfigError("room.ceiling_probability = " + std::to_string(ceiling_probability) + ": must be in [0, 1]");
+        throw core::ConfigError("room.ceiling_probability = " + std::to_string(ceiling_probability) + ": must be in [0, 1]");
     if (!(l_shape_probability >= 0.0 && l_shape_probability <= 1.0))
-        throw ConfigError("room.l_shape_probability = " + std::to_string(l_shape_probability) + ": must be in [0, 1]");
+        throw core::ConfigError("room.l_shape_probability = " + std::to_string(l_shape_probability) + ": must be in [0, 1]");
     if (min_other_classes < 0 || min_other_classes > 8)
-        throw ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) + ": must be in [0, 8]");
+        throw core::ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) + ": must be in [0, 8]");
 }
 
 Room GenerateRoom(const RoomOptions& options) {
@@ -338,7 +338,7 @@ Room GenerateRoom(const RoomOptions& options) {
     Room best;
     int best_count = -1;
     for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
-        const uint64_t seed = attempt == 0 ? Mix64(options.seed) : HashCombine(options.seed, static_cast<uint64_t>(attempt));
+        const uint64_t seed = attempt == 0 ? core::Mix64(options.seed) : core::HashCombine(options.seed, static_cast<uint64_t>(attempt));
         Room room = detail::Attempt(options, seed);
         room.attempts = attempt + 1;
         const int count = detail::CountOtherClasses(room);
@@ -348,7 +348,7 @@ Room GenerateRoom(const RoomOptions& options) {
             best = std::move(room);
         }
     }
-    throw Error("synth: seed " + std::to_string(options.seed) + ": no layout with " +
+    throw core::Error("synth: seed " + std::to_string(options.seed) + ": no layout with " +
                 std::to_string(options.min_other_classes) + " ScanNet20 classes besides wall and floor in " +
                 std::to_string(kMaxAttempts) + " attempts (best " + std::to_string(best_count) + ")");
 }

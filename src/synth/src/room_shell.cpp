@@ -18,7 +18,7 @@ Eigen::Isometry3d WallFrame(const Wall& w) {
     return f;
 }
 
-bool TryOpening(Rng& rng, Wall& wall, double width, double z0, double z1, double margin, bool door) {
+bool TryOpening(core::Rng& rng, Wall& wall, double width, double z0, double z1, double margin, bool door) {
     if (wall.length < width + 2.0 * margin) return false;
     for (int t = 0; t < 20; ++t) {
         const double s0 = rng.Uniform(margin, wall.length - width - margin);
@@ -81,7 +81,7 @@ void DrawOpening(RoomContext& ctx, const Wall& w, const Opening& o) {
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> DrawOutline(Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped) {
+std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped) {
     double lo = 3.0, hi = 5.5;
     switch (type) {
         case RoomType::kBedroom: lo = 3.0; hi = 5.5; break;
@@ -98,7 +98,7 @@ std::vector<Eigen::Vector2d> DrawOutline(Rng& rng, RoomType type, double l_shape
 }
 
 void BuildShell(RoomContext& ctx, bool ceiling, double curtain_probability) {
-    Rng& rng = ctx.rng;
+    core::Rng& rng = ctx.rng;
     Room& room = ctx.room;
     auto& walls = ctx.layout.walls();
     const double H = room.height;

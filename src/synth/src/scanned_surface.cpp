@@ -14,7 +14,7 @@ namespace utto::synth {
 
 void ScannedOptions::Validate() const {
     auto fail = [](const char* f, double v, const char* b) {
-        throw ConfigError(std::string("scanned.") + f + " = " + std::to_string(v) + ": " + b);
+        throw core::ConfigError(std::string("scanned.") + f + " = " + std::to_string(v) + ": " + b);
     };
     if (!(max_edge_m > 0.0)) fail("max_edge_m", max_edge_m, "must be > 0");
     if (!(min_depth_m >= 0.0)) fail("min_depth_m", min_depth_m, "must be >= 0");
@@ -32,7 +32,7 @@ struct Piece {
     Eigen::Vector3d bary[3];
 };
 
-std::vector<Piece> Split(const Scene& mesh, double max_edge) {
+std::vector<Piece> Split(const core::Scene& mesh, double max_edge) {
     std::vector<Piece> pieces;
     for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
         const Eigen::Vector3f a = mesh.positions.row(mesh.faces(f, 0)), b = mesh.positions.row(mesh.faces(f, 1)),
@@ -55,11 +55,11 @@ std::vector<Piece> Split(const Scene& mesh, double max_edge) {
 
 }  // namespace
 
-Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const render::PinholeIntrinsics& camera,
+core::Scene ScannedSurface(const core::Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const render::PinholeIntrinsics& camera,
                      const ScannedOptions& options) {
     options.Validate();
     camera.Validate();
-    if (!mesh.HasFaces()) throw Error("ScannedSurface: the mesh has no faces");
+    if (!mesh.HasFaces()) throw core::Error("ScannedSurface: the mesh has no faces");
     const std::vector<Piece> pieces = Split(mesh, options.max_edge_m);
     auto corner = [&](Eigen::Index f, int k) -> Eigen::Vector3d {
         return mesh.positions.row(mesh.faces(f, k)).cast<double>().transpose();
@@ -98,7 +98,7 @@ Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& po
     }
     size_t kept = 0;
     for (uint8_t s : seen) kept += s;
-    Scene out;
+    core::Scene out;
     out.positions.resize(static_cast<Eigen::Index>(3 * kept), 3);
     const bool normals = mesh.HasNormals();
     if (normals) out.normals.resize(static_cast<Eigen::Index>(3 * kept), 3);

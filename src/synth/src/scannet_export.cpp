@@ -13,12 +13,12 @@ namespace {
 
 Eigen::Matrix4d ReadMatrix4(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "file", "cannot be opened");
+    if (!in) throw core::FileError(path, "file", "cannot be opened");
     Eigen::Matrix4d m;
     for (int r = 0; r < 4; ++r) {
         for (int c = 0; c < 4; ++c) {
             if (!(in >> m(r, c)) || !std::isfinite(m(r, c))) {
-                throw FileError(path, "row " + std::to_string(r + 1), "expected four finite numbers per row, four rows");
+                throw core::FileError(path, "row " + std::to_string(r + 1), "expected four finite numbers per row, four rows");
             }
         }
     }
@@ -63,7 +63,7 @@ Eigen::Isometry3d ReadPoseText(const std::string& path) {
     const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 || std::abs(R.determinant() - 1.0) > 1e-4 ||
         (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) {
-        throw FileError(path, "pose", "not a rigid camera-to-world transform");
+        throw core::FileError(path, "pose", "not a rigid camera-to-world transform");
     }
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = R;
@@ -80,7 +80,7 @@ render::PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, 
     k.fy = m(1, 1);
     k.cx = m(0, 2);
     k.cy = m(1, 2);
-    if (!(k.fx > 0.0 && k.fy > 0.0)) throw FileError(path, "fx/fy", "focal lengths must be positive");
+    if (!(k.fx > 0.0 && k.fy > 0.0)) throw core::FileError(path, "fx/fy", "focal lengths must be positive");
     return k;
 }
 

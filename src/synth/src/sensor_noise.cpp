@@ -15,7 +15,7 @@ namespace utto::synth {
 namespace {
 
 void Check(bool ok, const char* field, double value, const char* bound) {
-    if (!ok) throw ConfigError(std::string("noise.") + field + " = " + std::to_string(value) + ": " + bound);
+    if (!ok) throw core::ConfigError(std::string("noise.") + field + " = " + std::to_string(value) + ": " + bound);
 }
 
 enum Stream : uint64_t { kShiftU = 0, kShiftV = 1, kEdge = 2, kGrazing = 3, kDropout = 4, kAxial = 5 };
@@ -59,7 +59,7 @@ std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const Senso
     noise.Validate();
     const int W = ideal.width, H = ideal.height;
     std::vector<float> out(ideal.depth.size(), 0.0F);
-    const uint64_t frame_key = HashCombine(seed, frame_index);
+    const uint64_t frame_key = core::HashCombine(seed, frame_index);
     const double cos_start = std::cos(noise.grazing_start_deg * std::numbers::pi / 180.0);
     const double g0 = noise.grazing_start_deg * std::numbers::pi / 180.0, g1 = noise.grazing_end_deg * std::numbers::pi / 180.0;
     const float* depth = ideal.depth.data();
@@ -90,8 +90,8 @@ std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const Senso
         for (int v = rows.begin(); v < rows.end(); ++v) {
             for (int u = 0; u < W; ++u) {
                 const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
-                const uint64_t key = HashCombine(frame_key, i);
-                auto unit = [key](uint64_t stream) { return BitsToUnit(Mix64(HashCombine(key, stream))); };
+                const uint64_t key = core::HashCombine(frame_key, i);
+                auto unit = [key](uint64_t stream) { return core::BitsToUnit(core::Mix64(core::HashCombine(key, stream))); };
                 // Lateral noise: the pixel reports the depth of a jittered sample position.
                 int su = u, sv = v;
                 if (noise.lateral_sigma_px > 0.0) {
@@ -111,7 +111,7 @@ std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const Senso
                     theta = std::acos(std::min(c, 1.0));
                 }
                 if (unit(kDropout) < noise.dropout) continue;
-                const double noisy = z + noise.AxialSigma(z, theta) * NormalFromKey(HashCombine(key, kAxial));
+                const double noisy = z + noise.AxialSigma(z, theta) * core::NormalFromKey(core::HashCombine(key, kAxial));
                 out[i] = static_cast<float>(noise.Quantise(noisy));
             }
         }

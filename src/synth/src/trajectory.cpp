@@ -119,7 +119,7 @@ bool SegmentFree(const Grid& g, const Eigen::Vector2d& a, const Eigen::Vector2d&
 
 // The closed walk: the outline inset towards the interior, snapped to free cells and joined by
 // grid paths, then shortcut where the straight line is free and smoothed (Chaikin).
-std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, Rng& rng) {
+std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, core::Rng& rng) {
     const auto& poly = room.outline;
     const size_t n = poly.size();
     Eigen::Vector2d lo = poly[0], hi = poly[0];
@@ -155,7 +155,7 @@ std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, Rng& rng) {
             if (best >= 0 && (targets.empty() || targets.back() != best)) targets.push_back(best);
         }
     }
-    if (targets.empty()) throw Error("synth: seed " + std::to_string(room.seed) + ": no free floor space for the camera path");
+    if (targets.empty()) throw core::Error("synth: seed " + std::to_string(room.seed) + ": no free floor space for the camera path");
     // Keep the targets reachable from the first one (the largest free region holds most of them).
     std::vector<Eigen::Vector2d> path;
     const int start = targets.front();
@@ -167,7 +167,7 @@ std::vector<Eigen::Vector2d> Walk(const Room& room, const Grid& g, Rng& rng) {
         for (size_t c = (path.empty() ? 0 : 1); c < cells.size(); ++c) path.push_back(g.Centre(cells[c] % g.nx, cells[c] / g.nx));
         current = targets[k];
     }
-    if (path.size() < 4) throw Error("synth: seed " + std::to_string(room.seed) + ": the free floor space is too small for a camera path");
+    if (path.size() < 4) throw core::Error("synth: seed " + std::to_string(room.seed) + ": the free floor space is too small for a camera path");
     std::vector<Eigen::Vector2d> simple{path.front()};
     for (size_t k = 1; k < path.size(); ++k) {
         if (k + 1 < path.size() && SegmentFree(g, simple.back(), path[k + 1]) && (path[k + 1] - simple.back()).norm() < 1.5) continue;
@@ -194,7 +194,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Crowded rooms: the clearances are relaxed step by step; a room without any free walk gets a
 // small loop around its freest reachable spot (the scan turns on the spot).
-std::vector<Eigen::Vector2d> ChooseWalk(const Room& room, const TrajectoryOptions& o, const Rng& rng) {
+std::vector<Eigen::Vector2d> ChooseWalk(const Room& room, const TrajectoryOptions& o, const core::Rng& rng) {
     std::vector<Eigen::Vector2d> walk;
     Eigen::Vector2d fallback = Eigen::Vector2d::Zero();
     for (const auto& p : room.outline) fallback += p / static_cast<double>(room.outline.size());
@@ -212,9 +212,9 @@ std::vector<Eigen::Vector2d> ChooseWalk(const Room& room, const TrajectoryOption
             }
         }
         try {
-            Rng walk_rng = rng;
+            core::Rng walk_rng = rng;
             walk = Walk(room, grid, walk_rng);
-        } catch (const Error&) {
+        } catch (const core::Error&) {
             walk.clear();
         }
         double length = 0.0;
@@ -281,7 +281,7 @@ struct LookAround {
     double yaw_period = 0, pitch_period = 0, height_period = 0, roll_period = 0;
     double p1 = 0, p2 = 0, p3 = 0, p4 = 0;
 
-    LookAround(const TrajectoryOptions& options, double slow, Rng& rng) : o(&options) {
+    LookAround(const TrajectoryOptions& options, double slow, core::Rng& rng) : o(&options) {
         yaw_period = slow * rng.Uniform(10.0, 14.0);
         pitch_period = slow * rng.Uniform(6.0, 9.0);
         height_period = rng.Uniform(10.0, 16.0);
@@ -530,7 +530,7 @@ private:
 
 void TrajectoryOptions::Validate() const {
     auto fail = [](const char* f, double v, const char* b) {
-        throw ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " + b);
+        throw core::ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " + b);
     };
     if (frames < 1) fail("frames", frames, "must be >= 1");
     if (!(fps > 0.0)) fail("fps", fps, "must be > 0");
@@ -558,7 +558,7 @@ Eigen::Matrix3d LookRotation(double yaw, double pitch, double roll) {
 
 Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t seed) {
     o.Validate();
-    Rng rng(HashCombine(seed, 0x7472616A65637479ULL));
+    core::Rng rng(core::HashCombine(seed, 0x7472616A65637479ULL));
     const ArcPath path(ChooseWalk(room, o, rng));
     const double L = path.Length();
     Trajectory traj;

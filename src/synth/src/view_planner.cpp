@@ -44,13 +44,13 @@ ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::
             if (du.norm() > 0.2 * p.z() || dv.norm() > 0.2 * p.z()) continue;
             const Eigen::Vector3d n = du.cross(dv).normalized();
             if (!n.allFinite()) continue;
-            const Vector6d j = PointToPlaneJacobian(p, n);  // camera frame: the lever arm is p itself
+            const Vector6d j = core::PointToPlaneJacobian(p, n);  // camera frame: the lever arm is p itself
             // Structured-light noise grows with z^2: far points constrain less (as in tracking).
             const double sc = std::max(1.0, (p.z() / 1.5) * (p.z() / 1.5));
             h += j * j.transpose() / (sc * sc);
         }
     }
-    const std::optional<LeverArmScaledInformation> scaled = ScaleByLeverArm(h);
+    const std::optional<core::LeverArmScaledInformation> scaled = core::ScaleByLeverArm(h);
     if (!scaled) return {};
     const Eigen::SelfAdjointEigenSolver<Matrix6d>& es = scaled->eigen;
     const double rays = static_cast<double>((kW - 2) * (kH - 2));

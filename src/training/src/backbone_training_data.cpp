@@ -58,17 +58,17 @@ LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint
     synth::Trajectory scan;
     try {
         scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
-    } catch (const Error&) {  // no free walk through the room: the whole surface
+    } catch (const core::Error&) {  // no free walk through the room: the whole surface
         return MeshSurfaceSamples(room.mesh, spacing, noise, rng_seed);
     }
     return MeshSurfaceSamples(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}), spacing, noise,
                               rng_seed);
 }
 
-LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, uint64_t rng_seed) {
+LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise, uint64_t rng_seed) {
     const std::vector<int> table = ScanNet20IndexTable();
     const std::vector<double>& flab = m.face_scalars.at("label");
-    Rng rng(rng_seed);
+    core::Rng rng(rng_seed);
     std::vector<Eigen::Vector3f> pos, nrm;
     std::vector<int> lab;
     const double density = 1.0 / (spacing * spacing);
@@ -115,12 +115,12 @@ void Augment(double yaw, double scale, const Eigen::Vector3d& shift, LabelledPoi
 TrainingSamples DrawSamples(const LabelledPoints& points, const models::DescriptorOptions& options,
                             float voxel_size, int max_samples, uint64_t rng_seed) {
     const models::VoxelGrid grid = models::Voxelize(points.positions, points.normals, voxel_size);
-    const MatrixXfR desc = models::ComputeDescriptors(grid, options);
+    const core::MatrixXfR desc = models::ComputeDescriptors(grid, options);
     std::vector<int32_t> labelled;
     for (size_t i = 0; i < points.label.size(); ++i) {
         if (points.label[i] >= 0) labelled.push_back(static_cast<int32_t>(i));
     }
-    Rng rng(rng_seed);
+    core::Rng rng(rng_seed);
     const int n = std::min<int>(max_samples, static_cast<int>(labelled.size()));
     for (int k = 0; k < n; ++k) {  // partial Fisher-Yates shuffle
         const size_t j = size_t(k) + size_t(rng.Next() % uint64_t(labelled.size() - size_t(k)));
@@ -138,9 +138,9 @@ TrainingSamples DrawSamples(const LabelledPoints& points, const models::Descript
 }
 
 PointAccuracy BackboneAccuracy(const models::Backbone& backbone, const LabelledPoints& points,
-                               const MatrixXfR& prototypes) {
-    const MatrixXfR e = backbone.Embed(points.positions, points.normals);
-    const MatrixXfR logits = e * prototypes.transpose();
+                               const core::MatrixXfR& prototypes) {
+    const core::MatrixXfR e = backbone.Embed(points.positions, points.normals);
+    const core::MatrixXfR logits = e * prototypes.transpose();
     const Eigen::Index c = prototypes.rows();
     std::vector<int64_t> hit(size_t(c), 0), tot(size_t(c), 0);
     for (Eigen::Index i = 0; i < logits.rows(); ++i) {
@@ -171,7 +171,7 @@ double MeanClassAccuracy(const PointAccuracy& accuracy) {
     return present > 0 ? sum / present : std::numeric_limits<double>::quiet_NaN();
 }
 
-MatrixXfR BuiltinScanNet20Prototypes() {
+core::MatrixXfR BuiltinScanNet20Prototypes() {
     const eval::LabelSet set = eval::BuiltinLabelSet("scannet20");
     const auto enc = models::MakeTextEncoder("builtin");
     return enc->Encode(set.names, models::ClipSevenTemplates()).Prototypes();

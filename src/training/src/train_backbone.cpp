@@ -23,8 +23,8 @@ namespace {
 // depend on it.
 TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed,
                              const models::DescriptorOptions& opts) {
-    Rng rng(Fnv1a64(std::to_string(scene_seed), cfg.seed));
-    Rng pick(Fnv1a64("scan " + std::to_string(scene_seed), cfg.seed));
+    core::Rng rng(core::Fnv1a64(std::to_string(scene_seed), cfg.seed));
+    core::Rng pick(core::Fnv1a64("scan " + std::to_string(scene_seed), cfg.seed));
     const bool vertices = rng.OpenUnit() < 0.35;
     const bool scan = cfg.scan_share > 0.0 && pick.OpenUnit() < cfg.scan_share;
     LabelledPoints pts;
@@ -47,12 +47,12 @@ TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed
 }
 
 struct Adam {
-    MatrixXfR m, v;
+    core::MatrixXfR m, v;
     void Init(Eigen::Index r, Eigen::Index c) {
-        m = MatrixXfR::Zero(r, c);
-        v = MatrixXfR::Zero(r, c);
+        m = core::MatrixXfR::Zero(r, c);
+        v = core::MatrixXfR::Zero(r, c);
     }
-    void Step(float* w, const MatrixXfR& g, float lr, int t) {
+    void Step(float* w, const core::MatrixXfR& g, float lr, int t) {
         constexpr float b1 = 0.9f, b2 = 0.999f, eps = 1e-8f;
         const float c1 = 1.0f - std::pow(b1, float(t)), c2 = 1.0f - std::pow(b2, float(t));
         for (Eigen::Index i = 0; i < g.size(); ++i) {
@@ -66,23 +66,23 @@ struct Adam {
 }  // namespace
 
 void TrainBackboneConfig::Validate() const {
-    if (out.empty()) throw ConfigError("out: a weights path is required");
-    if (scenes < 1 || scenes > 100000) throw ConfigError("scenes must be in [1, 100000]");
+    if (out.empty()) throw core::ConfigError("out: a weights path is required");
+    if (scenes < 1 || scenes > 100000) throw core::ConfigError("scenes must be in [1, 100000]");
     if (first_seed < 100000 || first_seed + uint64_t(scenes) - 1 > 199999)
-        throw ConfigError("first_seed .. first_seed + scenes - 1 must lie in the train split "
+        throw core::ConfigError("first_seed .. first_seed + scenes - 1 must lie in the train split "
                           "100000-199999");
-    if (epochs < 1) throw ConfigError("epochs must be >= 1");
-    if (samples_per_scene < 1) throw ConfigError("samples_per_scene must be >= 1");
-    if (!(scan_share >= 0.0 && scan_share <= 1.0)) throw ConfigError("scan_share must be in [0, 1]");
-    if (batch < 1) throw ConfigError("batch must be >= 1");
-    if (!(learning_rate > 0.0)) throw ConfigError("learning_rate must be > 0");
+    if (epochs < 1) throw core::ConfigError("epochs must be >= 1");
+    if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
+    if (!(scan_share >= 0.0 && scan_share <= 1.0)) throw core::ConfigError("scan_share must be in [0, 1]");
+    if (batch < 1) throw core::ConfigError("batch must be >= 1");
+    if (!(learning_rate > 0.0)) throw core::ConfigError("learning_rate must be > 0");
     if (!(logit_scale > 0.0 && logit_scale <= 100.0))
-        throw ConfigError("logit_scale must be in (0, 100]");
+        throw core::ConfigError("logit_scale must be in (0, 100]");
     for (int h : hidden) {
-        if (h < 1) throw ConfigError("hidden widths must be >= 1");
+        if (h < 1) throw core::ConfigError("hidden widths must be >= 1");
     }
     for (uint64_t s : val_seeds) {
-        if (s > 9999) throw ConfigError("val_seeds must lie in the validation split 0-9999");
+        if (s > 9999) throw core::ConfigError("val_seeds must lie in the validation split 0-9999");
     }
 }
 
@@ -91,9 +91,9 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     cfg.Validate();
     TrainBackboneSummary sum;
     const models::DescriptorOptions opts;
-    const MatrixXfR protos = BuiltinScanNet20Prototypes();  // C x d
+    const core::MatrixXfR protos = BuiltinScanNet20Prototypes();  // C x d
     const int C = static_cast<int>(protos.rows());
-    Stopwatch stage;
+    core::Stopwatch stage;
     std::vector<TrainingSamples> per(static_cast<size_t>(cfg.scenes));
     std::mutex progress_mutex;
     int64_t scenes_done = 0;
@@ -106,7 +106,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     int64_t n = 0;
     for (const auto& s : per) n += s.features.rows();
     const int F = models::DescriptorDim(opts);
-    MatrixXfR X(n, F);
+    core::MatrixXfR X(n, F);
     std::vector<int> Y;
     Y.reserve(size_t(n));
     int64_t r = 0;
@@ -134,18 +134,18 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
         norm += cw[size_t(c)] * freq[size_t(c)];
     }
     for (double& x : cw) x *= double(n) / norm;
-    const MatrixXfR Xs = (X.rowwise() - w.mlp.input_mean.transpose()).array().rowwise() *
+    const core::MatrixXfR Xs = (X.rowwise() - w.mlp.input_mean.transpose()).array().rowwise() *
                          w.mlp.input_scale.transpose().array();
-    X = MatrixXfR();
+    X = core::MatrixXfR();
     // He initialisation from the fixed seed.
-    Rng rng(cfg.seed * 0x9E3779B97F4A7C15ULL + 7);
+    core::Rng rng(cfg.seed * 0x9E3779B97F4A7C15ULL + 7);
     std::vector<int> dims{F};
     dims.insert(dims.end(), cfg.hidden.begin(), cfg.hidden.end());
     dims.push_back(static_cast<int>(protos.cols()));
     const size_t L = dims.size() - 1;
     std::vector<Adam> aw(L), ab(L);
     for (size_t l = 0; l < L; ++l) {
-        models::MlpLayer layer{MatrixXfR(dims[l + 1], dims[l]), Eigen::VectorXf::Zero(dims[l + 1])};
+        models::MlpLayer layer{core::MatrixXfR(dims[l + 1], dims[l]), Eigen::VectorXf::Zero(dims[l + 1])};
         const double s = std::sqrt(2.0 / dims[l]);
         for (Eigen::Index i = 0; i < layer.weight.size(); ++i)
             layer.weight.data()[i] = float(s * rng.NormalFromOpenUnits());
@@ -165,19 +165,19 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
         int64_t hits = 0;
         for (int64_t b0 = 0; b0 < n; b0 += cfg.batch) {
             const int64_t B = std::min<int64_t>(cfg.batch, n - b0);
-            std::vector<MatrixXfR> act(L + 1);
+            std::vector<core::MatrixXfR> act(L + 1);
             act[0].resize(B, F);
             for (int64_t k = 0; k < B; ++k) act[0].row(k) = Xs.row(order[size_t(b0 + k)]);
             for (size_t l = 0; l < L; ++l) {
-                MatrixXfR z = act[l] * w.mlp.layers[l].weight.transpose();
+                core::MatrixXfR z = act[l] * w.mlp.layers[l].weight.transpose();
                 z.rowwise() += w.mlp.layers[l].bias.transpose();
                 act[l + 1] = l + 1 < L ? z.cwiseMax(0.0f) : z;
             }
-            const MatrixXfR& yv = act[L];
+            const core::MatrixXfR& yv = act[L];
             const Eigen::VectorXf len = yv.rowwise().norm().cwiseMax(1e-6f);
-            const MatrixXfR u = yv.array().colwise() / len.array();
-            MatrixXfR logits = (u * protos.transpose()) * s;
-            MatrixXfR dlog(B, C);
+            const core::MatrixXfR u = yv.array().colwise() / len.array();
+            core::MatrixXfR logits = (u * protos.transpose()) * s;
+            core::MatrixXfR dlog(B, C);
             double bw = 0.0;
             for (int64_t k = 0; k < B; ++k) {
                 const int y = Y[size_t(order[size_t(b0 + k)])];
@@ -195,17 +195,17 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
                 dlog.row(k) = p * float(wk);
             }
             dlog /= float(B);
-            const MatrixXfR du = (dlog * protos) * s;
+            const core::MatrixXfR du = (dlog * protos) * s;
             const Eigen::VectorXf dot = (du.array() * u.array()).rowwise().sum();
-            MatrixXfR g = ((du - (u.array().colwise() * dot.array()).matrix()).array().colwise() /
+            core::MatrixXfR g = ((du - (u.array().colwise() * dot.array()).matrix()).array().colwise() /
                            len.array()).matrix();
             ++t;
             const float lr = float(cfg.learning_rate *
                                    (0.05 + 0.95 * 0.5 * (1.0 + std::cos(3.141592653589793 * t / total))));
             for (size_t l = L; l-- > 0;) {
                 if (l + 1 < L) g = (act[l + 1].array() > 0.0f).select(g, 0.0f);
-                const MatrixXfR gw = g.transpose() * act[l];
-                const MatrixXfR gb = g.colwise().sum();
+                const core::MatrixXfR gw = g.transpose() * act[l];
+                const core::MatrixXfR gb = g.colwise().sum();
                 if (l > 0) g = g * w.mlp.layers[l].weight;
                 aw[l].Step(w.mlp.layers[l].weight.data(), gw, lr, t);
                 ab[l].Step(w.mlp.layers[l].bias.data(), gb, lr, t);

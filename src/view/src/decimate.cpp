@@ -11,7 +11,7 @@ namespace utto::view {
 namespace {
 
 /// Cell keys of every vertex for cell size `h` (21 bits per axis from the bounding box corner).
-std::vector<uint64_t> CellKeys(const Points3f& p, const Eigen::RowVector3f& lo, double h) {
+std::vector<uint64_t> CellKeys(const core::Points3f& p, const Eigen::RowVector3f& lo, double h) {
     std::vector<uint64_t> keys(static_cast<size_t>(p.rows()));
     const double inv = 1.0 / h;
     for (Eigen::Index v = 0; v < p.rows(); ++v) {
@@ -32,9 +32,9 @@ size_t CountDistinct(std::vector<uint64_t> keys) {
 
 }  // namespace
 
-Decimation DecimateForPage(const Points3f& positions, const Faces3i& faces, int64_t max_vertices) {
+Decimation DecimateForPage(const core::Points3f& positions, const core::Faces3i& faces, int64_t max_vertices) {
     if (max_vertices < 1)
-        throw ConfigError("max_vertices = " + std::to_string(max_vertices) + ": must be >= 1");
+        throw core::ConfigError("max_vertices = " + std::to_string(max_vertices) + ": must be >= 1");
     const int64_t n = positions.rows();
     Decimation d;
     if (n <= max_vertices) {

@@ -25,7 +25,7 @@ using nlohmann::json;
 /// Replaces the one occurrence of `marker` in `text`.
 void Fill(std::string& text, const std::string& marker, const std::string& value) {
     const size_t at = text.find(marker);
-    if (at == std::string::npos) throw Error("page template: marker " + marker + " missing");
+    if (at == std::string::npos) throw core::Error("page template: marker " + marker + " missing");
     text.replace(at, marker.size(), value);
 }
 
@@ -76,9 +76,9 @@ class ArrayWriter {
 };
 
 /// Area-weighted vertex normals of the page mesh as normalized int8 triples (empty without faces).
-std::vector<int8_t> PackedNormals(const Points3f& p, const Faces3i& faces) {
+std::vector<int8_t> PackedNormals(const core::Points3f& p, const core::Faces3i& faces) {
     if (faces.rows() == 0) return {};
-    Points3f sum = Points3f::Zero(p.rows(), 3);
+    core::Points3f sum = core::Points3f::Zero(p.rows(), 3);
     for (Eigen::Index f = 0; f < faces.rows(); ++f) {
         const Eigen::RowVector3f a = p.row(faces(f, 0)), b = p.row(faces(f, 1)),
                                  c = p.row(faces(f, 2));
@@ -123,10 +123,10 @@ json GoalsJson(const std::vector<GroundingQuery>& goals) {
 }  // namespace
 
 void ViewConfig::Validate() const {
-    if (runs.empty()) throw ConfigError("RUN_DIR: give at least one run folder");
-    if (out.empty()) throw ConfigError("--out: empty path");
+    if (runs.empty()) throw core::ConfigError("RUN_DIR: give at least one run folder");
+    if (out.empty()) throw core::ConfigError("--out: empty path");
     if (max_vertices < 1000)
-        throw ConfigError("--max-vertices = " + std::to_string(max_vertices) + ": must be >= 1000");
+        throw core::ConfigError("--max-vertices = " + std::to_string(max_vertices) + ": must be >= 1000");
 }
 
 std::string ViewSummary::BriefReport() const {
@@ -158,7 +158,7 @@ std::vector<std::string> Colourings(const ViewScene& s) {
 
 std::string RenderPage(const ViewScene& s, int64_t source_vertices) {
     if (!PageLibraryAvailable()) {
-        throw ConfigError(
+        throw core::ConfigError(
             "utto view: three.js was not embedded in this build; run scripts/install-deps.sh "
             "(npm ci --prefix web) and configure the build again");
     }
@@ -249,7 +249,7 @@ int WriteRunPages(const std::string& results_dir, int64_t max_vertices) {
     namespace fs = std::filesystem;
     int written = 0;
     if (!fs::is_directory(results_dir))
-        throw FileError(results_dir, "folder", "not a folder of `utto run` results");
+        throw core::FileError(results_dir, "folder", "not a folder of `utto run` results");
     for (const auto& method : fs::directory_iterator(results_dir)) {
         if (!method.is_directory() || method.path().filename().string().find_first_of("_.") == 0)
             continue;

@@ -9,7 +9,7 @@ namespace utto::view {
 
 std::vector<Eigen::Vector3f> ReadTumPositions(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "file", "cannot be opened");
+    if (!in) throw core::FileError(path, "file", "cannot be opened");
     std::vector<Eigen::Vector3f> out;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
@@ -19,7 +19,7 @@ std::vector<Eigen::Vector3f> ReadTumPositions(const std::string& path) {
         double v[8];
         for (double& x : v) {
             if (!(ss >> x)) {
-                throw FileError(path, "line " + std::to_string(number),
+                throw core::FileError(path, "line " + std::to_string(number),
                                 "expected 'timestamp tx ty tz qx qy qz qw' (8 numbers)");
             }
         }

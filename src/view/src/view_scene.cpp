@@ -38,7 +38,7 @@ json ReadIfPresent(const fs::path& p) {
 eval::LabelSet RunLabelSet(const json& run, const std::string& run_json) {
     const std::string name = run.value("labelset", std::string());
     if (name.empty() || !run.contains("classes") || !run["classes"].is_array())
-        throw FileError(run_json, "labelset/classes",
+        throw core::FileError(run_json, "labelset/classes",
                         "missing; expected the run record of utto segment or refine");
     const auto names = run["classes"].get<std::vector<std::string>>();
     if (eval::IsBuiltinLabelSet(name)) return eval::BuiltinLabelSet(name);
@@ -67,18 +67,18 @@ std::vector<int16_t> ToClassIndex(const std::vector<double>& ids, const std::vec
 
 /// Ground-truth class per vertex: the reference's own vertex when it is the same mesh, else its
 /// nearest reference vertex.
-std::vector<int16_t> GroundTruthFor(const Points3f& positions, const Scene& gt,
+std::vector<int16_t> GroundTruthFor(const core::Points3f& positions, const core::Scene& gt,
                                     const std::string& gt_path, const std::vector<int>& table) {
     const auto it = gt.scalars.find("label");
     if (it == gt.scalars.end())
-        throw FileError(gt_path, "label", "missing; expected a per-vertex label property");
+        throw core::FileError(gt_path, "label", "missing; expected a per-vertex label property");
     std::vector<int16_t> gt_class = ToClassIndex(it->second, table);
     bool same = gt.NumVertices() == positions.rows();
     for (Eigen::Index v = 0; same && v < positions.rows();
          v += std::max<Eigen::Index>(1, positions.rows() / 64))
         same = (gt.positions.row(v) - positions.row(v)).cwiseAbs().maxCoeff() < 1e-5f;
     if (same) return gt_class;
-    const KdTree tree(gt.positions.data(), gt.NumVertices(), 3);
+    const core::KdTree tree(gt.positions.data(), gt.NumVertices(), 3);
     std::vector<int16_t> out(static_cast<size_t>(positions.rows()), -1);
     for (Eigen::Index v = 0; v < positions.rows(); ++v) {
         int32_t index = -1;
@@ -90,7 +90,7 @@ std::vector<int16_t> GroundTruthFor(const Points3f& positions, const Scene& gt,
 }
 
 void ReadTopThree(const std::string& path, int64_t n, int classes, ViewScene& s) {
-    const MatrixXfR p = io::ReadNpyMatrix(path, "probs");
+    const core::MatrixXfR p = io::ReadNpyMatrix(path, "probs");
     if (p.rows() != n || p.cols() != classes) {
         s.notes.push_back(path + ": shape " + std::to_string(p.rows()) + "x" +
                           std::to_string(p.cols()) + " does not match " + std::to_string(n) +
@@ -121,7 +121,7 @@ void ReadTopThree(const std::string& path, int64_t n, int classes, ViewScene& s)
 }
 
 void ReadBackbone(const std::string& path, int64_t n, int classes, ViewScene& s) {
-    const MatrixXfR u = io::ReadNpyMatrix(path, "unary");
+    const core::MatrixXfR u = io::ReadNpyMatrix(path, "unary");
     if (u.rows() != n || u.cols() != classes) {
         s.notes.push_back(path +
                           ": shape does not match the labels; backbone-only labels left out");
@@ -139,7 +139,7 @@ void LoadSegment(const fs::path& dir, const LoadOptions& options, ViewScene& s,
                  std::string* scene_input) {
     const fs::path run_json = dir / "run.json";
     if (!fs::is_regular_file(run_json))
-        throw FileError(run_json.string(), "file", "missing beside labels.ply");
+        throw core::FileError(run_json.string(), "file", "missing beside labels.ply");
     const json run = io::ReadJson(run_json.string());
     const eval::LabelSet set = RunLabelSet(run, run_json.string());
     s.label_set = set.name;
@@ -148,10 +148,10 @@ void LoadSegment(const fs::path& dir, const LoadOptions& options, ViewScene& s,
         s.classes.push_back({set.names[i], set.ids[i], set.colors[i]});
     }
     const std::string labels_path = (dir / "labels.ply").string();
-    Scene labelled = io::ReadPly(labels_path);
+    core::Scene labelled = io::ReadPly(labels_path);
     const auto label = labelled.scalars.find("label");
     if (label == labelled.scalars.end())
-        throw FileError(labels_path, "label", "missing; expected per-vertex labels");
+        throw core::FileError(labels_path, "label", "missing; expected per-vertex labels");
     const std::vector<int> table = set.IndexTable();
     s.positions = std::move(labelled.positions);
     s.faces = std::move(labelled.faces);
@@ -172,7 +172,7 @@ void LoadSegment(const fs::path& dir, const LoadOptions& options, ViewScene& s,
     *scene_input = InputPath(run, "scene");
     std::string gt = options.ground_truth;
     if (gt.empty()) gt = InputPath(ReadIfPresent(dir / "metrics.json"), "gt");
-    Scene reference;
+    core::Scene reference;
     if (gt.empty() && !scene_input->empty() && fs::is_regular_file(*scene_input)) {
         reference = io::ReadPly(*scene_input);
         if (reference.scalars.count("label") > 0) gt = *scene_input;
@@ -183,7 +183,7 @@ void LoadSegment(const fs::path& dir, const LoadOptions& options, ViewScene& s,
         s.notes.push_back(
             "no reference labels (no metrics.json, no --gt, the input scene has no label)");
     } else if (!fs::is_regular_file(gt)) {
-        if (!options.ground_truth.empty()) throw FileError(gt, "file", "not found (--gt)");
+        if (!options.ground_truth.empty()) throw core::FileError(gt, "file", "not found (--gt)");
         s.notes.push_back("reference " + gt + " not found; ground truth left out");
     } else if (reference.scalars.count("label") == 0 && options.ground_truth.empty()) {
         s.notes.push_back("reference " + gt + " has no per-vertex label; ground truth left out");
@@ -208,16 +208,16 @@ std::vector<int> ClassesPresent(const std::vector<int16_t>& field, int num_class
 }
 
 ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOptions& options) {
-    if (run_dirs.empty()) throw ConfigError("RUN_DIR: give at least one run folder");
+    if (run_dirs.empty()) throw core::ConfigError("RUN_DIR: give at least one run folder");
     ViewScene s;
     std::string segment_dir, recon_dir, map_path, scene_input;
     for (const auto& d : run_dirs) {
         const fs::path dir(d);
-        if (!fs::is_directory(dir)) throw ConfigError("RUN_DIR = " + d + ": not a folder");
+        if (!fs::is_directory(dir)) throw core::ConfigError("RUN_DIR = " + d + ": not a folder");
         bool known = false;
         if (fs::is_regular_file(dir / "labels.ply")) {
             if (!segment_dir.empty())
-                throw ConfigError(std::string("RUN_DIR = ")
+                throw core::ConfigError(std::string("RUN_DIR = ")
                                       .append(d)
                                       .append(": a second segmentation (first: ")
                                       .append(segment_dir)
@@ -237,7 +237,7 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
             known = true;
         }
         if (!known)
-            throw ConfigError("RUN_DIR = " + d +
+            throw core::ConfigError("RUN_DIR = " + d +
                               ": holds none of labels.ply, trajectory.txt, goals.json");
     }
     if (!segment_dir.empty()) LoadSegment(segment_dir, options, s, &scene_input);
@@ -253,21 +253,21 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
     }
     if (s.NumVertices() == 0) {
         if (map_path.empty())
-            throw ConfigError(
+            throw core::ConfigError(
                 "RUN_DIR: no geometry (labels.ply, a reconstruction's mesh.ply or the goals' map)");
-        Scene geometry = io::ReadPly(map_path);
+        core::Scene geometry = io::ReadPly(map_path);
         s.positions = std::move(geometry.positions);
         s.faces = std::move(geometry.faces);
         s.sources.push_back(map_path);
     }
-    if (s.NumVertices() == 0) throw FileError(s.sources.back(), "vertex", "no vertices");
+    if (s.NumVertices() == 0) throw core::FileError(s.sources.back(), "vertex", "no vertices");
     s.title = fs::path(segment_dir.empty() ? run_dirs.front() : segment_dir).filename().string();
     if (s.title.empty()) s.title = run_dirs.front();
     return s;
 }
 
 ViewScene SubsetVertices(const ViewScene& s, const std::vector<int32_t>& kept,
-                         const Faces3i& faces) {
+                         const core::Faces3i& faces) {
     ViewScene o;
     o.title = s.title;
     o.sources = s.sources;

@@ -16,11 +16,11 @@ namespace {
 
 nlohmann::json ReadJsonFile(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
     try {
         return nlohmann::json::parse(in);
     } catch (const nlohmann::json::exception& e) {
-        throw FileError(path, "json", std::string("parse error: ") + e.what());
+        throw core::FileError(path, "json", std::string("parse error: ") + e.what());
     }
 }
 
@@ -29,7 +29,7 @@ std::string ScanNetSceneId(const std::string& mesh_path) {
     const std::string stem = fs::path(mesh_path).filename().string();
     const auto pos = stem.find("_vh_clean");
     if (pos == std::string::npos) {
-        throw FileError(mesh_path, "file name",
+        throw core::FileError(mesh_path, "file name",
                         "expected <scene>_vh_clean_2.ply to find the annotation beside it");
     }
     return stem.substr(0, pos);
@@ -40,9 +40,9 @@ std::string ScanNetSceneId(const std::string& mesh_path) {
 LabelledVertices ReadScanNetLabels(const std::string& labels_ply, const std::string& mesh_path) {
     LabelledVertices gt = ReadLabelPly(labels_ply, "label");
     if (!mesh_path.empty()) {
-        const Scene mesh = utto::io::ReadPly(mesh_path);
+        const core::Scene mesh = utto::io::ReadPly(mesh_path);
         if (mesh.NumVertices() != static_cast<int64_t>(gt.labels.size())) {
-            throw FileError(labels_ply, "element vertex",
+            throw core::FileError(labels_ply, "element vertex",
                             std::to_string(gt.labels.size()) + " labelled vertices but the mesh " +
                                 mesh_path + " has " + std::to_string(mesh.NumVertices()));
         }
@@ -58,25 +58,25 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     std::string agg_path = (dir / (scene + ".aggregation.json")).string();
     if (!fs::exists(agg_path)) agg_path = (dir / (scene + "_vh_clean.aggregation.json")).string();
     if (!fs::exists(agg_path)) {
-        throw FileError(
+        throw core::FileError(
             (dir / (scene + ".aggregation.json")).string(), "open",
             "the scene's aggregation file is missing (also tried _vh_clean.aggregation.json)");
     }
     const auto map = ReadScanNetLabelMap(tsv_path, column);
-    Scene mesh = utto::io::ReadPly(mesh_path);
+    core::Scene mesh = utto::io::ReadPly(mesh_path);
     const nlohmann::json segs = ReadJsonFile(segs_path);
     const nlohmann::json agg = ReadJsonFile(agg_path);
     if (!segs.contains("segIndices") || !segs["segIndices"].is_array()) {
-        throw FileError(segs_path, "segIndices", "missing or not an array");
+        throw core::FileError(segs_path, "segIndices", "missing or not an array");
     }
     const auto& seg_indices = segs["segIndices"];
     if (static_cast<int64_t>(seg_indices.size()) != mesh.NumVertices()) {
-        throw FileError(segs_path, "segIndices",
+        throw core::FileError(segs_path, "segIndices",
                         std::to_string(seg_indices.size()) + " entries for " +
                             std::to_string(mesh.NumVertices()) + " vertices of " + mesh_path);
     }
     if (!agg.contains("segGroups") || !agg["segGroups"].is_array()) {
-        throw FileError(agg_path, "segGroups", "missing or not an array");
+        throw core::FileError(agg_path, "segGroups", "missing or not an array");
     }
     // segment id -> label of the last group that lists it
     std::unordered_map<int64_t, int> seg_label;
@@ -85,15 +85,15 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
         const std::string where = "segGroups[" + std::to_string(g++) + "]";
         if (!group.contains("label") || !group["label"].is_string() ||
             !group.contains("segments")) {
-            throw FileError(agg_path, where, "needs a string 'label' and a 'segments' array");
+            throw core::FileError(agg_path, where, "needs a string 'label' and a 'segments' array");
         }
         const auto it = map.find(group["label"].get<std::string>());
         const int id = it == map.end() ? 0 : it->second;
         if (!group["segments"].is_array())
-            throw FileError(agg_path, where + ".segments", "expected an array of segment ids");
+            throw core::FileError(agg_path, where + ".segments", "expected an array of segment ids");
         for (const auto& s : group["segments"]) {
             if (!s.is_number_integer())
-                throw FileError(agg_path, where + ".segments", "expected integer segment ids");
+                throw core::FileError(agg_path, where + ".segments", "expected integer segment ids");
             seg_label[s.get<int64_t>()] = id;
         }
     }
@@ -102,7 +102,7 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     out.labels.resize(seg_indices.size(), 0);
     for (size_t v = 0; v < seg_indices.size(); ++v) {
         if (!seg_indices[v].is_number_integer())
-            throw FileError(segs_path, "segIndices[" + std::to_string(v) + "]", "expected an integer segment id");
+            throw core::FileError(segs_path, "segIndices[" + std::to_string(v) + "]", "expected an integer segment id");
         const auto it = seg_label.find(seg_indices[v].get<int64_t>());
         if (it != seg_label.end()) out.labels[v] = it->second;
     }
@@ -113,12 +113,12 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
 LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::string& category_tsv,
                                     const MatterportVoteOptions& options) {
     const std::vector<int> category_to_nyu = ReadMatterportCategoryMap(category_tsv);
-    Scene mesh = utto::io::ReadPly(ply_path);
+    core::Scene mesh = utto::io::ReadPly(ply_path);
     if (mesh.NumVertices() == 0)
-        throw FileError(ply_path, "element vertex", "the mesh has no vertices");
+        throw core::FileError(ply_path, "element vertex", "the mesh has no vertices");
     const auto it = mesh.face_scalars.find("category_id");
     if (!mesh.HasFaces() || it == mesh.face_scalars.end()) {
-        throw FileError(ply_path, "face property category_id",
+        throw core::FileError(ply_path, "face property category_id",
                         "missing (expected a Matterport segmentation mesh)");
     }
     const std::vector<double>& category = it->second;
@@ -126,7 +126,7 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     const int max_nyu =
         std::max(40, *std::max_element(category_to_nyu.begin(), category_to_nyu.end()));
     if (max_nyu > 0xFFFF) {  // ranks are packed into the low 16 bits of the vote keys below
-        throw FileError(category_tsv, "nyu40id",
+        throw core::FileError(category_tsv, "nyu40id",
                         "id " + std::to_string(max_nyu) + " is above 65535 (expected NYU40 ids)");
     }
     std::vector<int> rank(static_cast<size_t>(max_nyu) + 1, -1);
@@ -149,7 +149,7 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     for (int64_t f = 0; f < mesh.faces.rows(); ++f) {
         const double c = category[static_cast<size_t>(f)];
         if (std::floor(c) != c || c < -1 || c >= static_cast<double>(category_to_nyu.size())) {
-            throw FileError(ply_path, "face " + std::to_string(f) + " category_id",
+            throw core::FileError(ply_path, "face " + std::to_string(f) + " category_id",
                             "expected -1..." + std::to_string(category_to_nyu.size() - 1) +
                                 " (rows of " + category_tsv + "), got " + std::to_string(c));
         }

@@ -18,7 +18,7 @@ namespace {
 
 std::string ReadText(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open file for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -81,19 +81,19 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
             continue;
         }
         if (blank_line > 0) {
-            throw FileError(path, "line " + std::to_string(blank_line),
+            throw core::FileError(path, "line " + std::to_string(blank_line),
                             "empty line (expected one integer id per line)");
         }
         int32_t v = 0;
         const auto [p, ec] = std::from_chars(text.data() + b, text.data() + e, v);
         if (ec != std::errc() || p != text.data() + e) {
-            throw FileError(path, "line " + std::to_string(line),
+            throw core::FileError(path, "line " + std::to_string(line),
                             "expected one integer id, got '" + text.substr(b, e - b) + "'");
         }
         labels.push_back(v);
     }
     if (labels.empty())
-        throw FileError(path, "labels", "the file is empty (expected one integer id per line)");
+        throw core::FileError(path, "labels", "the file is empty (expected one integer id per line)");
     return labels;
 }
 
@@ -110,12 +110,12 @@ void WriteLabelText(const std::string& path, std::span<const int32_t> labels) {
 }
 
 LabelledVertices ReadLabelPly(const std::string& path, const std::string& property) {
-    Scene scene = utto::io::ReadPly(path);
+    core::Scene scene = utto::io::ReadPly(path);
     if (scene.NumVertices() == 0)
-        throw FileError(path, "element vertex", "the PLY has no vertices");
+        throw core::FileError(path, "element vertex", "the PLY has no vertices");
     const auto it = scene.scalars.find(property);
     if (it == scene.scalars.end()) {
-        throw FileError(path, "vertex property " + property,
+        throw core::FileError(path, "vertex property " + property,
                         "missing (expected one integer id per vertex)");
     }
     LabelledVertices out;
@@ -124,7 +124,7 @@ LabelledVertices ReadLabelPly(const std::string& path, const std::string& proper
     for (size_t i = 0; i < it->second.size(); ++i) {
         const double v = it->second[i];
         if (std::floor(v) != v || v < -2147483648.0 || v > 2147483647.0) {
-            throw FileError(path, "vertex " + std::to_string(i) + " " + property,
+            throw core::FileError(path, "vertex " + std::to_string(i) + " " + property,
                             "expected an integer id, got " + std::to_string(v));
         }
         out.labels[i] = static_cast<int32_t>(v);
@@ -149,7 +149,7 @@ void CheckIds(const LabelledVertices& v, const LabelSet& set) {
     if (bad < 0) return;
     const std::string where =
         v.text ? "line " + std::to_string(bad + 1) : "vertex " + std::to_string(bad) + " label";
-    throw FileError(v.source, where,
+    throw core::FileError(v.source, where,
                     "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) +
                         " is outside the id space of " + set.name + " (0.." +
                         std::to_string(set.max_id) + ")");
@@ -182,11 +182,11 @@ LabelSet ReadLabelSetFile(const std::string& path) {
                 else if (s == "custom")
                     set.space = IdSpace::kCustom;
                 else
-                    throw FileError(path, where + " space",
+                    throw core::FileError(path, where + " space",
                                     "expected nyu40, scannet200 or custom, got '" + s + "'");
             } else if (body.rfind("max_id:", 0) == 0) {
                 if (!ParseInt(Trim(std::string_view(body).substr(7)), &max_id) || max_id < 1) {
-                    throw FileError(path, where + " max_id", "expected a positive integer");
+                    throw core::FileError(path, where + " max_id", "expected a positive integer");
                 }
             }
             continue;
@@ -205,7 +205,7 @@ LabelSet ReadLabelSetFile(const std::string& path) {
                     }
                 }
                 if (required)
-                    throw FileError(path, where + " header", "needs an 'id' and a 'name' column");
+                    throw core::FileError(path, where + " header", "needs an 'id' and a 'name' column");
                 return false;
             };
             find({"id", "nyu40id"}, &c_id, true);
@@ -217,11 +217,11 @@ LabelSet ReadLabelSetFile(const std::string& path) {
         }
         header_done = true;
         if (c_id >= cols.size() || !ParseInt(cols[c_id], &id)) {
-            throw FileError(path, where + " id",
+            throw core::FileError(path, where + " id",
                             "expected an integer id in column " + std::to_string(c_id + 1));
         }
         if (c_name >= cols.size() || cols[c_name].empty())
-            throw FileError(path, where + " name", "missing class name");
+            throw core::FileError(path, where + " name", "missing class name");
         set.ids.push_back(id);
         set.names.push_back(cols[c_name]);
         std::array<uint8_t, 3> rgb = HashColor(id);
@@ -232,14 +232,14 @@ LabelSet ReadLabelSetFile(const std::string& path) {
             for (int k = 0; k < 3; ++k) {
                 int v = 0;
                 if (!ParseInt(cols[idx[k]], &v) || v < 0 || v > 255) {
-                    throw FileError(path, where + " colour", "expected r g b integers in 0..255");
+                    throw core::FileError(path, where + " colour", "expected r g b integers in 0..255");
                 }
                 rgb[static_cast<size_t>(k)] = static_cast<uint8_t>(v);
             }
         }
         set.colors.push_back(rgb);
     }
-    if (set.ids.empty()) throw FileError(path, "classes", "the label-set file lists no class");
+    if (set.ids.empty()) throw core::FileError(path, "classes", "the label-set file lists no class");
     if (max_id < 0) {
         max_id = set.space == IdSpace::kNyu40 ? 40 : set.space == IdSpace::kScanNet200 ? 1357 : 0;
         for (const int id : set.ids) max_id = std::max(max_id, id);
@@ -247,14 +247,14 @@ LabelSet ReadLabelSetFile(const std::string& path) {
     // Dense per-id tables (LabelSet::IndexTable) are allocated from max_id.
     constexpr int kMaxLabelId = 65535;
     if (max_id > kMaxLabelId) {
-        throw FileError(path, "max_id", std::to_string(max_id) + " is above " + std::to_string(kMaxLabelId) +
+        throw core::FileError(path, "max_id", std::to_string(max_id) + " is above " + std::to_string(kMaxLabelId) +
                                             " (the largest id the evaluation supports)");
     }
     set.max_id = max_id;
     try {
         set.Validate();
-    } catch (const Error& e) {
-        throw FileError(path, "classes", e.what());
+    } catch (const core::Error& e) {
+        throw core::FileError(path, "classes", e.what());
     }
     return set;
 }

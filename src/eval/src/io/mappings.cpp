@@ -28,7 +28,7 @@ int ParseIdCell(const std::string& cell, const std::string& path, int line,
     int v = 0;
     const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
     if (ec != std::errc() || p != cell.data() + cell.size() || v < 0) {
-        throw FileError(path, "line " + std::to_string(line) + " " + column,
+        throw core::FileError(path, "line " + std::to_string(line) + " " + column,
                         "expected a non-negative integer, got '" + cell + "'");
     }
     return v;
@@ -40,12 +40,12 @@ size_t TsvTable::Column(const std::string& name, const std::string& path) const 
     for (size_t i = 0; i < header.size(); ++i) {
         if (header[i] == name) return i;
     }
-    throw FileError(path, "header", "no column '" + name + "'");
+    throw core::FileError(path, "header", "no column '" + name + "'");
 }
 
 TsvTable ReadTsv(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open table for reading");
+    if (!in) throw core::FileError(path, "open", "cannot open table for reading");
     TsvTable t;
     std::string line;
     while (std::getline(in, line)) {
@@ -57,7 +57,7 @@ TsvTable ReadTsv(const std::string& path) {
         }
         t.rows.push_back(SplitTabs(line));
     }
-    if (t.header.empty() || t.rows.empty()) throw FileError(path, "rows", "the table is empty");
+    if (t.header.empty() || t.rows.empty()) throw core::FileError(path, "rows", "the table is empty");
     return t;
 }
 
@@ -89,7 +89,7 @@ std::vector<int> ReadMatterportCategoryMap(const std::string& path) {
         // Matterport's categories are numbered 1..1659; the map is dense in the index.
         constexpr int kMaxIndex = 65535;
         if (k < 1 || k > kMaxIndex)
-            throw FileError(path, "line " + std::to_string(line) + " index",
+            throw core::FileError(path, "line " + std::to_string(line) + " index",
                             "expected an index in 1.." + std::to_string(kMaxIndex));
         if (static_cast<size_t>(k) >= map.size()) map.resize(static_cast<size_t>(k) + 1, 0);
         map[static_cast<size_t>(k)] =

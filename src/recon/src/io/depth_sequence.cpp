@@ -61,7 +61,7 @@ std::optional<Intrinsics> RedwoodJsonIntrinsics(const fs::path& dir, std::string
             const auto doc = nlohmann::json::parse(in, nullptr, false);
             if (doc.is_discarded() || !doc.contains("intrinsic_matrix")) continue;
             const auto& m = doc["intrinsic_matrix"];  // column-major 3x3
-            if (!m.is_array() || m.size() != 9) throw FileError(e.path().string(), "intrinsic_matrix", "expected 9 numbers");
+            if (!m.is_array() || m.size() != 9) throw core::FileError(e.path().string(), "intrinsic_matrix", "expected 9 numbers");
             Intrinsics k;
             k.fx = m[0].get<double>();
             k.fy = m[4].get<double>();
@@ -81,11 +81,11 @@ std::optional<Intrinsics> ReplicaCamParams(const fs::path& dir, double& scale, s
         if (!fs::is_regular_file(f)) continue;
         std::ifstream in(f);
         const auto doc = nlohmann::json::parse(in, nullptr, false);
-        if (doc.is_discarded()) throw FileError(f.string(), "json", "not valid JSON");
-        if (!doc.contains("camera") || !doc["camera"].is_object()) throw FileError(f.string(), "camera", "expected an object");
+        if (doc.is_discarded()) throw core::FileError(f.string(), "json", "not valid JSON");
+        if (!doc.contains("camera") || !doc["camera"].is_object()) throw core::FileError(f.string(), "camera", "expected an object");
         const auto& c = doc["camera"];
         auto number = [&](const char* key) {
-            if (!c.contains(key) || !c[key].is_number()) throw FileError(f.string(), std::string("camera.") + key, "expected a number");
+            if (!c.contains(key) || !c[key].is_number()) throw core::FileError(f.string(), std::string("camera.") + key, "expected a number");
             return c[key].get<double>();
         };
         Intrinsics k;
@@ -111,7 +111,7 @@ DepthFormat ParseDepthFormat(const std::string& name) {
     if (name == "7scenes") return DepthFormat::kSevenScenes;
     if (name == "redwood") return DepthFormat::kRedwood;
     if (name == "replica") return DepthFormat::kReplica;
-    throw ConfigError("format = " + name + ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica");
+    throw core::ConfigError("format = " + name + ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica");
 }
 
 std::string DepthFormatName(DepthFormat format) {
@@ -131,7 +131,7 @@ std::string DepthFormatName(DepthFormat format) {
 DepthFormat DetectDepthFormat(const std::string& path) {
     const fs::path p(path);
     if (fs::is_regular_file(p) && p.extension() == ".sens") return DepthFormat::kSens;
-    if (!fs::exists(p)) throw FileError(path, "input", "does not exist");
+    if (!fs::exists(p)) throw core::FileError(path, "input", "does not exist");
     if (fs::is_directory(p)) {
         if (fs::exists(p / "depth.txt")) return DepthFormat::kTum;
         if (fs::exists(p / "scene.json") && fs::exists(p / "intrinsic")) return DepthFormat::kSynthRooms;
@@ -141,7 +141,7 @@ DepthFormat DetectDepthFormat(const std::string& path) {
         if (fs::exists(p / "traj.txt") && fs::is_directory(p / "results")) return DepthFormat::kReplica;
         if (fs::exists(p / "trajectory.log") || fs::is_directory(p / "depth")) return DepthFormat::kRedwood;
     }
-    throw FileError(path, "format", "cannot tell the depth format; pass --format");
+    throw core::FileError(path, "format", "cannot tell the depth format; pass --format");
 }
 
 DepthSequence::DepthSequence(const std::string& path, DepthFormat format, const SequenceOverrides& overrides)
@@ -151,11 +151,11 @@ DepthSequence::DepthSequence(const std::string& path, DepthFormat format, const 
         OpenSens(path);
     else
         OpenFolder(path);
-    if (timestamps_.empty()) throw FileError(path, "depth frames", "the sequence has no depth frames");
+    if (timestamps_.empty()) throw core::FileError(path, "depth frames", "the sequence has no depth frames");
     if (overrides.depth_scale) depth_scale_ = *overrides.depth_scale;
-    if (!(depth_scale_ > 0)) throw ConfigError("depth_scale = " + std::to_string(depth_scale_) + ": must be > 0");
+    if (!(depth_scale_ > 0)) throw core::ConfigError("depth_scale = " + std::to_string(depth_scale_) + ": must be > 0");
     for (const auto& f : depth_files_)
-        if (!fs::is_regular_file(f)) throw FileError(f, "depth image", "missing file");
+        if (!fs::is_regular_file(f)) throw core::FileError(f, "depth image", "missing file");
     ResolveIntrinsics(overrides);
 }
 
@@ -174,11 +174,11 @@ void DepthSequence::OpenSens(const std::string& path) {
 
 void DepthSequence::OpenFolder(const std::string& path) {
     const fs::path dir(path);
-    if (!fs::is_directory(dir)) throw FileError(path, "input", "expected a folder for format " + DepthFormatName(format_));
+    if (!fs::is_directory(dir)) throw core::FileError(path, "input", "expected a folder for format " + DepthFormatName(format_));
     if (format_ == DepthFormat::kTum) {
         const std::string list = (dir / "depth.txt").string();
         std::ifstream in(list);
-        if (!in) throw FileError(list, "open", "missing depth.txt");
+        if (!in) throw core::FileError(list, "open", "missing depth.txt");
         index_files_.push_back(list);
         std::string line;
         int line_no = 0;
@@ -188,7 +188,7 @@ void DepthSequence::OpenFolder(const std::string& path) {
             std::istringstream ss(line);
             double ts = 0;
             std::string file;
-            if (!(ss >> ts >> file)) throw FileError(list, "line " + std::to_string(line_no), "expected 'timestamp filename'");
+            if (!(ss >> ts >> file)) throw core::FileError(list, "line " + std::to_string(line_no), "expected 'timestamp filename'");
             timestamps_.push_back(ts);
             depth_files_.push_back((dir / file).string());
         }
@@ -243,7 +243,7 @@ void DepthSequence::OpenFolder(const std::string& path) {
         timestamps_.push_back(static_cast<double>(n));
         depth_files_.push_back(f);
     }
-    if (files.empty()) throw FileError(path, "depth frames", "no depth PNGs found for format " + DepthFormatName(format_));
+    if (files.empty()) throw core::FileError(path, "depth frames", "no depth PNGs found for format " + DepthFormatName(format_));
 }
 
 void DepthSequence::ResolveIntrinsics(const SequenceOverrides& overrides) {
@@ -266,7 +266,7 @@ void DepthSequence::ResolveIntrinsics(const SequenceOverrides& overrides) {
         intrinsics_source_ = "default PrimeSense (Redwood)";
     } else {
         const std::string where = intrinsics_file_.empty() ? path_ : intrinsics_file_;
-        throw FileError(where, "intrinsics", "missing; give --intrinsics fx,fy,cx,cy");
+        throw core::FileError(where, "intrinsics", "missing; give --intrinsics fx,fy,cx,cy");
     }
     intrinsics_.width = first.width;
     intrinsics_.height = first.height;
@@ -281,7 +281,7 @@ DepthImage DepthSequence::LoadDepth(size_t i) const {
     }
     const Image16 img = ReadPng16(depth_files_[i]);
     if (intrinsics_.width > 0 && (img.width != intrinsics_.width || img.height != intrinsics_.height))
-        throw FileError(depth_files_[i], "depth image", "size differs from the first frame");
+        throw core::FileError(depth_files_[i], "depth image", "size differs from the first frame");
     return DepthFromRaw(img.pixels, img.width, img.height, depth_scale_, invalid_value_, max_depth_);
 }
 

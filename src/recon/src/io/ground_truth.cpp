@@ -27,7 +27,7 @@ bool ReadRowMajor4x4(std::istream& in, Eigen::Matrix4d& m) {
 
 PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
     std::ifstream in(file);
-    if (!in) throw FileError(file, "open", "missing groundtruth.txt");
+    if (!in) throw core::FileError(file, "open", "missing groundtruth.txt");
     std::vector<std::pair<double, Eigen::Matrix4d>> gt;
     std::string line;
     int line_no = 0;
@@ -37,7 +37,7 @@ PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
         std::istringstream ss(line);
         double t, x, y, z, qx, qy, qz, qw;
         if (!(ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
-            throw FileError(file, "line " + std::to_string(line_no), "expected 'timestamp tx ty tz qx qy qz qw'");
+            throw core::FileError(file, "line " + std::to_string(line_no), "expected 'timestamp tx ty tz qx qy qz qw'");
         Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
         m.topLeftCorner<3, 3>() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
         m.topRightCorner<3, 1>() = Eigen::Vector3d(x, y, z);
@@ -59,13 +59,13 @@ PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
 
 PoseList ReadRedwoodLog(const std::string& file, const std::vector<double>& stamps) {
     std::ifstream in(file);
-    if (!in) throw FileError(file, "open", "missing trajectory.log");
+    if (!in) throw core::FileError(file, "open", "missing trajectory.log");
     PoseList out(stamps.size());
     long long a, b, c;
     int block = 0;
     while (in >> a >> b >> c) {
         Eigen::Matrix4d m;
-        if (!ReadRowMajor4x4(in, m)) throw FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
+        if (!ReadRowMajor4x4(in, m)) throw core::FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
         for (size_t i = 0; i < stamps.size(); ++i)
             if (static_cast<long long>(stamps[i]) == a) out[i] = m;
         ++block;
@@ -76,14 +76,14 @@ PoseList ReadRedwoodLog(const std::string& file, const std::vector<double>& stam
 // NICE-SLAM's traj.txt: one camera-to-world pose per line, 16 numbers row-major, line n = frame n.
 PoseList ReadReplicaTraj(const std::string& file, const std::vector<double>& stamps) {
     std::ifstream in(file);
-    if (!in) throw FileError(file, "open", "missing traj.txt");
+    if (!in) throw core::FileError(file, "open", "missing traj.txt");
     std::vector<Eigen::Matrix4d> rows;
     std::string line;
     while (std::getline(in, line)) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         std::istringstream ss(line);
         Eigen::Matrix4d m;
-        if (!ReadRowMajor4x4(ss, m)) throw FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
+        if (!ReadRowMajor4x4(ss, m)) throw core::FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
         rows.push_back(m);
     }
     PoseList out(stamps.size());

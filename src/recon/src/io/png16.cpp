@@ -27,10 +27,10 @@ void PngWarningHandler(png_structp, png_const_charp) {}
 
 Image16 ReadPng16(const std::string& path) {
     std::unique_ptr<FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-    if (!file) throw FileError(path, "depth image", "cannot open file (missing?)");
+    if (!file) throw core::FileError(path, "depth image", "cannot open file (missing?)");
     unsigned char sig[8] = {};
     if (std::fread(sig, 1, 8, file.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0)
-        throw FileError(path, "depth image", "not a PNG file");
+        throw core::FileError(path, "depth image", "not a PNG file");
     std::string message;
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngErrorHandler,
                                              PngWarningHandler);
@@ -41,7 +41,7 @@ Image16 ReadPng16(const std::string& path) {
     // libpng reports errors with longjmp; no C++ object with a destructor is created below it.
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "depth image", "corrupt PNG: " + message);
+        throw core::FileError(path, "depth image", "corrupt PNG: " + message);
     }
     png_init_io(png, file.get());
     png_set_sig_bytes(png, 8);
@@ -50,7 +50,7 @@ Image16 ReadPng16(const std::string& path) {
     color_type = png_get_color_type(png, info);
     if (bit_depth != 16 || color_type != PNG_COLOR_TYPE_GRAY) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "depth image",
+        throw core::FileError(path, "depth image",
                         "expected a 16-bit single-channel PNG, found bit depth " +
                             std::to_string(bit_depth) + ", colour type " + std::to_string(color_type));
     }
@@ -62,7 +62,7 @@ Image16 ReadPng16(const std::string& path) {
     const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, ec));
     if (ec || 2.0 * img.width * img.height > 1100.0 * file_bytes) {
         png_destroy_read_struct(&png, &info, nullptr);
-        throw FileError(path, "depth image",
+        throw core::FileError(path, "depth image",
                         std::to_string(img.width) + " x " + std::to_string(img.height) +
                             " pixels cannot be stored in a file of " +
                             std::to_string(static_cast<uint64_t>(file_bytes)) + " bytes");
@@ -82,7 +82,7 @@ void WritePng16(const std::string& path, const Image16& image) {
     const std::string tmp = path + ".tmp-png";
     {
         std::unique_ptr<FILE, FileCloser> file(std::fopen(tmp.c_str(), "wb"));
-        if (!file) throw FileError(path, "depth image", "cannot create file");
+        if (!file) throw core::FileError(path, "depth image", "cannot create file");
         std::string message;
         png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, PngErrorHandler,
                                                   PngWarningHandler);
@@ -90,7 +90,7 @@ void WritePng16(const std::string& path, const Image16& image) {
         std::vector<png_bytep> rows(static_cast<size_t>(image.height));
         if (setjmp(png_jmpbuf(png))) {
             png_destroy_write_struct(&png, &info);
-            throw FileError(path, "depth image", "PNG write failed: " + message);
+            throw core::FileError(path, "depth image", "PNG write failed: " + message);
         }
         png_init_io(png, file.get());
         png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),

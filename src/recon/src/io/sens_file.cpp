@@ -15,13 +15,13 @@ namespace {
 template <typename T>
 void ReadPod(std::ifstream& in, T& value, const std::string& path, const char* field) {
     in.read(reinterpret_cast<char*>(&value), sizeof(T));
-    if (!in) throw FileError(path, field, "file is truncated");
+    if (!in) throw core::FileError(path, field, "file is truncated");
 }
 
 void ReadMat(std::ifstream& in, Eigen::Matrix4f& m, const std::string& path, const char* field) {
     float v[16];
     in.read(reinterpret_cast<char*>(v), sizeof(v));
-    if (!in) throw FileError(path, field, "file is truncated");
+    if (!in) throw core::FileError(path, field, "file is truncated");
     for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) m(r, c) = v[r * 4 + c];  // stored row-major
 }
@@ -41,15 +41,15 @@ void WriteMat(std::ostream& out, const Eigen::Matrix4f& m) {
 void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<SensFrameIndex>& frames,
                    std::vector<Eigen::Matrix4f>* poses) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open .sens file (missing?)");
+    if (!in) throw core::FileError(path, "open", "cannot open .sens file (missing?)");
     std::error_code ec;
     const uint64_t file_size = std::filesystem::file_size(path, ec);
     uint32_t version = 0;
     ReadPod(in, version, path, "version");
-    if (version != 4) throw FileError(path, "version", "expected 4, found " + std::to_string(version));
+    if (version != 4) throw core::FileError(path, "version", "expected 4, found " + std::to_string(version));
     uint64_t name_len = 0;
     ReadPod(in, name_len, path, "sensor_name length");
-    if (name_len > 4096) throw FileError(path, "sensor_name length", "implausible value");
+    if (name_len > 4096) throw core::FileError(path, "sensor_name length", "implausible value");
     header.sensor_name.resize(name_len);
     in.read(header.sensor_name.data(), static_cast<std::streamsize>(name_len));
     Eigen::Matrix4f extrinsic;
@@ -65,13 +65,13 @@ void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<Sens
     ReadPod(in, header.depth_height, path, "depth_height");
     ReadPod(in, header.depth_shift, path, "depth_shift");
     if (header.depth_compression != 0 && header.depth_compression != 1)
-        throw FileError(path, "depth_compression_type",
+        throw core::FileError(path, "depth_compression_type",
                         "only raw (0) and zlib (1) uint16 depth are supported, found " +
                             std::to_string(header.depth_compression));
     if (header.depth_width == 0 || header.depth_height == 0 || header.depth_width > 16384 ||
         header.depth_height > 16384)
-        throw FileError(path, "depth_width/depth_height", "implausible depth image size");
-    if (!(header.depth_shift > 0)) throw FileError(path, "depth_shift", "must be > 0");
+        throw core::FileError(path, "depth_width/depth_height", "implausible depth image size");
+    if (!(header.depth_shift > 0)) throw core::FileError(path, "depth_shift", "must be > 0");
     uint64_t num_frames = 0;
     ReadPod(in, num_frames, path, "num_frames");
     frames.clear();
@@ -90,7 +90,7 @@ void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<Sens
         f.depth_offset = here + color_bytes;
         if (color_bytes > file_size || f.depth_bytes > file_size ||
             f.depth_offset + f.depth_bytes > file_size)
-            throw FileError(path, field, "file is truncated (payload runs past the end)");
+            throw core::FileError(path, field, "file is truncated (payload runs past the end)");
         in.seekg(static_cast<std::streamoff>(f.depth_offset + f.depth_bytes));
         frames.push_back(f);
         if (poses) poses->push_back(camera_to_world);
@@ -104,20 +104,20 @@ std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& h
     // the image is allocated.
     if ((header.depth_compression == 0 && frame.depth_bytes != n * 2) ||
         static_cast<double>(n) * 2.0 > 1100.0 * static_cast<double>(frame.depth_bytes)) {
-        throw FileError(path, "depth payload",
+        throw core::FileError(path, "depth payload",
                         std::to_string(frame.depth_bytes) + " bytes cannot hold a " +
                             std::to_string(header.depth_width) + " x " + std::to_string(header.depth_height) +
                             " depth image");
     }
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw FileError(path, "open", "cannot open .sens file");
+    if (!in) throw core::FileError(path, "open", "cannot open .sens file");
     in.seekg(static_cast<std::streamoff>(frame.depth_offset));
     std::string payload(frame.depth_bytes, '\0');
     in.read(payload.data(), static_cast<std::streamsize>(payload.size()));
-    if (!in) throw FileError(path, "depth payload", "file is truncated");
+    if (!in) throw core::FileError(path, "depth payload", "file is truncated");
     std::vector<uint16_t> depth(n);
     if (header.depth_compression == 0) {
-        if (payload.size() != n * 2) throw FileError(path, "depth payload", "wrong size for raw depth");
+        if (payload.size() != n * 2) throw core::FileError(path, "depth payload", "wrong size for raw depth");
         std::memcpy(depth.data(), payload.data(), n * 2);
         return depth;
     }
@@ -126,7 +126,7 @@ std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& h
                               reinterpret_cast<const Bytef*>(payload.data()),
                               static_cast<uLong>(payload.size()));
     if (rc != Z_OK || out_len != n * 2)
-        throw FileError(path, "depth payload", "zlib stream is corrupt or has the wrong size");
+        throw core::FileError(path, "depth payload", "zlib stream is corrupt or has the wrong size");
     return depth;
 }
 

@@ -11,7 +11,7 @@ namespace utto::recon::io {
 
 Eigen::MatrixXd ReadTextMatrix(const std::string& path, int rows, int cols, bool allow_nonfinite) {
     std::ifstream in(path);
-    if (!in) throw FileError(path, "open", "missing file");
+    if (!in) throw core::FileError(path, "open", "missing file");
     Eigen::MatrixXd m(rows, cols);
     std::string token;
     int n = 0;
@@ -19,14 +19,14 @@ Eigen::MatrixXd ReadTextMatrix(const std::string& path, int rows, int cols, bool
         char* end = nullptr;
         const double v = std::strtod(token.c_str(), &end);
         if (end == token.c_str() || *end != '\0')
-            throw FileError(path, "value " + std::to_string(n), "not a number: '" + token + "'");
+            throw core::FileError(path, "value " + std::to_string(n), "not a number: '" + token + "'");
         if (!allow_nonfinite && !std::isfinite(v))
-            throw FileError(path, "value " + std::to_string(n), "not finite");
+            throw core::FileError(path, "value " + std::to_string(n), "not finite");
         m(n / cols, n % cols) = v;
         ++n;
     }
     if (n < rows * cols)
-        throw FileError(path, "matrix", "expected " + std::to_string(rows * cols) + " numbers, found " + std::to_string(n));
+        throw core::FileError(path, "matrix", "expected " + std::to_string(rows * cols) + " numbers, found " + std::to_string(n));
     return m;
 }
 

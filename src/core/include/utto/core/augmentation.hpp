@@ -8,7 +8,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// One augmentation a_m: p' = c + s * Rz(yaw) * F * (p - c), F = diag(-1, 1, 1) when flipped.
 struct Augmentation {
@@ -52,4 +52,4 @@ Eigen::Vector3d PlanCenter(const Points3f& positions);
 /// rotation and mirror) and faces (winding reversed for mirrors). Scalars and colours are dropped.
 Scene ApplyAugmentation(const Scene& scene, const Augmentation& a);
 
-}  // namespace utto
+}  // namespace utto::core

@@ -9,7 +9,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// A symmetric positive definite operator on row-major V x C blocks.
 class BlockOperator {
@@ -87,4 +87,4 @@ Eigen::VectorXd ColumnDots(const MatrixXdR& a, const MatrixXdR& b);
 
 const char* ToString(CgTermination t);
 
-}  // namespace utto
+}  // namespace utto::core

@@ -10,7 +10,7 @@
 #include "utto/core/cg.hpp"
 #include "utto/core/graph.hpp"
 
-namespace utto {
+namespace utto::core {
 
 class ConsistencySystem final : public BlockOperator {
 public:
@@ -48,4 +48,4 @@ private:
     std::vector<float> val_;
 };
 
-}  // namespace utto
+}  // namespace utto::core

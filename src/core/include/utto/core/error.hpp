@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace utto {
+namespace utto::core {
 
 /// Bad input data or a violated precondition. The message is complete and user-facing.
 class Error : public std::runtime_error {
@@ -30,4 +30,4 @@ public:
     using Error::Error;
 };
 
-}  // namespace utto
+}  // namespace utto::core

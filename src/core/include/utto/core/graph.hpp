@@ -9,7 +9,7 @@
 #include "utto/core/knn.hpp"
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// A symmetric weighted graph without self loops in CSR form: the neighbours of vertex i are
 /// col[row_ptr[i] .. row_ptr[i+1]) in increasing order, with affinities weight[...] (S_ij = S_ji).
@@ -71,4 +71,4 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, c
 /// neighbours (sign arbitrary; `*oriented` tells which case applied).
 Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented);
 
-}  // namespace utto
+}  // namespace utto::core

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-namespace utto {
+namespace utto::core {
 
 /// Directed k-NN lists: for query i, neighbours index[i*k + j] at squared distance sqdist[i*k + j],
 /// sorted by distance; entries beyond the number found hold index -1.
@@ -43,4 +43,4 @@ private:
 /// k nearest neighbours of every point among the others (the point itself excluded), in parallel.
 KnnLists KnnSelf(const float* points, int64_t n, int dim, int k);
 
-}  // namespace utto
+}  // namespace utto::core

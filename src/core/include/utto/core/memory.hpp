@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-namespace utto {
+namespace utto::core {
 
 /// madvise(MADV_HUGEPAGE) on the whole 2 MiB pages inside [p, p + bytes); a no-op if unsupported.
 void AdviseHugePages(void* p, size_t bytes);
@@ -15,4 +15,4 @@ void AdviseHugePages(M& m) {
     AdviseHugePages(static_cast<void*>(m.data()), static_cast<size_t>(m.size()) * sizeof(typename M::Scalar));
 }
 
-}  // namespace utto
+}  // namespace utto::core

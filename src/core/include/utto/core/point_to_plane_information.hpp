@@ -10,7 +10,7 @@
 #include <cmath>
 #include <optional>
 
-namespace utto {
+namespace utto::core {
 
 /// d(n . (exp(xi) p)) / d(omega, t) at xi = 0 for a point at `lever` from the rotation's centre
 /// with plane normal `normal`: the row (lever x normal, normal) of J.
@@ -43,4 +43,4 @@ inline std::optional<LeverArmScaledInformation> ScaleByLeverArm(
     return s;
 }
 
-}  // namespace utto
+}  // namespace utto::core

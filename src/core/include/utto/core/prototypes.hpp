@@ -7,7 +7,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// t_c = norm((1/K) sum_k norm(g(q_k(n_c)))) from text embeddings stored C x K x d row-major.
 /// Throws Error if a class's embeddings average to zero.
@@ -36,4 +36,4 @@ SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& mean_embedding, con
 /// The same from evidence already summed (e.g. by AggregateViewsWithEvidence).
 SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& evidence, const MatrixXfR& prototypes, double eta);
 
-}  // namespace utto
+}  // namespace utto::core

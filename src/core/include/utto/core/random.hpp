@@ -8,7 +8,7 @@
 #include <numbers>
 #include <string_view>
 
-namespace utto {
+namespace utto::core {
 
 /// One splitmix64 step: a bijective 64-bit mix of `x`.
 constexpr uint64_t Mix64(uint64_t x) {
@@ -88,4 +88,4 @@ inline uint64_t Fnv1a64(std::string_view bytes, uint64_t basis = 0xCBF29CE484222
     return h;
 }
 
-}  // namespace utto
+}  // namespace utto::core

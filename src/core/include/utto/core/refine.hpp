@@ -10,7 +10,7 @@
 #include "utto/core/reliability.hpp"
 #include "utto/core/tta.hpp"
 
-namespace utto {
+namespace utto::core {
 
 struct RefineOptions {
     TtaOptions tta;                 ///< tau and the reliability mode
@@ -62,4 +62,4 @@ struct RefineResult {
 /// Runs METHOD §2 end to end. Throws Error/ConfigError on bad shapes or options.
 RefineResult Refine(const RefineInputs& inputs, const RefineOptions& options);
 
-}  // namespace utto
+}  // namespace utto::core

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-namespace utto {
+namespace utto::core {
 
 enum class ReliabilityMode {
     kAgreement,  ///< fraction of views whose argmax is the mean prediction's argmax, times its mean probability
@@ -28,4 +28,4 @@ struct WeightOptions {
     [[nodiscard]] double operator()(double rho) const { return w_min + (1.0 - w_min) * std::pow(rho, gamma); }
 };
 
-}  // namespace utto
+}  // namespace utto::core

@@ -10,7 +10,7 @@
 
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// order[i] = the original index of the vertex placed at position i (sorted by Morton code on a
 /// 2^21 grid over the bounding box; ties keep the original order).
@@ -29,4 +29,4 @@ M GatherRows(const M& m, const std::vector<int32_t>& order) {
     return out;
 }
 
-}  // namespace utto
+}  // namespace utto::core

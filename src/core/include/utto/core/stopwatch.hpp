@@ -3,7 +3,7 @@
 
 #include <chrono>
 
-namespace utto {
+namespace utto::core {
 
 /// Measures wall time from construction or the last Restart(), in seconds.
 class Stopwatch {
@@ -27,4 +27,4 @@ private:
     std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace utto
+}  // namespace utto::core

@@ -11,7 +11,7 @@
 #include "utto/core/reliability.hpp"
 #include "utto/core/types.hpp"
 
-namespace utto {
+namespace utto::core {
 
 /// One view's embeddings H^(m): V x d float32, row-major, already in the scene's vertex order.
 struct FeatureView {
@@ -48,4 +48,4 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
 TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence);
 
-}  // namespace utto
+}  // namespace utto::core

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace utto {
+namespace utto::core {
 
 /// Row-major dynamic float matrix: per-vertex embeddings and probabilities (V x d, V x C).
 using MatrixXfR = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -37,4 +37,4 @@ struct Scene {
     [[nodiscard]] bool HasColors() const { return colors.rows() == positions.rows() && colors.rows() > 0; }
 };
 
-}  // namespace utto
+}  // namespace utto::core

@@ -1,6 +1,6 @@
 #pragma once
 
-namespace utto {
+namespace utto::core {
 /// Software version recorded in every run record.
 inline constexpr const char* kVersion = "0.1.0";
-}  // namespace utto
+}  // namespace utto::core

@@ -32,7 +32,7 @@ struct TransferSummary {
 
 /// Labels of `reference` taken from the nearest vertex of `source` (a kd-tree, queries in
 /// parallel, the distance reductions in index order). `source_labels` has one id per source vertex.
-std::vector<int32_t> TransferLabels(const Points3f& reference, const Points3f& source,
+std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core::Points3f& source,
                                     std::span<const int32_t> source_labels,
                                     const TransferOptions& options,
                                     TransferSummary* summary = nullptr);

@@ -49,7 +49,7 @@ struct MapSamples {
 
 /// Samples of `map` (positions, optional faces) with `labels` and optional `confidence` (empty:
 /// 1), triangles sampled at most `spacing` apart. Throws Error when the lengths differ.
-MapSamples SampleMap(const Scene& map, const std::vector<int32_t>& labels,
+MapSamples SampleMap(const core::Scene& map, const std::vector<int32_t>& labels,
                      const std::vector<float>& confidence, double spacing);
 
 /// The floor: the lowest horizontal level holding `floor_share` of the largest level (levels are
@@ -61,7 +61,7 @@ struct FloorEstimate {
     double level_weight = 0;    ///< area (m²) or points at the floor level
     double largest_weight = 0;  ///< the largest level's
 };
-FloorEstimate EstimateFloor(const Scene& map, const GroundOptions& options);
+FloorEstimate EstimateFloor(const core::Scene& map, const GroundOptions& options);
 
 struct NavigationGrid {
     GridFrame frame;

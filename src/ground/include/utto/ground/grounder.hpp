@@ -29,7 +29,7 @@ class Grounder {
   public:
     /// `labels` (and `confidence`, empty = 1) per vertex of `map`; `start` in map coordinates,
     /// or none for the largest free region. Throws ConfigError / Error on bad options or input.
-    Grounder(const Scene& map, const std::vector<int32_t>& labels,
+    Grounder(const core::Scene& map, const std::vector<int32_t>& labels,
              const std::vector<float>& confidence, const GroundOptions& options,
              const std::optional<Eigen::Vector2d>& start);
 

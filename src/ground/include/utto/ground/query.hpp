@@ -20,7 +20,7 @@ struct QueryMatch {
 
 /// Matches a query prototype (unit or not, d) against C x d class prototypes; a best cosine
 /// below `min_similarity` is "no match" with the best class named in the reason.
-QueryMatch MatchQuery(const Eigen::RowVectorXf& query, const MatrixXfR& prototypes,
+QueryMatch MatchQuery(const Eigen::RowVectorXf& query, const core::MatrixXfR& prototypes,
                       const std::vector<std::string>& names, double min_similarity);
 
 }  // namespace utto::ground

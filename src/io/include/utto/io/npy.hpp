@@ -29,13 +29,13 @@ std::vector<float> ReadNpyAsFloat(const std::string& path, std::vector<int64_t>*
 std::vector<int64_t> ReadNpyAsInt(const std::string& path, std::vector<int64_t>* shape);
 
 /// Reads a 2-D array as a row-major float matrix. `field` names the array in error messages.
-MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field = "array");
+core::MatrixXfR ReadNpyMatrix(const std::string& path, const std::string& field = "array");
 
 /// Writes a float32 array of the given shape atomically (format version 1.0).
 void WriteNpy(const std::string& path, const float* data, const std::vector<int64_t>& shape);
 /// Writes an int32 array of the given shape atomically.
 void WriteNpy(const std::string& path, const int32_t* data, const std::vector<int64_t>& shape);
 /// Writes a row-major float matrix as a 2-D float32 array.
-void WriteNpy(const std::string& path, const MatrixXfR& m);
+void WriteNpy(const std::string& path, const core::MatrixXfR& m);
 
 }  // namespace utto::io

@@ -22,9 +22,9 @@ struct PlyWriteOptions {
 /// Reads vertices (x, y, z), optional normals (nx, ny, nz), triangles (faces with 3 or more
 /// indices are fan-triangulated) and every other per-vertex scalar property into Scene::scalars.
 /// Throws FileError naming the file and the offending element or property.
-Scene ReadPly(const std::string& path, const PlyReadOptions& options = {});
+core::Scene ReadPly(const std::string& path, const PlyReadOptions& options = {});
 
 /// Writes a scene to `path` atomically (temporary name, then rename).
-void WritePly(const std::string& path, const Scene& scene, const PlyWriteOptions& options = {});
+void WritePly(const std::string& path, const core::Scene& scene, const PlyWriteOptions& options = {});
 
 }  // namespace utto::io

@@ -16,8 +16,8 @@ class Backbone {
   public:
     virtual ~Backbone() = default;
     /// V x d embeddings of the vertices; throws Error naming the model on bad output.
-    [[nodiscard]] virtual MatrixXfR Embed(const Points3f& positions,
-                                          const Points3f& normals) const = 0;
+    [[nodiscard]] virtual core::MatrixXfR Embed(const core::Points3f& positions,
+                                          const core::Points3f& normals) const = 0;
     /// A short description for run records.
     [[nodiscard]] virtual std::string Describe() const = 0;
 };
@@ -34,9 +34,9 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec,
 
 /// Checks a backbone's output: `rows` rows, at least one column, finite values. Throws Error
 /// starting with `who`.
-void ValidateEmbeddings(const MatrixXfR& embeddings, int64_t rows, const std::string& who);
+void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const std::string& who);
 
 /// Checks the input geometry: V x 3 positions and normals with the same V > 0, finite values.
-void ValidateGeometry(const Points3f& positions, const Points3f& normals, const std::string& who);
+void ValidateGeometry(const core::Points3f& positions, const core::Points3f& normals, const std::string& who);
 
 }  // namespace utto::models

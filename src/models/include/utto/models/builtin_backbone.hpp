@@ -21,10 +21,10 @@ class BuiltinBackbone final : public Backbone {
     explicit BuiltinBackbone(BackboneWeights weights, std::string source = "");
     /// Loads a weights file; throws FileError when it is missing or corrupt.
     static BuiltinBackbone Load(const std::string& path);
-    [[nodiscard]] MatrixXfR Embed(const Points3f& positions,
-                                  const Points3f& normals) const override;
+    [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
+                                  const core::Points3f& normals) const override;
     /// Unit embeddings of every voxel of a grid (the training code's view).
-    [[nodiscard]] MatrixXfR EmbedVoxels(const VoxelGrid& grid) const;
+    [[nodiscard]] core::MatrixXfR EmbedVoxels(const VoxelGrid& grid) const;
     [[nodiscard]] std::string Describe() const override;
     [[nodiscard]] const BackboneWeights& weights() const { return weights_; }
     [[nodiscard]] DescriptorOptions descriptor_options() const;

@@ -17,8 +17,8 @@ class CommandBackbone : public Backbone {
   public:
     /// `command` must contain {in} and {out}; throws ConfigError otherwise.
     CommandBackbone(std::string command, double timeout_s);
-    [[nodiscard]] MatrixXfR Embed(const Points3f& positions,
-                                  const Points3f& normals) const override;
+    [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
+                                  const core::Points3f& normals) const override;
     [[nodiscard]] std::string Describe() const override { return "cmd:" + command_; }
 
   private:

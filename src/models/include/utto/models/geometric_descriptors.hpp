@@ -31,7 +31,7 @@ inline constexpr int kGlobalFeatures = 4;
 int DescriptorDim(const DescriptorOptions& options);
 
 /// N x DescriptorDim descriptors of the grid's voxels (deterministic).
-MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOptions& options);
+core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOptions& options);
 
 /// Linearity, planarity, scattering and |z| of the smallest-eigenvalue axis of a covariance.
 Eigen::Vector4f EigenFeatures(const Eigen::Matrix3d& covariance);

@@ -32,7 +32,7 @@ struct PatchFeatures {
     int grid_w = 0;
     int image_h = 0;
     int image_w = 0;
-    MatrixXfR features;  ///< (grid_h * grid_w) x e, row i * grid_w + j
+    core::MatrixXfR features;  ///< (grid_h * grid_w) x e, row i * grid_w + j
     /// Row of `features` holding the patch that covers pixel (row, col).
     [[nodiscard]] int64_t PatchOf(int row, int col) const {
         const int i = static_cast<int>(static_cast<int64_t>(row) * grid_h / image_h);

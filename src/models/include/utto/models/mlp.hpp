@@ -12,7 +12,7 @@
 namespace utto::models {
 
 struct MlpLayer {
-    MatrixXfR weight;  ///< out x in
+    core::MatrixXfR weight;  ///< out x in
     Eigen::VectorXf bias;  ///< out
 };
 
@@ -23,7 +23,7 @@ struct Mlp {
     [[nodiscard]] int InputDim() const { return static_cast<int>(input_mean.size()); }
     [[nodiscard]] int OutputDim() const;
     /// N x out outputs of N x in inputs (ReLU after every layer but the last), in parallel.
-    [[nodiscard]] MatrixXfR Forward(const MatrixXfR& x) const;
+    [[nodiscard]] core::MatrixXfR Forward(const core::MatrixXfR& x) const;
     /// Throws Error when dimensions do not chain or values are not finite.
     void Validate() const;
 };

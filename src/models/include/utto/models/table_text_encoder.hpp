@@ -26,7 +26,7 @@ class TableTextEncoder : public TextEncoder {
     std::string names_path_;
     std::vector<std::string> names_;  ///< empty when no names file was given
     int64_t classes_ = 0, templates_ = 0, dim_ = 0;
-    MatrixXfR rows_;  ///< (classes_ * templates_) x dim_
+    core::MatrixXfR rows_;  ///< (classes_ * templates_) x dim_
 };
 
 }  // namespace utto::models

@@ -18,7 +18,7 @@ namespace utto::models {
 struct TextEmbeddings {
     int64_t num_classes = 0;
     int64_t num_templates = 0;
-    MatrixXfR rows;  ///< (C * K) x d
+    core::MatrixXfR rows;  ///< (C * K) x d
     std::vector<std::string>
         notes;  ///< remarks on how names were resolved (fallbacks, ignored input)
 
@@ -26,7 +26,7 @@ struct TextEmbeddings {
     /// Row index of class c in template k.
     [[nodiscard]] int64_t Index(int64_t c, int64_t k) const { return c * num_templates + k; }
     /// C x d prototypes t_c = norm(mean_k rows(c, k)) (docs/method.md §2.2).
-    [[nodiscard]] MatrixXfR Prototypes() const;
+    [[nodiscard]] core::MatrixXfR Prototypes() const;
 };
 
 class TextEncoder {
@@ -59,6 +59,6 @@ std::string FillTemplate(const std::string& templ, const std::string& name);
 void ValidateTemplates(const std::vector<std::string>& templates);
 
 /// L2-normalises each row in place (zero rows stay zero).
-void NormalizeRows(MatrixXfR* m);
+void NormalizeRows(core::MatrixXfR* m);
 
 }  // namespace utto::models

@@ -50,7 +50,7 @@ struct PhiOptions {
 
 /// What ComputeVertexFeatures did.
 struct PhiResult {
-    MatrixXfR phi;                          ///< V x e; all-zero rows for unseen vertices
+    core::MatrixXfR phi;                          ///< V x e; all-zero rows for unseen vertices
     std::vector<Eigen::Isometry3d> poses;   ///< camera-to-world (OpenCV axes), one per view
     std::vector<int64_t> visible_per_view;  ///< vertices passing the z-buffer test per view
     int64_t seen_vertices = 0;              ///< vertices seen in at least one view
@@ -61,19 +61,19 @@ struct PhiResult {
 };
 
 /// The R camera-to-world poses described in the header comment.
-std::vector<Eigen::Isometry3d> PlanPhiViews(const Scene& scene, const PhiOptions& options);
+std::vector<Eigen::Isometry3d> PlanPhiViews(const core::Scene& scene, const PhiOptions& options);
 
 /// phi from the given views (poses as from PlanPhiViews, or any other).
-PhiResult ComputeVertexFeaturesFromViews(const Scene& scene, const models::ImageEncoder& encoder,
+PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene, const models::ImageEncoder& encoder,
                                          const PhiOptions& options,
                                          const std::vector<Eigen::Isometry3d>& poses);
 
 /// phi from the planned views; deterministic for the same scene, encoder and options.
-PhiResult ComputeVertexFeatures(const Scene& scene, const models::ImageEncoder& encoder,
+PhiResult ComputeVertexFeatures(const core::Scene& scene, const models::ImageEncoder& encoder,
                                 const PhiOptions& options = {});
 
 /// Renders one view's depth (row-major, metres; 0 = no surface) as ComputeVertexFeatures does.
-std::vector<float> RenderPhiDepth(const Scene& scene, const PhiOptions& options,
+std::vector<float> RenderPhiDepth(const core::Scene& scene, const PhiOptions& options,
                                   const Eigen::Isometry3d& pose, double splat_radius_m);
 
 }  // namespace utto::pipelines

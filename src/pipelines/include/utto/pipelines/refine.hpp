@@ -16,7 +16,7 @@ struct RefinePipelineConfig {
     std::string classes;           ///< class list file (names, optional tab + id)
     std::string phi;               ///< optional PHI.npy, V x e image-encoder features
     std::string out_dir;
-    RefineOptions refine;
+    core::RefineOptions refine;
     int threads = 0;
     std::string command_line;
     std::function<void(const std::string&)> progress;  ///< optional progress lines
@@ -26,8 +26,8 @@ struct RefinePipelineReport {
     int64_t vertices = 0;
     int classes = 0;
     int views = 0;
-    CgSummary solve;
-    RefineTimings timings;
+    core::CgSummary solve;
+    core::RefineTimings timings;
     double load_s = 0.0, write_s = 0.0;
     double mean_uncertainty = 0.0;
     double changed_fraction = 0.0;  ///< vertices whose label differs from the unary argmax

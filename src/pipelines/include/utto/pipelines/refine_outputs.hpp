@@ -11,18 +11,18 @@
 namespace utto::pipelines {
 
 struct RefineOutputs {
-    Scene labelled;                 ///< geometry + per-vertex label, confidence, uncertainty
+    core::Scene labelled;                 ///< geometry + per-vertex label, confidence, uncertainty
     double mean_uncertainty = 0.0;  ///< mean of u = 1 - rho
     double changed_fraction = 0.0;  ///< vertices whose label differs from the unary argmax
 };
 
 /// Builds the labelled scene (label = ids[class]) from `geometry` and writes labels.ply,
 /// probs.npy and unary.npy into the staged output folder.
-RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const Scene& geometry, const RefineResult& r,
+RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const core::Scene& geometry, const core::RefineResult& r,
                                  const std::vector<int>& ids);
 
 /// The run-record blocks of a refinement: "graphs" (edges and the sigmas used) and "solver" (the
 /// CG summary and the simplex deviation before the final clean-up).
-nlohmann::json RefineResultJson(const RefineResult& r);
+nlohmann::json RefineResultJson(const core::RefineResult& r);
 
 }  // namespace utto::pipelines

@@ -26,8 +26,8 @@ struct SegmentConfig {
     std::string phi;                      ///< optional PHI.npy (V x e) instead of the image encoder
     std::string templates;                ///< single|clip7|clip80|FILE; empty: clip80 (single w/o UTTO)
     bool no_utto = false;                 ///< baseline: single template, identity view, no refinement
-    TtaPlanOptions tta;                   ///< the M views (tta.views = M)
-    RefineOptions refine;
+    core::TtaPlanOptions tta;                   ///< the M views (tta.views = M)
+    core::RefineOptions refine;
     double backbone_timeout_s = 600.0;
     int threads = 0;
     std::string command_line;
@@ -45,8 +45,8 @@ struct SegmentReport {
     int templates = 0;
     bool phi_used = false;
     double read_s = 0, text_s = 0, backbone_s = 0, phi_s = 0, refine_s = 0, write_s = 0;
-    RefineTimings timings;
-    CgSummary solve;
+    core::RefineTimings timings;
+    core::CgSummary solve;
     double mean_uncertainty = 0.0;
     double changed_fraction = 0.0;
     std::vector<std::string> notes;

@@ -10,7 +10,7 @@ namespace utto::pipelines {
 struct TtaPlanConfig {
     std::string scene;     ///< input PLY (mesh or point cloud)
     std::string out_dir;   ///< receives plan.json and view_0.ply .. view_{M-1}.ply
-    TtaPlanOptions plan;   ///< views, seed, scale range, flips
+    core::TtaPlanOptions plan;   ///< views, seed, scale range, flips
     std::string command_line;  ///< recorded in plan.json
 };
 

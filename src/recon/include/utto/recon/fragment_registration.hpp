@@ -51,7 +51,7 @@ struct PoseGraphSummary {
 
 /// Optimises world-from-fragment poses. `clouds` are fragment surfaces (positions + normals) in
 /// fragment coordinates; `initial` are the poses from frame-to-model tracking.
-std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<Scene>& clouds,
+std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<core::Scene>& clouds,
                                                      const std::vector<Eigen::Isometry3d>& initial,
                                                      const FragmentConfig& config, PoseGraphSummary& summary);
 

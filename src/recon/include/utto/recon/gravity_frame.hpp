@@ -63,7 +63,7 @@ struct GravityFrame {
 /// The gravity frame of `mesh` (faces required; a point cloud gives the cameras' frame) scanned
 /// from `camera_poses` (camera-to-world in the mesh's frame, OpenCV axes; the first defines x, y
 /// and the fall-backs). Deterministic: sums run in face order.
-GravityFrame EstimateGravityFrame(const Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,
+GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,
                                   const GravityFrameConfig& config = {});
 
 }  // namespace utto::recon

@@ -14,13 +14,13 @@ struct ComponentSummary {
 
 /// Drops connected components (triangles sharing a vertex) with fewer than `min_triangles`
 /// triangles, then removes vertices no triangle references (normals and scalars follow).
-ComponentSummary RemoveSmallComponents(Scene& mesh, int64_t min_triangles);
+ComponentSummary RemoveSmallComponents(core::Scene& mesh, int64_t min_triangles);
 
 /// Maps positions (and normals, rotated) by the rigid `transform` in place.
-void TransformRigid(Scene& mesh, const Eigen::Isometry3d& transform);
+void TransformRigid(core::Scene& mesh, const Eigen::Isometry3d& transform);
 
 /// Maps points by the rigid `transform` in place (TransformRigid's positions, for point sets
 /// that are not a Scene, e.g. labelled vertices).
-void TransformPoints(Points3f& points, const Eigen::Isometry3d& transform);
+void TransformPoints(core::Points3f& points, const Eigen::Isometry3d& transform);
 
 }  // namespace utto::recon

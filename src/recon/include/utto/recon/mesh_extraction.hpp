@@ -30,6 +30,6 @@ struct MeshSummary {
 
 /// Extracts the zero level set of `volume` as a triangle mesh (positions, normals, faces; no
 /// colour), then cleans it up.
-Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary);
+core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary);
 
 }  // namespace utto::recon

@@ -115,7 +115,7 @@ class Reconstructor {
     [[nodiscard]] const Summary& summary() const { return summary_; }
     /// Camera-to-world poses, one per frame (lost frames: the prediction).
     [[nodiscard]] const std::vector<Eigen::Isometry3d>& poses() const { return poses_; }
-    [[nodiscard]] const Scene& mesh() const { return mesh_; }
+    [[nodiscard]] const core::Scene& mesh() const { return mesh_; }
 
   private:
     void AddToFragment(int64_t index, const DepthImage& depth, const FrameResult& frame);
@@ -128,10 +128,10 @@ class Reconstructor {
     std::vector<Eigen::Isometry3d> poses_;
     bool use_fragments_ = false;
     std::unique_ptr<TsdfVolume> fragment_;  ///< the fragment being fused
-    std::vector<Scene> fragment_clouds_;
+    std::vector<core::Scene> fragment_clouds_;
     std::vector<Eigen::Isometry3d> fragment_origins_;
     std::unique_ptr<TsdfVolume> final_volume_;  ///< re-integrated; else the tracker's volume
-    Scene mesh_;
+    core::Scene mesh_;
 };
 
 }  // namespace utto::recon

@@ -31,12 +31,12 @@ struct SurfaceMetrics {
 };
 
 /// Samples points on a triangle mesh uniformly by area (vertices when it has no faces).
-Points3f SampleSurface(const Scene& mesh, double spacing, int64_t max_samples, uint64_t seed);
+core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples, uint64_t seed);
 
 /// Compares `estimate` with `reference` (both meshes or point clouds).
-SurfaceMetrics CompareSurfaces(const Scene& estimate, const Scene& reference, const SurfaceMetricsConfig& config);
+SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference, const SurfaceMetricsConfig& config);
 
 /// Distance from each point of `query` to its nearest point of `target` (kd-tree).
-std::vector<double> NearestDistances(const Points3f& query, const Points3f& target);
+std::vector<double> NearestDistances(const core::Points3f& query, const core::Points3f& target);
 
 }  // namespace utto::recon

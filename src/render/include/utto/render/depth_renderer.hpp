@@ -26,7 +26,7 @@ struct DepthFrame {
 class DepthRenderer {
 public:
     /// Builds the Embree scene of `mesh` (triangles required). Throws Error on an empty mesh.
-    explicit DepthRenderer(const Scene& mesh);
+    explicit DepthRenderer(const core::Scene& mesh);
     ~DepthRenderer();
     DepthRenderer(const DepthRenderer&) = delete;
     DepthRenderer& operator=(const DepthRenderer&) = delete;

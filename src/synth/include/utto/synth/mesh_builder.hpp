@@ -47,7 +47,7 @@ public:
     /// Number of vertices so far.
     [[nodiscard]] int64_t NumVertices() const { return static_cast<int64_t>(positions_.size()); }
     /// The mesh with per-vertex and per-face scalars "label" and "instance" and vertex normals.
-    [[nodiscard]] Scene Build() const;
+    [[nodiscard]] core::Scene Build() const;
 
 private:
     int AddVertex(const Eigen::Vector3d& local, const Eigen::Vector3d& local_normal);

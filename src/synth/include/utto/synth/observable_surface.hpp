@@ -21,7 +21,7 @@ struct ObservableOptions {
 
 /// The faces of `room.mesh` that pass the test, with their vertices (re-indexed, normals and
 /// per-vertex / per-face scalars kept). `kept_faces`, when given, receives their indices.
-Scene ObservableSurface(const Room& room, const ObservableOptions& options = {},
+core::Scene ObservableSurface(const Room& room, const ObservableOptions& options = {},
                         std::vector<int64_t>* kept_faces = nullptr);
 
 }  // namespace utto::synth

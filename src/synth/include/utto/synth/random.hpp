@@ -6,10 +6,10 @@
 
 namespace utto::synth {
 
-using utto::BitsToUnit;
-using utto::HashCombine;
-using utto::Mix64;
-using utto::NormalFromKey;
-using utto::Rng;
+using utto::core::BitsToUnit;
+using utto::core::HashCombine;
+using utto::core::Mix64;
+using utto::core::NormalFromKey;
+using utto::core::Rng;
 
 }  // namespace utto::synth

@@ -50,7 +50,7 @@ struct Room {
     bool has_ceiling = false;
     double height = 0.0;                   ///< floor to ceiling, metres
     std::vector<Eigen::Vector2d> outline;  ///< floor polygon, counter-clockwise, z = 0
-    Scene mesh;                            ///< triangles with "label"/"instance" per vertex and face
+    core::Scene mesh;                            ///< triangles with "label"/"instance" per vertex and face
     std::vector<RoomObject> objects;       ///< ordered by instance id
     int attempts = 1;                      ///< layouts drawn until the class guarantee held
 };

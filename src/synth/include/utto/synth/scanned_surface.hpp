@@ -30,7 +30,7 @@ struct ScannedOptions {
 /// a mesh whose vertices carry `mesh`'s per-vertex scalars (interpolated, or the face's value
 /// where the face has a scalar of the same name, so that labels stay exact) and whose faces keep
 /// the face scalars. Throws Error when `mesh` has no faces.
-Scene ScannedSurface(const Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const render::PinholeIntrinsics& camera,
+core::Scene ScannedSurface(const core::Scene& mesh, const std::vector<Eigen::Isometry3d>& poses, const render::PinholeIntrinsics& camera,
                      const ScannedOptions& options = {});
 
 }  // namespace utto::synth

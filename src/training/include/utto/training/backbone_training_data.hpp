@@ -15,8 +15,8 @@ namespace utto::training {
 
 /// A labelled point set: positions, normals and a ScanNet20 class index per point (-1: none).
 struct LabelledPoints {
-    Points3f positions;
-    Points3f normals;
+    core::Points3f positions;
+    core::Points3f normals;
     std::vector<int> label;  ///< index into ScanNet20 order, -1 outside it
 };
 
@@ -31,7 +31,7 @@ LabelledPoints RoomVertices(uint64_t seed);
 LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
 
 /// The faces of `m` (per-face "label" = NYU40 id) sampled on their surface, as RoomSurfaceSamples.
-LabelledPoints MeshSurfaceSamples(const Scene& m, double spacing, double noise, uint64_t rng_seed);
+LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise, uint64_t rng_seed);
 
 /// The part of the room of `seed` that its default 300-frame scan sees (`utto synth`'s walk;
 /// synth::ScannedSurface), sampled as RoomSurfaceSamples: a partial map, as a robot's
@@ -44,7 +44,7 @@ void Augment(double yaw, double scale, const Eigen::Vector3d& shift, LabelledPoi
 /// Descriptor rows and class indices of up to `max_samples` random labelled points (each row
 /// the descriptor of the point's voxel), deterministic in `rng_seed`.
 struct TrainingSamples {
-    MatrixXfR features;
+    core::MatrixXfR features;
     std::vector<int> label;
 };
 TrainingSamples DrawSamples(const LabelledPoints& points, const models::DescriptorOptions& options,
@@ -58,12 +58,12 @@ struct PointAccuracy {
     std::vector<double> per_class;
 };
 PointAccuracy BackboneAccuracy(const models::Backbone& backbone, const LabelledPoints& points,
-                               const MatrixXfR& prototypes);
+                               const core::MatrixXfR& prototypes);
 
 /// The mean of `accuracy.per_class` over the classes present (NaN when none is).
 double MeanClassAccuracy(const PointAccuracy& accuracy);
 
 /// The ScanNet20 prototypes of the built-in text encoder with CLIP's 7 templates (20 x 256).
-MatrixXfR BuiltinScanNet20Prototypes();
+core::MatrixXfR BuiltinScanNet20Prototypes();
 
 }  // namespace utto::training

@@ -25,8 +25,8 @@ struct PageClass {
 struct ViewScene {
     std::string title;
     std::vector<std::string> sources;  ///< the files read, for the page's footer
-    Points3f positions;
-    Faces3i faces;  ///< empty for a point cloud
+    core::Points3f positions;
+    core::Faces3i faces;  ///< empty for a point cloud
     std::vector<PageClass> classes;
     std::string label_set;
     std::vector<int16_t> label, ground_truth, backbone;
@@ -54,7 +54,7 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
 /// The scene restricted to the vertices `kept` (ascending original indices) and `faces` over
 /// them; top-3 arrays and everything not per-vertex are carried over.
 ViewScene SubsetVertices(const ViewScene& scene, const std::vector<int32_t>& kept,
-                         const Faces3i& faces);
+                         const core::Faces3i& faces);
 
 /// Indices of the classes that occur in `field` (ascending, -1 excluded).
 std::vector<int> ClassesPresent(const std::vector<int16_t>& field, int num_classes);

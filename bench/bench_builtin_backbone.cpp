@@ -44,7 +44,8 @@ void BM_Stage(benchmark::State& state) {
             if (state.range(0) == 0)
                 benchmark::DoNotOptimize(utto::models::Voxelize(p.positions, p.normals, 0.02f));
             if (state.range(0) == 1)
-                benchmark::DoNotOptimize(utto::models::ComputeDescriptors(g, m.descriptor_options()));
+                benchmark::DoNotOptimize(
+                    utto::models::ComputeDescriptors(g, m.descriptor_options()));
             if (state.range(0) == 2) benchmark::DoNotOptimize(m.weights().mlp.Forward(d));
         });
     }

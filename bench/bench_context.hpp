@@ -39,8 +39,11 @@ struct Usage {
     static Usage Now() {
         rusage u{};
         getrusage(RUSAGE_SELF, &u);
-        const double system = static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
-        return {static_cast<double>(u.ru_utime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec) + system, system, u.ru_minflt};
+        const double system =
+            static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+        return {static_cast<double>(u.ru_utime.tv_sec) +
+                    1e-6 * static_cast<double>(u.ru_utime.tv_usec) + system,
+                system, u.ru_minflt};
     }
 };
 
@@ -70,14 +73,13 @@ inline void DescribeMachine() {
 }  // namespace utto::bench
 
 /// A main() that describes the machine before running the registered benchmarks.
-#define UTTO_BENCHMARK_MAIN()                                   \
-    int main(int argc, char** argv) {                           \
-        utto::app::UseHugePageHeap(argv);                            \
-        utto::bench::DescribeMachine();                         \
-        benchmark::Initialize(&argc, argv);                     \
-        if (benchmark::ReportUnrecognizedArguments(argc, argv)) \
-            return 1;                                           \
-        benchmark::RunSpecifiedBenchmarks();                    \
-        benchmark::Shutdown();                                  \
-        return 0;                                               \
+#define UTTO_BENCHMARK_MAIN()                                             \
+    int main(int argc, char** argv) {                                     \
+        utto::app::UseHugePageHeap(argv);                                 \
+        utto::bench::DescribeMachine();                                   \
+        benchmark::Initialize(&argc, argv);                               \
+        if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1; \
+        benchmark::RunSpecifiedBenchmarks();                              \
+        benchmark::Shutdown();                                            \
+        return 0;                                                         \
     }

@@ -85,7 +85,8 @@ struct Data {
         fs::create_directories(dir);
         gt_ply = dir + "/gt.ply";
         pred_ply = dir + "/pred.ply";
-        auto write = [](const std::string& path, const core::Points3f& p, const std::vector<int32_t>& l) {
+        auto write = [](const std::string& path, const core::Points3f& p,
+                        const std::vector<int32_t>& l) {
             utto::core::Scene s;
             s.positions = p;
             s.scalars["label"].assign(l.begin(), l.end());

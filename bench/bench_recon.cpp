@@ -76,10 +76,16 @@ void BM_TrackIntegrate(benchmark::State& state) {
     state.counters["ms_integrate"] = 1e3 * integrate / n;
     state.counters["ms_raycast"] = 1e3 * raycast / n;
     state.counters["width"] = seq.k.width;
-    state.SetLabel("TUM fr1/xyz ping-pong, " + std::to_string(seq.k.width) + "x" + std::to_string(seq.k.height) +
-                   ", load " + LoadAverage());
+    state.SetLabel("TUM fr1/xyz ping-pong, " + std::to_string(seq.k.width) + "x" +
+                   std::to_string(seq.k.height) + ", load " + LoadAverage());
 }
-BENCHMARK(BM_TrackIntegrate)->Arg(0)->Arg(1)->Iterations(150)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_TrackIntegrate)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(150)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_Sequence300Stages(benchmark::State& state) {
     const Sequence& seq = Tum(0);
@@ -109,15 +115,20 @@ void BM_Sequence300Stages(benchmark::State& state) {
     }
     state.SetLabel("300 frames 640x480, voxel 1 cm, load " + LoadAverage());
 }
-BENCHMARK(BM_Sequence300Stages)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_Sequence300Stages)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("machine", "Debian 12 VM, " + std::to_string(std::thread::hardware_concurrency()) +
-                                               " hardware threads shared with other jobs; utto uses " +
-                                               std::to_string(kThreads) + " TBB threads");
+    benchmark::AddCustomContext(
+        "machine", "Debian 12 VM, " + std::to_string(std::thread::hardware_concurrency()) +
+                       " hardware threads shared with other jobs; utto uses " +
+                       std::to_string(kThreads) + " TBB threads");
     benchmark::AddCustomContext("load_average_at_start", LoadAverage());
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

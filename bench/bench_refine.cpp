@@ -1,6 +1,7 @@
 // UTTO refinement benchmarks (issue: V = 50k, 150k, 500k; C = 20, M = 8, d = 768, k = 10 for both
 // graphs). The backbone is excluded: per-view embeddings are synthesised in memory beforehand.
-// Run: build/bench/bench_refine --benchmark_out=bench/results/refine.json --benchmark_out_format=json
+// Run: build/bench/bench_refine --benchmark_out=bench/results/refine.json
+// --benchmark_out_format=json
 
 #include <benchmark/benchmark.h>
 #include <tbb/parallel_for.h>
@@ -45,12 +46,15 @@ const Data& GetData(int64_t n) {
     std::vector<int> truth(static_cast<size_t>(n));
     for (int64_t i = 0; i < n; ++i) {
         const float x = 8.0f * 0.5f * (Noise(1, static_cast<uint64_t>(3 * i)) + 1.0f);
-        d->positions.row(i) << x, 3.0f * (Noise(1, static_cast<uint64_t>(3 * i + 1)) + 1.0f), 1.5f * (Noise(1, static_cast<uint64_t>(3 * i + 2)) + 1.0f);
+        d->positions.row(i) << x, 3.0f * (Noise(1, static_cast<uint64_t>(3 * i + 1)) + 1.0f),
+            1.5f * (Noise(1, static_cast<uint64_t>(3 * i + 2)) + 1.0f);
         d->normals.row(i) << 0.0f, 0.0f, 1.0f;
-        truth[static_cast<size_t>(i)] = std::min(kClasses - 1, static_cast<int>(x / 8.0f * kClasses));
+        truth[static_cast<size_t>(i)] =
+            std::min(kClasses - 1, static_cast<int>(x / 8.0f * kClasses));
     }
     d->prototypes.resize(kClasses, kDim);
-    for (int64_t i = 0; i < d->prototypes.size(); ++i) d->prototypes.data()[i] = Noise(2, static_cast<uint64_t>(i));
+    for (int64_t i = 0; i < d->prototypes.size(); ++i)
+        d->prototypes.data()[i] = Noise(2, static_cast<uint64_t>(i));
     d->prototypes.rowwise().normalize();
     d->views.resize(kViews);
     for (int m = 0; m < kViews; ++m) {
@@ -60,15 +64,18 @@ const Data& GetData(int64_t n) {
         tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
             const auto base = static_cast<uint64_t>(i) * kDim;
             for (int k = 0; k < kDim; ++k) {
-                h(i, k) = d->prototypes(truth[static_cast<size_t>(i)], k) + 0.06f * Noise(3, base + static_cast<uint64_t>(k)) +
-                          0.05f * Noise(10 + static_cast<uint64_t>(m), base + static_cast<uint64_t>(k));
+                h(i, k) =
+                    d->prototypes(truth[static_cast<size_t>(i)], k) +
+                    0.06f * Noise(3, base + static_cast<uint64_t>(k)) +
+                    0.05f * Noise(10 + static_cast<uint64_t>(m), base + static_cast<uint64_t>(k));
             }
         });
     }
     d->phi.resize(n, kPhiDim);
     tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
         for (int k = 0; k < kPhiDim; ++k) {
-            d->phi(i, k) = (k == truth[static_cast<size_t>(i)] % kPhiDim ? 1.0f : 0.0f) + 0.3f * Noise(4, static_cast<uint64_t>(i * kPhiDim + k));
+            d->phi(i, k) = (k == truth[static_cast<size_t>(i)] % kPhiDim ? 1.0f : 0.0f) +
+                           0.3f * Noise(4, static_cast<uint64_t>(i * kPhiDim + k));
         }
     });
     cached = std::move(d);
@@ -126,9 +133,12 @@ void BM_Solve(benchmark::State& state) {
     const utto::core::RefineOptions opt;
     // The same vertex order as Refine uses internally.
     const std::vector<int32_t> order = utto::core::MortonOrder(d.positions);
-    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order), nrm = utto::core::GatherRows(d.normals, order);
-    const utto::core::SparseGraph geo = utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo);
-    const utto::core::SparseGraph sem = utto::core::BuildFeatureGraph(utto::core::GatherRows(d.phi, order), pos, opt.sem);
+    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order),
+                               nrm = utto::core::GatherRows(d.normals, order);
+    const utto::core::SparseGraph geo =
+        utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo);
+    const utto::core::SparseGraph sem =
+        utto::core::BuildFeatureGraph(utto::core::GatherRows(d.phi, order), pos, opt.sem);
     std::vector<float> w(order.size());
     for (size_t i = 0; i < order.size(); ++i) w[i] = r.weights[static_cast<size_t>(order[i])];
     const utto::core::ConsistencySystem sys(w, geo, opt.lambda_g, sem, opt.lambda_s);
@@ -157,7 +167,8 @@ void BM_Tta(benchmark::State& state) {
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
-        utto::core::TtaResult t = utto::core::AggregateViews(in.views, d.prototypes, utto::core::TtaOptions());
+        utto::core::TtaResult t =
+            utto::core::AggregateViews(in.views, d.prototypes, utto::core::TtaOptions());
         benchmark::DoNotOptimize(t.unary.data());
         cpu += utto::bench::ProcessCpuSeconds() - c0;
     }
@@ -173,8 +184,10 @@ void BM_Graphs(benchmark::State& state) {
     double cpu = 0.0;
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
-        const utto::core::SparseGraph geo = utto::core::BuildGeometricGraph(d.positions, d.normals, utto::core::Faces3i(), opt.geo);
-        const utto::core::SparseGraph sem = utto::core::BuildFeatureGraph(d.phi, d.positions, opt.sem);
+        const utto::core::SparseGraph geo =
+            utto::core::BuildGeometricGraph(d.positions, d.normals, utto::core::Faces3i(), opt.geo);
+        const utto::core::SparseGraph sem =
+            utto::core::BuildFeatureGraph(d.phi, d.positions, opt.sem);
         edges = geo.NumEdges() + sem.NumEdges();
         benchmark::DoNotOptimize(edges);
         cpu += utto::bench::ProcessCpuSeconds() - c0;
@@ -189,7 +202,8 @@ void BM_Stage(benchmark::State& state) {
     const Data& d = GetData(state.range(0));
     const utto::core::RefineOptions opt;
     const std::vector<int32_t> order = utto::core::MortonOrder(d.positions);
-    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order), nrm = utto::core::GatherRows(d.normals, order);
+    const utto::core::Points3f pos = utto::core::GatherRows(d.positions, order),
+                               nrm = utto::core::GatherRows(d.normals, order);
     const utto::core::MatrixXfR phi = utto::core::GatherRows(d.phi, order);
     const int stage = static_cast<int>(state.range(1));
     utto::core::SparseGraph geo, sem;
@@ -205,7 +219,9 @@ void BM_Stage(benchmark::State& state) {
     for (auto _ : state) {
         const double c0 = utto::bench::ProcessCpuSeconds();
         if (stage == 0) {
-            benchmark::DoNotOptimize(utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo).col.data());
+            benchmark::DoNotOptimize(
+                utto::core::BuildGeometricGraph(pos, nrm, utto::core::Faces3i(), opt.geo)
+                    .col.data());
         } else if (stage == 1) {
             benchmark::DoNotOptimize(utto::core::BuildFeatureGraph(phi, pos, opt.sem).col.data());
         } else {
@@ -220,14 +236,38 @@ void BM_Stage(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Stage)->Args({150000, 0})->Args({150000, 1})->Args({150000, 2})->Args({150000, 3})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+BENCHMARK(BM_Stage)
+    ->Args({150000, 0})
+    ->Args({150000, 1})
+    ->Args({150000, 2})
+    ->Args({150000, 3})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
 BENCHMARK(BM_Tta)->Arg(150000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
-BENCHMARK(BM_Graphs)->Args({150000, 4, 3})->Args({150000, 8, 3})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_Solve)->Arg(50000)->Arg(150000)->Arg(500000)->Unit(benchmark::kMillisecond)->UseRealTime()
-    ->Repetitions(5)->ReportAggregatesOnly(false)->Iterations(1);
-BENCHMARK(BM_Refine)->Arg(50000)->Arg(150000)->Arg(500000)->Unit(benchmark::kMillisecond)->UseRealTime()
-    ->Repetitions(5)->ReportAggregatesOnly(false)->Iterations(1);
+BENCHMARK(BM_Graphs)
+    ->Args({150000, 4, 3})
+    ->Args({150000, 8, 3})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_Solve)
+    ->Arg(50000)
+    ->Arg(150000)
+    ->Arg(500000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(false)
+    ->Iterations(1);
+BENCHMARK(BM_Refine)
+    ->Arg(50000)
+    ->Arg(150000)
+    ->Arg(500000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(false)
+    ->Iterations(1);
 
 UTTO_BENCHMARK_MAIN();

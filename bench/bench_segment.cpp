@@ -2,7 +2,8 @@
 // under 10 s on 2 cores, with its time per stage): read, text prototypes, backbone on the M = 8
 // TTA views, phi (R = 12 renderings), refinement (TTA aggregation, prototypes, graphs, solve) and
 // writing every output. The scene's labels are not read.
-// Run: build/bench/bench_segment --benchmark_out=bench/results/segment.json --benchmark_out_format=json
+// Run: build/bench/bench_segment --benchmark_out=bench/results/segment.json
+// --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -59,7 +60,12 @@ void BM_Segment(benchmark::State& state) {
     state.counters["write_s"] = r.write_s;
     state.counters["cg_iterations"] = r.solve.iterations;
 }
-BENCHMARK(BM_Segment)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_Segment)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
 
 }  // namespace
 
@@ -67,8 +73,11 @@ int main(int argc, char** argv) {
     utto::app::UseHugePageHeap(argv);
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("scene", "synth seed 7 geometry, max_edge_m tuned to >= 150k vertices, " + ScenePath());
-    benchmark::AddCustomContext("models", "built-in backbone, WordNet text encoder, image encoder; scannet20; M = 8, R = 12");
+    benchmark::AddCustomContext(
+        "scene", "synth seed 7 geometry, max_edge_m tuned to >= 150k vertices, " + ScenePath());
+    benchmark::AddCustomContext(
+        "models",
+        "built-in backbone, WordNet text encoder, image encoder; scannet20; M = 8, R = 12");
     std::ifstream load("/proc/loadavg");
     std::string loadavg;
     std::getline(load, loadavg);

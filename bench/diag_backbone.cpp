@@ -23,15 +23,19 @@ int main(int argc, char** argv) {
     for (int a = 2; a < argc; ++a) {
         const uint64_t seed = std::strtoull(argv[a], nullptr, 10);
         const auto full = training::BackboneAccuracy(*bb, training::RoomVertices(seed), protos);
-        const auto part = training::BackboneAccuracy(*bb, training::RoomScanSamples(seed, 0.02, 0.0, 7), protos);
-        const double full_class = training::MeanClassAccuracy(full), part_class = training::MeanClassAccuracy(part);
+        const auto part =
+            training::BackboneAccuracy(*bb, training::RoomScanSamples(seed, 0.02, 0.0, 7), protos);
+        const double full_class = training::MeanClassAccuracy(full),
+                     part_class = training::MeanClassAccuracy(part);
         std::printf("seed %llu: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n",
-                    static_cast<unsigned long long>(seed), full.accuracy, full_class, part.accuracy, part_class);
+                    static_cast<unsigned long long>(seed), full.accuracy, full_class, part.accuracy,
+                    part_class);
         s1 += full.accuracy;
         s2 += part.accuracy;
         m1 += full_class;
         m2 += part_class;
         ++n;
     }
-    std::printf("mean: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n", s1 / n, m1 / n, s2 / n, m2 / n);
+    std::printf("mean: whole %.3f (class %.3f), scanned part %.3f (class %.3f)\n", s1 / n, m1 / n,
+                s2 / n, m2 / n);
 }

@@ -14,11 +14,14 @@
 // say that such a scan can be tracked (README, "SynthRooms").
 //
 //   diag_coverage SEED [SEED ...]
-//   DIAG_OUT=DIR diag_coverage SEED ...     also writes DIR/gt_SEED.ply and DIR/spins4_SEED.ply (four
+//   DIAG_OUT=DIR diag_coverage SEED ...     also writes DIR/gt_SEED.ply and DIR/spins4_SEED.ply
+//   (four
 //                                           centres) for `utto eval-recon --align none`
 //   SPINS_ONLY=1 diag_coverage SEED ...     only the default scan and the spinning walk
-//   NODDING_OUT=DIR diag_coverage SEED ...  instead: 3 and 4 centres, one turn each, nodding twice a
-//                                           turn between -35 and +5 deg (DIR/nodK_SEED.ply, DIR/gt_SEED.ply)
+//   NODDING_OUT=DIR diag_coverage SEED ...  instead: 3 and 4 centres, one turn each, nodding twice
+//   a
+//                                           turn between -35 and +5 deg (DIR/nodK_SEED.ply,
+//                                           DIR/gt_SEED.ply)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -45,7 +48,8 @@ double Area(const core::Scene& m) {
     return a;
 }
 
-double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
     const Eigen::Vector2d ab = b - a;
     const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
     return (p - (a + t * ab)).norm();
@@ -63,14 +67,16 @@ std::vector<Eigen::Vector2d> FreePoints(const synth::Room& room) {
             if (!synth::InsidePolygon(room.outline, x, y)) continue;
             double wall = 1e9;
             for (size_t i = 0; i < room.outline.size(); ++i)
-                wall = std::min(wall, SegmentDistance(p, room.outline[i], room.outline[(i + 1) % room.outline.size()]));
+                wall = std::min(wall, SegmentDistance(p, room.outline[i],
+                                                      room.outline[(i + 1) % room.outline.size()]));
             if (wall < 0.6) continue;
             bool clear = true;
             for (const auto& o : room.objects) {
                 if (o.structural) continue;
                 const Eigen::Rotation2Dd r(-o.yaw);
                 const Eigen::Vector2d local = r * (p - o.center.head<2>());
-                const Eigen::Vector2d outside = (local.cwiseAbs() - 0.5 * o.size.head<2>()).cwiseMax(0.0);
+                const Eigen::Vector2d outside =
+                    (local.cwiseAbs() - 0.5 * o.size.head<2>()).cwiseMax(0.0);
                 if (outside.norm() < 0.5) clear = false;
             }
             if (clear) out.push_back(p);
@@ -101,13 +107,15 @@ std::vector<Eigen::Vector2d> Centres(const std::vector<Eigen::Vector2d>& free, i
 }
 
 // One turn per centre, the camera nodding twice a turn between -35 and +5 deg.
-std::vector<Eigen::Isometry3d> NoddingSpins(const std::vector<Eigen::Vector2d>& centres, int frames_each) {
+std::vector<Eigen::Isometry3d> NoddingSpins(const std::vector<Eigen::Vector2d>& centres,
+                                            int frames_each) {
     std::vector<Eigen::Isometry3d> poses;
     for (const auto& c : centres)
         for (int i = 0; i < frames_each; ++i) {
             const double s = static_cast<double>(i) / frames_each;
             Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-            pose.linear() = synth::LookRotation(2 * M_PI * s, (-15.0 - 20.0 * std::cos(4 * M_PI * s)) * M_PI / 180.0, 0.0);
+            pose.linear() = synth::LookRotation(
+                2 * M_PI * s, (-15.0 - 20.0 * std::cos(4 * M_PI * s)) * M_PI / 180.0, 0.0);
             pose.translation() = Eigen::Vector3d(c.x(), c.y(), 1.4);
             poses.push_back(pose);
         }
@@ -120,7 +128,8 @@ std::vector<Eigen::Isometry3d> Spins(const std::vector<Eigen::Vector2d>& centres
         for (int i = 0; i < frames_each; ++i) {
             const double s = static_cast<double>(i) / frames_each;  // two turns
             Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-            pose.linear() = synth::LookRotation(4 * M_PI * s, (s < 0.5 ? -35.0 : 5.0) * M_PI / 180.0, 0.0);
+            pose.linear() =
+                synth::LookRotation(4 * M_PI * s, (s < 0.5 ? -35.0 : 5.0) * M_PI / 180.0, 0.0);
             pose.translation() = Eigen::Vector3d(c.x(), c.y(), 1.4);
             poses.push_back(pose);
         }
@@ -144,8 +153,10 @@ int main(int argc, char** argv) {
         const auto share = [&](const std::vector<Eigen::Isometry3d>& poses) {
             return Area(synth::ScannedSurface(room.mesh, poses, camera)) / total;
         };
-        const synth::Trajectory walk = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
-        std::printf("seed %llu %s, %.1f m2: default scan %.3f", static_cast<unsigned long long>(seed),
+        const synth::Trajectory walk =
+            synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
+        std::printf("seed %llu %s, %.1f m2: default scan %.3f",
+                    static_cast<unsigned long long>(seed),
                     std::string(synth::RoomTypeName(room.type)).c_str(), total, share(walk.poses));
         const auto free = FreePoints(room);
         if (free.empty()) {
@@ -159,7 +170,9 @@ int main(int argc, char** argv) {
             const double n = static_cast<double>(spin.size());
             for (size_t i = 0; i < spin.size(); ++i) {
                 const double yaw = 2 * M_PI * turns * static_cast<double>(i) / n;
-                const double pitch = (-15.0 - 20.0 * std::cos(2 * M_PI * turns / 1.5 * static_cast<double>(i) / n)) * M_PI / 180.0;
+                const double pitch =
+                    (-15.0 - 20.0 * std::cos(2 * M_PI * turns / 1.5 * static_cast<double>(i) / n)) *
+                    M_PI / 180.0;
                 spin[i].linear() = synth::LookRotation(yaw, pitch, 0.0);
             }
             std::printf(", walk spinning %.0f turns %.3f", turns, share(spin));
@@ -167,9 +180,12 @@ int main(int argc, char** argv) {
         if (const char* dir = std::getenv("NODDING_OUT")) {
             const auto free_points = FreePoints(room);
             for (int k : {3, 4}) {
-                const core::Scene seen = synth::ScannedSurface(room.mesh, NoddingSpins(Centres(free_points, k), 300 / k), camera);
+                const core::Scene seen = synth::ScannedSurface(
+                    room.mesh, NoddingSpins(Centres(free_points, k), 300 / k), camera);
                 std::printf(", nodding %d %.3f", k, Area(seen) / total);
-                io::WritePly(std::string(dir) + "/nod" + std::to_string(k) + "_" + std::to_string(seed) + ".ply", seen);
+                io::WritePly(std::string(dir) + "/nod" + std::to_string(k) + "_" +
+                                 std::to_string(seed) + ".ply",
+                             seen);
             }
             io::WritePly(std::string(dir) + "/gt_" + std::to_string(seed) + ".ply", room.mesh);
             std::printf("\n");
@@ -182,13 +198,15 @@ int main(int argc, char** argv) {
             continue;
         }
         for (int k : {1, 2, 3, 4})
-            std::printf(", %d spin%s %.3f (900 each %.3f)", k, k > 1 ? "s" : "", share(Spins(Centres(free, k), 300 / k)),
+            std::printf(", %d spin%s %.3f (900 each %.3f)", k, k > 1 ? "s" : "",
+                        share(Spins(Centres(free, k), 300 / k)),
                         share(Spins(Centres(free, k), 900)));
         // With DIAG_OUT=DIR: the reference and the part the four-centre spins see, for
         // `utto eval-recon --mesh DIR/spins4_SEED.ply --ref DIR/gt_SEED.ply --align none`.
         if (const char* dir = std::getenv("DIAG_OUT")) {
             const std::string tag = std::to_string(seed) + ".ply";
-            io::WritePly(std::string(dir) + "/spins4_" + tag, synth::ScannedSurface(room.mesh, Spins(Centres(free, 4), 75), camera));
+            io::WritePly(std::string(dir) + "/spins4_" + tag,
+                         synth::ScannedSurface(room.mesh, Spins(Centres(free, 4), 75), camera));
             io::WritePly(std::string(dir) + "/gt_" + tag, room.mesh);
         }
         std::printf("\n");

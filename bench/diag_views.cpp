@@ -27,20 +27,25 @@ int main(int argc, char** argv) {
         synth::RoomOptions ro;
         ro.seed = seed;
         const synth::Room room = synth::GenerateRoom(ro);
-        const synth::Trajectory scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
+        const synth::Trajectory scan =
+            synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
         const render::DepthRenderer renderer(room.mesh);
         int blank = 0, run = 0, longest = 0, longest_start = -1;
         for (size_t f = 0; f < scan.poses.size(); ++f) {
-            const Eigen::Vector3d step = f > 0 ? Eigen::Vector3d(scan.poses[f].translation() - scan.poses[f - 1].translation())
-                                               : Eigen::Vector3d::Zero();
-            const auto s = synth::detail::ViewObservability(renderer, scan.poses[f], 4.0, scan.poses[f].linear().transpose() * step);
+            const Eigen::Vector3d step =
+                f > 0
+                    ? Eigen::Vector3d(scan.poses[f].translation() - scan.poses[f - 1].translation())
+                    : Eigen::Vector3d::Zero();
+            const auto s = synth::detail::ViewObservability(
+                renderer, scan.poses[f], 4.0, scan.poses[f].linear().transpose() * step);
             if (verbose) std::printf("%zu %.5f %.5f %.3f\n", f, s.all, s.motion, s.near);
             run = s.all < kBlank ? run + 1 : 0;
             blank += s.all < kBlank ? 1 : 0;
             if (run > longest) longest = run, longest_start = static_cast<int>(f) - run + 1;
         }
         std::printf("seed %llu: %d blank frames of %zu, longest run %d (from frame %d)\n",
-                    static_cast<unsigned long long>(seed), blank, scan.poses.size(), longest, longest_start);
+                    static_cast<unsigned long long>(seed), blank, scan.poses.size(), longest,
+                    longest_start);
         std::fflush(stdout);
     }
     return 0;

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     auto& label = s.scalars["label"];
     auto& confidence = s.scalars["confidence"];
     auto& uncertainty = s.scalars["uncertainty"];
-    utto::core::MatrixXfR probs = utto::core::MatrixXfR::Constant(n, C, 0.2f / static_cast<float>(C));
+    utto::core::MatrixXfR probs =
+        utto::core::MatrixXfR::Constant(n, C, 0.2f / static_cast<float>(C));
     utto::core::MatrixXfR unary = probs;
     for (int r = 0; r < rows; ++r) {
         for (int c = 0; c < cols; ++c) {

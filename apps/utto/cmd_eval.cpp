@@ -43,12 +43,15 @@ void RegisterEval(CLI::App& app, const GlobalOptions& global) {
         "--mapping", opt->eval.mapping,
         "scannetv2-labels.combined.tsv (scannet-aggregation) or Matterport category_mapping.tsv");
     cmd->add_option("--align", opt->eval.align,
-                    "auto: a prediction on a `utto reconstruct --gt` mesh.ply (found through the segment run.json beside "
-                    "it) is mapped into the reference frame by the run's alignment; run: require that; none: as written")
+                    "auto: a prediction on a `utto reconstruct --gt` mesh.ply (found through the "
+                    "segment run.json beside "
+                    "it) is mapped into the reference frame by the run's alignment; run: require "
+                    "that; none: as written")
         ->check(CLI::IsMember({"auto", "run", "none"}))
         ->capture_default_str();
     cmd->add_option("--run", opt->eval.run_record,
-                    "The reconstruct run.json whose alignment maps the prediction (e.g. segment run on a subsampled mesh.ply)");
+                    "The reconstruct run.json whose alignment maps the prediction (e.g. segment "
+                    "run on a subsampled mesh.ply)");
     cmd->add_option("--out", opt->out, "metrics.json to write")->required();
     cmd->callback([opt, &global]() {
         opt->eval.command_line = CommandLine();

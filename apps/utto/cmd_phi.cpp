@@ -1,4 +1,5 @@
-// utto phi: per-vertex image features of a scene (colourised depth renderings, docs/method.md §2.3).
+// utto phi: per-vertex image features of a scene (colourised depth renderings, docs/method.md
+// §2.3).
 #include <spdlog/spdlog.h>
 
 #include "command_line.hpp"

@@ -1,5 +1,6 @@
 // `utto reconstruct`: depth-only reconstruction (docs/method.md §1).
 #include <spdlog/spdlog.h>
+
 #include <sstream>
 
 #include "command_line.hpp"
@@ -33,7 +34,8 @@ std::array<double, 4> ParseIntrinsics(const std::string& text) {
             throw core::ConfigError("--intrinsics = " + text + ": expected fx,fy,cx,cy");
         }
     }
-    if (n != 4) throw core::ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
+    if (n != 4)
+        throw core::ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
     return v;
 }
 
@@ -45,7 +47,8 @@ void ParseFrames(const std::string& text, pipelines::ReconstructConfig& c) {
         c.first_frame = a.empty() ? 0 : std::stoll(a);
         c.end_frame = b.empty() ? -1 : std::stoll(b);
     } catch (const std::exception&) {
-        throw core::ConfigError("--frames = " + text + ": expected a:b (half-open, either side may be empty)");
+        throw core::ConfigError("--frames = " + text +
+                                ": expected a:b (half-open, either side may be empty)");
     }
 }
 
@@ -53,44 +56,61 @@ void ParseFrames(const std::string& text, pipelines::ReconstructConfig& c) {
 
 void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     auto opt = std::make_shared<ReconstructOptions>();
-    auto* cmd = app.add_subcommand("reconstruct", "Depth-only reconstruction: trajectory + mesh from a depth sequence");
+    auto* cmd = app.add_subcommand(
+        "reconstruct", "Depth-only reconstruction: trajectory + mesh from a depth sequence");
     auto& c = opt->config;
     auto& r = c.reconstruction;
     cmd->add_option("--input", c.input, "Depth sequence (folder or .sens file)")->required();
-    cmd->add_option("--format", c.format, "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica")->capture_default_str();
-    cmd->add_option("--out", c.out, "Output folder (mesh.ply, trajectory.txt, run.json)")->required();
+    cmd->add_option("--format", c.format,
+                    "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica")
+        ->capture_default_str();
+    cmd->add_option("--out", c.out, "Output folder (mesh.ply, trajectory.txt, run.json)")
+        ->required();
     cmd->add_option("--intrinsics", opt->intrinsics, "fx,fy,cx,cy (overrides the format's)");
-    cmd->add_option("--depth-scale", opt->depth_scale, "raw depth / scale = metres (overrides the format's)");
-    cmd->add_option("--voxel", r.tracker.tsdf.voxel_size, "TSDF voxel size in metres")->capture_default_str();
-    cmd->add_option("--max-depth", c.max_depth, "Ignore depth beyond this (m)")->capture_default_str();
+    cmd->add_option("--depth-scale", opt->depth_scale,
+                    "raw depth / scale = metres (overrides the format's)");
+    cmd->add_option("--voxel", r.tracker.tsdf.voxel_size, "TSDF voxel size in metres")
+        ->capture_default_str();
+    cmd->add_option("--max-depth", c.max_depth, "Ignore depth beyond this (m)")
+        ->capture_default_str();
     cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
-    cmd->add_option("--fragment-frames", r.fragments.frames_per_fragment, "Frames per fragment")->capture_default_str();
-    cmd->add_flag("!--no-fragments", r.use_fragments, "Skip fragments / pose graph / re-integration");
-    cmd->add_flag("!--no-constant-velocity", r.tracker.constant_velocity, "Predict each pose from the last one only");
+    cmd->add_option("--fragment-frames", r.fragments.frames_per_fragment, "Frames per fragment")
+        ->capture_default_str();
+    cmd->add_flag("!--no-fragments", r.use_fragments,
+                  "Skip fragments / pose graph / re-integration");
+    cmd->add_flag("!--no-constant-velocity", r.tracker.constant_velocity,
+                  "Predict each pose from the last one only");
     cmd->add_option("--hold-release", r.tracker.hold_release_rmse,
-                    "Re-align a frame without the degeneracy guard when the guarded fit's rmse exceeds this x the last unguarded frame's (0 = never)")
+                    "Re-align a frame without the degeneracy guard when the guarded fit's rmse "
+                    "exceeds this x the last unguarded frame's (0 = never)")
         ->capture_default_str();
     cmd->add_option("--restart-jump", r.tracker.restart_jump,
-                    "Re-align a frame from the last pose when its fit lies more than this (m) from the prediction; keep the lower rmse (0 = never)")
+                    "Re-align a frame from the last pose when its fit lies more than this (m) from "
+                    "the prediction; keep the lower rmse (0 = never)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--degeneracy-ratio", r.tracker.icp.degeneracy_ratio,
-                    "ICP directions with eigenvalue below this fraction of the largest keep the prediction (0 = off)")
+                    "ICP directions with eigenvalue below this fraction of the largest keep the "
+                    "prediction (0 = off)")
         ->capture_default_str();
-    cmd->add_option("--tracking-filter", r.tracker.bilateral_radius, "Bilateral filter radius on the tracking depth (0 = off)")
+    cmd->add_option("--tracking-filter", r.tracker.bilateral_radius,
+                    "Bilateral filter radius on the tracking depth (0 = off)")
         ->capture_default_str();
     cmd->add_option("--depth-weight", r.tracker.icp.depth_weight_reference,
-                    "ICP residuals of points beyond this depth (m) are down-weighted by (z / it)^-2 (0 = off)")
+                    "ICP residuals of points beyond this depth (m) are down-weighted by (z / "
+                    "it)^-2 (0 = off)")
         ->capture_default_str();
     cmd->add_option("--tracking-width", r.tracker.max_tracking_width,
                     "Track on the first pyramid level at most this many pixels wide")
         ->capture_default_str();
     cmd->add_option("--world-frame", opt->world_frame,
-                    "Frame of mesh.ply and trajectory.txt: gravity (Z up, floor at z = 0, walls along X/Y, from the "
+                    "Frame of mesh.ply and trajectory.txt: gravity (Z up, floor at z = 0, walls "
+                    "along X/Y, from the "
                     "mesh) or first-camera (the tracking frame)")
         ->check(CLI::IsMember({"gravity", "first-camera"}))
         ->capture_default_str();
-    cmd->add_flag("--gt", c.evaluate_ground_truth, "Evaluate ATE/RPE against the dataset's poses afterwards");
+    cmd->add_flag("--gt", c.evaluate_ground_truth,
+                  "Evaluate ATE/RPE against the dataset's poses afterwards");
     cmd->callback([opt, &global]() {
         auto& cfg = opt->config;
         if (!opt->intrinsics.empty()) cfg.intrinsics = ParseIntrinsics(opt->intrinsics);

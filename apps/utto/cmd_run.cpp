@@ -51,16 +51,21 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--backbone", opt->models.backbone, "Backbone of the segment/backbone methods")
         ->capture_default_str();
-    cmd->add_option("--text-encoder", opt->models.text_encoder, "Text encoder of the segment/backbone methods")
+    cmd->add_option("--text-encoder", opt->models.text_encoder,
+                    "Text encoder of the segment/backbone methods")
         ->capture_default_str();
-    cmd->add_option("--image-encoder", opt->models.image_encoder, "Image encoder (phi) of the segment method")
+    cmd->add_option("--image-encoder", opt->models.image_encoder,
+                    "Image encoder (phi) of the segment method")
         ->capture_default_str();
-    cmd->add_option("--ground", opt->run.ground,
-                    "Goal queries (e.g. chair,sofa,table,door): ground every prediction and score the goals")
+    cmd->add_option(
+           "--ground", opt->run.ground,
+           "Goal queries (e.g. chair,sofa,table,door): ground every prediction and score the goals")
         ->delimiter(',');
     cmd->add_flag("--resume", opt->run.resume,
                   "Continue a run: skip scenes whose DONE marker exists");
-    cmd->add_flag("--view", opt->view, "Write each finished scene's page (view.html, see `utto view`) and link it from OUT/index.html");
+    cmd->add_flag("--view", opt->view,
+                  "Write each finished scene's page (view.html, see `utto view`) and link it from "
+                  "OUT/index.html");
     cmd->callback([opt, &global]() {
         pipelines::ParseShard(opt->shard, &opt->run.shard_index, &opt->run.shard_count);
         opt->run.threads = global.threads;
@@ -76,11 +81,12 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
         if (opt->view) {
             const int pages = view::WriteRunPages(opt->run.out, view::ViewConfig{}.max_vertices);
             pipelines::WriteResultsIndex(opt->run.out + "/index.html", {opt->run.out});
-            lines.Line(std::to_string(pages) + " scene pages written; " + opt->run.out + "/index.html links them");
+            lines.Line(std::to_string(pages) + " scene pages written; " + opt->run.out +
+                       "/index.html links them");
         }
         if (summary.failed > 0) {
             throw core::Error(std::to_string(summary.failed) + " job(s) failed (first: " +
-                        summary.failures.front() + "); fix and rerun with --resume");
+                              summary.failures.front() + "); fix and rerun with --resume");
         }
     });
 }

@@ -24,32 +24,46 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
     CLI::App* cmd = app.add_subcommand(
         "synth",
         "Generate labelled synthetic rooms and depth sequences in the ScanNet export layout "
-        "(OUT/synth_NNNNNN/{depth,pose,intrinsic,SCENE_gt.ply,SCENE_observable.ply,SCENE_scanned.ply,scene.json}). Splits: validation seeds 0-9999, "
+        "(OUT/synth_NNNNNN/"
+        "{depth,pose,intrinsic,SCENE_gt.ply,SCENE_observable.ply,SCENE_scanned.ply,scene.json}). "
+        "Splits: validation seeds 0-9999, "
         "train seeds 100000-199999.");
     cmd->add_option("--out", cfg->out_dir, "Output folder")->required();
     auto* seed_opt = cmd->add_option("--seed", *seed, "Seed of one scene");
-    auto* count_opt = cmd->add_option("--count", *count, "Number of scenes of a split (with --first-seed)")->check(CLI::Range(1, 100000));
-    auto* first_opt = cmd->add_option("--first-seed", *first_seed, "First seed of a split (validation 0-9999, train 100000-199999)");
+    auto* count_opt =
+        cmd->add_option("--count", *count, "Number of scenes of a split (with --first-seed)")
+            ->check(CLI::Range(1, 100000));
+    auto* first_opt =
+        cmd->add_option("--first-seed", *first_seed,
+                        "First seed of a split (validation 0-9999, train 100000-199999)");
     seed_opt->excludes(count_opt)->excludes(first_opt);
     first_opt->needs(count_opt);
     count_opt->needs(first_opt);
-    cmd->add_option("--frames", cfg->trajectory.frames, "Depth frames per scene")->capture_default_str()->check(CLI::Range(1, 100000));
-    cmd->add_option("--width", cfg->camera.width, "Image width (intrinsics scale with it)")->capture_default_str();
-    cmd->add_option("--height", cfg->camera.height, "Image height (intrinsics scale with it)")->capture_default_str();
+    cmd->add_option("--frames", cfg->trajectory.frames, "Depth frames per scene")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100000));
+    cmd->add_option("--width", cfg->camera.width, "Image width (intrinsics scale with it)")
+        ->capture_default_str();
+    cmd->add_option("--height", cfg->camera.height, "Image height (intrinsics scale with it)")
+        ->capture_default_str();
     cmd->add_option("--view-knots", cfg->trajectory.knots_per_second,
-                    "View-planning knots per second: 1 (a knot a second) or up to 10 (3: every view a pan passes through is scored)")
+                    "View-planning knots per second: 1 (a knot a second) or up to 10 (3: every "
+                    "view a pan passes through is scored)")
         ->capture_default_str()
         ->check(CLI::Range(1, 10));
     cmd->add_option("--view-yaw", cfg->trajectory.view_yaw,
-                    "Planned view directions: world (compass directions; default) or heading (offsets from the walking direction)")
-        ->transform(CLI::CheckedTransformer(std::map<std::string, synth::ViewYaw>{{"world", synth::ViewYaw::kWorld},
-                                                                                  {"heading", synth::ViewYaw::kHeading}}));
+                    "Planned view directions: world (compass directions; default) or heading "
+                    "(offsets from the walking direction)")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, synth::ViewYaw>{
+            {"world", synth::ViewYaw::kWorld}, {"heading", synth::ViewYaw::kHeading}}));
     cmd->add_option("--max-frame-skip", cfg->trajectory.max_frame_skip,
-                    "At most this many 30 Hz sensor frames between two frames (0: no cap; bigger rooms are walked in part)")
+                    "At most this many 30 Hz sensor frames between two frames (0: no cap; bigger "
+                    "rooms are walked in part)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
-    cmd->add_option("--room-type", *type, "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
+    cmd->add_option("--room-type", *type,
+                    "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
     cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {
         pipelines::SynthConfig c = *cfg;
         const render::PinholeIntrinsics defaults;
@@ -61,15 +75,20 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
         c.threads = global.threads;
         if (!type->empty()) {
             c.room.type = synth::ParseRoomType(*type);
-            if (!c.room.type) throw core::ConfigError("--room-type = " + *type + ": expected bedroom, office, living_room, kitchen or bathroom");
+            if (!c.room.type)
+                throw core::ConfigError(
+                    "--room-type = " + *type +
+                    ": expected bedroom, office, living_room, kitchen or bathroom");
         }
         c.command_line = CommandLine();
         Progress progress("synth", "scenes", DetectProgressMode(global.quiet));
-        const pipelines::SynthSummary s = pipelines::RunSynth(c, [&progress](int i, int n) { progress.Update(i, n); });
+        const pipelines::SynthSummary s =
+            pipelines::RunSynth(c, [&progress](int i, int n) { progress.Update(i, n); });
         progress.Finish();
         if (!global.quiet) {
             spdlog::info("{}", s.BriefReport());
-            spdlog::info("synth: outputs under {} ({})", c.out_dir, s.scene_dirs.size() == 1 ? s.scene_dirs.front() : "one folder per seed");
+            spdlog::info("synth: outputs under {} ({})", c.out_dir,
+                         s.scene_dirs.size() == 1 ? s.scene_dirs.front() : "one folder per seed");
         }
     });
 }

@@ -31,9 +31,12 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--markdown", opt->markdown, "Write the Markdown table to this file");
     cmd->add_option("--csv", opt->csv, "Write the CSV table to this file");
-    cmd->add_option("--json", opt->json, "Write the run record (inputs, convention, cells with their scenes) to this file");
+    cmd->add_option(
+        "--json", opt->json,
+        "Write the run record (inputs, convention, cells with their scenes) to this file");
     cmd->add_flag("--ground", opt->ground,
-                  "Table 3 instead: goal hit rates of `utto run --ground` folders or eval-ground metrics files");
+                  "Table 3 instead: goal hit rates of `utto run --ground` folders or eval-ground "
+                  "metrics files");
     cmd->callback([opt, &global]() {
         if (opt->ground) {
             const auto rows = pipelines::CollectGroundRows(opt->runs);
@@ -42,7 +45,8 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
             if (!opt->json.empty()) {
                 nlohmann::json doc = io::RunRecordHeader(CommandLine(), false);
                 doc["inputs"] = opt->runs;
-                for (const auto& [name, scores] : rows) doc["rows"].push_back({{"method", name}, {"ground", scores.ToJson()}});
+                for (const auto& [name, scores] : rows)
+                    doc["rows"].push_back({{"method", name}, {"ground", scores.ToJson()}});
                 io::WriteJson(opt->json, doc);
             }
             if (!global.quiet) std::cout << md;
@@ -52,10 +56,15 @@ void RegisterTable(CLI::App& app, const GlobalOptions& global) {
         const std::string md = pipelines::TableMarkdown(t);
         if (!opt->markdown.empty()) io::WriteTextAtomic(opt->markdown, md);
         if (!opt->csv.empty()) io::WriteTextAtomic(opt->csv, pipelines::TableCsv(t));
-        if (!opt->json.empty()) io::WriteTextAtomic(opt->json, pipelines::TableJson(t, CommandLine()));
-        const std::string table_file = !opt->markdown.empty() ? opt->markdown : !opt->csv.empty() ? opt->csv : opt->json;
+        if (!opt->json.empty())
+            io::WriteTextAtomic(opt->json, pipelines::TableJson(t, CommandLine()));
+        const std::string table_file = !opt->markdown.empty() ? opt->markdown
+                                       : !opt->csv.empty()    ? opt->csv
+                                                              : opt->json;
         if (!table_file.empty())  // index.html beside the tables, linking every scene's page
-            pipelines::WriteResultsIndex((std::filesystem::absolute(table_file).parent_path() / "index.html").string(), opt->runs);
+            pipelines::WriteResultsIndex(
+                (std::filesystem::absolute(table_file).parent_path() / "index.html").string(),
+                opt->runs);
         if (!global.quiet) std::cout << md;
     });
 }

@@ -17,15 +17,23 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
         "train-backbone",
         "Train the built-in geometric backbone (MLP on multi-scale voxel descriptors -> built-in "
         "text space) on SynthRooms train seeds generated in memory; writes the weights file.");
-    cmd->add_option("--out", cfg->out, "Weights file to write (e.g. src/models/data/builtin_backbone.bin)")->required();
-    cmd->add_option("--scenes", cfg->scenes, "Train scenes (seeds from --first-seed)")->capture_default_str();
-    cmd->add_option("--first-seed", cfg->first_seed, "First train seed (100000-199999)")->capture_default_str();
-    cmd->add_option("--seed", cfg->seed, "Seed of initialisation, augmentation and batch order")->capture_default_str();
+    cmd->add_option("--out", cfg->out,
+                    "Weights file to write (e.g. src/models/data/builtin_backbone.bin)")
+        ->required();
+    cmd->add_option("--scenes", cfg->scenes, "Train scenes (seeds from --first-seed)")
+        ->capture_default_str();
+    cmd->add_option("--first-seed", cfg->first_seed, "First train seed (100000-199999)")
+        ->capture_default_str();
+    cmd->add_option("--seed", cfg->seed, "Seed of initialisation, augmentation and batch order")
+        ->capture_default_str();
     cmd->add_option("--epochs", cfg->epochs, "Epochs")->capture_default_str();
-    cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")->capture_default_str();
-    cmd->add_option("--logit-scale", cfg->logit_scale, "Cosine-softmax scale in training (<= 100)")->capture_default_str();
+    cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")
+        ->capture_default_str();
+    cmd->add_option("--logit-scale", cfg->logit_scale, "Cosine-softmax scale in training (<= 100)")
+        ->capture_default_str();
     cmd->add_option("--scan-share", cfg->scan_share,
-                    "Share of the scenes taken as the part their default scan sees (a partial map), in [0, 1]")
+                    "Share of the scenes taken as the part their default scan sees (a partial "
+                    "map), in [0, 1]")
         ->capture_default_str();
     cmd->callback([cfg, &global] {
         training::TrainBackboneConfig c = *cfg;
@@ -35,17 +43,22 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
             Progress scenes("train-backbone data", "scenes", DetectProgressMode(global.quiet));
             Progress steps("train-backbone", "steps", DetectProgressMode(global.quiet));
             training::TrainProgress progress;
-            progress.scenes = [&scenes](int64_t done, int64_t total) { scenes.Update(done, total); };
+            progress.scenes = [&scenes](int64_t done, int64_t total) {
+                scenes.Update(done, total);
+            };
             progress.steps = [&steps](int64_t done, int64_t total) { steps.Update(done, total); };
-            pipelines::RunInArena(global.threads, [&] { s = training::RunTrainBackbone(c, progress); });
+            pipelines::RunInArena(global.threads,
+                                  [&] { s = training::RunTrainBackbone(c, progress); });
         }
         if (global.quiet) return;
         spdlog::info("train-backbone: {} samples from {} scenes in {:.1f} s; training {:.1f} s",
                      s.samples, c.scenes, s.data_seconds, s.train_seconds);
         for (size_t e = 0; e < s.epoch_loss.size(); ++e)
-            spdlog::info("  epoch {:2d}: loss {:.4f}, train accuracy {:.4f}", e + 1, s.epoch_loss[e], s.epoch_accuracy[e]);
+            spdlog::info("  epoch {:2d}: loss {:.4f}, train accuracy {:.4f}", e + 1,
+                         s.epoch_loss[e], s.epoch_accuracy[e]);
         for (size_t v = 0; v < s.val_accuracy.size(); ++v)
-            spdlog::info("  validation seed {}: point accuracy {:.4f}", c.val_seeds[v], s.val_accuracy[v]);
+            spdlog::info("  validation seed {}: point accuracy {:.4f}", c.val_seeds[v],
+                         s.val_accuracy[v]);
         spdlog::info("train-backbone: wrote {}", c.out);
     });
 }

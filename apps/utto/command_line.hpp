@@ -10,7 +10,8 @@ namespace utto::app {
 inline std::string CommandLine() {
     std::ifstream in("/proc/self/cmdline", std::ios::binary);
     std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (char& ch : s) if (ch == '\0') ch = ' ';
+    for (char& ch : s)
+        if (ch == '\0') ch = ' ';
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
 }

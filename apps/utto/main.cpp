@@ -12,13 +12,16 @@
 int main(int argc, char** argv) {
     utto::app::UseHugePageHeap(argv);
     utto::app::RemoveOutputsOnInterrupt();
-    CLI::App app{"utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time optimisation"};
+    CLI::App app{
+        "utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time "
+        "optimisation"};
     app.set_version_flag("--version", utto::core::kVersion);
     app.require_subcommand(1);
     app.fallthrough();  // global flags may also follow the subcommand
     utto::app::GlobalOptions global;
     app.add_flag("-q,--quiet", global.quiet, "No progress or summaries on the terminal");
-    app.add_option("--threads", global.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+    app.add_option("--threads", global.threads, "Worker threads (0 = all cores)")
+        ->check(CLI::NonNegativeNumber);
 
     // One line per subcommand (apps/utto/cmd_<name>.cpp).
     utto::app::RegisterTtaPlan(app, global);

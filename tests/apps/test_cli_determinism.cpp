@@ -14,8 +14,8 @@
 
 #include "../common/temp_dir.hpp"
 #include "../support/planted.hpp"
-#include "utto/io/atomic_file.hpp"
 #include "../support/run_utto.hpp"
+#include "utto/io/atomic_file.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 

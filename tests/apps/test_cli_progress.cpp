@@ -61,8 +61,7 @@ TEST_F(CliProgress, LogGetsPeriodicLines) {
     EXPECT_NE(log.find("reconstruct registration: fragments 3/3 (100%)"), std::string::npos) << log;
     EXPECT_NE(log.find("reconstruct reintegration: frames 300/300 (100%)"), std::string::npos)
         << log;
-    EXPECT_LT(log.find("reconstruct: frames 300/300"), log.find("reconstruct registration"))
-        << log;
+    EXPECT_LT(log.find("reconstruct: frames 300/300"), log.find("reconstruct registration")) << log;
 }
 
 TEST_F(CliProgress, TerminalGetsOneUpdatingLine) {
@@ -73,8 +72,7 @@ TEST_F(CliProgress, TerminalGetsOneUpdatingLine) {
     const std::string t = testing::ReadBytes(dir_->File("typescript"));
     EXPECT_GE(Count(t, "\rreconstruct: frames "), 2) << t;
     EXPECT_NE(t.find("\rreconstruct: frames 300/300 (100%)"), std::string::npos) << t;
-    EXPECT_NE(t.find("\rreconstruct reintegration: frames 300/300 (100%)"), std::string::npos)
-        << t;
+    EXPECT_NE(t.find("\rreconstruct reintegration: frames 300/300 (100%)"), std::string::npos) << t;
     EXPECT_NE(t.find("\x1b[K"), std::string::npos)
         << "the line is erased to its end on each update";
     EXPECT_EQ(Count(t, "reconstruct: frames 150/300 (50%)\r\n"), 0)
@@ -82,7 +80,9 @@ TEST_F(CliProgress, TerminalGetsOneUpdatingLine) {
 }
 
 TEST_F(CliProgress, QuietPrintsNothing) {
-    ASSERT_EQ(Shell(Reconstruct("quiet", " --quiet") + " --frames 0:20 2> " + dir_->File("quiet.txt")), 0);
+    ASSERT_EQ(
+        Shell(Reconstruct("quiet", " --quiet") + " --frames 0:20 2> " + dir_->File("quiet.txt")),
+        0);
     EXPECT_EQ(testing::ReadBytes(dir_->File("quiet.txt")), "");
     ASSERT_EQ(Shell("script -qfec '" + Reconstruct("quiet_tty", " --quiet") + " --frames 0:20' " +
                     dir_->File("quiet.ts") + " > /dev/null"),

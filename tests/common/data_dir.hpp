@@ -35,12 +35,12 @@ inline std::string MissingDataMessage(const std::string& path) {
 /// Use at the top of a test body (or a fixture's SetUp) that reads `relative` under DataDir():
 /// when it is absent the test is skipped with a message naming UTTO_DATA_DIR (the data is not
 /// part of the repository), or fails when UTTO_REQUIRE_DATA=1.
-#define UTTO_REQUIRE_DATA(relative)                                                     \
-    do {                                                                                \
+#define UTTO_REQUIRE_DATA(relative)                                                        \
+    do {                                                                                   \
         const std::string utto_data_path_ = ::utto::testing::DataDir() + "/" + (relative); \
-        if (!std::filesystem::exists(utto_data_path_)) {                                \
-            if (::utto::testing::DataRequired())                                        \
-                FAIL() << ::utto::testing::MissingDataMessage(utto_data_path_);         \
-            GTEST_SKIP() << ::utto::testing::MissingDataMessage(utto_data_path_);       \
-        }                                                                               \
+        if (!std::filesystem::exists(utto_data_path_)) {                                   \
+            if (::utto::testing::DataRequired())                                           \
+                FAIL() << ::utto::testing::MissingDataMessage(utto_data_path_);            \
+            GTEST_SKIP() << ::utto::testing::MissingDataMessage(utto_data_path_);          \
+        }                                                                                  \
     } while (0)

@@ -29,7 +29,8 @@ struct AnalyticRoom {
             if (t > 0) best = std::min(best, t);
         }
         const Eigen::Vector3d oc = o - sphere_center;
-        const double b = oc.dot(d), c = oc.squaredNorm() - sphere_radius * sphere_radius, disc = b * b - c;
+        const double b = oc.dot(d), c = oc.squaredNorm() - sphere_radius * sphere_radius,
+                     disc = b * b - c;
         if (disc >= 0) {
             const double t = -b - std::sqrt(disc);
             if (t > 0) best = std::min(best, t);
@@ -73,8 +74,9 @@ struct AnalyticRoom {
 };
 
 /// Renders the z-depth image of `room` from camera-to-world `pose` (OpenCV convention).
-inline recon::DepthImage RenderDepth(const AnalyticRoom& room, const recon::Intrinsics& k, const Eigen::Isometry3d& pose,
-                                     double noise_sigma = 0.0, uint64_t seed = 0) {
+inline recon::DepthImage RenderDepth(const AnalyticRoom& room, const recon::Intrinsics& k,
+                                     const Eigen::Isometry3d& pose, double noise_sigma = 0.0,
+                                     uint64_t seed = 0) {
     recon::DepthImage img;
     img.width = k.width;
     img.height = k.height;
@@ -99,11 +101,12 @@ inline recon::DepthImage RenderDepth(const AnalyticRoom& room, const recon::Intr
 inline Eigen::Isometry3d OrbitPose(int i, int n) {
     const double s = static_cast<double>(i) / std::max(1, n - 1);
     const double ang = -0.4 + 1.2 * s;
-    const Eigen::Vector3d eye(1.5 * std::sin(ang) + 0.2, -1.6 + 0.5 * s, 1.3 + 0.1 * std::sin(3 * s));
+    const Eigen::Vector3d eye(1.5 * std::sin(ang) + 0.2, -1.6 + 0.5 * s,
+                              1.3 + 0.1 * std::sin(3 * s));
     const Eigen::Vector3d target(0.0, 0.2, 0.7);
     const Eigen::Vector3d z = (target - eye).normalized();
     const Eigen::Vector3d x = z.cross(Eigen::Vector3d(0, 0, 1)).normalized();  // right
-    const Eigen::Vector3d y = z.cross(x);                                       // down
+    const Eigen::Vector3d y = z.cross(x);                                      // down
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear().col(0) = x;
     pose.linear().col(1) = y;

@@ -11,11 +11,13 @@
 namespace utto::testing {
 
 class TempDir {
-public:
+  public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "utto";
-        path_ = std::filesystem::temp_directory_path() / ("utto-test-" + std::to_string(::getpid()) + "-" + name);
+        std::string name =
+            info ? std::string(info->test_suite_name()) + "." + info->name() : "utto";
+        path_ = std::filesystem::temp_directory_path() /
+                ("utto-test-" + std::to_string(::getpid()) + "-" + name);
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
@@ -25,10 +27,12 @@ public:
     }
     TempDir(const TempDir&) = delete;
     TempDir& operator=(const TempDir&) = delete;
-    [[nodiscard]] std::string File(const std::string& name) const { return (path_ / name).string(); }
+    [[nodiscard]] std::string File(const std::string& name) const {
+        return (path_ / name).string();
+    }
     [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 

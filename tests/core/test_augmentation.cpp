@@ -1,7 +1,6 @@
-#include "utto/core/augmentation.hpp"
-
 #include <gtest/gtest.h>
 
+#include "utto/core/augmentation.hpp"
 #include "utto/core/error.hpp"
 
 namespace utto {
@@ -41,7 +40,8 @@ TEST(core::Augmentation, MatrixMatchesDefinitionAndInverts) {
         EXPECT_TRUE((m.inverse() * m).isApprox(Eigen::Matrix4d::Identity(), 1e-12));
         const double det = m.topLeftCorner<3, 3>().determinant();
         EXPECT_NEAR(det, (a.flip_x ? -1.0 : 1.0) * std::pow(a.scale, 3), 1e-12);
-        EXPECT_NEAR((m * center.homogeneous()).head<3>().norm(), center.norm(), 1e-12);  // fixed point
+        EXPECT_NEAR((m * center.homogeneous()).head<3>().norm(), center.norm(),
+                    1e-12);  // fixed point
         EXPECT_DOUBLE_EQ(m(3, 3), 1.0);
         EXPECT_NEAR(m(2, 2), a.scale, 1e-12);  // z is only scaled: gravity is preserved
     }
@@ -62,11 +62,14 @@ TEST(core::Augmentation, AppliedSceneMapsBackExactly) {
     const core::Scene t = core::ApplyAugmentation(s, a);
     const Eigen::Matrix4d inv = a.Matrix().inverse();
     for (int v = 0; v < 3; ++v) {
-        const Eigen::Vector3d back = (inv * t.positions.row(v).cast<double>().transpose().homogeneous()).head<3>();
-        EXPECT_TRUE(back.isApprox(s.positions.row(v).cast<double>().transpose(), 1e-6) || back.norm() < 1e-6);
+        const Eigen::Vector3d back =
+            (inv * t.positions.row(v).cast<double>().transpose().homogeneous()).head<3>();
+        EXPECT_TRUE(back.isApprox(s.positions.row(v).cast<double>().transpose(), 1e-6) ||
+                    back.norm() < 1e-6);
         EXPECT_NEAR(t.normals.row(v).norm(), 1.0, 1e-6);
     }
-    // Mirroring reverses the winding, so the geometric face normal still agrees with the vertex normal.
+    // Mirroring reverses the winding, so the geometric face normal still agrees with the vertex
+    // normal.
     const Eigen::Vector3f e1 = t.positions.row(t.faces(0, 1)) - t.positions.row(t.faces(0, 0));
     const Eigen::Vector3f e2 = t.positions.row(t.faces(0, 2)) - t.positions.row(t.faces(0, 0));
     EXPECT_GT(e1.cross(e2).dot(t.normals.row(0).transpose()), 0.0f);

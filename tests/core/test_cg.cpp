@@ -1,12 +1,11 @@
-#include "utto/core/cg.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <utility>
 #include <random>
+#include <utility>
 
+#include "utto/core/cg.hpp"
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/graph.hpp"
 
@@ -44,7 +43,8 @@ TEST(core::ConsistencySystem, DenseFormIsWPlusLaplacians) {
     for (int i = 0; i < 60; ++i) want(i, i) = p.w[static_cast<size_t>(i)];
     for (const auto& [g, lambda] : {std::pair{&p.geo, 1.3}, std::pair{&p.sem, 0.7}}) {
         for (int i = 0; i < 60; ++i) {
-            for (int64_t e = g->row_ptr[static_cast<size_t>(i)]; e < g->row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+            for (int64_t e = g->row_ptr[static_cast<size_t>(i)];
+                 e < g->row_ptr[static_cast<size_t>(i) + 1]; ++e) {
                 const int j = g->col[static_cast<size_t>(e)];
                 const double s = lambda * g->weight[static_cast<size_t>(e)];
                 want(i, j) -= s;
@@ -76,7 +76,8 @@ TEST(core::BlockCg, MatchesDenseLdltOnRandomGraphs) {
         const core::CgSummary s = core::BlockCg(sys, b, x, work, opt);
         EXPECT_EQ(s.termination, core::CgTermination::kConverged) << s.BriefReport();
         EXPECT_LE(s.relative_residual, 1e-12);
-        const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
+        const Eigen::MatrixXd dense =
+            Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
         EXPECT_LT((Eigen::MatrixXd(x) - dense).cwiseAbs().maxCoeff(), 1e-9);
         for (int64_t i = 0; i < n; ++i) {
             EXPECT_NEAR(x.row(i).sum(), 1.0, 1e-6);  // rows on the simplex (Y itself is float)
@@ -110,7 +111,7 @@ TEST(core::BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
 
 /// An indefinite operator: CG must name the breakdown instead of returning garbage as converged.
 class Indefinite final : public core::BlockOperator {
-public:
+  public:
     [[nodiscard]] int64_t Rows() const override { return 2; }
     void Apply(const core::MatrixXdR& x, core::MatrixXdR& y) const override {
         y.row(0) = x.row(0);
@@ -134,26 +135,30 @@ TEST(core::BlockCg, DetectsBreakdown) {
 /// (as a faulty low-precision kernel would be): the CG recursion then converges to the wrong
 /// system, and only the check of the true residual in double can notice.
 class PerturbedSingle final : public core::BlockOperator {
-public:
+  public:
     explicit PerturbedSingle(Eigen::MatrixXd a) : a_(std::move(a)), inv_(a_.rows()) {
         for (int64_t i = 0; i < a_.rows(); ++i) inv_[i] = 1.0 / a_(i, i);
         perturbed_ = a_;
         for (int64_t i = 0; i < a_.rows(); ++i) {
-            for (int64_t j = 0; j < a_.cols(); ++j) perturbed_(i, j) *= 1.0 + 1e-4 * std::sin(static_cast<double>(7 * i + 3 * j));
+            for (int64_t j = 0; j < a_.cols(); ++j)
+                perturbed_(i, j) *= 1.0 + 1e-4 * std::sin(static_cast<double>(7 * i + 3 * j));
         }
     }
     [[nodiscard]] int64_t Rows() const override { return a_.rows(); }
     void Apply(const core::MatrixXdR& x, core::MatrixXdR& y) const override { y = a_ * x; }
-    void Precondition(const core::MatrixXdR& r, core::MatrixXdR& z) const override { z = inv_.asDiagonal() * r; }
+    void Precondition(const core::MatrixXdR& r, core::MatrixXdR& z) const override {
+        z = inv_.asDiagonal() * r;
+    }
     [[nodiscard]] const double* InverseDiagonal() const override { return inv_.data(); }
     [[nodiscard]] bool HasSingleApply() const override { return true; }
-    void ApplyDotSingle(const core::MatrixXfR& x, core::MatrixXfR& y, Eigen::VectorXd& dots) const override {
+    void ApplyDotSingle(const core::MatrixXfR& x, core::MatrixXfR& y,
+                        Eigen::VectorXd& dots) const override {
         const core::MatrixXdR yd = perturbed_ * x.cast<double>();
         dots = core::ColumnDots(x.cast<double>(), yd);
         y = yd.cast<float>();
     }
 
-private:
+  private:
     Eigen::MatrixXd a_, perturbed_;
     Eigen::VectorXd inv_;
 };
@@ -172,7 +177,8 @@ TEST(core::BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
     EXPECT_EQ(s.termination, core::CgTermination::kConverged) << s.BriefReport();
     EXPECT_GE(s.restarts, 1);
     EXPECT_LE(s.relative_residual, 1e-8);  // the true residual, recomputed in double
-    const Eigen::MatrixXd dense = Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
+    const Eigen::MatrixXd dense =
+        Eigen::LDLT<Eigen::MatrixXd>(sys.Dense()).solve(Eigen::MatrixXd(b));
     EXPECT_LT((Eigen::MatrixXd(x) - dense).cwiseAbs().maxCoeff(), 1e-6);
     EXPECT_NE(s.BriefReport().find("restart"), std::string::npos);
 }

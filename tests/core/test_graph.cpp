@@ -1,10 +1,10 @@
-#include "utto/core/graph.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <set>
+
+#include "utto/core/graph.hpp"
 
 namespace utto {
 namespace {
@@ -18,7 +18,8 @@ core::Points3f RandomPositions(int64_t n, uint32_t seed) {
 }
 
 float Weight(const core::SparseGraph& g, int64_t i, int32_t j) {
-    for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+    for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1];
+         ++e) {
         if (g.col[static_cast<size_t>(e)] == j) return g.weight[static_cast<size_t>(e)];
     }
     return -1.0f;
@@ -52,7 +53,8 @@ TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
         const float w = Weight(g, i, j);
         ASSERT_GE(w, 0.0f) << i << "-" << j << " missing";
         const double d2 = (p.row(i) - p.row(j)).squaredNorm();
-        const double want = std::exp(-d2 / (g.sigma * g.sigma)) * std::max(0.0f, normals.row(i).dot(normals.row(j)));
+        const double want = std::exp(-d2 / (g.sigma * g.sigma)) *
+                            std::max(0.0f, normals.row(i).dot(normals.row(j)));
         EXPECT_NEAR(w, want, 1e-6);
         EXPECT_EQ(w, Weight(g, j, i));
     }
@@ -80,11 +82,13 @@ TEST(Graph, FeatureGraphExactInLowDimensionsAndSkipsUnseenVertices) {
     opt.k = 5;
     opt.search_dims = 6;  // e <= search_dims: the search is exact
     const core::SparseGraph g = core::BuildFeatureGraph(phi, p, opt);
-    for (int64_t i = 0; i < n; i += 10) EXPECT_EQ(g.row_ptr[static_cast<size_t>(i) + 1], g.row_ptr[static_cast<size_t>(i)]);
+    for (int64_t i = 0; i < n; i += 10)
+        EXPECT_EQ(g.row_ptr[static_cast<size_t>(i) + 1], g.row_ptr[static_cast<size_t>(i)]);
     // Vertex 1's brute-force 5 nearest seen vertices are all neighbours.
     std::vector<std::pair<float, int32_t>> all;
     for (int64_t j = 0; j < n; ++j) {
-        if (j != 1 && j % 10 != 0) all.emplace_back((phi.row(1) - phi.row(j)).squaredNorm(), static_cast<int32_t>(j));
+        if (j != 1 && j % 10 != 0)
+            all.emplace_back((phi.row(1) - phi.row(j)).squaredNorm(), static_cast<int32_t>(j));
     }
     std::sort(all.begin(), all.end());
     for (int t = 0; t < 5; ++t) {
@@ -94,7 +98,8 @@ TEST(Graph, FeatureGraphExactInLowDimensionsAndSkipsUnseenVertices) {
 }
 
 TEST(Graph, ApproximateFeatureKnnRecallOnClusteredData) {
-    // 64-D features on a few clusters: the PCA search with re-ranking must find most true neighbours.
+    // 64-D features on a few clusters: the PCA search with re-ranking must find most true
+    // neighbours.
     const int64_t n = 3000;
     const int e = 64;
     std::mt19937 rng(2);
@@ -109,21 +114,27 @@ TEST(Graph, ApproximateFeatureKnnRecallOnClusteredData) {
     core::FeatureGraphOptions opt;
     opt.k = 10;
     const core::SparseGraph g = core::BuildFeatureGraph(phi, RandomPositions(n, 1), opt);
-    // Found neighbours must be as close as the exact ones (within 15% on average) and from the same cluster.
+    // Found neighbours must be as close as the exact ones (within 15% on average) and from the same
+    // cluster.
     double found_d = 0, exact_d = 0;
     int same = 0, found = 0;
     for (int64_t i = 0; i < n; i += 97) {
         std::vector<float> all;
-        for (int64_t j = 0; j < n; ++j) if (j != i) all.push_back((phi.row(i) - phi.row(j)).norm());
+        for (int64_t j = 0; j < n; ++j)
+            if (j != i) all.push_back((phi.row(i) - phi.row(j)).norm());
         std::sort(all.begin(), all.end());
         for (int t = 0; t < 10; ++t) exact_d += all[static_cast<size_t>(t)];
         int row_found = 0;
-        for (int64_t q = g.row_ptr[static_cast<size_t>(i)]; q < g.row_ptr[static_cast<size_t>(i) + 1]; ++q) {
+        for (int64_t q = g.row_ptr[static_cast<size_t>(i)];
+             q < g.row_ptr[static_cast<size_t>(i) + 1]; ++q) {
             const int32_t j = g.col[static_cast<size_t>(q)];
             const float dist = (phi.row(i) - phi.row(j)).norm();
             same += (j % 12 == i % 12) ? 1 : 0;
             ++found;
-            if (row_found < 10) { found_d += dist; ++row_found; }
+            if (row_found < 10) {
+                found_d += dist;
+                ++row_found;
+            }
         }
     }
     EXPECT_GT(static_cast<double>(same) / found, 0.99);
@@ -140,7 +151,8 @@ TEST(Graph, FeatureGraphRadiusRestriction) {
     const core::SparseGraph g = core::BuildFeatureGraph(phi, p, opt);
     ASSERT_GT(g.NumEdges(), 0);
     for (int64_t i = 0; i < n; ++i) {
-        for (int64_t e = g.row_ptr[static_cast<size_t>(i)]; e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+        for (int64_t e = g.row_ptr[static_cast<size_t>(i)];
+             e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
             EXPECT_LE((p.row(i) - p.row(g.col[static_cast<size_t>(e)])).norm(), 0.2f + 1e-6f);
         }
     }

@@ -1,11 +1,10 @@
-#include "utto/core/knn.hpp"
-
-#include "grid_knn.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
+
+#include "grid_knn.hpp"
+#include "utto/core/knn.hpp"
 
 namespace utto {
 namespace {
@@ -33,12 +32,18 @@ TEST(Knn, SelfKnnMatchesBruteForce) {
         for (int64_t i = 0; i < n; ++i) {
             std::vector<std::pair<float, int32_t>> all;
             for (int64_t j = 0; j < n; ++j) {
-                if (j != i) all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)], &pts[static_cast<size_t>(j * dim)], dim), static_cast<int32_t>(j));
+                if (j != i)
+                    all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)],
+                                           &pts[static_cast<size_t>(j * dim)], dim),
+                                     static_cast<int32_t>(j));
             }
             std::sort(all.begin(), all.end());
             for (int j = 0; j < k; ++j) {
-                EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].second) << "query " << i;
-                EXPECT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-5f);
+                EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)],
+                          all[static_cast<size_t>(j)].second)
+                    << "query " << i;
+                EXPECT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)],
+                            all[static_cast<size_t>(j)].first, 1e-5f);
             }
         }
     }
@@ -56,10 +61,14 @@ std::vector<float> ClusteredPoints(int64_t n, int dim, uint32_t seed) {
     for (int64_t i = 0; i < n; ++i) {
         const bool background = i % 10 == 0;
         for (int d = 0; d < dim; ++d) {
-            p[static_cast<size_t>(i * dim + d)] = background ? 6.0f * u(rng) : centres[static_cast<size_t>((i % 6) * dim + d)] + 0.05f * g01(rng);
+            p[static_cast<size_t>(i * dim + d)] =
+                background ? 6.0f * u(rng)
+                           : centres[static_cast<size_t>((i % 6) * dim + d)] + 0.05f * g01(rng);
         }
     }
-    for (int d = 0; d < dim; ++d) p[static_cast<size_t>(7 * dim + d)] = p[static_cast<size_t>(3 * dim + d)];  // a duplicate point
+    for (int d = 0; d < dim; ++d)
+        p[static_cast<size_t>(7 * dim + d)] =
+            p[static_cast<size_t>(3 * dim + d)];  // a duplicate point
     return p;
 }
 
@@ -81,18 +90,27 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
         for (int64_t i = 0; i < n; i += 7) {
             std::vector<std::pair<float, int32_t>> all;
             for (int64_t j = 0; j < n; ++j) {
-                if (j != i) all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)], &pts[static_cast<size_t>(j * dim)], dim), static_cast<int32_t>(j));
+                if (j != i)
+                    all.emplace_back(Dist2(&pts[static_cast<size_t>(i * dim)],
+                                           &pts[static_cast<size_t>(j * dim)], dim),
+                                     static_cast<int32_t>(j));
             }
             std::sort(all.begin(), all.end());
             for (int j = 0; j < k; ++j) {
                 // The same distances in order; indices agree except where two distances tie.
-                ASSERT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].first, 1e-6f * std::max(1.0f, all[static_cast<size_t>(j)].first)) << "dim " << dim << " query " << i;
+                ASSERT_NEAR(knn.sqdist[static_cast<size_t>(i * k + j)],
+                            all[static_cast<size_t>(j)].first,
+                            1e-6f * std::max(1.0f, all[static_cast<size_t>(j)].first))
+                    << "dim " << dim << " query " << i;
                 if (all[static_cast<size_t>(j)].first != all[static_cast<size_t>(j) + 1].first) {
-                    EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)], all[static_cast<size_t>(j)].second) << "dim " << dim << " query " << i;
+                    EXPECT_EQ(knn.index[static_cast<size_t>(i * k + j)],
+                              all[static_cast<size_t>(j)].second)
+                        << "dim " << dim << " query " << i;
                 }
             }
         }
-        EXPECT_EQ(knn.index[static_cast<size_t>(3 * k)], 7) << "the duplicate is the nearest neighbour";
+        EXPECT_EQ(knn.index[static_cast<size_t>(3 * k)], 7)
+            << "the duplicate is the nearest neighbour";
         EXPECT_EQ(knn.sqdist[static_cast<size_t>(3 * k)], 0.0f);
     }
 }
@@ -107,7 +125,8 @@ TEST(Knn, RadiusMatchesBruteForce) {
     tree.Radius(q, 0.3f, &idx, &d2);
     std::vector<int32_t> brute;
     for (int64_t j = 0; j < n; ++j) {
-        if (Dist2(q, &pts[static_cast<size_t>(j * 3)], 3) <= 0.09f) brute.push_back(static_cast<int32_t>(j));
+        if (Dist2(q, &pts[static_cast<size_t>(j * 3)], 3) <= 0.09f)
+            brute.push_back(static_cast<int32_t>(j));
     }
     std::sort(idx.begin(), idx.end());
     EXPECT_EQ(idx, brute);

@@ -1,11 +1,10 @@
-#include "utto/core/refine.hpp"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "utto/core/error.hpp"
+#include "utto/core/refine.hpp"
 
 namespace utto {
 namespace {
@@ -29,7 +28,8 @@ Planted MakePlanted(uint32_t seed) {
     p.positions.resize(nx * ny, 3);
     for (int i = 0; i < nx; ++i) {
         for (int j = 0; j < ny; ++j) {
-            p.positions.row(i * ny + j) << 0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.0f;
+            p.positions.row(i * ny + j) << 0.02f * static_cast<float>(i),
+                0.02f * static_cast<float>(j), 0.0f;
             p.truth.push_back(i * c / nx);
         }
     }
@@ -95,8 +95,13 @@ TEST(core::Refine, PlantedProblemIsMeasurablyImproved) {
     for (int64_t i = 0; i < r.unary.rows(); ++i) {
         Eigen::Index best = 0;
         r.unary.row(i).maxCoeff(&best);
-        if (best == p.truth[static_cast<size_t>(i)]) { rho_ok += r.reliability[static_cast<size_t>(i)]; ++n_ok; }
-        else { rho_bad += r.reliability[static_cast<size_t>(i)]; ++n_bad; }
+        if (best == p.truth[static_cast<size_t>(i)]) {
+            rho_ok += r.reliability[static_cast<size_t>(i)];
+            ++n_ok;
+        } else {
+            rho_bad += r.reliability[static_cast<size_t>(i)];
+            ++n_bad;
+        }
     }
     EXPECT_GT(rho_ok / n_ok, rho_bad / n_bad);
 }
@@ -119,7 +124,8 @@ TEST(core::Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
 
 TEST(core::Refine, RejectsBadShapesAndOptions) {
     const Planted p = MakePlanted(1);
-    std::vector<core::FeatureView> fv = {{p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
+    std::vector<core::FeatureView> fv = {
+        {p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
     core::RefineInputs in;
     in.positions = &p.positions;
     in.views = fv;

@@ -1,5 +1,3 @@
-#include "utto/core/tta.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,9 +5,10 @@
 #include <utility>
 #include <vector>
 
+#include "row_dots.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"
-#include "row_dots.hpp"
+#include "utto/core/tta.hpp"
 
 namespace utto {
 namespace {
@@ -46,7 +45,8 @@ std::vector<double> CosLogits(const float* h, const core::MatrixXfR& t, double t
 
 double H(const std::vector<double>& p) {
     double h = 0;
-    for (double v : p) if (v > 0) h -= v * std::log(v);
+    for (double v : p)
+        if (v > 0) h -= v * std::log(v);
     return h;
 }
 
@@ -55,19 +55,22 @@ Naive NaiveTta(const std::vector<core::MatrixXfR>& views, const core::MatrixXfR&
     const int64_t n = views[0].rows(), c = t.rows();
     const double m = static_cast<double>(views.size());
     for (int64_t v = 0; v < n; ++v) {
-        std::vector<double> pbar(static_cast<size_t>(c), 0.0), mean(static_cast<size_t>(t.cols()), 0.0);
+        std::vector<double> pbar(static_cast<size_t>(c), 0.0),
+            mean(static_cast<size_t>(t.cols()), 0.0);
         std::vector<int> amax;
         double hsum = 0;
         for (const core::MatrixXfR& view : views) {
             const auto p = Softmax(CosLogits(view.row(v).data(), t, tau));
             amax.push_back(static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin()));
-            for (int64_t k = 0; k < c; ++k) pbar[static_cast<size_t>(k)] += p[static_cast<size_t>(k)] / m;
+            for (int64_t k = 0; k < c; ++k)
+                pbar[static_cast<size_t>(k)] += p[static_cast<size_t>(k)] / m;
             for (int64_t k = 0; k < t.cols(); ++k) mean[static_cast<size_t>(k)] += view(v, k) / m;
             hsum += H(p);
         }
         std::vector<float> meanf(mean.begin(), mean.end());
         out.unary.push_back(Softmax(CosLogits(meanf.data(), t, tau)));
-        const int best = static_cast<int>(std::max_element(pbar.begin(), pbar.end()) - pbar.begin());
+        const int best =
+            static_cast<int>(std::max_element(pbar.begin(), pbar.end()) - pbar.begin());
         const double agree = static_cast<double>(std::count(amax.begin(), amax.end(), best)) / m;
         out.rho_agree.push_back(agree * pbar[static_cast<size_t>(best)]);
         out.rho_entropy.push_back(1.0 - H(pbar) / std::log(static_cast<double>(c)));
@@ -85,23 +88,29 @@ TEST(Tta, MatchesTheNaiveDefinitionForEveryReliabilityMode) {
     for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
     t.rowwise().normalize();
     std::vector<core::MatrixXfR> views(4, core::MatrixXfR(n, d));
-    for (auto& v : views) for (int64_t i = 0; i < v.size(); ++i) v.data()[i] = g(rng);
+    for (auto& v : views)
+        for (int64_t i = 0; i < v.size(); ++i) v.data()[i] = g(rng);
     std::vector<core::FeatureView> fv;
     for (const auto& v : views) fv.push_back({v.data(), n, d});
     const Naive want = NaiveTta(views, t, 10.0);
-    for (auto mode : {core::ReliabilityMode::kAgreement, core::ReliabilityMode::kEntropy, core::ReliabilityMode::kMutualInformation}) {
+    for (auto mode : {core::ReliabilityMode::kAgreement, core::ReliabilityMode::kEntropy,
+                      core::ReliabilityMode::kMutualInformation}) {
         core::TtaOptions opt;
         opt.tau = 10.0;
         opt.reliability = mode;
         const core::TtaResult got = core::AggregateViews(fv, t, opt);
         for (int64_t v = 0; v < n; ++v) {
-            for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(got.unary(v, k), want.unary[static_cast<size_t>(v)][static_cast<size_t>(k)], 2e-5);
-            const double rho = mode == core::ReliabilityMode::kAgreement ? want.rho_agree[static_cast<size_t>(v)]
-                             : mode == core::ReliabilityMode::kEntropy   ? want.rho_entropy[static_cast<size_t>(v)]
-                                                                   : want.rho_mi[static_cast<size_t>(v)];
+            for (int64_t k = 0; k < c; ++k)
+                EXPECT_NEAR(got.unary(v, k),
+                            want.unary[static_cast<size_t>(v)][static_cast<size_t>(k)], 2e-5);
+            const double rho =
+                mode == core::ReliabilityMode::kAgreement ? want.rho_agree[static_cast<size_t>(v)]
+                : mode == core::ReliabilityMode::kEntropy ? want.rho_entropy[static_cast<size_t>(v)]
+                                                          : want.rho_mi[static_cast<size_t>(v)];
             EXPECT_NEAR(got.reliability[static_cast<size_t>(v)], std::clamp(rho, 0.0, 1.0), 2e-5);
             for (int64_t k = 0; k < d; ++k) {
-                const double mean = (views[0](v, k) + views[1](v, k) + views[2](v, k) + views[3](v, k)) / 4.0;
+                const double mean =
+                    (views[0](v, k) + views[1](v, k) + views[2](v, k) + views[3](v, k)) / 4.0;
                 EXPECT_NEAR(got.mean_embedding(v, k), mean, 1e-5);
             }
         }
@@ -119,7 +128,9 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     t.rowwise().normalize();
     std::vector<core::MatrixXfR> views(3, core::MatrixXfR(n, d));
     for (auto& v : views) {
-        for (int64_t i = 0; i < n; ++i) v.row(i) = t.row(i % c) + 0.8f * core::MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
+        for (int64_t i = 0; i < n; ++i)
+            v.row(i) =
+                t.row(i % c) + 0.8f * core::MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
     }
     std::vector<core::FeatureView> fv;
     for (const auto& v : views) fv.push_back({v.data(), n, d});
@@ -128,9 +139,13 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     const core::WeightOptions weight;
     const core::TtaResult full = core::AggregateViews(fv, t, opt);
     std::vector<float> w(static_cast<size_t>(n));
-    for (int64_t v = 0; v < n; ++v) w[static_cast<size_t>(v)] = static_cast<float>(weight(full.reliability[static_cast<size_t>(v)]));
-    const core::SceneAdaptiveResult want = core::SceneAdaptivePrototypes(full.mean_embedding, full.unary, w, t, 0.3);
-    const core::MatrixXfR want_y = core::CosineSoftmax(full.mean_embedding, want.prototypes, opt.tau);
+    for (int64_t v = 0; v < n; ++v)
+        w[static_cast<size_t>(v)] =
+            static_cast<float>(weight(full.reliability[static_cast<size_t>(v)]));
+    const core::SceneAdaptiveResult want =
+        core::SceneAdaptivePrototypes(full.mean_embedding, full.unary, w, t, 0.3);
+    const core::MatrixXfR want_y =
+        core::CosineSoftmax(full.mean_embedding, want.prototypes, opt.tau);
 
     core::ClassEvidence ev;
     const core::TtaResult got = core::AggregateViewsWithEvidence(fv, t, opt, weight, &ev);
@@ -139,9 +154,14 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     EXPECT_EQ(got.reliability, full.reliability);
     const core::SceneAdaptiveResult adapted = core::AdaptPrototypes(ev, t, 0.3);
     EXPECT_EQ(adapted.support, want.support);
-    for (int64_t k = 0; k < c; ++k) EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)], want.support_weight[static_cast<size_t>(k)], 1e-6);
+    for (int64_t k = 0; k < c; ++k)
+        EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)],
+                    want.support_weight[static_cast<size_t>(k)], 1e-6);
     EXPECT_LT((adapted.prototypes - want.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
-    EXPECT_LT((core::CosineSoftmax(got.mean_embedding, adapted.prototypes, opt.tau) - want_y).cwiseAbs().maxCoeff(), 1e-5f);
+    EXPECT_LT((core::CosineSoftmax(got.mean_embedding, adapted.prototypes, opt.tau) - want_y)
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-5f);
     // Without evidence H-bar is not stored, and the rest is the same.
     const core::TtaResult lean = core::AggregateViewsWithEvidence(fv, t, opt, weight, nullptr);
     EXPECT_EQ(lean.mean_embedding.size(), 0);
@@ -155,11 +175,13 @@ TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {
     // C: one partial tile, a full AVX2 tile, 24/25 around the AVX2 tile, 32/33 around the
     // AVX-512 one, 200 (many tiles); rows with remainders of the 4- and 8-row steps.
     for (int64_t c : {1, 5, 20, 24, 25, 32, 33, 200}) {
-        for (const auto& [rows, d] : std::vector<std::pair<int64_t, int64_t>>{{19, 70}, {32, 768}, {5, 300}}) {
+        for (const auto& [rows, d] :
+             std::vector<std::pair<int64_t, int64_t>>{{19, 70}, {32, 768}, {5, 300}}) {
             core::MatrixXfR h(rows, d + 3), t(c, d);  // h with a leading dimension larger than d
             for (int64_t i = 0; i < h.size(); ++i) h.data()[i] = g(rng);
             for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
-            const Eigen::MatrixXd want = h.leftCols(d).cast<double>() * t.cast<double>().transpose();
+            const Eigen::MatrixXd want =
+                h.leftCols(d).cast<double>() * t.cast<double>().transpose();
             std::vector<int> widths{core::detail::kClassTile};
             if (core::detail::HasAvx512()) widths.push_back(core::detail::kClassTile512);
             for (int w : widths) {
@@ -220,7 +242,7 @@ TEST(Prototypes, SceneAdaptiveHandCase) {
     const Eigen::Vector2d t0 = (0.5 * Eigen::Vector2d(1, 0) + 0.5 * mu0).normalized();
     EXPECT_NEAR(r.prototypes(0, 0), t0.x(), 1e-6);
     EXPECT_NEAR(r.prototypes(0, 1), t0.y(), 1e-6);
-    EXPECT_NEAR(r.prototypes(1, 1), 1.0, 1e-6);  // mu_1 = (0, 1) = t_1
+    EXPECT_NEAR(r.prototypes(1, 1), 1.0, 1e-6);   // mu_1 = (0, 1) = t_1
     EXPECT_NEAR(r.prototypes(2, 0), -1.0, 1e-6);  // empty class keeps its text prototype
     EXPECT_EQ(r.support, (std::vector<int64_t>{2, 1, 0}));
     const core::SceneAdaptiveResult all = core::SceneAdaptivePrototypes(h, y, w, t, 1.0);

@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
@@ -101,7 +101,7 @@ TEST(Datasets, MatterportRegionsVoteFaceCategories) {
         root + "/" + house + "/region_segmentations/" + house + "/region_segmentations/";
     fs::create_directories(seg);
     for (int r : {0, 1, 10}) {
-        core::Scene s = Strip(5);                         // faces (0,1,2) (1,2,3) (2,3,4)
+        core::Scene s = Strip(5);                   // faces (0,1,2) (1,2,3) (2,3,4)
         s.face_scalars["category_id"] = {1, 1, 2};  // wall, wall, door (nyu40 1, 1, 8)
         io::WritePly(seg + "region" + std::to_string(r) + ".ply", s);
     }

@@ -33,8 +33,8 @@ core::Scene Grid(float dx) {
 TEST(EvalPipeline, TransfersPlyPredictionsAndWritesTheDocument) {
     testing::TempDir dir;
     io::WritePly(dir.File("gt.ply"), Grid(0.0f));
-    core::Scene pred = Grid(0.02f);       // 2 cm shift: every vertex keeps its nearest partner
-    pred.scalars["label"][0] = 13;  // outside scannet20 -> false negative of wall
+    core::Scene pred = Grid(0.02f);  // 2 cm shift: every vertex keeps its nearest partner
+    pred.scalars["label"][0] = 13;   // outside scannet20 -> false negative of wall
     io::WritePly(dir.File("pred.ply"), pred);
     EvalOptions o;
     const EvalResult r =

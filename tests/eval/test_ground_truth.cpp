@@ -1,8 +1,8 @@
 // Ground-truth readers on hand-made ScanNet and Matterport files (and the real mapping tables).
 #include <gtest/gtest.h>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
 #include "utto/eval/io/mappings.hpp"
@@ -94,7 +94,8 @@ TEST(ScanNetAggregation, MapsRawCategoriesThroughTheTsv) {
 
     testing::WriteBytes(dir.File(id + "_vh_clean_2.0.010000.segs.json"),
                         R"({"segIndices": [10, 10]})");
-    EXPECT_THROW(ReadScanNetAggregation(dir.File(id + "_vh_clean_2.ply"), tsv, "id"), core::FileError);
+    EXPECT_THROW(ReadScanNetAggregation(dir.File(id + "_vh_clean_2.ply"), tsv, "id"),
+                 core::FileError);
     EXPECT_THROW(ReadScanNetAggregation(dir.File("other.ply"), tsv, "id"), core::FileError);
 }
 

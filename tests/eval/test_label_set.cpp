@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/eval/io/label_files.hpp"
 #include "utto/eval/io/mappings.hpp"

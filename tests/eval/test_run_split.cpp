@@ -62,7 +62,8 @@ struct Fixture {
                  if (in.scene_id == fail_scene) throw core::Error("noisy: failing on purpose");
                  const core::Scene geometry = io::ReadPly(in.geometry);
                  EXPECT_TRUE(geometry.scalars.empty());
-                 core::Scene gt = io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
+                 core::Scene gt =
+                     io::ReadPly(root + "/" + in.scene_id + "/" + in.scene_id + "_gt.ply");
                  auto& label = gt.scalars["label"];
                  const int k = in.scene_id.back() - '0';
                  for (size_t i = 0; i < label.size(); ++i) {
@@ -155,7 +156,8 @@ TEST(RunSplit, WritesPerSceneOutputsAndOneConfusionPerSplit) {
     EXPECT_EQ(rec["convention"], "scannet");
     ASSERT_EQ(rec["cells"].size(), t.cells.size());
     for (const auto& c : rec["cells"]) {
-        const TableCell& cell = t.cells.at({c["method"].get<std::string>(), c["column"].get<std::string>()});
+        const TableCell& cell =
+            t.cells.at({c["method"].get<std::string>(), c["column"].get<std::string>()});
         EXPECT_DOUBLE_EQ(c["miou_percent"].get<double>(), cell.miou);
         EXPECT_DOUBLE_EQ(c["macc_percent"].get<double>(), cell.macc);
         EXPECT_EQ(c["scenes"].size(), cell.scenes);

@@ -1,6 +1,7 @@
 // Replays kept fuzz inputs through a target's LLVMFuzzerTestOneInput without libFuzzer: every
-// file given on the command line and every regular file under the folders given, in name order. A finding aborts or
-// throws out of main, so CTest reports the failing input by the last line printed.
+// file given on the command line and every regular file under the folders given, in name order. A
+// finding aborts or throws out of main, so CTest reports the failing input by the last line
+// printed.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>

@@ -1,9 +1,8 @@
-#include "utto/io/atomic_file.hpp"
-
 #include <gtest/gtest.h>
 #include <zlib.h>
 
 #include "../common/temp_dir.hpp"
+#include "utto/io/atomic_file.hpp"
 #include "utto/io/provenance.hpp"
 
 namespace utto::io {
@@ -12,7 +11,11 @@ namespace fs = std::filesystem;
 
 TEST(AtomicFile, FailedWriteLeavesNothing) {
     testing::TempDir dir;
-    EXPECT_THROW(WriteFileAtomic(dir.File("x.txt"), [](std::ostream& o) { o << "half"; throw std::runtime_error("boom"); }),
+    EXPECT_THROW(WriteFileAtomic(dir.File("x.txt"),
+                                 [](std::ostream& o) {
+                                     o << "half";
+                                     throw std::runtime_error("boom");
+                                 }),
                  std::runtime_error);
     EXPECT_TRUE(fs::is_empty(dir.path()));
 }

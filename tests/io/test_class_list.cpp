@@ -1,8 +1,7 @@
-#include "utto/io/class_list.hpp"
-
 #include <gtest/gtest.h>
 
 #include "utto/core/error.hpp"
+#include "utto/io/class_list.hpp"
 
 namespace utto::io {
 namespace {

@@ -1,9 +1,8 @@
-#include "utto/io/npy.hpp"
-
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
+#include "utto/io/npy.hpp"
 
 namespace utto::io {
 namespace {
@@ -43,7 +42,11 @@ TEST(Npy, RoundTripFloat32) {
 TEST(Npy, ReadsEveryDtypeAndVersion) {
     testing::TempDir dir;
     const std::string d = "'fortran_order': False, 'shape': (2, 2), }\n";
-    struct Case { int major; std::string descr; std::string data; };
+    struct Case {
+        int major;
+        std::string descr;
+        std::string data;
+    };
     const std::vector<Case> cases = {
         {1, "<f8", Bytes<double>({1.0, -2.5, 3.0, 4.0})},
         {2, "<i4", Bytes<int32_t>({1, -2, 3, 4})},
@@ -61,9 +64,15 @@ TEST(Npy, ReadsEveryDtypeAndVersion) {
         ASSERT_EQ(shape, (std::vector<int64_t>{2, 2})) << c.descr;
         EXPECT_FLOAT_EQ(v[0], 1.0f) << c.descr;
         EXPECT_FLOAT_EQ(v[2], 3.0f) << c.descr;
-        if (c.descr == "<f8") { EXPECT_FLOAT_EQ(v[1], -2.5f); }
-        if (c.descr == "|u1") { EXPECT_FLOAT_EQ(v[1], 254.0f); }
-        if (c.descr == "<u2") { EXPECT_FLOAT_EQ(v[1], 65535.0f); }
+        if (c.descr == "<f8") {
+            EXPECT_FLOAT_EQ(v[1], -2.5f);
+        }
+        if (c.descr == "|u1") {
+            EXPECT_FLOAT_EQ(v[1], 254.0f);
+        }
+        if (c.descr == "<u2") {
+            EXPECT_FLOAT_EQ(v[1], 65535.0f);
+        }
         if (c.descr == "<f2") {
             EXPECT_FLOAT_EQ(v[1], -2.5f);
             EXPECT_FLOAT_EQ(v[3], std::ldexp(1.0f, -24));
@@ -95,17 +104,26 @@ TEST(Npy, MalformedInputs) {
     testing::TempDir dir;
     testing::WriteBytes(dir.File("a.npy"), "PK\x03\x04 not numpy");
     ExpectError(dir.File("a.npy"), "not a .npy");
-    testing::WriteBytes(dir.File("b.npy"), Header(1, "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }\n") + Bytes<float>({1, 2}));
+    testing::WriteBytes(dir.File("b.npy"),
+                        Header(1, "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }\n") +
+                            Bytes<float>({1, 2}));
     ExpectError(dir.File("b.npy"), "truncated");
-    testing::WriteBytes(dir.File("c.npy"), Header(1, "{'descr': '<c8', 'fortran_order': False, 'shape': (1,), }\n") + Bytes<float>({1, 2}));
+    testing::WriteBytes(dir.File("c.npy"),
+                        Header(1, "{'descr': '<c8', 'fortran_order': False, 'shape': (1,), }\n") +
+                            Bytes<float>({1, 2}));
     ExpectError(dir.File("c.npy"), "unsupported dtype");
-    testing::WriteBytes(dir.File("d.npy"), Header(1, "{'descr': '<f4', 'fortran_order': True, 'shape': (1, 1), }\n") + Bytes<float>({1}));
+    testing::WriteBytes(dir.File("d.npy"),
+                        Header(1, "{'descr': '<f4', 'fortran_order': True, 'shape': (1, 1), }\n") +
+                            Bytes<float>({1}));
     ExpectError(dir.File("d.npy"), "Fortran");
-    testing::WriteBytes(dir.File("e.npy"), Header(1, "{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }\n") + Bytes<float>({1, 2}));
+    testing::WriteBytes(dir.File("e.npy"),
+                        Header(1, "{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }\n") +
+                            Bytes<float>({1, 2}));
     ExpectError(dir.File("e.npy"), "2-D");
     testing::WriteBytes(dir.File("f.npy"), Header(4, "{}"));
     ExpectError(dir.File("f.npy"), "version");
-    testing::WriteBytes(dir.File("g.npy"), Header(1, "{'fortran_order': False, 'shape': (2,), }\n"));
+    testing::WriteBytes(dir.File("g.npy"),
+                        Header(1, "{'fortran_order': False, 'shape': (2,), }\n"));
     ExpectError(dir.File("g.npy"), "descr");
 }
 

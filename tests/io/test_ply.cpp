@@ -1,9 +1,8 @@
-#include "utto/io/ply.hpp"
-
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
+#include "utto/io/ply.hpp"
 
 namespace utto::io {
 namespace {
@@ -28,7 +27,8 @@ void ExpectSame(const core::Scene& a, const core::Scene& b) {
     ASSERT_EQ(a.scalars.size(), b.scalars.size());
     for (const auto& [name, values] : a.scalars) {
         ASSERT_TRUE(b.scalars.count(name)) << name;
-        for (size_t i = 0; i < values.size(); ++i) EXPECT_NEAR(values[i], b.scalars.at(name)[i], 1e-6);
+        for (size_t i = 0; i < values.size(); ++i)
+            EXPECT_NEAR(values[i], b.scalars.at(name)[i], 1e-6);
     }
 }
 
@@ -45,14 +45,16 @@ TEST(Ply, RoundTripBinaryAndAscii) {
 
 TEST(Ply, ReadsHandWrittenAsciiWithColorsQuadsAndExtraElements) {
     testing::TempDir dir;
-    testing::WriteBytes(dir.File("q.ply"),
-                        "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\n"
-                        "property double x\r\nproperty double y\r\nproperty double z\r\n"
-                        "property uchar red\r\nproperty uchar green\r\nproperty uchar blue\r\n"
-                        "property int label\r\nelement face 1\r\nproperty list uchar uint vertex_index\r\n"
-                        "property int category\r\nelement edge 1\r\nproperty int vertex1\r\nproperty int vertex2\r\n"
-                        "end_header\r\n0 0 0 255 0 0 5\r\n1 0 0 0 255 0 5\r\n1 1 0 0 0 255 6\r\n0 1 0 9 9 9 6\r\n"
-                        "4 0 1 2 3 7\r\n0 1\r\n");
+    testing::WriteBytes(
+        dir.File("q.ply"),
+        "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\n"
+        "property double x\r\nproperty double y\r\nproperty double z\r\n"
+        "property uchar red\r\nproperty uchar green\r\nproperty uchar blue\r\n"
+        "property int label\r\nelement face 1\r\nproperty list uchar uint vertex_index\r\n"
+        "property int category\r\nelement edge 1\r\nproperty int vertex1\r\nproperty int "
+        "vertex2\r\n"
+        "end_header\r\n0 0 0 255 0 0 5\r\n1 0 0 0 255 0 5\r\n1 1 0 0 0 255 6\r\n0 1 0 9 9 9 6\r\n"
+        "4 0 1 2 3 7\r\n0 1\r\n");
     const core::Scene s = ReadPly(dir.File("q.ply"));
     EXPECT_EQ(s.NumVertices(), 4);
     EXPECT_FALSE(s.HasColors());  // scene colour is dropped unless asked for
@@ -71,7 +73,9 @@ TEST(Ply, ReadsHandWrittenAsciiWithColorsQuadsAndExtraElements) {
 
 TEST(Ply, ReadsBigEndian) {
     testing::TempDir dir;
-    std::string bytes = "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    std::string bytes =
+        "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nproperty float "
+        "y\nproperty float z\nend_header\n";
     const float xyz[3] = {1.5f, -2.0f, 3.25f};
     for (float f : xyz) {
         char b[4];
@@ -98,20 +102,30 @@ void ExpectError(const std::string& path, const std::string& fragment) {
 
 TEST(Ply, MalformedInputsNameTheFileAndProblem) {
     testing::TempDir dir;
-    const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n";
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty "
+        "float z\n";
     testing::WriteBytes(dir.File("a.ply"), "not a ply\n");
     ExpectError(dir.File("a.ply"), "first line");
     testing::WriteBytes(dir.File("b.ply"), head + "end_header\n0 0 0\n1 1\n");
     ExpectError(dir.File("b.ply"), "ends early");
-    testing::WriteBytes(dir.File("c.ply"), "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n");
+    testing::WriteBytes(
+        dir.File("c.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n");
     ExpectError(dir.File("c.ply"), "x, y and z");
-    testing::WriteBytes(dir.File("d.ply"), head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 1 1\n3 0 1 5\n");
+    testing::WriteBytes(dir.File("d.ply"),
+                        head +
+                            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 "
+                            "0 0\n1 1 1\n3 0 1 5\n");
     ExpectError(dir.File("d.ply"), "outside [0, 2)");
     testing::WriteBytes(dir.File("e.ply"), head + "end_header\n0 0 0\n1 nan 1\n");
     ExpectError(dir.File("e.ply"), "not finite");
     testing::WriteBytes(dir.File("f.ply"), head + "end_header\n0 0 0\n1 1 1\n2 2 2\n");
     ExpectError(dir.File("f.ply"), "more ASCII values");
-    testing::WriteBytes(dir.File("g.ply"), "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + std::string(20, '\0'));
+    testing::WriteBytes(dir.File("g.ply"),
+                        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float "
+                        "x\nproperty float y\nproperty float z\nend_header\n" +
+                            std::string(20, '\0'));
     ExpectError(dir.File("g.ply"), "truncated");
     testing::WriteBytes(dir.File("h.ply"), head + "end_header\n0 0 0\n1 x 1\n");
     ExpectError(dir.File("h.ply"), "expected a number");

@@ -24,7 +24,8 @@ core::Points3f Rows(std::initializer_list<std::array<float, 3>> rows) {
 
 TEST(Voxelize, HandMadeCase) {
     // Two points share voxel (0,0,0) at 1 m, one is in (1,0,0), one in (-1,0,0).
-    const core::Points3f p = Rows({{0.2f, 0.2f, 0.2f}, {1.5f, 0.5f, 0.5f}, {0.4f, 0.6f, 0.8f}, {-0.5f, 0.1f, 0.1f}});
+    const core::Points3f p =
+        Rows({{0.2f, 0.2f, 0.2f}, {1.5f, 0.5f, 0.5f}, {0.4f, 0.6f, 0.8f}, {-0.5f, 0.1f, 0.1f}});
     const core::Points3f n = Rows({{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}});
     const VoxelGrid g = Voxelize(p, n, 1.0f);
     ASSERT_EQ(g.NumVoxels(), 3);
@@ -56,8 +57,8 @@ VoxelGrid PlaneGrid(const Eigen::Vector3f& nrm) {
 
 TEST(Descriptors, PlanesAreFlatWithTheirVerticality) {
     const DescriptorOptions opts;
-    for (const Eigen::Vector3f& nrm : {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0),
-                                      Eigen::Vector3f(0.6f, 0.0f, 0.8f)}) {
+    for (const Eigen::Vector3f& nrm :
+         {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0.6f, 0.0f, 0.8f)}) {
         const VoxelGrid g = PlaneGrid(nrm.normalized());
         const core::MatrixXfR d = ComputeDescriptors(g, opts);
         // A voxel in the middle of the plane, at the 10 cm scale (columns 10..19).
@@ -65,7 +66,8 @@ TEST(Descriptors, PlanesAreFlatWithTheirVerticality) {
         g.centroids.rowwise().squaredNorm().minCoeff(&mid);
         const int c = kFeaturesPerScale;
         // Axis-aligned cells cut a tilted plane in an elongated patch: l2 / l1 drops below 1.
-        const float min_planarity = std::abs(nrm.z()) > 0.99f || std::abs(nrm.x()) > 0.99f ? 0.9f : 0.6f;
+        const float min_planarity =
+            std::abs(nrm.z()) > 0.99f || std::abs(nrm.x()) > 0.99f ? 0.9f : 0.6f;
         EXPECT_GT(d(mid, c + 1), min_planarity) << "planarity, normal " << nrm.transpose();
         EXPECT_GT(d(mid, c + 1), 2.0f * d(mid, c + 0)) << "planarity > linearity";
         EXPECT_LT(d(mid, c + 2), 0.02f) << "scattering";
@@ -86,7 +88,8 @@ TEST(Descriptors, LineIsLinearAndHeightsFollowTheFloor) {
     const core::MatrixXfR d = ComputeDescriptors(g, {});
     const int c = 2 * kFeaturesPerScale;  // 20 cm scale
     EXPECT_GT(d(g.point_voxel[150], c + 0), 0.95f) << "linearity";
-    EXPECT_NEAR(EigenFeatures(Eigen::Vector3d(1, 0, 0) * Eigen::RowVector3d(1, 0, 0))(0), 1.0f, 1e-6f);
+    EXPECT_NEAR(EigenFeatures(Eigen::Vector3d(1, 0, 0) * Eigen::RowVector3d(1, 0, 0))(0), 1.0f,
+                1e-6f);
     const Eigen::Vector4f plane = EigenFeatures(Eigen::Vector3d(1, 1, 0).asDiagonal());
     EXPECT_NEAR(plane(1), 1.0f, 1e-6f);
     EXPECT_NEAR(plane(3), 1.0f, 1e-6f);
@@ -126,7 +129,8 @@ TEST(Mlp, ForwardMatchesAnIndependentLoop) {
         for (int j = 0; j < 7; ++j) {
             double s = m.layers[0].bias(j);
             for (int k = 0; k < 5; ++k)
-                s += double(m.layers[0].weight(j, k)) * (x(r, k) - m.input_mean(k)) * m.input_scale(k);
+                s += double(m.layers[0].weight(j, k)) * (x(r, k) - m.input_mean(k)) *
+                     m.input_scale(k);
             h[j] = std::max(0.0, s);
         }
         for (int o = 0; o < 3; ++o) {

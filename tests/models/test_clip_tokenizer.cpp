@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
 

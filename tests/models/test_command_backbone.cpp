@@ -126,7 +126,8 @@ TEST_F(CommandBackboneTest, BadConfigurations) {
     o.timeout_s = -1;
     EXPECT_THROW((void)MakeBackbone("cmd:prog {in} {out}", o), core::ConfigError);
     const core::Points3f no_normals(50, 3);
-    EXPECT_THROW((void)CommandBackbone(Cmd("ok"), 10.0).Embed(positions_, core::Points3f()), core::Error);
+    EXPECT_THROW((void)CommandBackbone(Cmd("ok"), 10.0).Embed(positions_, core::Points3f()),
+                 core::Error);
 }
 
 TEST(Subprocess, QuotingAndResults) {

@@ -2,8 +2,8 @@
 
 #include <fstream>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "../common/temp_dir.hpp"
 #include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
 #include "python_helper.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/random.hpp"
@@ -261,7 +261,8 @@ TEST_F(TorchModels, ImageEncoderAcceptsFeatureMapsAndTokens) {
         EXPECT_EQ(f.PatchOf(55, 83), 23);
         EXPECT_EQ(f.PatchOf(14, 13), 6);
     }
-    EXPECT_THROW((void)MakeImageEncoder("torchscript:" + Model("badtokens"))->Encode(img), core::Error);
+    EXPECT_THROW((void)MakeImageEncoder("torchscript:" + Model("badtokens"))->Encode(img),
+                 core::Error);
     EXPECT_THROW((void)MakeImageEncoder("builtin-later"), core::ConfigError);
 }
 

@@ -57,8 +57,8 @@ Eigen::Isometry3d LookAlongX() {
 
 /// Checks visibility on the wall x = 3 against the panel's analytic shadow, with a margin.
 /// `edge` skips wall vertices that close to floor or ceiling (point discs of the floor cover them).
-void CheckShadow(const core::Scene& scene, const core::MatrixXfR& phi, double margin, int64_t percent,
-                 double edge) {
+void CheckShadow(const core::Scene& scene, const core::MatrixXfR& phi, double margin,
+                 int64_t percent, double edge) {
     int64_t shadow = 0, shadow_seen = 0, lit = 0, lit_seen = 0, panel = 0, panel_seen = 0;
     const std::vector<double>& inst = scene.scalars.at("instance");
     for (int64_t i = 0; i < scene.NumVertices(); ++i) {

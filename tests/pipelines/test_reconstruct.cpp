@@ -30,7 +30,8 @@ constexpr int kFrames = 40;
 
 std::vector<uint16_t> ToMillimetres(const recon::DepthImage& d) {
     std::vector<uint16_t> raw(d.depth.size());
-    for (size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<uint16_t>(std::lround(d.depth[i] * 1000.0f));
+    for (size_t i = 0; i < raw.size(); ++i)
+        raw[i] = static_cast<uint16_t>(std::lround(d.depth[i] * 1000.0f));
     return raw;
 }
 
@@ -43,15 +44,18 @@ void WriteSyntheticScanNet(const fs::path& dir, const recon::Intrinsics& k, int 
         << k.fx << " 0 " << k.cx << " 0\n0 " << k.fy << " " << k.cy << " 0\n0 0 1 0\n0 0 0 1\n";
     for (int i = 0; i < frames; ++i) {
         const Eigen::Isometry3d pose = utto::testing::OrbitPose(i, frames);
-        const recon::DepthImage d = utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i));
-        recon::io::WritePng16((dir / "depth" / (std::to_string(i) + ".png")).string(), {k.width, k.height, ToMillimetres(d)});
+        const recon::DepthImage d =
+            utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i));
+        recon::io::WritePng16((dir / "depth" / (std::to_string(i) + ".png")).string(),
+                              {k.width, k.height, ToMillimetres(d)});
         std::ofstream out(dir / "pose" / (std::to_string(i) + ".txt"));
         out.precision(12);
         out << pose.matrix() << "\n";
     }
 }
 
-void WriteSyntheticSens(const std::string& path, const recon::Intrinsics& k, int frames, uint64_t colour_seed) {
+void WriteSyntheticSens(const std::string& path, const recon::Intrinsics& k, int frames,
+                        uint64_t colour_seed) {
     utto::testing::AnalyticRoom room;
     recon::io::SensHeader h;
     h.depth_width = static_cast<uint32_t>(k.width);
@@ -64,7 +68,8 @@ void WriteSyntheticSens(const std::string& path, const recon::Intrinsics& k, int
     std::vector<recon::io::SensFrameData> data(static_cast<size_t>(frames));
     for (int i = 0; i < frames; ++i) {
         const Eigen::Isometry3d pose = utto::testing::OrbitPose(i, frames);
-        data[i].depth = ToMillimetres(utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i)));
+        data[i].depth = ToMillimetres(
+            utto::testing::RenderDepth(room, k, pose, 0.002, static_cast<uint64_t>(i)));
         data[i].camera_to_world = pose.matrix().cast<float>();
         data[i].color_payload.resize(3000 + 17 * static_cast<size_t>(i));
         for (auto& c : data[i].color_payload) c = static_cast<char>(rng());
@@ -108,7 +113,8 @@ TEST(Reconstruct, TumFr1XyzAteWithinOnePointFiveCentimetres) {
     UTTO_REQUIRE_DATA("tum_fr1_xyz");
     utto::testing::TempDir tmp;
     const auto out = tmp.File("out");
-    const auto s = pipelines::RunReconstruct(Config(utto::testing::DataDir() + "/tum_fr1_xyz", out));
+    const auto s =
+        pipelines::RunReconstruct(Config(utto::testing::DataDir() + "/tum_fr1_xyz", out));
     EXPECT_EQ(s.frames, 37);
     EXPECT_EQ(s.frames_dropped, 0);
     ASSERT_TRUE(s.has_ate);
@@ -133,7 +139,8 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     WriteSyntheticScanNet(tmp.path() / "scene", k, kFrames);
     auto cfg = Config((tmp.path() / "scene").string(), tmp.File("out"));
     cfg.reconstruction.tracker.tsdf.voxel_size = 0.02;
-    cfg.reconstruction.fragments.frames_per_fragment = 15;  // 3 fragments: exercises registration + pose graph
+    cfg.reconstruction.fragments.frames_per_fragment =
+        15;  // 3 fragments: exercises registration + pose graph
     const auto s = pipelines::RunReconstruct(cfg);
     EXPECT_EQ(s.frames_dropped, 0);
     EXPECT_EQ(s.fragments, 3);
@@ -148,7 +155,8 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     EXPECT_TRUE(run["world_frame"]["up_from_surfaces"].get<bool>());
     EXPECT_TRUE(run["world_frame"]["floor_found"].get<bool>());
     EXPECT_TRUE(run["world_frame"]["yaw_from_walls"].get<bool>());
-    const Eigen::Isometry3d world_from_mesh = first * WorldFromTracking(tmp.File("out/run.json")).inverse();
+    const Eigen::Isometry3d world_from_mesh =
+        first * WorldFromTracking(tmp.File("out/run.json")).inverse();
     const Eigen::Matrix3d r = world_from_mesh.linear();
     EXPECT_LT(std::acos(std::min(1.0, r(2, 2))), 0.5 * M_PI / 180.0) << r;  // up
     const double turn = std::atan2(r(1, 0), r(0, 0)) / (M_PI / 2);
@@ -158,7 +166,8 @@ TEST(Reconstruct, AnalyticRoomScanNetFolderTrajectoryAndGeometry) {
     utto::testing::AnalyticRoom room;
     std::vector<double> d;
     for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i)
-        d.push_back(room.Distance(world_from_mesh * mesh.positions.row(i).transpose().cast<double>()));
+        d.push_back(
+            room.Distance(world_from_mesh * mesh.positions.row(i).transpose().cast<double>()));
     ASSERT_GT(d.size(), 1000u);
     std::sort(d.begin(), d.end());
     EXPECT_LT(d[d.size() / 2], 0.005);
@@ -177,10 +186,12 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
     cfg.reconstruction.use_fragments = false;
     ASSERT_LT(pipelines::RunReconstruct(cfg).ate_rmse, 0.01);
     core::Scene ref = io::ReadPly(tmp.File("out/mesh.ply"));
-    const Eigen::Isometry3d first = utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
+    const Eigen::Isometry3d first =
+        utto::testing::OrbitPose(0, 20) * WorldFromTracking(tmp.File("out/run.json")).inverse();
     ASSERT_GT((first.matrix() - Eigen::Matrix4d::Identity()).norm(), 0.5);  // the frames differ
     for (Eigen::Index i = 0; i < ref.positions.rows(); ++i)
-        ref.positions.row(i) = (first * ref.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+        ref.positions.row(i) =
+            (first * ref.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
     io::WritePly(tmp.File("ref.ply"), ref);
     pipelines::EvalReconConfig e;
     e.mesh = tmp.File("out/mesh.ply");
@@ -220,7 +231,8 @@ TEST(Reconstruct, EvalReconMapsTheRunsMeshIntoTheReferenceFrame) {
         pipelines::RunEvalRecon(e);
         ADD_FAILURE() << "no error without an alignment";
     } catch (const core::FileError& err) {
-        EXPECT_NE(std::string(err.what()).find("ground_truth.alignment_matrix"), std::string::npos) << err.what();
+        EXPECT_NE(std::string(err.what()).find("ground_truth.alignment_matrix"), std::string::npos)
+            << err.what();
     }
     // A malformed matrix is an error naming the record and the field, in either mode.
     auto doc = io::ReadJson(tmp.File("out/run.json"));
@@ -249,7 +261,8 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     pred.positions = gt.positions = mesh.positions;
     std::vector<double> labels;
     for (Eigen::Index i = 0; i < mesh.positions.rows(); ++i) {
-        const Eigen::Vector3d w = world_from_mesh * mesh.positions.row(i).transpose().cast<double>();
+        const Eigen::Vector3d w =
+            world_from_mesh * mesh.positions.row(i).transpose().cast<double>();
         gt.positions.row(i) = w.cast<float>().transpose();
         labels.push_back(w.z() < 0.05 ? 2 : 1);  // floor, wall
     }
@@ -259,7 +272,8 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
     io::WritePly(tmp.File("gt.ply"), gt);
     pipelines::EvalOptions o;
     // Without the segment record nothing says where the labels lie: compared as written.
-    const auto as_written = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
+    const auto as_written =
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
     EXPECT_FALSE(as_written.alignment.applied);
     EXPECT_LT(as_written.metrics.mean_iou, 0.5);
     o.align = "run";
@@ -267,23 +281,31 @@ TEST(Reconstruct, EvalMapsAPredictionOnTheMeshIntoTheReferenceFrame) {
         pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m1.json"));
         ADD_FAILURE() << "no error without the segment record";
     } catch (const core::FileError& err) {
-        EXPECT_NE(std::string(err.what()).find("inputs.scene.path"), std::string::npos) << err.what();
+        EXPECT_NE(std::string(err.what()).find("inputs.scene.path"), std::string::npos)
+            << err.what();
     }
     EXPECT_FALSE(fs::exists(tmp.File("m1.json")));
     // With it (as `utto segment` writes it) the labels follow the run's alignment.
-    io::WriteJson(tmp.File("seg/run.json"), {{"tool", "utto"}, {"inputs", {{"scene", io::DescribeInput(tmp.File("out/mesh.ply"))}}}});
+    io::WriteJson(
+        tmp.File("seg/run.json"),
+        {{"tool", "utto"}, {"inputs", {{"scene", io::DescribeInput(tmp.File("out/mesh.ply"))}}}});
     o.align = "auto";
-    const auto mapped = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m2.json"));
+    const auto mapped =
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m2.json"));
     EXPECT_TRUE(mapped.alignment.applied);
     EXPECT_GT(mapped.metrics.mean_iou, 0.95);
     EXPECT_TRUE(io::ReadJson(tmp.File("m2.json"))["alignment"]["applied"].get<bool>());
     // Naming the reconstruct record does the same, for a file of any name or size in its frame.
     fs::remove(tmp.File("seg/run.json"));
     o.run_record = tmp.File("out/run.json");
-    EXPECT_NEAR(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m3.json")).metrics.mean_iou,
-                mapped.metrics.mean_iou, 1e-12);
+    EXPECT_NEAR(
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m3.json"))
+            .metrics.mean_iou,
+        mapped.metrics.mean_iou, 1e-12);
     o.align = "none";
-    EXPECT_THROW(pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")), core::ConfigError);
+    EXPECT_THROW(
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m4.json")),
+        core::ConfigError);
 }
 
 // The chain as a user types it: `utto segment` on the run's mesh.ply (its own frame), then `utto
@@ -302,17 +324,21 @@ TEST(Reconstruct, SegmentThenEvalFindsTheRunsAlignment) {
     // The reference: mesh.ply's vertices at their true positions, all labelled wall.
     core::Scene gt = io::ReadPly(tmp.File("out/mesh.ply"));
     for (Eigen::Index i = 0; i < gt.positions.rows(); ++i)
-        gt.positions.row(i) = (world_from_mesh * gt.positions.row(i).transpose().cast<double>()).cast<float>().transpose();
+        gt.positions.row(i) = (world_from_mesh * gt.positions.row(i).transpose().cast<double>())
+                                  .cast<float>()
+                                  .transpose();
     gt.scalars["label"].assign(static_cast<size_t>(gt.NumVertices()), 1.0);
     io::WritePly(tmp.File("gt.ply"), gt);
     pipelines::EvalOptions o;
     o.align = "run";
-    const auto mapped = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m.json"));
+    const auto mapped =
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m.json"));
     EXPECT_TRUE(mapped.alignment.applied);
     EXPECT_EQ(mapped.transfer_mode, "nearest");
     EXPECT_LT(mapped.transfer.missed, mapped.transfer.queries / 100);
     o.align = "none";
-    const auto as_written = pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
+    const auto as_written =
+        pipelines::RunEval(tmp.File("seg/labels.ply"), tmp.File("gt.ply"), o, tmp.File("m0.json"));
     EXPECT_GT(as_written.transfer.missed, as_written.transfer.queries / 2);
 }
 
@@ -349,14 +375,16 @@ TEST(Reconstruct, SensColourPayloadDoesNotChangeAnyOutputByte) {
     WriteSyntheticSens(tmp.File("a.sens"), k, 20, 1);
     WriteSyntheticSens(tmp.File("b.sens"), k, 20, 2);
     ASSERT_NE(ReadBytes(tmp.File("a.sens")), ReadBytes(tmp.File("b.sens")));
-    auto ca = Config(tmp.File("a.sens"), tmp.File("out_a")), cb = Config(tmp.File("b.sens"), tmp.File("out_b"));
+    auto ca = Config(tmp.File("a.sens"), tmp.File("out_a")),
+         cb = Config(tmp.File("b.sens"), tmp.File("out_b"));
     ca.reconstruction.tracker.tsdf.voxel_size = cb.reconstruction.tracker.tsdf.voxel_size = 0.02;
     const auto sa = pipelines::RunReconstruct(ca);
     const auto sb = pipelines::RunReconstruct(cb);
     EXPECT_LT(sa.ate_rmse, 0.02);
     EXPECT_DOUBLE_EQ(sa.ate_rmse, sb.ate_rmse);
     EXPECT_EQ(ReadBytes(tmp.File("out_a/mesh.ply")), ReadBytes(tmp.File("out_b/mesh.ply")));
-    EXPECT_EQ(ReadBytes(tmp.File("out_a/trajectory.txt")), ReadBytes(tmp.File("out_b/trajectory.txt")));
+    EXPECT_EQ(ReadBytes(tmp.File("out_a/trajectory.txt")),
+              ReadBytes(tmp.File("out_b/trajectory.txt")));
     EXPECT_GT(ReadBytes(tmp.File("out_a/mesh.ply")).size(), 1000u);
 }
 
@@ -402,7 +430,8 @@ TEST(Reconstruct, WorldFrameIsValidated) {
         EXPECT_NE(std::string(e.what()).find("world_frame"), std::string::npos) << e.what();
     }
     EXPECT_EQ(recon::ParseWorldFrame("first-camera"), recon::WorldFrame::kFirstCamera);
-    EXPECT_EQ(recon::ParseWorldFrame(recon::WorldFrameName(recon::WorldFrame::kGravity)), recon::WorldFrame::kGravity);
+    EXPECT_EQ(recon::ParseWorldFrame(recon::WorldFrameName(recon::WorldFrame::kGravity)),
+              recon::WorldFrame::kGravity);
     auto cfg = Config("in", "out");
     cfg.reconstruction.world_frame = recon::WorldFrame::kFirstCamera;
     cfg.reconstruction.gravity.floor_share = 2.0;

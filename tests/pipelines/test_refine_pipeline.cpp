@@ -1,5 +1,3 @@
-#include "utto/pipelines/refine.hpp"
-
 #include <gtest/gtest.h>
 
 #include "../common/temp_dir.hpp"
@@ -9,6 +7,7 @@
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
+#include "utto/pipelines/refine.hpp"
 #include "utto/pipelines/tta_plan.hpp"
 
 namespace utto::pipelines {
@@ -29,9 +28,11 @@ struct Fixture {
         plan.plan.views = 4;
         RunTtaPlan(plan);
         for (int m = 0; m < 4; ++m) {
-            const core::Scene view = io::ReadPly(dir.File("plan/view_" + std::to_string(m) + ".ply"));
+            const core::Scene view =
+                io::ReadPly(dir.File("plan/view_" + std::to_string(m) + ".ply"));
             EXPECT_EQ(view.NumVertices(), 3000);
-            io::WriteNpy(dir.File("plan/view_" + std::to_string(m) + ".npy"), testing::PlantedView(planted, m, 0.5f, 0.4f, 9));
+            io::WriteNpy(dir.File("plan/view_" + std::to_string(m) + ".npy"),
+                         testing::PlantedView(planted, m, 0.5f, 0.4f, 9));
         }
         io::WriteNpy(dir.File("text.npy"), planted.prototypes);
         io::WriteTextAtomic(dir.File("classes.txt"), "wall\t1\nfloor\t2\nchair\t5\nsofa\t6\n");
@@ -51,7 +52,8 @@ TEST(RefinePipeline, WritesTheFourOutputsWithTheStatedShapes) {
     EXPECT_EQ(rep.vertices, 3000);
     const core::Scene labels = io::ReadPly(f.dir.File("out/labels.ply"));
     ASSERT_EQ(labels.NumVertices(), 3000);
-    for (const char* s : {"label", "confidence", "uncertainty"}) ASSERT_TRUE(labels.scalars.count(s)) << s;
+    for (const char* s : {"label", "confidence", "uncertainty"})
+        ASSERT_TRUE(labels.scalars.count(s)) << s;
     const core::MatrixXfR probs = io::ReadNpyMatrix(f.dir.File("out/probs.npy"));
     const core::MatrixXfR unary = io::ReadNpyMatrix(f.dir.File("out/unary.npy"));
     ASSERT_EQ(probs.rows(), 3000);
@@ -66,7 +68,8 @@ TEST(RefinePipeline, WritesTheFourOutputsWithTheStatedShapes) {
         Eigen::Index best = 0, ubest = 0;
         probs.row(v).maxCoeff(&best);
         unary.row(v).maxCoeff(&ubest);
-        EXPECT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)], ids[static_cast<size_t>(best)]);  // class-list ids
+        EXPECT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)],
+                  ids[static_cast<size_t>(best)]);  // class-list ids
         EXPECT_GE(labels.scalars.at("uncertainty")[static_cast<size_t>(v)], 0.0);
         EXPECT_LE(labels.scalars.at("uncertainty")[static_cast<size_t>(v)], 1.0);
         right += best == f.planted.truth[static_cast<size_t>(v)] ? 1 : 0;
@@ -78,8 +81,10 @@ TEST(RefinePipeline, WritesTheFourOutputsWithTheStatedShapes) {
     EXPECT_EQ(run["inputs"]["features"].size(), 4u);
     EXPECT_EQ(run["inputs"]["scene"]["crc32"].get<std::string>().size(), 8u);
     EXPECT_TRUE(run["plan_scene_matches"].get<bool>());
-    for (const char* k : {"iterations", "relative_residual", "termination"}) EXPECT_TRUE(run["solver"].contains(k)) << k;
-    for (const char* k : {"tta_aggregation", "text_prototypes", "graphs", "solve"}) EXPECT_TRUE(run["time_s"].contains(k)) << k;
+    for (const char* k : {"iterations", "relative_residual", "termination"})
+        EXPECT_TRUE(run["solver"].contains(k)) << k;
+    for (const char* k : {"tta_aggregation", "text_prototypes", "graphs", "solve"})
+        EXPECT_TRUE(run["time_s"].contains(k)) << k;
     EXPECT_EQ(run["solver"]["termination"], "converged");
     EXPECT_EQ(run["parameters"]["refine"], f.cfg.refine.ToJson());  // tau = 10, not the default
     EXPECT_TRUE(run["solver"].contains("simplex_deviation"));
@@ -92,12 +97,18 @@ TEST(RefinePipeline, PlanRecordsMatricesThatReproduceTheViews) {
     for (int m = 0; m < 4; ++m) {
         const auto& a = plan["augmentations"][static_cast<size_t>(m)];
         Eigen::Matrix4d mat;
-        for (int r = 0; r < 4; ++r) for (int c = 0; c < 4; ++c) mat(r, c) = a["matrix"][static_cast<size_t>(r)][static_cast<size_t>(c)];
-        if (m == 0) { EXPECT_TRUE(mat.isApprox(Eigen::Matrix4d::Identity())); }
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c)
+                mat(r, c) = a["matrix"][static_cast<size_t>(r)][static_cast<size_t>(c)];
+        if (m == 0) {
+            EXPECT_TRUE(mat.isApprox(Eigen::Matrix4d::Identity()));
+        }
         const core::Scene view = io::ReadPly(f.dir.File("plan/" + a["file"].get<std::string>()));
         for (int64_t v = 0; v < 3000; v += 301) {
-            const Eigen::Vector4d p = mat * f.planted.scene.positions.row(v).cast<double>().transpose().homogeneous();
-            EXPECT_NEAR((p.head<3>() - view.positions.row(v).cast<double>().transpose()).norm(), 0.0, 1e-5);
+            const Eigen::Vector4d p =
+                mat * f.planted.scene.positions.row(v).cast<double>().transpose().homogeneous();
+            EXPECT_NEAR((p.head<3>() - view.positions.row(v).cast<double>().transpose()).norm(),
+                        0.0, 1e-5);
         }
         EXPECT_TRUE(view.scalars.empty());  // geometry only
     }
@@ -113,14 +124,17 @@ void ExpectRejected(Fixture& f, const std::string& fragment) {
     }
     EXPECT_FALSE(fs::exists(f.cfg.out_dir));
     for (const auto& e : fs::directory_iterator(f.dir.path())) {
-        EXPECT_EQ(e.path().filename().string().find(".out.staging"), std::string::npos) << "staging left behind";
+        EXPECT_EQ(e.path().filename().string().find(".out.staging"), std::string::npos)
+            << "staging left behind";
     }
 }
 
 TEST(RefinePipeline, BadInputsAreClearErrorsAndWriteNothing) {
     {
         Fixture f;
-        testing::WriteBytes(f.dir.File("scene.ply"), "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n");
+        testing::WriteBytes(
+            f.dir.File("scene.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n");
         ExpectRejected(f, "scene.ply");
     }
     {

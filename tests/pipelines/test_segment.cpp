@@ -23,7 +23,8 @@ namespace utto::pipelines {
 namespace {
 namespace fs = std::filesystem;
 
-// Height bands: z < 0.25 floor (ScanNet20 index 1), < 0.75 chair (4), < 1.25 table (6), else wall (0).
+// Height bands: z < 0.25 floor (ScanNet20 index 1), < 0.75 chair (4), < 1.25 table (6), else wall
+// (0).
 constexpr const char* kBandModel = R"PY(
 import sys, torch
 class Band(torch.nn.Module):
@@ -40,7 +41,8 @@ constexpr int kExpectedNyu[4] = {2, 5, 7, 1};  // floor, chair, table, wall
 constexpr int kExpectedIndex[4] = {1, 4, 6, 0};
 constexpr int kGrid = 12;
 
-/// Four horizontal 1 m x 1 m triangulated plates side by side, at the four band heights; no normals.
+/// Four horizontal 1 m x 1 m triangulated plates side by side, at the four band heights; no
+/// normals.
 core::Scene MakePlates() {
     core::Scene s;
     s.positions.resize(4 * kGrid * kGrid, 3);
@@ -49,7 +51,8 @@ core::Scene MakePlates() {
     for (int p = 0; p < 4; ++p) {
         const int base = p * kGrid * kGrid;
         for (int i = 0; i < kGrid * kGrid; ++i) {
-            s.positions.row(base + i) << 1.3f * static_cast<float>(p) + static_cast<float>(i % kGrid) / (kGrid - 1),
+            s.positions.row(base + i)
+                << 1.3f * static_cast<float>(p) + static_cast<float>(i % kGrid) / (kGrid - 1),
                 static_cast<float>(i / kGrid) / (kGrid - 1), kHeights[p];
         }
         for (int y = 0; y + 1 < kGrid; ++y) {
@@ -119,8 +122,10 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     EXPECT_NEAR((probs.rowwise().sum().array() - 1.0f).abs().maxCoeff(), 0.0f, 1e-4f);
 
     // Palette and uncertainty colours.
-    const core::Scene pal = io::ReadPly(f.dir.File("out/labels_palette.ply"), io::PlyReadOptions{true});
-    const core::Scene unc = io::ReadPly(f.dir.File("out/uncertainty.ply"), io::PlyReadOptions{true});
+    const core::Scene pal =
+        io::ReadPly(f.dir.File("out/labels_palette.ply"), io::PlyReadOptions{true});
+    const core::Scene unc =
+        io::ReadPly(f.dir.File("out/uncertainty.ply"), io::PlyReadOptions{true});
     ASSERT_TRUE(pal.HasColors());
     ASSERT_TRUE(unc.HasColors());
     for (int64_t v = 0; v < n; v += 37) {
@@ -153,7 +158,8 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     const auto doc = io::ReadJson(f.dir.File("out/run.json"));
     EXPECT_EQ(doc["parameters"]["views"], 8);
     EXPECT_EQ(doc["parameters"]["num_templates"], 80);
-    EXPECT_EQ(doc["parameters"]["refine"], f.Config("out").refine.ToJson());  // the same block as utto refine's
+    EXPECT_EQ(doc["parameters"]["refine"],
+              f.Config("out").refine.ToJson());  // the same block as utto refine's
     EXPECT_TRUE(doc["solver"].contains("restarts"));
     for (const char* k : {"tta_aggregation", "text_prototypes", "consistency", "backbone", "phi"}) {
         EXPECT_TRUE(doc["time_s"].contains(k)) << k;
@@ -173,9 +179,11 @@ TEST(Segment, NoUttoIsOneViewOneTemplateAndInlineClassesUseTheirOrder) {
     EXPECT_EQ(doc["parameters"]["mode"], "backbone");
     EXPECT_EQ(doc["parameters"]["templates"], "single");
     const core::Scene labels = io::ReadPly(f.dir.File("base/labels.ply"));
-    const int inline_ids[4] = {1, 2, 3, 0};  // floor, chair, table, wall in "wall,floor,chair,table"
+    const int inline_ids[4] = {1, 2, 3,
+                               0};  // floor, chair, table, wall in "wall,floor,chair,table"
     for (int64_t v = 0; v < labels.NumVertices(); ++v) {
-        ASSERT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)], inline_ids[v / (kGrid * kGrid)]);
+        ASSERT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)],
+                  inline_ids[v / (kGrid * kGrid)]);
     }
     EXPECT_EQ(io::ReadNpyMatrix(f.dir.File("base/probs.npy"), "p").cols(), 4);
 }
@@ -197,7 +205,8 @@ TEST(Segment, BadInputIsAClearErrorAndWritesNothing) {
     c.classes = " , ,";
     fails(c, "empty class list");
     c.classes = "scannet20";
-    testing::WriteBytes(f.dir.File("broken.ply"), "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n");
+    testing::WriteBytes(f.dir.File("broken.ply"),
+                        "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n");
     c.scene = f.dir.File("broken.ply");
     fails(c, "broken.ply");
     c.scene = f.scene;

@@ -113,7 +113,8 @@ TEST(DepthSequence, ReplicaWithoutCamParamsNeedsIntrinsics) {
     utto::testing::TempDir tmp;
     const fs::path dir = tmp.path() / "office";
     fs::create_directories(dir / "results");
-    WritePng16((dir / "results" / "depth000000.png").string(), Image16{8, 6, std::vector<uint16_t>(48, 13107)});
+    WritePng16((dir / "results" / "depth000000.png").string(),
+               Image16{8, 6, std::vector<uint16_t>(48, 13107)});
     std::ofstream(dir / "traj.txt") << "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n";
     try {
         DepthSequence seq(dir.string(), DepthFormat::kAuto, {});
@@ -139,11 +140,13 @@ void WriteScanNetFolder(const fs::path& dir, int frames, bool with_intrinsics) {
     for (int i = 0; i < frames; ++i) {
         img.pixels[static_cast<size_t>(i)] = 0;
         WritePng16((dir / "depth" / (std::to_string(i) + ".png")).string(), img);
-        std::ofstream(dir / "pose" / (std::to_string(i) + ".txt")) << "1 0 0 " << i << "\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
+        std::ofstream(dir / "pose" / (std::to_string(i) + ".txt"))
+            << "1 0 0 " << i << "\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
     }
     if (with_intrinsics) {
         fs::create_directories(dir / "intrinsic");
-        std::ofstream(dir / "intrinsic" / "intrinsic_depth.txt") << "5 0 3.5 0\n0 5 2.5 0\n0 0 1 0\n0 0 0 1\n";
+        std::ofstream(dir / "intrinsic" / "intrinsic_depth.txt")
+            << "5 0 3.5 0\n0 5 2.5 0\n0 0 1 0\n0 0 0 1\n";
     }
 }
 
@@ -179,7 +182,9 @@ TEST(DepthSequence, MissingIntrinsicsIsAClearError) {
         DepthSequence seq(dir.string(), DepthFormat::kScanNet, {});
         FAIL() << "expected an error";
     } catch (const utto::core::FileError& e) {
-        EXPECT_NE(std::string(e.what()).find("intrinsic_depth.txt: intrinsics: missing"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("intrinsic_depth.txt: intrinsics: missing"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -191,7 +196,8 @@ TEST(DepthSequence, MissingDepthFileIsAClearError) {
         DepthSequence seq(tmp.path().string(), DepthFormat::kTum, {});
         FAIL() << "expected an error";
     } catch (const utto::core::FileError& e) {
-        EXPECT_NE(std::string(e.what()).find("a.png: depth image: missing file"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("a.png: depth image: missing file"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -202,8 +208,8 @@ TEST(DepthSequence, EightBitPngIsRejected) {
         png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
         png_infop info = png_create_info_struct(png);
         png_init_io(png, f);
-        png_set_IHDR(png, info, 4, 2, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                     PNG_FILTER_TYPE_DEFAULT);
+        png_set_IHDR(png, info, 4, 2, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                     PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_write_info(png, info);
         unsigned char row[4] = {1, 2, 3, 4};
         png_write_row(png, row);
@@ -216,7 +222,9 @@ TEST(DepthSequence, EightBitPngIsRejected) {
         (void)ReadPng16(tmp.File("d8.png"));
         FAIL() << "expected an error";
     } catch (const utto::core::FileError& e) {
-        EXPECT_NE(std::string(e.what()).find("expected a 16-bit single-channel PNG, found bit depth 8"), std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find("expected a 16-bit single-channel PNG, found bit depth 8"),
+            std::string::npos)
             << e.what();
     }
 }

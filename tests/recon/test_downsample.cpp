@@ -45,7 +45,8 @@ TEST(Downsample, DepthEdgesStayInPlace) {
         const Eigen::Vector2d c1 = NearCentroid(coarse, 2.0);
         EXPECT_LT((c1 - c0).norm(), 0.3) << "offset " << off << ": " << (c1 - c0).transpose();
         // Depths are not mixed across the edge.
-        for (float z : coarse.depth) EXPECT_TRUE(std::abs(z - 1.0f) < 1e-6f || std::abs(z - 3.0f) < 1e-6f) << z;
+        for (float z : coarse.depth)
+            EXPECT_TRUE(std::abs(z - 1.0f) < 1e-6f || std::abs(z - 3.0f) < 1e-6f) << z;
     }
 }
 

@@ -36,8 +36,8 @@ core::Scene Corner() {
 double Separation(const recon::FragmentConfig& cfg, recon::PoseGraphSummary& summary) {
     Eigen::Isometry3d second = Eigen::Isometry3d::Identity();
     second.translation() = Eigen::Vector3d(0.06, 0.0, 0.0);
-    const std::vector<Eigen::Isometry3d> poses =
-        recon::OptimiseFragmentPoses({Corner(), Corner()}, {Eigen::Isometry3d::Identity(), second}, cfg, summary);
+    const std::vector<Eigen::Isometry3d> poses = recon::OptimiseFragmentPoses(
+        {Corner(), Corner()}, {Eigen::Isometry3d::Identity(), second}, cfg, summary);
     return (poses[0].inverse() * poses[1]).translation().norm();
 }
 
@@ -47,8 +47,8 @@ TEST(FragmentRegistration, OdometryCorrectionIsBounded) {
     recon::PoseGraphSummary s;
     EXPECT_NEAR(Separation(bounded, s), 0.06, 1e-3);  // the tracked odometry
     EXPECT_EQ(s.odometry_edges, 1);
-    EXPECT_EQ(s.odometry_corrections_refused, 2);     // the first pass and the refinement
-    EXPECT_LT(Separation(loose, s), 0.005);           // ICP's corner
+    EXPECT_EQ(s.odometry_corrections_refused, 2);  // the first pass and the refinement
+    EXPECT_LT(Separation(loose, s), 0.005);        // ICP's corner
     EXPECT_EQ(s.odometry_corrections_refused, 0);
     recon::FragmentConfig bad;
     bad.odometry_max_correction_deg = 0.0;

@@ -35,7 +35,8 @@ TEST(Icp, RecoversKnownTransformAgainstRaycastModel) {
     }
     IcpConfig cfg;
     IcpSummary summary;
-    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, model_pose, cfg, summary);
+    const Eigen::Isometry3d est =
+        AlignPointToPlane(frame, model, k, model_pose, model_pose, cfg, summary);
     ASSERT_TRUE(summary.success) << summary.BriefReport();
     const Eigen::Isometry3d err = truth.inverse() * est;
     EXPECT_LT(err.translation().norm(), 0.002) << summary.BriefReport();
@@ -117,7 +118,8 @@ TEST(Icp, PlaneOnlyHoldsTheDegenerateDirections) {
     IcpConfig cfg;
     cfg.degeneracy_ratio = 0.002;
     IcpSummary summary;
-    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, summary);
+    const Eigen::Isometry3d est =
+        AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, summary);
     ASSERT_TRUE(summary.success) << summary.BriefReport();
     EXPECT_EQ(summary.degenerate_directions, 3) << summary.BriefReport();
     EXPECT_LT(summary.min_eigen_ratio, 0.002);
@@ -147,8 +149,9 @@ TEST(Icp, DegeneracyGuardKeepsAWellConstrainedView) {
     IcpConfig cfg;
     cfg.degeneracy_ratio = 0.002;
     IcpSummary summary;
-    const Eigen::Isometry3d est = AlignPointToPlane(Pyramid(utto::testing::RenderDepth(room, k, truth), k), model, k,
-                                                    model_pose, model_pose, cfg, summary);
+    const Eigen::Isometry3d est =
+        AlignPointToPlane(Pyramid(utto::testing::RenderDepth(room, k, truth), k), model, k,
+                          model_pose, model_pose, cfg, summary);
     ASSERT_TRUE(summary.success) << summary.BriefReport();
     EXPECT_EQ(summary.degenerate_directions, 0);
     const Eigen::Isometry3d err = truth.inverse() * est;
@@ -165,12 +168,17 @@ TEST(Icp, SmoothNormalsRevealTheDegenerateDirections) {
     const Eigen::Isometry3d model_pose = Eigen::Isometry3d::Identity();
     std::vector<SurfaceMap> model{WallModel(k)};
     const double tilt = 6.0 * M_PI / 180.0;
-    model[0].smooth_normals.assign(model[0].normals.size(), Eigen::Vector3f(0, 0, -1));  // the wall's own
+    model[0].smooth_normals.assign(model[0].normals.size(),
+                                   Eigen::Vector3f(0, 0, -1));  // the wall's own
     for (size_t i = 0; i < model[0].normals.size(); ++i) {
         if (!model[0].Valid(i)) continue;
-        const int u = static_cast<int>(i % static_cast<size_t>(k.width)), v = static_cast<int>(i / static_cast<size_t>(k.width));
-        const double ax = ((u / 4) % 2 == 0 ? 1 : -1) * tilt, ay = ((v / 4) % 2 == 0 ? 1 : -1) * tilt;
-        model[0].normals[i] = Eigen::Vector3f(static_cast<float>(std::sin(ax)), static_cast<float>(std::sin(ay)), -1.0f).normalized();
+        const int u = static_cast<int>(i % static_cast<size_t>(k.width)),
+                  v = static_cast<int>(i / static_cast<size_t>(k.width));
+        const double ax = ((u / 4) % 2 == 0 ? 1 : -1) * tilt,
+                     ay = ((v / 4) % 2 == 0 ? 1 : -1) * tilt;
+        model[0].normals[i] = Eigen::Vector3f(static_cast<float>(std::sin(ax)),
+                                              static_cast<float>(std::sin(ay)), -1.0f)
+                                  .normalized();
     }
     model.push_back(DownsampleSurface(model[0]));
     model.push_back(DownsampleSurface(model[1]));
@@ -181,7 +189,8 @@ TEST(Icp, SmoothNormalsRevealTheDegenerateDirections) {
     IcpConfig cfg;
     cfg.degeneracy_ratio = 0.002;
     IcpSummary with, without;
-    const Eigen::Isometry3d est = AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, with);
+    const Eigen::Isometry3d est =
+        AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, with);
     ASSERT_TRUE(with.success) << with.BriefReport();
     EXPECT_EQ(with.degenerate_directions, 3) << with.BriefReport();
     EXPECT_NEAR(est.translation().z(), 0.015, 0.002) << with.BriefReport();
@@ -190,5 +199,6 @@ TEST(Icp, SmoothNormalsRevealTheDegenerateDirections) {
     for (SurfaceMap& m : model) m.smooth_normals.clear();
     AlignPointToPlane(frame, model, k, model_pose, predicted, cfg, without);
     EXPECT_LT(without.degenerate_directions, 3) << without.BriefReport();
-    EXPECT_GT(without.min_eigen_ratio, 10.0 * with.min_eigen_ratio) << with.BriefReport() << " / " << without.BriefReport();
+    EXPECT_GT(without.min_eigen_ratio, 10.0 * with.min_eigen_ratio)
+        << with.BriefReport() << " / " << without.BriefReport();
 }

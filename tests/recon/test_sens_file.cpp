@@ -33,7 +33,8 @@ std::vector<SensFrameData> SmallFrames() {
     for (int i = 0; i < 3; ++i) {
         frames[i].depth.resize(12);
         for (int p = 0; p < 12; ++p) frames[i].depth[p] = static_cast<uint16_t>(1000 + 100 * i + p);
-        frames[i].color_payload = std::string(static_cast<size_t>(20 + 7 * i), static_cast<char>('a' + i));
+        frames[i].color_payload =
+            std::string(static_cast<size_t>(20 + 7 * i), static_cast<char>('a' + i));
         frames[i].camera_to_world(0, 3) = static_cast<float>(i) * 0.5f;
     }
     return frames;
@@ -65,7 +66,8 @@ TEST(SensFile, ColourPayloadIsSkippedNotDecoded) {
     utto::testing::TempDir tmp;
     auto frames = SmallFrames();
     WriteSens(tmp.File("a.sens"), SmallHeader(1), frames);
-    for (auto& f : frames) f.color_payload.assign(f.color_payload.size(), '\xff');  // garbage, same length
+    for (auto& f : frames)
+        f.color_payload.assign(f.color_payload.size(), '\xff');  // garbage, same length
     WriteSens(tmp.File("b.sens"), SmallHeader(1), frames);
     DepthSequence a(tmp.File("a.sens"), DepthFormat::kSens, {});
     DepthSequence b(tmp.File("b.sens"), DepthFormat::kSens, {});
@@ -90,5 +92,6 @@ TEST(SensFile, TruncatedFileIsAClearError) {
 TEST(SensFile, UnsupportedDepthCompressionIsRejected) {
     utto::testing::TempDir tmp;
     WriteSens(tmp.File("occi.sens"), SmallHeader(2), SmallFrames());
-    EXPECT_THROW(DepthSequence(tmp.File("occi.sens"), DepthFormat::kSens, {}), utto::core::FileError);
+    EXPECT_THROW(DepthSequence(tmp.File("occi.sens"), DepthFormat::kSens, {}),
+                 utto::core::FileError);
 }

@@ -31,7 +31,8 @@ recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
         recon::DepthImage d;
         d.width = kc.width;
         d.height = kc.height;
-        d.depth = synth::ApplySensorNoise(renderer.Render(pose, kc), synth::SensorNoise{}, seed, static_cast<uint64_t>(f));
+        d.depth = synth::ApplySensorNoise(renderer.Render(pose, kc), synth::SensorNoise{}, seed,
+                                          static_cast<uint64_t>(f));
         const recon::FrameResult r = tracker.Process(d);
         *lost += r.tracked ? 0 : 1;
         est.push_back(r.pose);
@@ -69,9 +70,10 @@ synth::TrajectoryOptions HeadingRelativeScan() {
 }
 
 // Camera-position errors (m, the first pose given) over the first `frames` frames of seed
-// `seed`'s heading-relative scan at 640x480, tracked at 320x240: with `noise` the depth `utto reconstruct` sees
-// (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
-std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const recon::TrackerConfig& config = {},
+// `seed`'s heading-relative scan at 640x480, tracked at 320x240: with `noise` the depth `utto
+// reconstruct` sees (sensor noise, millimetre PNG), else ideal depth in millimetres cut at 5 m.
+std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise,
+                               const recon::TrackerConfig& config = {},
                                const synth::TrajectoryOptions& scan = HeadingRelativeScan()) {
     synth::RoomOptions ro;
     ro.seed = seed;
@@ -86,7 +88,9 @@ std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise, const reco
         const auto& pose = traj.poses[static_cast<size_t>(f)];
         const render::DepthFrame ideal = renderer.Render(pose, kc);
         recon::DepthImage d{kc.width, kc.height,
-                            noise ? synth::ApplySensorNoise(ideal, synth::SensorNoise{}, seed, static_cast<uint64_t>(f)) : ideal.depth};
+                            noise ? synth::ApplySensorNoise(ideal, synth::SensorNoise{}, seed,
+                                                            static_cast<uint64_t>(f))
+                                  : ideal.depth};
         for (float& z : d.depth) z = !noise && z > 5.0f ? 0.0f : std::round(z * 1000.0f) / 1000.0f;
         const recon::FrameResult r = tracker.Process(d);
         errors.push_back(((traj.poses[0] * r.pose).translation() - pose.translation()).norm());
@@ -117,8 +121,6 @@ TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
     EXPECT_THROW(c.Validate(), utto::core::ConfigError);
 }
 
-
-
 // Seed 0, frames 121-126: a corner seen at a grazing angle reads as degenerate on the smooth
 // normals; the guard held a direction the data constrains and the held fit's rmse grew from 3.8
 // to 5.7 mm (4.4 cm off by frame 130 in `utto reconstruct`). Releasing holds the data contradicts
@@ -126,7 +128,8 @@ TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
 TEST(SynthTracking, ContradictedHoldIsReleased) {
     recon::TrackerConfig with, without;
     without.hold_release_rmse = 0.0;
-    const double released = ScanErrors(0, 132, true, with).back(), held = ScanErrors(0, 132, true, without).back();
+    const double released = ScanErrors(0, 132, true, with).back(),
+                 held = ScanErrors(0, 132, true, without).back();
     EXPECT_LT(released, 0.02) << "held " << held;
     EXPECT_GT(held, 1.5 * released) << "released " << released;
 }
@@ -138,7 +141,8 @@ TEST(SynthTracking, ContradictedHoldIsReleased) {
 TEST(SynthTracking, FarFitIsRestartedFromTheLastPose) {
     recon::TrackerConfig with, without;
     without.restart_jump = 0.0;
-    const std::vector<double> restarted = ScanErrors(54, 92, true, with, {}), kept = ScanErrors(54, 92, true, without, {});
+    const std::vector<double> restarted = ScanErrors(54, 92, true, with, {}),
+                              kept = ScanErrors(54, 92, true, without, {});
     EXPECT_LT(*std::max_element(restarted.begin(), restarted.end()), 0.02);
     EXPECT_GT(kept.back(), 0.1) << "restarted " << restarted.back();
 }

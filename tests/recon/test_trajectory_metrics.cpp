@@ -13,7 +13,8 @@ TEST(Umeyama, RecoversKnownSimilarity) {
     std::uniform_real_distribution<double> u(-2, 2);
     Eigen::Matrix3Xd src(3, 50);
     for (int i = 0; i < 50; ++i) src.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     const Eigen::Vector3d t(0.3, -1.2, 2.0);
     const double s = 1.7;
     const Eigen::Matrix3Xd dst = ((s * r * src).colwise() + t);
@@ -42,7 +43,8 @@ TEST(TrajectoryErrors, ZeroForRigidlyMovedCopyAndKnownForOffsets) {
     const Eigen::Isometry3d world = ExpTwist(offset);
     for (int i = 0; i < 30; ++i) {
         Vector6d xi;
-        xi << 0.01 * i, 0.02 * std::sin(i * 0.3), 0, 0.05 * i, 0.01 * i * i * 0.1, std::cos(i * 0.2);
+        xi << 0.01 * i, 0.02 * std::sin(i * 0.3), 0, 0.05 * i, 0.01 * i * i * 0.1,
+            std::cos(i * 0.2);
         ref.push_back(ExpTwist(xi));
         est.push_back(world * ref.back());
     }
@@ -52,7 +54,8 @@ TEST(TrajectoryErrors, ZeroForRigidlyMovedCopyAndKnownForOffsets) {
     EXPECT_LT(e.ate_rmse, 1e-9);
     EXPECT_LT(e.rpe_trans_rmse, 1e-9);
     // Alternating +/- 1 cm along z on top of a rigid motion: ATE RMSE is 1 cm after alignment.
-    for (int i = 0; i < 30; ++i) est[i].translation() += world.linear() * Eigen::Vector3d(0, 0, i % 2 ? 0.01 : -0.01);
+    for (int i = 0; i < 30; ++i)
+        est[i].translation() += world.linear() * Eigen::Vector3d(0, 0, i % 2 ? 0.01 : -0.01);
     e = EvaluateTrajectory(est, ref, valid);
     EXPECT_NEAR(e.ate_rmse, 0.01, 2e-4);
     EXPECT_NEAR(e.rpe_trans_rmse, 0.02, 2e-4);
@@ -61,12 +64,15 @@ TEST(TrajectoryErrors, ZeroForRigidlyMovedCopyAndKnownForOffsets) {
 // A straight walk (the first frames of TUM fr1/xyz, a few Replica frames): the positions alone
 // leave the rotation about the walk's line to the noise, the whole poses do not.
 TEST(TrajectoryErrors, PoseAlignmentHoldsOnAStraightWalk) {
-    const Eigen::Isometry3d truth = Eigen::Translation3d(0.4, -1.0, 1.3) * Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized());
+    const Eigen::Isometry3d truth =
+        Eigen::Translation3d(0.4, -1.0, 1.3) *
+        Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized());
     std::mt19937 rng(5);
     std::normal_distribution<double> noise(0.0, 0.002);
     std::vector<Eigen::Isometry3d> est, ref;
     for (int i = 0; i < 30; ++i) {
-        Eigen::Isometry3d r = Eigen::Translation3d(0.01 * i, 0.0, 1.5) * Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d::UnitY());
+        Eigen::Isometry3d r = Eigen::Translation3d(0.01 * i, 0.0, 1.5) *
+                              Eigen::AngleAxisd(0.02 * i, Eigen::Vector3d::UnitY());
         ref.push_back(r);
         Eigen::Isometry3d e = truth.inverse() * r;
         e.translation() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
@@ -78,10 +84,12 @@ TEST(TrajectoryErrors, PoseAlignmentHoldsOnAStraightWalk) {
     const Eigen::Isometry3d off = truth.inverse() * e.pose_alignment;
     EXPECT_LT(RotationAngle(off) * 180.0 / M_PI, 0.2);
     EXPECT_LT(off.translation().norm(), 0.005);
-    EXPECT_GT(RotationAngle(truth.inverse() * e.alignment) * 180.0 / M_PI, 1.0);  // the positions' alignment turns
+    EXPECT_GT(RotationAngle(truth.inverse() * e.alignment) * 180.0 / M_PI,
+              1.0);  // the positions' alignment turns
     // Spread out, both alignments agree with the truth.
     for (int i = 0; i < 30; ++i) {
-        ref[static_cast<size_t>(i)].translation() += Eigen::Vector3d(0.0, std::sin(0.3 * i), std::cos(0.2 * i));
+        ref[static_cast<size_t>(i)].translation() +=
+            Eigen::Vector3d(0.0, std::sin(0.3 * i), std::cos(0.2 * i));
         est[static_cast<size_t>(i)] = truth.inverse() * ref[static_cast<size_t>(i)];
     }
     const TrajectoryErrors w = EvaluateTrajectory(est, ref, std::vector<bool>(30, true));

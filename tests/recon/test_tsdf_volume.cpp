@@ -38,7 +38,9 @@ TEST(TsdfVolume, FrontoParallelPlaneMatchesAnalyticSdf) {
     for (float z = 0.93f; z <= 1.03f; z += 0.01f) {
         float sdf = 0;
         ASSERT_TRUE(vol.SampleSdf(Eigen::Vector3f(0.05f, -0.03f, z), sdf)) << z;
-        EXPECT_NEAR(sdf, std::clamp(plane - z, -static_cast<float>(tau), static_cast<float>(tau)), 1e-4) << z;
+        EXPECT_NEAR(sdf, std::clamp(plane - z, -static_cast<float>(tau), static_cast<float>(tau)),
+                    1e-4)
+            << z;
         ++checked;
     }
     EXPECT_GE(checked, 10);
@@ -55,19 +57,22 @@ TEST(TsdfVolume, SphereMatchesAnalyticSdfNearTheSurface) {
     TsdfConfig cfg;
     cfg.voxel_size = 0.01;
     TsdfVolume vol(cfg);
-    for (int i = 0; i < 12; ++i) vol.Integrate(utto::testing::RenderDepth(room, k, utto::testing::OrbitPose(i, 12)), k,
-                                               utto::testing::OrbitPose(i, 12));
+    for (int i = 0; i < 12; ++i)
+        vol.Integrate(utto::testing::RenderDepth(room, k, utto::testing::OrbitPose(i, 12)), k,
+                      utto::testing::OrbitPose(i, 12));
     // On the surface the fused SDF crosses zero; 5 mm outside it is positive and of that order
     // (the projective distance overestimates the Euclidean one at oblique views).
     double max_on = 0;
     int n = 0;
     for (int a = 0; a < 40; ++a) {
         const double th = 2 * M_PI * a / 40.0;
-        const Eigen::Vector3d dir = Eigen::Vector3d(std::cos(th) * 0.6, -0.8, std::sin(th) * 0.6).normalized();
+        const Eigen::Vector3d dir =
+            Eigen::Vector3d(std::cos(th) * 0.6, -0.8, std::sin(th) * 0.6).normalized();
         const Eigen::Vector3d on = room.sphere_center + dir * room.sphere_radius;
         const Eigen::Vector3d out = room.sphere_center + dir * (room.sphere_radius + 0.005);
         float s_on = 0, s_out = 0;
-        if (!vol.SampleSdf(on.cast<float>(), s_on) || !vol.SampleSdf(out.cast<float>(), s_out)) continue;
+        if (!vol.SampleSdf(on.cast<float>(), s_on) || !vol.SampleSdf(out.cast<float>(), s_out))
+            continue;
         max_on = std::max(max_on, static_cast<double>(std::abs(s_on)));
         EXPECT_GT(s_out, 0.003f);
         EXPECT_LT(s_out, 0.02f);
@@ -117,15 +122,16 @@ TEST(TsdfConfig, ValidateNamesTheField) {
     }
 }
 
-// The ray cast's smooth normals (ICP's degeneracy test) come from the fused TSDF's gradient: on an oblique wall whose depth has
-// a structured-light sensor's disparity steps (1/8 px, fixed in the image: about 1 cm at 2 m),
-// fused from eight positions 1 cm apart sideways and 3 mm in depth (so that the steps fall at
-// other places on the wall in each frame), they stay within a few degrees of the wall's normal,
-// where normals from the latest frame's own vertex differences follow the steps.
+// The ray cast's smooth normals (ICP's degeneracy test) come from the fused TSDF's gradient: on an
+// oblique wall whose depth has a structured-light sensor's disparity steps (1/8 px, fixed in the
+// image: about 1 cm at 2 m), fused from eight positions 1 cm apart sideways and 3 mm in depth (so
+// that the steps fall at other places on the wall in each frame), they stay within a few degrees of
+// the wall's normal, where normals from the latest frame's own vertex differences follow the steps.
 TEST(Raycast, NormalsFollowTheFusedSurfaceNotTheDisparitySteps) {
     const Intrinsics k = utto::testing::KinectLike(320);
     const Eigen::Vector3d n = Eigen::Vector3d(-0.6, 0.0, -0.8).normalized();  // faces the camera
-    const double plane_d = -2.0 * 0.8 / Eigen::Vector3d(-0.6, 0.0, -0.8).norm();  // n . X = d, through (0, 0, 2)
+    const double plane_d =
+        -2.0 * 0.8 / Eigen::Vector3d(-0.6, 0.0, -0.8).norm();  // n . X = d, through (0, 0, 2)
     const double fb = k.fx * 0.075;  // focal length x baseline, in pixel metres
     auto render = [&](const Eigen::Isometry3d& pose) {
         DepthImage d;
@@ -163,13 +169,16 @@ TEST(Raycast, NormalsFollowTheFusedSurfaceNotTheDisparitySteps) {
         std::vector<double> e;
         for (size_t i = 0; i < normals.size(); ++i)
             if (m.Valid(i) && !std::isnan(normals[i].x()))
-                e.push_back(std::acos(std::min(1.0, std::abs(normals[i].cast<double>().dot(n)))) * 180.0 / M_PI);
+                e.push_back(std::acos(std::min(1.0, std::abs(normals[i].cast<double>().dot(n)))) *
+                            180.0 / M_PI);
         std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
         EXPECT_GT(e.size(), static_cast<size_t>(k.width * k.height / 2));
         return e[e.size() / 2];
     };
     ASSERT_EQ(cast.smooth_normals.size(), cast.normals.size());
-    const double fused = median_error_deg(cast, cast.smooth_normals), steps = median_error_deg(latest, latest.normals);
+    const double fused = median_error_deg(cast, cast.smooth_normals),
+                 steps = median_error_deg(latest, latest.normals);
     EXPECT_LT(fused, 3.0);
-    EXPECT_GT(steps, 2.0 * fused) << "vertex differences " << steps << " deg, TSDF gradient " << fused << " deg";
+    EXPECT_GT(steps, 2.0 * fused) << "vertex differences " << steps << " deg, TSDF gradient "
+                                  << fused << " deg";
 }

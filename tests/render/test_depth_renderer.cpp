@@ -1,10 +1,9 @@
-#include "utto/render/depth_renderer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "utto/core/error.hpp"
+#include "utto/render/depth_renderer.hpp"
 #include "utto/synth/mesh_builder.hpp"
 #include "utto/synth/trajectory.hpp"
 
@@ -33,7 +32,8 @@ TEST(render::DepthRenderer, FrontoParallelPlaneRendersItsExactDistance) {
             ASSERT_EQ(f.instance[i], 4);
             const int u = static_cast<int>(i % 160), v = static_cast<int>(i / 160);
             const render::PinholeIntrinsics k = SmallCamera();
-            const double cos_expected = 1.0 / Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).norm();
+            const double cos_expected =
+                1.0 / Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).norm();
             ASSERT_NEAR(f.cos_incidence[i], cos_expected, 1e-5);
         }
         // The central ray meets the plane head on.
@@ -113,7 +113,8 @@ TEST(render::DepthRenderer, SubdividedSurfacesAreWatertight) {
     // A wall seen head on by a camera built with LookRotation (rotation entries of 1e-17): the
     // central column runs along a shared vertical edge (this once came back empty).
     MeshBuilder wall(0.1);
-    wall.AddRegion({1.0, -1.0, 0.0}, {0, 1, 0}, {0, 0, 1}, {0.0, 2.0}, {0.0, 3.0}, nullptr, {}, {-1, 0, 0});
+    wall.AddRegion({1.0, -1.0, 0.0}, {0, 1, 0}, {0, 0, 1}, {0.0, 2.0}, {0.0, 3.0}, nullptr, {},
+                   {-1, 0, 0});
     const render::DepthRenderer rw(wall.Build());
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = LookRotation(std::atan2(-1.2246467991473532e-16, 1.0), 0.0, 0.0);
@@ -123,10 +124,13 @@ TEST(render::DepthRenderer, SubdividedSurfacesAreWatertight) {
     kw.fx = kw.fy = 20.0;
     kw.cx = kw.cy = 4.0;
     const render::DepthFrame fw = rw.Render(pose, kw);
-    for (size_t i = 0; i < fw.depth.size(); ++i) ASSERT_NEAR(fw.depth[i], 1.0, 1e-5) << "pixel " << i;
+    for (size_t i = 0; i < fw.depth.size(); ++i)
+        ASSERT_NEAR(fw.depth[i], 1.0, 1e-5) << "pixel " << i;
 }
 
-TEST(render::DepthRenderer, RejectsEmptyMesh) { EXPECT_THROW(render::DepthRenderer(utto::core::Scene{}), utto::core::Error); }
+TEST(render::DepthRenderer, RejectsEmptyMesh) {
+    EXPECT_THROW(render::DepthRenderer(utto::core::Scene{}), utto::core::Error);
+}
 
 TEST(render::PinholeIntrinsics, ResizedKeepsTheFieldOfView) {
     const render::PinholeIntrinsics k;

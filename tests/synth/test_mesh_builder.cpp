@@ -1,11 +1,10 @@
-#include "utto/synth/mesh_builder.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "utto/core/error.hpp"
+#include "utto/synth/mesh_builder.hpp"
 
 namespace {
 
@@ -16,7 +15,9 @@ using utto::synth::Rect2;
 double Area(const core::Scene& s) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
-        const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)), p1 = s.positions.row(s.faces(f, 1)), p2 = s.positions.row(s.faces(f, 2));
+        const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)),
+                              p1 = s.positions.row(s.faces(f, 1)),
+                              p2 = s.positions.row(s.faces(f, 2));
         a += 0.5 * static_cast<double>((p1 - p0).cross(p2 - p0).norm());
     }
     return a;
@@ -25,7 +26,9 @@ double Area(const core::Scene& s) {
 // Every triangle's geometric normal agrees with the stored vertex normals (outward faces).
 void ExpectWindingMatchesNormals(const core::Scene& s) {
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
-        const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)), p1 = s.positions.row(s.faces(f, 1)), p2 = s.positions.row(s.faces(f, 2));
+        const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)),
+                              p1 = s.positions.row(s.faces(f, 1)),
+                              p2 = s.positions.row(s.faces(f, 2));
         const Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
         const Eigen::Vector3f vn = s.normals.row(s.faces(f, 0));
         ASSERT_GT(n.dot(vn), 0.0F) << "face " << f;
@@ -51,7 +54,8 @@ TEST(MeshBuilder, SubdivisionBoundsEdgesAndKeepsArea) {
     EXPECT_NEAR(Area(s), 1 * 0.5 + 2 * (1 * 0.3 + 0.5 * 0.3), 1e-5);
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         for (int k = 0; k < 3; ++k) {
-            const Eigen::Vector3f a = s.positions.row(s.faces(f, k)), b = s.positions.row(s.faces(f, (k + 1) % 3));
+            const Eigen::Vector3f a = s.positions.row(s.faces(f, k)),
+                                  b = s.positions.row(s.faces(f, (k + 1) % 3));
             EXPECT_LE((a - b).norm(), 0.25F * std::sqrt(2.0F) + 1e-5F);
         }
     }
@@ -61,14 +65,16 @@ TEST(MeshBuilder, SubdivisionBoundsEdgesAndKeepsArea) {
 TEST(MeshBuilder, RegionCutsHoles) {
     MeshBuilder mb(0.5);
     mb.SetLabel(1, 1);
-    mb.AddRegion({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0.0, 4.0}, {0.0, 3.0}, nullptr, {Rect2{1.0, 0.0, 1.9, 2.1}, Rect2{2.5, 1.0, 3.5, 2.0}},
-                 {0, 1, 0});
+    mb.AddRegion({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0.0, 4.0}, {0.0, 3.0}, nullptr,
+                 {Rect2{1.0, 0.0, 1.9, 2.1}, Rect2{2.5, 1.0, 3.5, 2.0}}, {0, 1, 0});
     const core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 12.0 - 0.9 * 2.1 - 1.0 * 1.0, 1e-5);
     ExpectWindingMatchesNormals(s);
     // No triangle centroid inside a hole.
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
-        const Eigen::Vector3f c = (s.positions.row(s.faces(f, 0)) + s.positions.row(s.faces(f, 1)) + s.positions.row(s.faces(f, 2))) / 3.0F;
+        const Eigen::Vector3f c = (s.positions.row(s.faces(f, 0)) + s.positions.row(s.faces(f, 1)) +
+                                   s.positions.row(s.faces(f, 2))) /
+                                  3.0F;
         EXPECT_FALSE(c.x() > 1.0F && c.x() < 1.9F && c.z() < 2.1F);
         EXPECT_FALSE(c.x() > 2.5F && c.x() < 3.5F && c.z() > 1.0F && c.z() < 2.0F);
     }
@@ -79,7 +85,8 @@ TEST(MeshBuilder, QuadSpansItsEdgeVectors) {
     mb.AddQuad({1, 2, 3}, {0.5, 0, 0}, {0, 0, 2.0}, {0, -1, 0});
     const core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 1.0, 1e-5);
-    const Eigen::Vector3f lo = s.positions.colwise().minCoeff(), hi = s.positions.colwise().maxCoeff();
+    const Eigen::Vector3f lo = s.positions.colwise().minCoeff(),
+                          hi = s.positions.colwise().maxCoeff();
     EXPECT_TRUE(lo.isApprox(Eigen::Vector3f(1, 2, 3)));
     EXPECT_TRUE(hi.isApprox(Eigen::Vector3f(1.5F, 2, 5)));
     ExpectWindingMatchesNormals(s);
@@ -94,6 +101,8 @@ TEST(MeshBuilder, CylinderApproachesAnalyticArea) {
     EXPECT_LT(Area(s), analytic);
 }
 
-TEST(MeshBuilder, RejectsNonPositiveEdge) { EXPECT_THROW(MeshBuilder(0.0), utto::core::ConfigError); }
+TEST(MeshBuilder, RejectsNonPositiveEdge) {
+    EXPECT_THROW(MeshBuilder(0.0), utto::core::ConfigError);
+}
 
 }  // namespace

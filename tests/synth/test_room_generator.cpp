@@ -1,5 +1,3 @@
-#include "utto/synth/room.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 #include "utto/core/error.hpp"
 #include "utto/render/depth_renderer.hpp"
 #include "utto/synth/labels.hpp"
+#include "utto/synth/room.hpp"
 #include "utto/synth/trajectory.hpp"
 
 namespace {
@@ -41,7 +40,8 @@ Eigen::Vector3d Local(const RoomObject& o, const Eigen::Vector3f& p) {
 
 bool StrictlyInside(const RoomObject& o, const Eigen::Vector3f& p, double shrink) {
     const Eigen::Vector3d l = Local(o, p);
-    return std::abs(l.x()) < 0.5 * o.size.x() - shrink && std::abs(l.y()) < 0.5 * o.size.y() - shrink &&
+    return std::abs(l.x()) < 0.5 * o.size.x() - shrink &&
+           std::abs(l.y()) < 0.5 * o.size.y() - shrink &&
            std::abs(l.z()) < 0.5 * o.size.z() - shrink;
 }
 
@@ -55,7 +55,8 @@ TEST(RoomGenerator, SameSeedSameRoomOtherSeedOtherRoom) {
     EXPECT_EQ(a.mesh.scalars.at("label"), b.mesh.scalars.at("label"));
     o.seed = 12346;
     const Room c = GenerateRoom(o);
-    EXPECT_FALSE(a.mesh.positions.rows() == c.mesh.positions.rows() && a.mesh.positions == c.mesh.positions);
+    EXPECT_FALSE(a.mesh.positions.rows() == c.mesh.positions.rows() &&
+                 a.mesh.positions == c.mesh.positions);
 }
 
 TEST(RoomGenerator, EveryRoomHasFloorWallsAndFiveOtherScanNet20Classes) {
@@ -69,7 +70,8 @@ TEST(RoomGenerator, EveryRoomHasFloorWallsAndFiveOtherScanNet20Classes) {
         EXPECT_TRUE(labels.count(nyu40::kWall)) << "seed " << seed;
         int others = 0;
         for (int l : labels) {
-            EXPECT_TRUE(nyu40::IsScanNet20(l) || l == nyu40::kCeiling) << "seed " << seed << " label " << l;
+            EXPECT_TRUE(nyu40::IsScanNet20(l) || l == nyu40::kCeiling)
+                << "seed " << seed << " label " << l;
             others += nyu40::IsScanNet20(l) && l != nyu40::kFloor && l != nyu40::kWall ? 1 : 0;
         }
         EXPECT_GE(others, 5) << "seed " << seed << " (" << RoomTypeName(room.type) << ")";
@@ -94,7 +96,8 @@ TEST(RoomGenerator, VertexAndFaceLabelsAgreeAndInstancesAreObjects) {
             ASSERT_EQ(vl[v], fl[static_cast<size_t>(f)]);
             ASSERT_EQ(vi[v], fi[static_cast<size_t>(f)]);
         }
-        ASSERT_EQ(instance_label.at(static_cast<int>(fi[static_cast<size_t>(f)])), static_cast<int>(fl[static_cast<size_t>(f)]));
+        ASSERT_EQ(instance_label.at(static_cast<int>(fi[static_cast<size_t>(f)])),
+                  static_cast<int>(fl[static_cast<size_t>(f)]));
     }
 }
 
@@ -104,7 +107,8 @@ TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) 
         std::map<int, std::vector<Eigen::Vector3f>> verts;
         const auto& vi = room.mesh.scalars.at("instance");
         for (Eigen::Index v = 0; v < room.mesh.positions.rows(); ++v) {
-            verts[static_cast<int>(vi[static_cast<size_t>(v)])].push_back(room.mesh.positions.row(v));
+            verts[static_cast<int>(vi[static_cast<size_t>(v)])].push_back(
+                room.mesh.positions.row(v));
         }
         std::vector<const RoomObject*> furniture;
         for (const RoomObject& o : room.objects) {
@@ -113,10 +117,14 @@ TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) 
         for (const RoomObject* a : furniture) {
             for (const Eigen::Vector3f& p : verts[a->instance]) {
                 const Eigen::Vector3d l = Local(*a, p);
-                ASSERT_LE(std::abs(l.x()), 0.5 * a->size.x() + 1e-3) << "seed " << seed << " " << a->category;
-                ASSERT_LE(std::abs(l.y()), 0.5 * a->size.y() + 1e-3) << "seed " << seed << " " << a->category;
-                ASSERT_LE(std::abs(l.z()), 0.5 * a->size.z() + 1e-3) << "seed " << seed << " " << a->category;
-                ASSERT_TRUE(InsidePolygon(room.outline, p.x(), p.y())) << "seed " << seed << " " << a->category;
+                ASSERT_LE(std::abs(l.x()), 0.5 * a->size.x() + 1e-3)
+                    << "seed " << seed << " " << a->category;
+                ASSERT_LE(std::abs(l.y()), 0.5 * a->size.y() + 1e-3)
+                    << "seed " << seed << " " << a->category;
+                ASSERT_LE(std::abs(l.z()), 0.5 * a->size.z() + 1e-3)
+                    << "seed " << seed << " " << a->category;
+                ASSERT_TRUE(InsidePolygon(room.outline, p.x(), p.y()))
+                    << "seed " << seed << " " << a->category;
                 ASSERT_GE(p.z(), -1e-4F);
                 ASSERT_LE(p.z(), room.height);
             }
@@ -124,7 +132,8 @@ TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) 
                 if (a == b) continue;
                 for (const Eigen::Vector3f& p : verts[a->instance]) {
                     ASSERT_FALSE(StrictlyInside(*b, p, 2e-3))
-                        << "seed " << seed << ": " << a->category << " " << a->instance << " inside " << b->category << " " << b->instance;
+                        << "seed " << seed << ": " << a->category << " " << a->instance
+                        << " inside " << b->category << " " << b->instance;
                 }
             }
         }
@@ -153,8 +162,11 @@ TEST(RoomGenerator, DoorsAndWindowsAreCutIntoWalls) {
             const render::DepthFrame f = renderer.Render(pose, k);
             // The centre pixel may see a closer object (furniture may stand in front of a window
             // below its sill, a curtain); it must never be the wall.
-            EXPECT_NE(f.label[4 * 9 + 4], nyu40::kWall) << "seed " << seed << " instance " << o.instance;
-            EXPECT_GT(f.depth[4 * 9 + 4], 0.0F) << "seed " << seed << " " << o.category << " " << o.instance << " yaw " << o.yaw << " c " << o.center.transpose();
+            EXPECT_NE(f.label[4 * 9 + 4], nyu40::kWall)
+                << "seed " << seed << " instance " << o.instance;
+            EXPECT_GT(f.depth[4 * 9 + 4], 0.0F)
+                << "seed " << seed << " " << o.category << " " << o.instance << " yaw " << o.yaw
+                << " c " << o.center.transpose();
             openings += f.label[4 * 9 + 4] == o.label ? 1 : 0;
         }
     }

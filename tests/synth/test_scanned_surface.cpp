@@ -3,14 +3,13 @@
 // between y = +-0.829 m (its vertical half field of view at 2 m: 2 * 239.5 / 577.6), less the
 // panel's 1 x 1 m shadow, and all of the panel; a wall beyond the sensor's range, a wall behind
 // the camera and one seen edge-on are not kept. Labels stay exact through the split.
-#include "utto/synth/scanned_surface.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "utto/core/error.hpp"
 #include "utto/synth/mesh_builder.hpp"
+#include "utto/synth/scanned_surface.hpp"
 
 namespace {
 
@@ -20,7 +19,8 @@ double Area(const utto::core::Scene& s, int label) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         if (static_cast<int>(s.face_scalars.at("label")[static_cast<size_t>(f)]) != label) continue;
-        const Eigen::Vector3f p = s.positions.row(s.faces(f, 0)), q = s.positions.row(s.faces(f, 1)),
+        const Eigen::Vector3f p = s.positions.row(s.faces(f, 0)),
+                              q = s.positions.row(s.faces(f, 1)),
                               r = s.positions.row(s.faces(f, 2));
         a += 0.5 * static_cast<double>((q - p).cross(r - p).norm());
     }
@@ -31,13 +31,13 @@ utto::core::Scene RoomScene() {
     MeshBuilder mb(1.0);  // coarse faces: ScannedSurface splits them itself
     mb.SetLabel(1, 1);    // the wall, facing the camera
     mb.AddQuad({-1, -1, 2}, {2, 0, 0}, {0, 2, 0}, {0, 0, -1});
-    mb.SetLabel(2, 2);    // the panel in front of it
+    mb.SetLabel(2, 2);  // the panel in front of it
     mb.AddQuad({-0.25, -0.25, 1}, {0.5, 0, 0}, {0, 0.5, 0}, {0, 0, -1});
-    mb.SetLabel(3, 3);    // beyond the 4.5 m range, off to the side (no occlusion by the wall)
+    mb.SetLabel(3, 3);  // beyond the 4.5 m range, off to the side (no occlusion by the wall)
     mb.AddQuad({2.0, -0.2, 4.8}, {0.4, 0, 0}, {0, 0.4, 0}, {0, 0, -1});
-    mb.SetLabel(4, 4);    // behind the camera
+    mb.SetLabel(4, 4);  // behind the camera
     mb.AddQuad({-1, -1, -2}, {2, 0, 0}, {0, 2, 0}, {0, 0, 1});
-    mb.SetLabel(5, 5);    // edge-on: the plane x = 0.1 seen at 86-87 degrees from its normal
+    mb.SetLabel(5, 5);  // edge-on: the plane x = 0.1 seen at 86-87 degrees from its normal
     mb.AddQuad({0.1, 0.3, 1.5}, {0, 0, 0.4}, {0, 0.2, 0}, {-1, 0, 0});
     return mb.Build();
 }
@@ -59,12 +59,16 @@ TEST(ScannedSurface, KeepsWhatTheCameraSees) {
     ASSERT_EQ(seen.scalars.at("label").size(), static_cast<size_t>(seen.positions.rows()));
     for (Eigen::Index f = 0; f < seen.faces.rows(); ++f)
         for (int k = 0; k < 3; ++k)
-            EXPECT_EQ(seen.scalars.at("label")[static_cast<size_t>(seen.faces(f, k))], seen.face_scalars.at("label")[static_cast<size_t>(f)]);
+            EXPECT_EQ(seen.scalars.at("label")[static_cast<size_t>(seen.faces(f, k))],
+                      seen.face_scalars.at("label")[static_cast<size_t>(f)]);
     // No piece is longer than the bound on any edge.
     double longest = 0.0;
     for (Eigen::Index f = 0; f < seen.faces.rows(); ++f)
         for (int k = 0; k < 3; ++k)
-            longest = std::max(longest, static_cast<double>((seen.positions.row(seen.faces(f, k)) - seen.positions.row(seen.faces(f, (k + 1) % 3))).norm()));
+            longest = std::max(longest,
+                               static_cast<double>((seen.positions.row(seen.faces(f, k)) -
+                                                    seen.positions.row(seen.faces(f, (k + 1) % 3)))
+                                                       .norm()));
     EXPECT_LE(longest, 0.02 + 1e-6);
 }
 
@@ -75,9 +79,13 @@ TEST(ScannedSurface, SecondViewAddsTheShadow) {
     o.max_edge_m = 0.05;
     Eigen::Isometry3d side = Eigen::Isometry3d::Identity();
     side.translation() = Eigen::Vector3d(1.2, 0, 0);
-    side.linear() = Eigen::AngleAxisd(-std::atan2(1.2, 2.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
-    const double one = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, render::PinholeIntrinsics{}, o), 1);
-    const double two = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side}, render::PinholeIntrinsics{}, o), 1);
+    side.linear() =
+        Eigen::AngleAxisd(-std::atan2(1.2, 2.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const double one = Area(
+        ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, render::PinholeIntrinsics{}, o), 1);
+    const double two = Area(
+        ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side}, render::PinholeIntrinsics{}, o),
+        1);
     EXPECT_GT(two, one + 0.3);
 }
 
@@ -89,7 +97,8 @@ TEST(ScannedSurface, Validated) {
     o = ScannedOptions{};
     o.max_depth_m = 0.3;
     EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::core::ConfigError);
-    EXPECT_THROW(ScannedSurface(utto::core::Scene{}, {}, render::PinholeIntrinsics{}), utto::core::Error);
+    EXPECT_THROW(ScannedSurface(utto::core::Scene{}, {}, render::PinholeIntrinsics{}),
+                 utto::core::Error);
 }
 
 }  // namespace

@@ -1,5 +1,3 @@
-#include "utto/synth/sensor_noise.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/synth/mesh_builder.hpp"
+#include "utto/synth/sensor_noise.hpp"
 
 namespace {
 
@@ -61,21 +60,29 @@ TEST(SensorNoise, AxialNoiseAndQuantisationMatchTheModel) {
                 s1 += v;
                 s2 += static_cast<double>(v) * v;
                 // Every value is on the disparity grid.
-                const double disparity = noise.focal_px * noise.baseline_m / v / noise.disparity_step_px;
+                const double disparity =
+                    noise.focal_px * noise.baseline_m / v / noise.disparity_step_px;
                 ASSERT_NEAR(disparity, std::round(disparity), 2e-3 * disparity) << "z " << z;
             }
         }
         const double mean = s1 / static_cast<double>(valid);
         const double sd = std::sqrt(s2 / static_cast<double>(valid) - mean * mean);
-        const auto [mean_expected, sd_expected] = QuantisedGaussianMoments(noise, z, noise.AxialSigma(z, 0.0));
+        const auto [mean_expected, sd_expected] =
+            QuantisedGaussianMoments(noise, z, noise.AxialSigma(z, 0.0));
         EXPECT_NEAR(sd, sd_expected, 0.03 * sd_expected) << "z " << z;
-        RecordProperty("sd_mm_at_" + std::to_string(z), std::to_string(1000 * sd) + " (model " + std::to_string(1000 * sd_expected) + ")");
-        EXPECT_NEAR(mean, mean_expected, 4.0 * sd_expected / std::sqrt(static_cast<double>(valid)) + 1e-5) << "z " << z;
+        RecordProperty(
+            "sd_mm_at_" + std::to_string(z),
+            std::to_string(1000 * sd) + " (model " + std::to_string(1000 * sd_expected) + ")");
+        EXPECT_NEAR(mean, mean_expected,
+                    4.0 * sd_expected / std::sqrt(static_cast<double>(valid)) + 1e-5)
+            << "z " << z;
         // The model itself: sigma grows with the square of depth (Nguyen et al. 2012).
         EXPECT_NEAR(noise.AxialSigma(z, 0.0), 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4), 1e-12);
         // Random dropout only: the missing fraction is the dropout rate (binomial, 5 sigma).
-        const double p = noise.dropout, missing = 1.0 - static_cast<double>(valid) / static_cast<double>(total);
-        EXPECT_NEAR(missing, p, 5.0 * std::sqrt(p * (1 - p) / static_cast<double>(total))) << "z " << z;
+        const double p = noise.dropout,
+                     missing = 1.0 - static_cast<double>(valid) / static_cast<double>(total);
+        EXPECT_NEAR(missing, p, 5.0 * std::sqrt(p * (1 - p) / static_cast<double>(total)))
+            << "z " << z;
     }
     // Quantisation steps grow with the square of depth: dz = z^2 step / (f b).
     for (double z : {1.0, 2.0, 4.0}) {
@@ -86,7 +93,9 @@ TEST(SensorNoise, AxialNoiseAndQuantisationMatchTheModel) {
         }
         ASSERT_GE(levels.size(), 3U);
         const double spacing = levels[levels.size() / 2 + 1] - levels[levels.size() / 2];
-        EXPECT_NEAR(spacing, z * z * noise.disparity_step_px / (noise.focal_px * noise.baseline_m), 0.05 * spacing) << z;
+        EXPECT_NEAR(spacing, z * z * noise.disparity_step_px / (noise.focal_px * noise.baseline_m),
+                    0.05 * spacing)
+            << z;
     }
     EXPECT_NEAR(noise.Quantise(noise.Quantise(2.0)), noise.Quantise(2.0), 1e-12);
 }
@@ -116,14 +125,18 @@ TEST(SensorNoise, GrazingAnglesGoMissingAtTheModelledRate) {
     const Eigen::Vector3d n(std::sin(tilt), 0.0, -std::cos(tilt));
     const Eigen::Vector3d p0(0, 0, 2.0), a(0, 1, 0), b = n.cross(a);
     mb.AddQuad(p0 - 30 * a - 30 * b, 60 * a, 60 * b, n);
-    const render::DepthFrame ideal = render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    const render::DepthFrame ideal =
+        render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
     double expected = 0.0;
     int64_t missing = 0, total = 0;
     for (uint64_t frame = 0; frame < 4; ++frame) {
         const std::vector<float> d = ApplySensorNoise(ideal, noise, 5, frame);
         for (size_t i = 0; i < d.size(); ++i) {
-            const double theta = std::acos(static_cast<double>(ideal.cos_incidence[i])) * 180.0 / std::numbers::pi;
-            const double pg = std::clamp((theta - noise.grazing_start_deg) / (noise.grazing_end_deg - noise.grazing_start_deg), 0.0, 1.0);
+            const double theta =
+                std::acos(static_cast<double>(ideal.cos_incidence[i])) * 180.0 / std::numbers::pi;
+            const double pg = std::clamp((theta - noise.grazing_start_deg) /
+                                             (noise.grazing_end_deg - noise.grazing_start_deg),
+                                         0.0, 1.0);
             expected += pg + (1.0 - pg) * noise.dropout;
             missing += d[i] == 0.0F ? 1 : 0;
             ++total;
@@ -141,10 +154,12 @@ TEST(SensorNoise, DepthEdgesDropOutAndLateralNoiseBlursThem) {
     MeshBuilder mb(100.0);
     mb.AddQuad({-50, -50, 1.0}, {50, 0, 0}, {0, 100, 0}, {0, 0, -1});
     mb.AddQuad({0, -50, 2.0}, {50, 0, 0}, {0, 100, 0}, {0, 0, -1});
-    const render::DepthFrame ideal = render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    const render::DepthFrame ideal =
+        render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
     int step = -1;
     for (int u = 1; u < k.width; ++u) {
-        if (ideal.depth[static_cast<size_t>(u)] != ideal.depth[static_cast<size_t>(u - 1)]) step = u;
+        if (ideal.depth[static_cast<size_t>(u)] != ideal.depth[static_cast<size_t>(u - 1)])
+            step = u;
     }
     ASSERT_GT(step, 10);
     SensorNoise sharp;
@@ -165,7 +180,8 @@ TEST(SensorNoise, DepthEdgesDropOutAndLateralNoiseBlursThem) {
             }
         }
     }
-    EXPECT_NEAR(static_cast<double>(edge_missing) / static_cast<double>(edge_total), sharp.edge_dropout, 0.04);
+    EXPECT_NEAR(static_cast<double>(edge_missing) / static_cast<double>(edge_total),
+                sharp.edge_dropout, 0.04);
     EXPECT_EQ(far_missing, 0);
     SensorNoise blur;
     blur.edge_dropout = 0.0;

@@ -43,7 +43,8 @@ TEST(SynthApi, RoomToNoisyLabelledFramesInMemory) {
         }
         EXPECT_GT(hits, static_cast<int>(depth.size()) / 2);
         ASSERT_GT(diff.size(), depth.size() / 4);
-        std::nth_element(diff.begin(), diff.begin() + static_cast<std::ptrdiff_t>(diff.size() / 2), diff.end());
+        std::nth_element(diff.begin(), diff.begin() + static_cast<std::ptrdiff_t>(diff.size() / 2),
+                         diff.end());
         EXPECT_LT(diff[diff.size() / 2], 0.02F);
     }
 }

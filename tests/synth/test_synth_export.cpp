@@ -19,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace utto;
 
-pipelines::SynthConfig Config(const std::string& out, uint64_t seed, int frames, bool noise, int w = 160, int h = 120) {
+pipelines::SynthConfig Config(const std::string& out, uint64_t seed, int frames, bool noise,
+                              int w = 160, int h = 120) {
     pipelines::SynthConfig c;
     c.out_dir = out;
     c.first_seed = seed;
@@ -44,11 +45,14 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     EXPECT_EQ(s.scenes, 1);
     EXPECT_EQ(s.frames, 3);
     const fs::path scene = tmp.path() / "out" / "synth_000007";
-    EXPECT_EQ(Files(scene), (std::vector<std::string>{"depth/0.png", "depth/1.png", "depth/2.png", "intrinsic/intrinsic_depth.txt",
-                                                      "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply",
-                                                      "synth_000007_observable.ply", "synth_000007_scanned.ply"}));
+    EXPECT_EQ(Files(scene),
+              (std::vector<std::string>{
+                  "depth/0.png", "depth/1.png", "depth/2.png", "intrinsic/intrinsic_depth.txt",
+                  "pose/0.txt", "pose/1.txt", "pose/2.txt", "scene.json", "synth_000007_gt.ply",
+                  "synth_000007_observable.ply", "synth_000007_scanned.ply"}));
     EXPECT_TRUE(fs::exists(tmp.path() / "out" / "synth_run.json"));
-    const core::Scene gt = io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
+    const core::Scene gt =
+        io::ReadPly((scene / "synth_000007_gt.ply").string(), io::PlyReadOptions{true});
     EXPECT_FALSE(gt.HasColors());
     ASSERT_TRUE(gt.scalars.count("label") && gt.scalars.count("instance"));
     EXPECT_GT(gt.faces.rows(), 1000);
@@ -61,7 +65,8 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     const synth::DepthImage16 d = synth::ReadDepthPng((scene / "depth/0.png").string());
     EXPECT_EQ(d.width, 160);
     EXPECT_EQ(d.height, 120);
-    const render::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), 160, 120);
+    const render::PinholeIntrinsics k =
+        synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), 160, 120);
     EXPECT_NEAR(k.fx, 577.6 / 4, 1e-6);
     EXPECT_NEAR(k.cx, 79.5, 1e-6);
 }
@@ -78,13 +83,17 @@ TEST(SynthExport, SameSeedGivesByteIdenticalOutput) {
     ASSERT_EQ(files, Files(b));
     ASSERT_EQ(files.size(), 13U);
     for (const std::string& f : files) {
-        EXPECT_EQ(utto::testing::ReadBytes((a / f).string()), utto::testing::ReadBytes((b / f).string())) << f;
+        EXPECT_EQ(utto::testing::ReadBytes((a / f).string()),
+                  utto::testing::ReadBytes((b / f).string()))
+            << f;
     }
-    EXPECT_NE(utto::testing::ReadBytes((a / "depth/0.png").string()),
-              utto::testing::ReadBytes((tmp.path() / "c" / "synth_000012" / "depth/0.png").string()));
+    EXPECT_NE(
+        utto::testing::ReadBytes((a / "depth/0.png").string()),
+        utto::testing::ReadBytes((tmp.path() / "c" / "synth_000012" / "depth/0.png").string()));
 }
 
-double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
     // Ericson, Real-Time Collision Detection, 5.1.5 (closest point on a triangle).
     const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
     const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -100,32 +109,39 @@ double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
     const double vb = d5 * d2 - d1 * d6;
     if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
     const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
     const double denom = 1.0 / (va + vb + vc);
     return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
 }
 
 // Brute-force distance from sampled back-projected pixels to every triangle of the written mesh.
-std::vector<double> BackProjectionDistances(const fs::path& scene, int frames, int w, int h, int stride) {
+std::vector<double> BackProjectionDistances(const fs::path& scene, int frames, int w, int h,
+                                            int stride) {
     const std::string name = scene.filename().string();
     const core::Scene gt = io::ReadPly((scene / (name + "_gt.ply")).string());
-    const render::PinholeIntrinsics k = synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), w, h);
+    const render::PinholeIntrinsics k =
+        synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), w, h);
     std::vector<double> dist;
     for (int f = 0; f < frames; ++f) {
-        const synth::DepthImage16 d = synth::ReadDepthPng((scene / "depth" / (std::to_string(f) + ".png")).string());
-        const Eigen::Isometry3d pose = synth::ReadPoseText((scene / "pose" / (std::to_string(f) + ".txt")).string());
+        const synth::DepthImage16 d =
+            synth::ReadDepthPng((scene / "depth" / (std::to_string(f) + ".png")).string());
+        const Eigen::Isometry3d pose =
+            synth::ReadPoseText((scene / "pose" / (std::to_string(f) + ".txt")).string());
         for (int v = f % stride; v < h; v += stride) {
             for (int u = (f / 2) % stride; u < w; u += stride) {
                 const uint16_t mm = d.pixels[static_cast<size_t>(v * w + u)];
                 if (mm == 0) continue;
                 const double z = mm / 1000.0;
-                const Eigen::Vector3d p = pose * Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+                const Eigen::Vector3d p =
+                    pose * Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
                 double best = 1e9;
                 for (Eigen::Index t = 0; t < gt.faces.rows(); ++t) {
                     const Eigen::Vector3d a = gt.positions.row(gt.faces(t, 0)).cast<double>();
                     if ((a - p).squaredNorm() > 4.0) continue;  // triangles are < 1 m across
-                    best = std::min(best, PointTriangleDistance(p, a, gt.positions.row(gt.faces(t, 1)).cast<double>(),
-                                                                gt.positions.row(gt.faces(t, 2)).cast<double>()));
+                    best = std::min(best, PointTriangleDistance(
+                                              p, a, gt.positions.row(gt.faces(t, 1)).cast<double>(),
+                                              gt.positions.row(gt.faces(t, 2)).cast<double>()));
                 }
                 dist.push_back(best);
             }
@@ -142,13 +158,15 @@ double Quantile(std::vector<double> v, double q) {
 TEST(SynthExport, BackProjectedDepthLandsOnTheReferenceMesh) {
     utto::testing::TempDir tmp;
     pipelines::RunSynth(Config(tmp.File("ideal"), 5, 4, false, 320, 240));
-    const auto ideal = BackProjectionDistances(tmp.path() / "ideal" / "synth_000005", 4, 320, 240, 16);
+    const auto ideal =
+        BackProjectionDistances(tmp.path() / "ideal" / "synth_000005", 4, 320, 240, 16);
     ASSERT_GT(ideal.size(), 800U);
     EXPECT_LT(Quantile(ideal, 0.5), 0.01);
     EXPECT_LT(Quantile(ideal, 0.5), 0.001);  // millimetre rounding only
     EXPECT_LT(Quantile(ideal, 0.99), 0.01);
     pipelines::RunSynth(Config(tmp.File("noisy"), 5, 4, true, 320, 240));
-    const auto noisy = BackProjectionDistances(tmp.path() / "noisy" / "synth_000005", 4, 320, 240, 16);
+    const auto noisy =
+        BackProjectionDistances(tmp.path() / "noisy" / "synth_000005", 4, 320, 240, 16);
     EXPECT_LT(Quantile(noisy, 0.5), 0.02);
     RecordProperty("ideal_median_mm", std::to_string(1000.0 * Quantile(ideal, 0.5)));
     RecordProperty("ideal_p99_mm", std::to_string(1000.0 * Quantile(ideal, 0.99)));

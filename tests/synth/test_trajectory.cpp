@@ -1,15 +1,13 @@
-#include "utto/synth/trajectory.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <numbers>
 
 #include "utto/core/error.hpp"
 #include "utto/render/camera.hpp"
 #include "utto/render/depth_renderer.hpp"
+#include "utto/synth/trajectory.hpp"
 
 namespace {
 
@@ -62,13 +60,16 @@ TEST(Trajectory, SmoothFreeWalkInsideTheRoom) {
             for (const RoomObject& o : room.objects) {
                 if (o.structural) continue;
                 const Eigen::Vector2d d = c.head<2>() - o.center.head<2>();
-                const double lx = std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
-                const double ly = std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
+                const double lx =
+                    std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
+                const double ly =
+                    std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
                 ASSERT_GE(Eigen::Vector2d(std::max(lx, 0.0), std::max(ly, 0.0)).norm(), 0.2 - 0.05)
                     << "seed " << seed << " frame " << f << " near " << o.category;
             }
             EXPECT_NEAR(p.linear().determinant(), 1.0, 1e-9);
-            EXPECT_GT(p.linear().col(2).z(), std::sin(-50.0 * std::numbers::pi / 180.0));  // not looking at the floor only
+            EXPECT_GT(p.linear().col(2).z(),
+                      std::sin(-50.0 * std::numbers::pi / 180.0));  // not looking at the floor only
             if (f == 0) continue;
             const Eigen::Isometry3d rel = t.poses[f - 1].inverse() * p;
             max_speed = std::max(max_speed, rel.translation().norm() / dt);
@@ -77,8 +78,9 @@ TEST(Trajectory, SmoothFreeWalkInsideTheRoom) {
             sum_turn += turn;
             EXPECT_NEAR(t.timestamps[f] - t.timestamps[f - 1], dt, 1e-9);
         }
-        EXPECT_LT(max_speed, 0.6) << "seed " << seed;                                     // m/s, walking
-        EXPECT_LT(max_turn, 110.0 * std::numbers::pi / 180.0) << "seed " << seed;  // rad/s, hand-held
+        EXPECT_LT(max_speed, 0.6) << "seed " << seed;  // m/s, walking
+        EXPECT_LT(max_turn, 110.0 * std::numbers::pi / 180.0)
+            << "seed " << seed;  // rad/s, hand-held
         EXPECT_LT(sum_turn / 119.0, 45.0 * std::numbers::pi / 180.0) << "seed " << seed;
         EXPECT_GT(t.path_length_m, 3.0);
     }
@@ -100,8 +102,10 @@ TEST(Trajectory, CrowdedRoomFallsBackToAScanOnTheSpot) {
         for (const RoomObject& o : room.objects) {
             if (o.structural) continue;
             const Eigen::Vector2d d = c.head<2>() - o.center.head<2>();
-            const double lx = std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
-            const double ly = std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
+            const double lx =
+                std::abs(std::cos(o.yaw) * d.x() + std::sin(o.yaw) * d.y()) - 0.5 * o.size.x();
+            const double ly =
+                std::abs(-std::sin(o.yaw) * d.x() + std::cos(o.yaw) * d.y()) - 0.5 * o.size.y();
             ASSERT_GT(std::max(lx, ly), 0.0) << o.category;
         }
     }
@@ -114,7 +118,8 @@ TEST(Trajectory, DeterministicAndValidated) {
     TrajectoryOptions opt;
     opt.frames = 10;
     const Trajectory a = MakeTrajectory(room, opt, 4), b = MakeTrajectory(room, opt, 4);
-    for (size_t f = 0; f < a.poses.size(); ++f) EXPECT_TRUE(a.poses[f].matrix() == b.poses[f].matrix());
+    for (size_t f = 0; f < a.poses.size(); ++f)
+        EXPECT_TRUE(a.poses[f].matrix() == b.poses[f].matrix());
     opt.frames = 0;
     EXPECT_THROW(MakeTrajectory(room, opt, 4), utto::core::ConfigError);
     opt.frames = 10;
@@ -137,7 +142,8 @@ TEST(Trajectory, FinerKnotsKeepTheWalk) {
     EXPECT_NEAR(f.view_knot_frames, c.view_knot_frames / 3.0, 0.5);
     ASSERT_EQ(f.poses.size(), c.poses.size());
     for (size_t k = 0; k < f.poses.size(); ++k)
-        EXPECT_LT((f.poses[k].translation() - c.poses[k].translation()).norm(), 1e-9) << "frame " << k;
+        EXPECT_LT((f.poses[k].translation() - c.poses[k].translation()).norm(), 1e-9)
+            << "frame " << k;
 }
 
 // Compass-direction planning (the default): a knot moves the view one 15 deg step, so the camera
@@ -157,9 +163,12 @@ TEST(Trajectory, WorldYawBoundsTheCamerasTurn) {
         EXPECT_LE(t.frame_skip, 2);
         double worst = 0.0;
         for (size_t f = 1; f < t.poses.size(); ++f) {
-            const Eigen::Vector3d a = t.poses[f - 1].linear().col(2), b = t.poses[f].linear().col(2);
-            const double d = std::remainder(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x()), 2.0 * std::numbers::pi);
-            worst = std::max(worst, std::abs(d) * 180.0 / std::numbers::pi * 2.0 / t.frame_skip);  // deg per 15 Hz frame
+            const Eigen::Vector3d a = t.poses[f - 1].linear().col(2),
+                                  b = t.poses[f].linear().col(2);
+            const double d = std::remainder(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x()),
+                                            2.0 * std::numbers::pi);
+            worst = std::max(worst, std::abs(d) * 180.0 / std::numbers::pi * 2.0 /
+                                        t.frame_skip);  // deg per 15 Hz frame
         }
         return worst;
     };
@@ -190,7 +199,8 @@ TEST(Trajectory, BigRoomsAreWalkedInPartAtFifteenHertz) {
     // 0.3 m/s on the clock that ramps up over the first 2 s.
     EXPECT_NEAR(c.walked_length_m, capped.speed_mps * (seconds - 1.0), 1e-6);
     double walked = 0.0;
-    for (size_t f = 1; f < c.poses.size(); ++f) walked += (c.poses[f].translation() - c.poses[f - 1].translation()).head<2>().norm();
+    for (size_t f = 1; f < c.poses.size(); ++f)
+        walked += (c.poses[f].translation() - c.poses[f - 1].translation()).head<2>().norm();
     EXPECT_NEAR(walked, c.walked_length_m, 0.15 * c.walked_length_m);
     TrajectoryOptions bad;
     bad.max_frame_skip = -1;
@@ -224,9 +234,11 @@ TEST(Trajectory, FirstViewIsNotABareWall) {
         for (int v = 1; v + 1 < k.height; ++v) {
             for (int u = 1; u + 1 < k.width; ++u) {
                 const Eigen::Vector3d p = point(u, v);
-                const Eigen::Vector3d du = point(u + 1, v) - point(u - 1, v), dv = point(u, v + 1) - point(u, v - 1);
-                if (p.z() <= 0 || point(u + 1, v).z() <= 0 || point(u - 1, v).z() <= 0 || point(u, v + 1).z() <= 0 ||
-                    point(u, v - 1).z() <= 0 || du.norm() > 0.1 * p.z() || dv.norm() > 0.1 * p.z())
+                const Eigen::Vector3d du = point(u + 1, v) - point(u - 1, v),
+                                      dv = point(u, v + 1) - point(u, v - 1);
+                if (p.z() <= 0 || point(u + 1, v).z() <= 0 || point(u - 1, v).z() <= 0 ||
+                    point(u, v + 1).z() <= 0 || point(u, v - 1).z() <= 0 ||
+                    du.norm() > 0.1 * p.z() || dv.norm() > 0.1 * p.z())
                     continue;
                 const Eigen::Vector3d nrm = du.cross(dv).normalized();
                 scatter += nrm * nrm.transpose();

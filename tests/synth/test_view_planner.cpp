@@ -2,14 +2,13 @@
 // answer is known: a wall and a floor leave the translation along their intersection free, so a
 // walk along the wall scores 0 there while a walk towards it does not; a box standing on the floor
 // pins the sideways translation down.
-#include "view_planner.hpp"
-
 #include <gtest/gtest.h>
 
 #include <numbers>
 
 #include "utto/synth/mesh_builder.hpp"
 #include "utto/synth/trajectory.hpp"
+#include "view_planner.hpp"
 
 namespace {
 
@@ -18,9 +17,9 @@ using namespace utto::synth;
 utto::core::Scene WallAndFloor(bool with_box) {
     MeshBuilder mb(0.25);
     mb.SetLabel(2, 1);
-    mb.AddQuad({-6, -2, 0}, {12, 0, 0}, {0, 8, 0}, {0, 0, 1});   // floor z = 0
+    mb.AddQuad({-6, -2, 0}, {12, 0, 0}, {0, 8, 0}, {0, 0, 1});  // floor z = 0
     mb.SetLabel(1, 2);
-    mb.AddQuad({-6, 3, 0}, {12, 0, 0}, {0, 0, 3}, {0, -1, 0});   // wall y = 3, facing -y
+    mb.AddQuad({-6, 3, 0}, {12, 0, 0}, {0, 0, 3}, {0, -1, 0});  // wall y = 3, facing -y
     if (with_box) {
         mb.SetLabel(3, 3);
         mb.AddBox({0.3, 1.8, 0.0}, {0.9, 2.4, 0.9}, false);  // a cabinet in front of the wall
@@ -44,7 +43,7 @@ detail::ViewScore Score(bool with_box, const Eigen::Vector3d& world_motion) {
 TEST(ViewPlanner, WalkAlongAWallIsUnobservableWalkTowardsItIsNot) {
     const detail::ViewScore along = Score(false, {1, 0, 0}), towards = Score(false, {0, 1, 0});
     EXPECT_LT(along.all, 1e-6);
-    EXPECT_LT(along.motion, 1e-6);   // x slides along the wall-floor line
+    EXPECT_LT(along.motion, 1e-6);    // x slides along the wall-floor line
     EXPECT_GT(towards.motion, 0.01);  // the wall's normal
 }
 
@@ -58,7 +57,8 @@ TEST(ViewPlanner, ABoxPinsTheSidewaysTranslation) {
 TEST(ViewPlanner, ReturnsTheRenderedPoints) {
     const render::DepthRenderer renderer(WallAndFloor(false));
     std::vector<Eigen::Vector3d> points;
-    detail::ViewObservability(renderer, CameraLookingAtTheWall(), 6.0, Eigen::Vector3d::Zero(), &points);
+    detail::ViewObservability(renderer, CameraLookingAtTheWall(), 6.0, Eigen::Vector3d::Zero(),
+                              &points);
     ASSERT_GT(points.size(), 1000U);
     for (const Eigen::Vector3d& p : points) {
         const bool on_floor = std::abs(p.z()) < 1e-4, on_wall = std::abs(p.y() - 3.0) < 1e-4;
@@ -88,7 +88,7 @@ TEST(ViewPlanner, YawWrapsRoundTheCircle) {
     const int n_yaw = 24, n_pitch = 1;
     const size_t knots = 3, nc = n_yaw;
     std::vector<double> obs(knots * nc, 0.1);
-    obs[1] = 2.0;  // knot 0: yaw 1 is best
+    obs[1] = 2.0;                                               // knot 0: yaw 1 is best
     for (size_t k = 1; k < knots; ++k) obs[k * nc + 22] = 2.0;  // then only yaw 22
     const std::vector<std::vector<int64_t>> cells(knots * nc);
     const std::vector<size_t> wrapped = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true);
@@ -104,7 +104,7 @@ TEST(ViewPlanner, StartStaysStillAndYawStepsAreBounded) {
     const int n_yaw = 24, n_pitch = 1;
     const size_t knots = 6, nc = n_yaw;
     std::vector<double> obs(knots * nc, 0.1);
-    obs[5] = 2.0;                                             // knot 0: yaw 5 is best
+    obs[5] = 2.0;                                              // knot 0: yaw 5 is best
     for (size_t k = 1; k < knots; ++k) obs[k * nc + 7] = 2.0;  // then only yaw 7
     const std::vector<std::vector<int64_t>> cells(knots * nc);
     const auto free_start = detail::PlanKnots(obs, cells, knots, n_yaw, n_pitch, true, 1, 1.0, 0);

@@ -14,10 +14,10 @@
 #include "utto/models/mlp.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
-#include "utto/training/backbone_training_data.hpp"
-#include "utto/training/train_backbone.hpp"
 #include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/synth.hpp"
+#include "utto/training/backbone_training_data.hpp"
+#include "utto/training/train_backbone.hpp"
 
 namespace utto::training {
 namespace {
@@ -33,11 +33,11 @@ TEST(BuiltinBackboneValidation, FarAboveChanceOnValidationSeeds) {
         const double mean_class = MeanClassAccuracy(a);
         int present = 0;
         for (double c : a.per_class) present += std::isnan(c) ? 0 : 1;
-        std::printf("validation seed %llu: accuracy %.3f over %lld labelled points, mean class "
-                    "accuracy %.3f over %d classes, wall %.3f, floor %.3f\n",
-                    static_cast<unsigned long long>(seed), a.accuracy,
-                    static_cast<long long>(a.labelled), mean_class, present, a.per_class[0],
-                    a.per_class[1]);
+        std::printf(
+            "validation seed %llu: accuracy %.3f over %lld labelled points, mean class "
+            "accuracy %.3f over %d classes, wall %.3f, floor %.3f\n",
+            static_cast<unsigned long long>(seed), a.accuracy, static_cast<long long>(a.labelled),
+            mean_class, present, a.per_class[0], a.per_class[1]);
         // Chance is 1 / 20 (uniform) and about 0.4 (always "wall"); both are far below.
         EXPECT_GT(a.accuracy, 0.6) << "seed " << seed;
         EXPECT_GT(mean_class, 2.0 / 20.0) << "seed " << seed;
@@ -57,10 +57,12 @@ TEST(BuiltinBackboneValidation, PartialMapOfOneScan) {
         LabelledPoints pts = RoomScanSamples(seed, 0.02, 0.002, 11);
         Augment(-0.4, 0.95, Eigen::Vector3d(-0.5, 0.4, 0.0), &pts);
         const PointAccuracy a = BackboneAccuracy(*bb, pts, protos);
-        std::printf("validation seed %llu, one scan's part: accuracy %.3f over %lld labelled points, mean class "
-                    "accuracy %.3f, wall %.3f, floor %.3f\n",
-                    static_cast<unsigned long long>(seed), a.accuracy, static_cast<long long>(a.labelled),
-                    MeanClassAccuracy(a), a.per_class[0], a.per_class[1]);
+        std::printf(
+            "validation seed %llu, one scan's part: accuracy %.3f over %lld labelled points, mean "
+            "class "
+            "accuracy %.3f, wall %.3f, floor %.3f\n",
+            static_cast<unsigned long long>(seed), a.accuracy, static_cast<long long>(a.labelled),
+            MeanClassAccuracy(a), a.per_class[0], a.per_class[1]);
         EXPECT_GT(a.accuracy, 0.75) << "seed " << seed;
         EXPECT_GT(MeanClassAccuracy(a), 0.6) << "seed " << seed;
         EXPECT_GT(a.per_class[1], 0.9) << "floor, seed " << seed;
@@ -86,13 +88,16 @@ TEST(BackboneTrainingData, ScanSamplesCoverWhatTheScanSees) {
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
-    const double seen = Area(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}));
+    const double seen =
+        Area(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}));
     const double whole = Area(room.mesh);
     const double spacing = 0.02;
     const LabelledPoints part = RoomScanSamples(seed, spacing, 0.0, 5);
     const LabelledPoints all = RoomSurfaceSamples(seed, spacing, 0.0, 5);
-    const double n_part = static_cast<double>(part.positions.rows()), n_all = static_cast<double>(all.positions.rows());
-    std::printf("seen %.1f of %.1f m2; %lld of %lld samples\n", seen, whole, static_cast<long long>(part.positions.rows()),
+    const double n_part = static_cast<double>(part.positions.rows()),
+                 n_all = static_cast<double>(all.positions.rows());
+    std::printf("seen %.1f of %.1f m2; %lld of %lld samples\n", seen, whole,
+                static_cast<long long>(part.positions.rows()),
                 static_cast<long long>(all.positions.rows()));
     EXPECT_NEAR(n_part, seen / (spacing * spacing), 0.02 * n_part);
     EXPECT_NEAR(n_all, whole / (spacing * spacing), 0.02 * n_all);
@@ -108,7 +113,8 @@ TEST(BackboneTrainingData, ScanSamplesCoverWhatTheScanSees) {
 // (every scene whole), the same configuration gives the same weights, and a share outside [0, 1]
 // is refused before anything is written.
 TEST(BackboneTrainingData, ScanShareChangesTheTrainingAndIsValidated) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "utto_test_scan_share";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / "utto_test_scan_share";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     auto train = [&](double share, const std::string& name) {
@@ -124,12 +130,16 @@ TEST(BackboneTrainingData, ScanShareChangesTheTrainingAndIsValidated) {
         return models::ReadBackboneWeights(c.out).mlp;  // the note holds the path and timings
     };
     auto same = [](const models::Mlp& a, const models::Mlp& b) {
-        if (a.input_mean != b.input_mean || a.input_scale != b.input_scale || a.layers.size() != b.layers.size()) return false;
+        if (a.input_mean != b.input_mean || a.input_scale != b.input_scale ||
+            a.layers.size() != b.layers.size())
+            return false;
         for (size_t l = 0; l < a.layers.size(); ++l)
-            if (a.layers[l].weight != b.layers[l].weight || a.layers[l].bias != b.layers[l].bias) return false;
+            if (a.layers[l].weight != b.layers[l].weight || a.layers[l].bias != b.layers[l].bias)
+                return false;
         return true;
     };
-    const models::Mlp whole = train(0.0, "a.bin"), part = train(1.0, "b.bin"), again = train(1.0, "c.bin");
+    const models::Mlp whole = train(0.0, "a.bin"), part = train(1.0, "b.bin"),
+                      again = train(1.0, "c.bin");
     EXPECT_FALSE(same(whole, part));
     EXPECT_TRUE(same(part, again));
     TrainBackboneConfig bad;
@@ -153,8 +163,9 @@ TEST(BuiltinBackboneValidation, OpenVocabularyCouchForSofa) {
     for (std::string& n : names) {
         if (n == "sofa") n = "couch";
     }
-    const core::MatrixXfR couch =
-        models::MakeTextEncoder("builtin")->Encode(names, models::ClipSevenTemplates()).Prototypes();
+    const core::MatrixXfR couch = models::MakeTextEncoder("builtin")
+                                      ->Encode(names, models::ClipSevenTemplates())
+                                      .Prototypes();
     const LabelledPoints pts = RoomVertices(3);
     const core::MatrixXfR e = bb->Embed(pts.positions, pts.normals);
     const core::MatrixXfR a = e * protos.transpose(), b = e * couch.transpose();

@@ -55,7 +55,8 @@ inline SegmentedFixture MakeSegmentedRun(const TempDir& dir, int side = 40) {
     gt.positions = mesh.positions;
     gt.faces = mesh.faces;
     auto& gt_label = gt.scalars["label"];
-    core::MatrixXfR probs = core::MatrixXfR::Constant(n, C, 0.01f), unary = core::MatrixXfR::Constant(n, C, 0.01f);
+    core::MatrixXfR probs = core::MatrixXfR::Constant(n, C, 0.01f),
+                    unary = core::MatrixXfR::Constant(n, C, 0.01f);
     for (int v = 0; v < n; ++v) {
         const float x = mesh.positions(v, 0), y = mesh.positions(v, 1);
         const int band = std::min(2, static_cast<int>(x / (4.0f / 3.0f)));

@@ -1,8 +1,7 @@
 #include "utto/core/augmentation.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 
@@ -26,9 +25,11 @@ Eigen::Matrix4d Augmentation::Matrix() const {
 
 void TtaPlanOptions::Validate() const {
     if (views < 1) throw ConfigError("tta.views = " + std::to_string(views) + ": must be >= 1");
-    if (!(scale_min > 0.0)) throw ConfigError("tta.scale_min = " + std::to_string(scale_min) + ": must be > 0");
+    if (!(scale_min > 0.0))
+        throw ConfigError("tta.scale_min = " + std::to_string(scale_min) + ": must be > 0");
     if (!(scale_max >= scale_min)) {
-        throw ConfigError("tta.scale_max = " + std::to_string(scale_max) + ": must be >= tta.scale_min");
+        throw ConfigError("tta.scale_max = " + std::to_string(scale_max) +
+                          ": must be >= tta.scale_min");
     }
     if (!(yaw_jitter >= 0.0 && yaw_jitter <= 1.0)) {
         throw ConfigError("tta.yaw_jitter = " + std::to_string(yaw_jitter) + ": must be in [0, 1]");
@@ -36,11 +37,13 @@ void TtaPlanOptions::Validate() const {
 }
 
 nlohmann::json TtaPlanOptions::ToJson() const {
-    return {{"views", views},         {"seed", seed}, {"scale_min", scale_min}, {"scale_max", scale_max},
+    return {{"views", views},           {"seed", seed},
+            {"scale_min", scale_min},   {"scale_max", scale_max},
             {"yaw_jitter", yaw_jitter}, {"flips", flips}};
 }
 
-std::vector<Augmentation> MakeTtaPlan(const TtaPlanOptions& options, const Eigen::Vector3d& center) {
+std::vector<Augmentation> MakeTtaPlan(const TtaPlanOptions& options,
+                                      const Eigen::Vector3d& center) {
     options.Validate();
     std::vector<Augmentation> plan(static_cast<size_t>(options.views));
     Rng rng(options.seed ^ 0x5554544F504C414Eull);  // "UTTOPLAN"

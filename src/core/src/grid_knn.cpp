@@ -12,10 +12,10 @@
 namespace utto::core::detail {
 namespace {
 
-constexpr int kKeyBits = 16;                      // per dimension: up to 65535 cells along an axis
+constexpr int kKeyBits = 16;  // per dimension: up to 65535 cells along an axis
 constexpr uint64_t kKeyMask = (uint64_t{1} << kKeyBits) - 1;
-constexpr double kCellQuantile = 0.97;            // share of queries answered from their cell block
-constexpr int64_t kSamples = 1024;                // queries sampled to choose the cell size
+constexpr double kCellQuantile = 0.97;  // share of queries answered from their cell block
+constexpr int64_t kSamples = 1024;      // queries sampled to choose the cell size
 
 /// Cells in key order; the points of cell c are sorted[start[c] .. start[c + 1]).
 struct Grid {
@@ -30,8 +30,11 @@ struct Grid {
     [[nodiscard]] uint64_t KeyOf(const float* p) const {
         uint64_t key_value = 0;
         for (int d = 0; d < dim; ++d) {
-            const auto c = static_cast<uint64_t>(std::floor((static_cast<double>(p[d]) - origin[static_cast<size_t>(d)]) / cell));
-            key_value |= std::min<uint64_t>(c, static_cast<uint64_t>(extent[static_cast<size_t>(d)] - 1)) << (kKeyBits * d);
+            const auto c = static_cast<uint64_t>(
+                std::floor((static_cast<double>(p[d]) - origin[static_cast<size_t>(d)]) / cell));
+            key_value |=
+                std::min<uint64_t>(c, static_cast<uint64_t>(extent[static_cast<size_t>(d)] - 1))
+                << (kKeyBits * d);
         }
         return key_value;
     }
@@ -49,7 +52,8 @@ double ChooseCellSize(const float* points, int64_t n, int dim, int k, const KdTr
         const int found = tree.Knn(points + i * dim, k + 1, idx.data(), d2.data());
         dk[static_cast<size_t>(s)] = found > 0 ? d2[static_cast<size_t>(found) - 1] : 0.0f;
     });
-    const auto q = dk.begin() + static_cast<std::ptrdiff_t>(kCellQuantile * static_cast<double>(samples - 1));
+    const auto q =
+        dk.begin() + static_cast<std::ptrdiff_t>(kCellQuantile * static_cast<double>(samples - 1));
     std::nth_element(dk.begin(), q, dk.end());
     return std::sqrt(static_cast<double>(*q));
 }
@@ -61,25 +65,35 @@ bool BuildGrid(const float* points, int64_t n, int dim, double cell, Grid* g) {
     hi.fill(-INFINITY);
     for (int64_t i = 0; i < n; ++i) {
         for (int d = 0; d < dim; ++d) {
-            lo[static_cast<size_t>(d)] = std::min(lo[static_cast<size_t>(d)], static_cast<double>(points[i * dim + d]));
-            hi[static_cast<size_t>(d)] = std::max(hi[static_cast<size_t>(d)], static_cast<double>(points[i * dim + d]));
+            lo[static_cast<size_t>(d)] =
+                std::min(lo[static_cast<size_t>(d)], static_cast<double>(points[i * dim + d]));
+            hi[static_cast<size_t>(d)] =
+                std::max(hi[static_cast<size_t>(d)], static_cast<double>(points[i * dim + d]));
         }
     }
     double widest = 0.0;
-    for (int d = 0; d < dim; ++d) widest = std::max(widest, hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)]);
+    for (int d = 0; d < dim; ++d)
+        widest = std::max(widest, hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)]);
     if (!std::isfinite(widest)) return false;
-    g->cell = std::max(cell, widest / static_cast<double>(kKeyMask - 2));  // the key must hold every coordinate
+    g->cell = std::max(
+        cell, widest / static_cast<double>(kKeyMask - 2));  // the key must hold every coordinate
     for (int d = 0; d < dim; ++d) {
         g->origin[static_cast<size_t>(d)] = lo[static_cast<size_t>(d)];
-        g->extent[static_cast<size_t>(d)] = static_cast<int64_t>((hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)]) / g->cell) + 1;
+        g->extent[static_cast<size_t>(d)] =
+            static_cast<int64_t>((hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)]) /
+                                 g->cell) +
+            1;
     }
     std::vector<std::pair<uint64_t, int32_t>> keyed(static_cast<size_t>(n));
-    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { keyed[static_cast<size_t>(i)] = {g->KeyOf(points + i * dim), static_cast<int32_t>(i)}; });
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
+        keyed[static_cast<size_t>(i)] = {g->KeyOf(points + i * dim), static_cast<int32_t>(i)};
+    });
     tbb::parallel_sort(keyed.begin(), keyed.end());
     g->sorted.resize(static_cast<size_t>(n));
     for (int64_t i = 0; i < n; ++i) {
         g->sorted[static_cast<size_t>(i)] = keyed[static_cast<size_t>(i)].second;
-        if (i == 0 || keyed[static_cast<size_t>(i)].first != keyed[static_cast<size_t>(i) - 1].first) {
+        if (i == 0 ||
+            keyed[static_cast<size_t>(i)].first != keyed[static_cast<size_t>(i) - 1].first) {
             g->key.push_back(keyed[static_cast<size_t>(i)].first);
             g->start.push_back(i);
         }
@@ -90,7 +104,8 @@ bool BuildGrid(const float* points, int64_t n, int dim, double cell, Grid* g) {
 
 /// Answers the queries of cells [c0, c1); queries that the block cannot certify get need[i] = 1.
 template <int D>
-void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t c1, KnnLists* out, std::vector<uint8_t>* need) {
+void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t c1, KnnLists* out,
+                 std::vector<uint8_t>* need) {
     const float radius2 = static_cast<float>(g.cell * g.cell);
     std::vector<int32_t> cand;
     std::array<std::vector<float>, D> coord;  // candidates' coordinates, one array per axis
@@ -106,10 +121,13 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
     const auto cells = static_cast<int64_t>(g.key.size());
     for (int64_t c = c0; c < c1; ++c) {
         std::array<int64_t, D> at{};
-        for (int d = 0; d < D; ++d) at[static_cast<size_t>(d)] = static_cast<int64_t>((g.key[static_cast<size_t>(c)] >> (kKeyBits * d)) & kKeyMask);
+        for (int d = 0; d < D; ++d)
+            at[static_cast<size_t>(d)] =
+                static_cast<int64_t>((g.key[static_cast<size_t>(c)] >> (kKeyBits * d)) & kKeyMask);
         cand.clear();
         for (auto& v : coord) v.clear();
-        const auto x0 = static_cast<uint64_t>(std::max<int64_t>(at[0] - 1, 0)), x1 = static_cast<uint64_t>(std::min(at[0] + 1, g.extent[0] - 1));
+        const auto x0 = static_cast<uint64_t>(std::max<int64_t>(at[0] - 1, 0)),
+                   x1 = static_cast<uint64_t>(std::min(at[0] + 1, g.extent[0] - 1));
         for (int run = 0; run < kRuns; ++run) {
             uint64_t high = 0;
             bool inside = true;
@@ -122,20 +140,25 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
             const uint64_t lo = high | x0, hi = high | x1;
             int64_t& cur = cursor[static_cast<size_t>(run)];
             if (cur < 0 || (cur + 16 < cells && g.key[static_cast<size_t>(cur) + 16] < lo)) {
-                cur = std::lower_bound(g.key.begin() + std::max<int64_t>(cur, 0), g.key.end(), lo) - g.key.begin();
+                cur = std::lower_bound(g.key.begin() + std::max<int64_t>(cur, 0), g.key.end(), lo) -
+                      g.key.begin();
             }
             while (cur < cells && g.key[static_cast<size_t>(cur)] < lo) ++cur;
             for (int64_t nc = cur; nc < cells && g.key[static_cast<size_t>(nc)] <= hi; ++nc) {
-                for (int64_t s = g.start[static_cast<size_t>(nc)]; s < g.start[static_cast<size_t>(nc) + 1]; ++s) {
+                for (int64_t s = g.start[static_cast<size_t>(nc)];
+                     s < g.start[static_cast<size_t>(nc) + 1]; ++s) {
                     const int32_t j = g.sorted[static_cast<size_t>(s)];
                     cand.push_back(j);
-                    for (int d = 0; d < D; ++d) coord[static_cast<size_t>(d)].push_back(points[static_cast<int64_t>(j) * D + d]);
+                    for (int d = 0; d < D; ++d)
+                        coord[static_cast<size_t>(d)].push_back(
+                            points[static_cast<int64_t>(j) * D + d]);
                 }
             }
         }
         const size_t m = cand.size();
         d2.resize(m);
-        for (int64_t s = g.start[static_cast<size_t>(c)]; s < g.start[static_cast<size_t>(c) + 1]; ++s) {
+        for (int64_t s = g.start[static_cast<size_t>(c)]; s < g.start[static_cast<size_t>(c) + 1];
+             ++s) {
             const int32_t i = g.sorted[static_cast<size_t>(s)];
             const float* q = points + static_cast<int64_t>(i) * D;
             {
@@ -148,8 +171,8 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
                 const float* x = coord[static_cast<size_t>(d)].data();
                 for (size_t t = 0; t < m; ++t) d2[t] += (x[t] - qd) * (x[t] - qd);
             }
-            // Only points within one cell can be certified; beyond it a closer point may lie outside
-            // the block. The filter is branch-free (its outcome is unpredictable).
+            // Only points within one cell can be certified; beyond it a closer point may lie
+            // outside the block. The filter is branch-free (its outcome is unpredictable).
             near.resize(m);
             size_t kept = 0;
             for (size_t t = 0; t < m; ++t) {
@@ -160,7 +183,8 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
                 (*need)[static_cast<size_t>(i)] = 1;
                 continue;
             }
-            // The k smallest (distance, index) pairs, sorted, by insertion into the front of `near`.
+            // The k smallest (distance, index) pairs, sorted, by insertion into the front of
+            // `near`.
             for (size_t t = 1; t < kept; ++t) {
                 const std::pair<float, int32_t> item = near[t];
                 size_t pos = std::min(t, static_cast<size_t>(k));
@@ -181,40 +205,50 @@ void AnswerCells(const float* points, const Grid& g, int k, int64_t c0, int64_t 
 
 }  // namespace
 
-bool GridKnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& tree, KnnLists* out) {
+bool GridKnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& tree,
+                 KnnLists* out) {
     if (dim < 2 || dim > 4 || n <= k) return false;
     const double cell = ChooseCellSize(points, n, dim, k, tree);
     Grid g;
     if (!(cell > 0.0) || !BuildGrid(points, n, dim, cell, &g)) return false;
     std::vector<uint8_t> need(static_cast<size_t>(n), 0);
     const auto cells = static_cast<int64_t>(g.key.size());
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, cells, 64), [&](const tbb::blocked_range<int64_t>& r) {
-        switch (dim) {
-            case 2: AnswerCells<2>(points, g, k, r.begin(), r.end(), out, &need); break;
-            case 3: AnswerCells<3>(points, g, k, r.begin(), r.end(), out, &need); break;
-            default: AnswerCells<4>(points, g, k, r.begin(), r.end(), out, &need); break;
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, cells, 64),
+                      [&](const tbb::blocked_range<int64_t>& r) {
+                          switch (dim) {
+                              case 2:
+                                  AnswerCells<2>(points, g, k, r.begin(), r.end(), out, &need);
+                                  break;
+                              case 3:
+                                  AnswerCells<3>(points, g, k, r.begin(), r.end(), out, &need);
+                                  break;
+                              default:
+                                  AnswerCells<4>(points, g, k, r.begin(), r.end(), out, &need);
+                                  break;
+                          }
+                      });
     // The rest from the tree; distances are recomputed the same way so both paths agree exactly.
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 256), [&](const tbb::blocked_range<int64_t>& r) {
-        std::vector<int32_t> idx(static_cast<size_t>(k) + 1);
-        std::vector<float> d2(static_cast<size_t>(k) + 1);
-        std::vector<std::pair<float, int32_t>> dist;
-        for (int64_t i = r.begin(); i != r.end(); ++i) {
-            if (!need[static_cast<size_t>(i)]) continue;
-            const int found = tree.Knn(points + i * dim, k + 1, idx.data(), d2.data());
-            dist.clear();
-            for (int t = 0; t < found; ++t) {
-                if (idx[static_cast<size_t>(t)] != i) dist.emplace_back(d2[static_cast<size_t>(t)], idx[static_cast<size_t>(t)]);
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, n, 256), [&](const tbb::blocked_range<int64_t>& r) {
+            std::vector<int32_t> idx(static_cast<size_t>(k) + 1);
+            std::vector<float> d2(static_cast<size_t>(k) + 1);
+            std::vector<std::pair<float, int32_t>> dist;
+            for (int64_t i = r.begin(); i != r.end(); ++i) {
+                if (!need[static_cast<size_t>(i)]) continue;
+                const int found = tree.Knn(points + i * dim, k + 1, idx.data(), d2.data());
+                dist.clear();
+                for (int t = 0; t < found; ++t) {
+                    if (idx[static_cast<size_t>(t)] != i)
+                        dist.emplace_back(d2[static_cast<size_t>(t)], idx[static_cast<size_t>(t)]);
+                }
+                std::sort(dist.begin(), dist.end());
+                const size_t base = static_cast<size_t>(i) * static_cast<size_t>(k);
+                for (size_t t = 0; t < std::min(dist.size(), static_cast<size_t>(k)); ++t) {
+                    out->index[base + t] = dist[t].second;
+                    out->sqdist[base + t] = dist[t].first;
+                }
             }
-            std::sort(dist.begin(), dist.end());
-            const size_t base = static_cast<size_t>(i) * static_cast<size_t>(k);
-            for (size_t t = 0; t < std::min(dist.size(), static_cast<size_t>(k)); ++t) {
-                out->index[base + t] = dist[t].second;
-                out->sqdist[base + t] = dist[t].first;
-            }
-        }
-    });
+        });
     return true;
 }
 

@@ -15,26 +15,32 @@ struct RowMajorCloud {
     int64_t n;
     int dim;
     [[nodiscard]] size_t kdtree_get_point_count() const { return static_cast<size_t>(n); }
-    [[nodiscard]] float kdtree_get_pt(size_t i, size_t d) const { return data[i * static_cast<size_t>(dim) + d]; }
+    [[nodiscard]] float kdtree_get_pt(size_t i, size_t d) const {
+        return data[i * static_cast<size_t>(dim) + d];
+    }
     template <class BBox>
-    bool kdtree_get_bbox(BBox& /*bb*/) const { return false; }
+    bool kdtree_get_bbox(BBox& /*bb*/) const {
+        return false;
+    }
 };
 constexpr int64_t kGridMinPoints = 2048;  // below this the tree alone is as fast
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, RowMajorCloud>, RowMajorCloud,
-                                                 -1, uint32_t>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, RowMajorCloud>,
+                                                 RowMajorCloud, -1, uint32_t>;
 }  // namespace
 
 struct KdTree::Impl {
     RowMajorCloud cloud;
     Tree tree;
     Impl(const float* p, int64_t n, int dim)
-        : cloud{p, n, dim}, tree(static_cast<size_t>(dim), cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}
+        : cloud{p, n, dim},
+          tree(static_cast<size_t>(dim), cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}
 };
 
 KdTree::KdTree(const float* points, int64_t n, int dim) : n_(n), dim_(dim) {
     if (dim < 1) throw Error("KdTree: dimension must be >= 1, got " + std::to_string(dim));
-    if (n > INT32_MAX) throw Error("KdTree: at most 2^31-1 points are supported, got " + std::to_string(n));
+    if (n > INT32_MAX)
+        throw Error("KdTree: at most 2^31-1 points are supported, got " + std::to_string(n));
     impl_ = std::make_unique<Impl>(points, n, dim);
 }
 
@@ -43,13 +49,15 @@ KdTree::~KdTree() = default;
 int KdTree::Knn(const float* query, int k, int32_t* index, float* sqdist) const {
     if (n_ == 0 || k <= 0) return 0;
     static_assert(sizeof(int32_t) == sizeof(uint32_t));
-    // Indices fit in int32 (checked at construction), so the unsigned results are reinterpreted in place.
+    // Indices fit in int32 (checked at construction), so the unsigned results are reinterpreted in
+    // place.
     auto* out = reinterpret_cast<uint32_t*>(index);
     const size_t found = impl_->tree.knnSearch(query, static_cast<size_t>(k), out, sqdist);
     return static_cast<int>(found);
 }
 
-void KdTree::Radius(const float* query, float radius, std::vector<int32_t>* index, std::vector<float>* sqdist) const {
+void KdTree::Radius(const float* query, float radius, std::vector<int32_t>* index,
+                    std::vector<float>* sqdist) const {
     std::vector<std::pair<uint32_t, float>> hits;
     nanoflann::SearchParams params;
     params.sorted = true;
@@ -72,21 +80,22 @@ KnnLists KnnSelf(const float* points, int64_t n, int dim, int k) {
     if (n == 0) return out;
     const KdTree tree(points, n, dim);
     if (n >= kGridMinPoints && detail::GridKnnSelf(points, n, dim, k, tree, &out)) return out;
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
-        std::vector<int32_t> idx(static_cast<size_t>(k) + 1);
-        std::vector<float> d2(static_cast<size_t>(k) + 1);
-        for (int64_t i = r.begin(); i != r.end(); ++i) {
-            const int found = tree.Knn(points + i * dim, k + 1, idx.data(), d2.data());
-            int w = 0;
-            const size_t base = static_cast<size_t>(i) * static_cast<size_t>(k);
-            for (int j = 0; j < found && w < k; ++j) {
-                if (idx[static_cast<size_t>(j)] == i) continue;  // the query itself
-                out.index[base + static_cast<size_t>(w)] = idx[static_cast<size_t>(j)];
-                out.sqdist[base + static_cast<size_t>(w)] = d2[static_cast<size_t>(j)];
-                ++w;
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
+            std::vector<int32_t> idx(static_cast<size_t>(k) + 1);
+            std::vector<float> d2(static_cast<size_t>(k) + 1);
+            for (int64_t i = r.begin(); i != r.end(); ++i) {
+                const int found = tree.Knn(points + i * dim, k + 1, idx.data(), d2.data());
+                int w = 0;
+                const size_t base = static_cast<size_t>(i) * static_cast<size_t>(k);
+                for (int j = 0; j < found && w < k; ++j) {
+                    if (idx[static_cast<size_t>(j)] == i) continue;  // the query itself
+                    out.index[base + static_cast<size_t>(w)] = idx[static_cast<size_t>(j)];
+                    out.sqdist[base + static_cast<size_t>(w)] = d2[static_cast<size_t>(j)];
+                    ++w;
+                }
             }
-        }
-    });
+        });
     return out;
 }
 

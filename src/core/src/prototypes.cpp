@@ -16,22 +16,25 @@ MatrixXfR PromptEnsemble(const float* embeddings, int64_t classes, int64_t templ
             const Eigen::Map<const Eigen::VectorXf> g(embeddings + (c * templates + k) * dim, dim);
             const double len = g.cast<double>().norm();
             if (!(len > 0.0) || !std::isfinite(len)) {
-                throw Error("text embedding of class " + std::to_string(c) + ", template " + std::to_string(k) +
-                            " has zero or non-finite norm");
+                throw Error("text embedding of class " + std::to_string(c) + ", template " +
+                            std::to_string(k) + " has zero or non-finite norm");
             }
             acc += g.cast<double>() / len;
         }
         acc /= static_cast<double>(templates);
         const double len = acc.norm();
-        if (!(len > 0.0)) throw Error("prompt ensemble of class " + std::to_string(c) + " averages to zero");
+        if (!(len > 0.0))
+            throw Error("prompt ensemble of class " + std::to_string(c) + " averages to zero");
         t.row(c) = (acc / len).cast<float>().transpose();
     }
     return t;
 }
 
-SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& h, const MatrixXfR& unary, const std::vector<float>& w,
-                                            const MatrixXfR& t, double eta) {
-    if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& h, const MatrixXfR& unary,
+                                            const std::vector<float>& w, const MatrixXfR& t,
+                                            double eta) {
+    if (!(eta >= 0.0 && eta <= 1.0))
+        throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
     const int64_t n = h.rows(), d = h.cols(), c = t.rows();
     constexpr int64_t kBlock = 8192;
     const int64_t blocks = (n + kBlock - 1) / kBlock;
@@ -70,9 +73,11 @@ SceneAdaptiveResult SceneAdaptivePrototypes(const MatrixXfR& h, const MatrixXfR&
 }
 
 SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& ev, const MatrixXfR& t, double eta) {
-    if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+    if (!(eta >= 0.0 && eta <= 1.0))
+        throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
     const int64_t c = t.rows(), d = t.cols();
-    if (ev.sums.rows() != c || ev.sums.cols() != d) throw Error("AdaptPrototypes: evidence and prototypes differ in shape");
+    if (ev.sums.rows() != c || ev.sums.cols() != d)
+        throw Error("AdaptPrototypes: evidence and prototypes differ in shape");
     SceneAdaptiveResult out;
     out.prototypes.resize(c, d);
     out.support = ev.count;
@@ -81,8 +86,10 @@ SceneAdaptiveResult AdaptPrototypes(const ClassEvidence& ev, const MatrixXfR& t,
         const Eigen::VectorXd tc = t.row(k).cast<double>().transpose();
         Eigen::VectorXd mu = tc;
         const double len = ev.sums.row(k).norm();
-        if (out.support[static_cast<size_t>(k)] > 0 && out.support_weight[static_cast<size_t>(k)] > 0.0 && len > 0.0) {
-            mu = ev.sums.row(k).transpose() / len;  // dividing by sum w_v first does not change the direction
+        if (out.support[static_cast<size_t>(k)] > 0 &&
+            out.support_weight[static_cast<size_t>(k)] > 0.0 && len > 0.0) {
+            mu = ev.sums.row(k).transpose() /
+                 len;  // dividing by sum w_v first does not change the direction
         }
         Eigen::VectorXd mixed = (1.0 - eta) * tc + eta * mu;
         const double mlen = mixed.norm();

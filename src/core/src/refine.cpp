@@ -1,10 +1,10 @@
 #include "utto/core/refine.hpp"
 
-#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "utto/core/consistency_system.hpp"
 #include "utto/core/error.hpp"
@@ -20,26 +20,34 @@ void RefineOptions::Validate() const {
     geo.Validate();
     sem.Validate();
     cg.Validate();
-    if (!(eta >= 0.0 && eta <= 1.0)) throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
-    if (!(lambda_g >= 0.0)) throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
-    if (!(lambda_s >= 0.0)) throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
+    if (!(eta >= 0.0 && eta <= 1.0))
+        throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+    if (!(lambda_g >= 0.0))
+        throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
+    if (!(lambda_s >= 0.0))
+        throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
 }
 
 nlohmann::json RefineOptions::ToJson() const {
-    return {{"tta", tta.ToJson()}, {"weight", weight.ToJson()}, {"eta", eta},           {"geo", geo.ToJson()},
-            {"sem", sem.ToJson()}, {"lambda_g", lambda_g},      {"lambda_s", lambda_s}, {"cg", cg.ToJson()}};
+    return {{"tta", tta.ToJson()},  {"weight", weight.ToJson()}, {"eta", eta},
+            {"geo", geo.ToJson()},  {"sem", sem.ToJson()},       {"lambda_g", lambda_g},
+            {"lambda_s", lambda_s}, {"cg", cg.ToJson()}};
 }
 
 RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     opt.Validate();
-    if (!in.positions || !in.prototypes) throw Error("Refine: positions and prototypes are required");
+    if (!in.positions || !in.prototypes)
+        throw Error("Refine: positions and prototypes are required");
     const int64_t n = in.positions->rows();
     if (n == 0) throw Error("Refine: the scene has no vertices");
     for (const FeatureView& v : in.views) {
-        if (v.rows != n) throw Error("Refine: a view has " + std::to_string(v.rows) + " rows for " + std::to_string(n) + " vertices");
+        if (v.rows != n)
+            throw Error("Refine: a view has " + std::to_string(v.rows) + " rows for " +
+                        std::to_string(n) + " vertices");
     }
     if (in.phi && in.phi->rows() > 0 && in.phi->rows() != n) {
-        throw Error("Refine: phi has " + std::to_string(in.phi->rows()) + " rows for " + std::to_string(n) + " vertices");
+        throw Error("Refine: phi has " + std::to_string(in.phi->rows()) + " rows for " +
+                    std::to_string(n) + " vertices");
     }
     RefineResult r;
 
@@ -47,11 +55,13 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     // when the scene-adaptive prototypes need it (eta > 0).
     Stopwatch stage;
     ClassEvidence evidence;
-    TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, opt.eta > 0.0 ? &evidence : nullptr);
+    TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight,
+                                               opt.eta > 0.0 ? &evidence : nullptr);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
-        r.weights[static_cast<size_t>(v)] = static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
+        r.weights[static_cast<size_t>(v)] =
+            static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
     });
     r.unary = std::move(tta.unary);
     r.timings.tta_s = stage.Seconds();
@@ -77,7 +87,8 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     if (in.faces && in.faces->rows() > 0) {
         faces.resize(in.faces->rows(), 3);
         for (int64_t f = 0; f < faces.rows(); ++f) {
-            for (int j = 0; j < 3; ++j) faces(f, j) = inverse[static_cast<size_t>((*in.faces)(f, j))];
+            for (int j = 0; j < 3; ++j)
+                faces(f, j) = inverse[static_cast<size_t>((*in.faces)(f, j))];
         }
     }
     GeometricGraphOptions geo = opt.geo;
@@ -91,18 +102,24 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     }
     SparseGraph g_geo, g_sem;
     // The two graphs are independent; built side by side, one fills the other's serial stretches.
-    tbb::parallel_invoke([&] { if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(positions, normals, faces, geo); },
-                         [&] {
-                             if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) {
-                                 g_sem = BuildFeatureGraph(GatherRows(*in.phi, order), positions, opt.sem);
-                             }
-                         });
+    tbb::parallel_invoke(
+        [&] {
+            if (opt.lambda_g > 0.0) g_geo = BuildGeometricGraph(positions, normals, faces, geo);
+        },
+        [&] {
+            if (opt.lambda_s > 0.0 && in.phi && in.phi->rows() == n) {
+                g_sem = BuildFeatureGraph(GatherRows(*in.phi, order), positions, opt.sem);
+            }
+        });
     r.geo_edges = g_geo.NumEdges();
     r.sem_edges = g_sem.NumEdges();
     r.geo_sigma = g_geo.sigma;
     r.sem_sigma = g_sem.sigma;
     std::vector<float> weights(static_cast<size_t>(n));
-    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { weights[static_cast<size_t>(i)] = r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])]; });
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
+        weights[static_cast<size_t>(i)] =
+            r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])];
+    });
     const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
     r.timings.graphs_s = stage.Seconds();
 
@@ -117,7 +134,8 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     x = GatherRows(x, inverse);
     r.timings.solve_s = stage.Seconds();
 
-    // The exact solution lies on the simplex (A 1 = w); remove the solver's round-off so outputs do.
+    // The exact solution lies on the simplex (A 1 = w); remove the solver's round-off so outputs
+    // do.
     const int64_t c = x.cols();
     r.probs.resize(n, c);
     r.labels.resize(static_cast<size_t>(n));
@@ -128,7 +146,10 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
         deviation[static_cast<size_t>(v)] = std::abs(row.sum() - 1.0);
         row = row.cwiseMax(0.0);
         const double s = row.sum();
-        if (s > 0.0) row /= s; else row.setConstant(1.0 / static_cast<double>(c));
+        if (s > 0.0)
+            row /= s;
+        else
+            row.setConstant(1.0 / static_cast<double>(c));
         r.probs.row(v) = row.cast<float>();
         Eigen::Index best = 0;
         r.confidence[static_cast<size_t>(v)] = r.probs.row(v).maxCoeff(&best);

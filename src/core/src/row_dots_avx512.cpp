@@ -22,8 +22,9 @@ namespace {
 
 /// R rows x 32 classes in 2R zmm accumulators for the whole pass over d.
 template <int R>
-__attribute__((target("avx512f"))) void DotsTile512(const float* h, int64_t ld, const float* tile, int64_t d,
-                                                     float (&acc)[R][kClassTile512], const char* pf, int64_t pf_n) {
+__attribute__((target("avx512f"))) void DotsTile512(const float* h, int64_t ld, const float* tile,
+                                                    int64_t d, float (&acc)[R][kClassTile512],
+                                                    const char* pf, int64_t pf_n) {
     __m512 a[R][2];
     for (int r = 0; r < R; ++r) a[r][0] = a[r][1] = _mm512_setzero_ps();
     for (int64_t k = 0; k < d; ++k) {
@@ -44,22 +45,26 @@ __attribute__((target("avx512f"))) void DotsTile512(const float* h, int64_t ld, 
 
 }  // namespace
 
-void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out, const void* prefetch,
-                   int64_t prefetch_bytes) {
+void RowDotsAvx512(const float* h, int64_t rows, int64_t ld, const PackedPrototypes& t, float* out,
+                   const void* prefetch, int64_t prefetch_bytes) {
     const int64_t lines = prefetch ? prefetch_bytes / 64 : 0;
     int64_t line = 0;
-    RowDotsTiled<kClassTile512, 8>(h, rows, ld, t, out, [&](auto r, const float* hr, const float* tile, auto& acc) {
-        const int64_t n = std::min(t.dim(), lines - line);  // one line of the region per step, in order
-        DotsTile512<decltype(r)::value>(hr, ld, tile, t.dim(), acc, static_cast<const char*>(prefetch) + 64 * line, n);
-        line += n;
-    });
+    RowDotsTiled<kClassTile512, 8>(
+        h, rows, ld, t, out, [&](auto r, const float* hr, const float* tile, auto& acc) {
+            const int64_t n =
+                std::min(t.dim(), lines - line);  // one line of the region per step, in order
+            DotsTile512<decltype(r)::value>(hr, ld, tile, t.dim(), acc,
+                                            static_cast<const char*>(prefetch) + 64 * line, n);
+            line += n;
+        });
 }
 
 #else
 
 bool HasAvx512() { return false; }
 
-void RowDotsAvx512(const float*, int64_t, int64_t, const PackedPrototypes&, float*, const void*, int64_t) {}
+void RowDotsAvx512(const float*, int64_t, int64_t, const PackedPrototypes&, float*, const void*,
+                   int64_t) {}
 
 #endif
 

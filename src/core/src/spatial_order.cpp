@@ -29,18 +29,24 @@ std::vector<int32_t> MortonOrder(const Points3f& positions) {
     std::vector<std::pair<uint64_t, int32_t>> keys(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
         const Eigen::Vector3f q = (positions.row(i).transpose() - lo) * scale;
-        const auto key = Spread3(static_cast<uint64_t>(q.x())) | Spread3(static_cast<uint64_t>(q.y())) << 1 |
+        const auto key = Spread3(static_cast<uint64_t>(q.x())) |
+                         Spread3(static_cast<uint64_t>(q.y())) << 1 |
                          Spread3(static_cast<uint64_t>(q.z())) << 2;
         keys[static_cast<size_t>(i)] = {key, static_cast<int32_t>(i)};
     });
-    tbb::parallel_sort(keys.begin(), keys.end());  // (key, index) pairs: ties keep the original order
-    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) { order[static_cast<size_t>(i)] = keys[static_cast<size_t>(i)].second; });
+    tbb::parallel_sort(keys.begin(),
+                       keys.end());  // (key, index) pairs: ties keep the original order
+    tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
+        order[static_cast<size_t>(i)] = keys[static_cast<size_t>(i)].second;
+    });
     return order;
 }
 
 std::vector<int32_t> InvertOrder(const std::vector<int32_t>& order) {
     std::vector<int32_t> inv(order.size());
-    tbb::parallel_for(size_t{0}, order.size(), [&](size_t i) { inv[static_cast<size_t>(order[i])] = static_cast<int32_t>(i); });
+    tbb::parallel_for(size_t{0}, order.size(), [&](size_t i) {
+        inv[static_cast<size_t>(order[i])] = static_cast<int32_t>(i);
+    });
     return inv;
 }
 

@@ -1,10 +1,11 @@
 #include "utto/core/tta.hpp"
 
-#include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
+
+#include <nlohmann/json.hpp>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -13,9 +14,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "row_dots.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/memory.hpp"
-#include "row_dots.hpp"
 
 namespace utto::core {
 namespace {
@@ -40,7 +41,8 @@ void SoftmaxRows(Block&& z) {
 template <typename Dots, typename Rows>
 void ToLogits(Dots&& dots, const Rows& h, float tau) {
     BlockColumn scale = h.rowwise().norm();
-    for (Eigen::Index i = 0; i < scale.size(); ++i) scale[i] = scale[i] > 0.0f ? tau / scale[i] : 0.0f;
+    for (Eigen::Index i = 0; i < scale.size(); ++i)
+        scale[i] = scale[i] > 0.0f ? tau / scale[i] : 0.0f;
     dots.array().colwise() *= scale.array();
 }
 
@@ -91,10 +93,13 @@ void TtaOptions::Validate() const {
     if (!(tau > 0.0)) throw ConfigError("tta.tau = " + std::to_string(tau) + ": must be > 0");
 }
 
-nlohmann::json TtaOptions::ToJson() const { return {{"tau", tau}, {"reliability", ToString(reliability)}}; }
+nlohmann::json TtaOptions::ToJson() const {
+    return {{"tau", tau}, {"reliability", ToString(reliability)}};
+}
 
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau) {
-    if (h.cols() != prototypes.cols()) throw Error("CosineSoftmax: embedding and prototype dimensions differ");
+    if (h.cols() != prototypes.cols())
+        throw Error("CosineSoftmax: embedding and prototype dimensions differ");
     const int64_t n = h.rows(), c = prototypes.rows();
     const detail::PackedPrototypes packed(prototypes);
     MatrixXfR out(n, c);
@@ -116,8 +121,8 @@ void CheckViews(std::span<const FeatureView> views, const MatrixXfR& prototypes)
     if (views.empty()) throw Error("AggregateViews: no views");
     const int64_t n = views[0].rows, d = views[0].cols;
     if (prototypes.cols() != d) {
-        throw Error("embeddings have d = " + std::to_string(d) + " but the text prototypes have d = " +
-                    std::to_string(prototypes.cols()));
+        throw Error("embeddings have d = " + std::to_string(d) +
+                    " but the text prototypes have d = " + std::to_string(prototypes.cols()));
     }
     for (const FeatureView& v : views) {
         if (v.rows != n || v.cols != d) throw Error("AggregateViews: views differ in shape");
@@ -135,7 +140,8 @@ struct Aggregation {
 
 /// Rows [r0, r0 + rows) of every view: per-view softmax, unary, reliability; hsum (rows x d)
 /// receives H-bar of the block; evidence (if any) gains the block's w_v h-bar_v per argmax class.
-void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum, ClassEvidence* evidence) {
+void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum,
+                    ClassEvidence* evidence) {
     const int64_t d = a.views[0].cols, c = a.packed->classes();
     const auto m = static_cast<int64_t>(a.views.size());
     const float tau = static_cast<float>(a.options->tau);
@@ -152,7 +158,8 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
         const int64_t next_r0 = v + 1 < m ? r0 : r0 + rows;
         const int64_t next_rows = std::clamp<int64_t>(a.views[0].rows - next_r0, 0, rows);
         const float* next = a.views[static_cast<size_t>(v + 1 < m ? v + 1 : 0)].data + next_r0 * d;
-        detail::RowDots(hp, rows, d, *a.packed, z.data(), next, next_rows * d * static_cast<int64_t>(sizeof(float)));
+        detail::RowDots(hp, rows, d, *a.packed, z.data(), next,
+                        next_rows * d * static_cast<int64_t>(sizeof(float)));
         dsum += z;
         hsum += hb;
         ToLogits(z, hb, tau);
@@ -180,9 +187,12 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
         const float frac = static_cast<float>(agree) * inv_m;
         float rho = 0.0f;
         switch (a.options->reliability) {
-            case ReliabilityMode::kAgreement: rho = frac * p_best; break;
+            case ReliabilityMode::kAgreement:
+                rho = frac * p_best;
+                break;
             case ReliabilityMode::kEntropy:
-                rho = c > 1 ? static_cast<float>(1.0 - Entropy(pbar.row(i).data(), c) / log_c) : 1.0f;
+                rho =
+                    c > 1 ? static_cast<float>(1.0 - Entropy(pbar.row(i).data(), c) / log_c) : 1.0f;
                 break;
             case ReliabilityMode::kMutualInformation: {
                 const double mi = Entropy(pbar.row(i).data(), c) - view_entropy[i] * inv_m;
@@ -225,8 +235,9 @@ ClassEvidence ZeroEvidence(int64_t c, int64_t d) {
 /// Both entry points: H-bar is written to out.mean_embedding when `keep_mean`, else to per-chunk
 /// scratch; with `evidence`, the class evidence (w_v = (*weight)(rho_v)) is summed over fixed
 /// chunks of blocks combined in a fixed tree, so sums do not depend on the thread count.
-TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
-                    const WeightOptions* weight, ClassEvidence* evidence, bool keep_mean) {
+TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototypes,
+                    const TtaOptions& options, const WeightOptions* weight, ClassEvidence* evidence,
+                    bool keep_mean) {
     options.Validate();
     if (weight) weight->Validate();
     CheckViews(views, prototypes);
@@ -241,13 +252,15 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
     const int64_t blocks = (n + kRows - 1) / kRows;
     constexpr int64_t kChunkBlocks = 32;
     ClassEvidence total = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks), evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
+        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks),
+        evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
         [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
             MatrixXfR hsum(kRows, d);  // H-bar of a block, streamed to out.mean_embedding when kept
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
                 const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
                 AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
-                if (keep_mean) StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
+                if (keep_mean)
+                    StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
             }
             StreamFence();
             return acc;
@@ -267,11 +280,13 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
 
 }  // namespace
 
-TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options) {
+TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes,
+                         const TtaOptions& options) {
     return Aggregate(views, prototypes, options, nullptr, nullptr, true);
 }
 
-TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
+                                     const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence) {
     return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr);
 }

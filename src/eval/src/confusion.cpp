@@ -19,7 +19,7 @@ ConfusionMatrix ConfusionMatrix::Zero(int num_classes) {
 void ConfusionMatrix::Add(const ConfusionMatrix& other) {
     if (other.num_classes != num_classes || other.counts.size() != counts.size()) {
         throw core::Error("confusion matrices of " + std::to_string(num_classes) + " and " +
-                    std::to_string(other.num_classes) + " classes cannot be added");
+                          std::to_string(other.num_classes) + " classes cannot be added");
     }
     for (size_t i = 0; i < counts.size(); ++i) counts[i] += other.counts[i];
     ignored += other.ignored;
@@ -43,10 +43,11 @@ ConfusionMatrix Accumulate(std::span<const int32_t> gt, std::span<const int32_t>
                            const LabelSet& set) {
     if (gt.size() != pred.size()) {
         throw core::Error("Accumulate: " + std::to_string(gt.size()) + " ground-truth labels but " +
-                    std::to_string(pred.size()) + " predictions");
+                          std::to_string(pred.size()) + " predictions");
     }
     if (FindInvalidId(gt, set, false) >= 0 || FindInvalidId(pred, set, true) >= 0) {
-        throw core::Error("Accumulate: ids outside 0.." + std::to_string(set.max_id) + " of " + set.name);
+        throw core::Error("Accumulate: ids outside 0.." + std::to_string(set.max_id) + " of " +
+                          set.name);
     }
     const int c = set.NumClasses();
     const std::vector<int> index = set.IndexTable();

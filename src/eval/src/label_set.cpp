@@ -45,10 +45,11 @@ void LabelSet::Validate() const {
     for (const int id : ids) {
         if (id < 1 || id > max_id) {
             throw core::Error("label set " + name + ": id " + std::to_string(id) + " outside 1.." +
-                        std::to_string(max_id) + " (0 means unannotated)");
+                              std::to_string(max_id) + " (0 means unannotated)");
         }
         if (!seen.insert(id).second) {
-            throw core::Error("label set " + name + ": id " + std::to_string(id) + " appears twice");
+            throw core::Error("label set " + name + ": id " + std::to_string(id) +
+                              " appears twice");
         }
     }
 }
@@ -78,7 +79,7 @@ LabelSet BuiltinLabelSet(const std::string& name) {
     std::string known;
     for (const auto& n : BuiltinLabelSetNames()) known += (known.empty() ? "" : ", ") + n;
     throw core::ConfigError("--labelset = '" + name + "': unknown label set (built-in: " + known +
-                      "; or a path to a label-set file)");
+                            "; or a path to a label-set file)");
 }
 
 std::string IdSpaceName(IdSpace space) {

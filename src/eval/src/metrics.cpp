@@ -30,7 +30,7 @@ Metrics ComputeMetrics(const ConfusionMatrix& m, const LabelSet& set, Convention
     const int c = m.num_classes;
     if (c != set.NumClasses()) {
         throw core::Error("confusion matrix of " + std::to_string(c) + " classes for label set " +
-                    set.name + " of " + std::to_string(set.NumClasses()));
+                          set.name + " of " + std::to_string(set.NumClasses()));
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Metrics out;

@@ -68,10 +68,11 @@ std::vector<uint32_t> MortonOrderU32(const core::Points3f& p) {
 void TransferOptions::Validate() const {
     if (!(max_distance >= 0.0) || !std::isfinite(max_distance)) {
         throw core::ConfigError("transfer.max_distance = " + std::to_string(max_distance) +
-                          ": must be finite and >= 0 (0 disables the cap)");
+                                ": must be finite and >= 0 (0 disables the cap)");
     }
     if (leaf_size < 1)
-        throw core::ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) + ": must be >= 1");
+        throw core::ConfigError("transfer.leaf_size = " + std::to_string(leaf_size) +
+                                ": must be >= 1");
 }
 
 std::string TransferSummary::BriefReport() const {
@@ -87,8 +88,8 @@ std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core:
                                     const TransferOptions& options, TransferSummary* summary) {
     options.Validate();
     if (static_cast<int64_t>(source_labels.size()) != source.rows()) {
-        throw core::Error("TransferLabels: " + std::to_string(source_labels.size()) + " labels for " +
-                    std::to_string(source.rows()) + " source vertices");
+        throw core::Error("TransferLabels: " + std::to_string(source_labels.size()) +
+                          " labels for " + std::to_string(source.rows()) + " source vertices");
     }
     if (source.rows() == 0) throw core::Error("TransferLabels: the source has no vertices");
     if (source.rows() > static_cast<int64_t>(UINT32_MAX))

@@ -87,7 +87,8 @@ std::vector<double> PathLengths(const NavigationGrid& g, int64_t start) {
     const GridFrame& f = g.frame;
     std::vector<double> dist(static_cast<size_t>(f.Size()), kUnreachable);
     if (start < 0) return dist;
-    if (!g.free[static_cast<size_t>(start)]) throw core::Error("PathLengths: the start cell is not free");
+    if (!g.free[static_cast<size_t>(start)])
+        throw core::Error("PathLengths: the start cell is not free");
     using Item = std::pair<double, int64_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     dist[static_cast<size_t>(start)] = 0;

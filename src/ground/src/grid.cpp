@@ -129,8 +129,8 @@ NavigationGrid BuildNavigationGrid(const MapSamples& s, double floor_z, const Gr
     const double h = std::floor((*ymax - f.y0) / o.cell) + 1 + pad;
     if (w * h > 4e8) {
         throw core::ConfigError("ground.cell = " + std::to_string(o.cell) + ": the map's " +
-                          std::to_string(*xmax - *xmin) + " x " + std::to_string(*ymax - *ymin) +
-                          " m need over 4e8 cells");
+                                std::to_string(*xmax - *xmin) + " x " +
+                                std::to_string(*ymax - *ymin) + " m need over 4e8 cells");
     }
     f.width = static_cast<int>(w);
     f.height = static_cast<int>(h);

@@ -16,7 +16,8 @@ std::string Num(double v) {
 }
 
 void Require(bool ok, const char* field, double value, const std::string& bound) {
-    if (!ok) throw core::ConfigError(std::string("ground.") + field + " = " + Num(value) + ": " + bound);
+    if (!ok)
+        throw core::ConfigError(std::string("ground.") + field + " = " + Num(value) + ": " + bound);
 }
 
 bool ParseNumber(std::string_view s, double* v) {
@@ -56,7 +57,8 @@ void GroundOptions::ParseStandoff(const std::string& text) {
     double lo = 0, hi = 0;
     if (colon == std::string::npos || !ParseNumber(std::string_view(text).substr(0, colon), &lo) ||
         !ParseNumber(std::string_view(text).substr(colon + 1), &hi)) {
-        throw core::ConfigError("--standoff = '" + text + "': expected MIN:MAX in metres, e.g. 0.3:1.0");
+        throw core::ConfigError("--standoff = '" + text +
+                                "': expected MIN:MAX in metres, e.g. 0.3:1.0");
     }
     if (!(lo >= 0) || !(hi > lo)) {
         throw core::ConfigError("--standoff = '" + text + "': expected 0 <= MIN < MAX");

@@ -72,24 +72,31 @@ void WriteFileAtomic(const std::string& path, const std::function<void(std::ostr
 }
 
 void WriteTextAtomic(const std::string& path, const std::string& text) {
-    WriteFileAtomic(path, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
+    WriteFileAtomic(path, [&](std::ostream& out) {
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    });
 }
 
 StagedOutputDir::StagedOutputDir(fs::path destination) : destination_(std::move(destination)) {
-    if (destination_.empty()) throw core::Error("--out: expected a folder path, got an empty string");
+    if (destination_.empty())
+        throw core::Error("--out: expected a folder path, got an empty string");
     if (fs::exists(destination_) && !fs::is_directory(destination_)) {
         throw core::FileError(destination_.string(), "--out", "exists and is not a folder");
     }
     fs::path parent = fs::absolute(destination_).parent_path();
     std::error_code ec;
     if (!fs::exists(parent)) fs::create_directories(parent, ec);
-    if (ec) throw core::FileError(destination_.string(), "--out", "cannot create the parent folder: " + ec.message());
-    staging_ = parent / ("." + fs::absolute(destination_).filename().string() + ".staging-" + UniqueSuffix());
+    if (ec)
+        throw core::FileError(destination_.string(), "--out",
+                              "cannot create the parent folder: " + ec.message());
+    staging_ = parent / ("." + fs::absolute(destination_).filename().string() + ".staging-" +
+                         UniqueSuffix());
     AddPending(staging_);
     if (!fs::create_directories(staging_, ec) || ec) {
         DropPending(staging_);
         throw core::FileError(destination_.string(), "--out",
-                        "cannot create the staging folder " + staging_.string() + ": " + (ec ? ec.message() : "it exists"));
+                              "cannot create the staging folder " + staging_.string() + ": " +
+                                  (ec ? ec.message() : "it exists"));
     }
 }
 
@@ -107,7 +114,9 @@ std::string StagedOutputDir::Path(const std::string& name) const {
     return p.string();
 }
 
-std::string StagedOutputDir::FinalPath(const std::string& name) const { return (destination_ / name).string(); }
+std::string StagedOutputDir::FinalPath(const std::string& name) const {
+    return (destination_ / name).string();
+}
 
 void StagedOutputDir::Commit() {
     if (!fs::exists(destination_)) {

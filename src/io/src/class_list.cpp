@@ -34,23 +34,29 @@ ClassList ParseClassList(const std::string& text, const std::string& source) {
         const auto tab = line.find('\t');
         std::string name = Trim(tab == std::string::npos ? line : line.substr(0, tab));
         if (name.empty()) throw core::FileError(source, where, "empty class name");
-        if (!seen_names.insert(name).second) throw core::FileError(source, where, "duplicate class name '" + name + "'");
+        if (!seen_names.insert(name).second)
+            throw core::FileError(source, where, "duplicate class name '" + name + "'");
         out.names.push_back(name);
         if (tab != std::string::npos) {
             const std::string id_s = Trim(line.substr(tab + 1));
             int id = 0;
             const auto [p, ec] = std::from_chars(id_s.data(), id_s.data() + id_s.size(), id);
             if (ec != std::errc() || p != id_s.data() + id_s.size()) {
-                throw core::FileError(source, where, "expected an integer id after the tab, got '" + id_s + "'");
+                throw core::FileError(source, where,
+                                      "expected an integer id after the tab, got '" + id_s + "'");
             }
-            if (!seen_ids.insert(id).second) throw core::FileError(source, where, "duplicate class id " + id_s);
+            if (!seen_ids.insert(id).second)
+                throw core::FileError(source, where, "duplicate class id " + id_s);
             out.ids.push_back(id);
             ++with_id;
         }
     }
-    if (out.names.empty()) throw core::FileError(source, "classes", "the class list is empty (expected one name per line)");
+    if (out.names.empty())
+        throw core::FileError(source, "classes",
+                              "the class list is empty (expected one name per line)");
     if (with_id != 0 && with_id != static_cast<int>(out.names.size())) {
-        throw core::FileError(source, "ids", "either every class has a tab-separated id or none does");
+        throw core::FileError(source, "ids",
+                              "either every class has a tab-separated id or none does");
     }
     if (with_id == 0) {
         for (size_t i = 0; i < out.names.size(); ++i) out.ids.push_back(static_cast<int>(i));

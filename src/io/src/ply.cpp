@@ -34,24 +34,28 @@ enum class Encoding { kAscii, kLittle, kBig };
 size_t SizeOf(Type t) {
     switch (t) {
         case Type::kInt8:
-        case Type::kUInt8: return 1;
+        case Type::kUInt8:
+            return 1;
         case Type::kInt16:
-        case Type::kUInt16: return 2;
+        case Type::kUInt16:
+            return 2;
         case Type::kInt32:
         case Type::kUInt32:
-        case Type::kFloat32: return 4;
-        case Type::kFloat64: return 8;
+        case Type::kFloat32:
+            return 4;
+        case Type::kFloat64:
+            return 8;
     }
     return 0;
 }
 
 bool ParseType(const std::string& s, Type* t) {
     static const std::pair<const char*, Type> kNames[] = {
-        {"char", Type::kInt8},     {"int8", Type::kInt8},       {"uchar", Type::kUInt8},
-        {"uint8", Type::kUInt8},   {"short", Type::kInt16},     {"int16", Type::kInt16},
-        {"ushort", Type::kUInt16}, {"uint16", Type::kUInt16},   {"int", Type::kInt32},
-        {"int32", Type::kInt32},   {"uint", Type::kUInt32},     {"uint32", Type::kUInt32},
-        {"float", Type::kFloat32}, {"float32", Type::kFloat32}, {"double", Type::kFloat64},
+        {"char", Type::kInt8},      {"int8", Type::kInt8},       {"uchar", Type::kUInt8},
+        {"uint8", Type::kUInt8},    {"short", Type::kInt16},     {"int16", Type::kInt16},
+        {"ushort", Type::kUInt16},  {"uint16", Type::kUInt16},   {"int", Type::kInt32},
+        {"int32", Type::kInt32},    {"uint", Type::kUInt32},     {"uint32", Type::kUInt32},
+        {"float", Type::kFloat32},  {"float32", Type::kFloat32}, {"double", Type::kFloat64},
         {"float64", Type::kFloat64}};
     for (const auto& [name, type] : kNames) {
         if (s == name) {
@@ -64,7 +68,7 @@ bool ParseType(const std::string& s, Type* t) {
 
 /// Sequential reader over the body of a PLY file, binary or ASCII.
 class BodyReader {
-public:
+  public:
     BodyReader(const std::string& path, std::string data, size_t offset, Encoding enc)
         : path_(path), data_(std::move(data)), pos_(offset), enc_(enc) {}
 
@@ -73,8 +77,9 @@ public:
         if (enc_ == Encoding::kAscii) return ReadAscii(element, row);
         const size_t n = SizeOf(t);
         if (pos_ + n > data_.size()) {
-            throw core::FileError(path_, Where(element, row), "file ends early (truncated binary body, " +
-                                              std::to_string(data_.size()) + " bytes)");
+            throw core::FileError(path_, Where(element, row),
+                                  "file ends early (truncated binary body, " +
+                                      std::to_string(data_.size()) + " bytes)");
         }
         unsigned char b[8];
         std::memcpy(b, data_.data() + pos_, n);
@@ -82,14 +87,40 @@ public:
         const bool swap = (enc_ == Encoding::kBig) == (std::endian::native == std::endian::little);
         if (swap) std::reverse(b, b + n);
         switch (t) {
-            case Type::kInt8: return static_cast<int8_t>(b[0]);
-            case Type::kUInt8: return b[0];
-            case Type::kInt16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-            case Type::kUInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-            case Type::kInt32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-            case Type::kUInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-            case Type::kFloat32: { float v; std::memcpy(&v, b, 4); return v; }
-            case Type::kFloat64: { double v; std::memcpy(&v, b, 8); return v; }
+            case Type::kInt8:
+                return static_cast<int8_t>(b[0]);
+            case Type::kUInt8:
+                return b[0];
+            case Type::kInt16: {
+                int16_t v;
+                std::memcpy(&v, b, 2);
+                return v;
+            }
+            case Type::kUInt16: {
+                uint16_t v;
+                std::memcpy(&v, b, 2);
+                return v;
+            }
+            case Type::kInt32: {
+                int32_t v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kUInt32: {
+                uint32_t v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kFloat32: {
+                float v;
+                std::memcpy(&v, b, 4);
+                return v;
+            }
+            case Type::kFloat64: {
+                double v;
+                std::memcpy(&v, b, 8);
+                return v;
+            }
         }
         return 0.0;
     }
@@ -97,9 +128,11 @@ public:
     /// Reads a list length: an integer that the rest of the body can hold.
     int64_t ReadCount(Type t, const char* element, int64_t row) {
         const double count = Read(t, element, row);
-        if (!(count >= 0) || count != std::floor(count) || count > static_cast<double>(data_.size() - pos_)) {
-            throw core::FileError(path_, Where(element, row),
-                            "list length " + std::to_string(count) + " is not a count that fits in the file");
+        if (!(count >= 0) || count != std::floor(count) ||
+            count > static_cast<double>(data_.size() - pos_)) {
+            throw core::FileError(
+                path_, Where(element, row),
+                "list length " + std::to_string(count) + " is not a count that fits in the file");
         }
         return static_cast<int64_t>(count);
     }
@@ -109,7 +142,7 @@ public:
         return pos_ >= data_.size();
     }
 
-private:
+  private:
     void SkipSpace() {
         while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
     }
@@ -120,13 +153,17 @@ private:
 
     double ReadAscii(const char* element, int64_t row) {
         SkipSpace();
-        if (pos_ >= data_.size()) throw core::FileError(path_, Where(element, row), "file ends early (missing ASCII values)");
+        if (pos_ >= data_.size())
+            throw core::FileError(path_, Where(element, row),
+                                  "file ends early (missing ASCII values)");
         size_t end = pos_;
         while (end < data_.size() && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
         double v = 0.0;
         const auto [ptr, ec] = std::from_chars(data_.data() + pos_, data_.data() + end, v);
         if (ec != std::errc() || ptr != data_.data() + end) {
-            throw core::FileError(path_, Where(element, row), "expected a number, got '" + data_.substr(pos_, end - pos_) + "'");
+            throw core::FileError(
+                path_, Where(element, row),
+                "expected a number, got '" + data_.substr(pos_, end - pos_) + "'");
         }
         pos_ = end;
         return v;
@@ -175,7 +212,8 @@ Header ParseHeader(const std::string& path, const std::string& data) {
         return true;
     };
     std::string line;
-    if (!next_line(&line) || line != "ply") throw core::FileError(path, "header", "not a PLY file (first line must be 'ply')");
+    if (!next_line(&line) || line != "ply")
+        throw core::FileError(path, "header", "not a PLY file (first line must be 'ply')");
     while (true) {
         if (!next_line(&line)) throw core::FileError(path, "header", "no 'end_header' line");
         std::istringstream ls(line);
@@ -187,10 +225,14 @@ Header ParseHeader(const std::string& path, const std::string& data) {
         if (word == "format") {
             std::string fmt, version;
             ls >> fmt >> version;
-            if (fmt == "ascii") h.encoding = Encoding::kAscii;
-            else if (fmt == "binary_little_endian") h.encoding = Encoding::kLittle;
-            else if (fmt == "binary_big_endian") h.encoding = Encoding::kBig;
-            else throw core::FileError(path, where, "unknown format '" + fmt + "'");
+            if (fmt == "ascii")
+                h.encoding = Encoding::kAscii;
+            else if (fmt == "binary_little_endian")
+                h.encoding = Encoding::kLittle;
+            else if (fmt == "binary_big_endian")
+                h.encoding = Encoding::kBig;
+            else
+                throw core::FileError(path, where, "unknown format '" + fmt + "'");
             have_format = true;
         } else if (word == "element") {
             Element e;
@@ -201,11 +243,14 @@ Header ParseHeader(const std::string& path, const std::string& data) {
                 e.count = std::stoll(count, &used);
                 if (used != count.size() || e.count < 0) throw std::invalid_argument("count");
             } catch (const std::exception&) {
-                throw core::FileError(path, where, "element '" + e.name + "' needs a non-negative count, got '" + count + "'");
+                throw core::FileError(
+                    path, where,
+                    "element '" + e.name + "' needs a non-negative count, got '" + count + "'");
             }
             h.elements.push_back(std::move(e));
         } else if (word == "property") {
-            if (h.elements.empty()) throw core::FileError(path, where, "property before any element");
+            if (h.elements.empty())
+                throw core::FileError(path, where, "property before any element");
             Property p;
             std::string type;
             ls >> type;
@@ -214,11 +259,13 @@ Header ParseHeader(const std::string& path, const std::string& data) {
                 ls >> ct >> it >> p.name;
                 p.is_list = true;
                 if (!ParseType(ct, &p.count_type) || !ParseType(it, &p.type)) {
-                    throw core::FileError(path, where, "unknown list types '" + ct + " " + it + "'");
+                    throw core::FileError(path, where,
+                                          "unknown list types '" + ct + " " + it + "'");
                 }
             } else {
                 ls >> p.name;
-                if (!ParseType(type, &p.type)) throw core::FileError(path, where, "unknown property type '" + type + "'");
+                if (!ParseType(type, &p.type))
+                    throw core::FileError(path, where, "unknown property type '" + type + "'");
             }
             if (p.name.empty()) throw core::FileError(path, where, "property without a name");
             h.elements.back().properties.push_back(p);
@@ -237,26 +284,33 @@ Header ParseHeader(const std::string& path, const std::string& data) {
         face_elements += e.name == "face";
         size_t row_bytes = 0;
         for (const Property& p : e.properties) {
-            row_bytes += h.encoding == Encoding::kAscii ? 1 : SizeOf(p.is_list ? p.count_type : p.type);
+            row_bytes +=
+                h.encoding == Encoding::kAscii ? 1 : SizeOf(p.is_list ? p.count_type : p.type);
         }
-        if (e.count > 0 && (row_bytes == 0 || static_cast<double>(e.count) * static_cast<double>(row_bytes) > body_bytes)) {
+        if (e.count > 0 &&
+            (row_bytes == 0 ||
+             static_cast<double>(e.count) * static_cast<double>(row_bytes) > body_bytes)) {
             throw core::FileError(path, "element " + e.name,
-                            "truncated: declares " + std::to_string(e.count) + " rows but the body holds " +
-                                std::to_string(data.size() - pos) + " bytes");
+                                  "truncated: declares " + std::to_string(e.count) +
+                                      " rows but the body holds " +
+                                      std::to_string(data.size() - pos) + " bytes");
         }
     }
-    if (vertex_elements > 1 || face_elements > 1) throw core::FileError(path, "header", "more than one vertex or face element");
+    if (vertex_elements > 1 || face_elements > 1)
+        throw core::FileError(path, "header", "more than one vertex or face element");
     return h;
 }
 
 bool IsColorName(const std::string& n) {
-    return n == "red" || n == "green" || n == "blue" || n == "alpha" || n == "r" || n == "g" || n == "b" ||
-           n == "diffuse_red" || n == "diffuse_green" || n == "diffuse_blue";
+    return n == "red" || n == "green" || n == "blue" || n == "alpha" || n == "r" || n == "g" ||
+           n == "b" || n == "diffuse_red" || n == "diffuse_green" || n == "diffuse_blue";
 }
 
-void ReadVertices(const std::string& path, const Element& e, BodyReader& body, const PlyReadOptions& opt, core::Scene* s) {
+void ReadVertices(const std::string& path, const Element& e, BodyReader& body,
+                  const PlyReadOptions& opt, core::Scene* s) {
     const int ix = FindProperty(e, "x"), iy = FindProperty(e, "y"), iz = FindProperty(e, "z");
-    if (ix < 0 || iy < 0 || iz < 0) throw core::FileError(path, "element vertex", "needs scalar properties x, y and z");
+    if (ix < 0 || iy < 0 || iz < 0)
+        throw core::FileError(path, "element vertex", "needs scalar properties x, y and z");
     const int inx = FindProperty(e, "nx"), iny = FindProperty(e, "ny"), inz = FindProperty(e, "nz");
     const bool normals = inx >= 0 && iny >= 0 && inz >= 0;
     if (!normals && (inx >= 0 || iny >= 0 || inz >= 0)) {
@@ -274,7 +328,9 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
     for (size_t i = 0; i < e.properties.size(); ++i) {
         const auto& p = e.properties[i];
         const auto idx = static_cast<int>(i);
-        if (p.is_list || idx == ix || idx == iy || idx == iz || idx == inx || idx == iny || idx == inz) continue;
+        if (p.is_list || idx == ix || idx == iy || idx == iz || idx == inx || idx == iny ||
+            idx == inz)
+            continue;
         if (IsColorName(p.name)) continue;
         scalar_props.push_back(idx);
         auto& dst = s->scalars[p.name];
@@ -295,22 +351,27 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body, c
         for (int c = 0; c < 3; ++c) {
             const double value = row[static_cast<size_t>(c == 0 ? ix : c == 1 ? iy : iz)];
             if (!std::isfinite(value)) {
-                throw core::FileError(path, "vertex " + std::to_string(v), "coordinate is not finite");
+                throw core::FileError(path, "vertex " + std::to_string(v),
+                                      "coordinate is not finite");
             }
             s->positions(v, c) = static_cast<float>(value);
         }
         if (normals) {
             for (int c = 0; c < 3; ++c) {
-                s->normals(v, c) = static_cast<float>(row[static_cast<size_t>(c == 0 ? inx : c == 1 ? iny : inz)]);
+                s->normals(v, c) = static_cast<float>(row[static_cast<size_t>(c == 0   ? inx
+                                                                              : c == 1 ? iny
+                                                                                       : inz)]);
             }
         }
         if (colors) {
             for (int c = 0; c < 3; ++c) {
                 const double value = row[static_cast<size_t>(icolor[c])];
-                const bool is_float = e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat32 ||
-                                      e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat64;
+                const bool is_float =
+                    e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat32 ||
+                    e.properties[static_cast<size_t>(icolor[c])].type == Type::kFloat64;
                 const double scaled = is_float ? value * 255.0 : value;
-                s->colors(v, c) = std::isnan(scaled) ? 0 : static_cast<uint8_t>(std::clamp(scaled, 0.0, 255.0));
+                s->colors(v, c) =
+                    std::isnan(scaled) ? 0 : static_cast<uint8_t>(std::clamp(scaled, 0.0, 255.0));
             }
         }
         for (size_t k = 0; k < scalar_props.size(); ++k) {
@@ -323,9 +384,11 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, core
     int list_idx = -1;
     for (size_t i = 0; i < e.properties.size(); ++i) {
         const auto& p = e.properties[i];
-        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) list_idx = static_cast<int>(i);
+        if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index"))
+            list_idx = static_cast<int>(i);
     }
-    if (list_idx < 0) throw core::FileError(path, "element face", "needs a list property vertex_indices");
+    if (list_idx < 0)
+        throw core::FileError(path, "element face", "needs a list property vertex_indices");
     std::vector<int32_t> tris;
     tris.reserve(static_cast<size_t>(e.count) * 3);
     std::map<std::string, std::vector<double>> face_scalars;
@@ -349,12 +412,17 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, core
             for (int64_t k = 0; k < count; ++k) {
                 const double idx = body.Read(p.type, "face", f);
                 if (!(idx >= 0 && idx < static_cast<double>(nv))) {
-                    throw core::FileError(path, "face " + std::to_string(f), "vertex index " + std::to_string(static_cast<int64_t>(idx)) +
-                                                     " outside [0, " + std::to_string(nv) + ")");
+                    throw core::FileError(path, "face " + std::to_string(f),
+                                          "vertex index " +
+                                              std::to_string(static_cast<int64_t>(idx)) +
+                                              " outside [0, " + std::to_string(nv) + ")");
                 }
                 poly[static_cast<size_t>(k)] = static_cast<int64_t>(idx);
             }
-            if (count < 3) throw core::FileError(path, "face " + std::to_string(f), "a face needs at least 3 vertices, got " + std::to_string(count));
+            if (count < 3)
+                throw core::FileError(
+                    path, "face " + std::to_string(f),
+                    "a face needs at least 3 vertices, got " + std::to_string(count));
             for (int64_t k = 1; k + 1 < count; ++k) {
                 tris.push_back(static_cast<int32_t>(poly[0]));
                 tris.push_back(static_cast<int32_t>(poly[static_cast<size_t>(k)]));
@@ -386,7 +454,8 @@ core::Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
             ReadVertices(path, e, body, options, &scene);
             have_vertices = true;
         } else if (e.name == "face") {
-            if (!have_vertices) throw core::FileError(path, "element face", "must come after element vertex");
+            if (!have_vertices)
+                throw core::FileError(path, "element face", "must come after element vertex");
             ReadFaces(path, e, body, &scene);
         } else {
             for (int64_t r = 0; r < e.count; ++r) {
@@ -410,8 +479,11 @@ core::Scene ReadPly(const std::string& path, const PlyReadOptions& options) {
 
 namespace {
 
-bool IsIntegerScalar(const std::string& name, const std::vector<double>& values, const PlyWriteOptions& opt) {
-    if (std::find(opt.integer_scalars.begin(), opt.integer_scalars.end(), name) == opt.integer_scalars.end()) return false;
+bool IsIntegerScalar(const std::string& name, const std::vector<double>& values,
+                     const PlyWriteOptions& opt) {
+    if (std::find(opt.integer_scalars.begin(), opt.integer_scalars.end(), name) ==
+        opt.integer_scalars.end())
+        return false;
     return std::all_of(values.begin(), values.end(), [](double v) {
         return std::floor(v) == v && v >= -2147483648.0 && v <= 2147483647.0;
     });
@@ -431,29 +503,39 @@ void WritePly(const std::string& path, const core::Scene& s, const PlyWriteOptio
     const int64_t n = s.NumVertices();
     for (const auto& [name, values] : s.scalars) {
         if (static_cast<int64_t>(values.size()) != n) {
-            throw core::Error("WritePly " + path + ": scalar '" + name + "' has " + std::to_string(values.size()) +
-                        " values for " + std::to_string(n) + " vertices");
+            throw core::Error("WritePly " + path + ": scalar '" + name + "' has " +
+                              std::to_string(values.size()) + " values for " + std::to_string(n) +
+                              " vertices");
         }
     }
     const bool normals = s.HasNormals();
     const bool colors = s.HasColors();
-    struct ScalarOut { const std::string* name; const std::vector<double>* values; bool integer; };
+    struct ScalarOut {
+        const std::string* name;
+        const std::vector<double>* values;
+        bool integer;
+    };
     std::vector<ScalarOut> scalars, fscalars;
-    for (const auto& [name, values] : s.scalars) scalars.push_back({&name, &values, IsIntegerScalar(name, values, opt)});
+    for (const auto& [name, values] : s.scalars)
+        scalars.push_back({&name, &values, IsIntegerScalar(name, values, opt)});
     for (const auto& [name, values] : s.face_scalars) {
-        if (static_cast<int64_t>(values.size()) == s.faces.rows()) fscalars.push_back({&name, &values, IsIntegerScalar(name, values, opt)});
+        if (static_cast<int64_t>(values.size()) == s.faces.rows())
+            fscalars.push_back({&name, &values, IsIntegerScalar(name, values, opt)});
     }
 
     std::ostringstream hs;
-    hs << "ply\nformat " << (opt.format == PlyFormat::kAscii ? "ascii" : "binary_little_endian") << " 1.0\n";
+    hs << "ply\nformat " << (opt.format == PlyFormat::kAscii ? "ascii" : "binary_little_endian")
+       << " 1.0\n";
     hs << "comment written by utto\n";
     hs << "element vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n";
     if (normals) hs << "property float nx\nproperty float ny\nproperty float nz\n";
     if (colors) hs << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-    for (const auto& sc : scalars) hs << "property " << (sc.integer ? "int " : "float ") << *sc.name << "\n";
+    for (const auto& sc : scalars)
+        hs << "property " << (sc.integer ? "int " : "float ") << *sc.name << "\n";
     if (s.HasFaces()) {
         hs << "element face " << s.faces.rows() << "\nproperty list uchar int vertex_indices\n";
-        for (const auto& sc : fscalars) hs << "property " << (sc.integer ? "int " : "float ") << *sc.name << "\n";
+        for (const auto& sc : fscalars)
+            hs << "property " << (sc.integer ? "int " : "float ") << *sc.name << "\n";
     }
     hs << "end_header\n";
 
@@ -474,28 +556,53 @@ void WritePly(const std::string& path, const core::Scene& s, const PlyWriteOptio
                 buf.append(tmp, r.ptr);
             };
             for (int64_t v = 0; v < n; ++v) {
-                for (int c = 0; c < 3; ++c) { num(s.positions(v, c), false); buf += ' '; }
-                if (normals) for (int c = 0; c < 3; ++c) { num(s.normals(v, c), false); buf += ' '; }
-                if (colors) for (int c = 0; c < 3; ++c) { num(s.colors(v, c), true); buf += ' '; }
-                for (const auto& sc : scalars) { num((*sc.values)[static_cast<size_t>(v)], sc.integer); buf += ' '; }
+                for (int c = 0; c < 3; ++c) {
+                    num(s.positions(v, c), false);
+                    buf += ' ';
+                }
+                if (normals)
+                    for (int c = 0; c < 3; ++c) {
+                        num(s.normals(v, c), false);
+                        buf += ' ';
+                    }
+                if (colors)
+                    for (int c = 0; c < 3; ++c) {
+                        num(s.colors(v, c), true);
+                        buf += ' ';
+                    }
+                for (const auto& sc : scalars) {
+                    num((*sc.values)[static_cast<size_t>(v)], sc.integer);
+                    buf += ' ';
+                }
                 buf.back() = '\n';
                 if (v % kChunk == 0) flush();
             }
             for (int64_t f = 0; f < s.faces.rows(); ++f) {
                 buf += "3";
-                for (int c = 0; c < 3; ++c) { buf += ' '; num(s.faces(f, c), true); }
-                for (const auto& sc : fscalars) { buf += ' '; num((*sc.values)[static_cast<size_t>(f)], sc.integer); }
+                for (int c = 0; c < 3; ++c) {
+                    buf += ' ';
+                    num(s.faces(f, c), true);
+                }
+                for (const auto& sc : fscalars) {
+                    buf += ' ';
+                    num((*sc.values)[static_cast<size_t>(f)], sc.integer);
+                }
                 buf += '\n';
                 if (f % kChunk == 0) flush();
             }
         } else {
             for (int64_t v = 0; v < n; ++v) {
                 for (int c = 0; c < 3; ++c) Put(buf, s.positions(v, c));
-                if (normals) for (int c = 0; c < 3; ++c) Put(buf, s.normals(v, c));
-                if (colors) for (int c = 0; c < 3; ++c) Put(buf, s.colors(v, c));
+                if (normals)
+                    for (int c = 0; c < 3; ++c) Put(buf, s.normals(v, c));
+                if (colors)
+                    for (int c = 0; c < 3; ++c) Put(buf, s.colors(v, c));
                 for (const auto& sc : scalars) {
                     const double x = (*sc.values)[static_cast<size_t>(v)];
-                    if (sc.integer) Put(buf, static_cast<int32_t>(x)); else Put(buf, static_cast<float>(x));
+                    if (sc.integer)
+                        Put(buf, static_cast<int32_t>(x));
+                    else
+                        Put(buf, static_cast<float>(x));
                 }
                 if (v % kChunk == 0) flush();
             }
@@ -504,7 +611,10 @@ void WritePly(const std::string& path, const core::Scene& s, const PlyWriteOptio
                 for (int c = 0; c < 3; ++c) Put(buf, s.faces(f, c));
                 for (const auto& sc : fscalars) {
                     const double x = (*sc.values)[static_cast<size_t>(f)];
-                    if (sc.integer) Put(buf, static_cast<int32_t>(x)); else Put(buf, static_cast<float>(x));
+                    if (sc.integer)
+                        Put(buf, static_cast<int32_t>(x));
+                    else
+                        Put(buf, static_cast<float>(x));
                 }
                 if (f % kChunk == 0) flush();
             }

@@ -28,11 +28,13 @@ std::string FileCrc32(const std::string& path) {
         in.seekg(static_cast<std::streamoff>(c * kChunk));
         std::vector<char> buf(std::min(kChunk, size - c * kChunk));
         in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        crcs[c] = crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(buf.data()), buf.size());
+        crcs[c] =
+            crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(buf.data()), buf.size());
         lens[c] = buf.size();
     });
     uLong crc = crc32_z(0L, Z_NULL, 0);
-    for (size_t c = 0; c < chunks; ++c) crc = crc32_combine(crc, crcs[c], static_cast<z_off_t>(lens[c]));
+    for (size_t c = 0; c < chunks; ++c)
+        crc = crc32_combine(crc, crcs[c], static_cast<z_off_t>(lens[c]));
     char hex[9];
     std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
     return hex;
@@ -57,7 +59,9 @@ nlohmann::json RunRecordHeader(const std::string& command, bool non_private) {
             {"created_utc", when}};
 }
 
-void WriteJson(const std::string& path, const nlohmann::json& doc) { WriteTextAtomic(path, doc.dump(2) + "\n"); }
+void WriteJson(const std::string& path, const nlohmann::json& doc) {
+    WriteTextAtomic(path, doc.dump(2) + "\n");
+}
 
 nlohmann::json ReadJson(const std::string& path) {
     std::ifstream in(path);

@@ -22,15 +22,16 @@ BuiltinBackbone::BuiltinBackbone(BackboneWeights weights, std::string source)
     weights_.mlp.Validate();
     descriptor_options().Validate();
     if (weights_.mlp.InputDim() != DescriptorDim(descriptor_options()))
-        throw core::Error("builtin backbone: network input " + std::to_string(weights_.mlp.InputDim()) +
-                    " != descriptor dimension " +
-                    std::to_string(DescriptorDim(descriptor_options())));
+        throw core::Error("builtin backbone: network input " +
+                          std::to_string(weights_.mlp.InputDim()) + " != descriptor dimension " +
+                          std::to_string(DescriptorDim(descriptor_options())));
 }
 
 BuiltinBackbone BuiltinBackbone::Load(const std::string& path) {
     if (!std::filesystem::exists(path))
-        throw core::FileError(path, "file", "the built-in backbone weights are missing (set "
-                                      "UTTO_BUILTIN_BACKBONE or run utto train-backbone)");
+        throw core::FileError(path, "file",
+                              "the built-in backbone weights are missing (set "
+                              "UTTO_BUILTIN_BACKBONE or run utto train-backbone)");
     BackboneWeights w = ReadBackboneWeights(path);
     try {
         return BuiltinBackbone(std::move(w), path);
@@ -53,14 +54,14 @@ core::MatrixXfR BuiltinBackbone::EmbedVoxels(const VoxelGrid& grid) const {
     return e;
 }
 
-core::MatrixXfR BuiltinBackbone::Embed(const core::Points3f& positions, const core::Points3f& normals) const {
+core::MatrixXfR BuiltinBackbone::Embed(const core::Points3f& positions,
+                                       const core::Points3f& normals) const {
     ValidateGeometry(positions, normals, "builtin backbone");
     const VoxelGrid grid = Voxelize(positions, normals, weights_.voxel_size);
     const core::MatrixXfR ev = EmbedVoxels(grid);
     core::MatrixXfR out(positions.rows(), ev.cols());
-    tbb::parallel_for(Eigen::Index{0}, positions.rows(), [&](Eigen::Index i) {
-        out.row(i) = ev.row(grid.point_voxel[size_t(i)]);
-    });
+    tbb::parallel_for(Eigen::Index{0}, positions.rows(),
+                      [&](Eigen::Index i) { out.row(i) = ev.row(grid.point_voxel[size_t(i)]); });
     return out;
 }
 

@@ -113,7 +113,7 @@ void WindowDescriptor(const Integrals& in, int r0, int r1, int c0, int c1, float
 void BuiltinImageEncoderConfig::Validate() const {
     if (patch < 2)
         throw core::ConfigError("builtin image encoder: patch = " + std::to_string(patch) +
-                          ": must be >= 2");
+                                ": must be >= 2");
 }
 
 BuiltinImageEncoder::BuiltinImageEncoder(const BuiltinImageEncoderConfig& config)
@@ -130,7 +130,8 @@ std::string BuiltinImageEncoder::Describe() const {
 PatchFeatures BuiltinImageEncoder::Encode(const RgbImage& image) const {
     if (image.height <= 0 || image.width <= 0 ||
         image.rgb.size() != static_cast<size_t>(image.height) * image.width * 3) {
-        throw core::Error("builtin image encoder: the image is empty or its buffer has the wrong size");
+        throw core::Error(
+            "builtin image encoder: the image is empty or its buffer has the wrong size");
     }
     const Integrals in = BuildIntegrals(image);
     PatchFeatures out;

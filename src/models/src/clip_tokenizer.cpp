@@ -15,7 +15,8 @@ constexpr int kNumMerges = 49152 - 256 - 2;  // lines 1..48894 of the vocabulary
 
 std::string ReadGzip(const std::string& path) {
     gzFile file = gzopen(path.c_str(), "rb");
-    if (file == nullptr) throw core::FileError(path, "file", "cannot open the gzipped CLIP vocabulary");
+    if (file == nullptr)
+        throw core::FileError(path, "file", "cannot open the gzipped CLIP vocabulary");
     std::string data;
     std::array<char, 1 << 16> buffer{};
     int n = 0;
@@ -142,8 +143,9 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
     while (line_no <= kNumMerges) {
         if (pos == std::string::npos) {
             throw core::FileError(vocab_gz_path, "merges",
-                            "expected " + std::to_string(kNumMerges) +
-                                " merge lines, the file ends at line " + std::to_string(line_no));
+                                  "expected " + std::to_string(kNumMerges) +
+                                      " merge lines, the file ends at line " +
+                                      std::to_string(line_no));
         }
         const size_t start = pos + 1;
         pos = text.find('\n', start);
@@ -153,7 +155,7 @@ ClipTokenizer::ClipTokenizer(const std::string& vocab_gz_path) {
         if (space == std::string::npos || space == 0 || space + 1 >= line.size() ||
             line.find(' ', space + 1) != std::string::npos) {
             throw core::FileError(vocab_gz_path, "line " + std::to_string(line_no + 1),
-                            "expected two symbols: '" + line + "'");
+                                  "expected two symbols: '" + line + "'");
         }
         ranks_.emplace(line, line_no - 1);
         vocab_.push_back(line.substr(0, space) + line.substr(space + 1));
@@ -201,7 +203,8 @@ std::vector<int64_t> ClipTokenizer::Encode(const std::string& text) const {
         for (const std::string& symbol : Bpe(piece)) {
             const auto it = encoder_.find(symbol);
             if (it == encoder_.end())
-                throw core::Error("CLIP tokenizer: symbol '" + symbol + "' is not in the vocabulary");
+                throw core::Error("CLIP tokenizer: symbol '" + symbol +
+                                  "' is not in the vocabulary");
             ids.push_back(it->second);
         }
     }
@@ -217,7 +220,8 @@ std::vector<int64_t> ClipTokenizer::EncodeWithSpecial(const std::string& text, i
     if (static_cast<int>(ids.size()) > context_length) {
         if (!truncate) {
             throw core::Error("CLIP tokenizer: '" + text + "' has " + std::to_string(ids.size()) +
-                        " tokens, more than the context length " + std::to_string(context_length));
+                              " tokens, more than the context length " +
+                              std::to_string(context_length));
         }
         ids.resize(static_cast<size_t>(context_length));
         ids.back() = kEndToken;

@@ -34,7 +34,7 @@ Eigen::Matrix<uint8_t, 3, 1> TurboRgb8(float x) {
 RgbImage ColorizeDepth(const float* depth, int height, int width, float near_m, float far_m) {
     if (!(far_m > near_m)) {
         throw core::ConfigError("depth colormap range: far = " + std::to_string(far_m) +
-                          " must be > near = " + std::to_string(near_m));
+                                " must be > near = " + std::to_string(near_m));
     }
     RgbImage img;
     img.height = height;

@@ -51,13 +51,15 @@ CommandBackbone::CommandBackbone(std::string command, double timeout_s)
     : command_(std::move(command)), timeout_s_(timeout_s) {
     if (command_.find("{in}") == std::string::npos || command_.find("{out}") == std::string::npos) {
         throw core::ConfigError("backbone = 'cmd:" + command_ +
-                          "': the command needs both {in} and {out}");
+                                "': the command needs both {in} and {out}");
     }
     if (!(timeout_s_ > 0.0))
-        throw core::ConfigError("backbone timeout = " + std::to_string(timeout_s_) + ": must be > 0");
+        throw core::ConfigError("backbone timeout = " + std::to_string(timeout_s_) +
+                                ": must be > 0");
 }
 
-core::MatrixXfR CommandBackbone::Embed(const core::Points3f& positions, const core::Points3f& normals) const {
+core::MatrixXfR CommandBackbone::Embed(const core::Points3f& positions,
+                                       const core::Points3f& normals) const {
     const std::string who = "backbone command '" + command_ + "'";
     ValidateGeometry(positions, normals, who);
     ScratchDir dir;
@@ -82,7 +84,8 @@ core::MatrixXfR CommandBackbone::Embed(const core::Points3f& positions, const co
     }
     if (shape.size() != 2) {
         throw core::Error(who + " wrote an array of " + std::to_string(shape.size()) +
-                    " dimensions; expected V x d = " + std::to_string(positions.rows()) + " x d");
+                          " dimensions; expected V x d = " + std::to_string(positions.rows()) +
+                          " x d");
     }
     core::MatrixXfR e(shape[0], shape[1]);
     std::copy(data.begin(), data.end(), e.data());

@@ -63,7 +63,8 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
     std::vector<int32_t> voxel_cell(static_cast<size_t>(nv));
     std::unordered_map<uint64_t, int32_t> index;
     index.reserve(static_cast<size_t>(nc) * 2);
-    for (int64_t c = 0; c < nc; ++c) index.emplace(keys[size_t(starts[size_t(c)])].first, int32_t(c));
+    for (int64_t c = 0; c < nc; ++c)
+        index.emplace(keys[size_t(starts[size_t(c)])].first, int32_t(c));
     tbb::parallel_for(int64_t{0}, nc, [&](int64_t c) {
         Moments m;
         for (int64_t k = starts[size_t(c)]; k < starts[size_t(c + 1)]; ++k) {
@@ -86,7 +87,8 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
         for (int dx = -1; dx <= 1; ++dx) {
             for (int dy = -1; dy <= 1; ++dy) {
                 for (int dz = -1; dz <= 1; ++dz) {
-                    const auto it = index.find(PackCell(base.x() + dx, base.y() + dy, base.z() + dz));
+                    const auto it =
+                        index.find(PackCell(base.x() + dx, base.y() + dy, base.z() + dz));
                     if (it != index.end()) m.Add(own[size_t(it->second)]);
                 }
             }

@@ -42,7 +42,8 @@ class Reader {
     uint32_t U32(const char* field, uint32_t max) {
         uint32_t v = 0;
         Bytes(&v, 4, field);
-        if (v > max) throw core::FileError(path_, field, "value " + std::to_string(v) + " out of range");
+        if (v > max)
+            throw core::FileError(path_, field, "value " + std::to_string(v) + " out of range");
         return v;
     }
     float F32(const char* field) {
@@ -88,8 +89,9 @@ core::MatrixXfR Mlp::Forward(const core::MatrixXfR& x) const {
     tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
         const Eigen::Index r0 = b * kBlock;
         const Eigen::Index rn = std::min(kBlock, n - r0);
-        core::MatrixXfR h = (x.middleRows(r0, rn).rowwise() - input_mean.transpose()).array().rowwise() *
-                      input_scale.transpose().array();
+        core::MatrixXfR h =
+            (x.middleRows(r0, rn).rowwise() - input_mean.transpose()).array().rowwise() *
+            input_scale.transpose().array();
         for (size_t l = 0; l < layers.size(); ++l) {
             core::MatrixXfR z = h * layers[l].weight.transpose();
             z.rowwise() += layers[l].bias.transpose();
@@ -120,10 +122,11 @@ void WriteBackboneWeights(const std::string& path, const BackboneWeights& w) {
         o.Floats(L.weight.data(), size_t(L.weight.size()));
         o.Floats(L.bias.data(), size_t(L.bias.size()));
     }
-    const uint32_t crc = static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(o.buf().data()),
-                                                     static_cast<uInt>(o.buf().size())));
+    const uint32_t crc = static_cast<uint32_t>(crc32(
+        0L, reinterpret_cast<const Bytef*>(o.buf().data()), static_cast<uInt>(o.buf().size())));
     o.U32(crc);
-    io::WriteFileAtomic(path, [&](std::ostream& os) { os.write(o.buf().data(), std::streamsize(o.buf().size())); });
+    io::WriteFileAtomic(
+        path, [&](std::ostream& os) { os.write(o.buf().data(), std::streamsize(o.buf().size())); });
 }
 
 BackboneWeights ReadBackboneWeights(const std::string& path) {
@@ -142,7 +145,8 @@ BackboneWeights ReadBackboneWeights(const std::string& path) {
     in.Bytes(magic, 8, "magic");
     const uint32_t version = in.U32("version", 1000);
     if (version != kBackboneWeightsVersion)
-        throw core::FileError(path, "version", "version " + std::to_string(version) + " is not supported");
+        throw core::FileError(path, "version",
+                              "version " + std::to_string(version) + " is not supported");
     BackboneWeights w;
     w.voxel_size = in.F32("voxel_size");
     if (!(w.voxel_size > 0.0f)) throw core::FileError(path, "voxel_size", "must be > 0");
@@ -165,7 +169,8 @@ BackboneWeights ReadBackboneWeights(const std::string& path) {
         w.mlp.layers.push_back(std::move(L));
         prev = out;
     }
-    if (in.pos() != buf.size() - 4) throw core::FileError(path, "size", "trailing bytes after the layers");
+    if (in.pos() != buf.size() - 4)
+        throw core::FileError(path, "size", "trailing bytes after the layers");
     try {
         w.mlp.Validate();
     } catch (const core::Error& e) {

@@ -43,14 +43,15 @@ std::unique_ptr<TextEncoder> MakeTextEncoder(const std::string& spec,
     if (s.scheme == "table" && !s.first.empty())
         return std::make_unique<TableTextEncoder>(s.first, s.second);
     if (s.scheme == "clip" && !s.first.empty()) {
-        if (!std::filesystem::exists(s.first)) throw core::FileError(s.first, "CLIP model", "not found");
+        if (!std::filesystem::exists(s.first))
+            throw core::FileError(s.first, "CLIP model", "not found");
         std::string vocab = !s.second.empty() ? s.second : options.clip_vocab;
         if (vocab.empty())
             vocab = (std::filesystem::path(s.first).parent_path() / "bpe_simple_vocab_16e6.txt.gz")
                         .string();
         if (!std::filesystem::exists(vocab)) {
             throw core::FileError(vocab, "CLIP vocabulary",
-                            "not found; give it as clip:MODEL.pt,VOCAB.txt.gz");
+                                  "not found; give it as clip:MODEL.pt,VOCAB.txt.gz");
         }
         return MakeClipTextEncoder(s.first, vocab, options.threads);
     }
@@ -65,7 +66,8 @@ std::unique_ptr<ImageEncoder> MakeImageEncoder(const std::string& spec,
     if (s.scheme == "torchscript" && !s.first.empty() && s.second.empty())
         return MakeTorchScriptImageEncoder(s.first, options.threads);
     if (s.scheme == "builtin" && s.first.empty()) return std::make_unique<BuiltinImageEncoder>();
-    throw core::ConfigError("image encoder = '" + spec + "': expected builtin or torchscript:MODEL.pt");
+    throw core::ConfigError("image encoder = '" + spec +
+                            "': expected builtin or torchscript:MODEL.pt");
 }
 
 }  // namespace utto::models

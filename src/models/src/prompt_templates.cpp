@@ -124,7 +124,7 @@ std::vector<std::string> ReadTemplateFile(const std::string& path) {
         const size_t at = line.find("{}");
         if (at == std::string::npos || line.find("{}", at + 2) != std::string::npos) {
             throw core::FileError(path, "line " + std::to_string(line_no),
-                            "a template needs exactly one \"{}\": '" + line + "'");
+                                  "a template needs exactly one \"{}\": '" + line + "'");
         }
         templates.push_back(line);
     }
@@ -139,7 +139,7 @@ std::vector<std::string> ResolveTemplates(const std::string& spec) {
     if (spec == "bare") return {"{}"};
     if (!std::filesystem::exists(spec)) {
         throw core::ConfigError("templates = '" + spec +
-                          "': expected single, clip7, clip80, bare or an existing file");
+                                "': expected single, clip7, clip80, bare or an existing file");
     }
     return ReadTemplateFile(spec);
 }

@@ -32,8 +32,8 @@ TableTextEncoder::TableTextEncoder(std::string npy_path, std::string names_path)
     const std::vector<float> data = io::ReadNpyAsFloat(npy_path_, &shape);
     if (shape.size() != 2 && shape.size() != 3) {
         throw core::FileError(npy_path_, "shape",
-                        "expected C x d or C x K x d text embeddings, got " +
-                            std::to_string(shape.size()) + " dimensions");
+                              "expected C x d or C x K x d text embeddings, got " +
+                                  std::to_string(shape.size()) + " dimensions");
     }
     classes_ = shape[0];
     templates_ = shape.size() == 3 ? shape[1] : 1;
@@ -53,8 +53,8 @@ TableTextEncoder::TableTextEncoder(std::string npy_path, std::string names_path)
         names_ = io::ReadClassList(names_path_).names;
         if (static_cast<int64_t>(names_.size()) != classes_) {
             throw core::FileError(names_path_, "class names",
-                            std::to_string(names_.size()) + " names for the " +
-                                std::to_string(classes_) + " rows of " + npy_path_);
+                                  std::to_string(names_.size()) + " names for the " +
+                                      std::to_string(classes_) + " rows of " + npy_path_);
         }
     }
 }
@@ -73,9 +73,9 @@ TextEmbeddings TableTextEncoder::Encode(const std::vector<std::string>& class_na
     if (names_.empty()) {
         if (static_cast<int64_t>(class_names.size()) != classes_) {
             throw core::FileError(npy_path_, "rows",
-                            "the table has " + std::to_string(classes_) + " classes but " +
-                                std::to_string(class_names.size()) +
-                                " were requested; give a names file (table:T.npy,NAMES.txt)");
+                                  "the table has " + std::to_string(classes_) + " classes but " +
+                                      std::to_string(class_names.size()) +
+                                      " were requested; give a names file (table:T.npy,NAMES.txt)");
         }
         for (size_t c = 0; c < source.size(); ++c) source[c] = static_cast<int64_t>(c);
         out.notes.push_back(
@@ -97,8 +97,9 @@ TextEmbeddings TableTextEncoder::Encode(const std::vector<std::string>& class_na
             for (size_t k = 0; k < names_.size() && k < 12; ++k)
                 held += (k ? ", " : "") + names_[k];
             if (names_.size() > 12) held += ", ...";
-            throw core::FileError(names_path_, "class names",
-                            "no embedding for " + missing + " (the table holds: " + held + ")");
+            throw core::FileError(
+                names_path_, "class names",
+                "no embedding for " + missing + " (the table holds: " + held + ")");
         }
     }
     if (!(templates.size() == 1 && templates[0] == "{}")) {

@@ -17,7 +17,7 @@ std::string FillTemplate(const std::string& templ, const std::string& name) {
     const size_t at = templ.find("{}");
     if (at == std::string::npos || templ.find("{}", at + 2) != std::string::npos) {
         throw core::ConfigError("template '" + templ +
-                          "': needs exactly one \"{}\" where the class name goes");
+                                "': needs exactly one \"{}\" where the class name goes");
     }
     return templ.substr(0, at) + name + templ.substr(at + 2);
 }

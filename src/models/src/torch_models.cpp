@@ -72,7 +72,7 @@ torch::jit::Module Load(const std::string& path) {
         return m;
     } catch (const c10::Error& e) {
         throw core::FileError(path, "TorchScript",
-                        std::string("cannot load the module: ") + e.what_without_backtrace());
+                              std::string("cannot load the module: ") + e.what_without_backtrace());
     }
 }
 
@@ -89,7 +89,7 @@ at::Tensor AsFloat(const c10::IValue& value, const std::string& who) {
     const at::Tensor t = value.toTensor();
     if (!at::isFloatingType(t.scalar_type())) {
         throw core::Error(who + " returned a tensor of type " +
-                    std::string(c10::toString(t.scalar_type())) + ", expected float32");
+                          std::string(c10::toString(t.scalar_type())) + ", expected float32");
     }
     return t.to(torch::kCPU, torch::kFloat32).contiguous();
 }
@@ -109,7 +109,7 @@ class TorchScriptBackbone : public Backbone {
     [[nodiscard]] std::string Describe() const override { return "torchscript:" + path_; }
 
     [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
-                                  const core::Points3f& normals) const override {
+                                        const core::Points3f& normals) const override {
         const std::string who = "backbone " + path_;
         ValidateGeometry(positions, normals, who);
         const int64_t v = positions.rows();
@@ -125,13 +125,13 @@ class TorchScriptBackbone : public Backbone {
                 out = module_.forward({p, n});
             } catch (const c10::Error& e) {
                 throw core::Error(who + ": forward(positions [V,3], normals [V,3]) failed: " +
-                            e.what_without_backtrace());
+                                  e.what_without_backtrace());
             }
         }
         const at::Tensor t = AsFloat(out, who);
         if (t.dim() != 2)
             throw core::Error(who + " returned a tensor of shape " + ShapeOf(t) +
-                        ", expected [V, d] with V = " + std::to_string(v));
+                              ", expected [V, d] with V = " + std::to_string(v));
         const core::MatrixXfR e = ToMatrix(t);
         ValidateEmbeddings(e, v, who);
         return e;
@@ -149,8 +149,9 @@ class ClipTextEncoder : public TextEncoder {
         : path_(std::move(path)), module_(Load(path_)), tokenizer_(vocab) {
         SetThreads(threads);
         if (!module_.find_method("encode_text")) {
-            throw core::FileError(path_, "encode_text",
-                            "the TorchScript module has no encode_text method (not a CLIP model?)");
+            throw core::FileError(
+                path_, "encode_text",
+                "the TorchScript module has no encode_text method (not a CLIP model?)");
         }
     }
     [[nodiscard]] std::string Describe() const override { return "clip:" + path_; }
@@ -158,7 +159,8 @@ class ClipTextEncoder : public TextEncoder {
     [[nodiscard]] TextEmbeddings Encode(const std::vector<std::string>& class_names,
                                         const std::vector<std::string>& templates) const override {
         ValidateTemplates(templates);
-        if (class_names.empty()) throw core::ConfigError("classes: at least one class name is needed");
+        if (class_names.empty())
+            throw core::ConfigError("classes: at least one class name is needed");
         std::vector<std::string> prompts;
         for (const std::string& c : class_names) {
             for (const std::string& t : templates) prompts.push_back(FillTemplate(t, c));
@@ -184,23 +186,24 @@ class ClipTextEncoder : public TextEncoder {
                     value = module_.get_method("encode_text")({tokens});
                 } catch (const c10::Error& e) {
                     throw core::Error(who + ": encode_text(tokens [N,77] int64) failed: " +
-                                e.what_without_backtrace());
+                                      e.what_without_backtrace());
                 }
             }
             const at::Tensor t = AsFloat(value, who);
             if (t.dim() != 2 || t.size(0) != count) {
                 throw core::Error(who + ": encode_text returned shape " + ShapeOf(t) + " for " +
-                            std::to_string(count) + " prompts, expected [N, d]");
+                                  std::to_string(count) + " prompts, expected [N, d]");
             }
             if (begin == 0) out.rows.resize(total, t.size(1));
             if (t.size(1) != out.rows.cols())
-                throw core::Error(who + ": encode_text changed its output dimension between batches");
+                throw core::Error(who +
+                                  ": encode_text changed its output dimension between batches");
             out.rows.middleRows(begin, count) = ToMatrix(t);
         }
         for (Eigen::Index r = 0; r < out.rows.rows(); ++r) {
             if (!out.rows.row(r).allFinite())
-                throw core::Error(who + ": non-finite embedding for '" + prompts[static_cast<size_t>(r)] +
-                            "'");
+                throw core::Error(who + ": non-finite embedding for '" +
+                                  prompts[static_cast<size_t>(r)] + "'");
         }
         NormalizeRows(&out.rows);
         return out;
@@ -242,8 +245,8 @@ class TorchScriptImageEncoder : public ImageEncoder {
             try {
                 value = module_.forward({x});
             } catch (const c10::Error& e) {
-                throw core::Error(who +
-                            ": forward(image [1,3,H,W]) failed: " + e.what_without_backtrace());
+                throw core::Error(
+                    who + ": forward(image [1,3,H,W]) failed: " + e.what_without_backtrace());
             }
         }
         at::Tensor t = AsFloat(value, who);
@@ -261,18 +264,18 @@ class TorchScriptImageEncoder : public ImageEncoder {
                 --n;
             } else if (f.grid_h == 0) {
                 throw core::Error(who + " returned " + std::to_string(n) +
-                            " tokens, which is no patch grid of a " + std::to_string(h) + " x " +
-                            std::to_string(w) + " image");
+                                  " tokens, which is no patch grid of a " + std::to_string(h) +
+                                  " x " + std::to_string(w) + " image");
             }
             t = t[0].contiguous();
         } else {
             throw core::Error(who + " returned shape " + ShapeOf(t) +
-                        ", expected [1, e, h, w] or [1, h*w(+1), e]");
+                              ", expected [1, e, h, w] or [1, h*w(+1), e]");
         }
         if (f.grid_h > h || f.grid_w > w || f.grid_h < 1 || f.grid_w < 1) {
             throw core::Error(who + " returned a " + std::to_string(f.grid_h) + " x " +
-                        std::to_string(f.grid_w) + " grid for a " + std::to_string(h) + " x " +
-                        std::to_string(w) + " image");
+                              std::to_string(f.grid_w) + " grid for a " + std::to_string(h) +
+                              " x " + std::to_string(w) + " image");
         }
         f.features = ToMatrix(t);
         if (!f.features.allFinite()) throw core::Error(who + " returned non-finite features");

@@ -11,7 +11,8 @@
 
 namespace utto::models {
 
-VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normals, float voxel_size) {
+VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normals,
+                   float voxel_size) {
     if (!(voxel_size > 0.0f)) throw core::ConfigError("voxel_size must be > 0");
     if (normals.rows() != positions.rows())
         throw core::Error("Voxelize: positions and normals differ in rows");
@@ -23,7 +24,8 @@ VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normal
         for (int a = 0; a < 3; ++a) {
             const double v = std::floor(double(positions(i, a)) / double(voxel_size));
             if (!(std::abs(v) < kLimit))
-                throw core::Error("Voxelize: point " + std::to_string(i) + " is outside the grid range");
+                throw core::Error("Voxelize: point " + std::to_string(i) +
+                                  " is outside the grid range");
             c[a] = static_cast<int64_t>(v);
         }
         keys[static_cast<size_t>(i)] = {PackCell(c[0], c[1], c[2]), static_cast<int32_t>(i)};
@@ -54,8 +56,8 @@ VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normal
         g.counts[size_t(v)] = static_cast<int32_t>(cnt);
         g.centroids.row(v) = (p / double(cnt)).transpose().cast<float>();
         const double len = q.norm();
-        g.normals.row(v) = len > 1e-9 ? (q / len).transpose().cast<float>()
-                                      : Eigen::RowVector3f::Zero().eval();
+        g.normals.row(v) =
+            len > 1e-9 ? (q / len).transpose().cast<float>() : Eigen::RowVector3f::Zero().eval();
     });
     return g;
 }

@@ -16,7 +16,7 @@ std::string ReadFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw core::FileError(path, "file",
-                        "cannot open the WordNet database file (install wordnet-base)");
+                              "cannot open the WordNet database file (install wordnet-base)");
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -66,13 +66,13 @@ WordNet::WordNet(const std::string& dir) : dir_(dir) {
         // lemma pos synset_cnt p_cnt [ptr_symbol...] sense_cnt tagsense_cnt synset_offset...
         if (f.size() < 6)
             throw core::FileError(index_path, "line '" + std::string(line.substr(0, 40)) + "'",
-                            "too few fields");
+                                  "too few fields");
         const int synsets = std::atoi(std::string(f[2]).c_str());
         const int pointers = std::atoi(std::string(f[3]).c_str());
         const size_t first = 4 + static_cast<size_t>(pointers) + 2;
         if (synsets <= 0 || first + static_cast<size_t>(synsets) > f.size()) {
             throw core::FileError(index_path, "lemma '" + std::string(f[0]) + "'",
-                            "synset count does not match the offsets");
+                                  "synset count does not match the offsets");
         }
         std::vector<uint32_t> offsets;
         for (int s = 0; s < synsets; ++s) {
@@ -153,14 +153,16 @@ std::vector<std::string> WordNet::Morphy(const std::string& word) const {
 NounSynset WordNet::Synset(uint32_t offset) const {
     const std::string path = dir_ + "/data.noun";
     if (offset >= data_.size() || (offset > 0 && data_[offset - 1] != '\n')) {
-        throw core::FileError(path, "synset offset " + std::to_string(offset), "no synset starts there");
+        throw core::FileError(path, "synset offset " + std::to_string(offset),
+                              "no synset starts there");
     }
     const size_t end = std::min(data_.find('\n', offset), data_.size());
     std::string_view line = std::string_view(data_).substr(offset, end - offset);
     line = line.substr(0, std::min(line.find(" | "), line.size()));
     const auto f = Split(line);
     // offset lex_filenum ss_type w_cnt(hex) {word lex_id} p_cnt {ptr offset pos src/tgt}
-    if (f.size() < 4) throw core::FileError(path, "synset " + std::to_string(offset), "truncated line");
+    if (f.size() < 4)
+        throw core::FileError(path, "synset " + std::to_string(offset), "truncated line");
     NounSynset s;
     s.offset = offset;
     const auto words = static_cast<size_t>(std::strtoul(std::string(f[3]).c_str(), nullptr, 16));

@@ -49,7 +49,9 @@ Eigen::VectorXf Normalized(Eigen::VectorXf v) {
 }  // namespace
 
 void WordNetEncoderConfig::Validate() const {
-    auto fail = [](const std::string& what) { throw core::ConfigError("builtin text encoder: " + what); };
+    auto fail = [](const std::string& what) {
+        throw core::ConfigError("builtin text encoder: " + what);
+    };
     if (content_dim < 8) fail("content_dim = " + std::to_string(content_dim) + ": must be >= 8");
     if (style_dim < 1) fail("style_dim = " + std::to_string(style_dim) + ": must be >= 1");
     if (!(hypernym_decay > 0.0 && hypernym_decay < 1.0))

@@ -38,8 +38,8 @@ std::string SplitList(const DatasetOptions& o, const std::vector<fs::path>& cand
     const std::string found = FirstExisting(candidates);
     if (found.empty()) {
         throw core::FileError(candidates.front().string(), "split",
-                        "no split list for '" + o.split + "' (also tried " +
-                            candidates.back().string() + "); pass --split-file");
+                              "no split list for '" + o.split + "' (also tried " +
+                                  candidates.back().string() + "); pass --split-file");
     }
     return found;
 }
@@ -93,7 +93,8 @@ std::vector<DatasetScene> MatterportScenes(const DatasetOptions& o) {
                 regions.push_back(e.path());
             }
         }
-        if (regions.empty()) throw core::FileError(seg.string(), "regions", "no region*.ply inside");
+        if (regions.empty())
+            throw core::FileError(seg.string(), "regions", "no region*.ply inside");
         std::sort(regions.begin(), regions.end(), [](const fs::path& a, const fs::path& b) {
             return RegionNumber(a) != RegionNumber(b) ? RegionNumber(a) < RegionNumber(b) : a < b;
         });
@@ -138,7 +139,7 @@ std::vector<DatasetScene> SynthRoomsScenes(const DatasetOptions& o) {
 void DatasetOptions::Validate() const {
     if (dataset != "synthrooms" && dataset != "scannet" && dataset != "matterport") {
         throw core::ConfigError("--dataset = '" + dataset +
-                          "': expected synthrooms, scannet or matterport");
+                                "': expected synthrooms, scannet or matterport");
     }
     if (root.empty()) throw core::ConfigError("--root = '': expected the dataset folder");
     if (!fs::is_directory(root)) throw core::FileError(root, "--root", "not a folder");
@@ -166,8 +167,9 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
     if (o.dataset == "scannet") {
         if (set.space == eval::IdSpace::kScanNet200) {
             if (o.mapping.empty()) {
-                throw core::ConfigError("--mapping = '': label set " + set.name +
-                                  " on ScanNet needs --mapping scannetv2-labels.combined.tsv");
+                throw core::ConfigError(
+                    "--mapping = '': label set " + set.name +
+                    " on ScanNet needs --mapping scannetv2-labels.combined.tsv");
             }
             base.gt_format = "scannet-aggregation";
             return {scene.reference, base};
@@ -178,7 +180,8 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
     }
     if (o.dataset == "matterport") {
         if (o.mapping.empty()) {
-            throw core::ConfigError("--mapping = '': Matterport needs --mapping category_mapping.tsv");
+            throw core::ConfigError(
+                "--mapping = '': Matterport needs --mapping category_mapping.tsv");
         }
         base.gt_format = "matterport";
         return {scene.reference, base};
@@ -190,7 +193,7 @@ std::pair<std::string, EvalOptions> GroundTruthSource(const DatasetOptions& o,
 std::vector<size_t> ShardScenes(size_t num_scenes, int index, int count) {
     if (count < 1 || index < 0 || index >= count) {
         throw core::ConfigError("--shard = " + std::to_string(index) + "/" + std::to_string(count) +
-                          ": expected i/n with 0 <= i < n");
+                                ": expected i/n with 0 <= i < n");
     }
     std::vector<size_t> out;
     for (size_t k = static_cast<size_t>(index); k < num_scenes; k += static_cast<size_t>(count))

@@ -38,9 +38,11 @@ std::vector<std::string> SpecFiles(const std::string& spec) {
 
 void EncodeTextConfig::Validate() const {
     if (Trim(classes).empty())
-        throw core::ConfigError("classes = '': give a class-list file or names separated by commas");
+        throw core::ConfigError(
+            "classes = '': give a class-list file or names separated by commas");
     if (out.empty()) throw core::ConfigError("out = '': the output .npy path is required");
-    if (threads < 0) throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
+    if (threads < 0)
+        throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
 }
 
 std::string EncodeTextSummary::BriefReport(const std::string& out) const {
@@ -58,7 +60,8 @@ std::vector<std::string> ParseClassNames(const std::string& classes) {
     std::string part;
     while (std::getline(in, part, ',')) {
         const std::string name = Trim(part);
-        if (name.empty()) throw core::ConfigError("classes = '" + classes + "': an empty class name");
+        if (name.empty())
+            throw core::ConfigError("classes = '" + classes + "': an empty class name");
         names.push_back(name);
     }
     if (names.empty()) throw core::ConfigError("classes = '" + classes + "': no class names");

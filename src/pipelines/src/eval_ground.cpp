@@ -149,7 +149,8 @@ GroundScores ScoreScene(const std::string& goals_path, const std::string& gt_pat
             continue;
         }
         const nlohmann::json& name_j = Member(q, "class", goals_path, where);
-        if (!name_j.is_string()) throw core::FileError(goals_path, where + "class", "expected a string");
+        if (!name_j.is_string())
+            throw core::FileError(goals_path, where + "class", "expected a string");
         const std::string name = name_j.get<std::string>();
         int gt_id = std::numeric_limits<int>::min();
         for (size_t c = 0; c < set.names.size(); ++c)
@@ -291,15 +292,16 @@ void EvalGroundConfig::Validate() const {
     if (goals.empty()) throw core::ConfigError("--goals: at least one goals.json is needed");
     if (goals.size() != gt.size())
         throw core::ConfigError("--gt: one reference per --goals expected (" +
-                          std::to_string(goals.size()) + " goals, " + std::to_string(gt.size()) +
-                          " references)");
+                                std::to_string(goals.size()) + " goals, " +
+                                std::to_string(gt.size()) + " references)");
     if (!(hit_radius > 0) || !std::isfinite(hit_radius))
         throw core::ConfigError("eval_ground.hit_radius = " + std::to_string(hit_radius) +
-                          ": must be > 0");
+                                ": must be > 0");
     if (align != "auto" && align != "run" && align != "none")
         throw core::ConfigError("eval_ground.align = '" + align + "': expected auto, run or none");
     if (!run_record.empty() && align == "none")
-        throw core::ConfigError("eval_ground.run_record: given with align = none, which reads no record");
+        throw core::ConfigError(
+            "eval_ground.run_record: given with align = none, which reads no record");
     if (!run_record.empty() && goals.size() != 1)
         throw core::ConfigError(
             "--run: names the record of one reconstruction; give one --goals with it");
@@ -392,9 +394,9 @@ std::vector<std::pair<std::string, GroundScores>> CollectGroundRows(
         }
     }
     if (rows.empty())
-        throw core::FileError(paths.empty() ? std::string("utto table --ground") : paths.front(),
-                        "ground",
-                        "no grounding results (run `utto run --ground ...` or `utto eval-ground`)");
+        throw core::FileError(
+            paths.empty() ? std::string("utto table --ground") : paths.front(), "ground",
+            "no grounding results (run `utto run --ground ...` or `utto eval-ground`)");
     return rows;
 }
 

@@ -1,9 +1,9 @@
 #include "utto/pipelines/evaluate.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <spdlog/spdlog.h>
 
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
@@ -56,24 +56,29 @@ std::string CommandLine(const std::string& pred, const std::string& gt, const Ev
 }
 
 // The alignment of a prediction into the reference frame (EvalOptions::align).
-MeshAlignment ResolvePredictionAlignment(const std::string& pred, int64_t vertices, const EvalOptions& o) {
+MeshAlignment ResolvePredictionAlignment(const std::string& pred, int64_t vertices,
+                                         const EvalOptions& o) {
     if (o.align == "none" || !o.run_record.empty())
-        return ResolveMeshAlignment(pred, vertices, o.align == "none" ? "none" : "run", o.run_record);
+        return ResolveMeshAlignment(pred, vertices, o.align == "none" ? "none" : "run",
+                                    o.run_record);
     // The scene `utto segment` was run on, named by its run.json beside the prediction.
     const std::string record = (fs::path(pred).parent_path() / "run.json").string();
     std::string scene;
     if (fs::is_regular_file(record)) {
         const nlohmann::json doc = utto::io::ReadJson(record);
         const nlohmann::json::json_pointer at("/inputs/scene/path");
-        if (doc.is_object() && doc.contains(at) && doc[at].is_string()) scene = doc[at].get<std::string>();
+        if (doc.is_object() && doc.contains(at) && doc[at].is_string())
+            scene = doc[at].get<std::string>();
     }
     if (scene.empty() || !fs::is_regular_file(scene)) {
         if (o.align == "run")
             throw core::FileError(record, "inputs.scene.path",
-                            "expected the `utto segment` record of the prediction, naming an existing scene (--align run; "
-                            "or name the reconstruct record with --run)");
+                                  "expected the `utto segment` record of the prediction, naming an "
+                                  "existing scene (--align run; "
+                                  "or name the reconstruct record with --run)");
         MeshAlignment none;
-        none.reason = "no `utto segment` record naming the scene beside the prediction: compared as written";
+        none.reason =
+            "no `utto segment` record naming the scene beside the prediction: compared as written";
         return none;
     }
     return ResolveMeshAlignment(scene, vertices, o.align, "");
@@ -91,7 +96,7 @@ void EvalOptions::Validate() const {
     if (gt_format != "auto" && gt_format != "labels" && gt_format != "scannet-aggregation" &&
         gt_format != "matterport") {
         throw core::ConfigError("eval.gt_format = '" + gt_format +
-                          "': expected auto, labels, scannet-aggregation or matterport");
+                                "': expected auto, labels, scannet-aggregation or matterport");
     }
     if ((gt_format == "scannet-aggregation" || gt_format == "matterport") && mapping.empty()) {
         throw core::ConfigError(
@@ -108,10 +113,10 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
     if (format == "labels" && set.space == eval::IdSpace::kScanNet200 &&
         name.ends_with("_vh_clean_2.labels.ply")) {
         throw core::FileError(gt, "label",
-                        "ScanNet's labels.ply holds NYU40 ids, not ScanNet200 ids; for " +
-                            set.name +
-                            " pass the _vh_clean_2.ply with --gt-format scannet-aggregation "
-                            "--mapping scannetv2-labels.combined.tsv");
+                              "ScanNet's labels.ply holds NYU40 ids, not ScanNet200 ids; for " +
+                                  set.name +
+                                  " pass the _vh_clean_2.ply with --gt-format scannet-aggregation "
+                                  "--mapping scannetv2-labels.combined.tsv");
     }
     if (format == "labels") {
         out = eval::io::ReadLabels(gt);
@@ -145,7 +150,8 @@ EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
     r.label_set = set;
     r.gt_points = static_cast<int64_t>(gt.labels.size());
     r.pred_points = static_cast<int64_t>(pred.labels.size());
-    if (gt.labels.empty()) throw core::FileError(gt.source, "labels", "the ground truth has no vertices");
+    if (gt.labels.empty())
+        throw core::FileError(gt.source, "labels", "the ground truth has no vertices");
     if (pred.labels.empty())
         throw core::FileError(pred.source, "labels", "the prediction has no vertices");
     const bool positions = pred.positions.rows() > 0 && gt.positions.rows() > 0;
@@ -159,9 +165,10 @@ EvalResult EvaluateLabels(const eval::io::LabelledVertices& pred,
     } else {
         if (pred.labels.size() != gt.labels.size()) {
             throw core::FileError(pred.source, "labels",
-                            std::to_string(pred.labels.size()) + " ids but the ground truth " +
-                                gt.source + " has " + std::to_string(gt.labels.size()) +
-                                " vertices (the files must share a vertex order)");
+                                  std::to_string(pred.labels.size()) +
+                                      " ids but the ground truth " + gt.source + " has " +
+                                      std::to_string(gt.labels.size()) +
+                                      " vertices (the files must share a vertex order)");
         }
         r.transfer_mode = "identity";
         r.transfer.queries = r.gt_points;
@@ -185,17 +192,21 @@ EvalResult RunEval(const std::string& pred, const std::string& gt, const EvalOpt
     }
     EvalResult r = EvaluateLabels(pred_labels, gt_labels, set, options);
     r.alignment = alignment;
-    if (!alignment.applied && r.transfer_mode == "nearest" && r.transfer.missed > 0.9 * static_cast<double>(r.transfer.queries))
-        spdlog::warn("eval: {} of {} reference vertices lie farther than {} m from {}: are they in one frame? A prediction "
-                     "on a `utto reconstruct` mesh.ply is mapped by its run.json's alignment (--gt; --run)",
-                     r.transfer.missed, r.transfer.queries, options.transfer.max_distance, pred);
+    if (!alignment.applied && r.transfer_mode == "nearest" &&
+        r.transfer.missed > 0.9 * static_cast<double>(r.transfer.queries))
+        spdlog::warn(
+            "eval: {} of {} reference vertices lie farther than {} m from {}: are they in one "
+            "frame? A prediction "
+            "on a `utto reconstruct` mesh.ply is mapped by its run.json's alignment (--gt; --run)",
+            r.transfer.missed, r.transfer.queries, options.transfer.max_distance, pred);
     if (r.confusion.Evaluated() == 0) {
         throw core::FileError(
             gt, "labels",
             "no vertex carries an evaluated class of " + set.name + " (nothing to score)");
     }
     nlohmann::json doc = utto::io::RunRecordHeader(
-        options.command_line.empty() ? CommandLine(pred, gt, options, out) : options.command_line, false);
+        options.command_line.empty() ? CommandLine(pred, gt, options, out) : options.command_line,
+        false);
     doc["inputs"] = {{"pred", utto::io::DescribeInput(pred)}, {"gt", utto::io::DescribeInput(gt)}};
     if (!options.mapping.empty())
         doc["inputs"]["mapping"] = utto::io::DescribeInput(options.mapping);

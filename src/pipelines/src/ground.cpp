@@ -36,7 +36,8 @@ std::vector<std::string> ReadQueries(const std::string& path) {
         const std::string q = Trim(line);
         if (!q.empty()) out.push_back(q);
     }
-    if (out.empty()) throw core::FileError(path, "queries", "expected one query per line, found none");
+    if (out.empty())
+        throw core::FileError(path, "queries", "expected one query per line, found none");
     return out;
 }
 
@@ -51,13 +52,16 @@ LabelledMap ReadLabelledMap(const std::string& path) {
     LabelledMap m;
     m.scene = io::ReadPly(path);
     core::Scene& s = m.scene;
-    if (s.NumVertices() == 0) throw core::FileError(path, "element vertex", "the map has no vertices");
-    if (!s.positions.allFinite()) throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    if (s.NumVertices() == 0)
+        throw core::FileError(path, "element vertex", "the map has no vertices");
+    if (!s.positions.allFinite())
+        throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
     const auto label = s.scalars.find("label");
     if (label == s.scalars.end()) {
-        throw core::FileError(path, "vertex label",
-                        "expected a per-vertex 'label' property (a `utto segment` labels.ply or a "
-                        "labelled ground-truth mesh)");
+        throw core::FileError(
+            path, "vertex label",
+            "expected a per-vertex 'label' property (a `utto segment` labels.ply or a "
+            "labelled ground-truth mesh)");
     }
     m.labels.reserve(label->second.size());
     for (const double v : label->second) {
@@ -143,7 +147,7 @@ void GroundConfig::Validate() const {
         throw core::ConfigError("--query / --goals: give one or more --query, or one --goals FILE");
     if (!std::isfinite(min_similarity) || min_similarity < -1 || min_similarity > 1)
         throw core::ConfigError("ground.min_similarity = " + std::to_string(min_similarity) +
-                          ": must be in [-1, 1]");
+                                ": must be in [-1, 1]");
     if (start && !start->allFinite()) throw core::ConfigError("--start: must be finite");
     options.Validate();
 }
@@ -200,14 +204,16 @@ std::optional<Eigen::Vector2d> FirstCameraOfReconstruction(const std::string& ma
     }
     const fs::path traj = record.parent_path() / "trajectory.txt";
     std::ifstream in(traj);
-    if (!in) throw core::FileError(traj.string(), "open", "the reconstruction's trajectory is missing");
+    if (!in)
+        throw core::FileError(traj.string(), "open", "the reconstruction's trajectory is missing");
     std::string line;
     while (std::getline(in, line)) {
         if (Trim(line).empty() || Trim(line)[0] == '#') continue;
         std::istringstream ss(line);
         double t = 0, x = 0, y = 0;
         if (!(ss >> t >> x >> y) || !std::isfinite(x) || !std::isfinite(y))
-            throw core::FileError(traj.string(), "line 1", "expected 'timestamp tx ty tz qx qy qz qw'");
+            throw core::FileError(traj.string(), "line 1",
+                                  "expected 'timestamp tx ty tz qx qy qz qw'");
         if (source) *source = "first camera of " + traj.string();
         return Eigen::Vector2d(x, y);
     }

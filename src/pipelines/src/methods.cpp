@@ -11,12 +11,13 @@ void MethodRegistry::Register(Method method) {
     if (method.name.empty() || method.name.find_first_of("/ \t,") != std::string::npos ||
         method.name[0] == '.' || method.name[0] == '_') {
         throw core::Error("method name '" + method.name +
-                    "': must be non-empty, without '/', ',' or spaces, "
-                    "and not start with '.' or '_'");
+                          "': must be non-empty, without '/', ',' or spaces, "
+                          "and not start with '.' or '_'");
     }
     if (!method.run) throw core::Error("method " + method.name + ": no function");
     for (const auto& m : methods_) {
-        if (m.name == method.name) throw core::Error("method " + method.name + " is registered twice");
+        if (m.name == method.name)
+            throw core::Error("method " + method.name + " is registered twice");
     }
     methods_.push_back(std::move(method));
 }
@@ -28,7 +29,7 @@ const Method& MethodRegistry::Find(const std::string& name) const {
     std::string known;
     for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m.name;
     throw core::ConfigError("--methods: unknown method '" + name +
-                      "' (registered: " + (known.empty() ? "none" : known) + ")");
+                            "' (registered: " + (known.empty() ? "none" : known) + ")");
 }
 
 std::vector<std::string> MethodRegistry::Names() const {
@@ -39,9 +40,11 @@ std::vector<std::string> MethodRegistry::Names() const {
 
 namespace {
 /// A `utto segment` method: the built-in (or chosen) models and a change to the UTTO defaults.
-Method SegmentMethod(const std::string& name, const std::string& description, const SegmentModelSpecs& models,
+Method SegmentMethod(const std::string& name, const std::string& description,
+                     const SegmentModelSpecs& models,
                      const std::function<void(SegmentConfig&)>& change) {
-    return {name, description, [name, models, change](const SceneInput& in, const std::string& out_dir) {
+    return {name, description,
+            [name, models, change](const SceneInput& in, const std::string& out_dir) {
                 SegmentConfig cfg;
                 cfg.scene = in.geometry;
                 cfg.label_set = in.label_set;
@@ -63,22 +66,26 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
     MethodRegistry registry;
     // segment / backbone: `utto segment` on the geometry-only mesh, with and without UTTO (the
     // paper's backbone-only baseline), and the ablations of the validation table as UTTO variants.
-    registry.Register(SegmentMethod("segment", "utto segment, UTTO defaults", models, [](SegmentConfig&) {}));
-    registry.Register(SegmentMethod("backbone", "utto segment --no-utto: identity view, single template", models,
-                                    [](SegmentConfig& c) { c.no_utto = true; }));
+    registry.Register(
+        SegmentMethod("segment", "utto segment, UTTO defaults", models, [](SegmentConfig&) {}));
+    registry.Register(SegmentMethod("backbone",
+                                    "utto segment --no-utto: identity view, single template",
+                                    models, [](SegmentConfig& c) { c.no_utto = true; }));
     registry.Register(SegmentMethod("utto-w1", "UTTO with w = 1 (no reliability weighting)", models,
                                     [](SegmentConfig& c) { c.refine.weight.w_min = 1.0; }));
-    registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)", models,
-                                    [](SegmentConfig& c) { c.refine.eta = 0.0; }));
-    registry.Register(SegmentMethod("utto-single-template", "UTTO with the single template 'a {} in a scene'", models,
+    registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)",
+                                    models, [](SegmentConfig& c) { c.refine.eta = 0.0; }));
+    registry.Register(SegmentMethod("utto-single-template",
+                                    "UTTO with the single template 'a {} in a scene'", models,
                                     [](SegmentConfig& c) { c.templates = "single"; }));
     registry.Register(SegmentMethod("utto-no-sem", "UTTO without E_sem (lambda_s = 0)", models,
                                     [](SegmentConfig& c) { c.refine.lambda_s = 0.0; }));
     registry.Register(SegmentMethod("utto-no-geo", "UTTO without E_geo (lambda_g = 0)", models,
                                     [](SegmentConfig& c) { c.refine.lambda_g = 0.0; }));
     for (const int m : {1, 4, 12}) {
-        registry.Register(SegmentMethod("utto-m" + std::to_string(m), "UTTO with M = " + std::to_string(m) + " views",
-                                        models, [m](SegmentConfig& c) { c.tta.views = m; }));
+        registry.Register(SegmentMethod("utto-m" + std::to_string(m),
+                                        "UTTO with M = " + std::to_string(m) + " views", models,
+                                        [m](SegmentConfig& c) { c.tta.views = m; }));
     }
     return registry;
 }

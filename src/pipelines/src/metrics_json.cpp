@@ -103,7 +103,7 @@ StoredConfusion ReadStoredConfusion(const nlohmann::json& doc, const std::string
         }
     } catch (const std::exception& e) {
         throw core::FileError(source, "confusion",
-                        std::string("not a utto metrics document: ") + e.what());
+                              std::string("not a utto metrics document: ") + e.what());
     }
     return s;
 }

@@ -1,17 +1,17 @@
 #include "utto/pipelines/phi.hpp"
 
-#include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "utto/core/error.hpp"
-#include "utto/core/stopwatch.hpp"
 #include "utto/core/knn.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/models/colormap.hpp"
 #include "utto/render/depth_renderer.hpp"
 
@@ -19,7 +19,8 @@ namespace utto::pipelines {
 namespace {
 
 void Require(bool ok, const std::string& field, double value, const std::string& bound) {
-    if (!ok) throw core::ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
+    if (!ok)
+        throw core::ConfigError("phi: " + field + " = " + std::to_string(value) + ": " + bound);
 }
 
 /// Median distance of a vertex to its nearest other vertex, over an evenly strided sample.
@@ -176,8 +177,8 @@ std::vector<float> RenderPhiDepth(const core::Scene& scene, const PhiOptions& o,
 
 namespace {
 
-PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder, const PhiOptions& o,
-                  const std::vector<Eigen::Isometry3d>& poses,
+PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
+                  const PhiOptions& o, const std::vector<Eigen::Isometry3d>& poses,
                   const render::DepthRenderer* renderer) {
     o.Validate();
     const int64_t n = scene.NumVertices();
@@ -217,7 +218,7 @@ PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
             f.features.rows() != static_cast<int64_t>(f.grid_h) * f.grid_w ||
             (dim >= 0 && f.features.cols() != dim)) {
             throw core::Error("phi: image encoder " + encoder.Describe() +
-                        " returned inconsistent patch features");
+                              " returned inconsistent patch features");
         }
         dim = f.features.cols();
     }
@@ -285,8 +286,8 @@ std::vector<Eigen::Isometry3d> PlanPhiViews(const core::Scene& scene, const PhiO
     return PlanViews(scene, o, &renderer);
 }
 
-PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene, const models::ImageEncoder& encoder,
-                                         const PhiOptions& o,
+PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene,
+                                         const models::ImageEncoder& encoder, const PhiOptions& o,
                                          const std::vector<Eigen::Isometry3d>& poses) {
     o.Validate();
     if (!scene.HasFaces()) return Compute(scene, encoder, o, poses, nullptr);

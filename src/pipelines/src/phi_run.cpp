@@ -16,7 +16,8 @@ namespace utto::pipelines {
 void PhiConfig::Validate() const {
     if (scene.empty()) throw core::ConfigError("scene = '': the input PLY is required");
     if (out.empty()) throw core::ConfigError("out = '': the output .npy path is required");
-    if (threads < 0) throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
+    if (threads < 0)
+        throw core::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
     phi.Validate();
 }
 

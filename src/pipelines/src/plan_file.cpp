@@ -11,14 +11,14 @@ PlanInfo ReadPlanInfo(const std::string& path) {
     if (!doc.contains("augmentations") || !doc["augmentations"].is_array() ||
         doc["augmentations"].empty()) {
         throw core::FileError(path, "augmentations",
-                        "expected a non-empty array (write it with `utto tta-plan`)");
+                              "expected a non-empty array (write it with `utto tta-plan`)");
     }
     p.views = static_cast<int>(doc["augmentations"].size());
     for (size_t m = 0; m < doc["augmentations"].size(); ++m) {
         const auto& a = doc["augmentations"][m];
         if (!a.contains("matrix") || !a["matrix"].is_array() || a["matrix"].size() != 4) {
             throw core::FileError(path, "augmentations[" + std::to_string(m) + "].matrix",
-                            "expected a 4x4 array");
+                                  "expected a 4x4 array");
         }
     }
     if (doc.contains("vertices") && doc["vertices"].is_number_integer())

@@ -176,8 +176,8 @@ ReconstructSummary RunReconstruct(const ReconstructConfig& config,
     const int64_t first = std::min(config.first_frame, total);
     const int64_t end = config.end_frame < 0 ? total : std::min(config.end_frame, total);
     if (end <= first)
-        throw core::ConfigError("reconstruct.frames: selects no frame of the " + std::to_string(total) +
-                          " frames");
+        throw core::ConfigError("reconstruct.frames: selects no frame of the " +
+                                std::to_string(total) + " frames");
     io::StagedOutputDir out(config.out);
 
     // Tracking and fusion see depth and intrinsics only.

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "utto/core/error.hpp"
-#include "utto/core/stopwatch.hpp"
 #include "utto/core/prototypes.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/class_list.hpp"
 #include "utto/io/npy.hpp"
@@ -23,18 +23,21 @@ namespace {
 /// Throws FileError at the first non-finite value of a float array.
 void CheckFinite(const std::string& path, const float* data, int64_t rows, int64_t cols) {
     std::atomic<int64_t> bad_row{-1};
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 4096), [&](const tbb::blocked_range<int64_t>& r) {
-        for (int64_t i = r.begin(); i != r.end(); ++i) {
-            for (int64_t k = 0; k < cols; ++k) {
-                if (!std::isfinite(data[i * cols + k])) {
-                    int64_t expected = -1;
-                    bad_row.compare_exchange_strong(expected, i);
-                    return;
-                }
-            }
-        }
-    });
-    if (bad_row.load() >= 0) throw core::FileError(path, "row " + std::to_string(bad_row.load()), "contains NaN or Inf (expected finite values)");
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 4096),
+                      [&](const tbb::blocked_range<int64_t>& r) {
+                          for (int64_t i = r.begin(); i != r.end(); ++i) {
+                              for (int64_t k = 0; k < cols; ++k) {
+                                  if (!std::isfinite(data[i * cols + k])) {
+                                      int64_t expected = -1;
+                                      bad_row.compare_exchange_strong(expected, i);
+                                      return;
+                                  }
+                              }
+                          }
+                      });
+    if (bad_row.load() >= 0)
+        throw core::FileError(path, "row " + std::to_string(bad_row.load()),
+                              "contains NaN or Inf (expected finite values)");
 }
 
 }  // namespace
@@ -42,7 +45,9 @@ void CheckFinite(const std::string& path, const float* data, int64_t rows, int64
 std::string ViewPath(const std::string& pattern, int m, int views) {
     const auto pos = pattern.find("{m}");
     if (pos == std::string::npos) {
-        if (views > 1) throw core::Error("--features " + pattern + ": expected a pattern with {m} for " + std::to_string(views) + " views");
+        if (views > 1)
+            throw core::Error("--features " + pattern + ": expected a pattern with {m} for " +
+                              std::to_string(views) + " views");
         return pattern;
     }
     std::string out = pattern;
@@ -53,7 +58,9 @@ std::string ViewPath(const std::string& pattern, int m, int views) {
 RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     cfg.refine.Validate();
     RefinePipelineReport rep;
-    auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
+    auto say = [&](const std::string& s) {
+        if (cfg.progress) cfg.progress(s);
+    };
     const core::Stopwatch load_clock;
 
     // 1. Read and check every input before anything is written.
@@ -62,20 +69,24 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     if (n == 0) throw core::FileError(cfg.scene, "element vertex", "the scene has no vertices");
     const PlanInfo plan = ReadPlanInfo(cfg.plan);
     if (plan.vertices != 0 && plan.vertices != n) {
-        throw core::FileError(cfg.plan, "vertices", "the plan was made for " + std::to_string(plan.vertices) +
-                                                  " vertices but " + cfg.scene + " has " + std::to_string(n));
+        throw core::FileError(cfg.plan, "vertices",
+                              "the plan was made for " + std::to_string(plan.vertices) +
+                                  " vertices but " + cfg.scene + " has " + std::to_string(n));
     }
     const io::ClassList classes = io::ReadClassList(cfg.classes);
     const auto c = static_cast<int64_t>(classes.names.size());
     std::vector<int64_t> tshape;
     const std::vector<float> text = io::ReadNpyAsFloat(cfg.text, &tshape);
-    if (tshape.size() != 2 && tshape.size() != 3) throw core::FileError(cfg.text, "shape", "expected C x d or C x K x d text embeddings");
+    if (tshape.size() != 2 && tshape.size() != 3)
+        throw core::FileError(cfg.text, "shape", "expected C x d or C x K x d text embeddings");
     if (tshape[0] != c) {
-        throw core::FileError(cfg.text, "shape[0]", "has " + std::to_string(tshape[0]) + " classes but " + cfg.classes +
-                                                  " lists " + std::to_string(c));
+        throw core::FileError(cfg.text, "shape[0]",
+                              "has " + std::to_string(tshape[0]) + " classes but " + cfg.classes +
+                                  " lists " + std::to_string(c));
     }
     const int64_t k = tshape.size() == 3 ? tshape[1] : 1, d = tshape.back();
-    if (k < 1 || d < 1) throw core::FileError(cfg.text, "shape", "empty template or embedding dimension");
+    if (k < 1 || d < 1)
+        throw core::FileError(cfg.text, "shape", "empty template or embedding dimension");
     CheckFinite(cfg.text, text.data(), c * k, d);
 
     std::vector<core::MatrixXfR> views(static_cast<size_t>(plan.views));
@@ -86,12 +97,14 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
         const io::NpyHeader h = io::ReadNpyHeader(path);
         if (h.shape.size() != 2) throw core::FileError(path, "shape", "expected a 2-D V x d array");
         if (h.shape[0] != n) {
-            throw core::FileError(path, "shape[0]", "has " + std::to_string(h.shape[0]) + " rows but the scene " + cfg.scene +
-                                                  " has " + std::to_string(n) + " vertices");
+            throw core::FileError(path, "shape[0]",
+                                  "has " + std::to_string(h.shape[0]) + " rows but the scene " +
+                                      cfg.scene + " has " + std::to_string(n) + " vertices");
         }
         if (h.shape[1] != d) {
-            throw core::FileError(path, "shape[1]", "embedding dimension " + std::to_string(h.shape[1]) +
-                                                  " differs from the text embeddings' " + std::to_string(d));
+            throw core::FileError(path, "shape[1]",
+                                  "embedding dimension " + std::to_string(h.shape[1]) +
+                                      " differs from the text embeddings' " + std::to_string(d));
         }
         say("reading " + path);
         views[static_cast<size_t>(m)] = io::ReadNpyMatrix(path, "features");
@@ -101,7 +114,9 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     if (!cfg.phi.empty()) {
         phi = io::ReadNpyMatrix(cfg.phi, "phi");
         if (phi.rows() != n) {
-            throw core::FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+            throw core::FileError(cfg.phi, "shape[0]",
+                                  "has " + std::to_string(phi.rows()) + " rows for " +
+                                      std::to_string(n) + " vertices");
         }
         CheckFinite(cfg.phi, phi.data(), phi.rows(), phi.cols());
     }
@@ -120,7 +135,8 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
         in.views = fv;
         in.prototypes = &prototypes;
         in.phi = phi.rows() > 0 ? &phi : nullptr;
-        say("refining " + std::to_string(n) + " vertices, " + std::to_string(c) + " classes, " + std::to_string(plan.views) + " views");
+        say("refining " + std::to_string(n) + " vertices, " + std::to_string(c) + " classes, " +
+            std::to_string(plan.views) + " views");
         r = core::Refine(in, cfg.refine);
     });
     views.clear();
@@ -131,23 +147,36 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     const RefineOutputs written = WriteRefineOutputs(out, scene, r, classes.ids);
 
     nlohmann::json doc = io::RunRecordHeader(cfg.command_line, false);
-    nlohmann::json inputs = {{"scene", io::DescribeInput(cfg.scene)}, {"plan", io::DescribeInput(cfg.plan)},
-                             {"text", io::DescribeInput(cfg.text)}, {"classes", io::DescribeInput(cfg.classes)}};
+    nlohmann::json inputs = {{"scene", io::DescribeInput(cfg.scene)},
+                             {"plan", io::DescribeInput(cfg.plan)},
+                             {"text", io::DescribeInput(cfg.text)},
+                             {"classes", io::DescribeInput(cfg.classes)}};
     for (const std::string& p : view_paths) inputs["features"].push_back(io::DescribeInput(p));
     if (!cfg.phi.empty()) inputs["phi"] = io::DescribeInput(cfg.phi);
     doc["inputs"] = inputs;
     doc["streams_read"] = {"geometry", "backbone embeddings", "text embeddings"};
-    doc["plan_scene_matches"] = plan.scene_crc.empty() || plan.scene_crc == inputs["scene"]["crc32"];
-    doc["parameters"] = {{"refine", cfg.refine.ToJson()}, {"templates", k}, {"threads", cfg.threads}};
-    doc["shapes"] = {{"vertices", n}, {"classes", c}, {"views", plan.views}, {"dim", d}, {"phi_dim", phi.cols()}};
+    doc["plan_scene_matches"] =
+        plan.scene_crc.empty() || plan.scene_crc == inputs["scene"]["crc32"];
+    doc["parameters"] = {
+        {"refine", cfg.refine.ToJson()}, {"templates", k}, {"threads", cfg.threads}};
+    doc["shapes"] = {{"vertices", n},
+                     {"classes", c},
+                     {"views", plan.views},
+                     {"dim", d},
+                     {"phi_dim", phi.cols()}};
     doc["classes"] = classes.names;
     doc["class_ids"] = classes.ids;
     doc.update(RefineResultJson(r));
     rep.write_s = write_clock.Seconds();
-    doc["time_s"] = {{"load", rep.load_s}, {"tta_aggregation", r.timings.tta_s}, {"text_prototypes", r.timings.prototypes_s},
-                     {"graphs", r.timings.graphs_s}, {"solve", r.timings.solve_s},
-                     {"refinement_total", r.timings.tta_s + r.timings.prototypes_s + r.timings.graphs_s + r.timings.solve_s}};
-    doc["summary"] = {{"mean_uncertainty", written.mean_uncertainty}, {"changed_fraction", written.changed_fraction}};
+    doc["time_s"] = {{"load", rep.load_s},
+                     {"tta_aggregation", r.timings.tta_s},
+                     {"text_prototypes", r.timings.prototypes_s},
+                     {"graphs", r.timings.graphs_s},
+                     {"solve", r.timings.solve_s},
+                     {"refinement_total", r.timings.tta_s + r.timings.prototypes_s +
+                                              r.timings.graphs_s + r.timings.solve_s}};
+    doc["summary"] = {{"mean_uncertainty", written.mean_uncertainty},
+                      {"changed_fraction", written.changed_fraction}};
     doc["outputs"] = {"labels.ply", "probs.npy", "unary.npy", "run.json"};
     io::WriteJson(out.Path("run.json"), doc);
     out.Commit();

@@ -5,8 +5,8 @@
 
 namespace utto::pipelines {
 
-RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const core::Scene& geometry, const core::RefineResult& r,
-                                 const std::vector<int>& ids) {
+RefineOutputs WriteRefineOutputs(io::StagedOutputDir& out, const core::Scene& geometry,
+                                 const core::RefineResult& r, const std::vector<int>& ids) {
     const int64_t n = geometry.NumVertices();
     RefineOutputs o;
     o.labelled.positions = geometry.positions;
@@ -42,7 +42,10 @@ nlohmann::json RefineResultJson(const core::RefineResult& r) {
     nlohmann::json solver = r.solve.ToJson();
     solver["simplex_deviation"] = r.simplex_deviation;
     return {{"graphs",
-             {{"geo_edges", r.geo_edges}, {"sem_edges", r.sem_edges}, {"geo_sigma", r.geo_sigma}, {"sem_sigma", r.sem_sigma}}},
+             {{"geo_edges", r.geo_edges},
+              {"sem_edges", r.sem_edges},
+              {"geo_sigma", r.geo_sigma},
+              {"sem_sigma", r.sem_sigma}}},
             {"solver", solver}};
 }
 

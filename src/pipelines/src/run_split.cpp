@@ -125,7 +125,8 @@ eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetAr
     const std::string pred = method.run(input, staging.string());
     const EvalResult r =
         EvaluateLabels(LoadPrediction(pred, s.set), *truth->labels, s.set, truth->options);
-    nlohmann::json doc = utto::io::RunRecordHeader(o.command_line.empty() ? CommandLine(o) : o.command_line, false);
+    nlohmann::json doc =
+        utto::io::RunRecordHeader(o.command_line.empty() ? CommandLine(o) : o.command_line, false);
     doc["dataset"] = o.data.dataset;
     doc["method"] = method.name;
     doc["scene"] = scene.id;
@@ -142,7 +143,8 @@ eval::Metrics RunJob(const RunOptions& o, const Method& method, const LabelSetAr
     doc.update(MetricsJson(r));
     utto::io::WriteJson(metrics_path, doc);
     staged.Commit();
-    if (!o.ground.empty()) GroundJob(o, method, s, pred_input["path"].get<std::string>(), truth->path, dir);
+    if (!o.ground.empty())
+        GroundJob(o, method, s, pred_input["path"].get<std::string>(), truth->path, dir);
     const std::string metrics = (dir / "metrics.json").string();
     utto::io::WriteJson((dir / kDoneMarker).string(),
                         {{"scene", scene.id},
@@ -289,7 +291,8 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
                 for (const std::string& scene : it->second.scenes) {
                     const fs::path g = out / m->name / s.dir / scene / "ground" / "metrics.json";
                     if (fs::is_regular_file(g))
-                        sum.Add(GroundScores::FromJson(utto::io::ReadJson(g.string())["ground"], g.string()));
+                        sum.Add(GroundScores::FromJson(utto::io::ReadJson(g.string())["ground"],
+                                                       g.string()));
                 }
                 doc["ground"] = sum.ToJson();
                 doc["ground_queries"] = o.ground;

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "utto/core/error.hpp"
-#include "utto/core/stopwatch.hpp"
 #include "utto/core/graph.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/core/tta.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/npy.hpp"
@@ -25,8 +25,10 @@ namespace {
 /// The scene as the pipeline uses it: geometry only, normals present.
 core::Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
     const core::Scene in = io::ReadPly(path);
-    if (in.NumVertices() == 0) throw core::FileError(path, "element vertex", "the scene has no vertices");
-    if (!in.positions.allFinite()) throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    if (in.NumVertices() == 0)
+        throw core::FileError(path, "element vertex", "the scene has no vertices");
+    if (!in.positions.allFinite())
+        throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
     core::Scene g;
     g.positions = in.positions;
     g.faces = in.faces;
@@ -35,13 +37,15 @@ core::Scene ReadGeometry(const std::string& path, std::vector<std::string>* note
     } else {
         bool oriented = false;
         g.normals = core::EstimateNormals(g.positions, g.faces, 16, &oriented);
-        notes->push_back(std::string("normals estimated from ") + (oriented ? "faces" : "16 nearest neighbours"));
+        notes->push_back(std::string("normals estimated from ") +
+                         (oriented ? "faces" : "16 nearest neighbours"));
     }
     return g;
 }
 
 /// Backbone-only prediction of the baseline: Y = softmax(tau cos(H, T)) of the identity view.
-void Baseline(const core::MatrixXfR& h, const core::MatrixXfR& prototypes, double tau, core::RefineResult* r) {
+void Baseline(const core::MatrixXfR& h, const core::MatrixXfR& prototypes, double tau,
+              core::RefineResult* r) {
     r->unary = core::CosineSoftmax(h, prototypes, tau);
     r->probs = r->unary;
     const auto n = r->probs.rows();
@@ -58,7 +62,8 @@ void Baseline(const core::MatrixXfR& h, const core::MatrixXfR& prototypes, doubl
             const double p = r->probs(v, c);
             if (p > 0) ent -= p * std::log(p);
         }
-        r->reliability[static_cast<size_t>(v)] = static_cast<float>(1.0 - ent / log_c);  // u = normalised entropy
+        r->reliability[static_cast<size_t>(v)] =
+            static_cast<float>(1.0 - ent / log_c);  // u = normalised entropy
     }
 }
 
@@ -95,12 +100,16 @@ nlohmann::json SegmentConfig::ToJson() const {
 SegmentReport RunSegment(const SegmentConfig& cfg) {
     cfg.Validate();
     SegmentReport rep;
-    auto say = [&](const std::string& s) { if (cfg.progress) cfg.progress(s); };
+    auto say = [&](const std::string& s) {
+        if (cfg.progress) cfg.progress(s);
+    };
 
     // 1. Inputs, all checked before anything is written.
     core::Stopwatch stage;
-    const eval::LabelSet set = cfg.label_set.NumClasses() > 0 ? cfg.label_set : ResolveSegmentClasses(cfg.classes);
-    const std::string templ_spec = !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
+    const eval::LabelSet set =
+        cfg.label_set.NumClasses() > 0 ? cfg.label_set : ResolveSegmentClasses(cfg.classes);
+    const std::string templ_spec =
+        !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
     const std::vector<std::string> templates = models::ResolveTemplates(templ_spec);
     core::Scene g;
     RunInArena(cfg.threads, [&] { g = ReadGeometry(cfg.scene, &rep.notes); });
@@ -108,7 +117,10 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     core::MatrixXfR phi;
     if (!cfg.phi.empty()) {
         phi = io::ReadNpyMatrix(cfg.phi, "phi");
-        if (phi.rows() != n) throw core::FileError(cfg.phi, "shape[0]", "has " + std::to_string(phi.rows()) + " rows for " + std::to_string(n) + " vertices");
+        if (phi.rows() != n)
+            throw core::FileError(cfg.phi, "shape[0]",
+                                  "has " + std::to_string(phi.rows()) + " rows for " +
+                                      std::to_string(n) + " vertices");
         if (!phi.allFinite()) throw core::FileError(cfg.phi, "values", "contains NaN or Inf");
     }
     rep.read_s = stage.Seconds();
@@ -128,7 +140,8 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     const auto backbone = models::MakeBackbone(cfg.backbone, bopt);
     core::TtaPlanOptions plan_opt = cfg.tta;
     if (cfg.no_utto) plan_opt.views = 1;
-    const std::vector<core::Augmentation> plan = core::MakeTtaPlan(plan_opt, core::PlanCenter(g.positions));
+    const std::vector<core::Augmentation> plan =
+        core::MakeTtaPlan(plan_opt, core::PlanCenter(g.positions));
     std::vector<core::MatrixXfR> views;
     for (size_t m = 0; m < plan.size(); ++m) {
         say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
@@ -136,8 +149,9 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         core::MatrixXfR h = backbone->Embed(a.positions, a.normals);
         models::ValidateEmbeddings(h, n, backbone->Describe());
         if (h.cols() != prototypes.cols()) {
-            throw core::ConfigError("backbone " + backbone->Describe() + ": embedding dimension " + std::to_string(h.cols()) +
-                              " differs from the text encoder's " + std::to_string(prototypes.cols()));
+            throw core::ConfigError("backbone " + backbone->Describe() + ": embedding dimension " +
+                                    std::to_string(h.cols()) + " differs from the text encoder's " +
+                                    std::to_string(prototypes.cols()));
         }
         views.push_back(std::move(h));
     }
@@ -172,7 +186,8 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         in.views = fv;
         in.prototypes = &prototypes;
         in.phi = rep.phi_used ? &phi : nullptr;
-        say("refining " + std::to_string(n) + " vertices, " + std::to_string(set.NumClasses()) + " classes");
+        say("refining " + std::to_string(n) + " vertices, " + std::to_string(set.NumClasses()) +
+            " classes");
         r = core::Refine(in, cfg.refine);
     });
     views.clear();
@@ -187,12 +202,15 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     for (int64_t v = 0; v < n; ++v) {
         const auto c = static_cast<size_t>(r.labels[static_cast<size_t>(v)]);
         for (int k = 0; k < 3; ++k) label_rgb(v, k) = set.colors[c][static_cast<size_t>(k)];
-        u_rgb.row(v) = models::TurboRgb8(static_cast<float>(uncertainty[static_cast<size_t>(v)])).transpose();
+        u_rgb.row(v) =
+            models::TurboRgb8(static_cast<float>(uncertainty[static_cast<size_t>(v)])).transpose();
     }
     io::WritePly(out.Path("labels_palette.ply"), Coloured(g, label_rgb));
     io::WritePly(out.Path("uncertainty.ply"), Coloured(g, u_rgb));
-    render::WriteRgbPng(out.Path("labels_top.png"), render::RenderTopView(g.positions, g.faces, label_rgb));
-    render::WriteRgbPng(out.Path("uncertainty_top.png"), render::RenderTopView(g.positions, g.faces, u_rgb));
+    render::WriteRgbPng(out.Path("labels_top.png"),
+                        render::RenderTopView(g.positions, g.faces, label_rgb));
+    render::WriteRgbPng(out.Path("uncertainty_top.png"),
+                        render::RenderTopView(g.positions, g.faces, u_rgb));
     rep.write_s = stage.Seconds();
 
     rep.vertices = n;
@@ -209,31 +227,47 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     nlohmann::json doc = io::RunRecordHeader(cfg.command_line, false);
     doc["inputs"] = {{"scene", io::DescribeInput(cfg.scene)}};
     if (!cfg.phi.empty()) doc["inputs"]["phi"] = io::DescribeInput(cfg.phi);
-    if (std::filesystem::is_regular_file(cfg.classes)) doc["inputs"]["classes"] = io::DescribeInput(cfg.classes);
+    if (std::filesystem::is_regular_file(cfg.classes))
+        doc["inputs"]["classes"] = io::DescribeInput(cfg.classes);
     doc["streams_read"] = {"geometry"};
-    doc["models"] = {{"backbone", backbone->Describe()}, {"text_encoder", cfg.text_encoder},
-                     {"image_encoder", cfg.image_encoder}, {"phi_source", phi_source}};
+    doc["models"] = {{"backbone", backbone->Describe()},
+                     {"text_encoder", cfg.text_encoder},
+                     {"image_encoder", cfg.image_encoder},
+                     {"phi_source", phi_source}};
     doc["parameters"] = cfg.ToJson();
     doc["parameters"]["templates"] = templ_spec;  // resolved
     doc["parameters"]["num_templates"] = templates.size();
     doc["parameters"]["views"] = plan.size();
-    doc["parameters"]["tta"] = plan_opt.ToJson();  // as run (the baseline uses the identity view only)
-    doc["shapes"] = {{"vertices", n}, {"classes", set.NumClasses()}, {"views", plan.size()},
-                     {"dim", prototypes.cols()}, {"phi_dim", phi.cols()}};
+    doc["parameters"]["tta"] =
+        plan_opt.ToJson();  // as run (the baseline uses the identity view only)
+    doc["shapes"] = {{"vertices", n},
+                     {"classes", set.NumClasses()},
+                     {"views", plan.size()},
+                     {"dim", prototypes.cols()},
+                     {"phi_dim", phi.cols()}};
     doc["labelset"] = set.name;
     doc["classes"] = set.names;
     doc["class_ids"] = set.ids;
     doc.update(RefineResultJson(r));
     if (cfg.no_utto) doc["solver"]["termination"] = "none";
-    doc["time_s"] = {{"read", rep.read_s}, {"text_prototypes", rep.text_s + r.timings.prototypes_s},
-                     {"text_encoder", rep.text_s}, {"backbone", rep.backbone_s}, {"phi", rep.phi_s},
-                     {"tta_aggregation", r.timings.tta_s}, {"scene_prototypes", r.timings.prototypes_s},
-                     {"consistency", r.timings.graphs_s + r.timings.solve_s}, {"graphs", r.timings.graphs_s},
-                     {"solve", r.timings.solve_s}, {"refinement_total", rep.refine_s}, {"write", rep.write_s}};
-    doc["summary"] = {{"mean_uncertainty", rep.mean_uncertainty}, {"changed_fraction", rep.changed_fraction}};
+    doc["time_s"] = {{"read", rep.read_s},
+                     {"text_prototypes", rep.text_s + r.timings.prototypes_s},
+                     {"text_encoder", rep.text_s},
+                     {"backbone", rep.backbone_s},
+                     {"phi", rep.phi_s},
+                     {"tta_aggregation", r.timings.tta_s},
+                     {"scene_prototypes", r.timings.prototypes_s},
+                     {"consistency", r.timings.graphs_s + r.timings.solve_s},
+                     {"graphs", r.timings.graphs_s},
+                     {"solve", r.timings.solve_s},
+                     {"refinement_total", rep.refine_s},
+                     {"write", rep.write_s}};
+    doc["summary"] = {{"mean_uncertainty", rep.mean_uncertainty},
+                      {"changed_fraction", rep.changed_fraction}};
     doc["notes"] = rep.notes;
-    doc["outputs"] = {"labels.ply", "probs.npy", "unary.npy", "labels_palette.ply", "uncertainty.ply",
-                      "labels_top.png", "uncertainty_top.png", "run.json"};
+    doc["outputs"] = {"labels.ply",          "probs.npy",       "unary.npy",
+                      "labels_palette.ply",  "uncertainty.ply", "labels_top.png",
+                      "uncertainty_top.png", "run.json"};
     io::WriteJson(out.Path("run.json"), doc);
     out.Commit();
     return rep;

@@ -21,14 +21,36 @@ std::array<uint8_t, 3> PaletteColor(int i) {
     const double f = h - sector, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
     double r = v, g = t, b = p;
     switch (sector) {
-        case 1: r = q; g = v; b = p; break;
-        case 2: r = p; g = v; b = t; break;
-        case 3: r = p; g = q; b = v; break;
-        case 4: r = t; g = p; b = v; break;
-        case 5: r = v; g = p; b = q; break;
-        default: break;
+        case 1:
+            r = q;
+            g = v;
+            b = p;
+            break;
+        case 2:
+            r = p;
+            g = v;
+            b = t;
+            break;
+        case 3:
+            r = p;
+            g = q;
+            b = v;
+            break;
+        case 4:
+            r = t;
+            g = p;
+            b = v;
+            break;
+        case 5:
+            r = v;
+            g = p;
+            b = q;
+            break;
+        default:
+            break;
     }
-    return {static_cast<uint8_t>(r * 255), static_cast<uint8_t>(g * 255), static_cast<uint8_t>(b * 255)};
+    return {static_cast<uint8_t>(r * 255), static_cast<uint8_t>(g * 255),
+            static_cast<uint8_t>(b * 255)};
 }
 
 eval::LabelSet CustomSet(const std::string& name, const io::ClassList& list) {
@@ -56,14 +78,16 @@ eval::LabelSet ResolveSegmentClasses(const std::string& spec) {
             const std::string name = Trim(s.substr(start, comma - start));
             if (!name.empty()) {
                 for (const auto& n : list.names) {
-                    if (n == name) throw core::ConfigError("--classes: '" + name + "' is listed twice");
+                    if (n == name)
+                        throw core::ConfigError("--classes: '" + name + "' is listed twice");
                 }
                 list.ids.push_back(static_cast<int>(list.names.size()));
                 list.names.push_back(name);
             }
             start = comma + 1;
         }
-        if (list.names.empty()) throw core::ConfigError("--classes '" + spec + "': empty class list");
+        if (list.names.empty())
+            throw core::ConfigError("--classes '" + spec + "': empty class list");
         return CustomSet("inline", list);
     }
     if (s.empty()) throw core::ConfigError("--classes: empty class list");
@@ -72,7 +96,7 @@ eval::LabelSet ResolveSegmentClasses(const std::string& spec) {
     std::string known;
     for (const auto& n : eval::BuiltinLabelSetNames()) known += (known.empty() ? "" : ", ") + n;
     throw core::ConfigError("--classes '" + s + "': unknown label set (built-in: " + known +
-                      "), not a file, and not a comma-separated list of names");
+                            "), not a file, and not a comma-separated list of names");
 }
 
 }  // namespace utto::pipelines

@@ -5,7 +5,8 @@
 
 namespace utto::pipelines {
 
-ScenePhi ComputeScenePhi(const core::Scene& scene, const std::string& image_encoder_spec, int threads) {
+ScenePhi ComputeScenePhi(const core::Scene& scene, const std::string& image_encoder_spec,
+                         int threads) {
     models::ImageEncoderOptions eo;
     eo.threads = threads;
     const auto encoder = models::MakeImageEncoder(image_encoder_spec, eo);

@@ -50,9 +50,9 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                     if (prev != seen.end()) {
                         if (prev->second == stored.confusion.counts) continue;
                         throw core::FileError(path, "scene",
-                                        "scene " + scene + " of " + method + "/" +
-                                            std::get<2>(key) +
-                                            " appears twice with different results");
+                                              "scene " + scene + " of " + method + "/" +
+                                                  std::get<2>(key) +
+                                                  " appears twice with different results");
                     }
                     auto [it, inserted] = into.try_emplace(key);
                     SplitAggregate& agg = it->second;
@@ -63,8 +63,8 @@ std::map<SplitKey, SplitAggregate> CollectFinished(const std::vector<std::string
                         agg.confusion = eval::ConfusionMatrix::Zero(stored.label_set.NumClasses());
                     } else if (agg.label_set.ids != stored.label_set.ids) {
                         throw core::FileError(path, "label_set",
-                                        "differs from other scenes of " + method + "/" +
-                                            std::get<2>(key) + " (ids do not match)");
+                                              "differs from other scenes of " + method + "/" +
+                                                  std::get<2>(key) + " (ids do not match)");
                     }
                     seen[{key, scene}] = stored.confusion.counts;
                     agg.confusion.Add(stored.confusion);

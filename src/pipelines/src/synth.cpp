@@ -12,8 +12,8 @@
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/threading.hpp"
-#include "utto/synth/depth_png.hpp"
 #include "utto/render/depth_renderer.hpp"
+#include "utto/synth/depth_png.hpp"
 #include "utto/synth/observable_surface.hpp"
 #include "utto/synth/scanned_surface.hpp"
 #include "utto/synth/scannet_export.hpp"
@@ -21,9 +21,13 @@
 namespace utto::pipelines {
 
 void SynthConfig::Validate() const {
-    if (out_dir.empty()) throw core::ConfigError("synth.out_dir = '': an output folder is required");
-    if (count < 1 || count > 100000) throw core::ConfigError("synth.count = " + std::to_string(count) + ": must be in [1, 100000]");
-    if (threads < 0) throw core::ConfigError("synth.threads = " + std::to_string(threads) + ": must be >= 0");
+    if (out_dir.empty())
+        throw core::ConfigError("synth.out_dir = '': an output folder is required");
+    if (count < 1 || count > 100000)
+        throw core::ConfigError("synth.count = " + std::to_string(count) +
+                                ": must be in [1, 100000]");
+    if (threads < 0)
+        throw core::ConfigError("synth.threads = " + std::to_string(threads) + ": must be >= 0");
     room.Validate();
     trajectory.Validate();
     camera.Validate();
@@ -37,9 +41,10 @@ const char* SynthSplit(uint64_t seed) {
 }
 
 std::string SynthSummary::BriefReport() const {
-    return fmt::format("synth: {} scene(s), {} depth frames in {:.1f} s ({:.1f} frames/s), {:.1f}% valid pixels", scenes,
-                       frames, seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0,
-                       100.0 * valid_pixel_fraction);
+    return fmt::format(
+        "synth: {} scene(s), {} depth frames in {:.1f} s ({:.1f} frames/s), {:.1f}% valid pixels",
+        scenes, frames, seconds, seconds > 0 ? static_cast<double>(frames) / seconds : 0.0,
+        100.0 * valid_pixel_fraction);
 }
 
 namespace {
@@ -65,7 +70,8 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
     scanned.min_depth_m = cfg.noise.min_depth_m;
     scanned.max_depth_m = cfg.noise.max_depth_m;
     scanned.max_incidence_deg = cfg.noise.grazing_end_deg;
-    io::WritePly(dir + "/" + name + "_scanned.ply", synth::ScannedSurface(room.mesh, traj.poses, cfg.camera, scanned), ply);
+    io::WritePly(dir + "/" + name + "_scanned.ply",
+                 synth::ScannedSurface(room.mesh, traj.poses, cfg.camera, scanned), ply);
     io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
     std::atomic<int64_t> valid{0};
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {
@@ -76,7 +82,8 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir
         for (uint16_t p : img.pixels) n += p != 0 ? 1 : 0;
         valid += n;
         synth::WriteDepthPng(dir + "/depth/" + std::to_string(f) + ".png", img);
-        io::WriteTextAtomic(dir + "/pose/" + std::to_string(f) + ".txt", synth::FormatPose(traj.poses[f]));
+        io::WriteTextAtomic(dir + "/pose/" + std::to_string(f) + ".txt",
+                            synth::FormatPose(traj.poses[f]));
     });
     return valid.load();
 }
@@ -101,20 +108,30 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
         }
     });
     summary.seconds = clock.Seconds();
-    summary.valid_pixel_fraction = static_cast<double>(valid) /
-                                   (static_cast<double>(summary.frames) * cfg.camera.width * cfg.camera.height);
-    nlohmann::json record = io::RunRecordHeader(cfg.command_line.empty() ? "utto synth" : cfg.command_line, false);
+    summary.valid_pixel_fraction =
+        static_cast<double>(valid) /
+        (static_cast<double>(summary.frames) * cfg.camera.width * cfg.camera.height);
+    nlohmann::json record =
+        io::RunRecordHeader(cfg.command_line.empty() ? "utto synth" : cfg.command_line, false);
     record["streams_read"] = nlohmann::json::array();
     record["inputs"] = nlohmann::json::array();
-    record["parameters"] = {{"first_seed", cfg.first_seed}, {"count", cfg.count}, {"frames", cfg.trajectory.frames},
-                            {"width", cfg.camera.width}, {"height", cfg.camera.height}, {"noise", cfg.noise.enabled},
-                            {"split", SynthSplit(cfg.first_seed)}, {"view_knots", cfg.trajectory.knots_per_second},
-                            {"view_yaw", cfg.trajectory.view_yaw == synth::ViewYaw::kWorld ? "world" : "heading"},
-                            {"max_frame_skip", cfg.trajectory.max_frame_skip}};
+    record["parameters"] = {
+        {"first_seed", cfg.first_seed},
+        {"count", cfg.count},
+        {"frames", cfg.trajectory.frames},
+        {"width", cfg.camera.width},
+        {"height", cfg.camera.height},
+        {"noise", cfg.noise.enabled},
+        {"split", SynthSplit(cfg.first_seed)},
+        {"view_knots", cfg.trajectory.knots_per_second},
+        {"view_yaw", cfg.trajectory.view_yaw == synth::ViewYaw::kWorld ? "world" : "heading"},
+        {"max_frame_skip", cfg.trajectory.max_frame_skip}};
     nlohmann::json scenes = nlohmann::json::array();
-    for (int i = 0; i < cfg.count; ++i) scenes.push_back(synth::SceneName(cfg.first_seed + static_cast<uint64_t>(i)));
+    for (int i = 0; i < cfg.count; ++i)
+        scenes.push_back(synth::SceneName(cfg.first_seed + static_cast<uint64_t>(i)));
     record["scenes"] = scenes;
-    record["summary"] = {{"frames", summary.frames}, {"seconds", summary.seconds},
+    record["summary"] = {{"frames", summary.frames},
+                         {"seconds", summary.seconds},
                          {"valid_pixel_fraction", summary.valid_pixel_fraction}};
     io::WriteJson(out.Path("synth_run.json"), record);
     out.Commit();

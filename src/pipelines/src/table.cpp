@@ -57,7 +57,7 @@ Table BuildTable(const std::vector<std::string>& out_dirs, const TableOptions& o
     const auto aggregates = CollectFinished(out_dirs);
     if (aggregates.empty()) {
         throw core::FileError(out_dirs.front(), "scenes",
-                        "no finished scene (no <method>/<label set>/<scene>/DONE)");
+                              "no finished scene (no <method>/<label set>/<scene>/DONE)");
     }
     const eval::Convention convention = eval::ParseConvention(options.convention);
     Table t;

@@ -13,7 +13,8 @@ namespace utto::pipelines {
 TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     config.plan.Validate();
     const core::Scene scene = io::ReadPly(config.scene);
-    if (scene.NumVertices() == 0) throw core::FileError(config.scene, "element vertex", "the scene has no vertices");
+    if (scene.NumVertices() == 0)
+        throw core::FileError(config.scene, "element vertex", "the scene has no vertices");
     const Eigen::Vector3d center = core::PlanCenter(scene.positions);
     const std::vector<core::Augmentation> plan = core::MakeTtaPlan(config.plan, center);
 
@@ -27,8 +28,10 @@ TtaPlanReport RunTtaPlan(const TtaPlanConfig& config) {
     doc["parameters"] = config.plan.ToJson();
     doc["center"] = {center.x(), center.y(), center.z()};
     doc["convention"] =
-        "p' = M p (homogeneous, metres, Z up). Vertex order is unchanged in every view, so row v of "
-        "view_{m}.npy (V x d float32) is vertex v of the scene. Mirrored views reverse face winding.";
+        "p' = M p (homogeneous, metres, Z up). Vertex order is unchanged in every view, so row v "
+        "of "
+        "view_{m}.npy (V x d float32) is vertex v of the scene. Mirrored views reverse face "
+        "winding.";
     doc["features_pattern"] = "view_{m}.npy";
     nlohmann::json augs = nlohmann::json::array();
     for (size_t m = 0; m < plan.size(); ++m) {

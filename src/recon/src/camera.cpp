@@ -9,7 +9,8 @@ namespace utto::recon {
 void Intrinsics::Validate(const std::string& what) const {
     if (!(fx > 0) || !(fy > 0)) throw core::ConfigError(what + ".fx/fy: must be > 0");
     if (width <= 0 || height <= 0) throw core::ConfigError(what + ".width/height: must be > 0");
-    if (!std::isfinite(cx) || !std::isfinite(cy)) throw core::ConfigError(what + ".cx/cy: must be finite");
+    if (!std::isfinite(cx) || !std::isfinite(cy))
+        throw core::ConfigError(what + ".cx/cy: must be finite");
 }
 
 Intrinsics Intrinsics::Downsampled(int level) const {

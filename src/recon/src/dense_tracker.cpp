@@ -13,13 +13,18 @@ void TrackerConfig::Validate() const {
     tsdf.Validate();
     icp.Validate();
     if (max_tracking_width < 16)
-        throw core::ConfigError("tracker.max_tracking_width = " + std::to_string(max_tracking_width) + ": must be >= 16");
-    if (!(max_velocity_change > 0)) throw core::ConfigError("tracker.max_velocity_change: must be > 0");
-    if (!(max_angular_velocity_change_deg > 0)) throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+        throw core::ConfigError("tracker.max_tracking_width = " +
+                                std::to_string(max_tracking_width) + ": must be >= 16");
+    if (!(max_velocity_change > 0))
+        throw core::ConfigError("tracker.max_velocity_change: must be > 0");
+    if (!(max_angular_velocity_change_deg > 0))
+        throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
     if (!(restart_jump >= 0))
-        throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) + ": must be >= 0 (0: off)");
+        throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) +
+                                ": must be >= 0 (0: off)");
     if (!(hold_release_rmse == 0 || hold_release_rmse >= 1))
-        throw core::ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) + ": must be 0 (off) or >= 1");
+        throw core::ConfigError("tracker.hold_release_rmse = " + std::to_string(hold_release_rmse) +
+                                ": must be 0 (off) or >= 1");
 }
 
 nlohmann::json TrackerConfig::ToJson() const {
@@ -47,14 +52,16 @@ std::vector<DepthImage> DenseTracker::TrackingDepthPyramid(const DepthImage& dep
     for (int l = 0; l < base_level_; ++l) d = DownsampleDepth(d);
     if (config_.bilateral_radius > 0) d = BilateralFilterDepth(d, config_.bilateral_radius);
     std::vector<DepthImage> pyramid{std::move(d)};
-    for (size_t l = 1; l < config_.icp.iterations.size(); ++l) pyramid.push_back(DownsampleDepth(pyramid.back()));
+    for (size_t l = 1; l < config_.icp.iterations.size(); ++l)
+        pyramid.push_back(DownsampleDepth(pyramid.back()));
     return pyramid;
 }
 
 FrameResult DenseTracker::Process(const DepthImage& depth) {
     if (depth.width != k_.width || depth.height != k_.height)
-        throw core::Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
-                    ", intrinsics are " + std::to_string(k_.width) + "x" + std::to_string(k_.height));
+        throw core::Error("DenseTracker: depth image is " + std::to_string(depth.width) + "x" +
+                          std::to_string(depth.height) + ", intrinsics are " +
+                          std::to_string(k_.width) + "x" + std::to_string(k_.height));
     FrameResult result;
     core::Stopwatch clock;
     const std::vector<DepthImage> pyramid = TrackingDepthPyramid(depth);
@@ -72,7 +79,8 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         IcpConfig icp = config_.icp;
         icp.max_step_translation *= 1.0 + lost_;
         icp.max_step_rotation_deg *= 1.0 + lost_;
-        result.pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, icp, result.icp);
+        result.pose =
+            AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, icp, result.icp);
         // Try again from the last pose when the fit from the prediction failed (the velocity may
         // be what is wrong) or landed more than restart_jump from it: the fit may then sit in a
         // neighbouring basin of the cost. On SynthRooms seed 54 (frame 86: a wall with a slatted
@@ -81,11 +89,13 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         // error as velocity. A far fit gives way only to one with a lower rmse.
         if (!predicted.isApprox(history_.back())) {
             const bool failed = !result.icp.success;
-            const bool far = !failed && config_.restart_jump > 0 &&
-                             (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump;
+            const bool far =
+                !failed && config_.restart_jump > 0 &&
+                (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump;
             if (failed || far) {
                 IcpSummary s;
-                const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, history_.back(), icp, s);
+                const Eigen::Isometry3d pose = AlignPointToPlane(
+                    frame, model_, k_track_, model_pose_, history_.back(), icp, s);
                 if (failed || (s.success && s.rmse < result.icp.rmse)) {
                     if (far) s.message = "restarted from the last pose";
                     result.pose = pose;
@@ -94,12 +104,14 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             }
         }
         bool released = false;
-        if (result.icp.success && result.icp.degenerate_directions > 0 && config_.hold_release_rmse > 0 && free_rmse_ > 0 &&
+        if (result.icp.success && result.icp.degenerate_directions > 0 &&
+            config_.hold_release_rmse > 0 && free_rmse_ > 0 &&
             result.icp.rmse > config_.hold_release_rmse * free_rmse_) {
             IcpConfig unguarded = icp;
             unguarded.degeneracy_ratio = 0.0;
             IcpSummary s;
-            const Eigen::Isometry3d pose = AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, unguarded, s);
+            const Eigen::Isometry3d pose =
+                AlignPointToPlane(frame, model_, k_track_, model_pose_, predicted, unguarded, s);
             if (s.success && s.rmse < result.icp.rmse) {
                 s.message = "hold released";
                 result.pose = pose;
@@ -112,13 +124,17 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         if (result.icp.success && config_.constant_velocity && history_.size() >= 2) {
             const Eigen::Isometry3d jump = predicted.inverse() * result.pose;
             if (jump.translation().norm() > config_.max_velocity_change * (1.0 + lost_) ||
-                RotationAngle(jump) > config_.max_angular_velocity_change_deg * (1.0 + lost_) * M_PI / 180.0) {
+                RotationAngle(jump) >
+                    config_.max_angular_velocity_change_deg * (1.0 + lost_) * M_PI / 180.0) {
                 result.icp.success = false;
-                result.icp.message = "implausible change of velocity (" + std::to_string(jump.translation().norm()) + " m, " + std::to_string(RotationAngle(jump) * 180 / M_PI) + " deg)";
+                result.icp.message = "implausible change of velocity (" +
+                                     std::to_string(jump.translation().norm()) + " m, " +
+                                     std::to_string(RotationAngle(jump) * 180 / M_PI) + " deg)";
             }
         }
         result.tracked = result.icp.success;
-        if (result.tracked && result.icp.degenerate_directions == 0 && !released) free_rmse_ = result.icp.rmse;
+        if (result.tracked && result.icp.degenerate_directions == 0 && !released)
+            free_rmse_ = result.icp.rmse;
         // Lost: keep the prediction (the motion goes on), fuse nothing, track the next frame.
         if (!result.tracked) result.pose = predicted;
         lost_ = result.tracked ? 0 : lost_ + 1;

@@ -45,7 +45,8 @@ Prepared Prepare(const core::Scene& s, const FragmentConfig& cfg) {
         pc.points_.push_back(s.positions.row(i).transpose().cast<double>());
         if (s.HasNormals()) pc.normals_.push_back(s.normals.row(i).transpose().cast<double>());
     }
-    if (!pc.HasNormals()) pc.EstimateNormals(o3g::KDTreeSearchParamHybrid(cfg.registration_voxel, 30));
+    if (!pc.HasNormals())
+        pc.EstimateNormals(o3g::KDTreeSearchParamHybrid(cfg.registration_voxel, 30));
     p.fine = pc.VoxelDownSample(cfg.icp_distances.back());
     p.fine->NormalizeNormals();
     p.coarse = pc.VoxelDownSample(cfg.registration_voxel);
@@ -56,17 +57,19 @@ Prepared Prepare(const core::Scene& s, const FragmentConfig& cfg) {
         p.fpfh = std::make_shared<o3r::Feature>();
         return p;
     }
-    p.fpfh = o3r::ComputeFPFHFeature(*p.coarse, o3g::KDTreeSearchParamHybrid(cfg.registration_voxel * 5, 100));
+    p.fpfh = o3r::ComputeFPFHFeature(*p.coarse,
+                                     o3g::KDTreeSearchParamHybrid(cfg.registration_voxel * 5, 100));
     return p;
 }
 
 /// Multi-scale point-to-plane ICP of source onto target from `init`; returns the finest result.
-o3r::RegistrationResult MultiScaleIcp(const Prepared& src, const Prepared& dst, const Eigen::Matrix4d& init,
-                                      const FragmentConfig& cfg) {
+o3r::RegistrationResult MultiScaleIcp(const Prepared& src, const Prepared& dst,
+                                      const Eigen::Matrix4d& init, const FragmentConfig& cfg) {
     Eigen::Matrix4d t = init;
     o3r::RegistrationResult result(t);
     for (double d : cfg.icp_distances) {
-        result = o3r::RegistrationICP(*src.fine, *dst.fine, d, t, o3r::TransformationEstimationPointToPlane(),
+        result = o3r::RegistrationICP(*src.fine, *dst.fine, d, t,
+                                      o3r::TransformationEstimationPointToPlane(),
                                       o3r::ICPConvergenceCriteria(1e-6, 1e-6, 20));
         t = result.transformation_;
     }
@@ -79,41 +82,52 @@ struct Edge {
     bool uncertain;
 };
 
-o3r::PoseGraph BuildGraph(const std::vector<Prepared>& prepared, const std::vector<Eigen::Isometry3d>& poses,
+o3r::PoseGraph BuildGraph(const std::vector<Prepared>& prepared,
+                          const std::vector<Eigen::Isometry3d>& poses,
                           const std::vector<Edge>& edges, const FragmentConfig& cfg) {
     o3r::PoseGraph graph;
     for (const auto& p : poses) graph.nodes_.emplace_back(p.matrix());
     for (const Edge& e : edges) {
-        Eigen::Matrix6d info = o3r::GetInformationMatrixFromPointClouds(
-            *prepared[static_cast<size_t>(e.source)].fine, *prepared[static_cast<size_t>(e.target)].fine,
-            cfg.icp_distances.back(), e.transformation);
-        if (!(info.trace() > 0)) info = Eigen::Matrix6d::Identity();  // an empty fragment: a weak edge
+        Eigen::Matrix6d info =
+            o3r::GetInformationMatrixFromPointClouds(*prepared[static_cast<size_t>(e.source)].fine,
+                                                     *prepared[static_cast<size_t>(e.target)].fine,
+                                                     cfg.icp_distances.back(), e.transformation);
+        if (!(info.trace() > 0))
+            info = Eigen::Matrix6d::Identity();  // an empty fragment: a weak edge
         graph.edges_.emplace_back(e.source, e.target, e.transformation, info, e.uncertain, 1.0);
     }
     return graph;
 }
 
 void Optimise(o3r::PoseGraph& graph, const FragmentConfig& cfg) {
-    o3r::GlobalOptimization(graph, o3r::GlobalOptimizationLevenbergMarquardt(),
-                            o3r::GlobalOptimizationConvergenceCriteria(),
-                            o3r::GlobalOptimizationOption(cfg.icp_distances.back(), cfg.edge_prune_threshold,
-                                                          cfg.preference_loop_closure, 0));
+    o3r::GlobalOptimization(
+        graph, o3r::GlobalOptimizationLevenbergMarquardt(),
+        o3r::GlobalOptimizationConvergenceCriteria(),
+        o3r::GlobalOptimizationOption(cfg.icp_distances.back(), cfg.edge_prune_threshold,
+                                      cfg.preference_loop_closure, 0));
 }
 
 }  // namespace
 
 void FragmentConfig::Validate() const {
     if (frames_per_fragment < 2)
-        throw core::ConfigError("fragments.frames_per_fragment = " + std::to_string(frames_per_fragment) + ": must be >= 2");
+        throw core::ConfigError("fragments.frames_per_fragment = " +
+                                std::to_string(frames_per_fragment) + ": must be >= 2");
     if (!(fragment_voxel > 0)) throw core::ConfigError("fragments.fragment_voxel: must be > 0");
-    if (!(registration_voxel > 0)) throw core::ConfigError("fragments.registration_voxel: must be > 0");
-    if (icp_distances.empty()) throw core::ConfigError("fragments.icp_distances: must name at least one scale");
+    if (!(registration_voxel > 0))
+        throw core::ConfigError("fragments.registration_voxel: must be > 0");
+    if (icp_distances.empty())
+        throw core::ConfigError("fragments.icp_distances: must name at least one scale");
     for (double d : icp_distances)
-        if (!(d > 0)) throw core::ConfigError("fragments.icp_distances: every distance must be > 0");
-    if (loop_min_fitness < 0 || loop_min_fitness > 1) throw core::ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
+        if (!(d > 0))
+            throw core::ConfigError("fragments.icp_distances: every distance must be > 0");
+    if (loop_min_fitness < 0 || loop_min_fitness > 1)
+        throw core::ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
     if (ransac_iterations < 1) throw core::ConfigError("fragments.ransac_iterations: must be >= 1");
-    if (!(odometry_max_correction_m > 0)) throw core::ConfigError("fragments.odometry_max_correction_m: must be > 0");
-    if (!(odometry_max_correction_deg > 0)) throw core::ConfigError("fragments.odometry_max_correction_deg: must be > 0");
+    if (!(odometry_max_correction_m > 0))
+        throw core::ConfigError("fragments.odometry_max_correction_m: must be > 0");
+    if (!(odometry_max_correction_deg > 0))
+        throw core::ConfigError("fragments.odometry_max_correction_deg: must be > 0");
 }
 
 nlohmann::json FragmentConfig::ToJson() const {
@@ -141,20 +155,23 @@ nlohmann::json PoseGraphSummary::ToJson() const {
 
 std::string PoseGraphSummary::BriefReport() const {
     std::ostringstream s;
-    s << fragments << " fragments, " << odometry_edges << " odometry edges, " << loop_edges_kept << "/" << loop_candidates
-      << " loop closures kept";
+    s << fragments << " fragments, " << odometry_edges << " odometry edges, " << loop_edges_kept
+      << "/" << loop_candidates << " loop closures kept";
     if (!message.empty()) s << " (" << message << ")";
     return s.str();
 }
 
 namespace {
 
-std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clouds, const std::vector<Eigen::Isometry3d>& initial,
-                                             const FragmentConfig& config, PoseGraphSummary& summary) {
+std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clouds,
+                                             const std::vector<Eigen::Isometry3d>& initial,
+                                             const FragmentConfig& config,
+                                             PoseGraphSummary& summary) {
     config.Validate();
     summary = PoseGraphSummary{};
     summary.fragments = static_cast<int>(clouds.size());
-    if (clouds.size() != initial.size()) throw core::Error("OptimiseFragmentPoses: clouds and poses differ in number");
+    if (clouds.size() != initial.size())
+        throw core::Error("OptimiseFragmentPoses: clouds and poses differ in number");
     if (clouds.size() < 2) return initial;
     open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
     open3d::utility::random::Seed(config.seed);
@@ -167,7 +184,8 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
     // between two fragments can slide along a direction their overlap leaves free (SynthRooms
     // seed 97: 55 cm at frame 200, a 2.3 cm ATE without fragments turned into 25.9 cm).
     const auto tracked = [&](int i, int j) {
-        return Eigen::Matrix4d((initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix());
+        return Eigen::Matrix4d(
+            (initial[static_cast<size_t>(j)].inverse() * initial[static_cast<size_t>(i)]).matrix());
     };
     // Whether an edge takes ICP's result `r` for the pair i -> j: enough overlap, and for odometry
     // a correction within the bound (a refusal is counted).
@@ -186,7 +204,8 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
         for (int j = i + 1; j < n; ++j) {
             const auto& src = prepared[static_cast<size_t>(i)];
             const auto& dst = prepared[static_cast<size_t>(j)];
-            // Maps points of fragment i into fragment j: T = pose_j^-1 pose_i (Open3D's convention).
+            // Maps points of fragment i into fragment j: T = pose_j^-1 pose_i (Open3D's
+            // convention).
             const Eigen::Matrix4d odo = tracked(i, j);
             if (src.fine->points_.size() < 100 || dst.fine->points_.size() < 100) {
                 if (j == i + 1) {  // keep the chain connected: the tracked odometry as it is
@@ -197,15 +216,18 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
             }
             if (j == i + 1) {
                 const auto r = MultiScaleIcp(src, dst, odo, config);
-                edges.push_back({i, j, takes(r, i, j, true) ? Eigen::Matrix4d(r.transformation_) : odo, false});
+                edges.push_back(
+                    {i, j, takes(r, i, j, true) ? Eigen::Matrix4d(r.transformation_) : odo, false});
                 ++summary.odometry_edges;
                 continue;
             }
             o3r::CorrespondenceCheckerBasedOnEdgeLength length_check(0.9);
-            o3r::CorrespondenceCheckerBasedOnDistance distance_check(config.registration_voxel * 1.5);
+            o3r::CorrespondenceCheckerBasedOnDistance distance_check(config.registration_voxel *
+                                                                     1.5);
             const auto coarse = o3r::RegistrationRANSACBasedOnFeatureMatching(
-                *src.coarse, *dst.coarse, *src.fpfh, *dst.fpfh, true, config.registration_voxel * 1.5,
-                o3r::TransformationEstimationPointToPoint(false), 3, {length_check, distance_check},
+                *src.coarse, *dst.coarse, *src.fpfh, *dst.fpfh, true,
+                config.registration_voxel * 1.5, o3r::TransformationEstimationPointToPoint(false),
+                3, {length_check, distance_check},
                 o3r::RANSACConvergenceCriteria(config.ransac_iterations, config.ransac_confidence));
             if (coarse.fitness_ <= 0) continue;
             const auto fine = MultiScaleIcp(src, dst, coarse.transformation_, config);
@@ -217,42 +239,53 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
     std::vector<Eigen::Isometry3d> poses = initial;
     o3r::PoseGraph graph = BuildGraph(prepared, poses, edges, config);
     Optimise(graph, config);
-    for (int i = 0; i < n; ++i) poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
+    for (int i = 0; i < n; ++i)
+        poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
 
     // Refinement: re-register every surviving edge from the optimised poses, optimise again.
     std::vector<Edge> refined;
     for (const auto& e : graph.edges_) {
-        const Eigen::Matrix4d init =
-            (poses[static_cast<size_t>(e.target_node_id_)].inverse() * poses[static_cast<size_t>(e.source_node_id_)]).matrix();
-        const auto r = MultiScaleIcp(prepared[static_cast<size_t>(e.source_node_id_)],
-                                     prepared[static_cast<size_t>(e.target_node_id_)], init, config);
+        const Eigen::Matrix4d init = (poses[static_cast<size_t>(e.target_node_id_)].inverse() *
+                                      poses[static_cast<size_t>(e.source_node_id_)])
+                                         .matrix();
+        const auto r =
+            MultiScaleIcp(prepared[static_cast<size_t>(e.source_node_id_)],
+                          prepared[static_cast<size_t>(e.target_node_id_)], init, config);
         const int si = e.source_node_id_, ti = e.target_node_id_;
         const Eigen::Matrix4d fallback = e.uncertain_ ? init : tracked(si, ti);
-        refined.push_back({si, ti, takes(r, si, ti, !e.uncertain_) ? Eigen::Matrix4d(r.transformation_) : fallback, e.uncertain_});
+        refined.push_back(
+            {si, ti,
+             takes(r, si, ti, !e.uncertain_) ? Eigen::Matrix4d(r.transformation_) : fallback,
+             e.uncertain_});
     }
     graph = BuildGraph(prepared, poses, refined, config);
     Optimise(graph, config);
     for (const auto& e : graph.edges_) summary.loop_edges_kept += e.uncertain_ ? 1 : 0;
-    for (int i = 0; i < n; ++i) poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
+    for (int i = 0; i < n; ++i)
+        poses[static_cast<size_t>(i)].matrix() = graph.nodes_[static_cast<size_t>(i)].pose_;
     return poses;
 }
 
 }  // namespace
 
-std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(const std::vector<Cloud>& clouds,
-                                                                      const std::vector<Pose>& initial,
-                                                                      const FragmentConfig& config,
-                                                                      PoseGraphSummary& summary) {
+std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(
+    const std::vector<Cloud>& clouds, const std::vector<Pose>& initial,
+    const FragmentConfig& config, PoseGraphSummary& summary) {
     std::vector<core::Scene> scenes(clouds.size());
     for (size_t i = 0; i < clouds.size(); ++i) {
-        scenes[i].positions = Eigen::Map<const core::Points3f>(clouds[i].positions, clouds[i].rows, 3);
-        if (clouds[i].normals) scenes[i].normals = Eigen::Map<const core::Points3f>(clouds[i].normals, clouds[i].rows, 3);
+        scenes[i].positions =
+            Eigen::Map<const core::Points3f>(clouds[i].positions, clouds[i].rows, 3);
+        if (clouds[i].normals)
+            scenes[i].normals =
+                Eigen::Map<const core::Points3f>(clouds[i].normals, clouds[i].rows, 3);
     }
     std::vector<Eigen::Isometry3d> poses(initial.size());
-    for (size_t i = 0; i < initial.size(); ++i) poses[i].matrix() = Eigen::Map<const Eigen::Matrix4d>(initial[i].data());
+    for (size_t i = 0; i < initial.size(); ++i)
+        poses[i].matrix() = Eigen::Map<const Eigen::Matrix4d>(initial[i].data());
     const std::vector<Eigen::Isometry3d> optimised = OptimisePoses(scenes, poses, config, summary);
     std::vector<Pose> out(optimised.size());
-    for (size_t i = 0; i < optimised.size(); ++i) Eigen::Map<Eigen::Matrix4d>(out[i].data()) = optimised[i].matrix();
+    for (size_t i = 0; i < optimised.size(); ++i)
+        Eigen::Map<Eigen::Matrix4d>(out[i].data()) = optimised[i].matrix();
     return out;
 }
 

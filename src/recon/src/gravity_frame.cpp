@@ -34,7 +34,8 @@ std::vector<Face> Faces(const core::Scene& mesh) {
 
 // Any unit vector perpendicular to `n`.
 Eigen::Vector3d Perpendicular(const Eigen::Vector3d& n) {
-    const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d helper =
+        std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     return n.cross(helper).normalized();
 }
 
@@ -45,7 +46,8 @@ Eigen::Vector3d Perpendicular(const Eigen::Vector3d& n) {
 // 40 degrees down puts the true up at the cone's edge, where the histogram sees only the half of
 // the horizontal faces' spread inside it (Replica office0's four frames: 5 degrees off without the
 // shift, 0.3 with it).
-Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector3d& guess, double cone) {
+Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector3d& guess,
+                             double cone) {
     const Eigen::Vector3d b1 = Perpendicular(guess), b2 = guess.cross(b1);
     const double bin = std::tan(1.0 * kDeg), cos_cone = std::cos(cone);
     const int half = static_cast<int>(std::ceil(std::tan(cone) / bin)) + 1, side = 2 * half + 1;
@@ -56,7 +58,8 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
         const Eigen::Vector3d n = c < 0 ? Eigen::Vector3d(-f.normal) : f.normal;
         const int i = static_cast<int>(std::lround(n.dot(b1) / std::abs(c) / bin)) + half;
         const int j = static_cast<int>(std::lround(n.dot(b2) / std::abs(c) / bin)) + half;
-        if (i >= 0 && i < side && j >= 0 && j < side) hist[static_cast<size_t>(i * side + j)] += f.area;
+        if (i >= 0 && i < side && j >= 0 && j < side)
+            hist[static_cast<size_t>(i * side + j)] += f.area;
     }
     double best = -1;
     int bi = half, bj = half;
@@ -66,7 +69,8 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
             for (int di = -2; di <= 2; ++di)
                 for (int dj = -2; dj <= 2; ++dj) {
                     const int a = i + di, b = j + dj;
-                    if (a >= 0 && a < side && b >= 0 && b < side) s += hist[static_cast<size_t>(a * side + b)];
+                    if (a >= 0 && a < side && b >= 0 && b < side)
+                        s += hist[static_cast<size_t>(a * side + b)];
                 }
             if (s > best) best = s, bi = i, bj = j;
         }
@@ -95,20 +99,24 @@ Eigen::Vector3d DominantAxis(const std::vector<Face>& faces, const Eigen::Vector
 
 void GravityFrameConfig::Validate() const {
     const auto angle = [](double v, const char* field) {
-        if (!(v > 0 && v < 90)) throw core::ConfigError(std::string("gravity_frame.") + field + ": must be in (0, 90) degrees");
+        if (!(v > 0 && v < 90))
+            throw core::ConfigError(std::string("gravity_frame.") + field +
+                                    ": must be in (0, 90) degrees");
     };
     angle(search_cone_deg, "search_cone_deg");
     angle(horizontal_tolerance_deg, "horizontal_tolerance_deg");
     angle(wall_tolerance_deg, "wall_tolerance_deg");
     const auto fraction = [](double v, const char* field) {
-        if (!(v >= 0 && v <= 1)) throw core::ConfigError(std::string("gravity_frame.") + field + ": must be in [0, 1]");
+        if (!(v >= 0 && v <= 1))
+            throw core::ConfigError(std::string("gravity_frame.") + field + ": must be in [0, 1]");
     };
     fraction(min_horizontal_fraction, "min_horizontal_fraction");
     fraction(min_wall_fraction, "min_wall_fraction");
     fraction(min_wall_agreement, "min_wall_agreement");
     fraction(floor_share, "floor_share");
     if (!(level_bin_m > 0)) throw core::ConfigError("gravity_frame.level_bin_m: must be > 0");
-    if (!(floor_below_cameras_m >= 0)) throw core::ConfigError("gravity_frame.floor_below_cameras_m: must be >= 0");
+    if (!(floor_below_cameras_m >= 0))
+        throw core::ConfigError("gravity_frame.floor_below_cameras_m: must be >= 0");
 }
 
 nlohmann::json GravityFrameConfig::ToJson() const {
@@ -124,33 +132,41 @@ nlohmann::json GravityFrameConfig::ToJson() const {
 }
 
 nlohmann::json GravityFrame::ToJson() const {
-    return {{"up", up_from_surfaces ? "horizontal surfaces" : "the cameras' mean up (too little horizontal surface)"},
-            {"up_correction_deg", up_correction_deg},
-            {"horizontal_area_m2", horizontal_area_m2},
-            {"total_area_m2", total_area_m2},
-            {"up_from_surfaces", up_from_surfaces},
-            {"floor_found", floor_found},
-            {"yaw_from_walls", yaw_from_walls},
-            {"z0", floor_found ? "the lowest horizontal level below the cameras (the floor where the scan sees it)"
-                               : "the first camera (no horizontal level below the cameras)"},
-            {"floor_area_m2", floor_area_m2},
-            {"first_camera_height_m", first_camera_height_m},
-            {"yaw", yaw_from_walls ? "walls along X and Y"
-                                   : "X along the first camera's right (walls too few or not at right angles)"},
-            {"wall_area_m2", wall_area_m2},
-            {"wall_agreement", wall_agreement},
-            {"xy0", "the first camera"}};
+    return {
+        {"up", up_from_surfaces ? "horizontal surfaces"
+                                : "the cameras' mean up (too little horizontal surface)"},
+        {"up_correction_deg", up_correction_deg},
+        {"horizontal_area_m2", horizontal_area_m2},
+        {"total_area_m2", total_area_m2},
+        {"up_from_surfaces", up_from_surfaces},
+        {"floor_found", floor_found},
+        {"yaw_from_walls", yaw_from_walls},
+        {"z0",
+         floor_found
+             ? "the lowest horizontal level below the cameras (the floor where the scan sees it)"
+             : "the first camera (no horizontal level below the cameras)"},
+        {"floor_area_m2", floor_area_m2},
+        {"first_camera_height_m", first_camera_height_m},
+        {"yaw", yaw_from_walls
+                    ? "walls along X and Y"
+                    : "X along the first camera's right (walls too few or not at right angles)"},
+        {"wall_area_m2", wall_area_m2},
+        {"wall_agreement", wall_agreement},
+        {"xy0", "the first camera"}};
 }
 
-GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eigen::Isometry3d>& camera_poses,
+GravityFrame EstimateGravityFrame(const core::Scene& mesh,
+                                  const std::vector<Eigen::Isometry3d>& camera_poses,
                                   const GravityFrameConfig& config) {
     config.Validate();
     GravityFrame out;
-    const Eigen::Isometry3d first = camera_poses.empty() ? Eigen::Isometry3d::Identity() : camera_poses.front();
+    const Eigen::Isometry3d first =
+        camera_poses.empty() ? Eigen::Isometry3d::Identity() : camera_poses.front();
     // The cameras' mean up (OpenCV: -y).
     Eigen::Vector3d camera_up = Eigen::Vector3d::Zero();
     for (const auto& p : camera_poses) camera_up -= p.linear().col(1);
-    camera_up = camera_up.norm() > 1e-9 ? camera_up.normalized() : Eigen::Vector3d(-first.linear().col(1));
+    camera_up =
+        camera_up.norm() > 1e-9 ? camera_up.normalized() : Eigen::Vector3d(-first.linear().col(1));
 
     const std::vector<Face> faces = Faces(mesh);
     for (const Face& f : faces) out.total_area_m2 += f.area;
@@ -175,7 +191,8 @@ GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eig
     // Floor: the lowest level below every camera holding floor_share of the largest level there.
     const double first_height = first.translation().dot(up);
     double lowest_camera = first_height;
-    for (const auto& p : camera_poses) lowest_camera = std::min(lowest_camera, p.translation().dot(up));
+    for (const auto& p : camera_poses)
+        lowest_camera = std::min(lowest_camera, p.translation().dot(up));
     const double ceiling_of_floor = lowest_camera - config.floor_below_cameras_m;
     struct Low {
         double height, area;
@@ -195,11 +212,13 @@ GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eig
         const double bin = config.level_bin_m;
         const auto bins = static_cast<size_t>(std::floor((ceiling_of_floor - h_min) / bin)) + 1;
         std::vector<double> level(bins, 0.0);
-        for (const Low& f : low) level[std::min(bins - 1, static_cast<size_t>((f.height - h_min) / bin))] += f.area;
+        for (const Low& f : low)
+            level[std::min(bins - 1, static_cast<size_t>((f.height - h_min) / bin))] += f.area;
         // A level is a bin with its two neighbours (a floor +-2 cm of noise spans three bins).
         std::vector<double> smooth(bins, 0.0);
         for (size_t b = 0; b < bins; ++b)
-            for (size_t k = b == 0 ? 0 : b - 1; k <= std::min(bins - 1, b + 1); ++k) smooth[b] += level[k];
+            for (size_t k = b == 0 ? 0 : b - 1; k <= std::min(bins - 1, b + 1); ++k)
+                smooth[b] += level[k];
         const double largest = *std::max_element(smooth.begin(), smooth.end());
         size_t b = 0;
         while (smooth[b] < config.floor_share * largest) ++b;
@@ -211,7 +230,8 @@ GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eig
         const double centre = h_min + (static_cast<double>(b) + 0.5) * bin;
         double area = 0, moment = 0;
         for (const Low& f : low)
-            if (std::abs(f.height - centre) <= 1.5 * bin) area += f.area, moment += f.area * f.height;
+            if (std::abs(f.height - centre) <= 1.5 * bin)
+                area += f.area, moment += f.area * f.height;
         if (area > 0) {
             out.floor_found = true;
             out.floor_area_m2 = area;
@@ -236,7 +256,8 @@ GravityFrame EstimateGravityFrame(const core::Scene& mesh, const std::vector<Eig
     Eigen::Vector3d x_axis = x_ref;
     if (out.wall_area_m2 > 0) {
         out.wall_agreement = std::hypot(c4, s4) / out.wall_area_m2;
-        if (out.wall_area_m2 >= config.min_wall_fraction * out.total_area_m2 && out.wall_agreement >= config.min_wall_agreement) {
+        if (out.wall_area_m2 >= config.min_wall_fraction * out.total_area_m2 &&
+            out.wall_agreement >= config.min_wall_agreement) {
             const double psi = std::atan2(s4, c4) / 4.0;  // (-45, 45] degrees from x_ref
             x_axis = std::cos(psi) * x_ref + std::sin(psi) * y_ref;
             out.yaw_from_walls = true;

@@ -1,13 +1,12 @@
 #include "utto/recon/icp.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
-#include <nlohmann/json.hpp>
-
+#include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -33,7 +32,8 @@ struct NormalEquations {
             const double wa = static_cast<double>(w * j[a]);
             for (int b = a; b < 6; ++b) v[k++] += wa * static_cast<double>(j[b]);
         }
-        for (int a = 0; a < 6; ++a) v[21 + static_cast<size_t>(a)] += static_cast<double>(w * j[a] * r);
+        for (int a = 0; a < 6; ++a)
+            v[21 + static_cast<size_t>(a)] += static_cast<double>(w * j[a] * r);
         v[27] += static_cast<double>(r * r);
         v[28] += 1.0;
     }
@@ -62,14 +62,14 @@ struct NormalEquations {
 };
 
 struct LevelGeometry {
-    Eigen::Matrix3f r_cur;     ///< current camera-to-world rotation
+    Eigen::Matrix3f r_cur;        ///< current camera-to-world rotation
     Eigen::Vector3f t_cur;        ///< also the centre of the rotation parameters
     Eigen::Matrix3f r_model_inv;  ///< world-to-model-camera
     Eigen::Vector3f t_model_inv;
     float fx, fy, cx, cy;
     float max_dist2, cos_angle, huber;
-    float inv_depth_ref;          ///< 1 / depth_weight_reference, 0 = no depth weights
-    bool detect;                  ///< accumulate the degeneracy test's system (guard on, model has smooth normals)
+    float inv_depth_ref;  ///< 1 / depth_weight_reference, 0 = no depth weights
+    bool detect;  ///< accumulate the degeneracy test's system (guard on, model has smooth normals)
 };
 
 NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const LevelGeometry& g) {
@@ -84,9 +84,12 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const Eigen::Vector3f p = g.r_cur * frame.vertices[i] + g.t_cur;
                     const Eigen::Vector3f q = g.r_model_inv * p + g.t_model_inv;
                     if (q.z() <= 0) continue;
-                    const float uf = g.fx * q.x() / q.z() + g.cx + 0.5f, vf = g.fy * q.y() / q.z() + g.cy + 0.5f;
+                    const float uf = g.fx * q.x() / q.z() + g.cx + 0.5f,
+                                vf = g.fy * q.y() / q.z() + g.cy + 0.5f;
                     // Compare as floats first: a huge or NaN projection must not reach the cast.
-                    if (!(uf >= 0) || !(vf >= 0) || !(uf < static_cast<float>(w)) || !(vf < static_cast<float>(h))) continue;
+                    if (!(uf >= 0) || !(vf >= 0) || !(uf < static_cast<float>(w)) ||
+                        !(vf < static_cast<float>(h)))
+                        continue;
                     const int u = static_cast<int>(uf), v = static_cast<int>(vf);
                     const size_t j = static_cast<size_t>(v) * w + u;
                     if (!model.Valid(j)) continue;
@@ -103,7 +106,9 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
                     const float wgt = (ar <= g.huber ? 1.0f : g.huber / ar) / (sc * sc);
                     const Eigen::Vector3f lever = p - g.t_cur;
                     acc.Accumulate(core::PointToPlaneJacobian(lever, mn).data(), r, wgt);
-                    if (g.detect) acc.AccumulateDetection(core::PointToPlaneJacobian(lever, model.smooth_normals[j]).data(), wgt);
+                    if (g.detect)
+                        acc.AccumulateDetection(
+                            core::PointToPlaneJacobian(lever, model.smooth_normals[j]).data(), wgt);
                 }
             }
             return acc;
@@ -120,7 +125,8 @@ NormalEquations Reduce(const SurfaceMap& frame, const SurfaceMap& model, const L
 /// (ICRA 2016); h is solved in the remaining subspace. `hd` is h built with the model's smooth
 /// normals: the vertex map's normals carry the sensor's disparity steps, which make a wall-and-
 /// floor slide look constrained (and pull it back onto the model's steps).
-Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, double ratio, int& held, double& min_ratio) {
+Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, double ratio,
+                      int& held, double& min_ratio) {
     held = 0;
     min_ratio = 0;
     if (ratio <= 0) return h.ldlt().solve(-b);
@@ -150,18 +156,26 @@ Vector6d SolveGuarded(const Matrix6d& h, const Vector6d& b, const Matrix6d& hd, 
 void IcpConfig::Validate() const {
     if (iterations.empty()) throw core::ConfigError("icp.iterations: must name at least one level");
     for (int it : iterations)
-        if (it < 0) throw core::ConfigError("icp.iterations = " + std::to_string(it) + ": must be >= 0");
+        if (it < 0)
+            throw core::ConfigError("icp.iterations = " + std::to_string(it) + ": must be >= 0");
     if (!(min_distance > 0) || max_distance < min_distance)
-        throw core::ConfigError("icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
+        throw core::ConfigError(
+            "icp.min_distance/max_distance: need 0 < min_distance <= max_distance");
     if (!(max_normal_angle_deg > 0 && max_normal_angle_deg <= 180))
-        throw core::ConfigError("icp.max_normal_angle_deg = " + std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
+        throw core::ConfigError("icp.max_normal_angle_deg = " +
+                                std::to_string(max_normal_angle_deg) + ": must be in (0, 180]");
     if (!(degeneracy_ratio >= 0 && degeneracy_ratio < 1))
-        throw core::ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) + ": must be in [0, 1)");
+        throw core::ConfigError("icp.degeneracy_ratio = " + std::to_string(degeneracy_ratio) +
+                                ": must be in [0, 1)");
     if (!(huber_delta > 0)) throw core::ConfigError("icp.huber_delta: must be > 0");
-    if (!(depth_weight_reference >= 0)) throw core::ConfigError("icp.depth_weight_reference: must be >= 0");
-    if (!(max_step_translation > 0)) throw core::ConfigError("icp.max_step_translation: must be > 0");
-    if (!(max_step_rotation_deg > 0)) throw core::ConfigError("icp.max_step_rotation_deg: must be > 0");
-    if (min_inlier_fraction < 0 || min_inlier_fraction > 1) throw core::ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
+    if (!(depth_weight_reference >= 0))
+        throw core::ConfigError("icp.depth_weight_reference: must be >= 0");
+    if (!(max_step_translation > 0))
+        throw core::ConfigError("icp.max_step_translation: must be > 0");
+    if (!(max_step_rotation_deg > 0))
+        throw core::ConfigError("icp.max_step_rotation_deg: must be > 0");
+    if (min_inlier_fraction < 0 || min_inlier_fraction > 1)
+        throw core::ConfigError("icp.min_inlier_fraction: must be in [0, 1]");
 }
 
 nlohmann::json IcpConfig::ToJson() const {
@@ -180,26 +194,30 @@ nlohmann::json IcpConfig::ToJson() const {
 
 std::string IcpSummary::BriefReport() const {
     std::ostringstream s;
-    s << (success ? "ok" : "failed") << ", " << iterations << " iterations, " << inliers << "/" << valid_pixels
-      << " inliers, rmse " << rmse * 1000.0 << " mm";
-    if (degenerate_directions > 0) s << ", " << degenerate_directions << " degenerate directions held";
+    s << (success ? "ok" : "failed") << ", " << iterations << " iterations, " << inliers << "/"
+      << valid_pixels << " inliers, rmse " << rmse * 1000.0 << " mm";
+    if (degenerate_directions > 0)
+        s << ", " << degenerate_directions << " degenerate directions held";
     if (!message.empty()) s << " (" << message << ")";
     return s.str();
 }
 
-Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const std::vector<SurfaceMap>& model,
-                                    const Intrinsics& k, const Eigen::Isometry3d& model_pose,
+Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame,
+                                    const std::vector<SurfaceMap>& model, const Intrinsics& k,
+                                    const Eigen::Isometry3d& model_pose,
                                     const Eigen::Isometry3d& initial, const IcpConfig& config,
                                     IcpSummary& summary) {
     summary = IcpSummary{};
-    const int levels = static_cast<int>(std::min({frame.size(), model.size(), config.iterations.size()}));
+    const int levels =
+        static_cast<int>(std::min({frame.size(), model.size(), config.iterations.size()}));
     Eigen::Isometry3d pose = initial;
     const Eigen::Isometry3d model_inv = model_pose.inverse();
     NormalEquations last;
     for (int level = levels - 1; level >= 0; --level) {
         const Intrinsics kl = k.Downsampled(level);
         const double frac = levels > 1 ? static_cast<double>(level) / (levels - 1) : 0.0;
-        const double gate = config.min_distance + frac * (config.max_distance - config.min_distance);
+        const double gate =
+            config.min_distance + frac * (config.max_distance - config.min_distance);
         LevelGeometry g{};
         g.r_model_inv = model_inv.linear().cast<float>();
         g.t_model_inv = model_inv.translation().cast<float>();
@@ -210,14 +228,17 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
         g.max_dist2 = static_cast<float>(gate * gate);
         g.cos_angle = static_cast<float>(std::cos(config.max_normal_angle_deg * M_PI / 180.0));
         g.huber = static_cast<float>(config.huber_delta);
-        g.inv_depth_ref = config.depth_weight_reference > 0 ? static_cast<float>(1.0 / config.depth_weight_reference) : 0.0f;
+        g.inv_depth_ref = config.depth_weight_reference > 0
+                              ? static_cast<float>(1.0 / config.depth_weight_reference)
+                              : 0.0f;
         const SurfaceMap& model_level = model[static_cast<size_t>(level)];
         const bool has_smooth = model_level.smooth_normals.size() == model_level.normals.size();
         g.detect = config.degeneracy_ratio > 0 && has_smooth;
         for (int it = 0; it < config.iterations[static_cast<size_t>(level)]; ++it) {
             g.r_cur = pose.linear().cast<float>();
             g.t_cur = pose.translation().cast<float>();
-            NormalEquations eq = Reduce(frame[static_cast<size_t>(level)], model[static_cast<size_t>(level)], g);
+            NormalEquations eq =
+                Reduce(frame[static_cast<size_t>(level)], model[static_cast<size_t>(level)], g);
             ++summary.iterations;
             last = eq;
             if (eq.Count() < 6) break;
@@ -226,8 +247,9 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
             eq.Unpack(hs, b);
             // Without smooth normals the test runs on the data's own system.
             const Matrix6d hd = g.detect ? eq.Detection() : hs;
-            const Vector6d xi = SolveGuarded(hs, b, hd, config.degeneracy_ratio, summary.degenerate_directions,
-                                             summary.min_eigen_ratio);
+            const Vector6d xi =
+                SolveGuarded(hs, b, hd, config.degeneracy_ratio, summary.degenerate_directions,
+                             summary.min_eigen_ratio);
             if (!xi.allFinite()) break;
             // The rotation acts about the camera centre (the Jacobian's lever arms are p - t).
             const Eigen::Isometry3d step = ExpTwist(xi);
@@ -241,16 +263,19 @@ Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const 
     for (size_t i = 0; i < frame[0].vertices.size(); ++i) valid += frame[0].Valid(i) ? 1 : 0;
     summary.valid_pixels = valid;
     summary.inliers = last.Count();
-    summary.rmse = last.Count() > 0 ? std::sqrt(last.SumSquares() / static_cast<double>(last.Count())) : 0.0;
-    const bool enough =
-        valid > 0 && static_cast<double>(last.Count()) >= config.min_inlier_fraction * static_cast<double>(valid);
+    summary.rmse =
+        last.Count() > 0 ? std::sqrt(last.SumSquares() / static_cast<double>(last.Count())) : 0.0;
+    const bool enough = valid > 0 && static_cast<double>(last.Count()) >=
+                                         config.min_inlier_fraction * static_cast<double>(valid);
     const Eigen::Isometry3d delta = initial.inverse() * pose, step = model_pose.inverse() * pose;
     const bool plausible = delta.translation().norm() < 0.3 && RotationAngle(delta) < 0.5 &&
                            step.translation().norm() <= config.max_step_translation &&
                            RotationAngle(step) <= config.max_step_rotation_deg * M_PI / 180.0;
     summary.success = enough && plausible;
-    if (!enough) summary.message = "too few correspondences";
-    else if (!plausible) summary.message = "implausibly large motion";
+    if (!enough)
+        summary.message = "too few correspondences";
+    else if (!plausible)
+        summary.message = "implausibly large motion";
     return summary.success ? pose : initial;
 }
 

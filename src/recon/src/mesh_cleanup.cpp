@@ -9,7 +9,8 @@ namespace {
 
 int32_t Find(std::vector<int32_t>& parent, int32_t x) {
     while (parent[static_cast<size_t>(x)] != x) {
-        parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+        parent[static_cast<size_t>(x)] =
+            parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
         x = parent[static_cast<size_t>(x)];
     }
     return x;
@@ -29,7 +30,8 @@ ComponentSummary RemoveSmallComponents(core::Scene& mesh, int64_t min_triangles)
             if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
         }
     std::vector<int64_t> count(nv, 0);
-    for (Eigen::Index f = 0; f < nf; ++f) ++count[static_cast<size_t>(Find(parent, mesh.faces(f, 0)))];
+    for (Eigen::Index f = 0; f < nf; ++f)
+        ++count[static_cast<size_t>(Find(parent, mesh.faces(f, 0)))];
     for (size_t v = 0; v < nv; ++v)
         if (parent[v] == static_cast<int32_t>(v) && count[v] > 0 && count[v] < min_triangles) {
             ++summary.components_dropped;
@@ -57,9 +59,11 @@ ComponentSummary RemoveSmallComponents(core::Scene& mesh, int64_t min_triangles)
     std::vector<int32_t> sorted(order);
     std::sort(sorted.begin(), sorted.end());
     std::vector<int32_t> final_index(nv, -1);
-    for (size_t i = 0; i < sorted.size(); ++i) final_index[static_cast<size_t>(sorted[i])] = static_cast<int32_t>(i);
+    for (size_t i = 0; i < sorted.size(); ++i)
+        final_index[static_cast<size_t>(sorted[i])] = static_cast<int32_t>(i);
     for (Eigen::Index f = 0; f < kept; ++f)
-        for (int c = 0; c < 3; ++c) faces(f, c) = final_index[static_cast<size_t>(order[static_cast<size_t>(faces(f, c))])];
+        for (int c = 0; c < 3; ++c)
+            faces(f, c) = final_index[static_cast<size_t>(order[static_cast<size_t>(faces(f, c))])];
     core::Points3f pos(static_cast<Eigen::Index>(sorted.size()), 3);
     core::Points3f nrm(mesh.HasNormals() ? pos.rows() : 0, 3);
     for (size_t i = 0; i < sorted.size(); ++i) {
@@ -81,14 +85,16 @@ ComponentSummary RemoveSmallComponents(core::Scene& mesh, int64_t min_triangles)
 void TransformPoints(core::Points3f& points, const Eigen::Isometry3d& transform) {
     const Eigen::Matrix3f r = transform.linear().cast<float>();
     const Eigen::Vector3f t = transform.translation().cast<float>();
-    for (Eigen::Index v = 0; v < points.rows(); ++v) points.row(v) = (r * points.row(v).transpose() + t).transpose();
+    for (Eigen::Index v = 0; v < points.rows(); ++v)
+        points.row(v) = (r * points.row(v).transpose() + t).transpose();
 }
 
 void TransformRigid(core::Scene& mesh, const Eigen::Isometry3d& transform) {
     TransformPoints(mesh.positions, transform);
     if (!mesh.HasNormals()) return;
     const Eigen::Matrix3f r = transform.linear().cast<float>();
-    for (Eigen::Index v = 0; v < mesh.normals.rows(); ++v) mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
+    for (Eigen::Index v = 0; v < mesh.normals.rows(); ++v)
+        mesh.normals.row(v) = (r * mesh.normals.row(v).transpose()).transpose();
 }
 
 }  // namespace utto::recon

@@ -16,11 +16,14 @@ namespace o3i = open3d::pipelines::integration;
 
 void MeshCleanupConfig::Validate() const {
     if (min_component_triangles < 0)
-        throw core::ConfigError("mesh.min_component_triangles = " + std::to_string(min_component_triangles) + ": must be >= 0");
+        throw core::ConfigError("mesh.min_component_triangles = " +
+                                std::to_string(min_component_triangles) + ": must be >= 0");
     if (merge_distance_voxels < 0)
-        throw core::ConfigError("mesh.merge_distance_voxels = " + std::to_string(merge_distance_voxels) + ": must be >= 0");
+        throw core::ConfigError("mesh.merge_distance_voxels = " +
+                                std::to_string(merge_distance_voxels) + ": must be >= 0");
     if (taubin_iterations < 0)
-        throw core::ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) + ": must be >= 0");
+        throw core::ConfigError("mesh.taubin_iterations = " + std::to_string(taubin_iterations) +
+                                ": must be >= 0");
 }
 
 nlohmann::json MeshCleanupConfig::ToJson() const {
@@ -36,7 +39,8 @@ nlohmann::json MeshSummary::ToJson() const {
             {"triangles_dropped", triangles_dropped}};
 }
 
-core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary) {
+core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup,
+                        MeshSummary& summary) {
     cleanup.Validate();
     summary = MeshSummary{};
     constexpr int kB = TsdfVolume::kBlock;
@@ -47,8 +51,8 @@ core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& clean
     o3i::ScalableTSDFVolume o3d(vs, trunc, o3i::TSDFVolumeColorType::NoColor, kB, 4);
     for (size_t b = 0; b < volume.NumBlocks(); ++b) {
         const Eigen::Vector3i key = volume.BlockKey(b);
-        auto unit = std::make_shared<o3i::UniformTSDFVolume>(vs * kB, kB, trunc, o3i::TSDFVolumeColorType::NoColor,
-                                                             key.cast<double>() * vs * kB);
+        auto unit = std::make_shared<o3i::UniformTSDFVolume>(
+            vs * kB, kB, trunc, o3i::TSDFVolumeColorType::NoColor, key.cast<double>() * vs * kB);
         const TsdfVoxel* src = volume.BlockVoxels(b);
         for (int z = 0; z < kB; ++z)
             for (int y = 0; y < kB; ++y)
@@ -63,7 +67,8 @@ core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& clean
         slot.index_ = key;
     }
     std::shared_ptr<open3d::geometry::TriangleMesh> mesh = o3d.ExtractTriangleMesh();
-    if (cleanup.merge_distance_voxels > 0) mesh->MergeCloseVertices(cleanup.merge_distance_voxels * vs);
+    if (cleanup.merge_distance_voxels > 0)
+        mesh->MergeCloseVertices(cleanup.merge_distance_voxels * vs);
     mesh->RemoveDegenerateTriangles();
     mesh->RemoveUnreferencedVertices();
     if (cleanup.taubin_iterations > 0) mesh = mesh->FilterSmoothTaubin(cleanup.taubin_iterations);
@@ -78,9 +83,11 @@ core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& clean
     scene.faces.resize(nf, 3);
     for (Eigen::Index i = 0; i < nv; ++i) {
         scene.positions.row(i) = mesh->vertices_[static_cast<size_t>(i)].cast<float>().transpose();
-        scene.normals.row(i) = mesh->vertex_normals_[static_cast<size_t>(i)].cast<float>().transpose();
+        scene.normals.row(i) =
+            mesh->vertex_normals_[static_cast<size_t>(i)].cast<float>().transpose();
     }
-    for (Eigen::Index f = 0; f < nf; ++f) scene.faces.row(f) = mesh->triangles_[static_cast<size_t>(f)].transpose();
+    for (Eigen::Index f = 0; f < nf; ++f)
+        scene.faces.row(f) = mesh->triangles_[static_cast<size_t>(f)].transpose();
     if (cleanup.min_component_triangles > 0) {
         const ComponentSummary cs = RemoveSmallComponents(scene, cleanup.min_component_triangles);
         summary.components_dropped = cs.components_dropped;

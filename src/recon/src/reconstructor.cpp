@@ -18,7 +18,8 @@ std::string WorldFrameName(WorldFrame frame) {
 WorldFrame ParseWorldFrame(const std::string& name) {
     if (name == "gravity") return WorldFrame::kGravity;
     if (name == "first-camera") return WorldFrame::kFirstCamera;
-    throw core::ConfigError("reconstruct.world_frame = '" + name + "': expected gravity or first-camera");
+    throw core::ConfigError("reconstruct.world_frame = '" + name +
+                            "': expected gravity or first-camera");
 }
 
 void Reconstructor::Options::Validate() const {

@@ -20,7 +20,8 @@ Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose) {
     return out;
 }
 
-Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before, const Eigen::Isometry3d& last) {
+Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
+                                          const Eigen::Isometry3d& last) {
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
     out.linear() = (last.linear() * before.linear().transpose()) * last.linear();
     out.translation() = 2.0 * last.translation() - before.translation();

@@ -34,13 +34,15 @@ DepthImage DownsampleDepth(const DepthImage& depth, float max_diff) {
                 sum += vals[c];
                 ++n;
             }
-            out.depth[static_cast<size_t>(y) * out.width + x] = n > 0 ? sum / static_cast<float>(n) : 0.0f;
+            out.depth[static_cast<size_t>(y) * out.width + x] =
+                n > 0 ? sum / static_cast<float>(n) : 0.0f;
         }
     });
     return out;
 }
 
-DepthImage BilateralFilterDepth(const DepthImage& depth, int radius, float sigma_px, float sigma_depth) {
+DepthImage BilateralFilterDepth(const DepthImage& depth, int radius, float sigma_px,
+                                float sigma_depth) {
     DepthImage out = depth;
     const float inv_s = -0.5f / (sigma_px * sigma_px), inv_d = -0.5f / (sigma_depth * sigma_depth);
     std::vector<float> spatial(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
@@ -61,7 +63,8 @@ DepthImage BilateralFilterDepth(const DepthImage& depth, int radius, float sigma
                     if (xx < 0 || xx >= depth.width) continue;
                     const float d = depth.At(xx, yy);
                     if (d <= 0) continue;
-                    const float w = spatial[static_cast<size_t>((dy + radius) * (2 * radius + 1) + dx + radius)] *
+                    const float w = spatial[static_cast<size_t>((dy + radius) * (2 * radius + 1) +
+                                                                dx + radius)] *
                                     std::exp((d - c) * (d - c) * inv_d);
                     sum += w * d;
                     wsum += w;
@@ -85,7 +88,8 @@ void ComputeNormals(SurfaceMap& map, const Eigen::Vector3f& eye) {
             const Eigen::Vector3f& r = map.vertices[i + 1];
             const Eigen::Vector3f& t = map.vertices[i - w];
             const Eigen::Vector3f& b = map.vertices[i + w];
-            if (std::isnan(c.x()) || std::isnan(l.x()) || std::isnan(r.x()) || std::isnan(t.x()) || std::isnan(b.x()))
+            if (std::isnan(c.x()) || std::isnan(l.x()) || std::isnan(r.x()) || std::isnan(t.x()) ||
+                std::isnan(b.x()))
                 continue;
             Eigen::Vector3f n = (r - l).cross(b - t);
             const float len = n.norm();
@@ -109,8 +113,8 @@ SurfaceMap DepthToSurface(const DepthImage& depth, const Intrinsics& k) {
         for (int x = 0; x < depth.width; ++x) {
             const float d = depth.At(x, y);
             if (d <= 0) continue;
-            map.vertices[static_cast<size_t>(y) * depth.width + x] =
-                Eigen::Vector3f((static_cast<float>(x) - cx) * ifx * d, (static_cast<float>(y) - cy) * ify * d, d);
+            map.vertices[static_cast<size_t>(y) * depth.width + x] = Eigen::Vector3f(
+                (static_cast<float>(x) - cx) * ifx * d, (static_cast<float>(y) - cy) * ify * d, d);
         }
     }
     ComputeNormals(map, Eigen::Vector3f::Zero());
@@ -122,26 +126,30 @@ SurfaceMap DownsampleSurface(const SurfaceMap& map) {
     out.width = map.width / 2;
     out.height = map.height / 2;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    out.vertices.assign(static_cast<size_t>(out.width) * out.height, Eigen::Vector3f::Constant(nan));
+    out.vertices.assign(static_cast<size_t>(out.width) * out.height,
+                        Eigen::Vector3f::Constant(nan));
     out.normals = out.vertices;
     const bool smooth = map.smooth_normals.size() == map.normals.size();
     if (smooth) out.smooth_normals = out.vertices;
     tbb::parallel_for(0, out.height, [&](int y) {
         for (int x = 0; x < out.width; ++x) {
-            Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero(), sn = Eigen::Vector3f::Zero();
+            Eigen::Vector3f v = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero(),
+                            sn = Eigen::Vector3f::Zero();
             // The reference is the block's medoid, not its first valid vertex (which would hand
             // edge blocks to the surface in the top-left corner; see DownsampleDepth).
             size_t idx[4];
             int m = 0;
             for (int c = 0; c < 4; ++c) {
-                const size_t i = static_cast<size_t>(2 * y + (c >> 1)) * map.width + 2 * x + (c & 1);
+                const size_t i =
+                    static_cast<size_t>(2 * y + (c >> 1)) * map.width + 2 * x + (c & 1);
                 if (map.Valid(i)) idx[m++] = i;
             }
             Eigen::Vector3f ref = Eigen::Vector3f::Zero();
             float best = std::numeric_limits<float>::infinity();
             for (int a = 0; a < m; ++a) {
                 float cost = 0;
-                for (int b = 0; b < m; ++b) cost += (map.vertices[idx[a]] - map.vertices[idx[b]]).squaredNorm();
+                for (int b = 0; b < m; ++b)
+                    cost += (map.vertices[idx[a]] - map.vertices[idx[b]]).squaredNorm();
                 if (cost < best) {
                     best = cost;
                     ref = map.vertices[idx[a]];

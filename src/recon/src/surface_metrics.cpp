@@ -3,7 +3,6 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <nanoflann.hpp>
@@ -27,7 +26,9 @@ struct CloudAdaptor {
     }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+                                        CloudAdaptor, 3>;
 
 double Median(std::vector<double> v) {
     if (v.empty()) return 0;
@@ -37,7 +38,8 @@ double Median(std::vector<double> v) {
 }
 
 double Mean(const std::vector<double>& v) {
-    return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    return v.empty() ? 0.0
+                     : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
 }  // namespace
@@ -49,33 +51,39 @@ void SurfaceMetricsConfig::Validate() const {
         if (!(t > 0)) throw core::ConfigError("metrics.thresholds: every threshold must be > 0");
 }
 
-core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples, uint64_t seed) {
+core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples,
+                             uint64_t seed) {
     if (!mesh.HasFaces()) return mesh.positions;
     const Eigen::Index nf = mesh.faces.rows();
     std::vector<double> cdf(static_cast<size_t>(nf));
     double total = 0;
     for (Eigen::Index f = 0; f < nf; ++f) {
-        const Eigen::Vector3f a = mesh.positions.row(mesh.faces(f, 0)), b = mesh.positions.row(mesh.faces(f, 1)),
+        const Eigen::Vector3f a = mesh.positions.row(mesh.faces(f, 0)),
+                              b = mesh.positions.row(mesh.faces(f, 1)),
                               c = mesh.positions.row(mesh.faces(f, 2));
         total += 0.5 * static_cast<double>((b - a).cross(c - a).norm());
         cdf[static_cast<size_t>(f)] = total;
     }
-    const auto n = std::clamp<int64_t>(static_cast<int64_t>(total / (spacing * spacing)), 1, max_samples);
+    const auto n =
+        std::clamp<int64_t>(static_cast<int64_t>(total / (spacing * spacing)), 1, max_samples);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     core::Points3f out(n, 3);
     for (int64_t s = 0; s < n; ++s) {
         const double r = uni(rng) * total;
         const auto f = static_cast<Eigen::Index>(std::min<size_t>(
-            static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), r) - cdf.begin()), cdf.size() - 1));
+            static_cast<size_t>(std::lower_bound(cdf.begin(), cdf.end(), r) - cdf.begin()),
+            cdf.size() - 1));
         double u = uni(rng), v = uni(rng);
         if (u + v > 1) {
             u = 1 - u;
             v = 1 - v;
         }
-        const Eigen::Vector3f a = mesh.positions.row(mesh.faces(f, 0)), b = mesh.positions.row(mesh.faces(f, 1)),
+        const Eigen::Vector3f a = mesh.positions.row(mesh.faces(f, 0)),
+                              b = mesh.positions.row(mesh.faces(f, 1)),
                               c = mesh.positions.row(mesh.faces(f, 2));
-        out.row(s) = (a + static_cast<float>(u) * (b - a) + static_cast<float>(v) * (c - a)).transpose();
+        out.row(s) =
+            (a + static_cast<float>(u) * (b - a) + static_cast<float>(v) * (c - a)).transpose();
     }
     return out;
 }
@@ -96,10 +104,13 @@ std::vector<double> NearestDistances(const core::Points3f& query, const core::Po
     return d;
 }
 
-SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference, const SurfaceMetricsConfig& config) {
+SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference,
+                               const SurfaceMetricsConfig& config) {
     config.Validate();
-    const core::Points3f est = SampleSurface(estimate, config.sample_spacing, config.max_samples, config.seed);
-    const core::Points3f ref = SampleSurface(reference, config.sample_spacing, config.max_samples, config.seed + 1);
+    const core::Points3f est =
+        SampleSurface(estimate, config.sample_spacing, config.max_samples, config.seed);
+    const core::Points3f ref =
+        SampleSurface(reference, config.sample_spacing, config.max_samples, config.seed + 1);
     const std::vector<double> acc = NearestDistances(est, ref);
     const std::vector<double> comp = NearestDistances(ref, est);
     SurfaceMetrics m;
@@ -113,12 +124,16 @@ SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& r
         ThresholdScores s;
         s.threshold = t;
         const auto below = [t](const std::vector<double>& v) {
-            return v.empty() ? 0.0 : static_cast<double>(std::count_if(v.begin(), v.end(), [t](double x) { return x < t; })) /
-                                         static_cast<double>(v.size());
+            return v.empty() ? 0.0
+                             : static_cast<double>(std::count_if(v.begin(), v.end(),
+                                                                 [t](double x) { return x < t; })) /
+                                   static_cast<double>(v.size());
         };
         s.precision = below(acc);
         s.recall = below(comp);
-        s.fscore = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0.0;
+        s.fscore = s.precision + s.recall > 0
+                       ? 2 * s.precision * s.recall / (s.precision + s.recall)
+                       : 0.0;
         m.scores.push_back(s);
     }
     return m;

@@ -19,7 +19,8 @@ Eigen::Isometry3d Rigid(const Alignment& a) {
 }
 
 // Umeyama on each pose's centre and the tips of its axes at 1 m (pairs listed in `idx`).
-Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, const std::vector<Eigen::Isometry3d>& reference,
+Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate,
+                                const std::vector<Eigen::Isometry3d>& reference,
                                 const std::vector<size_t>& idx) {
     const auto n = static_cast<Eigen::Index>(4 * idx.size());
     Eigen::Matrix3Xd ps(3, n), pd(3, n);
@@ -39,10 +40,11 @@ Eigen::Isometry3d PoseAlignment(const std::vector<Eigen::Isometry3d>& estimate, 
 
 }  // namespace
 
-Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale) {
+Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
+                           bool with_scale) {
     if (source.cols() != target.cols() || source.cols() < 3)
-        throw core::Error("UmeyamaAlignment: need >= 3 corresponding points, got " + std::to_string(source.cols()) + "/" +
-                    std::to_string(target.cols()));
+        throw core::Error("UmeyamaAlignment: need >= 3 corresponding points, got " +
+                          std::to_string(source.cols()) + "/" + std::to_string(target.cols()));
     const auto n = static_cast<double>(source.cols());
     const Eigen::Vector3d mu_s = source.rowwise().mean(), mu_t = target.rowwise().mean();
     const Eigen::Matrix3Xd xs = source.colwise() - mu_s, xt = target.colwise() - mu_t;
@@ -61,14 +63,16 @@ Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3X
 }
 
 TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estimate,
-                                    const std::vector<Eigen::Isometry3d>& reference, const std::vector<bool>& valid) {
+                                    const std::vector<Eigen::Isometry3d>& reference,
+                                    const std::vector<bool>& valid) {
     TrajectoryErrors e;
     std::vector<size_t> idx;
     for (size_t i = 0; i < estimate.size() && i < reference.size() && i < valid.size(); ++i)
         if (valid[i]) idx.push_back(i);
     e.pairs = static_cast<int64_t>(idx.size());
     if (idx.size() < 3) return e;
-    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(idx.size())), dst(3, static_cast<Eigen::Index>(idx.size()));
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(idx.size())),
+        dst(3, static_cast<Eigen::Index>(idx.size()));
     for (size_t j = 0; j < idx.size(); ++j) {
         src.col(static_cast<Eigen::Index>(j)) = estimate[idx[j]].translation();
         dst.col(static_cast<Eigen::Index>(j)) = reference[idx[j]].translation();
@@ -76,7 +80,8 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estima
     const Alignment a = UmeyamaAlignment(src, dst, false);
     e.alignment = Rigid(a);
     const Eigen::Matrix3Xd centred = dst.colwise() - dst.rowwise().mean();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(centred * centred.transpose() / static_cast<double>(dst.cols()));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(centred * centred.transpose() /
+                                                                static_cast<double>(dst.cols()));
     e.position_spread = std::sqrt(std::max(0.0, spread.eigenvalues()(1)));
     e.pose_alignment = PoseAlignment(estimate, reference, idx);
     e.mesh_alignment_by_poses = e.position_spread < kMinAlignmentSpread;

@@ -1,10 +1,10 @@
 #include "utto/recon/tsdf_volume.hpp"
 
 #include <tbb/parallel_for.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "utto/core/error.hpp"
 
@@ -20,13 +20,21 @@ inline size_t Slot(const Eigen::Vector3i& key, size_t mask) {
 }  // namespace
 
 void TsdfConfig::Validate() const {
-    if (!(voxel_size > 0)) throw core::ConfigError("tsdf.voxel_size = " + std::to_string(voxel_size) + ": must be > 0");
-    if (truncation < 0) throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= 0");
+    if (!(voxel_size > 0))
+        throw core::ConfigError("tsdf.voxel_size = " + std::to_string(voxel_size) +
+                                ": must be > 0");
+    if (truncation < 0)
+        throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) +
+                                ": must be >= 0");
     if (truncation > 0 && truncation < voxel_size)
-        throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) + ": must be >= voxel_size");
-    if (!(max_weight >= 1)) throw core::ConfigError("tsdf.max_weight = " + std::to_string(max_weight) + ": must be >= 1");
+        throw core::ConfigError("tsdf.truncation = " + std::to_string(truncation) +
+                                ": must be >= voxel_size");
+    if (!(max_weight >= 1))
+        throw core::ConfigError("tsdf.max_weight = " + std::to_string(max_weight) +
+                                ": must be >= 1");
     if (allocation_stride < 1 || allocation_stride > 8)
-        throw core::ConfigError("tsdf.allocation_stride = " + std::to_string(allocation_stride) + ": must be in [1, 8]");
+        throw core::ConfigError("tsdf.allocation_stride = " + std::to_string(allocation_stride) +
+                                ": must be in [1, 8]");
 }
 
 nlohmann::json TsdfConfig::ToJson() const {
@@ -97,14 +105,16 @@ bool TsdfVolume::SampleSdf(const Eigen::Vector3f& p, float& sdf) const {
         const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
         const TsdfVoxel* v = FindVoxel(i0.x() + dx, i0.y() + dy, i0.z() + dz);
         if (!v || v->weight <= 0) return false;
-        const float w = (dx ? f.x() : 1 - f.x()) * (dy ? f.y() : 1 - f.y()) * (dz ? f.z() : 1 - f.z());
+        const float w =
+            (dx ? f.x() : 1 - f.x()) * (dy ? f.y() : 1 - f.y()) * (dz ? f.z() : 1 - f.z());
         acc += w * v->tsdf;
     }
     sdf = acc * static_cast<float>(config_.Truncation());
     return true;
 }
 
-IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics& k, const Eigen::Isometry3d& pose) {
+IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics& k,
+                                       const Eigen::Isometry3d& pose) {
     IntegrateSummary summary;
     const double trunc = config_.Truncation();
     const double block_size = config_.voxel_size * kBlock;
@@ -152,46 +162,55 @@ IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics
     const int w = depth.width, h = depth.height;
     const float* dimg = depth.depth.data();
     const Eigen::Vector3f dx = rt.col(0) * vs, dy = rt.col(1) * vs, dz = rt.col(2) * vs;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, active_.size(), 16), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t a = range.begin(); a != range.end(); ++a) {
-            const auto blk = static_cast<size_t>(active_[a]);
-            TsdfVoxel* vox = voxels_.data() + blk * kBlockVoxels;
-            const Eigen::Vector3f origin = (keys_[blk].cast<float>() * kBlock + Eigen::Vector3f::Constant(0.5f)) * vs;
-            const Eigen::Vector3f pc0 = rt * (origin - tf);
-            for (int z = 0; z < kBlock; ++z) {
-                for (int y = 0; y < kBlock; ++y) {
-                    Eigen::Vector3f pc = pc0 + dy * static_cast<float>(y) + dz * static_cast<float>(z);
-                    TsdfVoxel* row = vox + (z * kBlock + y) * kBlock;
-                    for (int x = 0; x < kBlock; ++x, pc += dx) {
-                        if (pc.z() <= 0) continue;
-                        const float iz = 1.0f / pc.z();
-                        const float uf = fx * pc.x() * iz + cx;
-                        const float vf = fy * pc.y() * iz + cy;
-                        if (!(uf >= 0) || !(vf >= 0) || uf > static_cast<float>(w - 1) || vf > static_cast<float>(h - 1))
-                            continue;
-                        const int u0 = std::min(static_cast<int>(uf), w - 2), v0 = std::min(static_cast<int>(vf), h - 2);
-                        const float* q = dimg + v0 * w + u0;
-                        const float fu = uf - static_cast<float>(u0), fv = vf - static_cast<float>(v0);
-                        // Bilinear depth where the 2x2 neighbourhood is valid and continuous, else nearest.
-                        float d = q[(fv >= 0.5f ? w : 0) + (fu >= 0.5f ? 1 : 0)];
-                        const float d00 = q[0], d10 = q[1], d01 = q[w], d11 = q[w + 1];
-                        const float lo = std::min(std::min(d00, d10), std::min(d01, d11));
-                        const float hi = std::max(std::max(d00, d10), std::max(d01, d11));
-                        if (lo > 0 && hi - lo < 0.1f * lo)
-                            d = (d00 * (1 - fu) + d10 * fu) * (1 - fv) + (d01 * (1 - fu) + d11 * fu) * fv;
-                        if (d <= 0) continue;
-                        const float sdf = d - pc.z();
-                        if (sdf < -trunc_f) continue;
-                        const float tsdf = std::min(1.0f, sdf * inv_trunc);
-                        TsdfVoxel& cell = row[x];
-                        const float nw = cell.weight + 1.0f;
-                        cell.tsdf = (cell.tsdf * cell.weight + tsdf) / nw;
-                        cell.weight = std::min(nw, max_w);
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, active_.size(), 16),
+        [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t a = range.begin(); a != range.end(); ++a) {
+                const auto blk = static_cast<size_t>(active_[a]);
+                TsdfVoxel* vox = voxels_.data() + blk * kBlockVoxels;
+                const Eigen::Vector3f origin =
+                    (keys_[blk].cast<float>() * kBlock + Eigen::Vector3f::Constant(0.5f)) * vs;
+                const Eigen::Vector3f pc0 = rt * (origin - tf);
+                for (int z = 0; z < kBlock; ++z) {
+                    for (int y = 0; y < kBlock; ++y) {
+                        Eigen::Vector3f pc =
+                            pc0 + dy * static_cast<float>(y) + dz * static_cast<float>(z);
+                        TsdfVoxel* row = vox + (z * kBlock + y) * kBlock;
+                        for (int x = 0; x < kBlock; ++x, pc += dx) {
+                            if (pc.z() <= 0) continue;
+                            const float iz = 1.0f / pc.z();
+                            const float uf = fx * pc.x() * iz + cx;
+                            const float vf = fy * pc.y() * iz + cy;
+                            if (!(uf >= 0) || !(vf >= 0) || uf > static_cast<float>(w - 1) ||
+                                vf > static_cast<float>(h - 1))
+                                continue;
+                            const int u0 = std::min(static_cast<int>(uf), w - 2),
+                                      v0 = std::min(static_cast<int>(vf), h - 2);
+                            const float* q = dimg + v0 * w + u0;
+                            const float fu = uf - static_cast<float>(u0),
+                                        fv = vf - static_cast<float>(v0);
+                            // Bilinear depth where the 2x2 neighbourhood is valid and continuous,
+                            // else nearest.
+                            float d = q[(fv >= 0.5f ? w : 0) + (fu >= 0.5f ? 1 : 0)];
+                            const float d00 = q[0], d10 = q[1], d01 = q[w], d11 = q[w + 1];
+                            const float lo = std::min(std::min(d00, d10), std::min(d01, d11));
+                            const float hi = std::max(std::max(d00, d10), std::max(d01, d11));
+                            if (lo > 0 && hi - lo < 0.1f * lo)
+                                d = (d00 * (1 - fu) + d10 * fu) * (1 - fv) +
+                                    (d01 * (1 - fu) + d11 * fu) * fv;
+                            if (d <= 0) continue;
+                            const float sdf = d - pc.z();
+                            if (sdf < -trunc_f) continue;
+                            const float tsdf = std::min(1.0f, sdf * inv_trunc);
+                            TsdfVoxel& cell = row[x];
+                            const float nw = cell.weight + 1.0f;
+                            cell.tsdf = (cell.tsdf * cell.weight + tsdf) / nw;
+                            cell.weight = std::min(nw, max_w);
+                        }
                     }
                 }
             }
-        }
-    });
+        });
     ++frame_;
     return summary;
 }

@@ -7,15 +7,20 @@
 namespace utto::render {
 
 void PinholeIntrinsics::Validate() const {
-    if (width < 8 || width > 8192) throw core::ConfigError("camera.width = " + std::to_string(width) + ": must be in [8, 8192]");
-    if (height < 8 || height > 8192) throw core::ConfigError("camera.height = " + std::to_string(height) + ": must be in [8, 8192]");
+    if (width < 8 || width > 8192)
+        throw core::ConfigError("camera.width = " + std::to_string(width) +
+                                ": must be in [8, 8192]");
+    if (height < 8 || height > 8192)
+        throw core::ConfigError("camera.height = " + std::to_string(height) +
+                                ": must be in [8, 8192]");
     if (!(fx > 0.0)) throw core::ConfigError("camera.fx = " + std::to_string(fx) + ": must be > 0");
     if (!(fy > 0.0)) throw core::ConfigError("camera.fy = " + std::to_string(fy) + ": must be > 0");
 }
 
 PinholeIntrinsics PinholeIntrinsics::Resized(int new_width, int new_height) const {
     PinholeIntrinsics k = *this;
-    const double sx = static_cast<double>(new_width) / width, sy = static_cast<double>(new_height) / height;
+    const double sx = static_cast<double>(new_width) / width,
+                 sy = static_cast<double>(new_height) / height;
     k.width = new_width;
     k.height = new_height;
     k.fx = fx * sx;

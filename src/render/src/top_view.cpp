@@ -33,10 +33,11 @@ Frame MakeFrame(const core::Points3f& p, int size) {
 
 }  // namespace
 
-Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& faces, const core::Colors3u& colors,
-                        int size, double cut_fraction) {
+Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& faces,
+                        const core::Colors3u& colors, int size, double cut_fraction) {
     if (size < 2) throw core::Error("RenderTopView: size must be at least 2");
-    if (colors.rows() != positions.rows()) throw core::Error("RenderTopView: one colour per vertex expected");
+    if (colors.rows() != positions.rows())
+        throw core::Error("RenderTopView: one colour per vertex expected");
     Rgb8Image img;
     if (positions.rows() == 0) return img;
     const Frame f = MakeFrame(positions, size);
@@ -64,7 +65,8 @@ Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& fa
         const int xmin = std::max(0, static_cast<int>(std::floor(std::min({ax, bx, cx}))));
         const int xmax = std::min(f.width - 1, static_cast<int>(std::ceil(std::max({ax, bx, cx}))));
         const int ymin = std::max(0, static_cast<int>(std::floor(std::min({ay, by, cy}))));
-        const int ymax = std::min(f.height - 1, static_cast<int>(std::ceil(std::max({ay, by, cy}))));
+        const int ymax =
+            std::min(f.height - 1, static_cast<int>(std::ceil(std::max({ay, by, cy}))));
         if (std::abs(area) < 1e-12f) continue;  // vertical faces are invisible from above
         for (int y = ymin; y <= ymax; ++y) {
             for (int x = xmin; x <= xmax; ++x) {
@@ -106,11 +108,13 @@ void WriteRgbPng(const std::string& path, const Rgb8Image& image) {
         throw core::FileError(path, "png", "libpng failed to write the image");
     }
     png_init_io(png, fp);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
-                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (int y = 0; y < image.height; ++y) {
-        png_write_row(png, const_cast<png_bytep>(image.rgb.data() + static_cast<size_t>(y) * image.width * 3));
+        png_write_row(png, const_cast<png_bytep>(image.rgb.data() +
+                                                 static_cast<size_t>(y) * image.width * 3));
     }
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
@@ -121,7 +125,8 @@ void WriteRgbPng(const std::string& path, const Rgb8Image& image) {
 Rgb8Image ReadRgbPng(const std::string& path) {
     png_image im{};
     im.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&im, path.c_str())) throw core::FileError(path, "png", "not a readable PNG");
+    if (!png_image_begin_read_from_file(&im, path.c_str()))
+        throw core::FileError(path, "png", "not a readable PNG");
     im.format = PNG_FORMAT_RGB;
     Rgb8Image out;
     out.width = static_cast<int>(im.width);

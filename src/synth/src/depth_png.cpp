@@ -34,7 +34,8 @@ void ReadBytes(png_structp png, png_bytep data, png_size_t length) {
 
 }  // namespace
 
-DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int height, double units_per_metre) {
+DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int height,
+                           double units_per_metre) {
     DepthImage16 img{width, height, std::vector<uint16_t>(depth_m.size(), 0)};
     for (size_t i = 0; i < depth_m.size(); ++i) {
         const double v = std::round(static_cast<double>(depth_m[i]) * units_per_metre);
@@ -44,7 +45,9 @@ DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int hei
 }
 
 void WriteDepthPng(const std::string& path, const DepthImage16& image) {
-    if (image.width <= 0 || image.height <= 0 || image.pixels.size() != static_cast<size_t>(image.width) * static_cast<size_t>(image.height)) {
+    if (image.width <= 0 || image.height <= 0 ||
+        image.pixels.size() !=
+            static_cast<size_t>(image.width) * static_cast<size_t>(image.height)) {
         throw core::FileError(path, "image", "size does not match its pixels");
     }
     std::string bytes;
@@ -62,11 +65,13 @@ void WriteDepthPng(const std::string& path, const DepthImage16& image) {
     png_set_write_fn(png, &bytes, AppendBytes, NoFlush);
     png_set_compression_level(png, 3);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 16,
-                 PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
+                 static_cast<png_uint_32>(image.height), 16, PNG_COLOR_TYPE_GRAY,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (int v = 0; v < image.height; ++v) {
-        const uint16_t* src = image.pixels.data() + static_cast<size_t>(v) * static_cast<size_t>(image.width);
+        const uint16_t* src =
+            image.pixels.data() + static_cast<size_t>(v) * static_cast<size_t>(image.width);
         for (int u = 0; u < image.width; ++u) {  // PNG stores 16-bit samples big-endian
             row[2 * static_cast<size_t>(u)] = static_cast<png_byte>(src[u] >> 8U);
             row[2 * static_cast<size_t>(u) + 1] = static_cast<png_byte>(src[u] & 0xFFU);
@@ -75,7 +80,9 @@ void WriteDepthPng(const std::string& path, const DepthImage16& image) {
     }
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    io::WriteFileAtomic(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+    io::WriteFileAtomic(path, [&](std::ostream& out) {
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    });
 }
 
 DepthImage16 ReadDepthPng(const std::string& path) {
@@ -87,7 +94,8 @@ DepthImage16 ReadDepthPng(const std::string& path) {
         size_t n = 0;
         while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) bytes.append(buf, n);
     }
-    if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
+    if (bytes.size() < 8 ||
+        png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
         throw core::FileError(path, "signature", "not a PNG file");
     }
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -118,7 +126,8 @@ DepthImage16 ReadDepthPng(const std::string& path) {
         png_read_row(png, row.data(), nullptr);
         uint16_t* dst = img.pixels.data() + static_cast<size_t>(v) * static_cast<size_t>(img.width);
         for (int u = 0; u < img.width; ++u) {
-            dst[u] = depth == 16 ? static_cast<uint16_t>((row[2 * static_cast<size_t>(u)] << 8U) | row[2 * static_cast<size_t>(u) + 1])
+            dst[u] = depth == 16 ? static_cast<uint16_t>((row[2 * static_cast<size_t>(u)] << 8U) |
+                                                         row[2 * static_cast<size_t>(u) + 1])
                                  : row[static_cast<size_t>(u)];
         }
     }

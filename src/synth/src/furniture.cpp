@@ -52,15 +52,19 @@ struct Draw {
     void Box(double x0, double y0, double z0, double x1, double y1, double z1) const {
         mb.AddBox(V3(x0, y0, z0), V3(x1, y1, z1), z0 > 1e-6);
     }
-    void Cyl(double x, double y, double r, double z0, double z1, int seg = 16) const { mb.AddCylinder(x, y, r, z0, z1, seg); }
+    void Cyl(double x, double y, double r, double z0, double z1, int seg = 16) const {
+        mb.AddCylinder(x, y, r, z0, z1, seg);
+    }
 };
 
 void Legs(const Draw& d, double w, double dp, double z1, double inset, double t, bool round) {
     for (int i = 0; i < 4; ++i) {
         const double x = (i & 1) ? 0.5 * w - inset - 0.5 * t : -0.5 * w + inset + 0.5 * t;
         const double y = (i & 2) ? 0.5 * dp - inset - 0.5 * t : -0.5 * dp + inset + 0.5 * t;
-        if (round) d.Cyl(x, y, 0.5 * t, 0.0, z1, 10);
-        else d.Box(x - 0.5 * t, y - 0.5 * t, 0.0, x + 0.5 * t, y + 0.5 * t, z1);
+        if (round)
+            d.Cyl(x, y, 0.5 * t, 0.0, z1, 10);
+        else
+            d.Box(x - 0.5 * t, y - 0.5 * t, 0.0, x + 0.5 * t, y + 0.5 * t, z1);
     }
 }
 
@@ -118,15 +122,20 @@ void Sofa(const Draw& d, double w, double dp, double h, int seats, core::Rng& rn
     for (int k = 0; k < seats; ++k) {
         const double x0 = -0.5 * w + aw + k * cw;
         d.Box(x0 + 0.005, -0.5 * dp + 0.18, seat, x0 + cw - 0.005, 0.5 * dp - 0.01, seat + 0.11);
-        if (rng.Chance(0.7)) d.Box(x0 + 0.01, -0.5 * dp + 0.18, seat + 0.11, x0 + cw - 0.01, -0.5 * dp + 0.32, h - 0.06);
+        if (rng.Chance(0.7))
+            d.Box(x0 + 0.01, -0.5 * dp + 0.18, seat + 0.11, x0 + cw - 0.01, -0.5 * dp + 0.32,
+                  h - 0.06);
     }
 }
 
 void Table(const Draw& d, double w, double dp, double h, core::Rng& rng, bool coffee) {
-    const double top = rng.Uniform(0.025, 0.05), leg = rng.Uniform(0.04, 0.07), inset = rng.Uniform(0.02, 0.08);
+    const double top = rng.Uniform(0.025, 0.05), leg = rng.Uniform(0.04, 0.07),
+                 inset = rng.Uniform(0.02, 0.08);
     d.Box(-0.5 * w, -0.5 * dp, h - top, 0.5 * w, 0.5 * dp, h);
     Legs(d, w, dp, h - top, inset, leg, rng.Chance(0.4));
-    if (coffee && rng.Chance(0.6)) d.Box(-0.5 * w + inset + leg, -0.5 * dp + inset, 0.1, 0.5 * w - inset - leg, 0.5 * dp - inset, 0.12);
+    if (coffee && rng.Chance(0.6))
+        d.Box(-0.5 * w + inset + leg, -0.5 * dp + inset, 0.1, 0.5 * w - inset - leg,
+              0.5 * dp - inset, 0.12);
     if (!coffee && rng.Chance(0.5)) {
         const double x0 = -0.5 * w + inset + leg, x1 = 0.5 * w - inset - leg;
         d.Box(x0, -0.5 * dp + inset, h - top - 0.08, x1, -0.5 * dp + inset + 0.02, h - top);
@@ -141,7 +150,8 @@ void Desk(const Draw& d, double w, double dp, double h, core::Rng& rng) {
         const double px = -0.5 * w + 0.42;
         d.Box(-0.5 * w, -0.5 * dp, 0.0, px, 0.5 * dp - 0.02, h - top);  // drawer pedestal
         for (int k = 0; k < 3; ++k) {
-            const double z0 = 0.02 + k * (h - top - 0.02) / 3.0, z1 = z0 + (h - top - 0.02) / 3.0 - 0.01;
+            const double z0 = 0.02 + k * (h - top - 0.02) / 3.0,
+                         z1 = z0 + (h - top - 0.02) / 3.0 - 0.01;
             d.Box(-0.5 * w + 0.01, 0.5 * dp - 0.02, z0, px - 0.01, 0.5 * dp - 0.005, z1);
             d.Box(-0.5 * w + 0.15, 0.5 * dp - 0.005, z1 - 0.05, px - 0.15, 0.5 * dp, z1 - 0.035);
         }
@@ -149,7 +159,8 @@ void Desk(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     } else {
         Legs(d, w, dp, h - top, 0.03, 0.05, rng.Chance(0.5));
     }
-    d.Box(-0.5 * w + 0.05, -0.5 * dp + 0.03, 0.3, 0.5 * w - 0.05, -0.5 * dp + 0.05, h - top);  // modesty panel
+    d.Box(-0.5 * w + 0.05, -0.5 * dp + 0.03, 0.3, 0.5 * w - 0.05, -0.5 * dp + 0.05,
+          h - top);  // modesty panel
 }
 
 void Bed(const Draw& d, double w, double dp, double h, core::Rng& rng) {
@@ -165,9 +176,11 @@ void Bed(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     const double pw = std::min(0.6, (w - 0.1) / pillows - 0.04);
     for (int k = 0; k < pillows; ++k) {
         const double cx = -0.5 * w + (k + 0.5) * w / pillows;
-        d.Box(cx - 0.5 * pw, -0.5 * dp + head + 0.04, mat, cx + 0.5 * pw, -0.5 * dp + head + 0.4, mat + 0.12);
+        d.Box(cx - 0.5 * pw, -0.5 * dp + head + 0.04, mat, cx + 0.5 * pw, -0.5 * dp + head + 0.4,
+              mat + 0.12);
     }
-    d.Box(-0.5 * w + 0.02, -0.5 * dp + head + 0.6, mat, 0.5 * w - 0.02, y1 - 0.03, mat + 0.04);  // duvet
+    d.Box(-0.5 * w + 0.02, -0.5 * dp + head + 0.6, mat, 0.5 * w - 0.02, y1 - 0.03,
+          mat + 0.04);  // duvet
 }
 
 void Cabinet(const Draw& d, double w, double dp, double h, int doors, bool drawers, bool plinth) {
@@ -176,11 +189,13 @@ void Cabinet(const Draw& d, double w, double dp, double h, int doors, bool drawe
     d.Box(-0.5 * w, -0.5 * dp, z0, 0.5 * w, front, h);
     for (int k = 0; k < doors; ++k) {
         if (drawers) {
-            const double zz0 = z0 + k * (h - z0) / doors + 0.004, zz1 = z0 + (k + 1) * (h - z0) / doors - 0.004;
+            const double zz0 = z0 + k * (h - z0) / doors + 0.004,
+                         zz1 = z0 + (k + 1) * (h - z0) / doors - 0.004;
             d.Box(-0.5 * w + 0.004, front, zz0, 0.5 * w - 0.004, front + 0.02, zz1);
             d.Box(-0.08, front + 0.02, zz1 - 0.06, 0.08, 0.5 * dp, zz1 - 0.04);
         } else {
-            const double x0 = -0.5 * w + k * w / doors + 0.004, x1 = -0.5 * w + (k + 1) * w / doors - 0.004;
+            const double x0 = -0.5 * w + k * w / doors + 0.004,
+                         x1 = -0.5 * w + (k + 1) * w / doors - 0.004;
             d.Box(x0, front, z0 + 0.004, x1, front + 0.02, h - 0.004);
             const double hx = (k % 2 == 0) ? x1 - 0.04 : x0 + 0.02;
             const double hz = h > 1.2 ? z0 + 0.5 * (h - z0) : h - 0.15;
@@ -257,7 +272,8 @@ void TvStand(const Draw& d, double w, double dp, double h) {
     d.Box(0.5 * w - t, -0.5 * dp, 0.05, 0.5 * w, 0.5 * dp, h - t);
     d.Box(-t * 0.5, -0.5 * dp, 0.05, t * 0.5, 0.5 * dp, h - t);
     d.Box(-0.5 * w + t, -0.5 * dp, 0.05, 0.5 * w - t, -0.5 * dp + 0.01, h - t);
-    d.Box(-0.5 * w + t, -0.5 * dp + 0.01, 0.5 * h - t * 0.5, 0.5 * w - t, 0.5 * dp, 0.5 * h + t * 0.5);
+    d.Box(-0.5 * w + t, -0.5 * dp + 0.01, 0.5 * h - t * 0.5, 0.5 * w - t, 0.5 * dp,
+          0.5 * h + t * 0.5);
 }
 
 void Radiator(const Draw& d, double w, double dp, double h) {
@@ -277,7 +293,9 @@ Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng) {
     const KindInfo& k = Info(kind);
     Eigen::Vector3d s(rng.Uniform(k.w0, k.w1), rng.Uniform(k.d0, k.d1), rng.Uniform(k.h0, k.h1));
     if (kind == Kind::kRoundTable || kind == Kind::kTrashCan) s.y() = s.x();
-    if (kind == Kind::kBed) s.x() = std::array<double, 4>{0.9, 1.4, 1.6, 1.8}[static_cast<size_t>(rng.Int(0, 3))] + 0.04;
+    if (kind == Kind::kBed)
+        s.x() =
+            std::array<double, 4>{0.9, 1.4, 1.6, 1.8}[static_cast<size_t>(rng.Int(0, 3))] + 0.04;
     return s;
 }
 
@@ -285,28 +303,62 @@ void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, Mesh
     const Draw d{mb};
     const double w = size.x(), dp = size.y(), h = size.z();
     switch (kind) {
-        case Kind::kChair: Chair(d, w, dp, h, rng); break;
-        case Kind::kOfficeChair: OfficeChair(d, w, dp, h, rng, mb); break;
-        case Kind::kArmchair: Sofa(d, w, dp, h, 1, rng); break;
-        case Kind::kSofa: Sofa(d, w, dp, h, w > 1.9 ? 3 : 2, rng); break;
-        case Kind::kTable: Table(d, w, dp, h, rng, false); break;
-        case Kind::kCoffeeTable: Table(d, w, dp, h, rng, true); break;
+        case Kind::kChair:
+            Chair(d, w, dp, h, rng);
+            break;
+        case Kind::kOfficeChair:
+            OfficeChair(d, w, dp, h, rng, mb);
+            break;
+        case Kind::kArmchair:
+            Sofa(d, w, dp, h, 1, rng);
+            break;
+        case Kind::kSofa:
+            Sofa(d, w, dp, h, w > 1.9 ? 3 : 2, rng);
+            break;
+        case Kind::kTable:
+            Table(d, w, dp, h, rng, false);
+            break;
+        case Kind::kCoffeeTable:
+            Table(d, w, dp, h, rng, true);
+            break;
         case Kind::kRoundTable:
             d.Cyl(0, 0, 0.5 * w, h - 0.04, h, 32);
             d.Cyl(0, 0, 0.05, 0.03, h - 0.04, 12);
             d.Cyl(0, 0, std::min(0.3, 0.5 * w - 0.05), 0.0, 0.03, 24);
             break;
-        case Kind::kDesk: Desk(d, w, dp, h, rng); break;
-        case Kind::kBed: Bed(d, w, dp, h, rng); break;
-        case Kind::kCabinet: Cabinet(d, w, dp, h, rng.Int(1, 3), rng.Chance(0.5), true); break;
-        case Kind::kFileCabinet: Cabinet(d, w, dp, h, h > 1.0 ? 4 : 3, true, false); break;
-        case Kind::kKitchenCabinet: Cabinet(d, w, dp, h, w > 0.6 ? 2 : 1, rng.Chance(0.3), true); break;
-        case Kind::kWallCabinet: Cabinet(d, w, dp, h, w > 0.6 ? 2 : 1, false, false); break;
-        case Kind::kVanity: Cabinet(d, w, dp, h, 2, false, true); break;
-        case Kind::kWardrobe: Cabinet(d, w, dp, h, w > 1.2 ? 3 : 2, false, rng.Chance(0.5)); break;
-        case Kind::kBookshelf: Bookshelf(d, w, dp, h, rng); break;
-        case Kind::kPicture: Picture(d, w, dp, h); break;
-        case Kind::kCounterTop: d.Box(-0.5 * w, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp, h); break;
+        case Kind::kDesk:
+            Desk(d, w, dp, h, rng);
+            break;
+        case Kind::kBed:
+            Bed(d, w, dp, h, rng);
+            break;
+        case Kind::kCabinet:
+            Cabinet(d, w, dp, h, rng.Int(1, 3), rng.Chance(0.5), true);
+            break;
+        case Kind::kFileCabinet:
+            Cabinet(d, w, dp, h, h > 1.0 ? 4 : 3, true, false);
+            break;
+        case Kind::kKitchenCabinet:
+            Cabinet(d, w, dp, h, w > 0.6 ? 2 : 1, rng.Chance(0.3), true);
+            break;
+        case Kind::kWallCabinet:
+            Cabinet(d, w, dp, h, w > 0.6 ? 2 : 1, false, false);
+            break;
+        case Kind::kVanity:
+            Cabinet(d, w, dp, h, 2, false, true);
+            break;
+        case Kind::kWardrobe:
+            Cabinet(d, w, dp, h, w > 1.2 ? 3 : 2, false, rng.Chance(0.5));
+            break;
+        case Kind::kBookshelf:
+            Bookshelf(d, w, dp, h, rng);
+            break;
+        case Kind::kPicture:
+            Picture(d, w, dp, h);
+            break;
+        case Kind::kCounterTop:
+            d.Box(-0.5 * w, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp, h);
+            break;
         case Kind::kKitchenSink:
             OpenBasin(d, w, dp, 0.0, 0.16);
             d.Cyl(0.0, -0.5 * dp + 0.035, 0.015, 0.0, h, 8);
@@ -316,29 +368,43 @@ void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, Mesh
             d.Cyl(0.0, -0.05, 0.08, 0.0, h - 0.16, 12);
             OpenBasin(d, w, dp, h - 0.16, h);
             break;
-        case Kind::kRefrigerator: Refrigerator(d, w, dp, h, rng); break;
-        case Kind::kToilet: Toilet(d, w, dp, h); break;
-        case Kind::kBathtub: Bathtub(d, w, dp, h); break;
+        case Kind::kRefrigerator:
+            Refrigerator(d, w, dp, h, rng);
+            break;
+        case Kind::kToilet:
+            Toilet(d, w, dp, h);
+            break;
+        case Kind::kBathtub:
+            Bathtub(d, w, dp, h);
+            break;
         case Kind::kShowerCurtain:
             d.Box(-0.5 * w, -0.01, h - 0.02, 0.5 * w, 0.01, h);
-            mb.AddZigZag(-0.5 * w, 0.5 * w, -0.5 * dp, 0.0, h - 0.03, static_cast<int>(w / 0.08), dp);
+            mb.AddZigZag(-0.5 * w, 0.5 * w, -0.5 * dp, 0.0, h - 0.03, static_cast<int>(w / 0.08),
+                         dp);
             break;
         case Kind::kCurtain:
             d.Box(-0.5 * w, -0.5 * dp, h - 0.02, 0.5 * w, -0.5 * dp + 0.02, h);
-            mb.AddZigZag(-0.5 * w, 0.5 * w, -0.5 * dp + 0.01, 0.02, h - 0.03, std::max(3, static_cast<int>(w / 0.07)), dp - 0.02);
+            mb.AddZigZag(-0.5 * w, 0.5 * w, -0.5 * dp + 0.01, 0.02, h - 0.03,
+                         std::max(3, static_cast<int>(w / 0.07)), dp - 0.02);
             break;
-        case Kind::kTvStand: TvStand(d, w, dp, h); break;
+        case Kind::kTvStand:
+            TvStand(d, w, dp, h);
+            break;
         case Kind::kOttoman:
             Legs(d, w, dp, 0.06, 0.02, 0.04, true);
             d.Box(-0.5 * w, -0.5 * dp, 0.06, 0.5 * w, 0.5 * dp, h - 0.08);
             d.Box(-0.5 * w + 0.01, -0.5 * dp + 0.01, h - 0.08, 0.5 * w - 0.01, 0.5 * dp - 0.01, h);
             break;
-        case Kind::kTrashCan: d.Cyl(0, 0, 0.5 * w, 0.0, h, 16); break;
+        case Kind::kTrashCan:
+            d.Cyl(0, 0, 0.5 * w, 0.0, h, 16);
+            break;
         case Kind::kWashingMachine:
             d.Box(-0.5 * w, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp - 0.03, h);
             d.Box(-0.2, 0.5 * dp - 0.03, 0.2, 0.2, 0.5 * dp, 0.6);
             break;
-        case Kind::kRadiator: Radiator(d, w, dp, h); break;
+        case Kind::kRadiator:
+            Radiator(d, w, dp, h);
+            break;
     }
 }
 

@@ -12,10 +12,36 @@
 namespace utto::synth::detail {
 
 enum class Kind {
-    kChair, kOfficeChair, kArmchair, kTable, kRoundTable, kCoffeeTable, kDesk, kBed, kSofa,
-    kCabinet, kFileCabinet, kKitchenCabinet, kWallCabinet, kVanity, kBookshelf, kPicture,
-    kCounterTop, kKitchenSink, kBathSink, kRefrigerator, kToilet, kBathtub, kShowerCurtain,
-    kCurtain, kWardrobe, kTvStand, kOttoman, kTrashCan, kWashingMachine, kRadiator
+    kChair,
+    kOfficeChair,
+    kArmchair,
+    kTable,
+    kRoundTable,
+    kCoffeeTable,
+    kDesk,
+    kBed,
+    kSofa,
+    kCabinet,
+    kFileCabinet,
+    kKitchenCabinet,
+    kWallCabinet,
+    kVanity,
+    kBookshelf,
+    kPicture,
+    kCounterTop,
+    kKitchenSink,
+    kBathSink,
+    kRefrigerator,
+    kToilet,
+    kBathtub,
+    kShowerCurtain,
+    kCurtain,
+    kWardrobe,
+    kTvStand,
+    kOttoman,
+    kTrashCan,
+    kWashingMachine,
+    kRadiator
 };
 
 struct KindInfo {

@@ -13,7 +13,8 @@ bool InsidePolygon(const std::vector<Eigen::Vector2d>& polygon, double x, double
     for (size_t i = 0, j = n - 1; i < n; j = i++) {
         const Eigen::Vector2d& a = polygon[i];
         const Eigen::Vector2d& b = polygon[j];
-        if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) {
+        if ((a.y() > y) != (b.y() > y) &&
+            x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x()) {
             inside = !inside;
         }
     }
@@ -42,8 +43,10 @@ bool Overlap(const Obb& a, const Obb& b, double margin) {
     const std::array<Eigen::Vector2d, 4> axes = {aa[0], aa[1], ba[0], ba[1]};
     const Eigen::Vector2d d = b.c - a.c;
     for (const Eigen::Vector2d& ax : axes) {
-        const double ra = (a.half.x() + margin) * std::abs(aa[0].dot(ax)) + (a.half.y() + margin) * std::abs(aa[1].dot(ax));
-        const double rb = b.half.x() * std::abs(ba[0].dot(ax)) + b.half.y() * std::abs(ba[1].dot(ax));
+        const double ra = (a.half.x() + margin) * std::abs(aa[0].dot(ax)) +
+                          (a.half.y() + margin) * std::abs(aa[1].dot(ax));
+        const double rb =
+            b.half.x() * std::abs(ba[0].dot(ax)) + b.half.y() * std::abs(ba[1].dot(ax));
         if (std::abs(d.dot(ax)) >= ra + rb) return false;
     }
     return true;
@@ -70,7 +73,9 @@ bool Layout::Fits(const Obb& box, double clearance, double inset) const {
     const auto ax = Axes(box.yaw);
     for (const Eigen::Vector2d& v : outline_) {
         const Eigen::Vector2d d = v - box.c;
-        if (std::abs(d.dot(ax[0])) < box.half.x() + inset && std::abs(d.dot(ax[1])) < box.half.y() + inset) return false;
+        if (std::abs(d.dot(ax[0])) < box.half.x() + inset &&
+            std::abs(d.dot(ax[1])) < box.half.y() + inset)
+            return false;
     }
     for (const Obb& o : occupied_) {
         if (Overlap(box, o, clearance)) return false;
@@ -78,7 +83,8 @@ bool Layout::Fits(const Obb& box, double clearance, double inset) const {
     return true;
 }
 
-Obb Layout::AgainstWall(int wall, double s, double w, double d, double z0, double h, double gap) const {
+Obb Layout::AgainstWall(int wall, double s, double w, double d, double z0, double h,
+                        double gap) const {
     const Wall& wl = walls_[static_cast<size_t>(wall)];
     Obb box;
     box.c = wl.a + wl.u * s + wl.n * (gap + 0.5 * d);
@@ -89,8 +95,9 @@ Obb Layout::AgainstWall(int wall, double s, double w, double d, double z0, doubl
     return box;
 }
 
-std::optional<Pose2> Layout::PlaceAgainstWall(core::Rng& rng, double w, double d, double z0, double h, double gap,
-                                              double clearance, int tries, int only_wall) {
+std::optional<Pose2> Layout::PlaceAgainstWall(core::Rng& rng, double w, double d, double z0,
+                                              double h, double gap, double clearance, int tries,
+                                              int only_wall) {
     const int nw = static_cast<int>(walls_.size());
     for (int t = 0; t < tries; ++t) {
         const int wi = only_wall >= 0 ? only_wall : rng.Int(0, nw - 1);
@@ -108,8 +115,9 @@ std::optional<Pose2> Layout::PlaceAgainstWall(core::Rng& rng, double w, double d
     return std::nullopt;
 }
 
-std::optional<Pose2> Layout::PlaceFree(core::Rng& rng, double w, double d, double h, double clearance,
-                                       const std::vector<double>& yaws, int tries) {
+std::optional<Pose2> Layout::PlaceFree(core::Rng& rng, double w, double d, double h,
+                                       double clearance, const std::vector<double>& yaws,
+                                       int tries) {
     Eigen::Vector2d lo = outline_[0], hi = outline_[0];
     for (const auto& p : outline_) {
         lo = lo.cwiseMin(p);

@@ -41,7 +41,7 @@ struct Pose2 {
 };
 
 class Layout {
-public:
+  public:
     explicit Layout(std::vector<Eigen::Vector2d> outline);
     [[nodiscard]] const std::vector<Eigen::Vector2d>& outline() const { return outline_; }
     [[nodiscard]] std::vector<Wall>& walls() { return walls_; }
@@ -50,15 +50,17 @@ public:
     [[nodiscard]] bool Fits(const Obb& box, double clearance, double inset = 0.002) const;
     void Occupy(const Obb& box) { occupied_.push_back(box); }
     /// Box of size (w, d) at height [z0, z0 + h] with its back `gap` from wall `wall` at s.
-    [[nodiscard]] Obb AgainstWall(int wall, double s, double w, double d, double z0, double h, double gap) const;
+    [[nodiscard]] Obb AgainstWall(int wall, double s, double w, double d, double z0, double h,
+                                  double gap) const;
     /// Random placement of a (w, d, h) box against a wall; empty when nothing fits in `tries`.
-    std::optional<Pose2> PlaceAgainstWall(core::Rng& rng, double w, double d, double z0, double h, double gap,
-                                          double clearance, int tries = 60, int only_wall = -1);
+    std::optional<Pose2> PlaceAgainstWall(core::Rng& rng, double w, double d, double z0, double h,
+                                          double gap, double clearance, int tries = 60,
+                                          int only_wall = -1);
     /// Random placement in free space with yaw from `yaws`; empty when nothing fits.
     std::optional<Pose2> PlaceFree(core::Rng& rng, double w, double d, double h, double clearance,
                                    const std::vector<double>& yaws, int tries = 80);
 
-private:
+  private:
     std::vector<Eigen::Vector2d> outline_;
     std::vector<Wall> walls_;
     std::vector<Obb> occupied_;

@@ -9,7 +9,8 @@
 namespace utto::synth {
 
 MeshBuilder::MeshBuilder(double max_edge) : max_edge_(max_edge) {
-    if (!(max_edge > 0.0)) throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge) + ": must be > 0");
+    if (!(max_edge > 0.0))
+        throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge) + ": must be > 0");
 }
 
 int MeshBuilder::AddVertex(const Eigen::Vector3d& local, const Eigen::Vector3d& local_normal) {
@@ -28,7 +29,8 @@ void MeshBuilder::AddTriangle(int a, int b, int c) {
 
 std::vector<double> MeshBuilder::Subdivide(std::vector<double> breaks) const {
     std::sort(breaks.begin(), breaks.end());
-    breaks.erase(std::unique(breaks.begin(), breaks.end(), [](double a, double b) { return std::abs(a - b) < 1e-9; }),
+    breaks.erase(std::unique(breaks.begin(), breaks.end(),
+                             [](double a, double b) { return std::abs(a - b) < 1e-9; }),
                  breaks.end());
     std::vector<double> out;
     for (size_t i = 0; i + 1 < breaks.size(); ++i) {
@@ -40,10 +42,11 @@ std::vector<double> MeshBuilder::Subdivide(std::vector<double> breaks) const {
     return out;
 }
 
-void MeshBuilder::AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                            std::vector<double> s_breaks, std::vector<double> t_breaks,
-                            const std::function<bool(double, double)>& inside, const std::vector<Rect2>& holes,
-                            const Eigen::Vector3d& normal) {
+void MeshBuilder::AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u,
+                            const Eigen::Vector3d& v, std::vector<double> s_breaks,
+                            std::vector<double> t_breaks,
+                            const std::function<bool(double, double)>& inside,
+                            const std::vector<Rect2>& holes, const Eigen::Vector3d& normal) {
     for (const Rect2& h : holes) {
         s_breaks.push_back(h.s0);
         s_breaks.push_back(h.s1);
@@ -70,7 +73,8 @@ void MeshBuilder::AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u, 
                 return cs > h.s0 && cs < h.s1 && ct > h.t0 && ct < h.t1;
             });
             if (in_hole) continue;
-            const int a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1), d = vertex(i, j + 1);
+            const int a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1),
+                      d = vertex(i, j + 1);
             if (flip) {
                 AddTriangle(a, c, b);
                 AddTriangle(a, d, c);
@@ -82,17 +86,22 @@ void MeshBuilder::AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u, 
     }
 }
 
-void MeshBuilder::AddQuad(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                          const Eigen::Vector3d& normal) {
-    AddRegion(o, u.normalized(), v.normalized(), {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {}, normal);
+void MeshBuilder::AddQuad(const Eigen::Vector3d& o, const Eigen::Vector3d& u,
+                          const Eigen::Vector3d& v, const Eigen::Vector3d& normal) {
+    AddRegion(o, u.normalized(), v.normalized(), {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {},
+              normal);
 }
 
 void MeshBuilder::AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool bottom) {
     const Eigen::Vector3d d = hi - lo;
     const Eigen::Vector3d ex(d.x(), 0, 0), ey(0, d.y(), 0), ez(0, 0, d.z());
-    const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                          Z = Eigen::Vector3d::UnitZ();
     auto quad = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                    const Eigen::Vector3d& n) { AddRegion(o, a.normalized(), b.normalized(), {0.0, a.norm()}, {0.0, b.norm()}, nullptr, {}, n); };
+                    const Eigen::Vector3d& n) {
+        AddRegion(o, a.normalized(), b.normalized(), {0.0, a.norm()}, {0.0, b.norm()}, nullptr, {},
+                  n);
+    };
     quad(lo, ey, ez, -X);
     quad(lo + ex, ey, ez, X);
     quad(lo, ex, ez, -Y);
@@ -101,7 +110,8 @@ void MeshBuilder::AddBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, b
     quad(lo + ez, ex, ey, Z);
 }
 
-void MeshBuilder::AddCylinder(double x, double y, double radius, double z0, double z1, int segments) {
+void MeshBuilder::AddCylinder(double x, double y, double radius, double z0, double z1,
+                              int segments) {
     const double pi2 = 2.0 * std::numbers::pi;
     const int rings = std::max(1, static_cast<int>(std::ceil((z1 - z0) / max_edge_ - 1e-9)));
     std::vector<int> ring_index(static_cast<size_t>(segments * (rings + 1)));
@@ -110,7 +120,8 @@ void MeshBuilder::AddCylinder(double x, double y, double radius, double z0, doub
         for (int k = 0; k < segments; ++k) {
             const double a = pi2 * k / segments;
             const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
-            ring_index[static_cast<size_t>(r * segments + k)] = AddVertex(Eigen::Vector3d(x, y, z) + radius * n, n);
+            ring_index[static_cast<size_t>(r * segments + k)] =
+                AddVertex(Eigen::Vector3d(x, y, z) + radius * n, n);
         }
     }
     for (int r = 0; r < rings; ++r) {
@@ -131,24 +142,31 @@ void MeshBuilder::AddCylinder(double x, double y, double radius, double z0, doub
         std::vector<int> rim(static_cast<size_t>(segments));
         for (int k = 0; k < segments; ++k) {
             const double a = pi2 * k / segments;
-            rim[static_cast<size_t>(k)] = AddVertex(Eigen::Vector3d(x + radius * std::cos(a), y + radius * std::sin(a), z), n);
+            rim[static_cast<size_t>(k)] = AddVertex(
+                Eigen::Vector3d(x + radius * std::cos(a), y + radius * std::sin(a), z), n);
         }
         for (int k = 0; k < segments; ++k) {
-            const int a = rim[static_cast<size_t>(k)], b = rim[static_cast<size_t>((k + 1) % segments)];
-            if (cap == 0) AddTriangle(centre, b, a);
-            else AddTriangle(centre, a, b);
+            const int a = rim[static_cast<size_t>(k)],
+                      b = rim[static_cast<size_t>((k + 1) % segments)];
+            if (cap == 0)
+                AddTriangle(centre, b, a);
+            else
+                AddTriangle(centre, a, b);
         }
     }
 }
 
-void MeshBuilder::AddZigZag(double x0, double x1, double y, double z0, double z1, int folds, double amplitude) {
+void MeshBuilder::AddZigZag(double x0, double x1, double y, double z0, double z1, int folds,
+                            double amplitude) {
     const int n = std::max(1, folds);
     for (int k = 0; k < n; ++k) {
         const double xa = x0 + (x1 - x0) * k / n, xb = x0 + (x1 - x0) * (k + 1) / n;
-        const double ya = y + ((k % 2) != 0 ? amplitude : 0.0), yb = y + ((k % 2) != 0 ? 0.0 : amplitude);
+        const double ya = y + ((k % 2) != 0 ? amplitude : 0.0),
+                     yb = y + ((k % 2) != 0 ? 0.0 : amplitude);
         const Eigen::Vector3d o(xa, ya, z0), u(xb - xa, yb - ya, 0.0), v(0, 0, z1 - z0);
         const Eigen::Vector3d normal = Eigen::Vector3d::UnitZ().cross(u).normalized();
-        AddRegion(o, u.normalized(), v.normalized(), {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {}, normal);
+        AddRegion(o, u.normalized(), v.normalized(), {0.0, u.norm()}, {0.0, v.norm()}, nullptr, {},
+                  normal);
     }
 }
 
@@ -162,7 +180,8 @@ core::Scene MeshBuilder::Build() const {
         scene.normals.row(i) = normals_[static_cast<size_t>(i)].transpose();
     }
     scene.faces.resize(static_cast<Eigen::Index>(faces_.size()), 3);
-    for (size_t f = 0; f < faces_.size(); ++f) scene.faces.row(static_cast<Eigen::Index>(f)) = faces_[f].transpose();
+    for (size_t f = 0; f < faces_.size(); ++f)
+        scene.faces.row(static_cast<Eigen::Index>(f)) = faces_[f].transpose();
     scene.scalars["label"].assign(vertex_label_.begin(), vertex_label_.end());
     scene.scalars["instance"].assign(vertex_instance_.begin(), vertex_instance_.end());
     scene.face_scalars["label"].assign(face_label_.begin(), face_label_.end());

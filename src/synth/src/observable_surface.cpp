@@ -13,12 +13,15 @@ namespace utto::synth {
 
 void ObservableOptions::Validate() const {
     if (!(clearance_m > 0.0))
-        throw core::ConfigError("observable.clearance_m = " + std::to_string(clearance_m) + ": must be > 0");
+        throw core::ConfigError("observable.clearance_m = " + std::to_string(clearance_m) +
+                                ": must be > 0");
     if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0))
-        throw core::ConfigError("observable.max_angle_deg = " + std::to_string(max_angle_deg) + ": must be in (0, 90)");
+        throw core::ConfigError("observable.max_angle_deg = " + std::to_string(max_angle_deg) +
+                                ": must be in (0, 90)");
 }
 
-core::Scene ObservableSurface(const Room& room, const ObservableOptions& options, std::vector<int64_t>* kept_faces) {
+core::Scene ObservableSurface(const Room& room, const ObservableOptions& options,
+                              std::vector<int64_t>* kept_faces) {
     options.Validate();
     const core::Scene& mesh = room.mesh;
     if (!mesh.HasFaces()) throw core::Error("ObservableSurface: the room mesh has no faces");
@@ -29,7 +32,8 @@ core::Scene ObservableSurface(const Room& room, const ObservableOptions& options
         const double polar = options.max_angle_deg * std::numbers::pi / 180.0 * ring / 3.0;
         for (int a = 0; a < 8; ++a) {
             const double az = 2.0 * std::numbers::pi * (a + 0.5 * (ring % 2)) / 8.0;
-            cone.emplace_back(std::sin(polar) * std::cos(az), std::sin(polar) * std::sin(az), std::cos(polar));
+            cone.emplace_back(std::sin(polar) * std::cos(az), std::sin(polar) * std::sin(az),
+                              std::cos(polar));
         }
     }
     const double top = room.height - 0.02;
@@ -42,7 +46,8 @@ core::Scene ObservableSurface(const Room& room, const ObservableOptions& options
     auto enclosed = [&](const Eigen::Vector3d& p) {
         for (int a = 0; a <= 8; ++a) {
             const double az = 2.0 * std::numbers::pi * a / 8.0;
-            const Eigen::Vector3d d = a == 8 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(std::cos(az), std::sin(az), 0.0);
+            const Eigen::Vector3d d = a == 8 ? Eigen::Vector3d::UnitZ()
+                                             : Eigen::Vector3d(std::cos(az), std::sin(az), 0.0);
             const double hit = renderer.CastRay(p, d);
             if (hit < 0.0 || hit > kEnclosed) return false;
         }
@@ -56,9 +61,13 @@ core::Scene ObservableSurface(const Room& room, const ObservableOptions& options
         const Eigen::Vector3d c = mesh.positions.row(mesh.faces(f, 2)).cast<double>().transpose();
         const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
         if (!n.allFinite()) return;
-        const Eigen::Vector3d t = (std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX()).cross(n).normalized();
+        const Eigen::Vector3d t =
+            (std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX())
+                .cross(n)
+                .normalized();
         const Eigen::Matrix3d frame = (Eigen::Matrix3d() << t, n.cross(t), n).finished();
-        const Eigen::Vector3d points[4] = {(a + b + c) / 3.0, 0.6 * a + 0.2 * b + 0.2 * c, 0.2 * a + 0.6 * b + 0.2 * c,
+        const Eigen::Vector3d points[4] = {(a + b + c) / 3.0, 0.6 * a + 0.2 * b + 0.2 * c,
+                                           0.2 * a + 0.6 * b + 0.2 * c,
                                            0.2 * a + 0.2 * b + 0.6 * c};
         for (const Eigen::Vector3d& p : points) {
             const Eigen::Vector3d origin = p + 1e-3 * n;
@@ -66,7 +75,8 @@ core::Scene ObservableSurface(const Room& room, const ObservableOptions& options
                 const Eigen::Vector3d d = frame * local;
                 const double hit = renderer.CastRay(origin, d);
                 const Eigen::Vector3d end = origin + options.clearance_m * d;
-                if ((hit < 0.0 || hit >= options.clearance_m) && inside_room(end) && !enclosed(end)) {
+                if ((hit < 0.0 || hit >= options.clearance_m) && inside_room(end) &&
+                    !enclosed(end)) {
                     keep[static_cast<size_t>(f)] = 1;
                     return;
                 }
@@ -87,20 +97,26 @@ core::Scene ObservableSurface(const Room& room, const ObservableOptions& options
     core::Scene out;
     out.positions.resize(nv, 3);
     if (mesh.normals.rows() == mesh.positions.rows()) out.normals.resize(nv, 3);
-    for (const auto& [name, values] : mesh.scalars) out.scalars[name].resize(static_cast<size_t>(nv));
+    for (const auto& [name, values] : mesh.scalars)
+        out.scalars[name].resize(static_cast<size_t>(nv));
     for (Eigen::Index v = 0; v < mesh.positions.rows(); ++v) {
         const int64_t m = vmap[static_cast<size_t>(v)];
         if (m < 0) continue;
         out.positions.row(m) = mesh.positions.row(v);
         if (out.normals.rows() > 0) out.normals.row(m) = mesh.normals.row(v);
-        for (const auto& [name, values] : mesh.scalars) out.scalars[name][static_cast<size_t>(m)] = values[static_cast<size_t>(v)];
+        for (const auto& [name, values] : mesh.scalars)
+            out.scalars[name][static_cast<size_t>(m)] = values[static_cast<size_t>(v)];
     }
     out.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
-    for (const auto& [name, values] : mesh.face_scalars) out.face_scalars[name].resize(faces.size());
+    for (const auto& [name, values] : mesh.face_scalars)
+        out.face_scalars[name].resize(faces.size());
     for (size_t i = 0; i < faces.size(); ++i) {
         const Eigen::Index f = faces[i];
-        for (int k = 0; k < 3; ++k) out.faces(static_cast<Eigen::Index>(i), k) = static_cast<int>(vmap[static_cast<size_t>(mesh.faces(f, k))]);
-        for (const auto& [name, values] : mesh.face_scalars) out.face_scalars[name][i] = values[static_cast<size_t>(f)];
+        for (int k = 0; k < 3; ++k)
+            out.faces(static_cast<Eigen::Index>(i), k) =
+                static_cast<int>(vmap[static_cast<size_t>(mesh.faces(f, k))]);
+        for (const auto& [name, values] : mesh.face_scalars)
+            out.face_scalars[name][i] = values[static_cast<size_t>(f)];
     }
     if (kept_faces) *kept_faces = std::move(faces);
     return out;

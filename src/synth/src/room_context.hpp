@@ -30,13 +30,15 @@ struct RoomContext {
     bool AddAgainstWall(Kind kind, double clearance = 0.05, double z0 = 0.0, double gap = 0.01,
                         Pose2* placed = nullptr, Eigen::Vector3d* size_out = nullptr);
     /// Places `kind` in free space with a yaw multiple of 90 degrees; false when it does not fit.
-    bool AddFree(Kind kind, double clearance, Pose2* placed = nullptr, Eigen::Vector3d* size_out = nullptr);
+    bool AddFree(Kind kind, double clearance, Pose2* placed = nullptr,
+                 Eigen::Vector3d* size_out = nullptr);
     /// Draws a kind at an explicit box if it fits (occupying it); false otherwise.
     bool AddIfFits(Kind kind, const Obb& box, double clearance);
 };
 
 /// Draws the outline and height for a room type into ctx.room.
-std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability, bool* l_shaped);
+std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability,
+                                         bool* l_shaped);
 /// Cuts doors and windows into the walls, draws floor, walls, openings and (optionally) the
 /// ceiling, places curtains beside windows and reserves the space in front of the openings.
 void BuildShell(RoomContext& ctx, bool ceiling, double curtain_probability);

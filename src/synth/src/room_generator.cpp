@@ -34,7 +34,8 @@ int RoomContext::Add(Kind kind, const Pose2& pose, double z0, const Eigen::Vecto
 bool RoomContext::AddAgainstWall(Kind kind, double clearance, double z0, double gap, Pose2* placed,
                                  Eigen::Vector3d* size_out) {
     const Eigen::Vector3d size = size_out && size_out->z() > 0 ? *size_out : SampleSize(kind, rng);
-    const auto pose = layout.PlaceAgainstWall(rng, size.x(), size.y(), z0, size.z(), gap, clearance);
+    const auto pose =
+        layout.PlaceAgainstWall(rng, size.x(), size.y(), z0, size.z(), gap, clearance);
     if (!pose) return false;
     Add(kind, *pose, z0, size);
     if (placed) *placed = *pose;
@@ -45,7 +46,8 @@ bool RoomContext::AddAgainstWall(Kind kind, double clearance, double z0, double 
 bool RoomContext::AddFree(Kind kind, double clearance, Pose2* placed, Eigen::Vector3d* size_out) {
     const Eigen::Vector3d size = SampleSize(kind, rng);
     const double q = 0.5 * std::numbers::pi;
-    const auto pose = layout.PlaceFree(rng, size.x(), size.y(), size.z(), clearance, {0.0, q, 2 * q, 3 * q});
+    const auto pose =
+        layout.PlaceFree(rng, size.x(), size.y(), size.z(), clearance, {0.0, q, 2 * q, 3 * q});
     if (!pose) return false;
     Add(kind, *pose, 0.0, size);
     if (placed) *placed = *pose;
@@ -56,7 +58,8 @@ bool RoomContext::AddFree(Kind kind, double clearance, Pose2* placed, Eigen::Vec
 bool RoomContext::AddIfFits(Kind kind, const Obb& box, double clearance) {
     if (!layout.Fits(box, clearance)) return false;
     layout.Occupy(box);
-    Add(kind, Pose2{box.c, box.yaw, -1}, box.z0, Eigen::Vector3d(2 * box.half.x(), 2 * box.half.y(), box.z1 - box.z0));
+    Add(kind, Pose2{box.c, box.yaw, -1}, box.z0,
+        Eigen::Vector3d(2 * box.half.x(), 2 * box.half.y(), box.z1 - box.z0));
     return true;
 }
 
@@ -77,7 +80,8 @@ Obb BoxAt(const Eigen::Vector2d& c, double yaw, const Eigen::Vector3d& size, dou
 }
 
 /// A chair at distance `gap` in front of side `dir` (unit, world) of a box, facing the box.
-void ChairFacing(RoomContext& ctx, Kind chair, const Eigen::Vector2d& anchor, const Eigen::Vector2d& dir, double gap) {
+void ChairFacing(RoomContext& ctx, Kind chair, const Eigen::Vector2d& anchor,
+                 const Eigen::Vector2d& dir, double gap) {
     const Eigen::Vector3d size = SampleSize(chair, ctx.rng);
     const double jitter = ctx.rng.Uniform(-0.25, 0.25);
     const Eigen::Vector2d c = anchor + dir * (gap + 0.5 * size.y());
@@ -106,7 +110,8 @@ void DiningSet(RoomContext& ctx, bool round, Kind chair) {
             ChairFacing(ctx, chair, p.c + Rot(p.yaw, x, side * 0.5 * s.y()), dir, 0.08);
         }
     }
-    if (ctx.rng.Chance(0.4)) ChairFacing(ctx, chair, p.c + Rot(p.yaw, 0.5 * s.x(), 0.0), Rot(p.yaw, 1.0, 0.0), 0.08);
+    if (ctx.rng.Chance(0.4))
+        ChairFacing(ctx, chair, p.c + Rot(p.yaw, 0.5 * s.x(), 0.0), Rot(p.yaw, 1.0, 0.0), 0.08);
 }
 
 void DeskSet(RoomContext& ctx, Kind chair) {
@@ -114,14 +119,17 @@ void DeskSet(RoomContext& ctx, Kind chair) {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     if (!ctx.AddAgainstWall(Kind::kDesk, 0.05, 0.0, 0.01, &p, &s)) return;
     const Eigen::Vector2d front = Rot(p.yaw, 0.0, 1.0);
-    ChairFacing(ctx, chair, p.c + front * 0.5 * s.y() + Rot(p.yaw, ctx.rng.Uniform(-0.2, 0.2) * s.x(), 0.0), front, 0.1);
+    ChairFacing(ctx, chair,
+                p.c + front * 0.5 * s.y() + Rot(p.yaw, ctx.rng.Uniform(-0.2, 0.2) * s.x(), 0.0),
+                front, 0.1);
 }
 
 void Pictures(RoomContext& ctx, int n) {
     for (int k = 0; k < n; ++k) {
         const Eigen::Vector3d s = SampleSize(Kind::kPicture, ctx.rng);
         Eigen::Vector3d size = s;
-        ctx.AddAgainstWall(Kind::kPicture, 0.05, ctx.rng.Uniform(1.45, 1.65) - 0.5 * s.z(), 0.005, nullptr, &size);
+        ctx.AddAgainstWall(Kind::kPicture, 0.05, ctx.rng.Uniform(1.45, 1.65) - 0.5 * s.z(), 0.005,
+                           nullptr, &size);
     }
 }
 
@@ -136,7 +144,8 @@ void KitchenRun(RoomContext& ctx, bool with_sink) {
         double w = rng.Uniform(0.4, 0.8);
         if (0.5 * L - x - w < 0.35) w = 0.5 * L - x;
         const Eigen::Vector3d size(w - 0.004, 0.58, 0.86);
-        ctx.Add(Kind::kKitchenCabinet, Pose2{pose->c + Rot(yaw, x + 0.5 * w, -0.02), yaw, -1}, 0.0, size);
+        ctx.Add(Kind::kKitchenCabinet, Pose2{pose->c + Rot(yaw, x + 0.5 * w, -0.02), yaw, -1}, 0.0,
+                size);
         x += w;
     }
     ctx.Add(Kind::kCounterTop, *pose, 0.86, Eigen::Vector3d(L, depth, 0.04));
@@ -151,14 +160,16 @@ void KitchenRun(RoomContext& ctx, bool with_sink) {
         const double uw = L / units;
         for (int k = 0; k < units; ++k) {
             const Eigen::Vector3d size(uw - 0.004, 0.34, rng.Uniform(0.65, 0.72));
-            const Eigen::Vector2d c = pose->c + Rot(yaw, -0.5 * L + (k + 0.5) * uw, -0.5 * depth + 0.005 + 0.17);
+            const Eigen::Vector2d c =
+                pose->c + Rot(yaw, -0.5 * L + (k + 0.5) * uw, -0.5 * depth + 0.005 + 0.17);
             ctx.AddIfFits(Kind::kWallCabinet, BoxAt(c, yaw, size, 1.45), 0.0);
         }
     }
     // A refrigerator at one end of the run when there is room.
     const Eigen::Vector3d f = SampleSize(Kind::kRefrigerator, rng);
     for (double side : {1.0, -1.0}) {
-        const Eigen::Vector2d c = pose->c + Rot(yaw, side * (0.5 * L + 0.03 + 0.5 * f.x()), 0.5 * (f.y() - depth));
+        const Eigen::Vector2d c =
+            pose->c + Rot(yaw, side * (0.5 * L + 0.03 + 0.5 * f.x()), 0.5 * (f.y() - depth));
         if (ctx.AddIfFits(Kind::kRefrigerator, BoxAt(c, yaw, f, 0.0), 0.02)) return;
     }
     Eigen::Vector3d size = f;
@@ -209,7 +220,8 @@ void Furnish(RoomContext& ctx) {
             Eigen::Vector3d s = Eigen::Vector3d::Zero();
             if (ctx.AddAgainstWall(Kind::kSofa, 0.1, 0.0, 0.02, &p, &s)) {
                 const Eigen::Vector3d ct = SampleSize(Kind::kCoffeeTable, rng);
-                const Eigen::Vector2d c = p.c + Rot(p.yaw, 0.0, 0.5 * s.y() + rng.Uniform(0.35, 0.5) + 0.5 * ct.y());
+                const Eigen::Vector2d c =
+                    p.c + Rot(p.yaw, 0.0, 0.5 * s.y() + rng.Uniform(0.35, 0.5) + 0.5 * ct.y());
                 ctx.AddIfFits(Kind::kCoffeeTable, BoxAt(c, p.yaw, ct, 0.0), 0.05);
             }
             for (int k = rng.Int(0, 2); k > 0; --k) ctx.AddAgainstWall(Kind::kArmchair, 0.1);
@@ -247,7 +259,8 @@ void Furnish(RoomContext& ctx) {
                 ss.x() = std::min(ss.x(), v.x() - 0.1);
                 ss.y() = std::min(ss.y(), v.y() - 0.06);
                 ss.z() = 0.25;
-                ctx.Add(Kind::kKitchenSink, Pose2{p.c + Rot(p.yaw, 0.0, -0.02), p.yaw, -1}, v.z(), ss);
+                ctx.Add(Kind::kKitchenSink, Pose2{p.c + Rot(p.yaw, 0.0, -0.02), p.yaw, -1}, v.z(),
+                        ss);
             } else {
                 ctx.AddAgainstWall(Kind::kBathSink, 0.1);
             }
@@ -264,14 +277,16 @@ void Furnish(RoomContext& ctx) {
         const Eigen::Vector3d s = SampleSize(Kind::kRadiator, rng);
         const double sm = 0.5 * (wr.opening.s0 + wr.opening.s1);
         if (wr.opening.z0 - 0.15 < 0.12 + s.z()) continue;
-        ctx.AddIfFits(Kind::kRadiator, ctx.layout.AgainstWall(wr.wall, sm, s.x(), s.y(), 0.12, s.z(), 0.03), 0.0);
+        ctx.AddIfFits(Kind::kRadiator,
+                      ctx.layout.AgainstWall(wr.wall, sm, s.x(), s.y(), 0.12, s.z(), 0.03), 0.0);
     }
 }
 
 int CountOtherClasses(const Room& room) {
     std::set<int> labels;
     for (const RoomObject& o : room.objects) {
-        if (nyu40::IsScanNet20(o.label) && o.label != nyu40::kWall && o.label != nyu40::kFloor) labels.insert(o.label);
+        if (nyu40::IsScanNet20(o.label) && o.label != nyu40::kWall && o.label != nyu40::kFloor)
+            labels.insert(o.label);
     }
     return static_cast<int>(labels.size());
 }
@@ -280,8 +295,9 @@ Room Attempt(const RoomOptions& options, uint64_t seed) {
     core::Rng rng(seed);
     Room room;
     room.seed = options.seed;
-    constexpr std::array<RoomType, 5> kTypes = {RoomType::kBedroom, RoomType::kOffice, RoomType::kLivingRoom,
-                                                RoomType::kKitchen, RoomType::kBathroom};
+    constexpr std::array<RoomType, 5> kTypes = {RoomType::kBedroom, RoomType::kOffice,
+                                                RoomType::kLivingRoom, RoomType::kKitchen,
+                                                RoomType::kBathroom};
     // The type depends on the seed only, never on the attempt.
     core::Rng type_rng(core::Mix64(options.seed ^ 0x7970655F726F6F6DULL));
     room.type = options.type ? *options.type : kTypes[static_cast<size_t>(type_rng.Int(0, 4))];
@@ -291,9 +307,10 @@ Room Attempt(const RoomOptions& options, uint64_t seed) {
     MeshBuilder mb(options.max_edge_m);
     Layout layout(room.outline);
     RoomContext ctx{rng, mb, layout, room, 1, {}};
-    const double curtains = room.type == RoomType::kBedroom || room.type == RoomType::kLivingRoom ? 0.9
-                            : room.type == RoomType::kBathroom                                    ? 0.0
-                                                                                                  : 0.3;
+    const double curtains = room.type == RoomType::kBedroom || room.type == RoomType::kLivingRoom
+                                ? 0.9
+                            : room.type == RoomType::kBathroom ? 0.0
+                                                               : 0.3;
     BuildShell(ctx, room.has_ceiling, curtains);
     Furnish(ctx);
     room.mesh = mb.Build();
@@ -305,17 +322,23 @@ Room Attempt(const RoomOptions& options, uint64_t seed) {
 
 std::string_view RoomTypeName(RoomType type) {
     switch (type) {
-        case RoomType::kBedroom: return "bedroom";
-        case RoomType::kOffice: return "office";
-        case RoomType::kLivingRoom: return "living_room";
-        case RoomType::kKitchen: return "kitchen";
-        case RoomType::kBathroom: return "bathroom";
+        case RoomType::kBedroom:
+            return "bedroom";
+        case RoomType::kOffice:
+            return "office";
+        case RoomType::kLivingRoom:
+            return "living_room";
+        case RoomType::kKitchen:
+            return "kitchen";
+        case RoomType::kBathroom:
+            return "bathroom";
     }
     return "bedroom";
 }
 
 std::optional<RoomType> ParseRoomType(std::string_view name) {
-    for (RoomType t : {RoomType::kBedroom, RoomType::kOffice, RoomType::kLivingRoom, RoomType::kKitchen, RoomType::kBathroom}) {
+    for (RoomType t : {RoomType::kBedroom, RoomType::kOffice, RoomType::kLivingRoom,
+                       RoomType::kKitchen, RoomType::kBathroom}) {
         if (RoomTypeName(t) == name) return t;
     }
     return std::nullopt;
@@ -323,13 +346,17 @@ std::optional<RoomType> ParseRoomType(std::string_view name) {
 
 void RoomOptions::Validate() const {
     if (!(max_edge_m >= 0.02 && max_edge_m <= 10.0))
-        throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge_m) + ": must be in [0.02, 10]");
+        throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge_m) +
+                                ": must be in [0.02, 10]");
     if (!(ceiling_probability >= 0.0 && ceiling_probability <= 1.0))
-        throw core::ConfigError("room.ceiling_probability = " + std::to_string(ceiling_probability) + ": must be in [0, 1]");
+        throw core::ConfigError("room.ceiling_probability = " +
+                                std::to_string(ceiling_probability) + ": must be in [0, 1]");
     if (!(l_shape_probability >= 0.0 && l_shape_probability <= 1.0))
-        throw core::ConfigError("room.l_shape_probability = " + std::to_string(l_shape_probability) + ": must be in [0, 1]");
+        throw core::ConfigError("room.l_shape_probability = " +
+                                std::to_string(l_shape_probability) + ": must be in [0, 1]");
     if (min_other_classes < 0 || min_other_classes > 8)
-        throw core::ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) + ": must be in [0, 8]");
+        throw core::ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) +
+                                ": must be in [0, 8]");
 }
 
 Room GenerateRoom(const RoomOptions& options) {
@@ -338,7 +365,9 @@ Room GenerateRoom(const RoomOptions& options) {
     Room best;
     int best_count = -1;
     for (int attempt = 0; attempt < kMaxAttempts; ++attempt) {
-        const uint64_t seed = attempt == 0 ? core::Mix64(options.seed) : core::HashCombine(options.seed, static_cast<uint64_t>(attempt));
+        const uint64_t seed = attempt == 0
+                                  ? core::Mix64(options.seed)
+                                  : core::HashCombine(options.seed, static_cast<uint64_t>(attempt));
         Room room = detail::Attempt(options, seed);
         room.attempts = attempt + 1;
         const int count = detail::CountOtherClasses(room);
@@ -349,8 +378,10 @@ Room GenerateRoom(const RoomOptions& options) {
         }
     }
     throw core::Error("synth: seed " + std::to_string(options.seed) + ": no layout with " +
-                std::to_string(options.min_other_classes) + " ScanNet20 classes besides wall and floor in " +
-                std::to_string(kMaxAttempts) + " attempts (best " + std::to_string(best_count) + ")");
+                      std::to_string(options.min_other_classes) +
+                      " ScanNet20 classes besides wall and floor in " +
+                      std::to_string(kMaxAttempts) + " attempts (best " +
+                      std::to_string(best_count) + ")");
 }
 
 }  // namespace utto::synth

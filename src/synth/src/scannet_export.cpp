@@ -18,7 +18,8 @@ Eigen::Matrix4d ReadMatrix4(const std::string& path) {
     for (int r = 0; r < 4; ++r) {
         for (int c = 0; c < 4; ++c) {
             if (!(in >> m(r, c)) || !std::isfinite(m(r, c))) {
-                throw core::FileError(path, "row " + std::to_string(r + 1), "expected four finite numbers per row, four rows");
+                throw core::FileError(path, "row " + std::to_string(r + 1),
+                                      "expected four finite numbers per row, four rows");
             }
         }
     }
@@ -52,7 +53,8 @@ std::string FormatPose(const Eigen::Isometry3d& camera_to_world) {
 std::string FormatIntrinsic(const render::PinholeIntrinsics& k) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
-                  "%.6f 0.000000 %.6f 0.000000\n0.000000 %.6f %.6f 0.000000\n0.000000 0.000000 1.000000 0.000000\n"
+                  "%.6f 0.000000 %.6f 0.000000\n0.000000 %.6f %.6f 0.000000\n0.000000 0.000000 "
+                  "1.000000 0.000000\n"
                   "0.000000 0.000000 0.000000 1.000000\n",
                   k.fx, k.cx, k.fy, k.cy);
     return buf;
@@ -61,7 +63,8 @@ std::string FormatIntrinsic(const render::PinholeIntrinsics& k) {
 Eigen::Isometry3d ReadPoseText(const std::string& path) {
     const Eigen::Matrix4d m = ReadMatrix4(path);
     const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 || std::abs(R.determinant() - 1.0) > 1e-4 ||
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-4 ||
+        std::abs(R.determinant() - 1.0) > 1e-4 ||
         (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) {
         throw core::FileError(path, "pose", "not a rigid camera-to-world transform");
     }
@@ -80,21 +83,23 @@ render::PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, 
     k.fy = m(1, 1);
     k.cx = m(0, 2);
     k.cy = m(1, 2);
-    if (!(k.fx > 0.0 && k.fy > 0.0)) throw core::FileError(path, "fx/fy", "focal lengths must be positive");
+    if (!(k.fx > 0.0 && k.fy > 0.0))
+        throw core::FileError(path, "fx/fy", "focal lengths must be positive");
     return k;
 }
 
-nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const render::PinholeIntrinsics& k,
-                                const SensorNoise& noise) {
+nlohmann::json SceneDescription(const Room& room, const Trajectory& traj,
+                                const render::PinholeIntrinsics& k, const SensorNoise& noise) {
     nlohmann::json objects = nlohmann::json::array();
     for (const RoomObject& o : room.objects) {
-        objects.push_back({{"instance", o.instance},
-                           {"label", o.label},
-                           {"category", o.category},
-                           {"structural", o.structural},
-                           {"center", {Round6(o.center.x()), Round6(o.center.y()), Round6(o.center.z())}},
-                           {"size", {Round6(o.size.x()), Round6(o.size.y()), Round6(o.size.z())}},
-                           {"yaw", Round6(o.yaw)}});
+        objects.push_back(
+            {{"instance", o.instance},
+             {"label", o.label},
+             {"category", o.category},
+             {"structural", o.structural},
+             {"center", {Round6(o.center.x()), Round6(o.center.y()), Round6(o.center.z())}},
+             {"size", {Round6(o.size.x()), Round6(o.size.y()), Round6(o.size.z())}},
+             {"yaw", Round6(o.yaw)}});
     }
     nlohmann::json outline = nlohmann::json::array();
     for (const auto& p : room.outline) outline.push_back({Round6(p.x()), Round6(p.y())});
@@ -104,26 +109,55 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj, const 
         {"format", "utto-synth-scene/1"},
         {"scene", SceneName(room.seed)},
         {"seed", room.seed},
-        {"room", {{"type", std::string(RoomTypeName(room.type))}, {"l_shaped", room.l_shaped},
-                  {"height_m", Round6(room.height)}, {"has_ceiling", room.has_ceiling}, {"outline", outline},
-                  {"layout_attempts", room.attempts}, {"vertices", room.mesh.NumVertices()},
-                  {"triangles", static_cast<int64_t>(room.mesh.faces.rows())}}},
-        {"labels", {{"set", "nyu40"}, {"mesh_property", "label"}, {"instance_property", "instance"}}},
+        {"room",
+         {{"type", std::string(RoomTypeName(room.type))},
+          {"l_shaped", room.l_shaped},
+          {"height_m", Round6(room.height)},
+          {"has_ceiling", room.has_ceiling},
+          {"outline", outline},
+          {"layout_attempts", room.attempts},
+          {"vertices", room.mesh.NumVertices()},
+          {"triangles", static_cast<int64_t>(room.mesh.faces.rows())}}},
+        {"labels",
+         {{"set", "nyu40"}, {"mesh_property", "label"}, {"instance_property", "instance"}}},
         {"objects", objects},
-        {"camera", {{"model", "pinhole"}, {"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
-                    {"cx", k.cx}, {"cy", k.cy}, {"depth_scale", 1000.0}, {"depth_kind", "z"},
-                    {"pose", "camera_to_world, OpenCV axes (x right, y down, z forward), world Z up"}}},
-        {"noise", {{"enabled", noise.enabled}, {"model", "structured_light"}, {"keyed_by", "scene seed, frame index, pixel"}, {"min_depth_m", noise.min_depth_m},
-                   {"max_depth_m", noise.max_depth_m}, {"axial_a_m", noise.axial_a_m}, {"axial_b_per_m", noise.axial_b_per_m},
-                   {"axial_c_m", noise.axial_c_m}, {"axial_angle_m", noise.axial_angle_m},
-                   {"lateral_sigma_px", noise.lateral_sigma_px}, {"baseline_m", noise.baseline_m}, {"focal_px", noise.focal_px},
-                   {"disparity_step_px", noise.disparity_step_px}, {"grazing_start_deg", noise.grazing_start_deg},
-                   {"grazing_end_deg", noise.grazing_end_deg}, {"edge_jump_rel", noise.edge_jump_rel},
-                   {"edge_dropout", noise.edge_dropout}, {"dropout", noise.dropout}}},
-        {"trajectory", {{"frames", traj.poses.size()}, {"frame_skip", traj.frame_skip},
-                        {"path_length_m", Round6(traj.path_length_m)}, {"walked_length_m", Round6(traj.walked_length_m)},
-                        {"view_knot_frames", traj.view_knot_frames},
-                        {"timestamps_s", times}}},
+        {"camera",
+         {{"model", "pinhole"},
+          {"width", k.width},
+          {"height", k.height},
+          {"fx", k.fx},
+          {"fy", k.fy},
+          {"cx", k.cx},
+          {"cy", k.cy},
+          {"depth_scale", 1000.0},
+          {"depth_kind", "z"},
+          {"pose", "camera_to_world, OpenCV axes (x right, y down, z forward), world Z up"}}},
+        {"noise",
+         {{"enabled", noise.enabled},
+          {"model", "structured_light"},
+          {"keyed_by", "scene seed, frame index, pixel"},
+          {"min_depth_m", noise.min_depth_m},
+          {"max_depth_m", noise.max_depth_m},
+          {"axial_a_m", noise.axial_a_m},
+          {"axial_b_per_m", noise.axial_b_per_m},
+          {"axial_c_m", noise.axial_c_m},
+          {"axial_angle_m", noise.axial_angle_m},
+          {"lateral_sigma_px", noise.lateral_sigma_px},
+          {"baseline_m", noise.baseline_m},
+          {"focal_px", noise.focal_px},
+          {"disparity_step_px", noise.disparity_step_px},
+          {"grazing_start_deg", noise.grazing_start_deg},
+          {"grazing_end_deg", noise.grazing_end_deg},
+          {"edge_jump_rel", noise.edge_jump_rel},
+          {"edge_dropout", noise.edge_dropout},
+          {"dropout", noise.dropout}}},
+        {"trajectory",
+         {{"frames", traj.poses.size()},
+          {"frame_skip", traj.frame_skip},
+          {"path_length_m", Round6(traj.path_length_m)},
+          {"walked_length_m", Round6(traj.walked_length_m)},
+          {"view_knot_frames", traj.view_knot_frames},
+          {"timestamps_s", times}}},
     };
 }
 

@@ -12,8 +12,9 @@
 
 namespace utto::synth::detail {
 
-ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
-                            double max_depth, const Eigen::Vector3d& motion,
+ViewScore ViewObservability(const render::DepthRenderer& renderer,
+                            const Eigen::Isometry3d& camera_to_world, double max_depth,
+                            const Eigen::Vector3d& motion,
                             std::vector<Eigen::Vector3d>* world_points) {
     constexpr int kW = 48, kH = 36;
     const render::PinholeIntrinsics k = render::PinholeIntrinsics{}.Resized(kW, kH);
@@ -37,14 +38,18 @@ ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::
     Matrix6d h = Matrix6d::Zero();
     for (int v = 1; v + 1 < kH; ++v) {
         for (int u = 1; u + 1 < kW; ++u) {
-            if (!valid(u, v) || !valid(u - 1, v) || !valid(u + 1, v) || !valid(u, v - 1) || !valid(u, v + 1)) continue;
+            if (!valid(u, v) || !valid(u - 1, v) || !valid(u + 1, v) || !valid(u, v - 1) ||
+                !valid(u, v + 1))
+                continue;
             const Eigen::Vector3d p = point(u, v);
-            const Eigen::Vector3d du = point(u + 1, v) - point(u - 1, v), dv = point(u, v + 1) - point(u, v - 1);
+            const Eigen::Vector3d du = point(u + 1, v) - point(u - 1, v),
+                                  dv = point(u, v + 1) - point(u, v - 1);
             // Skip depth edges: the central differences would mix two surfaces.
             if (du.norm() > 0.2 * p.z() || dv.norm() > 0.2 * p.z()) continue;
             const Eigen::Vector3d n = du.cross(dv).normalized();
             if (!n.allFinite()) continue;
-            const Vector6d j = core::PointToPlaneJacobian(p, n);  // camera frame: the lever arm is p itself
+            const Vector6d j =
+                core::PointToPlaneJacobian(p, n);  // camera frame: the lever arm is p itself
             // Structured-light noise grows with z^2: far points constrain less (as in tracking).
             const double sc = std::max(1.0, (p.z() / 1.5) * (p.z() / 1.5));
             h += j * j.transpose() / (sc * sc);
@@ -82,15 +87,17 @@ ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::
 
 namespace {
 constexpr double kCoverWeight = 3.0;  ///< weight of new coverage against one knot of observability
-constexpr double kObsSlack = 0.25;    ///< coverage may cost at most this much observability to go per choice
+constexpr double kObsSlack =
+    0.25;  ///< coverage may cost at most this much observability to go per choice
 constexpr double kStepPenalty = 0.02;  ///< per yaw or pitch step between consecutive knots
 constexpr double kLowObs = 1.0;        ///< a knot below this saturated observability is a weak view
 constexpr double kLowPenalty = 4.0;    ///< extra cost per unit below kLowObs: avoid weak stretches
 }  // namespace
 
-std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
-                              int n_yaw, int n_pitch, bool yaw_wraps, int max_yaw_steps, double knot_weight,
-                              size_t still_knots) {
+std::vector<size_t> PlanKnots(const std::vector<double>& obs,
+                              const std::vector<std::vector<int64_t>>& cells, size_t knots,
+                              int n_yaw, int n_pitch, bool yaw_wraps, int max_yaw_steps,
+                              double knot_weight, size_t still_knots) {
     const auto nc = static_cast<size_t>(n_yaw * n_pitch);
     // Whether candidate j at knot k can follow candidate i at knot k - 1, and the cost of the
     // turn; the first still_knots keep their view.
@@ -109,12 +116,15 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
                 future = -1e300;
                 for (size_t i = 0; i < nc; ++i) {
                     double pen = 0.0;
-                    if (reachable(k + 1, j, i, &pen)) future = std::max(future, togo[(k + 1) * nc + i] - pen);
+                    if (reachable(k + 1, j, i, &pen))
+                        future = std::max(future, togo[(k + 1) * nc + i] - pen);
                 }
             }
-            // A weak view costs more than its shortfall: one stretch of them is where tracking slides.
+            // A weak view costs more than its shortfall: one stretch of them is where tracking
+            // slides.
             const double o = obs[k * nc + j];
-            togo[k * nc + j] = knot_weight * (o - kLowPenalty * std::max(0.0, kLowObs - o)) + future;
+            togo[k * nc + j] =
+                knot_weight * (o - kLowPenalty * std::max(0.0, kLowObs - o)) + future;
         }
     }
     std::vector<size_t> picks(knots);
@@ -141,10 +151,12 @@ std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<
         size_t pick = j;
         double best = -1e300;
         for (size_t i = 0; i < nc; ++i) {
-            if (!allowed[i] || togo[k * nc + i] - pen[i] < best_togo - knot_weight * kObsSlack) continue;
+            if (!allowed[i] || togo[k * nc + i] - pen[i] < best_togo - knot_weight * kObsSlack)
+                continue;
             // The first view matters most: it must constrain the start on its own.
-            const double v = togo[k * nc + i] - pen[i] + (k == 0 ? 4.0 * obs[i] : 0.0) +
-                             kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);
+            const double v =
+                togo[k * nc + i] - pen[i] + (k == 0 ? 4.0 * obs[i] : 0.0) +
+                kCoverWeight * static_cast<double>(gain[i]) / static_cast<double>(best_gain);
             if (v > best) {
                 best = v;
                 pick = i;

@@ -28,8 +28,9 @@ inline constexpr double kNearDepth = 1.0;
 /// field of view, depth limited to `max_depth` metres; `motion` is the direction of travel in
 /// camera axes (zero: `motion` = `all`). A walk along a bare wall scores `motion` ~ 0.
 /// `world_points`, when given, receives the world positions of the rendering's valid pixels.
-ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::Isometry3d& camera_to_world,
-                            double max_depth, const Eigen::Vector3d& motion = Eigen::Vector3d::Zero(),
+ViewScore ViewObservability(const render::DepthRenderer& renderer,
+                            const Eigen::Isometry3d& camera_to_world, double max_depth,
+                            const Eigen::Vector3d& motion = Eigen::Vector3d::Zero(),
                             std::vector<Eigen::Vector3d>* world_points = nullptr);
 
 /// The view direction of each knot of a scan, among n_yaw x n_pitch candidates (candidate j has
@@ -43,7 +44,8 @@ ViewScore ViewObservability(const render::DepthRenderer& renderer, const Eigen::
 /// candidates within a slack (also per second) of the best reachable observability, the largest
 /// such value plus a weight x its share of cells seen for the first time. Returns the chosen
 /// candidate per knot.
-std::vector<size_t> PlanKnots(const std::vector<double>& obs, const std::vector<std::vector<int64_t>>& cells, size_t knots,
+std::vector<size_t> PlanKnots(const std::vector<double>& obs,
+                              const std::vector<std::vector<int64_t>>& cells, size_t knots,
                               int n_yaw, int n_pitch, bool yaw_wraps = false, int max_yaw_steps = 4,
                               double knot_weight = 1.0, size_t still_knots = 0);
 

@@ -61,11 +61,13 @@ LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint
     } catch (const core::Error&) {  // no free walk through the room: the whole surface
         return MeshSurfaceSamples(room.mesh, spacing, noise, rng_seed);
     }
-    return MeshSurfaceSamples(synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}), spacing, noise,
-                              rng_seed);
+    return MeshSurfaceSamples(
+        synth::ScannedSurface(room.mesh, scan.poses, render::PinholeIntrinsics{}), spacing, noise,
+        rng_seed);
 }
 
-LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise, uint64_t rng_seed) {
+LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise,
+                                  uint64_t rng_seed) {
     const std::vector<int> table = ScanNet20IndexTable();
     const std::vector<double>& flab = m.face_scalars.at("label");
     core::Rng rng(rng_seed);
@@ -88,7 +90,8 @@ LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double n
                 u = 1.0 - u;
                 v = 1.0 - v;
             }
-            const Eigen::Vector3d q = a + u * (b - a) + v * (c - a) + noise * rng.NormalFromOpenUnits() * n;
+            const Eigen::Vector3d q =
+                a + u * (b - a) + v * (c - a) + noise * rng.NormalFromOpenUnits() * n;
             pos.push_back(q.cast<float>());
             nrm.push_back(n.cast<float>());
             lab.push_back(cls);
@@ -106,7 +109,8 @@ LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double n
 }
 
 void Augment(double yaw, double scale, const Eigen::Vector3d& shift, LabelledPoints* points) {
-    const Eigen::Matrix3f r = Eigen::AngleAxisf(float(yaw), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3f r =
+        Eigen::AngleAxisf(float(yaw), Eigen::Vector3f::UnitZ()).toRotationMatrix();
     const Eigen::RowVector3f t = shift.transpose().cast<float>();
     points->positions = ((points->positions * r.transpose()) * float(scale)).rowwise() + t;
     points->normals = points->normals * r.transpose();

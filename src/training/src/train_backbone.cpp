@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "utto/core/error.hpp"
-#include "utto/core/stopwatch.hpp"
 #include "utto/core/random.hpp"
-#include "utto/training/backbone_training_data.hpp"
+#include "utto/core/stopwatch.hpp"
 #include "utto/synth/synth.hpp"
+#include "utto/training/backbone_training_data.hpp"
 
 namespace utto::training {
 namespace {
@@ -69,11 +69,13 @@ void TrainBackboneConfig::Validate() const {
     if (out.empty()) throw core::ConfigError("out: a weights path is required");
     if (scenes < 1 || scenes > 100000) throw core::ConfigError("scenes must be in [1, 100000]");
     if (first_seed < 100000 || first_seed + uint64_t(scenes) - 1 > 199999)
-        throw core::ConfigError("first_seed .. first_seed + scenes - 1 must lie in the train split "
-                          "100000-199999");
+        throw core::ConfigError(
+            "first_seed .. first_seed + scenes - 1 must lie in the train split "
+            "100000-199999");
     if (epochs < 1) throw core::ConfigError("epochs must be >= 1");
     if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
-    if (!(scan_share >= 0.0 && scan_share <= 1.0)) throw core::ConfigError("scan_share must be in [0, 1]");
+    if (!(scan_share >= 0.0 && scan_share <= 1.0))
+        throw core::ConfigError("scan_share must be in [0, 1]");
     if (batch < 1) throw core::ConfigError("batch must be >= 1");
     if (!(learning_rate > 0.0)) throw core::ConfigError("learning_rate must be > 0");
     if (!(logit_scale > 0.0 && logit_scale <= 100.0))
@@ -124,7 +126,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     w.radii = opts.radii;
     w.mlp.input_mean = X.colwise().mean().transpose();
     const Eigen::VectorXf var =
-        ((X.rowwise() - w.mlp.input_mean.transpose()).array().square().colwise().mean()).transpose();
+        ((X.rowwise() - w.mlp.input_mean.transpose()).array().square().colwise().mean())
+            .transpose();
     w.mlp.input_scale = (var.array() + 1e-8f).rsqrt().matrix();
     std::vector<double> freq(size_t(C), 0.0), cw(size_t(C), 0.0);
     for (int y : Y) freq[size_t(y)] += 1.0;
@@ -135,7 +138,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     }
     for (double& x : cw) x *= double(n) / norm;
     const core::MatrixXfR Xs = (X.rowwise() - w.mlp.input_mean.transpose()).array().rowwise() *
-                         w.mlp.input_scale.transpose().array();
+                               w.mlp.input_scale.transpose().array();
     X = core::MatrixXfR();
     // He initialisation from the fixed seed.
     core::Rng rng(cfg.seed * 0x9E3779B97F4A7C15ULL + 7);
@@ -145,7 +148,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     const size_t L = dims.size() - 1;
     std::vector<Adam> aw(L), ab(L);
     for (size_t l = 0; l < L; ++l) {
-        models::MlpLayer layer{core::MatrixXfR(dims[l + 1], dims[l]), Eigen::VectorXf::Zero(dims[l + 1])};
+        models::MlpLayer layer{core::MatrixXfR(dims[l + 1], dims[l]),
+                               Eigen::VectorXf::Zero(dims[l + 1])};
         const double s = std::sqrt(2.0 / dims[l]);
         for (Eigen::Index i = 0; i < layer.weight.size(); ++i)
             layer.weight.data()[i] = float(s * rng.NormalFromOpenUnits());
@@ -160,7 +164,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     const float s = float(cfg.logit_scale);
     int t = 0;
     for (int e = 0; e < cfg.epochs; ++e) {
-        for (int64_t i = n - 1; i > 0; --i) std::swap(order[size_t(i)], order[rng.Next() % uint64_t(i + 1)]);
+        for (int64_t i = n - 1; i > 0; --i)
+            std::swap(order[size_t(i)], order[rng.Next() % uint64_t(i + 1)]);
         double loss_sum = 0.0;
         int64_t hits = 0;
         for (int64_t b0 = 0; b0 < n; b0 += cfg.batch) {
@@ -197,11 +202,14 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
             dlog /= float(B);
             const core::MatrixXfR du = (dlog * protos) * s;
             const Eigen::VectorXf dot = (du.array() * u.array()).rowwise().sum();
-            core::MatrixXfR g = ((du - (u.array().colwise() * dot.array()).matrix()).array().colwise() /
-                           len.array()).matrix();
+            core::MatrixXfR g =
+                ((du - (u.array().colwise() * dot.array()).matrix()).array().colwise() /
+                 len.array())
+                    .matrix();
             ++t;
-            const float lr = float(cfg.learning_rate *
-                                   (0.05 + 0.95 * 0.5 * (1.0 + std::cos(3.141592653589793 * t / total))));
+            const float lr =
+                float(cfg.learning_rate *
+                      (0.05 + 0.95 * 0.5 * (1.0 + std::cos(3.141592653589793 * t / total))));
             for (size_t l = L; l-- > 0;) {
                 if (l + 1 < L) g = (act[l + 1].array() > 0.0f).select(g, 0.0f);
                 const core::MatrixXfR gw = g.transpose() * act[l];
@@ -221,8 +229,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     note << "utto built-in backbone weights. Trained by: "
          << (cfg.command_line.empty() ? "utto train-backbone" : cfg.command_line)
          << "\nSynthRooms train seeds " << cfg.first_seed << "-" << cfg.first_seed + cfg.scenes - 1
-         << " (in memory; nothing under shared/data), seed " << cfg.seed << ", epochs " << cfg.epochs
-         << ", samples " << n << ", logit scale " << cfg.logit_scale
+         << " (in memory; nothing under shared/data), seed " << cfg.seed << ", epochs "
+         << cfg.epochs << ", samples " << n << ", logit scale " << cfg.logit_scale
          << ", target: builtin text encoder, ScanNet20 names, CLIP 7 templates"
          << "\nfinal train loss " << sum.epoch_loss.back() << ", train accuracy "
          << sum.epoch_accuracy.back() << ", data " << sum.data_seconds << " s, training "

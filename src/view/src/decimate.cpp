@@ -32,9 +32,11 @@ size_t CountDistinct(std::vector<uint64_t> keys) {
 
 }  // namespace
 
-Decimation DecimateForPage(const core::Points3f& positions, const core::Faces3i& faces, int64_t max_vertices) {
+Decimation DecimateForPage(const core::Points3f& positions, const core::Faces3i& faces,
+                           int64_t max_vertices) {
     if (max_vertices < 1)
-        throw core::ConfigError("max_vertices = " + std::to_string(max_vertices) + ": must be >= 1");
+        throw core::ConfigError("max_vertices = " + std::to_string(max_vertices) +
+                                ": must be >= 1");
     const int64_t n = positions.rows();
     Decimation d;
     if (n <= max_vertices) {

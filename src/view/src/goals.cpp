@@ -47,7 +47,8 @@ GoalCandidate ReadCandidate(const json& c, const std::string& path, const std::s
     g.z = Number(*goal, "z", path, gw, 0, false);
     g.yaw = Number(*goal, "yaw", path, gw, 0, true);
     if (const auto r = c.find("reachable"); r != c.end() && !r->is_null()) {
-        if (!r->is_boolean()) throw core::FileError(path, where + ".reachable", "expected true or false");
+        if (!r->is_boolean())
+            throw core::FileError(path, where + ".reachable", "expected true or false");
         g.reachable = r->get<bool>();
     }
     g.path_length = Number(c, "path_length", path, where, -1.0, false);
@@ -83,7 +84,8 @@ std::vector<GroundingQuery> ReadGoals(const std::string& path) {
         g.no_match = Text(q, "no_match", path, where);
         if (g.no_match.empty()) g.no_match = Text(q, "reason", path, where);
         if (const auto cs = q.find("candidates"); cs != q.end() && !cs->is_null()) {
-            if (!cs->is_array()) throw core::FileError(path, where + ".candidates", "expected an array");
+            if (!cs->is_array())
+                throw core::FileError(path, where + ".candidates", "expected an array");
             for (size_t k = 0; k < cs->size(); ++k) {
                 g.candidates.push_back(
                     ReadCandidate((*cs)[k], path, where + ".candidates[" + std::to_string(k) + "]",

@@ -126,7 +126,8 @@ void ViewConfig::Validate() const {
     if (runs.empty()) throw core::ConfigError("RUN_DIR: give at least one run folder");
     if (out.empty()) throw core::ConfigError("--out: empty path");
     if (max_vertices < 1000)
-        throw core::ConfigError("--max-vertices = " + std::to_string(max_vertices) + ": must be >= 1000");
+        throw core::ConfigError("--max-vertices = " + std::to_string(max_vertices) +
+                                ": must be >= 1000");
 }
 
 std::string ViewSummary::BriefReport() const {

@@ -20,7 +20,7 @@ std::vector<Eigen::Vector3f> ReadTumPositions(const std::string& path) {
         for (double& x : v) {
             if (!(ss >> x)) {
                 throw core::FileError(path, "line " + std::to_string(number),
-                                "expected 'timestamp tx ty tz qx qy qz qw' (8 numbers)");
+                                      "expected 'timestamp tx ty tz qx qy qz qw' (8 numbers)");
             }
         }
         out.emplace_back(static_cast<float>(v[1]), static_cast<float>(v[2]),

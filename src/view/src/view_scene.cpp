@@ -39,7 +39,7 @@ eval::LabelSet RunLabelSet(const json& run, const std::string& run_json) {
     const std::string name = run.value("labelset", std::string());
     if (name.empty() || !run.contains("classes") || !run["classes"].is_array())
         throw core::FileError(run_json, "labelset/classes",
-                        "missing; expected the run record of utto segment or refine");
+                              "missing; expected the run record of utto segment or refine");
     const auto names = run["classes"].get<std::vector<std::string>>();
     if (eval::IsBuiltinLabelSet(name)) return eval::BuiltinLabelSet(name);
     if (fs::is_regular_file(name)) return pipelines::ResolveSegmentClasses(name);
@@ -218,10 +218,10 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
         if (fs::is_regular_file(dir / "labels.ply")) {
             if (!segment_dir.empty())
                 throw core::ConfigError(std::string("RUN_DIR = ")
-                                      .append(d)
-                                      .append(": a second segmentation (first: ")
-                                      .append(segment_dir)
-                                      .append(")"));
+                                            .append(d)
+                                            .append(": a second segmentation (first: ")
+                                            .append(segment_dir)
+                                            .append(")"));
             segment_dir = d;
             known = true;
         }
@@ -238,7 +238,7 @@ ViewScene LoadViewScene(const std::vector<std::string>& run_dirs, const LoadOpti
         }
         if (!known)
             throw core::ConfigError("RUN_DIR = " + d +
-                              ": holds none of labels.ply, trajectory.txt, goals.json");
+                                    ": holds none of labels.ply, trajectory.txt, goals.json");
     }
     if (!segment_dir.empty()) LoadSegment(segment_dir, options, s, &scene_input);
     if (recon_dir.empty() && !scene_input.empty() &&

@@ -30,7 +30,7 @@ std::string ScanNetSceneId(const std::string& mesh_path) {
     const auto pos = stem.find("_vh_clean");
     if (pos == std::string::npos) {
         throw core::FileError(mesh_path, "file name",
-                        "expected <scene>_vh_clean_2.ply to find the annotation beside it");
+                              "expected <scene>_vh_clean_2.ply to find the annotation beside it");
     }
     return stem.substr(0, pos);
 }
@@ -43,8 +43,9 @@ LabelledVertices ReadScanNetLabels(const std::string& labels_ply, const std::str
         const core::Scene mesh = utto::io::ReadPly(mesh_path);
         if (mesh.NumVertices() != static_cast<int64_t>(gt.labels.size())) {
             throw core::FileError(labels_ply, "element vertex",
-                            std::to_string(gt.labels.size()) + " labelled vertices but the mesh " +
-                                mesh_path + " has " + std::to_string(mesh.NumVertices()));
+                                  std::to_string(gt.labels.size()) +
+                                      " labelled vertices but the mesh " + mesh_path + " has " +
+                                      std::to_string(mesh.NumVertices()));
         }
     }
     return gt;
@@ -72,8 +73,8 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     const auto& seg_indices = segs["segIndices"];
     if (static_cast<int64_t>(seg_indices.size()) != mesh.NumVertices()) {
         throw core::FileError(segs_path, "segIndices",
-                        std::to_string(seg_indices.size()) + " entries for " +
-                            std::to_string(mesh.NumVertices()) + " vertices of " + mesh_path);
+                              std::to_string(seg_indices.size()) + " entries for " +
+                                  std::to_string(mesh.NumVertices()) + " vertices of " + mesh_path);
     }
     if (!agg.contains("segGroups") || !agg["segGroups"].is_array()) {
         throw core::FileError(agg_path, "segGroups", "missing or not an array");
@@ -90,10 +91,12 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
         const auto it = map.find(group["label"].get<std::string>());
         const int id = it == map.end() ? 0 : it->second;
         if (!group["segments"].is_array())
-            throw core::FileError(agg_path, where + ".segments", "expected an array of segment ids");
+            throw core::FileError(agg_path, where + ".segments",
+                                  "expected an array of segment ids");
         for (const auto& s : group["segments"]) {
             if (!s.is_number_integer())
-                throw core::FileError(agg_path, where + ".segments", "expected integer segment ids");
+                throw core::FileError(agg_path, where + ".segments",
+                                      "expected integer segment ids");
             seg_label[s.get<int64_t>()] = id;
         }
     }
@@ -102,7 +105,8 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     out.labels.resize(seg_indices.size(), 0);
     for (size_t v = 0; v < seg_indices.size(); ++v) {
         if (!seg_indices[v].is_number_integer())
-            throw core::FileError(segs_path, "segIndices[" + std::to_string(v) + "]", "expected an integer segment id");
+            throw core::FileError(segs_path, "segIndices[" + std::to_string(v) + "]",
+                                  "expected an integer segment id");
         const auto it = seg_label.find(seg_indices[v].get<int64_t>());
         if (it != seg_label.end()) out.labels[v] = it->second;
     }
@@ -119,15 +123,16 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
     const auto it = mesh.face_scalars.find("category_id");
     if (!mesh.HasFaces() || it == mesh.face_scalars.end()) {
         throw core::FileError(ply_path, "face property category_id",
-                        "missing (expected a Matterport segmentation mesh)");
+                              "missing (expected a Matterport segmentation mesh)");
     }
     const std::vector<double>& category = it->second;
     // Rank of each nyu40 id in the tie-break order; ids outside the evaluated list become 0.
     const int max_nyu =
         std::max(40, *std::max_element(category_to_nyu.begin(), category_to_nyu.end()));
     if (max_nyu > 0xFFFF) {  // ranks are packed into the low 16 bits of the vote keys below
-        throw core::FileError(category_tsv, "nyu40id",
-                        "id " + std::to_string(max_nyu) + " is above 65535 (expected NYU40 ids)");
+        throw core::FileError(
+            category_tsv, "nyu40id",
+            "id " + std::to_string(max_nyu) + " is above 65535 (expected NYU40 ids)");
     }
     std::vector<int> rank(static_cast<size_t>(max_nyu) + 1, -1);
     if (options.evaluated_ids.empty()) {
@@ -150,8 +155,8 @@ LabelledVertices ReadMatterportMesh(const std::string& ply_path, const std::stri
         const double c = category[static_cast<size_t>(f)];
         if (std::floor(c) != c || c < -1 || c >= static_cast<double>(category_to_nyu.size())) {
             throw core::FileError(ply_path, "face " + std::to_string(f) + " category_id",
-                            "expected -1..." + std::to_string(category_to_nyu.size() - 1) +
-                                " (rows of " + category_tsv + "), got " + std::to_string(c));
+                                  "expected -1..." + std::to_string(category_to_nyu.size() - 1) +
+                                      " (rows of " + category_tsv + "), got " + std::to_string(c));
         }
         const int k = std::max(0, static_cast<int>(c));
         const int nyu = category_to_nyu[static_cast<size_t>(k)];

@@ -82,18 +82,19 @@ std::vector<int32_t> ReadLabelText(const std::string& path) {
         }
         if (blank_line > 0) {
             throw core::FileError(path, "line " + std::to_string(blank_line),
-                            "empty line (expected one integer id per line)");
+                                  "empty line (expected one integer id per line)");
         }
         int32_t v = 0;
         const auto [p, ec] = std::from_chars(text.data() + b, text.data() + e, v);
         if (ec != std::errc() || p != text.data() + e) {
             throw core::FileError(path, "line " + std::to_string(line),
-                            "expected one integer id, got '" + text.substr(b, e - b) + "'");
+                                  "expected one integer id, got '" + text.substr(b, e - b) + "'");
         }
         labels.push_back(v);
     }
     if (labels.empty())
-        throw core::FileError(path, "labels", "the file is empty (expected one integer id per line)");
+        throw core::FileError(path, "labels",
+                              "the file is empty (expected one integer id per line)");
     return labels;
 }
 
@@ -116,7 +117,7 @@ LabelledVertices ReadLabelPly(const std::string& path, const std::string& proper
     const auto it = scene.scalars.find(property);
     if (it == scene.scalars.end()) {
         throw core::FileError(path, "vertex property " + property,
-                        "missing (expected one integer id per vertex)");
+                              "missing (expected one integer id per vertex)");
     }
     LabelledVertices out;
     out.source = path;
@@ -125,7 +126,7 @@ LabelledVertices ReadLabelPly(const std::string& path, const std::string& proper
         const double v = it->second[i];
         if (std::floor(v) != v || v < -2147483648.0 || v > 2147483647.0) {
             throw core::FileError(path, "vertex " + std::to_string(i) + " " + property,
-                            "expected an integer id, got " + std::to_string(v));
+                                  "expected an integer id, got " + std::to_string(v));
         }
         out.labels[i] = static_cast<int32_t>(v);
     }
@@ -150,9 +151,9 @@ void CheckIds(const LabelledVertices& v, const LabelSet& set) {
     const std::string where =
         v.text ? "line " + std::to_string(bad + 1) : "vertex " + std::to_string(bad) + " label";
     throw core::FileError(v.source, where,
-                    "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) +
-                        " is outside the id space of " + set.name + " (0.." +
-                        std::to_string(set.max_id) + ")");
+                          "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) +
+                              " is outside the id space of " + set.name + " (0.." +
+                              std::to_string(set.max_id) + ")");
 }
 
 LabelSet ReadLabelSetFile(const std::string& path) {
@@ -183,7 +184,7 @@ LabelSet ReadLabelSetFile(const std::string& path) {
                     set.space = IdSpace::kCustom;
                 else
                     throw core::FileError(path, where + " space",
-                                    "expected nyu40, scannet200 or custom, got '" + s + "'");
+                                          "expected nyu40, scannet200 or custom, got '" + s + "'");
             } else if (body.rfind("max_id:", 0) == 0) {
                 if (!ParseInt(Trim(std::string_view(body).substr(7)), &max_id) || max_id < 1) {
                     throw core::FileError(path, where + " max_id", "expected a positive integer");
@@ -205,7 +206,8 @@ LabelSet ReadLabelSetFile(const std::string& path) {
                     }
                 }
                 if (required)
-                    throw core::FileError(path, where + " header", "needs an 'id' and a 'name' column");
+                    throw core::FileError(path, where + " header",
+                                          "needs an 'id' and a 'name' column");
                 return false;
             };
             find({"id", "nyu40id"}, &c_id, true);
@@ -218,7 +220,7 @@ LabelSet ReadLabelSetFile(const std::string& path) {
         header_done = true;
         if (c_id >= cols.size() || !ParseInt(cols[c_id], &id)) {
             throw core::FileError(path, where + " id",
-                            "expected an integer id in column " + std::to_string(c_id + 1));
+                                  "expected an integer id in column " + std::to_string(c_id + 1));
         }
         if (c_name >= cols.size() || cols[c_name].empty())
             throw core::FileError(path, where + " name", "missing class name");
@@ -232,14 +234,16 @@ LabelSet ReadLabelSetFile(const std::string& path) {
             for (int k = 0; k < 3; ++k) {
                 int v = 0;
                 if (!ParseInt(cols[idx[k]], &v) || v < 0 || v > 255) {
-                    throw core::FileError(path, where + " colour", "expected r g b integers in 0..255");
+                    throw core::FileError(path, where + " colour",
+                                          "expected r g b integers in 0..255");
                 }
                 rgb[static_cast<size_t>(k)] = static_cast<uint8_t>(v);
             }
         }
         set.colors.push_back(rgb);
     }
-    if (set.ids.empty()) throw core::FileError(path, "classes", "the label-set file lists no class");
+    if (set.ids.empty())
+        throw core::FileError(path, "classes", "the label-set file lists no class");
     if (max_id < 0) {
         max_id = set.space == IdSpace::kNyu40 ? 40 : set.space == IdSpace::kScanNet200 ? 1357 : 0;
         for (const int id : set.ids) max_id = std::max(max_id, id);
@@ -247,8 +251,9 @@ LabelSet ReadLabelSetFile(const std::string& path) {
     // Dense per-id tables (LabelSet::IndexTable) are allocated from max_id.
     constexpr int kMaxLabelId = 65535;
     if (max_id > kMaxLabelId) {
-        throw core::FileError(path, "max_id", std::to_string(max_id) + " is above " + std::to_string(kMaxLabelId) +
-                                            " (the largest id the evaluation supports)");
+        throw core::FileError(path, "max_id",
+                              std::to_string(max_id) + " is above " + std::to_string(kMaxLabelId) +
+                                  " (the largest id the evaluation supports)");
     }
     set.max_id = max_id;
     try {

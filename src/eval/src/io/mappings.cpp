@@ -29,7 +29,7 @@ int ParseIdCell(const std::string& cell, const std::string& path, int line,
     const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
     if (ec != std::errc() || p != cell.data() + cell.size() || v < 0) {
         throw core::FileError(path, "line " + std::to_string(line) + " " + column,
-                        "expected a non-negative integer, got '" + cell + "'");
+                              "expected a non-negative integer, got '" + cell + "'");
     }
     return v;
 }
@@ -57,7 +57,8 @@ TsvTable ReadTsv(const std::string& path) {
         }
         t.rows.push_back(SplitTabs(line));
     }
-    if (t.header.empty() || t.rows.empty()) throw core::FileError(path, "rows", "the table is empty");
+    if (t.header.empty() || t.rows.empty())
+        throw core::FileError(path, "rows", "the table is empty");
     return t;
 }
 
@@ -90,7 +91,7 @@ std::vector<int> ReadMatterportCategoryMap(const std::string& path) {
         constexpr int kMaxIndex = 65535;
         if (k < 1 || k > kMaxIndex)
             throw core::FileError(path, "line " + std::to_string(line) + " index",
-                            "expected an index in 1.." + std::to_string(kMaxIndex));
+                                  "expected an index in 1.." + std::to_string(kMaxIndex));
         if (static_cast<size_t>(k) >= map.size()) map.resize(static_cast<size_t>(k) + 1, 0);
         map[static_cast<size_t>(k)] =
             nyu < row.size() ? ParseIdCell(row[nyu], path, line, "nyu40id") : 0;

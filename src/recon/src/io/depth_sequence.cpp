@@ -19,14 +19,16 @@ bool HasFramePngs(const fs::path& dir, const std::string& suffix) {
     if (!fs::is_directory(dir)) return false;
     for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        if (name.size() > suffix.size() &&
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
             return true;
     }
     return false;
 }
 
 /// PNG files of a folder, ordered by the integer in their stem (0.png, 1.png, ..., 10.png).
-std::vector<std::pair<long long, std::string>> NumberedPngs(const fs::path& dir, const std::string& prefix,
+std::vector<std::pair<long long, std::string>> NumberedPngs(const fs::path& dir,
+                                                            const std::string& prefix,
                                                             const std::string& suffix) {
     std::vector<std::pair<long long, std::string>> out;
     if (!fs::is_directory(dir)) return out;
@@ -35,7 +37,8 @@ std::vector<std::pair<long long, std::string>> NumberedPngs(const fs::path& dir,
         if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
             name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
             continue;
-        const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+        const std::string digits =
+            name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
         if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
         out.emplace_back(std::stoll(digits), e.path().string());
     }
@@ -61,7 +64,8 @@ std::optional<Intrinsics> RedwoodJsonIntrinsics(const fs::path& dir, std::string
             const auto doc = nlohmann::json::parse(in, nullptr, false);
             if (doc.is_discarded() || !doc.contains("intrinsic_matrix")) continue;
             const auto& m = doc["intrinsic_matrix"];  // column-major 3x3
-            if (!m.is_array() || m.size() != 9) throw core::FileError(e.path().string(), "intrinsic_matrix", "expected 9 numbers");
+            if (!m.is_array() || m.size() != 9)
+                throw core::FileError(e.path().string(), "intrinsic_matrix", "expected 9 numbers");
             Intrinsics k;
             k.fx = m[0].get<double>();
             k.fy = m[4].get<double>();
@@ -82,10 +86,13 @@ std::optional<Intrinsics> ReplicaCamParams(const fs::path& dir, double& scale, s
         std::ifstream in(f);
         const auto doc = nlohmann::json::parse(in, nullptr, false);
         if (doc.is_discarded()) throw core::FileError(f.string(), "json", "not valid JSON");
-        if (!doc.contains("camera") || !doc["camera"].is_object()) throw core::FileError(f.string(), "camera", "expected an object");
+        if (!doc.contains("camera") || !doc["camera"].is_object())
+            throw core::FileError(f.string(), "camera", "expected an object");
         const auto& c = doc["camera"];
         auto number = [&](const char* key) {
-            if (!c.contains(key) || !c[key].is_number()) throw core::FileError(f.string(), std::string("camera.") + key, "expected a number");
+            if (!c.contains(key) || !c[key].is_number())
+                throw core::FileError(f.string(), std::string("camera.") + key,
+                                      "expected a number");
             return c[key].get<double>();
         };
         Intrinsics k;
@@ -111,19 +118,28 @@ DepthFormat ParseDepthFormat(const std::string& name) {
     if (name == "7scenes") return DepthFormat::kSevenScenes;
     if (name == "redwood") return DepthFormat::kRedwood;
     if (name == "replica") return DepthFormat::kReplica;
-    throw core::ConfigError("format = " + name + ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica");
+    throw core::ConfigError("format = " + name +
+                            ": must be auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica");
 }
 
 std::string DepthFormatName(DepthFormat format) {
     switch (format) {
-        case DepthFormat::kAuto: return "auto";
-        case DepthFormat::kTum: return "tum";
-        case DepthFormat::kSens: return "sens";
-        case DepthFormat::kScanNet: return "scannet";
-        case DepthFormat::kSynthRooms: return "synthrooms";
-        case DepthFormat::kSevenScenes: return "7scenes";
-        case DepthFormat::kRedwood: return "redwood";
-        case DepthFormat::kReplica: return "replica";
+        case DepthFormat::kAuto:
+            return "auto";
+        case DepthFormat::kTum:
+            return "tum";
+        case DepthFormat::kSens:
+            return "sens";
+        case DepthFormat::kScanNet:
+            return "scannet";
+        case DepthFormat::kSynthRooms:
+            return "synthrooms";
+        case DepthFormat::kSevenScenes:
+            return "7scenes";
+        case DepthFormat::kRedwood:
+            return "redwood";
+        case DepthFormat::kReplica:
+            return "replica";
     }
     return "auto";
 }
@@ -134,26 +150,33 @@ DepthFormat DetectDepthFormat(const std::string& path) {
     if (!fs::exists(p)) throw core::FileError(path, "input", "does not exist");
     if (fs::is_directory(p)) {
         if (fs::exists(p / "depth.txt")) return DepthFormat::kTum;
-        if (fs::exists(p / "scene.json") && fs::exists(p / "intrinsic")) return DepthFormat::kSynthRooms;
+        if (fs::exists(p / "scene.json") && fs::exists(p / "intrinsic"))
+            return DepthFormat::kSynthRooms;
         if (fs::exists(p / "intrinsic")) return DepthFormat::kScanNet;
         if (fs::exists(p / "pose") && fs::exists(p / "depth")) return DepthFormat::kSynthRooms;
         if (HasFramePngs(p, ".depth.png")) return DepthFormat::kSevenScenes;
-        if (fs::exists(p / "traj.txt") && fs::is_directory(p / "results")) return DepthFormat::kReplica;
-        if (fs::exists(p / "trajectory.log") || fs::is_directory(p / "depth")) return DepthFormat::kRedwood;
+        if (fs::exists(p / "traj.txt") && fs::is_directory(p / "results"))
+            return DepthFormat::kReplica;
+        if (fs::exists(p / "trajectory.log") || fs::is_directory(p / "depth"))
+            return DepthFormat::kRedwood;
     }
     throw core::FileError(path, "format", "cannot tell the depth format; pass --format");
 }
 
-DepthSequence::DepthSequence(const std::string& path, DepthFormat format, const SequenceOverrides& overrides)
-    : path_(path), format_(format == DepthFormat::kAuto ? DetectDepthFormat(path) : format),
+DepthSequence::DepthSequence(const std::string& path, DepthFormat format,
+                             const SequenceOverrides& overrides)
+    : path_(path),
+      format_(format == DepthFormat::kAuto ? DetectDepthFormat(path) : format),
       max_depth_(overrides.max_depth) {
     if (format_ == DepthFormat::kSens)
         OpenSens(path);
     else
         OpenFolder(path);
-    if (timestamps_.empty()) throw core::FileError(path, "depth frames", "the sequence has no depth frames");
+    if (timestamps_.empty())
+        throw core::FileError(path, "depth frames", "the sequence has no depth frames");
     if (overrides.depth_scale) depth_scale_ = *overrides.depth_scale;
-    if (!(depth_scale_ > 0)) throw core::ConfigError("depth_scale = " + std::to_string(depth_scale_) + ": must be > 0");
+    if (!(depth_scale_ > 0))
+        throw core::ConfigError("depth_scale = " + std::to_string(depth_scale_) + ": must be > 0");
     for (const auto& f : depth_files_)
         if (!fs::is_regular_file(f)) throw core::FileError(f, "depth image", "missing file");
     ResolveIntrinsics(overrides);
@@ -174,7 +197,9 @@ void DepthSequence::OpenSens(const std::string& path) {
 
 void DepthSequence::OpenFolder(const std::string& path) {
     const fs::path dir(path);
-    if (!fs::is_directory(dir)) throw core::FileError(path, "input", "expected a folder for format " + DepthFormatName(format_));
+    if (!fs::is_directory(dir))
+        throw core::FileError(path, "input",
+                              "expected a folder for format " + DepthFormatName(format_));
     if (format_ == DepthFormat::kTum) {
         const std::string list = (dir / "depth.txt").string();
         std::ifstream in(list);
@@ -188,7 +213,9 @@ void DepthSequence::OpenFolder(const std::string& path) {
             std::istringstream ss(line);
             double ts = 0;
             std::string file;
-            if (!(ss >> ts >> file)) throw core::FileError(list, "line " + std::to_string(line_no), "expected 'timestamp filename'");
+            if (!(ss >> ts >> file))
+                throw core::FileError(list, "line " + std::to_string(line_no),
+                                      "expected 'timestamp filename'");
             timestamps_.push_back(ts);
             depth_files_.push_back((dir / file).string());
         }
@@ -209,7 +236,8 @@ void DepthSequence::OpenFolder(const std::string& path) {
         depth_scale_ = 1000.0;
     } else if (format_ == DepthFormat::kSevenScenes) {
         files = NumberedPngs(dir, "frame-", ".depth.png");
-        for (const fs::path& k : {dir / "camera-intrinsics.txt", dir.parent_path() / "camera-intrinsics.txt"}) {
+        for (const fs::path& k :
+             {dir / "camera-intrinsics.txt", dir.parent_path() / "camera-intrinsics.txt"}) {
             if (!fs::exists(k)) continue;
             file_intrinsics_ = FromMatrix(ReadTextMatrix(k.string(), 3, 3));
             intrinsics_file_ = k.string();
@@ -243,7 +271,9 @@ void DepthSequence::OpenFolder(const std::string& path) {
         timestamps_.push_back(static_cast<double>(n));
         depth_files_.push_back(f);
     }
-    if (files.empty()) throw core::FileError(path, "depth frames", "no depth PNGs found for format " + DepthFormatName(format_));
+    if (files.empty())
+        throw core::FileError(path, "depth frames",
+                              "no depth PNGs found for format " + DepthFormatName(format_));
 }
 
 void DepthSequence::ResolveIntrinsics(const SequenceOverrides& overrides) {
@@ -277,12 +307,15 @@ DepthImage DepthSequence::LoadDepth(size_t i) const {
     if (format_ == DepthFormat::kSens) {
         const auto raw = ReadSensDepth(path_, sens_header_, sens_frames_[i]);
         return DepthFromRaw(raw, static_cast<int>(sens_header_.depth_width),
-                            static_cast<int>(sens_header_.depth_height), depth_scale_, invalid_value_, max_depth_);
+                            static_cast<int>(sens_header_.depth_height), depth_scale_,
+                            invalid_value_, max_depth_);
     }
     const Image16 img = ReadPng16(depth_files_[i]);
-    if (intrinsics_.width > 0 && (img.width != intrinsics_.width || img.height != intrinsics_.height))
+    if (intrinsics_.width > 0 &&
+        (img.width != intrinsics_.width || img.height != intrinsics_.height))
         throw core::FileError(depth_files_[i], "depth image", "size differs from the first frame");
-    return DepthFromRaw(img.pixels, img.width, img.height, depth_scale_, invalid_value_, max_depth_);
+    return DepthFromRaw(img.pixels, img.width, img.height, depth_scale_, invalid_value_,
+                        max_depth_);
 }
 
 }  // namespace utto::recon::io

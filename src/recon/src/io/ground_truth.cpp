@@ -37,9 +37,11 @@ PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
         std::istringstream ss(line);
         double t, x, y, z, qx, qy, qz, qw;
         if (!(ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
-            throw core::FileError(file, "line " + std::to_string(line_no), "expected 'timestamp tx ty tz qx qy qz qw'");
+            throw core::FileError(file, "line " + std::to_string(line_no),
+                                  "expected 'timestamp tx ty tz qx qy qz qw'");
         Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-        m.topLeftCorner<3, 3>() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+        m.topLeftCorner<3, 3>() =
+            Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
         m.topRightCorner<3, 1>() = Eigen::Vector3d(x, y, z);
         gt.emplace_back(t, m);
     }
@@ -50,7 +52,8 @@ PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
                                    [](const auto& a, double t) { return a.first < t; });
         const std::pair<double, Eigen::Matrix4d>* best = nullptr;
         if (it != gt.end()) best = &*it;
-        if (it != gt.begin() && (!best || std::abs(std::prev(it)->first - stamps[i]) < std::abs(best->first - stamps[i])))
+        if (it != gt.begin() && (!best || std::abs(std::prev(it)->first - stamps[i]) <
+                                              std::abs(best->first - stamps[i])))
             best = &*std::prev(it);
         if (best && std::abs(best->first - stamps[i]) <= 0.02) out[i] = best->second;
     }
@@ -65,7 +68,8 @@ PoseList ReadRedwoodLog(const std::string& file, const std::vector<double>& stam
     int block = 0;
     while (in >> a >> b >> c) {
         Eigen::Matrix4d m;
-        if (!ReadRowMajor4x4(in, m)) throw core::FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
+        if (!ReadRowMajor4x4(in, m))
+            throw core::FileError(file, "pose " + std::to_string(block), "expected 16 numbers");
         for (size_t i = 0; i < stamps.size(); ++i)
             if (static_cast<long long>(stamps[i]) == a) out[i] = m;
         ++block;
@@ -83,13 +87,17 @@ PoseList ReadReplicaTraj(const std::string& file, const std::vector<double>& sta
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         std::istringstream ss(line);
         Eigen::Matrix4d m;
-        if (!ReadRowMajor4x4(ss, m)) throw core::FileError(file, "line " + std::to_string(rows.size() + 1), "expected 16 numbers");
+        if (!ReadRowMajor4x4(ss, m))
+            throw core::FileError(file, "line " + std::to_string(rows.size() + 1),
+                                  "expected 16 numbers");
         rows.push_back(m);
     }
     PoseList out(stamps.size());
     for (size_t i = 0; i < stamps.size(); ++i) {
         const auto n = static_cast<long long>(stamps[i]);
-        if (n >= 0 && n < static_cast<long long>(rows.size()) && rows[static_cast<size_t>(n)].allFinite()) out[i] = rows[static_cast<size_t>(n)];
+        if (n >= 0 && n < static_cast<long long>(rows.size()) &&
+            rows[static_cast<size_t>(n)].allFinite())
+            out[i] = rows[static_cast<size_t>(n)];
     }
     return out;
 }
@@ -106,11 +114,16 @@ std::optional<Eigen::Matrix4d> ReadPoseFile(const std::string& file) {
 std::vector<std::string> GroundTruthFiles(const DepthSequence& sequence) {
     const fs::path dir(sequence.path());
     switch (sequence.format()) {
-        case DepthFormat::kTum: return {(dir / "groundtruth.txt").string()};
-        case DepthFormat::kRedwood: return {(dir / "trajectory.log").string()};
-        case DepthFormat::kReplica: return {(dir / "traj.txt").string()};
-        case DepthFormat::kSens: return {sequence.path()};
-        default: return {};
+        case DepthFormat::kTum:
+            return {(dir / "groundtruth.txt").string()};
+        case DepthFormat::kRedwood:
+            return {(dir / "trajectory.log").string()};
+        case DepthFormat::kReplica:
+            return {(dir / "traj.txt").string()};
+        case DepthFormat::kSens:
+            return {sequence.path()};
+        default:
+            return {};
     }
 }
 
@@ -118,9 +131,12 @@ std::vector<std::optional<Eigen::Matrix4d>> ReadGroundTruth(const DepthSequence&
     const auto& stamps = sequence.Timestamps();
     const fs::path dir(sequence.path());
     switch (sequence.format()) {
-        case DepthFormat::kTum: return ReadTum((dir / "groundtruth.txt").string(), stamps);
-        case DepthFormat::kRedwood: return ReadRedwoodLog((dir / "trajectory.log").string(), stamps);
-        case DepthFormat::kReplica: return ReadReplicaTraj((dir / "traj.txt").string(), stamps);
+        case DepthFormat::kTum:
+            return ReadTum((dir / "groundtruth.txt").string(), stamps);
+        case DepthFormat::kRedwood:
+            return ReadRedwoodLog((dir / "trajectory.log").string(), stamps);
+        case DepthFormat::kReplica:
+            return ReadReplicaTraj((dir / "traj.txt").string(), stamps);
         case DepthFormat::kSens: {
             SensHeader header;
             std::vector<SensFrameIndex> frames;
@@ -142,15 +158,16 @@ std::vector<std::optional<Eigen::Matrix4d>> ReadGroundTruth(const DepthSequence&
         }
         case DepthFormat::kSevenScenes: {
             PoseList out(stamps.size());
-            for (size_t i = 0; i < stamps.size(); ++i)
-            {
+            for (size_t i = 0; i < stamps.size(); ++i) {
                 std::string f = sequence.DepthFile(i);
-                f.replace(f.size() - std::string(".depth.png").size(), std::string::npos, ".pose.txt");
+                f.replace(f.size() - std::string(".depth.png").size(), std::string::npos,
+                          ".pose.txt");
                 out[i] = ReadPoseFile(f);
             }
             return out;
         }
-        case DepthFormat::kAuto: break;
+        case DepthFormat::kAuto:
+            break;
     }
     return PoseList(stamps.size());
 }

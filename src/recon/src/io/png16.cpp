@@ -32,8 +32,8 @@ Image16 ReadPng16(const std::string& path) {
     if (std::fread(sig, 1, 8, file.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0)
         throw core::FileError(path, "depth image", "not a PNG file");
     std::string message;
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngErrorHandler,
-                                             PngWarningHandler);
+    png_structp png =
+        png_create_read_struct(PNG_LIBPNG_VER_STRING, &message, PngErrorHandler, PngWarningHandler);
     png_infop info = png_create_info_struct(png);
     Image16 img;
     std::vector<png_bytep> rows;
@@ -51,8 +51,9 @@ Image16 ReadPng16(const std::string& path) {
     if (bit_depth != 16 || color_type != PNG_COLOR_TYPE_GRAY) {
         png_destroy_read_struct(&png, &info, nullptr);
         throw core::FileError(path, "depth image",
-                        "expected a 16-bit single-channel PNG, found bit depth " +
-                            std::to_string(bit_depth) + ", colour type " + std::to_string(color_type));
+                              "expected a 16-bit single-channel PNG, found bit depth " +
+                                  std::to_string(bit_depth) + ", colour type " +
+                                  std::to_string(color_type));
     }
     img.width = static_cast<int>(png_get_image_width(png, info));
     img.height = static_cast<int>(png_get_image_height(png, info));
@@ -63,15 +64,16 @@ Image16 ReadPng16(const std::string& path) {
     if (ec || 2.0 * img.width * img.height > 1100.0 * file_bytes) {
         png_destroy_read_struct(&png, &info, nullptr);
         throw core::FileError(path, "depth image",
-                        std::to_string(img.width) + " x " + std::to_string(img.height) +
-                            " pixels cannot be stored in a file of " +
-                            std::to_string(static_cast<uint64_t>(file_bytes)) + " bytes");
+                              std::to_string(img.width) + " x " + std::to_string(img.height) +
+                                  " pixels cannot be stored in a file of " +
+                                  std::to_string(static_cast<uint64_t>(file_bytes)) + " bytes");
     }
     img.pixels.resize(static_cast<size_t>(img.width) * img.height);
     png_set_swap(png);  // PNG stores 16-bit samples big-endian; the host is little-endian
     rows.resize(static_cast<size_t>(img.height));
     for (int y = 0; y < img.height; ++y)
-        rows[y] = reinterpret_cast<png_bytep>(img.pixels.data() + static_cast<size_t>(y) * img.width);
+        rows[y] =
+            reinterpret_cast<png_bytep>(img.pixels.data() + static_cast<size_t>(y) * img.width);
     png_read_image(png, rows.data());
     png_read_end(png, nullptr);
     png_destroy_read_struct(&png, &info, nullptr);

@@ -46,7 +46,8 @@ void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<Sens
     const uint64_t file_size = std::filesystem::file_size(path, ec);
     uint32_t version = 0;
     ReadPod(in, version, path, "version");
-    if (version != 4) throw core::FileError(path, "version", "expected 4, found " + std::to_string(version));
+    if (version != 4)
+        throw core::FileError(path, "version", "expected 4, found " + std::to_string(version));
     uint64_t name_len = 0;
     ReadPod(in, name_len, path, "sensor_name length");
     if (name_len > 4096) throw core::FileError(path, "sensor_name length", "implausible value");
@@ -66,8 +67,8 @@ void ReadSensIndex(const std::string& path, SensHeader& header, std::vector<Sens
     ReadPod(in, header.depth_shift, path, "depth_shift");
     if (header.depth_compression != 0 && header.depth_compression != 1)
         throw core::FileError(path, "depth_compression_type",
-                        "only raw (0) and zlib (1) uint16 depth are supported, found " +
-                            std::to_string(header.depth_compression));
+                              "only raw (0) and zlib (1) uint16 depth are supported, found " +
+                                  std::to_string(header.depth_compression));
     if (header.depth_width == 0 || header.depth_height == 0 || header.depth_width > 16384 ||
         header.depth_height > 16384)
         throw core::FileError(path, "depth_width/depth_height", "implausible depth image size");
@@ -105,9 +106,9 @@ std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& h
     if ((header.depth_compression == 0 && frame.depth_bytes != n * 2) ||
         static_cast<double>(n) * 2.0 > 1100.0 * static_cast<double>(frame.depth_bytes)) {
         throw core::FileError(path, "depth payload",
-                        std::to_string(frame.depth_bytes) + " bytes cannot hold a " +
-                            std::to_string(header.depth_width) + " x " + std::to_string(header.depth_height) +
-                            " depth image");
+                              std::to_string(frame.depth_bytes) + " bytes cannot hold a " +
+                                  std::to_string(header.depth_width) + " x " +
+                                  std::to_string(header.depth_height) + " depth image");
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) throw core::FileError(path, "open", "cannot open .sens file");
@@ -117,7 +118,8 @@ std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& h
     if (!in) throw core::FileError(path, "depth payload", "file is truncated");
     std::vector<uint16_t> depth(n);
     if (header.depth_compression == 0) {
-        if (payload.size() != n * 2) throw core::FileError(path, "depth payload", "wrong size for raw depth");
+        if (payload.size() != n * 2)
+            throw core::FileError(path, "depth payload", "wrong size for raw depth");
         std::memcpy(depth.data(), payload.data(), n * 2);
         return depth;
     }
@@ -126,7 +128,8 @@ std::vector<uint16_t> ReadSensDepth(const std::string& path, const SensHeader& h
                               reinterpret_cast<const Bytef*>(payload.data()),
                               static_cast<uLong>(payload.size()));
     if (rc != Z_OK || out_len != n * 2)
-        throw core::FileError(path, "depth payload", "zlib stream is corrupt or has the wrong size");
+        throw core::FileError(path, "depth payload",
+                              "zlib stream is corrupt or has the wrong size");
     return depth;
 }
 
@@ -135,7 +138,8 @@ void WriteSens(const std::string& path, const SensHeader& header,
     utto::io::WriteFileAtomic(path, [&](std::ostream& out) {
         WritePod(out, uint32_t{4});
         WritePod(out, static_cast<uint64_t>(header.sensor_name.size()));
-        out.write(header.sensor_name.data(), static_cast<std::streamsize>(header.sensor_name.size()));
+        out.write(header.sensor_name.data(),
+                  static_cast<std::streamsize>(header.sensor_name.size()));
         WriteMat(out, header.intrinsic_color);
         WriteMat(out, Eigen::Matrix4f::Identity());
         WriteMat(out, header.intrinsic_depth);
@@ -149,7 +153,8 @@ void WriteSens(const std::string& path, const SensHeader& header,
         WritePod(out, header.depth_shift);
         WritePod(out, static_cast<uint64_t>(frames.size()));
         for (const auto& f : frames) {
-            std::string depth_bytes(reinterpret_cast<const char*>(f.depth.data()), f.depth.size() * 2);
+            std::string depth_bytes(reinterpret_cast<const char*>(f.depth.data()),
+                                    f.depth.size() * 2);
             if (header.depth_compression == 1) {
                 uLongf len = compressBound(static_cast<uLong>(depth_bytes.size()));
                 std::string z(len, '\0');

@@ -19,14 +19,17 @@ Eigen::MatrixXd ReadTextMatrix(const std::string& path, int rows, int cols, bool
         char* end = nullptr;
         const double v = std::strtod(token.c_str(), &end);
         if (end == token.c_str() || *end != '\0')
-            throw core::FileError(path, "value " + std::to_string(n), "not a number: '" + token + "'");
+            throw core::FileError(path, "value " + std::to_string(n),
+                                  "not a number: '" + token + "'");
         if (!allow_nonfinite && !std::isfinite(v))
             throw core::FileError(path, "value " + std::to_string(n), "not finite");
         m(n / cols, n % cols) = v;
         ++n;
     }
     if (n < rows * cols)
-        throw core::FileError(path, "matrix", "expected " + std::to_string(rows * cols) + " numbers, found " + std::to_string(n));
+        throw core::FileError(
+            path, "matrix",
+            "expected " + std::to_string(rows * cols) + " numbers, found " + std::to_string(n));
     return m;
 }
 

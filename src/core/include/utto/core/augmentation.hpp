@@ -1,9 +1,10 @@
 #pragma once
-// Label-preserving test-time augmentations: yaw about gravity, isotropic scale, mirror (METHOD §2.1).
+// Label-preserving test-time augmentations: yaw about gravity, isotropic scale, mirror (METHOD
+// §2.1).
 
 #include <Eigen/Geometry>
-#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "utto/core/types.hpp"
@@ -12,8 +13,8 @@ namespace utto::core {
 
 /// One augmentation a_m: p' = c + s * Rz(yaw) * F * (p - c), F = diag(-1, 1, 1) when flipped.
 struct Augmentation {
-    double yaw = 0.0;    ///< radians, rotation about +Z
-    double scale = 1.0;  ///< isotropic scale
+    double yaw = 0.0;     ///< radians, rotation about +Z
+    double scale = 1.0;   ///< isotropic scale
     bool flip_x = false;  ///< mirror x before rotating (a flip about y composes from this and yaw)
     Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< fixed point of the map
 
@@ -26,12 +27,12 @@ struct Augmentation {
 };
 
 struct TtaPlanOptions {
-    int views = 8;              ///< M, the number of augmentations, identity first
-    uint64_t seed = 0;          ///< seeds the yaw jitter and the scales
-    double scale_min = 0.9;     ///< smallest isotropic scale
-    double scale_max = 1.1;     ///< largest isotropic scale
-    bool flips = true;          ///< mirror every second view
-    double yaw_jitter = 0.5;    ///< jitter of each yaw as a fraction of the spacing 2*pi/M
+    int views = 8;            ///< M, the number of augmentations, identity first
+    uint64_t seed = 0;        ///< seeds the yaw jitter and the scales
+    double scale_min = 0.9;   ///< smallest isotropic scale
+    double scale_max = 1.1;   ///< largest isotropic scale
+    bool flips = true;        ///< mirror every second view
+    double yaw_jitter = 0.5;  ///< jitter of each yaw as a fraction of the spacing 2*pi/M
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;

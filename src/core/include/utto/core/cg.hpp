@@ -4,7 +4,6 @@
 // operator application per iteration. The caller owns the workspace, so the loop never allocates.
 
 #include <nlohmann/json_fwd.hpp>
-
 #include <string>
 
 #include "utto/core/types.hpp"
@@ -13,7 +12,7 @@ namespace utto::core {
 
 /// A symmetric positive definite operator on row-major V x C blocks.
 class BlockOperator {
-public:
+  public:
     virtual ~BlockOperator() = default;
     [[nodiscard]] virtual int64_t Rows() const = 0;
     /// y = A x.
@@ -65,7 +64,10 @@ struct CgSummary {
     [[nodiscard]] std::string BriefReport() const;
     /// Termination, iterations, residuals and restarts, for run records.
     [[nodiscard]] nlohmann::json ToJson() const;
-    [[nodiscard]] bool IsUsable() const { return termination == CgTermination::kConverged || termination == CgTermination::kMaxIterations; }
+    [[nodiscard]] bool IsUsable() const {
+        return termination == CgTermination::kConverged ||
+               termination == CgTermination::kMaxIterations;
+    }
 };
 
 /// Scratch blocks for BlockCg, sized V x C by Resize() (z stays empty on the Jacobi path).
@@ -79,7 +81,8 @@ struct CgWorkspace {
 /// Solves A X = B column by column from the initial guess in `x` (warm start). When the recursion
 /// says every column has converged, the true residual B - A X is recomputed with Apply (double);
 /// columns still above the tolerance restart from it (p = z), at most 3 times (`restarts`).
-CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWorkspace& work, const CgOptions& options);
+CgSummary BlockCg(const BlockOperator& a, const MatrixXdR& b, MatrixXdR& x, CgWorkspace& work,
+                  const CgOptions& options);
 
 /// Column sums of a .* b in fixed-size row blocks reduced in index order (bit-reproducible for
 /// any thread count).

@@ -3,9 +3,8 @@
 //   (W + lambda_g L_g + lambda_s L_s) X = W Y~,  L = D - S,
 // stored as one CSR matrix whose off-diagonal pattern is the union of both graphs.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "utto/core/cg.hpp"
 #include "utto/core/graph.hpp"
@@ -13,7 +12,7 @@
 namespace utto::core {
 
 class ConsistencySystem final : public BlockOperator {
-public:
+  public:
     /// `weights` are the data-term weights w_v (> 0); either graph may be empty (no edges).
     ConsistencySystem(const std::vector<float>& weights, const SparseGraph& geo, double lambda_g,
                       const SparseGraph& sem, double lambda_s);
@@ -32,9 +31,11 @@ public:
     [[nodiscard]] MatrixXdR RightHandSide(const MatrixXfR& y) const;
     /// A as a dense matrix (small systems, tests only).
     [[nodiscard]] Eigen::MatrixXd Dense() const;
-    [[nodiscard]] int64_t NonZeros() const { return static_cast<int64_t>(col_.size() + diag_.size()); }
+    [[nodiscard]] int64_t NonZeros() const {
+        return static_cast<int64_t>(col_.size() + diag_.size());
+    }
 
-private:
+  private:
     template <typename T, typename Y>
     void Multiply(const T* x, int64_t cols, Y& y, double* dots) const;
 

@@ -9,24 +9,24 @@ namespace utto::core {
 
 /// Bad input data or a violated precondition. The message is complete and user-facing.
 class Error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 /// Bad input from a file: "<path>: <field>: <problem>".
 class FileError : public Error {
-public:
+  public:
     FileError(const std::string& path, const std::string& field, const std::string& problem)
         : Error(path + ": " + field + ": " + problem), path_(path) {}
     [[nodiscard]] const std::string& path() const { return path_; }
 
-private:
+  private:
     std::string path_;
 };
 
 /// An invalid configuration value: "<field> = <value>: <bound>".
 class ConfigError : public Error {
-public:
+  public:
     using Error::Error;
 };
 

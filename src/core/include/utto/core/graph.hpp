@@ -1,9 +1,8 @@
 #pragma once
 // Symmetric affinity graphs for the consistency terms E_geo and E_sem (METHOD §2.3).
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "utto/core/knn.hpp"
@@ -35,9 +34,10 @@ enum class GeometricGraphSource { kKnn, kMeshEdges };
 
 struct GeometricGraphOptions {
     GeometricGraphSource source = GeometricGraphSource::kKnn;
-    int k = 10;           ///< neighbours per vertex for the k-NN graph
-    double sigma = 0.0;   ///< sigma_g in metres; 0 = the median neighbour distance
-    /// Normals whose sign is arbitrary (estimated by PCA) use |n_i . n_j| instead of max(0, n_i . n_j).
+    int k = 10;          ///< neighbours per vertex for the k-NN graph
+    double sigma = 0.0;  ///< sigma_g in metres; 0 = the median neighbour distance
+    /// Normals whose sign is arbitrary (estimated by PCA) use |n_i . n_j| instead of max(0, n_i .
+    /// n_j).
     bool oriented_normals = true;
     void Validate() const;
     /// The fields under their names, for run records.
@@ -46,15 +46,17 @@ struct GeometricGraphOptions {
 
 /// E_g with S^g_ij = exp(-|p_i - p_j|^2 / sigma_g^2) * max(0, n_i . n_j) (METHOD §2.3). With no
 /// normals (0 rows) the normal factor is 1. Mesh-edge graphs use the faces' edges.
-SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals, const Faces3i& faces,
-                                const GeometricGraphOptions& options);
+SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals,
+                                const Faces3i& faces, const GeometricGraphOptions& options);
 
 struct FeatureGraphOptions {
-    int k = 10;             ///< neighbours per vertex in phi space
-    double sigma = 0.0;     ///< sigma_s; 0 = the median neighbour distance in phi space
-    double radius = 0.0;    ///< > 0: neighbours only within this spatial radius (metres)
-    int search_dims = 4;    ///< phi with more columns: order rows along curves on this many principal components
-    int candidates = 2;     ///< candidates per neighbour from each curve order (window = candidates * k / 2 each side)
+    int k = 10;           ///< neighbours per vertex in phi space
+    double sigma = 0.0;   ///< sigma_s; 0 = the median neighbour distance in phi space
+    double radius = 0.0;  ///< > 0: neighbours only within this spatial radius (metres)
+    int search_dims =
+        4;  ///< phi with more columns: order rows along curves on this many principal components
+    int candidates = 2;  ///< candidates per neighbour from each curve order (window = candidates *
+                         ///< k / 2 each side)
     void Validate() const;
     /// The fields under their names, for run records.
     [[nodiscard]] nlohmann::json ToJson() const;
@@ -65,7 +67,8 @@ struct FeatureGraphOptions {
 /// than `search_dims` columns, neighbours are found approximately: candidates from windows along
 /// space-filling-curve orders of the leading principal components, ranked by the exact distance,
 /// then one round of neighbours of neighbours.
-SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions, const FeatureGraphOptions& options);
+SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
+                              const FeatureGraphOptions& options);
 
 /// Unit vertex normals: area-weighted face normals when faces exist, else PCA of the k nearest
 /// neighbours (sign arbitrary; `*oriented` tells which case applied).

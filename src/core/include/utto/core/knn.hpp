@@ -19,7 +19,7 @@ struct KnnLists {
 /// A kd-tree over `n` points of dimension `dim` stored row-major at `points` (not copied: the
 /// caller keeps them alive). Queries are thread-safe.
 class KdTree {
-public:
+  public:
     KdTree(const float* points, int64_t n, int dim);
     ~KdTree();
     KdTree(const KdTree&) = delete;
@@ -28,12 +28,13 @@ public:
     /// The k nearest points to `query`; returns how many were found (< k only if n < k).
     int Knn(const float* query, int k, int32_t* index, float* sqdist) const;
     /// All points within `radius` of `query`, sorted by distance.
-    void Radius(const float* query, float radius, std::vector<int32_t>* index, std::vector<float>* sqdist) const;
+    void Radius(const float* query, float radius, std::vector<int32_t>* index,
+                std::vector<float>* sqdist) const;
 
     [[nodiscard]] int64_t size() const { return n_; }
     [[nodiscard]] int dim() const { return dim_; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     int64_t n_;

@@ -12,7 +12,8 @@ void AdviseHugePages(void* p, size_t bytes);
 /// Same for a contiguous Eigen matrix or vector.
 template <typename M>
 void AdviseHugePages(M& m) {
-    AdviseHugePages(static_cast<void*>(m.data()), static_cast<size_t>(m.size()) * sizeof(typename M::Scalar));
+    AdviseHugePages(static_cast<void*>(m.data()),
+                    static_cast<size_t>(m.size()) * sizeof(typename M::Scalar));
 }
 
 }  // namespace utto::core

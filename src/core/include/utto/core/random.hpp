@@ -28,7 +28,7 @@ constexpr double BitsToUnit(uint64_t bits) { return static_cast<double>(bits >> 
 
 /// Sequential splitmix64 generator with uniform, integer, normal and choice draws.
 class Rng {
-public:
+  public:
     explicit Rng(uint64_t seed) : state_(seed) {}
     /// Next 64 random bits.
     uint64_t Next() {
@@ -67,7 +67,7 @@ public:
     /// A generator for an independent sub-stream named by `key`.
     [[nodiscard]] Rng Fork(uint64_t key) const { return Rng(HashCombine(state_, key)); }
 
-private:
+  private:
     uint64_t state_;
 };
 

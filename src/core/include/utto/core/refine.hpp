@@ -13,14 +13,14 @@
 namespace utto::core {
 
 struct RefineOptions {
-    TtaOptions tta;                 ///< tau and the reliability mode
-    WeightOptions weight;           ///< W(rho)
-    double eta = 0.3;               ///< share of scene evidence in the adapted prototypes
-    GeometricGraphOptions geo;      ///< E_geo graph
-    FeatureGraphOptions sem;        ///< E_sem graph (used when phi is given)
-    double lambda_g = 1.0;          ///< weight of E_geo
-    double lambda_s = 0.5;          ///< weight of E_sem
-    CgOptions cg;                   ///< the sparse solve
+    TtaOptions tta;             ///< tau and the reliability mode
+    WeightOptions weight;       ///< W(rho)
+    double eta = 0.3;           ///< share of scene evidence in the adapted prototypes
+    GeometricGraphOptions geo;  ///< E_geo graph
+    FeatureGraphOptions sem;    ///< E_sem graph (used when phi is given)
+    double lambda_g = 1.0;      ///< weight of E_geo
+    double lambda_s = 0.5;      ///< weight of E_sem
+    CgOptions cg;               ///< the sparse solve
     void Validate() const;
     /// The fields under their names (the parts as objects: tta, weight, geo, sem, cg), for run
     /// records.
@@ -30,11 +30,12 @@ struct RefineOptions {
 /// Everything the refinement reads. Pointers stay owned by the caller.
 struct RefineInputs {
     const Points3f* positions = nullptr;
-    const Points3f* normals = nullptr;  ///< optional (nullptr or 0 rows: estimated)
-    const Faces3i* faces = nullptr;     ///< optional
+    const Points3f* normals = nullptr;   ///< optional (nullptr or 0 rows: estimated)
+    const Faces3i* faces = nullptr;      ///< optional
     std::span<const FeatureView> views;  ///< H^(1..M), identity first
-    const MatrixXfR* prototypes = nullptr;  ///< T, C x d unit rows (prompt ensemble already applied)
-    const MatrixXfR* phi = nullptr;     ///< optional V x e image-encoder features
+    const MatrixXfR* prototypes =
+        nullptr;                     ///< T, C x d unit rows (prompt ensemble already applied)
+    const MatrixXfR* phi = nullptr;  ///< optional V x e image-encoder features
 };
 
 struct RefineTimings {
@@ -45,12 +46,12 @@ struct RefineTimings {
 };
 
 struct RefineResult {
-    MatrixXfR probs;            ///< X*, V x C, rows on the simplex
-    MatrixXfR unary;            ///< Y (backbone-only prediction from the mean embedding)
-    MatrixXfR adapted_unary;    ///< Y~ (with the scene-adaptive prototypes)
+    MatrixXfR probs;          ///< X*, V x C, rows on the simplex
+    MatrixXfR unary;          ///< Y (backbone-only prediction from the mean embedding)
+    MatrixXfR adapted_unary;  ///< Y~ (with the scene-adaptive prototypes)
     std::vector<float> reliability, weights;
-    std::vector<int32_t> labels;     ///< argmax X* (class index 0..C-1)
-    std::vector<float> confidence;   ///< max X*
+    std::vector<int32_t> labels;    ///< argmax X* (class index 0..C-1)
+    std::vector<float> confidence;  ///< max X*
     CgSummary solve;
     RefineTimings timings;
     int64_t geo_edges = 0, sem_edges = 0;

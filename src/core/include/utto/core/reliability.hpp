@@ -1,15 +1,15 @@
 #pragma once
 // Reliability rho_v from agreement across test-time views and the weight W(rho) (METHOD §2.1).
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <cmath>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 namespace utto::core {
 
 enum class ReliabilityMode {
-    kAgreement,  ///< fraction of views whose argmax is the mean prediction's argmax, times its mean probability
+    kAgreement,  ///< fraction of views whose argmax is the mean prediction's argmax, times its mean
+                 ///< probability
     kEntropy,    ///< 1 - H(mean prediction) / log C
     kMutualInformation,  ///< 1 - I(view; class) / log C, I = H(mean) - mean_m H(P^(m))
 };
@@ -25,7 +25,9 @@ struct WeightOptions {
     /// The fields under their names, for run records.
     [[nodiscard]] nlohmann::json ToJson() const;
     /// w = W(rho) = w_min + (1 - w_min) rho^gamma.
-    [[nodiscard]] double operator()(double rho) const { return w_min + (1.0 - w_min) * std::pow(rho, gamma); }
+    [[nodiscard]] double operator()(double rho) const {
+        return w_min + (1.0 - w_min) * std::pow(rho, gamma);
+    }
 };
 
 }  // namespace utto::core

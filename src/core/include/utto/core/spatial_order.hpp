@@ -23,9 +23,11 @@ std::vector<int32_t> InvertOrder(const std::vector<int32_t>& order);
 template <typename M>
 M GatherRows(const M& m, const std::vector<int32_t>& order) {
     M out(static_cast<Eigen::Index>(order.size()), m.cols());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(order[i]);
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i)
+                              out.row(static_cast<Eigen::Index>(i)) = m.row(order[i]);
+                      });
     return out;
 }
 

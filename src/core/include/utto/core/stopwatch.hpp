@@ -7,7 +7,7 @@ namespace utto::core {
 
 /// Measures wall time from construction or the last Restart(), in seconds.
 class Stopwatch {
-public:
+  public:
     Stopwatch() : start_(std::chrono::steady_clock::now()) {}
     /// Seconds since construction or the last Restart().
     [[nodiscard]] double Seconds() const {
@@ -23,7 +23,7 @@ public:
     /// Starts counting again from now.
     void Restart() { start_ = std::chrono::steady_clock::now(); }
 
-private:
+  private:
     std::chrono::steady_clock::time_point start_;
 };
 

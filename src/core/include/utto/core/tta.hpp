@@ -29,15 +29,17 @@ struct TtaOptions {
 };
 
 struct TtaResult {
-    MatrixXfR mean_embedding;      ///< H-bar, V x d
-    MatrixXfR unary;               ///< Y = softmax(tau cos(H-bar, T)), V x C
+    MatrixXfR mean_embedding;        ///< H-bar, V x d
+    MatrixXfR unary;                 ///< Y = softmax(tau cos(H-bar, T)), V x C
     std::vector<float> reliability;  ///< rho_v in [0, 1]
-    std::vector<float> view_agreement;  ///< fraction of views agreeing with the mean prediction's argmax
+    std::vector<float>
+        view_agreement;  ///< fraction of views agreeing with the mean prediction's argmax
 };
 
 /// Aggregates M views against unit-norm class prototypes T (C x d). Rows of zero norm give uniform
 /// probabilities. Throws Error on inconsistent shapes.
-TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options);
+TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes,
+                         const TtaOptions& options);
 
 /// softmax_c(tau * cos(h_v, t_c)) for every row of H against unit-norm prototypes T, in parallel.
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau);
@@ -45,7 +47,8 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
 /// AggregateViews that also sums the class evidence with w_v = weight(rho_v) on the way
 /// (deterministic for any thread count). H-bar is kept in mean_embedding only when evidence is
 /// wanted (Y~ needs it then); without, the views are reduced block by block and H-bar never stored.
-TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views, const MatrixXfR& prototypes, const TtaOptions& options,
+TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
+                                     const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence);
 
 }  // namespace utto::core

@@ -32,9 +32,13 @@ struct Scene {
     std::map<std::string, std::vector<double>> face_scalars;  ///< per-triangle extra properties
 
     [[nodiscard]] int64_t NumVertices() const { return positions.rows(); }
-    [[nodiscard]] bool HasNormals() const { return normals.rows() == positions.rows() && normals.rows() > 0; }
+    [[nodiscard]] bool HasNormals() const {
+        return normals.rows() == positions.rows() && normals.rows() > 0;
+    }
     [[nodiscard]] bool HasFaces() const { return faces.rows() > 0; }
-    [[nodiscard]] bool HasColors() const { return colors.rows() == positions.rows() && colors.rows() > 0; }
+    [[nodiscard]] bool HasColors() const {
+        return colors.rows() == positions.rows() && colors.rows() > 0;
+    }
 };
 
 }  // namespace utto::core

@@ -1,8 +1,8 @@
 #pragma once
-// Label sets for evaluation (docs/method.md §3): the evaluated ids in a fixed order, their names and a
-// palette. Ids live in an id space (NYU40 for ScanNet20/40 and Matterport21, ScanNet200's raw ids);
-// an id of the space that is not evaluated is "outside the label set", an id beyond the space is
-// invalid input.
+// Label sets for evaluation (docs/method.md §3): the evaluated ids in a fixed order, their names
+// and a palette. Ids live in an id space (NYU40 for ScanNet20/40 and Matterport21, ScanNet200's raw
+// ids); an id of the space that is not evaluated is "outside the label set", an id beyond the space
+// is invalid input.
 
 #include <array>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
-// Nearest-vertex label transfer from a prediction's vertex set to the reference mesh (docs/method.md
-// §3, following ScanNet's protocol): every reference vertex takes the label of its nearest
-// predicted vertex; beyond the distance cap it becomes a miss (kMissLabel).
+// Nearest-vertex label transfer from a prediction's vertex set to the reference mesh
+// (docs/method.md §3, following ScanNet's protocol): every reference vertex takes the label of its
+// nearest predicted vertex; beyond the distance cap it becomes a miss (kMissLabel).
 
 #include <cstdint>
 #include <span>

@@ -1,12 +1,12 @@
 #pragma once
-// The class mask of one class on the navigation grid and its connected components (docs/method.md §4):
-// cells under samples of the class (confidence >= min_confidence; a sample marks the cells that a
-// cell-sized square centred on it overlaps, so a picture 3 cm thick on a wall covers two or three
-// cells, not one, and small wall-mounted objects reach min_component_area), cleaned by an opening
-// (the union of openings by a horizontal and a vertical segment of 2 open_cells + 1 cells, so that
-// strips one cell wide along X or Y -- doors, windows and pictures in the walls of a gravity
-// frame -- survive while specks go) and a closing (a square of 2 close_cells + 1 cells), then
-// 8-connected components; those under min_component_area are dropped.
+// The class mask of one class on the navigation grid and its connected components (docs/method.md
+// §4): cells under samples of the class (confidence >= min_confidence; a sample marks the cells
+// that a cell-sized square centred on it overlaps, so a picture 3 cm thick on a wall covers two or
+// three cells, not one, and small wall-mounted objects reach min_component_area), cleaned by an
+// opening (the union of openings by a horizontal and a vertical segment of 2 open_cells + 1 cells,
+// so that strips one cell wide along X or Y -- doors, windows and pictures in the walls of a
+// gravity frame -- survive while specks go) and a closing (a square of 2 close_cells + 1 cells),
+// then 8-connected components; those under min_component_area are dropped.
 
 #include <array>
 #include <cstdint>

@@ -1,5 +1,6 @@
 #pragma once
-// The parameters of semantic goal grounding (docs/method.md §4), one struct with documented defaults.
+// The parameters of semantic goal grounding (docs/method.md §4), one struct with documented
+// defaults.
 
 #include <string>
 

@@ -1,7 +1,7 @@
 #pragma once
 // A free-text goal query resolved to one of the map's classes: the class whose text prototype has
-// the largest cosine with the query's embedding (docs/method.md §2.2's prototypes, the query embedded
-// like a class name in the same templates).
+// the largest cosine with the query's embedding (docs/method.md §2.2's prototypes, the query
+// embedded like a class name in the same templates).
 
 #include <Eigen/Core>
 #include <string>

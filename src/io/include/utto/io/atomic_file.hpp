@@ -21,7 +21,7 @@ void WriteTextAtomic(const std::string& path, const std::string& text);
 /// Commit() moves them into the destination (created if missing). If Commit() is never reached
 /// the destructor removes the staging folder, so nothing is left under the destination.
 class StagedOutputDir {
-public:
+  public:
     explicit StagedOutputDir(std::filesystem::path destination);
     ~StagedOutputDir();
     StagedOutputDir(const StagedOutputDir&) = delete;
@@ -34,7 +34,7 @@ public:
     /// Moves every staged file into the destination folder.
     void Commit();
 
-private:
+  private:
     std::filesystem::path destination_;
     std::filesystem::path staging_;
     bool committed_ = false;

@@ -9,7 +9,19 @@
 
 namespace utto::io {
 
-enum class NpyType { kFloat16, kFloat32, kFloat64, kInt8, kInt16, kInt32, kInt64, kUInt8, kUInt16, kUInt32, kUInt64 };
+enum class NpyType {
+    kFloat16,
+    kFloat32,
+    kFloat64,
+    kInt8,
+    kInt16,
+    kInt32,
+    kInt64,
+    kUInt8,
+    kUInt16,
+    kUInt32,
+    kUInt64
+};
 
 struct NpyHeader {
     NpyType type = NpyType::kFloat32;

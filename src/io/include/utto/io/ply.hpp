@@ -8,7 +8,8 @@
 namespace utto::io {
 
 struct PlyReadOptions {
-    bool keep_colors = false;  ///< scene colours are dropped unless explicitly asked for (METHOD §0)
+    bool keep_colors =
+        false;  ///< scene colours are dropped unless explicitly asked for (METHOD §0)
 };
 
 enum class PlyFormat { kAscii, kBinaryLittleEndian };
@@ -16,7 +17,8 @@ enum class PlyFormat { kAscii, kBinaryLittleEndian };
 struct PlyWriteOptions {
     PlyFormat format = PlyFormat::kBinaryLittleEndian;
     /// Per-vertex scalar properties written as int32 instead of float (e.g. "label", "instance").
-    std::vector<std::string> integer_scalars = {"label", "instance", "category", "nyu40", "segment"};
+    std::vector<std::string> integer_scalars = {"label", "instance", "category", "nyu40",
+                                                "segment"};
 };
 
 /// Reads vertices (x, y, z), optional normals (nx, ny, nz), triangles (faces with 3 or more
@@ -25,6 +27,7 @@ struct PlyWriteOptions {
 core::Scene ReadPly(const std::string& path, const PlyReadOptions& options = {});
 
 /// Writes a scene to `path` atomically (temporary name, then rename).
-void WritePly(const std::string& path, const core::Scene& scene, const PlyWriteOptions& options = {});
+void WritePly(const std::string& path, const core::Scene& scene,
+              const PlyWriteOptions& options = {});
 
 }  // namespace utto::io

@@ -1,6 +1,7 @@
 #pragma once
 // Frozen 3D backbones: geometry in (positions and normals, V x 3 float32 each; never colour),
-// V x d float32 embeddings in a text encoder's space out (docs/method.md §2.4). Specs for MakeBackbone:
+// V x d float32 embeddings in a text encoder's space out (docs/method.md §2.4). Specs for
+// MakeBackbone:
 //   torchscript:MODEL.pt        a TorchScript module, contract in torch_models.hpp
 //   cmd:PROGRAM {in} {out}      an external program, contract in command_backbone.hpp
 //   builtin[:WEIGHTS.bin]       the built-in geometric backbone (builtin_backbone.hpp)
@@ -17,7 +18,7 @@ class Backbone {
     virtual ~Backbone() = default;
     /// V x d embeddings of the vertices; throws Error naming the model on bad output.
     [[nodiscard]] virtual core::MatrixXfR Embed(const core::Points3f& positions,
-                                          const core::Points3f& normals) const = 0;
+                                                const core::Points3f& normals) const = 0;
     /// A short description for run records.
     [[nodiscard]] virtual std::string Describe() const = 0;
 };
@@ -37,6 +38,7 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec,
 void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const std::string& who);
 
 /// Checks the input geometry: V x 3 positions and normals with the same V > 0, finite values.
-void ValidateGeometry(const core::Points3f& positions, const core::Points3f& normals, const std::string& who);
+void ValidateGeometry(const core::Points3f& positions, const core::Points3f& normals,
+                      const std::string& who);
 
 }  // namespace utto::models

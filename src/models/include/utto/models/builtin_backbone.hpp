@@ -22,7 +22,7 @@ class BuiltinBackbone final : public Backbone {
     /// Loads a weights file; throws FileError when it is missing or corrupt.
     static BuiltinBackbone Load(const std::string& path);
     [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
-                                  const core::Points3f& normals) const override;
+                                        const core::Points3f& normals) const override;
     /// Unit embeddings of every voxel of a grid (the training code's view).
     [[nodiscard]] core::MatrixXfR EmbedVoxels(const VoxelGrid& grid) const;
     [[nodiscard]] std::string Describe() const override;

@@ -18,7 +18,7 @@ class CommandBackbone : public Backbone {
     /// `command` must contain {in} and {out}; throws ConfigError otherwise.
     CommandBackbone(std::string command, double timeout_s);
     [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
-                                  const core::Points3f& normals) const override;
+                                        const core::Points3f& normals) const override;
     [[nodiscard]] std::string Describe() const override { return "cmd:" + command_; }
 
   private:

@@ -1,6 +1,6 @@
 #pragma once
-// Frozen image encoders for colourised depth renderings (docs/method.md §2.3): an H x W RGB image in,
-// a grid of dense patch features out. Specs for MakeImageEncoder:
+// Frozen image encoders for colourised depth renderings (docs/method.md §2.3): an H x W RGB image
+// in, a grid of dense patch features out. Specs for MakeImageEncoder:
 //   torchscript:MODEL.pt   a DINO/DINOv2-style module, contract in torch_models.hpp
 //   builtin                the built-in dense descriptor (builtin_image_encoder.hpp)
 

@@ -13,7 +13,7 @@ namespace utto::models {
 
 struct MlpLayer {
     core::MatrixXfR weight;  ///< out x in
-    Eigen::VectorXf bias;  ///< out
+    Eigen::VectorXf bias;    ///< out
 };
 
 struct Mlp {

@@ -11,16 +11,17 @@ namespace utto::models {
 
 struct VoxelGrid {
     float voxel_size = 0.02f;
-    core::Points3f centroids;              ///< N x 3 mean position of the points in each voxel
-    core::Points3f normals;                ///< N x 3 mean normal, normalised (zero when they cancel)
-    std::vector<int32_t> counts;     ///< points per voxel
+    core::Points3f centroids;          ///< N x 3 mean position of the points in each voxel
+    core::Points3f normals;            ///< N x 3 mean normal, normalised (zero when they cancel)
+    std::vector<int32_t> counts;       ///< points per voxel
     std::vector<int32_t> point_voxel;  ///< voxel index of every input point
     [[nodiscard]] int64_t NumVoxels() const { return centroids.rows(); }
 };
 
 /// Voxelises `positions` (with `normals`, same rows) at `voxel_size` > 0. Voxels are ordered by
 /// their integer cell (x, then y, then z, ascending), so the result is deterministic.
-VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normals, float voxel_size);
+VoxelGrid Voxelize(const core::Points3f& positions, const core::Points3f& normals,
+                   float voxel_size);
 
 /// Packs an integer cell (each coordinate within +-2^20) into one 64-bit key, ordered by x, y, z.
 inline uint64_t PackCell(int64_t x, int64_t y, int64_t z) {

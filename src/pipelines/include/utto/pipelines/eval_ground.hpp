@@ -1,8 +1,8 @@
 #pragma once
-// `utto eval-ground`: the hit rate of candidate goal poses (the paper's Table 3, docs/method.md §4).
-// A candidate of class c is a hit when its goal lies within hit_radius metres in the floor plane
-// of a ground-truth vertex (or triangle sample) of c and in ground-truth free space: its cell of
-// the reference's own navigation grid is traversable (floor under it, nothing between floor +
+// `utto eval-ground`: the hit rate of candidate goal poses (the paper's Table 3, docs/method.md
+// §4). A candidate of class c is a hit when its goal lies within hit_radius metres in the floor
+// plane of a ground-truth vertex (or triangle sample) of c and in ground-truth free space: its cell
+// of the reference's own navigation grid is traversable (floor under it, nothing between floor +
 // floor_clearance and the robot height; the goals' grid parameters). A candidate without a goal
 // (no free cell in its standoff ring) is a miss. Per class and in total: hits / candidates, and
 // the share of ground-truth instances of the class (the reference's `instance` ids, else the

@@ -1,5 +1,6 @@
 #pragma once
-// `utto eval-recon`: accuracy, completeness and F-score of a reconstructed mesh against a reference.
+// `utto eval-recon`: accuracy, completeness and F-score of a reconstructed mesh against a
+// reference.
 //
 // `utto reconstruct` writes mesh.ply in a frame of its own (gravity-aligned from the geometry, or
 // the first camera's), and a reference mesh lives in the dataset's world frame, so the two are
@@ -46,8 +47,8 @@ MeshAlignment ResolveMeshAlignment(const EvalReconConfig& config, int64_t mesh_v
 /// "run" or "none". Without `run_record` the run.json beside `mesh` is read and vouches only for
 /// its own mesh.ply (name and vertex count); a `run_record` named explicitly vouches for `mesh`
 /// (e.g. a subsampled copy of the mesh, in the same frame).
-MeshAlignment ResolveMeshAlignment(const std::string& mesh, int64_t mesh_vertices, const std::string& align,
-                                   const std::string& run_record);
+MeshAlignment ResolveMeshAlignment(const std::string& mesh, int64_t mesh_vertices,
+                                   const std::string& align, const std::string& run_record);
 
 struct EvalReconResult {
     recon::SurfaceMetrics metrics;

@@ -25,8 +25,10 @@ struct EvalOptions {
     /// holds a ground-truth alignment, the prediction is mapped by it (eval_recon.hpp); "run":
     /// require that; "none": compare as written.
     std::string align = "auto";
-    std::string run_record;  ///< the reconstruct run.json to take the alignment from (implies "run")
-    std::string command_line;  ///< recorded in metrics.json (empty: the equivalent `utto eval` line)
+    std::string
+        run_record;  ///< the reconstruct run.json to take the alignment from (implies "run")
+    std::string
+        command_line;  ///< recorded in metrics.json (empty: the equivalent `utto eval` line)
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;

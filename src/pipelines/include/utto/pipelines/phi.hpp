@@ -14,8 +14,8 @@
 // nearest-neighbour spacing).
 
 #include <Eigen/Geometry>
-#include <nlohmann/json_fwd.hpp>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <vector>
 
 #include "utto/core/types.hpp"
@@ -50,7 +50,7 @@ struct PhiOptions {
 
 /// What ComputeVertexFeatures did.
 struct PhiResult {
-    core::MatrixXfR phi;                          ///< V x e; all-zero rows for unseen vertices
+    core::MatrixXfR phi;                    ///< V x e; all-zero rows for unseen vertices
     std::vector<Eigen::Isometry3d> poses;   ///< camera-to-world (OpenCV axes), one per view
     std::vector<int64_t> visible_per_view;  ///< vertices passing the z-buffer test per view
     int64_t seen_vertices = 0;              ///< vertices seen in at least one view
@@ -64,7 +64,8 @@ struct PhiResult {
 std::vector<Eigen::Isometry3d> PlanPhiViews(const core::Scene& scene, const PhiOptions& options);
 
 /// phi from the given views (poses as from PlanPhiViews, or any other).
-PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene, const models::ImageEncoder& encoder,
+PhiResult ComputeVertexFeaturesFromViews(const core::Scene& scene,
+                                         const models::ImageEncoder& encoder,
                                          const PhiOptions& options,
                                          const std::vector<Eigen::Isometry3d>& poses);
 

@@ -1,5 +1,6 @@
 #pragma once
-// `utto reconstruct`: depth sequence -> tracked trajectory, TSDF mesh and run record (docs/method.md §1).
+// `utto reconstruct`: depth sequence -> tracked trajectory, TSDF mesh and run record
+// (docs/method.md §1).
 
 #include <array>
 #include <functional>
@@ -43,7 +44,8 @@ struct ReconstructSummary {
 };
 
 /// Runs the reconstruction and writes OUT/mesh.ply, OUT/trajectory.txt and OUT/run.json (staged:
-/// nothing is written on error). `progress` is told of each step's work (recon::Reconstructor::Progress).
+/// nothing is written on error). `progress` is told of each step's work
+/// (recon::Reconstructor::Progress).
 ReconstructSummary RunReconstruct(const ReconstructConfig& config,
                                   const recon::Reconstructor::Progress& progress = {});
 

@@ -29,7 +29,8 @@ struct RunOptions {
     /// Goal queries: each finished prediction is grounded (`utto ground`, into <scene>/ground/)
     /// and scored against the scene's reference (`utto eval-ground`); split.json sums the counts.
     std::vector<std::string> ground;
-    std::string command_line;  ///< recorded in the run records (empty: the equivalent `utto run` line)
+    std::string
+        command_line;  ///< recorded in the run records (empty: the equivalent `utto run` line)
 
     /// Throws ConfigError naming the field.
     void Validate() const;

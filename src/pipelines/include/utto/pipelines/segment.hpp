@@ -1,11 +1,11 @@
 #pragma once
-// `utto segment`: the whole of docs/method.md §2 from a mesh or point cloud and frozen models: TTA views
-// through a backbone, text prototypes from a text encoder, optional image-encoder features phi,
-// then UTTO's refinement. `no_utto` is the paper's baseline (one template, identity view only).
-
-#include <nlohmann/json_fwd.hpp>
+// `utto segment`: the whole of docs/method.md §2 from a mesh or point cloud and frozen models: TTA
+// views through a backbone, text prototypes from a text encoder, optional image-encoder features
+// phi, then UTTO's refinement. `no_utto` is the paper's baseline (one template, identity view
+// only).
 
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -16,17 +16,17 @@
 namespace utto::pipelines {
 
 struct SegmentConfig {
-    std::string scene;                    ///< mesh or point cloud PLY (normals estimated if absent)
-    std::string classes = "scannet20";    ///< built-in label set | class-list FILE | "a,b,c"
-    eval::LabelSet label_set;             ///< when it has classes, used instead of `classes`
+    std::string scene;                  ///< mesh or point cloud PLY (normals estimated if absent)
+    std::string classes = "scannet20";  ///< built-in label set | class-list FILE | "a,b,c"
+    eval::LabelSet label_set;           ///< when it has classes, used instead of `classes`
     std::string out_dir;
-    std::string backbone = "builtin";     ///< MakeBackbone spec
-    std::string text_encoder = "builtin"; ///< MakeTextEncoder spec
-    std::string image_encoder = "builtin";///< MakeImageEncoder spec for phi; "none" = no E_sem
-    std::string phi;                      ///< optional PHI.npy (V x e) instead of the image encoder
-    std::string templates;                ///< single|clip7|clip80|FILE; empty: clip80 (single w/o UTTO)
-    bool no_utto = false;                 ///< baseline: single template, identity view, no refinement
-    core::TtaPlanOptions tta;                   ///< the M views (tta.views = M)
+    std::string backbone = "builtin";       ///< MakeBackbone spec
+    std::string text_encoder = "builtin";   ///< MakeTextEncoder spec
+    std::string image_encoder = "builtin";  ///< MakeImageEncoder spec for phi; "none" = no E_sem
+    std::string phi;           ///< optional PHI.npy (V x e) instead of the image encoder
+    std::string templates;     ///< single|clip7|clip80|FILE; empty: clip80 (single w/o UTTO)
+    bool no_utto = false;      ///< baseline: single template, identity view, no refinement
+    core::TtaPlanOptions tta;  ///< the M views (tta.views = M)
     core::RefineOptions refine;
     double backbone_timeout_s = 600.0;
     int threads = 0;

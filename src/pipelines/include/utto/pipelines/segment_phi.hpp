@@ -9,12 +9,13 @@
 namespace utto::pipelines {
 
 struct ScenePhi {
-    core::MatrixXfR phi;     ///< V x e; 0 rows when phi is not available
-    std::string note;  ///< why phi is missing, or how it was made (recorded in run.json)
+    core::MatrixXfR phi;  ///< V x e; 0 rows when phi is not available
+    std::string note;     ///< why phi is missing, or how it was made (recorded in run.json)
 };
 
 /// phi of `scene` from the image encoder `image_encoder_spec` (ComputeVertexFeatures with its
 /// default views), with a note for run.json saying how it was made.
-ScenePhi ComputeScenePhi(const core::Scene& scene, const std::string& image_encoder_spec, int threads);
+ScenePhi ComputeScenePhi(const core::Scene& scene, const std::string& image_encoder_spec,
+                         int threads);
 
 }  // namespace utto::pipelines

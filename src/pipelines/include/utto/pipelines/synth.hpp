@@ -20,12 +20,12 @@ inline constexpr uint64_t kSynthValidationFirst = 0, kSynthValidationLast = 9999
 inline constexpr uint64_t kSynthTrainFirst = 100000, kSynthTrainLast = 199999;
 
 struct SynthConfig {
-    std::string out_dir;           ///< scenes go to out_dir/synth_NNNNNN/
-    uint64_t first_seed = 0;       ///< first scene's seed
-    int count = 1;                 ///< scenes with seeds first_seed, first_seed + 1, ...
-    int threads = 0;               ///< worker threads (0 = all cores)
-    std::string command_line;      ///< recorded in the run record
-    synth::RoomOptions room;       ///< room.seed is set per scene
+    std::string out_dir;       ///< scenes go to out_dir/synth_NNNNNN/
+    uint64_t first_seed = 0;   ///< first scene's seed
+    int count = 1;             ///< scenes with seeds first_seed, first_seed + 1, ...
+    int threads = 0;           ///< worker threads (0 = all cores)
+    std::string command_line;  ///< recorded in the run record
+    synth::RoomOptions room;   ///< room.seed is set per scene
     synth::TrajectoryOptions trajectory;
     render::PinholeIntrinsics camera;
     synth::SensorNoise noise;
@@ -45,7 +45,8 @@ struct SynthSummary {
 
 /// Generates and writes the scenes; nothing is left under out_dir on failure. `progress`
 /// (optional) is called after each scene with (scene index, scene count).
-SynthSummary RunSynth(const SynthConfig& config, const std::function<void(int, int)>& progress = {});
+SynthSummary RunSynth(const SynthConfig& config,
+                      const std::function<void(int, int)>& progress = {});
 
 /// Which split a seed belongs to: "validation", "train" or "other".
 const char* SynthSplit(uint64_t seed);

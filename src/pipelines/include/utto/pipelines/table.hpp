@@ -17,16 +17,16 @@ struct TableOptions {
 };
 
 struct TableCell {
-    double miou = 0.0;  ///< percent
-    double macc = 0.0;  ///< percent
-    size_t scenes = 0;  ///< finished scenes summed into the cell
+    double miou = 0.0;                   ///< percent
+    double macc = 0.0;                   ///< percent
+    size_t scenes = 0;                   ///< finished scenes summed into the cell
     std::vector<std::string> scene_ids;  ///< those scenes, sorted
 };
 
 struct Table {
     std::string convention;
     std::vector<std::string> run_dirs;  ///< the folders read
-    std::vector<std::string> methods;  ///< rows
+    std::vector<std::string> methods;   ///< rows
     std::vector<std::string>
         columns;  ///< "ScanNet20", "ScanNet40", "ScanNet200", "Matterport3D", ...
     std::map<std::pair<std::string, std::string>, TableCell> cells;  ///< (method, column)

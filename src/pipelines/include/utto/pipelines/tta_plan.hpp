@@ -8,10 +8,10 @@
 namespace utto::pipelines {
 
 struct TtaPlanConfig {
-    std::string scene;     ///< input PLY (mesh or point cloud)
-    std::string out_dir;   ///< receives plan.json and view_0.ply .. view_{M-1}.ply
-    core::TtaPlanOptions plan;   ///< views, seed, scale range, flips
-    std::string command_line;  ///< recorded in plan.json
+    std::string scene;          ///< input PLY (mesh or point cloud)
+    std::string out_dir;        ///< receives plan.json and view_0.ply .. view_{M-1}.ply
+    core::TtaPlanOptions plan;  ///< views, seed, scale range, flips
+    std::string command_line;   ///< recorded in plan.json
 };
 
 struct TtaPlanReport {

@@ -19,10 +19,10 @@ namespace utto::recon {
 struct TrackerConfig {
     TsdfConfig tsdf;
     IcpConfig icp;
-    int max_tracking_width = 320;  ///< tracking runs on the first pyramid level this narrow
-    bool constant_velocity = true; ///< predict each pose from the last two (else: last pose)
-    int bilateral_radius = 2;      ///< bilateral filter on the tracking depth; 0 = off
-    double max_velocity_change = 0.05;          ///< m per frame between the predicted and tracked step
+    int max_tracking_width = 320;       ///< tracking runs on the first pyramid level this narrow
+    bool constant_velocity = true;      ///< predict each pose from the last two (else: last pose)
+    int bilateral_radius = 2;           ///< bilateral filter on the tracking depth; 0 = off
+    double max_velocity_change = 0.05;  ///< m per frame between the predicted and tracked step
     double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation
     /// A frame whose guarded fit (some direction held at the prediction) leaves an rmse above this
     /// times that of the last frame tracked without a hold is re-aligned without the guard, and
@@ -51,7 +51,7 @@ struct FrameResult {
 };
 
 class DenseTracker {
-public:
+  public:
     DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics);
 
     /// Tracks and fuses the next depth frame (metres, size of the intrinsics).
@@ -60,7 +60,7 @@ public:
     [[nodiscard]] const TsdfVolume& volume() const { return volume_; }
     [[nodiscard]] int tracking_level() const { return base_level_; }
 
-private:
+  private:
     std::vector<DepthImage> TrackingDepthPyramid(const DepthImage& depth) const;
 
     TrackerConfig config_;
@@ -71,7 +71,7 @@ private:
     std::vector<SurfaceMap> model_;
     Eigen::Isometry3d model_pose_ = Eigen::Isometry3d::Identity();
     std::vector<Eigen::Isometry3d> history_;
-    int lost_ = 0;  ///< consecutive frames that failed to track
+    int lost_ = 0;            ///< consecutive frames that failed to track
     double free_rmse_ = 0.0;  ///< ICP rmse of the last frame tracked without a held direction
 };
 

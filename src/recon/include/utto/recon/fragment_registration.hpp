@@ -14,11 +14,12 @@
 namespace utto::recon {
 
 struct FragmentConfig {
-    int frames_per_fragment = 100;         ///< frames per fragment (submap)
-    double fragment_voxel = 0.02;          ///< TSDF voxel of the fragment maps (m)
-    double registration_voxel = 0.05;      ///< point cloud downsampling for FPFH / RANSAC (m)
-    std::vector<double> icp_distances = {0.08, 0.04, 0.02};  ///< multi-scale ICP gates, coarse to fine
-    double loop_min_fitness = 0.3;         ///< ICP inlier fraction a loop closure needs
+    int frames_per_fragment = 100;     ///< frames per fragment (submap)
+    double fragment_voxel = 0.02;      ///< TSDF voxel of the fragment maps (m)
+    double registration_voxel = 0.05;  ///< point cloud downsampling for FPFH / RANSAC (m)
+    std::vector<double> icp_distances = {0.08, 0.04,
+                                         0.02};  ///< multi-scale ICP gates, coarse to fine
+    double loop_min_fitness = 0.3;               ///< ICP inlier fraction a loop closure needs
     int ransac_iterations = 100000;
     double ransac_confidence = 0.999;
     double edge_prune_threshold = 0.25;    ///< line-process weight under which a loop is pruned
@@ -39,9 +40,10 @@ struct FragmentConfig {
 struct PoseGraphSummary {
     int fragments = 0;
     int odometry_edges = 0;
-    int loop_candidates = 0;   ///< non-adjacent pairs RANSAC + ICP accepted
-    int loop_edges_kept = 0;   ///< after line-process pruning
-    int odometry_corrections_refused = 0;  ///< odometry ICP results beyond the correction bound (both passes)
+    int loop_candidates = 0;  ///< non-adjacent pairs RANSAC + ICP accepted
+    int loop_edges_kept = 0;  ///< after line-process pruning
+    int odometry_corrections_refused =
+        0;  ///< odometry ICP results beyond the correction bound (both passes)
     std::string message;
     /// "3 fragments, 2 odometry edges, 1/1 loop closures kept".
     [[nodiscard]] std::string BriefReport() const;
@@ -53,6 +55,7 @@ struct PoseGraphSummary {
 /// fragment coordinates; `initial` are the poses from frame-to-model tracking.
 std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<core::Scene>& clouds,
                                                      const std::vector<Eigen::Isometry3d>& initial,
-                                                     const FragmentConfig& config, PoseGraphSummary& summary);
+                                                     const FragmentConfig& config,
+                                                     PoseGraphSummary& summary);
 
 }  // namespace utto::recon

@@ -1,6 +1,7 @@
 #pragma once
 // Projective point-to-plane ICP of a frame's surface pyramid against the ray-cast model pyramid
-// (KinectFusion, docs/method.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with TBB.
+// (KinectFusion, docs/method.md §1.1), coarse to fine, Gauss-Newton on a 6x6 system reduced with
+// TBB.
 
 #include <Eigen/Geometry>
 #include <nlohmann/json_fwd.hpp>
@@ -29,9 +30,9 @@ struct IcpConfig {
     /// Depth-dependent weights (structured-light noise grows with z^2): residuals of a point at
     /// depth z > this are scaled by (z / this)^-2 before the Huber weight. 0 = off.
     double depth_weight_reference = 1.5;
-    double max_step_translation = 0.15;        ///< m; a larger motion from the last pose fails
-    double max_step_rotation_deg = 20.0;       ///< likewise for the rotation
-    double convergence_step = 1e-5;            ///< stop a level when the update is this small
+    double max_step_translation = 0.15;   ///< m; a larger motion from the last pose fails
+    double max_step_rotation_deg = 20.0;  ///< likewise for the rotation
+    double convergence_step = 1e-5;       ///< stop a level when the update is this small
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
@@ -43,11 +44,11 @@ struct IcpConfig {
 struct IcpSummary {
     bool success = false;
     int iterations = 0;
-    int64_t inliers = 0;          ///< correspondences at the last finest iteration
-    int64_t valid_pixels = 0;     ///< valid frame pixels at the finest level
-    double rmse = 0;              ///< point-to-plane residual RMS (m)
+    int64_t inliers = 0;            ///< correspondences at the last finest iteration
+    int64_t valid_pixels = 0;       ///< valid frame pixels at the finest level
+    double rmse = 0;                ///< point-to-plane residual RMS (m)
     int degenerate_directions = 0;  ///< directions held at the prediction in the last update
-    double min_eigen_ratio = 0;   ///< smallest / largest normalised eigenvalue, last update
+    double min_eigen_ratio = 0;     ///< smallest / largest normalised eigenvalue, last update
     std::string message;
 
     /// "ok, 19 iterations, 12034/15000 inliers, rmse 3.1 mm" or the failure reason.
@@ -58,8 +59,9 @@ struct IcpSummary {
 /// ray-cast from `model_pose` with intrinsics `k`, same sizes), starting at `initial`
 /// (camera-to-world). The result must stay within max_step_* of `model_pose` (the last tracked
 /// pose). Returns the refined camera-to-world pose; on failure returns `initial`.
-Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame, const std::vector<SurfaceMap>& model,
-                                    const Intrinsics& k, const Eigen::Isometry3d& model_pose,
+Eigen::Isometry3d AlignPointToPlane(const std::vector<SurfaceMap>& frame,
+                                    const std::vector<SurfaceMap>& model, const Intrinsics& k,
+                                    const Eigen::Isometry3d& model_pose,
                                     const Eigen::Isometry3d& initial, const IcpConfig& config,
                                     IcpSummary& summary);
 

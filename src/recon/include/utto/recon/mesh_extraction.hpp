@@ -1,6 +1,6 @@
 #pragma once
-// Marching cubes on the TSDF and geometry-preserving clean-up (docs/method.md §1.6), through Open3D's
-// legacy ScalableTSDFVolume::ExtractTriangleMesh and TriangleMesh filters.
+// Marching cubes on the TSDF and geometry-preserving clean-up (docs/method.md §1.6), through
+// Open3D's legacy ScalableTSDFVolume::ExtractTriangleMesh and TriangleMesh filters.
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -10,8 +10,9 @@
 namespace utto::recon {
 
 struct MeshCleanupConfig {
-    int min_component_triangles = 500;  ///< connected components with fewer triangles are dropped
-    double merge_distance_voxels = 0.0;  ///< vertices closer than this many voxels are merged; 0 = off (marching cubes already shares edge vertices)
+    int min_component_triangles = 500;   ///< connected components with fewer triangles are dropped
+    double merge_distance_voxels = 0.0;  ///< vertices closer than this many voxels are merged; 0 =
+                                         ///< off (marching cubes already shares edge vertices)
     int taubin_iterations = 0;           ///< light non-shrinking smoothing; 0 = off
 
     /// Throws ConfigError naming the field and bound.
@@ -30,6 +31,7 @@ struct MeshSummary {
 
 /// Extracts the zero level set of `volume` as a triangle mesh (positions, normals, faces; no
 /// colour), then cleans it up.
-core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup, MeshSummary& summary);
+core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& cleanup,
+                        MeshSummary& summary);
 
 }  // namespace utto::recon

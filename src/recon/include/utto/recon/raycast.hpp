@@ -12,7 +12,7 @@ namespace utto::recon {
 /// Ray-casts `volume` from camera-to-world `pose`: for each pixel with a seed depth d, marches
 /// z in [d - 1.2 tau, d + 1.5 tau] (tau = truncation) to the first + to - crossing. Returns world
 /// vertices and normals (normals from the vertex map). Pixels without a seed or crossing are NaN.
-SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k, const Eigen::Isometry3d& pose,
-                         const DepthImage& seed);
+SurfaceMap RaycastSeeded(const TsdfVolume& volume, const Intrinsics& k,
+                         const Eigen::Isometry3d& pose, const DepthImage& seed);
 
 }  // namespace utto::recon

@@ -1,8 +1,9 @@
 #pragma once
-// Depth-only reconstruction of one sequence (docs/method.md §1), one method per step: frame-to-model
-// tracking that also fuses fragments, fragment registration and the pose graph, re-integration
-// with the optimised trajectory, meshing, and the gravity-aligned world frame. Frames come in
-// through DepthFrames (the readers live in utto_recon_io); nothing here reads or writes files.
+// Depth-only reconstruction of one sequence (docs/method.md §1), one method per step:
+// frame-to-model tracking that also fuses fragments, fragment registration and the pose graph,
+// re-integration with the optimised trajectory, meshing, and the gravity-aligned world frame.
+// Frames come in through DepthFrames (the readers live in utto_recon_io); nothing here reads or
+// writes files.
 
 #include <Eigen/Geometry>
 #include <cstdint>

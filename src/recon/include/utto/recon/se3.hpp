@@ -21,7 +21,8 @@ Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
 /// R_last), re-orthonormalised. A hand-held scan pans while it walks: the body-frame model
 /// (last * (before^-1 last)) turned the walking direction with every pan, about 0.2 cm per frame
 /// at 4 cm and 3 degrees per frame, which is what the degeneracy guard then kept.
-Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before, const Eigen::Isometry3d& last);
+Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
+                                          const Eigen::Isometry3d& last);
 
 /// Rotation angle of a pose, in radians.
 double RotationAngle(const Eigen::Isometry3d& pose);

@@ -18,7 +18,9 @@ struct SurfaceMap {
     /// model's come from the TSDF's gradient, which averages every frame fused there.
     std::vector<Eigen::Vector3f> smooth_normals;
 
-    [[nodiscard]] bool Valid(size_t i) const { return !std::isnan(vertices[i].x()) && !std::isnan(normals[i].x()); }
+    [[nodiscard]] bool Valid(size_t i) const {
+        return !std::isnan(vertices[i].x()) && !std::isnan(normals[i].x());
+    }
 };
 
 /// Halves a depth image: each output pixel averages the valid pixels of its 2x2 block that lie
@@ -26,8 +28,10 @@ struct SurfaceMap {
 DepthImage DownsampleDepth(const DepthImage& depth, float max_diff = 0.03f);
 
 /// Edge-preserving smoothing of a depth image (KinectFusion's bilateral filter): Gaussian in the
-/// image plane (sigma_px) times Gaussian in depth (sigma_depth, metres); invalid pixels stay invalid.
-DepthImage BilateralFilterDepth(const DepthImage& depth, int radius = 2, float sigma_px = 1.5f, float sigma_depth = 0.03f);
+/// image plane (sigma_px) times Gaussian in depth (sigma_depth, metres); invalid pixels stay
+/// invalid.
+DepthImage BilateralFilterDepth(const DepthImage& depth, int radius = 2, float sigma_px = 1.5f,
+                                float sigma_depth = 0.03f);
 
 /// Back-projects a depth image to camera-frame vertices and estimates normals from the
 /// neighbouring vertices (central differences), oriented towards the camera.

@@ -10,8 +10,8 @@
 namespace utto::recon {
 
 struct SurfaceMetricsConfig {
-    double sample_spacing = 0.005;               ///< about one sample per spacing^2 of area (m)
-    int64_t max_samples = 2'000'000;             ///< per mesh
+    double sample_spacing = 0.005;    ///< about one sample per spacing^2 of area (m)
+    int64_t max_samples = 2'000'000;  ///< per mesh
     std::vector<double> thresholds = {0.01, 0.02, 0.05};
     uint64_t seed = 1;
 
@@ -31,10 +31,12 @@ struct SurfaceMetrics {
 };
 
 /// Samples points on a triangle mesh uniformly by area (vertices when it has no faces).
-core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples, uint64_t seed);
+core::Points3f SampleSurface(const core::Scene& mesh, double spacing, int64_t max_samples,
+                             uint64_t seed);
 
 /// Compares `estimate` with `reference` (both meshes or point clouds).
-SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference, const SurfaceMetricsConfig& config);
+SurfaceMetrics CompareSurfaces(const core::Scene& estimate, const core::Scene& reference,
+                               const SurfaceMetricsConfig& config);
 
 /// Distance from each point of `query` to its nearest point of `target` (kd-tree).
 std::vector<double> NearestDistances(const core::Points3f& query, const core::Points3f& target);

@@ -14,15 +14,17 @@ struct Alignment {
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
     double scale = 1.0;
 };
-Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target, bool with_scale);
+Alignment UmeyamaAlignment(const Eigen::Matrix3Xd& source, const Eigen::Matrix3Xd& target,
+                           bool with_scale);
 
 struct TrajectoryErrors {
-    int64_t pairs = 0;          ///< frames with both poses
-    double ate_rmse = 0;        ///< m, after SE(3) alignment of positions
+    int64_t pairs = 0;    ///< frames with both poses
+    double ate_rmse = 0;  ///< m, after SE(3) alignment of positions
     double ate_mean = 0, ate_max = 0;
     double rpe_trans_rmse = 0;  ///< m, between consecutive evaluated frames
     double rpe_rot_rmse_deg = 0;
-    Eigen::Isometry3d alignment = Eigen::Isometry3d::Identity();  ///< maps the estimate onto the reference
+    Eigen::Isometry3d alignment =
+        Eigen::Isometry3d::Identity();  ///< maps the estimate onto the reference
     /// Standard deviation of the reference positions along their second principal axis (m): under
     /// a few centimetres the positions (a short or straight walk) leave the rotation about the
     /// walk's line to noise, and `alignment` may turn the scene about it.
@@ -43,6 +45,7 @@ inline constexpr double kMinAlignmentSpread = 0.05;
 /// ATE after aligning `estimate` to `reference` (rigid, no scale) and RPE over consecutive pairs;
 /// entries where `valid` is false are skipped. All three vectors have one entry per frame.
 TrajectoryErrors EvaluateTrajectory(const std::vector<Eigen::Isometry3d>& estimate,
-                                    const std::vector<Eigen::Isometry3d>& reference, const std::vector<bool>& valid);
+                                    const std::vector<Eigen::Isometry3d>& reference,
+                                    const std::vector<bool>& valid);
 
 }  // namespace utto::recon

@@ -1,7 +1,7 @@
 #pragma once
 // A voxel-hashed TSDF (blocks of 8^3 voxels in an open-addressing hash table), integrated
-// projectively from depth images (Curless & Levoy weighting; docs/method.md §1.6). Voxel (i, j, k) has
-// its centre at ((i, j, k) + 0.5) * voxel_size; tsdf values are normalised to [-1, 1].
+// projectively from depth images (Curless & Levoy weighting; docs/method.md §1.6). Voxel (i, j, k)
+// has its centre at ((i, j, k) + 0.5) * voxel_size; tsdf values are normalised to [-1, 1].
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,16 +14,18 @@
 namespace utto::recon {
 
 struct TsdfConfig {
-    double voxel_size = 0.01;  ///< metres
-    double truncation = 0.0;   ///< metres; 0 = 4 voxels
-    float max_weight = 128.0f; ///< running-average cap (keeps the model adaptive)
-    int allocation_stride = 4; ///< pixel stride when allocating blocks (blocks are 8 voxels wide)
+    double voxel_size = 0.01;   ///< metres
+    double truncation = 0.0;    ///< metres; 0 = 4 voxels
+    float max_weight = 128.0f;  ///< running-average cap (keeps the model adaptive)
+    int allocation_stride = 4;  ///< pixel stride when allocating blocks (blocks are 8 voxels wide)
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;
     /// The fields for run records (truncation: the effective one).
     [[nodiscard]] nlohmann::json ToJson() const;
-    [[nodiscard]] double Truncation() const { return truncation > 0 ? truncation : 4.0 * voxel_size; }
+    [[nodiscard]] double Truncation() const {
+        return truncation > 0 ? truncation : 4.0 * voxel_size;
+    }
 };
 
 struct TsdfVoxel {
@@ -38,21 +40,24 @@ struct IntegrateSummary {
 };
 
 class TsdfVolume {
-public:
+  public:
     static constexpr int kBlock = 8;
     static constexpr int kBlockVoxels = kBlock * kBlock * kBlock;
 
     explicit TsdfVolume(const TsdfConfig& config);
 
     /// Fuses one depth image taken from camera-to-world pose `pose`.
-    IntegrateSummary Integrate(const DepthImage& depth, const Intrinsics& k, const Eigen::Isometry3d& pose);
+    IntegrateSummary Integrate(const DepthImage& depth, const Intrinsics& k,
+                               const Eigen::Isometry3d& pose);
 
     [[nodiscard]] const TsdfConfig& config() const { return config_; }
     [[nodiscard]] size_t NumBlocks() const { return keys_.size(); }
     /// Block coordinates of block b (voxel index = 8 * key + local index).
     [[nodiscard]] const Eigen::Vector3i& BlockKey(size_t b) const { return keys_[b]; }
     /// The 512 voxels of block b, x-major inside the block: index = (z * 8 + y) * 8 + x.
-    [[nodiscard]] const TsdfVoxel* BlockVoxels(size_t b) const { return voxels_.data() + b * kBlockVoxels; }
+    [[nodiscard]] const TsdfVoxel* BlockVoxels(size_t b) const {
+        return voxels_.data() + b * kBlockVoxels;
+    }
     /// Block index of a block key, or -1.
     [[nodiscard]] int64_t FindBlock(const Eigen::Vector3i& key) const;
     /// The voxel with global index (i, j, k), or nullptr when its block is not allocated.
@@ -60,7 +65,7 @@ public:
     /// Trilinear tsdf (metres) at a world point; false when any of the 8 voxels is unobserved.
     bool SampleSdf(const Eigen::Vector3f& p, float& sdf) const;
 
-private:
+  private:
     int64_t InsertBlock(const Eigen::Vector3i& key);
     void Rehash(size_t capacity);
 

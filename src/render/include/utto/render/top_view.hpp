@@ -20,8 +20,8 @@ struct Rgb8Image {
 /// Renders the scene from above (+Z down the view), the longer x-y side `size` pixels wide;
 /// background white. `colors` is V x 3. Faces and points reaching above z_min + cut_fraction *
 /// (z_max - z_min) are not drawn (cut_fraction >= 1 draws everything).
-Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& faces, const core::Colors3u& colors,
-                        int size = 800, double cut_fraction = 0.85);
+Rgb8Image RenderTopView(const core::Points3f& positions, const core::Faces3i& faces,
+                        const core::Colors3u& colors, int size = 800, double cut_fraction = 0.85);
 
 /// Writes an 8-bit RGB PNG (libpng). Throws FileError on failure.
 void WriteRgbPng(const std::string& path, const Rgb8Image& image);

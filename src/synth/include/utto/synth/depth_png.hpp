@@ -15,7 +15,8 @@ struct DepthImage16 {
 };
 
 /// Metres to uint16 at `units_per_metre` (1000: millimetres), rounded; 0 and out-of-range are 0.
-DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int height, double units_per_metre = 1000.0);
+DepthImage16 QuantiseDepth(const std::vector<float>& depth_m, int width, int height,
+                           double units_per_metre = 1000.0);
 
 /// Writes a 16-bit greyscale PNG atomically. Throws FileError on failure.
 void WriteDepthPng(const std::string& path, const DepthImage16& image);

@@ -29,7 +29,8 @@ inline constexpr int kBathtub = 36;
 inline constexpr int kOtherFurniture = 39;
 
 /// The 20 NYU40 ids of the ScanNet20 benchmark, in benchmark order.
-inline constexpr std::array<int, 20> kScanNet20 = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 16, 24, 28, 33, 34, 36, 39};
+inline constexpr std::array<int, 20> kScanNet20 = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10,
+                                                   11, 12, 14, 16, 24, 28, 33, 34, 36, 39};
 
 /// True when `id` is one of the ScanNet20 ids.
 constexpr bool IsScanNet20(int id) {

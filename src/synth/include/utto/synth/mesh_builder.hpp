@@ -17,12 +17,15 @@ struct Rect2 {
 };
 
 class MeshBuilder {
-public:
+  public:
     /// `max_edge` (metres, > 0) bounds the edge length of grid-subdivided faces.
     explicit MeshBuilder(double max_edge = 0.1);
 
     /// Label and instance given to everything added from now on.
-    void SetLabel(int nyu40, int instance) { label_ = nyu40; instance_ = instance; }
+    void SetLabel(int nyu40, int instance) {
+        label_ = nyu40;
+        instance_ = instance;
+    }
     /// Local-to-world frame applied to everything added from now on (identity by default).
     void SetFrame(const Eigen::Isometry3d& frame) { frame_ = frame; }
     /// The current local-to-world frame.
@@ -36,20 +39,21 @@ public:
     /// Vertical cylinder around (x, y) from z0 to z1 with `segments` sides and both caps.
     void AddCylinder(double x, double y, double radius, double z0, double z1, int segments = 16);
     /// Vertical zig-zag panel (curtain) across x in [x0, x1] at depth y, folds of `amplitude`.
-    void AddZigZag(double x0, double x1, double y, double z0, double z1, int folds, double amplitude);
+    void AddZigZag(double x0, double x1, double y, double z0, double z1, int folds,
+                   double amplitude);
     /// Planar region o + s*u + t*v over the grid of `s_breaks` x `t_breaks` (sorted), keeping the
     /// cells whose centre satisfies `inside` and is in no hole; faces point along `normal`.
     void AddRegion(const Eigen::Vector3d& o, const Eigen::Vector3d& u, const Eigen::Vector3d& v,
                    std::vector<double> s_breaks, std::vector<double> t_breaks,
-                   const std::function<bool(double, double)>& inside, const std::vector<Rect2>& holes,
-                   const Eigen::Vector3d& normal);
+                   const std::function<bool(double, double)>& inside,
+                   const std::vector<Rect2>& holes, const Eigen::Vector3d& normal);
 
     /// Number of vertices so far.
     [[nodiscard]] int64_t NumVertices() const { return static_cast<int64_t>(positions_.size()); }
     /// The mesh with per-vertex and per-face scalars "label" and "instance" and vertex normals.
     [[nodiscard]] core::Scene Build() const;
 
-private:
+  private:
     int AddVertex(const Eigen::Vector3d& local, const Eigen::Vector3d& local_normal);
     void AddTriangle(int a, int b, int c);
     [[nodiscard]] std::vector<double> Subdivide(std::vector<double> breaks) const;

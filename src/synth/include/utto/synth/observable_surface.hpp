@@ -22,6 +22,6 @@ struct ObservableOptions {
 /// The faces of `room.mesh` that pass the test, with their vertices (re-indexed, normals and
 /// per-vertex / per-face scalars kept). `kept_faces`, when given, receives their indices.
 core::Scene ObservableSurface(const Room& room, const ObservableOptions& options = {},
-                        std::vector<int64_t>* kept_faces = nullptr);
+                              std::vector<int64_t>* kept_faces = nullptr);
 
 }  // namespace utto::synth

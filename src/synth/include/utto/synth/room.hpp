@@ -34,13 +34,13 @@ struct RoomOptions {
 
 /// One instance of the room: furniture, a wall, the floor, a door... with its oriented box.
 struct RoomObject {
-    int instance = 0;          ///< unique in the room, >= 1; the mesh's "instance" scalar
-    int label = 0;             ///< NYU40 id; the mesh's "label" scalar
-    std::string category;      ///< a ScanNet raw category of that NYU40 id ("office chair")
+    int instance = 0;                 ///< unique in the room, >= 1; the mesh's "instance" scalar
+    int label = 0;                    ///< NYU40 id; the mesh's "label" scalar
+    std::string category;             ///< a ScanNet raw category of that NYU40 id ("office chair")
     Eigen::Vector3d center{0, 0, 0};  ///< box centre, world frame
     Eigen::Vector3d size{0, 0, 0};    ///< extents along the box's local x, y (front), z
-    double yaw = 0.0;          ///< rotation of the local frame about +Z (radians)
-    bool structural = false;   ///< floor, wall, ceiling, door or window
+    double yaw = 0.0;                 ///< rotation of the local frame about +Z (radians)
+    bool structural = false;          ///< floor, wall, ceiling, door or window
 };
 
 struct Room {
@@ -50,9 +50,9 @@ struct Room {
     bool has_ceiling = false;
     double height = 0.0;                   ///< floor to ceiling, metres
     std::vector<Eigen::Vector2d> outline;  ///< floor polygon, counter-clockwise, z = 0
-    core::Scene mesh;                            ///< triangles with "label"/"instance" per vertex and face
-    std::vector<RoomObject> objects;       ///< ordered by instance id
-    int attempts = 1;                      ///< layouts drawn until the class guarantee held
+    core::Scene mesh;                 ///< triangles with "label"/"instance" per vertex and face
+    std::vector<RoomObject> objects;  ///< ordered by instance id
+    int attempts = 1;                 ///< layouts drawn until the class guarantee held
 };
 
 /// Generates the room for `options` (deterministic in options.seed).

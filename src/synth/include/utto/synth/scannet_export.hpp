@@ -33,7 +33,8 @@ Eigen::Isometry3d ReadPoseText(const std::string& path);
 render::PinholeIntrinsics ReadIntrinsicText(const std::string& path, int width, int height);
 
 /// scene.json: seed, room, objects, camera, noise, trajectory summary and per-frame timestamps.
-nlohmann::json SceneDescription(const Room& room, const Trajectory& trajectory, const render::PinholeIntrinsics& intrinsics,
+nlohmann::json SceneDescription(const Room& room, const Trajectory& trajectory,
+                                const render::PinholeIntrinsics& intrinsics,
                                 const SensorNoise& noise);
 
 }  // namespace utto::synth

@@ -12,22 +12,22 @@
 namespace utto::synth {
 
 struct SensorNoise {
-    bool enabled = true;                 ///< false: the ideal depth is returned unchanged
-    double min_depth_m = 0.4;            ///< closer returns are missing
-    double max_depth_m = 4.5;            ///< farther returns are missing
-    double axial_a_m = 0.0012;           ///< sigma_z = a + b (z - c)^2 + angle term (Nguyen 2012)
+    bool enabled = true;        ///< false: the ideal depth is returned unchanged
+    double min_depth_m = 0.4;   ///< closer returns are missing
+    double max_depth_m = 4.5;   ///< farther returns are missing
+    double axial_a_m = 0.0012;  ///< sigma_z = a + b (z - c)^2 + angle term (Nguyen 2012)
     double axial_b_per_m = 0.0019;
     double axial_c_m = 0.4;
-    double axial_angle_m = 0.0001;       ///< angle term: k / sqrt(z) * theta^2 / (pi/2 - theta)^2
-    double lateral_sigma_px = 0.5;       ///< std of the per-pixel sampling shift (pixels)
-    double baseline_m = 0.075;           ///< projector-camera baseline for disparity
-    double focal_px = 577.6;             ///< the IR camera's native focal length (disparity units)
-    double disparity_step_px = 0.125;    ///< disparity resolution (1/8 pixel); 0 = no quantisation
-    double grazing_start_deg = 70.0;     ///< dropout probability rises linearly from here ...
-    double grazing_end_deg = 85.0;       ///< ... to 1 here
-    double edge_jump_rel = 0.05;         ///< a neighbour this much nearer/farther (relative) is an edge
-    double edge_dropout = 0.7;           ///< chance that an edge pixel is missing
-    double dropout = 0.005;              ///< chance that any pixel is missing
+    double axial_angle_m = 0.0001;     ///< angle term: k / sqrt(z) * theta^2 / (pi/2 - theta)^2
+    double lateral_sigma_px = 0.5;     ///< std of the per-pixel sampling shift (pixels)
+    double baseline_m = 0.075;         ///< projector-camera baseline for disparity
+    double focal_px = 577.6;           ///< the IR camera's native focal length (disparity units)
+    double disparity_step_px = 0.125;  ///< disparity resolution (1/8 pixel); 0 = no quantisation
+    double grazing_start_deg = 70.0;   ///< dropout probability rises linearly from here ...
+    double grazing_end_deg = 85.0;     ///< ... to 1 here
+    double edge_jump_rel = 0.05;  ///< a neighbour this much nearer/farther (relative) is an edge
+    double edge_dropout = 0.7;    ///< chance that an edge pixel is missing
+    double dropout = 0.005;       ///< chance that any pixel is missing
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;
     /// Axial standard deviation (m) at depth z (m) and incidence angle theta (rad).
@@ -37,7 +37,7 @@ struct SensorNoise {
 };
 
 /// Noisy depth (metres, 0 = missing) from an ideal frame; `seed` and `frame_index` pick the noise.
-std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise, uint64_t seed,
-                                    uint64_t frame_index);
+std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise,
+                                    uint64_t seed, uint64_t frame_index);
 
 }  // namespace utto::synth

@@ -12,7 +12,7 @@
 #include "utto/render/camera.hpp"
 #include "utto/render/depth_renderer.hpp"
 #include "utto/synth/labels.hpp"
-#include "utto/synth/room.hpp"
 #include "utto/synth/observable_surface.hpp"
+#include "utto/synth/room.hpp"
 #include "utto/synth/sensor_noise.hpp"
 #include "utto/synth/trajectory.hpp"

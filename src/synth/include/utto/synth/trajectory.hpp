@@ -23,12 +23,12 @@ enum class ViewYaw {
 };
 
 struct TrajectoryOptions {
-    int frames = 300;               ///< frames to return
-    double fps = 30.0;              ///< sensor frame rate of the underlying stream
-    double speed_mps = 0.3;         ///< walking speed (adjusted so the frames cover one round)
-    double min_height_m = 1.2;      ///< camera height band
+    int frames = 300;           ///< frames to return
+    double fps = 30.0;          ///< sensor frame rate of the underlying stream
+    double speed_mps = 0.3;     ///< walking speed (adjusted so the frames cover one round)
+    double min_height_m = 1.2;  ///< camera height band
     double max_height_m = 1.7;
-    double wall_clearance_m = 0.6;  ///< path distance to walls, at least
+    double wall_clearance_m = 0.6;     ///< path distance to walls, at least
     double object_clearance_m = 0.35;  ///< path distance to furniture footprints, at least
     /// Mean view direction left of the walking direction: the walk runs counter-clockwise, so
     /// the camera looks into the room, across it at the furniture and the far corners.
@@ -49,9 +49,9 @@ struct TrajectoryOptions {
     /// At most this many sensor frames between two returned frames (0: no cap). 2 (default):
     /// 15 Hz, 2-2.6 cm of walk per frame.
     int max_frame_skip = 2;
-    double yaw_sweep_deg = 15.0;    ///< amplitude of the look-around about the view direction
-    double pitch_deg = -10.0;       ///< mean pitch (negative: looking down)
-    double pitch_sweep_deg = 8.0;   ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
+    double yaw_sweep_deg = 15.0;   ///< amplitude of the look-around about the view direction
+    double pitch_deg = -10.0;      ///< mean pitch (negative: looking down)
+    double pitch_sweep_deg = 8.0;  ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
     double roll_deg = 3.0;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

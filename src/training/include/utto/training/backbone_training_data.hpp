@@ -31,7 +31,8 @@ LabelledPoints RoomVertices(uint64_t seed);
 LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
 
 /// The faces of `m` (per-face "label" = NYU40 id) sampled on their surface, as RoomSurfaceSamples.
-LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise, uint64_t rng_seed);
+LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise,
+                                  uint64_t rng_seed);
 
 /// The part of the room of `seed` that its default 300-frame scan sees (`utto synth`'s walk;
 /// synth::ScannedSurface), sampled as RoomSurfaceSamples: a partial map, as a robot's

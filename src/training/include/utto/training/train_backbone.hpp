@@ -11,22 +11,22 @@
 namespace utto::training {
 
 struct TrainBackboneConfig {
-    std::string out;                 ///< weights file to write
-    int scenes = 200;                ///< train scenes, seeds first_seed .. first_seed + scenes - 1
-    uint64_t first_seed = 100000;    ///< within the train split, 100000-199999
-    uint64_t seed = 1;               ///< initialisation, augmentation and batch order
-    int epochs = 16;                 ///< passes over the samples, >= 1
-    int samples_per_scene = 2500;    ///< labelled points drawn per scene
+    std::string out;               ///< weights file to write
+    int scenes = 200;              ///< train scenes, seeds first_seed .. first_seed + scenes - 1
+    uint64_t first_seed = 100000;  ///< within the train split, 100000-199999
+    uint64_t seed = 1;             ///< initialisation, augmentation and batch order
+    int epochs = 16;               ///< passes over the samples, >= 1
+    int samples_per_scene = 2500;  ///< labelled points drawn per scene
     /// Share of the scenes taken as the part their default scan sees (a partial map, as a robot's
     /// reconstruction is), in [0, 1]; 0: every scene whole.
     double scan_share = 0.0;
-    int batch = 256;                 ///< minibatch size
-    double learning_rate = 2e-3;     ///< Adam step, cosine-decayed to 5 %
-    double logit_scale = 30.0;       ///< cosine-softmax scale (inference uses 100), in (0, 100]
+    int batch = 256;                    ///< minibatch size
+    double learning_rate = 2e-3;        ///< Adam step, cosine-decayed to 5 %
+    double logit_scale = 30.0;          ///< cosine-softmax scale (inference uses 100), in (0, 100]
     std::vector<int> hidden{128, 128};  ///< hidden widths
     std::vector<uint64_t> val_seeds{0, 1};  ///< validation seeds scored after training (not used)
-    std::string command_line;        ///< recorded in the weights note
-    void Validate() const;           ///< throws ConfigError naming the field and the bound
+    std::string command_line;               ///< recorded in the weights note
+    void Validate() const;                  ///< throws ConfigError naming the field and the bound
 };
 
 struct TrainBackboneSummary {

@@ -12,11 +12,12 @@ namespace utto::view {
 
 struct Decimation {
     std::vector<int32_t> kept;  ///< original index of each page vertex, ascending
-    core::Faces3i faces;              ///< triangles over page vertices, no degenerate or repeated ones
+    core::Faces3i faces;        ///< triangles over page vertices, no degenerate or repeated ones
     double cell = 0.0;          ///< grid cell in metres (0: nothing was decimated)
 };
 
 /// Keeps every vertex when there are at most `max_vertices` (max_vertices >= 1).
-Decimation DecimateForPage(const core::Points3f& positions, const core::Faces3i& faces, int64_t max_vertices);
+Decimation DecimateForPage(const core::Points3f& positions, const core::Faces3i& faces,
+                           int64_t max_vertices);
 
 }  // namespace utto::view

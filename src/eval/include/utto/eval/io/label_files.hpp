@@ -14,7 +14,7 @@ namespace utto::eval::io {
 /// Labels of a vertex set, with its positions when the file had them (0 rows for text files).
 struct LabelledVertices {
     std::string source;           ///< the file the labels came from
-    core::Points3f positions;           ///< empty for one-id-per-line files
+    core::Points3f positions;     ///< empty for one-id-per-line files
     std::vector<int32_t> labels;  ///< one id per vertex
     bool text = false;            ///< read from a one-id-per-line file: errors name lines
 };

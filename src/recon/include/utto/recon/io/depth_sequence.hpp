@@ -15,7 +15,16 @@
 
 namespace utto::recon::io {
 
-enum class DepthFormat { kAuto, kTum, kSens, kScanNet, kSynthRooms, kSevenScenes, kRedwood, kReplica };
+enum class DepthFormat {
+    kAuto,
+    kTum,
+    kSens,
+    kScanNet,
+    kSynthRooms,
+    kSevenScenes,
+    kRedwood,
+    kReplica
+};
 
 /// Parses "auto|tum|sens|scannet|synthrooms|7scenes|redwood|replica"; throws ConfigError otherwise.
 DepthFormat ParseDepthFormat(const std::string& name);
@@ -33,7 +42,7 @@ struct SequenceOverrides {
 
 /// An opened depth sequence. Loading a frame decodes only its depth.
 class DepthSequence {
-public:
+  public:
     /// Opens `path`, checks that every depth file exists and that the first frame decodes with the
     /// expected size; throws FileError naming the file and field otherwise.
     DepthSequence(const std::string& path, DepthFormat format, const SequenceOverrides& overrides);
@@ -46,7 +55,9 @@ public:
     [[nodiscard]] DepthImage LoadDepth(size_t i) const;
 
     /// The depth image file of frame i (empty for .sens).
-    [[nodiscard]] std::string DepthFile(size_t i) const { return depth_files_.empty() ? "" : depth_files_[i]; }
+    [[nodiscard]] std::string DepthFile(size_t i) const {
+        return depth_files_.empty() ? "" : depth_files_[i];
+    }
     [[nodiscard]] DepthFormat format() const { return format_; }
     [[nodiscard]] const std::string& path() const { return path_; }
     [[nodiscard]] const Intrinsics& intrinsics() const { return intrinsics_; }
@@ -56,7 +67,7 @@ public:
     /// Small files that define the sequence (index, intrinsics, .sens), for provenance hashes.
     [[nodiscard]] const std::vector<std::string>& index_files() const { return index_files_; }
 
-private:
+  private:
     void OpenFolder(const std::string& path);
     void OpenSens(const std::string& path);
     void ResolveIntrinsics(const SequenceOverrides& overrides);

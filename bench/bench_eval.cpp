@@ -33,10 +33,10 @@ int LabelAt(float x, float y, float z) {
     return cell % 4 == 0 ? kObjects[(cell / 4) % 20] : 1;
 }
 
-core::Points3f SampleRoom(uint32_t seed, std::vector<int32_t>* labels, double noise) {
+utto::core::Points3f SampleRoom(uint32_t seed, std::vector<int32_t>* labels, double noise) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    core::Points3f p(kVertices, 3);
+    utto::core::Points3f p(kVertices, 3);
     labels->resize(kVertices);
     const float area[6] = {30, 30, 18, 18, 15, 15};  // floor, ceiling, 2 long walls, 2 short walls
     for (int i = 0; i < kVertices; ++i) {
@@ -74,7 +74,7 @@ core::Points3f SampleRoom(uint32_t seed, std::vector<int32_t>* labels, double no
 }
 
 struct Data {
-    core::Points3f gt_points, pred_points;
+    utto::core::Points3f gt_points, pred_points;
     std::vector<int32_t> gt_labels, pred_labels;
     std::string dir, gt_ply, pred_ply;
     Data() {
@@ -85,7 +85,7 @@ struct Data {
         fs::create_directories(dir);
         gt_ply = dir + "/gt.ply";
         pred_ply = dir + "/pred.ply";
-        auto write = [](const std::string& path, const core::Points3f& p,
+        auto write = [](const std::string& path, const utto::core::Points3f& p,
                         const std::vector<int32_t>& l) {
             utto::core::Scene s;
             s.positions = p;

@@ -31,8 +31,8 @@ inline float Noise(uint64_t seed, uint64_t i) {
 /// A room-sized slab of V vertices in class stripes with M noisy views of d-dim embeddings.
 struct Data {
     utto::core::Points3f positions, normals;
-    core::MatrixXfR prototypes, phi;
-    std::vector<core::MatrixXfR> views;
+    utto::core::MatrixXfR prototypes, phi;
+    std::vector<utto::core::MatrixXfR> views;
 };
 
 const Data& GetData(int64_t n) {
@@ -58,7 +58,7 @@ const Data& GetData(int64_t n) {
     d->prototypes.rowwise().normalize();
     d->views.resize(kViews);
     for (int m = 0; m < kViews; ++m) {
-        core::MatrixXfR& h = d->views[static_cast<size_t>(m)];
+        utto::core::MatrixXfR& h = d->views[static_cast<size_t>(m)];
         h.resize(n, kDim);
         utto::core::AdviseHugePages(h);
         tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
@@ -85,7 +85,7 @@ const Data& GetData(int64_t n) {
 
 utto::core::RefineInputs Inputs(const Data& d, std::vector<utto::core::FeatureView>* fv) {
     fv->clear();
-    for (const core::MatrixXfR& v : d.views) fv->push_back({v.data(), v.rows(), v.cols()});
+    for (const utto::core::MatrixXfR& v : d.views) fv->push_back({v.data(), v.rows(), v.cols()});
     utto::core::RefineInputs in;
     in.positions = &d.positions;
     in.normals = &d.normals;

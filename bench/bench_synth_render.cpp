@@ -21,7 +21,7 @@ using namespace utto::synth;
 struct Fixture {
     Room room;
     Trajectory trajectory;
-    std::unique_ptr<render::DepthRenderer> renderer;
+    std::unique_ptr<utto::render::DepthRenderer> renderer;
     Fixture() {
         RoomOptions ro;
         ro.seed = 7;
@@ -29,7 +29,7 @@ struct Fixture {
         TrajectoryOptions to;
         to.frames = 300;
         trajectory = MakeTrajectory(room, to, 7);
-        renderer = std::make_unique<render::DepthRenderer>(room.mesh);
+        renderer = std::make_unique<utto::render::DepthRenderer>(room.mesh);
     }
 };
 
@@ -43,10 +43,10 @@ void BM_RenderFrame(benchmark::State& state) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                               static_cast<size_t>(threads));
     Fixture& f = Scene7();
-    const render::PinholeIntrinsics k;
+    const utto::render::PinholeIntrinsics k;
     size_t i = 0;
     for (auto _ : state) {
-        const render::DepthFrame frame =
+        const utto::render::DepthFrame frame =
             f.renderer->Render(f.trajectory.poses[i++ % f.trajectory.poses.size()], k);
         benchmark::DoNotOptimize(frame.depth.data());
     }
@@ -61,8 +61,8 @@ BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRea
 void BM_SensorNoise(benchmark::State& state) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
     Fixture& f = Scene7();
-    const render::DepthFrame frame =
-        f.renderer->Render(f.trajectory.poses[0], render::PinholeIntrinsics{});
+    const utto::render::DepthFrame frame =
+        f.renderer->Render(f.trajectory.poses[0], utto::render::PinholeIntrinsics{});
     const SensorNoise noise;
     uint64_t n = 0;
     for (auto _ : state) benchmark::DoNotOptimize(ApplySensorNoise(frame, noise, 7, n++).data());
@@ -73,8 +73,8 @@ BENCHMARK(BM_SensorNoise)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PngWrite(benchmark::State& state) {
     Fixture& f = Scene7();
-    const render::DepthFrame frame =
-        f.renderer->Render(f.trajectory.poses[0], render::PinholeIntrinsics{});
+    const utto::render::DepthFrame frame =
+        f.renderer->Render(f.trajectory.poses[0], utto::render::PinholeIntrinsics{});
     const DepthImage16 img =
         QuantiseDepth(ApplySensorNoise(frame, SensorNoise{}, 7, 0), frame.width, frame.height);
     const std::string path = "/tmp/utto_bench_synth_depth.png";

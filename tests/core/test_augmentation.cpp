@@ -6,7 +6,7 @@
 namespace utto {
 namespace {
 
-TEST(core::Augmentation, IdentityFirstAndDeterministic) {
+TEST(Augmentation, IdentityFirstAndDeterministic) {
     core::TtaPlanOptions opt;
     opt.views = 8;
     opt.seed = 3;
@@ -25,7 +25,7 @@ TEST(core::Augmentation, IdentityFirstAndDeterministic) {
     EXPECT_NE(a[1].yaw, c[1].yaw);
 }
 
-TEST(core::Augmentation, MatrixMatchesDefinitionAndInverts) {
+TEST(Augmentation, MatrixMatchesDefinitionAndInverts) {
     core::TtaPlanOptions opt;
     opt.views = 6;
     const Eigen::Vector3d center(0.5, -1.0, 0.0);
@@ -47,7 +47,7 @@ TEST(core::Augmentation, MatrixMatchesDefinitionAndInverts) {
     }
 }
 
-TEST(core::Augmentation, AppliedSceneMapsBackExactly) {
+TEST(Augmentation, AppliedSceneMapsBackExactly) {
     core::Scene s;
     s.positions.resize(3, 3);
     s.positions << 0, 0, 0, 1, 0, 0, 0, 1, 0;
@@ -75,7 +75,7 @@ TEST(core::Augmentation, AppliedSceneMapsBackExactly) {
     EXPECT_GT(e1.cross(e2).dot(t.normals.row(0).transpose()), 0.0f);
 }
 
-TEST(core::Augmentation, ValidateNamesTheField) {
+TEST(Augmentation, ValidateNamesTheField) {
     core::TtaPlanOptions opt;
     opt.views = 0;
     try {

@@ -35,7 +35,7 @@ Problem RandomProblem(int64_t n, uint32_t seed) {
     return p;
 }
 
-TEST(core::ConsistencySystem, DenseFormIsWPlusLaplacians) {
+TEST(ConsistencySystem, DenseFormIsWPlusLaplacians) {
     const Problem p = RandomProblem(60, 1);
     const core::ConsistencySystem sys(p.w, p.geo, 1.3, p.sem, 0.7);
     const Eigen::MatrixXd a = sys.Dense();
@@ -60,7 +60,7 @@ TEST(core::ConsistencySystem, DenseFormIsWPlusLaplacians) {
     for (int i = 0; i < 60; ++i) EXPECT_NEAR((a * ones)[i], p.w[static_cast<size_t>(i)], 1e-12);
 }
 
-TEST(core::BlockCg, MatchesDenseLdltOnRandomGraphs) {
+TEST(BlockCg, MatchesDenseLdltOnRandomGraphs) {
     for (uint32_t seed : {2u, 3u, 4u}) {
         const int64_t n = 150;
         const Problem p = RandomProblem(n, seed);
@@ -86,7 +86,7 @@ TEST(core::BlockCg, MatchesDenseLdltOnRandomGraphs) {
     }
 }
 
-TEST(core::BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
+TEST(BlockCg, ReportsMaxIterationsAndWarmStartHelps) {
     const Problem p = RandomProblem(400, 5);
     const core::ConsistencySystem sys(p.w, p.geo, 5.0, p.sem, 5.0);
     core::MatrixXfR y = core::MatrixXfR::Random(400, 3).cwiseAbs();
@@ -120,7 +120,7 @@ class Indefinite final : public core::BlockOperator {
     void Precondition(const core::MatrixXdR& r, core::MatrixXdR& z) const override { z = r; }
 };
 
-TEST(core::BlockCg, DetectsBreakdown) {
+TEST(BlockCg, DetectsBreakdown) {
     core::MatrixXdR b(2, 1);
     b << 1.0, 1.0;
     core::MatrixXdR x = core::MatrixXdR::Zero(2, 1);
@@ -163,7 +163,7 @@ class PerturbedSingle final : public core::BlockOperator {
     Eigen::VectorXd inv_;
 };
 
-TEST(core::BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
+TEST(BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
     const Problem p = RandomProblem(120, 9);
     const core::ConsistencySystem sys(p.w, p.geo, 1.0, p.sem, 0.5);
     const PerturbedSingle op(sys.Dense());
@@ -183,7 +183,7 @@ TEST(core::BlockCg, RestartsFromTheTrueResidualWhenTheRecursionIsOptimistic) {
     EXPECT_NE(s.BriefReport().find("restart"), std::string::npos);
 }
 
-TEST(core::BlockCg, ColumnDotsAreReproducible) {
+TEST(BlockCg, ColumnDotsAreReproducible) {
     core::MatrixXdR a = core::MatrixXdR::Random(10000, 5), b = core::MatrixXdR::Random(10000, 5);
     const Eigen::VectorXd d1 = core::ColumnDots(a, b), d2 = core::ColumnDots(a, b);
     EXPECT_EQ(d1, d2);

@@ -66,7 +66,7 @@ double Accuracy(const core::MatrixXfR& probs, const std::vector<int>& truth) {
     return static_cast<double>(ok) / static_cast<double>(probs.rows());
 }
 
-TEST(core::Refine, PlantedProblemIsMeasurablyImproved) {
+TEST(Refine, PlantedProblemIsMeasurablyImproved) {
     const Planted p = MakePlanted(42);
     std::vector<core::FeatureView> fv;
     for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
@@ -106,7 +106,7 @@ TEST(core::Refine, PlantedProblemIsMeasurablyImproved) {
     EXPECT_GT(rho_ok / n_ok, rho_bad / n_bad);
 }
 
-TEST(core::Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
+TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     const Planted p = MakePlanted(3);
     std::vector<core::FeatureView> fv;
     for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
@@ -122,7 +122,7 @@ TEST(core::Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     EXPECT_LT((r.probs - r.unary).cwiseAbs().maxCoeff(), 1e-5f);  // W X = W Y has X = Y
 }
 
-TEST(core::Refine, RejectsBadShapesAndOptions) {
+TEST(Refine, RejectsBadShapesAndOptions) {
     const Planted p = MakePlanted(1);
     std::vector<core::FeatureView> fv = {
         {p.views[0].data(), p.views[0].rows() - 1, p.views[0].cols()}};
@@ -142,7 +142,7 @@ TEST(core::Refine, RejectsBadShapesAndOptions) {
     }
 }
 
-TEST(core::RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
+TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
     core::RefineOptions o;
     o.tta.tau = 12.5;
     o.tta.reliability = core::ReliabilityMode::kEntropy;

@@ -41,6 +41,17 @@ TEST(EncodeText, BadInputWritesNothing) {
     c.templates = "single";
     c.text_encoder = "table:" + dir.File("missing.npy");
     EXPECT_THROW((void)RunEncodeText(c), core::FileError);
+    // A missing class-list file is an error naming it, not a class called like the path.
+    c.text_encoder = "builtin";
+    for (const std::string& missing : {dir.File("classes.txt"), std::string("lists/my_classes")}) {
+        c.classes = missing;
+        try {
+            (void)RunEncodeText(c);
+            ADD_FAILURE() << missing << " was taken as a class name";
+        } catch (const core::FileError& e) {
+            EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+        }
+    }
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 

@@ -12,7 +12,7 @@ using utto::core::Scene;
 using utto::synth::MeshBuilder;
 using utto::synth::Rect2;
 
-double Area(const core::Scene& s) {
+double Area(const utto::core::Scene& s) {
     double a = 0.0;
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)),
@@ -24,7 +24,7 @@ double Area(const core::Scene& s) {
 }
 
 // Every triangle's geometric normal agrees with the stored vertex normals (outward faces).
-void ExpectWindingMatchesNormals(const core::Scene& s) {
+void ExpectWindingMatchesNormals(const utto::core::Scene& s) {
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         const Eigen::Vector3f p0 = s.positions.row(s.faces(f, 0)),
                               p1 = s.positions.row(s.faces(f, 1)),
@@ -39,7 +39,7 @@ TEST(MeshBuilder, BoxHasAreaLabelsAndOutwardFaces) {
     MeshBuilder mb(10.0);
     mb.SetLabel(7, 3);
     mb.AddBox({0, 0, 0}, {1, 2, 3});
-    const core::Scene s = mb.Build();
+    const utto::core::Scene s = mb.Build();
     EXPECT_EQ(s.faces.rows(), 12);
     EXPECT_NEAR(Area(s), 2 * (1 * 2 + 1 * 3 + 2 * 3), 1e-5);
     ExpectWindingMatchesNormals(s);
@@ -50,7 +50,7 @@ TEST(MeshBuilder, BoxHasAreaLabelsAndOutwardFaces) {
 TEST(MeshBuilder, SubdivisionBoundsEdgesAndKeepsArea) {
     MeshBuilder mb(0.25);
     mb.AddBox({0, 0, 0}, {1, 0.5, 0.3}, false);
-    const core::Scene s = mb.Build();
+    const utto::core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 1 * 0.5 + 2 * (1 * 0.3 + 0.5 * 0.3), 1e-5);
     for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
         for (int k = 0; k < 3; ++k) {
@@ -67,7 +67,7 @@ TEST(MeshBuilder, RegionCutsHoles) {
     mb.SetLabel(1, 1);
     mb.AddRegion({0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0.0, 4.0}, {0.0, 3.0}, nullptr,
                  {Rect2{1.0, 0.0, 1.9, 2.1}, Rect2{2.5, 1.0, 3.5, 2.0}}, {0, 1, 0});
-    const core::Scene s = mb.Build();
+    const utto::core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 12.0 - 0.9 * 2.1 - 1.0 * 1.0, 1e-5);
     ExpectWindingMatchesNormals(s);
     // No triangle centroid inside a hole.
@@ -83,7 +83,7 @@ TEST(MeshBuilder, RegionCutsHoles) {
 TEST(MeshBuilder, QuadSpansItsEdgeVectors) {
     MeshBuilder mb(0.3);
     mb.AddQuad({1, 2, 3}, {0.5, 0, 0}, {0, 0, 2.0}, {0, -1, 0});
-    const core::Scene s = mb.Build();
+    const utto::core::Scene s = mb.Build();
     EXPECT_NEAR(Area(s), 1.0, 1e-5);
     const Eigen::Vector3f lo = s.positions.colwise().minCoeff(),
                           hi = s.positions.colwise().maxCoeff();
@@ -95,7 +95,7 @@ TEST(MeshBuilder, QuadSpansItsEdgeVectors) {
 TEST(MeshBuilder, CylinderApproachesAnalyticArea) {
     MeshBuilder mb(0.1);
     mb.AddCylinder(0.0, 0.0, 0.5, 0.0, 1.0, 64);
-    const core::Scene s = mb.Build();
+    const utto::core::Scene s = mb.Build();
     const double analytic = 2 * std::numbers::pi * 0.5 * 1.0 + 2 * std::numbers::pi * 0.25;
     EXPECT_NEAR(Area(s), analytic, 0.01 * analytic);
     EXPECT_LT(Area(s), analytic);

@@ -146,7 +146,7 @@ TEST(RoomGenerator, DoorsAndWindowsAreCutIntoWalls) {
     int openings = 0;
     for (uint64_t seed = 0; seed < 10; ++seed) {
         const Room& room = CachedRoom(seed);
-        const render::DepthRenderer renderer(room.mesh);
+        const utto::render::DepthRenderer renderer(room.mesh);
         for (const RoomObject& o : room.objects) {
             if (o.label != nyu40::kDoor && o.label != nyu40::kWindow) continue;
             const Eigen::Vector2d front(-std::sin(o.yaw), std::cos(o.yaw));  // into the room
@@ -155,11 +155,11 @@ TEST(RoomGenerator, DoorsAndWindowsAreCutIntoWalls) {
             Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
             pose.linear() = LookRotation(std::atan2(-front.y(), -front.x()), 0.0, 0.0);
             pose.translation() = Eigen::Vector3d(eye.x(), eye.y(), z);
-            render::PinholeIntrinsics k;
+            utto::render::PinholeIntrinsics k;
             k.width = k.height = 9;
             k.fx = k.fy = 20.0;
             k.cx = k.cy = 4.0;
-            const render::DepthFrame f = renderer.Render(pose, k);
+            const utto::render::DepthFrame f = renderer.Render(pose, k);
             // The centre pixel may see a closer object (furniture may stand in front of a window
             // below its sill, a curtain); it must never be the wall.
             EXPECT_NE(f.label[4 * 9 + 4], nyu40::kWall)

@@ -48,7 +48,8 @@ TEST(ScannedSurface, KeepsWhatTheCameraSees) {
     o.max_edge_m = 0.02;
     o.render_width = 640;
     const std::vector<Eigen::Isometry3d> poses{Eigen::Isometry3d::Identity()};
-    const utto::core::Scene seen = ScannedSurface(mesh, poses, render::PinholeIntrinsics{}, o);
+    const utto::core::Scene seen =
+        ScannedSurface(mesh, poses, utto::render::PinholeIntrinsics{}, o);
     const double band = 2.0 * 2.0 * 239.5 / 577.6;  // the wall's visible height
     EXPECT_NEAR(Area(seen, 1), 2.0 * band - 1.0, 0.08);
     EXPECT_NEAR(Area(seen, 2), 0.25, 0.02);
@@ -82,10 +83,11 @@ TEST(ScannedSurface, SecondViewAddsTheShadow) {
     side.linear() =
         Eigen::AngleAxisd(-std::atan2(1.2, 2.0), Eigen::Vector3d::UnitY()).toRotationMatrix();
     const double one = Area(
-        ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, render::PinholeIntrinsics{}, o), 1);
-    const double two = Area(
-        ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side}, render::PinholeIntrinsics{}, o),
+        ScannedSurface(mesh, {Eigen::Isometry3d::Identity()}, utto::render::PinholeIntrinsics{}, o),
         1);
+    const double two = Area(ScannedSurface(mesh, {Eigen::Isometry3d::Identity(), side},
+                                           utto::render::PinholeIntrinsics{}, o),
+                            1);
     EXPECT_GT(two, one + 0.3);
 }
 
@@ -93,11 +95,13 @@ TEST(ScannedSurface, Validated) {
     const utto::core::Scene mesh = RoomScene();
     ScannedOptions o;
     o.max_edge_m = 0.0;
-    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::core::ConfigError);
+    EXPECT_THROW(ScannedSurface(mesh, {}, utto::render::PinholeIntrinsics{}, o),
+                 utto::core::ConfigError);
     o = ScannedOptions{};
     o.max_depth_m = 0.3;
-    EXPECT_THROW(ScannedSurface(mesh, {}, render::PinholeIntrinsics{}, o), utto::core::ConfigError);
-    EXPECT_THROW(ScannedSurface(utto::core::Scene{}, {}, render::PinholeIntrinsics{}),
+    EXPECT_THROW(ScannedSurface(mesh, {}, utto::render::PinholeIntrinsics{}, o),
+                 utto::core::ConfigError);
+    EXPECT_THROW(ScannedSurface(utto::core::Scene{}, {}, utto::render::PinholeIntrinsics{}),
                  utto::core::Error);
 }
 

@@ -12,8 +12,8 @@ namespace {
 using namespace utto::synth;
 
 // A narrow camera so that every ray meets a fronto-parallel plane almost head on.
-render::PinholeIntrinsics Narrow() {
-    render::PinholeIntrinsics k;
+utto::render::PinholeIntrinsics Narrow() {
+    utto::render::PinholeIntrinsics k;
     k.width = 200;
     k.height = 150;
     k.fx = k.fy = 2000.0;
@@ -22,10 +22,10 @@ render::PinholeIntrinsics Narrow() {
     return k;
 }
 
-render::DepthFrame PlaneFrame(double d, const render::PinholeIntrinsics& k) {
+utto::render::DepthFrame PlaneFrame(double d, const utto::render::PinholeIntrinsics& k) {
     MeshBuilder mb(100.0);
     mb.AddQuad({-50, -50, d}, {100, 0, 0}, {0, 100, 0}, {0, 0, -1});
-    return render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    return utto::render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
 }
 
 // Oracle: mean and standard deviation of Quantise(z + sigma * N(0, 1)) by numerical integration.
@@ -46,9 +46,9 @@ std::pair<double, double> QuantisedGaussianMoments(const SensorNoise& n, double 
 
 TEST(SensorNoise, AxialNoiseAndQuantisationMatchTheModel) {
     const SensorNoise noise;
-    const render::PinholeIntrinsics k = Narrow();
+    const utto::render::PinholeIntrinsics k = Narrow();
     for (double z : {0.8, 1.5, 2.5, 3.5}) {
-        const render::DepthFrame ideal = PlaneFrame(z, k);
+        const utto::render::DepthFrame ideal = PlaneFrame(z, k);
         double s1 = 0, s2 = 0;
         int64_t valid = 0, total = 0;
         for (uint64_t frame = 0; frame < 4; ++frame) {
@@ -103,7 +103,7 @@ TEST(SensorNoise, AxialNoiseAndQuantisationMatchTheModel) {
 TEST(SensorNoise, DisabledIsTheIdentity) {
     SensorNoise noise;
     noise.enabled = false;
-    const render::DepthFrame ideal = PlaneFrame(2.0, Narrow());
+    const utto::render::DepthFrame ideal = PlaneFrame(2.0, Narrow());
     EXPECT_EQ(ApplySensorNoise(ideal, noise, 1, 2), ideal.depth);
 }
 
@@ -119,14 +119,14 @@ TEST(SensorNoise, OutsideTheRangeIsMissing) {
 // grazing-angle ramp, computed per pixel from the ideal incidence angle.
 TEST(SensorNoise, GrazingAnglesGoMissingAtTheModelledRate) {
     const SensorNoise noise;
-    const render::PinholeIntrinsics k = Narrow();
+    const utto::render::PinholeIntrinsics k = Narrow();
     MeshBuilder mb(100.0);
     const double tilt = 77.0 * std::numbers::pi / 180.0;
     const Eigen::Vector3d n(std::sin(tilt), 0.0, -std::cos(tilt));
     const Eigen::Vector3d p0(0, 0, 2.0), a(0, 1, 0), b = n.cross(a);
     mb.AddQuad(p0 - 30 * a - 30 * b, 60 * a, 60 * b, n);
-    const render::DepthFrame ideal =
-        render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    const utto::render::DepthFrame ideal =
+        utto::render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
     double expected = 0.0;
     int64_t missing = 0, total = 0;
     for (uint64_t frame = 0; frame < 4; ++frame) {
@@ -150,12 +150,12 @@ TEST(SensorNoise, GrazingAnglesGoMissingAtTheModelledRate) {
 // A depth step (1 m | 2 m): without lateral noise the two columns at the step go missing at
 // the edge dropout rate; with lateral noise pixels near the step report the other side.
 TEST(SensorNoise, DepthEdgesDropOutAndLateralNoiseBlursThem) {
-    const render::PinholeIntrinsics k = Narrow();
+    const utto::render::PinholeIntrinsics k = Narrow();
     MeshBuilder mb(100.0);
     mb.AddQuad({-50, -50, 1.0}, {50, 0, 0}, {0, 100, 0}, {0, 0, -1});
     mb.AddQuad({0, -50, 2.0}, {50, 0, 0}, {0, 100, 0}, {0, 0, -1});
-    const render::DepthFrame ideal =
-        render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    const utto::render::DepthFrame ideal =
+        utto::render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
     int step = -1;
     for (int u = 1; u < k.width; ++u) {
         if (ideal.depth[static_cast<size_t>(u)] != ideal.depth[static_cast<size_t>(u - 1)])
@@ -203,7 +203,7 @@ TEST(SensorNoise, DepthEdgesDropOutAndLateralNoiseBlursThem) {
 
 TEST(SensorNoise, DeterministicPerSeedAndFrame) {
     const SensorNoise noise;
-    const render::DepthFrame ideal = PlaneFrame(2.0, Narrow());
+    const utto::render::DepthFrame ideal = PlaneFrame(2.0, Narrow());
     EXPECT_EQ(ApplySensorNoise(ideal, noise, 7, 3), ApplySensorNoise(ideal, noise, 7, 3));
     EXPECT_NE(ApplySensorNoise(ideal, noise, 7, 3), ApplySensorNoise(ideal, noise, 7, 4));
     EXPECT_NE(ApplySensorNoise(ideal, noise, 7, 3), ApplySensorNoise(ideal, noise, 8, 3));

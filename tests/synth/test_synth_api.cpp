@@ -19,12 +19,12 @@ TEST(SynthApi, RoomToNoisyLabelledFramesInMemory) {
     TrajectoryOptions to;
     to.frames = 5;
     const Trajectory traj = MakeTrajectory(room, to, ro.seed);
-    const render::DepthRenderer renderer(room.mesh);
-    const render::PinholeIntrinsics k = render::PinholeIntrinsics{}.Resized(160, 120);
+    const utto::render::DepthRenderer renderer(room.mesh);
+    const utto::render::PinholeIntrinsics k = utto::render::PinholeIntrinsics{}.Resized(160, 120);
     std::set<int> mesh_labels;
     for (double l : room.mesh.face_scalars.at("label")) mesh_labels.insert(static_cast<int>(l));
     for (size_t f = 0; f < traj.poses.size(); ++f) {
-        const render::DepthFrame ideal = renderer.Render(traj.poses[f], k);
+        const utto::render::DepthFrame ideal = renderer.Render(traj.poses[f], k);
         const std::vector<float> depth = ApplySensorNoise(ideal, SensorNoise{}, ro.seed, f);
         ASSERT_EQ(depth.size(), ideal.depth.size());
         int hits = 0;

@@ -222,9 +222,10 @@ TEST(Trajectory, FirstViewIsNotABareWall) {
         TrajectoryOptions opt;
         opt.frames = 300;
         const Trajectory t = MakeTrajectory(room, opt, seed);
-        const render::DepthRenderer renderer(room.mesh);
-        const render::PinholeIntrinsics k = render::PinholeIntrinsics{}.Resized(160, 120);
-        const render::DepthFrame f = renderer.Render(t.poses[0], k, 4.5);
+        const utto::render::DepthRenderer renderer(room.mesh);
+        const utto::render::PinholeIntrinsics k =
+            utto::render::PinholeIntrinsics{}.Resized(160, 120);
+        const utto::render::DepthFrame f = renderer.Render(t.poses[0], k, 4.5);
         auto point = [&](int u, int v) {
             const double z = f.depth[static_cast<size_t>(v * k.width + u)];
             return Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);

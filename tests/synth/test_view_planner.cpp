@@ -35,7 +35,7 @@ Eigen::Isometry3d CameraLookingAtTheWall() {
 }
 
 detail::ViewScore Score(bool with_box, const Eigen::Vector3d& world_motion) {
-    const render::DepthRenderer renderer(WallAndFloor(with_box));
+    const utto::render::DepthRenderer renderer(WallAndFloor(with_box));
     const Eigen::Isometry3d pose = CameraLookingAtTheWall();
     return detail::ViewObservability(renderer, pose, 6.0, pose.linear().transpose() * world_motion);
 }
@@ -55,7 +55,7 @@ TEST(ViewPlanner, ABoxPinsTheSidewaysTranslation) {
 }
 
 TEST(ViewPlanner, ReturnsTheRenderedPoints) {
-    const render::DepthRenderer renderer(WallAndFloor(false));
+    const utto::render::DepthRenderer renderer(WallAndFloor(false));
     std::vector<Eigen::Vector3d> points;
     detail::ViewObservability(renderer, CameraLookingAtTheWall(), 6.0, Eigen::Vector3d::Zero(),
                               &points);
@@ -69,7 +69,7 @@ TEST(ViewPlanner, ReturnsTheRenderedPoints) {
 // A close-up: 0.3 m from the wall the sensor returns nothing (under its 0.4 m range), at 0.8 m
 // every ray is within 1 m; at 3 m none is.
 TEST(ViewPlanner, CloseUpsAreMarkedNear) {
-    const render::DepthRenderer renderer(WallAndFloor(false));
+    const utto::render::DepthRenderer renderer(WallAndFloor(false));
     auto at = [&](double distance) {
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
         pose.linear() = LookRotation(0.5 * std::numbers::pi, 0.0, 0.0);

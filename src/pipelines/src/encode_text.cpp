@@ -55,6 +55,15 @@ std::string EncodeTextSummary::BriefReport(const std::string& out) const {
 
 std::vector<std::string> ParseClassNames(const std::string& classes) {
     if (std::filesystem::is_regular_file(classes)) return io::ReadClassList(classes).names;
+    // One entry that reads as a path (a folder separator, or a list file's extension) names a
+    // file that is not there, not a class.
+    const std::filesystem::path as_path(Trim(classes));
+    const std::string ext = as_path.extension().string();
+    if (classes.find(',') == std::string::npos &&
+        (classes.find('/') != std::string::npos || ext == ".txt" || ext == ".tsv" || ext == ".csv"))
+        throw core::FileError(classes, "classes",
+                              "no such class-list file (expected a file, or names separated by "
+                              "commas)");
     std::vector<std::string> names;
     std::istringstream in(classes);
     std::string part;

@@ -11,16 +11,17 @@ target_compile_definitions(test_cli_progress PRIVATE UTTO_BINARY="$<TARGET_FILE:
 add_dependencies(test_cli_progress utto)
 utto_add_test(test_progress SOURCES test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/utto/progress.cpp LIBS fmt::fmt)
 target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)
-# The malformed-input catalogue and the thread-count determinism checks of the CLI are not part of
-# the default suite yet: the catalogue's expectations have not all been confirmed on a full run,
-# and the determinism check fails on a known defect (with fragments, trajectory.txt differs
-# between two --threads 1 runs; docs/reliability.md). -DUTTO_RELIABILITY_TESTS=ON builds them.
-option(UTTO_RELIABILITY_TESTS "Build the CLI catalogue and determinism tests" OFF)
+# Thread-count determinism of the CLI: synth, reconstruct (with and without fragments), refine,
+# segment and eval give the same bytes for --threads 1, 2 and 4 and on a repeated run.
+utto_add_test(test_cli_determinism SOURCES test_cli_determinism.cpp LIBS utto_io)
+target_compile_definitions(test_cli_determinism PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_determinism utto)
+# The malformed-input catalogue of the CLI is not part of the default suite yet: its expectations
+# have not all been confirmed on a full run (docs/reliability.md). -DUTTO_RELIABILITY_TESTS=ON
+# builds it.
+option(UTTO_RELIABILITY_TESTS "Build the CLI malformed-input catalogue test" OFF)
 if(UTTO_RELIABILITY_TESTS)
   utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io)
   target_compile_definitions(test_cli_catalogue PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
   add_dependencies(test_cli_catalogue utto)
-  utto_add_test(test_cli_determinism SOURCES test_cli_determinism.cpp LIBS utto_io)
-  target_compile_definitions(test_cli_determinism PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
-  add_dependencies(test_cli_determinism utto)
 endif()

@@ -34,7 +34,7 @@ bool VolatileKey(const std::string& key) {
         if (key == k) return true;
     }
     return key.ends_with("_s") || key.ends_with("_utc") || key.ends_with("_ms") ||
-           key.ends_with("_seconds") || key.ends_with("_time");
+           key.ends_with("_seconds") || key.ends_with("_time") || key.starts_with("fps_");
 }
 
 void DropVolatile(nlohmann::json& j) {
@@ -104,7 +104,7 @@ class CliDeterminism : public ::testing::Test {
             for (const auto& [rel, path] : files) {
                 ASSERT_TRUE(reference.count(rel))
                     << what << ": " << rel << " only with --threads " << threads;
-                const bool json = rel.ends_with(".json");
+                const bool json = path.ends_with(".json");
                 const std::string a = json ? NormalisedJson(reference.at(rel), reference_out)
                                            : testing::ReadBytes(reference.at(rel));
                 const std::string b = json ? NormalisedJson(path, out) : testing::ReadBytes(path);

@@ -1,5 +1,6 @@
 #include "utto/recon/fragment_registration.hpp"
 
+#include <omp.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/CorrespondenceChecker.h>
@@ -11,9 +12,12 @@
 #include <open3d/utility/Logging.h>
 #include <open3d/utility/Random.h>
 
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "open3d_bridge.hpp"
 #include "utto/core/error.hpp"
@@ -24,6 +28,35 @@ namespace o3g = open3d::geometry;
 namespace o3r = open3d::pipelines::registration;
 
 namespace {
+
+// Open3D's registration runs OpenMP loops whose per-thread results are merged in the order the
+// threads arrive (RANSAC's draws from one shared generator, ICP's sums of normal equations): with
+// more than one OpenMP thread two runs on the same input give poses that differ in the last bits,
+// and the re-integrated mesh with them. One OpenMP thread makes the poses depend on the input
+// alone, whatever --threads is (docs/reliability.md#determinism). Open3D sizes its parallel
+// regions from OMP_NUM_THREADS when that is set (and from the core count otherwise), so both the
+// variable and the runtime's setting are pinned while registration runs, then restored.
+class SingleOpenMpThread {
+  public:
+    SingleOpenMpThread() : threads_(omp_get_max_threads()) {
+        if (const char* v = std::getenv("OMP_NUM_THREADS")) variable_ = std::string(v);
+        ::setenv("OMP_NUM_THREADS", "1", 1);
+        omp_set_num_threads(1);
+    }
+    ~SingleOpenMpThread() {
+        omp_set_num_threads(threads_);
+        if (variable_)
+            ::setenv("OMP_NUM_THREADS", variable_->c_str(), 1);
+        else
+            ::unsetenv("OMP_NUM_THREADS");
+    }
+    SingleOpenMpThread(const SingleOpenMpThread&) = delete;
+    SingleOpenMpThread& operator=(const SingleOpenMpThread&) = delete;
+
+  private:
+    int threads_;
+    std::optional<std::string> variable_;
+};
 
 struct Prepared {
     std::shared_ptr<o3g::PointCloud> fine;    ///< for ICP
@@ -282,6 +315,7 @@ std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(
     std::vector<Eigen::Isometry3d> poses(initial.size());
     for (size_t i = 0; i < initial.size(); ++i)
         poses[i].matrix() = Eigen::Map<const Eigen::Matrix4d>(initial[i].data());
+    const SingleOpenMpThread one_thread;
     const std::vector<Eigen::Isometry3d> optimised = OptimisePoses(scenes, poses, config, summary);
     std::vector<Pose> out(optimised.size());
     for (size_t i = 0; i < optimised.size(); ++i)

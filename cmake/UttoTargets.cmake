@@ -49,9 +49,12 @@ function(utto_add_test name)
   utto_configure_target(${name})
   target_compile_definitions(${name} PRIVATE UTTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   get_filename_component(module "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
+  # One label per test: gtest_discover_tests splits a list-valued property into separate
+  # arguments (LABELS core sanitizer sets LABELS to core alone), so the subset's label joins the
+  # module's name, and `ctest -L sanitizer` / `ctest -L core` match it as the regexes they are.
   set(labels "${module}")
   if(module MATCHES "^(core|io|eval|models)$" AND NOT "utto_pipelines" IN_LIST ARG_LIBS)
-    list(APPEND labels sanitizer)
+    set(labels "${module}-sanitizer")
     if(NOT TARGET utto_sanitizer_tests)
       add_custom_target(utto_sanitizer_tests)
     endif()

@@ -94,6 +94,8 @@ TEST(TrajectoryErrors, PoseAlignmentHoldsOnAStraightWalk) {
     }
     const TrajectoryErrors w = EvaluateTrajectory(est, ref, std::vector<bool>(30, true));
     EXPECT_GT(w.position_spread, kMinAlignmentSpread);
-    EXPECT_LT(RotationAngle(truth.inverse() * w.alignment), 1e-9);
-    EXPECT_LT(RotationAngle(truth.inverse() * w.pose_alignment), 1e-9);
+    // An angle from the trace, acos((trace - 1) / 2), cannot resolve less than about
+    // sqrt(2 * 2.2e-16) = 2e-8 rad: the bound is five times that.
+    EXPECT_LT(RotationAngle(truth.inverse() * w.alignment), 1e-7);
+    EXPECT_LT(RotationAngle(truth.inverse() * w.pose_alignment), 1e-7);
 }

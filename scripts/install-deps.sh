@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev python3-torch python3-numpy wordnet-base
   chromium
+  clang clang-format clang-tidy
 )
 
 missing=()

@@ -261,7 +261,7 @@ TEST_F(CliCatalogue, TtaPlan) {
            "prlimit --fsize=2000");
 }
 
-TEST_F(CliCatalogue, core::Refine) {
+TEST_F(CliCatalogue, Refine) {
     const std::string views = F("plan/view_{m}.npy"), text = F("t.npy"), classes = F("c.txt"),
                       plan = F("plan/plan.json"), scene = F("s.ply");
     const std::string out = " --out " + F("o");

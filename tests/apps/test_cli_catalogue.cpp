@@ -532,18 +532,24 @@ TEST_F(CliCatalogue, TableRunTrainEncode) {
            {"convention"});
     const std::string run = "run --dataset synthrooms --root " + F("syn") + " --out " + F("o");
     Expect("run", "missing root",
-           "run --dataset synthrooms --root " + F("bad/missing") + " --out " + F("o"), F("o"),
-           {F("bad/missing")});
+           "run --methods backbone --dataset synthrooms --root " + F("bad/missing") + " --out " +
+               F("o"),
+           F("o"), {F("bad/missing")});
     Expect("run", "unknown dataset",
-           "run --dataset nonsense --root " + F("syn") + " --out " + F("o"), F("o"), {"nonsense"});
+           "run --methods backbone --dataset nonsense --root " + F("syn") + " --out " + F("o"),
+           F("o"), {"nonsense"});
     Expect("run", "unknown method", run + " --methods nonsense", F("o"), {"nonsense"});
-    Expect("run", "unknown label set", run + " --labelsets nonsense", F("o"), {"nonsense"});
-    Expect("run", "split file missing", run + " --split-file " + F("bad/missing.txt"), F("o"),
-           {F("bad/missing.txt")});
-    Expect("run", "split file empty", run + " --split-file " + F("empty"), F("o"), {F("empty")});
-    Expect("run", "out is a file",
-           "run --dataset synthrooms --root " + F("syn") + " --out " + F("c.txt"), "",
-           {F("c.txt")});
+    const std::string run_backbone = run + " --methods backbone";
+    Expect("run", "unknown label set", run_backbone + " --labelsets nonsense", F("o"),
+           {"nonsense"});
+    Expect("run", "split file missing", run_backbone + " --split-file " + F("bad/missing.txt"),
+           F("o"), {F("bad/missing.txt")});
+    Expect("run", "split file empty", run_backbone + " --split-file " + F("empty"), F("o"),
+           {F("empty")});
+    Expect(
+        "run", "out is a file",
+        "run --methods backbone --dataset synthrooms --root " + F("syn") + " --out " + F("c.txt"),
+        "", {F("c.txt")});
     const std::string train = "train-backbone --out " + F("o.bin");
     Expect("train-backbone", "zero scenes", train + " --scenes 0", F("o.bin"), {"scenes"});
     Expect("train-backbone", "negative epochs", train + " --epochs -1", F("o.bin"), {"epochs"});

@@ -208,6 +208,9 @@ RunSummary RunSplit(const RunOptions& o, const MethodRegistry& registry,
         GroundTruthSource(o.data, scenes.front(), s.set, o.eval);  // needs --mapping?
 
     const fs::path out(o.out);
+    if (fs::exists(out) && !fs::is_directory(out))
+        throw core::FileError(o.out, "--out",
+                              "exists and is not a folder (expected a folder for the run)");
     auto job_dir = [&](const Method* m, const LabelSetArg& s, const DatasetScene& scene) {
         return out / m->name / s.dir / scene.id;
     };

@@ -291,7 +291,11 @@ const KindInfo& Info(Kind kind) { return kCatalogue[static_cast<size_t>(kind)]; 
 
 Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng) {
     const KindInfo& k = Info(kind);
-    Eigen::Vector3d s(rng.Uniform(k.w0, k.w1), rng.Uniform(k.d0, k.d1), rng.Uniform(k.h0, k.h1));
+    // Height, depth, width: the generator's draw order (see RoomContext::rng).
+    const double height = rng.Uniform(k.h0, k.h1);
+    const double depth = rng.Uniform(k.d0, k.d1);
+    const double width = rng.Uniform(k.w0, k.w1);
+    Eigen::Vector3d s(width, depth, height);
     if (kind == Kind::kRoundTable || kind == Kind::kTrashCan) s.y() = s.x();
     if (kind == Kind::kBed)
         s.x() =
@@ -332,9 +336,12 @@ void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, Mesh
         case Kind::kBed:
             Bed(d, w, dp, h, rng);
             break;
-        case Kind::kCabinet:
-            Cabinet(d, w, dp, h, rng.Int(1, 3), rng.Chance(0.5), true);
+        case Kind::kCabinet: {
+            const bool drawers = rng.Chance(0.5);  // before the doors: see RoomContext::rng
+            const int doors = rng.Int(1, 3);
+            Cabinet(d, w, dp, h, doors, drawers, true);
             break;
+        }
         case Kind::kFileCabinet:
             Cabinet(d, w, dp, h, h > 1.0 ? 4 : 3, true, false);
             break;

@@ -125,7 +125,9 @@ std::optional<Pose2> Layout::PlaceFree(core::Rng& rng, double w, double d, doubl
     }
     for (int t = 0; t < tries; ++t) {
         Obb box;
-        box.c = Eigen::Vector2d(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()));
+        const double y = rng.Uniform(lo.y(), hi.y());  // y before x: see RoomContext::rng
+        const double x = rng.Uniform(lo.x(), hi.x());
+        box.c = Eigen::Vector2d(x, y);
         box.half = Eigen::Vector2d(0.5 * w, 0.5 * d);
         box.yaw = yaws[static_cast<size_t>(rng.Int(0, static_cast<int>(yaws.size()) - 1))];
         box.z0 = 0.0;

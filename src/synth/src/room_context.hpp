@@ -17,6 +17,11 @@ struct WindowRef {
 };
 
 struct RoomContext {
+    /// The room's one generator. Draw once per statement: C++ leaves the evaluation order of one
+    /// call's arguments to the compiler, so two draws passed to one call give the same seed other
+    /// rooms under other compilers. The four places that once did so now draw in statements of
+    /// their own, last argument first (the order GCC gave them), so the rooms stayed what they
+    /// were; tests/synth/test_room_hashes.cpp pins them.
     core::Rng& rng;
     MeshBuilder& mb;
     Layout& layout;

@@ -126,9 +126,9 @@ void BuildShell(RoomContext& ctx, bool ceiling, double curtain_probability) {
     const int doors = 1 + (room.type != RoomType::kBathroom && rng.Chance(0.25) ? 1 : 0);
     for (int k = 0, t = 0; k < doors && t < 40; ++t) {
         const double width = rng.Uniform(0.8, 0.95);
-        if (TryOpening(rng, walls[static_cast<size_t>(rng.Int(0, nw - 1))], width, 0.0,
-                       rng.Uniform(2.0, 2.1), 0.3, true))
-            ++k;
+        const double top = rng.Uniform(2.0, 2.1);  // before the wall: see RoomContext::rng
+        const int wall = rng.Int(0, nw - 1);
+        if (TryOpening(rng, walls[static_cast<size_t>(wall)], width, 0.0, top, 0.3, true)) ++k;
     }
     const bool bath = room.type == RoomType::kBathroom;
     const int windows = bath ? rng.Int(0, 1) : rng.Int(1, room.type == RoomType::kKitchen ? 2 : 3);

@@ -401,9 +401,11 @@ TEST_F(CliCatalogue, EvalAndEvalRecon) {
     Expect("eval", "run record truncated",
            "eval --pred " + pred + " --gt " + F("gt.ply") + " --run " + F("bad/trunc.json") + out,
            F("m.json"), {F("bad/trunc.json")});
-    Expect("eval", "out folder missing",
-           "eval --pred " + pred + " --gt " + F("gt.ply") + " --out " + F("nowhere/m.json"), "",
-           {F("nowhere/m.json")});
+    // A missing parent folder of --out is created (as every command does); one that is a file
+    // cannot be.
+    Expect("eval", "out folder is a file",
+           "eval --pred " + pred + " --gt " + F("gt.ply") + " --out " + F("gt.ply/m.json"), "",
+           {F("gt.ply/m.json")});
     Expect("eval", "disk full", "eval --pred " + pred + " --gt " + F("gt.ply") + out, F("m.json"),
            {"write"}, "prlimit --fsize=100");
 
@@ -434,9 +436,9 @@ TEST_F(CliCatalogue, EvalAndEvalRecon) {
                "eval-recon --mesh " + mesh + " --ref " + mesh + " --align run --run " + F(file), "",
                {F(file), field});
     }
-    Expect("eval-recon", "json out folder missing",
-           "eval-recon --mesh " + mesh + " --ref " + mesh + " --json " + F("nowhere/r.json"), "",
-           {F("nowhere/r.json")});
+    Expect("eval-recon", "json out folder is a file",
+           "eval-recon --mesh " + mesh + " --ref " + mesh + " --json " + F("gt.ply/r.json"), "",
+           {F("gt.ply/r.json")});
     Expect("eval-recon", "negative spacing",
            "eval-recon --mesh " + mesh + " --ref " + mesh + " --spacing -1", "", {"spacing"});
 }

@@ -7,6 +7,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/eval/io/ground_truth.hpp"
+#include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
 #include "utto/recon/mesh_cleanup.hpp"
 
@@ -34,6 +35,9 @@ std::string DetectGtFormat(const std::string& gt) {
     if (label != std::string::npos && (face == std::string::npos || label < face)) return "labels";
     if (face != std::string::npos && h.find(" category_id\n", face) != std::string::npos)
         return "matterport";
+    // A damaged PLY is reported as what it is (the element or property at fault), not as an
+    // unknown format: read it once through the PLY reader, which throws naming the field.
+    (void)utto::io::ReadPly(gt);
     throw core::FileError(
         gt, "format",
         "cannot tell the ground-truth format (no vertex 'label', no face 'category_id'); "

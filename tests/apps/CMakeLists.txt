@@ -16,12 +16,8 @@ target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto
 utto_add_test(test_cli_determinism SOURCES test_cli_determinism.cpp LIBS utto_io)
 target_compile_definitions(test_cli_determinism PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(test_cli_determinism utto)
-# The malformed-input catalogue of the CLI is not part of the default suite yet: its expectations
-# have not all been confirmed on a full run (docs/reliability.md). -DUTTO_RELIABILITY_TESTS=ON
-# builds it.
-option(UTTO_RELIABILITY_TESTS "Build the CLI malformed-input catalogue test" OFF)
-if(UTTO_RELIABILITY_TESTS)
-  utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io)
-  target_compile_definitions(test_cli_catalogue PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
-  add_dependencies(test_cli_catalogue utto)
-endif()
+# The malformed-input catalogue of the CLI: bad input of every kind, per command, exits 2 naming
+# the file and field, and leaves no output (docs/reliability.md).
+utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io)
+target_compile_definitions(test_cli_catalogue PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(test_cli_catalogue utto)

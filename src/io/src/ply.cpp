@@ -380,6 +380,16 @@ void ReadVertices(const std::string& path, const Element& e, BodyReader& body,
     }
 }
 
+/// A vertex index read as a double, for a message: as an integer when it is one that int64 holds
+/// (casting any other double to an integer is undefined), else as the double it is.
+std::string IndexText(double idx) {
+    if (idx == std::floor(idx) && std::abs(idx) < 9.2e18)
+        return std::to_string(static_cast<int64_t>(idx));
+    std::ostringstream s;
+    s << idx;
+    return s.str();
+}
+
 void ReadFaces(const std::string& path, const Element& e, BodyReader& body, core::Scene* s) {
     int list_idx = -1;
     for (size_t i = 0; i < e.properties.size(); ++i) {
@@ -413,9 +423,8 @@ void ReadFaces(const std::string& path, const Element& e, BodyReader& body, core
                 const double idx = body.Read(p.type, "face", f);
                 if (!(idx >= 0 && idx < static_cast<double>(nv))) {
                     throw core::FileError(path, "face " + std::to_string(f),
-                                          "vertex index " +
-                                              std::to_string(static_cast<int64_t>(idx)) +
-                                              " outside [0, " + std::to_string(nv) + ")");
+                                          "vertex index " + IndexText(idx) + " outside [0, " +
+                                              std::to_string(nv) + ")");
                 }
                 poly[static_cast<size_t>(k)] = static_cast<int64_t>(idx);
             }

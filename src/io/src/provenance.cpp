@@ -68,7 +68,7 @@ nlohmann::json ReadJson(const std::string& path) {
     if (!in) throw core::FileError(path, "open", "cannot open JSON file for reading");
     try {
         return nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range (2e999)
         throw core::FileError(path, "json", std::string("parse error: ") + e.what());
     }
 }

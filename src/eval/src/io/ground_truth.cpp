@@ -9,20 +9,11 @@
 #include "utto/core/error.hpp"
 #include "utto/eval/io/mappings.hpp"
 #include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
 
 namespace utto::eval::io {
 namespace fs = std::filesystem;
 namespace {
-
-nlohmann::json ReadJsonFile(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw core::FileError(path, "open", "cannot open file for reading");
-    try {
-        return nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-        throw core::FileError(path, "json", std::string("parse error: ") + e.what());
-    }
-}
 
 /// "scene0000_00" from ".../scene0000_00_vh_clean_2.ply".
 std::string ScanNetSceneId(const std::string& mesh_path) {
@@ -65,8 +56,8 @@ LabelledVertices ReadScanNetAggregation(const std::string& mesh_path, const std:
     }
     const auto map = ReadScanNetLabelMap(tsv_path, column);
     core::Scene mesh = utto::io::ReadPly(mesh_path);
-    const nlohmann::json segs = ReadJsonFile(segs_path);
-    const nlohmann::json agg = ReadJsonFile(agg_path);
+    const nlohmann::json segs = utto::io::ReadJson(segs_path);
+    const nlohmann::json agg = utto::io::ReadJson(agg_path);
     if (!segs.contains("segIndices") || !segs["segIndices"].is_array()) {
         throw core::FileError(segs_path, "segIndices", "missing or not an array");
     }

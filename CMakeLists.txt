@@ -29,6 +29,7 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_subdirectory(src/core)
+add_subdirectory(src/plugin)
 add_subdirectory(src/io)
 add_subdirectory(src/models)
 add_subdirectory(src/render)

@@ -3,7 +3,7 @@ function(utto_add_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark TBB::tbb)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)  # huge_page_heap.hpp
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/apps/utto)  # heap.hpp
   utto_configure_target(${name})
 endfunction()
 
@@ -47,3 +47,8 @@ utto_add_bench(bench_ground SOURCES bench_ground.cpp LIBS utto_pipelines utto_sy
 add_executable(make_view_scene make_view_scene.cpp)
 target_link_libraries(make_view_scene PRIVATE utto_eval utto_io)
 utto_configure_target(make_view_scene)
+
+# Whole commands as processes: start-up (--version, --help) and the end-to-end runs.
+utto_add_bench(bench_commands SOURCES bench_commands.cpp LIBS utto_core)
+target_compile_definitions(bench_commands PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
+add_dependencies(bench_commands utto)

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "huge_page_heap.hpp"
+#include "heap.hpp"
 #include "utto/core/version.hpp"
 
 namespace utto::bench {
@@ -75,7 +75,7 @@ inline void DescribeMachine() {
 /// A main() that describes the machine before running the registered benchmarks.
 #define UTTO_BENCHMARK_MAIN()                                             \
     int main(int argc, char** argv) {                                     \
-        utto::app::UseHugePageHeap(argv);                                 \
+        utto::app::ConfigureHeap();                                       \
         utto::bench::DescribeMachine();                                   \
         benchmark::Initialize(&argc, argv);                               \
         if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1; \

@@ -121,7 +121,7 @@ BENCHMARK(BM_RunGround)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->I
 }  // namespace
 
 int main(int argc, char** argv) {
-    utto::app::UseHugePageHeap(argv);
+    utto::app::ConfigureHeap();
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -70,7 +70,7 @@ BENCHMARK(BM_Segment)
 }  // namespace
 
 int main(int argc, char** argv) {
-    utto::app::UseHugePageHeap(argv);
+    utto::app::ConfigureHeap();
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
     benchmark::AddCustomContext(

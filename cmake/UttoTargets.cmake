@@ -63,3 +63,26 @@ function(utto_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "${labels}")
 endfunction()
+
+# The folder the plugin modules are built into: next to the utto binary.
+set(UTTO_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/apps/utto)
+
+# utto_add_plugin(<target> SOURCES ... LIBS ... ENTRY <symbol>): a module (dlopen-ed, never linked)
+# whose only exported symbol is ENTRY; the static utto libraries it links stay local to it.
+function(utto_add_plugin name)
+  cmake_parse_arguments(P "" "ENTRY" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} MODULE ${P_SOURCES})
+  target_link_libraries(${name} PRIVATE ${P_LIBS})
+  utto_configure_target(${name})
+  set(map ${CMAKE_CURRENT_BINARY_DIR}/${name}.map)
+  file(WRITE ${map} "{\n  global: ${P_ENTRY};\n  local: *;\n};\n")
+  target_compile_options(${name} PRIVATE -fvisibility=hidden -fvisibility-inlines-hidden)
+  target_link_options(${name} PRIVATE "LINKER:--version-script=${map}" "LINKER:--exclude-libs,ALL"
+                      "LINKER:--no-undefined")
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${UTTO_PLUGIN_OUTPUT_DIR}
+                                           LINK_DEPENDS ${map})
+  if(NOT TARGET utto_plugins)
+    add_custom_target(utto_plugins)
+  endif()
+  add_dependencies(utto_plugins ${name})
+endfunction()

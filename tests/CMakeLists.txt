@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(plugin)
 add_subdirectory(io)
 add_subdirectory(pipelines)
 add_subdirectory(training)

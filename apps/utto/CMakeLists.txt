@@ -22,3 +22,5 @@ add_executable(utto
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(utto PRIVATE utto_view utto_pipelines utto_training spdlog::spdlog fmt::fmt)
 utto_configure_target(utto)
+# The plugin modules (LibTorch, Open3D) are built with the tool, next to it.
+add_dependencies(utto utto_plugins)

@@ -4,13 +4,13 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "huge_page_heap.hpp"
+#include "heap.hpp"
 #include "interrupt.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/version.hpp"
 
 int main(int argc, char** argv) {
-    utto::app::UseHugePageHeap(argv);
+    utto::app::ConfigureHeap();
     utto::app::RemoveOutputsOnInterrupt();
     CLI::App app{
         "utto: depth-only open-vocabulary 3D segmentation with uncertainty-guided test-time "

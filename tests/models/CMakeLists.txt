@@ -5,6 +5,7 @@ utto_add_test(test_table_text_encoder SOURCES test_table_text_encoder.cpp LIBS u
 utto_add_test(test_command_backbone SOURCES test_command_backbone.cpp LIBS utto_models)
 utto_add_test(test_colormap SOURCES test_colormap.cpp LIBS utto_models)
 utto_add_test(test_torch_models SOURCES test_torch_models.cpp LIBS utto_models)
+add_dependencies(test_torch_models utto_torch)
 utto_add_test(test_encode_text SOURCES test_encode_text.cpp LIBS utto_pipelines)
 target_compile_definitions(test_torch_models PRIVATE UTTO_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 utto_add_test(test_builtin_backbone SOURCES test_builtin_backbone.cpp LIBS utto_models)

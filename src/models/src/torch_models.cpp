@@ -1,3 +1,4 @@
+// The TorchScript and CLIP adapters: the plugin module libutto_torch.so (torch_plugin.hpp).
 #include "utto/models/torch_models.hpp"
 
 #include <ATen/Parallel.h>
@@ -9,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "torch_plugin.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/clip_tokenizer.hpp"
 
@@ -300,20 +302,27 @@ class TorchScriptImageEncoder : public ImageEncoder {
     mutable std::mutex mutex_;
 };
 
-}  // namespace
-
-std::unique_ptr<Backbone> MakeTorchScriptBackbone(const std::string& model_path, int threads) {
+std::unique_ptr<Backbone> NewTorchScriptBackbone(const std::string& model_path, int threads) {
     return std::make_unique<TorchScriptBackbone>(model_path, threads);
 }
 
-std::unique_ptr<TextEncoder> MakeClipTextEncoder(const std::string& model_path,
-                                                 const std::string& vocab_path, int threads) {
+std::unique_ptr<TextEncoder> NewClipTextEncoder(const std::string& model_path,
+                                                const std::string& vocab_path, int threads) {
     return std::make_unique<ClipTextEncoder>(model_path, vocab_path, threads);
 }
 
-std::unique_ptr<ImageEncoder> MakeTorchScriptImageEncoder(const std::string& model_path,
-                                                          int threads) {
+std::unique_ptr<ImageEncoder> NewTorchScriptImageEncoder(const std::string& model_path,
+                                                         int threads) {
     return std::make_unique<TorchScriptImageEncoder>(model_path, threads);
 }
 
+}  // namespace
 }  // namespace utto::models
+
+extern "C" __attribute__((visibility("default"))) const utto::models::detail::TorchPlugin*
+utto_torch_plugin_v1() {
+    namespace m = utto::models;
+    static const m::detail::TorchPlugin table{m::detail::kTorchPluginAbi, m::NewTorchScriptBackbone,
+                                              m::NewClipTextEncoder, m::NewTorchScriptImageEncoder};
+    return &table;
+}

@@ -21,7 +21,7 @@ std::vector<Eigen::Isometry3d> OptimiseFragmentPoses(const std::vector<core::Sce
     for (size_t i = 0; i < initial.size(); ++i)
         std::copy_n(initial[i].matrix().data(), 16, plain_initial[i].data());
     const std::vector<open3d_bridge::Pose> optimised =
-        open3d_bridge::OptimiseFragmentPoses(plain_clouds, plain_initial, config, summary);
+        open3d_bridge::Load().optimise_fragment_poses(plain_clouds, plain_initial, config, summary);
     std::vector<Eigen::Isometry3d> poses(optimised.size());
     for (size_t i = 0; i < optimised.size(); ++i)
         std::copy_n(optimised[i].data(), 16, poses[i].matrix().data());

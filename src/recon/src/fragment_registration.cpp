@@ -142,58 +142,6 @@ void Optimise(o3r::PoseGraph& graph, const FragmentConfig& cfg) {
 
 }  // namespace
 
-void FragmentConfig::Validate() const {
-    if (frames_per_fragment < 2)
-        throw core::ConfigError("fragments.frames_per_fragment = " +
-                                std::to_string(frames_per_fragment) + ": must be >= 2");
-    if (!(fragment_voxel > 0)) throw core::ConfigError("fragments.fragment_voxel: must be > 0");
-    if (!(registration_voxel > 0))
-        throw core::ConfigError("fragments.registration_voxel: must be > 0");
-    if (icp_distances.empty())
-        throw core::ConfigError("fragments.icp_distances: must name at least one scale");
-    for (double d : icp_distances)
-        if (!(d > 0))
-            throw core::ConfigError("fragments.icp_distances: every distance must be > 0");
-    if (loop_min_fitness < 0 || loop_min_fitness > 1)
-        throw core::ConfigError("fragments.loop_min_fitness: must be in [0, 1]");
-    if (ransac_iterations < 1) throw core::ConfigError("fragments.ransac_iterations: must be >= 1");
-    if (!(odometry_max_correction_m > 0))
-        throw core::ConfigError("fragments.odometry_max_correction_m: must be > 0");
-    if (!(odometry_max_correction_deg > 0))
-        throw core::ConfigError("fragments.odometry_max_correction_deg: must be > 0");
-}
-
-nlohmann::json FragmentConfig::ToJson() const {
-    return {{"frames_per_fragment", frames_per_fragment},
-            {"fragment_voxel", fragment_voxel},
-            {"registration_voxel", registration_voxel},
-            {"icp_distances", icp_distances},
-            {"loop_min_fitness", loop_min_fitness},
-            {"ransac_iterations", ransac_iterations},
-            {"ransac_confidence", ransac_confidence},
-            {"edge_prune_threshold", edge_prune_threshold},
-            {"preference_loop_closure", preference_loop_closure},
-            {"seed", seed},
-            {"odometry_max_correction_m", odometry_max_correction_m},
-            {"odometry_max_correction_deg", odometry_max_correction_deg}};
-}
-
-nlohmann::json PoseGraphSummary::ToJson() const {
-    return {{"fragments", fragments},
-            {"odometry_edges", odometry_edges},
-            {"odometry_corrections_refused", odometry_corrections_refused},
-            {"loop_candidates", loop_candidates},
-            {"loop_edges_kept", loop_edges_kept}};
-}
-
-std::string PoseGraphSummary::BriefReport() const {
-    std::ostringstream s;
-    s << fragments << " fragments, " << odometry_edges << " odometry edges, " << loop_edges_kept
-      << "/" << loop_candidates << " loop closures kept";
-    if (!message.empty()) s << " (" << message << ")";
-    return s.str();
-}
-
 namespace {
 
 std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clouds,
@@ -301,9 +249,11 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
 
 }  // namespace
 
-std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(
-    const std::vector<Cloud>& clouds, const std::vector<Pose>& initial,
-    const FragmentConfig& config, PoseGraphSummary& summary) {
+namespace open3d_bridge {
+
+std::vector<Pose> OptimiseFragmentPoses(const std::vector<Cloud>& clouds,
+                                        const std::vector<Pose>& initial,
+                                        const FragmentConfig& config, PoseGraphSummary& summary) {
     std::vector<core::Scene> scenes(clouds.size());
     for (size_t i = 0; i < clouds.size(); ++i) {
         scenes[i].positions =
@@ -323,4 +273,5 @@ std::vector<open3d_bridge::Pose> open3d_bridge::OptimiseFragmentPoses(
     return out;
 }
 
+}  // namespace open3d_bridge
 }  // namespace utto::recon

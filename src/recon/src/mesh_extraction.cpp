@@ -1,18 +1,12 @@
 #include "utto/recon/mesh_extraction.hpp"
 
-#include <open3d/geometry/TriangleMesh.h>
-#include <open3d/pipelines/integration/ScalableTSDFVolume.h>
-#include <open3d/pipelines/integration/UniformTSDFVolume.h>
-
-#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "open3d_bridge.hpp"
 #include "utto/core/error.hpp"
 #include "utto/recon/mesh_cleanup.hpp"
 
 namespace utto::recon {
-
-namespace o3i = open3d::pipelines::integration;
 
 void MeshCleanupConfig::Validate() const {
     if (min_component_triangles < 0)
@@ -43,51 +37,27 @@ core::Scene ExtractMesh(const TsdfVolume& volume, const MeshCleanupConfig& clean
                         MeshSummary& summary) {
     cleanup.Validate();
     summary = MeshSummary{};
-    constexpr int kB = TsdfVolume::kBlock;
-    const double vs = volume.config().voxel_size;
-    const double trunc = volume.config().Truncation();
-    // Same voxel convention as Open3D's legacy volumes: unit (x, y, z) spans
-    // [x, x + 1) * unit_length, voxel centres at (i + 0.5) * voxel_length.
-    o3i::ScalableTSDFVolume o3d(vs, trunc, o3i::TSDFVolumeColorType::NoColor, kB, 4);
+    static_assert(sizeof(TsdfVoxel) == 2 * sizeof(float), "voxels cross as (tsdf, weight) pairs");
+    open3d_bridge::TsdfBlocks blocks;
+    blocks.block_size = TsdfVolume::kBlock;
+    blocks.voxel_size = volume.config().voxel_size;
+    blocks.truncation = volume.config().Truncation();
+    blocks.keys.reserve(3 * volume.NumBlocks());
+    blocks.voxels.reserve(volume.NumBlocks());
     for (size_t b = 0; b < volume.NumBlocks(); ++b) {
         const Eigen::Vector3i key = volume.BlockKey(b);
-        auto unit = std::make_shared<o3i::UniformTSDFVolume>(
-            vs * kB, kB, trunc, o3i::TSDFVolumeColorType::NoColor, key.cast<double>() * vs * kB);
-        const TsdfVoxel* src = volume.BlockVoxels(b);
-        for (int z = 0; z < kB; ++z)
-            for (int y = 0; y < kB; ++y)
-                for (int x = 0; x < kB; ++x) {
-                    const TsdfVoxel& v = src[(z * kB + y) * kB + x];
-                    auto& dst = unit->voxels_[static_cast<size_t>(unit->IndexOf(x, y, z))];
-                    dst.tsdf_ = v.tsdf;
-                    dst.weight_ = v.weight;
-                }
-        auto& slot = o3d.volume_units_[key];
-        slot.volume_ = unit;
-        slot.index_ = key;
+        blocks.keys.insert(blocks.keys.end(), {key.x(), key.y(), key.z()});
+        blocks.voxels.push_back(reinterpret_cast<const float*>(volume.BlockVoxels(b)));
     }
-    std::shared_ptr<open3d::geometry::TriangleMesh> mesh = o3d.ExtractTriangleMesh();
-    if (cleanup.merge_distance_voxels > 0)
-        mesh->MergeCloseVertices(cleanup.merge_distance_voxels * vs);
-    mesh->RemoveDegenerateTriangles();
-    mesh->RemoveUnreferencedVertices();
-    if (cleanup.taubin_iterations > 0) mesh = mesh->FilterSmoothTaubin(cleanup.taubin_iterations);
-    mesh->vertex_colors_.clear();
-    mesh->ComputeVertexNormals();
+    const open3d_bridge::Mesh mesh = open3d_bridge::Load().extract_mesh(
+        blocks, cleanup.merge_distance_voxels * blocks.voxel_size, cleanup.taubin_iterations);
 
     core::Scene scene;
-    const auto nv = static_cast<Eigen::Index>(mesh->vertices_.size());
-    const auto nf = static_cast<Eigen::Index>(mesh->triangles_.size());
-    scene.positions.resize(nv, 3);
-    scene.normals.resize(nv, 3);
-    scene.faces.resize(nf, 3);
-    for (Eigen::Index i = 0; i < nv; ++i) {
-        scene.positions.row(i) = mesh->vertices_[static_cast<size_t>(i)].cast<float>().transpose();
-        scene.normals.row(i) =
-            mesh->vertex_normals_[static_cast<size_t>(i)].cast<float>().transpose();
-    }
-    for (Eigen::Index f = 0; f < nf; ++f)
-        scene.faces.row(f) = mesh->triangles_[static_cast<size_t>(f)].transpose();
+    const auto nv = static_cast<Eigen::Index>(mesh.positions.size() / 3);
+    const auto nf = static_cast<Eigen::Index>(mesh.triangles.size() / 3);
+    scene.positions = Eigen::Map<const core::Points3f>(mesh.positions.data(), nv, 3);
+    scene.normals = Eigen::Map<const core::Points3f>(mesh.normals.data(), nv, 3);
+    scene.faces = Eigen::Map<const core::Faces3i>(mesh.triangles.data(), nf, 3);
     if (cleanup.min_component_triangles > 0) {
         const ComponentSummary cs = RemoveSmallComponents(scene, cleanup.min_component_triangles);
         summary.components_dropped = cs.components_dropped;

@@ -1,5 +1,7 @@
 #pragma once
-// TorchScript adapters (LibTorch, CPU). All of LibTorch stays in torch_models.cpp. Every module
+// TorchScript adapters (LibTorch, CPU). All of LibTorch stays in torch_models.cpp, which is the
+// plugin module libutto_torch.so, loaded on first use (utto/plugin/plugin.hpp says where it is
+// looked for; a missing module is a FileError naming what to build or set). Every module
 // is loaded onto the CPU and patched as clip.load(device="cpu") patches OpenAI's archives: device
 // constants "cuda" become "cpu", float16 casts (aten::to) become float32, parameters float32.
 //

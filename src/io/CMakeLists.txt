@@ -2,6 +2,7 @@
 add_library(utto_io STATIC
   src/atomic_file.cpp
   src/class_list.cpp
+  src/mapped_file.cpp
   src/npy.cpp
   src/ply.cpp
   src/provenance.cpp

@@ -13,6 +13,7 @@ add_library(utto_models STATIC
   src/table_text_encoder.cpp
   src/subprocess.cpp
   src/backbone.cpp
+  src/model_checks.cpp
   src/voxel_grid.cpp
   src/geometric_descriptors.cpp
   src/mlp.cpp
@@ -29,9 +30,10 @@ utto_configure_target(utto_models)
 target_compile_definitions(utto_models PRIVATE UTTO_DATA_DIR_BUILTIN="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # The module compiles what it needs of utto_models itself (position-independent, unlike the static
-# libraries): the adapters and the CLIP tokenizer; the interfaces and core's errors are headers.
+# libraries): the adapters, the CLIP tokenizer and the shared checks; the interfaces and core's errors are headers.
 utto_add_plugin(utto_torch
                 SOURCES src/torch_models.cpp src/clip_tokenizer.cpp src/unicode_text.cpp
+                        src/model_checks.cpp
                 LIBS Eigen3::Eigen ZLIB::ZLIB ${TORCH_LIBRARIES}
                 ENTRY utto_torch_plugin_v1)
 target_include_directories(utto_torch PRIVATE include ${PROJECT_SOURCE_DIR}/src/core/include

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -12,29 +13,26 @@
 #include "utto/core/error.hpp"
 #include "utto/core/version.hpp"
 #include "utto/io/atomic_file.hpp"
+#include "utto/io/mapped_file.hpp"
 
 namespace utto::io {
 
 std::string FileCrc32(const std::string& path) {
-    std::error_code ec;
-    const auto size = static_cast<size_t>(std::filesystem::file_size(path, ec));
-    if (ec) throw core::FileError(path, "open", "cannot read file size");
+    const MappedFile file(path);
+    const size_t size = file.size();
+    // 16 MiB chunks in parallel, combined in order: the CRC of the whole file.
     constexpr size_t kChunk = size_t{16} << 20;
     const size_t chunks = (size + kChunk - 1) / kChunk;
     std::vector<uLong> crcs(chunks, 0);
-    std::vector<size_t> lens(chunks, 0);
     tbb::parallel_for(size_t{0}, chunks, [&](size_t c) {
-        std::ifstream in(path, std::ios::binary);
-        in.seekg(static_cast<std::streamoff>(c * kChunk));
-        std::vector<char> buf(std::min(kChunk, size - c * kChunk));
-        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        crcs[c] =
-            crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(buf.data()), buf.size());
-        lens[c] = buf.size();
+        const size_t len = std::min(kChunk, size - c * kChunk);
+        crcs[c] = crc32_z(crc32_z(0L, Z_NULL, 0), file.data() + c * kChunk, len);
     });
     uLong crc = crc32_z(0L, Z_NULL, 0);
-    for (size_t c = 0; c < chunks; ++c)
-        crc = crc32_combine(crc, crcs[c], static_cast<z_off_t>(lens[c]));
+    for (size_t c = 0; c < chunks; ++c) {
+        const size_t len = std::min(kChunk, size - c * kChunk);
+        crc = crc32_combine(crc, crcs[c], static_cast<z_off_t>(len));
+    }
     char hex[9];
     std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(crc));
     return hex;

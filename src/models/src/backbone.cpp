@@ -37,30 +37,4 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec, const BackboneOp
         "': expected builtin[:WEIGHTS.bin], torchscript:MODEL.pt or cmd:'PROGRAM {in} {out}'");
 }
 
-void ValidateGeometry(const core::Points3f& positions, const core::Points3f& normals,
-                      const std::string& who) {
-    if (positions.rows() == 0) throw core::Error(who + ": the scene has no vertices");
-    if (normals.rows() != positions.rows()) {
-        throw core::Error(who + ": " + std::to_string(positions.rows()) + " positions but " +
-                          std::to_string(normals.rows()) + " normals (estimate normals first)");
-    }
-    if (!positions.allFinite() || !normals.allFinite())
-        throw core::Error(who + ": non-finite positions or normals");
-}
-
-void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const std::string& who) {
-    if (embeddings.rows() != rows) {
-        throw core::Error(who + " returned " + std::to_string(embeddings.rows()) + " rows for " +
-                          std::to_string(rows) +
-                          " vertices (expected one embedding per vertex, V x d)");
-    }
-    if (embeddings.cols() < 1) throw core::Error(who + " returned embeddings of dimension 0");
-    for (Eigen::Index r = 0; r < embeddings.rows(); ++r) {
-        if (!embeddings.row(r).allFinite()) {
-            throw core::Error(who + " returned a non-finite value (NaN or inf) in row " +
-                              std::to_string(r));
-        }
-    }
-}
-
 }  // namespace utto::models

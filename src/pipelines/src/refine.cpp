@@ -3,6 +3,8 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 
 #include "utto/core/error.hpp"
@@ -10,6 +12,7 @@
 #include "utto/core/stopwatch.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/class_list.hpp"
+#include "utto/io/mapped_file.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
@@ -22,20 +25,28 @@ namespace {
 
 /// Throws FileError at the first non-finite value of a float array.
 void CheckFinite(const std::string& path, const float* data, int64_t rows, int64_t cols) {
-    std::atomic<int64_t> bad_row{-1};
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 4096),
-                      [&](const tbb::blocked_range<int64_t>& r) {
-                          for (int64_t i = r.begin(); i != r.end(); ++i) {
-                              for (int64_t k = 0; k < cols; ++k) {
-                                  if (!std::isfinite(data[i * cols + k])) {
-                                      int64_t expected = -1;
-                                      bad_row.compare_exchange_strong(expected, i);
-                                      return;
-                                  }
-                              }
-                          }
-                      });
-    if (bad_row.load() >= 0)
+    // A float is NaN or Inf exactly when its exponent bits are all ones; testing the bits (an
+    // integer OR over a row) vectorises, where std::isfinite with an early exit does not. The first
+    // bad row is reported whatever the thread count.
+    std::atomic<int64_t> bad_row{rows};
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, rows, 4096), [&](const tbb::blocked_range<int64_t>& r) {
+            for (int64_t i = r.begin(); i != r.end() && i < bad_row.load(); ++i) {
+                const float* row = data + i * cols;
+                uint32_t non_finite = 0;
+                for (int64_t k = 0; k < cols; ++k) {
+                    const auto bits = std::bit_cast<uint32_t>(row[k]);
+                    non_finite |= static_cast<uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+                }
+                if (non_finite != 0) {
+                    int64_t seen = bad_row.load();
+                    while (i < seen && !bad_row.compare_exchange_weak(seen, i)) {
+                    }
+                    return;
+                }
+            }
+        });
+    if (bad_row.load() < rows)
         throw core::FileError(path, "row " + std::to_string(bad_row.load()),
                               "contains NaN or Inf (expected finite values)");
 }
@@ -89,7 +100,9 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
         throw core::FileError(cfg.text, "shape", "empty template or embedding dimension");
     CheckFinite(cfg.text, text.data(), c * k, d);
 
-    std::vector<core::MatrixXfR> views(static_cast<size_t>(plan.views));
+    // The views are read in place from the mapped files (io::NpyMatrixView) where their layout
+    // allows: at d = 768 they are most of the command's input, and a copy would double its cost.
+    std::vector<io::NpyMatrixView> views;
     std::vector<std::string> view_paths;
     for (int m = 0; m < plan.views; ++m) {
         const std::string path = ViewPath(cfg.features_pattern, m, plan.views);
@@ -107,8 +120,8 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
                                       " differs from the text embeddings' " + std::to_string(d));
         }
         say("reading " + path);
-        views[static_cast<size_t>(m)] = io::ReadNpyMatrix(path, "features");
-        CheckFinite(path, views[static_cast<size_t>(m)].data(), n, d);
+        views.push_back(io::NpyMatrixView::Open(path, "features"));
+        CheckFinite(path, views.back().data(), n, d);
     }
     core::MatrixXfR phi;
     if (!cfg.phi.empty()) {
@@ -127,7 +140,7 @@ RefinePipelineReport RunRefine(const RefinePipelineConfig& cfg) {
     RunInArena(cfg.threads, [&] {
         const core::MatrixXfR prototypes = core::PromptEnsemble(text.data(), c, k, d);
         std::vector<core::FeatureView> fv;
-        for (const core::MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
+        for (const io::NpyMatrixView& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
         core::RefineInputs in;
         in.positions = &scene.positions;
         in.normals = scene.HasNormals() ? &scene.normals : nullptr;

@@ -14,7 +14,7 @@ namespace utto::eval {
 
 struct TransferOptions {
     double max_distance = 0.05;  ///< metres; 0 disables the cap
-    int leaf_size = 32;          ///< kd-tree leaf size (larger leaves measured faster here)
+    int leaf_size = 32;          ///< leaf size of the fallback kd-tree
 
     /// Throws ConfigError naming the field and the violated bound.
     void Validate() const;
@@ -30,8 +30,11 @@ struct TransferSummary {
     [[nodiscard]] std::string BriefReport() const;
 };
 
-/// Labels of `reference` taken from the nearest vertex of `source` (a kd-tree, queries in
-/// parallel, the distance reductions in index order). `source_labels` has one id per source vertex.
+/// Labels of `reference` taken from the nearest vertex of `source` within the cap (inclusive); of
+/// equally near vertices, the one with the smallest index. A uniform grid of cells at least the cap
+/// wide answers almost every query from the 3 x 3 x 3 cells around it, in parallel; the queries it
+/// cannot certify (no cap, or rounding at a block's face) go to a nanoflann k-d tree under the same
+/// rule. The distance reductions run in index order. `source_labels` has one id per source vertex.
 std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core::Points3f& source,
                                     std::span<const int32_t> source_labels,
                                     const TransferOptions& options,

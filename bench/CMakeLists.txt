@@ -49,6 +49,6 @@ target_link_libraries(make_view_scene PRIVATE utto_eval utto_io)
 utto_configure_target(make_view_scene)
 
 # Whole commands as processes: start-up (--version, --help) and the end-to-end runs.
-utto_add_bench(bench_commands SOURCES bench_commands.cpp LIBS utto_core)
+utto_add_bench(bench_commands SOURCES bench_commands.cpp LIBS utto_io utto_synth)
 target_compile_definitions(bench_commands PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(bench_commands utto)

@@ -1,4 +1,5 @@
-// Evaluation with nearest-vertex transfer on 1M-vertex scenes (target: < 2 s on 2 cores).
+// Evaluation with nearest-vertex transfer on 1M-vertex scenes, in memory and through the files
+// (target: <= 0.5 s in memory on 2 cores; the command as a process is timed by bench_commands).
 // Run: build/bench/bench_eval --benchmark_out=bench/results/eval.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "eval_scenes.hpp"
 #include "utto/eval/confusion.hpp"
 #include "utto/eval/metrics.hpp"
 #include "utto/eval/transfer.hpp"
@@ -19,67 +21,18 @@ namespace {
 namespace fs = std::filesystem;
 using utto::core::Points3f;
 
-constexpr int kVertices = 1000000;
+constexpr int kVertices = utto::bench::kEvalVertices;
 
-// A point on the surface of a 6 x 5 x 3 m room, sampled by area; its NYU40 label depends on the
-// surface and on a 0.5 m grid cell (walls carry pictures, doors, windows; the floor furniture).
-int LabelAt(float x, float y, float z) {
-    static const int kObjects[] = {3,  4,  5,  6,  7,  8,  9,  10, 11, 12,
-                                   14, 16, 24, 28, 33, 34, 36, 39, 13, 0};
-    const int cell =
-        static_cast<int>(x * 2) * 131 + static_cast<int>(y * 2) * 31 + static_cast<int>(z * 2) * 7;
-    if (z < 0.01f) return cell % 5 == 0 ? kObjects[cell % 20] : 2;
-    if (z > 2.99f) return 22;
-    return cell % 4 == 0 ? kObjects[(cell / 4) % 20] : 1;
-}
-
-utto::core::Points3f SampleRoom(uint32_t seed, std::vector<int32_t>* labels, double noise) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    utto::core::Points3f p(kVertices, 3);
-    labels->resize(kVertices);
-    const float area[6] = {30, 30, 18, 18, 15, 15};  // floor, ceiling, 2 long walls, 2 short walls
-    for (int i = 0; i < kVertices; ++i) {
-        float a = u(rng) * 126.0f;
-        int f = 0;
-        while (f < 5 && a > area[f]) a -= area[f++];
-        const float s = u(rng), t = u(rng);
-        float x = 0, y = 0, z = 0;
-        switch (f) {
-            case 0:
-                x = 6 * s, y = 5 * t, z = 0;
-                break;
-            case 1:
-                x = 6 * s, y = 5 * t, z = 3;
-                break;
-            case 2:
-                x = 6 * s, y = 0, z = 3 * t;
-                break;
-            case 3:
-                x = 6 * s, y = 5, z = 3 * t;
-                break;
-            case 4:
-                x = 0, y = 5 * s, z = 3 * t;
-                break;
-            default:
-                x = 6, y = 5 * s, z = 3 * t;
-                break;
-        }
-        p.row(i) << x, y, z;
-        int label = LabelAt(x, y, z);
-        if (u(rng) < noise) label = static_cast<int>(u(rng) * 41.0f) % 41;
-        (*labels)[static_cast<size_t>(i)] = label;
-    }
-    return p;
-}
+using utto::bench::SampleRoom;
 
 struct Data {
     utto::core::Points3f gt_points, pred_points;
     std::vector<int32_t> gt_labels, pred_labels;
     std::string dir, gt_ply, pred_ply;
     Data() {
-        gt_points = SampleRoom(1, &gt_labels, 0.0);
-        pred_points = SampleRoom(2, &pred_labels, 0.1);  // another vertex set, 10% label noise
+        gt_points = SampleRoom(1, kVertices, &gt_labels, 0.0);
+        pred_points =
+            SampleRoom(2, kVertices, &pred_labels, 0.1);  // another vertex set, 10% label noise
         dir = (fs::temp_directory_path() / ("utto-bench-eval-" + std::to_string(::getpid())))
                   .string();
         fs::create_directories(dir);

@@ -8,7 +8,7 @@ packages=(
   cmake g++ make pkg-config ninja-build
   libeigen3-dev libnanoflann-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
-  zlib1g-dev libpng-dev
+  zlib1g-dev libpng-dev libisal-dev
   libembree-dev
   libopen3d-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev

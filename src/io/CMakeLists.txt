@@ -8,5 +8,5 @@ add_library(utto_io STATIC
   src/provenance.cpp
 )
 target_include_directories(utto_io PUBLIC include)
-target_link_libraries(utto_io PUBLIC utto_core nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB TBB::tbb)
+target_link_libraries(utto_io PUBLIC utto_core nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB PkgConfig::ISAL TBB::tbb)
 utto_configure_target(utto_io)

@@ -105,9 +105,9 @@ core::Points3f Shaped(std::mt19937& rng, const std::string& shape, int n) {
     core::Points3f p(n, 3);
     for (int i = 0; i < n; ++i) {
         const float a = u(rng), b = u(rng), c = u(rng);
-        if (shape == "plane") p.row(i) << 3 * a, 2 * b, 0.5f;           // one flat axis
-        if (shape == "line") p.row(i) << 4 * a, 0.1f, 0.2f;             // two flat axes
-        if (shape == "clusters") {                                       // dense blobs far apart
+        if (shape == "plane") p.row(i) << 3 * a, 2 * b, 0.5f;  // one flat axis
+        if (shape == "line") p.row(i) << 4 * a, 0.1f, 0.2f;    // two flat axes
+        if (shape == "clusters") {                             // dense blobs far apart
             const float cx = i % 2 == 0 ? 0.0f : 7.0f;
             p.row(i) << cx + 0.05f * a, 0.05f * b, 0.05f * c;
         }

@@ -89,7 +89,9 @@ struct SourceGrid {
     [[nodiscard]] int64_t CellOf(const float* p) const {
         int64_t id = 0;
         for (int a = 2; a >= 0; --a) {
-            const double u = std::floor((static_cast<double>(p[a]) - origin[static_cast<size_t>(a)]) / cell) + 1.0;
+            const double u =
+                std::floor((static_cast<double>(p[a]) - origin[static_cast<size_t>(a)]) / cell) +
+                1.0;
             if (!(u >= 0.0) || u >= static_cast<double>(dims[static_cast<size_t>(a)])) return -1;
             id = id * dims[static_cast<size_t>(a)] + static_cast<int64_t>(u);
         }
@@ -126,7 +128,8 @@ bool BuildSourceGrid(const core::Points3f& source, double cap, SourceGrid* g) {
     const double volume = std::max(ext.x(), 0.01 * widest) * std::max(ext.y(), 0.01 * widest) *
                           std::max(ext.z(), 0.01 * widest);
     const double n = static_cast<double>(source.rows());
-    g->cell = std::max({cap, std::cbrt(volume / n), std::cbrt(volume / static_cast<double>(kMaxCells / 2))});
+    g->cell = std::max(
+        {cap, std::cbrt(volume / n), std::cbrt(volume / static_cast<double>(kMaxCells / 2))});
     int64_t cells = 1;
     for (int a = 0; a < 3; ++a) {
         // the grid rounds outward, so that every point falls inside it
@@ -139,7 +142,8 @@ bool BuildSourceGrid(const core::Points3f& source, double cap, SourceGrid* g) {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, cell_of.size(), 8192),
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t i = r.begin(); i != r.end(); ++i)
-                              cell_of[i] = g->CellOf(source.row(static_cast<Eigen::Index>(i)).data());
+                              cell_of[i] =
+                                  g->CellOf(source.row(static_cast<Eigen::Index>(i)).data());
                       });
     BucketByCell(cell_of, cells, &g->start, &g->index);
     if (g->index.size() != cell_of.size()) return false;  // a point fell outside (cannot happen)
@@ -150,7 +154,8 @@ bool BuildSourceGrid(const core::Points3f& source, double cap, SourceGrid* g) {
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t s = r.begin(); s != r.end(); ++s) {
                               const auto row = static_cast<Eigen::Index>(g->index[s]);
-                              g->x[s] = source(row, 0), g->y[s] = source(row, 1), g->z[s] = source(row, 2);
+                              g->x[s] = source(row, 0), g->y[s] = source(row, 1),
+                              g->z[s] = source(row, 2);
                           }
                       });
     return true;
@@ -163,8 +168,8 @@ bool BuildSourceGrid(const core::Points3f& source, double cap, SourceGrid* g) {
 struct CellAnswerer {
     const SourceGrid& g;
     const core::Points3f& reference;
-    float bound;      ///< the squared cap (float max without one)
-    double cap;       ///< metres, 0 = none
+    float bound;  ///< the squared cap (float max without one)
+    double cap;   ///< metres, 0 = none
     std::vector<int32_t>& labels;
     std::vector<float>& dist2;
     std::vector<uint8_t>& need;
@@ -188,7 +193,8 @@ struct CellAnswerer {
                 for (int z = -1; z <= 1; ++z)
                     for (int y = -1; y <= 1; ++y)
                         for (int x = -1; x <= 1; ++x)
-                            if (std::abs(x) + std::abs(y) + std::abs(z) == steps) o[k++] = {x, y, z};
+                            if (std::abs(x) + std::abs(y) + std::abs(z) == steps)
+                                o[k++] = {x, y, z};
             }
             return o;
         }();
@@ -254,16 +260,16 @@ struct CellAnswerer {
             double margin = std::numeric_limits<double>::infinity();
             for (size_t a = 0; a < 3; ++a) margin = std::min({margin, below[a], above[a]});
             const double safe = (margin + g.cell) * (1.0 - 1e-6);
-            const bool certain = best.found()
-                                     ? static_cast<double>(best.dist2) < safe * safe
-                                     : cap > 0.0 && cap < safe;
+            const bool certain = best.found() ? static_cast<double>(best.dist2) < safe * safe
+                                              : cap > 0.0 && cap < safe;
             if (!certain) continue;  // need[q] stays 1: the tree answers it
             need[q] = 0;
             if (best.found()) {
                 dist2[q] = best.dist2;
                 labels[q] = source_labels[best.index];
             } else {
-                dist2[q] = std::numeric_limits<float>::infinity();  // a miss: nothing within the cap
+                dist2[q] =
+                    std::numeric_limits<float>::infinity();  // a miss: nothing within the cap
             }
         }
     }
@@ -313,11 +319,11 @@ std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core:
     SourceGrid grid;
     if (BuildSourceGrid(source, options.max_distance, &grid)) {
         std::vector<int64_t> cell_of(n);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t i = r.begin(); i != r.end(); ++i)
-                                  cell_of[i] = grid.CellOf(reference.row(static_cast<Eigen::Index>(i)).data());
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t i = r.begin(); i != r.end(); ++i)
+                    cell_of[i] = grid.CellOf(reference.row(static_cast<Eigen::Index>(i)).data());
+            });
         std::vector<uint32_t> qstart, qorder;
         BucketByCell(cell_of, static_cast<int64_t>(grid.start.size()) - 1, &qstart, &qorder);
         std::vector<uint32_t> occupied;
@@ -326,8 +332,10 @@ std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core:
         }
         tbb::parallel_for(tbb::blocked_range<size_t>(0, occupied.size(), 64),
                           [&](const tbb::blocked_range<size_t>& r) {
-                              CellAnswerer a{grid, reference, bound, options.max_distance, labels,
-                                             dist2, need, source_labels, {}, {}, {}, {}, {}, {}};
+                              CellAnswerer a{grid,   reference, bound, options.max_distance,
+                                             labels, dist2,     need,  source_labels,
+                                             {},     {},        {},    {},
+                                             {},     {}};
                               for (size_t k = r.begin(); k != r.end(); ++k) {
                                   const uint32_t c = occupied[k];
                                   a.Answer(c, std::span<const uint32_t>(qorder).subspan(
@@ -360,7 +368,8 @@ std::vector<int32_t> TransferLabels(const core::Points3f& reference, const core:
             nanoflann::KDTreeSingleIndexAdaptorParams(static_cast<size_t>(options.leaf_size)));
         const nanoflann::SearchParams params;
         tbb::parallel_for(
-            tbb::blocked_range<size_t>(0, rest.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+            tbb::blocked_range<size_t>(0, rest.size(), 1024),
+            [&](const tbb::blocked_range<size_t>& r) {
                 for (size_t k = r.begin(); k != r.end(); ++k) {
                     const uint32_t i = rest[k];
                     const auto row = static_cast<Eigen::Index>(i);

@@ -1,6 +1,7 @@
 #include "utto/io/provenance.hpp"
 
 #include <tbb/parallel_for.h>
+#include <isa-l/crc.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -20,13 +21,14 @@ namespace utto::io {
 std::string FileCrc32(const std::string& path) {
     const MappedFile file(path);
     const size_t size = file.size();
-    // 16 MiB chunks in parallel, combined in order: the CRC of the whole file.
+    // 16 MiB chunks in parallel (ISA-L's carry-less-multiply CRC-32, the gzip/zlib polynomial),
+    // combined in order with zlib: the CRC of the whole file.
     constexpr size_t kChunk = size_t{16} << 20;
     const size_t chunks = (size + kChunk - 1) / kChunk;
     std::vector<uLong> crcs(chunks, 0);
     tbb::parallel_for(size_t{0}, chunks, [&](size_t c) {
         const size_t len = std::min(kChunk, size - c * kChunk);
-        crcs[c] = crc32_z(crc32_z(0L, Z_NULL, 0), file.data() + c * kChunk, len);
+        crcs[c] = crc32_gzip_refl(0, file.data() + c * kChunk, len);
     });
     uLong crc = crc32_z(0L, Z_NULL, 0);
     for (size_t c = 0; c < chunks; ++c) {

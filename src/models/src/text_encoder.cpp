@@ -1,6 +1,5 @@
 #include "utto/models/text_encoder.hpp"
 
-
 namespace utto::models {
 
 core::MatrixXfR TextEmbeddings::Prototypes() const {

@@ -4,8 +4,8 @@
 
 #include <atomic>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 
 #include "utto/core/error.hpp"
 #include "utto/core/prototypes.hpp"

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -167,6 +169,69 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     EXPECT_EQ(lean.mean_embedding.size(), 0);
     EXPECT_EQ(lean.unary, full.unary);
     EXPECT_EQ(lean.reliability, full.reliability);
+}
+
+TEST(Tta, AccumulatorIsBitIdenticalToTheAllAtOnceAggregation) {
+    // Views added one at a time must give exactly the aggregation of all of them in memory:
+    // ragged row counts and an odd dimension (unaligned rows), every reliability mode, with and
+    // without the class evidence.
+    std::mt19937 rng(21);
+    std::normal_distribution<float> g;
+    for (const auto& [n, d, c, m] :
+         {std::array<int64_t, 4>{1, 5, 3, 2}, std::array<int64_t, 4>{1234, 37, 6, 3},
+          std::array<int64_t, 4>{4100, 64, 20, 8}}) {
+        core::MatrixXfR t(c, d);
+        for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+        t.rowwise().normalize();
+        std::vector<core::MatrixXfR> views(static_cast<size_t>(m), core::MatrixXfR(n, d));
+        for (auto& v : views) {
+            for (int64_t i = 0; i < n; ++i)
+                v.row(i) = t.row(i % c) +
+                           0.9f * core::MatrixXfR::NullaryExpr(1, d, [&] { return g(rng); });
+        }
+        std::vector<core::FeatureView> fv;
+        for (const auto& v : views) fv.push_back({v.data(), n, d});
+        for (auto mode : {core::ReliabilityMode::kAgreement, core::ReliabilityMode::kEntropy,
+                          core::ReliabilityMode::kMutualInformation}) {
+            core::TtaOptions opt;
+            opt.tau = 30.0;
+            opt.reliability = mode;
+            const core::WeightOptions weight;
+            for (const bool with_evidence : {false, true}) {
+                core::ClassEvidence want_ev, got_ev;
+                const core::TtaResult want = core::AggregateViewsWithEvidence(
+                    fv, t, opt, weight, with_evidence ? &want_ev : nullptr);
+                core::TtaAccumulator acc(n, static_cast<int>(m), t, opt);
+                for (const core::FeatureView& v : fv) acc.Add(v);
+                EXPECT_EQ(acc.added(), m);
+                const core::TtaResult got = acc.Finish(weight, with_evidence ? &got_ev : nullptr);
+                const std::string what = "n " + std::to_string(n) + " d " + std::to_string(d) +
+                                         " mode " + core::ToString(mode) +
+                                         (with_evidence ? " with evidence" : "");
+                EXPECT_EQ(got.unary, want.unary) << what;
+                EXPECT_EQ(got.reliability, want.reliability) << what;
+                EXPECT_EQ(got.view_agreement, want.view_agreement) << what;
+                EXPECT_EQ(got.mean_embedding, want.mean_embedding) << what;
+                EXPECT_EQ(got_ev.sums, want_ev.sums) << what;
+                EXPECT_EQ(got_ev.weight, want_ev.weight) << what;
+                EXPECT_EQ(got_ev.count, want_ev.count) << what;
+            }
+        }
+    }
+}
+
+TEST(Tta, AccumulatorRejectsMisuse) {
+    core::MatrixXfR t = core::MatrixXfR::Identity(2, 3);
+    core::MatrixXfR h = core::MatrixXfR::Ones(4, 3), wrong = core::MatrixXfR::Ones(4, 2);
+    EXPECT_THROW(core::TtaAccumulator(0, 1, t, {}), core::Error);
+    core::TtaAccumulator acc(4, 2, t, {});
+    EXPECT_THROW(acc.Add({wrong.data(), 4, 2}), core::Error);
+    acc.Add({h.data(), 4, 3});
+    EXPECT_THROW((void)acc.Finish({}, nullptr), core::Error);  // one view of two
+    acc.Add({h.data(), 4, 3});
+    EXPECT_THROW(acc.Add({h.data(), 4, 3}), core::Error);  // a third
+    const core::TtaResult r = acc.Finish({}, nullptr);
+    EXPECT_EQ(r.unary.rows(), 4);
 }
 
 TEST(Tta, BothPrototypeDotKernelsMatchAPlainProduct) {

@@ -55,8 +55,11 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     // when the scene-adaptive prototypes need it (eta > 0).
     Stopwatch stage;
     ClassEvidence evidence;
-    TtaResult tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight,
-                                               opt.eta > 0.0 ? &evidence : nullptr);
+    ClassEvidence* wanted = opt.eta > 0.0 ? &evidence : nullptr;
+    TtaResult tta =
+        in.accumulated != nullptr
+            ? in.accumulated->Finish(opt.weight, wanted)
+            : AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, wanted);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
@@ -64,7 +67,8 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
             static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
     });
     r.unary = std::move(tta.unary);
-    r.timings.tta_s = stage.Seconds();
+    r.timings.tta_s =
+        stage.Seconds() + (in.accumulated != nullptr ? in.accumulated->seconds() : 0.0);
 
     // §2.2 scene-adaptive prototypes and Y~ from H-bar.
     stage.Restart();

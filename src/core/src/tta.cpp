@@ -12,7 +12,9 @@
 #endif
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "row_dots.hpp"
 #include "utto/core/error.hpp"
@@ -138,40 +140,43 @@ struct Aggregation {
     TtaResult* out = nullptr;
 };
 
-/// Rows [r0, r0 + rows) of every view: per-view softmax, unary, reliability; hsum (rows x d)
-/// receives H-bar of the block; evidence (if any) gains the block's w_v h-bar_v per argmax class.
-void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum,
-                    ClassEvidence* evidence) {
-    const int64_t d = a.views[0].cols, c = a.packed->classes();
-    const auto m = static_cast<int64_t>(a.views.size());
+using ArgmaxMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// One view's contribution to rows [r0, r0 + rows): the sums of its dots (dsum), embeddings
+/// (hsum) and softmax (pbar), its argmax per row (column v of argmax) and, for mutual information,
+/// its entropies. Every update is element by element, so the sums do not depend on how the rows are
+/// stored. `next` (`next_bytes`) is prefetched meanwhile.
+template <typename Hsum, typename Sums, typename Argmax, typename Entropies>
+void AddViewRows(const Aggregation& a, const float* hp, int64_t rows, int64_t v, const float* next,
+                 int64_t next_bytes, Hsum&& hsum, Sums&& dsum, Sums&& pbar, MatrixXfR& z,
+                 Argmax&& argmax, Entropies&& view_entropy) {
+    const int64_t d = a.packed->dim(), c = a.packed->classes();
+    const float tau = static_cast<float>(a.options->tau);
+    const bool need_entropy = a.options->reliability == ReliabilityMode::kMutualInformation;
+    const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
+    detail::RowDots(hp, rows, d, *a.packed, z.data(), next, next_bytes);
+    dsum += z;
+    hsum += hb;
+    ToLogits(z, hb, tau);
+    SoftmaxRows(z);
+    for (int64_t i = 0; i < rows; ++i) {
+        Eigen::Index best = 0;
+        z.row(i).maxCoeff(&best);
+        argmax(i, v) = static_cast<int32_t>(best);
+        if (need_entropy) view_entropy[i] += Entropy(z.row(i).data(), c);
+    }
+    pbar += z;
+}
+
+/// Rows [r0, r0 + rows) after all m views: H-bar (hsum, scaled in place), the unary, reliability
+/// and agreement into *a.out; evidence (if any) gains the block's w_v h-bar_v per argmax class.
+void FinishRows(const Aggregation& a, int64_t r0, int64_t rows, int64_t m,
+                Eigen::Ref<MatrixXfR> hsum, MatrixXfR& dsum, MatrixXfR& pbar,
+                const ArgmaxMatrix& argmax, const Eigen::VectorXf& view_entropy,
+                ClassEvidence* evidence) {
+    const int64_t c = a.packed->classes();
     const float tau = static_cast<float>(a.options->tau);
     const double log_c = c > 1 ? std::log(static_cast<double>(c)) : 1.0;
-    const bool need_entropy = a.options->reliability == ReliabilityMode::kMutualInformation;
-    hsum.setZero();
-    MatrixXfR dsum = MatrixXfR::Zero(rows, c), pbar = MatrixXfR::Zero(rows, c), z(rows, c);
-    Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> argmax(rows, m);
-    Eigen::VectorXf view_entropy = Eigen::VectorXf::Zero(rows);
-    for (int64_t v = 0; v < m; ++v) {
-        const float* hp = a.views[static_cast<size_t>(v)].data + r0 * d;
-        const Eigen::Map<const MatrixXfR> hb(hp, rows, d);
-        // Meanwhile fetch the next view's rows; after the last view, the next block's of view 0.
-        const int64_t next_r0 = v + 1 < m ? r0 : r0 + rows;
-        const int64_t next_rows = std::clamp<int64_t>(a.views[0].rows - next_r0, 0, rows);
-        const float* next = a.views[static_cast<size_t>(v + 1 < m ? v + 1 : 0)].data + next_r0 * d;
-        detail::RowDots(hp, rows, d, *a.packed, z.data(), next,
-                        next_rows * d * static_cast<int64_t>(sizeof(float)));
-        dsum += z;
-        hsum += hb;
-        ToLogits(z, hb, tau);
-        SoftmaxRows(z);
-        for (int64_t i = 0; i < rows; ++i) {
-            Eigen::Index best = 0;
-            z.row(i).maxCoeff(&best);
-            argmax(i, v) = static_cast<int32_t>(best);
-            if (need_entropy) view_entropy[i] += Entropy(z.row(i).data(), c);
-        }
-        pbar += z;
-    }
     const float inv_m = 1.0f / static_cast<float>(m);
     hsum *= inv_m;
     dsum *= inv_m;
@@ -215,6 +220,28 @@ void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<M
     out.unary.middleRows(r0, rows) = dsum;
 }
 
+/// Rows [r0, r0 + rows) of every view at once (the views all in memory): hsum (rows x d) receives
+/// H-bar of the block.
+void AggregateBlock(const Aggregation& a, int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum,
+                    ClassEvidence* evidence) {
+    const int64_t d = a.views[0].cols, c = a.packed->classes();
+    const auto m = static_cast<int64_t>(a.views.size());
+    hsum.setZero();
+    MatrixXfR dsum = MatrixXfR::Zero(rows, c), pbar = MatrixXfR::Zero(rows, c), z(rows, c);
+    ArgmaxMatrix argmax(rows, m);
+    Eigen::VectorXf view_entropy = Eigen::VectorXf::Zero(rows);
+    for (int64_t v = 0; v < m; ++v) {
+        const float* hp = a.views[static_cast<size_t>(v)].data + r0 * d;
+        // Meanwhile fetch the next view's rows; after the last view, the next block's of view 0.
+        const int64_t next_r0 = v + 1 < m ? r0 : r0 + rows;
+        const int64_t next_rows = std::clamp<int64_t>(a.views[0].rows - next_r0, 0, rows);
+        const float* next = a.views[static_cast<size_t>(v + 1 < m ? v + 1 : 0)].data + next_r0 * d;
+        AddViewRows(a, hp, rows, v, next, next_rows * d * static_cast<int64_t>(sizeof(float)), hsum,
+                    dsum, pbar, z, argmax, view_entropy);
+    }
+    FinishRows(a, r0, rows, m, hsum, dsum, pbar, argmax, view_entropy, evidence);
+}
+
 TtaResult NewResult(int64_t n, int64_t c) {
     TtaResult out;
     out.unary.resize(n, c);
@@ -232,9 +259,39 @@ ClassEvidence ZeroEvidence(int64_t c, int64_t d) {
     return e;
 }
 
-/// Both entry points: H-bar is written to out.mean_embedding when `keep_mean`, else to per-chunk
-/// scratch; with `evidence`, the class evidence (w_v = (*weight)(rho_v)) is summed over fixed
-/// chunks of blocks combined in a fixed tree, so sums do not depend on the thread count.
+constexpr int64_t kChunkBlocks = 32;  // blocks per reduction leaf: a fixed tree of sums
+
+/// Runs block(r0, rows, hsum, evidence) over every block of kRows rows, with a kRows x d scratch
+/// for H-bar, in parallel; the class evidence (if wanted) is summed over fixed chunks of blocks
+/// combined in a fixed tree, so sums do not depend on the thread count.
+template <typename BlockFn>
+ClassEvidence ForEachBlock(int64_t n, int64_t c, int64_t d, bool with_evidence, BlockFn&& block) {
+    const int64_t blocks = (n + kRows - 1) / kRows;
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks),
+        with_evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
+        [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
+            MatrixXfR hsum(kRows, d);
+            for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
+                const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
+                block(r0, rows, hsum.topRows(rows), with_evidence ? &acc : nullptr);
+            }
+            StreamFence();
+            return acc;
+        },
+        [](ClassEvidence x, const ClassEvidence& y) {
+            x.sums += y.sums;
+            for (size_t k = 0; k < x.weight.size(); ++k) {
+                x.weight[k] += y.weight[k];
+                x.count[k] += y.count[k];
+            }
+            return x;
+        },
+        tbb::simple_partitioner());
+}
+
+/// Both entry points: H-bar is written to out.mean_embedding when `keep_mean`, else only to the
+/// per-chunk scratch; with `evidence`, the class evidence (w_v = (*weight)(rho_v)).
 TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototypes,
                     const TtaOptions& options, const WeightOptions* weight, ClassEvidence* evidence,
                     bool keep_mean) {
@@ -249,31 +306,13 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
         AdviseHugePages(out.mean_embedding);
     }
     const Aggregation a{views, &packed, &options, weight, &out};
-    const int64_t blocks = (n + kRows - 1) / kRows;
-    constexpr int64_t kChunkBlocks = 32;
-    ClassEvidence total = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<int64_t>(0, blocks, kChunkBlocks),
-        evidence ? ZeroEvidence(c, d) : ZeroEvidence(0, 0),
-        [&](const tbb::blocked_range<int64_t>& r, ClassEvidence acc) {
-            MatrixXfR hsum(kRows, d);  // H-bar of a block, streamed to out.mean_embedding when kept
-            for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
-                const int64_t r0 = blk * kRows, rows = std::min(kRows, n - r0);
-                AggregateBlock(a, r0, rows, hsum.topRows(rows), evidence ? &acc : nullptr);
-                if (keep_mean)
-                    StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
-            }
-            StreamFence();
-            return acc;
-        },
-        [](ClassEvidence x, const ClassEvidence& y) {
-            x.sums += y.sums;
-            for (size_t k = 0; k < x.weight.size(); ++k) {
-                x.weight[k] += y.weight[k];
-                x.count[k] += y.count[k];
-            }
-            return x;
-        },
-        tbb::simple_partitioner());
+    ClassEvidence total =
+        ForEachBlock(n, c, d, evidence != nullptr,
+                     [&](int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum, ClassEvidence* acc) {
+                         AggregateBlock(a, r0, rows, hsum, acc);
+                         if (keep_mean)
+                             StreamCopy(hsum.data(), out.mean_embedding.data() + r0 * d, rows * d);
+                     });
     if (evidence) *evidence = std::move(total);
     return out;
 }
@@ -289,6 +328,111 @@ TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
                                      const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence) {
     return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr);
+}
+
+struct TtaAccumulator::State {
+    detail::PackedPrototypes packed;
+    TtaOptions options;
+    int64_t n = 0, d = 0, c = 0, m = 0, added = 0;
+    double seconds = 0.0;
+    MatrixXfR hsum, dsum, pbar;  ///< running sums: V x d, V x C, V x C
+    ArgmaxMatrix argmax;         ///< V x M
+    Eigen::VectorXf entropy;     ///< V (mutual information only)
+    explicit State(const MatrixXfR& prototypes) : packed(prototypes) {}
+};
+
+TtaAccumulator::TtaAccumulator(int64_t rows, int views, const MatrixXfR& prototypes,
+                               const TtaOptions& options)
+    : s_(std::make_unique<State>(prototypes)) {
+    options.Validate();
+    if (rows < 1 || views < 1)
+        throw Error("TtaAccumulator: " + std::to_string(rows) + " rows and " +
+                    std::to_string(views) + " views (expected at least one of each)");
+    State& s = *s_;
+    s.options = options;
+    s.n = rows;
+    s.d = prototypes.cols();
+    s.c = prototypes.rows();
+    s.m = views;
+    s.hsum = MatrixXfR::Zero(s.n, s.d);
+    AdviseHugePages(s.hsum);
+    s.dsum = MatrixXfR::Zero(s.n, s.c);
+    s.pbar = MatrixXfR::Zero(s.n, s.c);
+    s.argmax.resize(s.n, s.m);
+    s.entropy =
+        Eigen::VectorXf::Zero(options.reliability == ReliabilityMode::kMutualInformation ? s.n : 0);
+}
+
+TtaAccumulator::~TtaAccumulator() = default;
+
+int TtaAccumulator::added() const { return static_cast<int>(s_->added); }
+
+double TtaAccumulator::seconds() const { return s_->seconds; }
+
+void TtaAccumulator::Add(const FeatureView& view) {
+    State& s = *s_;
+    if (s.added >= s.m)
+        throw Error("TtaAccumulator: all " + std::to_string(s.m) + " views were already added");
+    if (view.rows != s.n || view.cols != s.d) {
+        throw Error("TtaAccumulator: view " + std::to_string(s.added) + " is " +
+                    std::to_string(view.rows) + " x " + std::to_string(view.cols) + ", expected " +
+                    std::to_string(s.n) + " x " + std::to_string(s.d));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const Aggregation a{{}, &s.packed, &s.options, nullptr, nullptr};
+    const int64_t v = s.added, d = s.d;
+    const int64_t blocks = (s.n + kRows - 1) / kRows;
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, blocks, 16), [&](const tbb::blocked_range<int64_t>& r) {
+            MatrixXfR z(kRows, s.c);
+            for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
+                const int64_t r0 = blk * kRows, rows = std::min(kRows, s.n - r0);
+                if (z.rows() != rows) z.resize(rows, s.c);
+                const float* hp = view.data + r0 * d;
+                const int64_t next_rows = std::clamp<int64_t>(s.n - r0 - rows, 0, rows);
+                AddViewRows(
+                    a, hp, rows, v, hp + rows * d,
+                    next_rows * d * static_cast<int64_t>(sizeof(float)),
+                    s.hsum.middleRows(r0, rows), s.dsum.middleRows(r0, rows),
+                    s.pbar.middleRows(r0, rows), z, s.argmax.middleRows(r0, rows),
+                    s.entropy.size() > 0 ? s.entropy.segment(r0, rows) : s.entropy.segment(0, 0));
+            }
+        });
+    ++s.added;
+    s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TtaResult TtaAccumulator::Finish(const WeightOptions& weight, ClassEvidence* evidence) {
+    State& s = *s_;
+    if (s.added != s.m)
+        throw Error("TtaAccumulator: " + std::to_string(s.added) + " of " + std::to_string(s.m) +
+                    " views added");
+    weight.Validate();
+    const bool keep_mean = evidence != nullptr;
+    TtaResult out = NewResult(s.n, s.c);
+    const Aggregation a{{}, &s.packed, &s.options, &weight, &out};
+    const Eigen::VectorXf no_entropy = Eigen::VectorXf::Zero(kRows);
+    ClassEvidence total = ForEachBlock(
+        s.n, s.c, s.d, keep_mean,
+        [&](int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum, ClassEvidence* acc) {
+            // The block's sums copied into the same storage as AggregateBlock's, so that the
+            // reductions below run exactly as they do there.
+            hsum = s.hsum.middleRows(r0, rows);
+            MatrixXfR dsum = s.dsum.middleRows(r0, rows), pbar = s.pbar.middleRows(r0, rows);
+            const ArgmaxMatrix argmax = s.argmax.middleRows(r0, rows);
+            const Eigen::VectorXf entropy = s.entropy.size() > 0
+                                                ? Eigen::VectorXf(s.entropy.segment(r0, rows))
+                                                : Eigen::VectorXf(no_entropy.head(rows));
+            FinishRows(a, r0, rows, s.m, hsum, dsum, pbar, argmax, entropy, acc);
+            if (keep_mean) s.hsum.middleRows(r0, rows) = hsum;  // H-bar, in place of its sum
+        });
+    if (evidence) *evidence = std::move(total);
+    if (keep_mean) out.mean_embedding = std::move(s.hsum);
+    s.hsum = MatrixXfR();
+    s.dsum = MatrixXfR();
+    s.pbar = MatrixXfR();
+    s.argmax = ArgmaxMatrix();
+    return out;
 }
 
 }  // namespace utto::core

@@ -1,7 +1,7 @@
 #include "utto/io/provenance.hpp"
 
-#include <tbb/parallel_for.h>
 #include <isa-l/crc.h>
+#include <tbb/parallel_for.h>
 #include <zlib.h>
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 #include "utto/pipelines/segment.hpp"
 
 #include <cmath>
+#include <memory>
 
 #include "utto/core/error.hpp"
 #include "utto/core/graph.hpp"
@@ -142,7 +143,10 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     if (cfg.no_utto) plan_opt.views = 1;
     const std::vector<core::Augmentation> plan =
         core::MakeTtaPlan(plan_opt, core::PlanCenter(g.positions));
+    // The views stream through the TTA aggregation (each freed once added: memory for one view
+    // and the running sums, not for all M); the backbone-only baseline keeps its single view.
     std::vector<core::MatrixXfR> views;
+    std::unique_ptr<core::TtaAccumulator> accumulated;
     for (size_t m = 0; m < plan.size(); ++m) {
         say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
         const core::Scene a = core::ApplyAugmentation(g, plan[m]);
@@ -153,9 +157,17 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
                                     std::to_string(h.cols()) + " differs from the text encoder's " +
                                     std::to_string(prototypes.cols()));
         }
-        views.push_back(std::move(h));
+        if (cfg.no_utto) {
+            views.push_back(std::move(h));
+            continue;
+        }
+        if (!accumulated) {
+            accumulated = std::make_unique<core::TtaAccumulator>(n, static_cast<int>(plan.size()),
+                                                                 prototypes, cfg.refine.tta);
+        }
+        RunInArena(cfg.threads, [&] { accumulated->Add({h.data(), h.rows(), h.cols()}); });
     }
-    rep.backbone_s = stage.Seconds();
+    rep.backbone_s = stage.Seconds() - (accumulated ? accumulated->seconds() : 0.0);
 
     // 4. phi for E_sem.
     stage.Restart();
@@ -177,13 +189,11 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
             Baseline(views[0], prototypes, cfg.refine.tta.tau, &r);
             return;
         }
-        std::vector<core::FeatureView> fv;
-        for (const core::MatrixXfR& v : views) fv.push_back({v.data(), v.rows(), v.cols()});
         core::RefineInputs in;
         in.positions = &g.positions;
         in.normals = &g.normals;
         in.faces = g.HasFaces() ? &g.faces : nullptr;
-        in.views = fv;
+        in.accumulated = accumulated.get();
         in.prototypes = &prototypes;
         in.phi = rep.phi_used ? &phi : nullptr;
         say("refining " + std::to_string(n) + " vertices, " + std::to_string(set.NumClasses()) +

@@ -33,6 +33,9 @@ struct RefineInputs {
     const Points3f* normals = nullptr;   ///< optional (nullptr or 0 rows: estimated)
     const Faces3i* faces = nullptr;      ///< optional
     std::span<const FeatureView> views;  ///< H^(1..M), identity first
+    /// Instead of `views`: the views already added one by one (with the same tta options); Refine
+    /// finishes it.
+    TtaAccumulator* accumulated = nullptr;
     const MatrixXfR* prototypes =
         nullptr;                     ///< T, C x d unit rows (prompt ensemble already applied)
     const MatrixXfR* phi = nullptr;  ///< optional V x e image-encoder features

@@ -3,6 +3,7 @@
 // embedding, the unary prediction and the reliability of every vertex, in one pass over the views.
 
 #include <Eigen/Core>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <span>
 #include <vector>
@@ -50,5 +51,32 @@ MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double 
 TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
                                      const MatrixXfR& prototypes, const TtaOptions& options,
                                      const WeightOptions& weight, ClassEvidence* evidence);
+
+/// AggregateViewsWithEvidence with the views given one at a time, so that each can be freed once
+/// added: the running sums take V x (d + 2C + M) values where the views take M x V x d. The
+/// results are bit-identical to the all-at-once aggregation's (every sum is taken in view order,
+/// and the final reductions run on the same block storage).
+class TtaAccumulator {
+  public:
+    /// For `views` views of `rows` x d embeddings against unit-norm prototypes T (C x d).
+    TtaAccumulator(int64_t rows, int views, const MatrixXfR& prototypes, const TtaOptions& options);
+    ~TtaAccumulator();
+    TtaAccumulator(const TtaAccumulator&) = delete;
+    TtaAccumulator& operator=(const TtaAccumulator&) = delete;
+
+    /// Adds the next view (in plan order, identity first). Throws Error on a shape mismatch or
+    /// when every view was already added.
+    void Add(const FeatureView& view);
+    /// After every view: the aggregation; with `evidence`, H-bar is kept in mean_embedding and the
+    /// class evidence summed with w_v = weight(rho_v). Once only: the sums are released.
+    TtaResult Finish(const WeightOptions& weight, ClassEvidence* evidence);
+
+    [[nodiscard]] int added() const;
+    [[nodiscard]] double seconds() const;  ///< spent in Add so far
+
+  private:
+    struct State;
+    std::unique_ptr<State> s_;
+};
 
 }  // namespace utto::core

@@ -220,6 +220,51 @@ TEST(Tta, AccumulatorIsBitIdenticalToTheAllAtOnceAggregation) {
     }
 }
 
+TEST(Tta, AccumulatorTakesIndexedViewsAsTheirExpandedMatrices) {
+    // A view given as a table and a row per vertex aggregates exactly as the V x d matrix it
+    // stands for.
+    std::mt19937 rng(23);
+    std::normal_distribution<float> g;
+    const int64_t n = 777, d = 24, c = 5, table_rows = 50;
+    core::MatrixXfR t(c, d);
+    for (int64_t i = 0; i < t.size(); ++i) t.data()[i] = g(rng);
+    t.rowwise().normalize();
+    std::vector<core::MatrixXfR> tables(3, core::MatrixXfR(table_rows, d)), expanded;
+    std::vector<std::vector<int32_t>> index(3, std::vector<int32_t>(static_cast<size_t>(n)));
+    std::uniform_int_distribution<int32_t> pick(0, table_rows - 1);
+    for (size_t m = 0; m < 3; ++m) {
+        for (int64_t i = 0; i < tables[m].size(); ++i) tables[m].data()[i] = g(rng);
+        core::MatrixXfR e(n, d);
+        for (int64_t v = 0; v < n; ++v) {
+            index[m][static_cast<size_t>(v)] = pick(rng);
+            e.row(v) = tables[m].row(index[m][static_cast<size_t>(v)]);
+        }
+        expanded.push_back(e);
+    }
+    core::TtaOptions opt;
+    opt.tau = 25.0;
+    const core::WeightOptions weight;
+    core::TtaAccumulator dense(n, 3, t, opt), indexed(n, 3, t, opt);
+    for (size_t m = 0; m < 3; ++m) {
+        dense.Add({expanded[m].data(), n, d});
+        indexed.Add({tables[m].data(), n, d, index[m].data(), table_rows});
+    }
+    core::ClassEvidence ev_dense, ev_indexed;
+    const core::TtaResult want = dense.Finish(weight, &ev_dense);
+    const core::TtaResult got = indexed.Finish(weight, &ev_indexed);
+    EXPECT_EQ(got.unary, want.unary);
+    EXPECT_EQ(got.reliability, want.reliability);
+    EXPECT_EQ(got.mean_embedding, want.mean_embedding);
+    EXPECT_EQ(ev_indexed.sums, ev_dense.sums);
+    // An index outside the table is an error, and the all-at-once path refuses indexed views.
+    core::TtaAccumulator bad(n, 1, t, opt);
+    index[0][5] = table_rows;
+    EXPECT_THROW(bad.Add({tables[0].data(), n, d, index[0].data(), table_rows}), core::Error);
+    const std::vector<core::FeatureView> fv = {
+        {tables[0].data(), n, d, index[0].data(), table_rows}};
+    EXPECT_THROW((void)core::AggregateViews(fv, t, opt), core::Error);
+}
+
 TEST(Tta, AccumulatorRejectsMisuse) {
     core::MatrixXfR t = core::MatrixXfR::Identity(2, 3);
     core::MatrixXfR h = core::MatrixXfR::Ones(4, 3), wrong = core::MatrixXfR::Ones(4, 2);

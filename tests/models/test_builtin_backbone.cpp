@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "../common/temp_dir.hpp"
@@ -178,6 +179,31 @@ TEST(BuiltinBackbone, CommittedWeightsLoadAndAreDeterministic) {
     EXPECT_EQ(a, b);
     ASSERT_EQ(a.rows(), p.rows());
     EXPECT_NEAR(a.row(0).norm(), 1.0f, 1e-4f);
+}
+
+TEST(BuiltinBackbone, IndexedEmbeddingsExpandToEmbed) {
+    // Several points per voxel: the table has one row per voxel, the index one entry per point,
+    // and expanding it gives Embed's V x d matrix.
+    const auto bb = MakeBackbone("builtin");
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    core::Points3f p(3000, 3), n(3000, 3);
+    for (int i = 0; i < 3000; ++i) {
+        p.row(i) << 2.0f * u(rng), 1.5f * u(rng), 0.02f * u(rng);
+        n.row(i) << 0.0f, 0.0f, 1.0f;
+    }
+    const IndexedEmbeddings e = bb->EmbedIndexed(p, n);
+    ASSERT_EQ(e.index.size(), 3000u);
+    EXPECT_LT(e.table.rows(), 3000);
+    EXPECT_NO_THROW(ValidateEmbeddings(e, 3000, "builtin"));
+    EXPECT_EQ(e.Expand(), bb->Embed(p, n));
+    IndexedEmbeddings broken = e;
+    broken.index[7] = static_cast<int32_t>(e.table.rows());
+    EXPECT_THROW(ValidateEmbeddings(broken, 3000, "builtin"), core::Error);
+    EXPECT_THROW(ValidateEmbeddings(e, 2999, "builtin"), core::Error);
+    broken = e;
+    broken.table(1, 3) = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(ValidateEmbeddings(broken, 3000, "builtin"), core::Error);
 }
 
 }  // namespace

@@ -128,6 +128,8 @@ void CheckViews(std::span<const FeatureView> views, const MatrixXfR& prototypes)
     }
     for (const FeatureView& v : views) {
         if (v.rows != n || v.cols != d) throw Error("AggregateViews: views differ in shape");
+        if (v.row_index != nullptr)
+            throw Error("AggregateViews: indexed views are aggregated by TtaAccumulator");
     }
 }
 
@@ -378,18 +380,35 @@ void TtaAccumulator::Add(const FeatureView& view) {
                     std::to_string(view.rows) + " x " + std::to_string(view.cols) + ", expected " +
                     std::to_string(s.n) + " x " + std::to_string(s.d));
     }
+    if (view.row_index != nullptr) {
+        for (int64_t i = 0; i < s.n; ++i) {
+            if (view.row_index[i] < 0 || view.row_index[i] >= view.table_rows) {
+                throw Error("TtaAccumulator: view " + std::to_string(s.added) + " maps vertex " +
+                            std::to_string(i) + " to row " + std::to_string(view.row_index[i]) +
+                            " of a table of " + std::to_string(view.table_rows));
+            }
+        }
+    }
     const auto start = std::chrono::steady_clock::now();
     const Aggregation a{{}, &s.packed, &s.options, nullptr, nullptr};
     const int64_t v = s.added, d = s.d;
     const int64_t blocks = (s.n + kRows - 1) / kRows;
     tbb::parallel_for(
         tbb::blocked_range<int64_t>(0, blocks, 16), [&](const tbb::blocked_range<int64_t>& r) {
-            MatrixXfR z(kRows, s.c);
+            MatrixXfR z(kRows, s.c), gathered(view.row_index != nullptr ? kRows : 0, d);
             for (int64_t blk = r.begin(); blk != r.end(); ++blk) {
                 const int64_t r0 = blk * kRows, rows = std::min(kRows, s.n - r0);
                 if (z.rows() != rows) z.resize(rows, s.c);
                 const float* hp = view.data + r0 * d;
-                const int64_t next_rows = std::clamp<int64_t>(s.n - r0 - rows, 0, rows);
+                int64_t next_rows = std::clamp<int64_t>(s.n - r0 - rows, 0, rows);
+                if (view.row_index != nullptr) {  // the block's rows gathered from the table
+                    for (int64_t i = 0; i < rows; ++i) {
+                        std::copy_n(view.data + static_cast<int64_t>(view.row_index[r0 + i]) * d, d,
+                                    gathered.data() + i * d);
+                    }
+                    hp = gathered.data();
+                    next_rows = 0;
+                }
                 AddViewRows(
                     a, hp, rows, v, hp + rows * d,
                     next_rows * d * static_cast<int64_t>(sizeof(float)),

@@ -1,5 +1,6 @@
 #include "utto/models/builtin_backbone.hpp"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <cstdlib>
@@ -54,14 +55,23 @@ core::MatrixXfR BuiltinBackbone::EmbedVoxels(const VoxelGrid& grid) const {
     return e;
 }
 
+IndexedEmbeddings BuiltinBackbone::EmbedIndexed(const core::Points3f& positions,
+                                                const core::Points3f& normals) const {
+    ValidateGeometry(positions, normals, "builtin backbone");
+    VoxelGrid grid = Voxelize(positions, normals, weights_.voxel_size);
+    core::MatrixXfR ev = EmbedVoxels(grid);
+    return {std::move(ev), std::move(grid.point_voxel)};
+}
+
 core::MatrixXfR BuiltinBackbone::Embed(const core::Points3f& positions,
                                        const core::Points3f& normals) const {
-    ValidateGeometry(positions, normals, "builtin backbone");
-    const VoxelGrid grid = Voxelize(positions, normals, weights_.voxel_size);
-    const core::MatrixXfR ev = EmbedVoxels(grid);
-    core::MatrixXfR out(positions.rows(), ev.cols());
-    tbb::parallel_for(Eigen::Index{0}, positions.rows(),
-                      [&](Eigen::Index i) { out.row(i) = ev.row(grid.point_voxel[size_t(i)]); });
+    const IndexedEmbeddings e = EmbedIndexed(positions, normals);
+    core::MatrixXfR out(positions.rows(), e.table.cols());
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, positions.rows(), 4096),
+                      [&](const tbb::blocked_range<Eigen::Index>& r) {
+                          for (Eigen::Index i = r.begin(); i != r.end(); ++i)
+                              out.row(i) = e.table.row(e.index[static_cast<size_t>(i)]);
+                      });
     return out;
 }
 

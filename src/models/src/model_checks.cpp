@@ -1,5 +1,8 @@
 // The checks and small helpers that both utto_models and the LibTorch module (libutto_torch.so,
 // which cannot link the static, non-position-independent library) compile.
+#include <bit>
+#include <cstdint>
+
 #include "utto/core/error.hpp"
 #include "utto/models/backbone.hpp"
 #include "utto/models/text_encoder.hpp"
@@ -24,12 +27,49 @@ void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const s
                           " vertices (expected one embedding per vertex, V x d)");
     }
     if (embeddings.cols() < 1) throw core::Error(who + " returned embeddings of dimension 0");
+    // A float is NaN or Inf exactly when its exponent bits are all ones: an integer test over the
+    // row that vectorises (V x d values per view), the first bad row reported.
+    const int64_t d = embeddings.cols();
     for (Eigen::Index r = 0; r < embeddings.rows(); ++r) {
-        if (!embeddings.row(r).allFinite()) {
+        const float* row = embeddings.data() + r * d;
+        uint32_t non_finite = 0;
+        for (int64_t k = 0; k < d; ++k) {
+            const auto bits = std::bit_cast<uint32_t>(row[k]);
+            non_finite |= static_cast<uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+        }
+        if (non_finite != 0) {
             throw core::Error(who + " returned a non-finite value (NaN or inf) in row " +
                               std::to_string(r));
         }
     }
+}
+
+void ValidateEmbeddings(const IndexedEmbeddings& embeddings, int64_t rows, const std::string& who) {
+    if (embeddings.index.empty()) {
+        ValidateEmbeddings(embeddings.table, rows, who);
+        return;
+    }
+    if (static_cast<int64_t>(embeddings.index.size()) != rows) {
+        throw core::Error(who + " returned an index of " + std::to_string(embeddings.index.size()) +
+                          " rows for " + std::to_string(rows) + " vertices");
+    }
+    const int64_t table = embeddings.table.rows();
+    for (size_t v = 0; v < embeddings.index.size(); ++v) {
+        if (embeddings.index[v] < 0 || embeddings.index[v] >= table) {
+            throw core::Error(who + " maps vertex " + std::to_string(v) + " to row " +
+                              std::to_string(embeddings.index[v]) + " of a table of " +
+                              std::to_string(table));
+        }
+    }
+    ValidateEmbeddings(embeddings.table, table, who);
+}
+
+core::MatrixXfR IndexedEmbeddings::Expand() const {
+    if (index.empty()) return table;
+    core::MatrixXfR out(static_cast<Eigen::Index>(index.size()), table.cols());
+    for (size_t v = 0; v < index.size(); ++v)
+        out.row(static_cast<Eigen::Index>(v)) = table.row(index[v]);
+    return out;
 }
 
 std::string FillTemplate(const std::string& templ, const std::string& name) {

@@ -15,10 +15,14 @@
 namespace utto::core {
 
 /// One view's embeddings H^(m): V x d float32, row-major, already in the scene's vertex order.
+/// With `row_index` (TtaAccumulator only), `data` is a table of `table_rows` x d rows and vertex v
+/// takes row row_index[v] (a backbone that embeds voxels shares one row among a voxel's vertices).
 struct FeatureView {
     const float* data = nullptr;
     int64_t rows = 0;
     int64_t cols = 0;
+    const int32_t* row_index = nullptr;
+    int64_t table_rows = 0;
 };
 
 struct TtaOptions {

@@ -6,12 +6,24 @@
 //   cmd:PROGRAM {in} {out}      an external program, contract in command_backbone.hpp
 //   builtin[:WEIGHTS.bin]       the built-in geometric backbone (builtin_backbone.hpp)
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "utto/core/types.hpp"
 
 namespace utto::models {
+
+/// Embeddings as a table of rows and, per vertex, the row it takes: a backbone that embeds voxels
+/// shares one row among a voxel's vertices, and the V x d matrix need never be written out.
+/// `index` empty: row v of the table is vertex v's.
+struct IndexedEmbeddings {
+    core::MatrixXfR table;
+    std::vector<int32_t> index;
+    /// The V x d matrix (row v = table row index[v]).
+    [[nodiscard]] core::MatrixXfR Expand() const;
+};
 
 class Backbone {
   public:
@@ -19,6 +31,12 @@ class Backbone {
     /// V x d embeddings of the vertices; throws Error naming the model on bad output.
     [[nodiscard]] virtual core::MatrixXfR Embed(const core::Points3f& positions,
                                                 const core::Points3f& normals) const = 0;
+    /// The same embeddings, as a table and an index where the model has one (the default wraps
+    /// Embed: no index).
+    [[nodiscard]] virtual IndexedEmbeddings EmbedIndexed(const core::Points3f& positions,
+                                                         const core::Points3f& normals) const {
+        return {Embed(positions, normals), {}};
+    }
     /// A short description for run records.
     [[nodiscard]] virtual std::string Describe() const = 0;
 };
@@ -36,6 +54,8 @@ std::unique_ptr<Backbone> MakeBackbone(const std::string& spec,
 /// Checks a backbone's output: `rows` rows, at least one column, finite values. Throws Error
 /// starting with `who`.
 void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const std::string& who);
+/// The same for a table and index: `rows` vertices, every index a row of the table.
+void ValidateEmbeddings(const IndexedEmbeddings& embeddings, int64_t rows, const std::string& who);
 
 /// Checks the input geometry: V x 3 positions and normals with the same V > 0, finite values.
 void ValidateGeometry(const core::Points3f& positions, const core::Points3f& normals,

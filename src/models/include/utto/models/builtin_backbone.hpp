@@ -23,6 +23,9 @@ class BuiltinBackbone final : public Backbone {
     static BuiltinBackbone Load(const std::string& path);
     [[nodiscard]] core::MatrixXfR Embed(const core::Points3f& positions,
                                         const core::Points3f& normals) const override;
+    /// The voxels' embeddings and every vertex's voxel (no V x d copy).
+    [[nodiscard]] IndexedEmbeddings EmbedIndexed(const core::Points3f& positions,
+                                                 const core::Points3f& normals) const override;
     /// Unit embeddings of every voxel of a grid (the training code's view).
     [[nodiscard]] core::MatrixXfR EmbedVoxels(const VoxelGrid& grid) const;
     [[nodiscard]] std::string Describe() const override;

@@ -157,12 +157,8 @@ const std::pair<std::string, std::string>& EvalPair() {
 /// bench::Room150k()'s geometry (mesh, no labels) as a PLY.
 const std::string& Room150kPly() {
     static const std::string path = [] {
-        const core::Scene& mesh = bench::Room150k().mesh;
-        core::Scene geometry;
-        geometry.positions = mesh.positions;
-        geometry.faces = mesh.faces;
         const std::string p = (Dir() / "room150k.ply").string();
-        io::WritePly(p, geometry);
+        io::WritePly(p, bench::Room150kGeometry());
         return p;
     }();
     return path;

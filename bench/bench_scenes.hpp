@@ -19,4 +19,13 @@ inline const synth::Room& Room150k() {
     return room;
 }
 
+/// Room150k()'s geometry: positions and faces, no labels (what `utto segment` is given).
+inline core::Scene Room150kGeometry() {
+    const core::Scene& mesh = Room150k().mesh;
+    core::Scene geometry;
+    geometry.positions = mesh.positions;
+    geometry.faces = mesh.faces;
+    return geometry;
+}
+
 }  // namespace utto::bench

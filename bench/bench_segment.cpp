@@ -23,14 +23,10 @@ namespace fs = std::filesystem;
 /// bench::Room150k()'s geometry (no labels), written once as a PLY.
 const std::string& ScenePath() {
     static const std::string path = [] {
-        const core::Scene& mesh = bench::Room150k().mesh;
-        core::Scene geometry;
-        geometry.positions = mesh.positions;
-        geometry.faces = mesh.faces;
         const fs::path dir = fs::temp_directory_path() / "utto_bench_segment";
         fs::create_directories(dir);
         const std::string p = (dir / "room7_150k.ply").string();
-        io::WritePly(p, geometry);
+        io::WritePly(p, bench::Room150kGeometry());
         return p;
     }();
     return path;

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 #include "utto/core/error.hpp"
@@ -61,10 +60,8 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
     starts.push_back(nv);
     std::vector<Moments> own(static_cast<size_t>(nc));
     std::vector<int32_t> voxel_cell(static_cast<size_t>(nv));
-    std::unordered_map<uint64_t, int32_t> index;
-    index.reserve(static_cast<size_t>(nc) * 2);
-    for (int64_t c = 0; c < nc; ++c)
-        index.emplace(keys[size_t(starts[size_t(c)])].first, int32_t(c));
+    std::vector<uint64_t> cell_key(static_cast<size_t>(nc));  // ascending: a sorted index
+    for (int64_t c = 0; c < nc; ++c) cell_key[size_t(c)] = keys[size_t(starts[size_t(c)])].first;
     tbb::parallel_for(int64_t{0}, nc, [&](int64_t c) {
         Moments m;
         for (int64_t k = starts[size_t(c)]; k < starts[size_t(c + 1)]; ++k) {
@@ -86,11 +83,12 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
         Moments m;
         for (int dx = -1; dx <= 1; ++dx) {
             for (int dy = -1; dy <= 1; ++dy) {
-                for (int dz = -1; dz <= 1; ++dz) {
-                    const auto it =
-                        index.find(PackCell(base.x() + dx, base.y() + dy, base.z() + dz));
-                    if (it != index.end()) m.Add(own[size_t(it->second)]);
-                }
+                // z is the key's lowest field: the three cells along z are consecutive keys, found
+                // with one search (and added in the same dx, dy, dz order as ever).
+                const uint64_t first = PackCell(base.x() + dx, base.y() + dy, base.z() - 1);
+                auto it = std::lower_bound(cell_key.begin(), cell_key.end(), first);
+                for (; it != cell_key.end() && *it < first + 3; ++it)
+                    m.Add(own[size_t(it - cell_key.begin())]);
             }
         }
         hood[size_t(c)] = m;

@@ -40,6 +40,11 @@ utto_configure_target(diag_views)
 add_executable(diag_backbone diag_backbone.cpp)
 target_link_libraries(diag_backbone PRIVATE utto_training)
 utto_configure_target(diag_backbone)
+
+# Scene-adaptive prototypes with the built-in models against oracle evidence (not a benchmark).
+add_executable(diag_prototypes diag_prototypes.cpp)
+target_link_libraries(diag_prototypes PRIVATE utto_training utto_eval)
+utto_configure_target(diag_prototypes)
 utto_add_bench(bench_ground SOURCES bench_ground.cpp LIBS utto_pipelines utto_synth)
 
 # A segmented run folder of N vertices for bench/view_page.sh (the `utto view` page's size and

@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
     std::vector<Eigen::RowVectorXd> rows;
     std::vector<int> truth;
     for (int a = 1; a < argc; ++a) {
-        const training::LabelledPoints p = training::RoomVertices(std::strtoull(argv[a], nullptr, 10));
+        const training::LabelledPoints p =
+            training::RoomVertices(std::strtoull(argv[a], nullptr, 10));
         const core::MatrixXfR h = backbone->Embed(p.positions, p.normals);
         for (Eigen::Index v = 0; v < h.rows(); ++v) {
             if (p.label[static_cast<size_t>(v)] < 0) continue;

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libnanoflann-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   zlib1g-dev libpng-dev libisal-dev
+  libtesseract-dev tesseract-ocr-eng
   libembree-dev
   libopen3d-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev

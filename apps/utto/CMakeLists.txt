@@ -17,10 +17,12 @@ add_executable(utto
   cmd_ground.cpp
   cmd_eval_ground.cpp
   cmd_view.cpp
+  cmd_ocr.cpp
   progress.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-target_link_libraries(utto PRIVATE utto_view utto_pipelines utto_training spdlog::spdlog fmt::fmt)
+target_link_libraries(utto PRIVATE utto_view utto_pipelines utto_training utto_ocr spdlog::spdlog
+                      fmt::fmt)
 utto_configure_target(utto)
 # The plugin modules (LibTorch, Open3D) are built with the tool, next to it.
 add_dependencies(utto utto_plugins)

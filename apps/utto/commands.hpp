@@ -27,5 +27,6 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
 void RegisterGround(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);
 void RegisterView(CLI::App& app, const GlobalOptions& global);
+void RegisterOcr(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterGround(app, global);
     utto::app::RegisterEvalGround(app, global);
     utto::app::RegisterView(app, global);
+    utto::app::RegisterOcr(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -96,15 +96,16 @@ TEST(Plugin, EntryIsFoundOnceAndCached) {
     EXPECT_EQ(utto::plugin::Entry(open3d), first);
 }
 
-TEST(Plugin, TheToolLinksNeitherLibTorchNorOpen3D) {
+TEST(Plugin, TheToolLinksNeitherLibTorchNorOpen3DNorTesseract) {
     const std::string needed = Output("readelf -d " + std::string(UTTO_BINARY));
     ASSERT_NE(needed.find("NEEDED"), std::string::npos) << needed;
-    for (const char* lib : {"libtorch", "libc10", "libOpen3D", "libgomp"})
+    for (const char* lib :
+         {"libtorch", "libc10", "libOpen3D", "libgomp", "libtesseract", "liblept"})
         EXPECT_EQ(needed.find(lib), std::string::npos) << lib << " is linked:\n" << needed;
 }
 
 TEST(Plugin, EachModuleExportsOneSymbol) {
-    for (const std::string name : {"utto_torch", "utto_open3d"}) {
+    for (const std::string name : {"utto_torch", "utto_open3d", "utto_tesseract"}) {
         const std::string path = std::string(UTTO_PLUGIN_BUILD_DIR) + "/lib" + name + ".so";
         const std::string symbols = Output("nm -D --defined-only " + path);
         int defined = 0;

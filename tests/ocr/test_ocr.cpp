@@ -1,0 +1,130 @@
+// OCR: the similarity measures against hand-computed cases, Tesseract on the reference images of
+// ../shared/data/ocr/tesseract against their ground-truth text, and `utto ocr`'s errors.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "../common/data_dir.hpp"
+#include "../common/temp_dir.hpp"
+#include "utto/core/error.hpp"
+#include "utto/ocr/ocr.hpp"
+
+namespace utto::ocr {
+namespace {
+
+TEST(Levenshtein, HandComputedCases) {
+    EXPECT_EQ(Levenshtein("", ""), 0u);
+    EXPECT_EQ(Levenshtein("abc", ""), 3u);
+    EXPECT_EQ(Levenshtein("", "ab"), 2u);
+    EXPECT_EQ(Levenshtein("kitten", "sitting"), 3u);    // k->s, e->i, +g
+    EXPECT_EQ(Levenshtein("flaw", "lawn"), 2u);         // -f, +n
+    EXPECT_EQ(Levenshtein("ab", "ba"), 2u);             // no transpositions in Levenshtein
+    EXPECT_EQ(Levenshtein("caf\xc3\xa9", "cafe"), 1u);  // code points, not bytes: e-acute is one
+    EXPECT_EQ(Levenshtein("sitting", "kitten"), 3u);    // symmetric
+}
+
+TEST(CharacterSimilarity, YujianBoNormalisation) {
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("", ""), 1.0);
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("abc", "abc"), 1.0);
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("abc", ""), 0.0);  // 2*3 / (3 + 0 + 3)
+    // kitten/sitting: d = 3, 2*3 / (6 + 7 + 3) = 0.375
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("kitten", "sitting"), 1.0 - 0.375);
+    // abcd/abxd: d = 1, 2 / (4 + 4 + 1)
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("abcd", "abxd"), 1.0 - 2.0 / 9.0);
+    EXPECT_DOUBLE_EQ(CharacterSimilarity("abcd", "wxyz"), 1.0 - 8.0 / 12.0);  // d = 4
+}
+
+TEST(NormaliseWhitespace, CollapsesRunsAndTrims) {
+    EXPECT_EQ(NormaliseWhitespace("  a \t b\n\nc  "), "a b c");
+    EXPECT_EQ(NormaliseWhitespace(""), "");
+    EXPECT_EQ(NormaliseWhitespace(" \n "), "");
+    EXPECT_EQ(NormaliseWhitespace("x\xc2\xa0y"), "x y");  // no-break space is white space
+}
+
+TEST(KeepConfident, DropsLinesBelowTheThreshold) {
+    OcrResult r;
+    r.lines = {{"a", {}, 0.99}, {"b", {}, 0.5}, {"c", {}, 0.95}};
+    const OcrResult kept = KeepConfident(r, 0.95);
+    ASSERT_EQ(kept.lines.size(), 2u);
+    EXPECT_EQ(kept.lines[0].text, "a");
+    EXPECT_EQ(kept.lines[1].text, "c");
+}
+
+std::string ReadText(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string JoinLines(const OcrResult& r) {
+    std::string all;
+    for (const TextLine& l : r.lines) all += l.text + "\n";
+    return all;
+}
+
+TEST(Tesseract, ReadsTheReferenceImagesToTheirText) {
+    UTTO_REQUIRE_DATA("ocr/tesseract/phototest.tif");
+    const auto engine = MakeOcrEngine("tesseract");
+    for (const std::string name : {"phototest", "eurotext"}) {
+        const std::string dir = testing::DataDir() + "/ocr/tesseract/";
+        const OcrResult r = engine->Read(dir + name + ".tif");
+        EXPECT_EQ(r.engine, "tesseract");
+        EXPECT_FALSE(r.version.empty());
+        ASSERT_FALSE(r.lines.empty()) << name;
+        for (const TextLine& l : r.lines) {
+            EXPECT_GE(l.confidence, 0.0);
+            EXPECT_LE(l.confidence, 1.0);
+            EXPECT_GT(l.box[2], 0);
+            EXPECT_GT(l.box[3], 0);
+        }
+        const double similarity = CharacterSimilarity(
+            NormaliseWhitespace(JoinLines(r)), NormaliseWhitespace(ReadText(dir + name + ".txt")));
+        std::printf("%s: %zu lines, character similarity %.3f\n", name.c_str(), r.lines.size(),
+                    similarity);
+        EXPECT_GE(similarity, 0.9) << name;
+    }
+}
+
+int RunUtto(const std::string& args) {
+    const int status =
+        std::system((std::string(UTTO_BINARY) + " --quiet " + args + " 2>/dev/null").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(OcrCommand, BadInputExits2AndWritesNothing) {
+    testing::TempDir dir;
+    const std::string junk = dir.File("junk.png"), out = dir.File("out.json");
+    testing::WriteBytes(junk, "not an image at all");
+    EXPECT_EQ(RunUtto("ocr --image " + junk + " --out " + out), 2);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(RunUtto("ocr --image " + dir.File("missing.png") + " --out " + out), 2);
+    EXPECT_EQ(RunUtto("ocr --image " + junk + " --engine nosuch --out " + out), 2);
+    EXPECT_EQ(RunUtto("ocr --image " + junk + " --min-confidence 2 --out " + out), 2);
+    EXPECT_EQ(RunUtto("ocr --image " + junk + " --layout column --out " + out), 2);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_THROW((void)MakeOcrEngine("nosuch"), core::ConfigError);
+    EXPECT_THROW((void)ParseLayout("column"), core::ConfigError);
+    EXPECT_EQ(ParseLayout("word"), Layout::kWord);
+}
+
+TEST(OcrCommand, WritesLinesWithTheEngineAndItsVersion) {
+    UTTO_REQUIRE_DATA("ocr/tesseract/phototest.tif");
+    testing::TempDir dir;
+    const std::string out = dir.File("out.json");
+    ASSERT_EQ(RunUtto("ocr --image " + testing::DataDir() + "/ocr/tesseract/phototest.tif " +
+                      "--min-confidence 0 --out " + out),
+              0);
+    const std::string doc = ReadText(out);
+    EXPECT_NE(doc.find("\"engine\": \"tesseract\""), std::string::npos);
+    EXPECT_NE(doc.find("\"lines\""), std::string::npos);
+    EXPECT_NE(doc.find("\"confidence\""), std::string::npos);
+    EXPECT_NE(doc.find("\"version\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace utto::ocr

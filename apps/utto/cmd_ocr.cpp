@@ -15,12 +15,16 @@ namespace utto::app {
 void RegisterOcr(CLI::App& app, const GlobalOptions& global) {
     struct Options {
         std::string image, engine = "tesseract", layout = "auto", out;
-        double min_confidence = 0.95;
+        double min_confidence = 0.95, timeout_s = 600.0;
     };
     auto opt = std::make_shared<Options>();
     auto* cmd = app.add_subcommand("ocr", "Text lines of an image with boxes and confidences");
     cmd->add_option("--image", opt->image, "Image file (PNG, TIFF, JPEG, ...)")->required();
-    cmd->add_option("--engine", opt->engine, "tesseract")->capture_default_str();
+    cmd->add_option("--engine", opt->engine,
+                    "tesseract or cmd:'PROGRAM {in} {out}' (docs/privacy.md)")
+        ->capture_default_str();
+    cmd->add_option("--engine-timeout", opt->timeout_s, "cmd: time limit of one run (s)")
+        ->capture_default_str();
     cmd->add_option("--layout", opt->layout,
                     "auto (a page or scene) | line | word (the image is one line or one word)")
         ->capture_default_str();
@@ -33,7 +37,10 @@ void RegisterOcr(CLI::App& app, const GlobalOptions& global) {
             throw core::ConfigError("--min-confidence " + std::to_string(opt->min_confidence) +
                                     ": must be in [0, 1]");
         }
-        const auto engine = ocr::MakeOcrEngine(opt->engine, ocr::ParseLayout(opt->layout));
+        ocr::OcrOptions options;
+        options.layout = ocr::ParseLayout(opt->layout);
+        options.timeout_s = opt->timeout_s;
+        const auto engine = ocr::MakeOcrEngine(opt->engine, options);
         const ocr::OcrResult all = engine->Read(opt->image);
         const ocr::OcrResult kept = ocr::KeepConfident(all, opt->min_confidence);
         nlohmann::json doc = io::RunRecordHeader(CommandLine(), false);

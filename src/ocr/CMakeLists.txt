@@ -5,7 +5,7 @@ pkg_check_modules(TESSERACT REQUIRED IMPORTED_TARGET tesseract lept)
 add_library(utto_ocr STATIC src/ocr.cpp)
 target_include_directories(utto_ocr PUBLIC include)
 target_link_libraries(utto_ocr PUBLIC utto_core nlohmann_json::nlohmann_json PRIVATE utto_models
-                      utto_plugin)
+                      utto_io utto_plugin)
 utto_configure_target(utto_ocr)
 
 # The module compiles what it needs itself (the static libraries are not position-independent);

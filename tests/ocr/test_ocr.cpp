@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../common/data_dir.hpp"
 #include "../common/temp_dir.hpp"
@@ -110,6 +112,74 @@ TEST(OcrCommand, BadInputExits2AndWritesNothing) {
     EXPECT_THROW((void)MakeOcrEngine("nosuch"), core::ConfigError);
     EXPECT_THROW((void)ParseLayout("column"), core::ConfigError);
     EXPECT_EQ(ParseLayout("word"), Layout::kWord);
+}
+
+/// A shell script engine in `dir` printing `json` to {out} (or doing `body` instead).
+std::string ScriptEngine(const testing::TempDir& dir, const std::string& name,
+                         const std::string& body) {
+    const std::string path = dir.File(name);
+    testing::WriteBytes(path, "#!/bin/sh\n" + body + "\n");
+    return "'cmd:sh " + path + " {in} {out}'";
+}
+
+TEST(CommandEngine, ReadsTheJsonItsProgramWrites) {
+    testing::TempDir dir;
+    const std::string image = dir.File("page.png"), out = dir.File("out.json");
+    testing::WriteBytes(image, "the engine does not look");
+    const std::string ok = ScriptEngine(
+        dir, "ok.sh",
+        "printf '%s' '{\"engine\": \"fake\", \"version\": \"1.2\", \"lines\": [{\"text\": "
+        "\"HELLO 42\", \"box\": [1, 2, 30, 8], \"confidence\": 0.97}, {\"text\": \"low\", "
+        "\"box\": [0, 0, 1, 1], \"confidence\": 0.2}]}' > \"$2\"");
+    ASSERT_EQ(RunUtto("ocr --image " + image + " --engine " + ok + " --out " + out), 0);
+    const std::string doc = ReadText(out);
+    EXPECT_NE(doc.find("\"HELLO 42\""), std::string::npos) << doc;
+    EXPECT_EQ(doc.find("\"low\""), std::string::npos) << doc;  // below --min-confidence 0.95
+    EXPECT_NE(doc.find("\"version\": \"1.2\""), std::string::npos) << doc;
+    EXPECT_NE(doc.find("\"lines_below_min_confidence\": 1"), std::string::npos) << doc;
+}
+
+TEST(CommandEngine, BadOutputTimeoutsAndFailuresExit2AndWriteNothing) {
+    testing::TempDir dir;
+    const std::string image = dir.File("page.png"), out = dir.File("out.json");
+    testing::WriteBytes(image, "x");
+    const std::vector<std::string> bad = {
+        ScriptEngine(dir, "junk.sh", "printf 'not json' > \"$2\""),
+        ScriptEngine(dir, "nolines.sh", "printf '{}' > \"$2\""),
+        ScriptEngine(dir, "conf.sh",
+                     "printf '%s' '{\"lines\": [{\"text\": \"a\", \"box\": [0, 0, 1, 1], "
+                     "\"confidence\": 1.5}]}' > \"$2\""),
+        ScriptEngine(dir, "box.sh",
+                     "printf '%s' '{\"lines\": [{\"text\": \"a\", \"box\": [0, 0], "
+                     "\"confidence\": 1}]}' > \"$2\""),
+        ScriptEngine(dir, "silent.sh", "exit 0"),
+        ScriptEngine(dir, "fails.sh", "exit 3"),
+    };
+    for (const std::string& engine : bad) {
+        EXPECT_EQ(RunUtto("ocr --image " + image + " --engine " + engine + " --out " + out), 2)
+            << engine;
+        EXPECT_FALSE(std::filesystem::exists(out)) << engine;
+    }
+    const std::string slow = ScriptEngine(dir, "slow.sh", "sleep 5");
+    EXPECT_EQ(RunUtto("ocr --image " + image + " --engine " + slow +
+                      " --engine-timeout 0.3 --out " + out),
+              2);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_THROW((void)MakeOcrEngine("cmd:engine {in}"), core::ConfigError);  // no {out}
+    OcrOptions no_time;
+    no_time.timeout_s = 0.0;
+    EXPECT_THROW((void)MakeOcrEngine("cmd:e {in} {out}", no_time), core::ConfigError);
+}
+
+TEST(ParseOcrJson, NamesTheFieldAtFault) {
+    try {
+        (void)ParseOcrJson(
+            nlohmann::json::parse(R"({"lines": [{"text": "a", "box": [0, 0, 1, 1]}]})"),
+            "engine x");
+        FAIL() << "accepted a line without confidence";
+    } catch (const core::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("lines[0].confidence"), std::string::npos) << e.what();
+    }
 }
 
 TEST(OcrCommand, WritesLinesWithTheEngineAndItsVersion) {

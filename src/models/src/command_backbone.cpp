@@ -11,29 +11,6 @@
 namespace utto::models {
 namespace {
 
-/// A fresh private folder under the system temporary directory, removed on destruction.
-class ScratchDir {
-  public:
-    ScratchDir() {
-        std::string templ = (std::filesystem::temp_directory_path() / "utto-cmd-XXXXXX").string();
-        if (mkdtemp(templ.data()) == nullptr)
-            throw core::Error("cannot create a temporary folder " + templ);
-        path_ = templ;
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    ScratchDir(const ScratchDir&) = delete;
-    ScratchDir& operator=(const ScratchDir&) = delete;
-    [[nodiscard]] std::string File(const std::string& name) const {
-        return (path_ / name).string();
-    }
-
-  private:
-    std::filesystem::path path_;
-};
-
 std::string ReplaceAll(std::string s, const std::string& key, const std::string& value) {
     for (size_t at = s.find(key); at != std::string::npos; at = s.find(key, at + value.size()))
         s.replace(at, key.size(), value);

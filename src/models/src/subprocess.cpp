@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -111,6 +112,18 @@ CommandResult RunShellCommand(const std::string& command, double timeout_s, size
         if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
     }
     return result;
+}
+
+ScratchDir::ScratchDir() {
+    std::string templ = (std::filesystem::temp_directory_path() / "utto-cmd-XXXXXX").string();
+    if (mkdtemp(templ.data()) == nullptr)
+        throw core::Error("cannot create a temporary folder " + templ);
+    path_ = templ;
+}
+
+ScratchDir::~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
 }
 
 }  // namespace utto::models

@@ -1,10 +1,14 @@
 #include "utto/ocr/ocr.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "tesseract_plugin.hpp"
 #include "utto/core/error.hpp"
+#include "utto/io/provenance.hpp"
+#include "utto/models/command_backbone.hpp"
+#include "utto/models/subprocess.hpp"
 #include "utto/models/unicode_text.hpp"
 #include "utto/plugin/plugin.hpp"
 
@@ -30,6 +34,49 @@ class TesseractEngine final : public OcrEngine {
     Layout layout_;
 };
 
+/// An external program: {in} the image, {out} the JSON it writes (ParseOcrJson's contract).
+class CommandEngine final : public OcrEngine {
+  public:
+    CommandEngine(std::string command, double timeout_s)
+        : command_(std::move(command)), timeout_s_(timeout_s) {
+        if (command_.find("{in}") == std::string::npos ||
+            command_.find("{out}") == std::string::npos) {
+            throw core::ConfigError("engine = 'cmd:" + command_ +
+                                    "': the command needs both {in} and {out}");
+        }
+        if (!(timeout_s_ > 0.0))
+            throw core::ConfigError("engine timeout = " + std::to_string(timeout_s_) +
+                                    ": must be > 0");
+    }
+    [[nodiscard]] OcrResult Read(const std::string& image_path) const override {
+        const std::string who = "OCR command '" + command_ + "'";
+        if (!std::filesystem::is_regular_file(image_path))
+            throw core::FileError(image_path, "image", "not found");
+        const models::ScratchDir dir;
+        const std::string out = dir.File("out.json");
+        const models::CommandResult run = models::RunShellCommand(
+            models::SubstituteCommand(command_, std::filesystem::absolute(image_path).string(),
+                                      out),
+            timeout_s_);
+        const std::string tail =
+            run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
+        if (!run.Ok()) throw core::Error(who + " " + run.Describe(timeout_s_) + tail);
+        if (!std::filesystem::exists(out))
+            throw core::Error(who + " exited with status 0 but wrote no {out} file (.json)" + tail);
+        nlohmann::json doc;
+        try {
+            doc = io::ReadJson(out);
+        } catch (const core::Error& e) {
+            throw core::Error(who + " wrote a bad {out} file: " + e.what());
+        }
+        return ParseOcrJson(doc, who);
+    }
+
+  private:
+    std::string command_;
+    double timeout_s_;
+};
+
 }  // namespace
 
 nlohmann::json OcrResult::ToJson() const {
@@ -47,9 +94,56 @@ Layout ParseLayout(const std::string& name) {
     throw core::ConfigError("layout = '" + name + "': expected auto, line or word");
 }
 
-std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, Layout layout) {
-    if (spec == "tesseract") return std::make_unique<TesseractEngine>(layout);
-    throw core::ConfigError("engine = '" + spec + "': expected tesseract");
+std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, const OcrOptions& options) {
+    if (spec == "tesseract") return std::make_unique<TesseractEngine>(options.layout);
+    if (spec.rfind("cmd:", 0) == 0) {
+        std::string command = spec.substr(4);
+        if (command.size() >= 2 && (command.front() == '\'' || command.front() == '"') &&
+            command.back() == command.front())
+            command = command.substr(1, command.size() - 2);
+        return std::make_unique<CommandEngine>(std::move(command), options.timeout_s);
+    }
+    throw core::ConfigError("engine = '" + spec +
+                            "': expected tesseract or cmd:'PROGRAM {in} {out}'");
+}
+
+OcrResult ParseOcrJson(const nlohmann::json& doc, const std::string& who) {
+    auto fail = [&](const std::string& field, const std::string& expected) {
+        throw core::Error(who + " wrote " + field + ": expected " + expected);
+    };
+    if (!doc.is_object()) fail("its result", "a JSON object");
+    OcrResult r;
+    r.engine = "cmd";
+    if (doc.contains("engine")) {
+        if (!doc["engine"].is_string()) fail("\"engine\"", "a string");
+        r.engine = doc["engine"].get<std::string>();
+    }
+    if (doc.contains("version")) {
+        if (!doc["version"].is_string()) fail("\"version\"", "a string");
+        r.version = doc["version"].get<std::string>();
+    }
+    if (!doc.contains("lines") || !doc["lines"].is_array()) fail("\"lines\"", "an array");
+    for (size_t i = 0; i < doc["lines"].size(); ++i) {
+        const nlohmann::json& l = doc["lines"][i];
+        const std::string at = "lines[" + std::to_string(i) + "]";
+        if (!l.is_object()) fail(at, "an object with text, box and confidence");
+        if (!l.contains("text") || !l["text"].is_string()) fail(at + ".text", "a string");
+        if (!l.contains("box") || !l["box"].is_array() || l["box"].size() != 4)
+            fail(at + ".box", "[x, y, width, height]");
+        TextLine line;
+        line.text = l["text"].get<std::string>();
+        for (size_t k = 0; k < 4; ++k) {
+            if (!l["box"][k].is_number_integer()) fail(at + ".box", "four integers");
+            line.box[k] = l["box"][k].get<int>();
+        }
+        if (!l.contains("confidence") || !l["confidence"].is_number())
+            fail(at + ".confidence", "a number in [0, 1]");
+        line.confidence = l["confidence"].get<double>();
+        if (!(line.confidence >= 0.0 && line.confidence <= 1.0))
+            fail(at + ".confidence", "a number in [0, 1]");
+        r.lines.push_back(std::move(line));
+    }
+    return r;
 }
 
 OcrResult KeepConfident(OcrResult result, double min_confidence) {

@@ -1,6 +1,7 @@
 #pragma once
 // Runs a shell command with a wall-clock limit, keeping the tail of what it printed.
 
+#include <filesystem>
 #include <string>
 
 namespace utto::models {
@@ -20,6 +21,22 @@ struct CommandResult {
 /// process cannot be started.
 CommandResult RunShellCommand(const std::string& command, double timeout_s,
                               size_t tail_bytes = 4000);
+
+/// A fresh private folder under the system temporary directory, removed on destruction (the files
+/// an external program reads and writes).
+class ScratchDir {
+  public:
+    ScratchDir();
+    ~ScratchDir();
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    [[nodiscard]] std::string File(const std::string& name) const {
+        return (path_ / name).string();
+    }
+
+  private:
+    std::filesystem::path path_;
+};
 
 /// Quotes `s` for /bin/sh unless it holds only characters that need no quoting.
 std::string ShellQuote(const std::string& s);

@@ -1,8 +1,12 @@
 #pragma once
 // Optical character recognition behind one interface, for the privacy audit (docs/privacy.md):
 // text lines with boxes and confidences from an image file. Specs for MakeOcrEngine:
-//   tesseract      Tesseract's LSTM engine (Debian's libtesseract, English), in the plugin module
-//                  libutto_tesseract.so, so that commands that never read text never load it
+//   tesseract          Tesseract's LSTM engine (Debian's libtesseract, English), in the plugin
+//                      module libutto_tesseract.so, so that commands that never read text never
+//                      load it
+//   cmd:PROG {in} {out}  any external engine: reads the image {in}, writes {out} as JSON
+//                      {"engine"?, "version"?, "lines": [{"text", "box": [x, y, w, h],
+//                      "confidence" in [0, 1]}]}
 
 #include <array>
 #include <memory>
@@ -34,6 +38,11 @@ enum class Layout { kAuto, kLine, kWord };
 /// "auto", "line" or "word"; throws ConfigError otherwise.
 Layout ParseLayout(const std::string& name);
 
+struct OcrOptions {
+    Layout layout = Layout::kAuto;  ///< tesseract: the page segmentation; cmd: not passed on
+    double timeout_s = 600.0;       ///< cmd: wall-clock limit of one run, > 0
+};
+
 class OcrEngine {
   public:
     virtual ~OcrEngine() = default;
@@ -43,7 +52,11 @@ class OcrEngine {
 
 /// Builds an engine from a spec (see the header comment); throws ConfigError on an unknown spec and
 /// FileError when the engine's module is missing.
-std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, Layout layout = Layout::kAuto);
+std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, const OcrOptions& options = {});
+
+/// The result an external engine wrote (the cmd: contract above); throws Error naming `who` and
+/// the field at fault.
+OcrResult ParseOcrJson(const nlohmann::json& doc, const std::string& who);
 
 /// The lines at or above `min_confidence`.
 OcrResult KeepConfident(OcrResult result, double min_confidence);

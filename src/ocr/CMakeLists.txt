@@ -2,10 +2,10 @@
 # confined to the plugin module libutto_tesseract.so, loaded on first use.
 pkg_check_modules(TESSERACT REQUIRED IMPORTED_TARGET tesseract lept)
 
-add_library(utto_ocr STATIC src/ocr.cpp)
+add_library(utto_ocr STATIC src/ocr.cpp src/ocr_json.cpp)
 target_include_directories(utto_ocr PUBLIC include)
-target_link_libraries(utto_ocr PUBLIC utto_core nlohmann_json::nlohmann_json PRIVATE utto_models
-                      utto_io utto_plugin)
+target_link_libraries(utto_ocr PUBLIC utto_io utto_core nlohmann_json::nlohmann_json PRIVATE utto_models
+                      utto_plugin)
 utto_configure_target(utto_ocr)
 
 # The module compiles what it needs itself (the static libraries are not position-independent);

@@ -21,7 +21,8 @@ set(_utto_fuzz_libs
     scannet_aggregation utto_eval_io
     plan_json utto_pipelines
     clip_text utto_models
-    clip_vocab utto_models)
+    clip_vocab utto_models
+    ocr_json utto_ocr)
 
 set(UTTO_FUZZ_TARGETS "")
 list(LENGTH _utto_fuzz_libs _n)
@@ -65,6 +66,7 @@ add_library(utto_fuzz_readers STATIC
   ${_src}/core/src/memory.cpp
   ${_src}/io/src/atomic_file.cpp
   ${_src}/io/src/class_list.cpp
+  ${_src}/io/src/mapped_file.cpp
   ${_src}/io/src/npy.cpp
   ${_src}/io/src/ply.cpp
   ${_src}/io/src/provenance.cpp
@@ -78,11 +80,13 @@ add_library(utto_fuzz_readers STATIC
   ${_src}/eval/src/io/mappings.cpp
   ${_src}/pipelines/src/plan_file.cpp
   ${_src}/models/src/clip_tokenizer.cpp
-  ${_src}/models/src/unicode_text.cpp)
+  ${_src}/models/src/unicode_text.cpp
+  ${_src}/ocr/src/ocr_json.cpp)
 target_include_directories(utto_fuzz_readers PUBLIC
   ${_src}/core/include ${_src}/io/include ${_src}/recon/include ${_src}/eval/include
-  ${_src}/pipelines/include ${_src}/models/include)
-target_link_libraries(utto_fuzz_readers PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG)
+  ${_src}/pipelines/include ${_src}/models/include ${_src}/ocr/include)
+target_link_libraries(utto_fuzz_readers PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG
+                      PkgConfig::ISAL)
 target_compile_options(utto_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${_utto_fuzz_flags})
 
 foreach(name ${UTTO_FUZZ_TARGETS})

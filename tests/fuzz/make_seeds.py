@@ -120,6 +120,11 @@ def main():
     put("plan_json", "run.json", json.dumps({"tool": "utto", "mesh": {"vertices": 10}, "tracking": {},
                                             "ground_truth": {"alignment_matrix": [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}}))
 
+    ocr = {"engine": "fake", "version": "1", "lines": [{"text": "HELLO 42", "box": [1, 2, 30, 8], "confidence": 0.97},
+                                                      {"text": "caf\u00e9", "box": [0, 0, 1, 1], "confidence": 0}]}
+    put("ocr_json", "lines.json", json.dumps(ocr))
+    put("ocr_json", "empty.json", json.dumps({"lines": []}))
+
     put("clip_text", "chair.txt", "a photo of a chair.")
     put("clip_text", "mixed.txt", "Don't &amp; it's 3 CAFÉ  Ελληνικά 東京 <|endoftext|> &#x41;")
     merges = "#version: 0.2\n" + "t h\ni n\nth e</w>\na </w>\n"

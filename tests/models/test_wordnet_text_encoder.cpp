@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/random.hpp"
 #include "utto/models/prompt_templates.hpp"
@@ -21,6 +22,44 @@ const std::vector<std::string> kScanNet20 = {
     "wall",         "floor",          "cabinet",   "bed",     "chair",   "sofa",          "table",
     "door",         "window",         "bookshelf", "picture", "counter", "desk",          "curtain",
     "refrigerator", "shower curtain", "toilet",    "sink",    "bathtub", "otherfurniture"};
+
+/// A tiny WordNet folder: index.noun with `index` after a licence line, data.noun with two
+/// synsets, an empty noun.exc, and cntlist.rev with `counts`.
+std::string TinyWordNet(const testing::TempDir& dir, const std::string& index,
+                        const std::string& counts) {
+    testing::WriteBytes(dir.File("index.noun"), "  1 licence text\n" + index);
+    testing::WriteBytes(dir.File("data.noun"),
+                        "00000000 03 n 01 apple 0 000 | a fruit\n"
+                        "00000039 03 n 01 box 0 000 | a container\n");
+    testing::WriteBytes(dir.File("noun.exc"), "");
+    testing::WriteBytes(dir.File("cntlist.rev"), counts);
+    return dir.File("");
+}
+
+TEST(WordNet, SortedFilesAreSearchedAndMalformedLinesFailWhenLookedUp) {
+    testing::TempDir dir;
+    const WordNet wn(TinyWordNet(dir,
+                                 "apple n 1 0 1 0 00000000\n"
+                                 "bad n x\n"
+                                 "box n 1 0 1 1 00000039\n",
+                                 "apple%1:13:00:: 1 7\napple%1:13:00:: 1 2\nbox%2:35:00:: 1 9\n"));
+    EXPECT_EQ(wn.NumLemmas(), 3u);
+    EXPECT_EQ(wn.Senses("apple"), (std::vector<uint32_t>{0}));
+    EXPECT_EQ(wn.Senses("box"), (std::vector<uint32_t>{39}));
+    EXPECT_TRUE(wn.Senses("ap").empty());
+    EXPECT_TRUE(wn.Senses("zebra").empty());
+    EXPECT_EQ(wn.SenseCounts("apple"), (std::vector<int>{9}));  // both noun lines summed
+    EXPECT_EQ(wn.SenseCounts("box"), (std::vector<int>{0}));    // a verb sense key only
+    EXPECT_EQ(wn.Synset(39).words, (std::vector<std::string>{"box"}));
+    EXPECT_THROW((void)wn.Senses("bad"), core::FileError);
+}
+
+TEST(WordNet, AnUnsortedIndexIsAFileError) {
+    testing::TempDir dir;
+    EXPECT_THROW(
+        WordNet(TinyWordNet(dir, "box n 1 0 1 0 00000039\napple n 1 0 1 0 00000000\n", "")),
+        core::FileError);
+}
 
 TEST(WordNet, MorphyHandlesPluralsAndExceptions) {
     const WordNet& wn = Encoder().wordnet();

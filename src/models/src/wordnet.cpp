@@ -3,24 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <map>
-#include <sstream>
 
 #include "utto/core/error.hpp"
 
 namespace utto::models {
 namespace {
-
-std::string ReadFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw core::FileError(path, "file",
-                              "cannot open the WordNet database file (install wordnet-base)");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 template <typename Fn>
 void ForEachLine(const std::string& text, Fn&& fn) {
@@ -57,62 +46,122 @@ std::string WordNet::DefaultDir() {
     return "/usr/share/wordnet";
 }
 
+namespace {
+
+std::string_view View(const io::MappedFile& f) {
+    return {reinterpret_cast<const char*>(f.data()), f.size()};
+}
+
+io::MappedFile MapDatabaseFile(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path))
+        throw core::FileError(path, "file",
+                              "cannot open the WordNet database file (install wordnet-base)");
+    return io::MappedFile(path);
+}
+
+/// The key of a line: the text before its first space.
+std::string_view Key(std::string_view text, uint32_t start) {
+    const size_t end = std::min(text.find_first_of(" \n", start), text.size());
+    return text.substr(start, end - start);
+}
+
+/// Starts of the lines of `text` (those not starting with a space: the licence header), checked
+/// to be sorted by their keys, as binary search needs (equal keys kept in file order: the first is
+/// the one found, as a map filled in file order kept it).
+std::vector<uint32_t> SortedLineStarts(std::string_view text, const std::string& path) {
+    std::vector<uint32_t> starts;
+    size_t at = 0;
+    while (at < text.size()) {
+        const size_t end = std::min(text.find('\n', at), text.size());
+        if (end > at && text[at] != ' ') {
+            if (!starts.empty() &&
+                Key(text, static_cast<uint32_t>(at)) < Key(text, starts.back())) {
+                throw core::FileError(
+                    path, "line '" + std::string(Key(text, static_cast<uint32_t>(at))) + "'",
+                    "out of order (the file must be sorted by its first field)");
+            }
+            starts.push_back(static_cast<uint32_t>(at));
+        }
+        at = end + 1;
+    }
+    return starts;
+}
+
+std::string_view LineAt(std::string_view text, uint32_t start) {
+    return text.substr(start, std::min(text.find('\n', start), text.size()) - start);
+}
+
+}  // namespace
+
 WordNet::WordNet(const std::string& dir) : dir_(dir) {
-    const std::string index_path = dir + "/index.noun";
-    const std::string index_text = ReadFile(index_path);
-    ForEachLine(index_text, [&](std::string_view line) {
-        if (line.empty() || line[0] == ' ') return;  // licence header lines start with spaces
-        const auto f = Split(line);
-        // lemma pos synset_cnt p_cnt [ptr_symbol...] sense_cnt tagsense_cnt synset_offset...
-        if (f.size() < 6)
-            throw core::FileError(index_path, "line '" + std::string(line.substr(0, 40)) + "'",
-                                  "too few fields");
-        const int synsets = std::atoi(std::string(f[2]).c_str());
-        const int pointers = std::atoi(std::string(f[3]).c_str());
-        const size_t first = 4 + static_cast<size_t>(pointers) + 2;
-        if (synsets <= 0 || first + static_cast<size_t>(synsets) > f.size()) {
-            throw core::FileError(index_path, "lemma '" + std::string(f[0]) + "'",
-                                  "synset count does not match the offsets");
-        }
-        std::vector<uint32_t> offsets;
-        for (int s = 0; s < synsets; ++s) {
-            offsets.push_back(static_cast<uint32_t>(
-                std::strtoul(std::string(f[first + static_cast<size_t>(s)]).c_str(), nullptr, 10)));
-        }
-        index_.emplace(std::string(f[0]), std::move(offsets));
-    });
-    data_ = ReadFile(dir + "/data.noun");
-    ForEachLine(ReadFile(dir + "/noun.exc"), [&](std::string_view line) {
+    const std::string index_path = dir + "/index.noun", counts_path = dir + "/cntlist.rev";
+    index_file_ = MapDatabaseFile(index_path);
+    data_file_ = MapDatabaseFile(dir + "/data.noun");
+    counts_file_ = MapDatabaseFile(counts_path);
+    data_ = View(data_file_);
+    index_lines_ = SortedLineStarts(View(index_file_), index_path);
+    counts_lines_ = SortedLineStarts(View(counts_file_), counts_path);
+    const io::MappedFile exc = MapDatabaseFile(dir + "/noun.exc");
+    ForEachLine(std::string(View(exc)), [&](std::string_view line) {
         const auto f = Split(line);
         for (size_t k = 1; k < f.size(); ++k) exceptions_[std::string(f[0])].emplace_back(f[k]);
     });
-    ForEachLine(ReadFile(dir + "/cntlist.rev"), [&](std::string_view line) {
-        // sense_key sense_number tag_cnt, sense_key = lemma%ss_type:...; nouns have ss_type 1
-        const auto f = Split(line);
-        if (f.size() != 3) return;
-        const size_t pct = f[0].find('%');
-        if (pct == std::string_view::npos || pct + 1 >= f[0].size() || f[0][pct + 1] != '1') return;
-        const int sense = std::atoi(std::string(f[1]).c_str());
-        if (sense <= 0 || sense > 1000) return;
-        auto& counts = counts_[std::string(f[0].substr(0, pct))];
-        if (counts.size() < static_cast<size_t>(sense))
-            counts.resize(static_cast<size_t>(sense), 0);
-        counts[static_cast<size_t>(sense) - 1] += std::atoi(std::string(f[2]).c_str());
-    });
+}
+
+std::string_view WordNet::IndexLine(std::string_view lemma) const {
+    const std::string_view text = View(index_file_);
+    const auto it = std::lower_bound(
+        index_lines_.begin(), index_lines_.end(), lemma,
+        [&](uint32_t start, std::string_view key) { return Key(text, start) < key; });
+    if (it == index_lines_.end() || Key(text, *it) != lemma) return {};
+    return LineAt(text, *it);
 }
 
 const std::vector<uint32_t>& WordNet::Senses(const std::string& lemma) const {
     static const std::vector<uint32_t> kNone;
-    const auto it = index_.find(lemma);
-    return it == index_.end() ? kNone : it->second;
+    const std::lock_guard<std::mutex> lock(cache_mutex_);
+    if (const auto it = senses_.find(lemma); it != senses_.end()) return it->second;
+    const std::string_view line = IndexLine(lemma);
+    if (line.empty()) return kNone;
+    const std::string index_path = dir_ + "/index.noun";
+    const auto f = Split(line);
+    // lemma pos synset_cnt p_cnt [ptr_symbol...] sense_cnt tagsense_cnt synset_offset...
+    if (f.size() < 6)
+        throw core::FileError(index_path, "line '" + std::string(line.substr(0, 40)) + "'",
+                              "too few fields");
+    const int synsets = std::atoi(std::string(f[2]).c_str());
+    const int pointers = std::atoi(std::string(f[3]).c_str());
+    const size_t first = 4 + static_cast<size_t>(pointers) + 2;
+    if (synsets <= 0 || first + static_cast<size_t>(synsets) > f.size()) {
+        throw core::FileError(index_path, "lemma '" + std::string(f[0]) + "'",
+                              "synset count does not match the offsets");
+    }
+    std::vector<uint32_t> offsets;
+    for (int s = 0; s < synsets; ++s) {
+        offsets.push_back(static_cast<uint32_t>(
+            std::strtoul(std::string(f[first + static_cast<size_t>(s)]).c_str(), nullptr, 10)));
+    }
+    return senses_.emplace(lemma, std::move(offsets)).first->second;
 }
 
 std::vector<int> WordNet::SenseCounts(const std::string& lemma) const {
     std::vector<int> counts(Senses(lemma).size(), 0);
-    const auto it = counts_.find(lemma);
-    if (it != counts_.end()) {
-        for (size_t k = 0; k < counts.size() && k < it->second.size(); ++k)
-            counts[k] = it->second[k];
+    // sense_key sense_number tag_cnt, sense_key = lemma%ss_type:...; nouns have ss_type 1. The
+    // lemma's keys are the lines from the first key >= "lemma%" while they start with it.
+    const std::string_view text = View(counts_file_);
+    const std::string prefix = lemma + "%";
+    auto it = std::lower_bound(
+        counts_lines_.begin(), counts_lines_.end(), std::string_view(prefix),
+        [&](uint32_t start, std::string_view key) { return Key(text, start) < key; });
+    for (; it != counts_lines_.end(); ++it) {
+        const std::string_view key = Key(text, *it);
+        if (key.substr(0, prefix.size()) != prefix) break;
+        const auto f = Split(LineAt(text, *it));
+        if (f.size() != 3 || key.size() <= prefix.size() || key[prefix.size()] != '1') continue;
+        const int sense = std::atoi(std::string(f[1]).c_str());
+        if (sense <= 0 || sense > 1000) continue;
+        if (static_cast<size_t>(sense) <= counts.size())
+            counts[static_cast<size_t>(sense) - 1] += std::atoi(std::string(f[2]).c_str());
     }
     return counts;
 }
@@ -131,7 +180,8 @@ std::vector<std::string> WordNet::Morphy(const std::string& word) const {
     }};
     std::vector<std::string> found;
     auto add = [&](const std::string& lemma) {
-        if (index_.count(lemma) != 0 && std::find(found.begin(), found.end(), lemma) == found.end())
+        if (!IndexLine(lemma).empty() &&
+            std::find(found.begin(), found.end(), lemma) == found.end())
             found.push_back(lemma);
     };
     add(word);

@@ -1,12 +1,17 @@
 #pragma once
 // Read-only access to the noun part of a WordNet 3.0 database in WNDB text format (Debian
-// `wordnet-base`: index.noun, data.noun, noun.exc, cntlist.rev). Synset offsets are byte offsets
-// into data.noun, so synsets are parsed on demand from the file held in memory.
+// `wordnet-base`: index.noun, data.noun, noun.exc, cntlist.rev). The files are mapped, not parsed
+// up front: index.noun and cntlist.rev are sorted by their keys, so a lemma's line is found by a
+// binary search and parsed on first use; synset offsets are byte offsets into data.noun.
 
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
+
+#include "utto/io/mapped_file.hpp"
 
 namespace utto::models {
 
@@ -18,7 +23,9 @@ struct NounSynset {
 
 class WordNet {
   public:
-    /// Loads `dir`/{index.noun,data.noun,noun.exc,cntlist.rev}; throws FileError when missing.
+    /// Maps `dir`/{index.noun,data.noun,noun.exc,cntlist.rev}; throws FileError when one is missing
+    /// or index.noun / cntlist.rev is not sorted by its keys. A malformed line is a FileError when
+    /// it is first looked up.
     explicit WordNet(const std::string& dir);
 
     /// The default database folder: $WNSEARCHDIR when set, else /usr/share/wordnet.
@@ -36,14 +43,20 @@ class WordNet {
     /// Hypernym closure of a synset: (ancestor, distance) with the shortest distance, itself at 0.
     [[nodiscard]] std::vector<std::pair<uint32_t, int>> HypernymClosure(uint32_t offset) const;
 
-    [[nodiscard]] size_t NumLemmas() const { return index_.size(); }
+    [[nodiscard]] size_t NumLemmas() const { return index_lines_.size(); }
 
   private:
+    /// The index.noun line of `lemma` (without its newline), empty when absent.
+    [[nodiscard]] std::string_view IndexLine(std::string_view lemma) const;
+
     std::string dir_;
-    std::string data_;  ///< the whole of data.noun
-    std::unordered_map<std::string, std::vector<uint32_t>> index_;
+    io::MappedFile index_file_, data_file_, counts_file_;
+    std::string_view data_;               ///< the whole of data.noun
+    std::vector<uint32_t> index_lines_;   ///< start of every lemma line of index.noun, in order
+    std::vector<uint32_t> counts_lines_;  ///< start of every line of cntlist.rev, in order
     std::unordered_map<std::string, std::vector<std::string>> exceptions_;
-    std::unordered_map<std::string, std::vector<int>> counts_;  ///< lemma -> count per sense number
+    mutable std::mutex cache_mutex_;  ///< Senses hands out references into senses_
+    mutable std::unordered_map<std::string, std::vector<uint32_t>> senses_;
 };
 
 }  // namespace utto::models

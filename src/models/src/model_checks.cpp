@@ -1,9 +1,9 @@
 // The checks and small helpers that both utto_models and the LibTorch module (libutto_torch.so,
 // which cannot link the static, non-position-independent library) compile.
-#include <bit>
 #include <cstdint>
 
 #include "utto/core/error.hpp"
+#include "utto/core/finite.hpp"
 #include "utto/models/backbone.hpp"
 #include "utto/models/text_encoder.hpp"
 
@@ -27,20 +27,12 @@ void ValidateEmbeddings(const core::MatrixXfR& embeddings, int64_t rows, const s
                           " vertices (expected one embedding per vertex, V x d)");
     }
     if (embeddings.cols() < 1) throw core::Error(who + " returned embeddings of dimension 0");
-    // A float is NaN or Inf exactly when its exponent bits are all ones: an integer test over the
-    // row that vectorises (V x d values per view), the first bad row reported.
-    const int64_t d = embeddings.cols();
-    for (Eigen::Index r = 0; r < embeddings.rows(); ++r) {
-        const float* row = embeddings.data() + r * d;
-        uint32_t non_finite = 0;
-        for (int64_t k = 0; k < d; ++k) {
-            const auto bits = std::bit_cast<uint32_t>(row[k]);
-            non_finite |= static_cast<uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
-        }
-        if (non_finite != 0) {
-            throw core::Error(who + " returned a non-finite value (NaN or inf) in row " +
-                              std::to_string(r));
-        }
+    // V x d values per view: the vectorised bit test, the first bad row reported.
+    const int64_t bad =
+        core::FirstNonFiniteRow(embeddings.data(), 0, embeddings.rows(), embeddings.cols());
+    if (bad < embeddings.rows()) {
+        throw core::Error(who + " returned a non-finite value (NaN or inf) in row " +
+                          std::to_string(bad));
     }
 }
 

@@ -3,11 +3,11 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 
 #include "utto/core/error.hpp"
+#include "utto/core/finite.hpp"
 #include "utto/core/prototypes.hpp"
 #include "utto/core/stopwatch.hpp"
 #include "utto/io/atomic_file.hpp"
@@ -25,25 +25,16 @@ namespace {
 
 /// Throws FileError at the first non-finite value of a float array.
 void CheckFinite(const std::string& path, const float* data, int64_t rows, int64_t cols) {
-    // A float is NaN or Inf exactly when its exponent bits are all ones; testing the bits (an
-    // integer OR over a row) vectorises, where std::isfinite with an early exit does not. The first
-    // bad row is reported whatever the thread count.
+    // Blocks in parallel (core::FirstNonFiniteRow); the first bad row is reported whatever the
+    // thread count.
     std::atomic<int64_t> bad_row{rows};
     tbb::parallel_for(
         tbb::blocked_range<int64_t>(0, rows, 4096), [&](const tbb::blocked_range<int64_t>& r) {
-            for (int64_t i = r.begin(); i != r.end() && i < bad_row.load(); ++i) {
-                const float* row = data + i * cols;
-                uint32_t non_finite = 0;
-                for (int64_t k = 0; k < cols; ++k) {
-                    const auto bits = std::bit_cast<uint32_t>(row[k]);
-                    non_finite |= static_cast<uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
-                }
-                if (non_finite != 0) {
-                    int64_t seen = bad_row.load();
-                    while (i < seen && !bad_row.compare_exchange_weak(seen, i)) {
-                    }
-                    return;
-                }
+            if (r.begin() >= bad_row.load()) return;
+            const int64_t bad = core::FirstNonFiniteRow(data, r.begin(), r.end(), cols);
+            if (bad == r.end()) return;
+            int64_t seen = bad_row.load();
+            while (bad < seen && !bad_row.compare_exchange_weak(seen, bad)) {
             }
         });
     if (bad_row.load() < rows)

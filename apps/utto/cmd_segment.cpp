@@ -37,6 +37,9 @@ void RegisterSegment(CLI::App& app, const GlobalOptions& global) {
                     "single|clip7|clip80|FILE (default clip80; single with --no-utto)");
     cmd->add_flag("--no-utto", cfg->no_utto,
                   "Backbone only: single template, identity view, no refinement");
+    cmd->add_flag("--as-cloud", cfg->as_cloud,
+                  "Read only the vertex positions, as a point cloud (faces and normals ignored; "
+                  "normals estimated and oriented)");
     cmd->add_option("--views", cfg->tta.views, "Number of TTA views M, identity first")
         ->capture_default_str();
     cmd->add_option("--seed", cfg->tta.seed, "Seed of the TTA plan")->capture_default_str();

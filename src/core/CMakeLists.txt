@@ -9,6 +9,7 @@ add_library(utto_core STATIC
   src/feature_knn.cpp
   src/row_dots_avx512.cpp
   src/memory.cpp
+  src/normals.cpp
   src/prototypes.cpp
   src/refine.cpp
   src/spatial_order.cpp

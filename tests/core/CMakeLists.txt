@@ -1,6 +1,7 @@
 utto_add_test(test_augmentation SOURCES test_augmentation.cpp LIBS utto_core)
 utto_add_test(test_knn SOURCES test_knn.cpp LIBS utto_core)
 utto_add_test(test_graph SOURCES test_graph.cpp LIBS utto_core)
+utto_add_test(test_normals SOURCES test_normals.cpp LIBS utto_core)
 utto_add_test(test_cg SOURCES test_cg.cpp LIBS utto_core)
 utto_add_test(test_tta SOURCES test_tta.cpp LIBS utto_core)
 utto_add_test(test_refine SOURCES test_refine.cpp LIBS utto_core)

@@ -162,10 +162,10 @@ TEST(Graph, EstimatedNormalsOfAPlane) {
     const int64_t n = 500;
     core::Points3f p = RandomPositions(n, 6);
     p.col(2).setConstant(0.5f);
-    bool oriented = true;
+    bool oriented = false;
     const core::Points3f nrm = core::EstimateNormals(p, core::Faces3i(), 8, &oriented);
-    EXPECT_FALSE(oriented);
-    for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(std::abs(nrm(i, 2)), 1.0f, 1e-4f);
+    EXPECT_TRUE(oriented);  // towards free space: above a lone plane, up
+    for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(nrm(i, 2), 1.0f, 1e-4f);
     core::Faces3i f(1, 3);
     f << 0, 1, 2;
     const core::Points3f fn = core::EstimateNormals(p, f, 8, &oriented);

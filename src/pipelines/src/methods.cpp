@@ -71,6 +71,15 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
     registry.Register(SegmentMethod("backbone",
                                     "utto segment --no-utto: identity view, single template",
                                     models, [](SegmentConfig& c) { c.no_utto = true; }));
+    // The same two on the scene's vertices alone (no faces, no normals): the point-cloud form.
+    registry.Register(SegmentMethod("segment-cloud",
+                                    "utto segment --as-cloud: the vertices as a point cloud",
+                                    models, [](SegmentConfig& c) { c.as_cloud = true; }));
+    registry.Register(SegmentMethod("backbone-cloud", "utto segment --no-utto --as-cloud", models,
+                                    [](SegmentConfig& c) {
+                                        c.no_utto = true;
+                                        c.as_cloud = true;
+                                    }));
     registry.Register(SegmentMethod("utto-w1", "UTTO with w = 1 (no reliability weighting)", models,
                                     [](SegmentConfig& c) { c.refine.weight.w_min = 1.0; }));
     registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)",

@@ -1,10 +1,12 @@
 #include "utto/pipelines/segment.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "utto/core/error.hpp"
 #include "utto/core/graph.hpp"
+#include "utto/core/normals.hpp"
 #include "utto/core/stopwatch.hpp"
 #include "utto/core/tta.hpp"
 #include "utto/io/atomic_file.hpp"
@@ -23,8 +25,9 @@
 namespace utto::pipelines {
 namespace {
 
-/// The scene as the pipeline uses it: geometry only, normals present.
-core::Scene ReadGeometry(const std::string& path, std::vector<std::string>* notes) {
+/// The scene as the pipeline uses it: geometry only, normals present (estimated and oriented when
+/// the file has none, or when `as_cloud` keeps only its positions).
+core::Scene ReadGeometry(const std::string& path, bool as_cloud, std::vector<std::string>* notes) {
     const core::Scene in = io::ReadPly(path);
     if (in.NumVertices() == 0)
         throw core::FileError(path, "element vertex", "the scene has no vertices");
@@ -32,14 +35,24 @@ core::Scene ReadGeometry(const std::string& path, std::vector<std::string>* note
         throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
     core::Scene g;
     g.positions = in.positions;
-    g.faces = in.faces;
-    if (in.HasNormals() && in.normals.allFinite()) {
+    if (!as_cloud) g.faces = in.faces;
+    if (!as_cloud && in.HasNormals() && in.normals.allFinite()) {
         g.normals = in.normals;
     } else {
         bool oriented = false;
-        g.normals = core::EstimateNormals(g.positions, g.faces, 16, &oriented);
-        notes->push_back(std::string("normals estimated from ") +
-                         (oriented ? "faces" : "16 nearest neighbours"));
+        const core::NormalOrientationOptions orientation;
+        core::NormalOrientationReport report;
+        g.normals =
+            core::EstimateNormals(g.positions, g.faces, 16, &oriented, &orientation, &report);
+        if (as_cloud) notes->push_back("read as a point cloud: faces and normals ignored");
+        if (g.HasFaces()) {
+            notes->push_back("normals estimated from faces");
+        } else {
+            char cell[32];
+            std::snprintf(cell, sizeof cell, "%.3f", report.voxel);
+            notes->push_back("normals estimated from 16 nearest neighbours, oriented towards "
+                             "free space (" + std::string(cell) + " m cells)");
+        }
     }
     return g;
 }
@@ -92,6 +105,7 @@ nlohmann::json SegmentConfig::ToJson() const {
             {"text_encoder", text_encoder},
             {"image_encoder", image_encoder},
             {"templates", templates},
+            {"as_cloud", as_cloud},
             {"tta", tta.ToJson()},
             {"refine", refine.ToJson()},
             {"backbone_timeout_s", backbone_timeout_s},
@@ -113,7 +127,7 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
         !cfg.templates.empty() ? cfg.templates : (cfg.no_utto ? "single" : "clip80");
     const std::vector<std::string> templates = models::ResolveTemplates(templ_spec);
     core::Scene g;
-    RunInArena(cfg.threads, [&] { g = ReadGeometry(cfg.scene, &rep.notes); });
+    RunInArena(cfg.threads, [&] { g = ReadGeometry(cfg.scene, cfg.as_cloud, &rep.notes); });
     const int64_t n = g.NumVertices();
     core::MatrixXfR phi;
     if (!cfg.phi.empty()) {

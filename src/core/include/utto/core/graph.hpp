@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "utto/core/knn.hpp"
+#include "utto/core/normals.hpp"
 #include "utto/core/types.hpp"
 
 namespace utto::core {
@@ -69,9 +70,5 @@ struct FeatureGraphOptions {
 /// then one round of neighbours of neighbours.
 SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
                               const FeatureGraphOptions& options);
-
-/// Unit vertex normals: area-weighted face normals when faces exist, else PCA of the k nearest
-/// neighbours (sign arbitrary; `*oriented` tells which case applied).
-Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented);
 
 }  // namespace utto::core

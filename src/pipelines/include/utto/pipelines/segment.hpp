@@ -26,6 +26,7 @@ struct SegmentConfig {
     std::string phi;           ///< optional PHI.npy (V x e) instead of the image encoder
     std::string templates;     ///< single|clip7|clip80|FILE; empty: clip80 (single w/o UTTO)
     bool no_utto = false;      ///< baseline: single template, identity view, no refinement
+    bool as_cloud = false;     ///< read only the vertex positions (faces and normals dropped)
     core::TtaPlanOptions tta;  ///< the M views (tta.views = M)
     core::RefineOptions refine;
     double backbone_timeout_s = 600.0;

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The mesh-vs-cloud table: the 10 SynthRooms validation scenes (seeds 0-9, never used in training)
+# segmented as meshes and as point clouds of the same vertices (`--as-cloud`: no faces, no
+# normals), ScanNet20, scannet convention, built-in models, with and without UTTO; per scene and
+# over the split.
+# Usage: scripts/cloud_table.sh [OUT=cloud-out]   (needs a built tree: scripts/test.sh or demo.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-cloud-out}
+utto=build/apps/utto/utto
+mkdir -p "$out/root"
+"$utto" --quiet synth --count 10 --first-seed 0 --frames 1 --width 64 --height 48 --out "$out/root"
+find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' | sort > "$out/root/val.txt"
+"$utto" --quiet run --dataset synthrooms --root "$out/root" --split val \
+  --methods backbone,backbone-cloud,segment,segment-cloud --labelsets scannet20 --out "$out/run" \
+  --resume
+"$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv" --json "$out/table.json"
+cat "$out/table.md"
+# Per scene: mIoU of each form and the gap (cloud - mesh), from each job's metrics.json.
+/usr/bin/python3 - "$out/run" <<'PY' | tee "$out/per_scene.md"
+import json, pathlib, sys
+run = pathlib.Path(sys.argv[1])
+def miou(method, scene):
+    return 100 * json.loads((run / method / "scannet20" / scene / "metrics.json").read_text())["miou"]
+scenes = sorted(p.name for p in (run / "segment" / "scannet20").iterdir() if p.is_dir())
+print("| scene | backbone mesh | backbone cloud | gap | UTTO mesh | UTTO cloud | gap |")
+print("|---|---|---|---|---|---|---|")
+worst = 0.0
+for s in scenes:
+    bm, bc = miou("backbone", s), miou("backbone-cloud", s)
+    um, uc = miou("segment", s), miou("segment-cloud", s)
+    worst = max(worst, abs(bc - bm), abs(uc - um))
+    print(f"| {s} | {bm:.1f} | {bc:.1f} | {bc - bm:+.1f} | {um:.1f} | {uc:.1f} | {uc - um:+.1f} |")
+print(f"\nlargest |cloud - mesh| gap: {worst:.1f} mIoU over {len(scenes)} scenes")
+PY

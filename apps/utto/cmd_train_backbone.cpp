@@ -35,6 +35,15 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
                     "Share of the scenes taken as the part their default scan sees (a partial "
                     "map), in [0, 1]")
         ->capture_default_str();
+    cmd->add_option("--normals", cfg->normals,
+                    "Normals the descriptors read: estimated (from the positions alone, so meshes "
+                    "and point clouds are described alike) or input")
+        ->check(CLI::IsMember({"estimated", "input"}))
+        ->capture_default_str();
+    cmd->add_option("--align-weight", cfg->align_weight,
+                    "Weight of the term 1 - cos(embedding, its class prototype) added to the "
+                    "cross-entropy (0 = off)")
+        ->capture_default_str();
     cmd->callback([cfg, &global] {
         training::TrainBackboneConfig c = *cfg;
         c.command_line = CommandLine();

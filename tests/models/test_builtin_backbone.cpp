@@ -1,6 +1,7 @@
 // The built-in geometric backbone: voxelisation, descriptors on analytic shapes, the MLP against
 // an independent forward pass, the weights file (round trip, corruption, the committed file).
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -79,6 +80,29 @@ TEST(Descriptors, PlanesAreFlatWithTheirVerticality) {
     }
 }
 
+TEST(Descriptors, EstimatedNormalsIgnoreTheGridsAndFindThePlane) {
+    DescriptorOptions estimated;
+    estimated.normals = DescriptorNormals::kEstimated;
+    for (const Eigen::Vector3f& nrm :
+         {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0.6f, 0.0f, 0.8f)}) {
+        VoxelGrid g = PlaneGrid(nrm.normalized());
+        Eigen::Index mid = 0;
+        g.centroids.rowwise().squaredNorm().minCoeff(&mid);
+        const core::MatrixXfR d = ComputeDescriptors(g, estimated);
+        const int c = kFeaturesPerScale;
+        EXPECT_NEAR(d(mid, c + 4), std::abs(nrm.z()), 0.02f) << "mean |n_z|";
+        EXPECT_NEAR(d(mid, DescriptorDim(estimated) - 4), std::abs(nrm.z()), 0.02f);
+        // Whatever normals the grid carries (here: all flipped, then all wrong), the same
+        // descriptors.
+        g.normals = -g.normals;
+        EXPECT_EQ(ComputeDescriptors(g, estimated), d);
+        g.normals.rowwise() = Eigen::RowVector3f(0.0f, 1.0f, 0.0f);
+        EXPECT_EQ(ComputeDescriptors(g, estimated), d);
+    }
+    estimated.normal_k = 2;
+    EXPECT_THROW(estimated.Validate(), core::ConfigError);
+}
+
 TEST(Descriptors, LineIsLinearAndHeightsFollowTheFloor) {
     core::Points3f p(300, 3), n(300, 3);
     for (int i = 0; i < 300; ++i) {
@@ -155,6 +179,27 @@ TEST(BackboneWeights, RoundTripAndCorruption) {
     EXPECT_EQ(r.radii, w.radii);
     EXPECT_EQ(r.mlp.layers[1].weight, w.mlp.layers[1].weight);
     EXPECT_EQ(r.mlp.input_scale, w.mlp.input_scale);
+    EXPECT_EQ(r.normals, DescriptorNormals::kInput);
+    w.normals = DescriptorNormals::kEstimated;
+    WriteBackboneWeights(path, w);
+    EXPECT_EQ(ReadBackboneWeights(path).normals, DescriptorNormals::kEstimated);
+    // Version 1 (no normal source field) still reads, as input normals.
+    std::string v2 = testing::ReadBytes(path);
+    const size_t field = 8 + 4 + 4 + 4 + 4 * w.radii.size();
+    std::string v1 = v2.substr(0, field) + v2.substr(field + 4, v2.size() - field - 8);
+    v1[8] = 1;
+    const auto crc = static_cast<uint32_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(v1.data()), static_cast<uInt>(v1.size())));
+    v1.append(reinterpret_cast<const char*>(&crc), 4);
+    testing::WriteBytes(path, v1);
+    const BackboneWeights old = ReadBackboneWeights(path);
+    EXPECT_EQ(old.normals, DescriptorNormals::kInput);
+    EXPECT_EQ(old.note, "test note");
+    EXPECT_EQ(old.mlp.layers[1].weight, w.mlp.layers[1].weight);
+    v2[8] = 3;  // an unknown version
+    testing::WriteBytes(path, v2);
+    EXPECT_THROW((void)ReadBackboneWeights(path), core::FileError);
+    WriteBackboneWeights(path, w);
     std::string bytes = testing::ReadBytes(path);
     bytes[bytes.size() / 2] ^= 0x5A;
     testing::WriteBytes(path, bytes);
@@ -169,7 +214,7 @@ TEST(BuiltinBackbone, CommittedWeightsLoadAndAreDeterministic) {
     const auto bb = MakeBackbone("builtin");
     const BuiltinBackbone direct = BuiltinBackbone::Load(DefaultBuiltinBackboneWeights());
     EXPECT_EQ(direct.weights().mlp.OutputDim(), 256);
-    EXPECT_NE(direct.weights().note.find("utto train-backbone"), std::string::npos);
+    EXPECT_NE(direct.weights().note.find("train-backbone"), std::string::npos);
     EXPECT_NE(direct.weights().note.find("100000"), std::string::npos);
     EXPECT_LE(std::filesystem::file_size(DefaultBuiltinBackboneWeights()), 10u << 20);
     const VoxelGrid g = PlaneGrid(Eigen::Vector3f(0, 0, 1));
@@ -179,6 +224,23 @@ TEST(BuiltinBackbone, CommittedWeightsLoadAndAreDeterministic) {
     EXPECT_EQ(a, b);
     ASSERT_EQ(a.rows(), p.rows());
     EXPECT_NEAR(a.row(0).norm(), 1.0f, 1e-4f);
+}
+
+TEST(BuiltinBackbone, CommittedWeightsDescribeAMeshAndItsPointCloudAlike) {
+    // The committed weights read normals estimated from the positions: a mesh's normals and the
+    // arbitrary signs of a point cloud's give the same embeddings.
+    const BuiltinBackbone bb = BuiltinBackbone::Load(DefaultBuiltinBackboneWeights());
+    ASSERT_EQ(bb.weights().normals, DescriptorNormals::kEstimated);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    core::Points3f p(4000, 3), up(4000, 3), random(4000, 3);
+    for (int i = 0; i < 4000; ++i) {
+        p.row(i) << 3.0f * u(rng), 2.0f * u(rng), i < 2000 ? 0.0f : 0.9f;
+        up.row(i) << 0.0f, 0.0f, 1.0f;
+        random.row(i) << u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f;
+        random.row(i).normalize();
+    }
+    EXPECT_EQ(bb.Embed(p, up), bb.Embed(p, random));
 }
 
 TEST(BuiltinBackbone, IndexedEmbeddingsExpandToEmbed) {

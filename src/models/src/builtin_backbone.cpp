@@ -46,6 +46,7 @@ BuiltinBackbone BuiltinBackbone::Load(const std::string& path) {
 DescriptorOptions BuiltinBackbone::descriptor_options() const {
     DescriptorOptions o;
     o.radii = weights_.radii;
+    o.normals = weights_.normals;
     return o;
 }
 

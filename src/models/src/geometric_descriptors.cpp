@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "utto/core/error.hpp"
+#include "utto/core/normals.hpp"
 
 namespace utto::models {
 namespace {
@@ -39,8 +40,8 @@ float Percentile(std::vector<float> z, float q) {
 }
 
 // Fills the kFeaturesPerScale columns starting at `col` for scale radius r.
-void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, int col,
-                   core::MatrixXfR* out) {
+void ScaleFeatures(const VoxelGrid& g, const core::Points3f& normals, const Eigen::Vector3d& origin,
+                   float r, int col, core::MatrixXfR* out) {
     const int64_t nv = g.NumVoxels();
     const double cell = 2.0 * double(r) / 3.0;
     std::vector<std::pair<uint64_t, int32_t>> keys(static_cast<size_t>(nv));
@@ -71,7 +72,7 @@ void ScaleFeatures(const VoxelGrid& g, const Eigen::Vector3d& origin, float r, i
             m.n += 1.0;
             m.s += p;
             m.ss += p * p.transpose();
-            m.abs_nz += std::abs(double(g.normals(v, 2)));
+            m.abs_nz += std::abs(double(normals(v, 2)));
             m.zmin = std::min(m.zmin, p.z());
             m.zmax = std::max(m.zmax, p.z());
         }
@@ -137,6 +138,7 @@ void DescriptorOptions::Validate() const {
         throw core::ConfigError("floor_percentile must be in [0, 0.5)");
     if (!(top_percentile > 0.5f && top_percentile <= 1.0f))
         throw core::ConfigError("top_percentile must be in (0.5, 1]");
+    if (normal_k < 3) throw core::ConfigError("normal_k must be >= 3");
 }
 
 int DescriptorDim(const DescriptorOptions& options) {
@@ -164,13 +166,21 @@ core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOption
     const float zf = Percentile(z, options.floor_percentile);
     const float zt = Percentile(z, options.top_percentile);
     const Eigen::Vector3d origin = grid.centroids.colwise().minCoeff().transpose().cast<double>();
+    core::Points3f estimated;
+    if (options.normals == DescriptorNormals::kEstimated) {
+        bool oriented = false;  // only |n_z| is read: the sign does not matter
+        estimated = core::EstimateNormals(grid.centroids, core::Faces3i(), options.normal_k,
+                                          &oriented, nullptr);
+    }
+    const core::Points3f& normals =
+        options.normals == DescriptorNormals::kEstimated ? estimated : grid.normals;
     for (size_t s = 0; s < options.radii.size(); ++s)
-        ScaleFeatures(grid, origin, options.radii[s], int(s) * kFeaturesPerScale, &out);
+        ScaleFeatures(grid, normals, origin, options.radii[s], int(s) * kFeaturesPerScale, &out);
     const int g0 = static_cast<int>(options.radii.size()) * kFeaturesPerScale;
     const float span = std::max(0.1f, zt - zf);
     tbb::parallel_for(int64_t{0}, nv, [&](int64_t v) {
         const float zv = grid.centroids(v, 2);
-        out(v, g0 + 0) = std::abs(grid.normals(v, 2));
+        out(v, g0 + 0) = std::abs(normals(v, 2));
         out(v, g0 + 1) = zv - zf;
         out(v, g0 + 2) = zt - zv;
         out(v, g0 + 3) = (zv - zf) / span;

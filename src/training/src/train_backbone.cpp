@@ -76,6 +76,10 @@ void TrainBackboneConfig::Validate() const {
     if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
     if (!(scan_share >= 0.0 && scan_share <= 1.0))
         throw core::ConfigError("scan_share must be in [0, 1]");
+    if (!(align_weight >= 0.0))
+        throw core::ConfigError("align_weight must be >= 0");
+    if (normals != "estimated" && normals != "input")
+        throw core::ConfigError("normals = " + normals + ": must be estimated or input");
     if (batch < 1) throw core::ConfigError("batch must be >= 1");
     if (!(learning_rate > 0.0)) throw core::ConfigError("learning_rate must be > 0");
     if (!(logit_scale > 0.0 && logit_scale <= 100.0))
@@ -92,7 +96,9 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
                                       const TrainProgress& progress) {
     cfg.Validate();
     TrainBackboneSummary sum;
-    const models::DescriptorOptions opts;
+    models::DescriptorOptions opts;
+    opts.normals = cfg.normals == "input" ? models::DescriptorNormals::kInput
+                                          : models::DescriptorNormals::kEstimated;
     const core::MatrixXfR protos = BuiltinScanNet20Prototypes();  // C x d
     const int C = static_cast<int>(protos.rows());
     core::Stopwatch stage;
@@ -124,6 +130,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     // Standardisation and class weights (inverse square-root frequency, mean 1 over samples).
     models::BackboneWeights w;
     w.radii = opts.radii;
+    w.normals = opts.normals;
     w.mlp.input_mean = X.colwise().mean().transpose();
     const Eigen::VectorXf var =
         ((X.rowwise() - w.mlp.input_mean.transpose()).array().square().colwise().mean())
@@ -183,6 +190,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
             const core::MatrixXfR u = yv.array().colwise() / len.array();
             core::MatrixXfR logits = (u * protos.transpose()) * s;
             core::MatrixXfR dlog(B, C);
+            core::MatrixXfR dalign = core::MatrixXfR::Zero(B, protos.cols());
             double bw = 0.0;
             for (int64_t k = 0; k < B; ++k) {
                 const int y = Y[size_t(order[size_t(b0 + k)])];
@@ -195,12 +203,16 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
                 hits += best == y ? 1 : 0;
                 const double wk = cw[size_t(y)];
                 loss_sum += wk * -std::log(std::max(1e-12f, p(y)));
+                if (cfg.align_weight > 0.0) {  // + align_weight * (1 - cos(h, t_y))
+                    loss_sum += cfg.align_weight * wk * (1.0 - double(u.row(k).dot(protos.row(y))));
+                    dalign.row(k) = protos.row(y) * float(-cfg.align_weight * wk);
+                }
                 bw += wk;
                 p(y) -= 1.0f;
                 dlog.row(k) = p * float(wk);
             }
             dlog /= float(B);
-            const core::MatrixXfR du = (dlog * protos) * s;
+            const core::MatrixXfR du = (dlog * protos) * s + dalign / float(B);
             const Eigen::VectorXf dot = (du.array() * u.array()).rowwise().sum();
             core::MatrixXfR g =
                 ((du - (u.array().colwise() * dot.array()).matrix()).array().colwise() /

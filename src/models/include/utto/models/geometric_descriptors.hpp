@@ -16,8 +16,15 @@
 
 namespace utto::models {
 
+/// Which normals the |n_z| features read: the grid's (averaged from the input's), or normals the
+/// descriptors estimate from the voxel centroids alone (PCA of each voxel's `normal_k` nearest),
+/// so that a mesh and the point cloud of its vertices are described alike.
+enum class DescriptorNormals { kInput, kEstimated };
+
 struct DescriptorOptions {
     std::vector<float> radii{0.05f, 0.1f, 0.2f, 0.4f, 0.8f};  ///< scales in metres, each > 0
+    DescriptorNormals normals = DescriptorNormals::kInput;
+    int normal_k = 16;  ///< voxels per PCA fit when the normals are estimated, >= 3
     float floor_percentile = 0.02f;  ///< z percentile taken as the floor, in [0, 0.5)
     float top_percentile = 0.98f;    ///< z percentile taken as the top, in (0.5, 1]
     void Validate() const;           ///< throws ConfigError naming the field and the bound

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "utto/core/types.hpp"
+#include "utto/models/geometric_descriptors.hpp"
 
 namespace utto::models {
 
@@ -28,12 +29,15 @@ struct Mlp {
     void Validate() const;
 };
 
-inline constexpr uint32_t kBackboneWeightsVersion = 1;
+/// Version 2 adds the descriptors' normal source after the radii; version 1 files read as
+/// DescriptorNormals::kInput.
+inline constexpr uint32_t kBackboneWeightsVersion = 2;
 
 /// Everything in a built-in backbone weights file.
 struct BackboneWeights {
     float voxel_size = 0.02f;
     std::vector<float> radii;
+    DescriptorNormals normals = DescriptorNormals::kInput;  ///< what the |n_z| features read
     std::string note;  ///< training command, seeds, figures
     Mlp mlp;
 };

@@ -20,6 +20,12 @@ struct TrainBackboneConfig {
     /// Share of the scenes taken as the part their default scan sees (a partial map, as a robot's
     /// reconstruction is), in [0, 1]; 0: every scene whole.
     double scan_share = 0.0;
+    /// The descriptors' normals: "estimated" from the positions alone or "input" (the mesh's).
+    std::string normals = "estimated";
+    /// Weight of the alignment term (1 - cos(h, t_y)) added to the cross-entropy: embeddings drawn
+    /// towards their class's prototype, so that a scene's class means lie near the prototypes
+    /// (what scene-adaptive prototypes average in); 0 = cross-entropy alone.
+    double align_weight = 0.0;
     int batch = 256;                    ///< minibatch size
     double learning_rate = 2e-3;        ///< Adam step, cosine-decayed to 5 %
     double logit_scale = 30.0;          ///< cosine-softmax scale (inference uses 100), in (0, 100]

@@ -99,7 +99,7 @@ TEST(Normals, PointCloudNormalsOfAnOpenRoomPointToWhereTheSensorWas) {
     EXPECT_TRUE(oriented);
     EXPECT_GE(report.voxel, 0.02);
     for (int64_t i = 0; i < est.rows(); ++i) ASSERT_NEAR(est.row(i).norm(), 1.0f, 1e-4f);
-    EXPECT_GE(PlaneFit(s, est), 0.93);  // PCA finds the plane; only the sign is in question
+    EXPECT_GE(PlaneFit(s, est), 0.93);      // PCA finds the plane; only the sign is in question
     EXPECT_GE(Agreement(s, est, 0), 0.99);  // floor up
     EXPECT_GE(Agreement(s, est, 1), 0.99);  // walls inwards
     EXPECT_GE(Agreement(s, est, 2), 0.95);  // the cabinet outwards
@@ -159,6 +159,24 @@ TEST(Normals, SmoothingReversesAWrongRayVoteAmongDecidedNeighbours) {
     EXPECT_GE(r.overruled, 1);
     o.smoothing_rounds = -1;
     EXPECT_THROW(core::OrientNormalsTowardsFreeSpace(p, nb, k, 0.05, &n, o), core::ConfigError);
+}
+
+TEST(Normals, TinyAndDegenerateCloudsGiveUnitNormals) {
+    for (const int64_t n : {1, 2, 5}) {
+        core::Points3f p(n, 3);
+        for (int64_t i = 0; i < n; ++i) p.row(i) << 0.1f * float(i), 0.0f, 0.0f;
+        bool oriented = false;
+        const core::Points3f est = core::EstimateNormals(p, core::Faces3i(), 16, &oriented);
+        ASSERT_EQ(est.rows(), n);
+        for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(est.row(i).norm(), 1.0f, 1e-5f);
+    }
+    core::Points3f same(50, 3);  // every point at one place
+    same.rowwise() = Eigen::RowVector3f(1.0f, 2.0f, 3.0f);
+    bool oriented = false;
+    const core::Points3f est = core::EstimateNormals(same, core::Faces3i(), 16, &oriented);
+    for (int64_t i = 0; i < est.rows(); ++i) EXPECT_NEAR(est.row(i).norm(), 1.0f, 1e-5f);
+    EXPECT_EQ(core::EstimateNormals(core::Points3f(0, 3), core::Faces3i(), 16, &oriented).rows(),
+              0);
 }
 
 }  // namespace

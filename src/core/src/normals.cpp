@@ -64,8 +64,8 @@ class Occupancy {
             }
             sizes.push_back(static_cast<int64_t>(queue.size()));
         }
-        const auto air = static_cast<int32_t>(
-            std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+        const auto air =
+            static_cast<int32_t>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
         blocked_.assign(static_cast<size_t>((cells + 63) / 64), 0);
         occupied_.assign(blocked_.size(), 0);
         for (int64_t c = 0; c < cells; ++c) {
@@ -164,8 +164,8 @@ void NormalOrientationOptions::Validate() const {
 }
 
 NormalOrientationReport OrientNormalsTowardsFreeSpace(const Points3f& positions,
-                                                      const std::vector<int32_t>& neighbours,
-                                                      int k, double spacing, Points3f* normals,
+                                                      const std::vector<int32_t>& neighbours, int k,
+                                                      double spacing, Points3f* normals,
                                                       const NormalOrientationOptions& options) {
     options.Validate();
     const int64_t n = positions.rows();

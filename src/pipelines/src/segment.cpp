@@ -50,8 +50,10 @@ core::Scene ReadGeometry(const std::string& path, bool as_cloud, std::vector<std
         } else {
             char cell[32];
             std::snprintf(cell, sizeof cell, "%.3f", report.voxel);
-            notes->push_back("normals estimated from 16 nearest neighbours, oriented towards "
-                             "free space (" + std::string(cell) + " m cells)");
+            notes->push_back(
+                "normals estimated from 16 nearest neighbours, oriented towards "
+                "free space (" +
+                std::string(cell) + " m cells)");
         }
     }
     return g;

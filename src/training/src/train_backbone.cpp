@@ -76,8 +76,7 @@ void TrainBackboneConfig::Validate() const {
     if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
     if (!(scan_share >= 0.0 && scan_share <= 1.0))
         throw core::ConfigError("scan_share must be in [0, 1]");
-    if (!(align_weight >= 0.0))
-        throw core::ConfigError("align_weight must be >= 0");
+    if (!(align_weight >= 0.0)) throw core::ConfigError("align_weight must be >= 0");
     if (normals != "estimated" && normals != "input")
         throw core::ConfigError("normals = " + normals + ": must be estimated or input");
     if (batch < 1) throw core::ConfigError("batch must be >= 1");

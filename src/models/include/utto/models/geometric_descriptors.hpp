@@ -24,7 +24,7 @@ enum class DescriptorNormals { kInput, kEstimated };
 struct DescriptorOptions {
     std::vector<float> radii{0.05f, 0.1f, 0.2f, 0.4f, 0.8f};  ///< scales in metres, each > 0
     DescriptorNormals normals = DescriptorNormals::kInput;
-    int normal_k = 16;  ///< voxels per PCA fit when the normals are estimated, >= 3
+    int normal_k = 16;               ///< voxels per PCA fit when the normals are estimated, >= 3
     float floor_percentile = 0.02f;  ///< z percentile taken as the floor, in [0, 0.5)
     float top_percentile = 0.98f;    ///< z percentile taken as the top, in (0.5, 1]
     void Validate() const;           ///< throws ConfigError naming the field and the bound

@@ -38,7 +38,7 @@ struct BackboneWeights {
     float voxel_size = 0.02f;
     std::vector<float> radii;
     DescriptorNormals normals = DescriptorNormals::kInput;  ///< what the |n_z| features read
-    std::string note;  ///< training command, seeds, figures
+    std::string note;                                       ///< training command, seeds, figures
     Mlp mlp;
 };
 

@@ -2,6 +2,8 @@
 // (mesh and point cloud), back-projection of a patch-index encoder, and the run's outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 
@@ -108,7 +110,10 @@ TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
     CheckShadow(points, r.phi, 0.5, 99, 0.15);  // discs widen the shadow by about their radius
 }
 
-TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {
+TEST(Phi, EachVertexReceivesTheDenseFeatureAtItsPixel) {
+    // The encoder's feature is 1 + its patch's index i * 10 + j on an 8 x 10 grid: linear in the
+    // patch's row and column, so the bilinear read between patch centres is 1 + 10 gy + gx at the
+    // vertex's position in patch units (clamped to the outermost centres).
     const core::Scene scene = BoxRoom();
     const PatchIndexEncoder enc;
     PhiOptions o;
@@ -121,11 +126,14 @@ TEST(Phi, EachVertexReceivesThePatchItProjectsInto) {
         if (r.phi(i, 0) == 0.0f) continue;
         const Eigen::Vector3d q =
             pose.inverse() * scene.positions.row(i).transpose().cast<double>();
-        const long u = std::lround(f * q.x() / q.z() + 0.5 * (o.width - 1));
-        const long v = std::lround(f * q.y() / q.z() + 0.5 * (o.height - 1));
+        const double uc = f * q.x() / q.z() + 0.5 * (o.width - 1);
+        const double vc = f * q.y() / q.z() + 0.5 * (o.height - 1);
+        const long u = std::lround(uc), v = std::lround(vc);
         ASSERT_TRUE(u >= 0 && v >= 0 && u < o.width && v < o.height);
-        const long patch = (v * 8 / o.height) * 10 + u * 10 / o.width;
-        ASSERT_EQ(r.phi(i, 0), 1.0f + static_cast<float>(patch)) << "vertex " << i;
+        const double gy = std::clamp((vc + 0.5) * 8 / o.height - 0.5, 0.0, 7.0);
+        const double gx = std::clamp((uc + 0.5) * 10 / o.width - 0.5, 0.0, 9.0);
+        ASSERT_NEAR(r.phi(i, 0), 1.0 + 10.0 * gy + gx, 2e-4 * (1.0 + 10.0 * gy + gx))
+            << "vertex " << i;
         ++checked;
     }
     EXPECT_GT(checked, 1000);

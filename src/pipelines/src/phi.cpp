@@ -233,6 +233,7 @@ PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
                                               std::vector<uint8_t>(n, 0));
     tbb::parallel_for(
         tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {
+            Eigen::RowVectorXf sample(std::max<int64_t>(dim, 0));
             for (int64_t i = r.begin(); i < r.end(); ++i) {
                 const Eigen::Vector3f p = scene.positions.row(i).transpose();
                 auto row = result.phi.row(i);
@@ -258,9 +259,9 @@ PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
                     }
                     if (!ok) continue;
                     const models::PatchFeatures& f = features[v];
-                    const int pr = static_cast<int>(rw * f.image_h / k.height);
-                    const int pc = static_cast<int>(col * f.image_w / k.width);
-                    row += f.features.row(f.PatchOf(pr, pc));
+                    f.Sample((w + 0.5) * f.image_h / k.height, (u + 0.5) * f.image_w / k.width,
+                             sample);
+                    row += sample;
                     ++seen[i];
                     visible[v][i] = 1;
                 }

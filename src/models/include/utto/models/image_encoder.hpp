@@ -4,6 +4,7 @@
 //   torchscript:MODEL.pt   a DINO/DINOv2-style module, contract in torch_models.hpp
 //   builtin                the built-in dense descriptor (builtin_image_encoder.hpp)
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,20 @@ struct PatchFeatures {
         const int i = static_cast<int>(static_cast<int64_t>(row) * grid_h / image_h);
         const int j = static_cast<int>(static_cast<int64_t>(col) * grid_w / image_w);
         return static_cast<int64_t>(i) * grid_w + j;
+    }
+    /// The dense feature at image position (y, x) in pixels (continuous, pixel centres at +0.5):
+    /// bilinear between the centres of the four nearest patches, clamped at the borders (the
+    /// feature map upsampled to the image, as dense 2D features are read).
+    void Sample(double y, double x, Eigen::Ref<Eigen::RowVectorXf> out) const {
+        const double gy = std::clamp(y * grid_h / image_h - 0.5, 0.0, double(grid_h - 1));
+        const double gx = std::clamp(x * grid_w / image_w - 0.5, 0.0, double(grid_w - 1));
+        const int i0 = static_cast<int>(gy), j0 = static_cast<int>(gx);
+        const int i1 = std::min(i0 + 1, grid_h - 1), j1 = std::min(j0 + 1, grid_w - 1);
+        const auto fy = static_cast<float>(gy - i0), fx = static_cast<float>(gx - j0);
+        out = (1.0f - fy) * ((1.0f - fx) * features.row(int64_t(i0) * grid_w + j0) +
+                             fx * features.row(int64_t(i0) * grid_w + j1)) +
+              fy * ((1.0f - fx) * features.row(int64_t(i1) * grid_w + j0) +
+                    fx * features.row(int64_t(i1) * grid_w + j1));
     }
 };
 

@@ -158,6 +158,31 @@ TEST(Graph, FeatureGraphRadiusRestriction) {
     }
 }
 
+TEST(Graph, FeatureBandwidthComesFromDifferingPairsWhenMostAreCopies) {
+    // Features constant over groups of 20 vertices (as a patch grid read by nearest patch gives):
+    // every vertex's 10 nearest in phi are copies, so the median distance is 0; sigma_s must come
+    // from the pairs that differ, not collapse.
+    const int64_t n = 400;
+    core::MatrixXfR phi(n, 2);
+    for (int64_t i = 0; i < n; ++i) phi.row(i) << float(i / 20), 0.5f * float(i / 20);
+    const core::Points3f p = RandomPositions(n, 4);
+    core::FeatureGraphOptions opt;
+    opt.k = 30;
+    const core::SparseGraph g = core::BuildFeatureGraph(phi, p, opt);
+    EXPECT_GT(g.sigma, 0.5);  // neighbouring groups are sqrt(1.25) = 1.12 apart
+    EXPECT_LT(g.sigma, 3.0);
+    int64_t across = 0;  // edges between groups keep a usable weight
+    for (int64_t i = 0; i < n; ++i) {
+        for (int64_t e = g.row_ptr[static_cast<size_t>(i)];
+             e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+            if (g.col[static_cast<size_t>(e)] / 20 != i / 20 &&
+                g.weight[static_cast<size_t>(e)] > 0.1f)
+                ++across;
+        }
+    }
+    EXPECT_GT(across, 0);
+}
+
 TEST(Graph, EstimatedNormalsOfAPlane) {
     const int64_t n = 500;
     core::Points3f p = RandomPositions(n, 6);

@@ -378,7 +378,16 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
     }
     SparseGraph g = SymmetrizeKnn(global, n);
     double sigma = options.sigma > 0.0 ? options.sigma : MedianNeighbourDistance(global);
-    if (sigma <= 0.0) sigma = 1e-6;
+    if (sigma <= 0.0) {
+        // Most neighbours are exact copies (features constant over regions): the bandwidth comes
+        // from the pairs that differ, so that those are not all cut to weight 0.
+        std::vector<float> d2;
+        for (size_t q = 0; q < global.index.size(); ++q) {
+            if (global.index[q] >= 0 && global.sqdist[q] > 0.0f) d2.push_back(global.sqdist[q]);
+        }
+        sigma = d2.empty() ? 1e-6 : Median(std::move(d2));
+        if (sigma <= 0.0) sigma = 1e-6;
+    }
     g.sigma = sigma;
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
     for (float& w : g.weight) w = std::exp(-w * inv_s2);  // SymmetrizeKnn kept |phi_i - phi_j|^2

@@ -51,8 +51,10 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
                                 const Faces3i& faces, const GeometricGraphOptions& options);
 
 struct FeatureGraphOptions {
-    int k = 10;           ///< neighbours per vertex in phi space
-    double sigma = 0.0;   ///< sigma_s; 0 = the median neighbour distance in phi space
+    int k = 10;  ///< neighbours per vertex in phi space
+    /// sigma_s; 0 = the median neighbour distance in phi space (of the pairs that differ, when
+    /// most neighbours are exact copies)
+    double sigma = 0.0;
     double radius = 0.0;  ///< > 0: neighbours only within this spatial radius (metres)
     int search_dims =
         4;  ///< phi with more columns: order rows along curves on this many principal components

@@ -37,8 +37,8 @@ struct GeometricGraphOptions {
     GeometricGraphSource source = GeometricGraphSource::kKnn;
     int k = 10;          ///< neighbours per vertex for the k-NN graph
     double sigma = 0.0;  ///< sigma_g in metres; 0 = the median neighbour distance
-    /// Normals whose sign is arbitrary (estimated by PCA) use |n_i . n_j| instead of max(0, n_i .
-    /// n_j).
+    /// Normals whose sign is arbitrary (PCA without orientation) use |n_i . n_j| instead of
+    /// max(0, n_i . n_j).
     bool oriented_normals = true;
     void Validate() const;
     /// The fields under their names, for run records.

@@ -104,9 +104,9 @@ TEST(Phi, PointCloudVisibilityMatchesTheOccludersShadow) {
     const PatchIndexEncoder enc;
     const auto r =
         pipelines::ComputeVertexFeaturesFromViews(points, enc, PhiOptions{}, {LookAlongX()});
-    EXPECT_GT(r.splat_radius_m, 0.02);
-    EXPECT_LT(r.splat_radius_m, 0.11);
-    CheckShadow(points, r.phi, 0.5, 99, 0.15);  // discs widen the shadow by about their radius
+    EXPECT_GT(r.splat_radius_m, 1.5 * 0.02);  // 1.5 x the median spacing
+    EXPECT_LT(r.splat_radius_m, 1.5 * 0.11);
+    CheckShadow(points, r.phi, 0.5, 99, 0.25);  // discs widen the shadow by about their radius
 }
 
 TEST(Phi, EachVertexReceivesTheDenseFeatureAtItsPixel) {

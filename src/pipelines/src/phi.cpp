@@ -38,6 +38,11 @@ double MedianSpacing(const core::Scene& scene, const core::KdTree& tree) {
     return std::max(1e-4, static_cast<double>(d[d.size() / 2]));
 }
 
+/// Default disc radius in median neighbour spacings: discs of one spacing leave holes between
+/// randomly spaced points, and the image encoder reads them as texture (on the validation rooms'
+/// vertices as point clouds, 1.5 beat 1 and 2).
+constexpr double kSplatSpacings = 1.5;
+
 /// Z-buffer of points splatted as camera-facing discs of `radius` metres.
 std::vector<float> SplatPoints(const core::Scene& scene, const PhiOptions& o,
                                const Eigen::Isometry3d& pose, double radius) {
@@ -197,7 +202,7 @@ PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
         result.splat_radius_m = o.splat_radius_m;
         if (result.splat_radius_m == 0.0) {
             const core::KdTree tree(scene.positions.data(), n, 3);
-            result.splat_radius_m = MedianSpacing(scene, tree);
+            result.splat_radius_m = kSplatSpacings * MedianSpacing(scene, tree);
         }
         tbb::parallel_for(0, views, [&](int v) {
             depth[v] = SplatPoints(scene, o, poses[v], result.splat_radius_m);

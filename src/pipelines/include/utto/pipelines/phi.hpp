@@ -10,7 +10,7 @@
 // camera is pulled inwards along the ray from the centre until it is at least `clearance_m` from
 // any surface (mesh: Embree ray cast; point cloud: nearest point).
 // Depth: meshes are ray cast with Embree (utto::synth::DepthRenderer); point clouds without
-// faces are splatted into a z-buffer as discs of radius `splat_radius_m` (0 = the median
+// faces are splatted into a z-buffer as discs of radius `splat_radius_m` (0 = 1.5 x the median
 // nearest-neighbour spacing).
 
 #include <Eigen/Geometry>
@@ -39,7 +39,8 @@ struct PhiOptions {
     double max_depth_m = 20.0;          ///< rendering range
     double depth_tolerance_m = 0.02;    ///< visibility: |z - rendered| <= tol + rel * z ...
     double depth_tolerance_rel = 0.01;  ///< ... at the vertex's pixel or one of its 8 neighbours
-    double splat_radius_m = 0.0;        ///< point clouds: disc radius; 0 = median neighbour spacing
+    double splat_radius_m =
+        0.0;  ///< point clouds: disc radius; 0 = 1.5 x the median neighbour spacing
     /// Throws ConfigError naming the field and its bound.
     void Validate() const;
     /// The fields under their names, for run records.

@@ -233,6 +233,7 @@ PhiResult Compute(const core::Scene& scene, const models::ImageEncoder& encoder,
     result.phi.setZero(n, std::max<int64_t>(dim, 0));
     std::vector<int32_t> seen(static_cast<size_t>(n), 0);
     std::vector<Eigen::Isometry3f> world_to_camera;
+    world_to_camera.reserve(poses.size());
     for (const auto& p : poses) world_to_camera.push_back(p.inverse().cast<float>());
     std::vector<std::vector<uint8_t>> visible(static_cast<size_t>(views),
                                               std::vector<uint8_t>(n, 0));

@@ -167,6 +167,50 @@ TEST(Segment, LabelsFollowTheBackboneAndOutputsHaveTheirShapes) {
     EXPECT_EQ(doc["class_ids"][1], 2);
 }
 
+// floor (ScanNet20 index 1) where the normal points up, wall (0) where it points down.
+constexpr const char* kUpModel = R"PY(
+import sys, torch
+class Up(torch.nn.Module):
+    def forward(self, positions: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        idx = (normals[:, 2] > 0).long()
+        return torch.nn.functional.one_hot(idx, 20).float() + 0.05
+torch.jit.script(Up()).save(sys.argv[1])
+)PY";
+
+TEST(Segment, AsCloudDropsFacesAndOrientsTheEstimatedNormals) {
+    // The plates as a point cloud: no faces, no normals. Their PCA normals have arbitrary signs;
+    // oriented towards free space (open above), every one points up, so a backbone that reads the
+    // normal's sign calls every vertex floor, with and without UTTO.
+    Fixture f;
+    const std::string up = f.dir.File("up.pt");
+    ASSERT_EQ(testing::RunPython(f.dir, "up.py", kUpModel, up), 0);
+    for (const bool no_utto : {true, false}) {
+        SegmentConfig c = f.Config(no_utto ? "cloud_base" : "cloud_utto");
+        c.backbone = "torchscript:" + up;
+        c.as_cloud = true;
+        c.no_utto = no_utto;
+        RunSegment(c);
+        const core::Scene labels = io::ReadPly(c.out_dir + "/labels.ply");
+        EXPECT_EQ(labels.faces.rows(), 0);
+        ASSERT_EQ(labels.NumVertices(), 4 * kGrid * kGrid);
+        for (int64_t v = 0; v < labels.NumVertices(); ++v)
+            ASSERT_EQ(labels.scalars.at("label")[static_cast<size_t>(v)], 2) << v;  // NYU40 floor
+        const auto doc = io::ReadJson(c.out_dir + "/run.json");
+        EXPECT_EQ(doc["parameters"]["as_cloud"], true);
+        bool noted = false;
+        for (const auto& note : doc["notes"])
+            noted = noted || note.get<std::string>().find("oriented towards free space") !=
+                                 std::string::npos;
+        EXPECT_TRUE(noted);
+    }
+    // The mesh itself keeps its faces.
+    SegmentConfig mesh = f.Config("mesh");
+    mesh.backbone = "torchscript:" + up;
+    mesh.no_utto = true;
+    RunSegment(mesh);
+    EXPECT_GT(io::ReadPly(mesh.out_dir + "/labels.ply").faces.rows(), 0);
+}
+
 TEST(Segment, NoUttoIsOneViewOneTemplateAndInlineClassesUseTheirOrder) {
     Fixture f;
     SegmentConfig c = f.Config("base");

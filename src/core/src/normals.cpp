@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "median_distance.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/knn.hpp"
 
@@ -249,9 +250,6 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
                               for (int64_t i = r.begin(); i != r.end(); ++i)
                                   normals.row(i) = PcaNormal(positions, i, knn).transpose();
                           });
-        for (int64_t i = 0; i < n; ++i) {
-            if (!(normals.row(i).squaredNorm() > 0.0f)) normals.row(i) << 0.0f, 0.0f, 1.0f;
-        }
         *oriented = orientation != nullptr;
         if (orientation != nullptr) {
             // The spacing: median distance to the nearest neighbour.
@@ -261,12 +259,7 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
                 if (knn.index[static_cast<size_t>(i * knn.k)] >= 0)
                     nearest.push_back(knn.sqdist[static_cast<size_t>(i * knn.k)]);
             }
-            double spacing = 0.0;
-            if (!nearest.empty()) {
-                auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
-                std::nth_element(nearest.begin(), mid, nearest.end());
-                spacing = std::sqrt(static_cast<double>(*mid));
-            }
+            const double spacing = detail::MedianDistance(std::move(nearest));
             const NormalOrientationReport r = OrientNormalsTowardsFreeSpace(
                 positions, knn.index, knn.k, spacing, &normals, *orientation);
             if (report != nullptr) *report = r;

@@ -40,6 +40,10 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
                     "and point clouds are described alike) or input")
         ->check(CLI::IsMember({"estimated", "input"}))
         ->capture_default_str();
+    cmd->add_flag("--context", cfg->context,
+                  "Append the object context to the descriptors: graph-based surface patches, "
+                  "the objects left when floor, walls and ceiling are taken away, and the "
+                  "distance to the nearest wall");
     cmd->add_option("--align-weight", cfg->align_weight,
                     "Weight of the term 1 - cos(embedding, its class prototype) added to the "
                     "cross-entropy (0 = off)")

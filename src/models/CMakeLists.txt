@@ -16,6 +16,7 @@ add_library(utto_models STATIC
   src/model_checks.cpp
   src/voxel_grid.cpp
   src/geometric_descriptors.cpp
+  src/context_features.cpp
   src/mlp.cpp
   src/builtin_backbone.cpp
   src/command_backbone.cpp

@@ -180,25 +180,35 @@ TEST(BackboneWeights, RoundTripAndCorruption) {
     EXPECT_EQ(r.mlp.layers[1].weight, w.mlp.layers[1].weight);
     EXPECT_EQ(r.mlp.input_scale, w.mlp.input_scale);
     EXPECT_EQ(r.normals, DescriptorNormals::kInput);
+    EXPECT_FALSE(r.context);
     w.normals = DescriptorNormals::kEstimated;
+    w.context = true;
     WriteBackboneWeights(path, w);
     EXPECT_EQ(ReadBackboneWeights(path).normals, DescriptorNormals::kEstimated);
-    // Version 1 (no normal source field) still reads, as input normals.
-    std::string v2 = testing::ReadBytes(path);
+    EXPECT_TRUE(ReadBackboneWeights(path).context);
+    // Earlier versions still read: version 2 (no context field) as no context, version 1 (no
+    // normal source either) as input normals.
+    const std::string v3 = testing::ReadBytes(path);
     const size_t field = 8 + 4 + 4 + 4 + 4 * w.radii.size();
-    std::string v1 = v2.substr(0, field) + v2.substr(field + 4, v2.size() - field - 8);
-    v1[8] = 1;
-    const auto crc = static_cast<uint32_t>(
-        crc32(0L, reinterpret_cast<const Bytef*>(v1.data()), static_cast<uInt>(v1.size())));
-    v1.append(reinterpret_cast<const char*>(&crc), 4);
-    testing::WriteBytes(path, v1);
-    const BackboneWeights old = ReadBackboneWeights(path);
+    auto older = [&](uint32_t version, size_t from, size_t drop) {
+        std::string b = v3.substr(0, from) + v3.substr(from + drop, v3.size() - from - drop - 4);
+        b[8] = char(version);
+        const auto crc = static_cast<uint32_t>(
+            crc32(0L, reinterpret_cast<const Bytef*>(b.data()), static_cast<uInt>(b.size())));
+        b.append(reinterpret_cast<const char*>(&crc), 4);
+        testing::WriteBytes(path, b);
+        return ReadBackboneWeights(path);
+    };
+    const BackboneWeights v2 = older(2, field + 4, 4);
+    EXPECT_EQ(v2.normals, DescriptorNormals::kEstimated);
+    EXPECT_FALSE(v2.context);
+    EXPECT_EQ(v2.note, "test note");
+    const BackboneWeights old = older(1, field, 8);
     EXPECT_EQ(old.normals, DescriptorNormals::kInput);
+    EXPECT_FALSE(old.context);
     EXPECT_EQ(old.note, "test note");
     EXPECT_EQ(old.mlp.layers[1].weight, w.mlp.layers[1].weight);
-    v2[8] = 3;  // an unknown version
-    testing::WriteBytes(path, v2);
-    EXPECT_THROW((void)ReadBackboneWeights(path), core::FileError);
+    EXPECT_THROW((void)older(kBackboneWeightsVersion + 1, 0, 0), core::FileError);
     WriteBackboneWeights(path, w);
     std::string bytes = testing::ReadBytes(path);
     bytes[bytes.size() / 2] ^= 0x5A;

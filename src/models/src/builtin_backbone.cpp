@@ -47,6 +47,7 @@ DescriptorOptions BuiltinBackbone::descriptor_options() const {
     DescriptorOptions o;
     o.radii = weights_.radii;
     o.normals = weights_.normals;
+    o.context = weights_.context;
     return o;
 }
 

@@ -139,10 +139,12 @@ void DescriptorOptions::Validate() const {
     if (!(top_percentile > 0.5f && top_percentile <= 1.0f))
         throw core::ConfigError("top_percentile must be in (0.5, 1]");
     if (normal_k < 3) throw core::ConfigError("normal_k must be >= 3");
+    if (context) context_options.Validate();
 }
 
 int DescriptorDim(const DescriptorOptions& options) {
-    return static_cast<int>(options.radii.size()) * kFeaturesPerScale + kGlobalFeatures;
+    return static_cast<int>(options.radii.size()) * kFeaturesPerScale + kGlobalFeatures +
+           (options.context ? kContextFeatures : 0);
 }
 
 Eigen::Vector4f EigenFeatures(const Eigen::Matrix3d& covariance) {
@@ -185,6 +187,9 @@ core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOption
         out(v, g0 + 2) = zt - zv;
         out(v, g0 + 3) = (zv - zf) / span;
     });
+    if (options.context)
+        out.rightCols(kContextFeatures) =
+            ComputeContextFeatures(grid, normals, zf, zt, options.context_options);
     return out;
 }
 

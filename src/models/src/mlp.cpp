@@ -112,6 +112,7 @@ void WriteBackboneWeights(const std::string& path, const BackboneWeights& w) {
     o.U32(static_cast<uint32_t>(w.radii.size()));
     o.Floats(w.radii.data(), w.radii.size());
     o.U32(w.normals == DescriptorNormals::kEstimated ? 1U : 0U);
+    o.U32(w.context ? 1U : 0U);
     o.U32(static_cast<uint32_t>(w.note.size()));
     o.Bytes(w.note.data(), w.note.size());
     o.U32(static_cast<uint32_t>(w.mlp.InputDim()));
@@ -145,7 +146,7 @@ BackboneWeights ReadBackboneWeights(const std::string& path) {
     char magic[8];
     in.Bytes(magic, 8, "magic");
     const uint32_t version = in.U32("version", 1000);
-    if (version != 1 && version != kBackboneWeightsVersion)
+    if (version < 1 || version > kBackboneWeightsVersion)
         throw core::FileError(path, "version",
                               "version " + std::to_string(version) + " is not supported");
     BackboneWeights w;
@@ -157,6 +158,7 @@ BackboneWeights ReadBackboneWeights(const std::string& path) {
         const uint32_t source = in.U32("normals", 1);  // 0 input, 1 estimated
         w.normals = source == 1 ? DescriptorNormals::kEstimated : DescriptorNormals::kInput;
     }
+    if (version >= 3) w.context = in.U32("context", 1) == 1;
     w.note.resize(in.U32("note", 1u << 20));
     in.Bytes(w.note.data(), w.note.size(), "note");
     const uint32_t dim = in.U32("input_dim", 1u << 16);

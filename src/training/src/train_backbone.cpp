@@ -98,6 +98,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     models::DescriptorOptions opts;
     opts.normals = cfg.normals == "input" ? models::DescriptorNormals::kInput
                                           : models::DescriptorNormals::kEstimated;
+    opts.context = cfg.context;
     const core::MatrixXfR protos = BuiltinScanNet20Prototypes();  // C x d
     const int C = static_cast<int>(protos.rows());
     core::Stopwatch stage;
@@ -130,6 +131,7 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     models::BackboneWeights w;
     w.radii = opts.radii;
     w.normals = opts.normals;
+    w.context = opts.context;
     w.mlp.input_mean = X.colwise().mean().transpose();
     const Eigen::VectorXf var =
         ((X.rowwise() - w.mlp.input_mean.transpose()).array().square().colwise().mean())

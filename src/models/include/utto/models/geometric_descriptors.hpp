@@ -5,13 +5,15 @@
 // linearity, planarity, scattering (PCA eigenvalues l1 >= l2 >= l3), |z| of the PCA normal, mean
 // |n_z| of the normals, log relative density, height range / r, (mean z - z) / r, horizontal
 // centroid offset / r, sqrt(l1) / r. Global: |n_z|, height above the floor (a low percentile of
-// z; Z is up), depth below the top (a high percentile), relative height. Not exactly invariant
+// z; Z is up), depth below the top (a high percentile), relative height. Optionally the object
+// context of context_features.hpp after those. Not exactly invariant
 // to scale (heights are absolute) on purpose: test-time views average that out.
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "utto/core/types.hpp"
+#include "utto/models/context_features.hpp"
 #include "utto/models/voxel_grid.hpp"
 
 namespace utto::models {
@@ -27,6 +29,10 @@ struct DescriptorOptions {
     int normal_k = 16;               ///< voxels per PCA fit when the normals are estimated, >= 3
     float floor_percentile = 0.02f;  ///< z percentile taken as the floor, in [0, 0.5)
     float top_percentile = 0.98f;    ///< z percentile taken as the top, in (0.5, 1]
+    /// Append the object context (context_features.hpp, kContextFeatures columns) after the
+    /// global features, computed from the same normals.
+    bool context = false;
+    ContextOptions context_options{};
     void Validate() const;           ///< throws ConfigError naming the field and the bound
 };
 

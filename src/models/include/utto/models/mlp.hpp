@@ -29,15 +29,17 @@ struct Mlp {
     void Validate() const;
 };
 
-/// Version 2 adds the descriptors' normal source after the radii; version 1 files read as
-/// DescriptorNormals::kInput.
-inline constexpr uint32_t kBackboneWeightsVersion = 2;
+/// Version 2 adds the descriptors' normal source after the radii (version 1 files read as
+/// DescriptorNormals::kInput); version 3 adds the object-context flag after it (earlier versions
+/// read as no context).
+inline constexpr uint32_t kBackboneWeightsVersion = 3;
 
 /// Everything in a built-in backbone weights file.
 struct BackboneWeights {
     float voxel_size = 0.02f;
     std::vector<float> radii;
     DescriptorNormals normals = DescriptorNormals::kInput;  ///< what the |n_z| features read
+    bool context = false;  ///< descriptors end with the object context (default ContextOptions)
     std::string note;                                       ///< training command, seeds, figures
     Mlp mlp;
 };

@@ -22,6 +22,8 @@ struct TrainBackboneConfig {
     double scan_share = 0.0;
     /// The descriptors' normals: "estimated" from the positions alone or "input" (the mesh's).
     std::string normals = "estimated";
+    /// Append the object context (patches, objects, distance to walls) to the descriptors.
+    bool context = false;
     /// Weight of the alignment term (1 - cos(h, t_y)) added to the cross-entropy: embeddings drawn
     /// towards their class's prototype, so that a scene's class means lie near the prototypes
     /// (what scene-adaptive prototypes average in); 0 = cross-entropy alone.

@@ -1,0 +1,49 @@
+#pragma once
+// Object context of a voxel grid (the built-in backbone's long-range input; geometry only, Z up).
+// A per-voxel descriptor of radius <= 0.8 m cannot tell a bed from a table or a cabinet front from
+// a wall; what tells them apart is the object a voxel belongs to. Two levels:
+//  - patches: a graph-based segmentation (Felzenszwalb and Huttenlocher's criterion, the one
+//    ScanNet's annotation segments are made with) of the voxels' k-NN graph, edge weight
+//    1 - |n_i . n_j|: planar and smoothly curved pieces of surface. Patches that are floor-,
+//    wall- or ceiling-like by size and orientation are the room's structure.
+//  - objects: connected components of the voxels outside the structure (links no longer than
+//    `link_voxels` voxel sizes): furniture and clutter, each with its own statistics.
+// Per voxel (kContextFeatures columns): its patch's log area (m^2), mean |n_z|, lowest and
+// highest point above the floor, horizontal extents (major, minor), scattering, wall flag,
+// floor/ceiling flag; its object's log area, lowest and highest point above the floor, horizontal
+// extents, share of horizontal surface, the voxel's relative height within the object; and the
+// horizontal distance to the nearest wall voxel (capped). Structure voxels take their patch's
+// statistics as their object's.
+
+#include <cstdint>
+#include <vector>
+
+#include "utto/core/types.hpp"
+#include "utto/models/voxel_grid.hpp"
+
+namespace utto::models {
+
+inline constexpr int kContextFeatures = 17;
+
+struct ContextOptions {
+    int k = 8;                     ///< neighbours per voxel in the segmentation graph, >= 2
+    float threshold = 0.02f;       ///< Felzenszwalb's k: larger gives larger patches, > 0
+    int min_patch_voxels = 25;     ///< patches smaller than this merge into a neighbour, >= 1
+    float link_voxels = 3.0f;      ///< longest graph edge, in voxel sizes, > 1
+    float structure_extent = 1.0f; ///< metres a floor / wall / ceiling patch spans at least
+    float wall_height = 1.5f;      ///< metres a wall patch rises at least
+    float max_wall_distance = 3.0f; ///< cap of the distance-to-wall feature, metres
+    void Validate() const;         ///< throws ConfigError naming the field and the bound
+};
+
+/// The patch of every voxel (ids 0.., numbered by their first voxel), from the voxels' centroids
+/// and unit normals (a zero normal joins nothing by orientation). Deterministic.
+std::vector<int32_t> SegmentPatches(const VoxelGrid& grid, const core::Points3f& normals,
+                                    const ContextOptions& options);
+
+/// N x kContextFeatures context features; `z_floor` is the floor's height (the descriptors' low
+/// z percentile), `z_top` the top's. Deterministic.
+core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points3f& normals,
+                                       float z_floor, float z_top, const ContextOptions& options);
+
+}  // namespace utto::models

@@ -16,20 +16,28 @@ find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' 
   --resume
 "$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv" --json "$out/table.json"
 cat "$out/table.md"
-# Per scene: mIoU of each form and the gap (cloud - mesh), from each job's metrics.json.
+# Per scene: mIoU of each form and the gap (cloud - mesh), from each job's metrics.json, in both
+# conventions: scannet (every class present or predicted; a few stray vertices of a class the
+# room lacks add a 0 to one scene's mean) and openscene (the classes the scene has).
 /usr/bin/python3 - "$out/run" <<'PY' | tee "$out/per_scene.md"
 import json, pathlib, sys
 run = pathlib.Path(sys.argv[1])
-def miou(method, scene):
-    return 100 * json.loads((run / method / "scannet20" / scene / "metrics.json").read_text())["miou"]
+def miou(method, scene, convention):
+    m = json.loads((run / method / "scannet20" / scene / "metrics.json").read_text())
+    if convention == "scannet":
+        return 100 * m["miou"]
+    ious = [c["tp"] / (c["tp"] + c["fp"] + c["fn"]) for c in m["classes"] if c["gt_points"] > 0]
+    return 100 * sum(ious) / len(ious)
 scenes = sorted(p.name for p in (run / "segment" / "scannet20").iterdir() if p.is_dir())
-print("| scene | backbone mesh | backbone cloud | gap | UTTO mesh | UTTO cloud | gap |")
-print("|---|---|---|---|---|---|---|")
-worst = 0.0
-for s in scenes:
-    bm, bc = miou("backbone", s), miou("backbone-cloud", s)
-    um, uc = miou("segment", s), miou("segment-cloud", s)
-    worst = max(worst, abs(bc - bm), abs(uc - um))
-    print(f"| {s} | {bm:.1f} | {bc:.1f} | {bc - bm:+.1f} | {um:.1f} | {uc:.1f} | {uc - um:+.1f} |")
-print(f"\nlargest |cloud - mesh| gap: {worst:.1f} mIoU over {len(scenes)} scenes")
+for convention in ("scannet", "openscene"):
+    print(f"\nmIoU per scene, {convention} convention\n")
+    print("| scene | backbone mesh | backbone cloud | gap | UTTO mesh | UTTO cloud | gap |")
+    print("|---|---|---|---|---|---|---|")
+    worst = 0.0
+    for s in scenes:
+        bm, bc = miou("backbone", s, convention), miou("backbone-cloud", s, convention)
+        um, uc = miou("segment", s, convention), miou("segment-cloud", s, convention)
+        worst = max(worst, abs(bc - bm), abs(uc - um))
+        print(f"| {s} | {bm:.1f} | {bc:.1f} | {bc - bm:+.1f} | {um:.1f} | {uc:.1f} | {uc - um:+.1f} |")
+    print(f"\nlargest |cloud - mesh| gap ({convention}): {worst:.1f} mIoU over {len(scenes)} scenes")
 PY

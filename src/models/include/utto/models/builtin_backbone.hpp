@@ -1,6 +1,7 @@
 #pragma once
 // The built-in geometric backbone: voxelise at 2 cm (mean positions and normals), multi-scale
-// geometric descriptors per voxel (geometric_descriptors.hpp), a small MLP into the built-in
+// geometric descriptors per voxel (geometric_descriptors.hpp; with the object context of
+// context_features.hpp when the weights say so), a small MLP into the built-in
 // WordNet text space (d = 256), each vertex takes its voxel's unit embedding. Geometry only,
 // deterministic. Weights: src/models/data/builtin_backbone.bin (trained by
 // `utto train-backbone` on SynthRooms train seeds), overridable by $UTTO_BUILTIN_BACKBONE.

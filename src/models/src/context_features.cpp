@@ -181,8 +181,7 @@ void ContextOptions::Validate() const {
     if (!(threshold > 0.0f)) throw core::ConfigError("context threshold must be > 0");
     if (min_patch_voxels < 1) throw core::ConfigError("context min_patch_voxels must be >= 1");
     if (!(link_voxels > 1.0f)) throw core::ConfigError("context link_voxels must be > 1");
-    if (!(structure_extent > 0.0f))
-        throw core::ConfigError("context structure_extent must be > 0");
+    if (!(structure_extent > 0.0f)) throw core::ConfigError("context structure_extent must be > 0");
     if (!(wall_height > 0.0f)) throw core::ConfigError("context wall_height must be > 0");
     if (!(max_wall_distance > 0.0f))
         throw core::ConfigError("context max_wall_distance must be > 0");
@@ -194,14 +193,12 @@ std::vector<int32_t> SegmentPatches(const VoxelGrid& grid, const core::Points3f&
     if (normals.rows() != grid.NumVoxels())
         throw core::Error("SegmentPatches: one normal per voxel is required");
     int32_t count = 0;
-    return Felzenszwalb(
-        GraphEdges(grid, normals, options.k, options.link_voxels * grid.voxel_size),
-        grid.NumVoxels(), options, &count);
+    return Felzenszwalb(GraphEdges(grid, normals, options.k, options.link_voxels * grid.voxel_size),
+                        grid.NumVoxels(), options, &count);
 }
 
 core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points3f& normals,
-                                       float z_floor, float z_top,
-                                       const ContextOptions& options) {
+                                       float z_floor, float z_top, const ContextOptions& options) {
     options.Validate();
     const int64_t n = grid.NumVoxels();
     if (normals.rows() != n)
@@ -216,8 +213,7 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
         GraphEdges(grid, normals, options.k, options.link_voxels * grid.voxel_size);
     int32_t num_patches = 0;
     const std::vector<int32_t> patch = Felzenszwalb(edges, n, options, &num_patches);
-    const std::vector<Summary> ps =
-        Summarise(grid, normals, patch, num_patches, origin, z_floor);
+    const std::vector<Summary> ps = Summarise(grid, normals, patch, num_patches, origin, z_floor);
     // Structure: 1 wall, 2 floor or ceiling, 0 neither.
     const float top = z_top - z_floor;
     std::vector<int8_t> kind(size_t(num_patches), 0);
@@ -242,8 +238,7 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
     for (int64_t v = 0; v < n; ++v) {
         if (kind[size_t(patch[size_t(v)])] != 0) object[size_t(v)] = -1;
     }
-    const std::vector<Summary> os =
-        Summarise(grid, normals, object, num_objects, origin, z_floor);
+    const std::vector<Summary> os = Summarise(grid, normals, object, num_objects, origin, z_floor);
     // Horizontal distance to the nearest wall voxel.
     std::vector<float> wall_xy;
     for (int64_t v = 0; v < n; ++v) {

@@ -26,14 +26,14 @@ namespace utto::models {
 inline constexpr int kContextFeatures = 17;
 
 struct ContextOptions {
-    int k = 8;                     ///< neighbours per voxel in the segmentation graph, >= 2
-    float threshold = 0.02f;       ///< Felzenszwalb's k: larger gives larger patches, > 0
-    int min_patch_voxels = 25;     ///< patches smaller than this merge into a neighbour, >= 1
-    float link_voxels = 3.0f;      ///< longest graph edge, in voxel sizes, > 1
-    float structure_extent = 1.0f; ///< metres a floor / wall / ceiling patch spans at least
-    float wall_height = 1.5f;      ///< metres a wall patch rises at least
-    float max_wall_distance = 3.0f; ///< cap of the distance-to-wall feature, metres
-    void Validate() const;         ///< throws ConfigError naming the field and the bound
+    int k = 8;                       ///< neighbours per voxel in the segmentation graph, >= 2
+    float threshold = 0.02f;         ///< Felzenszwalb's k: larger gives larger patches, > 0
+    int min_patch_voxels = 25;       ///< patches smaller than this merge into a neighbour, >= 1
+    float link_voxels = 3.0f;        ///< longest graph edge, in voxel sizes, > 1
+    float structure_extent = 1.0f;   ///< metres a floor / wall / ceiling patch spans at least
+    float wall_height = 1.5f;        ///< metres a wall patch rises at least
+    float max_wall_distance = 3.0f;  ///< cap of the distance-to-wall feature, metres
+    void Validate() const;           ///< throws ConfigError naming the field and the bound
 };
 
 /// The patch of every voxel (ids 0.., numbered by their first voxel), from the voxels' centroids

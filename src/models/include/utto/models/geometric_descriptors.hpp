@@ -33,7 +33,7 @@ struct DescriptorOptions {
     /// global features, computed from the same normals.
     bool context = false;
     ContextOptions context_options{};
-    void Validate() const;           ///< throws ConfigError naming the field and the bound
+    void Validate() const;  ///< throws ConfigError naming the field and the bound
 };
 
 /// Features per scale and global features.

@@ -40,7 +40,7 @@ struct BackboneWeights {
     std::vector<float> radii;
     DescriptorNormals normals = DescriptorNormals::kInput;  ///< what the |n_z| features read
     bool context = false;  ///< descriptors end with the object context (default ContextOptions)
-    std::string note;                                       ///< training command, seeds, figures
+    std::string note;      ///< training command, seeds, figures
     Mlp mlp;
 };
 

@@ -145,6 +145,91 @@ TEST(ContextFeatures, StructureObjectsAndWallDistanceMatchTheRoom) {
     EXPECT_EQ(f, ComputeContextFeatures(room.grid, room.grid.normals, 0.0f, 2.5f, {}));
 }
 
+// A wall of which furniture hides all but 1 m, and a 1.8 m tall, 1.2 m wide cabinet front 0.6 m
+// in front of it: the wall has nothing behind it and is structure, the front is not.
+TEST(ContextFeatures, AWallHasNothingBehindIt) {
+    std::vector<Eigen::Vector3f> p, n;
+    std::vector<int> part;
+    for (int j = 0; j < 300; ++j) {
+        for (int k = 0; k < 100; ++k) {  // wall x = 0, seen from z = 1.0 to 2.0
+            p.emplace_back(0.0f, 0.005f + j * 0.01f, 1.0f + k * 0.01f);
+            n.push_back(Eigen::Vector3f::UnitX());
+            part.push_back(1);
+        }
+    }
+    for (int j = 0; j < 120; ++j) {
+        for (int k = 0; k < 180; ++k) {  // the front, x = 0.6, y 0.9-2.1, z 0-1.8
+            p.emplace_back(0.6f, 0.905f + j * 0.01f, 0.005f + k * 0.01f);
+            n.push_back(Eigen::Vector3f::UnitX());
+            part.push_back(4);
+        }
+    }
+    for (int i = 0; i < 300; ++i) {
+        for (int j = 0; j < 300; ++j) {  // floor
+            p.emplace_back(0.005f + i * 0.01f, 0.005f + j * 0.01f, 0.0f);
+            n.push_back(Eigen::Vector3f::UnitZ());
+            part.push_back(0);
+        }
+    }
+    core::Points3f P(Eigen::Index(p.size()), 3), N(Eigen::Index(p.size()), 3);
+    for (size_t i = 0; i < p.size(); ++i) {
+        P.row(Eigen::Index(i)) = p[i].transpose();
+        N.row(Eigen::Index(i)) = n[i].transpose();
+    }
+    const VoxelGrid g = Voxelize(P, N, 0.02f);
+    std::vector<int> vpart(size_t(g.NumVoxels()), -1);
+    for (size_t i = 0; i < p.size(); ++i) vpart[size_t(g.point_voxel[i])] = part[i];
+    const core::MatrixXfR f = ComputeContextFeatures(g, g.normals, 0.0f, 2.0f, {});
+    int walls = 0, fronts = 0;
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        if (vpart[size_t(v)] == 1) {
+            EXPECT_EQ(f(v, 7), 1.0f) << v;
+            ++walls;
+        } else if (vpart[size_t(v)] == 4) {
+            EXPECT_EQ(f(v, 7), 0.0f) << v;
+            EXPECT_NEAR(f(v, 16), 0.6f, 0.011f) << v;  // 0.6 m from the wall
+            ++fronts;
+        }
+    }
+    EXPECT_GT(walls, 1000);
+    EXPECT_GT(fronts, 1000);
+}
+
+// The same room sampled 5x more sparsely (vertices 10 cm apart, as a coarse mesh has them) keeps
+// its structure: the graph's links and the area per voxel follow the spacing.
+TEST(ContextFeatures, SparseSamplesDescribeTheSameRoom) {
+    const Room dense = MakeRoom();
+    core::Points3f P, N;
+    std::vector<int> part;
+    {
+        std::vector<int64_t> keep;
+        for (int64_t v = 0; v < dense.grid.NumVoxels(); ++v) {
+            const auto c = (dense.grid.centroids.row(v) / 0.1f).array();
+            // One voxel per 10 cm cell: the one nearest the cell's corner.
+            if ((c - c.floor()).maxCoeff() < 0.2f) keep.push_back(v);
+        }
+        P.resize(Eigen::Index(keep.size()), 3);
+        N.resize(Eigen::Index(keep.size()), 3);
+        for (size_t i = 0; i < keep.size(); ++i) {
+            P.row(Eigen::Index(i)) = dense.grid.centroids.row(keep[i]);
+            N.row(Eigen::Index(i)) = dense.grid.normals.row(keep[i]);
+            part.push_back(dense.part[size_t(keep[i])]);
+        }
+    }
+    const VoxelGrid g = Voxelize(P, N, 0.02f);
+    ASSERT_EQ(g.NumVoxels(), P.rows());
+    const core::MatrixXfR f = ComputeContextFeatures(g, g.normals, 0.0f, 2.5f, {});
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        if (part[size_t(v)] == 0) {
+            EXPECT_EQ(f(v, 8), 1.0f) << v;
+            EXPECT_NEAR(f(v, 0), std::log(16.0f), 0.25f) << v;  // 4 m x 4 m
+        }
+        if (part[size_t(v)] == 1) {
+            EXPECT_EQ(f(v, 7), 1.0f) << v;
+        }
+    }
+}
+
 TEST(ContextFeatures, DescriptorsAppendTheContextWhenAsked) {
     const Room room = MakeRoom();
     DescriptorOptions plain;

@@ -51,16 +51,33 @@ class DisjointSets {
     std::vector<int32_t> size_;
 };
 
-// Undirected k-NN edges no longer than max_len, each once, weighted by 1 - |n_a . n_b| (1 when a
-// normal is zero), sorted by weight, then by endpoints.
-std::vector<Edge> GraphEdges(const VoxelGrid& g, const core::Points3f& normals, int k,
-                             float max_len) {
+// Undirected k-NN edges no longer than max(link_voxels voxel sizes, 1.5 spacings), each once,
+// weighted by 1 - |n_a . n_b| (1 when a normal is zero), sorted by weight, then by endpoints.
+struct Graph {
+    std::vector<Edge> edges;
+    float spacing = 0.0f;  // max(voxel size, median distance from a voxel to its nearest)
+};
+
+Graph GraphEdges(const VoxelGrid& g, const core::Points3f& normals, const ContextOptions& o) {
     const int64_t n = g.NumVoxels();
-    const core::KnnLists knn = core::KnnSelf(g.centroids.data(), n, 3, k);
+    const core::KnnLists knn = core::KnnSelf(g.centroids.data(), n, 3, o.k);
+    std::vector<float> nearest;
+    nearest.reserve(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) {
+        if (knn.index[size_t(i * knn.k)] >= 0) nearest.push_back(knn.sqdist[size_t(i * knn.k)]);
+    }
+    Graph out;
+    out.spacing = g.voxel_size;
+    if (!nearest.empty()) {
+        const auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+        std::nth_element(nearest.begin(), mid, nearest.end());
+        out.spacing = std::max(out.spacing, std::sqrt(*mid));
+    }
+    const float max_len = std::max(o.link_voxels * g.voxel_size, 1.5f * out.spacing);
     const float max_sq = max_len * max_len;
     std::vector<std::vector<Edge>> per(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t i) {
-        auto& out = per[size_t(i)];
+        auto& mine = per[size_t(i)];
         for (int j = 0; j < knn.k; ++j) {
             const int32_t b = knn.index[size_t(i * knn.k + j)];
             if (b < 0 || knn.sqdist[size_t(i * knn.k + j)] > max_sq) continue;
@@ -73,14 +90,13 @@ std::vector<Edge> GraphEdges(const VoxelGrid& g, const core::Points3f& normals, 
             float w = 1.0f;
             if (na > 0.0f && nb > 0.0f)
                 w = 1.0f - std::abs(normals.row(i).dot(normals.row(b))) / (na * nb);
-            out.push_back({std::max(0.0f, w), int32_t(std::min<int64_t>(i, b)),
-                           int32_t(std::max<int64_t>(i, b))});
+            mine.push_back({std::max(0.0f, w), int32_t(std::min<int64_t>(i, b)),
+                            int32_t(std::max<int64_t>(i, b))});
         }
     });
-    std::vector<Edge> edges;
-    for (auto& e : per) edges.insert(edges.end(), e.begin(), e.end());
-    tbb::parallel_sort(edges.begin(), edges.end());
-    return edges;
+    for (auto& e : per) out.edges.insert(out.edges.end(), e.begin(), e.end());
+    tbb::parallel_sort(out.edges.begin(), out.edges.end());
+    return out;
 }
 
 // Ids 0.. of the sets, numbered by their first member.
@@ -138,7 +154,7 @@ struct Summary {
 // Statistics of every set (positions relative to `origin`, heights above z_floor).
 std::vector<Summary> Summarise(const VoxelGrid& g, const core::Points3f& normals,
                                const std::vector<int32_t>& id, int32_t count,
-                               const Eigen::Vector3d& origin, float z_floor) {
+                               const Eigen::Vector3d& origin, float z_floor, float spacing) {
     std::vector<Stats> st(static_cast<size_t>(count));
     for (int64_t v = 0; v < g.NumVoxels(); ++v) {
         if (id[size_t(v)] < 0) continue;
@@ -146,7 +162,7 @@ std::vector<Summary> Summarise(const VoxelGrid& g, const core::Points3f& normals
         const float len = normals.row(v).norm();
         st[size_t(id[size_t(v)])].Add(p, len > 0.0f ? std::abs(normals(v, 2)) / len : 0.0);
     }
-    const double cell_area = double(g.voxel_size) * double(g.voxel_size);
+    const double cell_area = double(spacing) * double(spacing);  // the surface a voxel stands for
     std::vector<Summary> out(static_cast<size_t>(count));
     tbb::parallel_for(int32_t{0}, count, [&](int32_t c) {
         const Stats& m = st[size_t(c)];
@@ -174,6 +190,45 @@ std::vector<Summary> Summarise(const VoxelGrid& g, const core::Points3f& normals
     return out;
 }
 
+// Whether patch c (vertical) has nothing behind it: on the emptier side of its plane (through
+// its centroid, normal the minor horizontal axis of its voxels), within its span along the major
+// axis, at most max(10, 2% of its voxel count) of the grid's voxels lie beyond `clearance`.
+bool NothingBehind(const VoxelGrid& g, const std::vector<int32_t>& patch, int32_t c,
+                   float clearance) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d ss = Eigen::Matrix2d::Zero();
+    double n = 0.0;
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        if (patch[size_t(v)] != c) continue;
+        const Eigen::Vector2d p(g.centroids(v, 0), g.centroids(v, 1));
+        mean += p;
+        ss += p * p.transpose();
+        n += 1.0;
+    }
+    mean /= n;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es;
+    es.computeDirect(ss / n - mean * mean.transpose());
+    const Eigen::Vector2d normal = es.eigenvectors().col(0), tangent = es.eigenvectors().col(1);
+    double lo = 1e30, hi = -1e30;
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        if (patch[size_t(v)] != c) continue;
+        const double t =
+            (Eigen::Vector2d(g.centroids(v, 0), g.centroids(v, 1)) - mean).dot(tangent);
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+    }
+    int64_t front = 0, back = 0;
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        const Eigen::Vector2d d = Eigen::Vector2d(g.centroids(v, 0), g.centroids(v, 1)) - mean;
+        const double t = d.dot(tangent);
+        if (t < lo || t > hi) continue;
+        const double off = d.dot(normal);
+        front += off > clearance ? 1 : 0;
+        back += off < -clearance ? 1 : 0;
+    }
+    return double(std::min(front, back)) <= std::max(10.0, 0.02 * n);
+}
+
 }  // namespace
 
 void ContextOptions::Validate() const {
@@ -183,6 +238,8 @@ void ContextOptions::Validate() const {
     if (!(link_voxels > 1.0f)) throw core::ConfigError("context link_voxels must be > 1");
     if (!(structure_extent > 0.0f)) throw core::ConfigError("context structure_extent must be > 0");
     if (!(wall_height > 0.0f)) throw core::ConfigError("context wall_height must be > 0");
+    if (!(wall_rise >= 0.0f)) throw core::ConfigError("context wall_rise must be >= 0");
+    if (!(wall_clearance > 0.0f)) throw core::ConfigError("context wall_clearance must be > 0");
     if (!(max_wall_distance > 0.0f))
         throw core::ConfigError("context max_wall_distance must be > 0");
 }
@@ -193,8 +250,8 @@ std::vector<int32_t> SegmentPatches(const VoxelGrid& grid, const core::Points3f&
     if (normals.rows() != grid.NumVoxels())
         throw core::Error("SegmentPatches: one normal per voxel is required");
     int32_t count = 0;
-    return Felzenszwalb(GraphEdges(grid, normals, options.k, options.link_voxels * grid.voxel_size),
-                        grid.NumVoxels(), options, &count);
+    return Felzenszwalb(GraphEdges(grid, normals, options).edges, grid.NumVoxels(), options,
+                        &count);
 }
 
 core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points3f& normals,
@@ -209,18 +266,21 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
         return out;
     }
     const Eigen::Vector3d origin = grid.centroids.colwise().minCoeff().transpose().cast<double>();
-    const std::vector<Edge> edges =
-        GraphEdges(grid, normals, options.k, options.link_voxels * grid.voxel_size);
+    const Graph graph = GraphEdges(grid, normals, options);
+    const std::vector<Edge>& edges = graph.edges;
     int32_t num_patches = 0;
     const std::vector<int32_t> patch = Felzenszwalb(edges, n, options, &num_patches);
-    const std::vector<Summary> ps = Summarise(grid, normals, patch, num_patches, origin, z_floor);
+    const std::vector<Summary> ps =
+        Summarise(grid, normals, patch, num_patches, origin, z_floor, graph.spacing);
     // Structure: 1 wall, 2 floor or ceiling, 0 neither.
     const float top = z_top - z_floor;
     std::vector<int8_t> kind(size_t(num_patches), 0);
     for (int32_t c = 0; c < num_patches; ++c) {
         const Summary& s = ps[size_t(c)];
         if (s.major < options.structure_extent) continue;
-        if (s.abs_nz < 0.3f && s.zmax - s.zmin >= options.wall_height) kind[size_t(c)] = 1;
+        if (s.abs_nz < 0.3f && s.zmax - s.zmin >= options.wall_rise &&
+            NothingBehind(grid, patch, c, options.wall_clearance))
+            kind[size_t(c)] = 1;
         const bool flat = s.abs_nz > 0.9f;
         if (flat && s.zmax < 0.15f) kind[size_t(c)] = 2;
         if (flat && s.zmin > top - 0.15f && s.zmin > options.wall_height) kind[size_t(c)] = 2;
@@ -238,7 +298,8 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
     for (int64_t v = 0; v < n; ++v) {
         if (kind[size_t(patch[size_t(v)])] != 0) object[size_t(v)] = -1;
     }
-    const std::vector<Summary> os = Summarise(grid, normals, object, num_objects, origin, z_floor);
+    const std::vector<Summary> os =
+        Summarise(grid, normals, object, num_objects, origin, z_floor, graph.spacing);
     // Horizontal distance to the nearest wall voxel.
     std::vector<float> wall_xy;
     for (int64_t v = 0; v < n; ++v) {

@@ -40,15 +40,17 @@ int main(int argc, char** argv) {
         const Key p{f(v, 0), f(v, 2), f(v, 3), f(v, 4), f(v, 5)};
         ++patches[p];
         flags[p] = {f(v, 7), f(v, 8)};
-        if (f(v, 7) == 0.0f && f(v, 8) == 0.0f) ++objects[{f(v, 9), f(v, 10), f(v, 11), f(v, 12), f(v, 13)}];
+        if (f(v, 7) == 0.0f && f(v, 8) == 0.0f)
+            ++objects[{f(v, 9), f(v, 10), f(v, 11), f(v, 12), f(v, 13)}];
     }
-    std::printf("%lld voxels, floor %.2f, top %.2f m\nstructure patches:\n", (long long)g.NumVoxels(),
-                zf, zt);
+    std::printf("%lld voxels, floor %.2f, top %.2f m\nstructure patches:\n",
+                (long long)g.NumVoxels(), zf, zt);
     for (const auto& [k, n] : patches) {
         const auto [wall, flat] = flags[k];
         if (wall == 0.0f && flat == 0.0f) continue;
-        std::printf("  %s %6d voxels, z %.2f-%.2f, extent %.2f x %.2f\n", wall > 0 ? "wall " : "floor/ceiling",
-                    n, std::get<1>(k), std::get<2>(k), std::get<3>(k), std::get<4>(k));
+        std::printf("  %s %6d voxels, z %.2f-%.2f, extent %.2f x %.2f\n",
+                    wall > 0 ? "wall " : "floor/ceiling", n, std::get<1>(k), std::get<2>(k),
+                    std::get<3>(k), std::get<4>(k));
     }
     std::vector<std::pair<int, Key>> big;
     for (const auto& [k, n] : objects) big.emplace_back(n, k);

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "feature_knn.hpp"
-#include "median_distance.hpp"
 #include "utto/core/error.hpp"
+#include "utto/core/median_distance.hpp"
 
 namespace utto::core {
 namespace {
@@ -176,7 +176,7 @@ double MedianNeighbourDistance(const KnnLists& knn) {
     for (size_t e = 0; e < knn.index.size(); ++e) {
         if (knn.index[e] >= 0) d2.push_back(knn.sqdist[e]);
     }
-    return detail::MedianDistance(std::move(d2));
+    return MedianDistance(std::move(d2));
 }
 
 void GeometricGraphOptions::Validate() const {
@@ -233,7 +233,7 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
         FillWeights(&g, [&](int64_t i, int32_t j) {
             return (positions.row(i) - positions.row(j)).squaredNorm();
         });
-        if (sigma == 0.0) sigma = detail::MedianDistance(g.weight);
+        if (sigma == 0.0) sigma = MedianDistance(g.weight);
     } else {
         const KnnLists knn = KnnSelf(positions.data(), n, 3, options.k);
         g = SymmetrizeKnn(knn, n);
@@ -379,7 +379,7 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
         for (size_t q = 0; q < global.index.size(); ++q) {
             if (global.index[q] >= 0 && global.sqdist[q] > 0.0f) d2.push_back(global.sqdist[q]);
         }
-        sigma = d2.empty() ? 1e-6 : detail::MedianDistance(std::move(d2));
+        sigma = d2.empty() ? 1e-6 : MedianDistance(std::move(d2));
         if (sigma <= 0.0) sigma = 1e-6;
     }
     g.sigma = sigma;

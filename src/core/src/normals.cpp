@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "median_distance.hpp"
 #include "utto/core/error.hpp"
 #include "utto/core/knn.hpp"
+#include "utto/core/median_distance.hpp"
 
 namespace utto::core {
 namespace {
@@ -259,7 +259,7 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
                 if (knn.index[static_cast<size_t>(i * knn.k)] >= 0)
                     nearest.push_back(knn.sqdist[static_cast<size_t>(i * knn.k)]);
             }
-            const double spacing = detail::MedianDistance(std::move(nearest));
+            const double spacing = MedianDistance(std::move(nearest));
             const NormalOrientationReport r = OrientNormalsTowardsFreeSpace(
                 positions, knn.index, knn.k, spacing, &normals, *orientation);
             if (report != nullptr) *report = r;

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <span>
 
 #include "utto/core/error.hpp"
 #include "utto/core/knn.hpp"
+#include "utto/core/median_distance.hpp"
 
 namespace utto::models {
 namespace {
@@ -67,12 +69,8 @@ Graph GraphEdges(const VoxelGrid& g, const core::Points3f& normals, const Contex
         if (knn.index[size_t(i * knn.k)] >= 0) nearest.push_back(knn.sqdist[size_t(i * knn.k)]);
     }
     Graph out;
-    out.spacing = g.voxel_size;
-    if (!nearest.empty()) {
-        const auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
-        std::nth_element(nearest.begin(), mid, nearest.end());
-        out.spacing = std::max(out.spacing, std::sqrt(*mid));
-    }
+    out.spacing =
+        std::max(g.voxel_size, static_cast<float>(core::MedianDistance(std::move(nearest))));
     const float max_len = std::max(o.link_voxels * g.voxel_size, 1.5f * out.spacing);
     const float max_sq = max_len * max_len;
     std::vector<std::vector<Edge>> per(static_cast<size_t>(n));
@@ -190,28 +188,25 @@ std::vector<Summary> Summarise(const VoxelGrid& g, const core::Points3f& normals
     return out;
 }
 
-// Whether patch c (vertical) has nothing behind it: on the emptier side of its plane (through
-// its centroid, normal the minor horizontal axis of its voxels), within its span along the major
-// axis, at most max(10, 2% of its voxel count) of the grid's voxels lie beyond `clearance`.
-bool NothingBehind(const VoxelGrid& g, const std::vector<int32_t>& patch, int32_t c,
-                   float clearance) {
+// Whether a vertical patch (its voxels `members`, ascending) has nothing behind it: on the emptier
+// side of its plane (through its centroid, normal the minor horizontal axis of its voxels), within
+// its span along the major axis, at most max(10, 2% of its voxel count) of the grid's voxels lie
+// beyond `clearance`.
+bool NothingBehind(const VoxelGrid& g, std::span<const int32_t> members, float clearance) {
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     Eigen::Matrix2d ss = Eigen::Matrix2d::Zero();
-    double n = 0.0;
-    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
-        if (patch[size_t(v)] != c) continue;
+    const auto n = static_cast<double>(members.size());
+    for (const int32_t v : members) {
         const Eigen::Vector2d p(g.centroids(v, 0), g.centroids(v, 1));
         mean += p;
         ss += p * p.transpose();
-        n += 1.0;
     }
     mean /= n;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es;
     es.computeDirect(ss / n - mean * mean.transpose());
     const Eigen::Vector2d normal = es.eigenvectors().col(0), tangent = es.eigenvectors().col(1);
     double lo = 1e30, hi = -1e30;
-    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
-        if (patch[size_t(v)] != c) continue;
+    for (const int32_t v : members) {
         const double t =
             (Eigen::Vector2d(g.centroids(v, 0), g.centroids(v, 1)) - mean).dot(tangent);
         lo = std::min(lo, t);
@@ -274,12 +269,25 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
         Summarise(grid, normals, patch, num_patches, origin, z_floor, graph.spacing);
     // Structure: 1 wall, 2 floor or ceiling, 0 neither.
     const float top = z_top - z_floor;
+    // Each patch's voxels, ascending (a counting sort): the wall test reads them, not the grid.
+    std::vector<int32_t> first(size_t(num_patches) + 1, 0), members(static_cast<size_t>(n));
+    for (int64_t v = 0; v < n; ++v) ++first[size_t(patch[size_t(v)]) + 1];
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    {
+        std::vector<int32_t> next(first.begin(), first.end() - 1);
+        for (int64_t v = 0; v < n; ++v)
+            members[size_t(next[size_t(patch[size_t(v)])]++)] = int32_t(v);
+    }
     std::vector<int8_t> kind(size_t(num_patches), 0);
     for (int32_t c = 0; c < num_patches; ++c) {
         const Summary& s = ps[size_t(c)];
         if (s.major < options.structure_extent) continue;
         if (s.abs_nz < 0.3f && s.zmax - s.zmin >= options.wall_rise &&
-            NothingBehind(grid, patch, c, options.wall_clearance))
+            NothingBehind(
+                grid,
+                std::span<const int32_t>(members).subspan(
+                    size_t(first[size_t(c)]), size_t(first[size_t(c) + 1] - first[size_t(c)])),
+                options.wall_clearance))
             kind[size_t(c)] = 1;
         const bool flat = s.abs_nz > 0.9f;
         if (flat && s.zmax < 0.15f) kind[size_t(c)] = 2;

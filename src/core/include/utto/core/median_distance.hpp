@@ -1,11 +1,12 @@
 #pragma once
-// Shared by the graphs and the normal estimation: the median of distances given squared.
+// The median of distances given squared: the bandwidths of the graphs, the point spacing of the
+// normal orientation and of the backbone's object context.
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-namespace utto::core::detail {
+namespace utto::core {
 
 /// The median of the distances whose squares are `squared` (0 when empty).
 inline double MedianDistance(std::vector<float> squared) {
@@ -15,4 +16,4 @@ inline double MedianDistance(std::vector<float> squared) {
     return std::sqrt(static_cast<double>(*mid));
 }
 
-}  // namespace utto::core::detail
+}  // namespace utto::core

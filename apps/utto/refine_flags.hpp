@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <string>
 
 #include "command_line.hpp"
@@ -27,12 +28,22 @@ inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string*
     cmd->add_option("--gamma", o.weight.gamma, "Exponent gamma of W(rho)")->capture_default_str();
     cmd->add_option("--eta", o.eta, "Share of scene evidence in the adapted prototypes")
         ->capture_default_str();
+    cmd->add_option("--prototype-min-reliability", o.prototype_min_reliability,
+                    "Scene evidence only from vertices with reliability >= this (0 = all)")
+        ->capture_default_str();
+    cmd->add_option("--prototype-reliable-share", o.prototype_reliable_share,
+                    "Scale eta per class by the reliable share of its weight (true/false)")
+        ->capture_default_str();
     cmd->add_option("--geo-graph", *geo_graph, "Geometric graph: knn or mesh (the faces' edges)")
         ->check(CLI::IsMember({"knn", "mesh"}))
         ->capture_default_str();
     cmd->add_option("--geo-k", o.geo.k, "Neighbours per vertex in the geometric graph")
         ->capture_default_str();
     cmd->add_option("--geo-sigma", o.geo.sigma, "sigma_g in metres (0 = median neighbour distance)")
+        ->capture_default_str();
+    cmd->add_option("--geo-plane", o.geo.plane,
+                    "Tangent-plane falloff of the geometric affinities, in units of sigma_g "
+                    "(0 = off)")
         ->capture_default_str();
     cmd->add_option("--sem-k", o.sem.k, "Neighbours per vertex in the feature graph")
         ->capture_default_str();
@@ -52,6 +63,14 @@ inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string*
         ->capture_default_str();
     cmd->add_option("--lambda-s", o.lambda_s, "Weight of feature-space consistency E_sem")
         ->capture_default_str();
+    cmd->add_option("--edge-gate", o.edge_gate,
+                    "Gate both graphs' affinities by the data weights: uncertain "
+                    "(S_ij * (1 - min(w_i, w_j))) or none")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, core::EdgeGate>{{"none", core::EdgeGate::kNone},
+                                                  {"uncertain", core::EdgeGate::kUncertain}},
+            CLI::ignore_case))
+        ->default_str(core::EdgeGateName(o.edge_gate));
     cmd->add_option("--cg-tol", o.cg.relative_tolerance,
                     "Relative residual tolerance of the CG solve")
         ->capture_default_str();

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
+#include "utto/core/error.hpp"
 #include "utto/core/graph.hpp"
 
 namespace utto {
@@ -37,9 +39,13 @@ TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
     }
     core::GeometricGraphOptions opt;
     opt.k = 6;
+    opt.plane = 0.0;  // the METHOD formula alone; the tangent-plane factor is checked below
     const core::SparseGraph g = core::BuildGeometricGraph(p, normals, core::Faces3i(), opt);
+    opt.plane = 0.5;
+    const core::SparseGraph gp = core::BuildGeometricGraph(p, normals, core::Faces3i(), opt);
     const core::KnnLists knn = core::KnnSelf(p.data(), n, 3, 6);
     EXPECT_NEAR(g.sigma, core::MedianNeighbourDistance(knn), 1e-12);
+    ASSERT_EQ(gp.col, g.col);
     std::set<std::pair<int, int>> expected;
     for (int64_t i = 0; i < n; ++i) {
         for (int j = 0; j < 6; ++j) {
@@ -57,7 +63,48 @@ TEST(Graph, GeometricGraphIsSymmetricUnionWithTheStatedAffinity) {
                             std::max(0.0f, normals.row(i).dot(normals.row(j)));
         EXPECT_NEAR(w, want, 1e-6);
         EXPECT_EQ(w, Weight(g, j, i));
+        // Times exp(-((n_i . d)^2 + (n_j . d)^2) / (0.5 sigma)^2), d = p_j - p_i.
+        const Eigen::RowVector3f d = p.row(j) - p.row(i);
+        const double a = normals.row(i).dot(d), b = normals.row(j).dot(d);
+        const double t = 0.5 * g.sigma;
+        EXPECT_NEAR(Weight(gp, i, j), want * std::exp(-(a * a + b * b) / (t * t)), 1e-6);
+        EXPECT_NEAR(Weight(gp, i, j), Weight(gp, j, i), 1e-7);
     }
+}
+
+TEST(Graph, TangentPlaneFactorSeparatesStackedParallelSurfaces) {
+    // Two horizontal 10 cm grids 4 cm apart (a shelf board over another, seen at 10 cm spacing):
+    // with normals up everywhere the normal factor is 1 across the gap; the plane factor cuts the
+    // cross edges to exp(-2 (0.04 / (0.5 sigma))^2) while in-plane edges keep their affinity.
+    core::Points3f p(2 * 36, 3), nrm(2 * 36, 3);
+    for (int layer = 0; layer < 2; ++layer) {
+        for (int i = 0; i < 36; ++i) {
+            const int r = layer * 36 + i;
+            p.row(r) << 0.1f * static_cast<float>(i % 6), 0.1f * static_cast<float>(i / 6),
+                0.04f * static_cast<float>(layer);
+            nrm.row(r) << 0.0f, 0.0f, 1.0f;
+        }
+    }
+    core::GeometricGraphOptions opt;
+    opt.k = 6;
+    opt.sigma = 0.1;
+    opt.plane = 0.0;
+    const core::SparseGraph plain = core::BuildGeometricGraph(p, nrm, core::Faces3i(), opt);
+    opt.plane = 0.5;
+    const core::SparseGraph cut = core::BuildGeometricGraph(p, nrm, core::Faces3i(), opt);
+    const double cross = std::exp(-2.0 * std::pow(0.04 / 0.05, 2));
+    int cross_edges = 0;
+    for (int i = 0; i < 72; ++i) {
+        for (int64_t e = plain.row_ptr[static_cast<size_t>(i)];
+             e < plain.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+            const int j = plain.col[static_cast<size_t>(e)];
+            const bool across = (i < 36) != (j < 36);
+            cross_edges += across ? 1 : 0;
+            const double want = plain.weight[static_cast<size_t>(e)] * (across ? cross : 1.0);
+            EXPECT_NEAR(cut.weight[static_cast<size_t>(e)], want, 1e-6) << i << "-" << j;
+        }
+    }
+    EXPECT_GT(cross_edges, 0);  // the 4 cm gap is inside the 6-NN at 10 cm spacing
 }
 
 TEST(Graph, MeshEdgeGraph) {
@@ -196,6 +243,44 @@ TEST(Graph, EstimatedNormalsOfAPlane) {
     const core::Points3f fn = core::EstimateNormals(p, f, 8, &oriented);
     EXPECT_TRUE(oriented);
     EXPECT_NEAR(std::abs(fn(0, 2)), 1.0f, 1e-5f);
+}
+
+TEST(Graph, UncertaintyGateScalesEachEdgeByItsLessConfidentEnd) {
+    // A k-NN graph on random points, gated by random weights: every affinity times
+    // 1 - min(w_i, w_j), the same from both ends; "none" leaves it as built.
+    const core::Points3f p = RandomPositions(300, 5);
+    core::GeometricGraphOptions o;
+    o.k = 6;
+    const core::SparseGraph built = core::BuildGeometricGraph(p, core::Points3f(), {}, o);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<float> u(0.05f, 1.0f);
+    std::vector<float> w(300);
+    for (float& x : w) x = u(rng);
+    w[0] = 1.0f;  // a fully confident vertex: its edges to other confident ones vanish
+    w[1] = 1.0f;
+    core::SparseGraph gated = built;
+    core::GateEdges(gated, w, core::EdgeGate::kUncertain);
+    ASSERT_EQ(gated.col, built.col);
+    for (int64_t i = 0; i < 300; ++i) {
+        for (int64_t e = built.row_ptr[static_cast<size_t>(i)];
+             e < built.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+            const int32_t j = built.col[static_cast<size_t>(e)];
+            const float want =
+                built.weight[static_cast<size_t>(e)] *
+                (1.0f - std::min(w[static_cast<size_t>(i)], w[static_cast<size_t>(j)]));
+            EXPECT_FLOAT_EQ(gated.weight[static_cast<size_t>(e)], want);
+            EXPECT_FLOAT_EQ(Weight(gated, j, static_cast<int32_t>(i)), want);  // still symmetric
+            EXPECT_GE(gated.weight[static_cast<size_t>(e)], 0.0f);
+        }
+    }
+    core::SparseGraph same = built;
+    core::GateEdges(same, w, core::EdgeGate::kNone);
+    EXPECT_EQ(same.weight, built.weight);
+    std::vector<float> short_w(299, 0.5f);
+    EXPECT_THROW(core::GateEdges(same, short_w, core::EdgeGate::kUncertain), core::Error);
+    EXPECT_EQ(core::ParseEdgeGate("uncertain"), core::EdgeGate::kUncertain);
+    EXPECT_EQ(core::ParseEdgeGate("none"), core::EdgeGate::kNone);
+    EXPECT_THROW((void)core::ParseEdgeGate("soft"), core::ConfigError);
 }
 
 }  // namespace

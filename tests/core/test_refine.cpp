@@ -122,6 +122,28 @@ TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     EXPECT_LT((r.probs - r.unary).cwiseAbs().maxCoeff(), 1e-5f);  // W X = W Y has X = Y
 }
 
+TEST(Refine, GatedEdgesBetweenFullyConfidentVerticesDoNotSmooth) {
+    // With w_v = 1 everywhere (w_min = 1) the uncertainty gate 1 - min(w_i, w_j) removes every
+    // edge, so the solve returns Y~; ungated, the same graph changes the probabilities.
+    const Planted p = MakePlanted(4);
+    std::vector<core::FeatureView> fv;
+    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
+    core::RefineInputs in;
+    in.positions = &p.positions;
+    in.views = fv;
+    in.prototypes = &p.prototypes;
+    core::RefineOptions opt;
+    opt.weight.w_min = 1.0;
+    opt.eta = 0.0;
+    opt.edge_gate = core::EdgeGate::kUncertain;
+    const core::RefineResult gated = core::Refine(in, opt);
+    EXPECT_GT(gated.geo_edges, 0);
+    EXPECT_LT((gated.probs - gated.adapted_unary).cwiseAbs().maxCoeff(), 1e-5f);
+    opt.edge_gate = core::EdgeGate::kNone;
+    const core::RefineResult plain = core::Refine(in, opt);
+    EXPECT_GT((plain.probs - plain.adapted_unary).cwiseAbs().maxCoeff(), 1e-2f);
+}
+
 TEST(Refine, RejectsBadShapesAndOptions) {
     const Planted p = MakePlanted(1);
     std::vector<core::FeatureView> fv = {
@@ -149,10 +171,14 @@ TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
     o.weight.w_min = 0.2;
     o.weight.gamma = 3.0;
     o.eta = 0.25;
+    o.prototype_min_reliability = 0.7;
+    o.prototype_reliable_share = false;
+    o.edge_gate = core::EdgeGate::kNone;
     o.geo.source = core::GeometricGraphSource::kMeshEdges;
     o.geo.k = 7;
     o.geo.sigma = 0.03;
     o.geo.oriented_normals = false;
+    o.geo.plane = 0.25;
     o.sem.k = 6;
     o.sem.sigma = 0.5;
     o.sem.radius = 0.4;
@@ -167,7 +193,10 @@ TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
         "tta": {"tau": 12.5, "reliability": "entropy"},
         "weight": {"w_min": 0.2, "gamma": 3.0},
         "eta": 0.25,
-        "geo": {"source": "mesh", "k": 7, "sigma": 0.03, "oriented_normals": false},
+        "prototype_min_reliability": 0.7,
+        "prototype_reliable_share": false,
+        "edge_gate": "none",
+        "geo": {"source": "mesh", "k": 7, "sigma": 0.03, "oriented_normals": false, "plane": 0.25},
         "sem": {"k": 6, "sigma": 0.5, "radius": 0.4, "search_dims": 3, "candidates": 5},
         "lambda_g": 2.0,
         "lambda_s": 0.75,

@@ -154,7 +154,11 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
     EXPECT_EQ(got.mean_embedding, full.mean_embedding);  // kept, since evidence was asked for
     EXPECT_EQ(got.unary, full.unary);
     EXPECT_EQ(got.reliability, full.reliability);
-    const core::SceneAdaptiveResult adapted = core::AdaptPrototypes(ev, t, 0.3);
+    core::AdaptOptions plain;
+    plain.eta = 0.3;
+    plain.min_reliability = 0.0;
+    plain.reliable_share = false;
+    const core::SceneAdaptiveResult adapted = core::AdaptPrototypes(ev, t, plain);
     EXPECT_EQ(adapted.support, want.support);
     for (int64_t k = 0; k < c; ++k)
         EXPECT_NEAR(adapted.support_weight[static_cast<size_t>(k)],
@@ -164,6 +168,30 @@ TEST(Tta, StreamingPathMatchesTheMaterialisedMeanEmbedding) {
                   .cwiseAbs()
                   .maxCoeff(),
               1e-5f);
+    // Evidence from the confident vertices only, with eta scaled by each class's reliable share:
+    // the same as summing the stored H-bar with the threshold.
+    const double threshold = 0.6;
+    const core::ClassEvidence want_gated =
+        core::SumEvidence(full.mean_embedding, full.unary, w, full.reliability, threshold);
+    int64_t kept = 0;
+    for (int64_t k = 0; k < c; ++k) kept += want_gated.count[static_cast<size_t>(k)];
+    ASSERT_GT(kept, n / 10);  // the threshold keeps some vertices and drops others
+    ASSERT_LT(kept, n);
+    core::ClassEvidence gated;
+    (void)core::AggregateViewsWithEvidence(fv, t, opt, weight, &gated, threshold);
+    EXPECT_EQ(gated.count, want_gated.count);
+    for (int64_t k = 0; k < c; ++k) {
+        const auto kk = static_cast<size_t>(k);
+        EXPECT_NEAR(gated.weight[kk], want_gated.weight[kk], 1e-6);
+        EXPECT_NEAR(gated.all_weight[kk], want.support_weight[kk], 1e-6);  // every argmax vertex
+        EXPECT_LT((gated.sums.row(k) - want_gated.sums.row(k)).cwiseAbs().maxCoeff(), 1e-4);
+    }
+    core::AdaptOptions shared;
+    shared.eta = 0.3;
+    shared.min_reliability = threshold;
+    const core::SceneAdaptiveResult a1 = core::AdaptPrototypes(gated, t, shared);
+    const core::SceneAdaptiveResult a2 = core::AdaptPrototypes(want_gated, t, shared);
+    EXPECT_LT((a1.prototypes - a2.prototypes).cwiseAbs().maxCoeff(), 1e-6f);
     // Without evidence H-bar is not stored, and the rest is the same.
     const core::TtaResult lean = core::AggregateViewsWithEvidence(fv, t, opt, weight, nullptr);
     EXPECT_EQ(lean.mean_embedding.size(), 0);
@@ -199,12 +227,14 @@ TEST(Tta, AccumulatorIsBitIdenticalToTheAllAtOnceAggregation) {
             const core::WeightOptions weight;
             for (const bool with_evidence : {false, true}) {
                 core::ClassEvidence want_ev, got_ev;
+                const double threshold = with_evidence ? 0.5 : 0.0;
                 const core::TtaResult want = core::AggregateViewsWithEvidence(
-                    fv, t, opt, weight, with_evidence ? &want_ev : nullptr);
+                    fv, t, opt, weight, with_evidence ? &want_ev : nullptr, threshold);
                 core::TtaAccumulator acc(n, static_cast<int>(m), t, opt);
                 for (const core::FeatureView& v : fv) acc.Add(v);
                 EXPECT_EQ(acc.added(), m);
-                const core::TtaResult got = acc.Finish(weight, with_evidence ? &got_ev : nullptr);
+                const core::TtaResult got =
+                    acc.Finish(weight, with_evidence ? &got_ev : nullptr, threshold);
                 const std::string what = "n " + std::to_string(n) + " d " + std::to_string(d) +
                                          " mode " + core::ToString(mode) +
                                          (with_evidence ? " with evidence" : "");
@@ -215,6 +245,7 @@ TEST(Tta, AccumulatorIsBitIdenticalToTheAllAtOnceAggregation) {
                 EXPECT_EQ(got_ev.sums, want_ev.sums) << what;
                 EXPECT_EQ(got_ev.weight, want_ev.weight) << what;
                 EXPECT_EQ(got_ev.count, want_ev.count) << what;
+                EXPECT_EQ(got_ev.all_weight, want_ev.all_weight) << what;
             }
         }
     }
@@ -357,6 +388,42 @@ TEST(Prototypes, SceneAdaptiveHandCase) {
     EXPECT_EQ(r.support, (std::vector<int64_t>{2, 1, 0}));
     const core::SceneAdaptiveResult all = core::SceneAdaptivePrototypes(h, y, w, t, 1.0);
     EXPECT_NEAR(all.prototypes(0, 0), mu0.x(), 1e-6);
+}
+
+TEST(Prototypes, ConfidentEvidenceAndReliableShareHandCase) {
+    core::MatrixXfR t(2, 2);
+    t << 1, 0, 0, 1;
+    // Three vertices predicted class 0 (reliability 0.95, 0.5, 0.92; weights 1, 2, 1), one class 1
+    // (reliability 0.3).
+    core::MatrixXfR h(4, 2), y(4, 2);
+    h << 1, 1, 5, -5, 1, 3, 0, 2;
+    y << 0.9f, 0.1f, 0.6f, 0.4f, 0.8f, 0.2f, 0.2f, 0.8f;
+    const std::vector<float> w = {1.0f, 2.0f, 1.0f, 0.5f};
+    const std::vector<float> rho = {0.95f, 0.5f, 0.92f, 0.3f};
+    const core::ClassEvidence ev = core::SumEvidence(h, y, w, rho, 0.9);
+    EXPECT_EQ(ev.count, (std::vector<int64_t>{2, 0}));  // vertex 1 (rho 0.5) and 3 are dropped
+    EXPECT_DOUBLE_EQ(ev.weight[0], 2.0);
+    EXPECT_DOUBLE_EQ(ev.all_weight[0], 4.0);
+    EXPECT_DOUBLE_EQ(ev.all_weight[1], 0.5);
+    EXPECT_DOUBLE_EQ(ev.sums(0, 0), 2.0);  // (1, 1) + (1, 3)
+    EXPECT_DOUBLE_EQ(ev.sums(0, 1), 4.0);
+    core::AdaptOptions o;
+    o.eta = 0.5;
+    o.min_reliability = 0.9;
+    o.reliable_share = true;
+    const core::SceneAdaptiveResult r = core::AdaptPrototypes(ev, t, o);
+    // eta_0 = 0.5 * 2 / 4 = 0.25 toward mu_0 = norm(2, 4); class 1 has no reliable evidence.
+    const Eigen::Vector2d mu0 = Eigen::Vector2d(2, 4).normalized();
+    const Eigen::Vector2d t0 = (0.75 * Eigen::Vector2d(1, 0) + 0.25 * mu0).normalized();
+    EXPECT_NEAR(r.prototypes(0, 0), t0.x(), 1e-6);
+    EXPECT_NEAR(r.prototypes(0, 1), t0.y(), 1e-6);
+    EXPECT_NEAR(r.prototypes(1, 1), 1.0, 1e-6);
+    o.reliable_share = false;  // eta for every class
+    const core::SceneAdaptiveResult flat = core::AdaptPrototypes(ev, t, o);
+    const Eigen::Vector2d f0 = (0.5 * Eigen::Vector2d(1, 0) + 0.5 * mu0).normalized();
+    EXPECT_NEAR(flat.prototypes(0, 0), f0.x(), 1e-6);
+    o.min_reliability = 1.5;
+    EXPECT_THROW(core::AdaptPrototypes(ev, t, o), core::ConfigError);
 }
 
 }  // namespace

@@ -183,13 +183,16 @@ void GeometricGraphOptions::Validate() const {
     if (k < 1) throw ConfigError("geo.k = " + std::to_string(k) + ": must be >= 1");
     if (!(sigma >= 0.0))
         throw ConfigError("geo.sigma = " + std::to_string(sigma) + ": must be >= 0 (0 = median)");
+    if (!(plane >= 0.0))
+        throw ConfigError("geo.plane = " + std::to_string(plane) + ": must be >= 0 (0 = off)");
 }
 
 nlohmann::json GeometricGraphOptions::ToJson() const {
     return {{"source", source == GeometricGraphSource::kKnn ? "knn" : "mesh"},
             {"k", k},
             {"sigma", sigma},
-            {"oriented_normals", oriented_normals}};
+            {"oriented_normals", oriented_normals},
+            {"plane", plane}};
 }
 
 void FeatureGraphOptions::Validate() const {
@@ -245,22 +248,30 @@ SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& norma
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
     const bool have_normals = normals.rows() == n && n > 0;
     const bool oriented = options.oriented_normals;
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048),
-                      [&](const tbb::blocked_range<int64_t>& r) {
-                          for (int64_t i = r.begin(); i != r.end(); ++i) {
-                              for (int64_t e = g.row_ptr[static_cast<size_t>(i)];
-                                   e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
-                                  const int32_t j = g.col[static_cast<size_t>(e)];
-                                  float s = std::exp(-g.weight[static_cast<size_t>(e)] *
-                                                     inv_s2);  // the weight holds |p_i - p_j|^2
-                                  if (have_normals) {
-                                      const float dot = normals.row(i).dot(normals.row(j));
-                                      s *= oriented ? std::max(0.0f, dot) : std::abs(dot);
-                                  }
-                                  g.weight[static_cast<size_t>(e)] = s;
-                              }
-                          }
-                      });
+    const bool plane = have_normals && options.plane > 0.0;
+    const auto inv_t2 = static_cast<float>(plane ? 1.0 / std::pow(options.plane * sigma, 2) : 0.0);
+    tbb::parallel_for(
+        tbb::blocked_range<int64_t>(0, n, 2048), [&](const tbb::blocked_range<int64_t>& r) {
+            for (int64_t i = r.begin(); i != r.end(); ++i) {
+                for (int64_t e = g.row_ptr[static_cast<size_t>(i)];
+                     e < g.row_ptr[static_cast<size_t>(i) + 1]; ++e) {
+                    const int32_t j = g.col[static_cast<size_t>(e)];
+                    float s = std::exp(-g.weight[static_cast<size_t>(e)] *
+                                       inv_s2);  // the weight holds |p_i - p_j|^2
+                    if (have_normals) {
+                        const float dot = normals.row(i).dot(normals.row(j));
+                        s *= oriented ? std::max(0.0f, dot) : std::abs(dot);
+                        if (plane) {
+                            const Eigen::RowVector3f dp = positions.row(j) - positions.row(i);
+                            const float a = normals.row(i).dot(dp);
+                            const float b = normals.row(j).dot(dp);
+                            s *= std::exp(-(a * a + b * b) * inv_t2);
+                        }
+                    }
+                    g.weight[static_cast<size_t>(e)] = s;
+                }
+            }
+        });
     return g;
 }
 
@@ -386,6 +397,32 @@ SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
     const float inv_s2 = static_cast<float>(1.0 / (sigma * sigma));
     for (float& w : g.weight) w = std::exp(-w * inv_s2);  // SymmetrizeKnn kept |phi_i - phi_j|^2
     return g;
+}
+
+EdgeGate ParseEdgeGate(const std::string& name) {
+    if (name == "none") return EdgeGate::kNone;
+    if (name == "uncertain") return EdgeGate::kUncertain;
+    throw ConfigError("edge gate = " + name + ": must be none or uncertain");
+}
+
+const char* EdgeGateName(EdgeGate gate) {
+    return gate == EdgeGate::kUncertain ? "uncertain" : "none";
+}
+
+void GateEdges(SparseGraph& g, std::span<const float> w, EdgeGate gate) {
+    if (static_cast<int64_t>(w.size()) != g.num_vertices) {
+        throw Error("GateEdges: " + std::to_string(w.size()) + " weights for a graph of " +
+                    std::to_string(g.num_vertices) + " vertices");
+    }
+    if (gate == EdgeGate::kNone) return;
+    tbb::parallel_for(int64_t{0}, g.num_vertices, [&](int64_t i) {
+        const float wi = w[static_cast<size_t>(i)];
+        for (int64_t q = g.row_ptr[static_cast<size_t>(i)];
+             q < g.row_ptr[static_cast<size_t>(i) + 1]; ++q) {
+            const float wj = w[static_cast<size_t>(g.col[static_cast<size_t>(q)])];
+            g.weight[static_cast<size_t>(q)] *= 1.0f - std::min(wi, wj);
+        }
+    });
 }
 
 }  // namespace utto::core

@@ -20,18 +20,33 @@ void RefineOptions::Validate() const {
     geo.Validate();
     sem.Validate();
     cg.Validate();
-    if (!(eta >= 0.0 && eta <= 1.0))
-        throw ConfigError("eta = " + std::to_string(eta) + ": must be in [0, 1]");
+    Adapt().Validate();
     if (!(lambda_g >= 0.0))
         throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
     if (!(lambda_s >= 0.0))
         throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
 }
 
+AdaptOptions RefineOptions::Adapt() const {
+    AdaptOptions a;
+    a.eta = eta;
+    a.min_reliability = prototype_min_reliability;
+    a.reliable_share = prototype_reliable_share;
+    return a;
+}
+
 nlohmann::json RefineOptions::ToJson() const {
-    return {{"tta", tta.ToJson()},  {"weight", weight.ToJson()}, {"eta", eta},
-            {"geo", geo.ToJson()},  {"sem", sem.ToJson()},       {"lambda_g", lambda_g},
-            {"lambda_s", lambda_s}, {"cg", cg.ToJson()}};
+    return {{"tta", tta.ToJson()},
+            {"weight", weight.ToJson()},
+            {"eta", eta},
+            {"prototype_min_reliability", prototype_min_reliability},
+            {"prototype_reliable_share", prototype_reliable_share},
+            {"geo", geo.ToJson()},
+            {"sem", sem.ToJson()},
+            {"lambda_g", lambda_g},
+            {"lambda_s", lambda_s},
+            {"edge_gate", EdgeGateName(edge_gate)},
+            {"cg", cg.ToJson()}};
 }
 
 RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
@@ -56,10 +71,10 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     Stopwatch stage;
     ClassEvidence evidence;
     ClassEvidence* wanted = opt.eta > 0.0 ? &evidence : nullptr;
-    TtaResult tta =
-        in.accumulated != nullptr
-            ? in.accumulated->Finish(opt.weight, wanted)
-            : AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, wanted);
+    TtaResult tta = in.accumulated != nullptr
+                        ? in.accumulated->Finish(opt.weight, wanted, opt.prototype_min_reliability)
+                        : AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight,
+                                                     wanted, opt.prototype_min_reliability);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
@@ -73,7 +88,7 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     // §2.2 scene-adaptive prototypes and Y~ from H-bar.
     stage.Restart();
     if (opt.eta > 0.0) {
-        SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.eta);
+        SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.Adapt());
         r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
         tta.mean_embedding = MatrixXfR();
         r.prototype_support = std::move(adapted.support);
@@ -124,6 +139,9 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
         weights[static_cast<size_t>(i)] =
             r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])];
     });
+    // Uncertainty-guided consistency: an edge smooths as much as one of its ends is uncertain.
+    if (opt.lambda_g > 0.0) GateEdges(g_geo, weights, opt.edge_gate);
+    if (r.sem_edges > 0) GateEdges(g_sem, weights, opt.edge_gate);
     const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);
     r.timings.graphs_s = stage.Seconds();
 

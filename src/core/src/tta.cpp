@@ -140,6 +140,7 @@ struct Aggregation {
     const TtaOptions* options = nullptr;
     const WeightOptions* weight = nullptr;  ///< with evidence: w_v = weight(rho_v)
     TtaResult* out = nullptr;
+    double evidence_min_reliability = 0.0;  ///< V_c keeps the vertices with rho_v >= this
 };
 
 using ArgmaxMatrix = Eigen::Matrix<int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -214,9 +215,12 @@ void FinishRows(const Aggregation& a, int64_t r0, int64_t rows, int64_t m,
             Eigen::Index cls = 0;
             dsum.row(i).maxCoeff(&cls);
             const auto w = static_cast<double>(static_cast<float>((*a.weight)(rho)));
-            evidence->sums.row(cls) += w * hsum.row(i).cast<double>();
-            evidence->weight[static_cast<size_t>(cls)] += w;
-            ++evidence->count[static_cast<size_t>(cls)];
+            evidence->all_weight[static_cast<size_t>(cls)] += w;
+            if (rho >= a.evidence_min_reliability) {
+                evidence->sums.row(cls) += w * hsum.row(i).cast<double>();
+                evidence->weight[static_cast<size_t>(cls)] += w;
+                ++evidence->count[static_cast<size_t>(cls)];
+            }
         }
     }
     out.unary.middleRows(r0, rows) = dsum;
@@ -258,6 +262,7 @@ ClassEvidence ZeroEvidence(int64_t c, int64_t d) {
     e.sums = Eigen::MatrixXd::Zero(c, d);
     e.weight.assign(static_cast<size_t>(c), 0.0);
     e.count.assign(static_cast<size_t>(c), 0);
+    e.all_weight.assign(static_cast<size_t>(c), 0.0);
     return e;
 }
 
@@ -286,6 +291,7 @@ ClassEvidence ForEachBlock(int64_t n, int64_t c, int64_t d, bool with_evidence, 
             for (size_t k = 0; k < x.weight.size(); ++k) {
                 x.weight[k] += y.weight[k];
                 x.count[k] += y.count[k];
+                x.all_weight[k] += y.all_weight[k];
             }
             return x;
         },
@@ -296,7 +302,7 @@ ClassEvidence ForEachBlock(int64_t n, int64_t c, int64_t d, bool with_evidence, 
 /// per-chunk scratch; with `evidence`, the class evidence (w_v = (*weight)(rho_v)).
 TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototypes,
                     const TtaOptions& options, const WeightOptions* weight, ClassEvidence* evidence,
-                    bool keep_mean) {
+                    bool keep_mean, double evidence_min_reliability) {
     options.Validate();
     if (weight) weight->Validate();
     CheckViews(views, prototypes);
@@ -307,7 +313,7 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
         out.mean_embedding.resize(n, d);
         AdviseHugePages(out.mean_embedding);
     }
-    const Aggregation a{views, &packed, &options, weight, &out};
+    const Aggregation a{views, &packed, &options, weight, &out, evidence_min_reliability};
     ClassEvidence total =
         ForEachBlock(n, c, d, evidence != nullptr,
                      [&](int64_t r0, int64_t rows, Eigen::Ref<MatrixXfR> hsum, ClassEvidence* acc) {
@@ -323,13 +329,15 @@ TtaResult Aggregate(std::span<const FeatureView> views, const MatrixXfR& prototy
 
 TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& prototypes,
                          const TtaOptions& options) {
-    return Aggregate(views, prototypes, options, nullptr, nullptr, true);
+    return Aggregate(views, prototypes, options, nullptr, nullptr, true, 0.0);
 }
 
 TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
                                      const MatrixXfR& prototypes, const TtaOptions& options,
-                                     const WeightOptions& weight, ClassEvidence* evidence) {
-    return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr);
+                                     const WeightOptions& weight, ClassEvidence* evidence,
+                                     double evidence_min_reliability) {
+    return Aggregate(views, prototypes, options, &weight, evidence, evidence != nullptr,
+                     evidence_min_reliability);
 }
 
 struct TtaAccumulator::State {
@@ -390,7 +398,7 @@ void TtaAccumulator::Add(const FeatureView& view) {
         }
     }
     const auto start = std::chrono::steady_clock::now();
-    const Aggregation a{{}, &s.packed, &s.options, nullptr, nullptr};
+    const Aggregation a{{}, &s.packed, &s.options, nullptr, nullptr, 0.0};
     const int64_t v = s.added, d = s.d;
     const int64_t blocks = (s.n + kRows - 1) / kRows;
     tbb::parallel_for(
@@ -421,7 +429,8 @@ void TtaAccumulator::Add(const FeatureView& view) {
     s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-TtaResult TtaAccumulator::Finish(const WeightOptions& weight, ClassEvidence* evidence) {
+TtaResult TtaAccumulator::Finish(const WeightOptions& weight, ClassEvidence* evidence,
+                                 double evidence_min_reliability) {
     State& s = *s_;
     if (s.added != s.m)
         throw Error("TtaAccumulator: " + std::to_string(s.added) + " of " + std::to_string(s.m) +
@@ -429,7 +438,7 @@ TtaResult TtaAccumulator::Finish(const WeightOptions& weight, ClassEvidence* evi
     weight.Validate();
     const bool keep_mean = evidence != nullptr;
     TtaResult out = NewResult(s.n, s.c);
-    const Aggregation a{{}, &s.packed, &s.options, &weight, &out};
+    const Aggregation a{{}, &s.packed, &s.options, &weight, &out, evidence_min_reliability};
     const Eigen::VectorXf no_entropy = Eigen::VectorXf::Zero(kRows);
     ClassEvidence total = ForEachBlock(
         s.n, s.c, s.d, keep_mean,

@@ -80,8 +80,22 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
                                         c.no_utto = true;
                                         c.as_cloud = true;
                                     }));
-    registry.Register(SegmentMethod("utto-w1", "UTTO with w = 1 (no reliability weighting)", models,
-                                    [](SegmentConfig& c) { c.refine.weight.w_min = 1.0; }));
+    registry.Register(SegmentMethod("utto-w1",
+                                    "UTTO with w = 1 (no reliability weighting; the edges ungated)",
+                                    models, [](SegmentConfig& c) {
+                                        c.refine.weight.w_min = 1.0;
+                                        c.refine.edge_gate = core::EdgeGate::kNone;
+                                    }));
+    registry.Register(SegmentMethod(
+        "utto-no-gate", "UTTO with the graphs' affinities not gated by the weights", models,
+        [](SegmentConfig& c) { c.refine.edge_gate = core::EdgeGate::kNone; }));
+    registry.Register(SegmentMethod(
+        "utto-all-evidence",
+        "UTTO with the scene evidence from every vertex (no reliability threshold, one eta)",
+        models, [](SegmentConfig& c) {
+            c.refine.prototype_min_reliability = 0.0;
+            c.refine.prototype_reliable_share = false;
+        }));
     registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)",
                                     models, [](SegmentConfig& c) { c.refine.eta = 0.0; }));
     registry.Register(SegmentMethod("utto-single-template",

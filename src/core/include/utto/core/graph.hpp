@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "utto/core/knn.hpp"
@@ -40,12 +42,18 @@ struct GeometricGraphOptions {
     /// Normals whose sign is arbitrary (PCA without orientation) use |n_i . n_j| instead of
     /// max(0, n_i . n_j).
     bool oriented_normals = true;
+    /// With normals: S^g_ij also falls with each point's distance from the other's tangent plane,
+    /// exp(-((n_i . (p_j - p_i))^2 + (n_j . (p_j - p_i))^2) / (plane * sigma_g)^2); 0 = off.
+    /// Parallel surfaces a few centimetres apart (a shelf over a shelf, a seat over a frame) and
+    /// the two sides of a crease stop smoothing into each other.
+    double plane = 0.5;
     void Validate() const;
     /// The fields under their names, for run records.
     [[nodiscard]] nlohmann::json ToJson() const;
 };
 
-/// E_g with S^g_ij = exp(-|p_i - p_j|^2 / sigma_g^2) * max(0, n_i . n_j) (METHOD §2.3). With no
+/// E_g with S^g_ij = exp(-|p_i - p_j|^2 / sigma_g^2) * max(0, n_i . n_j) (METHOD §2.3), times the
+/// tangent-plane factor of GeometricGraphOptions::plane. With no
 /// normals (0 rows) the normal factor is 1. Mesh-edge graphs use the faces' edges.
 SparseGraph BuildGeometricGraph(const Points3f& positions, const Points3f& normals,
                                 const Faces3i& faces, const GeometricGraphOptions& options);
@@ -72,5 +80,20 @@ struct FeatureGraphOptions {
 /// then one round of neighbours of neighbours.
 SparseGraph BuildFeatureGraph(const MatrixXfR& phi, const Points3f& positions,
                               const FeatureGraphOptions& options);
+
+/// How the data weights w_v gate a graph's affinities.
+enum class EdgeGate {
+    kNone,       ///< S_ij as built
+    kUncertain,  ///< S_ij * (1 - min(w_i, w_j)): two confident vertices are not smoothed together
+};
+
+/// "none" or "uncertain"; throws ConfigError otherwise.
+EdgeGate ParseEdgeGate(const std::string& name);
+[[nodiscard]] const char* EdgeGateName(EdgeGate gate);
+
+/// Scales every affinity of `graph` by the gate of its two ends' weights (one per vertex, in the
+/// graph's vertex order). The graph stays symmetric and non-negative. Throws Error when the weights
+/// do not match the graph's vertices.
+void GateEdges(SparseGraph& graph, std::span<const float> weights, EdgeGate gate);
 
 }  // namespace utto::core

@@ -7,21 +7,30 @@
 
 #include "utto/core/cg.hpp"
 #include "utto/core/graph.hpp"
+#include "utto/core/prototypes.hpp"
 #include "utto/core/reliability.hpp"
 #include "utto/core/tta.hpp"
 
 namespace utto::core {
 
 struct RefineOptions {
-    TtaOptions tta;             ///< tau and the reliability mode
-    WeightOptions weight;       ///< W(rho)
-    double eta = 0.3;           ///< share of scene evidence in the adapted prototypes
+    TtaOptions tta;        ///< tau and the reliability mode
+    WeightOptions weight;  ///< W(rho)
+    double eta = 0.3;      ///< share of scene evidence in the adapted prototypes
+    /// Scene evidence from the confident vertices only: rho_v >= this (0: every vertex)
+    double prototype_min_reliability = 0.9;
+    /// eta_c = eta * the reliable share of class c's weight (false: eta for every class)
+    bool prototype_reliable_share = true;
     GeometricGraphOptions geo;  ///< E_geo graph
     FeatureGraphOptions sem;    ///< E_sem graph (used when phi is given)
-    double lambda_g = 1.0;      ///< weight of E_geo
-    double lambda_s = 0.5;      ///< weight of E_sem
-    CgOptions cg;               ///< the sparse solve
+    double lambda_g = 3.0;      ///< weight of E_geo
+    double lambda_s = 0.1;      ///< weight of E_sem
+    /// Both graphs' affinities gated by the data weights: S_ij * (1 - min(w_i, w_j))
+    EdgeGate edge_gate = EdgeGate::kUncertain;
+    CgOptions cg;  ///< the sparse solve
     void Validate() const;
+    /// The scene-adaptive prototype options (eta, min reliability, reliable share).
+    [[nodiscard]] AdaptOptions Adapt() const;
     /// The fields under their names (the parts as objects: tta, weight, geo, sem, cg), for run
     /// records.
     [[nodiscard]] nlohmann::json ToJson() const;

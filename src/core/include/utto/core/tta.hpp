@@ -50,11 +50,13 @@ TtaResult AggregateViews(std::span<const FeatureView> views, const MatrixXfR& pr
 MatrixXfR CosineSoftmax(const MatrixXfR& h, const MatrixXfR& prototypes, double tau);
 
 /// AggregateViews that also sums the class evidence with w_v = weight(rho_v) on the way
-/// (deterministic for any thread count). H-bar is kept in mean_embedding only when evidence is
-/// wanted (Y~ needs it then); without, the views are reduced block by block and H-bar never stored.
+/// (deterministic for any thread count), V_c keeping the vertices with rho_v >=
+/// evidence_min_reliability. H-bar is kept in mean_embedding only when evidence is wanted (Y~
+/// needs it then); without, the views are reduced block by block and H-bar never stored.
 TtaResult AggregateViewsWithEvidence(std::span<const FeatureView> views,
                                      const MatrixXfR& prototypes, const TtaOptions& options,
-                                     const WeightOptions& weight, ClassEvidence* evidence);
+                                     const WeightOptions& weight, ClassEvidence* evidence,
+                                     double evidence_min_reliability = 0.0);
 
 /// AggregateViewsWithEvidence with the views given one at a time, so that each can be freed once
 /// added: the running sums take V x (d + 2C + M) values where the views take M x V x d. The
@@ -72,8 +74,10 @@ class TtaAccumulator {
     /// when every view was already added.
     void Add(const FeatureView& view);
     /// After every view: the aggregation; with `evidence`, H-bar is kept in mean_embedding and the
-    /// class evidence summed with w_v = weight(rho_v). Once only: the sums are released.
-    TtaResult Finish(const WeightOptions& weight, ClassEvidence* evidence);
+    /// class evidence summed with w_v = weight(rho_v) (V_c: rho_v >= evidence_min_reliability).
+    /// Once only: the sums are released.
+    TtaResult Finish(const WeightOptions& weight, ClassEvidence* evidence,
+                     double evidence_min_reliability = 0.0);
 
     [[nodiscard]] int added() const;
     [[nodiscard]] double seconds() const;  ///< spent in Add so far

@@ -9,7 +9,7 @@ utto=build/apps/utto/utto
 mkdir -p "$out/root"
 "$utto" --quiet synth --count 10 --first-seed 0 --frames 1 --width 64 --height 48 --out "$out/root"
 find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' | sort > "$out/root/val.txt"
-methods=backbone,segment,utto-w1,utto-eta0,utto-all-evidence,utto-single-template,utto-no-sem,utto-no-geo,utto-no-gate,utto-m1,utto-m4,utto-m12
+methods=backbone,segment,utto-w1,utto-eta0,utto-all-evidence,utto-single-template,utto-no-sem,utto-no-geo,utto-no-plane,utto-m1,utto-m4,utto-m12
 "$utto" --quiet run --dataset synthrooms --root "$out/root" --split val --methods "$methods" \
   --labelsets scannet20 --out "$out/run" --resume
 "$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv" --json "$out/table.json"

@@ -80,15 +80,11 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
                                         c.no_utto = true;
                                         c.as_cloud = true;
                                     }));
-    registry.Register(SegmentMethod("utto-w1",
-                                    "UTTO with w = 1 (no reliability weighting; the edges ungated)",
-                                    models, [](SegmentConfig& c) {
-                                        c.refine.weight.w_min = 1.0;
-                                        c.refine.edge_gate = core::EdgeGate::kNone;
-                                    }));
-    registry.Register(SegmentMethod(
-        "utto-no-gate", "UTTO with the graphs' affinities not gated by the weights", models,
-        [](SegmentConfig& c) { c.refine.edge_gate = core::EdgeGate::kNone; }));
+    registry.Register(SegmentMethod("utto-w1", "UTTO with w = 1 (no reliability weighting)", models,
+                                    [](SegmentConfig& c) { c.refine.weight.w_min = 1.0; }));
+    registry.Register(SegmentMethod("utto-no-plane",
+                                    "UTTO without the tangent-plane factor of E_geo", models,
+                                    [](SegmentConfig& c) { c.refine.geo.plane = 0.0; }));
     registry.Register(SegmentMethod(
         "utto-all-evidence",
         "UTTO with the scene evidence from every vertex (no reliability threshold, one eta)",

@@ -23,10 +23,10 @@ struct RefineOptions {
     bool prototype_reliable_share = true;
     GeometricGraphOptions geo;  ///< E_geo graph
     FeatureGraphOptions sem;    ///< E_sem graph (used when phi is given)
-    double lambda_g = 3.0;      ///< weight of E_geo
+    double lambda_g = 6.0;      ///< weight of E_geo
     double lambda_s = 0.1;      ///< weight of E_sem
-    /// Both graphs' affinities gated by the data weights: S_ij * (1 - min(w_i, w_j))
-    EdgeGate edge_gate = EdgeGate::kUncertain;
+    /// kUncertain: both graphs' affinities gated by the data weights, S_ij * (1 - min(w_i, w_j))
+    EdgeGate edge_gate = EdgeGate::kNone;
     CgOptions cg;  ///< the sparse solve
     void Validate() const;
     /// The scene-adaptive prototype options (eta, min reliability, reliable share).

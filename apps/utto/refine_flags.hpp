@@ -70,6 +70,7 @@ inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string*
             std::map<std::string, core::EdgeGate>{{"none", core::EdgeGate::kNone},
                                                   {"uncertain", core::EdgeGate::kUncertain}},
             CLI::ignore_case))
+        ->option_text("none|uncertain")
         ->default_str(core::EdgeGateName(o.edge_gate));
     cmd->add_option("--cg-tol", o.cg.relative_tolerance,
                     "Relative residual tolerance of the CG solve")

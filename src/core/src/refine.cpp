@@ -139,7 +139,7 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
         weights[static_cast<size_t>(i)] =
             r.weights[static_cast<size_t>(order[static_cast<size_t>(i)])];
     });
-    // Uncertainty-guided consistency: an edge smooths as much as one of its ends is uncertain.
+    // With edge_gate = kUncertain an edge smooths only as much as one of its ends is uncertain.
     if (opt.lambda_g > 0.0) GateEdges(g_geo, weights, opt.edge_gate);
     if (r.sem_edges > 0) GateEdges(g_sem, weights, opt.edge_gate);
     const ConsistencySystem system(weights, g_geo, opt.lambda_g, g_sem, opt.lambda_s);

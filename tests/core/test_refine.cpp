@@ -66,14 +66,25 @@ double Accuracy(const core::MatrixXfR& probs, const std::vector<int>& truth) {
     return static_cast<double>(ok) / static_cast<double>(probs.rows());
 }
 
+/// Refine's inputs over a planted scene (positions, views, prototypes; no phi). The views refer to
+/// `p` and to this object, which therefore stays where it is made.
+struct PlantedInputs {
+    explicit PlantedInputs(const Planted& p) {
+        for (const auto& v : p.views) views.push_back({v.data(), v.rows(), v.cols()});
+        in.positions = &p.positions;
+        in.views = views;
+        in.prototypes = &p.prototypes;
+    }
+    PlantedInputs(const PlantedInputs&) = delete;
+    PlantedInputs& operator=(const PlantedInputs&) = delete;
+    std::vector<core::FeatureView> views;
+    core::RefineInputs in;
+};
+
 TEST(Refine, PlantedProblemIsMeasurablyImproved) {
     const Planted p = MakePlanted(42);
-    std::vector<core::FeatureView> fv;
-    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
-    core::RefineInputs in;
-    in.positions = &p.positions;
-    in.views = fv;
-    in.prototypes = &p.prototypes;
+    const PlantedInputs planted(p);
+    core::RefineInputs in = planted.in;
     in.phi = &p.phi;
     core::RefineOptions opt;
     opt.tta.tau = 10.0;
@@ -108,12 +119,8 @@ TEST(Refine, PlantedProblemIsMeasurablyImproved) {
 
 TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     const Planted p = MakePlanted(3);
-    std::vector<core::FeatureView> fv;
-    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
-    core::RefineInputs in;
-    in.positions = &p.positions;
-    in.views = fv;
-    in.prototypes = &p.prototypes;
+    const PlantedInputs planted(p);
+    core::RefineInputs in = planted.in;
     core::RefineOptions opt;
     opt.lambda_g = 0.0;
     opt.lambda_s = 0.0;
@@ -126,12 +133,8 @@ TEST(Refine, GatedEdgesBetweenFullyConfidentVerticesDoNotSmooth) {
     // With w_v = 1 everywhere (w_min = 1) the uncertainty gate 1 - min(w_i, w_j) removes every
     // edge, so the solve returns Y~; ungated, the same graph changes the probabilities.
     const Planted p = MakePlanted(4);
-    std::vector<core::FeatureView> fv;
-    for (const auto& v : p.views) fv.push_back({v.data(), v.rows(), v.cols()});
-    core::RefineInputs in;
-    in.positions = &p.positions;
-    in.views = fv;
-    in.prototypes = &p.prototypes;
+    const PlantedInputs planted(p);
+    core::RefineInputs in = planted.in;
     core::RefineOptions opt;
     opt.weight.w_min = 1.0;
     opt.eta = 0.0;

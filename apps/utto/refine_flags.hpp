@@ -67,8 +67,9 @@ inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string*
                     "Gate both graphs' affinities by the data weights: uncertain "
                     "(S_ij * (1 - min(w_i, w_j))) or none")
         ->transform(CLI::CheckedTransformer(
-            std::map<std::string, core::EdgeGate>{{"none", core::EdgeGate::kNone},
-                                                  {"uncertain", core::EdgeGate::kUncertain}},
+            std::map<std::string, core::EdgeGate>{
+                {core::EdgeGateName(core::EdgeGate::kNone), core::EdgeGate::kNone},
+                {core::EdgeGateName(core::EdgeGate::kUncertain), core::EdgeGate::kUncertain}},
             CLI::ignore_case))
         ->option_text("none|uncertain")
         ->default_str(core::EdgeGateName(o.edge_gate));

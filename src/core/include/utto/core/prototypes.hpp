@@ -30,9 +30,9 @@ struct AdaptOptions {
     double eta = 0.3;  ///< share of scene evidence: t~_c = norm((1 - eta_c) t_c + eta_c mu_c)
     /// V_c keeps the vertices with rho_v >= this (0: every vertex whose argmax is c)
     double min_reliability = 0.9;
-    /// eta_c = eta * (the reliable share of c's weight, weight / all_weight): a class predicted
-    /// mostly where the views disagree moves little. false: eta_c = eta.
-    bool reliable_share = true;
+    /// true: eta_c = eta * (the reliable share of c's weight, weight / all_weight), so that a class
+    /// predicted mostly where the views disagree moves little. false: eta_c = eta.
+    bool reliable_share = false;
     void Validate() const;
 };
 

@@ -19,8 +19,8 @@ struct RefineOptions {
     double eta = 0.3;      ///< share of scene evidence in the adapted prototypes
     /// Scene evidence from the confident vertices only: rho_v >= this (0: every vertex)
     double prototype_min_reliability = 0.9;
-    /// eta_c = eta * the reliable share of class c's weight (false: eta for every class)
-    bool prototype_reliable_share = true;
+    /// true: eta_c = eta * the reliable share of class c's weight (false: eta for every class)
+    bool prototype_reliable_share = false;
     GeometricGraphOptions geo;  ///< E_geo graph
     FeatureGraphOptions sem;    ///< E_sem graph (used when phi is given)
     double lambda_g = 6.0;      ///< weight of E_geo

@@ -599,8 +599,9 @@ TEST_F(CliCatalogue, InterruptLeavesNoOutput) {
                 _exit(127);
             }
             // Wait until the staging folder exists (the command has started writing), then signal.
+            // Up to 60 s: on a loaded machine a reconstruction can take over 10 s to get there.
             bool started = false;
-            for (int i = 0; i < 400 && !started; ++i) {
+            for (int i = 0; i < 2400 && !started; ++i) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(25));
                 started = !Leftovers(dir_->path()).empty();
             }

@@ -26,12 +26,12 @@ inline void AddRefineOptions(CLI::App* cmd, core::RefineOptions& o, std::string*
                     "Smallest data weight in W(rho) = w_min + (1 - w_min) rho^gamma")
         ->capture_default_str();
     cmd->add_option("--gamma", o.weight.gamma, "Exponent gamma of W(rho)")->capture_default_str();
-    cmd->add_option("--eta", o.eta, "Share of scene evidence in the adapted prototypes")
+    cmd->add_option("--eta", o.adapt.eta, "Share of scene evidence in the adapted prototypes")
         ->capture_default_str();
-    cmd->add_option("--prototype-min-reliability", o.prototype_min_reliability,
+    cmd->add_option("--prototype-min-reliability", o.adapt.min_reliability,
                     "Scene evidence only from vertices with reliability >= this (0 = all)")
         ->capture_default_str();
-    cmd->add_option("--prototype-reliable-share", o.prototype_reliable_share,
+    cmd->add_option("--prototype-reliable-share", o.adapt.reliable_share,
                     "Scale eta per class by the reliable share of its weight (true/false)")
         ->capture_default_str();
     cmd->add_option("--geo-graph", *geo_graph, "Geometric graph: knn or mesh (the faces' edges)")

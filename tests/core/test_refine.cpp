@@ -124,7 +124,7 @@ TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {
     core::RefineOptions opt;
     opt.lambda_g = 0.0;
     opt.lambda_s = 0.0;
-    opt.eta = 0.0;
+    opt.adapt.eta = 0.0;
     const core::RefineResult r = core::Refine(in, opt);
     EXPECT_LT((r.probs - r.unary).cwiseAbs().maxCoeff(), 1e-5f);  // W X = W Y has X = Y
 }
@@ -137,7 +137,7 @@ TEST(Refine, GatedEdgesBetweenFullyConfidentVerticesDoNotSmooth) {
     core::RefineInputs in = planted.in;
     core::RefineOptions opt;
     opt.weight.w_min = 1.0;
-    opt.eta = 0.0;
+    opt.adapt.eta = 0.0;
     opt.edge_gate = core::EdgeGate::kUncertain;
     const core::RefineResult gated = core::Refine(in, opt);
     EXPECT_GT(gated.geo_edges, 0);
@@ -173,9 +173,9 @@ TEST(RefineOptions, ToJsonRecordsEveryFieldUnderTheNameValidateUses) {
     o.tta.reliability = core::ReliabilityMode::kEntropy;
     o.weight.w_min = 0.2;
     o.weight.gamma = 3.0;
-    o.eta = 0.25;
-    o.prototype_min_reliability = 0.7;
-    o.prototype_reliable_share = false;
+    o.adapt.eta = 0.25;
+    o.adapt.min_reliability = 0.7;
+    o.adapt.reliable_share = false;
     o.edge_gate = core::EdgeGate::kNone;
     o.geo.source = core::GeometricGraphSource::kMeshEdges;
     o.geo.k = 7;

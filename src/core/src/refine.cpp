@@ -20,27 +20,19 @@ void RefineOptions::Validate() const {
     geo.Validate();
     sem.Validate();
     cg.Validate();
-    Adapt().Validate();
+    adapt.Validate();
     if (!(lambda_g >= 0.0))
         throw ConfigError("lambda_g = " + std::to_string(lambda_g) + ": must be >= 0");
     if (!(lambda_s >= 0.0))
         throw ConfigError("lambda_s = " + std::to_string(lambda_s) + ": must be >= 0");
 }
 
-AdaptOptions RefineOptions::Adapt() const {
-    AdaptOptions a;
-    a.eta = eta;
-    a.min_reliability = prototype_min_reliability;
-    a.reliable_share = prototype_reliable_share;
-    return a;
-}
-
 nlohmann::json RefineOptions::ToJson() const {
     return {{"tta", tta.ToJson()},
             {"weight", weight.ToJson()},
-            {"eta", eta},
-            {"prototype_min_reliability", prototype_min_reliability},
-            {"prototype_reliable_share", prototype_reliable_share},
+            {"eta", adapt.eta},
+            {"prototype_min_reliability", adapt.min_reliability},
+            {"prototype_reliable_share", adapt.reliable_share},
             {"geo", geo.ToJson()},
             {"sem", sem.ToJson()},
             {"lambda_g", lambda_g},
@@ -70,11 +62,11 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     // when the scene-adaptive prototypes need it (eta > 0).
     Stopwatch stage;
     ClassEvidence evidence;
-    ClassEvidence* wanted = opt.eta > 0.0 ? &evidence : nullptr;
+    ClassEvidence* wanted = opt.adapt.eta > 0.0 ? &evidence : nullptr;
     TtaResult tta = in.accumulated != nullptr
-                        ? in.accumulated->Finish(opt.weight, wanted, opt.prototype_min_reliability)
+                        ? in.accumulated->Finish(opt.weight, wanted, opt.adapt.min_reliability)
                         : AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight,
-                                                     wanted, opt.prototype_min_reliability);
+                                                     wanted, opt.adapt.min_reliability);
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
@@ -87,8 +79,8 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
 
     // §2.2 scene-adaptive prototypes and Y~ from H-bar.
     stage.Restart();
-    if (opt.eta > 0.0) {
-        SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.Adapt());
+    if (opt.adapt.eta > 0.0) {
+        SceneAdaptiveResult adapted = AdaptPrototypes(evidence, *in.prototypes, opt.adapt);
         r.adapted_unary = CosineSoftmax(tta.mean_embedding, adapted.prototypes, opt.tta.tau);
         tta.mean_embedding = MatrixXfR();
         r.prototype_support = std::move(adapted.support);

@@ -89,11 +89,11 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
         "utto-all-evidence",
         "UTTO with the scene evidence from every vertex (no reliability threshold, one eta)",
         models, [](SegmentConfig& c) {
-            c.refine.prototype_min_reliability = 0.0;
-            c.refine.prototype_reliable_share = false;
+            c.refine.adapt.min_reliability = 0.0;
+            c.refine.adapt.reliable_share = false;
         }));
     registry.Register(SegmentMethod("utto-eta0", "UTTO with eta = 0 (no scene-adaptive prototypes)",
-                                    models, [](SegmentConfig& c) { c.refine.eta = 0.0; }));
+                                    models, [](SegmentConfig& c) { c.refine.adapt.eta = 0.0; }));
     registry.Register(SegmentMethod("utto-single-template",
                                     "UTTO with the single template 'a {} in a scene'", models,
                                     [](SegmentConfig& c) { c.templates = "single"; }));

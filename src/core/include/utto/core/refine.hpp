@@ -16,11 +16,7 @@ namespace utto::core {
 struct RefineOptions {
     TtaOptions tta;        ///< tau and the reliability mode
     WeightOptions weight;  ///< W(rho)
-    double eta = 0.3;      ///< share of scene evidence in the adapted prototypes
-    /// Scene evidence from the confident vertices only: rho_v >= this (0: every vertex)
-    double prototype_min_reliability = 0.9;
-    /// true: eta_c = eta * the reliable share of class c's weight (false: eta for every class)
-    bool prototype_reliable_share = false;
+    AdaptOptions adapt;    ///< scene-adaptive prototypes: eta, evidence threshold, per-class eta
     GeometricGraphOptions geo;  ///< E_geo graph
     FeatureGraphOptions sem;    ///< E_sem graph (used when phi is given)
     double lambda_g = 6.0;      ///< weight of E_geo
@@ -29,8 +25,6 @@ struct RefineOptions {
     EdgeGate edge_gate = EdgeGate::kNone;
     CgOptions cg;  ///< the sparse solve
     void Validate() const;
-    /// The scene-adaptive prototype options (eta, min reliability, reliable share).
-    [[nodiscard]] AdaptOptions Adapt() const;
     /// The fields under their names (the parts as objects: tta, weight, geo, sem, cg), for run
     /// records.
     [[nodiscard]] nlohmann::json ToJson() const;

@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "utto/core/error.hpp"
 #include "utto/io/uncommitted_outputs.hpp"
@@ -28,9 +30,28 @@ std::set<fs::path>& Pending() {
     static std::set<fs::path> pending;
     return pending;
 }
+// Set by RemoveUncommittedOutputs: the process is exiting and starts no new output.
+bool& Interrupted() {
+    static bool interrupted = false;
+    return interrupted;
+}
+// With the pending lock held: once interrupted, the calling writer waits for the exit instead of
+// creating a file or folder that the cleanup might already have passed.
+void WaitIfInterrupted(std::unique_lock<std::mutex>& lock) {
+    if (!Interrupted()) return;
+    lock.unlock();
+    for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+}
 void AddPending(const fs::path& p) {
-    const std::lock_guard lock(PendingMutex());
+    std::unique_lock lock(PendingMutex());
+    WaitIfInterrupted(lock);
     Pending().insert(p);
+}
+// create_directories under the pending lock, so that no folder reappears after the cleanup.
+void CreateFolders(const fs::path& p) {
+    std::unique_lock lock(PendingMutex());
+    WaitIfInterrupted(lock);
+    fs::create_directories(p);
 }
 void DropPending(const fs::path& p) {
     const std::lock_guard lock(PendingMutex());
@@ -40,9 +61,19 @@ void DropPending(const fs::path& p) {
 
 void RemoveUncommittedOutputs() {
     const std::lock_guard lock(PendingMutex());
-    for (const fs::path& p : Pending()) {
-        std::error_code ec;
-        fs::remove_all(p, ec);
+    Interrupted() = true;
+    // A writer that registered its file before this call may create it inside a folder while the
+    // folder is being removed (remove_all then fails on a non-empty folder): remove again until
+    // every pending path is gone. New files wait (AddPending), so this ends; at most about 1 s.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+        bool left = false;
+        for (const fs::path& p : Pending()) {
+            std::error_code ec;
+            fs::remove_all(p, ec);
+            left = left || fs::exists(p, ec);
+        }
+        if (!left) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     Pending().clear();
 }
@@ -110,7 +141,13 @@ StagedOutputDir::~StagedOutputDir() {
 
 std::string StagedOutputDir::Path(const std::string& name) const {
     const fs::path p = staging_ / name;
-    if (p.has_parent_path()) fs::create_directories(p.parent_path());
+    if (p.has_parent_path()) CreateFolders(p.parent_path());
+    return p.string();
+}
+
+std::string StagedOutputDir::Folder(const std::string& name) const {
+    const fs::path p = staging_ / name;
+    CreateFolders(p);
     return p.string();
 }
 

@@ -49,17 +49,18 @@ std::string SynthSummary::BriefReport() const {
 
 namespace {
 
-// One scene into `dir` (inside the staging folder); returns the number of valid pixels.
-int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const std::string& dir) {
+// One scene into the folder `name` of `out`; returns the number of valid pixels.
+int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const io::StagedOutputDir& out,
+                   const std::string& name) {
+    const std::string dir = out.Folder(name);
     synth::RoomOptions ro = cfg.room;
     ro.seed = seed;
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, cfg.trajectory, seed);
     const render::DepthRenderer renderer(room.mesh);
-    const std::string name = synth::SceneName(seed);
-    std::filesystem::create_directories(dir + "/depth");
-    std::filesystem::create_directories(dir + "/pose");
-    std::filesystem::create_directories(dir + "/intrinsic");
+    (void)out.Folder(name + "/depth");
+    (void)out.Folder(name + "/pose");
+    (void)out.Folder(name + "/intrinsic");
     io::WriteTextAtomic(dir + "/intrinsic/intrinsic_depth.txt", synth::FormatIntrinsic(cfg.camera));
     io::PlyWriteOptions ply;
     io::WritePly(dir + "/" + name + "_gt.ply", room.mesh, ply);
@@ -100,7 +101,7 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
         for (int i = 0; i < cfg.count; ++i) {
             const uint64_t seed = cfg.first_seed + static_cast<uint64_t>(i);
             const std::string name = synth::SceneName(seed);
-            valid += WriteScene(cfg, seed, out.Path(name));
+            valid += WriteScene(cfg, seed, out, name);
             summary.scene_dirs.push_back(out.FinalPath(name));
             summary.frames += cfg.trajectory.frames;
             ++summary.scenes;

@@ -29,6 +29,8 @@ class StagedOutputDir {
 
     /// Path in the staging folder for an output file named `name` (relative, may hold folders).
     [[nodiscard]] std::string Path(const std::string& name) const;
+    /// Path of a folder `name` in the staging folder, created with its parents.
+    [[nodiscard]] std::string Folder(const std::string& name) const;
     /// The destination path that `name` will have after Commit().
     [[nodiscard]] std::string FinalPath(const std::string& name) const;
     /// Moves every staged file into the destination folder.

@@ -38,12 +38,13 @@ function(utto_configure_target target)
   endif()
 endfunction()
 
-# utto_add_test(<name> SOURCES ... LIBS ...): one GoogleTest executable registered with CTest.
+# utto_add_test(<name> SOURCES ... LIBS ... [RESOURCE_LOCK <name>]): one GoogleTest executable
+# registered with CTest; tests holding the same RESOURCE_LOCK never run at the same time.
 # The tests of core, io, eval and models that link no pipeline form the sanitizer subset: CTest
 # label `sanitizer`, all built by the target `utto_sanitizer_tests` (scripts/test.sh builds and
 # runs them under ASan+UBSan without building the rest).
 function(utto_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   utto_configure_target(${name})
@@ -60,8 +61,12 @@ function(utto_add_test name)
     endif()
     add_dependencies(utto_sanitizer_tests ${name})
   endif()
+  set(lock)
+  if(ARG_RESOURCE_LOCK)
+    set(lock RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "${labels}")
+                       PROPERTIES ENVIRONMENT "UTTO_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS "${labels}" ${lock})
 endfunction()
 
 # The folder the plugin modules are built into: next to the utto binary.

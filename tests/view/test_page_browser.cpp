@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 
 #include "fixture.hpp"
@@ -21,19 +22,36 @@ std::string Chromium() {
     return std::filesystem::exists(path) ? path : std::string();
 }
 
-/// Runs headless Chromium on file://page#hash with `action` (--screenshot=FILE or --dump-dom).
+/// Runs headless Chromium on file://page#hash with `action` (--screenshot=FILE or --dump-dom), in a
+/// fresh profile with its own HOME and XDG folders (nothing shared with another Chromium, such as
+/// ~/.pki or a crash database; TMPDIR stays, as its lock socket's path must be short), and tries
+/// again, at most three times, when a run exits non-zero or `finished` (what a complete run leaves)
+/// does not hold. Each failed try is reported with its exit code and the end of Chromium's log.
 int RunChromium(const testing::TempDir& dir, const std::string& page, const std::string& hash,
-                const std::string& action, const std::string& stdout_file) {
-    const std::string profile = dir.File("profile-" + std::to_string(std::rand()));
-    const std::string cmd =
-        "timeout 120 " + Chromium() +
-        " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic"
-        " --no-first-run --disable-background-networking --disable-component-update --disable-sync"
-        " --disable-dev-shm-usage --user-data-dir=" +
-        profile + " --window-size=800,600 --hide-scrollbars " + action + " 'file://" + page + "#" +
-        hash + "' > " + stdout_file + " 2> " + dir.File("chromium.log");
-    const int status = std::system(cmd.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+                const std::string& action, const std::string& stdout_file,
+                const std::function<bool()>& finished) {
+    static int runs = 0;
+    int code = -1;
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+        const std::string home = dir.File("chromium-" + std::to_string(++runs));
+        std::filesystem::create_directories(home);
+        const std::string cmd =
+            "HOME=" + home + " XDG_CONFIG_HOME=" + home + "/config XDG_CACHE_HOME=" + home +
+            "/cache timeout 120 " + Chromium() +
+            " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic"
+            " --no-first-run --disable-background-networking --disable-component-update"
+            " --disable-sync --disable-breakpad --disable-dev-shm-usage --user-data-dir=" +
+            home + "/profile --window-size=800,600 --hide-scrollbars " + action + " 'file://" +
+            page + "#" + hash + "' > " + stdout_file + " 2> " + dir.File("chromium.log");
+        const int status = std::system(cmd.c_str());
+        code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        if (code == 0 && finished()) return 0;
+        const std::string log = testing::ReadBytes(dir.File("chromium.log"));
+        std::fprintf(stderr, "chromium try %d of 3 (%s): exit %d%s; log ends:\n%s\n", attempt,
+                     action.c_str(), code, code == 0 ? ", output incomplete" : "",
+                     log.substr(log.size() > 2000 ? log.size() - 2000 : 0).c_str());
+    }
+    return code;
 }
 
 struct Image {
@@ -59,14 +77,22 @@ Image ReadPng(const std::string& path) {
 
 Image Screenshot(const testing::TempDir& dir, const std::string& page, const std::string& hash) {
     const std::string png = dir.File("shot-" + hash.substr(hash.find('=') + 1) + ".png");
-    EXPECT_EQ(RunChromium(dir, page, hash, "--screenshot=" + png, dir.File("shot.out")), 0)
+    std::filesystem::remove(png);  // a page's shot must not stand in for another's
+    EXPECT_EQ(RunChromium(dir, page, hash, "--screenshot=" + png, dir.File("shot.out"),
+                          [&] { return std::filesystem::exists(png); }),
+              0)
         << testing::ReadBytes(dir.File("chromium.log"));
     return ReadPng(png);
 }
 
 std::string DumpDom(const testing::TempDir& dir, const std::string& page, const std::string& hash) {
-    EXPECT_EQ(RunChromium(dir, page, hash, "--dump-dom", dir.File("dom.html")), 0);
-    return testing::ReadBytes(dir.File("dom.html"));
+    const std::string out = dir.File("dom.html");
+    EXPECT_EQ(
+        RunChromium(
+            dir, page, hash, "--dump-dom", out,
+            [&] { return testing::ReadBytes(out).find("data-ready=\"1\"") != std::string::npos; }),
+        0);
+    return testing::ReadBytes(out);
 }
 
 /// Share of pixels (in the middle, away from the panels) that differ from the page background.

@@ -29,6 +29,14 @@ find_package(PNG REQUIRED)
 find_package(Open3D REQUIRED)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+# OpenCV's core and imgproc (Debian libopencv-{core,imgproc}-dev ship no CMake package file): the
+# goal grounder's grids and the glyphs of SynthRooms' text items.
+find_path(UTTO_OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(UTTO_OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+find_library(UTTO_OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
+add_library(utto_opencv INTERFACE)
+target_include_directories(utto_opencv SYSTEM INTERFACE ${UTTO_OPENCV_INCLUDE_DIR})
+target_link_libraries(utto_opencv INTERFACE ${UTTO_OPENCV_IMGPROC_LIBRARY} ${UTTO_OPENCV_CORE_LIBRARY})
 
 add_subdirectory(src/core)
 add_subdirectory(src/plugin)

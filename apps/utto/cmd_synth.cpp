@@ -62,6 +62,19 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
+    cmd->add_option("--text-items", cfg->room.text_items,
+                    "Text-bearing items per room (posters, cards, door plates, booklets, keyboards "
+                    "in turn) with known random strings, listed in scene.json (docs/privacy.md)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 50));
+    cmd->add_option("--text-relief", cfg->room.text_relief_mm,
+                    "How far the text items' glyphs stand out of their faces, mm (0: print only, "
+                    "a flat mesh)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 50.0));
+    cmd->add_flag("--audit-rgb", cfg->audit_rgb,
+                  "Also an RGB frame per depth frame in SCENE/audit_rgb/ (the privacy audit's RGB "
+                  "row; no other command reads them)");
     cmd->add_option("--room-type", *type,
                     "bedroom, office, living_room, kitchen or bathroom (default: from the seed)");
     cmd->callback([cfg, seed, first_seed, count, no_noise, type, &global] {

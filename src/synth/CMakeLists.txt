@@ -14,9 +14,11 @@ add_library(utto_synth STATIC
   src/view_planner.cpp
   src/observable_surface.cpp
   src/scanned_surface.cpp
+  src/text_items.cpp
+  src/audit_rgb.cpp
 )
 target_include_directories(utto_synth PUBLIC include)
-target_link_libraries(utto_synth PUBLIC utto_render utto_core PRIVATE embree TBB::tbb)
+target_link_libraries(utto_synth PUBLIC utto_render utto_core PRIVATE embree TBB::tbb utto_opencv)
 utto_configure_target(utto_synth)
 
 # utto_synth_io: the ScanNet-layout writer (16-bit PNG depth, pose/intrinsic text, scene.json).

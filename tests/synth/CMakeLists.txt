@@ -9,3 +9,4 @@ target_include_directories(test_view_planner PRIVATE ${PROJECT_SOURCE_DIR}/src/s
 utto_add_test(test_observable_surface SOURCES test_observable_surface.cpp LIBS utto_synth)
 utto_add_test(test_scanned_surface SOURCES test_scanned_surface.cpp LIBS utto_synth)
 utto_add_test(test_room_hashes SOURCES test_room_hashes.cpp LIBS utto_synth)
+utto_add_test(test_text_items SOURCES test_text_items.cpp LIBS utto_synth)

@@ -11,6 +11,7 @@
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/synth.hpp"
+#include "utto/render/top_view.hpp"
 #include "utto/synth/depth_png.hpp"
 #include "utto/synth/scannet_export.hpp"
 
@@ -62,6 +63,8 @@ TEST(SynthExport, WritesTheScanNetLayout) {
     EXPECT_EQ(json["camera"]["width"], 160);
     EXPECT_TRUE(json["noise"]["enabled"].get<bool>());
     EXPECT_GE(json["objects"].size(), 10U);
+    EXPECT_FALSE(json.contains("text_items")) << "no text items unless asked for";
+    EXPECT_FALSE(json.contains("audit_rgb"));
     const synth::DepthImage16 d = synth::ReadDepthPng((scene / "depth/0.png").string());
     EXPECT_EQ(d.width, 160);
     EXPECT_EQ(d.height, 120);
@@ -69,6 +72,33 @@ TEST(SynthExport, WritesTheScanNetLayout) {
         synth::ReadIntrinsicText((scene / "intrinsic/intrinsic_depth.txt").string(), 160, 120);
     EXPECT_NEAR(k.fx, 577.6 / 4, 1e-6);
     EXPECT_NEAR(k.cx, 79.5, 1e-6);
+}
+
+TEST(SynthExport, TextItemsAndAuditFramesAreListed) {
+    utto::testing::TempDir tmp;
+    pipelines::SynthConfig c = Config(tmp.File("out"), 2, 2, true);
+    c.room.text_items = 5;
+    c.room.text_relief_mm = 2.0;
+    c.audit_rgb = true;
+    pipelines::RunSynth(c);
+    const fs::path scene = tmp.path() / "out" / "synth_000002";
+    const auto json = io::ReadJson((scene / "scene.json").string());
+    ASSERT_TRUE(json.contains("text_items"));
+    EXPECT_EQ(json["text_items"].size(), 5U);
+    for (const auto& t : json["text_items"]) {
+        EXPECT_FALSE(t["lines"].empty());
+        EXPECT_EQ(t["corners"].size(), 4U);
+        EXPECT_DOUBLE_EQ(t["relief_m"].get<double>(), 0.002);
+        bool listed = false;
+        for (const auto& o : json["objects"]) listed |= o["instance"] == t["instance"];
+        EXPECT_TRUE(listed);
+    }
+    EXPECT_EQ(json["audit_rgb"]["width"], 320) << "twice the depth camera's resolution";
+    for (const char* f : {"audit_rgb/0.png", "audit_rgb/1.png"}) {
+        const render::Rgb8Image im = render::ReadRgbPng((scene / f).string());
+        EXPECT_EQ(im.width, 320);
+        EXPECT_EQ(im.height, 240);
+    }
 }
 
 TEST(SynthExport, SameSeedGivesByteIdenticalOutput) {

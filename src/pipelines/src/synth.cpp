@@ -13,6 +13,7 @@
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/render/depth_renderer.hpp"
+#include "utto/synth/audit_rgb.hpp"
 #include "utto/synth/depth_png.hpp"
 #include "utto/synth/observable_surface.hpp"
 #include "utto/synth/scanned_surface.hpp"
@@ -61,6 +62,7 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const io::StagedOutput
     (void)out.Folder(name + "/depth");
     (void)out.Folder(name + "/pose");
     (void)out.Folder(name + "/intrinsic");
+    if (cfg.audit_rgb) (void)out.Folder(name + "/audit_rgb");
     io::WriteTextAtomic(dir + "/intrinsic/intrinsic_depth.txt", synth::FormatIntrinsic(cfg.camera));
     io::PlyWriteOptions ply;
     io::WritePly(dir + "/" + name + "_gt.ply", room.mesh, ply);
@@ -73,7 +75,20 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const io::StagedOutput
     scanned.max_incidence_deg = cfg.noise.grazing_end_deg;
     io::WritePly(dir + "/" + name + "_scanned.ply",
                  synth::ScannedSurface(room.mesh, traj.poses, cfg.camera, scanned), ply);
-    io::WriteJson(dir + "/scene.json", synth::SceneDescription(room, traj, cfg.camera, cfg.noise));
+    nlohmann::json scene = synth::SceneDescription(room, traj, cfg.camera, cfg.noise);
+    if (cfg.audit_rgb) {
+        const render::PinholeIntrinsics k = synth::AuditRgbIntrinsics(cfg.camera);
+        scene["audit_rgb"] = {{"folder", "audit_rgb"},
+                              {"width", k.width},
+                              {"height", k.height},
+                              {"fx", k.fx},
+                              {"fy", k.fy},
+                              {"cx", k.cx},
+                              {"cy", k.cy},
+                              {"pose", "the depth frame's (pose/N.txt)"},
+                              {"use", "the privacy audit only; no other command reads them"}};
+    }
+    io::WriteJson(dir + "/scene.json", scene);
     std::atomic<int64_t> valid{0};
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {
         const render::DepthFrame ideal = renderer.Render(traj.poses[f], cfg.camera);
@@ -85,6 +100,10 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const io::StagedOutput
         synth::WriteDepthPng(dir + "/depth/" + std::to_string(f) + ".png", img);
         io::WriteTextAtomic(dir + "/pose/" + std::to_string(f) + ".txt",
                             synth::FormatPose(traj.poses[f]));
+        if (cfg.audit_rgb)
+            render::WriteRgbPng(dir + "/audit_rgb/" + std::to_string(f) + ".png",
+                                synth::RenderAuditRgb(room, renderer, traj.poses[f],
+                                                      synth::AuditRgbIntrinsics(cfg.camera)));
     });
     return valid.load();
 }
@@ -127,6 +146,11 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
         {"view_knots", cfg.trajectory.knots_per_second},
         {"view_yaw", cfg.trajectory.view_yaw == synth::ViewYaw::kWorld ? "world" : "heading"},
         {"max_frame_skip", cfg.trajectory.max_frame_skip}};
+    if (cfg.room.text_items > 0) {
+        record["parameters"]["text_items"] = cfg.room.text_items;
+        record["parameters"]["text_relief_mm"] = cfg.room.text_relief_mm;
+    }
+    if (cfg.audit_rgb) record["parameters"]["audit_rgb"] = true;
     nlohmann::json scenes = nlohmann::json::array();
     for (int i = 0; i < cfg.count; ++i)
         scenes.push_back(synth::SceneName(cfg.first_seed + static_cast<uint64_t>(i)));

@@ -41,6 +41,10 @@ struct RoomContext {
     bool AddIfFits(Kind kind, const Obb& box, double clearance);
 };
 
+/// Adds `count` text items (kinds in turn) with glyphs `relief_m` high to the furnished room,
+/// drawing from `rng` only; an item that finds no place is left out.
+void AddTextItems(RoomContext& ctx, int count, double relief_m, core::Rng& rng);
+
 /// Draws the outline and height for a room type into ctx.room.
 std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability,
                                          bool* l_shaped);

@@ -291,7 +291,7 @@ int CountOtherClasses(const Room& room) {
     return static_cast<int>(labels.size());
 }
 
-Room Attempt(const RoomOptions& options, uint64_t seed) {
+Room Attempt(const RoomOptions& options, uint64_t seed, int* other_classes) {
     core::Rng rng(seed);
     Room room;
     room.seed = options.seed;
@@ -313,6 +313,12 @@ Room Attempt(const RoomOptions& options, uint64_t seed) {
                                                                : 0.3;
     BuildShell(ctx, room.has_ceiling, curtains);
     Furnish(ctx);
+    // Counted before the text items (a poster is a picture): they never decide the layout.
+    *other_classes = CountOtherClasses(room);
+    if (options.text_items > 0 && *other_classes >= options.min_other_classes) {
+        core::Rng text_rng(core::HashCombine(options.seed, 0x746578745F697465ULL));
+        AddTextItems(ctx, options.text_items, 1e-3 * options.text_relief_mm, text_rng);
+    }
     room.mesh = mb.Build();
     return room;
 }
@@ -357,6 +363,12 @@ void RoomOptions::Validate() const {
     if (min_other_classes < 0 || min_other_classes > 8)
         throw core::ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) +
                                 ": must be in [0, 8]");
+    if (text_items < 0 || text_items > 50)
+        throw core::ConfigError("room.text_items = " + std::to_string(text_items) +
+                                ": must be in [0, 50]");
+    if (!(text_relief_mm >= 0.0 && text_relief_mm <= 50.0))
+        throw core::ConfigError("room.text_relief_mm = " + std::to_string(text_relief_mm) +
+                                ": must be in [0, 50]");
 }
 
 Room GenerateRoom(const RoomOptions& options) {
@@ -368,9 +380,9 @@ Room GenerateRoom(const RoomOptions& options) {
         const uint64_t seed = attempt == 0
                                   ? core::Mix64(options.seed)
                                   : core::HashCombine(options.seed, static_cast<uint64_t>(attempt));
-        Room room = detail::Attempt(options, seed);
+        int count = 0;
+        Room room = detail::Attempt(options, seed, &count);
         room.attempts = attempt + 1;
-        const int count = detail::CountOtherClasses(room);
         if (count >= options.min_other_classes) return room;
         if (count > best_count) {
             best_count = count;

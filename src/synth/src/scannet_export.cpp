@@ -105,7 +105,35 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj,
     for (const auto& p : room.outline) outline.push_back({Round6(p.x()), Round6(p.y())});
     nlohmann::json times = nlohmann::json::array();
     for (double t : traj.timestamps) times.push_back(Round6(t));
-    return {
+    auto point = [](const Eigen::Vector3d& p) {
+        return nlohmann::json::array({Round6(p.x()), Round6(p.y()), Round6(p.z())});
+    };
+    nlohmann::json text = nlohmann::json::array();
+    for (const TextItem& t : room.text_items) {
+        nlohmann::json corners = nlohmann::json::array();
+        for (const Eigen::Vector3d& c : t.Corners()) corners.push_back(point(c));
+        text.push_back({{"instance", t.instance},
+                        {"kind", std::string(TextItemKindName(t.kind))},
+                        {"label", t.label},
+                        {"lines", t.lines},
+                        {"text",
+                         [&] {
+                             std::string all;
+                             for (const std::string& l : t.lines)
+                                 all += (all.empty() ? "" : "\n") + l;
+                             return all;
+                         }()},
+                        {"glyph_height_m", Round6(t.glyph_height_m)},
+                        {"relief_m", Round6(t.relief_m)},
+                        {"size_m", {Round6(t.width_m), Round6(t.height_m)}},
+                        {"thickness_m", Round6(t.thickness_m)},
+                        {"corners", corners},
+                        {"normal", point(t.normal)},
+                        {"colour", t.colour},
+                        {"face_rgb", t.face_rgb},
+                        {"ink_rgb", t.ink_rgb}});
+    }
+    nlohmann::json doc = {
         {"format", "utto-synth-scene/1"},
         {"scene", SceneName(room.seed)},
         {"seed", room.seed},
@@ -159,6 +187,11 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj,
           {"view_knot_frames", traj.view_knot_frames},
           {"timestamps_s", times}}},
     };
+    if (!text.empty()) {
+        doc["text_items"] = text;
+        doc["text_corners"] = "bottom-left, bottom-right, top-right, top-left of the printed face";
+    }
+    return doc;
 }
 
 }  // namespace utto::synth

@@ -29,6 +29,9 @@ struct SynthConfig {
     synth::TrajectoryOptions trajectory;
     render::PinholeIntrinsics camera;
     synth::SensorNoise noise;
+    /// Also an RGB frame per depth frame in SCENE/audit_rgb/N.png (synth/audit_rgb.hpp): for the
+    /// privacy audit only; no other command reads them.
+    bool audit_rgb = false;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;
 };

@@ -21,12 +21,14 @@ inline constexpr int kCounter = 12;
 inline constexpr int kDesk = 14;
 inline constexpr int kCurtain = 16;
 inline constexpr int kCeiling = 22;
+inline constexpr int kBooks = 23;
 inline constexpr int kRefrigerator = 24;
 inline constexpr int kShowerCurtain = 28;
 inline constexpr int kToilet = 33;
 inline constexpr int kSink = 34;
 inline constexpr int kBathtub = 36;
 inline constexpr int kOtherFurniture = 39;
+inline constexpr int kOtherProp = 40;
 
 /// The 20 NYU40 ids of the ScanNet20 benchmark, in benchmark order.
 inline constexpr std::array<int, 20> kScanNet20 = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "utto/core/types.hpp"
+#include "utto/synth/text_items.hpp"
 
 namespace utto::synth {
 
@@ -28,6 +29,11 @@ struct RoomOptions {
     double ceiling_probability = 0.5;  ///< chance that the room has a ceiling (NYU40 22)
     double l_shape_probability = 0.3;  ///< chance of an L-shaped outline (not for bathrooms)
     int min_other_classes = 5;         ///< ScanNet20 classes besides wall and floor to guarantee
+    /// Text-bearing items (text_items.hpp) added to the furnished room, kinds in turn: cards,
+    /// booklets and keyboards on tables, desks or counters, posters and door plates on walls. They
+    /// draw from a generator of their own: the rest of the room is the room without them.
+    int text_items = 0;
+    double text_relief_mm = 0.0;  ///< how far their glyphs stand out (0: print only, flat mesh)
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;
 };
@@ -50,9 +56,10 @@ struct Room {
     bool has_ceiling = false;
     double height = 0.0;                   ///< floor to ceiling, metres
     std::vector<Eigen::Vector2d> outline;  ///< floor polygon, counter-clockwise, z = 0
-    core::Scene mesh;                 ///< triangles with "label"/"instance" per vertex and face
-    std::vector<RoomObject> objects;  ///< ordered by instance id
-    int attempts = 1;                 ///< layouts drawn until the class guarantee held
+    core::Scene mesh;                  ///< triangles with "label"/"instance" per vertex and face
+    std::vector<RoomObject> objects;   ///< ordered by instance id
+    std::vector<TextItem> text_items;  ///< each also in `objects` (same instance)
+    int attempts = 1;                  ///< layouts drawn until the class guarantee held
 };
 
 /// Generates the room for `options` (deterministic in options.seed).

@@ -18,6 +18,7 @@ add_executable(utto
   cmd_eval_ground.cpp
   cmd_view.cpp
   cmd_ocr.cpp
+  cmd_privacy.cpp
   progress.cpp
 )
 target_include_directories(utto SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

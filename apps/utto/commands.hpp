@@ -28,5 +28,6 @@ void RegisterGround(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);
 void RegisterView(CLI::App& app, const GlobalOptions& global);
 void RegisterOcr(CLI::App& app, const GlobalOptions& global);
+void RegisterPrivacy(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterEvalGround(app, global);
     utto::app::RegisterView(app, global);
     utto::app::RegisterOcr(app, global);
+    utto::app::RegisterPrivacy(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

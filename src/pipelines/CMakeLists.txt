@@ -25,8 +25,10 @@ add_library(utto_pipelines STATIC
   src/ground.cpp
   src/eval_ground.cpp
   src/plan_file.cpp
+  src/privacy.cpp
 )
 target_include_directories(utto_pipelines PUBLIC include)
 target_link_libraries(utto_pipelines PUBLIC utto_models utto_synth_io utto_synth utto_eval_io utto_eval utto_recon_io
-                      utto_recon utto_ground utto_render utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG)
+                      utto_recon utto_ground utto_render utto_io utto_core TBB::tbb PRIVATE spdlog::spdlog fmt::fmt PNG::PNG
+                      utto_ocr utto_opencv)
 utto_configure_target(utto_pipelines)

@@ -105,8 +105,10 @@ TEST(TextItems, FlatPrintIsAFlatBoxAndReliefStandsOutByItsHeight) {
                 raised += top && !face ? 1 : 0;
             }
             EXPECT_GT(vertices, 0);
-            if (relief_mm == 0.0) EXPECT_EQ(raised, 0);
-            else EXPECT_GT(raised, 0);
+            if (relief_mm == 0.0)
+                EXPECT_EQ(raised, 0);
+            else
+                EXPECT_GT(raised, 0);
         }
         // Ray casts straight at the face: over the print the first hit is `relief` nearer.
         const utto::render::DepthRenderer renderer(room.mesh);
@@ -145,8 +147,7 @@ TEST(TextItems, TheRestOfTheRoomIsTheRoomWithoutThem) {
         const Room plain = GenerateRoom(o);
         const Room text = TextRoom(seed, 5, 3.0);
         ASSERT_GT(text.mesh.NumVertices(), plain.mesh.NumVertices());
-        EXPECT_TRUE(text.mesh.positions.topRows(plain.mesh.NumVertices()) ==
-                    plain.mesh.positions);
+        EXPECT_TRUE(text.mesh.positions.topRows(plain.mesh.NumVertices()) == plain.mesh.positions);
         ASSERT_EQ(text.objects.size(), plain.objects.size() + text.text_items.size());
         for (size_t i = 0; i < plain.objects.size(); ++i)
             EXPECT_EQ(text.objects[i].instance, plain.objects[i].instance);
@@ -155,7 +156,7 @@ TEST(TextItems, TheRestOfTheRoomIsTheRoomWithoutThem) {
     }
 }
 
-TEST(TextItems, ColourAtReadsThePrint) {
+TEST(TextItems, ColourAtMixesThePrintByItsCoverage) {
     const Room room = TextRoom(1, 5, 0.0);
     ASSERT_FALSE(room.text_items.empty());
     for (const TextItem& t : room.text_items) {
@@ -165,7 +166,13 @@ TEST(TextItems, ColourAtReadsThePrint) {
                 const double s = (x + 0.5) / t.mask.width * t.width_m;
                 const double u = t.height_m - (y + 0.5) / t.mask.height * t.height_m;
                 const auto c = t.ColourAt(t.origin + s * t.right + u * t.up);
-                EXPECT_EQ(c, t.mask.At(x, y) ? t.ink_rgb : t.face_rgb);
+                // At a pixel's centre: face and ink mixed by that pixel's coverage alone.
+                const double w = t.mask.Coverage(x, y) / 255.0;
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_NEAR(
+                        c[size_t(k)],
+                        t.face_rgb[size_t(k)] + w * (t.ink_rgb[size_t(k)] - t.face_rgb[size_t(k)]),
+                        0.51);
                 ++checked;
             }
         }
@@ -179,7 +186,8 @@ TEST(AuditRgb, AFrontalViewShowsTheItemInItsColours) {
     const utto::render::DepthRenderer renderer(room.mesh);
     for (const TextItem& t : room.text_items) {
         // A camera 0.3 m in front of the face centre, looking at it, image x along `right`.
-        const Eigen::Vector3d centre = t.origin + 0.5 * t.width_m * t.right + 0.5 * t.height_m * t.up;
+        const Eigen::Vector3d centre =
+            t.origin + 0.5 * t.width_m * t.right + 0.5 * t.height_m * t.up;
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
         pose.linear().col(0) = t.right;
         pose.linear().col(1) = -t.up;
@@ -200,7 +208,8 @@ TEST(AuditRgb, AFrontalViewShowsTheItemInItsColours) {
             for (int u = 70; u < 90; ++u) {
                 const uint8_t* p = &im.rgb[(size_t(v) * 160 + size_t(u)) * 3];
                 auto near = [&](const std::array<uint8_t, 3>& c) {
-                    return std::abs(p[0] - c[0]) + std::abs(p[1] - c[1]) + std::abs(p[2] - c[2]) <= 6;
+                    return std::abs(p[0] - c[0]) + std::abs(p[1] - c[1]) + std::abs(p[2] - c[2]) <=
+                           6;
                 };
                 face += near(t.face_rgb) ? 1 : 0;
                 ink += near(t.ink_rgb) ? 1 : 0;

@@ -23,6 +23,9 @@ OcrResult ReadWithTesseract(const std::string& image_path, int layout) {
                               "Tesseract could not load its English model (install "
                               "tesseract-ocr-eng or set TESSDATA_PREFIX)");
     }
+    // Its diagnostics ("Estimating resolution as ...", "Empty page!!") go nowhere: recognition
+    // is unchanged, and a command's terminal shows utto's own messages only.
+    api.SetVariable("debug_file", "/dev/null");
     api.SetPageSegMode(layout == 1   ? tesseract::PSM_SINGLE_LINE
                        : layout == 2 ? tesseract::PSM_SINGLE_WORD
                                      : tesseract::PSM_AUTO);

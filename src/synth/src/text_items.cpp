@@ -28,10 +28,10 @@ std::string_view TextItemKindName(TextItemKind kind) {
 }
 
 double GlyphMask::InkFraction() const {
-    if (ink.empty()) return 0.0;
+    if (coverage.empty()) return 0.0;
     size_t k = 0;
-    for (uint8_t v : ink) k += v != 0 ? 1 : 0;
-    return static_cast<double>(k) / static_cast<double>(ink.size());
+    for (uint8_t v : coverage) k += v >= 128 ? 1 : 0;
+    return static_cast<double>(k) / static_cast<double>(coverage.size());
 }
 
 std::array<Eigen::Vector3d, 4> TextItem::Corners() const {
@@ -42,10 +42,21 @@ std::array<Eigen::Vector3d, 4> TextItem::Corners() const {
 std::array<uint8_t, 3> TextItem::ColourAt(const Eigen::Vector3d& p) const {
     const Eigen::Vector3d d = p - origin;
     const double s = d.dot(right) / width_m, t = d.dot(up) / height_m;
-    if (mask.width == 0 || !(s >= 0.0 && s < 1.0 && t > 0.0 && t <= 1.0)) return face_rgb;
-    const int x = std::min(mask.width - 1, static_cast<int>(s * mask.width));
-    const int y = std::min(mask.height - 1, static_cast<int>((1.0 - t) * mask.height));
-    return mask.At(x, y) ? ink_rgb : face_rgb;
+    if (mask.width == 0 || !(s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= 1.0)) return face_rgb;
+    const double fx = std::clamp(s * mask.width - 0.5, 0.0, mask.width - 1.0);
+    const double fy = std::clamp((1.0 - t) * mask.height - 0.5, 0.0, mask.height - 1.0);
+    const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+    const int x1 = std::min(x0 + 1, mask.width - 1), y1 = std::min(y0 + 1, mask.height - 1);
+    const double ax = fx - x0, ay = fy - y0;
+    const double c =
+        ((1 - ax) * (1 - ay) * mask.Coverage(x0, y0) + ax * (1 - ay) * mask.Coverage(x1, y0) +
+         (1 - ax) * ay * mask.Coverage(x0, y1) + ax * ay * mask.Coverage(x1, y1)) /
+        255.0;
+    std::array<uint8_t, 3> out{};
+    for (int k = 0; k < 3; ++k)
+        out[size_t(k)] = static_cast<uint8_t>(
+            std::lround(face_rgb[size_t(k)] + c * (ink_rgb[size_t(k)] - face_rgb[size_t(k)])));
+    return out;
 }
 
 namespace {
@@ -59,7 +70,9 @@ double FontScale(double glyph_px) {
     return glyph_px / static_cast<double>(unit.height);
 }
 
-int Thickness(double glyph_px) { return std::max(1, static_cast<int>(std::lround(glyph_px / 7.0))); }
+int Thickness(double glyph_px) {
+    return std::max(1, static_cast<int>(std::lround(glyph_px / 7.0)));
+}
 
 }  // namespace
 
@@ -80,16 +93,12 @@ GlyphMask RenderGlyphs(const std::vector<std::string>& lines, int mask_width, in
         const int baseline =
             top_px + static_cast<int>(std::lround(glyph_px + static_cast<double>(i) * line_px));
         cv::putText(m, lines[i], cv::Point(left_px, baseline), kFont, scale, cv::Scalar(255),
-                    Thickness(glyph_px), cv::LINE_8);
+                    Thickness(glyph_px), cv::LINE_AA);
     }
     GlyphMask out;
     out.width = mask_width;
     out.height = mask_height;
-    out.ink.resize(static_cast<size_t>(mask_width) * static_cast<size_t>(mask_height));
-    for (int y = 0; y < mask_height; ++y)
-        for (int x = 0; x < mask_width; ++x)
-            out.ink[static_cast<size_t>(y) * static_cast<size_t>(mask_width) +
-                    static_cast<size_t>(x)] = m.at<uint8_t>(y, x) != 0 ? 1 : 0;
+    out.coverage.assign(m.datastart, m.dataend);
     return out;
 }
 
@@ -115,15 +124,13 @@ constexpr std::array<Colour, 9> kColours = {{{"white", {238, 238, 232}, true},
                                              {"grey", {150, 150, 150}, true}}};
 
 constexpr std::array<const char*, 16> kSurnames = {
-    "SMITH", "GARCIA", "NOVAK", "ROSSI",  "TANAKA", "KOWALSKI", "DUBOIS", "SILVA",
-    "JENSEN", "OKAFOR", "MORENO", "BAUER", "PETROV", "NGUYEN",  "HANSEN", "COSTA"};
-constexpr std::array<const char*, 12> kFirstNames = {"ana",  "ben", "chloe", "dev",
-                                                     "emma", "finn", "gita", "hugo",
-                                                     "ines", "jon",  "kai",  "lena"};
-constexpr std::array<const char*, 10> kPhrases = {"code is",   "call me at", "pin",
-                                                  "door code", "room",       "meet at",
-                                                  "wifi key",  "new number", "pass",
-                                                  "gate"};
+    "SMITH",  "GARCIA", "NOVAK",  "ROSSI", "TANAKA", "KOWALSKI", "DUBOIS", "SILVA",
+    "JENSEN", "OKAFOR", "MORENO", "BAUER", "PETROV", "NGUYEN",   "HANSEN", "COSTA"};
+constexpr std::array<const char*, 12> kFirstNames = {
+    "ana", "ben", "chloe", "dev", "emma", "finn", "gita", "hugo", "ines", "jon", "kai", "lena"};
+constexpr std::array<const char*, 10> kPhrases = {"code is", "call me at", "pin",      "door code",
+                                                  "room",    "meet at",    "wifi key", "new number",
+                                                  "pass",    "gate"};
 
 std::string Digits(core::Rng& rng, int n) {
     std::string s;
@@ -222,7 +229,8 @@ TextItem DrawItem(TextItemKind kind, core::Rng& rng) {
     const Colour& c = kColours[static_cast<size_t>(rng.Int(0, int(kColours.size()) - 1))];
     it.colour = c.name;
     it.face_rgb = c.rgb;
-    it.ink_rgb = c.light ? std::array<uint8_t, 3>{18, 18, 20} : std::array<uint8_t, 3>{248, 248, 246};
+    it.ink_rgb =
+        c.light ? std::array<uint8_t, 3>{18, 18, 20} : std::array<uint8_t, 3>{248, 248, 246};
     // The capitals as drawn, shrunk until every line fits with a margin of one capital.
     double glyph = rng.Uniform(spec.g0, spec.g1);
     const auto n = static_cast<double>(it.lines.size());
@@ -325,18 +333,19 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
     const Eigen::Vector2d half(0.5 * it.width_m, 0.5 * it.height_m);
     for (int t = 0; t < 60 && !supports.empty(); ++t) {
         const RoomObject& s = *supports[static_cast<size_t>(rng.Int(0, int(supports.size()) - 1))];
-        const double yaw = s.yaw + rng.Uniform(-0.6, 0.6) + (rng.Chance(0.5) ? std::numbers::pi : 0.0);
+        const double yaw =
+            s.yaw + rng.Uniform(-0.6, 0.6) + (rng.Chance(0.5) ? std::numbers::pi : 0.0);
         const double r = half.norm() + 0.03;  // stays on the top whatever its angle
         const double ax = 0.5 * s.size.x() - r, ay = 0.5 * s.size.y() - r;
         if (ax < 0.0 || ay < 0.0) continue;
         const double lx = rng.Uniform(-ax, ax), ly = rng.Uniform(-ay, ay);
-        const Eigen::Vector2d c = s.center.head<2>() +
-                                  Eigen::Vector2d(std::cos(s.yaw) * lx - std::sin(s.yaw) * ly,
-                                                  std::sin(s.yaw) * lx + std::cos(s.yaw) * ly);
+        const Eigen::Vector2d c =
+            s.center.head<2>() + Eigen::Vector2d(std::cos(s.yaw) * lx - std::sin(s.yaw) * ly,
+                                                 std::sin(s.yaw) * lx + std::cos(s.yaw) * ly);
         bool clash = false;
         for (const Flat& f : flats)
-            clash |= f.support == &s && RectsOverlap(c, half + Eigen::Vector2d(0.01, 0.01), yaw,
-                                                     f.c, f.half, f.yaw);
+            clash |= f.support == &s &&
+                     RectsOverlap(c, half + Eigen::Vector2d(0.01, 0.01), yaw, f.c, f.half, f.yaw);
         if (clash) continue;
         flats.push_back({c, half, yaw, &s});
         const double top = s.center.z() + 0.5 * s.size.z();
@@ -353,16 +362,16 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
     it.normal = V3::UnitZ();
     it.right = V3(std::cos(pose->yaw), std::sin(pose->yaw), 0.0);
     it.up = it.normal.cross(it.right);
-    it.origin = V3(pose->c.x(), pose->c.y(), it.thickness_m) - half.x() * it.right -
-                half.y() * it.up;
+    it.origin =
+        V3(pose->c.x(), pose->c.y(), it.thickness_m) - half.x() * it.right - half.y() * it.up;
     return true;
 }
 
 /// Hangs a vertical item on a wall: a door plate beside a door when one has room, else anywhere.
 bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
     const double gap = 0.002;
-    const double z0 = it.kind == TextItemKind::kDoorPlate ? rng.Uniform(1.4, 1.55)
-                                                          : rng.Uniform(1.15, 1.45);
+    const double z0 =
+        it.kind == TextItemKind::kDoorPlate ? rng.Uniform(1.4, 1.55) : rng.Uniform(1.15, 1.45);
     std::optional<Obb> placed;
     int wall = -1;
     if (it.kind == TextItemKind::kDoorPlate) {
@@ -370,7 +379,8 @@ bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
         for (int wi = 0; wi < static_cast<int>(walls.size()) && !placed; ++wi) {
             for (const Opening& o : walls[static_cast<size_t>(wi)].openings) {
                 if (!o.door || placed) continue;
-                for (const double s : {o.s1 + 0.12 + 0.5 * it.width_m, o.s0 - 0.12 - 0.5 * it.width_m}) {
+                for (const double s :
+                     {o.s1 + 0.12 + 0.5 * it.width_m, o.s0 - 0.12 - 0.5 * it.width_m}) {
                     const Obb box = ctx.layout.AgainstWall(wi, s, it.width_m, it.thickness_m, z0,
                                                            it.height_m, gap);
                     if (!ctx.layout.Fits(box, 0.01)) continue;
@@ -387,7 +397,8 @@ bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
                                                       it.height_m, gap, 0.03);
         if (!pose) return false;
         wall = pose->wall;
-        placed = ctx.layout.AgainstWall(wall, 0.0, it.width_m, it.thickness_m, z0, it.height_m, gap);
+        placed =
+            ctx.layout.AgainstWall(wall, 0.0, it.width_m, it.thickness_m, z0, it.height_m, gap);
         placed->c = pose->c;
     }
     const Wall& wl = ctx.layout.walls()[static_cast<size_t>(wall)];
@@ -403,16 +414,17 @@ bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
 }  // namespace
 
 void AddTextItems(RoomContext& ctx, int count, double relief_m, core::Rng& rng) {
-    constexpr std::array<TextItemKind, 5> kCycle = {TextItemKind::kPoster, TextItemKind::kCard,
-                                                    TextItemKind::kDoorPlate, TextItemKind::kBooklet,
-                                                    TextItemKind::kKeyboard};
+    constexpr std::array<TextItemKind, 5> kCycle = {
+        TextItemKind::kPoster, TextItemKind::kCard, TextItemKind::kDoorPlate,
+        TextItemKind::kBooklet, TextItemKind::kKeyboard};
     const int offset = rng.Int(0, 4);
     std::vector<Flat> flats;
     for (int k = 0; k < count; ++k) {
         const TextItemKind kind = kCycle[static_cast<size_t>((offset + k) % 5)];
         TextItem it = DrawItem(kind, rng);
         it.relief_m = relief_m;
-        const bool ok = Spec(kind).on_wall ? PlaceOnWall(ctx, rng, it) : PlaceFlat(ctx, rng, it, flats);
+        const bool ok =
+            Spec(kind).on_wall ? PlaceOnWall(ctx, rng, it) : PlaceFlat(ctx, rng, it, flats);
         if (!ok) continue;
         it.instance = ctx.next_instance++;
         BuildItem(it, ctx.mb);

@@ -19,14 +19,18 @@ enum class TextItemKind { kCard, kBooklet, kPoster, kDoorPlate, kKeyboard };
 /// "card", "booklet", "poster", "door_plate", "keyboard".
 std::string_view TextItemKindName(TextItemKind kind);
 
-/// A binary image of the print: row 0 is the top of the face; 1 = ink.
+/// The print as an image of ink coverage (anti-aliased, 0 none to 255 full): row 0 is the top of
+/// the face.
 struct GlyphMask {
     int width = 0, height = 0;
-    std::vector<uint8_t> ink;  ///< row-major
-    [[nodiscard]] bool At(int x, int y) const {
-        return ink[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] !=
-               0;
+    std::vector<uint8_t> coverage;  ///< row-major
+    [[nodiscard]] uint8_t Coverage(int x, int y) const {
+        return coverage[static_cast<size_t>(y) * static_cast<size_t>(width) +
+                        static_cast<size_t>(x)];
     }
+    /// Ink at pixel (x, y): at least half covered (what a relief embosses).
+    [[nodiscard]] bool At(int x, int y) const { return Coverage(x, y) >= 128; }
+    /// The share of pixels with ink.
     [[nodiscard]] double InkFraction() const;
 };
 
@@ -34,8 +38,8 @@ struct GlyphMask {
 /// [0, width_m], t in [0, height_m] (right, up and normal a right-handed orthonormal frame; the
 /// normal points out of the face, towards whoever reads it).
 struct TextItem {
-    int instance = 0;              ///< the mesh's "instance" of the item
-    int label = 0;                 ///< NYU40 id: picture (poster), books (booklet), otherprop
+    int instance = 0;  ///< the mesh's "instance" of the item
+    int label = 0;     ///< NYU40 id: picture (poster), books (booklet), otherprop
     TextItemKind kind = TextItemKind::kCard;
     std::vector<std::string> lines;  ///< the reference strings, top line first
     double glyph_height_m = 0.0;     ///< height of a capital letter
@@ -43,13 +47,14 @@ struct TextItem {
     double thickness_m = 0.0;        ///< of the item's body behind the face
     Eigen::Vector3d origin{0, 0, 0}, right{1, 0, 0}, up{0, 1, 0}, normal{0, 0, 1};
     double width_m = 0.0, height_m = 0.0;
-    std::string colour;                      ///< name of the face's colour (its dominant colour)
+    std::string colour;  ///< name of the face's colour (its dominant colour)
     std::array<uint8_t, 3> face_rgb{}, ink_rgb{};
     GlyphMask mask;  ///< the print over the whole face
 
     /// The face's corners in world coordinates: bottom-left, bottom-right, top-right, top-left.
     [[nodiscard]] std::array<Eigen::Vector3d, 4> Corners() const;
-    /// The colour of the face at world point p (the print's or the face's): nearest mask pixel.
+    /// The colour of the face at world point p: face and ink mixed by the coverage, interpolated
+    /// bilinearly between the mask's pixel centres.
     [[nodiscard]] std::array<uint8_t, 3> ColourAt(const Eigen::Vector3d& p) const;
 };
 

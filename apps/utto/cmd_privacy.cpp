@@ -1,5 +1,6 @@
 // utto privacy: how much text and appearance an attacker recovers from each modality of a
 // text-bearing SynthRooms scene (the paper's Table 2; docs/privacy.md).
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -46,12 +47,49 @@ void RegisterPrivacy(CLI::App& app, const GlobalOptions& global) {
         if (!global.quiet) {
             spdlog::info("privacy: {} of {} text items seen", s.seen_items, s.items);
             for (const auto& m : s.modalities)
-                spdlog::info("  {:15s} exact {}/{}  char. similarity {:.1f}% (shuffled {:.1f}%)  "
-                             "colour {:.1f}%",
-                             m.name, m.exact, m.strings, 100.0 * m.char_similarity,
-                             100.0 * m.char_similarity_shuffled,
-                             100.0 * m.attribute_macro_accuracy);
+                spdlog::info(
+                    "  {:15s} exact {}/{}  char. similarity {:.1f}% (shuffled {:.1f}%)  "
+                    "colour {:.1f}%",
+                    m.name, m.exact, m.strings, 100.0 * m.char_similarity,
+                    100.0 * m.char_similarity_shuffled, 100.0 * m.attribute_macro_accuracy);
             spdlog::info("outputs under {} (privacy.json, table.md, crops/)", s.out_dir);
+        }
+    });
+}
+
+void RegisterPrivacySweep(CLI::App& app, const GlobalOptions& global) {
+    auto cfg = std::make_shared<pipelines::ReliefSweepConfig>();
+    auto* cmd = app.add_subcommand(
+        "privacy-sweep",
+        "The relief sweep: where a depth camera starts to read embossed text, per glyph height, "
+        "relief and distance (docs/privacy.md)");
+    cmd->add_option("--glyphs-cm", cfg->glyphs_cm, "Capital heights, cm")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--reliefs-mm", cfg->reliefs_mm, "Reliefs, mm")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--distances-m", cfg->distances_m, "Viewing distances, m")
+        ->delimiter(',')
+        ->capture_default_str();
+    cmd->add_option("--engine", cfg->engine, "tesseract or cmd:'PROGRAM {in} {out}'")
+        ->capture_default_str();
+    cmd->add_option("--min-confidence", cfg->min_confidence,
+                    "Keep OCR lines whose confidence is at least this (0..1)")
+        ->capture_default_str();
+    cmd->add_option("--seed", cfg->seed, "Seed of the strings and the sensor noise")
+        ->capture_default_str();
+    cmd->add_option("--out", cfg->out_dir, "Output folder")->required();
+    cmd->callback([cfg, &global] {
+        pipelines::ReliefSweepConfig c = *cfg;
+        c.command_line = CommandLine();
+        const pipelines::ReliefSweepSummary s = pipelines::RunReliefSweep(c);
+        if (!global.quiet) {
+            spdlog::info("privacy-sweep: {} cells; smallest relief read at 1 m: {}", s.cells.size(),
+                         s.smallest_relief_at_1m_mm < 0
+                             ? std::string("none")
+                             : fmt::format("{} mm", s.smallest_relief_at_1m_mm));
+            spdlog::info("outputs under {} (table.md, sweep.json, sweep_1m.png)", c.out_dir);
         }
     });
 }

@@ -29,5 +29,6 @@ void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);
 void RegisterView(CLI::App& app, const GlobalOptions& global);
 void RegisterOcr(CLI::App& app, const GlobalOptions& global);
 void RegisterPrivacy(CLI::App& app, const GlobalOptions& global);
+void RegisterPrivacySweep(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace utto::app

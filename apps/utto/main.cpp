@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterView(app, global);
     utto::app::RegisterOcr(app, global);
     utto::app::RegisterPrivacy(app, global);
+    utto::app::RegisterPrivacySweep(app, global);
 
     spdlog::set_pattern("%^[%l]%$ %v");
     try {

@@ -14,6 +14,7 @@
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/pipelines/segment.hpp"
 #include "utto/pipelines/synth.hpp"
+#include "utto/render/top_view.hpp"
 
 namespace {
 
@@ -162,6 +163,41 @@ TEST(Privacy, PoisonedAuditFramesChangeNoOtherOutput) {
         ASSERT_TRUE(fs::exists(tmp.File(a))) << a;
         EXPECT_EQ(Bytes(tmp.File(a)), Bytes(tmp.File(b))) << f;
     }
+}
+
+TEST(ReliefSweep, CellsFollowTheGridAndReliefShowsInTheResidual) {
+    utto::testing::TempDir tmp;
+    pipelines::ReliefSweepConfig c;
+    c.glyphs_cm = {5, 10};
+    c.reliefs_mm = {0, 20};
+    c.distances_m = {0.5, 1.0};
+    c.out_dir = tmp.File("sweep");
+    const pipelines::ReliefSweepSummary s = pipelines::RunReliefSweep(c);
+    ASSERT_EQ(s.cells.size(), 8U);
+    for (const auto& cell : s.cells) {
+        EXPECT_NEAR(cell.glyph_px, cell.glyph_m * 577.6 / cell.distance_m, 1e-9);
+        EXPECT_EQ(cell.strings, 2);
+        // Two 5-character lines of 10 cm capitals are wider than the view from 0.5 m.
+        EXPECT_EQ(cell.in_view, !(cell.glyph_m == 0.1 && cell.distance_m == 0.5));
+        if (cell.relief_m == 0.0) {
+            EXPECT_EQ(cell.exact, 0) << "a flat plate carries no text";
+        }
+    }
+    for (const char* f : {"table.md", "sweep.json", "sweep_1m.png", "run.json"})
+        EXPECT_TRUE(fs::exists(tmp.path() / "sweep" / f)) << f;
+    // The plane residual of 5 cm capitals at 1 m: dark strokes where the ink stands 20 mm out; on
+    // the flat plate only the darkest noise (the stretch maps its lowest 2% to black).
+    auto dark_share = [&](const std::string& name) {
+        const render::Rgb8Image im = render::ReadRgbPng(tmp.File("sweep/crops/" + name));
+        int64_t dark = 0;
+        for (size_t i = 0; i < im.rgb.size(); i += 3) dark += im.rgb[i] < 60 ? 1 : 0;
+        return static_cast<double>(dark) / static_cast<double>(im.rgb.size() / 3);
+    };
+    const double relief = dark_share("g5cm_r20mm_d1m_depth-residual.png");
+    const double flat = dark_share("g5cm_r0mm_d1m_depth-residual.png");
+    EXPECT_GT(relief, 3.0 * flat) << relief << " vs " << flat;
+    c.reliefs_mm = {-1.0};
+    EXPECT_THROW(pipelines::RunReliefSweep(c), core::ConfigError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "utto/core/error.hpp"
 #include "utto/render/depth_renderer.hpp"
 #include "utto/synth/audit_rgb.hpp"
 #include "utto/synth/labels.hpp"
@@ -46,6 +47,22 @@ TEST(GlyphMask, InkFollowsTheText) {
     // Three letters are about three times as wide as one (the stroke's padding counted once).
     EXPECT_GT(GlyphLineWidth("WWW", 20.0), 2.5 * GlyphLineWidth("W", 20.0));
     EXPECT_LE(GlyphLineWidth("WWW", 20.0), 3.0 * GlyphLineWidth("W", 20.0));
+}
+
+TEST(TextPlate, HoldsItsTextWithAMarginOfOneCapital) {
+    const TextItem plate = MakeTextPlate({"K7QPX", "3XWMA"}, 0.05, 0.004);
+    EXPECT_DOUBLE_EQ(plate.glyph_height_m, 0.05);
+    EXPECT_DOUBLE_EQ(plate.relief_m, 0.004);
+    // Two lines 1.8 capitals apart, one capital of margin above and below.
+    EXPECT_NEAR(plate.height_m, (1.8 + 1.0 + 2.0) * 0.05, 1e-12);
+    const double text_w = GlyphLineWidth("K7QPX", 20.0) / 20.0 * 0.05;
+    EXPECT_NEAR(plate.width_m, std::max(text_w, GlyphLineWidth("3XWMA", 20.0) / 20.0 * 0.05) + 0.1,
+                1e-9);
+    EXPECT_EQ(plate.mask.height, static_cast<int>(std::lround(plate.height_m / (0.05 / 20.0))));
+    EXPECT_GT(plate.mask.InkFraction(), 0.05);
+    EXPECT_NEAR(plate.right.cross(plate.up).dot(plate.normal), 1.0, 1e-12);
+    EXPECT_THROW(MakeTextPlate({}, 0.05, 0.0), utto::core::Error);
+    EXPECT_THROW(MakeTextPlate({"A"}, 0.0, 0.0), utto::core::Error);
 }
 
 TEST(TextItems, EveryKindIsPlacedWithItsStringsAndGlyphs) {

@@ -13,6 +13,7 @@ namespace utto::ocr {
 namespace {
 
 OcrResult ReadWithTesseract(const std::string& image_path, int layout) {
+    setMsgSeverity(L_SEVERITY_NONE);  // Leptonica's messages too: utto reports its own errors
     Pix* pix = pixRead(image_path.c_str());
     if (pix == nullptr)
         throw core::FileError(image_path, "image", "cannot be read as an image (Leptonica)");

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "utto/core/error.hpp"
+#include "utto/core/random.hpp"
 #include "utto/core/stopwatch.hpp"
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/ply.hpp"
@@ -25,7 +26,10 @@
 #include "utto/render/depth_renderer.hpp"
 #include "utto/render/top_view.hpp"
 #include "utto/synth/depth_png.hpp"
+#include "utto/synth/mesh_builder.hpp"
 #include "utto/synth/scannet_export.hpp"
+#include "utto/synth/sensor_noise.hpp"
+#include "utto/synth/text_items.hpp"
 
 namespace utto::pipelines {
 
@@ -36,8 +40,8 @@ void PrivacyConfig::Validate() const {
     if (scene_dir.empty()) throw core::ConfigError("privacy.scene_dir: a scene folder is required");
     if (out_dir.empty()) throw core::ConfigError("privacy.out_dir: an output folder is required");
     if (!(min_confidence >= 0.0 && min_confidence <= 1.0))
-        throw core::ConfigError(fmt::format("privacy.min_confidence = {}: must be in [0, 1]",
-                                            min_confidence));
+        throw core::ConfigError(
+            fmt::format("privacy.min_confidence = {}: must be in [0, 1]", min_confidence));
     if (views < 1 || views > 20)
         throw core::ConfigError(fmt::format("privacy.views = {}: must be in [1, 20]", views));
     if (!(crop_glyph_px >= 8.0 && crop_glyph_px <= 200.0))
@@ -64,13 +68,19 @@ std::string DominantColourName(const std::vector<uint8_t>& rgb) {
     const double sat = mx > 0.0 ? (mx - mn) / mx : 0.0;
     if (sat < 0.25) return mx > 0.72 ? "white" : mx < 0.22 ? "black" : "grey";
     double hue = 0.0;  // degrees
-    if (mx == m[0]) hue = 60.0 * std::fmod((m[1] - m[2]) / (mx - mn), 6.0);
-    else if (mx == m[1]) hue = 60.0 * ((m[2] - m[0]) / (mx - mn) + 2.0);
-    else hue = 60.0 * ((m[0] - m[1]) / (mx - mn) + 4.0);
+    if (mx == m[0])
+        hue = 60.0 * std::fmod((m[1] - m[2]) / (mx - mn), 6.0);
+    else if (mx == m[1])
+        hue = 60.0 * ((m[2] - m[0]) / (mx - mn) + 2.0);
+    else
+        hue = 60.0 * ((m[0] - m[1]) / (mx - mn) + 4.0);
     if (hue < 0.0) hue += 360.0;
-    const std::array<std::pair<double, const char*>, 6> hues = {
-        {{0.0, "red"}, {28.0, "orange"}, {50.0, "yellow"}, {135.0, "green"}, {228.0, "blue"},
-         {285.0, "purple"}}};
+    const std::array<std::pair<double, const char*>, 6> hues = {{{0.0, "red"},
+                                                                 {28.0, "orange"},
+                                                                 {50.0, "yellow"},
+                                                                 {135.0, "green"},
+                                                                 {228.0, "blue"},
+                                                                 {285.0, "purple"}}};
     const char* best = "red";
     double dist = 1e9;
     for (const auto& [h, name] : hues) {
@@ -115,8 +125,8 @@ Camera ReadCamera(const nlohmann::json& j, const std::string& path, const std::s
         c.cx = j.at("cx").get<double>();
         c.cy = j.at("cy").get<double>();
     } catch (const nlohmann::json::exception& e) {
-        throw core::FileError(path, field, std::string("expected width, height, fx, fy, cx, cy: ") +
-                                               e.what());
+        throw core::FileError(path, field,
+                              std::string("expected width, height, fx, fy, cx, cy: ") + e.what());
     }
     if (c.width < 1 || c.height < 1 || !(c.fx > 0.0 && c.fy > 0.0))
         throw core::FileError(path, field, "sizes and focal lengths must be positive");
@@ -139,8 +149,9 @@ struct Item {
 
 std::vector<Item> ReadItems(const nlohmann::json& scene, const std::string& path) {
     if (!scene.contains("text_items") || scene["text_items"].empty())
-        throw core::FileError(path, "text_items",
-                              "the scene has no text items (make it with utto synth --text-items K)");
+        throw core::FileError(
+            path, "text_items",
+            "the scene has no text items (make it with utto synth --text-items K)");
     std::vector<Item> items;
     for (const auto& t : scene["text_items"]) {
         Item it;
@@ -155,8 +166,8 @@ std::vector<Item> ReadItems(const nlohmann::json& scene, const std::string& path
             it.height = t.at("size_m").at(1).get<double>();
             for (int k = 0; k < 4; ++k) {
                 const auto& c = t.at("corners").at(size_t(k));
-                it.corners[size_t(k)] = V3(c.at(0).get<double>(), c.at(1).get<double>(),
-                                           c.at(2).get<double>());
+                it.corners[size_t(k)] =
+                    V3(c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>());
             }
             const auto& n = t.at("normal");
             it.normal = V3(n.at(0).get<double>(), n.at(1).get<double>(), n.at(2).get<double>());
@@ -198,9 +209,9 @@ std::vector<Eigen::Isometry3d> ReadTumPoses(const std::string& path) {
 std::vector<float> DepthMetres(const std::string& path, int width, int height) {
     const synth::DepthImage16 d = synth::ReadDepthPng(path);
     if (d.width != width || d.height != height)
-        throw core::FileError(path, "size",
-                              fmt::format("{}x{}, expected the camera's {}x{}", d.width, d.height,
-                                          width, height));
+        throw core::FileError(
+            path, "size",
+            fmt::format("{}x{}, expected the camera's {}x{}", d.width, d.height, width, height));
     std::vector<float> m(d.pixels.size());
     for (size_t i = 0; i < m.size(); ++i) m[i] = static_cast<float>(d.pixels[i]) * 1e-3f;
     return m;
@@ -231,8 +242,10 @@ std::optional<double> GlyphPixels(const Item& it, const Camera& cam, const Eigen
         }
     }
     if (inside < 20 || valid == 0 || 2 * agree <= valid) return std::nullopt;
-    const Eigen::Vector3d lo = cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height - 0.5 * it.glyph_h));
-    const Eigen::Vector3d hi = cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height + 0.5 * it.glyph_h));
+    const Eigen::Vector3d lo =
+        cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height - 0.5 * it.glyph_h));
+    const Eigen::Vector3d hi =
+        cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height + 0.5 * it.glyph_h));
     return (hi - lo).head<2>().norm();
 }
 
@@ -241,7 +254,8 @@ std::optional<double> GlyphPixels(const Item& it, const Camera& cam, const Eigen
 struct CropGeometry {
     cv::Mat h;
     cv::Size size;
-    int margin = 0;  // pixels of the crop outside the face on each side
+    int margin = 0;         // pixels of the crop outside the face on each side
+    double glyph_px = 0.0;  // capital height in the crop
 };
 
 CropGeometry Crop(const Item& it, const Camera& cam, const Eigen::Isometry3d& pose,
@@ -252,6 +266,7 @@ CropGeometry Crop(const Item& it, const Camera& cam, const Eigen::Isometry3d& po
     g.size = cv::Size(static_cast<int>(std::lround((it.width + 2 * m) * scale)),
                       static_cast<int>(std::lround((it.height + 2 * m) * scale)));
     g.margin = static_cast<int>(std::lround(m * scale));
+    g.glyph_px = glyph_px;
     const std::array<V3, 4> grown = {it.At(-m, -m), it.At(it.width + m, -m),
                                      it.At(it.width + m, it.height + m), it.At(-m, it.height + m)};
     cv::Point2f src[4], dst[4];
@@ -294,7 +309,8 @@ cv::Mat FromRgb8(const render::Rgb8Image& im) {
 }
 
 /// Grey values of `values` (invalid where `valid` is 0) stretched between their 2nd and 98th
-/// percentiles; invalid pixels black.
+/// percentiles; invalid pixels (dropouts) take the median's grey, so that they read as neither
+/// ink nor background.
 cv::Mat Stretch(const cv::Mat& values, const cv::Mat& valid) {
     std::vector<float> v;
     for (int y = 0; y < values.rows; ++y)
@@ -305,16 +321,19 @@ cv::Mat Stretch(const cv::Mat& values, const cv::Mat& valid) {
     std::sort(v.begin(), v.end());
     const float lo = v[v.size() / 50], hi = v[v.size() - 1 - v.size() / 50];
     const float span = std::max(hi - lo, 1e-6f);
+    auto grey = [&](float x) {
+        return static_cast<uint8_t>(std::clamp((x - lo) / span, 0.0f, 1.0f) * 255.0f);
+    };
+    const uint8_t fill = grey(v[v.size() / 2]);
     for (int y = 0; y < values.rows; ++y)
         for (int x = 0; x < values.cols; ++x)
-            if (valid.at<uint8_t>(y, x))
-                out.at<uint8_t>(y, x) = static_cast<uint8_t>(
-                    std::clamp((values.at<float>(y, x) - lo) / span, 0.0f, 1.0f) * 255.0f);
+            out.at<uint8_t>(y, x) = valid.at<uint8_t>(y, x) ? grey(values.at<float>(y, x)) : fill;
     return out;
 }
 
 /// The depth crop as an attacker would look at it: the depth contrast-stretched, the residual of
-/// the best-fitting plane stretched (where a relief would show), and surface-normal shading.
+/// the best-fitting plane stretched (where a relief would show), the same smoothed, and
+/// surface-normal shading.
 std::map<std::string, cv::Mat> DepthViews(const std::vector<float>& depth, const Camera& cam,
                                           const CropGeometry& g) {
     const cv::Mat d(cam.height, cam.width, CV_32F, const_cast<float*>(depth.data()));
@@ -342,6 +361,12 @@ std::map<std::string, cv::Mat> DepthViews(const std::vector<float>& depth, const
                         dc.at<float>(y, x) - float(p.x() * x + p.y() * y + p.z());
     }
     out["depth-residual"] = Stretch(residual, valid);
+    // ... and smoothed, as an attacker would against the sensor's noise (a median over about a
+    // tenth of a capital).
+    cv::Mat smoothed;
+    const int kernel = 2 * std::max(1, static_cast<int>(std::lround(0.04 * g.glyph_px))) + 1;
+    cv::medianBlur(out["depth-residual"], smoothed, std::min(kernel, 255));
+    out["depth-smoothed"] = smoothed;
     // Normals from the back-projected neighbours in the frame, shaded by their facing.
     cv::Mat shade(cam.height, cam.width, CV_8U, cv::Scalar(0));
     auto point = [&](int u, int v) {
@@ -355,10 +380,11 @@ std::map<std::string, cv::Mat> DepthViews(const std::vector<float>& depth, const
             };
             if (!(at(u - 1, v) > 0 && at(u + 1, v) > 0 && at(u, v - 1) > 0 && at(u, v + 1) > 0))
                 continue;
-            const V3 n = (point(u + 1, v) - point(u - 1, v)).cross(point(u, v + 1) - point(u, v - 1));
+            const V3 n =
+                (point(u + 1, v) - point(u - 1, v)).cross(point(u, v + 1) - point(u, v - 1));
             if (n.norm() <= 0.0) continue;
-            shade.at<uint8_t>(v, u) =
-                static_cast<uint8_t>(255.0 * std::abs(n.normalized().dot(point(u, v).normalized())));
+            shade.at<uint8_t>(v, u) = static_cast<uint8_t>(
+                255.0 * std::abs(n.normalized().dot(point(u, v).normalized())));
         }
     out["depth-normals"] = Warp(shade, g, cv::INTER_LINEAR);
     return out;
@@ -411,8 +437,8 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
         throw core::FileError(scene_json, "file", "not found: --scene names a utto synth scene");
     const nlohmann::json scene = io::ReadJson(scene_json);
     const std::vector<Item> items = ReadItems(scene, scene_json);
-    const Camera cam = ReadCamera(scene.value("camera", nlohmann::json::object()), scene_json,
-                                  "camera");
+    const Camera cam =
+        ReadCamera(scene.value("camera", nlohmann::json::object()), scene_json, "camera");
     const bool has_rgb = scene.contains("audit_rgb");
     const Camera rgb_cam = has_rgb ? ReadCamera(scene["audit_rgb"], scene_json, "audit_rgb") : cam;
     const int frames = scene.value("trajectory", nlohmann::json::object()).value("frames", 0);
@@ -421,7 +447,8 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     const fs::path dir(cfg.scene_dir);
     std::vector<Eigen::Isometry3d> poses;
     for (int f = 0; f < frames; ++f)
-        poses.push_back(synth::ReadPoseText((dir / "pose" / (std::to_string(f) + ".txt")).string()));
+        poses.push_back(
+            synth::ReadPoseText((dir / "pose" / (std::to_string(f) + ".txt")).string()));
 
     // The mesh the mesh and phi modalities render: the reconstruction (from its own poses) or the
     // reference (from the scan's).
@@ -491,8 +518,11 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
         if (rd.crops++ == 0) rd.colour_answer = DominantColourName(Inner(crop, margin));
         nlohmann::json lines = nlohmann::json::array();
         for (const ocr::TextLine& l : r.lines) lines.push_back(l.text);
-        crops_json.push_back({{"file", file}, {"item", items[i].instance}, {"modality", modality},
-                              {"frame", frame}, {"lines", lines}});
+        crops_json.push_back({{"file", file},
+                              {"item", items[i].instance},
+                              {"modality", modality},
+                              {"frame", frame},
+                              {"lines", lines}});
     };
     for (size_t i = 0; i < items.size(); ++i) {
         for (const auto& [px, f] : seen[i]) {
@@ -538,7 +568,8 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                  std::array<std::pair<const char*, const std::string*>, 2>{
                      {{"d2rgb", &cfg.d2rgb_dir}, {"d2rgb-shuffled", &cfg.d2rgb_shuffled_dir}}}) {
                 if (folder->empty()) continue;
-                const render::Rgb8Image im = render::ReadRgbPng((fs::path(*folder) / fname).string());
+                const render::Rgb8Image im =
+                    render::ReadRgbPng((fs::path(*folder) / fname).string());
                 Camera c = cam;  // the depth camera at the image's size
                 const double sx = double(im.width) / cam.width, sy = double(im.height) / cam.height;
                 c.width = im.width;
@@ -564,9 +595,12 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     for (const size_t i : seen_items) {
         nlohmann::json views = nlohmann::json::array();
         for (const auto& [px, f] : seen[i]) views.push_back({{"frame", f}, {"glyph_px", px}});
-        per_item.push_back({{"instance", items[i].instance}, {"kind", items[i].kind},
-                            {"lines", items[i].lines}, {"colour", items[i].colour},
-                            {"views", views}, {"modalities", nlohmann::json::object()}});
+        per_item.push_back({{"instance", items[i].instance},
+                            {"kind", items[i].kind},
+                            {"lines", items[i].lines},
+                            {"colour", items[i].colour},
+                            {"views", views},
+                            {"modalities", nlohmann::json::object()}});
     }
     for (const std::string& m : modality_names) {
         PrivacyModality pm;
@@ -592,11 +626,12 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                 ++pm.strings;
                 pm.exact += s.exact ? 1 : 0;
                 sim += s.similarity;
-                sim_shuffled += seen_items.size() > 1
-                                    ? BestMatch(ref, other.recognised).similarity
-                                    : 0.0;
-                scores.push_back({{"reference", ref}, {"best_match", s.best},
-                                  {"similarity", s.similarity}, {"exact", s.exact}});
+                sim_shuffled +=
+                    seen_items.size() > 1 ? BestMatch(ref, other.recognised).similarity : 0.0;
+                scores.push_back({{"reference", ref},
+                                  {"best_match", s.best},
+                                  {"similarity", s.similarity},
+                                  {"exact", s.exact}});
             }
             auto& hit = colour_hits[items[i].colour];
             ++hit.second;
@@ -612,7 +647,8 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
         }
         double macro = 0.0;
         for (const auto& [colour, h] : colour_hits) macro += double(h.first) / h.second;
-        pm.attribute_macro_accuracy = colour_hits.empty() ? 0.0 : macro / double(colour_hits.size());
+        pm.attribute_macro_accuracy =
+            colour_hits.empty() ? 0.0 : macro / double(colour_hits.size());
         modalities[m] = {{"source", pm.source},
                          {"items", pm.items},
                          {"strings", pm.strings},
@@ -631,10 +667,10 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
         "|---|---|---|---|---|\n",
         name, summary.seen_items, summary.items);
     for (const PrivacyModality& pm : summary.modalities)
-        table += fmt::format("| {} | {}/{} | {:.1f}% | {:.1f}% | {:.1f}% |\n", pm.name, pm.exact,
-                             pm.strings, 100.0 * pm.char_similarity,
-                             100.0 * pm.char_similarity_shuffled,
-                             100.0 * pm.attribute_macro_accuracy);
+        table +=
+            fmt::format("| {} | {}/{} | {:.1f}% | {:.1f}% | {:.1f}% |\n", pm.name, pm.exact,
+                        pm.strings, 100.0 * pm.char_similarity, 100.0 * pm.char_similarity_shuffled,
+                        100.0 * pm.attribute_macro_accuracy);
     summary.table_markdown = table;
     io::WriteTextAtomic(out.Path("table.md"), table);
     io::WriteJson(out.Path("privacy.json"), {{"scene", name},
@@ -643,25 +679,239 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                                              {"modalities", modalities},
                                              {"per_item", per_item},
                                              {"crops", crops_json}});
-    nlohmann::json record = io::RunRecordHeader(
-        cfg.command_line.empty() ? "utto privacy" : cfg.command_line, has_rgb);
-    record["inputs"] = {{"scene", io::DescribeInput(scene_json)}, {"mesh", io::DescribeInput(mesh_path)}};
+    nlohmann::json record =
+        io::RunRecordHeader(cfg.command_line.empty() ? "utto privacy" : cfg.command_line, has_rgb);
+    record["inputs"] = {{"scene", io::DescribeInput(scene_json)},
+                        {"mesh", io::DescribeInput(mesh_path)}};
     record["parameters"] = {{"engine", cfg.engine},
                             {"min_confidence", cfg.min_confidence},
                             {"views", cfg.views},
                             {"crop_glyph_px", cfg.crop_glyph_px},
-                            {"exact", "a reference line equal to a recognised line after "
-                                      "whitespace normalisation"},
-                            {"char_similarity", "1 - Yujian and Bo's normalised Levenshtein "
-                                                "distance to the best-matching recognised line, "
-                                                "mean over the reference lines"},
-                            {"shuffled_control", "each item's references against the readings of "
-                                                 "the next seen item (a cyclic shift)"},
+                            {"exact",
+                             "a reference line equal to a recognised line after "
+                             "whitespace normalisation"},
+                            {"char_similarity",
+                             "1 - Yujian and Bo's normalised Levenshtein "
+                             "distance to the best-matching recognised line, "
+                             "mean over the reference lines"},
+                            {"shuffled_control",
+                             "each item's references against the readings of "
+                             "the next seen item (a cyclic shift)"},
                             {"attributes", "built-in: the dominant colour name of the face"}};
     record["seconds"] = clock.Seconds();
     io::WriteJson(out.Path("run.json"), record);
     out.Commit();
     summary.out_dir = cfg.out_dir;
+    return summary;
+}
+
+void ReliefSweepConfig::Validate() const {
+    if (out_dir.empty()) throw core::ConfigError("sweep.out_dir: an output folder is required");
+    if (glyphs_cm.empty() || reliefs_mm.empty() || distances_m.empty())
+        throw core::ConfigError("sweep: glyph heights, reliefs and distances must not be empty");
+    for (double g : glyphs_cm)
+        if (!(g > 0.0 && g <= 50.0))
+            throw core::ConfigError(
+                fmt::format("sweep: glyph height {} cm: must be in (0, 50]", g));
+    for (double r : reliefs_mm)
+        if (!(r >= 0.0 && r <= 50.0))
+            throw core::ConfigError(fmt::format("sweep: relief {} mm: must be in [0, 50]", r));
+    for (double d : distances_m)
+        if (!(d >= 0.3 && d <= 10.0))
+            throw core::ConfigError(fmt::format("sweep: distance {} m: must be in [0.3, 10]", d));
+    if (!(min_confidence >= 0.0 && min_confidence <= 1.0))
+        throw core::ConfigError("sweep.min_confidence: must be in [0, 1]");
+}
+
+ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
+    cfg.Validate();
+    const core::Stopwatch clock;
+    const std::unique_ptr<ocr::OcrEngine> engine =
+        ocr::MakeOcrEngine(cfg.engine, ocr::OcrOptions{ocr::Layout::kAuto, cfg.engine_timeout_s});
+    io::StagedOutputDir out(cfg.out_dir);
+    (void)out.Folder("crops");
+    const render::PinholeIntrinsics k;  // the synthetic depth camera
+    Camera cam;
+    cam.width = k.width;
+    cam.height = k.height;
+    cam.fx = k.fx;
+    cam.fy = k.fy;
+    cam.cx = k.cx;
+    cam.cy = k.cy;
+    const synth::SensorNoise noise;
+    ReliefSweepSummary summary;
+    nlohmann::json cells = nlohmann::json::array();
+    uint64_t index = 0;
+    for (const double g_cm : cfg.glyphs_cm) {
+        for (const double r_mm : cfg.reliefs_mm) {
+            for (const double d : cfg.distances_m) {
+                ReliefSweepCell cell;
+                cell.glyph_m = 0.01 * g_cm;
+                cell.relief_m = 0.001 * r_mm;
+                cell.distance_m = d;
+                core::Rng rng(core::HashCombine(cfg.seed, ++index));
+                std::vector<std::string> lines(2);
+                for (std::string& l : lines)
+                    for (int c = 0; c < 5; ++c)
+                        l += "ABCDEFGHJKLMNPQRSTUVWXYZ23456789"[rng.Int(0, 31)];
+                synth::TextItem plate = synth::MakeTextPlate(lines, cell.glyph_m, cell.relief_m);
+                plate.origin = V3(-0.5 * plate.width_m, -0.5 * plate.height_m, 0.0);
+                synth::MeshBuilder mb(0.25);
+                mb.SetLabel(1, 1);
+                mb.AddQuad(V3(-3, -3, -plate.thickness_m), V3(6, 0, 0), V3(0, 6, 0), V3::UnitZ());
+                plate.instance = 2;
+                synth::BuildTextItem(plate, mb);
+                const render::DepthRenderer renderer(mb.Build());
+                Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+                pose.linear().col(0) = V3::UnitX();
+                pose.linear().col(1) = -V3::UnitY();
+                pose.linear().col(2) = -V3::UnitZ();
+                pose.translation() = V3(0, 0, d);
+                Item it;
+                it.instance = 2;
+                it.lines = lines;
+                it.glyph_h = plate.glyph_height_m;
+                it.relief = plate.relief_m;
+                it.width = plate.width_m;
+                it.height = plate.height_m;
+                const auto corners = plate.Corners();
+                for (int c = 0; c < 4; ++c) it.corners[size_t(c)] = corners[size_t(c)];
+                it.normal = V3::UnitZ();
+                cell.in_view = true;
+                for (const V3& c : corners) {
+                    const Eigen::Vector3d p = cam.Project(pose, c);
+                    cell.in_view &= p.x() >= 0 && p.y() >= 0 && p.x() <= cam.width - 1 &&
+                                    p.y() <= cam.height - 1;
+                }
+                cell.glyph_px = it.glyph_h * cam.fy / d;
+                cell.strings = static_cast<int>(lines.size());
+                std::vector<std::string> recognised;
+                if (cell.in_view) {
+                    const render::DepthFrame ideal = renderer.Render(pose, k);
+                    const std::vector<float> noisy =
+                        synth::ApplySensorNoise(ideal, noise, cfg.seed, index);
+                    const synth::DepthImage16 q = synth::QuantiseDepth(noisy, k.width, k.height);
+                    std::vector<float> depth(q.pixels.size());
+                    for (size_t i = 0; i < depth.size(); ++i) depth[i] = q.pixels[i] * 1e-3f;
+                    const CropGeometry geo = Crop(it, cam, pose, cfg.crop_glyph_px);
+                    for (const auto& [variant, crop] : DepthViews(depth, cam, geo)) {
+                        const std::string file =
+                            fmt::format("crops/g{}cm_r{}mm_d{}m_{}.png", g_cm, r_mm, d, variant);
+                        render::WriteRgbPng(out.Path(file), ToRgb8(crop));
+                        const ocr::OcrResult r =
+                            ocr::KeepConfident(engine->Read(out.Path(file)), cfg.min_confidence);
+                        for (const ocr::TextLine& l : r.lines) recognised.push_back(l.text);
+                    }
+                }
+                double sim = 0.0;
+                for (const std::string& ref : lines) {
+                    const StringScore sc = BestMatch(ref, recognised);
+                    cell.exact += sc.exact ? 1 : 0;
+                    sim += sc.similarity;
+                }
+                cell.char_similarity = sim / double(lines.size());
+                cells.push_back({{"glyph_cm", g_cm},
+                                 {"relief_mm", r_mm},
+                                 {"distance_m", d},
+                                 {"in_view", cell.in_view},
+                                 {"glyph_px", cell.glyph_px},
+                                 {"lines", lines},
+                                 {"recognised", recognised},
+                                 {"exact", cell.exact},
+                                 {"strings", cell.strings},
+                                 {"char_similarity", cell.char_similarity}});
+                summary.cells.push_back(cell);
+            }
+        }
+    }
+    auto find = [&](double g, double r, double d) -> const ReliefSweepCell* {
+        for (const ReliefSweepCell& c : summary.cells)
+            if (c.glyph_m == 0.01 * g && c.relief_m == 0.001 * r && c.distance_m == d) return &c;
+        return nullptr;
+    };
+    // Where depth starts to read: the smallest relief with an exact read, per glyph and distance.
+    std::string table =
+        "Smallest relief (mm) at which depth reads a string exactly (— none; n/a: the plate does "
+        "not fit the image)\n\n| capitals |";
+    for (double d : cfg.distances_m) table += fmt::format(" {} m |", d);
+    table += "\n|---|";
+    for (size_t i = 0; i < cfg.distances_m.size(); ++i) table += "---|";
+    table += "\n";
+    for (double g : cfg.glyphs_cm) {
+        table += fmt::format("| {} cm |", g);
+        for (double d : cfg.distances_m) {
+            std::string v = "—";
+            bool any_view = false;
+            for (double r : cfg.reliefs_mm) {
+                const ReliefSweepCell* c = find(g, r, d);
+                any_view |= c->in_view;
+                if (c->exact > 0) {
+                    v = fmt::format("{}", r);
+                    break;
+                }
+            }
+            table += " " + (any_view ? v : std::string("n/a")) + " |";
+        }
+        table += "\n";
+    }
+    const bool has_1m =
+        std::find(cfg.distances_m.begin(), cfg.distances_m.end(), 1.0) != cfg.distances_m.end();
+    if (has_1m) {
+        table += "\nCharacter similarity (%) at 1 m\n\n| capitals |";
+        for (double r : cfg.reliefs_mm) table += fmt::format(" {} mm |", r);
+        table += "\n|---|";
+        for (size_t i = 0; i < cfg.reliefs_mm.size(); ++i) table += "---|";
+        table += "\n";
+        for (double g : cfg.glyphs_cm) {
+            table += fmt::format("| {} cm |", g);
+            for (double r : cfg.reliefs_mm) {
+                const ReliefSweepCell* c = find(g, r, 1.0);
+                table += c->in_view ? fmt::format(" {:.0f} |", 100.0 * c->char_similarity)
+                                    : std::string(" n/a |");
+                if (c->exact > 0 && (summary.smallest_relief_at_1m_mm < 0.0 ||
+                                     r < summary.smallest_relief_at_1m_mm))
+                    summary.smallest_relief_at_1m_mm = r;
+            }
+            table += "\n";
+        }
+        // The same as a picture: rows the glyph heights (top: smallest), columns the reliefs,
+        // Turbo of the character similarity, grey where the plate does not fit.
+        constexpr int kCell = 48;
+        render::Rgb8Image im;
+        im.width = kCell * static_cast<int>(cfg.reliefs_mm.size());
+        im.height = kCell * static_cast<int>(cfg.glyphs_cm.size());
+        im.rgb.assign(size_t(im.width) * size_t(im.height) * 3, 0);
+        for (size_t gi = 0; gi < cfg.glyphs_cm.size(); ++gi)
+            for (size_t ri = 0; ri < cfg.reliefs_mm.size(); ++ri) {
+                const ReliefSweepCell* c = find(cfg.glyphs_cm[gi], cfg.reliefs_mm[ri], 1.0);
+                const auto rgb = c->in_view
+                                     ? models::TurboRgb8(static_cast<float>(c->char_similarity))
+                                     : Eigen::Matrix<uint8_t, 3, 1>(128, 128, 128);
+                for (int y = 1; y < kCell - 1; ++y)
+                    for (int x = 1; x < kCell - 1; ++x)
+                        for (int ch = 0; ch < 3; ++ch)
+                            im.rgb[((gi * kCell + size_t(y)) * size_t(im.width) + ri * kCell +
+                                    size_t(x)) *
+                                       3 +
+                                   size_t(ch)] = rgb(ch);
+            }
+        render::WriteRgbPng(out.Path("sweep_1m.png"), im);
+    }
+    summary.table_markdown = table;
+    io::WriteTextAtomic(out.Path("table.md"), table);
+    io::WriteJson(out.Path("sweep.json"),
+                  {{"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}}},
+                   {"noise", "SynthRooms' structured-light model (synth::SensorNoise defaults)"},
+                   {"smallest_relief_at_1m_mm", summary.smallest_relief_at_1m_mm},
+                   {"cells", cells}});
+    nlohmann::json record = io::RunRecordHeader(
+        cfg.command_line.empty() ? "utto privacy-sweep" : cfg.command_line, false);
+    record["parameters"] = {{"glyphs_cm", cfg.glyphs_cm},           {"reliefs_mm", cfg.reliefs_mm},
+                            {"distances_m", cfg.distances_m},       {"engine", cfg.engine},
+                            {"min_confidence", cfg.min_confidence}, {"seed", cfg.seed}};
+    record["seconds"] = clock.Seconds();
+    io::WriteJson(out.Path("run.json"), record);
+    out.Commit();
     return summary;
 }
 

@@ -11,6 +11,8 @@
 
 namespace utto::synth {
 
+using V3 = Eigen::Vector3d;
+
 std::string_view TextItemKindName(TextItemKind kind) {
     switch (kind) {
         case TextItemKind::kCard:
@@ -102,10 +104,34 @@ GlyphMask RenderGlyphs(const std::vector<std::string>& lines, int mask_width, in
     return out;
 }
 
-namespace detail {
 namespace {
 
-using V3 = Eigen::Vector3d;
+constexpr double kMaskPxPerGlyph = 20.0;  ///< mask pixels per capital height
+constexpr double kLineSpacing = 1.8;      ///< baseline to baseline, in capital heights
+
+/// The item's mask: its lines from the top-left margin of one capital, 20 pixels a capital.
+void PrintMask(TextItem* it) {
+    const double px = it->glyph_height_m / kMaskPxPerGlyph;
+    const int mw = std::max(1, static_cast<int>(std::lround(it->width_m / px)));
+    const int mh = std::max(1, static_cast<int>(std::lround(it->height_m / px)));
+    it->mask = RenderGlyphs(it->lines, mw, mh, kMaskPxPerGlyph, kLineSpacing * kMaskPxPerGlyph,
+                            static_cast<int>(kMaskPxPerGlyph), static_cast<int>(kMaskPxPerGlyph));
+}
+
+/// Face width and height (metres) that hold `lines` with capitals `glyph` high and a margin of one.
+Eigen::Vector2d FaceFor(const std::vector<std::string>& lines, double glyph) {
+    double widest = 0.0;
+    for (const std::string& line : lines)
+        widest = std::max(widest, GlyphLineWidth(line, kMaskPxPerGlyph));
+    const auto n = static_cast<double>(lines.size());
+    return {(widest / kMaskPxPerGlyph + 2.0) * glyph,
+            (kLineSpacing * (n - 1.0) + 1.0 + 2.0) * glyph};
+}
+
+}  // namespace
+
+namespace detail {
+namespace {
 
 struct Colour {
     const char* name;
@@ -214,7 +240,36 @@ KindSpec Spec(TextItemKind kind) {
     return {};
 }
 
-constexpr double kMaskPxPerGlyph = 20.0;  ///< mask pixels per capital height
+}  // namespace
+}  // namespace detail
+
+TextItem MakeTextPlate(const std::vector<std::string>& lines, double glyph_height_m,
+                       double relief_m, double thickness_m) {
+    if (lines.empty() || !(glyph_height_m > 0.0) || !(relief_m >= 0.0) || !(thickness_m > 0.0))
+        throw core::Error("MakeTextPlate: lines, a positive glyph height and thickness required");
+    TextItem it;
+    it.kind = TextItemKind::kPoster;
+    it.label = nyu40::kPicture;
+    it.lines = lines;
+    it.glyph_height_m = glyph_height_m;
+    it.relief_m = relief_m;
+    it.thickness_m = thickness_m;
+    const Eigen::Vector2d face = FaceFor(lines, glyph_height_m);
+    it.width_m = face.x();
+    it.height_m = face.y();
+    it.origin = Eigen::Vector3d::Zero();
+    it.right = Eigen::Vector3d::UnitX();
+    it.up = Eigen::Vector3d::UnitY();
+    it.normal = Eigen::Vector3d::UnitZ();
+    it.colour = "white";
+    it.face_rgb = {238, 238, 232};
+    it.ink_rgb = {18, 18, 20};
+    PrintMask(&it);
+    return it;
+}
+
+namespace detail {
+namespace {
 
 /// Size, glyphs and colours of an item of `kind` (its pose is set by the caller).
 TextItem DrawItem(TextItemKind kind, core::Rng& rng) {
@@ -233,29 +288,22 @@ TextItem DrawItem(TextItemKind kind, core::Rng& rng) {
         c.light ? std::array<uint8_t, 3>{18, 18, 20} : std::array<uint8_t, 3>{248, 248, 246};
     // The capitals as drawn, shrunk until every line fits with a margin of one capital.
     double glyph = rng.Uniform(spec.g0, spec.g1);
-    const auto n = static_cast<double>(it.lines.size());
     for (int k = 0; k < 40; ++k) {
-        double widest = 0.0;
-        for (const std::string& line : it.lines)
-            widest = std::max(widest, GlyphLineWidth(line, kMaskPxPerGlyph));
-        const double w = (widest / kMaskPxPerGlyph + 2.0) * glyph;
-        const double h = (1.8 * (n - 1.0) + 1.0 + 2.0) * glyph;
-        if (w <= it.width_m && h <= it.height_m) break;
+        const Eigen::Vector2d need = FaceFor(it.lines, glyph);
+        if (need.x() <= it.width_m && need.y() <= it.height_m) break;
         glyph *= 0.95;
     }
     it.glyph_height_m = glyph;
-    const double px = glyph / kMaskPxPerGlyph;
-    const int mw = std::max(1, static_cast<int>(std::lround(it.width_m / px)));
-    const int mh = std::max(1, static_cast<int>(std::lround(it.height_m / px)));
-    it.mask = RenderGlyphs(it.lines, mw, mh, kMaskPxPerGlyph, 1.8 * kMaskPxPerGlyph,
-                           static_cast<int>(kMaskPxPerGlyph), static_cast<int>(kMaskPxPerGlyph));
+    PrintMask(&it);
     return it;
 }
 
-/// Draws the item's body behind its face and, with a relief, its ink standing out of the face:
-/// the mask in cells of two by two pixels, inked where at least two of the four are, each row's
+}  // namespace
+}  // namespace detail
+
+/// The mask in cells of two by two pixels, inked where at least two of the four are, each row's
 /// runs of inked cells one box.
-void BuildItem(const TextItem& it, MeshBuilder& mb) {
+void BuildTextItem(const TextItem& it, MeshBuilder& mb) {
     Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
     frame.linear().col(0) = it.right;
     frame.linear().col(1) = it.up;
@@ -293,6 +341,9 @@ void BuildItem(const TextItem& it, MeshBuilder& mb) {
     }
     mb.SetFrame(Eigen::Isometry3d::Identity());
 }
+
+namespace detail {
+namespace {
 
 /// The objects whose top is a full slab things can lie on: tables, desks, counters.
 std::vector<const RoomObject*> Supports(const Room& room) {
@@ -427,7 +478,7 @@ void AddTextItems(RoomContext& ctx, int count, double relief_m, core::Rng& rng) 
             Spec(kind).on_wall ? PlaceOnWall(ctx, rng, it) : PlaceFlat(ctx, rng, it, flats);
         if (!ok) continue;
         it.instance = ctx.next_instance++;
-        BuildItem(it, ctx.mb);
+        BuildTextItem(it, ctx.mb);
         RoomObject o;
         o.instance = it.instance;
         o.label = it.label;

@@ -12,7 +12,8 @@
 namespace utto::pipelines {
 
 struct PrivacyConfig {
-    std::string scene_dir;  ///< a `utto synth --text-items` scene folder (scene.json, pose/, depth/)
+    std::string
+        scene_dir;  ///< a `utto synth --text-items` scene folder (scene.json, pose/, depth/)
     std::string recon_dir;  ///< optional `utto reconstruct` output of its depth: the mesh modality
     std::string d2rgb_dir;  ///< optional images generated from depth, DIR/N.png for frame N
     std::string d2rgb_shuffled_dir;  ///< optional: the same, shuffled across frames
@@ -52,6 +53,41 @@ struct PrivacySummary {
 /// OUT on failure. Throws FileError naming the file and field for bad input (a scene without text
 /// items, an unreadable image, a trajectory shorter than the scan) and the OCR engine's errors.
 PrivacySummary RunPrivacy(const PrivacyConfig& config);
+
+/// The relief sweep: where a depth camera starts to read embossed text. For every glyph height,
+/// relief and distance, a plate with two random five-character strings on a wall, seen frontally
+/// from that distance by the synthetic depth camera (640 x 480, f = 577.6) under its noise model;
+/// the depth crop's three renderings (as `utto privacy`'s depth modality) read by the OCR engine.
+struct ReliefSweepConfig {
+    std::vector<double> glyphs_cm = {1, 2, 3, 5, 7, 10};
+    std::vector<double> reliefs_mm = {0, 0.5, 1, 2, 3, 5, 10, 20};
+    std::vector<double> distances_m = {0.5, 1, 1.5, 2, 3};
+    std::string engine = "tesseract";
+    double min_confidence = 0.95;
+    double engine_timeout_s = 600.0;
+    double crop_glyph_px = 56.0;
+    uint64_t seed = 0;  ///< the strings and the sensor noise of every cell derive from it
+    std::string out_dir;
+    std::string command_line;
+    void Validate() const;
+};
+
+struct ReliefSweepCell {
+    double glyph_m = 0, relief_m = 0, distance_m = 0;
+    bool in_view = false;   ///< the whole plate inside the image (else not read)
+    double glyph_px = 0.0;  ///< capital height in the depth image
+    int strings = 0, exact = 0;
+    double char_similarity = 0.0;
+};
+
+struct ReliefSweepSummary {
+    std::vector<ReliefSweepCell> cells;
+    std::string table_markdown;              ///< OUT/table.md
+    double smallest_relief_at_1m_mm = -1.0;  ///< with an exact read at 1 m, any glyph; -1: none
+};
+
+/// Writes OUT/{sweep.json, table.md, sweep_1m.png, run.json, crops/}.
+ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& config);
 
 /// The built-in colour recogniser (the stand-in for the paper's VLM): the name of the dominant
 /// colour of RGB pixels (white, black, grey, red, orange, yellow, green, blue, purple).

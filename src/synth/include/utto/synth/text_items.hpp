@@ -58,6 +58,18 @@ struct TextItem {
     [[nodiscard]] std::array<uint8_t, 3> ColourAt(const Eigen::Vector3d& p) const;
 };
 
+class MeshBuilder;
+
+/// A text item standing alone (the relief sweep's): `lines` with capitals `glyph_height_m` high,
+/// the face sized to the text with a margin of one capital, on the plane z = 0 facing +z with its
+/// bottom-left corner at the origin, ink standing `relief_m` out of it, `thickness_m` deep.
+TextItem MakeTextPlate(const std::vector<std::string>& lines, double glyph_height_m,
+                       double relief_m, double thickness_m = 0.005);
+
+/// Draws the item into `mb` (label and instance set to the item's): its body behind the face and,
+/// with a relief, the ink standing out of it.
+void BuildTextItem(const TextItem& item, MeshBuilder& mb);
+
 /// The print of `lines` (left-aligned, one under the other) on a face of mask_width x
 /// mask_height pixels, capitals `glyph_px` high, lines `line_px` apart from the top margin
 /// `top_px` and the left margin `left_px`. OpenCV's Hershey simplex font.

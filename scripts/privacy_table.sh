@@ -4,12 +4,16 @@
 # then the counts summed over the rooms (exact recoveries, reference strings), the character
 # similarities averaged over all reference strings and the colour answers pooled over the seen
 # items of all rooms (macro-averaged over the colours).
-#   scripts/privacy_table.sh OUT [FIRST_SEED=0] [COUNT=10]
+#   [ENGINE=tesseract|ppocr] scripts/privacy_table.sh OUT [FIRST_SEED=0] [COUNT=10]
+# (the audits go to OUT/privacy, or OUT/privacy_ENGINE for another engine than Tesseract)
 set -euo pipefail
 out=${1:?usage: scripts/privacy_table.sh OUT [FIRST_SEED] [COUNT]}
 first=${2:-0}
 count=${3:-10}
 relief=${RELIEF_MM:-0}
+engine=${ENGINE:-tesseract}
+audits=privacy
+[[ $engine == tesseract ]] || audits=privacy_$engine
 root=$(cd "$(dirname "$0")/.." && pwd)
 utto=${UTTO:-$root/build/apps/utto/utto}
 mkdir -p "$out"
@@ -25,16 +29,16 @@ for ((s = first; s < first + count; ++s)); do
   fi
   [[ -d "$out/recon/$name" ]] ||
     "$utto" --quiet reconstruct --input "$out/scenes/$name" --out "$out/recon/$name"
-  [[ -d "$out/privacy/$name" ]] ||
+  [[ -d "$out/$audits/$name" ]] ||
     "$utto" --quiet privacy --scene "$out/scenes/$name" --recon "$out/recon/$name" \
-      --out "$out/privacy/$name" 2> /dev/null
+      --engine "$engine" --out "$out/$audits/$name" 2> /dev/null
 done
-/usr/bin/python3 - "$out" "$first" "$count" << 'PY'
+/usr/bin/python3 - "$out" "$first" "$count" "$audits" << 'PY'
 import json, sys
-out, first, count = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+out, first, count, audits = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 rows, items, seen = {}, 0, 0
 for s in range(first, first + count):
-    d = json.load(open(f"{out}/privacy/synth_{s:06d}/privacy.json"))
+    d = json.load(open(f"{out}/{audits}/synth_{s:06d}/privacy.json"))
     items += d["items"]; seen += d["seen_items"]
     for name, m in d["modalities"].items():
         r = rows.setdefault(name, {"exact": 0, "strings": 0, "sim": 0.0, "shuf": 0.0, "colours": {}})
@@ -54,6 +58,6 @@ for name, r in rows.items():
     lines.append(f"| {name} | {r['exact']}/{r['strings']} ({100 * r['exact'] / n:.1f}%) | "
                  f"{100 * r['sim'] / n:.1f}% | {100 * r['shuf'] / n:.1f}% | {100 * macro:.1f}% |")
 text = "\n".join(lines) + "\n"
-open(f"{out}/table.md", "w").write(text)
+open(f"{out}/table_{audits}.md", "w").write(text)
 print(text, end="")
 PY

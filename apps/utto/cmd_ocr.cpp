@@ -21,7 +21,7 @@ void RegisterOcr(CLI::App& app, const GlobalOptions& global) {
     auto* cmd = app.add_subcommand("ocr", "Text lines of an image with boxes and confidences");
     cmd->add_option("--image", opt->image, "Image file (PNG, TIFF, JPEG, ...)")->required();
     cmd->add_option("--engine", opt->engine,
-                    "tesseract or cmd:'PROGRAM {in} {out}' (docs/privacy.md)")
+                    "tesseract, ppocr or cmd:'PROGRAM {in} {out}' (docs/privacy.md)")
         ->capture_default_str();
     cmd->add_option("--engine-timeout", opt->timeout_s, "cmd: time limit of one run (s)")
         ->capture_default_str();

@@ -26,7 +26,7 @@ void RegisterPrivacy(CLI::App& app, const GlobalOptions& global) {
                     "Folder of images generated from the depth frames, N.png for frame N");
     cmd->add_option("--d2rgb-shuffled", cfg->d2rgb_shuffled_dir,
                     "The same images shuffled across frames (the control)");
-    cmd->add_option("--engine", cfg->engine, "tesseract or cmd:'PROGRAM {in} {out}'")
+    cmd->add_option("--engine", cfg->engine, "tesseract, ppocr or cmd:'PROGRAM {in} {out}'")
         ->capture_default_str();
     cmd->add_option("--engine-timeout", cfg->engine_timeout_s, "cmd: time limit of one run (s)")
         ->capture_default_str();
@@ -72,7 +72,7 @@ void RegisterPrivacySweep(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--distances-m", cfg->distances_m, "Viewing distances, m")
         ->delimiter(',')
         ->capture_default_str();
-    cmd->add_option("--engine", cfg->engine, "tesseract or cmd:'PROGRAM {in} {out}'")
+    cmd->add_option("--engine", cfg->engine, "tesseract, ppocr or cmd:'PROGRAM {in} {out}'")
         ->capture_default_str();
     cmd->add_option("--min-confidence", cfg->min_confidence,
                     "Keep OCR lines whose confidence is at least this (0..1)")

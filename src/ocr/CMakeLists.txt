@@ -7,6 +7,8 @@ target_include_directories(utto_ocr PUBLIC include)
 target_link_libraries(utto_ocr PUBLIC utto_io utto_core nlohmann_json::nlohmann_json PRIVATE utto_models
                       utto_plugin)
 utto_configure_target(utto_ocr)
+# The ppocr engine's Node adapter and its npm packages (scripts/install-deps.sh: npm ci there).
+target_compile_definitions(utto_ocr PRIVATE UTTO_PPOCR_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools/ppocr")
 
 # The module compiles what it needs itself (the static libraries are not position-independent);
 # core's errors and the result types are headers.

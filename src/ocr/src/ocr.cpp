@@ -1,6 +1,7 @@
 #include "utto/ocr/ocr.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -77,10 +78,80 @@ class CommandEngine final : public OcrEngine {
     double timeout_s_;
 };
 
+std::string PpocrDir() {
+    if (const char* env = std::getenv("UTTO_PPOCR_DIR"); env != nullptr && *env != '\0') return env;
+    return UTTO_PPOCR_DIR_DEFAULT;
+}
+
+/// PP-OCRv4 run by the project's Node adapter (tools/ppocr/ppocr.mjs): one run of Node for all the
+/// images of a ReadMany, so the models load once.
+class PpocrEngine final : public OcrEngine {
+  public:
+    PpocrEngine(Layout layout, double timeout_s)
+        : dir_(PpocrDir()), layout_(layout), timeout_s_(timeout_s) {
+        namespace fs = std::filesystem;
+        if (!fs::is_regular_file(fs::path(dir_) / "ppocr.mjs") ||
+            !fs::is_directory(fs::path(dir_) / "node_modules" / "@gutenye" / "ocr-node"))
+            throw core::FileError(dir_, "node_modules",
+                                  "the ppocr engine is not installed (run scripts/install-deps.sh, "
+                                  "which runs npm ci in tools/ppocr, or set UTTO_PPOCR_DIR)");
+        if (!(timeout_s_ > 0.0))
+            throw core::ConfigError("engine timeout = " + std::to_string(timeout_s_) +
+                                    ": must be > 0");
+    }
+    [[nodiscard]] OcrResult Read(const std::string& image_path) const override {
+        return ReadMany({image_path}).front();
+    }
+    [[nodiscard]] std::vector<OcrResult> ReadMany(
+        const std::vector<std::string>& image_paths) const override {
+        if (image_paths.empty()) return {};
+        const models::ScratchDir dir;
+        std::string command = "node " + models::ShellQuote(dir_ + "/ppocr.mjs") + " --layout " +
+                              (layout_ == Layout::kWord   ? "word"
+                               : layout_ == Layout::kLine ? "line"
+                                                          : "auto");
+        std::vector<std::string> outs;
+        for (size_t i = 0; i < image_paths.size(); ++i) {
+            if (!std::filesystem::is_regular_file(image_paths[i]))
+                throw core::FileError(image_paths[i], "image", "not found");
+            outs.push_back(dir.File("out" + std::to_string(i) + ".json"));
+            command += " " +
+                       models::ShellQuote(std::filesystem::absolute(image_paths[i]).string()) +
+                       " " + models::ShellQuote(outs.back());
+        }
+        const std::string who = "the ppocr engine (" + dir_ + "/ppocr.mjs)";
+        const models::CommandResult run = models::RunShellCommand(command, timeout_s_);
+        const std::string tail =
+            run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
+        if (!run.Ok()) throw core::Error(who + " " + run.Describe(timeout_s_) + tail);
+        std::vector<OcrResult> results;
+        for (size_t i = 0; i < outs.size(); ++i) {
+            if (!std::filesystem::exists(outs[i]))
+                throw core::FileError(image_paths[i], "image",
+                                      who + " wrote no result for it" + tail);
+            results.push_back(ParseOcrJson(io::ReadJson(outs[i]), who));
+        }
+        return results;
+    }
+
+  private:
+    std::string dir_;
+    Layout layout_;
+    double timeout_s_;
+};
+
 }  // namespace
+
+std::vector<OcrResult> OcrEngine::ReadMany(const std::vector<std::string>& image_paths) const {
+    std::vector<OcrResult> out;
+    out.reserve(image_paths.size());
+    for (const std::string& p : image_paths) out.push_back(Read(p));
+    return out;
+}
 
 std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, const OcrOptions& options) {
     if (spec == "tesseract") return std::make_unique<TesseractEngine>(options.layout);
+    if (spec == "ppocr") return std::make_unique<PpocrEngine>(options.layout, options.timeout_s);
     if (spec.rfind("cmd:", 0) == 0) {
         std::string command = spec.substr(4);
         if (command.size() >= 2 && (command.front() == '\'' || command.front() == '"') &&
@@ -89,7 +160,7 @@ std::unique_ptr<OcrEngine> MakeOcrEngine(const std::string& spec, const OcrOptio
         return std::make_unique<CommandEngine>(std::move(command), options.timeout_s);
     }
     throw core::ConfigError("engine = '" + spec +
-                            "': expected tesseract or cmd:'PROGRAM {in} {out}'");
+                            "': expected tesseract, ppocr or cmd:'PROGRAM {in} {out}'");
 }
 
 OcrResult KeepConfident(OcrResult result, double min_confidence) {

@@ -506,23 +506,22 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     std::map<std::string, std::vector<Reading>> readings;
     for (const std::string& m : modality_names) readings[m].resize(items.size());
     nlohmann::json crops_json = nlohmann::json::array();
+    // Every crop is written first and read at the end, all in one call of the engine (ppocr loads
+    // its models once a run).
+    struct Pending {
+        std::string file, modality;
+        size_t item;
+        int frame;
+    };
+    std::vector<Pending> pending;
     auto read = [&](const std::string& modality, size_t i, int frame, const std::string& variant,
                     const cv::Mat& crop, int margin) {
         const std::string file = fmt::format("crops/item{}_{}{}_f{}.png", items[i].instance,
                                              modality, variant.empty() ? "" : "_" + variant, frame);
         render::WriteRgbPng(out.Path(file), ToRgb8(crop));
-        const ocr::OcrResult r =
-            ocr::KeepConfident(engine->Read(out.Path(file)), cfg.min_confidence);
         Reading& rd = readings[modality][i];
-        for (const ocr::TextLine& l : r.lines) rd.recognised.push_back(l.text);
         if (rd.crops++ == 0) rd.colour_answer = DominantColourName(Inner(crop, margin));
-        nlohmann::json lines = nlohmann::json::array();
-        for (const ocr::TextLine& l : r.lines) lines.push_back(l.text);
-        crops_json.push_back({{"file", file},
-                              {"item", items[i].instance},
-                              {"modality", modality},
-                              {"frame", frame},
-                              {"lines", lines}});
+        pending.push_back({file, modality, i, frame});
     };
     for (size_t i = 0; i < items.size(); ++i) {
         for (const auto& [px, f] : seen[i]) {
@@ -582,6 +581,23 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                 read(modality, i, f, "", Warp(FromRgb8(im), g, cv::INTER_CUBIC), g.margin);
             }
         }
+    }
+
+    std::vector<std::string> files;
+    for (const Pending& p : pending) files.push_back(out.Path(p.file));
+    const std::vector<ocr::OcrResult> results = engine->ReadMany(files);
+    for (size_t k = 0; k < pending.size(); ++k) {
+        const ocr::OcrResult r = ocr::KeepConfident(results[k], cfg.min_confidence);
+        nlohmann::json lines = nlohmann::json::array();
+        for (const ocr::TextLine& l : r.lines) {
+            readings[pending[k].modality][pending[k].item].recognised.push_back(l.text);
+            lines.push_back(l.text);
+        }
+        crops_json.push_back({{"file", pending[k].file},
+                              {"item", items[pending[k].item].instance},
+                              {"modality", pending[k].modality},
+                              {"frame", pending[k].frame},
+                              {"lines", lines}});
     }
 
     // 3. Scores per modality.
@@ -741,6 +757,9 @@ ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
     const synth::SensorNoise noise;
     ReliefSweepSummary summary;
     nlohmann::json cells = nlohmann::json::array();
+    std::vector<std::vector<std::string>> references;
+    std::vector<std::string> crop_files;
+    std::vector<size_t> crop_cell;  // the cell of each crop
     uint64_t index = 0;
     for (const double g_cm : cfg.glyphs_cm) {
         for (const double r_mm : cfg.reliefs_mm) {
@@ -785,7 +804,6 @@ ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
                 }
                 cell.glyph_px = it.glyph_h * cam.fy / d;
                 cell.strings = static_cast<int>(lines.size());
-                std::vector<std::string> recognised;
                 if (cell.in_view) {
                     const render::DepthFrame ideal = renderer.Render(pose, k);
                     const std::vector<float> noisy =
@@ -798,31 +816,40 @@ ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
                         const std::string file =
                             fmt::format("crops/g{}cm_r{}mm_d{}m_{}.png", g_cm, r_mm, d, variant);
                         render::WriteRgbPng(out.Path(file), ToRgb8(crop));
-                        const ocr::OcrResult r =
-                            ocr::KeepConfident(engine->Read(out.Path(file)), cfg.min_confidence);
-                        for (const ocr::TextLine& l : r.lines) recognised.push_back(l.text);
+                        crop_files.push_back(out.Path(file));
+                        crop_cell.push_back(summary.cells.size());
                     }
                 }
-                double sim = 0.0;
-                for (const std::string& ref : lines) {
-                    const StringScore sc = BestMatch(ref, recognised);
-                    cell.exact += sc.exact ? 1 : 0;
-                    sim += sc.similarity;
-                }
-                cell.char_similarity = sim / double(lines.size());
                 cells.push_back({{"glyph_cm", g_cm},
                                  {"relief_mm", r_mm},
                                  {"distance_m", d},
                                  {"in_view", cell.in_view},
                                  {"glyph_px", cell.glyph_px},
                                  {"lines", lines},
-                                 {"recognised", recognised},
-                                 {"exact", cell.exact},
-                                 {"strings", cell.strings},
-                                 {"char_similarity", cell.char_similarity}});
+                                 {"strings", cell.strings}});
+                references.push_back(lines);
                 summary.cells.push_back(cell);
             }
         }
+    }
+    // All crops read in one call of the engine, then each cell scored on its crops' lines.
+    std::vector<std::vector<std::string>> recognised(summary.cells.size());
+    const std::vector<ocr::OcrResult> results = engine->ReadMany(crop_files);
+    for (size_t r = 0; r < results.size(); ++r)
+        for (const ocr::TextLine& l : ocr::KeepConfident(results[r], cfg.min_confidence).lines)
+            recognised[crop_cell[r]].push_back(l.text);
+    for (size_t c = 0; c < summary.cells.size(); ++c) {
+        ReliefSweepCell& cell = summary.cells[c];
+        double sim = 0.0;
+        for (const std::string& ref : references[c]) {
+            const StringScore sc = BestMatch(ref, recognised[c]);
+            cell.exact += sc.exact ? 1 : 0;
+            sim += sc.similarity;
+        }
+        cell.char_similarity = sim / double(references[c].size());
+        cells[c]["recognised"] = recognised[c];
+        cells[c]["exact"] = cell.exact;
+        cells[c]["char_similarity"] = cell.char_similarity;
     }
     auto find = [&](double g, double r, double d) -> const ReliefSweepCell* {
         for (const ReliefSweepCell& c : summary.cells)

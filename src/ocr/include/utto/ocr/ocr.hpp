@@ -4,6 +4,9 @@
 //   tesseract          Tesseract's LSTM engine (Debian's libtesseract, English), in the plugin
 //                      module libutto_tesseract.so, so that commands that never read text never
 //                      load it
+//   ppocr              PP-OCRv4 (detection, recognition; ONNX Runtime on the CPU) through the
+//                      project's Node adapter tools/ppocr/ppocr.mjs (installed by
+//                      scripts/install-deps.sh; UTTO_PPOCR_DIR names another folder)
 //   cmd:PROG {in} {out}  any external engine: reads the image {in}, writes {out} as JSON
 //                      {"engine"?, "version"?, "lines": [{"text", "box": [x, y, w, h],
 //                      "confidence" in [0, 1]}]}
@@ -39,8 +42,10 @@ enum class Layout { kAuto, kLine, kWord };
 Layout ParseLayout(const std::string& name);
 
 struct OcrOptions {
-    Layout layout = Layout::kAuto;  ///< tesseract: the page segmentation; cmd: not passed on
-    double timeout_s = 600.0;       ///< cmd: wall-clock limit of one run, > 0
+    Layout layout =
+        Layout::kAuto;         ///< tesseract: the page segmentation; ppocr: line and word
+                               ///< recognise the whole image (no detection); cmd: not passed on
+    double timeout_s = 600.0;  ///< cmd: wall-clock limit of one run, > 0
 };
 
 class OcrEngine {
@@ -48,6 +53,10 @@ class OcrEngine {
     virtual ~OcrEngine() = default;
     /// Every text line of the image. Throws FileError naming the image when it cannot be read.
     [[nodiscard]] virtual OcrResult Read(const std::string& image_path) const = 0;
+    /// Read of every image, in order. Engines that load their models per run (ppocr) read them all
+    /// in one run; the others image by image.
+    [[nodiscard]] virtual std::vector<OcrResult> ReadMany(
+        const std::vector<std::string>& image_paths) const;
 };
 
 /// Builds an engine from a spec (see the header comment); throws ConfigError on an unknown spec and

@@ -23,7 +23,8 @@ void RegisterOcr(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--engine", opt->engine,
                     "tesseract, ppocr or cmd:'PROGRAM {in} {out}' (docs/privacy.md)")
         ->capture_default_str();
-    cmd->add_option("--engine-timeout", opt->timeout_s, "cmd: time limit of one run (s)")
+    cmd->add_option("--engine-timeout", opt->timeout_s,
+                    "cmd: time limit of one run; ppocr: of each image (s)")
         ->capture_default_str();
     cmd->add_option("--layout", opt->layout,
                     "auto (a page or scene) | line | word (the image is one line or one word)")

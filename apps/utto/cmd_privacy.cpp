@@ -28,7 +28,8 @@ void RegisterPrivacy(CLI::App& app, const GlobalOptions& global) {
                     "The same images shuffled across frames (the control)");
     cmd->add_option("--engine", cfg->engine, "tesseract, ppocr or cmd:'PROGRAM {in} {out}'")
         ->capture_default_str();
-    cmd->add_option("--engine-timeout", cfg->engine_timeout_s, "cmd: time limit of one run (s)")
+    cmd->add_option("--engine-timeout", cfg->engine_timeout_s,
+                    "cmd: time limit of one run; ppocr: of each image (s)")
         ->capture_default_str();
     cmd->add_option("--min-confidence", cfg->min_confidence,
                     "Keep OCR lines whose confidence is at least this (0..1)")

@@ -120,7 +120,9 @@ class PpocrEngine final : public OcrEngine {
                        " " + models::ShellQuote(outs.back());
         }
         const std::string who = "the ppocr engine (" + dir_ + "/ppocr.mjs)";
-        const models::CommandResult run = models::RunShellCommand(command, timeout_s_);
+        // The time limit is the engine's per image: a batch may take that long for each.
+        const models::CommandResult run =
+            models::RunShellCommand(command, timeout_s_ * static_cast<double>(image_paths.size()));
         const std::string tail =
             run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail;
         if (!run.Ok()) throw core::Error(who + " " + run.Describe(timeout_s_) + tail);

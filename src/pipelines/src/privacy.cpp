@@ -95,25 +95,13 @@ std::string DominantColourName(const std::vector<uint8_t>& rgb) {
 
 namespace {
 
-struct Camera {
-    int width = 0, height = 0;
-    double fx = 0, fy = 0, cx = 0, cy = 0;
-    [[nodiscard]] render::PinholeIntrinsics Intrinsics() const {
-        render::PinholeIntrinsics k;
-        k.width = width;
-        k.height = height;
-        k.fx = fx;
-        k.fy = fy;
-        k.cx = cx;
-        k.cy = cy;
-        return k;
-    }
-    /// Pixel and depth of world point p seen from the camera-to-world pose.
-    [[nodiscard]] Eigen::Vector3d Project(const Eigen::Isometry3d& pose, const V3& p) const {
-        const V3 q = pose.inverse() * p;
-        return {fx * q.x() / q.z() + cx, fy * q.y() / q.z() + cy, q.z()};
-    }
-};
+using Camera = render::PinholeIntrinsics;
+
+/// Pixel and depth of world point p seen by `cam` from the camera-to-world pose.
+Eigen::Vector3d Project(const Camera& cam, const Eigen::Isometry3d& pose, const V3& p) {
+    const V3 q = pose.inverse() * p;
+    return {cam.fx * q.x() / q.z() + cam.cx, cam.fy * q.y() / q.z() + cam.cy, q.z()};
+}
 
 Camera ReadCamera(const nlohmann::json& j, const std::string& path, const std::string& field) {
     Camera c;
@@ -228,7 +216,7 @@ std::optional<double> GlyphPixels(const Item& it, const Camera& cam, const Eigen
     for (int a = 0; a < 5; ++a) {
         for (int b = 0; b < 5; ++b) {
             const Eigen::Vector3d p =
-                cam.Project(pose, it.At((0.1 + 0.2 * a) * it.width, (0.1 + 0.2 * b) * it.height));
+                Project(cam, pose, it.At((0.1 + 0.2 * a) * it.width, (0.1 + 0.2 * b) * it.height));
             if (!(p.z() > 0.2) || p.x() < 0 || p.y() < 0 || p.x() > cam.width - 1 ||
                 p.y() > cam.height - 1)
                 continue;
@@ -243,9 +231,9 @@ std::optional<double> GlyphPixels(const Item& it, const Camera& cam, const Eigen
     }
     if (inside < 20 || valid == 0 || 2 * agree <= valid) return std::nullopt;
     const Eigen::Vector3d lo =
-        cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height - 0.5 * it.glyph_h));
+        Project(cam, pose, it.At(0.5 * it.width, 0.5 * it.height - 0.5 * it.glyph_h));
     const Eigen::Vector3d hi =
-        cam.Project(pose, it.At(0.5 * it.width, 0.5 * it.height + 0.5 * it.glyph_h));
+        Project(cam, pose, it.At(0.5 * it.width, 0.5 * it.height + 0.5 * it.glyph_h));
     return (hi - lo).head<2>().norm();
 }
 
@@ -274,7 +262,7 @@ CropGeometry Crop(const Item& it, const Camera& cam, const Eigen::Isometry3d& po
     const std::array<cv::Point2f, 4> to = {cv::Point2f(0, h), cv::Point2f(w, h), cv::Point2f(w, 0),
                                            cv::Point2f(0, 0)};
     for (int k = 0; k < 4; ++k) {
-        const Eigen::Vector3d p = cam.Project(pose, grown[size_t(k)]);
+        const Eigen::Vector3d p = Project(cam, pose, grown[size_t(k)]);
         src[k] = cv::Point2f(float(p.x()), float(p.y()));
         dst[k] = to[size_t(k)];
     }
@@ -543,8 +531,7 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
             }
             {
                 // The mesh rendered as the colour camera would (an attacker renders at will).
-                const render::DepthFrame r =
-                    renderer.Render(mesh_poses[size_t(f)], rgb_cam.Intrinsics());
+                const render::DepthFrame r = renderer.Render(mesh_poses[size_t(f)], rgb_cam);
                 cv::Mat shaded(r.height, r.width, CV_8U, cv::Scalar(0));
                 for (int v = 0; v < r.height; ++v)
                     for (int u = 0; u < r.width; ++u) {
@@ -569,14 +556,7 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                 if (folder->empty()) continue;
                 const render::Rgb8Image im =
                     render::ReadRgbPng((fs::path(*folder) / fname).string());
-                Camera c = cam;  // the depth camera at the image's size
-                const double sx = double(im.width) / cam.width, sy = double(im.height) / cam.height;
-                c.width = im.width;
-                c.height = im.height;
-                c.fx *= sx;
-                c.fy *= sy;
-                c.cx = (cam.cx + 0.5) * sx - 0.5;
-                c.cy = (cam.cy + 0.5) * sy - 0.5;
+                const Camera c = cam.Resized(im.width, im.height);  // the depth camera, resized
                 const CropGeometry g = Crop(items[i], c, pose, cfg.crop_glyph_px);
                 read(modality, i, f, "", Warp(FromRgb8(im), g, cv::INTER_CUBIC), g.margin);
             }
@@ -747,13 +727,7 @@ ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
     io::StagedOutputDir out(cfg.out_dir);
     (void)out.Folder("crops");
     const render::PinholeIntrinsics k;  // the synthetic depth camera
-    Camera cam;
-    cam.width = k.width;
-    cam.height = k.height;
-    cam.fx = k.fx;
-    cam.fy = k.fy;
-    cam.cx = k.cx;
-    cam.cy = k.cy;
+    const Camera& cam = k;
     const synth::SensorNoise noise;
     ReliefSweepSummary summary;
     nlohmann::json cells = nlohmann::json::array();
@@ -798,7 +772,7 @@ ReliefSweepSummary RunReliefSweep(const ReliefSweepConfig& cfg) {
                 it.normal = V3::UnitZ();
                 cell.in_view = true;
                 for (const V3& c : corners) {
-                    const Eigen::Vector3d p = cam.Project(pose, c);
+                    const Eigen::Vector3d p = Project(cam, pose, c);
                     cell.in_view &= p.x() >= 0 && p.y() >= 0 && p.x() <= cam.width - 1 &&
                                     p.y() <= cam.height - 1;
                 }

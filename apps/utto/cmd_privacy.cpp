@@ -34,6 +34,10 @@ void RegisterPrivacy(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--min-confidence", cfg->min_confidence,
                     "Keep OCR lines whose confidence is at least this (0..1)")
         ->capture_default_str();
+    cmd->add_option("--attributes", cfg->attributes,
+                    "Colour recogniser: builtin or cmd:'PROGRAM {in} {out}' (writes "
+                    "{\"colour\": NAME})")
+        ->capture_default_str();
     cmd->add_option("--views", cfg->views, "Frames per item: those that see its glyphs largest")
         ->capture_default_str();
     cmd->add_option("--crop-glyph-px", cfg->crop_glyph_px,

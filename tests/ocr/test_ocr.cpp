@@ -123,6 +123,20 @@ TEST(Ppocr, ReadsTheReferenceImagesInOneRun) {
     EXPECT_THROW((void)engine->Read(dir + "no-such-image.png"), core::FileError);
 }
 
+TEST(Ppocr, AMissingInstallationNamesWhatToDo) {
+    setenv("UTTO_PPOCR_DIR", "/nonexistent/ppocr", 1);
+    try {
+        (void)MakeOcrEngine("ppocr");
+        ADD_FAILURE() << "a missing ppocr adapter is an error";
+    } catch (const core::FileError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("/nonexistent/ppocr"), std::string::npos) << what;
+        EXPECT_NE(what.find("install-deps"), std::string::npos) << what;
+        EXPECT_NE(what.find("UTTO_PPOCR_DIR"), std::string::npos) << what;
+    }
+    unsetenv("UTTO_PPOCR_DIR");
+}
+
 int RunUtto(const std::string& args) {
     const int status =
         std::system((std::string(UTTO_BINARY) + " --quiet " + args + " 2>/dev/null").c_str());

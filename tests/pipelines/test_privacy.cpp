@@ -128,6 +128,27 @@ TEST(Privacy, BadInputWritesNothing) {
     c.engine = "nosuch";
     EXPECT_THROW(pipelines::RunPrivacy(c), core::ConfigError);
     c.engine = "tesseract";
+    // An OCR command that writes bad JSON, an attribute command that writes nothing.
+    c.engine = "cmd:sh -c 'echo nonsense > {out}'";
+    EXPECT_THROW(pipelines::RunPrivacy(c), core::Error);
+    EXPECT_FALSE(fs::exists(c.out_dir));
+    c.engine = "tesseract";
+    c.attributes = "cmd:true {in} {out}";
+    EXPECT_THROW(pipelines::RunPrivacy(c), core::Error);
+    EXPECT_FALSE(fs::exists(c.out_dir));
+    c.attributes = "cmd:nothing-to-substitute";
+    EXPECT_THROW(pipelines::RunPrivacy(c), core::ConfigError);
+    // A recogniser command answers every item's colour.
+    c.attributes = R"(cmd:printf '{"colour": "red"}' > {out} # {in})";
+    c.views = 1;
+    pipelines::RunPrivacy(c);
+    const auto doc = io::ReadJson(c.out_dir + "/privacy.json");
+    ASSERT_FALSE(doc["per_item"].empty());
+    for (const auto& item : doc["per_item"])
+        for (const auto& [name, m] : item["modalities"].items())
+            EXPECT_EQ(m["colour_answer"], "red") << name;
+    fs::remove_all(c.out_dir);
+    c.attributes = "builtin";
     Poison(tmp.path() / "text/synth_000002/audit_rgb");
     try {
         pipelines::RunPrivacy(c);

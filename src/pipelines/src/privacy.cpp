@@ -21,6 +21,8 @@
 #include "utto/io/ply.hpp"
 #include "utto/io/provenance.hpp"
 #include "utto/models/colormap.hpp"
+#include "utto/models/command_backbone.hpp"
+#include "utto/models/subprocess.hpp"
 #include "utto/ocr/ocr.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/render/depth_renderer.hpp"
@@ -49,6 +51,11 @@ void PrivacyConfig::Validate() const {
             fmt::format("privacy.crop_glyph_px = {}: must be in [8, 200]", crop_glyph_px));
     if (!d2rgb_shuffled_dir.empty() && d2rgb_dir.empty())
         throw core::ConfigError("privacy: --d2rgb-shuffled needs --d2rgb");
+    if (attributes != "builtin" &&
+        !(attributes.rfind("cmd:", 0) == 0 && attributes.find("{in}") != std::string::npos &&
+          attributes.find("{out}") != std::string::npos))
+        throw core::ConfigError("privacy.attributes = '" + attributes +
+                                "': expected builtin or cmd:'PROGRAM {in} {out}'");
 }
 
 std::string DominantColourName(const std::vector<uint8_t>& rgb) {
@@ -388,6 +395,27 @@ std::vector<uint8_t> Inner(const cv::Mat& m, int margin) {
     return out;
 }
 
+/// The colour a recogniser command answers for an image: {"colour": NAME} in its {out}.
+std::string AskColour(std::string command, const std::string& image, double timeout_s) {
+    if (command.size() >= 2 && (command.front() == '\'' || command.front() == '"') &&
+        command.back() == command.front())
+        command = command.substr(1, command.size() - 2);
+    const std::string who = "attribute command '" + command + "'";
+    const models::ScratchDir dir;
+    const std::string json = dir.File("out.json");
+    const models::CommandResult run =
+        models::RunShellCommand(models::SubstituteCommand(command, image, json), timeout_s);
+    if (!run.Ok())
+        throw core::Error(
+            who + " " + run.Describe(timeout_s) +
+            (run.output_tail.empty() ? "" : "; its output ends with:\n" + run.output_tail));
+    if (!fs::exists(json)) throw core::Error(who + " wrote no {out} file");
+    const nlohmann::json doc = io::ReadJson(json);
+    if (!doc.is_object() || !doc.contains("colour") || !doc["colour"].is_string())
+        throw core::Error(who + " wrote " + json + " without a string field \"colour\"");
+    return doc["colour"].get<std::string>();
+}
+
 struct Reading {
     std::vector<std::string> recognised;  ///< every kept line of every crop
     std::string colour_answer;            ///< of the best frame's first crop
@@ -508,7 +536,12 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                                              modality, variant.empty() ? "" : "_" + variant, frame);
         render::WriteRgbPng(out.Path(file), ToRgb8(crop));
         Reading& rd = readings[modality][i];
-        if (rd.crops++ == 0) rd.colour_answer = DominantColourName(Inner(crop, margin));
+        if (rd.crops++ == 0) {
+            rd.colour_answer =
+                cfg.attributes == "builtin"
+                    ? DominantColourName(Inner(crop, margin))
+                    : AskColour(cfg.attributes.substr(4), out.Path(file), cfg.engine_timeout_s);
+        }
         pending.push_back({file, modality, i, frame});
     };
     for (size_t i = 0; i < items.size(); ++i) {
@@ -679,21 +712,24 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
         io::RunRecordHeader(cfg.command_line.empty() ? "utto privacy" : cfg.command_line, has_rgb);
     record["inputs"] = {{"scene", io::DescribeInput(scene_json)},
                         {"mesh", io::DescribeInput(mesh_path)}};
-    record["parameters"] = {{"engine", cfg.engine},
-                            {"min_confidence", cfg.min_confidence},
-                            {"views", cfg.views},
-                            {"crop_glyph_px", cfg.crop_glyph_px},
-                            {"exact",
-                             "a reference line equal to a recognised line after "
-                             "whitespace normalisation"},
-                            {"char_similarity",
-                             "1 - Yujian and Bo's normalised Levenshtein "
-                             "distance to the best-matching recognised line, "
-                             "mean over the reference lines"},
-                            {"shuffled_control",
-                             "each item's references against the readings of "
-                             "the next seen item (a cyclic shift)"},
-                            {"attributes", "built-in: the dominant colour name of the face"}};
+    record["parameters"] = {
+        {"engine", cfg.engine},
+        {"min_confidence", cfg.min_confidence},
+        {"views", cfg.views},
+        {"crop_glyph_px", cfg.crop_glyph_px},
+        {"exact",
+         "a reference line equal to a recognised line after "
+         "whitespace normalisation"},
+        {"char_similarity",
+         "1 - Yujian and Bo's normalised Levenshtein "
+         "distance to the best-matching recognised line, "
+         "mean over the reference lines"},
+        {"shuffled_control",
+         "each item's references against the readings of "
+         "the next seen item (a cyclic shift)"},
+        {"attributes", cfg.attributes == "builtin"
+                           ? std::string("built-in: the dominant colour name of the face")
+                           : cfg.attributes}};
     record["seconds"] = clock.Seconds();
     io::WriteJson(out.Path("run.json"), record);
     out.Commit();

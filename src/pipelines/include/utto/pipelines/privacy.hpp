@@ -21,6 +21,9 @@ struct PrivacyConfig {
     std::string engine = "tesseract";  ///< an OCR spec (utto/ocr/ocr.hpp)
     double min_confidence = 0.95;      ///< OCR lines below are dropped (METHOD.md §5)
     double engine_timeout_s = 600.0;
+    /// The colour recogniser: "builtin" (DominantColourName) or cmd:'PROG {in} {out}', a program
+    /// that reads the crop {in} and writes {"colour": NAME} to {out} (the paper's VLM cannot ship).
+    std::string attributes = "builtin";
     int views = 3;                ///< frames per item, those that see its glyphs largest
     double crop_glyph_px = 56.0;  ///< capital height in the rectified crops, pixels
     int threads = 0;

@@ -22,6 +22,8 @@ void RegisterPrivacy(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--recon", cfg->recon_dir,
                     "utto reconstruct output of the scene's depth (mesh.ply, trajectory.txt): the "
                     "mesh and phi modalities render it (default: the reference mesh)");
+    cmd->add_option("--segment", cfg->segment_dir,
+                    "utto segment output of that mesh (labels.ply): its label map as a modality");
     cmd->add_option("--d2rgb", cfg->d2rgb_dir,
                     "Folder of images generated from the depth frames, N.png for frame N");
     cmd->add_option("--d2rgb-shuffled", cfg->d2rgb_shuffled_dir,

@@ -174,6 +174,24 @@ TEST(Privacy, PoisonedAuditFramesChangeNoOtherOutput) {
         pipelines::RunSegment(s);
     };
     reconstruct_and_segment("clean");
+    // The audit of that scan with its reconstruction and segmentation: the segment modality is
+    // there and, flat print, reads nothing.
+    pipelines::PrivacyConfig pc;
+    pc.scene_dir = scene;
+    pc.recon_dir = tmp.File("recon_clean");
+    pc.segment_dir = tmp.File("seg_clean");
+    pc.out_dir = tmp.File("audit");
+    pc.views = 1;
+    const pipelines::PrivacySummary audit = pipelines::RunPrivacy(pc);
+    bool has_segment = false;
+    for (const auto& m : audit.modalities) {
+        if (m.name != "rgb") {
+            EXPECT_EQ(m.exact, 0) << m.name;
+        }
+        has_segment |= m.name == "segment";
+    }
+    EXPECT_TRUE(has_segment);
+    EXPECT_EQ(audit.modalities.size(), 5U);
     Poison(fs::path(scene) / "audit_rgb");
     reconstruct_and_segment("poisoned");
     for (const char* f : {"recon_%/mesh.ply", "recon_%/trajectory.txt", "seg_%/labels.ply",

@@ -483,6 +483,22 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     const core::Scene mesh = io::ReadPly(mesh_path);
     if (!mesh.HasFaces()) throw core::FileError(mesh_path, "face", "the mesh has no triangles");
     const render::DepthRenderer renderer(mesh);
+    // The segmentation's labels (`utto segment` of that mesh): each face takes its first vertex's
+    // label, rendered as a label map in a colour per class.
+    std::unique_ptr<render::DepthRenderer> labels;
+    std::string labels_path;
+    if (!cfg.segment_dir.empty()) {
+        labels_path = (fs::path(cfg.segment_dir) / "labels.ply").string();
+        core::Scene seg = io::ReadPly(labels_path);
+        if (!seg.HasFaces() || !seg.scalars.count("label"))
+            throw core::FileError(labels_path, "label",
+                                  "expected a segmented mesh: faces and a vertex scalar 'label'");
+        std::vector<double> face_label(static_cast<size_t>(seg.faces.rows()));
+        for (Eigen::Index f = 0; f < seg.faces.rows(); ++f)
+            face_label[size_t(f)] = seg.scalars.at("label")[size_t(seg.faces(f, 0))];
+        seg.face_scalars["label"] = std::move(face_label);
+        labels = std::make_unique<render::DepthRenderer>(seg);
+    }
     const std::unique_ptr<ocr::OcrEngine> engine =
         ocr::MakeOcrEngine(cfg.engine, ocr::OcrOptions{ocr::Layout::kAuto, cfg.engine_timeout_s});
 
@@ -515,6 +531,7 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     // 2. Crops of every modality from those frames, and what the engine reads in them.
     std::vector<std::string> modality_names = {"rgb", "depth", "mesh", "phi"};
     if (!has_rgb) modality_names.erase(modality_names.begin());
+    if (labels) modality_names.push_back("segment");
     if (!cfg.d2rgb_dir.empty()) modality_names.push_back("d2rgb");
     if (!cfg.d2rgb_shuffled_dir.empty()) modality_names.push_back("d2rgb-shuffled");
     io::StagedOutputDir out(cfg.out_dir);
@@ -582,6 +599,20 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                 for (size_t p = 0; p < c.rgb.size(); ++p)
                     rgb.data[p] = static_cast<uint8_t>(std::clamp(c.rgb[p], 0.0f, 1.0f) * 255.0f);
                 read("phi", i, f, "", Warp(rgb, g, cv::INTER_CUBIC), g.margin);
+                if (labels) {
+                    const render::DepthFrame l = labels->Render(mesh_poses[size_t(f)], rgb_cam);
+                    cv::Mat map(l.height, l.width, CV_8UC3, cv::Scalar::all(0));
+                    for (int v = 0; v < l.height; ++v)
+                        for (int u = 0; u < l.width; ++u) {
+                            const size_t p = size_t(v) * size_t(l.width) + size_t(u);
+                            if (!(l.depth[p] > 0.0f)) continue;
+                            const uint64_t h = core::Mix64(static_cast<uint64_t>(l.label[p]) + 1);
+                            map.at<cv::Vec3b>(v, u) =
+                                cv::Vec3b(uint8_t(64 + (h & 0xBF)), uint8_t(64 + ((h >> 8) & 0xBF)),
+                                          uint8_t(64 + ((h >> 16) & 0xBF)));
+                        }
+                    read("segment", i, f, "", Warp(map, g, cv::INTER_NEAREST), g.margin);
+                }
             }
             for (const auto& [modality, folder] :
                  std::array<std::pair<const char*, const std::string*>, 2>{
@@ -639,8 +670,9 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
                     : m == "mesh" || m == "phi"
                         ? (cfg.recon_dir.empty() ? "the reference mesh from the scan's poses"
                                                  : "the reconstruction from its own poses")
-                    : m == "d2rgb" ? cfg.d2rgb_dir
-                                   : cfg.d2rgb_shuffled_dir;
+                    : m == "segment" ? "the segmentation's label map, rendered as the mesh"
+                    : m == "d2rgb"   ? cfg.d2rgb_dir
+                                     : cfg.d2rgb_shuffled_dir;
         double sim = 0.0, sim_shuffled = 0.0;
         std::map<std::string, std::pair<int, int>> colour_hits;  // colour -> (right, items)
         for (size_t k = 0; k < seen_items.size(); ++k) {

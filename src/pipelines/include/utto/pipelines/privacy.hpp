@@ -15,7 +15,8 @@ struct PrivacyConfig {
     std::string
         scene_dir;  ///< a `utto synth --text-items` scene folder (scene.json, pose/, depth/)
     std::string recon_dir;  ///< optional `utto reconstruct` output of its depth: the mesh modality
-    std::string d2rgb_dir;  ///< optional images generated from depth, DIR/N.png for frame N
+    std::string segment_dir;  ///< optional `utto segment` output of that mesh: the segment modality
+    std::string d2rgb_dir;    ///< optional images generated from depth, DIR/N.png for frame N
     std::string d2rgb_shuffled_dir;  ///< optional: the same, shuffled across frames
     std::string out_dir;
     std::string engine = "tesseract";  ///< an OCR spec (utto/ocr/ocr.hpp)
@@ -33,7 +34,7 @@ struct PrivacyConfig {
 };
 
 struct PrivacyModality {
-    std::string name;    ///< rgb, depth, mesh, phi, d2rgb, d2rgb-shuffled
+    std::string name;    ///< rgb, depth, mesh, phi, segment, d2rgb, d2rgb-shuffled
     std::string source;  ///< what its images are
     int items = 0;       ///< items with at least one crop
     int strings = 0;     ///< their reference strings

@@ -355,26 +355,9 @@ std::vector<const RoomObject*> Supports(const Room& room) {
     return out;
 }
 
-/// Whether two rectangles on one plane (centre, half extents, angle) overlap: separating axes.
-bool RectsOverlap(const Eigen::Vector2d& ca, const Eigen::Vector2d& ha, double ya,
-                  const Eigen::Vector2d& cb, const Eigen::Vector2d& hb, double yb) {
-    const std::array<Eigen::Vector2d, 4> axes = {
-        Eigen::Vector2d(std::cos(ya), std::sin(ya)), Eigen::Vector2d(-std::sin(ya), std::cos(ya)),
-        Eigen::Vector2d(std::cos(yb), std::sin(yb)), Eigen::Vector2d(-std::sin(yb), std::cos(yb))};
-    const Eigen::Vector2d d = cb - ca;
-    for (const Eigen::Vector2d& ax : axes) {
-        auto extent = [&](const Eigen::Vector2d& h, double y) {
-            return std::abs(std::cos(y) * ax.x() + std::sin(y) * ax.y()) * h.x() +
-                   std::abs(-std::sin(y) * ax.x() + std::cos(y) * ax.y()) * h.y();
-        };
-        if (std::abs(d.dot(ax)) > extent(ha, ya) + extent(hb, yb)) return false;  // separated
-    }
-    return true;
-}
-
+/// An item lying on a support's top: its footprint (z over [0, 1]: one level) and the support.
 struct Flat {
-    Eigen::Vector2d c, half;
-    double yaw;
+    Obb box;
     const RoomObject* support;
 };
 
@@ -393,12 +376,15 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
         const Eigen::Vector2d c =
             s.center.head<2>() + Eigen::Vector2d(std::cos(s.yaw) * lx - std::sin(s.yaw) * ly,
                                                  std::sin(s.yaw) * lx + std::cos(s.yaw) * ly);
+        Obb box;
+        box.c = c;
+        box.half = half;
+        box.yaw = yaw;
+        box.z1 = 1.0;
         bool clash = false;
-        for (const Flat& f : flats)
-            clash |= f.support == &s &&
-                     RectsOverlap(c, half + Eigen::Vector2d(0.01, 0.01), yaw, f.c, f.half, f.yaw);
+        for (const Flat& f : flats) clash |= f.support == &s && Overlap(box, f.box, 0.01);
         if (clash) continue;
-        flats.push_back({c, half, yaw, &s});
+        flats.push_back({box, &s});
         const double top = s.center.z() + 0.5 * s.size.z();
         it.normal = V3::UnitZ();
         it.right = V3(std::cos(yaw), std::sin(yaw), 0.0);

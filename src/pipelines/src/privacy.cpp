@@ -7,12 +7,10 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <sstream>
 
 #include "utto/core/error.hpp"
 #include "utto/core/random.hpp"
@@ -25,6 +23,7 @@
 #include "utto/models/subprocess.hpp"
 #include "utto/ocr/ocr.hpp"
 #include "utto/pipelines/threading.hpp"
+#include "utto/recon/io/ground_truth.hpp"
 #include "utto/render/depth_renderer.hpp"
 #include "utto/render/top_view.hpp"
 #include "utto/synth/depth_png.hpp"
@@ -176,29 +175,6 @@ std::vector<Item> ReadItems(const nlohmann::json& scene, const std::string& path
         items.push_back(std::move(it));
     }
     return items;
-}
-
-/// The rows of a TUM trajectory.txt as camera-to-world poses (row k: frame k).
-std::vector<Eigen::Isometry3d> ReadTumPoses(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw core::FileError(path, "file", "cannot be opened");
-    std::vector<Eigen::Isometry3d> out;
-    std::string line;
-    int row = 0;
-    while (std::getline(in, line)) {
-        ++row;
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream s(line);
-        double t, x, y, z, qx, qy, qz, qw;
-        if (!(s >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
-            throw core::FileError(path, "row " + std::to_string(row),
-                                  "expected: timestamp tx ty tz qx qy qz qw");
-        Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-        p.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-        p.translation() = V3(x, y, z);
-        out.push_back(p);
-    }
-    return out;
 }
 
 std::vector<float> DepthMetres(const std::string& path, int width, int height) {
@@ -473,7 +449,9 @@ PrivacySummary RunPrivacy(const PrivacyConfig& cfg) {
     if (!cfg.recon_dir.empty()) {
         mesh_path = (fs::path(cfg.recon_dir) / "mesh.ply").string();
         const std::string traj = (fs::path(cfg.recon_dir) / "trajectory.txt").string();
-        mesh_poses = ReadTumPoses(traj);
+        mesh_poses.clear();  // row k of trajectory.txt is frame k
+        for (const auto& [stamp, m] : recon::io::ReadTumTrajectory(traj))
+            mesh_poses.emplace_back(Eigen::Isometry3d(m));
         if (static_cast<int>(mesh_poses.size()) < frames)
             throw core::FileError(traj, "rows",
                                   fmt::format("{} poses for the scene's {} frames (row k is frame "

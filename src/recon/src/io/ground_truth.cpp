@@ -26,25 +26,8 @@ bool ReadRowMajor4x4(std::istream& in, Eigen::Matrix4d& m) {
 }
 
 PoseList ReadTum(const std::string& file, const std::vector<double>& stamps) {
-    std::ifstream in(file);
-    if (!in) throw core::FileError(file, "open", "missing groundtruth.txt");
-    std::vector<std::pair<double, Eigen::Matrix4d>> gt;
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-        ++line_no;
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream ss(line);
-        double t, x, y, z, qx, qy, qz, qw;
-        if (!(ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
-            throw core::FileError(file, "line " + std::to_string(line_no),
-                                  "expected 'timestamp tx ty tz qx qy qz qw'");
-        Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-        m.topLeftCorner<3, 3>() =
-            Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-        m.topRightCorner<3, 1>() = Eigen::Vector3d(x, y, z);
-        gt.emplace_back(t, m);
-    }
+    if (!std::ifstream(file)) throw core::FileError(file, "open", "missing groundtruth.txt");
+    std::vector<std::pair<double, Eigen::Matrix4d>> gt = ReadTumTrajectory(file);
     std::sort(gt.begin(), gt.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     PoseList out(stamps.size());
     for (size_t i = 0; i < stamps.size(); ++i) {
@@ -125,6 +108,29 @@ std::vector<std::string> GroundTruthFiles(const DepthSequence& sequence) {
         default:
             return {};
     }
+}
+
+std::vector<std::pair<double, Eigen::Matrix4d>> ReadTumTrajectory(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw core::FileError(path, "file", "cannot be opened");
+    std::vector<std::pair<double, Eigen::Matrix4d>> out;
+    std::string line;
+    int line_no = 0;
+    while (std::getline(in, line)) {
+        ++line_no;
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream ss(line);
+        double t, x, y, z, qx, qy, qz, qw;
+        if (!(ss >> t >> x >> y >> z >> qx >> qy >> qz >> qw))
+            throw core::FileError(path, "line " + std::to_string(line_no),
+                                  "expected 'timestamp tx ty tz qx qy qz qw'");
+        Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+        m.topLeftCorner<3, 3>() =
+            Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+        m.topRightCorner<3, 1>() = Eigen::Vector3d(x, y, z);
+        out.emplace_back(t, m);
+    }
+    return out;
 }
 
 std::vector<std::optional<Eigen::Matrix4d>> ReadGroundTruth(const DepthSequence& sequence) {

@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "utto/recon/io/depth_sequence.hpp"
@@ -14,6 +16,11 @@ namespace utto::recon::io {
 /// invalid). TUM poses are associated to depth timestamps (nearest, at most 20 ms apart).
 /// Throws FileError when the format's ground-truth file is missing or malformed.
 std::vector<std::optional<Eigen::Matrix4d>> ReadGroundTruth(const DepthSequence& sequence);
+
+/// The poses of a TUM trajectory file (`timestamp tx ty tz qx qy qz qw` per line; '#' and blank
+/// lines skipped) as (timestamp, camera-to-world) in file order: a dataset's groundtruth.txt or
+/// `utto reconstruct`'s trajectory.txt. Throws FileError naming the file and the malformed line.
+std::vector<std::pair<double, Eigen::Matrix4d>> ReadTumTrajectory(const std::string& path);
 
 /// The ground-truth file(s) ReadGroundTruth reads for `sequence` (for provenance).
 std::vector<std::string> GroundTruthFiles(const DepthSequence& sequence);

@@ -62,6 +62,12 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
+    cmd->add_option("--generator", cfg->room.generator,
+                    "Room generator version: 2 adds the clutter of real scans (books, boxes, "
+                    "monitors, lamps, plants, bags... on tops, shelves, floors and walls); 1 draws "
+                    "the rooms of the first version, byte for byte")
+        ->capture_default_str()
+        ->check(CLI::Range(1, synth::kLatestGenerator));
     cmd->add_option("--text-items", cfg->room.text_items,
                     "Text-bearing items per room (posters, cards, door plates, booklets, keyboards "
                     "in turn) with known random strings, listed in scene.json (docs/privacy.md)")

@@ -26,6 +26,11 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--seed", cfg->seed, "Seed of initialisation, augmentation and batch order")
         ->capture_default_str();
+    cmd->add_option("--generator", cfg->generator,
+                    "SynthRooms generator version of the train rooms (2: with clutter; 1: the "
+                    "first version's rooms)")
+        ->check(CLI::Range(1, 2))
+        ->capture_default_str();
     cmd->add_option("--epochs", cfg->epochs, "Epochs")->capture_default_str();
     cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")
         ->capture_default_str();

@@ -7,6 +7,7 @@ add_library(utto_synth STATIC
   src/mesh_builder.cpp
   src/layout.cpp
   src/furniture.cpp
+  src/clutter.cpp
   src/room_shell.cpp
   src/room_generator.cpp
   src/sensor_noise.cpp

@@ -5,5 +5,5 @@ add_library(utto_training STATIC
   src/train_backbone.cpp
 )
 target_include_directories(utto_training PUBLIC include)
-target_link_libraries(utto_training PUBLIC utto_models utto_core PRIVATE utto_synth utto_eval TBB::tbb)
+target_link_libraries(utto_training PUBLIC utto_models utto_synth utto_core PRIVATE utto_eval TBB::tbb)
 utto_configure_target(utto_training)

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <string>
 
 #include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
@@ -20,13 +21,14 @@ using namespace utto::synth;
 
 constexpr int kSeeds = 20;
 
-const Room& CachedRoom(uint64_t seed) {
-    static std::map<uint64_t, Room> cache;
-    auto it = cache.find(seed);
+const Room& CachedRoom(uint64_t seed, int generator = kLatestGenerator) {
+    static std::map<std::pair<uint64_t, int>, Room> cache;
+    auto it = cache.find({seed, generator});
     if (it == cache.end()) {
         RoomOptions o;
         o.seed = seed;
-        it = cache.emplace(seed, GenerateRoom(o)).first;
+        o.generator = generator;
+        it = cache.emplace(std::make_pair(seed, generator), GenerateRoom(o)).first;
     }
     return it->second;
 }
@@ -62,7 +64,7 @@ TEST(RoomGenerator, SameSeedSameRoomOtherSeedOtherRoom) {
 TEST(RoomGenerator, EveryRoomHasFloorWallsAndFiveOtherScanNet20Classes) {
     std::set<RoomType> types;
     for (uint64_t seed = 0; seed < kSeeds; ++seed) {
-        const Room& room = CachedRoom(seed);
+        const Room& room = CachedRoom(seed, 1);  // generator 2 adds clutter only (test below)
         types.insert(room.type);
         std::set<int> labels;
         for (double l : room.mesh.face_scalars.at("label")) labels.insert(static_cast<int>(l));
@@ -101,43 +103,93 @@ TEST(RoomGenerator, VertexAndFaceLabelsAgreeAndInstancesAreObjects) {
     }
 }
 
-TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) {
+// Generator 2 draws generator 1's room and adds clutter after it: the first vertices, faces and
+// objects are generator 1's exactly, and nothing added carries a ScanNet20 label.
+TEST(RoomGenerator, GeneratorTwoIsGeneratorOneWithClutterOutsideScanNet20) {
+    std::set<std::string> categories;
+    int added = 0;
     for (uint64_t seed = 0; seed < kSeeds; ++seed) {
-        const Room& room = CachedRoom(seed);
-        std::map<int, std::vector<Eigen::Vector3f>> verts;
-        const auto& vi = room.mesh.scalars.at("instance");
-        for (Eigen::Index v = 0; v < room.mesh.positions.rows(); ++v) {
-            verts[static_cast<int>(vi[static_cast<size_t>(v)])].push_back(
-                room.mesh.positions.row(v));
+        const Room& a = CachedRoom(seed, 1);
+        const Room& b = CachedRoom(seed, 2);
+        EXPECT_EQ(a.generator, 1);
+        EXPECT_EQ(b.generator, 2);
+        const Eigen::Index n = a.mesh.positions.rows(), f = a.mesh.faces.rows();
+        ASSERT_GE(b.mesh.positions.rows(), n) << "seed " << seed;
+        EXPECT_TRUE(b.mesh.positions.topRows(n) == a.mesh.positions) << "seed " << seed;
+        EXPECT_TRUE(b.mesh.faces.topRows(f) == a.mesh.faces) << "seed " << seed;
+        const auto& la = a.mesh.scalars.at("label");
+        const auto& lb = b.mesh.scalars.at("label");
+        for (Eigen::Index v = 0; v < b.mesh.positions.rows(); ++v) {
+            if (v < n)
+                ASSERT_EQ(lb[size_t(v)], la[size_t(v)]) << "seed " << seed << " vertex " << v;
+            else
+                ASSERT_FALSE(nyu40::IsScanNet20(static_cast<int>(lb[size_t(v)])))
+                    << "seed " << seed << " vertex " << v;
         }
-        std::vector<const RoomObject*> furniture;
-        for (const RoomObject& o : room.objects) {
-            if (!o.structural) furniture.push_back(&o);
-        }
-        for (const RoomObject* a : furniture) {
-            for (const Eigen::Vector3f& p : verts[a->instance]) {
-                const Eigen::Vector3d l = Local(*a, p);
-                ASSERT_LE(std::abs(l.x()), 0.5 * a->size.x() + 1e-3)
-                    << "seed " << seed << " " << a->category;
-                ASSERT_LE(std::abs(l.y()), 0.5 * a->size.y() + 1e-3)
-                    << "seed " << seed << " " << a->category;
-                ASSERT_LE(std::abs(l.z()), 0.5 * a->size.z() + 1e-3)
-                    << "seed " << seed << " " << a->category;
-                ASSERT_TRUE(InsidePolygon(room.outline, p.x(), p.y()))
-                    << "seed " << seed << " " << a->category;
-                ASSERT_GE(p.z(), -1e-4F);
-                ASSERT_LE(p.z(), room.height);
+        ASSERT_GE(b.objects.size(), a.objects.size());
+        for (size_t k = 0; k < b.objects.size(); ++k) {
+            const RoomObject& o = b.objects[k];
+            if (k < a.objects.size()) {
+                EXPECT_EQ(o.instance, a.objects[k].instance);
+                EXPECT_EQ(o.category, a.objects[k].category);
+                EXPECT_TRUE(o.center == a.objects[k].center);
+                continue;
             }
-            for (const RoomObject* b : furniture) {
-                if (a == b) continue;
+            EXPECT_FALSE(nyu40::IsScanNet20(o.label)) << "seed " << seed << " " << o.category;
+            EXPECT_FALSE(o.structural);
+            categories.insert(o.category);
+            ++added;
+        }
+    }
+    EXPECT_GE(added, 8 * kSeeds) << "clutter objects in " << kSeeds << " rooms";
+    EXPECT_GE(categories.size(), 18U) << "clutter categories in " << kSeeds << " rooms";
+}
+
+// What stands on a bookshelf's or tv stand's inner boards lies inside its box by design.
+bool OnItsShelves(const RoomObject& thing, const RoomObject& furniture) {
+    return (thing.label == nyu40::kBooks || thing.label == nyu40::kBox) &&
+           (furniture.label == nyu40::kBookshelf || furniture.category == "tv stand");
+}
+
+TEST(RoomGenerator, FurnitureStaysInItsBoxInsideTheRoomAndNeverInterpenetrates) {
+    for (int generator = 1; generator <= kLatestGenerator; ++generator)
+        for (uint64_t seed = 0; seed < kSeeds; ++seed) {
+            const Room& room = CachedRoom(seed, generator);
+            std::map<int, std::vector<Eigen::Vector3f>> verts;
+            const auto& vi = room.mesh.scalars.at("instance");
+            for (Eigen::Index v = 0; v < room.mesh.positions.rows(); ++v) {
+                verts[static_cast<int>(vi[static_cast<size_t>(v)])].push_back(
+                    room.mesh.positions.row(v));
+            }
+            std::vector<const RoomObject*> furniture;
+            for (const RoomObject& o : room.objects) {
+                if (!o.structural) furniture.push_back(&o);
+            }
+            for (const RoomObject* a : furniture) {
                 for (const Eigen::Vector3f& p : verts[a->instance]) {
-                    ASSERT_FALSE(StrictlyInside(*b, p, 2e-3))
-                        << "seed " << seed << ": " << a->category << " " << a->instance
-                        << " inside " << b->category << " " << b->instance;
+                    const Eigen::Vector3d l = Local(*a, p);
+                    ASSERT_LE(std::abs(l.x()), 0.5 * a->size.x() + 1e-3)
+                        << "seed " << seed << " " << a->category;
+                    ASSERT_LE(std::abs(l.y()), 0.5 * a->size.y() + 1e-3)
+                        << "seed " << seed << " " << a->category;
+                    ASSERT_LE(std::abs(l.z()), 0.5 * a->size.z() + 1e-3)
+                        << "seed " << seed << " " << a->category;
+                    ASSERT_TRUE(InsidePolygon(room.outline, p.x(), p.y()))
+                        << "seed " << seed << " " << a->category;
+                    ASSERT_GE(p.z(), -1e-4F);
+                    ASSERT_LE(p.z(), room.height);
+                }
+                for (const RoomObject* b : furniture) {
+                    if (a == b || OnItsShelves(*a, *b)) continue;
+                    for (const Eigen::Vector3f& p : verts[a->instance]) {
+                        ASSERT_FALSE(StrictlyInside(*b, p, 2e-3))
+                            << "generator " << generator << " seed " << seed << ": " << a->category
+                            << " " << a->instance << " inside " << b->category << " "
+                            << b->instance;
+                    }
                 }
             }
         }
-    }
 }
 
 // Looking at the centre of every door and window from inside the room sees that door or window,

@@ -87,33 +87,42 @@ uint64_t HashWalk(const Trajectory& walk) {
 }
 
 struct Pinned {
+    int generator;
     uint64_t seed;
     uint64_t room;
     uint64_t walk;
 };
 
-// Hashes of the rooms (default RoomOptions) and of their first 30-frame walks (default
-// TrajectoryOptions otherwise, walk seed = room seed). A change here changes every figure computed
-// on SynthRooms: update the values only with a deliberate generator change, and say so.
+// Hashes of the rooms (default RoomOptions but the generator) and of their first 30-frame walks
+// (default TrajectoryOptions otherwise, walk seed = room seed). A change here changes every figure
+// computed on SynthRooms: update the values only with a deliberate generator change, and say so.
+// Generator 1's values are those from before generator 2 existed: its rooms stay reproducible.
 constexpr Pinned kPinned[] = {
-    {0, 0x5560fa03f3710ad0ULL, 0x8373749b2f9fb247ULL},
-    {7, 0xc4e215a5f960163ULL, 0xc59b6064481f9119ULL},
-    {42, 0x8da5bf89cc70c6dULL, 0xb16ebd6d7cad6738ULL},
-    {1234, 0x889af1bd041afc84ULL, 0xf7a5463b70dcf402ULL},
+    {1, 0, 0x5560fa03f3710ad0ULL, 0x8373749b2f9fb247ULL},
+    {1, 7, 0xc4e215a5f960163ULL, 0xc59b6064481f9119ULL},
+    {1, 42, 0x8da5bf89cc70c6dULL, 0xb16ebd6d7cad6738ULL},
+    {1, 1234, 0x889af1bd041afc84ULL, 0xf7a5463b70dcf402ULL},
+    {2, 0, 0x37b4c57c831f9a28ULL, 0x32565bdc8f8acb63ULL},
+    {2, 7, 0x3ce0a4d507f35373ULL, 0xc59b6064481f9119ULL},
+    {2, 42, 0x855ed5637b6e29b1ULL, 0x10df9dd53f741f01ULL},
+    {2, 1234, 0x9d2d826f0e414267ULL, 0xf7a5463b70dcf402ULL},
 };
 
 TEST(RoomHashes, PinnedRoomsAndWalksAreUnchanged) {
     for (const Pinned& p : kPinned) {
         RoomOptions options;
         options.seed = p.seed;
+        options.generator = p.generator;
         const Room room = GenerateRoom(options);
         TrajectoryOptions walk_options;
         walk_options.frames = 30;
         const Trajectory walk = MakeTrajectory(room, walk_options, p.seed);
         EXPECT_EQ(HashRoom(room), p.room)
-            << "room of seed " << p.seed << ": 0x" << std::hex << HashRoom(room) << "ULL";
+            << "generator " << p.generator << " room of seed " << p.seed << ": 0x" << std::hex
+            << HashRoom(room) << "ULL";
         EXPECT_EQ(HashWalk(walk), p.walk)
-            << "walk of seed " << p.seed << ": 0x" << std::hex << HashWalk(walk) << "ULL";
+            << "generator " << p.generator << " walk of seed " << p.seed << ": 0x" << std::hex
+            << HashWalk(walk) << "ULL";
     }
 }
 

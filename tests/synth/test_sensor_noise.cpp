@@ -147,6 +147,43 @@ TEST(SensorNoise, GrazingAnglesGoMissingAtTheModelledRate) {
     EXPECT_NEAR(static_cast<double>(missing) / static_cast<double>(total), expected, 0.01);
 }
 
+// Materials: a plane tilted by `deg` (instance 1) rendered head on; the share of its pixels
+// that return, per material, against the model's rule (|cos| bounds and the dark dropout).
+double ReturnedShare(double deg, Material material, const SensorNoise& noise) {
+    const utto::render::PinholeIntrinsics k = Narrow();
+    MeshBuilder mb(100.0);
+    mb.SetLabel(1, 1);
+    const double tilt = deg * std::numbers::pi / 180.0;
+    const Eigen::Vector3d n(std::sin(tilt), 0.0, -std::cos(tilt));
+    const Eigen::Vector3d p0(0, 0, 2.0), a(0, 1, 0), b = n.cross(a);
+    mb.AddQuad(p0 - 30 * a - 30 * b, 60 * a, 60 * b, n);
+    const utto::render::DepthFrame ideal =
+        utto::render::DepthRenderer(mb.Build()).Render(Eigen::Isometry3d::Identity(), k);
+    const std::vector<Material> materials = {Material::kMatte, material};
+    const std::vector<float> d = ApplySensorNoise(ideal, noise, 5, 0, &materials);
+    int64_t back = 0;
+    for (const float z : d) back += z > 0.0F ? 1 : 0;
+    return static_cast<double>(back) / static_cast<double>(d.size());
+}
+
+TEST(SensorNoise, DarkAndSpecularSurfacesReturnOnlyTowardsTheirNormal) {
+    SensorNoise noise;
+    noise.dropout = 0.0;
+    noise.lateral_sigma_px = 0.0;
+    // Head on (cos 1): matte and specular return everything, dark loses dark_dropout.
+    EXPECT_DOUBLE_EQ(ReturnedShare(0.0, Material::kMatte, noise), 1.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(0.0, Material::kSpecular, noise), 1.0);
+    EXPECT_NEAR(ReturnedShare(0.0, Material::kDark, noise), 1.0 - noise.dark_dropout, 0.01);
+    // 20 deg (cos 0.94): specular is gone, dark still returns.
+    EXPECT_DOUBLE_EQ(ReturnedShare(20.0, Material::kMatte, noise), 1.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(20.0, Material::kSpecular, noise), 0.0);
+    EXPECT_NEAR(ReturnedShare(20.0, Material::kDark, noise), 1.0 - noise.dark_dropout, 0.01);
+    // 45 deg (cos 0.71 < dark_min_cos): only matte returns.
+    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kMatte, noise), 1.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kDark, noise), 0.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kSpecular, noise), 0.0);
+}
+
 // A depth step (1 m | 2 m): without lateral noise the two columns at the step go missing at
 // the edge dropout rate; with lateral noise pixels near the step report the other side.
 TEST(SensorNoise, DepthEdgesDropOutAndLateralNoiseBlursThem) {

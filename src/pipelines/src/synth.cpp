@@ -90,9 +90,11 @@ int64_t WriteScene(const SynthConfig& cfg, uint64_t seed, const io::StagedOutput
     }
     io::WriteJson(dir + "/scene.json", scene);
     std::atomic<int64_t> valid{0};
+    const std::vector<synth::Material> materials = synth::InstanceMaterials(room);
     tbb::parallel_for(size_t{0}, traj.poses.size(), [&](size_t f) {
         const render::DepthFrame ideal = renderer.Render(traj.poses[f], cfg.camera);
-        const std::vector<float> depth = synth::ApplySensorNoise(ideal, cfg.noise, seed, f);
+        const std::vector<float> depth =
+            synth::ApplySensorNoise(ideal, cfg.noise, seed, f, &materials);
         const synth::DepthImage16 img = synth::QuantiseDepth(depth, ideal.width, ideal.height);
         int64_t n = 0;
         for (uint16_t p : img.pixels) n += p != 0 ? 1 : 0;

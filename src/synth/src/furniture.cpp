@@ -204,7 +204,8 @@ void Cabinet(const Draw& d, double w, double dp, double h, int doors, bool drawe
     }
 }
 
-void Bookshelf(const Draw& d, double w, double dp, double h, core::Rng& rng) {
+void Bookshelf(const Draw& d, double w, double dp, double h, core::Rng& rng,
+               std::vector<double>* levels) {
     const double t = 0.018;
     d.Box(-0.5 * w, -0.5 * dp, 0.0, -0.5 * w + t, 0.5 * dp, h);
     d.Box(0.5 * w - t, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp, h);
@@ -212,9 +213,11 @@ void Bookshelf(const Draw& d, double w, double dp, double h, core::Rng& rng) {
     d.Box(-0.5 * w + t, -0.5 * dp, h - t, 0.5 * w - t, 0.5 * dp, h);
     d.Box(-0.5 * w + t, -0.5 * dp, 0.06, 0.5 * w - t, -0.5 * dp + 0.01, h - t);
     const int shelves = std::max(1, static_cast<int>(h / rng.Uniform(0.3, 0.4)) - 1);
+    if (levels) levels->push_back(0.06);
     for (int k = 1; k <= shelves; ++k) {
         const double z = 0.06 + k * (h - 0.06 - t) / (shelves + 1);
         d.Box(-0.5 * w + t, -0.5 * dp + 0.01, z - t, 0.5 * w - t, 0.5 * dp - 0.01, z);
+        if (levels) levels->push_back(z);
     }
 }
 
@@ -264,7 +267,7 @@ void Refrigerator(const Draw& d, double w, double dp, double h, core::Rng& rng) 
     d.Box(hx, front + 0.03, split + 0.08, hx + 0.025, 0.5 * dp, split + 0.3);
 }
 
-void TvStand(const Draw& d, double w, double dp, double h) {
+void TvStand(const Draw& d, double w, double dp, double h, std::vector<double>* levels) {
     const double t = 0.02;
     d.Box(-0.5 * w, -0.5 * dp, h - t, 0.5 * w, 0.5 * dp, h);
     d.Box(-0.5 * w, -0.5 * dp, 0.0, 0.5 * w, 0.5 * dp, 0.05);
@@ -274,6 +277,7 @@ void TvStand(const Draw& d, double w, double dp, double h) {
     d.Box(-0.5 * w + t, -0.5 * dp, 0.05, 0.5 * w - t, -0.5 * dp + 0.01, h - t);
     d.Box(-0.5 * w + t, -0.5 * dp + 0.01, 0.5 * h - t * 0.5, 0.5 * w - t, 0.5 * dp,
           0.5 * h + t * 0.5);
+    if (levels) levels->push_back(0.5 * h + t * 0.5);
 }
 
 void Radiator(const Draw& d, double w, double dp, double h) {
@@ -303,7 +307,8 @@ Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng) {
     return s;
 }
 
-void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb) {
+void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb,
+                    std::vector<double>* shelves) {
     const Draw d{mb};
     const double w = size.x(), dp = size.y(), h = size.z();
     switch (kind) {
@@ -358,7 +363,7 @@ void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, Mesh
             Cabinet(d, w, dp, h, w > 1.2 ? 3 : 2, false, rng.Chance(0.5));
             break;
         case Kind::kBookshelf:
-            Bookshelf(d, w, dp, h, rng);
+            Bookshelf(d, w, dp, h, rng, shelves);
             break;
         case Kind::kPicture:
             Picture(d, w, dp, h);
@@ -395,7 +400,7 @@ void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, Mesh
                          std::max(3, static_cast<int>(w / 0.07)), dp - 0.02);
             break;
         case Kind::kTvStand:
-            TvStand(d, w, dp, h);
+            TvStand(d, w, dp, h, shelves);
             break;
         case Kind::kOttoman:
             Legs(d, w, dp, 0.06, 0.02, 0.04, true);

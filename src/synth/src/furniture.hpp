@@ -5,6 +5,7 @@
 // and never leave the box [-w/2, w/2] x [-d/2, d/2] x [0, h].
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "utto/synth/mesh_builder.hpp"
 #include "utto/synth/random.hpp"
@@ -55,6 +56,9 @@ const KindInfo& Info(Kind kind);
 /// A size (w, d, h) drawn from the kind's ranges.
 Eigen::Vector3d SampleSize(Kind kind, core::Rng& rng);
 /// Draws the kind at `size` into `mb` in the builder's current frame (label set by the caller).
-void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb);
+/// `shelves`, when given, receives the local heights of the inner boards things can stand on
+/// (a bookshelf's bottom and shelves, a tv stand's shelf), lowest first; the draws are the same.
+void BuildFurniture(Kind kind, const Eigen::Vector3d& size, core::Rng& rng, MeshBuilder& mb,
+                    std::vector<double>* shelves = nullptr);
 
 }  // namespace utto::synth::detail

@@ -11,6 +11,12 @@
 
 namespace utto::synth::detail {
 
+/// The inner boards of one object (bookshelf, tv stand), local heights lowest first.
+struct ShelfLevels {
+    int instance = 0;
+    std::vector<double> z;
+};
+
 struct WindowRef {
     int wall = 0;
     Opening opening;
@@ -28,6 +34,7 @@ struct RoomContext {
     Room& room;
     int next_instance = 1;
     std::vector<WindowRef> windows;
+    std::vector<ShelfLevels> shelves;  ///< filled by Add for objects with inner boards
 
     /// Draws `kind` at footprint pose `pose`, base height z0, and records the object.
     int Add(Kind kind, const Pose2& pose, double z0, const Eigen::Vector3d& size);
@@ -44,6 +51,13 @@ struct RoomContext {
 /// Adds `count` text items (kinds in turn) with glyphs `relief_m` high to the furnished room,
 /// drawing from `rng` only; an item that finds no place is left out.
 void AddTextItems(RoomContext& ctx, int count, double relief_m, core::Rng& rng);
+
+/// Adds the clutter of generator 2 to the furnished room: small furniture ScanNet20 does not
+/// score (nightstands, dressers, computer towers, stools), things on tops and shelves (books,
+/// boxes, monitors, keyboards, lamps, bottles, plants, televisions, microwaves), on the floor
+/// (backpacks, boxes, shoes, suitcases, baskets, clothes) and on walls (whiteboards, mirrors,
+/// towels, wall shelves), each labelled with the NYU40 id ScanNet gives it. Draws from `rng` only.
+void AddClutter(RoomContext& ctx, core::Rng& rng);
 
 /// Draws the outline and height for a room type into ctx.room.
 std::vector<Eigen::Vector2d> DrawOutline(core::Rng& rng, RoomType type, double l_shape_probability,

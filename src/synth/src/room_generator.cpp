@@ -18,7 +18,9 @@ int RoomContext::Add(Kind kind, const Pose2& pose, double z0, const Eigen::Vecto
     frame.rotate(Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()));
     mb.SetFrame(frame);
     mb.SetLabel(info.label, next_instance);
-    BuildFurniture(kind, size, rng, mb);
+    ShelfLevels levels{next_instance, {}};
+    BuildFurniture(kind, size, rng, mb, &levels.z);
+    if (!levels.z.empty()) shelves.push_back(std::move(levels));
     mb.SetFrame(Eigen::Isometry3d::Identity());
     RoomObject o;
     o.instance = next_instance++;
@@ -282,6 +284,22 @@ void Furnish(RoomContext& ctx) {
     }
 }
 
+/// Glass, screens and mirrors are specular; steel fridges and sinks now and then; of the rest
+/// of the furniture about one piece in eight is dark (office chairs: two in five).
+void DrawMaterials(Room& room, core::Rng& rng) {
+    for (RoomObject& o : room.objects) {
+        const double u = rng.Unit();
+        if (o.label == nyu40::kWindow || o.category == "monitor" || o.category == "tv" ||
+            o.label == nyu40::kMirror)
+            o.material = Material::kSpecular;
+        else if ((o.label == nyu40::kRefrigerator && u < 0.3) ||
+                 (o.label == nyu40::kSink && u < 0.5))
+            o.material = Material::kSpecular;
+        else if (!o.structural && u < (o.category == "office chair" ? 0.4 : 0.12))
+            o.material = Material::kDark;
+    }
+}
+
 int CountOtherClasses(const Room& room) {
     std::set<int> labels;
     for (const RoomObject& o : room.objects) {
@@ -306,7 +324,7 @@ Room Attempt(const RoomOptions& options, uint64_t seed, int* other_classes) {
     room.has_ceiling = rng.Chance(options.ceiling_probability);
     MeshBuilder mb(options.max_edge_m);
     Layout layout(room.outline);
-    RoomContext ctx{rng, mb, layout, room, 1, {}};
+    RoomContext ctx{rng, mb, layout, room, 1, {}, {}};
     const double curtains = room.type == RoomType::kBedroom || room.type == RoomType::kLivingRoom
                                 ? 0.9
                             : room.type == RoomType::kBathroom ? 0.0
@@ -315,6 +333,13 @@ Room Attempt(const RoomOptions& options, uint64_t seed, int* other_classes) {
     Furnish(ctx);
     // Counted before the text items (a poster is a picture): they never decide the layout.
     *other_classes = CountOtherClasses(room);
+    room.generator = options.generator;
+    if (options.generator >= 2 && *other_classes >= options.min_other_classes) {
+        core::Rng clutter_rng(core::HashCombine(options.seed, 0x636C75747465725FULL));
+        AddClutter(ctx, clutter_rng);
+        core::Rng material_rng(core::HashCombine(options.seed, 0x6D6174657269616CULL));
+        DrawMaterials(room, material_rng);
+    }
     if (options.text_items > 0 && *other_classes >= options.min_other_classes) {
         core::Rng text_rng(core::HashCombine(options.seed, 0x746578745F697465ULL));
         AddTextItems(ctx, options.text_items, 1e-3 * options.text_relief_mm, text_rng);
@@ -342,6 +367,26 @@ std::string_view RoomTypeName(RoomType type) {
     return "bedroom";
 }
 
+std::string_view MaterialName(Material material) {
+    switch (material) {
+        case Material::kMatte:
+            return "matte";
+        case Material::kDark:
+            return "dark";
+        case Material::kSpecular:
+            return "specular";
+    }
+    return "matte";
+}
+
+std::vector<Material> InstanceMaterials(const Room& room) {
+    int n = 0;
+    for (const RoomObject& o : room.objects) n = std::max(n, o.instance);
+    std::vector<Material> m(static_cast<size_t>(n) + 1, Material::kMatte);
+    for (const RoomObject& o : room.objects) m[static_cast<size_t>(o.instance)] = o.material;
+    return m;
+}
+
 std::optional<RoomType> ParseRoomType(std::string_view name) {
     for (RoomType t : {RoomType::kBedroom, RoomType::kOffice, RoomType::kLivingRoom,
                        RoomType::kKitchen, RoomType::kBathroom}) {
@@ -363,6 +408,9 @@ void RoomOptions::Validate() const {
     if (min_other_classes < 0 || min_other_classes > 8)
         throw core::ConfigError("room.min_other_classes = " + std::to_string(min_other_classes) +
                                 ": must be in [0, 8]");
+    if (generator < 1 || generator > kLatestGenerator)
+        throw core::ConfigError("room.generator = " + std::to_string(generator) +
+                                ": must be 1 or " + std::to_string(kLatestGenerator));
     if (text_items < 0 || text_items > 50)
         throw core::ConfigError("room.text_items = " + std::to_string(text_items) +
                                 ": must be in [0, 50]");

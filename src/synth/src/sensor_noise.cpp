@@ -26,7 +26,8 @@ enum Stream : uint64_t {
     kEdge = 2,
     kGrazing = 3,
     kDropout = 4,
-    kAxial = 5
+    kAxial = 5,
+    kDark = 6
 };
 
 }  // namespace
@@ -49,6 +50,12 @@ void SensorNoise::Validate() const {
     Check(edge_dropout >= 0.0 && edge_dropout <= 1.0, "edge_dropout", edge_dropout,
           "must be in [0, 1]");
     Check(dropout >= 0.0 && dropout <= 1.0, "dropout", dropout, "must be in [0, 1]");
+    Check(dark_min_cos >= 0.0 && dark_min_cos <= 1.0, "dark_min_cos", dark_min_cos,
+          "must be in [0, 1]");
+    Check(dark_dropout >= 0.0 && dark_dropout <= 1.0, "dark_dropout", dark_dropout,
+          "must be in [0, 1]");
+    Check(specular_min_cos >= 0.0 && specular_min_cos <= 1.0, "specular_min_cos", specular_min_cos,
+          "must be in [0, 1]");
 }
 
 double SensorNoise::AxialSigma(double z, double theta) const {
@@ -66,7 +73,8 @@ double SensorNoise::Quantise(double z) const {
 }
 
 std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise,
-                                    uint64_t seed, uint64_t frame_index) {
+                                    uint64_t seed, uint64_t frame_index,
+                                    const std::vector<Material>* materials) {
     if (!noise.enabled) return ideal.depth;
     noise.Validate();
     const int W = ideal.width, H = ideal.height;
@@ -131,6 +139,15 @@ std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const Senso
                     theta = std::acos(std::min(c, 1.0));
                 }
                 if (unit(kDropout) < noise.dropout) continue;
+                if (materials && !ideal.instance.empty()) {
+                    const auto inst = static_cast<size_t>(std::max(0, ideal.instance[s]));
+                    const Material m =
+                        inst < materials->size() ? (*materials)[inst] : Material::kMatte;
+                    if (m == Material::kSpecular && c < noise.specular_min_cos) continue;
+                    if (m == Material::kDark &&
+                        (c < noise.dark_min_cos || unit(kDark) < noise.dark_dropout))
+                        continue;
+                }
                 const double noisy = z + noise.AxialSigma(z, theta) *
                                              core::NormalFromKey(core::HashCombine(key, kAxial));
                 out[i] = static_cast<float>(noise.Quantise(noisy));

@@ -383,6 +383,22 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
         box.z1 = 1.0;
         bool clash = false;
         for (const Flat& f : flats) clash |= f.support == &s && Overlap(box, f.box, 0.01);
+        if (ctx.room.generator >= 2) {  // generator 2's clutter stands on the tops too
+            const double top = s.center.z() + 0.5 * s.size.z();
+            Obb at = box;
+            at.z0 = top;
+            at.z1 = top + it.thickness_m + 0.005;
+            for (const RoomObject& o : ctx.room.objects) {
+                if (o.instance == s.instance || o.center.z() + 0.5 * o.size.z() <= top) continue;
+                Obb ob;
+                ob.c = o.center.head<2>();
+                ob.half = 0.5 * o.size.head<2>();
+                ob.yaw = o.yaw;
+                ob.z0 = o.center.z() - 0.5 * o.size.z();
+                ob.z1 = o.center.z() + 0.5 * o.size.z();
+                clash |= Overlap(at, ob, 0.01);
+            }
+        }
         if (clash) continue;
         flats.push_back({box, &s});
         const double top = s.center.z() + 0.5 * s.size.z();

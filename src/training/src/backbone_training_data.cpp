@@ -29,16 +29,17 @@ int ClassOf(const std::vector<int>& table, double id) {
     return i >= 0 && i < static_cast<int>(table.size()) ? table[size_t(i)] : -1;
 }
 
-synth::Room MakeRoom(uint64_t seed) {
+synth::Room MakeRoom(uint64_t seed, int generator) {
     synth::RoomOptions ro;
     ro.seed = seed;
+    ro.generator = generator;
     return synth::GenerateRoom(ro);
 }
 
 }  // namespace
 
-LabelledPoints RoomVertices(uint64_t seed) {
-    const synth::Room room = MakeRoom(seed);
+LabelledPoints RoomVertices(uint64_t seed, int generator) {
+    const synth::Room room = MakeRoom(seed, generator);
     const std::vector<int> table = ScanNet20IndexTable();
     LabelledPoints p;
     p.positions = room.mesh.positions;
@@ -49,12 +50,14 @@ LabelledPoints RoomVertices(uint64_t seed) {
     return p;
 }
 
-LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed) {
-    return MeshSurfaceSamples(MakeRoom(seed).mesh, spacing, noise, rng_seed);
+LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed,
+                                  int generator) {
+    return MeshSurfaceSamples(MakeRoom(seed, generator).mesh, spacing, noise, rng_seed);
 }
 
-LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed) {
-    const synth::Room room = MakeRoom(seed);
+LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed,
+                               int generator) {
+    const synth::Room room = MakeRoom(seed, generator);
     synth::Trajectory scan;
     try {
         scan = synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);

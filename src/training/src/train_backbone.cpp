@@ -29,12 +29,12 @@ TrainingSamples SceneSamples(const TrainBackboneConfig& cfg, uint64_t scene_seed
     const bool scan = cfg.scan_share > 0.0 && pick.OpenUnit() < cfg.scan_share;
     LabelledPoints pts;
     if (vertices && !scan) {
-        pts = RoomVertices(scene_seed);
+        pts = RoomVertices(scene_seed, cfg.generator);
     } else {
         const double spacing = 0.01 + 0.01 * rng.OpenUnit(), noise = 0.004 * rng.OpenUnit();
         const uint64_t sample_seed = rng.Next();
-        pts = scan ? RoomScanSamples(scene_seed, spacing, noise, sample_seed)
-                   : RoomSurfaceSamples(scene_seed, spacing, noise, sample_seed);
+        pts = scan ? RoomScanSamples(scene_seed, spacing, noise, sample_seed, cfg.generator)
+                   : RoomSurfaceSamples(scene_seed, spacing, noise, sample_seed, cfg.generator);
     }
     Eigen::Vector3d shift;
     shift.x() = 4.0 * rng.OpenUnit() - 2.0;
@@ -72,6 +72,7 @@ void TrainBackboneConfig::Validate() const {
         throw core::ConfigError(
             "first_seed .. first_seed + scenes - 1 must lie in the train split "
             "100000-199999");
+    if (generator < 1 || generator > 2) throw core::ConfigError("generator must be 1 or 2");
     if (epochs < 1) throw core::ConfigError("epochs must be >= 1");
     if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
     if (!(scan_share >= 0.0 && scan_share <= 1.0))
@@ -252,7 +253,8 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     sum.note = w.note;
     const models::BuiltinBackbone bb(w, cfg.out);
     for (uint64_t vs : cfg.val_seeds)
-        sum.val_accuracy.push_back(BackboneAccuracy(bb, RoomVertices(vs), protos).accuracy);
+        sum.val_accuracy.push_back(
+            BackboneAccuracy(bb, RoomVertices(vs, cfg.generator), protos).accuracy);
     models::WriteBackboneWeights(cfg.out, w);
     return sum;
 }

@@ -22,8 +22,15 @@ std::string_view RoomTypeName(RoomType type);
 /// Inverse of RoomTypeName; empty when `name` is none of them.
 std::optional<RoomType> ParseRoomType(std::string_view name);
 
+/// The newest room generator version. 1: furniture of the ScanNet20 categories only; 2: the same
+/// rooms with the clutter real scans hold (things on tops, shelves, floors and walls, and small
+/// furniture ScanNet20 does not score), drawn from a stream of their own: the shell and the
+/// furniture are generator 1's, vertex for vertex, and every ScanNet20 label with them.
+inline constexpr int kLatestGenerator = 2;
+
 struct RoomOptions {
     uint64_t seed = 0;
+    int generator = kLatestGenerator;  ///< 1 or 2: see kLatestGenerator
     std::optional<RoomType> type;      ///< empty: drawn from the seed
     double max_edge_m = 0.1;           ///< faces are subdivided so no grid edge is longer
     double ceiling_probability = 0.5;  ///< chance that the room has a ceiling (NYU40 22)
@@ -38,6 +45,14 @@ struct RoomOptions {
     void Validate() const;
 };
 
+/// How a surface answers a structured-light sensor (SensorNoise): matte returns everywhere; dark
+/// (black leather, dark wood) absorbs, returning only towards frontal views; specular (glass,
+/// screens, mirrors, steel) returns only close to its normal.
+enum class Material { kMatte, kDark, kSpecular };
+
+/// Lower-case name ("matte", "dark", "specular").
+std::string_view MaterialName(Material material);
+
 /// One instance of the room: furniture, a wall, the floor, a door... with its oriented box.
 struct RoomObject {
     int instance = 0;                 ///< unique in the room, >= 1; the mesh's "instance" scalar
@@ -47,10 +62,12 @@ struct RoomObject {
     Eigen::Vector3d size{0, 0, 0};    ///< extents along the box's local x, y (front), z
     double yaw = 0.0;                 ///< rotation of the local frame about +Z (radians)
     bool structural = false;          ///< floor, wall, ceiling, door or window
+    Material material = Material::kMatte;  ///< generator 2 draws dark and specular surfaces
 };
 
 struct Room {
     uint64_t seed = 0;
+    int generator = kLatestGenerator;  ///< the version that drew it
     RoomType type = RoomType::kBedroom;
     bool l_shaped = false;
     bool has_ceiling = false;
@@ -64,6 +81,9 @@ struct Room {
 
 /// Generates the room for `options` (deterministic in options.seed).
 Room GenerateRoom(const RoomOptions& options);
+
+/// The material of every instance id of `room`, indexed by instance (0: none, matte).
+std::vector<Material> InstanceMaterials(const Room& room);
 
 /// True when (x, y) lies inside the polygon (even-odd rule).
 bool InsidePolygon(const std::vector<Eigen::Vector2d>& polygon, double x, double y);

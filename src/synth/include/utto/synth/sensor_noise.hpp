@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "utto/render/depth_renderer.hpp"
+#include "utto/synth/room.hpp"
 
 namespace utto::synth {
 
@@ -28,6 +29,11 @@ struct SensorNoise {
     double edge_jump_rel = 0.05;  ///< a neighbour this much nearer/farther (relative) is an edge
     double edge_dropout = 0.7;    ///< chance that an edge pixel is missing
     double dropout = 0.005;       ///< chance that any pixel is missing
+    /// Dark surfaces (Material::kDark) return only while |cos incidence| >= this, and then lose
+    /// `dark_dropout` of their pixels; specular ones only while it is >= specular_min_cos.
+    double dark_min_cos = 0.8;
+    double dark_dropout = 0.4;
+    double specular_min_cos = 0.97;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;
     /// Axial standard deviation (m) at depth z (m) and incidence angle theta (rad).
@@ -37,7 +43,10 @@ struct SensorNoise {
 };
 
 /// Noisy depth (metres, 0 = missing) from an ideal frame; `seed` and `frame_index` pick the noise.
+/// `materials`, when given, holds the material of each instance id (InstanceMaterials); pixels of
+/// instances beyond it, or without it, are matte.
 std::vector<float> ApplySensorNoise(const render::DepthFrame& ideal, const SensorNoise& noise,
-                                    uint64_t seed, uint64_t frame_index);
+                                    uint64_t seed, uint64_t frame_index,
+                                    const std::vector<Material>* materials = nullptr);
 
 }  // namespace utto::synth

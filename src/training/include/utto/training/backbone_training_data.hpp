@@ -10,6 +10,7 @@
 
 #include "utto/core/types.hpp"
 #include "utto/models/builtin_backbone.hpp"
+#include "utto/synth/room.hpp"
 
 namespace utto::training {
 
@@ -23,12 +24,14 @@ struct LabelledPoints {
 /// ScanNet20 class index of every NYU40 id 0..40 (-1 when not in ScanNet20).
 std::vector<int> ScanNet20IndexTable();
 
-/// The room of `seed` as its mesh vertices (vertex normals, vertex labels).
-LabelledPoints RoomVertices(uint64_t seed);
+/// The room of `seed` (drawn by room generator `generator`, synth::RoomOptions) as its mesh
+/// vertices (vertex normals, vertex labels).
+LabelledPoints RoomVertices(uint64_t seed, int generator = synth::kLatestGenerator);
 
 /// The room of `seed` sampled on its surface at `spacing` metres, with Gaussian noise of
 /// `noise` metres along the face normal (deterministic in `rng_seed`).
-LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
+LabelledPoints RoomSurfaceSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed,
+                                  int generator = synth::kLatestGenerator);
 
 /// The faces of `m` (per-face "label" = NYU40 id) sampled on their surface, as RoomSurfaceSamples.
 LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double noise,
@@ -37,7 +40,8 @@ LabelledPoints MeshSurfaceSamples(const core::Scene& m, double spacing, double n
 /// The part of the room of `seed` that its default 300-frame scan sees (`utto synth`'s walk;
 /// synth::ScannedSurface), sampled as RoomSurfaceSamples: a partial map, as a robot's
 /// reconstruction is (no ceiling, walls seen to about 2 m, furniture from one side).
-LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed);
+LabelledPoints RoomScanSamples(uint64_t seed, double spacing, double noise, uint64_t rng_seed,
+                               int generator = synth::kLatestGenerator);
 
 /// Rotates by `yaw` about Z, scales by `scale` and shifts by `shift`, in place.
 void Augment(double yaw, double scale, const Eigen::Vector3d& shift, LabelledPoints* points);

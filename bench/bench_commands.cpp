@@ -171,6 +171,7 @@ std::string RoomCloudPly(int64_t n) {
     if (fs::exists(path)) return path;
     synth::RoomOptions o;
     o.seed = 7;
+    o.generator = 1;  // the rooms the recorded results were measured on
     const core::Scene& mesh = synth::GenerateRoom(o).mesh;
     std::vector<double> cumulative;
     double total = 0.0;

@@ -37,6 +37,7 @@ const BenchMap& Map() {
         BenchMap m;
         utto::synth::RoomOptions ro;
         ro.seed = 7;
+        ro.generator = 1;  // the rooms the recorded results were measured on
         double edge = 0.1;
         for (int k = 0; k < 3; ++k) {
             ro.max_edge_m = edge;

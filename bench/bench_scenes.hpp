@@ -11,6 +11,7 @@ inline const synth::Room& Room150k() {
     static const synth::Room room = [] {
         synth::RoomOptions o;
         o.seed = 7;
+        o.generator = 1;  // the rooms the recorded results were measured on
         for (;; o.max_edge_m *= 0.9) {
             synth::Room r = synth::GenerateRoom(o);
             if (r.mesh.NumVertices() >= 150000) return r;

@@ -25,6 +25,7 @@ struct Fixture {
     Fixture() {
         RoomOptions ro;
         ro.seed = 7;
+        ro.generator = 1;  // the rooms the recorded results were measured on
         room = GenerateRoom(ro);
         TrajectoryOptions to;
         to.frames = 300;
@@ -91,6 +92,7 @@ void BM_GenerateRoom(benchmark::State& state) {
     for (auto _ : state) {
         RoomOptions ro;
         ro.seed = seed++;
+        ro.generator = 1;  // the rooms the recorded results were measured on
         benchmark::DoNotOptimize(GenerateRoom(ro).mesh.positions.data());
     }
 }

@@ -15,11 +15,12 @@ if [[ ! -f build/build.ninja ]]; then
 fi
 cmake --build build --target utto  # a no-op when it is up to date
 utto=build/apps/utto/utto
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 out=demo-out
 scene=$(printf 'synth_%06d' "$seed")
 gt="$out/$scene/${scene}_gt.ply"
 rm -rf "$out/$scene" "$out/segment_backbone" "$out/segment_utto"
-"$utto" synth --seed "$seed" --frames 60 --out "$out"
+"$utto" synth --generator "$generator" --seed "$seed" --frames 60 --out "$out"
 echo
 echo "demo: synthetic scene (seed $seed) in $out/$scene/"
 echo "  depth frames     $out/$scene/depth/0.png .. 59.png   (uint16, millimetres, 0 = invalid)"

@@ -15,6 +15,7 @@ out=${1:-ground-table-out}
 seeds=${2:-0 1 2 3 4 5 6 7 8 9}
 mode_all=${3:-recon}
 utto=build/apps/utto/utto
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"
 write_queries() {  # chair, sofa, table, door, then the other object classes of the room's scene.json
@@ -35,7 +36,7 @@ if [[ $mode_all == reference ]]; then
   for s in $seeds; do
     scene=$(printf 'synth_%06d' "$s")
     gt="$out/reference_data/$scene/${scene}_gt.ply"
-    [[ -f $gt ]] || "$utto" -q synth --seed "$s" --frames 1 --width 64 --height 48 --out "$out/reference_data"
+    [[ -f $gt ]] || "$utto" -q synth --generator "$generator" --seed "$s" --frames 1 --width 64 --height 48 --out "$out/reference_data"
     write_queries "$out/reference_data/$scene/scene.json" > "$out/queries_$s.txt"
     rm -rf "$out/ground_reference_$s"
     "$utto" -q ground --map "$gt" --classes scannet20 --goals "$out/queries_$s.txt" --out "$out/ground_reference_$s"
@@ -49,7 +50,7 @@ fi
 for s in $seeds; do
   scene=$(printf 'synth_%06d' "$s")
   data="$out/data/$scene"
-  [[ -f $data/${scene}_gt.ply ]] || "$utto" -q synth --seed "$s" --frames 300 --out "$out/data"
+  [[ -f $data/${scene}_gt.ply ]] || "$utto" -q synth --generator "$generator" --seed "$s" --frames 300 --out "$out/data"
   [[ -f $out/recon_$s/mesh.ply ]] || "$utto" -q reconstruct --input "$data" --out "$out/recon_$s" --gt
   write_queries "$data/scene.json" > "$out/queries_$s.txt"
   for mode in backbone utto; do

@@ -16,11 +16,12 @@ audits=privacy
 [[ $engine == tesseract ]] || audits=privacy_$engine
 root=$(cd "$(dirname "$0")/.." && pwd)
 utto=${UTTO:-$root/build/apps/utto/utto}
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 mkdir -p "$out"
 for ((s = first; s < first + count; ++s)); do
   name=$(printf 'synth_%06d' "$s")
   [[ -d "$out/scenes/$name" ]] ||
-    "$utto" --quiet synth --out "$out/scenes.tmp" --seed "$s" --frames 300 --text-items 5 \
+    "$utto" --quiet synth --generator "$generator" --out "$out/scenes.tmp" --seed "$s" --frames 300 --text-items 5 \
       --text-relief "$relief" --audit-rgb
   if [[ -d "$out/scenes.tmp/$name" ]]; then
     mkdir -p "$out/scenes"

@@ -7,10 +7,11 @@
 set -euo pipefail
 out=${1:-quickstart-out}
 utto=${UTTO:-build/apps/utto/utto}
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 scene=synth_000007
 
 rm -rf "$out/synth" "$out/recon" "$out/segment" "$out/metrics.json"
-"$utto" synth --seed 7 --frames 100 --width 320 --height 240 --out "$out/synth"
+"$utto" synth --generator "$generator" --seed 7 --frames 100 --width 320 --height 240 --out "$out/synth"
 "$utto" reconstruct --input "$out/synth/$scene" --out "$out/recon" --gt
 "$utto" segment --scene "$out/recon/mesh.ply" --classes scannet20 --out "$out/segment"
 "$utto" eval --pred "$out/segment/labels.ply" --gt "$out/synth/$scene/${scene}_scanned.ply" \

@@ -13,12 +13,13 @@ cd "$(dirname "$0")/.."
 out=${1:-ground-table-out}
 seeds=${2:-0 1 2 3 4 5 6 7 8 9}
 utto=build/apps/utto/utto
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"
 for s in $seeds; do
   scene=$(printf 'synth_%06d' "$s")
   data="$out/data/$scene"
-  [[ -f $data/${scene}_gt.ply ]] || "$utto" -q synth --seed "$s" --frames 300 --out "$out/data"
+  [[ -f $data/${scene}_gt.ply ]] || "$utto" -q synth --generator "$generator" --seed "$s" --frames 300 --out "$out/data"
   [[ -f $out/recon_$s/mesh.ply ]] || "$utto" -q reconstruct --input "$data" --out "$out/recon_$s" --gt
   for mode in backbone utto cloud; do
     seg="$out/seg_${mode}_$s"

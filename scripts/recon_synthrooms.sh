@@ -18,6 +18,7 @@ cd "$(dirname "$0")/.."
 out=${1:?usage: scripts/recon_synthrooms.sh OUT [SEEDS]}
 seeds=${2:-0 1 2 3 4}
 utto=build/apps/utto/utto
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"
 metric() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
@@ -25,7 +26,7 @@ rows=()
 for s in $seeds; do
   scene=$(printf 'synth_%06d' "$s")
   gt="$out/data/$scene/${scene}_gt.ply"
-  [[ -f $gt ]] || "$utto" -q synth --seed "$s" --frames 300 --out "$out/data"
+  [[ -f $gt ]] || "$utto" -q synth --generator "$generator" --seed "$s" --frames 300 --out "$out/data"
   rm -rf "$out/recon_$s" "$out/seg_recon_$s" "$out/seg_ref_$s"
   "$utto" -q reconstruct --input "$out/data/$scene" --out "$out/recon_$s" --gt
   # mesh.ply is in the first camera's frame: eval-recon maps it by the alignment in run.json.

@@ -9,6 +9,7 @@ cd "$(dirname "$0")/.."
 out=${1:-tune-out}
 shift || true
 utto=build/apps/utto/utto
+generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 if (($# == 0)); then
   set -- "" "--eta 0" "--lambda-s 0" "--geo-plane 0" "--prototype-min-reliability 0 --prototype-reliable-share false" \
@@ -16,7 +17,7 @@ if (($# == 0)); then
     "--eta 0.1" "--edge-gate uncertain"
 fi
 mkdir -p "$out/root"
-"$utto" -q synth --count 30 --first-seed 10 --frames 1 --width 64 --height 48 --out "$out/root"
+"$utto" -q synth --generator "$generator" --count 30 --first-seed 10 --frames 1 --width 64 --height 48 --out "$out/root"
 printf '| flags | mIoU | mAcc |\n|---|---:|---:|\n' > "$out/tune_table.md"
 for flags in "$@"; do
   tag=$(printf '%s' "default $flags" | tr -c 'A-Za-z0-9.\n-' '_')

@@ -7,12 +7,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-cloud-out}
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
+backbone=${BACKBONE:-builtin}  # e.g. builtin:WEIGHTS.bin to score other weights
 mkdir -p "$out/root"
 "$utto" --quiet synth --generator "$generator" --count 10 --first-seed 0 --frames 1 --width 64 --height 48 --out "$out/root"
 find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' | sort > "$out/root/val.txt"
-"$utto" --quiet run --dataset synthrooms --root "$out/root" --split val \
+"$utto" --quiet run --dataset synthrooms --root "$out/root" --split val --backbone "$backbone" \
   --methods backbone,backbone-cloud,segment,segment-cloud --labelsets scannet20 --out "$out/run" \
   --resume
 "$utto" table "$out/run" --markdown "$out/table.md" --csv "$out/table.csv" --json "$out/table.json"

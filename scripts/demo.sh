@@ -14,7 +14,7 @@ if [[ ! -f build/build.ninja ]]; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 fi
 cmake --build build --target utto  # a no-op when it is up to date
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 out=demo-out
 scene=$(printf 'synth_%06d' "$seed")

@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 out=${1:-ground-table-out}
 seeds=${2:-0 1 2 3 4 5 6 7 8 9}
 mode_all=${3:-recon}
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"

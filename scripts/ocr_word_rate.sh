@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 engine=${1:-tesseract}
 data=${2:-${UTTO_DATA_DIR:-../shared/data}}
 crops=$data/ocr/mmocr/rec_toy
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 while read -r file word; do

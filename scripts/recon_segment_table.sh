@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-ground-table-out}
 seeds=${2:-0 1 2 3 4 5 6 7 8 9}
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"

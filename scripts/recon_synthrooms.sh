@@ -17,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: scripts/recon_synthrooms.sh OUT [SEEDS]}
 seeds=${2:-0 1 2 3 4}
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 mkdir -p "$out"

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-tune-out}
 shift || true
-utto=build/apps/utto/utto
+utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 [[ -x $utto ]] || { echo "build utto first: cmake --build build --target utto"; exit 1; }
 if (($# == 0)); then

@@ -174,14 +174,16 @@ TEST(SensorNoise, DarkAndSpecularSurfacesReturnOnlyTowardsTheirNormal) {
     EXPECT_DOUBLE_EQ(ReturnedShare(0.0, Material::kMatte, noise), 1.0);
     EXPECT_DOUBLE_EQ(ReturnedShare(0.0, Material::kSpecular, noise), 1.0);
     EXPECT_NEAR(ReturnedShare(0.0, Material::kDark, noise), 1.0 - noise.dark_dropout, 0.01);
-    // 20 deg (cos 0.94): specular is gone, dark still returns.
+    // 20 deg (cos 0.94 < specular_min_cos, > dark_min_cos): specular is gone, dark returns.
     EXPECT_DOUBLE_EQ(ReturnedShare(20.0, Material::kMatte, noise), 1.0);
     EXPECT_DOUBLE_EQ(ReturnedShare(20.0, Material::kSpecular, noise), 0.0);
     EXPECT_NEAR(ReturnedShare(20.0, Material::kDark, noise), 1.0 - noise.dark_dropout, 0.01);
-    // 45 deg (cos 0.71 < dark_min_cos): only matte returns.
-    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kMatte, noise), 1.0);
-    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kDark, noise), 0.0);
-    EXPECT_DOUBLE_EQ(ReturnedShare(45.0, Material::kSpecular, noise), 0.0);
+    // 65 deg (cos 0.42 < dark_min_cos, before the grazing ramp): only matte returns.
+    ASSERT_GT(std::cos(65.0 * std::numbers::pi / 180.0), 0.0);
+    ASSERT_LT(std::cos(65.0 * std::numbers::pi / 180.0), noise.dark_min_cos);
+    EXPECT_DOUBLE_EQ(ReturnedShare(65.0, Material::kMatte, noise), 1.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(65.0, Material::kDark, noise), 0.0);
+    EXPECT_DOUBLE_EQ(ReturnedShare(65.0, Material::kSpecular, noise), 0.0);
 }
 
 // A depth step (1 m | 2 m): without lateral noise the two columns at the step go missing at

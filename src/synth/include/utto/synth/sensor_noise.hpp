@@ -31,8 +31,8 @@ struct SensorNoise {
     double dropout = 0.005;       ///< chance that any pixel is missing
     /// Dark surfaces (Material::kDark) return only while |cos incidence| >= this, and then lose
     /// `dark_dropout` of their pixels; specular ones only while it is >= specular_min_cos.
-    double dark_min_cos = 0.8;
-    double dark_dropout = 0.4;
+    double dark_min_cos = 0.5;
+    double dark_dropout = 0.25;
     double specular_min_cos = 0.97;
     /// Throws ConfigError naming the field and the bound.
     void Validate() const;

@@ -261,6 +261,16 @@ TEST(RoomGenerator, OptionsAreValidated) {
     o = RoomOptions{};
     o.ceiling_probability = 1.5;
     EXPECT_THROW(o.Validate(), utto::core::ConfigError);
+    for (const int g : {0, kLatestGenerator + 1}) {
+        o = RoomOptions{};
+        o.generator = g;
+        try {
+            o.Validate();
+            ADD_FAILURE() << "generator " << g << " accepted";
+        } catch (const utto::core::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("room.generator"), std::string::npos) << e.what();
+        }
+    }
     o = RoomOptions{};
     o.type = RoomType::kBathroom;
     o.seed = 99;

@@ -17,12 +17,13 @@ namespace {
 
 using namespace utto;
 
-/// The first validation-range room (seed >= 0) with chairs in it.
+/// The first validation-range room (seed >= 0) of generator 1 with chairs in it.
 const synth::Room& RoomWithChairs() {
     static const synth::Room room = [] {
         for (uint64_t seed = 0;; ++seed) {
             synth::RoomOptions o;
             o.seed = seed;
+            o.generator = 1;  // furniture only: generator 2's clutter hides more (77.9% seen)
             synth::Room r = synth::GenerateRoom(o);
             for (double l : r.mesh.scalars.at("label"))
                 if (static_cast<int>(l) == synth::nyu40::kChair) return r;

@@ -18,6 +18,7 @@ using namespace utto;
 recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     synth::RoomOptions ro;
     ro.seed = seed;
+    ro.generator = 1;  // the rooms whose scans these cases were found on
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, {}, seed);  // 300 frames, one round
     const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
@@ -77,6 +78,7 @@ std::vector<double> ScanErrors(uint64_t seed, int frames, bool noise,
                                const synth::TrajectoryOptions& scan = HeadingRelativeScan()) {
     synth::RoomOptions ro;
     ro.seed = seed;
+    ro.generator = 1;  // the rooms whose scans these cases were found on
     const synth::Room room = synth::GenerateRoom(ro);
     const synth::Trajectory traj = synth::MakeTrajectory(room, scan, seed);
     const render::PinholeIntrinsics kc;

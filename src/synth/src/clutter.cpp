@@ -59,8 +59,11 @@ struct Clutter {
         o.size = size;
         o.yaw = yaw;
         ctx.room.objects.push_back(o);
-        Obb b = BoxOf(o);
+        const Obb b = BoxOf(o);
         placed.push_back(b);
+        // Occupied for what comes after the clutter (text items on walls and tops); the clutter's
+        // own tests already keep clear of every earlier box, so this changes none of it.
+        ctx.layout.Occupy(b);
     }
 
     /// Free of furniture (but `except`), of other clutter and, unless inside furniture (shelves),
@@ -127,7 +130,8 @@ Builder BookRow(const V3& s, double fill, core::Rng& rng) {
         if (rng.Chance(0.08)) x += rng.Uniform(0.02, 0.12);
     }
     return [books, s](MeshBuilder& mb) {
-        for (const auto& b : books) Box(mb, b[0], -0.5 * s.y(), 0.0, b[1], -0.5 * s.y() + b[2], b[3]);
+        for (const auto& b : books)
+            Box(mb, b[0], -0.5 * s.y(), 0.0, b[1], -0.5 * s.y() + b[2], b[3]);
     };
 }
 
@@ -400,13 +404,14 @@ bool PutOn(Clutter& cl, const Support& s, Thing t, int tries = 12, double at_x =
            double at_y = 2.0) {
     core::Rng& rng = cl.rng;
     const V3 size = SampleSize(t, rng);
-    const bool facing = t == Thing::kMonitor || t == Thing::kTelevision ||
-                        t == Thing::kLaptop || t == Thing::kKeyboard || t == Thing::kMicrowave;
+    const bool facing = t == Thing::kMonitor || t == Thing::kTelevision || t == Thing::kLaptop ||
+                        t == Thing::kKeyboard || t == Thing::kMicrowave;
     const double jitter = facing ? 0.15 : std::numbers::pi;
     for (int k = 0; k < tries; ++k) {
         const double yaw_off = rng.Uniform(-jitter, jitter);
         const double r = facing ? 0.0 : 0.5 * size.head<2>().norm();
-        const double hx = facing ? 0.5 * size.x() + 0.02 : r, hy = facing ? 0.5 * size.y() + 0.02 : r;
+        const double hx = facing ? 0.5 * size.x() + 0.02 : r,
+                     hy = facing ? 0.5 * size.y() + 0.02 : r;
         const double ax = s.half.x() - hx, ay = s.half.y() - hy;
         if (ax < 0.0 || ay < 0.0) return false;
         const double u = rng.Uniform(-ax, ax);
@@ -429,15 +434,22 @@ bool PutOn(Clutter& cl, const Support& s, Thing t, int tries = 12, double at_x =
 /// The things a support of this kind tends to carry, with their weights.
 std::vector<std::pair<Thing, double>> Mix(const RoomObject& o) {
     if (o.label == nyu40::kDesk)
-        return {{Thing::kBookStack, 3}, {Thing::kCup, 2}, {Thing::kBottle, 1.5}, {Thing::kLamp, 1.5},
-                {Thing::kBox, 1}, {Thing::kPlant, 0.7}, {Thing::kLaptop, 0.7}};
+        return {{Thing::kBookStack, 3}, {Thing::kCup, 2}, {Thing::kBottle, 1.5},
+                {Thing::kLamp, 1.5},    {Thing::kBox, 1}, {Thing::kPlant, 0.7},
+                {Thing::kLaptop, 0.7}};
     if (o.label == nyu40::kTable)
-        return {{Thing::kCup, 3}, {Thing::kBottle, 2}, {Thing::kBookStack, 2}, {Thing::kPlant, 1.5},
-                {Thing::kLaptop, 1}, {Thing::kBox, 1}};
+        return {{Thing::kCup, 3},     {Thing::kBottle, 2}, {Thing::kBookStack, 2},
+                {Thing::kPlant, 1.5}, {Thing::kLaptop, 1}, {Thing::kBox, 1}};
     if (o.label == nyu40::kCounter)
-        return {{Thing::kBottle, 3}, {Thing::kKettle, 1.5}, {Thing::kCup, 2}, {Thing::kBox, 1.5},
+        return {{Thing::kBottle, 3},
+                {Thing::kKettle, 1.5},
+                {Thing::kCup, 2},
+                {Thing::kBox, 1.5},
                 {Thing::kPlant, 1}};
-    return {{Thing::kBookStack, 2}, {Thing::kBox, 2}, {Thing::kLamp, 1.5}, {Thing::kPlant, 1.5},
+    return {{Thing::kBookStack, 2},
+            {Thing::kBox, 2},
+            {Thing::kLamp, 1.5},
+            {Thing::kPlant, 1.5},
             {Thing::kBottle, 1}};
 }
 
@@ -488,7 +500,8 @@ void FillTop(Clutter& cl, const Support& s) {
             PutOn(cl, s, Thing::kLaptop, 8);
         }
     }
-    if (o.label == nyu40::kCounter && rng.Chance(0.5)) PutOn(cl, s, Thing::kMicrowave, 8, 2.0, -1.0);
+    if (o.label == nyu40::kCounter && rng.Chance(0.5))
+        PutOn(cl, s, Thing::kMicrowave, 8, 2.0, -1.0);
     const double area = 4.0 * s.half.x() * s.half.y();
     const int n = rng.Int(0, std::max(1, static_cast<int>(std::ceil(area / 0.18))));
     const auto mix = Mix(o);
@@ -511,10 +524,14 @@ void FillShelves(Clutter& cl, const RoomObject& o, const std::vector<double>& le
         const double w = span * fill;
         const double left = divided && rng.Chance(0.5) ? 0.5 * inner_w - span : -0.5 * inner_w;
         const double x0 = left + (span - w) * rng.Unit();
-        const V3 size(w, std::min(inner_d, rng.Uniform(0.14, 0.26)), std::min(clear, rng.Uniform(0.16, 0.3)));
-        const Eigen::Vector2d c = o.center.head<2>() + Rot(o.yaw, x0 + 0.5 * w, -0.5 * o.size.y() + 0.01 + 0.5 * size.y());
+        const V3 size(w, std::min(inner_d, rng.Uniform(0.14, 0.26)),
+                      std::min(clear, rng.Uniform(0.16, 0.3)));
+        const Eigen::Vector2d c =
+            o.center.head<2>() +
+            Rot(o.yaw, x0 + 0.5 * w, -0.5 * o.size.y() + 0.01 + 0.5 * size.y());
         if (o.category == "tv stand" || rng.Chance(0.2)) {
-            const V3 b(std::min(w, rng.Uniform(0.15, 0.4)), size.y(), std::min(clear, rng.Uniform(0.08, 0.25)));
+            const V3 b(std::min(w, rng.Uniform(0.15, 0.4)), size.y(),
+                       std::min(clear, rng.Uniform(0.08, 0.25)));
             cl.Emit(nyu40::kBox, "box", c, o.yaw, base + levels[k], b, Solid(b));
             continue;
         }
@@ -543,8 +560,8 @@ bool AddPiece(Clutter& cl, int label, const char* category, const V3& size, cons
         return false;
     }
     for (int t = 0; t < 20; ++t) {
-        const auto pose = cl.ctx.layout.PlaceAgainstWall(cl.rng, size.x(), size.y(), z0, size.z(),
-                                                         gap, 0.03, 3);
+        const auto pose =
+            cl.ctx.layout.PlaceAgainstWall(cl.rng, size.x(), size.y(), z0, size.z(), gap, 0.03, 3);
         if (!pose) continue;
         Obb box;
         box.c = pose->c;
@@ -576,7 +593,8 @@ void AddPieces(Clutter& cl) {
             const RoomObject bed_copy = *bed;  // objects grows below
             const int n = rng.Int(1, 2);
             for (int k = 0; k < n; ++k) {
-                const V3 s(rng.Uniform(0.4, 0.55), rng.Uniform(0.35, 0.45), rng.Uniform(0.45, 0.65));
+                const V3 s(rng.Uniform(0.4, 0.55), rng.Uniform(0.35, 0.45),
+                           rng.Uniform(0.45, 0.65));
                 AddPiece(cl, nyu40::kNightStand, "nightstand", s, Drawers(s, rng.Int(1, 2)),
                          &bed_copy);
             }

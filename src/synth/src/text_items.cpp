@@ -420,6 +420,18 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
     return true;
 }
 
+/// Generator 2 asks that the 40 cm in front of a wall item be free (no bookshelf side beside it,
+/// no lamp before it), so that it can be seen; generator 1 did not, and its rooms stay as they
+/// were.
+bool OpenInFront(const RoomContext& ctx, int wall, const Obb& item) {
+    if (ctx.room.generator < 2) return true;
+    const Wall& wl = ctx.layout.walls()[static_cast<size_t>(wall)];
+    Obb front = item;
+    front.c = item.c + wl.n * (item.half.y() + 0.2);
+    front.half.y() = 0.2;
+    return ctx.layout.Fits(front, 0.0);
+}
+
 /// Hangs a vertical item on a wall: a door plate beside a door when one has room, else anywhere.
 bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
     const double gap = 0.002;
@@ -436,7 +448,7 @@ bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
                      {o.s1 + 0.12 + 0.5 * it.width_m, o.s0 - 0.12 - 0.5 * it.width_m}) {
                     const Obb box = ctx.layout.AgainstWall(wi, s, it.width_m, it.thickness_m, z0,
                                                            it.height_m, gap);
-                    if (!ctx.layout.Fits(box, 0.01)) continue;
+                    if (!ctx.layout.Fits(box, 0.01) || !OpenInFront(ctx, wi, box)) continue;
                     ctx.layout.Occupy(box);
                     placed = box;
                     wall = wi;
@@ -445,15 +457,18 @@ bool PlaceOnWall(RoomContext& ctx, core::Rng& rng, TextItem& it) {
             }
         }
     }
-    if (!placed) {
+    for (int t = 0; !placed && t < (ctx.room.generator < 2 ? 1 : 20); ++t) {
         const auto pose = ctx.layout.PlaceAgainstWall(rng, it.width_m, it.thickness_m, z0,
                                                       it.height_m, gap, 0.03);
         if (!pose) return false;
+        Obb box = ctx.layout.AgainstWall(pose->wall, 0.0, it.width_m, it.thickness_m, z0,
+                                         it.height_m, gap);
+        box.c = pose->c;
+        if (!OpenInFront(ctx, pose->wall, box)) continue;  // its box stays occupied: harmless
         wall = pose->wall;
-        placed =
-            ctx.layout.AgainstWall(wall, 0.0, it.width_m, it.thickness_m, z0, it.height_m, gap);
-        placed->c = pose->c;
+        placed = box;
     }
+    if (!placed) return false;
     const Wall& wl = ctx.layout.walls()[static_cast<size_t>(wall)];
     it.normal = V3(wl.n.x(), wl.n.y(), 0.0);
     it.up = V3::UnitZ();

@@ -242,10 +242,10 @@ TrainBackboneSummary RunTrainBackbone(const TrainBackboneConfig& cfg,
     std::ostringstream note;
     note << "utto built-in backbone weights. Trained by: "
          << (cfg.command_line.empty() ? "utto train-backbone" : cfg.command_line)
-         << "\nSynthRooms (generator " << cfg.generator << ") train seeds " << cfg.first_seed << "-" << cfg.first_seed + cfg.scenes - 1
-         << " (in memory; nothing under shared/data), seed " << cfg.seed << ", epochs "
-         << cfg.epochs << ", samples " << n << ", logit scale " << cfg.logit_scale
-         << ", target: builtin text encoder, ScanNet20 names, CLIP 7 templates"
+         << "\nSynthRooms (generator " << cfg.generator << ") train seeds " << cfg.first_seed << "-"
+         << cfg.first_seed + cfg.scenes - 1 << " (in memory; nothing under shared/data), seed "
+         << cfg.seed << ", epochs " << cfg.epochs << ", samples " << n << ", logit scale "
+         << cfg.logit_scale << ", target: builtin text encoder, ScanNet20 names, CLIP 7 templates"
          << "\nfinal train loss " << sum.epoch_loss.back() << ", train accuracy "
          << sum.epoch_accuracy.back() << ", data " << sum.data_seconds << " s, training "
          << sum.train_seconds << " s";

@@ -518,6 +518,7 @@ TEST_F(CliCatalogue, ReconstructAndSynth) {
     Expect("synth", "huge count", "synth --first-seed 0 --count 1000000000" + out, F("o"),
            {"count"});
     Expect("synth", "unknown room type", syn + " --room-type castle" + out, F("o"), {"castle"});
+    Expect("synth", "unknown generator", syn + " --generator 3" + out, F("o"), {"generator"});
     Expect("synth", "out is a file", syn + " --frames 2 --out " + F("c.txt"), "",
            {F("c.txt"), "--out"});
     Expect("synth", "out cannot be created", syn + " --frames 2 --out " + F("c.txt/o"), "",

@@ -24,14 +24,21 @@ Eigen::Vector2d Rot(double yaw, double x, double y) {
     return {std::cos(yaw) * x - std::sin(yaw) * y, std::sin(yaw) * x + std::cos(yaw) * y};
 }
 
-Obb BoxOf(const RoomObject& o) {
-    Obb b;
-    b.c = o.center.head<2>();
-    b.half = 0.5 * o.size.head<2>();
-    b.yaw = o.yaw;
-    b.z0 = o.center.z() - 0.5 * o.size.z();
-    b.z1 = o.center.z() + 0.5 * o.size.z();
-    return b;
+/// A size (x, y, z) uniform in the given ranges. The draws are statements of their own, z first
+/// (the order GCC evaluated them in when they were one constructor's arguments, which C++ leaves
+/// to the compiler): the rooms do not depend on it.
+V3 DrawSize(core::Rng& rng, double x0, double x1, double y0, double y1, double z0, double z1) {
+    const double z = rng.Uniform(z0, z1);
+    const double y = rng.Uniform(y0, y1);
+    const double x = rng.Uniform(x0, x1);
+    return {x, y, z};
+}
+
+/// Two draws for (x, fixed y, z), z first as DrawSize.
+V3 DrawXZ(core::Rng& rng, double x0, double x1, double y, double z0, double z1) {
+    const double z = rng.Uniform(z0, z1);
+    const double x = rng.Uniform(x0, x1);
+    return {x, y, z};
 }
 
 /// Draws in the thing's local frame (x across, y front, z up, base at 0) into its box.
@@ -59,7 +66,7 @@ struct Clutter {
         o.size = size;
         o.yaw = yaw;
         ctx.room.objects.push_back(o);
-        const Obb b = BoxOf(o);
+        const Obb b = ObjectBox(o);
         placed.push_back(b);
         // Occupied for what comes after the clutter (text items on walls and tops); the clutter's
         // own tests already keep clear of every earlier box, so this changes none of it.
@@ -74,7 +81,7 @@ struct Clutter {
             if (o.instance == except || o.label == nyu40::kFloor || o.label == nyu40::kWall ||
                 o.label == nyu40::kCeiling)
                 continue;
-            if (Overlap(box, BoxOf(o), 0.0)) return false;
+            if (Overlap(box, ObjectBox(o), 0.0)) return false;
         }
         for (const Obb& p : placed) {
             if (Overlap(box, p, 0.01)) return false;
@@ -524,14 +531,16 @@ void FillShelves(Clutter& cl, const RoomObject& o, const std::vector<double>& le
         const double w = span * fill;
         const double left = divided && rng.Chance(0.5) ? 0.5 * inner_w - span : -0.5 * inner_w;
         const double x0 = left + (span - w) * rng.Unit();
-        const V3 size(w, std::min(inner_d, rng.Uniform(0.14, 0.26)),
-                      std::min(clear, rng.Uniform(0.16, 0.3)));
+        const double row_h = rng.Uniform(0.16, 0.3);  // z before y: see DrawSize
+        const double row_d = rng.Uniform(0.14, 0.26);
+        const V3 size(w, std::min(inner_d, row_d), std::min(clear, row_h));
         const Eigen::Vector2d c =
             o.center.head<2>() +
             Rot(o.yaw, x0 + 0.5 * w, -0.5 * o.size.y() + 0.01 + 0.5 * size.y());
         if (o.category == "tv stand" || rng.Chance(0.2)) {
-            const V3 b(std::min(w, rng.Uniform(0.15, 0.4)), size.y(),
-                       std::min(clear, rng.Uniform(0.08, 0.25)));
+            const double box_h = rng.Uniform(0.08, 0.25);  // z before x: see DrawSize
+            const double box_w = rng.Uniform(0.15, 0.4);
+            const V3 b(std::min(w, box_w), size.y(), std::min(clear, box_h));
             cl.Emit(nyu40::kBox, "box", c, o.yaw, base + levels[k], b, Solid(b));
             continue;
         }
@@ -542,16 +551,21 @@ void FillShelves(Clutter& cl, const RoomObject& o, const std::vector<double>& le
 /// A piece of small furniture against a wall, or beside `next_to` (its back aligned with it).
 bool AddPiece(Clutter& cl, int label, const char* category, const V3& size, const Builder& build,
               const RoomObject* next_to = nullptr, double z0 = 0.0, double gap = 0.01) {
+    auto box_at = [&](const Eigen::Vector2d& c, double yaw) {
+        Obb box;
+        box.c = c;
+        box.yaw = yaw;
+        box.half = 0.5 * size.head<2>();
+        box.z0 = z0;
+        box.z1 = z0 + size.z();
+        return box;
+    };
     if (next_to) {
         for (const double side : {1.0, -1.0}) {
             const double x = side * (0.5 * next_to->size.x() + 0.03 + 0.5 * size.x());
             const double y = -0.5 * next_to->size.y() + 0.5 * size.y();
-            Obb box;
-            box.c = next_to->center.head<2>() + Rot(next_to->yaw, x, y);
-            box.yaw = next_to->yaw;
-            box.half = 0.5 * size.head<2>();
-            box.z0 = z0;
-            box.z1 = z0 + size.z();
+            const Obb box =
+                box_at(next_to->center.head<2>() + Rot(next_to->yaw, x, y), next_to->yaw);
             if (!cl.Free(box, -1, true)) continue;
             cl.ctx.layout.Occupy(box);
             cl.Emit(label, category, box.c, box.yaw, z0, size, build);
@@ -563,12 +577,7 @@ bool AddPiece(Clutter& cl, int label, const char* category, const V3& size, cons
         const auto pose =
             cl.ctx.layout.PlaceAgainstWall(cl.rng, size.x(), size.y(), z0, size.z(), gap, 0.03, 3);
         if (!pose) continue;
-        Obb box;
-        box.c = pose->c;
-        box.yaw = pose->yaw;
-        box.half = 0.5 * size.head<2>();
-        box.z0 = z0;
-        box.z1 = z0 + size.z();
+        const Obb box = box_at(pose->c, pose->yaw);
         if (!cl.Free(box, -1, false)) continue;  // occupied already by PlaceAgainstWall
         cl.Emit(label, category, box.c, box.yaw, z0, size, build);
         return true;
@@ -593,14 +602,13 @@ void AddPieces(Clutter& cl) {
             const RoomObject bed_copy = *bed;  // objects grows below
             const int n = rng.Int(1, 2);
             for (int k = 0; k < n; ++k) {
-                const V3 s(rng.Uniform(0.4, 0.55), rng.Uniform(0.35, 0.45),
-                           rng.Uniform(0.45, 0.65));
+                const V3 s = DrawSize(rng, 0.4, 0.55, 0.35, 0.45, 0.45, 0.65);
                 AddPiece(cl, nyu40::kNightStand, "nightstand", s, Drawers(s, rng.Int(1, 2)),
                          &bed_copy);
             }
         }
         if (rng.Chance(0.5)) {
-            const V3 s(rng.Uniform(0.8, 1.3), rng.Uniform(0.42, 0.52), rng.Uniform(0.75, 1.05));
+            const V3 s = DrawSize(rng, 0.8, 1.3, 0.42, 0.52, 0.75, 1.05);
             AddPiece(cl, nyu40::kDresser, "dresser", s, Drawers(s, rng.Int(3, 4)));
         }
     }
@@ -610,34 +618,35 @@ void AddPieces(Clutter& cl) {
             if (o.label == nyu40::kDesk) desks.push_back(o);
         for (const RoomObject& d : desks) {
             if (!rng.Chance(0.5)) continue;
-            const V3 s(rng.Uniform(0.17, 0.22), rng.Uniform(0.4, 0.48), rng.Uniform(0.36, 0.46));
+            const V3 s = DrawSize(rng, 0.17, 0.22, 0.4, 0.48, 0.36, 0.46);
             AddPiece(cl, nyu40::kOtherProp, "computer tower", s, Solid(s), &d);
         }
     }
     if (type == RoomType::kOffice && rng.Chance(0.6)) {
-        const V3 s(rng.Uniform(1.2, 2.4), 0.06, rng.Uniform(0.9, 1.2));
+        const V3 s = DrawXZ(rng, 1.2, 2.4, 0.06, 0.9, 1.2);
         AddPiece(cl, nyu40::kWhiteboard, "whiteboard", s, WallBoard(s, true), nullptr,
                  rng.Uniform(0.8, 0.95), 0.005);
     }
     if (type == RoomType::kBathroom) {
         if (rng.Chance(0.8)) {
-            const V3 s(rng.Uniform(0.45, 0.9), 0.02, rng.Uniform(0.5, 0.8));
+            const V3 s = DrawXZ(rng, 0.45, 0.9, 0.02, 0.5, 0.8);
             AddPiece(cl, nyu40::kMirror, "mirror", s, WallBoard(s, false), nullptr,
                      rng.Uniform(1.1, 1.25), 0.005);
         }
         const int towels = rng.Int(0, 2);
         for (int k = 0; k < towels; ++k) {
-            const V3 s(rng.Uniform(0.3, 0.6), 0.03, rng.Uniform(0.4, 0.8));
+            const V3 s = DrawXZ(rng, 0.3, 0.6, 0.03, 0.4, 0.8);
             AddPiece(cl, nyu40::kTowel, "towel", s, WallBoard(s, false), nullptr,
                      rng.Uniform(0.7, 1.0), 0.01);
         }
     }
     if (type != RoomType::kBathroom && rng.Chance(0.3)) {
-        const V3 s(rng.Uniform(0.6, 1.2), rng.Uniform(0.2, 0.28), 0.025);
+        const double d = rng.Uniform(0.2, 0.28);  // y before x: see DrawSize
+        const V3 s(rng.Uniform(0.6, 1.2), d, 0.025);
         AddPiece(cl, nyu40::kShelves, "shelf", s, Solid(s), nullptr, rng.Uniform(1.2, 1.6), 0.005);
     }
     if ((type == RoomType::kLivingRoom || type == RoomType::kOffice) && rng.Chance(0.5)) {
-        const V3 s(rng.Uniform(0.3, 0.5), 0.0, rng.Uniform(0.6, 1.3));
+        const V3 s = DrawXZ(rng, 0.3, 0.5, 0.0, 0.6, 1.3);
         const V3 size(s.x(), s.x(), s.z());
         AddPiece(cl, nyu40::kOtherProp, "plant", size, Plant(size, rng));
     }
@@ -666,38 +675,38 @@ void AddFloorThings(Clutter& cl) {
         const char* category = "box";
         switch (kind) {
             case 0:
-                s = V3(rng.Uniform(0.25, 0.6), rng.Uniform(0.2, 0.5), rng.Uniform(0.15, 0.5));
+                s = DrawSize(rng, 0.25, 0.6, 0.2, 0.5, 0.15, 0.5);
                 b = Solid(s);
                 label = nyu40::kBox;
                 break;
             case 1:
-                s = V3(rng.Uniform(0.28, 0.36), rng.Uniform(0.18, 0.26), rng.Uniform(0.38, 0.5));
+                s = DrawSize(rng, 0.28, 0.36, 0.18, 0.26, 0.38, 0.5);
                 b = Backpack(s);
                 category = "backpack";
                 break;
             case 2:
-                s = V3(rng.Uniform(0.22, 0.26), rng.Uniform(0.26, 0.31), rng.Uniform(0.09, 0.13));
+                s = DrawSize(rng, 0.22, 0.26, 0.26, 0.31, 0.09, 0.13);
                 b = Shoes(s);
                 category = "shoe";
                 break;
             case 3:
-                s = V3(rng.Uniform(0.4, 0.5), rng.Uniform(0.22, 0.3), rng.Uniform(0.6, 0.8));
+                s = DrawSize(rng, 0.4, 0.5, 0.22, 0.3, 0.6, 0.8);
                 b = Suitcase(s);
                 category = "suitcase";
                 break;
             case 4:
-                s = V3(rng.Uniform(0.35, 0.5), rng.Uniform(0.3, 0.4), rng.Uniform(0.35, 0.55));
+                s = DrawSize(rng, 0.35, 0.5, 0.3, 0.4, 0.35, 0.55);
                 b = Basket(s);
                 category = "laundry basket";
                 break;
             case 5:
-                s = V3(rng.Uniform(0.3, 0.6), rng.Uniform(0.3, 0.5), rng.Uniform(0.08, 0.2));
+                s = DrawSize(rng, 0.3, 0.6, 0.3, 0.5, 0.08, 0.2);
                 b = Heap(s, rng);
                 label = nyu40::kClothes;
                 category = "clothes";
                 break;
             default:
-                s = V3(rng.Uniform(0.3, 0.45), rng.Uniform(0.25, 0.4), rng.Uniform(0.25, 0.45));
+                s = DrawSize(rng, 0.3, 0.45, 0.25, 0.4, 0.25, 0.45);
                 b = Heap(s, rng);
                 label = nyu40::kBag;
                 category = "bag";

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "room_context.hpp"
 #include "utto/synth/room.hpp"
 
 namespace utto::synth {
@@ -50,6 +51,16 @@ bool Overlap(const Obb& a, const Obb& b, double margin) {
         if (std::abs(d.dot(ax)) >= ra + rb) return false;
     }
     return true;
+}
+
+Obb ObjectBox(const RoomObject& o) {
+    Obb b;
+    b.c = o.center.head<2>();
+    b.half = 0.5 * o.size.head<2>();
+    b.yaw = o.yaw;
+    b.z0 = o.center.z() - 0.5 * o.size.z();
+    b.z1 = o.center.z() + 0.5 * o.size.z();
+    return b;
 }
 
 double YawFacing(const Eigen::Vector2d& front) { return std::atan2(-front.x(), front.y()); }

@@ -52,6 +52,9 @@ struct RoomContext {
 /// drawing from `rng` only; an item that finds no place is left out.
 void AddTextItems(RoomContext& ctx, int count, double relief_m, core::Rng& rng);
 
+/// The oriented box of a room object (its footprint, yaw and z interval).
+Obb ObjectBox(const RoomObject& o);
+
 /// Adds the clutter of generator 2 to the furnished room: small furniture ScanNet20 does not
 /// score (nightstands, dressers, computer towers, stools), things on tops and shelves (books,
 /// boxes, monitors, keyboards, lamps, bottles, plants, televisions, microwaves), on the floor

@@ -367,8 +367,9 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
     const Eigen::Vector2d half(0.5 * it.width_m, 0.5 * it.height_m);
     for (int t = 0; t < 60 && !supports.empty(); ++t) {
         const RoomObject& s = *supports[static_cast<size_t>(rng.Int(0, int(supports.size()) - 1))];
-        const double yaw =
-            s.yaw + rng.Uniform(-0.6, 0.6) + (rng.Chance(0.5) ? std::numbers::pi : 0.0);
+        const double turn = rng.Uniform(-0.6, 0.6);  // one draw per statement: see RoomContext
+        const double flip = rng.Chance(0.5) ? std::numbers::pi : 0.0;
+        const double yaw = s.yaw + turn + flip;
         const double r = half.norm() + 0.03;  // stays on the top whatever its angle
         const double ax = 0.5 * s.size.x() - r, ay = 0.5 * s.size.y() - r;
         if (ax < 0.0 || ay < 0.0) continue;
@@ -390,13 +391,7 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
             at.z1 = top + it.thickness_m + 0.005;
             for (const RoomObject& o : ctx.room.objects) {
                 if (o.instance == s.instance || o.center.z() + 0.5 * o.size.z() <= top) continue;
-                Obb ob;
-                ob.c = o.center.head<2>();
-                ob.half = 0.5 * o.size.head<2>();
-                ob.yaw = o.yaw;
-                ob.z0 = o.center.z() - 0.5 * o.size.z();
-                ob.z1 = o.center.z() + 0.5 * o.size.z();
-                clash |= Overlap(at, ob, 0.01);
+                clash |= Overlap(at, ObjectBox(o), 0.01);
             }
         }
         if (clash) continue;

@@ -145,6 +145,36 @@ TEST(RoomGenerator, GeneratorTwoIsGeneratorOneWithClutterOutsideScanNet20) {
     EXPECT_GE(categories.size(), 18U) << "clutter categories in " << kSeeds << " rooms";
 }
 
+// Generator 1's surfaces are all matte; generator 2's windows, monitors, televisions and mirrors
+// are specular, and InstanceMaterials indexes every object's material by its instance id.
+TEST(RoomGenerator, MaterialsByGeneratorAndInstance) {
+    int dark = 0, specular = 0;
+    for (uint64_t seed = 0; seed < kSeeds; ++seed) {
+        for (const RoomObject& o : CachedRoom(seed, 1).objects)
+            EXPECT_EQ(o.material, Material::kMatte) << "seed " << seed << " " << o.category;
+        const Room& room = CachedRoom(seed, 2);
+        const std::vector<Material> m = InstanceMaterials(room);
+        ASSERT_FALSE(m.empty());
+        EXPECT_EQ(m[0], Material::kMatte);  // instance 0: no object
+        for (const RoomObject& o : room.objects) {
+            ASSERT_LT(static_cast<size_t>(o.instance), m.size());
+            EXPECT_EQ(m[static_cast<size_t>(o.instance)], o.material);
+            if (o.label == nyu40::kWindow || o.category == "monitor" || o.category == "tv" ||
+                o.label == nyu40::kMirror) {
+                EXPECT_EQ(o.material, Material::kSpecular) << "seed " << seed << " " << o.category;
+            }
+            if (o.structural && o.label != nyu40::kWindow) {
+                EXPECT_EQ(o.material, Material::kMatte) << "seed " << seed << " " << o.category;
+            }
+            dark += o.material == Material::kDark ? 1 : 0;
+            specular += o.material == Material::kSpecular ? 1 : 0;
+        }
+    }
+    EXPECT_GT(dark, kSeeds);  // about one piece of furniture in eight
+    EXPECT_GT(specular, kSeeds);
+    EXPECT_EQ(MaterialName(Material::kDark), "dark");
+}
+
 // What stands on a bookshelf's or tv stand's inner boards lies inside its box by design.
 bool OnItsShelves(const RoomObject& thing, const RoomObject& furniture) {
     return (thing.label == nyu40::kBooks || thing.label == nyu40::kBox) &&

@@ -667,52 +667,31 @@ void AddFloorThings(Clutter& cl) {
         area += ol[i].x() * ol[(i + 1) % ol.size()].y() - ol[(i + 1) % ol.size()].x() * ol[i].y();
     area *= 0.5;
     const int n = rng.Int(1, 2 + static_cast<int>(area / 8.0));
+    struct FloorThing {
+        int label;
+        const char* category;
+        double x0, x1, y0, y1, z0, z1;
+        Builder (*build)(const V3&, core::Rng&);
+    };
+    static constexpr std::array<FloorThing, 7> kThings = {{
+        {nyu40::kBox, "box", 0.25, 0.6, 0.2, 0.5, 0.15, 0.5,
+         [](const V3& s, core::Rng&) { return Solid(s); }},
+        {nyu40::kOtherProp, "backpack", 0.28, 0.36, 0.18, 0.26, 0.38, 0.5,
+         [](const V3& s, core::Rng&) { return Backpack(s); }},
+        {nyu40::kOtherProp, "shoe", 0.22, 0.26, 0.26, 0.31, 0.09, 0.13,
+         [](const V3& s, core::Rng&) { return Shoes(s); }},
+        {nyu40::kOtherProp, "suitcase", 0.4, 0.5, 0.22, 0.3, 0.6, 0.8,
+         [](const V3& s, core::Rng&) { return Suitcase(s); }},
+        {nyu40::kOtherProp, "laundry basket", 0.35, 0.5, 0.3, 0.4, 0.35, 0.55,
+         [](const V3& s, core::Rng&) { return Basket(s); }},
+        {nyu40::kClothes, "clothes", 0.3, 0.6, 0.3, 0.5, 0.08, 0.2, Heap},
+        {nyu40::kBag, "bag", 0.3, 0.45, 0.25, 0.4, 0.25, 0.45, Heap},
+    }};
     for (int k = 0; k < n; ++k) {
-        const int kind = rng.Int(0, 6);
-        V3 s;
-        Builder b;
-        int label = nyu40::kOtherProp;
-        const char* category = "box";
-        switch (kind) {
-            case 0:
-                s = DrawSize(rng, 0.25, 0.6, 0.2, 0.5, 0.15, 0.5);
-                b = Solid(s);
-                label = nyu40::kBox;
-                break;
-            case 1:
-                s = DrawSize(rng, 0.28, 0.36, 0.18, 0.26, 0.38, 0.5);
-                b = Backpack(s);
-                category = "backpack";
-                break;
-            case 2:
-                s = DrawSize(rng, 0.22, 0.26, 0.26, 0.31, 0.09, 0.13);
-                b = Shoes(s);
-                category = "shoe";
-                break;
-            case 3:
-                s = DrawSize(rng, 0.4, 0.5, 0.22, 0.3, 0.6, 0.8);
-                b = Suitcase(s);
-                category = "suitcase";
-                break;
-            case 4:
-                s = DrawSize(rng, 0.35, 0.5, 0.3, 0.4, 0.35, 0.55);
-                b = Basket(s);
-                category = "laundry basket";
-                break;
-            case 5:
-                s = DrawSize(rng, 0.3, 0.6, 0.3, 0.5, 0.08, 0.2);
-                b = Heap(s, rng);
-                label = nyu40::kClothes;
-                category = "clothes";
-                break;
-            default:
-                s = DrawSize(rng, 0.3, 0.45, 0.25, 0.4, 0.25, 0.45);
-                b = Heap(s, rng);
-                label = nyu40::kBag;
-                category = "bag";
-                break;
-        }
-        AddPiece(cl, label, category, s, b, nullptr, 0.0, rng.Uniform(0.01, 0.08));
+        const FloorThing& t = kThings[static_cast<size_t>(rng.Int(0, 6))];
+        const V3 s = DrawSize(rng, t.x0, t.x1, t.y0, t.y1, t.z0, t.z1);
+        const Builder b = t.build(s, rng);
+        AddPiece(cl, t.label, t.category, s, b, nullptr, 0.0, rng.Uniform(0.01, 0.08));
     }
 }
 

@@ -578,7 +578,9 @@ bool AddPiece(Clutter& cl, int label, const char* category, const V3& size, cons
             cl.ctx.layout.PlaceAgainstWall(cl.rng, size.x(), size.y(), z0, size.z(), gap, 0.03, 3);
         if (!pose) continue;
         const Obb box = box_at(pose->c, pose->yaw);
-        if (!cl.Free(box, -1, false)) continue;  // occupied already by PlaceAgainstWall
+        // PlaceAgainstWall has occupied the box; when it clashes with clutter it stays occupied,
+        // a little space no later thing takes (deterministic, and the rooms are pinned).
+        if (!cl.Free(box, -1, false)) continue;
         cl.Emit(label, category, box.c, box.yaw, z0, size, build);
         return true;
     }

@@ -29,7 +29,7 @@ void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--generator", cfg->generator,
                     "SynthRooms generator version of the train rooms (2: with clutter; 1: the "
                     "first version's rooms)")
-        ->check(CLI::Range(1, 2))
+        ->check(CLI::Range(1, synth::kLatestGenerator))
         ->capture_default_str();
     cmd->add_option("--epochs", cfg->epochs, "Epochs")->capture_default_str();
     cmd->add_option("--samples-per-scene", cfg->samples_per_scene, "Labelled points per scene")

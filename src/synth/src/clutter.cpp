@@ -20,10 +20,6 @@ namespace {
 
 using V3 = Eigen::Vector3d;
 
-Eigen::Vector2d Rot(double yaw, double x, double y) {
-    return {std::cos(yaw) * x - std::sin(yaw) * y, std::sin(yaw) * x + std::cos(yaw) * y};
-}
-
 /// A size (x, y, z) uniform in the given ranges. The draws are statements of their own, z first
 /// (the order GCC evaluated them in when they were one constructor's arguments, which C++ leaves
 /// to the compiler): the rooms do not depend on it.
@@ -73,8 +69,8 @@ struct Clutter {
         ctx.layout.Occupy(b);
     }
 
-    /// Free of furniture (but `except`), of other clutter and, unless inside furniture (shelves),
-    /// of the layout's occupied space and the outline.
+    /// Free of furniture (but `except`), of other clutter and, with `check_layout`, of the
+    /// layout's occupied space and the outline.
     [[nodiscard]] bool Free(const Obb& box, int except, bool check_layout) const {
         if (check_layout && !ctx.layout.Fits(box, 0.0)) return false;
         for (const RoomObject& o : ctx.room.objects) {
@@ -102,7 +98,7 @@ Builder Solid(const V3& s) {
     };
 }
 
-/// Books lying in a stack, each a little turned and shifted.
+/// Books lying in a stack, each a little smaller than the box and shifted.
 Builder BookStack(const V3& s, core::Rng& rng) {
     const int n = std::max(1, static_cast<int>(s.z() / 0.035));
     std::vector<std::array<double, 5>> books;  // w, d, thickness, dx, dy
@@ -123,11 +119,11 @@ Builder BookStack(const V3& s, core::Rng& rng) {
     };
 }
 
-/// Books standing in a row along x, backs to -y, some gaps; `fill` in (0, 1] of the width.
-Builder BookRow(const V3& s, double fill, core::Rng& rng) {
+/// Books standing in a row along x across the box's width, backs to -y, some gaps.
+Builder BookRow(const V3& s, core::Rng& rng) {
     std::vector<std::array<double, 4>> books;  // x0, x1, depth, height
     double x = -0.5 * s.x();
-    const double end = -0.5 * s.x() + fill * s.x();
+    const double end = 0.5 * s.x();
     while (x < end - 0.015) {
         const double w = std::min(rng.Uniform(0.015, 0.055), end - x);
         const double d = s.y() * rng.Uniform(0.65, 1.0);
@@ -395,18 +391,18 @@ Builder Build(Thing t, const V3& s, core::Rng& rng) {
     return Solid(s);
 }
 
-/// A horizontal surface things can stand on: an object's top or a board inside it.
+/// A horizontal surface things can stand on: an object's top.
 struct Support {
     const RoomObject* object = nullptr;
     Eigen::Vector2d c{0, 0};
     double yaw = 0.0;
     Eigen::Vector2d half{0, 0};  ///< usable half extents
     double z = 0.0;              ///< world height of the surface
-    bool inside = false;         ///< a board inside the object (skip the layout test)
 };
 
-/// Puts `t` on `s` at a random place (local offsets `lx`, `ly` when given), facing the support's
-/// front with a little jitter; false when it does not fit in `tries`.
+/// Puts `t` on `s` at a random place, facing the support's front with a little jitter; `at_x`,
+/// `at_y` in [-1, 1] pin the offset to that share of the free range (anything above 1: drawn).
+/// False when it does not fit in `tries`.
 bool PutOn(Clutter& cl, const Support& s, Thing t, int tries = 12, double at_x = 2.0,
            double at_y = 2.0) {
     core::Rng& rng = cl.rng;
@@ -430,7 +426,7 @@ bool PutOn(Clutter& cl, const Support& s, Thing t, int tries = 12, double at_x =
         box.half = 0.5 * size.head<2>();
         box.z0 = s.z;
         box.z1 = s.z + size.z();
-        if (!cl.Free(box, s.object->instance, !s.inside)) continue;
+        if (!cl.Free(box, s.object->instance, true)) continue;
         const ThingInfo& info = Info(t);
         cl.Emit(info.label, info.category, box.c, box.yaw, s.z, size, Build(t, size, rng));
         return true;
@@ -544,7 +540,7 @@ void FillShelves(Clutter& cl, const RoomObject& o, const std::vector<double>& le
             cl.Emit(nyu40::kBox, "box", c, o.yaw, base + levels[k], b, Solid(b));
             continue;
         }
-        cl.Emit(nyu40::kBooks, "book", c, o.yaw, base + levels[k], size, BookRow(size, 1.0, rng));
+        cl.Emit(nyu40::kBooks, "book", c, o.yaw, base + levels[k], size, BookRow(size, rng));
     }
 }
 

@@ -63,6 +63,10 @@ Obb ObjectBox(const RoomObject& o) {
     return b;
 }
 
+Eigen::Vector2d Rot(double yaw, double x, double y) {
+    return {std::cos(yaw) * x - std::sin(yaw) * y, std::sin(yaw) * x + std::cos(yaw) * y};
+}
+
 double YawFacing(const Eigen::Vector2d& front) { return std::atan2(-front.x(), front.y()); }
 
 Layout::Layout(std::vector<Eigen::Vector2d> outline) : outline_(std::move(outline)) {

@@ -66,6 +66,10 @@ class Layout {
     std::vector<Obb> occupied_;
 };
 
+/// (x, y) rotated by `yaw` about the origin: a point of an object's local frame, relative to its
+/// centre, in the world.
+Eigen::Vector2d Rot(double yaw, double x, double y);
+
 /// Yaw whose local +y axis points along `front`.
 double YawFacing(const Eigen::Vector2d& front);
 

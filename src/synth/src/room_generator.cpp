@@ -67,10 +67,6 @@ bool RoomContext::AddIfFits(Kind kind, const Obb& box, double clearance) {
 
 namespace {
 
-Eigen::Vector2d Rot(double yaw, double x, double y) {
-    return {std::cos(yaw) * x - std::sin(yaw) * y, std::sin(yaw) * x + std::cos(yaw) * y};
-}
-
 Obb BoxAt(const Eigen::Vector2d& c, double yaw, const Eigen::Vector3d& size, double z0) {
     Obb b;
     b.c = c;

@@ -374,9 +374,7 @@ bool PlaceFlat(RoomContext& ctx, core::Rng& rng, TextItem& it, std::vector<Flat>
         const double ax = 0.5 * s.size.x() - r, ay = 0.5 * s.size.y() - r;
         if (ax < 0.0 || ay < 0.0) continue;
         const double lx = rng.Uniform(-ax, ax), ly = rng.Uniform(-ay, ay);
-        const Eigen::Vector2d c =
-            s.center.head<2>() + Eigen::Vector2d(std::cos(s.yaw) * lx - std::sin(s.yaw) * ly,
-                                                 std::sin(s.yaw) * lx + std::cos(s.yaw) * ly);
+        const Eigen::Vector2d c = s.center.head<2>() + Rot(s.yaw, lx, ly);
         Obb box;
         box.c = c;
         box.half = half;

@@ -72,7 +72,9 @@ void TrainBackboneConfig::Validate() const {
         throw core::ConfigError(
             "first_seed .. first_seed + scenes - 1 must lie in the train split "
             "100000-199999");
-    if (generator < 1 || generator > 2) throw core::ConfigError("generator must be 1 or 2");
+    if (generator < 1 || generator > synth::kLatestGenerator)
+        throw core::ConfigError("generator must be in [1, " +
+                                std::to_string(synth::kLatestGenerator) + "]");
     if (epochs < 1) throw core::ConfigError("epochs must be >= 1");
     if (samples_per_scene < 1) throw core::ConfigError("samples_per_scene must be >= 1");
     if (!(scan_share >= 0.0 && scan_share <= 1.0))

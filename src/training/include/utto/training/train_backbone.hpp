@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "utto/synth/room.hpp"
+
 namespace utto::training {
 
 struct TrainBackboneConfig {
@@ -15,9 +17,9 @@ struct TrainBackboneConfig {
     int scenes = 200;              ///< train scenes, seeds first_seed .. first_seed + scenes - 1
     uint64_t first_seed = 100000;  ///< within the train split, 100000-199999
     uint64_t seed = 1;             ///< initialisation, augmentation and batch order
-    int generator = 2;             ///< SynthRooms generator version of the train rooms (1 or 2)
-    int epochs = 16;               ///< passes over the samples, >= 1
-    int samples_per_scene = 2500;  ///< labelled points drawn per scene
+    int generator = synth::kLatestGenerator;  ///< SynthRooms generator version of the train rooms
+    int epochs = 16;                          ///< passes over the samples, >= 1
+    int samples_per_scene = 2500;             ///< labelled points drawn per scene
     /// Share of the scenes taken as the part their default scan sees (a partial map, as a robot's
     /// reconstruction is), in [0, 1]; 0: every scene whole.
     double scan_share = 0.0;

@@ -10,8 +10,9 @@ out=${1:-cloud-out}
 utto=${UTTO:-build/apps/utto/utto}
 generator=${GENERATOR:-2}  # SynthRooms generator version (1: the first rooms)
 backbone=${BACKBONE:-builtin}  # e.g. builtin:WEIGHTS.bin to score other weights
+max_edge=${MAX_EDGE:-0.1}  # the reference meshes' longest grid edge (m): their vertex spacing
 mkdir -p "$out/root"
-"$utto" --quiet synth --generator "$generator" --count 10 --first-seed 0 --frames 1 --width 64 --height 48 --out "$out/root"
+"$utto" --quiet synth --generator "$generator" --max-edge "$max_edge" --count 10 --first-seed 0 --frames 1 --width 64 --height 48 --out "$out/root"
 find "$out/root" -mindepth 1 -maxdepth 1 -type d -name 'synth_*' -printf '%f\n' | sort > "$out/root/val.txt"
 "$utto" --quiet run --dataset synthrooms --root "$out/root" --split val --backbone "$backbone" \
   --methods backbone,backbone-cloud,segment,segment-cloud --labelsets scannet20 --out "$out/run" \

@@ -519,6 +519,8 @@ TEST_F(CliCatalogue, ReconstructAndSynth) {
            {"count"});
     Expect("synth", "unknown room type", syn + " --room-type castle" + out, F("o"), {"castle"});
     Expect("synth", "unknown generator", syn + " --generator 3" + out, F("o"), {"generator"});
+    Expect("synth", "vertex spacing too fine", syn + " --max-edge 0.001" + out, F("o"),
+           {"max-edge"});
     Expect("synth", "out is a file", syn + " --frames 2 --out " + F("c.txt"), "",
            {F("c.txt"), "--out"});
     Expect("synth", "out cannot be created", syn + " --frames 2 --out " + F("c.txt/o"), "",

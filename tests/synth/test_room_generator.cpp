@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../common/data_dir.hpp"
 #include "utto/core/error.hpp"
@@ -143,6 +145,38 @@ TEST(RoomGenerator, GeneratorTwoIsGeneratorOneWithClutterOutsideScanNet20) {
     }
     EXPECT_GE(added, 8 * kSeeds) << "clutter objects in " << kSeeds << " rooms";
     EXPECT_GE(categories.size(), 18U) << "clutter categories in " << kSeeds << " rooms";
+}
+
+// max_edge_m sets the reference mesh's vertex spacing only: a finer grid draws the same objects
+// (the layout's draws do not depend on it) with about twice the vertices per halving and edges no
+// longer than the grid's cell diagonals.
+TEST(RoomGenerator, MaxEdgeSetsTheSpacingNotTheRoom) {
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+        const Room& coarse = CachedRoom(seed);
+        RoomOptions o;
+        o.seed = seed;
+        o.max_edge_m = 0.05;
+        const Room fine = GenerateRoom(o);
+        ASSERT_EQ(fine.objects.size(), coarse.objects.size()) << "seed " << seed;
+        for (size_t k = 0; k < fine.objects.size(); ++k) {
+            EXPECT_EQ(fine.objects[k].category, coarse.objects[k].category);
+            EXPECT_TRUE(fine.objects[k].center == coarse.objects[k].center);
+            EXPECT_TRUE(fine.objects[k].size == coarse.objects[k].size);
+        }
+        EXPECT_GE(fine.mesh.positions.rows(), 2 * coarse.mesh.positions.rows()) << "seed " << seed;
+        const auto& l = fine.mesh.scalars.at("label");
+        const auto& lc = coarse.mesh.scalars.at("label");
+        EXPECT_EQ(std::set<double>(l.begin(), l.end()), std::set<double>(lc.begin(), lc.end()));
+        std::vector<double> edges;
+        const auto& f = fine.mesh.faces;
+        for (Eigen::Index t = 0; t < f.rows(); ++t)
+            for (int j = 0; j < 3; ++j)
+                edges.push_back(
+                    (fine.mesh.positions.row(f(t, j)) - fine.mesh.positions.row(f(t, (j + 1) % 3)))
+                        .norm());
+        std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+        EXPECT_LE(edges[edges.size() / 2], 0.05 * std::sqrt(2.0) + 1e-6) << "seed " << seed;
+    }
 }
 
 // Generator 1's surfaces are all matte; generator 2's windows, monitors, televisions and mirrors

@@ -13,6 +13,7 @@ add_executable(utto
   cmd_reconstruct.cpp
   cmd_phi.cpp
   cmd_segment.cpp
+  cmd_fuse2d.cpp
   cmd_train_backbone.cpp
   cmd_ground.cpp
   cmd_eval_ground.cpp

@@ -5,6 +5,7 @@
 
 #include "command_line.hpp"
 #include "commands.hpp"
+#include "depth_flags.hpp"
 #include "progress.hpp"
 #include "utto/core/error.hpp"
 #include "utto/pipelines/reconstruct.hpp"
@@ -20,24 +21,6 @@ struct ReconstructOptions {
     double depth_scale = 0;
     std::string world_frame = recon::WorldFrameName(recon::Reconstructor::Options{}.world_frame);
 };
-
-std::array<double, 4> ParseIntrinsics(const std::string& text) {
-    std::array<double, 4> v{};
-    std::stringstream ss(text);
-    std::string item;
-    size_t n = 0;
-    while (std::getline(ss, item, ',')) {
-        if (n >= 4) break;
-        try {
-            v[n++] = std::stod(item);
-        } catch (const std::exception&) {
-            throw core::ConfigError("--intrinsics = " + text + ": expected fx,fy,cx,cy");
-        }
-    }
-    if (n != 4)
-        throw core::ConfigError("--intrinsics = " + text + ": expected four numbers fx,fy,cx,cy");
-    return v;
-}
 
 void ParseFrames(const std::string& text, pipelines::ReconstructConfig& c) {
     const auto colon = text.find(':');

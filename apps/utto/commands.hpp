@@ -23,6 +23,7 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalRecon(CLI::App& app, const GlobalOptions& global);
 void RegisterPhi(CLI::App& app, const GlobalOptions& global);
 void RegisterSegment(CLI::App& app, const GlobalOptions& global);
+void RegisterFuse2d(CLI::App& app, const GlobalOptions& global);
 void RegisterTrainBackbone(CLI::App& app, const GlobalOptions& global);
 void RegisterGround(CLI::App& app, const GlobalOptions& global);
 void RegisterEvalGround(CLI::App& app, const GlobalOptions& global);

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     utto::app::RegisterEvalRecon(app, global);
     utto::app::RegisterPhi(app, global);
     utto::app::RegisterSegment(app, global);
+    utto::app::RegisterFuse2d(app, global);
     utto::app::RegisterTrainBackbone(app, global);
     utto::app::RegisterGround(app, global);
     utto::app::RegisterEvalGround(app, global);

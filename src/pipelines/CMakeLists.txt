@@ -13,6 +13,7 @@ add_library(utto_pipelines STATIC
   src/phi_run.cpp
   src/results_index.cpp
   src/run_split.cpp
+  src/fuse2d.cpp
   src/segment.cpp
   src/segment_classes.cpp
   src/segment_phi.cpp

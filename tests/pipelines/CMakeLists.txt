@@ -2,3 +2,4 @@ utto_add_test(test_refine_pipeline SOURCES test_refine_pipeline.cpp LIBS utto_pi
 utto_add_test(test_reconstruct SOURCES test_reconstruct.cpp LIBS utto_pipelines)
 utto_add_test(test_segment SOURCES test_segment.cpp LIBS utto_pipelines)
 utto_add_test(test_privacy SOURCES test_privacy.cpp LIBS utto_pipelines)
+utto_add_test(test_fuse2d SOURCES test_fuse2d.cpp LIBS utto_pipelines utto_render)

@@ -43,10 +43,19 @@ nlohmann::json RefineOptions::ToJson() const {
 
 RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     opt.Validate();
-    if (!in.positions || !in.prototypes)
-        throw Error("Refine: positions and prototypes are required");
+    if (!in.positions) throw Error("Refine: positions are required");
+    if (!in.prototypes && !(in.aggregated && opt.adapt.eta == 0.0))
+        throw Error("Refine: prototypes are required");
     const int64_t n = in.positions->rows();
     if (n == 0) throw Error("Refine: the scene has no vertices");
+    if (in.aggregated) {
+        const TtaResult& a = *in.aggregated;
+        if (a.unary.rows() != n || static_cast<int64_t>(a.reliability.size()) != n)
+            throw Error("Refine: the aggregation has " + std::to_string(a.unary.rows()) +
+                        " rows for " + std::to_string(n) + " vertices");
+        if (opt.adapt.eta > 0.0 && a.mean_embedding.rows() != n)
+            throw Error("Refine: scene-adaptive prototypes (eta > 0) need the aggregation's H-bar");
+    }
     for (const FeatureView& v : in.views) {
         if (v.rows != n)
             throw Error("Refine: a view has " + std::to_string(v.rows) + " rows for " +
@@ -63,16 +72,26 @@ RefineResult Refine(const RefineInputs& in, const RefineOptions& opt) {
     Stopwatch stage;
     ClassEvidence evidence;
     ClassEvidence* wanted = opt.adapt.eta > 0.0 ? &evidence : nullptr;
-    TtaResult tta = in.accumulated != nullptr
-                        ? in.accumulated->Finish(opt.weight, wanted, opt.adapt.min_reliability)
-                        : AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight,
-                                                     wanted, opt.adapt.min_reliability);
+    TtaResult tta;
+    if (in.aggregated != nullptr) {
+        tta.unary = in.aggregated->unary;
+        tta.reliability = in.aggregated->reliability;
+        if (wanted) tta.mean_embedding = in.aggregated->mean_embedding;
+    } else if (in.accumulated != nullptr) {
+        tta = in.accumulated->Finish(opt.weight, wanted, opt.adapt.min_reliability);
+    } else {
+        tta = AggregateViewsWithEvidence(in.views, *in.prototypes, opt.tta, opt.weight, wanted,
+                                         opt.adapt.min_reliability);
+    }
     r.reliability = std::move(tta.reliability);
     r.weights.resize(static_cast<size_t>(n));
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
         r.weights[static_cast<size_t>(v)] =
             static_cast<float>(opt.weight(r.reliability[static_cast<size_t>(v)]));
     });
+    if (in.aggregated != nullptr && wanted)
+        evidence = SumEvidence(tta.mean_embedding, tta.unary, r.weights, r.reliability,
+                               opt.adapt.min_reliability);
     r.unary = std::move(tta.unary);
     r.timings.tta_s =
         stage.Seconds() + (in.accumulated != nullptr ? in.accumulated->seconds() : 0.0);

@@ -142,7 +142,7 @@ eval::io::LabelledVertices LoadGroundTruth(const std::string& gt, const eval::La
 
 eval::io::LabelledVertices LoadPrediction(const std::string& pred, const eval::LabelSet& set) {
     eval::io::LabelledVertices out = eval::io::ReadLabels(pred);
-    eval::io::CheckIds(out, set);
+    eval::io::CheckIds(out, set, /*allow_no_prediction=*/true);
     return out;
 }
 

@@ -145,15 +145,16 @@ LabelledVertices ReadLabels(const std::string& path) {
     return ReadLabelPly(path);
 }
 
-void CheckIds(const LabelledVertices& v, const LabelSet& set) {
-    const int64_t bad = FindInvalidId(v.labels, set, false);
+void CheckIds(const LabelledVertices& v, const LabelSet& set, bool allow_no_prediction) {
+    const int64_t bad = FindInvalidId(v.labels, set, allow_no_prediction);
     if (bad < 0) return;
     const std::string where =
         v.text ? "line " + std::to_string(bad + 1) : "vertex " + std::to_string(bad) + " label";
     throw core::FileError(v.source, where,
                           "id " + std::to_string(v.labels[static_cast<size_t>(bad)]) +
                               " is outside the id space of " + set.name + " (0.." +
-                              std::to_string(set.max_id) + ")");
+                              std::to_string(set.max_id) +
+                              (allow_no_prediction ? ", or -1 for no prediction)" : ")"));
 }
 
 LabelSet ReadLabelSetFile(const std::string& path) {

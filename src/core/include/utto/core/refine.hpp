@@ -39,8 +39,12 @@ struct RefineInputs {
     /// Instead of `views`: the views already added one by one (with the same tta options); Refine
     /// finishes it.
     TtaAccumulator* accumulated = nullptr;
+    /// Instead of `views` or `accumulated`: an aggregation made by the caller (H-bar, Y and rho
+    /// per vertex; 2D fusion's, whose "views" are the frames). H-bar may be empty when
+    /// options.adapt.eta is 0; `prototypes` is then not read.
+    const TtaResult* aggregated = nullptr;
     const MatrixXfR* prototypes =
-        nullptr;                     ///< T, C x d unit rows (prompt ensemble already applied)
+        nullptr;  ///< T, C x d unit rows (prompt ensemble applied); optional with `aggregated`
     const MatrixXfR* phi = nullptr;  ///< optional V x e image-encoder features
 };
 

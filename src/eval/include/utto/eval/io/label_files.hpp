@@ -33,8 +33,10 @@ LabelledVertices ReadLabelPly(const std::string& path, const std::string& proper
 /// Reads labels by extension: ".txt" -> ReadLabelText, anything else -> ReadLabelPly.
 LabelledVertices ReadLabels(const std::string& path);
 
-/// Throws FileError naming the vertex (or line) of the first id outside 0..set.max_id.
-void CheckIds(const LabelledVertices& v, const LabelSet& set);
+/// Throws FileError naming the vertex (or line) of the first id outside 0..set.max_id. With
+/// `allow_no_prediction` (a prediction's labels), -1 is accepted too: no prediction for that vertex
+/// (what `utto fuse2d` writes where no frame saw it), scored as a miss.
+void CheckIds(const LabelledVertices& v, const LabelSet& set, bool allow_no_prediction = false);
 
 /// Reads a label-set file: tab-separated rows "id<TAB>name[<TAB>r<TAB>g<TAB>b]" (an optional header
 /// row naming the columns id or nyu40id, name, r, g, b), '#' comments, and optional directives

@@ -43,7 +43,8 @@ void RegisterFuse2d(CLI::App& app, const GlobalOptions& global) {
     auto opt = std::make_shared<Fuse2dOptions>();
     auto& c = opt->config;
     CLI::App* cmd = app.add_subcommand(
-        "fuse2d", "Fuse a 2D model's per-pixel features or labels along a depth sequence onto a map");
+        "fuse2d",
+        "Fuse a 2D model's per-pixel features or labels along a depth sequence onto a map");
     cmd->add_option("--scene", c.scene, "Scene PLY (mesh or point cloud) whose vertices are fused")
         ->required();
     cmd->add_option("--frames", c.frames,
@@ -90,8 +91,7 @@ void RegisterFuse2d(CLI::App& app, const GlobalOptions& global) {
         cfg.format = recon::io::ParseDepthFormat(opt->format);
         if (!opt->intrinsics.empty()) cfg.overrides.intrinsics = ParseIntrinsics(opt->intrinsics);
         if (opt->depth_scale != 0) {
-            if (!(opt->depth_scale > 0))
-                throw core::ConfigError("--depth-scale must be > 0");
+            if (!(opt->depth_scale > 0)) throw core::ConfigError("--depth-scale must be > 0");
             cfg.overrides.depth_scale = opt->depth_scale;
         }
         if (!opt->resolution.empty()) ParseResolution(opt->resolution, &cfg.fusion);
@@ -104,9 +104,10 @@ void RegisterFuse2d(CLI::App& app, const GlobalOptions& global) {
                      100.0 * r.unseen_fraction, r.mean_views);
         spdlog::info("time: read {:.2f} s, fuse {:.2f} s, refine {:.2f} s, write {:.2f} s",
                      r.read_s, r.fuse_s, r.refine_s, r.write_s);
-        spdlog::info("outputs: {}/labels.ply, views.npy, labels_palette.ply, labels_top.png, "
-                     "run.json (probs.npy, unary.npy with features or --utto)",
-                     r.out_dir);
+        spdlog::info(
+            "outputs: {}/labels.ply, views.npy, labels_palette.ply, labels_top.png, "
+            "run.json (probs.npy, unary.npy with features or --utto)",
+            r.out_dir);
     });
 }
 

@@ -18,6 +18,6 @@ target_compile_definitions(test_cli_determinism PRIVATE UTTO_BINARY="$<TARGET_FI
 add_dependencies(test_cli_determinism utto)
 # The malformed-input catalogue of the CLI: bad input of every kind, per command, exits 2 naming
 # the file and field, and leaves no output (docs/reliability.md).
-utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io)
+utto_add_test(test_cli_catalogue SOURCES test_cli_catalogue.cpp LIBS utto_io utto_recon_io)
 target_compile_definitions(test_cli_catalogue PRIVATE UTTO_BINARY="$<TARGET_FILE:utto>")
 add_dependencies(test_cli_catalogue utto)

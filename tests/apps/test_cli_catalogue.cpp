@@ -27,6 +27,7 @@
 #include "utto/io/atomic_file.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
+#include "utto/recon/io/png16.hpp"
 
 namespace utto {
 namespace {
@@ -527,6 +528,68 @@ TEST_F(CliCatalogue, ReconstructAndSynth) {
            {"--out"});
     Expect("synth", "disk full", syn + " --frames 4" + out, F("o"), {"write"},
            "prlimit --fsize=4000");
+}
+
+TEST_F(CliCatalogue, Fuse2d) {
+    // Label maps (class 0 everywhere) for every frame of the synthetic scene.
+    const std::string scene =
+        scene_dir_ + "/" + fs::path(scene_dir_).filename().string() + "_gt.ply";
+    int frames = 0;
+    for (const auto& e : fs::directory_iterator(scene_dir_ + "/depth"))
+        frames += e.is_regular_file();
+    fs::create_directories(F("maps"));
+    recon::io::Image16 zero;
+    zero.width = 32;
+    zero.height = 24;
+    zero.pixels.assign(32 * 24, 0);
+    for (int f = 0; f < frames; ++f)
+        recon::io::WritePng16(F("maps/" + std::to_string(f) + ".png"), zero);
+    const std::string base =
+        "fuse2d --frames " + scene_dir_ + " --classes wall,floor --out " + F("o");
+    const std::string maps = " --pixel-labels " + F("maps/{n}.png");
+    ASSERT_EQ(Utto(base + " --scene " + scene + maps).code, 0);  // the good case runs
+    fs::remove_all(F("o"));
+    for (const PlyCase& c : kPlyCases)
+        Expect("fuse2d", std::string("scene ") + c.kind, base + " --scene " + F(c.file) + maps,
+               F("o"), {F(c.file), c.field});
+    const std::string good = base + " --scene " + scene;
+    Expect("fuse2d", "missing frames",
+           "fuse2d --frames " + F("bad/missing") + " --scene " + scene + maps + " --out " + F("o"),
+           F("o"), {F("bad/missing")});
+    Expect("fuse2d", "no 2D input", good, F("o"), {"--pixel-labels"});
+    Expect("fuse2d", "both 2D inputs", good + maps + " --pixel-features " + F("f/{n}.npy"), F("o"),
+           {"--pixel-features"});
+    Expect("fuse2d", "pattern without {n}", good + " --pixel-labels " + F("maps/0.png"), F("o"),
+           {"{n}"});
+    fs::copy(F("maps"), F("bad/maps_holed"));
+    fs::remove(F("bad/maps_holed/1.png"));
+    Expect("fuse2d", "a frame without its 2D file",
+           good + " --pixel-labels " + F("bad/maps_holed/{n}.png"), F("o"),
+           {F("bad/maps_holed/1.png")});
+    // The depth PNGs as label maps: millimetres, far beyond two classes.
+    Expect("fuse2d", "labels beyond the classes",
+           good + " --pixel-labels " + scene_dir_ + "/depth/{n}.png", F("o"),
+           {"beyond the 2 classes"});
+    Expect("fuse2d", "resolution unlike the maps", good + maps + " --resolution 64x48", F("o"),
+           {"expected 64x48"});
+    Expect("fuse2d", "malformed resolution", good + maps + " --resolution 64by48", F("o"),
+           {"--resolution"});
+    Expect("fuse2d", "border too wide", good + maps + " --border 12", F("o"), {"--border"});
+    Expect("fuse2d", "depth tolerance 0", good + maps + " --depth-tolerance 0", F("o"),
+           {"--depth-tolerance"});
+    Expect("fuse2d", "every 0", good + maps + " --every 0", F("o"), {"--every"});
+    fs::create_directories(F("bad/feat"));
+    for (int f = 0; f < frames; ++f)
+        testing::WriteBytes(F("bad/feat/" + std::to_string(f) + ".npy"),
+                            Npy("<f4", "(24, 32, 3)", FloatBytes(24 * 32 * 3, 0.5f)));
+    Expect("fuse2d", "features of another dimension",
+           good + " --pixel-features " + F("bad/feat/{n}.npy"), F("o"),
+           {"shape", "d of the text encoder"});
+    Expect("fuse2d", "trajectory missing", good + maps + " --trajectory " + F("bad/missing.txt"),
+           F("o"), {F("bad/missing.txt")});
+    Expect("fuse2d", "out is a file",
+           "fuse2d --frames " + scene_dir_ + " --scene " + scene + maps + " --out " + F("c.txt"),
+           "", {F("c.txt"), "--out"});
 }
 
 TEST_F(CliCatalogue, TableRunTrainEncode) {

@@ -5,6 +5,7 @@
 
 #include "utto/core/error.hpp"
 #include "utto/core/refine.hpp"
+#include "utto/core/tta.hpp"
 
 namespace utto {
 namespace {
@@ -115,6 +116,41 @@ TEST(Refine, PlantedProblemIsMeasurablyImproved) {
         }
     }
     EXPECT_GT(rho_ok / n_ok, rho_bad / n_bad);
+}
+
+// A caller's own aggregation (what 2D fusion hands over) is taken as the views' would be: given
+// the views' AggregateViews result, Refine returns what it returns from the views themselves.
+TEST(Refine, ACallersAggregationIsUsedAsTheViewsWouldBe) {
+    const Planted p = MakePlanted(11);
+    const PlantedInputs planted(p);
+    core::RefineOptions opt;
+    opt.tta.tau = 10.0;
+    const core::RefineResult from_views = core::Refine(planted.in, opt);
+    const core::TtaResult aggregated = core::AggregateViews(planted.views, p.prototypes, opt.tta);
+    core::RefineInputs in;
+    in.positions = &p.positions;
+    in.prototypes = &p.prototypes;
+    in.aggregated = &aggregated;
+    const core::RefineResult from_aggregate = core::Refine(in, opt);
+    EXPECT_EQ(from_aggregate.reliability, from_views.reliability);
+    EXPECT_EQ(from_aggregate.prototype_support, from_views.prototype_support);
+    EXPECT_LT((from_aggregate.adapted_unary - from_views.adapted_unary).cwiseAbs().maxCoeff(),
+              1e-5f);
+    EXPECT_LT((from_aggregate.probs - from_views.probs).cwiseAbs().maxCoeff(), 1e-4f);
+    EXPECT_EQ(from_aggregate.labels, from_views.labels);
+    // Without H-bar, eta must be 0 (and the prototypes are then not needed).
+    core::TtaResult no_embedding = aggregated;
+    no_embedding.mean_embedding = core::MatrixXfR();
+    in.aggregated = &no_embedding;
+    EXPECT_THROW(core::Refine(in, opt), core::Error);
+    opt.adapt.eta = 0.0;
+    in.prototypes = nullptr;
+    const core::RefineResult r = core::Refine(in, opt);
+    EXPECT_EQ(r.probs.rows(), p.positions.rows());
+    core::TtaResult short_rows = aggregated;
+    short_rows.reliability.pop_back();
+    in.aggregated = &short_rows;
+    EXPECT_THROW(core::Refine(in, opt), core::Error);
 }
 
 TEST(Refine, NoConsistencyTermsGiveTheAdaptedUnary) {

@@ -63,6 +63,25 @@ TEST(EvalPipeline, TransfersPlyPredictionsAndWritesTheDocument) {
     EXPECT_EQ(
         RunEval(dir.File("far.ply"), dir.File("gt.ply"), o, dir.File("far2.json")).metrics.missed,
         0);
+
+    // -1 is no prediction (what fuse2d writes where no frame saw a vertex): a miss, carried
+    // through the transfer, and a false negative of the true class.
+    core::Scene unseen = Grid(0.02f);
+    unseen.scalars["label"][3] = -1;
+    unseen.scalars["label"][7] = -1;
+    io::WritePly(dir.File("unseen.ply"), unseen);
+    o.convention = "scannet";
+    const EvalResult u =
+        RunEval(dir.File("unseen.ply"), dir.File("gt.ply"), o, dir.File("unseen.json"));
+    EXPECT_EQ(u.metrics.missed, 2);
+    EXPECT_NEAR(u.metrics.mean_iou, (49.0 / 50.0 + 49.0 / 50.0) / 2.0, 1e-12);
+    // -1 stays bad input in a ground truth, and -2 in a prediction.
+    unseen.scalars["label"][3] = -2;
+    io::WritePly(dir.File("minus2.ply"), unseen);
+    EXPECT_THROW(RunEval(dir.File("minus2.ply"), dir.File("gt.ply"), o, dir.File("m2.json")),
+                 core::FileError);
+    EXPECT_THROW(RunEval(dir.File("gt.ply"), dir.File("unseen.ply"), o, dir.File("m3.json")),
+                 core::FileError);
 }
 
 TEST(EvalPipeline, TextFilesAndIdenticalVertexSets) {

@@ -73,7 +73,7 @@ TEST(FramePixels, KeepsWhatTheDepthShowsAndDropsWhatItHides) {
     p.row(3) = At(k, 10.0, 30.0, 1.95);  // 5 cm in front of the wall: within 10% of 2 m
     p.row(4) = At(k, 10.0, 30.0, 1.6);   // 40 cm in front: beyond the tolerance
     p.row(5) = At(k, 1.0, 30.0, 2.0);    // inside the border (2D pixel 0)
-    p.row(6) << 0.0f, 0.0f, -1.0f;        // behind the camera
+    p.row(6) << 0.0f, 0.0f, -1.0f;       // behind the camera
     p.row(7) = At(k, 120.0, 30.0, 2.0);  // outside the image
     std::vector<int32_t> pixel;
     FramePixels(p, Eigen::Matrix4d::Identity(), depth, k, o, &pixel);
@@ -169,8 +169,7 @@ const Room& TheRoom() {
         r.scene = (r.scene_dir / "synth_000001_gt.ply").string();
         r.mesh = io::ReadPly(r.scene);
         r.set = ResolveSegmentClasses("scannet40");
-        const recon::io::DepthSequence seq(r.scene_dir.string(), recon::io::DepthFormat::kAuto,
-                                           {});
+        const recon::io::DepthSequence seq(r.scene_dir.string(), recon::io::DepthFormat::kAuto, {});
         r.depth_k = seq.intrinsics();
         for (const auto& p : recon::io::ReadGroundTruth(seq)) r.poses.push_back(p.value());
         return r;
@@ -338,7 +337,8 @@ TEST_F(Fuse2dRoom, GroundTruthMapsGiveTheTrueLabelsAndLeaveTheUnseenUnlabelled) 
         const Eigen::Matrix4d inv = pose.inverse();
         for (size_t v = 0; v < label.size(); ++v) {
             const Eigen::Vector4d p =
-                inv * samples.row(static_cast<Eigen::Index>(v)).cast<double>().transpose().homogeneous();
+                inv *
+                samples.row(static_cast<Eigen::Index>(v)).cast<double>().transpose().homogeneous();
             if (p.z() <= 0.05) continue;
             const double u = k.fx * p.x() / p.z() + k.cx, w = k.fy * p.y() / p.z() + k.cy;
             const auto x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));

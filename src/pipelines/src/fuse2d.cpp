@@ -42,15 +42,14 @@ void FusionOptions::Validate() const {
 }
 
 void FramePixels(const core::Points3f& positions, const Eigen::Matrix4d& camera_to_scene,
-                 const recon::DepthImage& depth, const recon::Intrinsics& k,
-                 const FusionOptions& o, std::vector<int32_t>* pixel) {
+                 const recon::DepthImage& depth, const recon::Intrinsics& k, const FusionOptions& o,
+                 std::vector<int32_t>* pixel) {
     const int64_t n = positions.rows();
     pixel->assign(static_cast<size_t>(n), -1);
     if (depth.width != k.width || depth.height != k.height)
         throw core::Error("FramePixels: a " + std::to_string(depth.width) + "x" +
                           std::to_string(depth.height) + " depth image for " +
-                          std::to_string(k.width) + "x" + std::to_string(k.height) +
-                          " intrinsics");
+                          std::to_string(k.width) + "x" + std::to_string(k.height) + " intrinsics");
     const Eigen::Matrix3d r_cs = camera_to_scene.topLeftCorner<3, 3>().transpose();
     const Eigen::Vector3d t_cs = -r_cs * camera_to_scene.topRightCorner<3, 1>();
     const double su = static_cast<double>(o.width) / k.width;
@@ -58,8 +57,7 @@ void FramePixels(const core::Points3f& positions, const Eigen::Matrix4d& camera_
     tbb::parallel_for(
         tbb::blocked_range<int64_t>(0, n, 4096), [&](const tbb::blocked_range<int64_t>& range) {
             for (int64_t v = range.begin(); v != range.end(); ++v) {
-                const Eigen::Vector3d p =
-                    r_cs * positions.row(v).cast<double>().transpose() + t_cs;
+                const Eigen::Vector3d p = r_cs * positions.row(v).cast<double>().transpose() + t_cs;
                 if (!(p.z() > 1e-6)) continue;
                 const double u0 = k.fx * p.x() / p.z() + k.cx;
                 const double v0 = k.fy * p.y() / p.z() + k.cy;
@@ -281,9 +279,8 @@ std::vector<std::optional<Eigen::Matrix4d>> FramePoses(const Fuse2dConfig& cfg,
                   [&](size_t a, size_t b) { return traj[a].first < traj[b].first; });
         for (size_t f = 0; f < seq.NumFrames(); ++f) {
             const double t = seq.Timestamp(f);
-            const auto it = std::lower_bound(order.begin(), order.end(), t, [&](size_t i, double x) {
-                return traj[i].first < x;
-            });
+            const auto it = std::lower_bound(order.begin(), order.end(), t,
+                                             [&](size_t i, double x) { return traj[i].first < x; });
             double best = 0.02;
             for (auto c : {it, it == order.begin() ? it : it - 1}) {
                 if (c == order.end()) continue;
@@ -303,7 +300,8 @@ std::vector<std::optional<Eigen::Matrix4d>> FramePoses(const Fuse2dConfig& cfg,
     (*record)["source"] = "dataset";
     if (const auto rec = ReconstructionRecord(cfg.scene)) {
         const std::string run = (fs::path(cfg.scene).parent_path() / "run.json").string();
-        if (rec->contains("ground_truth") && (*rec)["ground_truth"].contains("mesh_alignment_matrix")) {
+        if (rec->contains("ground_truth") &&
+            (*rec)["ground_truth"].contains("mesh_alignment_matrix")) {
             // Reconstructed with --gt: the alignment that maps mesh.ply into the dataset's frame
             // (fitted over the whole trajectory), inverted.
             const Eigen::Matrix4d dataset_from_scene =
@@ -317,9 +315,8 @@ std::vector<std::optional<Eigen::Matrix4d>> FramePoses(const Fuse2dConfig& cfg,
         }
         // Else its world frame is world_from_tracking applied to the tracking frame, whose origin
         // is the camera of the first frame it used.
-        const Eigen::Matrix4d world_from_tracking =
-            MatrixFromJson((*rec)["world_frame"]["world_from_tracking"], run,
-                           "world_frame.world_from_tracking");
+        const Eigen::Matrix4d world_from_tracking = MatrixFromJson(
+            (*rec)["world_frame"]["world_from_tracking"], run, "world_frame.world_from_tracking");
         const auto first = (*rec)["frames"]["first"].get<int64_t>();
         if (first < 0 || first >= static_cast<int64_t>(poses.size()) ||
             !poses[static_cast<size_t>(first)])
@@ -331,7 +328,8 @@ std::vector<std::optional<Eigen::Matrix4d>> FramePoses(const Fuse2dConfig& cfg,
             world_from_tracking * poses[static_cast<size_t>(first)]->inverse();
         for (auto& p : poses)
             if (p) p = scene_from_dataset * *p;
-        (*record)["mapped_by"] = run + ": world_frame.world_from_tracking x inverse(pose of frame " +
+        (*record)["mapped_by"] = run +
+                                 ": world_frame.world_from_tracking x inverse(pose of frame " +
                                  std::to_string(first) + ")";
     }
     return poses;
@@ -344,9 +342,9 @@ recon::io::Image16 ReadLabelFrame(const std::string& path, int width, int height
     recon::io::Image16 img = recon::io::ReadPng16(path);
     if (img.width != width || img.height != height)
         throw core::FileError(path, "size",
-                              "is " + std::to_string(img.width) + "x" +
-                                  std::to_string(img.height) + ", expected " +
-                                  std::to_string(width) + "x" + std::to_string(height) +
+                              "is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                  ", expected " + std::to_string(width) + "x" +
+                                  std::to_string(height) +
                                   " (--resolution, or the first frame's size)");
     for (size_t i = 0; i < img.pixels.size(); ++i) {
         const uint16_t l = img.pixels[i];
@@ -355,9 +353,8 @@ recon::io::Image16 ReadLabelFrame(const std::string& path, int width, int height
                                   "pixel (" + std::to_string(i % static_cast<size_t>(width)) +
                                       ", " + std::to_string(i / static_cast<size_t>(width)) + ")",
                                   "class index " + std::to_string(l) + " beyond the " +
-                                      std::to_string(classes) +
-                                      " classes of --classes (0.." + std::to_string(classes - 1) +
-                                      ", 65535 = none)");
+                                      std::to_string(classes) + " classes of --classes (0.." +
+                                      std::to_string(classes - 1) + ", 65535 = none)");
     }
     return img;
 }
@@ -393,10 +390,10 @@ core::Points3f SamplePoints(const core::Scene& scene, double inside) {
     core::Points3f centroid_sum = core::Points3f::Zero(n, 3);
     std::vector<int32_t> faces_of(static_cast<size_t>(n), 0);
     for (int64_t f = 0; f < scene.faces.rows(); ++f) {
-        const Eigen::RowVector3f c = (scene.positions.row(scene.faces(f, 0)) +
-                                      scene.positions.row(scene.faces(f, 1)) +
-                                      scene.positions.row(scene.faces(f, 2))) /
-                                     3.0f;
+        const Eigen::RowVector3f c =
+            (scene.positions.row(scene.faces(f, 0)) + scene.positions.row(scene.faces(f, 1)) +
+             scene.positions.row(scene.faces(f, 2))) /
+            3.0f;
         for (int j = 0; j < 3; ++j) {
             centroid_sum.row(scene.faces(f, j)) += c;
             ++faces_of[static_cast<size_t>(scene.faces(f, j))];
@@ -439,9 +436,9 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
         used.push_back(static_cast<int64_t>(f));
         const std::string path = FramePath(pattern, static_cast<int64_t>(f));
         if (!fs::is_regular_file(path))
-            throw core::FileError(path, features ? "--pixel-features" : "--pixel-labels",
-                                  "missing: frame " + std::to_string(f) +
-                                      " has a pose and needs its 2D file");
+            throw core::FileError(
+                path, features ? "--pixel-features" : "--pixel-labels",
+                "missing: frame " + std::to_string(f) + " has a pose and needs its 2D file");
     }
     if (used.empty())
         throw core::FileError(cfg.frames, "poses",
@@ -466,8 +463,8 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
     std::vector<std::string> templates;
     if (features) {
         templates = models::ResolveTemplates(cfg.templates);
-        prototypes = models::MakeTextEncoder(cfg.text_encoder)->Encode(set.names, templates)
-                         .Prototypes();
+        prototypes =
+            models::MakeTextEncoder(cfg.text_encoder)->Encode(set.names, templates).Prototypes();
     }
     rep.read_s = stage.Seconds();
 
@@ -533,7 +530,8 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
         core::RefineOptions ro = cfg.refine;
         if (!features && ro.adapt.eta > 0.0) {
             ro.adapt.eta = 0.0;
-            notes.emplace_back("label maps: no scene-adaptive prototypes (eta 0; they need features)");
+            notes.emplace_back(
+                "label maps: no scene-adaptive prototypes (eta 0; they need features)");
         }
         ro.lambda_s = 0.0;
         notes.emplace_back("UTTO on the fused result: no E_sem (no phi)");
@@ -634,24 +632,20 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
                      {"frames",
                       {{"path", cfg.frames},
                        {"format", recon::io::DepthFormatName(seq.format())},
-                       {"files", [&] {
+                       {"files",
+                        [&] {
                             nlohmann::json files = nlohmann::json::array();
                             for (const auto& f : seq.index_files())
                                 files.push_back(io::DescribeInput(f));
                             return files;
                         }()}}},
                      {features ? "pixel_features" : "pixel_labels", pattern}};
-    if (fs::is_regular_file(cfg.classes))
-        doc["inputs"]["classes"] = io::DescribeInput(cfg.classes);
-    doc["streams_read"] = {"geometry", "depth", "poses",
-                           features ? "2d features" : "2d labels"};
+    if (fs::is_regular_file(cfg.classes)) doc["inputs"]["classes"] = io::DescribeInput(cfg.classes);
+    doc["streams_read"] = {"geometry", "depth", "poses", features ? "2d features" : "2d labels"};
     doc["poses"] = pose_record;
-    doc["intrinsics"] = {{"fx", seq.intrinsics().fx},
-                         {"fy", seq.intrinsics().fy},
-                         {"cx", seq.intrinsics().cx},
-                         {"cy", seq.intrinsics().cy},
-                         {"width", seq.intrinsics().width},
-                         {"height", seq.intrinsics().height},
+    doc["intrinsics"] = {{"fx", seq.intrinsics().fx},        {"fy", seq.intrinsics().fy},
+                         {"cx", seq.intrinsics().cx},        {"cy", seq.intrinsics().cy},
+                         {"width", seq.intrinsics().width},  {"height", seq.intrinsics().height},
                          {"source", seq.intrinsics_source()}};
     doc["parameters"] = cfg.ToJson();
     doc["parameters"]["resolution"] = {fusion.width, fusion.height};
@@ -661,9 +655,8 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
                      {"without_pose", rep.frames_without_pose},
                      {"first", used.front()},
                      {"last", used.back()}};
-    doc["shapes"] = {{"vertices", n},
-                     {"classes", classes},
-                     {"dim", features ? prototypes.cols() : 0}};
+    doc["shapes"] = {
+        {"vertices", n}, {"classes", classes}, {"dim", features ? prototypes.cols() : 0}};
     doc["labelset"] = set.name;
     doc["classes"] = set.names;
     doc["class_ids"] = set.ids;
@@ -671,11 +664,12 @@ Fuse2dReport RunFuse2d(const Fuse2dConfig& cfg) {
                     {"unseen_fraction", rep.unseen_fraction},
                     {"mean", rep.mean_views},
                     {"max", view_max},
-                    {"histogram", {{"0", histogram[0]},
-                                   {"1", histogram[1]},
-                                   {"2-4", histogram[2]},
-                                   {"5-9", histogram[3]},
-                                   {">=10", histogram[4]}}},
+                    {"histogram",
+                     {{"0", histogram[0]},
+                      {"1", histogram[1]},
+                      {"2-4", histogram[2]},
+                      {"5-9", histogram[3]},
+                      {">=10", histogram[4]}}},
                     {"per_vertex", "views.npy and the labels.ply property 'views'"}};
     if (cfg.utto) {
         nlohmann::json solver = r.solve.ToJson();

@@ -23,8 +23,8 @@ namespace utto::pipelines {
 
 /// The projection and visibility rule of one frame.
 struct FusionOptions {
-    int width = 0, height = 0;     ///< the 2D inputs' size (pixels); the depth is sampled to it
-    int border = 10;               ///< pixels of the 2D input ignored along each side
+    int width = 0, height = 0;      ///< the 2D inputs' size (pixels); the depth is sampled to it
+    int border = 10;                ///< pixels of the 2D input ignored along each side
     double depth_tolerance = 0.25;  ///< kept when |z - depth| <= tolerance x depth
     void Validate() const;
 };
@@ -48,7 +48,9 @@ class LabelFusion {
     [[nodiscard]] int64_t vertices() const { return n_; }
     [[nodiscard]] int classes() const { return c_; }
     [[nodiscard]] const std::vector<int32_t>& votes() const { return votes_; }  ///< V x C
-    [[nodiscard]] const std::vector<int32_t>& views() const { return views_; }  ///< frames keeping v
+    [[nodiscard]] const std::vector<int32_t>& views() const {
+        return views_;
+    }  ///< frames keeping v
 
   private:
     int64_t n_;
@@ -87,8 +89,8 @@ struct Fuse2dConfig {
     /// reconstruction's trajectory.txt; empty: the dataset's poses (mapped into a
     /// reconstruction's frame by the run.json beside the scene, when there is one).
     std::string trajectory;
-    std::string pixel_features;  ///< pattern with {n}: H x W x d float32 .npy per frame
-    std::string pixel_labels;    ///< pattern with {n}: 16-bit PNG of class indices per frame
+    std::string pixel_features;         ///< pattern with {n}: H x W x d float32 .npy per frame
+    std::string pixel_labels;           ///< pattern with {n}: 16-bit PNG of class indices per frame
     std::string classes = "scannet20";  ///< built-in label set | class-list FILE | "a,b,c"
     eval::LabelSet label_set;           ///< when it has classes, used instead of `classes`
     std::string text_encoder = "builtin";
@@ -99,7 +101,7 @@ struct Fuse2dConfig {
     /// that a vertex on the border of two objects reads its own face (0: at the vertex, as
     /// OpenScene; point clouds always are).
     double sample_inside = 0.5;
-    bool utto = false;                 ///< refine the fused result with UTTO
+    bool utto = false;  ///< refine the fused result with UTTO
     core::RefineOptions refine;
     std::string out_dir;
     int threads = 0;

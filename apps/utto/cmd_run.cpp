@@ -57,6 +57,9 @@ void RegisterRun(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--image-encoder", opt->models.image_encoder,
                     "Image encoder (phi) of the segment method")
         ->capture_default_str();
+    cmd->add_option("--fuse2d-inputs", opt->models.fuse2d_inputs,
+                    "2D inputs of the fuse2d methods: DIR/SCENE_ID/{n}.png label maps (class "
+                    "indices of the label set) or {n}.npy feature maps");
     cmd->add_option(
            "--ground", opt->run.ground,
            "Goal queries (e.g. chair,sofa,table,door): ground every prediction and score the goals")

@@ -17,7 +17,9 @@
 #include "utto/io/provenance.hpp"
 #include "utto/pipelines/evaluate.hpp"
 #include "utto/pipelines/fuse2d.hpp"
+#include "utto/pipelines/methods.hpp"
 #include "utto/pipelines/reconstruct.hpp"
+#include "utto/pipelines/run_split.hpp"
 #include "utto/pipelines/segment.hpp"
 #include "utto/pipelines/synth.hpp"
 #include "utto/recon/io/ground_truth.hpp"
@@ -401,6 +403,46 @@ TEST_F(Fuse2dRoom, PosesFromTheRoomsOwnReconstructionScoreAsTheDatasetsDo) {
     EXPECT_GE(a.metrics.mean_iou, b.metrics.mean_iou - 0.02);
     EXPECT_GE(a.metrics.mean_accuracy, b.metrics.mean_accuracy - 0.02);
     EXPECT_NEAR(a.metrics.overall_accuracy, b.metrics.overall_accuracy, 0.02);
+}
+
+TEST_F(Fuse2dRoom, RunScoresTheFusionOfEachScenesOwnMaps) {
+    const Room& r = TheRoom();
+    utto::testing::TempDir dir;
+    WriteLabelMaps(r, dir.path() / "inputs" / "synth_000001", 0.0, 1);
+    {
+        std::ofstream split(dir.File("val.txt"));
+        split << "synth_000001\n";
+    }
+    RunOptions o;
+    o.data.dataset = "synthrooms";
+    o.data.root = (r.root / "data").string();
+    o.data.split_file = dir.File("val.txt");
+    o.methods = {"fuse2d"};
+    o.label_sets = {"scannet40"};
+    o.out = dir.File("results");
+    SegmentModelSpecs models;
+    models.fuse2d_inputs = dir.File("inputs");
+    const RunSummary sum = RunSplit(o, BuiltinMethods(models));
+    ASSERT_EQ(sum.failed, 0) << (sum.failures.empty() ? "" : sum.failures.front());
+    EXPECT_EQ(sum.done, 1);
+    // The run's score is that of the fused labels against the reference, unseen vertices missed.
+    const std::string job = o.out + "/fuse2d/scannet40/synth_000001";
+    const nlohmann::json m = io::ReadJson(job + "/metrics.json");
+    const EvalResult direct = RunEval(
+        job + "/labels.ply", r.scene,
+        [] {
+            EvalOptions e;
+            e.label_set = "scannet40";
+            return e;
+        }(),
+        dir.File("direct.json"));
+    EXPECT_NEAR(m["miou"].get<double>(), direct.metrics.mean_iou, 1e-12);
+    EXPECT_GT(direct.metrics.missed, 0);  // what the scan never saw
+    // Without inputs the method says what it needs.
+    o.out = dir.File("results2");
+    const RunSummary none = RunSplit(o, BuiltinMethods({}));
+    ASSERT_EQ(none.failed, 1);
+    EXPECT_NE(none.failures.front().find("--fuse2d-inputs"), std::string::npos);
 }
 
 // --- Feature maps and UTTO on top --------------------------------------------------------------

@@ -1,8 +1,10 @@
 #include "utto/pipelines/methods.hpp"
 
+#include <filesystem>
 #include <functional>
 
 #include "utto/core/error.hpp"
+#include "utto/pipelines/fuse2d.hpp"
 #include "utto/pipelines/segment.hpp"
 
 namespace utto::pipelines {
@@ -60,6 +62,45 @@ Method SegmentMethod(const std::string& name, const std::string& description,
                 return out_dir + "/labels.ply";
             }};
 }
+/// A `utto fuse2d` method: the scene's 2D inputs from models.fuse2d_inputs fused onto its
+/// geometry along its own depth sequence and dataset poses (the geometry is in the dataset's
+/// frame).
+Method Fuse2dMethod(const std::string& name, const std::string& description,
+                    const SegmentModelSpecs& models, bool utto) {
+    return {name, description,
+            [name, models, utto](const SceneInput& in, const std::string& out_dir) {
+                namespace fs = std::filesystem;
+                if (models.fuse2d_inputs.empty())
+                    throw core::ConfigError("--fuse2d-inputs: required by the " + name +
+                                            " method (DIR/SCENE_ID/{n}.png or {n}.npy)");
+                if (in.depth.empty())
+                    throw core::FileError(in.scene_id, "depth",
+                                          "the scene has no depth sequence to fuse along");
+                const fs::path dir = fs::path(models.fuse2d_inputs) / in.scene_id;
+                Fuse2dConfig cfg;
+                if (fs::is_regular_file(dir / "0.npy")) {
+                    cfg.pixel_features = (dir / "{n}.npy").string();
+                } else if (fs::is_regular_file(dir / "0.png")) {
+                    cfg.pixel_labels = (dir / "{n}.png").string();
+                } else {
+                    throw core::FileError((dir / "0.png").string(), "--fuse2d-inputs",
+                                          "missing: expected " + dir.string() +
+                                              "/{n}.png label maps or {n}.npy feature maps");
+                }
+                cfg.scene = in.geometry;
+                cfg.frames = in.depth;
+                cfg.label_set = in.label_set;
+                cfg.classes = in.label_set.name;
+                cfg.text_encoder = models.text_encoder;
+                cfg.utto = utto;
+                cfg.out_dir = out_dir;
+                cfg.threads = in.threads;
+                cfg.command_line = "utto run --methods " + name;
+                RunFuse2d(cfg);
+                return out_dir + "/labels.ply";
+            }};
+}
+
 }  // namespace
 
 MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
@@ -101,6 +142,10 @@ MethodRegistry BuiltinMethods(const SegmentModelSpecs& models) {
                                     [](SegmentConfig& c) { c.refine.lambda_s = 0.0; }));
     registry.Register(SegmentMethod("utto-no-geo", "UTTO without E_geo (lambda_g = 0)", models,
                                     [](SegmentConfig& c) { c.refine.lambda_g = 0.0; }));
+    // 2D-to-3D fusion of a user's 2D model (the paper's D2RGB + OpenSeg row), alone and refined.
+    registry.Register(Fuse2dMethod(
+        "fuse2d", "utto fuse2d: the scene's 2D inputs fused along its depth scan", models, false));
+    registry.Register(Fuse2dMethod("fuse2d-utto", "utto fuse2d --utto", models, true));
     for (const int m : {1, 4, 12}) {
         registry.Register(SegmentMethod("utto-m" + std::to_string(m),
                                         "UTTO with M = " + std::to_string(m) + " views", models,

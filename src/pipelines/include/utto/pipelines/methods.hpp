@@ -54,6 +54,9 @@ struct SegmentModelSpecs {
     std::string backbone = "builtin";
     std::string text_encoder = "builtin";
     std::string image_encoder = "builtin";
+    /// The `fuse2d` methods' 2D inputs: DIR/SCENE_ID/{n}.png label maps (class indices of the
+    /// run's label set) or DIR/SCENE_ID/{n}.npy feature maps in `text_encoder`'s space.
+    std::string fuse2d_inputs;
 };
 
 /// The product's methods (registered by the pipeline stages: refine, segment, reconstruct):

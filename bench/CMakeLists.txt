@@ -20,6 +20,7 @@ utto_configure_target(bench_recon)
 utto_add_bench(bench_phi SOURCES bench_phi.cpp LIBS utto_pipelines)
 utto_add_bench(bench_builtin_backbone SOURCES bench_builtin_backbone.cpp LIBS utto_training)
 utto_add_bench(bench_segment SOURCES bench_segment.cpp LIBS utto_pipelines utto_synth)
+utto_add_bench(bench_fuse2d SOURCES bench_fuse2d.cpp LIBS utto_pipelines utto_render)
 # Tracking diagnosis harness (not a benchmark, not shipped): ICP against a TSDF fused at the true
 # poses and against the exact mesh, frame by frame (docs/reconstruction.md).
 add_executable(diag_tracking diag_tracking.cpp)

@@ -82,6 +82,10 @@ void RegisterFuse2d(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--resolution", opt->resolution,
                     "WxH of the 2D inputs (default: the first frame's file)");
     cmd->add_option("--every", c.every, "Fuse every K-th frame")->capture_default_str();
+    cmd->add_option("--sample-inside", c.sample_inside,
+                    "Sample a mesh vertex this share of the way to its faces' centroid (0: at the "
+                    "vertex, as OpenScene)")
+        ->capture_default_str();
     cmd->add_flag("--utto", c.utto,
                   "Refine the fused result with UTTO (the frames as its views; no E_sem)");
     cmd->add_option("--out", c.out_dir, "Output folder")->required();

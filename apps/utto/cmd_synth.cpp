@@ -70,9 +70,9 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
         ->check(CLI::Range(1, synth::kLatestGenerator));
     cmd->add_option("--max-edge", cfg->room.max_edge_m,
                     "Longest edge of the reference mesh's grid-subdivided faces, m (vertex "
-                    "spacing; 0.02-10)")
+                    "spacing; 0.01-10)")
         ->capture_default_str()
-        ->check(CLI::Range(0.02, 10.0));
+        ->check(CLI::Range(0.01, 10.0));
     cmd->add_option("--text-items", cfg->room.text_items,
                     "Text-bearing items per room (posters, cards, door plates, booklets, keyboards "
                     "in turn) with known random strings, listed in scene.json (docs/privacy.md)")

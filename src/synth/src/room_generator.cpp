@@ -392,9 +392,9 @@ std::optional<RoomType> ParseRoomType(std::string_view name) {
 }
 
 void RoomOptions::Validate() const {
-    if (!(max_edge_m >= 0.02 && max_edge_m <= 10.0))
+    if (!(max_edge_m >= 0.01 && max_edge_m <= 10.0))
         throw core::ConfigError("room.max_edge_m = " + std::to_string(max_edge_m) +
-                                ": must be in [0.02, 10]");
+                                ": must be in [0.01, 10]");
     if (!(ceiling_probability >= 0.0 && ceiling_probability <= 1.0))
         throw core::ConfigError("room.ceiling_probability = " +
                                 std::to_string(ceiling_probability) + ": must be in [0, 1]");

@@ -14,6 +14,7 @@ option(UTTO_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(UTTO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UTTO_HOST_ARCH "Use x86-64-v3 (AVX2/FMA) when the build machine supports it" ON)
 option(UTTO_WERROR "Treat compiler warnings as errors on the project's own targets (CI)" OFF)
+option(UTTO_BUILD_PYTHON "Build the utto Python module (pybind11, Debian's python3)" ON)
 
 include(cmake/UttoTargets.cmake)
 
@@ -52,6 +53,9 @@ add_subdirectory(src/ocr)
 add_subdirectory(src/pipelines)
 add_subdirectory(src/view)
 add_subdirectory(apps/utto)
+if(UTTO_BUILD_PYTHON AND NOT UTTO_SANITIZE)  # a sanitized module cannot load into python3
+  add_subdirectory(python)
+endif()
 
 if(UTTO_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,11 @@ option(UTTO_HOST_ARCH "Use x86-64-v3 (AVX2/FMA) when the build machine supports 
 option(UTTO_WERROR "Treat compiler warnings as errors on the project's own targets (CI)" OFF)
 option(UTTO_BUILD_PYTHON "Build the utto Python module (pybind11, Debian's python3)" ON)
 
+# The Python module links the project's static libraries into a shared object.
+if(UTTO_BUILD_PYTHON AND NOT UTTO_SANITIZE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 include(cmake/UttoTargets.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

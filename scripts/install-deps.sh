@@ -17,6 +17,7 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev python3-torch python3-numpy wordnet-base
+  pybind11-dev python3-dev python3-pytest
   chromium
   clang clang-format clang-tidy
 )

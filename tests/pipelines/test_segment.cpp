@@ -277,7 +277,7 @@ TEST(Segment, RunSplitWithSegmentAndBackboneMethodsGivesTableOne) {
     o.methods = {"segment", "backbone"};
     o.label_sets = {"scannet20"};
     o.out = f.dir.File("results");
-    const MethodRegistry registry = BuiltinMethods({"torchscript:" + f.model, f.text, "none"});
+    const MethodRegistry registry = BuiltinMethods({"torchscript:" + f.model, f.text, "none", ""});
     const RunSummary s = RunSplit(o, registry);
     EXPECT_EQ(s.failed, 0) << (s.failures.empty() ? "" : s.failures.front());
     EXPECT_EQ(s.done, 4);

@@ -58,14 +58,14 @@ add_subdirectory(src/ocr)
 add_subdirectory(src/pipelines)
 add_subdirectory(src/view)
 add_subdirectory(apps/utto)
-if(UTTO_BUILD_PYTHON AND NOT UTTO_SANITIZE)  # a sanitized module cannot load into python3
-  add_subdirectory(python)
-endif()
 
 if(UTTO_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(UTTO_BUILD_PYTHON AND NOT UTTO_SANITIZE)  # a sanitized module cannot load into python3
+  add_subdirectory(python)
 endif()
 if(UTTO_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -1,7 +1,8 @@
 // 2D-to-3D fusion (`utto fuse2d`): 300 frames of a SynthRooms scan (640x480 depth PNGs, dataset
 // poses) and 320x240 label maps onto a >= 500k-vertex mesh of the same room, end to end through
 // the files (target: under 10 s on 2 cores), and one frame's projection alone.
-// Run: build/bench/bench_fuse2d --benchmark_out=bench/results/fuse2d.json --benchmark_out_format=json
+// Run: build/bench/bench_fuse2d --benchmark_out=bench/results/fuse2d.json
+// --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../tests/support/label_maps.hpp"
 #include "bench_context.hpp"
 #include "utto/core/stopwatch.hpp"
 #include "utto/io/ply.hpp"
@@ -17,8 +19,6 @@
 #include "utto/pipelines/synth.hpp"
 #include "utto/pipelines/threading.hpp"
 #include "utto/recon/io/ground_truth.hpp"
-#include "utto/recon/io/png16.hpp"
-#include "utto/render/depth_renderer.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -63,36 +63,11 @@ const Inputs& TheInputs() {
         io::WritePly(r.mesh.string(), geometry);
         // Label maps of the room's ground truth along the scan (scannet40 class indices).
         r.maps = r.root / "maps";
-        fs::create_directories(r.maps);
         const recon::io::DepthSequence seq(r.scene_dir.string(), recon::io::DepthFormat::kAuto, {});
-        const auto poses = recon::io::ReadGroundTruth(seq);
-        const recon::Intrinsics& dk = seq.intrinsics();
-        render::PinholeIntrinsics k;
-        k.width = dk.width;
-        k.height = dk.height;
-        k.fx = dk.fx;
-        k.fy = dk.fy;
-        k.cx = dk.cx;
-        k.cy = dk.cy;
-        k = k.Resized(kMapW, kMapH);
-        const render::DepthRenderer renderer(room.mesh);
-        const std::vector<int> index = pipelines::ResolveSegmentClasses("scannet40").IndexTable();
-        for (int f = 0; f < kFrames; ++f) {
-            const render::DepthFrame frame =
-                renderer.Render(Eigen::Isometry3d(poses[static_cast<size_t>(f)].value()), k);
-            recon::io::Image16 img;
-            img.width = kMapW;
-            img.height = kMapH;
-            img.pixels.resize(static_cast<size_t>(kMapW * kMapH));
-            for (size_t i = 0; i < img.pixels.size(); ++i) {
-                const int l = frame.label[i];
-                const int c = frame.depth[i] > 0 && l >= 0 && l < static_cast<int>(index.size())
-                                  ? index[static_cast<size_t>(l)]
-                                  : -1;
-                img.pixels[i] = c < 0 ? 65535 : static_cast<uint16_t>(c);
-            }
-            recon::io::WritePng16((r.maps / (std::to_string(f) + ".png")).string(), img);
-        }
+        std::vector<Eigen::Matrix4d> poses;
+        for (const auto& p : recon::io::ReadGroundTruth(seq)) poses.push_back(p.value());
+        utto::testing::WriteLabelMaps(room.mesh, poses, seq.intrinsics(), kMapW, kMapH,
+                                      pipelines::ResolveSegmentClasses("scannet40"), r.maps);
         r.setup_s = clock.Seconds();
         return r;
     }();
@@ -121,7 +96,12 @@ void BM_Fuse2d(benchmark::State& state) {
     state.counters["unseen_fraction"] = r.unseen_fraction;
     state.counters["mean_views"] = r.mean_views;
 }
-BENCHMARK(BM_Fuse2d)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_Fuse2d)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(3);
 
 /// One frame: projection and depth test of every vertex (the part that grows with V x frames).
 void BM_FramePixels(benchmark::State& state) {
@@ -142,10 +122,15 @@ void BM_FramePixels(benchmark::State& state) {
         }
     });
     state.counters["vertices"] = static_cast<double>(mesh.NumVertices());
-    state.counters["kept"] =
-        static_cast<double>(std::count_if(pixel.begin(), pixel.end(), [](int32_t p) { return p >= 0; }));
+    state.counters["kept"] = static_cast<double>(
+        std::count_if(pixel.begin(), pixel.end(), [](int32_t p) { return p >= 0; }));
 }
-BENCHMARK(BM_FramePixels)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3);
+BENCHMARK(BM_FramePixels)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(3);
 
 }  // namespace
 
@@ -154,9 +139,10 @@ int main(int argc, char** argv) {
     utto::bench::DescribeMachine();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::AddCustomContext("scene", "SynthRooms seed 7 (generator 2), 300 frames at 640x480, "
-                                         "its room meshed to >= 500k vertices; 320x240 label maps "
-                                         "of its ground truth, scannet40");
+    benchmark::AddCustomContext("scene",
+                                "SynthRooms seed 7 (generator 2), 300 frames at 640x480, "
+                                "its room meshed to >= 500k vertices; 320x240 label maps "
+                                "of its ground truth, scannet40");
     std::ifstream load("/proc/loadavg");
     std::string loadavg;
     std::getline(load, loadavg);

@@ -4,7 +4,8 @@
 Usage: PYTHONPATH=build/python bench/bench_python.py [OUT.json] [--vertices 150000] [--dim 768]
 
 1. utto.refine on a planted problem (V vertices, C = 20, M = 8, d): wall time of the Python call
-   against the C++ refinement inside it (result.times["total"]), median of 3.
+   against the C++ refinement inside it (result.times["total"]), median of 3; with glibc's default
+   heap, then after utto.configure_heap() (the utto binary's allocator settings).
 2. The same inputs through files: `utto refine` as a process on .npy views written once (the
    writing not timed), median of 3.
 3. `python3 -c "import utto"` as a process against `python3 -c "pass"`, median of 5.
@@ -63,16 +64,21 @@ def main():
     doc = {"machine": machine(), "vertices": a.vertices, "classes": a.classes, "views": a.views,
            "dim": a.dim}
 
-    walls, inner = [], []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        r = utto.refine(points, views, text)
-        walls.append(time.perf_counter() - t0)
-        inner.append(r.times["total"])
-        del r
-    doc["python_refine_s"] = {"wall_median": statistics.median(walls), "cpp_median": statistics.median(inner),
-                              "walls": walls, "cpp": inner,
-                              "overhead": statistics.median(walls) / statistics.median(inner) - 1.0}
+    def timed(key):
+        walls, inner = [], []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            r = utto.refine(points, views, text)
+            walls.append(time.perf_counter() - t0)
+            inner.append(r.times["total"])
+            del r
+        doc[key] = {"wall_median": statistics.median(walls), "cpp_median": statistics.median(inner),
+                    "walls": walls, "cpp": inner,
+                    "overhead": statistics.median(walls) / statistics.median(inner) - 1.0}
+
+    timed("python_refine_s")  # glibc's default heap: fresh pages for every call's buffers
+    utto.configure_heap()  # as the utto binary sets it
+    timed("python_refine_configured_heap_s")
 
     with tempfile.TemporaryDirectory() as tmp:
         d = pathlib.Path(tmp)

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "heap.hpp"
 #include "refine_flags.hpp"
 #include "utto/core/augmentation.hpp"
 #include "utto/core/error.hpp"
@@ -40,9 +41,9 @@ using IntArray = py::array_t<int32_t, py::array::c_style | py::array::forcecast>
 /// a converted copy, and its name appended to `converted`.
 FloatArray AsFloat(const py::handle& obj, const std::string& name,
                    std::vector<std::string>* converted) {
-    const bool in_place = py::isinstance<py::array_t<float>>(obj) &&
-                          (py::array(py::reinterpret_borrow<py::object>(obj)).flags() &
-                           py::array::c_style) != 0;
+    const bool in_place =
+        py::isinstance<py::array_t<float>>(obj) &&
+        (py::array(py::reinterpret_borrow<py::object>(obj)).flags() & py::array::c_style) != 0;
     if (!in_place && converted != nullptr) converted->push_back(name);
     return FloatArray::ensure(obj);
 }
@@ -91,7 +92,8 @@ core::RefineOptions RefineOptionsFrom(const py::kwargs& kwargs) {
         for (char& ch : flag)
             if (ch == '_') ch = '-';
         if (app.get_option_no_throw(flag) == nullptr)
-            throw py::value_error("unknown option '" + name + "' (the flags of `utto refine --help`, "
+            throw py::value_error("unknown option '" + name +
+                                  "' (the flags of `utto refine --help`, "
                                   "with '_' for '-')");
         std::string value;
         if (py::isinstance<py::bool_>(item.second))
@@ -246,8 +248,7 @@ PYBIND11_MODULE(_utto, m) {
             "labels",
             [](py::object self) {
                 auto& o = self.cast<RefineOutput&>();
-                return View(o.r.labels.data(), {static_cast<py::ssize_t>(o.r.labels.size())},
-                            self);
+                return View(o.r.labels.data(), {static_cast<py::ssize_t>(o.r.labels.size())}, self);
             },
             "argmax of probs: class indices 0..C-1 (int32, V)")
         .def_property_readonly(
@@ -292,8 +293,8 @@ PYBIND11_MODULE(_utto, m) {
             "uncertainty",
             [](py::object self) {
                 auto& o = self.cast<RefineOutput&>();
-                return View(o.uncertainty.data(),
-                            {static_cast<py::ssize_t>(o.uncertainty.size())}, self);
+                return View(o.uncertainty.data(), {static_cast<py::ssize_t>(o.uncertainty.size())},
+                            self);
             },
             "u = 1 - rho (V)")
         .def_property_readonly(
@@ -320,8 +321,7 @@ PYBIND11_MODULE(_utto, m) {
                 [&] { return Refine(points, view_features, text, normals, faces, phi, kwargs); });
         },
         py::arg("points"), py::arg("view_features"), py::arg("text"),
-        py::arg("normals") = py::none(), py::arg("faces") = py::none(),
-        py::arg("phi") = py::none(),
+        py::arg("normals") = py::none(), py::arg("faces") = py::none(), py::arg("phi") = py::none(),
         "UTTO from per-view embeddings (identity view first), as `utto refine`. Options: the flags "
         "of `utto refine --help` with '_' for '-' (lambda_g=6, eta=0.3, ...).");
 
@@ -356,18 +356,19 @@ PYBIND11_MODULE(_utto, m) {
                 }
                 core::Scene s;
                 s.positions = p;
-                if (!normals.is_none()) s.normals = ToPoints(Matrix(normals, "normals", 3, nullptr));
+                if (!normals.is_none())
+                    s.normals = ToPoints(Matrix(normals, "normals", 3, nullptr));
                 py::list out;
                 for (const core::Augmentation& a : core::MakeTtaPlan(o, core::PlanCenter(p))) {
                     const core::Scene v = core::ApplyAugmentation(s, a);
                     py::dict d;
                     d["view"] = py::cast(a);
                     d["matrix"] = py::cast(a).attr("matrix");
-                    d["points"] =
-                        py::array_t<float>({v.positions.rows(), Eigen::Index{3}}, v.positions.data());
+                    d["points"] = py::array_t<float>({v.positions.rows(), Eigen::Index{3}},
+                                                     v.positions.data());
                     if (v.HasNormals())
-                        d["normals"] =
-                            py::array_t<float>({v.normals.rows(), Eigen::Index{3}}, v.normals.data());
+                        d["normals"] = py::array_t<float>({v.normals.rows(), Eigen::Index{3}},
+                                                          v.normals.data());
                     out.append(d);
                 }
                 return out;
@@ -467,7 +468,8 @@ PYBIND11_MODULE(_utto, m) {
         "returns the summary line.");
 
     m.def(
-        "read_ply", [](const std::string& path) { return Guard([&] { return PlyToDict(io::ReadPly(path)); }); },
+        "read_ply",
+        [](const std::string& path) { return Guard([&] { return PlyToDict(io::ReadPly(path)); }); },
         py::arg("path"),
         "A PLY as a dict: 'points' (V x 3 float32), 'normals', 'faces' (F x 3 int32) when present, "
         "'scalars' (name -> float64 array, e.g. 'label').");
@@ -478,7 +480,8 @@ PYBIND11_MODULE(_utto, m) {
             Guard([&] {
                 core::Scene s;
                 s.positions = ToPoints(Matrix(points, "points", 3, nullptr));
-                if (!normals.is_none()) s.normals = ToPoints(Matrix(normals, "normals", 3, nullptr));
+                if (!normals.is_none())
+                    s.normals = ToPoints(Matrix(normals, "normals", 3, nullptr));
                 if (!faces.is_none()) {
                     const IntArray f = IntArray::ensure(faces);
                     if (!f || f.ndim() != 2 || f.shape(1) != 3)
@@ -502,6 +505,14 @@ PYBIND11_MODULE(_utto, m) {
         py::arg("faces") = py::none(), py::arg("scalars") = py::dict(),
         "Writes a binary PLY as the CLI does (staged and renamed).");
     m.def(
+        "configure_heap", [] { app::ConfigureHeap(); },
+        "Sets glibc's allocator as the utto binary does: freed memory is kept for reuse (large "
+        "blocks "
+        "from the heap, trimming only past 2 GiB free), so repeated refinements do not pay for "
+        "fresh "
+        "pages each time. Process-wide, for the whole Python process; UTTO_HEAP=default makes it a "
+        "no-op.");
+    m.def(
         "read_npy",
         [](const std::string& path) {
             return Guard([&] {
@@ -513,5 +524,6 @@ PYBIND11_MODULE(_utto, m) {
                 return out;
             });
         },
-        py::arg("path"), "An .npy file as float32 (any numeric dtype converted), as the CLI reads it.");
+        py::arg("path"),
+        "An .npy file as float32 (any numeric dtype converted), as the CLI reads it.");
 }

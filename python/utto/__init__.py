@@ -16,6 +16,7 @@ from ._utto import (  # noqa: F401
     RefineResult,
     View,
     __version__,
+    configure_heap,
     encode_text,
     evaluate,
     read_npy,
@@ -30,6 +31,7 @@ from ._utto import (  # noqa: F401
 __all__ = [
     "RefineResult",
     "View",
+    "configure_heap",
     "encode_text",
     "evaluate",
     "read_npy",

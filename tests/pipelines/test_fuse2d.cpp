@@ -10,6 +10,7 @@
 #include <random>
 
 #include "../common/temp_dir.hpp"
+#include "../support/label_maps.hpp"
 #include "utto/core/error.hpp"
 #include "utto/eval/label_set.hpp"
 #include "utto/io/npy.hpp"
@@ -184,46 +185,13 @@ class Fuse2dRoom : public ::testing::Test {
     static void TearDownTestSuite() { fs::remove_all(TheRoom().root); }
 };
 
-render::PinholeIntrinsics AsPinhole(const recon::Intrinsics& k) {
-    render::PinholeIntrinsics p;
-    p.width = k.width;
-    p.height = k.height;
-    p.fx = k.fx;
-    p.fy = k.fy;
-    p.cx = k.cx;
-    p.cy = k.cy;
-    return p;
-}
+using utto::testing::AsPinhole;
 
-/// Label maps of the room's ground truth along its own scan (class indices of scannet40, 65535
-/// where no face was hit), each with `corrupt` of its pixels replaced by a random class.
+/// Label maps of the room's ground truth along its own scan (scannet40 class indices), each with
+/// `corrupt` of its pixels replaced by a random class.
 void WriteLabelMaps(const Room& r, const fs::path& dir, double corrupt, uint32_t seed) {
-    fs::create_directories(dir);
-    const render::DepthRenderer renderer(r.mesh);
-    const render::PinholeIntrinsics k = AsPinhole(r.depth_k).Resized(kMapW, kMapH);
-    const std::vector<int> index = r.set.IndexTable();
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> coin(0.0, 1.0);
-    std::uniform_int_distribution<int> any(0, r.set.NumClasses() - 1);
-    for (int f = 0; f < kFrames; ++f) {
-        const render::DepthFrame frame =
-            renderer.Render(Eigen::Isometry3d(r.poses[static_cast<size_t>(f)]), k);
-        recon::io::Image16 img;
-        img.width = kMapW;
-        img.height = kMapH;
-        img.pixels.resize(static_cast<size_t>(kMapW * kMapH));
-        for (size_t i = 0; i < img.pixels.size(); ++i) {
-            const int l = frame.label[i];
-            const int c = frame.depth[i] > 0 && l >= 0 && l < static_cast<int>(index.size())
-                              ? index[static_cast<size_t>(l)]
-                              : -1;
-            img.pixels[i] = c < 0 ? 65535 : static_cast<uint16_t>(c);
-            const double draw = coin(rng);
-            const int random_class = any(rng);
-            if (draw < corrupt) img.pixels[i] = static_cast<uint16_t>(random_class);
-        }
-        recon::io::WritePng16((dir / (std::to_string(f) + ".png")).string(), img);
-    }
+    utto::testing::WriteLabelMaps(r.mesh, r.poses, r.depth_k, kMapW, kMapH, r.set, dir, corrupt,
+                                  seed);
 }
 
 /// Per reference vertex, whether some frame sees its surface where fusion samples it (halfway to

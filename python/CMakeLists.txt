@@ -1,6 +1,6 @@
 # The `utto` Python module (pybind11, Debian's python3 and numpy), built into build/python/utto/
 # next to its pure-Python files so that PYTHONPATH=build/python imports it; `cmake --install`
-# puts the package where the installed python3 finds it (its platlib under the install prefix).
+# puts the package where Debian's python3 finds it.
 # Debian's interpreter (its numpy, and the site folder cmake --install targets), not another
 # python3 that may come first on PATH.
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -20,10 +20,13 @@ foreach(f __init__.py __init__.pyi py.typed)
 endforeach()
 add_dependencies(_utto utto_plugins)
 
-execute_process(
-  COMMAND ${Python3_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '${CMAKE_INSTALL_PREFIX}', 'base': '${CMAKE_INSTALL_PREFIX}'}))"
-  OUTPUT_VARIABLE UTTO_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+# Debian's python3 finds packages in /usr/lib/python3/dist-packages (the system's) and
+# PREFIX/lib/python3.X/dist-packages (e.g. /usr/local, the default prefix).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(UTTO_PYTHON_INSTALL_DIR lib/python3/dist-packages)
+else()
+  set(UTTO_PYTHON_INSTALL_DIR lib/python3.${Python3_VERSION_MINOR}/dist-packages)
+endif()
 install(TARGETS _utto LIBRARY DESTINATION ${UTTO_PYTHON_INSTALL_DIR}/utto)
 install(FILES utto/__init__.py utto/__init__.pyi utto/py.typed DESTINATION ${UTTO_PYTHON_INSTALL_DIR}/utto)
 

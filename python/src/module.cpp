@@ -22,10 +22,12 @@
 #include "utto/core/version.hpp"
 #include "utto/io/npy.hpp"
 #include "utto/io/ply.hpp"
+#include "utto/io/provenance.hpp"
 #include "utto/models/prompt_templates.hpp"
 #include "utto/models/text_encoder.hpp"
 #include "utto/pipelines/evaluate.hpp"
 #include "utto/pipelines/fuse2d.hpp"
+#include "utto/pipelines/ground.hpp"
 #include "utto/pipelines/reconstruct.hpp"
 #include "utto/pipelines/segment.hpp"
 
@@ -467,6 +469,29 @@ PYBIND11_MODULE(_utto, m) {
         "`utto reconstruct`: a depth sequence into OUT (mesh.ply, trajectory.txt, run.json); "
         "returns the summary line.");
 
+    m.def(
+        "ground",
+        [](const std::string& map, const std::vector<std::string>& queries, const std::string& out,
+           const std::string& classes, const std::string& text_encoder) {
+            return Guard([&] {
+                pipelines::GroundConfig c;
+                c.map = map;
+                c.queries = queries;
+                c.out_dir = out;
+                c.classes = classes;
+                c.text_encoder = text_encoder;
+                c.command_line = "utto.ground (Python)";
+                {
+                    const py::gil_scoped_release release;
+                    pipelines::RunGround(c);
+                }
+                return JsonToPython(io::ReadJson(out + "/goals.json"));
+            });
+        },
+        py::arg("map"), py::arg("queries"), py::arg("out"), py::arg("classes") = "scannet20",
+        py::arg("text_encoder") = "builtin",
+        "`utto ground`: goal poses for each query on a labelled map, written to OUT (goals.json, "
+        "map.pgm/map.yaml, goals_top.png, run.json); returns goals.json as a dict.");
     m.def(
         "read_ply",
         [](const std::string& path) { return Guard([&] { return PlyToDict(io::ReadPly(path)); }); },

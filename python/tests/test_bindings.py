@@ -186,3 +186,16 @@ def test_import_loads_neither_libtorch_nor_open3d():
     assert "libtorch" not in maps and "libc10" not in maps
     assert "Open3D" not in maps
     assert "_utto" in maps
+
+
+def test_ground_gives_the_cli_goals(tmp_path):
+    run_cli("synth", "--seed", 1, "--frames", 1, "--width", 64, "--height", 48, "--out", tmp_path / "s")
+    room = tmp_path / "s" / "synth_000001" / "synth_000001_gt.ply"
+    run_cli("ground", "--map", room, "--classes", "scannet40", "--query", "toilet", "--query", "door",
+            "--out", tmp_path / "cli")
+    cli = json.loads((tmp_path / "cli" / "goals.json").read_text())
+    ours = utto.ground(str(room), ["toilet", "door"], str(tmp_path / "py"), classes="scannet40")
+    assert ours == json.loads((tmp_path / "py" / "goals.json").read_text())
+    for key in ("grid", "labelset", "map", "parameters", "queries", "start"):
+        assert ours[key] == cli[key], key
+    assert any(q["candidates"] for q in ours["queries"])

@@ -470,6 +470,44 @@ PYBIND11_MODULE(_utto, m) {
         "returns the summary line.");
 
     m.def(
+        "fuse2d",
+        [](const std::string& scene, const std::string& frames, const std::string& out,
+           const std::string& pixel_labels, const std::string& pixel_features,
+           const std::string& classes, const std::string& trajectory,
+           const std::string& text_encoder, int border, bool utto) {
+            return Guard([&] {
+                pipelines::Fuse2dConfig c;
+                c.fusion.border = border;
+                c.scene = scene;
+                c.frames = frames;
+                c.out_dir = out;
+                c.pixel_labels = pixel_labels;
+                c.pixel_features = pixel_features;
+                c.classes = classes;
+                c.trajectory = trajectory;
+                c.text_encoder = text_encoder;
+                c.utto = utto;
+                c.command_line = "utto.fuse2d (Python)";
+                try {
+                    c.Validate();
+                } catch (const core::Error& e) {
+                    throw py::value_error(e.what());
+                }
+                {
+                    const py::gil_scoped_release release;
+                    pipelines::RunFuse2d(c);
+                }
+                return JsonToPython(io::ReadJson(out + "/run.json"));
+            });
+        },
+        py::arg("scene"), py::arg("frames"), py::arg("out"), py::arg("pixel_labels") = "",
+        py::arg("pixel_features") = "", py::arg("classes") = "scannet20",
+        py::arg("trajectory") = "", py::arg("text_encoder") = "builtin", py::arg("border") = 10,
+        py::arg("utto") = false,
+        "`utto fuse2d`: 2D label maps ('P/{n}.png') or feature maps ('P/{n}.npy') along a depth "
+        "sequence fused onto the scene's vertices, written to OUT; returns its run.json as a "
+        "dict.");
+    m.def(
         "ground",
         [](const std::string& map, const std::vector<std::string>& queries, const std::string& out,
            const std::string& classes, const std::string& text_encoder) {

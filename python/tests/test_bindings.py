@@ -199,3 +199,34 @@ def test_ground_gives_the_cli_goals(tmp_path):
     for key in ("grid", "labelset", "map", "parameters", "queries", "start"):
         assert ours[key] == cli[key], key
     assert any(q["candidates"] for q in ours["queries"])
+
+
+def test_fuse2d_gives_the_cli_outputs(tmp_path):
+    run_cli("synth", "--seed", 2, "--frames", 6, "--width", 64, "--height", 48, "--out", tmp_path / "s")
+    scan = tmp_path / "s" / "synth_000002"
+    scene = scan / "synth_000002_gt.ply"
+    # Feature maps in a 2-d text space (a table encoder: wall = x, floor = y): "floor" in the lower
+    # half of every frame, "wall" above.
+    np.save(tmp_path / "text.npy", np.eye(2, dtype=np.float32))
+    (tmp_path / "names.txt").write_text("wall\nfloor\n")
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    frame = np.zeros((24, 32, 2), np.float32)
+    frame[:12, :, 0] = 1.0
+    frame[12:, :, 1] = 1.0
+    for n in range(6):
+        np.save(maps / f"{n}.npy", frame)
+    encoder = f"table:{tmp_path / 'text.npy'},{tmp_path / 'names.txt'}"
+    run_cli("fuse2d", "--scene", scene, "--frames", scan, "--classes", "wall,floor", "--border", 2,
+            "--pixel-features", maps / "{n}.npy", "--text-encoder", encoder, "--out", tmp_path / "cli")
+    run = utto.fuse2d(str(scene), str(scan), str(tmp_path / "py"), pixel_features=str(maps / "{n}.npy"),
+                      classes="wall,floor", text_encoder=encoder, border=2)
+    assert run["views"]["unseen"] < run["shapes"]["vertices"]
+    for name in ("probs.npy", "views.npy"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    ours = utto.read_ply(str(tmp_path / "py" / "labels.ply"))["scalars"]
+    cli = utto.read_ply(str(tmp_path / "cli" / "labels.ply"))["scalars"]
+    assert np.array_equal(ours["label"], cli["label"]) and set(np.unique(ours["label"])) <= {-1, 0, 1}
+    with pytest.raises(ValueError, match="exactly one"):
+        utto.fuse2d(str(scene), str(scan), str(tmp_path / "bad"), classes="wall,floor")
+    assert not (tmp_path / "bad").exists()

@@ -63,6 +63,18 @@ def segment(
     backbone: str = "builtin",
     text_encoder: str = "builtin",
 ) -> str: ...
+def fuse2d(
+    scene: str,
+    frames: str,
+    out: str,
+    pixel_labels: str = "",
+    pixel_features: str = "",
+    classes: str = "scannet20",
+    trajectory: str = "",
+    text_encoder: str = "builtin",
+    border: int = 10,
+    utto: bool = False,
+) -> dict[str, Any]: ...
 def ground(
     map: str, queries: Sequence[str], out: str, classes: str = "scannet20", text_encoder: str = "builtin"
 ) -> dict[str, Any]: ...

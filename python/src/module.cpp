@@ -384,17 +384,22 @@ PYBIND11_MODULE(_utto, m) {
     m.def(
         "encode_text",
         [](const std::vector<std::string>& classes, const std::string& templates,
-           const std::string& encoder) {
+           const std::string& encoder, bool prototypes) {
             return Guard([&] {
                 const std::vector<std::string> t = models::ResolveTemplates(templates);
                 const auto e = models::MakeTextEncoder(encoder)->Encode(classes, t);
-                const core::MatrixXfR p = e.Prototypes();
-                return py::array_t<float>({p.rows(), p.cols()}, p.data());
+                if (prototypes) {
+                    const core::MatrixXfR p = e.Prototypes();
+                    return py::array_t<float>({p.rows(), p.cols()}, p.data());
+                }
+                return py::array_t<float>({e.num_classes, e.num_templates, e.Dim()},
+                                          e.rows.data());
             });
         },
         py::arg("classes"), py::arg("templates") = "clip80", py::arg("encoder") = "builtin",
-        "Unit text prototypes (C x d): each class name under the templates, averaged and "
-        "normalised (the prompt ensemble of `utto encode-text` / `utto segment`).");
+        py::arg("prototypes") = false,
+        "The text embeddings of `utto encode-text` (C x K x d, unit rows: each class name in each "
+        "template), or with prototypes=True the C x d prompt-ensemble prototypes.");
 
     m.def(
         "evaluate",

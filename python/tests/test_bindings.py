@@ -230,3 +230,27 @@ def test_fuse2d_gives_the_cli_outputs(tmp_path):
     with pytest.raises(ValueError, match="exactly one"):
         utto.fuse2d(str(scene), str(scan), str(tmp_path / "bad"), classes="wall,floor")
     assert not (tmp_path / "bad").exists()
+
+
+def test_encode_text_segment_and_reconstruct_give_the_cli_outputs(tmp_path):
+    classes = ["wall", "floor", "chair", "table"]
+    run_cli("encode-text", "--classes", ",".join(classes), "--templates", "clip7", "--out",
+            tmp_path / "t.npy")
+    ours = utto.encode_text(classes, templates="clip7")
+    assert np.array_equal(ours, np.load(tmp_path / "t.npy"))
+    prototypes = utto.encode_text(classes, templates="clip7", prototypes=True)
+    assert prototypes.shape == (4, ours.shape[2])
+    assert np.allclose(np.linalg.norm(prototypes, axis=1), 1.0, atol=1e-6)
+
+    run_cli("synth", "--seed", 5, "--frames", 8, "--width", 80, "--height", 60, "--out", tmp_path / "s")
+    scan = tmp_path / "s" / "synth_000005"
+    run_cli("reconstruct", "--input", scan, "--out", tmp_path / "rec_cli")
+    utto.reconstruct(str(scan), str(tmp_path / "rec_py"))
+    for name in ("mesh.ply", "trajectory.txt"):
+        assert (tmp_path / "rec_py" / name).read_bytes() == (tmp_path / "rec_cli" / name).read_bytes(), name
+
+    scene = tmp_path / "rec_cli" / "mesh.ply"
+    run_cli("segment", "--scene", scene, "--classes", "scannet20", "--out", tmp_path / "seg_cli")
+    utto.segment(str(scene), str(tmp_path / "seg_py"), classes="scannet20")
+    for name in ("labels.ply", "probs.npy", "unary.npy"):
+        assert (tmp_path / "seg_py" / name).read_bytes() == (tmp_path / "seg_cli" / name).read_bytes(), name

@@ -49,7 +49,7 @@ def tta_plan(
     points: npt.ArrayLike, normals: npt.ArrayLike | None = None, views: int = 8, seed: int = 0
 ) -> list[dict[str, Any]]: ...
 def encode_text(
-    classes: Sequence[str], templates: str = "clip80", encoder: str = "builtin"
+    classes: Sequence[str], templates: str = "clip80", encoder: str = "builtin", prototypes: bool = False
 ) -> npt.NDArray[np.float32]: ...
 def evaluate(
     pred: str, gt: str, labelset: str = "scannet20", convention: str = "scannet", max_dist: float = 0.05

@@ -392,8 +392,7 @@ PYBIND11_MODULE(_utto, m) {
                     const core::MatrixXfR p = e.Prototypes();
                     return py::array_t<float>({p.rows(), p.cols()}, p.data());
                 }
-                return py::array_t<float>({e.num_classes, e.num_templates, e.Dim()},
-                                          e.rows.data());
+                return py::array_t<float>({e.num_classes, e.num_templates, e.Dim()}, e.rows.data());
             });
         },
         py::arg("classes"), py::arg("templates") = "clip80", py::arg("encoder") = "builtin",

@@ -285,11 +285,11 @@ void Furnish(RoomContext& ctx) {
 void DrawMaterials(Room& room, core::Rng& rng) {
     for (RoomObject& o : room.objects) {
         const double u = rng.Unit();
-        if (o.label == nyu40::kWindow || o.category == "monitor" || o.category == "tv" ||
-            o.label == nyu40::kMirror)
-            o.material = Material::kSpecular;
-        else if ((o.label == nyu40::kRefrigerator && u < 0.3) ||
-                 (o.label == nyu40::kSink && u < 0.5))
+        const bool glass = o.label == nyu40::kWindow || o.category == "monitor" ||
+                           o.category == "tv" || o.label == nyu40::kMirror;
+        const bool steel =
+            (o.label == nyu40::kRefrigerator && u < 0.3) || (o.label == nyu40::kSink && u < 0.5);
+        if (glass || steel)
             o.material = Material::kSpecular;
         else if (!o.structural && u < (o.category == "office chair" ? 0.4 : 0.12))
             o.material = Material::kDark;

@@ -221,11 +221,7 @@ namespace {
 
 /// The scene's geometry: positions, the file's normals when it has them, faces.
 core::Scene ReadScene(const std::string& path) {
-    const core::Scene in = io::ReadPly(path);
-    if (in.NumVertices() == 0)
-        throw core::FileError(path, "element vertex", "the scene has no vertices");
-    if (!in.positions.allFinite())
-        throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    const core::Scene in = ReadScenePly(path);
     core::Scene g;
     g.positions = in.positions;
     g.faces = in.faces;

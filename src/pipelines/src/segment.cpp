@@ -28,11 +28,7 @@ namespace {
 /// The scene as the pipeline uses it: geometry only, normals present (estimated and oriented when
 /// the file has none, or when `as_cloud` keeps only its positions).
 core::Scene ReadGeometry(const std::string& path, bool as_cloud, std::vector<std::string>* notes) {
-    const core::Scene in = io::ReadPly(path);
-    if (in.NumVertices() == 0)
-        throw core::FileError(path, "element vertex", "the scene has no vertices");
-    if (!in.positions.allFinite())
-        throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    const core::Scene in = ReadScenePly(path);
     core::Scene g;
     g.positions = in.positions;
     if (!as_cloud) g.faces = in.faces;
@@ -92,6 +88,15 @@ core::Scene Coloured(const core::Scene& g, core::Colors3u colors) {
 }
 
 }  // namespace
+
+core::Scene ReadScenePly(const std::string& path) {
+    core::Scene in = io::ReadPly(path);
+    if (in.NumVertices() == 0)
+        throw core::FileError(path, "element vertex", "the scene has no vertices");
+    if (!in.positions.allFinite())
+        throw core::FileError(path, "vertex x/y/z", "contains NaN or Inf");
+    return in;
+}
 
 void SegmentConfig::Validate() const {
     if (scene.empty()) throw core::ConfigError("--scene: required");

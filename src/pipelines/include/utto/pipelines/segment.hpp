@@ -54,6 +54,10 @@ struct SegmentReport {
     std::string out_dir;
 };
 
+/// Reads a scene PLY as the commands that label one do (segment, fuse2d): throws FileError naming
+/// the file when it has no vertices or a non-finite position.
+core::Scene ReadScenePly(const std::string& path);
+
 /// Resolves --classes: a built-in label set name (its ids and palette), a class-list file, or an
 /// inline comma-separated list (ids 0..C-1, generated palette). Throws ConfigError / FileError.
 eval::LabelSet ResolveSegmentClasses(const std::string& spec);

@@ -29,13 +29,15 @@ namespace utto::pipelines {
 namespace fs = std::filesystem;
 
 void FusionOptions::Validate() const {
-    if (width <= 0 || height <= 0)
+    const bool sized = width != 0 || height != 0;  // 0 x 0: not known yet
+    if (sized && (width <= 0 || height <= 0))
         throw core::ConfigError("--resolution: expected WxH with both > 0, got " +
                                 std::to_string(width) + "x" + std::to_string(height));
-    if (border < 0 || 2 * border >= std::min(width, height))
-        throw core::ConfigError("--border " + std::to_string(border) +
-                                ": must be >= 0 and leave pixels inside a " +
-                                std::to_string(width) + "x" + std::to_string(height) + " image");
+    if (border < 0 || (sized && 2 * border >= std::min(width, height)))
+        throw core::ConfigError("--border " + std::to_string(border) + ": must be >= 0" +
+                                (sized ? " and leave pixels inside a " + std::to_string(width) +
+                                             "x" + std::to_string(height) + " image"
+                                       : std::string()));
     if (!(depth_tolerance > 0.0 && depth_tolerance <= 10.0))
         throw core::ConfigError("--depth-tolerance " + std::to_string(depth_tolerance) +
                                 ": must be in (0, 10] (a share of the depth)");
@@ -186,14 +188,7 @@ void Fuse2dConfig::Validate() const {
         throw core::ConfigError(std::string(flag) + " '" + pattern +
                                 "': expected a pattern with {n} (the frame index)");
     if (every < 1) throw core::ConfigError("--every " + std::to_string(every) + ": must be >= 1");
-    if ((fusion.width > 0) != (fusion.height > 0))
-        throw core::ConfigError("--resolution: expected WxH with both > 0");
-    if (fusion.width > 0) fusion.Validate();
-    if (!(fusion.depth_tolerance > 0.0 && fusion.depth_tolerance <= 10.0))
-        throw core::ConfigError("--depth-tolerance " + std::to_string(fusion.depth_tolerance) +
-                                ": must be in (0, 10] (a share of the depth)");
-    if (fusion.border < 0)
-        throw core::ConfigError("--border " + std::to_string(fusion.border) + ": must be >= 0");
+    fusion.Validate();
     if (!(sample_inside >= 0.0 && sample_inside < 1.0))
         throw core::ConfigError("sample_inside " + std::to_string(sample_inside) +
                                 ": must be in [0, 1)");

@@ -23,7 +23,7 @@ namespace utto::pipelines {
 
 /// The projection and visibility rule of one frame.
 struct FusionOptions {
-    int width = 0, height = 0;      ///< the 2D inputs' size (pixels); the depth is sampled to it
+    int width = 0, height = 0;      ///< the 2D inputs' size (pixels); 0 x 0: not known yet
     int border = 10;                ///< pixels of the 2D input ignored along each side
     double depth_tolerance = 0.25;  ///< kept when |z - depth| <= tolerance x depth
     void Validate() const;
@@ -95,7 +95,7 @@ struct Fuse2dConfig {
     eval::LabelSet label_set;           ///< when it has classes, used instead of `classes`
     std::string text_encoder = "builtin";
     std::string templates = "clip80";  ///< single|clip7|clip80|FILE
-    FusionOptions fusion;              ///< width/height 0: the first 2D input's size
+    FusionOptions fusion;              ///< 0 x 0: the first 2D input's size
     int every = 1;                     ///< every K-th frame
     /// Where a mesh vertex is sampled: this share of the way to the mean centroid of its faces, so
     /// that a vertex on the border of two objects reads its own face (0: at the vertex, as

@@ -8,6 +8,7 @@
 //   diag_views SEED [SEED ...]            one line per seed: blank frames, the longest run of
 //                                          them and where it starts
 //   VERBOSE=1 diag_views SEED             also one line per frame: index, all, motion, near share
+//   FRAMES=1000 diag_views SEED           the scan of that many frames (default 300)
 #include <cstdio>
 #include <cstdlib>
 
@@ -27,8 +28,9 @@ int main(int argc, char** argv) {
         synth::RoomOptions ro;
         ro.seed = seed;
         const synth::Room room = synth::GenerateRoom(ro);
-        const synth::Trajectory scan =
-            synth::MakeTrajectory(room, synth::TrajectoryOptions{}, seed);
+        synth::TrajectoryOptions to;
+        if (const char* f = std::getenv("FRAMES")) to.frames = std::atoi(f);
+        const synth::Trajectory scan = synth::MakeTrajectory(room, to, seed);
         const render::DepthRenderer renderer(room.mesh);
         int blank = 0, run = 0, longest = 0, longest_start = -1;
         for (size_t f = 0; f < scan.poses.size(); ++f) {

@@ -59,10 +59,19 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--frames", opt->frames, "Frame range a:b (half-open)");
     cmd->add_option("--fragment-frames", r.fragments.frames_per_fragment, "Frames per fragment")
         ->capture_default_str();
+    cmd->add_option("--loop-search", r.fragments.loop_search,
+                    "Loop-closure candidates: spatial (fragments that overlap under the tracked "
+                    "poses, ICP from the tracked relative pose) or all (every pair, FPFH + RANSAC)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"spatial", "all"}));
     cmd->add_flag("!--no-fragments", r.use_fragments,
                   "Skip fragments / pose graph / re-integration");
     cmd->add_flag("!--no-constant-velocity", r.tracker.constant_velocity,
                   "Predict each pose from the last one only");
+    cmd->add_option("--velocity-frames", r.tracker.velocity_frames,
+                    "Constant-velocity prediction from the mean step over this many frames")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 30));
     cmd->add_option("--hold-release", r.tracker.hold_release_rmse,
                     "Re-align a frame without the degeneracy guard when the guarded fit's rmse "
                     "exceeds this x the last unguarded frame's (0 = never)")

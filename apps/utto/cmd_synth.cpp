@@ -61,6 +61,14 @@ void RegisterSynth(CLI::App& app, const GlobalOptions& global) {
                     "rooms are walked in part)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--walk", cfg->trajectory.walk,
+                    "How much of the walk round the frames cover: part (90% of one round), closed "
+                    "(whole rounds, ending where the scan started: loop closures) or auto (closed "
+                    "from 1000 frames on)")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, synth::WalkShape>{{"auto", synth::WalkShape::kAuto},
+                                                    {"part", synth::WalkShape::kPart},
+                                                    {"closed", synth::WalkShape::kClosed}}));
     cmd->add_flag("--no-noise", *no_noise, "Ideal depth: no sensor noise, no missing data");
     cmd->add_option("--generator", cfg->room.generator,
                     "Room generator version: 2 adds the clutter of real scans (books, boxes, "

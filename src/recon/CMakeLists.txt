@@ -33,7 +33,7 @@ find_package(OpenMP REQUIRED)
 utto_add_plugin(utto_open3d
                 SOURCES src/fragment_registration.cpp src/fragment_config.cpp src/open3d_mesh.cpp
                         src/open3d_plugin.cpp
-                LIBS Eigen3::Eigen Open3D::Open3D OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+                LIBS Eigen3::Eigen Open3D::Open3D OpenMP::OpenMP_CXX TBB::tbb nlohmann_json::nlohmann_json
                 ENTRY utto_open3d_plugin_v1)
 target_include_directories(utto_open3d PRIVATE include ${PROJECT_SOURCE_DIR}/src/core/include)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

@@ -1,7 +1,8 @@
 // Fragment registration's odometry edges against an analytic case: two fragments holding the same
 // room corner (three orthogonal 1 m planes, 1 cm spacing) whose tracked poses say they lie 6 cm
 // apart. ICP between them finds the corner again (a 6 cm correction): refused under the 5 cm bound
-// (the tracked odometry is kept), taken under a 20 cm bound.
+// (the tracked odometry is kept), taken under a 20 cm bound. Loop closure: a walk that leaves the
+// corner and comes back to it with drift.
 #include <gtest/gtest.h>
 
 #include "utto/core/error.hpp"
@@ -53,6 +54,53 @@ TEST(FragmentRegistration, OdometryCorrectionIsBounded) {
     recon::FragmentConfig bad;
     bad.odometry_max_correction_deg = 0.0;
     EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
+}
+
+// Three fragments: the corner, another place 3 m away, and the corner again, which the tracked
+// poses put `drift` off. The spatial search pairs the first and the last (their cells overlap
+// under the tracked poses); ICP from the tracked relative pose finds the corner, and the pose
+// graph pulls the revisit onto the first fragment.
+struct Revisit {
+    std::vector<Eigen::Isometry3d> poses;
+    recon::PoseGraphSummary summary;
+};
+
+Revisit WalkBack(const Eigen::Vector3d& drift, const recon::FragmentConfig& cfg) {
+    Eigen::Isometry3d away = Eigen::Isometry3d::Identity(), back = Eigen::Isometry3d::Identity();
+    away.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
+    back.translation() = drift;
+    Revisit r;
+    r.poses =
+        recon::OptimiseFragmentPoses({Corner(), Corner(), Corner()},
+                                     {Eigen::Isometry3d::Identity(), away, back}, cfg, r.summary);
+    return r;
+}
+
+TEST(FragmentRegistration, SpatialLoopClosurePullsARevisitBack) {
+    const recon::FragmentConfig cfg;
+    const Revisit r = WalkBack(Eigen::Vector3d(0.04, -0.03, 0.0), cfg);
+    EXPECT_EQ(r.summary.loop_pairs_tested, 1);  // 0 -> 2 only: fragment 1 lies elsewhere
+    EXPECT_EQ(r.summary.loop_candidates, 1);
+    EXPECT_EQ(r.summary.loop_edges_kept, 1);
+    EXPECT_LT((r.poses[0].inverse() * r.poses[2]).translation().norm(), 0.005);
+}
+
+TEST(FragmentRegistration, SpatialLoopBeyondTheCorrectionBoundIsRejected) {
+    recon::FragmentConfig cfg;
+    cfg.loop_max_correction_m = 0.03;  // the 5 cm drift is beyond it
+    const Revisit r = WalkBack(Eigen::Vector3d(0.04, -0.03, 0.0), cfg);
+    EXPECT_EQ(r.summary.loop_pairs_tested, 1);
+    EXPECT_EQ(r.summary.loop_candidates, 0);
+    EXPECT_EQ(r.summary.loop_rejected_distance, 1);
+    EXPECT_NEAR((r.poses[0].inverse() * r.poses[2]).translation().norm(), 0.05, 1e-3);
+}
+
+TEST(FragmentRegistration, NoLoopCandidatesBetweenFragmentsApart) {
+    recon::FragmentConfig cfg;
+    const Revisit r = WalkBack(Eigen::Vector3d(6.0, 0.0, 0.0), cfg);
+    EXPECT_EQ(r.summary.loop_pairs_tested, 0);
+    cfg.loop_search = "bogus";
+    EXPECT_THROW(cfg.Validate(), utto::core::ConfigError);
 }
 
 }  // namespace

@@ -207,6 +207,47 @@ TEST(Trajectory, BigRoomsAreWalkedInPartAtFifteenHertz) {
     EXPECT_THROW(bad.Validate(), utto::core::ConfigError);
 }
 
+// Long scans walk whole rounds and end where they started (the revisits loop closure needs);
+// a part round stays the default below 1000 frames and can be asked for at any length.
+TEST(Trajectory, LongScansWalkClosedRounds) {
+    RoomOptions ro;
+    ro.seed = 0;
+    const Room room = GenerateRoom(ro);
+    TrajectoryOptions o;
+    o.frames = 1000;
+    o.plan_views = false;  // the walk alone
+    const Trajectory t = MakeTrajectory(room, o, 0);
+    ASSERT_TRUE(t.closed);
+    ASSERT_GE(t.rounds, 1);
+    EXPECT_LE(t.frame_skip, 2);
+    EXPECT_NEAR(t.walked_length_m, t.rounds * t.path_length_m, 1e-6);
+    // The walk at 0.3 m/s and 15 Hz would walk 999 / 15 x 0.3 m less the ramp: the rounds are the
+    // nearest whole number of it.
+    EXPECT_LE(std::abs(t.rounds * t.path_length_m - 0.3 * (999.0 / 15.0 - 1.0)),
+              0.5 * t.path_length_m + 0.3);
+    const Eigen::Vector3d first = t.poses.front().translation(),
+                          last = t.poses.back().translation();
+    // Back where it started, but for the walk's 5 cm surge along the path (heights follow their
+    // own sinusoid).
+    EXPECT_LT((first - last).head<2>().norm(), 0.055);
+    TrajectoryOptions part = o;
+    part.walk = WalkShape::kPart;
+    const Trajectory p = MakeTrajectory(room, part, 0);
+    EXPECT_FALSE(p.closed);
+    EXPECT_EQ(p.rounds, 0);
+    EXPECT_NEAR(p.walked_length_m, 0.9 * p.path_length_m, 1e-6);
+    TrajectoryOptions short_closed;
+    short_closed.frames = 300;
+    short_closed.plan_views = false;
+    EXPECT_FALSE(MakeTrajectory(room, short_closed, 0).closed);  // auto: a part round
+    short_closed.walk = WalkShape::kClosed;
+    const Trajectory sc = MakeTrajectory(room, short_closed, 0);
+    EXPECT_TRUE(sc.closed);
+    EXPECT_EQ(sc.rounds, 1);
+    EXPECT_LT((sc.poses.front().translation() - sc.poses.back().translation()).head<2>().norm(),
+              0.055);
+}
+
 }  // namespace
 
 // A careful operator starts looking at structure, not at a bare wall (or a wall and the floor):

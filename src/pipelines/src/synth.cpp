@@ -148,6 +148,7 @@ SynthSummary RunSynth(const SynthConfig& cfg, const std::function<void(int, int)
         {"view_knots", cfg.trajectory.knots_per_second},
         {"view_yaw", cfg.trajectory.view_yaw == synth::ViewYaw::kWorld ? "world" : "heading"},
         {"max_frame_skip", cfg.trajectory.max_frame_skip},
+        {"walk", synth::WalkShapeName(cfg.trajectory.walk)},
         {"max_edge_m", cfg.room.max_edge_m}};
     if (cfg.room.text_items > 0) {
         record["parameters"]["text_items"] = cfg.room.text_items;

@@ -19,6 +19,9 @@ void TrackerConfig::Validate() const {
         throw core::ConfigError("tracker.max_velocity_change: must be > 0");
     if (!(max_angular_velocity_change_deg > 0))
         throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+    if (velocity_frames < 1 || velocity_frames > 30)
+        throw core::ConfigError("tracker.velocity_frames = " + std::to_string(velocity_frames) +
+                                ": must be in [1, 30]");
     if (!(restart_jump >= 0))
         throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) +
                                 ": must be >= 0 (0: off)");
@@ -32,6 +35,7 @@ nlohmann::json TrackerConfig::ToJson() const {
             {"icp", icp.ToJson()},
             {"max_tracking_width", max_tracking_width},
             {"constant_velocity", constant_velocity},
+            {"velocity_frames", velocity_frames},
             {"bilateral_radius", bilateral_radius},
             {"max_velocity_change", max_velocity_change},
             {"max_angular_velocity_change_deg", max_angular_velocity_change_deg},
@@ -70,7 +74,8 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
     } else {
         Eigen::Isometry3d predicted = history_.back();
         if (config_.constant_velocity && history_.size() >= 2) {
-            predicted = PredictConstantVelocity(history_[history_.size() - 2], history_.back());
+            const auto steps = static_cast<int>(history_.size()) - 1;
+            predicted = PredictMeanVelocity(history_.front(), history_.back(), steps);
         }
         std::vector<SurfaceMap> frame;
         for (size_t l = 0; l < pyramid.size(); ++l)
@@ -141,7 +146,8 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
     }
     result.seconds_track = clock.Seconds();
     history_.push_back(result.pose);
-    if (history_.size() > 2) history_.erase(history_.begin());
+    if (history_.size() > static_cast<size_t>(config_.velocity_frames) + 1)
+        history_.erase(history_.begin());
     if (!result.tracked) return result;
 
     clock.Restart();

@@ -46,7 +46,7 @@ struct Mesh {
 };
 
 /// Bumped whenever the table or the types that cross it change.
-inline constexpr int kAbi = 1;
+inline constexpr int kAbi = 2;
 
 struct Plugin {
     int abi = kAbi;

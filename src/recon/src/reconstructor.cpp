@@ -73,8 +73,9 @@ nlohmann::json Reconstructor::Summary::ToJson() const {
             {"mesh", mesh_json},
             {"method",
              fragments_used
-                 ? "frame-to-model ICP; fragments, FPFH+RANSAC+ICP registration, line-process "
-                   "pose graph, multi-scale ICP refinement, re-integration"
+                 ? "frame-to-model ICP; fragments, ICP odometry and verified loop closures "
+                   "(pose_graph), line-process pose graph, multi-scale ICP refinement, "
+                   "re-integration"
                  : "frame-to-model point-to-plane ICP against the ray-cast TSDF (one fragment)"},
             {"world_frame", world},
             {"fps_track_integrate", FpsTrackIntegrate()},

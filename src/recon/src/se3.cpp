@@ -28,6 +28,18 @@ Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
     return Orthonormalised(out);
 }
 
+Eigen::Isometry3d PredictMeanVelocity(const Eigen::Isometry3d& before,
+                                      const Eigen::Isometry3d& last, int steps) {
+    if (steps <= 1) return PredictConstantVelocity(before, last);
+    const Eigen::AngleAxisd turn(Eigen::Matrix3d(last.linear() * before.linear().transpose()));
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    out.linear() =
+        Eigen::AngleAxisd(turn.angle() / steps, turn.axis()).toRotationMatrix() * last.linear();
+    out.translation() = last.translation() +
+                        (last.translation() - before.translation()) / static_cast<double>(steps);
+    return Orthonormalised(out);
+}
+
 double RotationAngle(const Eigen::Isometry3d& pose) {
     const double c = std::clamp((pose.linear().trace() - 1.0) * 0.5, -1.0, 1.0);
     return std::acos(c);

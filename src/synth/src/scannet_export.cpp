@@ -189,6 +189,8 @@ nlohmann::json SceneDescription(const Room& room, const Trajectory& traj,
           {"frame_skip", traj.frame_skip},
           {"path_length_m", Round6(traj.path_length_m)},
           {"walked_length_m", Round6(traj.walked_length_m)},
+          {"closed_walk", traj.closed},
+          {"rounds", traj.rounds},
           {"view_knot_frames", traj.view_knot_frames},
           {"timestamps_s", times}}},
     };

@@ -594,6 +594,18 @@ class KnotSmoother {
 
 }  // namespace
 
+std::string WalkShapeName(WalkShape shape) {
+    switch (shape) {
+        case WalkShape::kPart:
+            return "part";
+        case WalkShape::kClosed:
+            return "closed";
+        case WalkShape::kAuto:
+            break;
+    }
+    return "auto";
+}
+
 void TrajectoryOptions::Validate() const {
     auto fail = [](const char* f, double v, const char* b) {
         throw core::ConfigError(std::string("trajectory.") + f + " = " + std::to_string(v) + ": " +
@@ -649,8 +661,22 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     // moved 5-6 cm and turned for seconds between views the tracker could follow: of seeds 40-55,
     // four of the six such scans failed the 2 cm ATE bound, two of the ten at a skip <= 2
     // (README, "SynthRooms").
-    const bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
+    bool capped = o.max_frame_skip > 0 && traj.frame_skip > o.max_frame_skip;
     if (capped) traj.frame_skip = o.max_frame_skip;
+    // Closed walks: as many whole rounds as the frames walk at the walking speed and the skip cap
+    // (2 without a cap), at least one; the skip is rounded to them and the speed adjusted, so the
+    // last frame stands where the first did.
+    traj.closed = o.walk == WalkShape::kClosed ||
+                  (o.walk == WalkShape::kAuto && o.frames >= kClosedWalkFrames);
+    if (traj.closed) {
+        const int cap = o.max_frame_skip > 0 ? o.max_frame_skip : 2;
+        const double natural = (o.frames - 1) * cap / o.fps * o.speed_mps;
+        traj.rounds = std::max(1, static_cast<int>(std::lround(natural / L)));
+        traj.frame_skip = std::clamp(
+            static_cast<int>(std::lround(traj.rounds * L / o.speed_mps * o.fps / o.frames)), 1,
+            cap);
+        capped = false;
+    }
     const double slow = std::max(1.0, traj.frame_skip / 2.0);
     const LookAround look(o, slow, rng);
     double s0 = rng.Uniform(0.0, L);
@@ -665,8 +691,8 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const bool world = plan && o.view_yaw == ViewYaw::kWorld;
     if (plan) s0 = ChooseStart(path, s0, cand, ViewScorer{*renderer, look});
     const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * (1.0 / o.fps);
-    const WalkClock clock{s0,
-                          capped ? o.speed_mps : kRoundFraction * L / std::max(Warp(t_end), 1e-9)};
+    const double covered = traj.closed ? traj.rounds * L : kRoundFraction * L;
+    const WalkClock clock{s0, capped ? o.speed_mps : covered / std::max(Warp(t_end), 1e-9)};
     traj.walked_length_m = clock.speed * Warp(t_end);
     const std::vector<double> headings = WalkingHeadings(path, clock, o, slow, traj);
 

@@ -19,8 +19,12 @@ namespace utto::recon {
 struct TrackerConfig {
     TsdfConfig tsdf;
     IcpConfig icp;
-    int max_tracking_width = 320;       ///< tracking runs on the first pyramid level this narrow
-    bool constant_velocity = true;      ///< predict each pose from the last two (else: last pose)
+    int max_tracking_width = 320;   ///< tracking runs on the first pyramid level this narrow
+    bool constant_velocity = true;  ///< predict each pose from the last two (else: last pose)
+    /// The constant velocity is the mean step over this many frames (1: the last step). A frame
+    /// that corrects a drift (a hold released, a restart) moves by the drift plus its motion; over
+    /// one step that correction becomes the velocity the next held directions keep.
+    int velocity_frames = 1;
     int bilateral_radius = 2;           ///< bilateral filter on the tracking depth; 0 = off
     double max_velocity_change = 0.05;  ///< m per frame between the predicted and tracked step
     double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation

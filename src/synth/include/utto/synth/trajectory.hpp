@@ -5,11 +5,14 @@
 // subsampled so that the requested number of frames covers 90% of one walk round (the walking
 // speed is adjusted to the rounded frame skip; the scan stops short of its start), but at most
 // max_frame_skip times: in bigger rooms the walk keeps its speed and covers part of the round.
+// Long scans (1000 frames or more by default, WalkShape) walk whole rounds instead and end where
+// they started: the revisits are what loop closure is developed on.
 // The view direction aims at structure that pins the motion down and at surfaces not yet seen
 // (view_planner.hpp).
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "utto/synth/room.hpp"
@@ -21,6 +24,19 @@ enum class ViewYaw {
     kWorld,    ///< compass directions: the yaw-step bound limits the camera's own turn (default)
     kHeading,  ///< offsets from the walking direction
 };
+
+/// How much of the walk round the frames cover.
+enum class WalkShape {
+    kAuto,    ///< kClosed from kClosedWalkFrames frames on, else kPart (default)
+    kPart,    ///< 90% of one round, stopping short of the start
+    kClosed,  ///< whole rounds at walking speed (at least one), ending where the scan started
+};
+
+/// "auto", "part" or "closed".
+std::string WalkShapeName(WalkShape shape);
+
+/// From this many frames on, WalkShape::kAuto walks closed rounds.
+inline constexpr int kClosedWalkFrames = 1000;
 
 struct TrajectoryOptions {
     int frames = 300;           ///< frames to return
@@ -49,6 +65,7 @@ struct TrajectoryOptions {
     /// At most this many sensor frames between two returned frames (0: no cap). 2 (default):
     /// 15 Hz, 2-2.6 cm of walk per frame.
     int max_frame_skip = 2;
+    WalkShape walk = WalkShape::kAuto;
     double yaw_sweep_deg = 15.0;   ///< amplitude of the look-around about the view direction
     double pitch_deg = -10.0;      ///< mean pitch (negative: looking down)
     double pitch_sweep_deg = 8.0;  ///< slow sinusoid on top of the planned pitch (-24..+24 deg)
@@ -62,7 +79,9 @@ struct Trajectory {
     std::vector<double> timestamps;        ///< seconds
     int frame_skip = 1;                    ///< sensor frames between two returned frames
     double path_length_m = 0.0;            ///< length of one walk round
-    double walked_length_m = 0.0;          ///< of it, walked from the first frame to the last
+    double walked_length_m = 0.0;          ///< walked from the first frame to the last
+    bool closed = false;                   ///< whole rounds, ending at the start (WalkShape)
+    int rounds = 0;                        ///< whole rounds walked when closed, else 0
     int view_knot_frames = 0;              ///< frames between two view-planning knots
 };
 

@@ -68,10 +68,8 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
                   "Skip fragments / pose graph / re-integration");
     cmd->add_flag("!--no-constant-velocity", r.tracker.constant_velocity,
                   "Predict each pose from the last one only");
-    cmd->add_option("--velocity-frames", r.tracker.velocity_frames,
-                    "Constant-velocity prediction from the mean step over this many frames")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 30));
+    cmd->add_flag("!--no-reacquire", r.tracker.reacquire,
+                  "After lost frames, do not also try the last tracked pose");
     cmd->add_option("--hold-release", r.tracker.hold_release_rmse,
                     "Re-align a frame without the degeneracy guard when the guarded fit's rmse "
                     "exceeds this x the last unguarded frame's (0 = never)")

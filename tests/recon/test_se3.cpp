@@ -38,19 +38,12 @@ TEST(Se3, ConstantVelocityTurnsOnTheSpot) {
     EXPECT_NEAR(p.linear().determinant(), 1.0, 1e-12);
 }
 
-// The mean step over several frames: a steady walk and pan three frames back predicts the same
-// next pose, a one-frame correction moves the prediction by a third of it, and one step is the
-// two-pose prediction bit for bit.
-TEST(Se3, MeanVelocityOverSeveralFrames) {
-    const double step = 0.04, pan = 3.0 * M_PI / 180.0;
-    const Eigen::Isometry3d p = PredictMeanVelocity(Pose(0.0, 0.0), Pose(3 * step, 3 * pan), 3);
-    const Eigen::Isometry3d truth = Pose(4 * step, 4 * pan);
-    EXPECT_LT((p.translation() - truth.translation()).norm(), 1e-12);
-    EXPECT_LT(RotationAngle(truth.inverse() * p), 1e-9);
-    const Eigen::Isometry3d corrected =
-        PredictMeanVelocity(Pose(0.0, 0.0), Pose(3 * step + 0.03, 3 * pan), 3);
-    EXPECT_NEAR(corrected.translation().x(), 4 * step + 0.03 + 0.01, 1e-12);
-    const Eigen::Isometry3d a = PredictMeanVelocity(Pose(0.1, 0.2), Pose(0.14, 0.25), 1);
-    const Eigen::Isometry3d b = PredictConstantVelocity(Pose(0.1, 0.2), Pose(0.14, 0.25));
-    EXPECT_TRUE(a.matrix() == b.matrix());
+// Interpolation between two poses: the ends, and halfway along a straight walk while panning.
+TEST(Se3, InterpolateBetweenTwoPoses) {
+    const Eigen::Isometry3d a = Pose(0.1, 0.2), b = Pose(0.5, 0.4);
+    EXPECT_TRUE(Interpolate(a, b, 0.0).isApprox(a, 1e-12));
+    EXPECT_TRUE(Interpolate(a, b, 1.0).isApprox(b, 1e-12));
+    const Eigen::Isometry3d half = Interpolate(a, b, 0.5);
+    EXPECT_LT((half.translation() - Pose(0.3, 0.3).translation()).norm(), 1e-12);
+    EXPECT_LT(RotationAngle(Pose(0.3, 0.3).inverse() * half), 1e-9);
 }

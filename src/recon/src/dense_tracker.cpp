@@ -19,9 +19,6 @@ void TrackerConfig::Validate() const {
         throw core::ConfigError("tracker.max_velocity_change: must be > 0");
     if (!(max_angular_velocity_change_deg > 0))
         throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
-    if (velocity_frames < 1 || velocity_frames > 30)
-        throw core::ConfigError("tracker.velocity_frames = " + std::to_string(velocity_frames) +
-                                ": must be in [1, 30]");
     if (!(restart_jump >= 0))
         throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) +
                                 ": must be >= 0 (0: off)");
@@ -35,12 +32,12 @@ nlohmann::json TrackerConfig::ToJson() const {
             {"icp", icp.ToJson()},
             {"max_tracking_width", max_tracking_width},
             {"constant_velocity", constant_velocity},
-            {"velocity_frames", velocity_frames},
             {"bilateral_radius", bilateral_radius},
             {"max_velocity_change", max_velocity_change},
             {"max_angular_velocity_change_deg", max_angular_velocity_change_deg},
             {"hold_release_rmse", hold_release_rmse},
-            {"restart_jump", restart_jump}};
+            {"restart_jump", restart_jump},
+            {"reacquire", reacquire}};
 }
 
 DenseTracker::DenseTracker(const TrackerConfig& config, const Intrinsics& intrinsics)
@@ -74,8 +71,7 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
     } else {
         Eigen::Isometry3d predicted = history_.back();
         if (config_.constant_velocity && history_.size() >= 2) {
-            const auto steps = static_cast<int>(history_.size()) - 1;
-            predicted = PredictMeanVelocity(history_.front(), history_.back(), steps);
+            predicted = PredictConstantVelocity(history_[history_.size() - 2], history_.back());
         }
         std::vector<SurfaceMap> frame;
         for (size_t l = 0; l < pyramid.size(); ++l)
@@ -92,15 +88,19 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         // radiator) ICP from a prediction 0.3 cm off converged 4.9 cm sideways (rmse 3.39 mm),
         // while from the last pose it found the true pose (3.32 mm); the frames after kept the
         // error as velocity. A far fit gives way only to one with a lower rmse.
-        if (!predicted.isApprox(history_.back())) {
+        // After lost frames the restart is from the last tracked pose, not from the last
+        // (predicted) one.
+        const Eigen::Isometry3d& restart =
+            config_.reacquire && lost_ > 0 ? model_pose_ : history_.back();
+        if (!predicted.isApprox(restart)) {
             const bool failed = !result.icp.success;
             const bool far =
                 !failed && config_.restart_jump > 0 &&
                 (predicted.inverse() * result.pose).translation().norm() > config_.restart_jump;
             if (failed || far) {
                 IcpSummary s;
-                const Eigen::Isometry3d pose = AlignPointToPlane(
-                    frame, model_, k_track_, model_pose_, history_.back(), icp, s);
+                const Eigen::Isometry3d pose =
+                    AlignPointToPlane(frame, model_, k_track_, model_pose_, restart, icp, s);
                 if (failed || (s.success && s.rmse < result.icp.rmse)) {
                     if (far) s.message = "restarted from the last pose";
                     result.pose = pose;
@@ -127,10 +127,16 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         // Hand-held motion is smooth: a step that departs from the predicted one by more than
         // the allowed change of velocity is a wrong convergence (a slide along a plane).
         if (result.icp.success && config_.constant_velocity && history_.size() >= 2) {
+            const auto implausible = [&](const Eigen::Isometry3d& jump) {
+                return jump.translation().norm() > config_.max_velocity_change * (1.0 + lost_) ||
+                       RotationAngle(jump) >
+                           config_.max_angular_velocity_change_deg * (1.0 + lost_) * M_PI / 180.0;
+            };
             const Eigen::Isometry3d jump = predicted.inverse() * result.pose;
-            if (jump.translation().norm() > config_.max_velocity_change * (1.0 + lost_) ||
-                RotationAngle(jump) >
-                    config_.max_angular_velocity_change_deg * (1.0 + lost_) * M_PI / 180.0) {
+            // After lost frames a step plausible from the last tracked pose is accepted too.
+            const bool still =
+                config_.reacquire && lost_ > 0 && !implausible(model_pose_.inverse() * result.pose);
+            if (implausible(jump) && !still) {
                 result.icp.success = false;
                 result.icp.message = "implausible change of velocity (" +
                                      std::to_string(jump.translation().norm()) + " m, " +
@@ -142,12 +148,17 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
             free_rmse_ = result.icp.rmse;
         // Lost: keep the prediction (the motion goes on), fuse nothing, track the next frame.
         if (!result.tracked) result.pose = predicted;
+        // Found again after lost frames: the velocity is the mean motion since the last tracked
+        // frame, not the step from the last prediction.
+        if (result.tracked && lost_ > 0 && config_.reacquire) {
+            const double gap = lost_ + 1.0;
+            history_.assign({Interpolate(model_pose_, result.pose, (gap - 1.0) / gap)});
+        }
         lost_ = result.tracked ? 0 : lost_ + 1;
     }
     result.seconds_track = clock.Seconds();
     history_.push_back(result.pose);
-    if (history_.size() > static_cast<size_t>(config_.velocity_frames) + 1)
-        history_.erase(history_.begin());
+    if (history_.size() > 2) history_.erase(history_.begin());
     if (!result.tracked) return result;
 
     clock.Restart();

@@ -28,16 +28,14 @@ Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
     return Orthonormalised(out);
 }
 
-Eigen::Isometry3d PredictMeanVelocity(const Eigen::Isometry3d& before,
-                                      const Eigen::Isometry3d& last, int steps) {
-    if (steps <= 1) return PredictConstantVelocity(before, last);
-    const Eigen::AngleAxisd turn(Eigen::Matrix3d(last.linear() * before.linear().transpose()));
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s) {
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-    out.linear() =
-        Eigen::AngleAxisd(turn.angle() / steps, turn.axis()).toRotationMatrix() * last.linear();
-    out.translation() = last.translation() +
-                        (last.translation() - before.translation()) / static_cast<double>(steps);
-    return Orthonormalised(out);
+    out.linear() = Eigen::Quaterniond(a.rotation())
+                       .slerp(s, Eigen::Quaterniond(b.rotation()))
+                       .normalized()
+                       .toRotationMatrix();
+    out.translation() = (1.0 - s) * a.translation() + s * b.translation();
+    return out;
 }
 
 double RotationAngle(const Eigen::Isometry3d& pose) {

@@ -19,12 +19,8 @@ namespace utto::recon {
 struct TrackerConfig {
     TsdfConfig tsdf;
     IcpConfig icp;
-    int max_tracking_width = 320;   ///< tracking runs on the first pyramid level this narrow
-    bool constant_velocity = true;  ///< predict each pose from the last two (else: last pose)
-    /// The constant velocity is the mean step over this many frames (1: the last step). A frame
-    /// that corrects a drift (a hold released, a restart) moves by the drift plus its motion; over
-    /// one step that correction becomes the velocity the next held directions keep.
-    int velocity_frames = 1;
+    int max_tracking_width = 320;       ///< tracking runs on the first pyramid level this narrow
+    bool constant_velocity = true;      ///< predict each pose from the last two (else: last pose)
     int bilateral_radius = 2;           ///< bilateral filter on the tracking depth; 0 = off
     double max_velocity_change = 0.05;  ///< m per frame between the predicted and tracked step
     double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation
@@ -38,6 +34,11 @@ struct TrackerConfig {
     /// structure has basins a period apart). 0 = never. SynthRooms scans at <= 15 Hz depart
     /// 0.1 cm (median) and 0.9 cm (99th percentile) from the prediction.
     double restart_jump = 0.02;
+    /// After lost frames, also try the last tracked pose (the camera stood still) besides the
+    /// constant-velocity prediction, accept a step that is plausible from either, and restart the
+    /// velocity from the mean motion over the gap. Without it a wrong velocity at the loss carries
+    /// the prediction away and every later fit reads as an implausible change of velocity.
+    bool reacquire = true;
 
     /// Throws ConfigError naming the field and bound.
     void Validate() const;

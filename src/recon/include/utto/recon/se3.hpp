@@ -24,11 +24,8 @@ Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
 Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
                                           const Eigen::Isometry3d& last);
 
-/// The same with the mean step over `steps` frames: `before` is the pose `steps` frames before
-/// `last`; the translation moves by (t_last - t_before) / steps, the rotation turns by
-/// (R_last R_before^T)^(1 / steps). steps = 1 is PredictConstantVelocity.
-Eigen::Isometry3d PredictMeanVelocity(const Eigen::Isometry3d& before,
-                                      const Eigen::Isometry3d& last, int steps);
+/// The pose a fraction s of the way from a to b (translation linear, rotation by slerp).
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s);
 
 /// Rotation angle of a pose, in radians.
 double RotationAngle(const Eigen::Isometry3d& pose);

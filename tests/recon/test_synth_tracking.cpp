@@ -156,3 +156,50 @@ TEST(TrackerConfig, RestartJumpIsOffOrPositive) {
     c.restart_jump = -0.01;
     EXPECT_THROW(c.Validate(), utto::core::ConfigError);
 }
+
+// Re-acquisition: the sensor walks at 5 cm a frame, returns nothing for six frames while the
+// walker stops, then sees the room again from where it stopped. The constant-velocity prediction
+// has run 30 cm ahead by then; from the last tracked pose the tracker finds the room again, and
+// without re-acquisition every later fit is an implausible change of velocity (the loss lasts).
+TEST(SynthTracking, ReacquiresAfterLostFramesWhenTheMotionChanged) {
+    synth::RoomOptions ro;
+    ro.seed = 0;
+    ro.generator = 1;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, 0);
+    const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
+    const render::DepthRenderer renderer(room.mesh);
+    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    const Eigen::Isometry3d start = traj.poses.front();
+    const Eigen::Vector3d step = 0.05 * (start.linear() * Eigen::Vector3d::UnitX());  // sideways
+    const auto run = [&](bool reacquire, int* lost_after) {
+        recon::TrackerConfig cfg;
+        cfg.reacquire = reacquire;
+        recon::DenseTracker tracker(cfg, k);
+        *lost_after = 0;
+        double worst = 0.0;
+        for (int f = 0; f < 30; ++f) {
+            Eigen::Isometry3d pose = start;
+            pose.translation() += std::min(f, 8) * step;  // walks 8 frames, then stands
+            recon::DepthImage d;
+            d.width = kc.width;
+            d.height = kc.height;
+            d.depth = renderer.Render(pose, kc).depth;
+            if (f >= 9 && f < 15) std::fill(d.depth.begin(), d.depth.end(), 0.0f);  // no returns
+            const recon::FrameResult r = tracker.Process(d);
+            if (f >= 15) {
+                *lost_after += r.tracked ? 0 : 1;
+                if (r.tracked)  // the tracker's world is the first camera's frame
+                    worst = std::max(
+                        worst, (r.pose.translation() - (start.inverse() * pose).translation()).norm());
+            }
+        }
+        return worst;
+    };
+    int lost_with = 0, lost_without = 0;
+    const double worst = run(true, &lost_with);
+    run(false, &lost_without);
+    EXPECT_EQ(lost_with, 0);
+    EXPECT_LT(worst, 0.005);
+    EXPECT_GE(lost_without, 10);
+}

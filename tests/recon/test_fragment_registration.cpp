@@ -95,6 +95,17 @@ TEST(FragmentRegistration, SpatialLoopBeyondTheCorrectionBoundIsRejected) {
     EXPECT_NEAR((r.poses[0].inverse() * r.poses[2]).translation().norm(), 0.05, 1e-3);
 }
 
+// A walker standing at the corner for six fragments: for each fragment the earlier ones form one
+// visit of the place, which gives one loop candidate (its best), not one per fragment.
+TEST(FragmentRegistration, OneLoopCandidatePerVisit) {
+    const std::vector<core::Scene> clouds(6, Corner());
+    const std::vector<Eigen::Isometry3d> poses(6, Eigen::Isometry3d::Identity());
+    recon::PoseGraphSummary s;
+    recon::OptimiseFragmentPoses(clouds, poses, recon::FragmentConfig{}, s);
+    EXPECT_EQ(s.loop_pairs_tested, 4);  // fragments 2, 3, 4, 5 each with one earlier visit
+    EXPECT_EQ(s.loop_candidates, 4);
+}
+
 TEST(FragmentRegistration, NoLoopCandidatesBetweenFragmentsApart) {
     recon::FragmentConfig cfg;
     const Revisit r = WalkBack(Eigen::Vector3d(6.0, 0.0, 0.0), cfg);

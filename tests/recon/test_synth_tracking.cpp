@@ -191,7 +191,8 @@ TEST(SynthTracking, ReacquiresAfterLostFramesWhenTheMotionChanged) {
                 *lost_after += r.tracked ? 0 : 1;
                 if (r.tracked)  // the tracker's world is the first camera's frame
                     worst = std::max(
-                        worst, (r.pose.translation() - (start.inverse() * pose).translation()).norm());
+                        worst,
+                        (r.pose.translation() - (start.inverse() * pose).translation()).norm());
             }
         }
         return worst;

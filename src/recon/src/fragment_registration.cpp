@@ -178,10 +178,11 @@ std::vector<std::pair<int, int>> AllPairs(int n) {
 
 /// Non-adjacent fragment pairs that overlap in space under the tracked poses: each fragment's
 /// coarse cloud marks the world cells (loop_cell) it occupies; a pair's overlap is the share of
-/// the smaller fragment's cells the other occupies too. Each fragment keeps its
-/// loop_max_partners earlier fragments of the largest overlap at or over loop_min_overlap (ties
-/// to the earlier fragment). Linear in the fragments where a cell is seen by a bounded number of
-/// them: one hash of cells to the fragments occupying them.
+/// the smaller fragment's cells the other occupies too. Each fragment keeps, of the earlier
+/// fragments at or over loop_min_overlap, the best of each visit (a run of consecutive fragments),
+/// the loop_max_partners visits of the largest overlap (ties to the earlier fragment). Linear in
+/// the fragments where a cell is seen by a bounded number of them: one hash of cells to the
+/// fragments occupying them.
 std::vector<std::pair<int, int>> SpatialPairs(const std::vector<Prepared>& prepared,
                                               const std::vector<Eigen::Isometry3d>& poses,
                                               const FragmentConfig& cfg) {
@@ -207,12 +208,23 @@ std::vector<std::pair<int, int>> SpatialPairs(const std::vector<Prepared>& prepa
                 if (fs[a] - fs[b] >= 2) ++shared[static_cast<size_t>(fs[a])][fs[b]];
     std::vector<std::pair<int, int>> pairs;
     for (int j = 0; j < n; ++j) {
-        std::vector<std::pair<double, int>> best;
+        std::vector<std::pair<int, double>> over;  // earlier fragment, overlap
         for (const auto& [i, count] : shared[static_cast<size_t>(j)]) {
             const int smaller =
                 std::min(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(j)]);
             const double overlap = smaller > 0 ? static_cast<double>(count) / smaller : 0.0;
-            if (overlap >= cfg.loop_min_overlap) best.emplace_back(-overlap, i);
+            if (overlap >= cfg.loop_min_overlap) over.emplace_back(i, overlap);
+        }
+        // One partner per visit: a run of consecutive earlier fragments is one pass of the place
+        // and gives its best-overlapping fragment, so that the fragments just before j (which
+        // overlap it most) do not crowd out the revisits of earlier rounds.
+        std::sort(over.begin(), over.end());
+        std::vector<std::pair<double, int>> best;  // -overlap, fragment: one per visit
+        for (size_t a = 0; a < over.size(); ++a) {
+            const bool same_visit = a > 0 && over[a].first == over[a - 1].first + 1;
+            if (same_visit && -best.back().first >= over[a].second) continue;
+            if (same_visit) best.pop_back();
+            best.emplace_back(-over[a].second, over[a].first);
         }
         std::sort(best.begin(), best.end());
         if (best.size() > static_cast<size_t>(cfg.loop_max_partners))

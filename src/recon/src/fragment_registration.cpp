@@ -103,8 +103,8 @@ Prepared Prepare(const core::Scene& s, const FragmentConfig& cfg, bool features)
     p.fine->NormalizeNormals();
     p.coarse = pc.VoxelDownSample(cfg.registration_voxel);
     p.coarse->NormalizeNormals();
-    // A fragment whose frames were (nearly) all lost: no features (the pair keeps odometry);
-    // Open3D 0.16 FPFH also crashes on such tiny clouds.
+    // FPFH only for the all-pairs search, and not for a fragment whose frames were (nearly) all
+    // lost (the pair keeps odometry; Open3D 0.16 FPFH also crashes on such tiny clouds).
     if (!features || p.coarse->points_.size() < 100 || !p.coarse->HasNormals()) {
         p.fpfh = std::make_shared<o3r::Feature>();
         return p;

@@ -230,6 +230,7 @@ std::vector<std::pair<int, int>> SpatialPairs(const std::vector<Prepared>& prepa
         if (best.size() > static_cast<size_t>(cfg.loop_max_partners))
             best.resize(static_cast<size_t>(cfg.loop_max_partners));
         std::vector<int> partners;
+        partners.reserve(best.size());
         for (const auto& b : best) partners.push_back(b.second);
         std::sort(partners.begin(), partners.end());
         for (int i : partners) pairs.emplace_back(i, j);
@@ -310,6 +311,7 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
         return out;
     };
     std::vector<Job> odometry_jobs;
+    odometry_jobs.reserve(static_cast<size_t>(n));
     for (int i = 0; i + 1 < n; ++i) odometry_jobs.push_back({i, i + 1, tracked(i, i + 1)});
     const std::vector<o3r::RegistrationResult> odometry = register_all(odometry_jobs);
     std::vector<Edge> edges;
@@ -327,6 +329,7 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
     const std::vector<std::pair<int, int>> pairs =
         config.loop_search == "all" ? AllPairs(n) : SpatialPairs(prepared, initial, config);
     std::vector<Job> loop_jobs;
+    loop_jobs.reserve(pairs.size());
     for (const auto& [i, j] : pairs) loop_jobs.push_back({i, j, tracked(i, j)});
     const std::vector<o3r::RegistrationResult> spatial =
         config.loop_search == "spatial" ? register_all(loop_jobs)
@@ -371,6 +374,7 @@ std::vector<Eigen::Isometry3d> OptimisePoses(const std::vector<core::Scene>& clo
 
     // Refinement: re-register every surviving edge from the optimised poses, optimise again.
     std::vector<Job> refine_jobs;
+    refine_jobs.reserve(graph.edges_.size());
     for (const auto& e : graph.edges_) {
         const int si = e.source_node_id_, ti = e.target_node_id_;
         refine_jobs.push_back(

@@ -217,7 +217,7 @@ TEST(Trajectory, LongScansWalkClosedRounds) {
     o.frames = 1000;
     o.plan_views = false;  // the walk alone
     const Trajectory t = MakeTrajectory(room, o, 0);
-    ASSERT_TRUE(t.closed);
+    ASSERT_TRUE(t.Closed());
     ASSERT_GE(t.rounds, 1);
     EXPECT_LE(t.frame_skip, 2);
     EXPECT_NEAR(t.walked_length_m, t.rounds * t.path_length_m, 1e-6);
@@ -233,16 +233,16 @@ TEST(Trajectory, LongScansWalkClosedRounds) {
     TrajectoryOptions part = o;
     part.walk = WalkShape::kPart;
     const Trajectory p = MakeTrajectory(room, part, 0);
-    EXPECT_FALSE(p.closed);
+    EXPECT_FALSE(p.Closed());
     EXPECT_EQ(p.rounds, 0);
     EXPECT_NEAR(p.walked_length_m, 0.9 * p.path_length_m, 1e-6);
     TrajectoryOptions short_closed;
     short_closed.frames = 300;
     short_closed.plan_views = false;
-    EXPECT_FALSE(MakeTrajectory(room, short_closed, 0).closed);  // auto: a part round
+    EXPECT_FALSE(MakeTrajectory(room, short_closed, 0).Closed());  // auto: a part round
     short_closed.walk = WalkShape::kClosed;
     const Trajectory sc = MakeTrajectory(room, short_closed, 0);
-    EXPECT_TRUE(sc.closed);
+    EXPECT_TRUE(sc.Closed());
     EXPECT_EQ(sc.rounds, 1);
     EXPECT_LT((sc.poses.front().translation() - sc.poses.back().translation()).head<2>().norm(),
               0.055);

@@ -666,9 +666,9 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     // Closed walks: as many whole rounds as the frames walk at the walking speed and the skip cap
     // (2 without a cap), at least one; the skip is rounded to them and the speed adjusted, so the
     // last frame stands where the first did.
-    traj.closed = o.walk == WalkShape::kClosed ||
-                  (o.walk == WalkShape::kAuto && o.frames >= kClosedWalkFrames);
-    if (traj.closed) {
+    const bool closed = o.walk == WalkShape::kClosed ||
+                        (o.walk == WalkShape::kAuto && o.frames >= kClosedWalkFrames);
+    if (closed) {
         const int cap = o.max_frame_skip > 0 ? o.max_frame_skip : 2;
         const double natural = (o.frames - 1) * cap / o.fps * o.speed_mps;
         traj.rounds = std::max(1, static_cast<int>(std::lround(natural / L)));
@@ -691,7 +691,7 @@ Trajectory MakeTrajectory(const Room& room, const TrajectoryOptions& o, uint64_t
     const bool world = plan && o.view_yaw == ViewYaw::kWorld;
     if (plan) s0 = ChooseStart(path, s0, cand, ViewScorer{*renderer, look});
     const double t_end = static_cast<double>(o.frames - 1) * traj.frame_skip * (1.0 / o.fps);
-    const double covered = traj.closed ? traj.rounds * L : kRoundFraction * L;
+    const double covered = closed ? traj.rounds * L : kRoundFraction * L;
     const WalkClock clock{s0, capped ? o.speed_mps : covered / std::max(Warp(t_end), 1e-9)};
     traj.walked_length_m = clock.speed * Warp(t_end);
     const std::vector<double> headings = WalkingHeadings(path, clock, o, slow, traj);

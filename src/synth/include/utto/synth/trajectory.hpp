@@ -80,9 +80,9 @@ struct Trajectory {
     int frame_skip = 1;                    ///< sensor frames between two returned frames
     double path_length_m = 0.0;            ///< length of one walk round
     double walked_length_m = 0.0;          ///< walked from the first frame to the last
-    bool closed = false;                   ///< whole rounds, ending at the start (WalkShape)
-    int rounds = 0;                        ///< whole rounds walked when closed, else 0
-    int view_knot_frames = 0;              ///< frames between two view-planning knots
+    int rounds = 0;  ///< whole rounds walked, ending at the start (WalkShape); 0: a part round
+    [[nodiscard]] bool Closed() const { return rounds > 0; }
+    int view_knot_frames = 0;  ///< frames between two view-planning knots
 };
 
 /// The scan of `room` (deterministic in `seed`). Throws Error when no free walk exists.

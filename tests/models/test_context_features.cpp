@@ -2,11 +2,14 @@
 // and a table (a 1.2 m x 0.8 m top at 0.75 m on four legs) whose statistics are known exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <vector>
 
 #include "utto/core/error.hpp"
+#include "utto/core/knn.hpp"
 #include "utto/models/context_features.hpp"
 #include "utto/models/geometric_descriptors.hpp"
 
@@ -193,6 +196,66 @@ TEST(ContextFeatures, AWallHasNothingBehindIt) {
     }
     EXPECT_GT(walls, 1000);
     EXPECT_GT(fronts, 1000);
+}
+
+// The distance-to-wall column is the exact distance to the nearest wall voxel (capped): two walls
+// meeting in a corner and a floor reaching past them, checked against a brute-force search and
+// the kd-tree, float for float.
+TEST(ContextFeatures, WallDistanceIsTheNearestWallVoxelExactly) {
+    std::vector<Eigen::Vector3f> p, n;
+    for (int j = 0; j < 100; ++j) {
+        for (int k = 0; k < 63; ++k) {  // walls x = 0 and y = 0, 4 m long, 2.5 m high
+            p.emplace_back(0.0f, 0.013f + j * 0.04f, 0.01f + k * 0.04f);
+            n.push_back(Eigen::Vector3f::UnitX());
+            p.emplace_back(0.017f + j * 0.04f, 0.0f, 0.01f + k * 0.04f);
+            n.push_back(Eigen::Vector3f::UnitY());
+        }
+    }
+    for (int i = 0; i < 150; ++i) {
+        for (int j = 0; j < 150; ++j) {  // floor 6 m x 6 m: its far corner is beyond the cap
+            p.emplace_back(0.011f + i * 0.04f, 0.019f + j * 0.04f, 0.0f);
+            n.push_back(Eigen::Vector3f::UnitZ());
+        }
+    }
+    core::Points3f P(Eigen::Index(p.size()), 3), N(Eigen::Index(p.size()), 3);
+    for (size_t i = 0; i < p.size(); ++i) {
+        P.row(Eigen::Index(i)) = p[i].transpose();
+        N.row(Eigen::Index(i)) = n[i].transpose();
+    }
+    const VoxelGrid g = Voxelize(P, N, 0.02f);
+    const ContextOptions o;
+    const core::MatrixXfR f = ComputeContextFeatures(g, g.normals, 0.0f, 2.5f, o);
+    std::vector<float> wall_xy;
+    for (int64_t v = 0; v < g.NumVoxels(); ++v) {
+        if (f(v, 7) != 1.0f) continue;
+        wall_xy.push_back(g.centroids(v, 0));
+        wall_xy.push_back(g.centroids(v, 1));
+    }
+    const auto num_wall = static_cast<int64_t>(wall_xy.size() / 2);
+    ASSERT_GT(num_wall, 10000);  // both walls
+    const core::KdTree tree(wall_xy.data(), num_wall, 2);
+    int capped = 0;
+    for (int64_t v = 0; v < g.NumVoxels(); v += 3) {  // a third of them: the brute force is slow
+        const float x = g.centroids(v, 0), y = g.centroids(v, 1);
+        float best = std::numeric_limits<float>::infinity();
+        for (int64_t w = 0; w < num_wall; ++w) {
+            float sq = 0.0f;
+            const float dx = x - wall_xy[size_t(2 * w)];
+            sq += dx * dx;
+            const float dy = y - wall_xy[size_t(2 * w + 1)];
+            sq += dy * dy;
+            best = std::min(best, sq);
+        }
+        const float expected = std::min(o.max_wall_distance, std::sqrt(best));
+        ASSERT_EQ(f(v, kContextFeatures - 1), expected) << v << " at " << x << ", " << y;
+        int32_t idx = -1;
+        float tree_sq = 0.0f;
+        const float q[2] = {x, y};
+        ASSERT_EQ(tree.Knn(q, 1, &idx, &tree_sq), 1);
+        ASSERT_EQ(f(v, kContextFeatures - 1), std::min(o.max_wall_distance, std::sqrt(tree_sq)));
+        capped += expected == o.max_wall_distance ? 1 : 0;
+    }
+    EXPECT_GT(capped, 300);  // the far corner of the floor
 }
 
 // The same room sampled 5x more sparsely (vertices 10 cm apart, as a coarse mesh has them) keeps

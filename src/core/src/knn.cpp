@@ -70,15 +70,34 @@ void KdTree::Radius(const float* query, float radius, std::vector<int32_t>* inde
     }
 }
 
-KnnLists KnnSelf(const float* points, int64_t n, int dim, int k) {
+namespace {
+
+/// n lists of k entries, none found yet.
+KnnLists EmptyLists(int64_t n, int k) {
     if (k < 1) throw ConfigError("knn.k = " + std::to_string(k) + ": must be >= 1");
     KnnLists out;
     out.num_queries = n;
     out.k = k;
     out.index.assign(static_cast<size_t>(n) * static_cast<size_t>(k), -1);
     out.sqdist.assign(out.index.size(), 0.0f);
-    if (n == 0) return out;
+    return out;
+}
+
+}  // namespace
+
+KnnLists KnnSelf(const float* points, int64_t n, int dim, int k) {
+    if (n == 0) return EmptyLists(n, k);
     const KdTree tree(points, n, dim);
+    return KnnSelf(points, n, dim, k, tree);
+}
+
+KnnLists KnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& tree) {
+    if (tree.size() != n || tree.dim() != dim)
+        throw Error("KnnSelf: the kd-tree holds " + std::to_string(tree.size()) +
+                    " points of dimension " + std::to_string(tree.dim()) + ", not the " +
+                    std::to_string(n) + " of dimension " + std::to_string(dim) + " searched");
+    KnnLists out = EmptyLists(n, k);
+    if (n == 0) return out;
     if (n >= kGridMinPoints && detail::GridKnnSelf(points, n, dim, k, tree, &out)) return out;
     tbb::parallel_for(
         tbb::blocked_range<int64_t>(0, n, 1024), [&](const tbb::blocked_range<int64_t>& r) {

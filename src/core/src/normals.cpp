@@ -150,6 +150,25 @@ Eigen::Vector3f PcaNormal(const Points3f& positions, int64_t i, const KnnLists& 
     return eig.eigenvectors().col(0).cast<float>();
 }
 
+void FitPcaNormals(const Points3f& positions, const KnnLists& knn, Points3f* normals) {
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, positions.rows(), 2048),
+                      [&](const tbb::blocked_range<int64_t>& r) {
+                          for (int64_t i = r.begin(); i != r.end(); ++i)
+                              normals->row(i) = PcaNormal(positions, i, knn).transpose();
+                      });
+}
+
+/// Each row scaled to unit length; a zero row becomes (0, 0, 1).
+void NormaliseOrUp(Points3f* normals) {
+    for (int64_t i = 0; i < normals->rows(); ++i) {
+        const float len = normals->row(i).norm();
+        if (len > 0.0f)
+            normals->row(i) /= len;
+        else
+            normals->row(i) << 0.0f, 0.0f, 1.0f;
+    }
+}
+
 }  // namespace
 
 void NormalOrientationOptions::Validate() const {
@@ -245,11 +264,7 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
         *oriented = true;
     } else {
         const KnnLists knn = KnnSelf(positions.data(), n, 3, std::max(k, 3));
-        tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 2048),
-                          [&](const tbb::blocked_range<int64_t>& r) {
-                              for (int64_t i = r.begin(); i != r.end(); ++i)
-                                  normals.row(i) = PcaNormal(positions, i, knn).transpose();
-                          });
+        FitPcaNormals(positions, knn, &normals);
         *oriented = orientation != nullptr;
         if (orientation != nullptr) {
             // The spacing: median distance to the nearest neighbour.
@@ -265,13 +280,17 @@ Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k,
             if (report != nullptr) *report = r;
         }
     }
-    for (int64_t i = 0; i < n; ++i) {
-        const float len = normals.row(i).norm();
-        if (len > 0.0f)
-            normals.row(i) /= len;
-        else
-            normals.row(i) << 0.0f, 0.0f, 1.0f;
-    }
+    NormaliseOrUp(&normals);
+    return normals;
+}
+
+Points3f PcaNormals(const Points3f& positions, const KnnLists& knn) {
+    if (knn.num_queries != positions.rows())
+        throw Error("PcaNormals: " + std::to_string(knn.num_queries) + " neighbour lists for " +
+                    std::to_string(positions.rows()) + " points");
+    Points3f normals = Points3f::Zero(positions.rows(), 3);
+    FitPcaNormals(positions, knn, &normals);
+    NormaliseOrUp(&normals);
     return normals;
 }
 

@@ -6,10 +6,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "utto/core/error.hpp"
+#include "utto/core/knn.hpp"
 #include "utto/core/normals.hpp"
 
 namespace utto::models {
@@ -168,11 +170,15 @@ core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOption
     const float zf = Percentile(z, options.floor_percentile);
     const float zt = Percentile(z, options.top_percentile);
     const Eigen::Vector3d origin = grid.centroids.colwise().minCoeff().transpose().cast<double>();
+    // One kd-tree of the centroids serves the normals' k-NN and the context graph's.
+    std::unique_ptr<core::KdTree> tree;
     core::Points3f estimated;
     if (options.normals == DescriptorNormals::kEstimated) {
-        bool oriented = false;  // only |n_z| is read: the sign does not matter
-        estimated = core::EstimateNormals(grid.centroids, core::Faces3i(), options.normal_k,
-                                          &oriented, nullptr);
+        tree = std::make_unique<core::KdTree>(grid.centroids.data(), nv, 3);
+        // Only |n_z| is read: the PCA's arbitrary sign does not matter.
+        estimated = core::PcaNormals(
+            grid.centroids,
+            core::KnnSelf(grid.centroids.data(), nv, 3, std::max(options.normal_k, 3), *tree));
     }
     const core::Points3f& normals =
         options.normals == DescriptorNormals::kEstimated ? estimated : grid.normals;
@@ -189,7 +195,7 @@ core::MatrixXfR ComputeDescriptors(const VoxelGrid& grid, const DescriptorOption
     });
     if (options.context)
         out.rightCols(kContextFeatures) =
-            ComputeContextFeatures(grid, normals, zf, zt, options.context_options);
+            ComputeContextFeatures(grid, normals, zf, zt, options.context_options, tree.get());
     return out;
 }
 

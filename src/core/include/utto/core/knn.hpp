@@ -43,5 +43,8 @@ class KdTree {
 
 /// k nearest neighbours of every point among the others (the point itself excluded), in parallel.
 KnnLists KnnSelf(const float* points, int64_t n, int dim, int k);
+/// The same with a kd-tree the caller already built over these points (one tree serves several
+/// searches of one point set).
+KnnLists KnnSelf(const float* points, int64_t n, int dim, int k, const KdTree& tree);
 
 }  // namespace utto::core

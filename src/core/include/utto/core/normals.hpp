@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "utto/core/knn.hpp"
 #include "utto/core/types.hpp"
 
 namespace utto::core {
@@ -48,6 +49,11 @@ NormalOrientationReport OrientNormalsTowardsFreeSpace(const Points3f& positions,
 Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented,
                          const NormalOrientationOptions* orientation,
                          NormalOrientationReport* report = nullptr);
+
+/// Unit PCA normals of every point and its neighbours in `knn` (KnnSelf of these positions), signs
+/// arbitrary, (0, 0, 1) where the fit has no direction: EstimateNormals without faces or
+/// orientation, from lists the caller already has.
+Points3f PcaNormals(const Points3f& positions, const KnnLists& knn);
 
 /// EstimateNormals with the default orientation.
 Points3f EstimateNormals(const Points3f& positions, const Faces3i& faces, int k, bool* oriented);

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "utto/core/knn.hpp"
 #include "utto/core/types.hpp"
 #include "utto/models/voxel_grid.hpp"
 
@@ -51,8 +52,11 @@ std::vector<int32_t> SegmentPatches(const VoxelGrid& grid, const core::Points3f&
                                     const ContextOptions& options);
 
 /// N x kContextFeatures context features; `z_floor` is the floor's height (the descriptors' low
-/// z percentile), `z_top` the top's. Deterministic.
+/// z percentile), `z_top` the top's. Deterministic. `centroid_tree`: a kd-tree of
+/// grid.centroids the caller already has (the segmentation graph's k-NN is searched in it), or
+/// null.
 core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points3f& normals,
-                                       float z_floor, float z_top, const ContextOptions& options);
+                                       float z_floor, float z_top, const ContextOptions& options,
+                                       const core::KdTree* centroid_tree = nullptr);
 
 }  // namespace utto::models

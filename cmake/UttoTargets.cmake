@@ -26,13 +26,19 @@ if(UTTO_WERROR)
 endif()
 
 # utto_configure_target(<target>): warnings (errors with UTTO_WERROR), architecture and sanitizer
-# flags.
+# flags, and floating point evaluated as written.
 function(utto_configure_target target)
   # GCC 12 reports -Wrestrict / -Wstringop-overflow false positives inside libstdc++ at -O3
   # (GCC bugs 105329, 106199): both are off, and -Wrestrict is never an error.
+  # -ffp-contract=off: GCC's default (fast) fuses a * b + c into one FMA wherever it finds the
+  # pattern after inlining, and may fuse differently in two inlined copies of the same loop body
+  # (TBB's start_for runs a range either directly or after splitting it: two copies); which copy
+  # runs depends on thread timing, so results differed from run to run by an ulp and spread from
+  # there. Off, every expression rounds as written: the same result in every copy, on every run,
+  # with and without FMA hardware. Explicit FMA (intrinsics, std::fma, Eigen's kernels) is kept.
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic ${UTTO_WERROR_FLAGS} -Wshadow -Wnon-virtual-dtor
                                            ${UTTO_WERROR_EXCEPTIONS} -Wno-restrict -Wno-stringop-overflow
-                                           ${UTTO_ARCH_FLAGS} ${UTTO_SANITIZER_FLAGS})
+                                           -ffp-contract=off ${UTTO_ARCH_FLAGS} ${UTTO_SANITIZER_FLAGS})
   if(UTTO_SANITIZE)
     target_link_options(${target} PRIVATE ${UTTO_SANITIZER_FLAGS})
   endif()

@@ -1,6 +1,7 @@
 // The built-in geometric backbone: voxelisation, descriptors on analytic shapes, the MLP against
 // an independent forward pass, the weights file (round trip, corruption, the committed file).
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 #include <zlib.h>
 
 #include <Eigen/Geometry>
@@ -13,6 +14,7 @@
 #include "../common/temp_dir.hpp"
 #include "utto/core/error.hpp"
 #include "utto/models/builtin_backbone.hpp"
+#include "utto/synth/room.hpp"
 
 namespace utto::models {
 namespace {
@@ -251,6 +253,36 @@ TEST(BuiltinBackbone, CommittedWeightsDescribeAMeshAndItsPointCloudAlike) {
         random.row(i).normalize();
     }
     EXPECT_EQ(bb.Embed(p, up), bb.Embed(p, random));
+}
+
+// Bit for bit the same embeddings whatever the thread count and however TBB splits the work: a
+// SynthRooms room's mesh vertices (89k), turned as a TTA view turns it (flat surfaces at generic
+// angles, whose estimated normals agree to the last bits, so that an ulp would reorder the
+// segmentation graph's weights), embedded on 2, 1 and 4 threads.
+TEST(BuiltinBackbone, EmbeddingsDoNotDependOnThreadsOrRuns) {
+    const BuiltinBackbone bb = BuiltinBackbone::Load(DefaultBuiltinBackboneWeights());
+    synth::RoomOptions o;
+    o.seed = 7;
+    o.generator = 1;
+    o.max_edge_m = 0.05;
+    const core::Scene mesh = synth::GenerateRoom(o).mesh;
+    const Eigen::Matrix3f turn =
+        Eigen::AngleAxisf(0.61f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    const core::Points3f p = mesh.positions * turn.transpose();
+    const core::Points3f n = core::Points3f::Zero(p.rows(), 3);  // the weights estimate normals
+    auto on = [&](int threads) {
+        tbb::task_arena arena(threads);
+        IndexedEmbeddings e;
+        arena.execute([&] { e = bb.EmbedIndexed(p, n); });
+        return e;
+    };
+    const IndexedEmbeddings first = on(2);
+    ASSERT_GT(first.table.rows(), 50000);
+    for (const int threads : {1, 4}) {
+        const IndexedEmbeddings again = on(threads);
+        EXPECT_EQ(again.index, first.index) << threads << " threads";
+        EXPECT_TRUE(again.table == first.table) << threads << " threads";
+    }
 }
 
 TEST(BuiltinBackbone, IndexedEmbeddingsExpandToEmbed) {

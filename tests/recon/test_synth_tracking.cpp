@@ -124,16 +124,18 @@ TEST(TrackerConfig, HoldReleaseIsOffOrAtLeastOne) {
 }
 
 // Seed 0, frames 121-126: a corner seen at a grazing angle reads as degenerate on the smooth
-// normals; the guard held a direction the data constrains and the held fit's rmse grew from 3.8
-// to 5.7 mm (4.4 cm off by frame 130 in `utto reconstruct`). Releasing holds the data contradicts
-// keeps the scan on track.
+// normals, and a guard that holds the directions the data constrain drifts (the rmse of the held
+// fit grows). With the default ratio the guard holds nothing there; at twice the default (0.01)
+// it holds in this stretch and is 8.9 cm off by frame 131, and releasing the holds the data
+// contradict keeps it at 3.1 cm.
 TEST(SynthTracking, ContradictedHoldIsReleased) {
     recon::TrackerConfig with, without;
+    with.icp.degeneracy_ratio = without.icp.degeneracy_ratio = 0.01;
     without.hold_release_rmse = 0.0;
     const double released = ScanErrors(0, 132, true, with).back(),
                  held = ScanErrors(0, 132, true, without).back();
-    EXPECT_LT(released, 0.02) << "held " << held;
-    EXPECT_GT(held, 1.5 * released) << "released " << released;
+    EXPECT_LT(released, 0.04) << "held " << held;
+    EXPECT_GT(held, 2.0 * released) << "released " << released;
 }
 
 // Seed 54 (the default scan), frame 86: a wall with a slatted radiator. ICP from a prediction

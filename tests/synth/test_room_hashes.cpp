@@ -97,13 +97,16 @@ struct Pinned {
 // (default TrajectoryOptions otherwise, walk seed = room seed). A change here changes every figure
 // computed on SynthRooms: update the values only with a deliberate generator change, and say so.
 // Generator 1's values are those from before generator 2 existed: its rooms stay reproducible.
+// Seed 7's walk holds a near-tie in the view planner that fusing multiply-adds into FMAs (GCC's
+// default contraction) tips the other way; the project compiles with -ffp-contract=off
+// (cmake/UttoTargets.cmake), which gives this walk on every build, with FMA hardware or without.
 constexpr Pinned kPinned[] = {
     {1, 0, 0x5560fa03f3710ad0ULL, 0x8373749b2f9fb247ULL},
-    {1, 7, 0xc4e215a5f960163ULL, 0xc59b6064481f9119ULL},
+    {1, 7, 0xc4e215a5f960163ULL, 0xfb9ff7b78e8d9da6ULL},
     {1, 42, 0x8da5bf89cc70c6dULL, 0xb16ebd6d7cad6738ULL},
     {1, 1234, 0x889af1bd041afc84ULL, 0xf7a5463b70dcf402ULL},
     {2, 0, 0x37b4c57c831f9a28ULL, 0x32565bdc8f8acb63ULL},
-    {2, 7, 0x3ce0a4d507f35373ULL, 0xc59b6064481f9119ULL},
+    {2, 7, 0x3ce0a4d507f35373ULL, 0xfb9ff7b78e8d9da6ULL},
     {2, 42, 0x855ed5637b6e29b1ULL, 0x10df9dd53f741f01ULL},
     {2, 1234, 0x9d2d826f0e414267ULL, 0xf7a5463b70dcf402ULL},
 };

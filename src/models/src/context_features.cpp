@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <memory>
 #include <numeric>
 #include <span>
 #include <utility>
@@ -227,92 +227,6 @@ bool NothingBehind(const VoxelGrid& g, std::span<const int32_t> members, float c
     return double(std::min(front, back)) <= std::max(10.0, 0.02 * n);
 }
 
-/// The horizontal distance from a point to the nearest of a set of points, capped: points binned
-/// in a 2D grid, cells visited in rings around the query's until no unvisited cell can hold a
-/// closer point. Squared distances are summed as the kd-tree sums them (x, then y), so the minimum
-/// is the same float.
-class NearestInPlane {
-  public:
-    NearestInPlane(std::vector<float> xy, float cap) : cap_(cap) {
-        const auto n = static_cast<int64_t>(xy.size() / 2);
-        if (n == 0) return;
-        float lo[2] = {xy[0], xy[1]}, hi[2] = {xy[0], xy[1]};
-        for (int64_t i = 0; i < n; ++i) {
-            for (int d = 0; d < 2; ++d) {
-                lo[d] = std::min(lo[d], xy[size_t(2 * i + d)]);
-                hi[d] = std::max(hi[d], xy[size_t(2 * i + d)]);
-            }
-        }
-        // About 4 points per occupied cell along a wall line: the cell grows with the spread.
-        const double extent = std::max(double(hi[0] - lo[0]), double(hi[1] - lo[1]));
-        cell_ = std::max(1e-3, std::min(double(cap_), 4.0 * extent / std::sqrt(double(n) + 1.0)));
-        for (int d = 0; d < 2; ++d) {
-            origin_[d] = lo[d];
-            size_[d] = static_cast<int64_t>(std::floor(double(hi[d] - lo[d]) / cell_)) + 1;
-        }
-        start_.assign(size_t(size_[0] * size_[1] + 1), 0);
-        std::vector<int64_t> cell_of(static_cast<size_t>(n));
-        for (int64_t i = 0; i < n; ++i) {
-            cell_of[size_t(i)] = Cell(Bin(xy[size_t(2 * i)], 0), Bin(xy[size_t(2 * i + 1)], 1));
-            ++start_[size_t(cell_of[size_t(i)]) + 1];
-        }
-        std::partial_sum(start_.begin(), start_.end(), start_.begin());
-        sorted_.resize(size_t(2 * n));
-        std::vector<int64_t> next(start_.begin(), start_.end() - 1);
-        for (int64_t i = 0; i < n; ++i) {
-            const int64_t at = next[size_t(cell_of[size_t(i)])]++;
-            sorted_[size_t(2 * at)] = xy[size_t(2 * i)];
-            sorted_[size_t(2 * at + 1)] = xy[size_t(2 * i + 1)];
-        }
-    }
-
-    /// min(cap, distance to the nearest point); the cap when there are none.
-    [[nodiscard]] float Distance(float x, float y) const {
-        if (start_.empty()) return cap_;
-        const int64_t cx = Bin(x, 0), cy = Bin(y, 1);
-        float best = std::numeric_limits<float>::infinity();
-        const int64_t rings = std::max(size_[0], size_[1]);
-        for (int64_t r = 0; r <= rings; ++r) {
-            // Every cell of ring r (and beyond) lies at least r - 1 cells from the query.
-            const double reach = double(r - 1) * cell_;
-            if (reach > 0.0 && (reach * reach > double(best) || reach > double(cap_))) break;
-            for (int64_t gy = cy - r; gy <= cy + r; ++gy) {
-                if (gy < 0 || gy >= size_[1]) continue;
-                const bool full_row = r == 0 || gy == cy - r || gy == cy + r;
-                for (int64_t gx = cx - r; gx <= cx + r; gx += full_row ? 1 : 2 * r) {
-                    if (gx < 0 || gx >= size_[0]) continue;
-                    const int64_t c = Cell(gx, gy);
-                    for (int64_t k = start_[size_t(c)]; k < start_[size_t(c) + 1]; ++k) {
-                        float sq = 0.0f;
-                        const float dx = x - sorted_[size_t(2 * k)];
-                        sq += dx * dx;
-                        const float dy = y - sorted_[size_t(2 * k + 1)];
-                        sq += dy * dy;
-                        best = std::min(best, sq);
-                    }
-                }
-            }
-        }
-        return std::isfinite(best) ? std::min(cap_, std::sqrt(best)) : cap_;
-    }
-
-  private:
-    /// The query's cell along axis d, clamped to the grid (a query outside is searched from the
-    /// nearest border cell; the ring bound still holds, the query being farther than its cell).
-    [[nodiscard]] int64_t Bin(float v, int d) const {
-        const double b = std::floor((double(v) - double(origin_[d])) / cell_);
-        return static_cast<int64_t>(std::clamp(b, 0.0, double(size_[d] - 1)));
-    }
-    [[nodiscard]] int64_t Cell(int64_t gx, int64_t gy) const { return gy * size_[0] + gx; }
-
-    float cap_;
-    double cell_ = 1.0;
-    float origin_[2] = {0.0f, 0.0f};
-    int64_t size_[2] = {0, 0};
-    std::vector<int64_t> start_;  // points of cell c: sorted_[2 * start_[c] .. 2 * start_[c + 1])
-    std::vector<float> sorted_;   // x, y of the points, cell by cell
-};
-
 }  // namespace
 
 void ContextOptions::Validate() const {
@@ -405,7 +319,9 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
         wall_xy.push_back(grid.centroids(v, 0));
         wall_xy.push_back(grid.centroids(v, 1));
     }
-    const NearestInPlane walls(std::move(wall_xy), options.max_wall_distance);
+    const int64_t num_wall = int64_t(wall_xy.size() / 2);
+    std::unique_ptr<core::KdTree> walls;
+    if (num_wall > 0) walls = std::make_unique<core::KdTree>(wall_xy.data(), num_wall, 2);
     const float zf = z_floor;
     tbb::parallel_for(int64_t{0}, n, [&](int64_t v) {
         const Summary& p = ps[size_t(patch[size_t(v)])];
@@ -416,7 +332,14 @@ core::MatrixXfR ComputeContextFeatures(const VoxelGrid& grid, const core::Points
             k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f, o.log_area, o.zmin, o.zmax, o.major,
             o.minor, o.horizontal,
             (grid.centroids(v, 2) - zf - o.zmin) / std::max(0.05f, o.zmax - o.zmin), 0.0f;
-        row(kContextFeatures - 1) = walls.Distance(grid.centroids(v, 0), grid.centroids(v, 1));
+        float d = options.max_wall_distance;
+        if (walls) {
+            int32_t idx = -1;
+            float sq = 0.0f;
+            const float q[2] = {grid.centroids(v, 0), grid.centroids(v, 1)};
+            if (walls->Knn(q, 1, &idx, &sq) == 1) d = std::min(d, std::sqrt(sq));
+        }
+        row(kContextFeatures - 1) = d;
     });
     return out;
 }

@@ -168,29 +168,32 @@ SegmentReport RunSegment(const SegmentConfig& cfg) {
     // and the running sums, not for all M); the backbone-only baseline keeps its single view.
     std::vector<core::MatrixXfR> views;
     std::unique_ptr<core::TtaAccumulator> accumulated;
-    for (size_t m = 0; m < plan.size(); ++m) {
-        say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
-        const core::Scene a = core::ApplyAugmentation(g, plan[m]);
-        models::IndexedEmbeddings h = backbone->EmbedIndexed(a.positions, a.normals);
-        models::ValidateEmbeddings(h, n, backbone->Describe());
-        if (h.table.cols() != prototypes.cols()) {
-            throw core::ConfigError("backbone " + backbone->Describe() + ": embedding dimension " +
-                                    std::to_string(h.table.cols()) +
-                                    " differs from the text encoder's " +
-                                    std::to_string(prototypes.cols()));
+    RunInArena(cfg.threads, [&] {  // the backbone's work too is bound by --threads
+        for (size_t m = 0; m < plan.size(); ++m) {
+            say("backbone view " + std::to_string(m + 1) + "/" + std::to_string(plan.size()));
+            const core::Scene a = core::ApplyAugmentation(g, plan[m]);
+            models::IndexedEmbeddings h = backbone->EmbedIndexed(a.positions, a.normals);
+            models::ValidateEmbeddings(h, n, backbone->Describe());
+            if (h.table.cols() != prototypes.cols()) {
+                throw core::ConfigError("backbone " + backbone->Describe() +
+                                        ": embedding dimension " + std::to_string(h.table.cols()) +
+                                        " differs from the text encoder's " +
+                                        std::to_string(prototypes.cols()));
+            }
+            if (cfg.no_utto) {
+                views.push_back(h.index.empty() ? std::move(h.table) : h.Expand());
+                continue;
+            }
+            if (!accumulated) {
+                accumulated = std::make_unique<core::TtaAccumulator>(
+                    n, static_cast<int>(plan.size()), prototypes, cfg.refine.tta);
+            }
+            const core::FeatureView view{h.table.data(), n, h.table.cols(),
+                                         h.index.empty() ? nullptr : h.index.data(),
+                                         h.table.rows()};
+            accumulated->Add(view);
         }
-        if (cfg.no_utto) {
-            views.push_back(h.index.empty() ? std::move(h.table) : h.Expand());
-            continue;
-        }
-        if (!accumulated) {
-            accumulated = std::make_unique<core::TtaAccumulator>(n, static_cast<int>(plan.size()),
-                                                                 prototypes, cfg.refine.tta);
-        }
-        const core::FeatureView view{h.table.data(), n, h.table.cols(),
-                                     h.index.empty() ? nullptr : h.index.data(), h.table.rows()};
-        RunInArena(cfg.threads, [&] { accumulated->Add(view); });
-    }
+    });
     rep.backbone_s = stage.Seconds() - (accumulated ? accumulated->seconds() : 0.0);
 
     // 4. phi for E_sem.

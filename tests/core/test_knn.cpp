@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "grid_knn.hpp"
+#include "utto/core/error.hpp"
 #include "utto/core/knn.hpp"
 
 namespace utto {
@@ -112,6 +114,27 @@ TEST(Knn, GridPathMatchesBruteForceOnClusteredData) {
         EXPECT_EQ(knn.index[static_cast<size_t>(3 * k)], 7)
             << "the duplicate is the nearest neighbour";
         EXPECT_EQ(knn.sqdist[static_cast<size_t>(3 * k)], 0.0f);
+    }
+}
+
+TEST(Knn, ATreeBuiltOnceServesSeveralSearches) {
+    const int64_t n = 6000;
+    const auto pts = ClusteredPoints(n, 3, 43u);
+    const core::KdTree tree(pts.data(), n, 3);
+    for (const int k : {8, 16}) {
+        const core::KnnLists own = core::KnnSelf(pts.data(), n, 3, k),
+                             shared = core::KnnSelf(pts.data(), n, 3, k, tree);
+        EXPECT_EQ(shared.index, own.index) << k;
+        EXPECT_EQ(shared.sqdist, own.sqdist) << k;
+    }
+    // A tree of other points is refused, naming both sizes.
+    const core::KdTree smaller(pts.data(), n - 1, 3);
+    try {
+        (void)core::KnnSelf(pts.data(), n, 3, 8, smaller);
+        FAIL() << "expected Error";
+    } catch (const core::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("5999"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("6000"), std::string::npos) << e.what();
     }
 }
 

@@ -123,6 +123,18 @@ TEST(Normals, WithoutOrientationTheSignsAreLeftAsPcaGivesThem) {
     EXPECT_LT(down, floor);
 }
 
+TEST(Normals, PcaNormalsFromGivenListsAreEstimateNormalsUnoriented) {
+    const Sampled s = AnalyticRoom(0.05, 7);
+    bool oriented = true;
+    const core::Points3f est =
+        core::EstimateNormals(s.positions, core::Faces3i(), 16, &oriented, nullptr);
+    const core::KnnLists knn = core::KnnSelf(s.positions.data(), s.positions.rows(), 3, 16);
+    EXPECT_EQ(core::PcaNormals(s.positions, knn), est);
+    core::KnnLists short_lists = knn;
+    short_lists.num_queries -= 1;
+    EXPECT_THROW((void)core::PcaNormals(s.positions, short_lists), core::Error);
+}
+
 TEST(Normals, SmoothingReversesAWrongRayVoteAmongDecidedNeighbours) {
     // A floor of points whose normals all point down, above a patch of a lower level: each ray vote
     // sees the open top, except the one of the point under a speck 10 cm above the floor, whose

@@ -150,6 +150,7 @@ Eigen::Vector3f PcaNormal(const Points3f& positions, int64_t i, const KnnLists& 
     return eig.eigenvectors().col(0).cast<float>();
 }
 
+/// PcaNormal of every point into `normals` (rows as many as the positions), in parallel.
 void FitPcaNormals(const Points3f& positions, const KnnLists& knn, Points3f* normals) {
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, positions.rows(), 2048),
                       [&](const tbb::blocked_range<int64_t>& r) {

@@ -3,13 +3,13 @@
 // applications, not in the core.
 
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <climits>
-#include <cstdint>
 #include <cstdlib>
 #include <string>
+
+#include "utto/core/memory.hpp"
 
 namespace utto::app {
 
@@ -20,17 +20,13 @@ namespace utto::app {
 /// pages (one fault per 2 MiB instead of 512). Growth beyond the range gets ordinary pages; where
 /// the kernel's THP mode is "never" the advice does nothing.
 inline void AdviseHeapHugePages() {
-#ifdef MADV_HUGEPAGE
     constexpr size_t kHugeHeapBytes = size_t{7} << 28;  // below M_TRIM_THRESHOLD = INT_MAX
-    constexpr uintptr_t kHuge = uintptr_t{2} << 20;
-    const auto begin = reinterpret_cast<uintptr_t>(sbrk(0));
+    auto* begin = static_cast<char*>(sbrk(0));
     void* block = std::malloc(kHugeHeapBytes);
     if (block == nullptr) return;
     std::free(block);
-    const auto end = reinterpret_cast<uintptr_t>(sbrk(0));
-    const uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = end & ~(kHuge - 1);
-    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-#endif
+    auto* end = static_cast<char*>(sbrk(0));
+    if (end > begin) core::AdviseHugePages(begin, static_cast<size_t>(end - begin));
 }
 
 /// Called first thing in main(): glibc's allocator keeps freed memory for reuse instead of

@@ -3,8 +3,12 @@
 // validation and run-record JSON.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../common/synthetic_depth.hpp"
@@ -92,6 +96,72 @@ TEST(Reconstructor, StepsByHandGiveWhatRunGives) {
         EXPECT_TRUE(a.poses()[i].matrix() == b.poses()[i].matrix()) << i;
     ASSERT_EQ(a.mesh().NumVertices(), b.mesh().NumVertices());
     EXPECT_TRUE(a.mesh().positions == b.mesh().positions);
+}
+
+/// Records every Load: its index, and how many loads were in flight at once; frame `fail_at`
+/// throws.
+class WatchedFrames final : public DepthFrames {
+  public:
+    WatchedFrames(const RenderedFrames& frames, int64_t fail_at = -1)
+        : frames_(frames), fail_at_(fail_at) {}
+    [[nodiscard]] int64_t size() const override { return frames_.size(); }
+    [[nodiscard]] DepthImage Load(int64_t index) const override {
+        const int now = ++in_flight_;
+        int seen = most_in_flight.load();
+        while (now > seen && !most_in_flight.compare_exchange_weak(seen, now)) {
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));  // widen any overlap
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            order.push_back(index);
+        }
+        --in_flight_;
+        if (index == fail_at_) throw core::Error("frame " + std::to_string(index) + " unreadable");
+        return frames_.Load(index);
+    }
+    mutable std::atomic<int> most_in_flight{0};
+    mutable std::vector<int64_t> order;
+
+  private:
+    const RenderedFrames& frames_;
+    int64_t fail_at_;
+    mutable std::atomic<int> in_flight_{0};
+    mutable std::mutex mutex_;
+};
+
+TEST(Reconstructor, FramesAreReadOneAtATimeInOrderTrackingThenReintegrating) {
+    const Intrinsics k = testing::KinectLike(160);
+    const RenderedFrames rendered(k, kFrames);
+    const WatchedFrames frames(rendered);
+    Reconstructor::Options o = FirstCameraOptions();
+    o.use_fragments = true;
+    o.fragments.frames_per_fragment = 8;
+    Reconstructor r(o, k);
+    const Reconstructor::Summary& s = r.Run(frames);
+    ASSERT_TRUE(s.fragments_used);
+    // Every frame once while tracking, then every fused frame once more, each pass in order.
+    std::vector<int64_t> expected;
+    for (int64_t i = 0; i < kFrames; ++i) expected.push_back(i);
+    for (int64_t i = 0; i < kFrames; ++i)
+        if (s.frames_tracked[static_cast<size_t>(i)].integrated) expected.push_back(i);
+    EXPECT_EQ(frames.order, expected);
+    EXPECT_EQ(frames.most_in_flight.load(), 1);
+}
+
+TEST(Reconstructor, AFrameThatCannotBeReadStopsTheRunWithItsError) {
+    const Intrinsics k = testing::KinectLike(160);
+    const RenderedFrames rendered(k, kFrames);
+    const WatchedFrames frames(rendered, /*fail_at=*/5);
+    Reconstructor r(FirstCameraOptions(), k);
+    try {
+        r.Run(frames);
+        FAIL() << "Run returned";
+    } catch (const core::Error& e) {
+        EXPECT_STREQ(e.what(), "frame 5 unreadable");
+    }
+    // Read one ahead: frame 5 was read while frame 4 was tracked, and nothing after it.
+    EXPECT_EQ(frames.order.back(), 5);
+    EXPECT_EQ(r.summary().frames_tracked.size(), 5u);
 }
 
 TEST(Reconstructor, GravityFrameStandsTheRoomOnItsFloor) {

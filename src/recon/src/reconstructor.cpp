@@ -1,6 +1,7 @@
 #include "utto/recon/reconstructor.hpp"
 
 #include <cmath>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -10,6 +11,46 @@
 #include "utto/recon/se3.hpp"
 
 namespace utto::recon {
+namespace {
+
+/// Reads the frames `order` lists, in that order, one ahead: the next frame is read (file I/O and
+/// PNG decoding, serial) on a thread of its own while the caller tracks or fuses the current one,
+/// whose loops leave part of the two cores idle. One read is in flight at a time, so
+/// DepthFrames::Load is never called concurrently; what a read throws comes out of Next().
+class ReadAhead {
+  public:
+    ReadAhead(const DepthFrames& frames, std::vector<int64_t> order)
+        : frames_(frames), order_(std::move(order)) {
+        Start();
+    }
+    ReadAhead(const ReadAhead&) = delete;
+    ReadAhead& operator=(const ReadAhead&) = delete;
+    ~ReadAhead() {
+        if (pending_.valid()) pending_.wait();
+    }
+
+    /// The next frame of the order (call at most order.size() times).
+    DepthImage Next() {
+        DepthImage depth = pending_.get();
+        ++next_;
+        Start();
+        return depth;
+    }
+
+  private:
+    void Start() {
+        if (next_ >= order_.size()) return;
+        const int64_t index = order_[next_];
+        pending_ = std::async(std::launch::async, [this, index] { return frames_.Load(index); });
+    }
+
+    const DepthFrames& frames_;
+    std::vector<int64_t> order_;
+    size_t next_ = 0;
+    std::future<DepthImage> pending_;
+};
+
+}  // namespace
 
 std::string WorldFrameName(WorldFrame frame) {
     return frame == WorldFrame::kGravity ? "gravity" : "first-camera";
@@ -115,9 +156,12 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
     summary_.frames = n;
     use_fragments_ = options_.use_fragments && n > options_.fragments.frames_per_fragment;
     Seconds& t = summary_.seconds;
+    std::vector<int64_t> order(static_cast<size_t>(n));
+    for (int64_t k = 0; k < n; ++k) order[static_cast<size_t>(k)] = k;
+    ReadAhead reader(frames, std::move(order));
     for (int64_t k = 0; k < n; ++k) {
         core::Stopwatch clock;
-        const DepthImage depth = frames.Load(k);
+        const DepthImage depth = reader.Next();
         t.read_depth += clock.Seconds();
         const FrameResult r = tracker_.Process(depth);
         t.track += r.seconds_track;
@@ -188,9 +232,13 @@ void Reconstructor::Reintegrate(const DepthFrames& frames, const Progress& progr
     if (!use_fragments_) return;
     core::Stopwatch clock;
     final_volume_ = std::make_unique<TsdfVolume>(options_.tracker.tsdf);
+    std::vector<int64_t> fused;
+    for (int64_t k = 0; k < summary_.frames; ++k)
+        if (summary_.frames_tracked[static_cast<size_t>(k)].integrated) fused.push_back(k);
+    ReadAhead reader(frames, fused);
     for (int64_t k = 0; k < summary_.frames; ++k) {
         if (summary_.frames_tracked[static_cast<size_t>(k)].integrated)
-            final_volume_->Integrate(frames.Load(k), intrinsics_, poses_[static_cast<size_t>(k)]);
+            final_volume_->Integrate(reader.Next(), intrinsics_, poses_[static_cast<size_t>(k)]);
         if (progress) progress(Step::kReintegrate, k + 1, summary_.frames);
     }
     summary_.seconds.reintegrate = clock.Seconds();

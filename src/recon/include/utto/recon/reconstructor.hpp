@@ -28,7 +28,8 @@ class DepthFrames {
   public:
     virtual ~DepthFrames() = default;
     [[nodiscard]] virtual int64_t size() const = 0;
-    /// Frame `index` in [0, size()); called once per frame while tracking, again to re-integrate.
+    /// Frame `index` in [0, size()); called once per frame while tracking, again to re-integrate,
+    /// one call at a time but on a thread of the reconstructor's own (it reads one frame ahead).
     [[nodiscard]] virtual DepthImage Load(int64_t index) const = 0;
 };
 

@@ -43,10 +43,15 @@ class VoxelReader {
         const int i = static_cast<int>(f0.x()), j = static_cast<int>(f0.y()),
                   k = static_cast<int>(f0.z());
         const Eigen::Vector3f w = h - f0;
+        // The 8 corners lie in one block unless a corner index ends one (1 in 8 per axis): then
+        // one look-up finds them all, by their offsets inside the block.
+        const TsdfVoxel* base =
+            (i & 7) != 7 && (j & 7) != 7 && (k & 7) != 7 ? Get(i, j, k) : nullptr;
         float acc = 0;
         for (int c = 0; c < 8; ++c) {
             const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
-            const TsdfVoxel* v = Get(i + dx, j + dy, k + dz);
+            const TsdfVoxel* v =
+                base ? base + ((dz * 8 + dy) * 8 + dx) : Get(i + dx, j + dy, k + dz);
             if (!v || v->weight <= 0) return false;
             acc += (dx ? w.x() : 1 - w.x()) * (dy ? w.y() : 1 - w.y()) * (dz ? w.z() : 1 - w.z()) *
                    v->tsdf;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
 
 #include "utto/core/error.hpp"
 
@@ -124,9 +126,16 @@ IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics
     const Eigen::Vector3d t = pose.translation();
     const int stride = config_.allocation_stride;
     const double step = block_size * 0.5;
-    Eigen::Vector3i last_key(INT32_MIN, 0, 0);
-    // Allocation: every block within the truncation band of a (strided) depth sample.
-    for (int v = 0; v < depth.height; v += stride) {
+    // Allocation: every block within the truncation band of a (strided) depth sample. The rows'
+    // keys are looked up in parallel (the table is only read); the blocks not found are then
+    // inserted, and the active list built, serially in ray order: the block indices and the list
+    // are those one serial pass gives.
+    const int rows = (depth.height + stride - 1) / stride;
+    std::vector<std::vector<std::pair<Eigen::Vector3i, int64_t>>> found(static_cast<size_t>(rows));
+    tbb::parallel_for(0, rows, [&](int row) {
+        const int v = row * stride;
+        auto& out = found[static_cast<size_t>(row)];
+        Eigen::Vector3i last_key(INT32_MIN, 0, 0);
         for (int u = 0; u < depth.width; u += stride) {
             const double d = depth.At(u, v);
             if (d <= 0) continue;
@@ -140,11 +149,16 @@ IntegrateSummary TsdfVolume::Integrate(const DepthImage& depth, const Intrinsics
                 const Eigen::Vector3i key = (p / block_size).array().floor().cast<int>();
                 if (key == last_key) continue;
                 last_key = key;
-                const auto blk = static_cast<size_t>(InsertBlock(key));
-                if (last_frame_[blk] != frame_) {
-                    last_frame_[blk] = frame_;
-                    active_.push_back(static_cast<int64_t>(blk));
-                }
+                out.emplace_back(key, FindBlock(key));
+            }
+        }
+    });
+    for (const auto& row : found) {
+        for (const auto& [key, known] : row) {
+            const auto blk = static_cast<size_t>(known >= 0 ? known : InsertBlock(key));
+            if (last_frame_[blk] != frame_) {
+                last_frame_[blk] = frame_;
+                active_.push_back(static_cast<int64_t>(blk));
             }
         }
     }

@@ -14,9 +14,11 @@ namespace utto::recon {
 namespace {
 
 /// Reads the frames `order` lists, in that order, one ahead: the next frame is read (file I/O and
-/// PNG decoding, serial) on a thread of its own while the caller tracks or fuses the current one,
-/// whose loops leave part of the two cores idle. One read is in flight at a time, so
-/// DepthFrames::Load is never called concurrently; what a read throws comes out of Next().
+/// PNG decoding, serial) on a thread of its own while the caller tracks or fuses the current one.
+/// On two cores the read competes with the tracker's loops (a 1000-frame scan: ~2 s more
+/// tracking, ~3 s less waiting for frames, ~1.5 s less re-integration). One read is in flight at
+/// a time, so DepthFrames::Load is never called concurrently; what a read throws comes out of
+/// Next().
 class ReadAhead {
   public:
     ReadAhead(const DepthFrames& frames, std::vector<int64_t> order)

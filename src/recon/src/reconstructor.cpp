@@ -3,6 +3,7 @@
 #include <cmath>
 #include <future>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <sstream>
 
 #include "utto/core/error.hpp"
@@ -159,7 +160,7 @@ void Reconstructor::TrackFrames(const DepthFrames& frames, const Progress& progr
     use_fragments_ = options_.use_fragments && n > options_.fragments.frames_per_fragment;
     Seconds& t = summary_.seconds;
     std::vector<int64_t> order(static_cast<size_t>(n));
-    for (int64_t k = 0; k < n; ++k) order[static_cast<size_t>(k)] = k;
+    std::iota(order.begin(), order.end(), int64_t{0});
     ReadAhead reader(frames, std::move(order));
     for (int64_t k = 0; k < n; ++k) {
         core::Stopwatch clock;

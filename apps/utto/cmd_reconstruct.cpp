@@ -70,6 +70,15 @@ void RegisterReconstruct(CLI::App& app, const GlobalOptions& global) {
                   "Predict each pose from the last one only");
     cmd->add_flag("!--no-reacquire", r.tracker.reacquire,
                   "After lost frames, do not also try the last tracked pose");
+    cmd->add_option("--velocity-update-limit", r.tracker.velocity_update_limit,
+                    "The predicting velocity follows each tracked step by at most this (m per "
+                    "frame; 0 = unlimited: the velocity is the last step)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--angular-velocity-update-limit", r.tracker.angular_velocity_update_limit_deg,
+                    "Likewise for the rotation step (deg per frame; 0 = unlimited)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
     cmd->add_option("--hold-release", r.tracker.hold_release_rmse,
                     "Re-align a frame without the degeneracy guard when the guarded fit's rmse "
                     "exceeds this x the last unguarded frame's (0 = never)")

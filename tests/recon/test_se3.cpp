@@ -1,6 +1,6 @@
 // The constant-velocity prediction on motions whose next pose is known: a walk in a straight line
 // while panning (the translation's velocity is constant in the world, not in the camera), and a
-// steady turn on the spot.
+// steady turn on the spot; and a velocity that follows a jump of the fit only by its limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,4 +46,35 @@ TEST(Se3, InterpolateBetweenTwoPoses) {
     const Eigen::Isometry3d half = Interpolate(a, b, 0.5);
     EXPECT_LT((half.translation() - Pose(0.3, 0.3).translation()).norm(), 1e-12);
     EXPECT_LT(RotationAngle(Pose(0.3, 0.3).inverse() * half), 1e-9);
+}
+
+TEST(Se3, LimitedVelocityChangeFollowsAJumpOnlyByTheLimit) {
+    const Eigen::Isometry3d before = Pose(0.0, 0.0), last = Pose(0.02, 0.0);
+    // Within the limits the velocity is the step itself: the base is the last pose.
+    Eigen::Isometry3d pose = Pose(0.045, 0.01);
+    bool limited = true;
+    Eigen::Isometry3d base =
+        LimitVelocityChange(before, last, pose, 0.01, 1.5 * M_PI / 180.0, &limited);
+    EXPECT_TRUE(base.isApprox(last, 1e-15));
+    EXPECT_FALSE(limited);
+    // A fit 6 cm sideways of a 2 cm/frame walk moves the velocity by 1 cm: the next prediction
+    // steps 2 cm forward and 1 cm sideways from it.
+    pose = last;
+    pose.translation() += Eigen::Vector3d(0.02, 0.06, 0.0);
+    base = LimitVelocityChange(before, last, pose, 0.01, 0.0, &limited);
+    EXPECT_TRUE(limited);
+    const Eigen::Isometry3d next = PredictConstantVelocity(base, pose);
+    EXPECT_LT((next.translation() - pose.translation() - Eigen::Vector3d(0.02, 0.01, 0.0)).norm(),
+              1e-12);
+    EXPECT_LT(RotationAngle(next.inverse() * pose), 1e-12);
+    // Turning 1 deg a frame, then a fit 5 deg on (4 more than the velocity): the next step turns
+    // 1 + 1.5 deg.
+    const double deg = M_PI / 180.0;
+    const Eigen::Isometry3d turn =
+        LimitVelocityChange(Pose(0.5, 0.0), Pose(0.5, 1 * deg), Pose(0.5, 6 * deg), 0.0, 1.5 * deg);
+    const Eigen::Isometry3d turned = PredictConstantVelocity(turn, Pose(0.5, 6 * deg));
+    EXPECT_LT(RotationAngle(Pose(0.5, 8.5 * deg).inverse() * turned), 1e-9);
+    EXPECT_LT((turned.translation() - Eigen::Vector3d(0.5, 0, 0)).norm(), 1e-12);
+    // 0 and 0: no limit, the base is the last pose.
+    EXPECT_TRUE(LimitVelocityChange(before, last, pose, 0.0, 0.0).isApprox(last, 1e-15));
 }

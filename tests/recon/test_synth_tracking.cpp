@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "utto/core/error.hpp"
@@ -156,6 +157,26 @@ TEST(TrackerConfig, RestartJumpIsOffOrPositive) {
     c.restart_jump = 0.0;
     EXPECT_NO_THROW(c.Validate());
     c.restart_jump = -0.01;
+    EXPECT_THROW(c.Validate(), utto::core::ConfigError);
+}
+
+TEST(TrackerConfig, VelocityUpdateLimitsAreOffOrPositive) {
+    recon::TrackerConfig c;
+    EXPECT_EQ(c.velocity_update_limit, 0.0);  // off by default: the velocity is the last step
+    EXPECT_EQ(c.angular_velocity_update_limit_deg, 0.0);
+    c.velocity_update_limit = 0.01;
+    c.angular_velocity_update_limit_deg = 1.5;
+    EXPECT_NO_THROW(c.Validate());
+    c.velocity_update_limit = -0.01;
+    try {
+        c.Validate();
+        ADD_FAILURE() << "a negative velocity_update_limit was accepted";
+    } catch (const utto::core::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("tracker.velocity_update_limit"), std::string::npos)
+            << e.what();
+    }
+    c.velocity_update_limit = 0.01;
+    c.angular_velocity_update_limit_deg = -1.0;
     EXPECT_THROW(c.Validate(), utto::core::ConfigError);
 }
 

@@ -19,6 +19,13 @@ void TrackerConfig::Validate() const {
         throw core::ConfigError("tracker.max_velocity_change: must be > 0");
     if (!(max_angular_velocity_change_deg > 0))
         throw core::ConfigError("tracker.max_angular_velocity_change_deg: must be > 0");
+    if (!(velocity_update_limit >= 0))
+        throw core::ConfigError("tracker.velocity_update_limit = " +
+                                std::to_string(velocity_update_limit) + ": must be >= 0 (0: off)");
+    if (!(angular_velocity_update_limit_deg >= 0))
+        throw core::ConfigError("tracker.angular_velocity_update_limit_deg = " +
+                                std::to_string(angular_velocity_update_limit_deg) +
+                                ": must be >= 0 (0: off)");
     if (!(restart_jump >= 0))
         throw core::ConfigError("tracker.restart_jump = " + std::to_string(restart_jump) +
                                 ": must be >= 0 (0: off)");
@@ -35,6 +42,8 @@ nlohmann::json TrackerConfig::ToJson() const {
             {"bilateral_radius", bilateral_radius},
             {"max_velocity_change", max_velocity_change},
             {"max_angular_velocity_change_deg", max_angular_velocity_change_deg},
+            {"velocity_update_limit", velocity_update_limit},
+            {"angular_velocity_update_limit_deg", angular_velocity_update_limit_deg},
             {"hold_release_rmse", hold_release_rmse},
             {"restart_jump", restart_jump},
             {"reacquire", reacquire}};
@@ -153,6 +162,17 @@ FrameResult DenseTracker::Process(const DepthImage& depth) {
         if (result.tracked && lost_ > 0 && config_.reacquire) {
             const double gap = lost_ + 1.0;
             history_.assign({Interpolate(model_pose_, result.pose, (gap - 1.0) / gap)});
+        }
+        // The velocity follows a tracked step by at most the update limits: one wrong fit (a
+        // released hold, a slide along a plane) must not become the motion of the frames after
+        // it, which directions held at the prediction keep.
+        if (result.tracked && lost_ == 0 && history_.size() >= 2 &&
+            (config_.velocity_update_limit > 0 || config_.angular_velocity_update_limit_deg > 0)) {
+            history_.assign(
+                {LimitVelocityChange(history_[history_.size() - 2], history_.back(), result.pose,
+                                     config_.velocity_update_limit,
+                                     config_.angular_velocity_update_limit_deg * M_PI / 180.0,
+                                     &result.velocity_limited)});
         }
         lost_ = result.tracked ? 0 : lost_ + 1;
     }

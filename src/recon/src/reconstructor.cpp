@@ -99,7 +99,8 @@ nlohmann::json Reconstructor::Summary::ToJson() const {
     for (const FrameResult& r : frames_tracked)
         rows.push_back({r.tracked ? 1 : 0, r.icp.inliers, r.icp.valid_pixels,
                         std::round(r.icp.rmse * 1e5) / 100.0, r.icp.degenerate_directions,
-                        std::round(r.icp.min_eigen_ratio * 1e4) / 1e4, r.icp.message});
+                        std::round(r.icp.min_eigen_ratio * 1e4) / 1e4, r.velocity_limited ? 1 : 0,
+                        r.icp.message});
     nlohmann::json graph = pose_graph.ToJson();
     graph["used"] = fragments_used;
     graph["skipped_track_lost"] = fragments_skipped_track_lost;
@@ -111,7 +112,7 @@ nlohmann::json Reconstructor::Summary::ToJson() const {
     return {{"tracking",
              {{"columns",
                {"tracked", "inliers", "valid_pixels", "rmse_mm", "degenerate_directions_held",
-                "min_eigen_ratio", "message"}},
+                "min_eigen_ratio", "velocity_limited", "message"}},
               {"frames", rows}}},
             {"pose_graph", graph},
             {"mesh", mesh_json},

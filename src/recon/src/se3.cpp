@@ -28,6 +28,27 @@ Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
     return Orthonormalised(out);
 }
 
+Eigen::Isometry3d LimitVelocityChange(const Eigen::Isometry3d& before,
+                                      const Eigen::Isometry3d& last, const Eigen::Isometry3d& pose,
+                                      double max_translation, double max_rotation, bool* limited) {
+    const Eigen::Matrix3d r_old = last.linear() * before.linear().transpose();
+    const Eigen::Vector3d t_old = last.translation() - before.translation();
+    Eigen::Vector3d dt = (pose.translation() - last.translation()) - t_old;
+    Eigen::AngleAxisd dr(
+        Eigen::Matrix3d(pose.linear() * last.linear().transpose() * r_old.transpose()));
+    const bool fast = max_translation > 0 && dt.norm() > max_translation;
+    const bool turning = max_rotation > 0 && dr.angle() > max_rotation;
+    if (limited) *limited = fast || turning;
+    if (!fast && !turning) return last;
+    if (fast) dt *= max_translation / dt.norm();
+    if (turning) dr.angle() = max_rotation;
+    const Eigen::Matrix3d r_new = dr.toRotationMatrix() * r_old;
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    base.linear() = r_new.transpose() * pose.linear();
+    base.translation() = pose.translation() - (t_old + dt);
+    return base;
+}
+
 Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s) {
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
     out.linear() = Eigen::Quaterniond(a.rotation())

@@ -24,6 +24,15 @@ struct TrackerConfig {
     int bilateral_radius = 2;           ///< bilateral filter on the tracking depth; 0 = off
     double max_velocity_change = 0.05;  ///< m per frame between the predicted and tracked step
     double max_angular_velocity_change_deg = 5.0;  ///< likewise for the rotation
+    /// When > 0, the velocity that predicts the next pose moves towards each tracked step by at
+    /// most this (m per frame): one wrong fit (a released hold, a slide along a plane) shifts it
+    /// by this at most instead of becoming the motion of the frames after it, which the
+    /// directions held at the prediction would keep. 0 (the default) = the velocity is the last
+    /// step. SynthRooms walks change their velocity by at most 0.83 cm a frame (seeds 0-16 of the
+    /// 1000-frame walks); docs/reconstruction.md has what 1 cm and 1.5 deg did on them.
+    double velocity_update_limit = 0.0;
+    /// Likewise for the rotation step (deg per frame; 0 = unlimited). The walks: at most 1.07.
+    double angular_velocity_update_limit_deg = 0.0;
     /// A frame whose guarded fit (some direction held at the prediction) leaves an rmse above this
     /// times that of the last frame tracked without a hold is re-aligned without the guard, and
     /// that fit kept if its rmse is lower: a hold the data contradicts (a corner seen at a grazing
@@ -51,6 +60,9 @@ struct FrameResult {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< camera-to-world
     bool tracked = false;     ///< ICP succeeded (the first frame counts as tracked)
     bool integrated = false;  ///< fused into the TSDF
+    /// The step departed from the velocity by more than the update limits: the velocity
+    /// followed it by the limits only.
+    bool velocity_limited = false;
     IcpSummary icp;
     double seconds_track = 0, seconds_integrate = 0, seconds_raycast = 0;
 };

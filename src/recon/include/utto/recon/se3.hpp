@@ -24,6 +24,15 @@ Eigen::Isometry3d Orthonormalised(const Eigen::Isometry3d& pose);
 Eigen::Isometry3d PredictConstantVelocity(const Eigen::Isometry3d& before,
                                           const Eigen::Isometry3d& last);
 
+/// The pose to pass as `before` with `pose` as `last` to PredictConstantVelocity so that it
+/// repeats the velocity (before -> last) moved towards the step (last -> pose) by at most
+/// `max_translation` (m, in the world frame) and `max_rotation` (rad); 0 = unlimited. Within
+/// both limits that is `last` itself; `limited`, when given, says whether a limit applied.
+Eigen::Isometry3d LimitVelocityChange(const Eigen::Isometry3d& before,
+                                      const Eigen::Isometry3d& last, const Eigen::Isometry3d& pose,
+                                      double max_translation, double max_rotation,
+                                      bool* limited = nullptr);
+
 /// The pose a fraction s of the way from a to b (translation linear, rotation by slerp).
 Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s);
 

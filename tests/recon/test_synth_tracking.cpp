@@ -227,3 +227,53 @@ TEST(SynthTracking, ReacquiresAfterLostFramesWhenTheMotionChanged) {
     EXPECT_LT(worst, 0.005);
     EXPECT_GE(lost_without, 10);
 }
+
+// The velocity update limit on a walk that stops dead: 2 cm a frame sideways for eight frames,
+// then standing. The first standing frame departs 2 cm from the velocity: with a 1 cm limit it is
+// marked, the velocity follows by 1 cm, the next prediction is 1 cm ahead and ICP still finds the
+// camera; the steady walk before is never marked. Without the limit nothing is.
+TEST(SynthTracking, AStopIsFollowedByTheVelocityLimitAndStillTracked) {
+    synth::RoomOptions ro;
+    ro.seed = 0;
+    ro.generator = 1;
+    const synth::Room room = synth::GenerateRoom(ro);
+    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, 0);
+    const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
+    const render::DepthRenderer renderer(room.mesh);
+    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    const Eigen::Isometry3d start = traj.poses.front();
+    const Eigen::Vector3d step = 0.02 * (start.linear() * Eigen::Vector3d::UnitX());
+    const auto run = [&](double limit, std::vector<int>* limited, int* lost) {
+        recon::TrackerConfig cfg;
+        cfg.velocity_update_limit = limit;
+        cfg.angular_velocity_update_limit_deg = limit > 0 ? 1.5 : 0.0;
+        recon::DenseTracker tracker(cfg, k);
+        double worst = 0.0;
+        *lost = 0;
+        for (int f = 0; f < 16; ++f) {
+            Eigen::Isometry3d pose = start;
+            pose.translation() += std::min(f, 8) * step;
+            recon::DepthImage d;
+            d.width = kc.width;
+            d.height = kc.height;
+            d.depth = renderer.Render(pose, kc).depth;
+            const recon::FrameResult r = tracker.Process(d);
+            if (r.velocity_limited) limited->push_back(f);
+            *lost += r.tracked ? 0 : 1;
+            worst = std::max(
+                worst, (r.pose.translation() - (start.inverse() * pose).translation()).norm());
+        }
+        return worst;
+    };
+    std::vector<int> with, without;
+    int lost_with = 0, lost_without = 0;
+    const double worst = run(0.01, &with, &lost_with);
+    run(0.0, &without, &lost_without);
+    ASSERT_FALSE(with.empty());
+    EXPECT_EQ(with.front(), 9);  // the first standing frame
+    EXPECT_LE(with.back(), 10);  // the velocity is within the limit of standing one frame later
+    EXPECT_TRUE(without.empty());
+    EXPECT_EQ(lost_with, 0);
+    EXPECT_EQ(lost_without, 0);
+    EXPECT_LT(worst, 0.005);
+}

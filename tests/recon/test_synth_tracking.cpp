@@ -16,6 +16,29 @@ namespace {
 
 using namespace utto;
 
+/// Noise-free renderings of generator 1's seed-0 kitchen at 320x240, from poses near the start
+/// of its scan (the stop / re-acquisition cases below).
+struct KitchenCamera {
+    synth::Room room = [] {
+        synth::RoomOptions ro;
+        ro.seed = 0;
+        ro.generator = 1;
+        return synth::GenerateRoom(ro);
+    }();
+    render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
+    render::DepthRenderer renderer{room.mesh};
+    recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
+    Eigen::Isometry3d start = synth::MakeTrajectory(room, {}, 0).poses.front();
+
+    [[nodiscard]] recon::DepthImage Frame(const Eigen::Isometry3d& pose) const {
+        recon::DepthImage d;
+        d.width = kc.width;
+        d.height = kc.height;
+        d.depth = renderer.Render(pose, kc).depth;
+        return d;
+    }
+};
+
 recon::TrajectoryErrors TrackScan(uint64_t seed, int frames, int* lost) {
     synth::RoomOptions ro;
     ro.seed = seed;
@@ -185,29 +208,19 @@ TEST(TrackerConfig, VelocityUpdateLimitsAreOffOrPositive) {
 // has run 30 cm ahead by then; from the last tracked pose the tracker finds the room again, and
 // without re-acquisition every later fit is an implausible change of velocity (the loss lasts).
 TEST(SynthTracking, ReacquiresAfterLostFramesWhenTheMotionChanged) {
-    synth::RoomOptions ro;
-    ro.seed = 0;
-    ro.generator = 1;
-    const synth::Room room = synth::GenerateRoom(ro);
-    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, 0);
-    const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
-    const render::DepthRenderer renderer(room.mesh);
-    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
-    const Eigen::Isometry3d start = traj.poses.front();
+    const KitchenCamera cam;
+    const Eigen::Isometry3d& start = cam.start;
     const Eigen::Vector3d step = 0.05 * (start.linear() * Eigen::Vector3d::UnitX());  // sideways
     const auto run = [&](bool reacquire, int* lost_after) {
         recon::TrackerConfig cfg;
         cfg.reacquire = reacquire;
-        recon::DenseTracker tracker(cfg, k);
+        recon::DenseTracker tracker(cfg, cam.k);
         *lost_after = 0;
         double worst = 0.0;
         for (int f = 0; f < 30; ++f) {
             Eigen::Isometry3d pose = start;
             pose.translation() += std::min(f, 8) * step;  // walks 8 frames, then stands
-            recon::DepthImage d;
-            d.width = kc.width;
-            d.height = kc.height;
-            d.depth = renderer.Render(pose, kc).depth;
+            recon::DepthImage d = cam.Frame(pose);
             if (f >= 9 && f < 15) std::fill(d.depth.begin(), d.depth.end(), 0.0f);  // no returns
             const recon::FrameResult r = tracker.Process(d);
             if (f >= 15) {
@@ -233,31 +246,20 @@ TEST(SynthTracking, ReacquiresAfterLostFramesWhenTheMotionChanged) {
 // marked, the velocity follows by 1 cm, the next prediction is 1 cm ahead and ICP still finds the
 // camera; the steady walk before is never marked. Without the limit nothing is.
 TEST(SynthTracking, AStopIsFollowedByTheVelocityLimitAndStillTracked) {
-    synth::RoomOptions ro;
-    ro.seed = 0;
-    ro.generator = 1;
-    const synth::Room room = synth::GenerateRoom(ro);
-    const synth::Trajectory traj = synth::MakeTrajectory(room, {}, 0);
-    const render::PinholeIntrinsics kc = render::PinholeIntrinsics{}.Resized(320, 240);
-    const render::DepthRenderer renderer(room.mesh);
-    const recon::Intrinsics k{kc.fx, kc.fy, kc.cx, kc.cy, kc.width, kc.height};
-    const Eigen::Isometry3d start = traj.poses.front();
+    const KitchenCamera cam;
+    const Eigen::Isometry3d& start = cam.start;
     const Eigen::Vector3d step = 0.02 * (start.linear() * Eigen::Vector3d::UnitX());
     const auto run = [&](double limit, std::vector<int>* limited, int* lost) {
         recon::TrackerConfig cfg;
         cfg.velocity_update_limit = limit;
         cfg.angular_velocity_update_limit_deg = limit > 0 ? 1.5 : 0.0;
-        recon::DenseTracker tracker(cfg, k);
+        recon::DenseTracker tracker(cfg, cam.k);
         double worst = 0.0;
         *lost = 0;
         for (int f = 0; f < 16; ++f) {
             Eigen::Isometry3d pose = start;
             pose.translation() += std::min(f, 8) * step;
-            recon::DepthImage d;
-            d.width = kc.width;
-            d.height = kc.height;
-            d.depth = renderer.Render(pose, kc).depth;
-            const recon::FrameResult r = tracker.Process(d);
+            const recon::FrameResult r = tracker.Process(cam.Frame(pose));
             if (r.velocity_limited) limited->push_back(f);
             *lost += r.tracked ? 0 : 1;
             worst = std::max(
